@@ -1,0 +1,239 @@
+"""The ``loadcheck`` command line.
+
+Exit codes (also in ``loadcheck --help`` and the README):
+
+0  the run finished and every verdict passed (``demo``: the run finished)
+1  the run finished and at least one verdict failed
+2  bad input or bad usage: the message says what and where; nothing was computed
+3  plugin error: two plugins claim one id, or a plugin failed in strict mode
+4  the run finished but a method failed on at least one case (recorded in the results)
+5  an output file could not be written
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from importlib import resources
+from pathlib import Path
+
+from loadcheck import __version__, engine, standards_data
+from loadcheck.crane import CraneDefinition
+from loadcheck.errors import LoadcheckError
+from loadcheck.inputs import read_input
+from loadcheck.output import write_bytes_atomic
+from loadcheck.plugin_manager import PluginRegistry, load_plugins
+from loadcheck.results import LoadSummary
+
+EXIT_OK = 0
+EXIT_VERDICT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_PLUGIN_ERROR = 3
+EXIT_CASE_ERROR = 4
+EXIT_OUTPUT_ERROR = 5
+
+EXIT_CODES = """\
+exit codes:
+  0  finished, every verdict passed (demo: finished)
+  1  finished, at least one verdict failed
+  2  bad input or usage (message on stderr names file and location)
+  3  plugin error (duplicate id, or a plugin failed with --strict-plugins)
+  4  finished, but a method failed on at least one case (recorded in the results)
+  5  an output file could not be written
+"""
+
+EXAMPLE_INPUT = "example-crane.json"
+
+
+def example_input_path() -> Path:
+    """The bundled example crane that ``loadcheck demo`` runs on."""
+    return Path(str(resources.files("loadcheck.templates").joinpath(EXAMPLE_INPUT)))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="loadcheck",
+        description="Dynamic slewing loads on tower cranes: ISO 8686, FEM 1.001 and the "
+        "vibration model of Stölzner et al. (2020), side by side.",
+        epilog=EXIT_CODES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"loadcheck {__version__}")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "--strict-plugins",
+        action="store_true",
+        help="fail when any plugin fails to load (also LOADCHECK_STRICT_PLUGINS=1)",
+    )
+    common.add_argument(
+        "--standards-dir",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="another folder of standard edition files (repeatable; also "
+        "LOADCHECK_STANDARDS_PATH)",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def add(name: str, help_text: str) -> argparse.ArgumentParser:
+        return sub.add_parser(
+            name, parents=[common], help=help_text, description=help_text,
+            epilog=EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+
+    run = add("run", "run the methods on a crane definition and write the load summary")
+    run.add_argument("input", type=Path, help="crane definition (.json)")
+    run.add_argument("--json", type=Path, metavar="PATH", help="write the LoadSummary as JSON")
+    _add_method_option(run)
+    run.set_defaults(handler=cmd_run)
+
+    demo = add("demo", "run every method on the bundled example crane")
+    demo.add_argument("--out", type=Path, default=Path("loadcheck-demo"), metavar="DIR",
+                      help="folder for the results (default: ./loadcheck-demo)")
+    _add_method_option(demo)
+    demo.set_defaults(handler=cmd_demo)
+
+    plugins = add("plugins", "list the registered methods and readers with their plugins")
+    plugins.set_defaults(handler=cmd_plugins)
+
+    schema = add("schema", "print the JSON schema of the crane definition")
+    schema.set_defaults(handler=cmd_schema)
+    return parser
+
+
+def _add_method_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--method", action="append", default=[], metavar="ID",
+                        help="run only this method (repeatable; default: all)")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except LoadcheckError as exc:
+        print(f"loadcheck: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("loadcheck: interrupted", file=sys.stderr)
+        return 130
+
+
+def registry_for(args: argparse.Namespace) -> PluginRegistry:
+    """Load the plugins as the options say; report skipped plugins on stderr."""
+    for folder in args.standards_dir:
+        standards_data.add_search_dir(folder)
+    registry = load_plugins(strict=True if args.strict_plugins else None)
+    for message in registry.errors:
+        print(f"loadcheck: warning: {message}", file=sys.stderr)
+    return registry
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    registry = registry_for(args)
+    loaded = read_input(args.input, registry, reader_options(args))
+    summary = engine.run(loaded, registry, args.method)
+    write_outputs(args, summary, registry)
+    print_summary(summary)
+    return exit_code_for(summary)
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    registry = registry_for(args)
+    loaded = read_input(example_input_path(), registry, {})
+    summary = engine.run(loaded, registry, args.method)
+    stem = Path(loaded.file_name).stem
+    args.json = args.out / f"{stem}.loadcheck.json"
+    write_outputs(args, summary, registry)
+    print_summary(summary)
+    print(f"results written to {args.out}/")
+    code = exit_code_for(summary)
+    return EXIT_OK if code == EXIT_VERDICT_FAILED else code
+
+
+def reader_options(args: argparse.Namespace) -> dict[str, object]:
+    """Options handed to the reader (e.g. a workbook layout file)."""
+    return {}
+
+
+def write_outputs(args: argparse.Namespace, summary: LoadSummary,
+                  registry: PluginRegistry) -> None:
+    if getattr(args, "json", None):
+        write_bytes_atomic(args.json, summary_json(summary).encode("utf-8"))
+        print(f"wrote {args.json}")
+
+
+def summary_json(summary: LoadSummary) -> str:
+    return summary.model_dump_json(indent=2) + "\n"
+
+
+def exit_code_for(summary: LoadSummary) -> int:
+    if any(r.status == "error" for r in summary.results):
+        return EXIT_CASE_ERROR
+    if summary.failed:
+        return EXIT_VERDICT_FAILED
+    return EXIT_OK
+
+
+def print_summary(summary: LoadSummary) -> None:
+    crane = summary.crane.crane
+    prov = summary.provenance
+    print(f"loadcheck {prov.loadcheck_version}: {crane.manufacturer} {crane.model} "
+          f"({prov.input.file_name}, sha256 {prov.input.sha256[:12]}…)")
+    print(f"{len(summary.crane.configurations)} configurations × {len(summary.crane.drives)} "
+          f"drives; assumed Φ5 = {summary.crane.design.phi5_assumed:g}")
+    for method in summary.methods:
+        records = summary.for_method(method.id)
+        ok = [r for r in records if r.status == "ok"]
+        errors = len(records) - len(ok)
+        parts = []
+        names = dict.fromkeys(n for r in ok for n in r.governing_factors)
+        for name in names:
+            values = [r.factors[name].value for r in ok if name in r.factors]
+            parts.append(f"{name} {min(values):.3f}…{max(values):.3f}")
+        failed = sum(1 for r in ok if any(v.status == "fail" for v in r.verdicts))
+        line = f"  {method.id:<18} {', '.join(parts) or '-'}; verdicts failed in " \
+               f"{failed}/{len(records)} cases"
+        if errors:
+            line += f"; {errors} cases errored"
+        print(line)
+
+
+def cmd_plugins(args: argparse.Namespace) -> int:
+    registry = registry_for(args)
+    rows = [("method id", "standard", "edition", "plugin", "version")]
+    for method_id in sorted(registry.methods):
+        r = registry.methods[method_id]
+        rows.append((method_id, r.descriptor.standard, r.descriptor.edition, r.origin.name,
+                     _version(r.origin.distribution, r.origin.version)))
+    _print_table(rows)
+    print()
+    rows = [("reader id", "suffixes", "title", "plugin", "version")]
+    for reader_id in sorted(registry.readers):
+        r = registry.readers[reader_id]
+        rows.append((reader_id, " ".join(r.descriptor.suffixes), r.descriptor.title,
+                     r.origin.name, _version(r.origin.distribution, r.origin.version)))
+    _print_table(rows)
+    if registry.errors:
+        print(f"\n{len(registry.errors)} plugin problem(s), see the warnings above")
+    return EXIT_OK
+
+
+def _version(distribution: str | None, version: str | None) -> str:
+    return f"{distribution} {version}" if distribution else "-"
+
+
+def _print_table(rows: list[tuple[str, ...]]) -> None:
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    for row in rows:
+        print("  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)).rstrip())
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    print(json.dumps(CraneDefinition.model_json_schema(), indent=2, ensure_ascii=False))
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

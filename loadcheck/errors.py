@@ -1,0 +1,60 @@
+"""Errors a user sees: located input problems, plugin problems. Never a traceback."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with an input, and where it is.
+
+    `location` is a JSON path (``masses.items[1].mass_kg``) or a workbook cell
+    (``'Masses'!C7``); `message` says what was found and what is expected.
+    """
+
+    location: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}" if self.location else self.message
+
+
+class LoadcheckError(Exception):
+    """Base of the errors the command line turns into a message and an exit code."""
+
+    exit_code = 1
+
+
+class InputError(LoadcheckError):
+    """The input file cannot be used; carries every problem found in one pass."""
+
+    exit_code = 2
+
+    def __init__(self, file: str, problems: list[Problem]):
+        self.file = file
+        self.problems = list(problems)
+        super().__init__(self.format())
+
+    def format(self) -> str:
+        count = len(self.problems)
+        head = f"{self.file}: {count} problem{'s' if count != 1 else ''} found"
+        return "\n".join([head, *(f"  - {p}" for p in self.problems)])
+
+
+class UsageError(LoadcheckError):
+    """The command was asked for something that does not exist (an unknown method id …)."""
+
+    exit_code = 2
+
+
+class PluginError(LoadcheckError):
+    """A plugin conflict (duplicate method id) or, in strict mode, a plugin that failed."""
+
+    exit_code = 3
+
+
+class OutputError(LoadcheckError):
+    """An output file could not be written."""
+
+    exit_code = 5

@@ -1,0 +1,41 @@
+"""Choosing the reader for an input file and reading it."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from loadcheck.descriptors import LoadedInput
+from loadcheck.errors import InputError, Problem
+from loadcheck.plugin_manager import PluginRegistry, RegisteredReader
+
+
+def find_reader(
+    path: Path, registry: PluginRegistry, options: Mapping[str, Any] | None = None
+) -> RegisteredReader:
+    """The registered reader for this file, by its ending and the readers' `accepts`."""
+    options = options or {}
+    suffix = path.suffix.lower()
+    for registered in registry.readers.values():
+        reader = registered.descriptor
+        if suffix in reader.suffixes and (reader.accepts is None or reader.accepts(path, options)):
+            return registered
+    known = sorted({s for r in registry.readers.values() for s in r.descriptor.suffixes})
+    raise InputError(
+        str(path),
+        [Problem("", f"no reader takes {suffix or 'files without an ending'!s} files; "
+                     f"readers are registered for: {', '.join(known) or 'none'}")],
+    )
+
+
+def read_input(
+    path: Path, registry: PluginRegistry, options: Mapping[str, Any] | None = None
+) -> LoadedInput:
+    """Read a crane definition with the reader that takes it (the file is only read)."""
+    if not path.exists():
+        raise InputError(str(path), [Problem("", "file not found")])
+    if not path.is_file():
+        raise InputError(str(path), [Problem("", "is not a file")])
+    registered = find_reader(path, registry, options)
+    return registered.descriptor.read(path, dict(options or {}))

@@ -1,0 +1,83 @@
+"""Built-in plugin: the JSON reader. The JSON form is `CraneDefinition`'s own JSON."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from loadcheck import hookimpl
+from loadcheck.descriptors import LoadedInput, ReaderDescriptor
+from loadcheck.errors import InputError, Problem
+from loadcheck.validation import json_path, validate_crane
+
+READER_ID = "json"
+
+
+@hookimpl
+def loadcheck_register_readers(register: Callable[[ReaderDescriptor], None]) -> None:
+    register(
+        ReaderDescriptor(
+            id=READER_ID,
+            title="loadcheck crane definition as JSON",
+            suffixes=(".json",),
+            read=read_json,
+        )
+    )
+
+
+def read_json(path: Path, options: Mapping[str, Any] | None = None) -> LoadedInput:
+    """Read a crane definition from a JSON file (read only, never written)."""
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise InputError(str(path), [Problem("", f"cannot be read: {exc.strerror}")]) from None
+    return parse_json(raw, str(path))
+
+
+def parse_json(raw: bytes, file: str) -> LoadedInput:
+    """Parse and validate JSON bytes; every problem with its JSON path in one error."""
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(file, [Problem("", f"is not UTF-8 text ({exc.reason} at byte "
+                                            f"{exc.start})")]) from None
+    duplicates: list[Problem] = []
+
+    def no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in pairs:
+            if key in out:
+                duplicates.append(Problem(key, "appears twice in one object; keep one"))
+            out[key] = value
+        return out
+
+    try:
+        data = json.loads(text, object_pairs_hook=no_duplicates)
+    except json.JSONDecodeError as exc:
+        raise InputError(
+            file, [Problem(f"line {exc.lineno}, column {exc.colno}", f"not valid JSON: {exc.msg}")]
+        ) from None
+    try:
+        crane = validate_crane(data, file)
+    except InputError as exc:
+        raise InputError(file, duplicates + exc.problems) from None
+    if duplicates:
+        raise InputError(file, duplicates)
+    return LoadedInput(
+        crane=crane,
+        file_name=Path(file).name,
+        sha256=hashlib.sha256(raw).hexdigest(),
+        reader=READER_ID,
+        locations={path: f"JSON {path}" for path in _leaf_paths(data)},
+    )
+
+
+def _leaf_paths(data: Any, loc: tuple[str | int, ...] = ()) -> list[str]:
+    if isinstance(data, dict):
+        return [p for k, v in data.items() for p in _leaf_paths(v, (*loc, k))]
+    if isinstance(data, list) and data and isinstance(data[0], dict):
+        return [p for i, v in enumerate(data) for p in _leaf_paths(v, (*loc, i))]
+    return [json_path(loc)]

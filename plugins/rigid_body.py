@@ -1,0 +1,108 @@
+"""Built-in plugin: the rigid-body methods of ISO 8686 (and any edition given as data).
+
+Every edition file of kind ``rigid_body`` on the standards search path
+(`loadcheck.standards_data`) becomes one method: ``iso8686-3:2018`` (Φ5 = 1.5 fixed),
+``iso8686-1:2012`` (Φ5 chosen by the user in 1…2), and any further edition a user adds
+as a data file. The computation is `loadcheck.rigid_body.rigid_body_loads`; Φ5 applies
+to the inertia forces of structure and hoist load alike, 1.0 to the centrifugal forces.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from loadcheck import hookimpl
+from loadcheck.descriptors import Case, MethodDescriptor
+from loadcheck.results import CaseResult, Factor, Quantity
+from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
+from loadcheck.standards_data import Edition, FactorData, load_editions
+
+
+@hookimpl
+def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
+    for edition in load_editions().of_kind("rigid_body"):
+        data = edition.data
+        register(
+            MethodDescriptor(
+                id=data.method_id,
+                standard=data.standard,
+                edition=data.edition,
+                title=data.title,
+                clauses=tuple(data.clauses.values()),
+                evaluate=_evaluator(edition),
+                description=data.notes,
+            )
+        )
+
+
+def _evaluator(edition: Edition) -> Callable[[Case], CaseResult]:
+    def evaluate(case: Case) -> CaseResult:
+        return evaluate_rigid_body(edition, case)
+
+    return evaluate
+
+
+def choose_factor(
+    name: str, factor: FactorData, case: Case, method_id: str
+) -> tuple[float, str]:
+    """The factor's value for this case and a sentence saying where it came from."""
+    if not factor.from_input:
+        assert factor.value is not None
+        return factor.value, f"fixed by the edition ({factor.source})"
+    option = case.options.get("phi5")
+    if option is not None:
+        value, origin = float(option), f"method option method_options['{method_id}'].phi5"
+    else:
+        value, origin = case.crane.design.phi5_assumed, "design.phi5_assumed"
+    assert factor.minimum is not None and factor.maximum is not None
+    if not factor.minimum <= value <= factor.maximum:
+        raise ValueError(
+            f"{name} = {value:g} from {origin} lies outside the range "
+            f"{factor.minimum:g}…{factor.maximum:g} that {method_id} allows"
+        )
+    return value, f"chosen by the user: {origin} = {value:g} (allowed {factor.minimum:g}…" \
+        f"{factor.maximum:g})"
+
+
+def evaluate_rigid_body(edition: Edition, case: Case) -> CaseResult:
+    """Rigid-body forces and torque of one case with the edition's factors."""
+    data = edition.data
+    chosen = {
+        name: choose_factor(name, factor, case, data.method_id)
+        for name, factor in data.factors.items()
+    }
+    factors = {
+        name: Factor(
+            value=value,
+            description=f"{data.factors[name].description}; {origin}",
+            source_document=data.source_document,
+            clause=data.factors[name].clause,
+            checked_against_licensed_text=data.factors[name].checked_against_licensed_text,
+        )
+        for name, (value, origin) in chosen.items()
+    }
+    inertia = AppliedFactor("phi5_inertia", chosen["phi5_inertia"][0])
+    loads = rigid_body_loads(
+        case.crane,
+        case.configuration,
+        case.drive,
+        structure_inertia=inertia,
+        load_inertia=inertia,
+        centrifugal=AppliedFactor("phi5_centrifugal", chosen["phi5_centrifugal"][0]),
+        source_document=data.source_document,
+        inertia_clause=data.clauses.get("inertia"),
+        centrifugal_clause=data.clauses.get("centrifugal"),
+    )
+    quantities: dict[str, Quantity] = dict(loads.quantities)
+    return CaseResult(
+        configuration=case.configuration.name,
+        drive=case.drive.name,
+        method=data.method_id,
+        factors=factors,
+        governing_factors=["phi5_inertia"],
+        forces=loads.forces,
+        slewing_torque_rigid_nm=loads.torque_rigid,
+        slewing_torque_design_nm=loads.torque_design,
+        quantities=quantities,
+        clauses=list(data.clauses.values()),
+    )
