@@ -20,6 +20,7 @@ import pluggy
 
 if TYPE_CHECKING:
     from loadcheck.descriptors import MethodDescriptor, ReaderDescriptor
+    from loadcheck.results import Figure, LoadSummary
 
 PROJECT_NAME = "loadcheck"
 """The pluggy project name and the entry-point group."""
@@ -54,4 +55,21 @@ def loadcheck_register_readers(register: Callable[[ReaderDescriptor], None]) -> 
 
     :param register: callback taking one `loadcheck.descriptors.ReaderDescriptor`.
     :return: nothing; the return value is ignored (not ``firstresult``).
+    """
+
+
+@hookspec
+def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figure] | None:
+    """Figures for the report section of one method (e.g. the worst case's time history).
+
+    Called while the PDF report is written, once for each method in ``summary.methods``,
+    on every plugin. A plugin answers only for the method ids it registered and returns
+    None for the others. Every plugin's answer is collected (not ``firstresult``); the
+    report draws each `loadcheck.results.Figure` as a vector plot in the method's section,
+    after the tables it renders from the results themselves. A figure is data, so a
+    plugin needs no PDF library.
+
+    :param method_id: the id of the method whose section is being written.
+    :param summary: the whole `LoadSummary` of the run.
+    :return: a list of figures, or None.
     """

@@ -61,6 +61,47 @@ class Table(_Record):
     columns: list[str]
     units: list[str]
     rows: list[list[float]]
+    plot_columns: list[str] = Field(
+        default_factory=list,
+        description="Columns the report also plots against the first column.",
+    )
+
+
+class Series(_Record):
+    """One line of a figure."""
+
+    label: str
+    x: list[float]
+    y: list[float]
+
+
+class Marker(_Record):
+    """A vertical line in a figure at `x` (e.g. t_max)."""
+
+    label: str
+    x: float
+
+
+class Span(_Record):
+    """A shaded band in a figure from `x_start` to `x_end` (e.g. the acceleration phase)."""
+
+    label: str
+    x_start: float
+    x_end: float
+
+
+class Figure(_Record):
+    """Data of a plot a method wants in the report; the report draws it as vector graphics."""
+
+    title: str
+    x_label: str
+    x_unit: str
+    y_label: str
+    y_unit: str
+    series: list[Series]
+    markers: list[Marker] = Field(default_factory=list)
+    spans: list[Span] = Field(default_factory=list)
+    caption: str = ""
 
 
 class Verdict(_Record):
