@@ -24,6 +24,7 @@ from loadcheck import hookspecs
 from loadcheck.descriptors import MethodDescriptor, ReaderDescriptor
 from loadcheck.errors import PluginError
 from loadcheck.results import PluginInfo
+from loadcheck.standards_data import load_editions
 
 STRICT_ENV = "LOADCHECK_STRICT_PLUGINS"
 
@@ -109,6 +110,7 @@ def load_plugins(
     if strict is None:
         strict = strict_from_environment()
     registry = PluginRegistry(manager=new_manager())
+    load_editions().claimed_kinds.clear()
     if entry_point_list is None:
         entry_point_list = entry_points(group=hookspecs.PROJECT_NAME)
     candidates: list[tuple[PluginOrigin, Callable[[], object]]] = []
@@ -143,7 +145,18 @@ def load_plugins(
         _add(registry.methods, methods, origin, "method", RegisteredMethod)
         _add(registry.readers, readers, origin, "reader", RegisteredReader)
         registry.plugins[origin.name] = origin
+    _check_standards_data(registry, strict)
     return registry
+
+
+def _check_standards_data(registry: PluginRegistry, strict: bool) -> None:
+    """Report edition files that could not be read or that no plugin computes."""
+    editions = load_editions()
+    for message in editions.errors:
+        _fail(registry, strict, f"standards data: {message}")
+    for edition in editions.unclaimed():
+        _fail(registry, strict, f"standards data: {edition.path}: kind {edition.data.kind!r} "
+              f"is computed by no loaded plugin, so {edition.data.method_id!r} is not available")
 
 
 def _collect(

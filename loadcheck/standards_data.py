@@ -8,7 +8,9 @@ reported with its path and the offending key, and its method is not registered; 
 value is ever taken from another edition instead.
 
 What a file may hold is the model `EditionData`; the ``kind`` key says which plugin
-computes the method (``rigid_body`` for ISO 8686-style rigid-body methods).
+computes the method (``rigid_body`` for ISO 8686-style rigid-body methods). A plugin asks
+for its kinds with `EditionSet.of_kind`; a file whose kind no loaded plugin asks for is
+reported by the plugin manager, so a file is never silently ignored.
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
@@ -64,7 +65,10 @@ class EditionData(_Data):
     """One standard edition as data."""
 
     method_id: str = Field(pattern=METHOD_ID_PATTERN, description="'standard:edition'")
-    kind: Literal["rigid_body"] = Field(description="Which computation the edition uses.")
+    kind: str = Field(
+        pattern=r"^[a-z0-9_]+$",
+        description="Which computation the edition uses, e.g. 'rigid_body'.",
+    )
     standard: str
     edition: str
     year: int
@@ -100,9 +104,16 @@ class EditionSet:
 
     editions: list[Edition] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
+    claimed_kinds: set[str] = field(default_factory=set)
 
     def of_kind(self, kind: str) -> list[Edition]:
+        """The editions a plugin computes; marks the kind as claimed."""
+        self.claimed_kinds.add(kind)
         return [e for e in self.editions if e.data.kind == kind]
+
+    def unclaimed(self) -> list[Edition]:
+        """Editions whose kind no plugin has asked for."""
+        return [e for e in self.editions if e.data.kind not in self.claimed_kinds]
 
 
 _extra_dirs: list[Path] = []
