@@ -1,0 +1,120 @@
+"""The command line: exit codes, messages, outputs."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+from loadcheck import __version__
+from loadcheck.cli import main
+from loadcheck.results import LoadSummary
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"loadcheck {__version__}"
+
+
+@pytest.mark.parametrize("command", ["run", "demo", "plugins", "schema"])
+def test_help_on_each_command(command, capsys):
+    with pytest.raises(SystemExit) as info:
+        main([command, "--help"])
+    assert info.value.code == 0
+    assert "exit codes" in capsys.readouterr().out
+
+
+def test_schema_is_the_crane_definition_schema(capsys):
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert schema["title"] == "CraneDefinition"
+    assert "configurations" in schema["required"]
+
+
+def test_bad_input_lists_every_problem_with_its_json_path(example_data, write_json, capsys):
+    example_data["masses"]["items"][0]["masss_kg"] = 100.0  # typo'd field
+    example_data["masses"]["items"][1]["mass_kg"] = -9000.0  # negative mass
+    example_data["configurations"][2]["omega2_rad_s"] = 1.0  # below √(g/5 m) = 1.4007
+    path = write_json(example_data)
+    before = (path.read_bytes(), path.stat().st_mtime_ns)
+    assert main(["run", str(path), "--json", str(path.with_suffix(".out.json"))]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert "masses.items[0].masss_kg: unknown field 'masss_kg' (did you mean 'mass_kg'?)" in err
+    assert "masses.items[1].mass_kg: must be greater than 0 (found -9000.0)" in err
+    assert "configurations[2].omega2_rad_s: ω2 = 1 rad/s must be above" in err
+    assert "3 problems found" in err
+    assert not path.with_suffix(".out.json").exists()
+    assert (path.read_bytes(), path.stat().st_mtime_ns) == before  # input never written
+
+
+def test_invalid_json_is_located(tmp_path, capsys):
+    path = tmp_path / "broken.json"
+    path.write_text('{"crane": {"manufacturer": "A",\n}', encoding="utf-8")
+    assert main(["run", str(path)]) == 2
+    assert "broken.json" in (err := capsys.readouterr().err) and "line 2, column 1" in err
+
+
+def test_unknown_suffix_and_missing_file(tmp_path, capsys):
+    assert main(["run", str(tmp_path / "nothing.json")]) == 2
+    assert "file not found" in capsys.readouterr().err
+    other = tmp_path / "crane.txt"
+    other.write_text("x", encoding="utf-8")
+    assert main(["run", str(other)]) == 2
+    assert "no reader takes .txt files" in capsys.readouterr().err
+
+
+def test_run_writes_the_summary_and_exit_code_follows_verdicts(two_mass_data, write_json,
+                                                               tmp_path):
+    out = tmp_path / "out" / "summary.json"
+    path = write_json(two_mass_data)
+    assert main(["run", str(path), "--method", "iso8686-3:2018", "--json", str(out)]) == 0
+    summary = LoadSummary.model_validate_json(out.read_text(encoding="utf-8"))
+    assert [r.method for r in summary.results] == ["iso8686-3:2018"]
+    two_mass_data["design"]["phi5_assumed"] = 1.2
+    path = write_json(two_mass_data, "low.json")
+    assert main(["run", str(path), "--method", "iso8686-3:2018", "--json", str(out)]) == 1
+    summary = LoadSummary.model_validate_json(out.read_text(encoding="utf-8"))
+    assert summary.results[0].verdicts[0].status == "fail"
+    assert [p for p in os.listdir(out.parent) if p.endswith(".tmp")] == []
+
+
+def test_case_error_exit_code(two_mass_data, write_json, capsys):
+    two_mass_data["method_options"] = {"iso8686-1:2012": {"phi5": 2.4}}
+    path = write_json(two_mass_data)
+    assert main(["run", str(path), "--method", "iso8686-1:2012"]) == 4
+    assert "1 cases errored" in capsys.readouterr().out
+
+
+def test_unknown_method_is_a_usage_error(two_mass_data, write_json, capsys):
+    assert main(["run", str(write_json(two_mass_data)), "--method", "nope:1"]) == 2
+    assert "unknown method id 'nope:1'" in capsys.readouterr().err
+
+
+def test_unwritable_output_exit_code(two_mass_data, write_json, tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("", encoding="utf-8")
+    path = write_json(two_mass_data)
+    assert main(["run", str(path), "--json", str(blocker / "summary.json")]) == 5
+    assert "cannot be written" in capsys.readouterr().err
+
+
+def test_demo_leaves_the_example_results_on_disk(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out)]) == 0
+    (result,) = [p for p in out.iterdir() if p.suffix == ".json"]
+    summary = LoadSummary.model_validate_json(result.read_text(encoding="utf-8"))
+    assert summary.crane.crane.model == "TC 12/75 example"
+    assert {"iso8686-1:2012", "iso8686-3:2018"} <= {m.id for m in summary.methods}
+    assert "results written to" in capsys.readouterr().out
+
+
+def test_plugins_lists_id_standard_edition_plugin_version(capsys):
+    assert main(["plugins"]) == 0
+    out = capsys.readouterr().out
+    row = [line.split() for line in out.splitlines() if line.startswith("iso8686-3:2018")][0]
+    assert row[:6] == ["iso8686-3:2018", "ISO", "8686-3", "2018", "rigid_body", "loadcheck"]
+    assert row[6] == __version__
