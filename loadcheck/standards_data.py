@@ -11,6 +11,11 @@ What a file may hold is the model `EditionData`; the ``kind`` key says which plu
 computes the method (``rigid_body`` for ISO 8686-style rigid-body methods). A plugin asks
 for its kinds with `EditionSet.of_kind`; a file whose kind no loaded plugin asks for is
 reported by the plugin manager, so a file is never silently ignored.
+
+Nor is a key: unknown keys are refused, and so is whatever a file's computation would not
+use (a fixed ``value`` beside ``from_input``, a range beside a fixed value, a factor or a
+missing clause the ``rigid_body`` computation does not know, an ``edition`` that differs
+from the one in ``method_id``). Every error names the file and the dotted key.
 """
 
 from __future__ import annotations
@@ -20,11 +25,28 @@ import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 STANDARDS_PATH_ENV = "LOADCHECK_STANDARDS_PATH"
 METHOD_ID_PATTERN = r"^[a-z0-9][a-z0-9.\-]*:[A-Za-z0-9.\-]+$"
+
+RIGID_BODY_FACTORS = ("phi5_inertia", "phi5_centrifugal")
+"""The factors a ``rigid_body`` edition gives, no more and no fewer (plugins/rigid_body.py)."""
+RIGID_BODY_CLAUSES = ("inertia", "centrifugal")
+"""The clause keys a ``rigid_body`` edition must label its forces with."""
+
+Text = Annotated[str, Field(min_length=1)]
+FactorValue = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+
+
+class EditionKeyError(ValueError):
+    """Problems found by a cross-key check, each with its key relative to the checked table."""
+
+    def __init__(self, problems: list[tuple[str, str]]) -> None:
+        super().__init__("; ".join(f"{key}: {message}" for key, message in problems))
+        self.problems = problems
 
 
 class _Data(BaseModel):
@@ -34,9 +56,11 @@ class _Data(BaseModel):
 class FactorData(_Data):
     """A dynamic factor of an edition: a fixed value, or a range the user chooses in."""
 
-    value: float | None = Field(None, description="The fixed value, if the edition fixes one.")
-    minimum: float | None = Field(None, description="Lowest value the user may choose.")
-    maximum: float | None = Field(None, description="Highest value the user may choose.")
+    value: FactorValue | None = Field(
+        None, description="The fixed value, if the edition fixes one."
+    )
+    minimum: FactorValue | None = Field(None, description="Lowest value the user may choose.")
+    maximum: FactorValue | None = Field(None, description="Highest value the user may choose.")
     from_input: bool = Field(
         False,
         description=(
@@ -44,20 +68,36 @@ class FactorData(_Data):
             "checked against minimum and maximum."
         ),
     )
-    clause: str = Field(description="Clause label (our paraphrase, not the standard's words).")
-    description: str
-    source: str = Field(description="Where the value was taken from.")
+    clause: Text = Field(description="Clause label (our paraphrase, not the standard's words).")
+    description: Text
+    source: Text = Field(description="Where the value was taken from.")
     checked_against_licensed_text: bool
 
     @model_validator(mode="after")
     def _value_or_range(self) -> FactorData:
+        problems: list[tuple[str, str]] = []
         if self.from_input:
-            if self.minimum is None or self.maximum is None:
-                raise ValueError("a factor taken from the input needs 'minimum' and 'maximum'")
-            if self.minimum > self.maximum:
-                raise ValueError("'minimum' is larger than 'maximum'")
-        elif self.value is None:
-            raise ValueError("needs 'value', or 'from_input = true' with 'minimum' and 'maximum'")
+            for key in ("minimum", "maximum"):
+                if getattr(self, key) is None:
+                    problems.append((key, "a factor taken from the input (from_input = true) "
+                                          "needs 'minimum' and 'maximum'"))
+            if self.value is not None:
+                problems.append(("value", "a factor taken from the input (from_input = true) "
+                                          "has no fixed 'value'; remove one of the two"))
+            if (self.minimum is not None and self.maximum is not None
+                    and self.minimum > self.maximum):
+                problems.append(("minimum", f"{self.minimum:g} is larger than 'maximum' = "
+                                            f"{self.maximum:g}"))
+        else:
+            if self.value is None:
+                problems.append(("value", "required key is missing (or set from_input = true "
+                                          "with 'minimum' and 'maximum')"))
+            for key in ("minimum", "maximum"):
+                if getattr(self, key) is not None:
+                    problems.append((key, "only used with from_input = true; a fixed 'value' "
+                                          "has no range (remove it, or set from_input = true)"))
+        if problems:
+            raise EditionKeyError(problems)
         return self
 
 
@@ -69,25 +109,57 @@ class EditionData(_Data):
         pattern=r"^[a-z0-9_]+$",
         description="Which computation the edition uses, e.g. 'rigid_body'.",
     )
-    standard: str
-    edition: str
+    standard: Text
+    edition: Text
     year: int
-    title: str
-    source_document: str = Field(description="How results cite the edition.")
-    clauses: dict[str, str] = Field(description="The clauses the method applies, by key.")
+    title: Text
+    source_document: Text = Field(description="How results cite the edition.")
+    clauses: dict[str, Text] = Field(description="The clauses the method applies, by key.")
     factors: dict[str, FactorData]
     notes: str = ""
 
     @model_validator(mode="after")
     def _rigid_body_factors(self) -> EditionData:
         if self.kind == "rigid_body":
-            missing = {"phi5_inertia", "phi5_centrifugal"} - set(self.factors)
-            if missing:
-                raise ValueError(
-                    "a rigid_body edition needs the factors "
-                    + ", ".join(sorted(missing))
-                )
+            problems = rigid_body_problems(self)
+            if problems:
+                raise EditionKeyError(problems)
         return self
+
+
+def rigid_body_problems(data: EditionData) -> list[tuple[str, str]]:
+    """What a ``rigid_body`` edition lacks or holds that its computation would not use.
+
+    The computation (plugins/rigid_body.py) applies exactly `RIGID_BODY_FACTORS` and labels
+    its forces with the `RIGID_BODY_CLAUSES`; anything else would be silently ignored, so
+    it is refused. ``phi5_centrifugal`` cannot be taken from the input (the input option
+    ``phi5`` is the inertia factor's).
+    """
+    problems: list[tuple[str, str]] = []
+    for name in RIGID_BODY_FACTORS:
+        if name not in data.factors:
+            problems.append((f"factors.{name}", "required key is missing: a rigid_body "
+                                                "edition needs the factors "
+                                                + " and ".join(RIGID_BODY_FACTORS)))
+    for name in data.factors:
+        if name not in RIGID_BODY_FACTORS:
+            problems.append((f"factors.{name}", "unknown factor: the rigid_body computation "
+                                                "applies only " + " and ".join(RIGID_BODY_FACTORS)
+                                                + "; a plugin is needed for other factors"))
+    centrifugal = data.factors.get("phi5_centrifugal")
+    if centrifugal is not None and centrifugal.from_input:
+        problems.append(("factors.phi5_centrifugal.from_input",
+                         "the centrifugal factor must be a fixed 'value' in a rigid_body edition"))
+    for key in RIGID_BODY_CLAUSES:
+        if key not in data.clauses:
+            problems.append((f"clauses.{key}", "required key is missing: a rigid_body edition "
+                                               "labels its forces with the clauses "
+                                               + " and ".join(RIGID_BODY_CLAUSES)))
+    edition_of_id = data.method_id.partition(":")[2]
+    if edition_of_id and edition_of_id != data.edition:
+        problems.append(("edition", f"{data.edition!r} differs from the edition in method_id "
+                                    f"{data.method_id!r}; make the two agree"))
+    return problems
 
 
 @dataclass(frozen=True)
@@ -136,7 +208,10 @@ def search_dirs() -> list[Path]:
     """The built-in folder first, then ``LOADCHECK_STANDARDS_PATH``, then added folders."""
     builtin = Path(str(resources.files("loadcheck.standards")))
     env = [Path(p) for p in os.environ.get(STANDARDS_PATH_ENV, "").split(os.pathsep) if p]
-    return [builtin, *env, *_extra_dirs]
+    unique: dict[Path, Path] = {}
+    for folder in (builtin, *env, *_extra_dirs):
+        unique.setdefault(folder.resolve(), folder)  # a folder named twice is read once
+    return list(unique.values())
 
 
 def load_editions() -> EditionSet:
@@ -186,14 +261,30 @@ def read_edition(path: Path) -> Edition:
     try:
         data = EditionData.model_validate(raw)
     except ValidationError as exc:
-        lines = []
-        for err in exc.errors():
-            key = ".".join(str(p) for p in err["loc"]) or "(top level)"
-            message = err["msg"]
-            if err["type"] == "missing":
-                message = "required key is missing"
-            elif err["type"] == "extra_forbidden":
-                message = "unknown key"
-            lines.append(f"{path}: key '{key}': {message}")
+        lines = [f"{path}: key '{key}': {message}" for key, message in _problems(exc)]
         raise EditionFileError("\n".join(lines)) from None
     return Edition(data=data, path=str(path))
+
+
+def _problems(exc: ValidationError) -> list[tuple[str, str]]:
+    """Each validation error as (dotted key, sentence)."""
+    problems: list[tuple[str, str]] = []
+    for err in exc.errors():
+        loc = [str(p) for p in err["loc"]]
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, EditionKeyError):
+            problems.extend((".".join([*loc, key]), message) for key, message in cause.problems)
+            continue
+        key = ".".join(loc) or "(top level)"
+        message = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "missing":
+            message = "required key is missing"
+        elif err["type"] == "extra_forbidden":
+            message = "unknown key"
+        elif err["type"] == "string_pattern_mismatch" and loc == ["method_id"]:
+            message = (f"{err['input']!r} is not a method id: write 'standard:edition' in "
+                       "lower case without spaces, e.g. 'iso8686-3:2026'")
+        elif err["type"] == "string_pattern_mismatch" and loc == ["kind"]:
+            message = f"{err['input']!r}: lower-case letters, digits and '_' only"
+        problems.append((key, message))
+    return problems
