@@ -42,8 +42,18 @@ from numpy.typing import NDArray
 from loadcheck import GRAVITY_M_S2, hookimpl
 from loadcheck.crane import Configuration, CraneDefinition, Drive
 from loadcheck.descriptors import Case, MethodDescriptor
-from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
-from loadcheck.results import CaseResult, Factor, Quantity, Table
+from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
+from loadcheck.results import (
+    CaseResult,
+    Factor,
+    Figure,
+    LoadSummary,
+    Marker,
+    Quantity,
+    Series,
+    Span,
+    Table,
+)
 from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
 from loadcheck.standards_data import Edition, load_editions
 
@@ -62,6 +72,16 @@ PROVENANCE_NOTE = (
     "solved by loadcheck from the guideline's two-mass model (eq. 2, sign corrected); "
     "none of these values was checked against the licensed text of FEM 1.001."
 )
+
+GOVERNING_FACTORS = ["psi_structure", "psi_load"]
+"""The assumed Φ5 is checked against both factors this method puts on inertia forces.
+
+A static design applies its one Φ5 to all slewing inertia forces, the structure's and the
+hoist load's alike. FEM 1.001 asks for 2 on the structure's and psi_load on the load's, so
+the design covers the guideline only if Φ5 is at least each of them. psi_load_envelope is
+not checked: it bounds a different drive model (speed held after accelerating) and is
+shown for comparison with the guideline's chart; phi5_centrifugal is 1 for every method.
+"""
 
 CONTINUOUS_GRID_PER_PERIOD = 24
 """Coast-time grid points per swing period T_r for the 'continuous' coast-time search."""
@@ -475,12 +495,52 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep) -> 
     )
 
 
-GOVERNING_FACTORS = ["psi_structure", "psi_load"]
-"""The assumed Φ5 is checked against both factors this method puts on inertia forces.
+# --------------------------------------------------------------------------- report figure
 
-A static design applies its one Φ5 to all slewing inertia forces, the structure's and the
-hoist load's alike. FEM 1.001 asks for 2 on the structure's and psi_load on the load's, so
-the design covers the guideline only if Φ5 is at least each of them. psi_load_envelope is
-not checked: it bounds a different drive model (speed held after accelerating) and is
-shown for comparison with the guideline's chart; phi5_centrifugal is 1 for every method.
-"""
+
+@hookimpl
+def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figure] | None:
+    """The rope-force history of the case with the largest psi_load, at its worst t_B."""
+    method_ids = {e.data.method_id for e in load_editions().of_kind(KIND)}
+    if method_id not in method_ids:
+        return None
+    records = [r for r in summary.for_method(method_id) if r.status == "ok"]
+    if not records:
+        return None
+    worst = max(records, key=lambda r: r.factors["psi_load"].value)
+    crane = summary.crane
+    configuration = next(c for c in crane.configurations if c.name == worst.configuration)
+    drive = next(d for d in crane.drives if d.name == worst.drive)
+    coast = worst.quantities["worst_coast_time_s"].value
+    times, ratio = rope_force_history(crane, configuration, drive, coast)
+    t_a = drive.acceleration_time_s
+    return [Figure(
+        title=f"FEM 1.001 rope force, {worst.configuration}, {worst.drive}",
+        x_label="time t", x_unit="s", y_label="rope force ratio k1·|z|/(m1·a_m)", y_unit="1",
+        series=[Series(label=f"t_B = {coast:g} s", x=times.tolist(), y=ratio.tolist())],
+        markers=[Marker(label="t_max", x=worst.quantities["t_max_s"].value)],
+        spans=[Span(label="acceleration", x_start=0.0, x_end=t_a),
+               Span(label="deceleration", x_start=t_a + coast, x_end=2 * t_a + coast)],
+        caption=(f"psi_load = {worst.factors['psi_load'].value:.3f}: the largest rope force "
+                 "of the FEM 1.001 two-mass model over the sweep, relative to m1·a_m."),
+    )]
+
+
+def rope_force_history(
+    crane: CraneDefinition, configuration: Configuration, drive: Drive, coast_time_s: float,
+    n_times: int = 1200,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Times and k1·|z(t)|/(m1·a_m) of one cycle, exact, up to the end of the window."""
+    model = TwoMassModel.of(crane, configuration)
+    zeta = crane.analysis.damping_ratio
+    system = modal_system(model.mass_matrix()[None], model.stiffness_matrix()[None], zeta)
+    jerk = None if drive.jerk_time_s is None else np.array([drive.jerk_time_s])
+    excitation = slewing_acceleration(drive.profile, np.array([drive.speed_rad_s]),
+                                      np.array([drive.acceleration_rad_s2]),
+                                      np.array([coast_time_s]), jerk)
+    t_end = max(crane.analysis.duration_s,
+                float(excitation.end_time_s[0]) + 2 * model.period_r_s)
+    times = np.linspace(0.0, t_end, n_times)
+    q, _ = response(system, model.load_vector()[None], excitation, times)
+    a_m = model.radius_m * drive.acceleration_rad_s2
+    return times, np.abs(q[0, SWING]) * model.rope_stiffness_n_m / (model.load_mass_kg * a_m)
