@@ -1,0 +1,229 @@
+"""EN 13001-2:2014 plugin: Φ5 from the drive's band, report-ready records, entry point."""
+
+from __future__ import annotations
+
+import pytest
+from loadcheck import engine
+from loadcheck.plugin_manager import load_plugins
+from loadcheck.testing import (
+    assert_report_ready,
+    example_crane,
+    example_input,
+    report_problems,
+    run_method,
+    run_summary,
+    with_drive_fields,
+    with_method_options,
+)
+
+from loadcheck_en13001 import bands, plugin
+
+METHOD = "en13001-2:2014"
+
+
+def phi5_values(records) -> set[float]:
+    return {r.factors["phi5_inertia"].value for r in records}
+
+
+def test_the_example_crane_gives_report_ready_records():
+    summary = run_summary(METHOD, plugin)
+    assert_report_ready(summary)
+    records = summary.for_method(METHOD)
+    crane = summary.crane
+    assert len(records) == len(crane.configurations) * len(crane.drives) == 56
+    # every drive of the example is stated 'smooth': the upper value of 1.0…1.5
+    assert phi5_values(records) == {1.5}
+    assert {r.factors["phi5_centrifugal"].value for r in records} == {1.0}
+    for record in records:
+        for factor in record.factors.values():
+            assert factor.source_document == "EN 13001-2:2014"
+            assert factor.checked_against_licensed_text is False
+        assert record.governing_factors == ["phi5_inertia"]
+        assert record.quantities["phi5_band_minimum"].value == 1.0
+        assert record.quantities["phi5_band_maximum"].value == 1.5
+        [verdict] = [v for v in record.verdicts if v.check == "phi5_assumed ≥ phi5_inertia"]
+        assert verdict.status == "pass"  # the example's assumed Φ5 = 1.5 covers 1.5
+
+
+@pytest.mark.parametrize(("character", "phi5"), [("smooth", 1.5), ("sudden", 2.0),
+                                                 ("backlash", 3.0)])
+def test_phi5_is_the_upper_value_of_the_band_of_the_drive_character(character, phi5):
+    crane = with_drive_fields(example_crane(), character=character)
+    records = run_method(METHOD, plugin, crane=crane)
+    assert_report_ready(records, crane)
+    assert phi5_values(records) == {phi5}
+    for record in records:
+        for force in record.forces:
+            expected = phi5 if force.kind == "inertia" else 1.0
+            assert force.factor == expected
+            assert force.design_n == pytest.approx(expected * force.rigid_body_n)
+
+
+def test_forces_are_iso8686_rigid_body_forces_with_the_band_factor():
+    crane = with_drive_fields(example_crane(), character="sudden")
+    ours = run_method(METHOD, plugin, crane=crane)
+    iso = run_method("iso8686-3:2018", crane=crane)  # Φ5 = 1.5 on the same rigid body
+    for mine, theirs in zip(ours, iso, strict=True):
+        assert (mine.configuration, mine.drive) == (theirs.configuration, theirs.drive)
+        assert [f.rigid_body_n for f in mine.forces] == [f.rigid_body_n for f in theirs.forces]
+        assert mine.slewing_torque_rigid_nm.value == theirs.slewing_torque_rigid_nm.value
+        assert mine.slewing_torque_design_nm.value == pytest.approx(
+            theirs.slewing_torque_design_nm.value * 2.0 / 1.5)
+
+
+def test_hoist_load_inertia_force_by_hand():
+    crane = with_drive_fields(example_crane(), character="sudden")
+    record = run_method(METHOD, plugin, crane=crane)[0]
+    configuration = next(c for c in crane.configurations if c.name == record.configuration)
+    drive = next(d for d in crane.drives if d.name == record.drive)
+    force = next(f for f in record.forces if f.item == "hoist load" and f.kind == "inertia")
+    rigid = configuration.load_kg * configuration.radius_m * drive.acceleration_rad_s2
+    assert force.rigid_body_n == pytest.approx(rigid)
+    assert force.design_n == pytest.approx(2.0 * rigid)
+
+
+def test_each_drive_gets_the_band_of_its_own_character():
+    data = example_crane().model_dump(mode="json", exclude_none=True)
+    characters = ["smooth", "sudden", "backlash", "smooth", "sudden", "backlash", "sudden"]
+    for drive, character in zip(data["drives"], characters, strict=True):
+        drive["character"] = character
+    crane = type(example_crane()).model_validate(data)
+    records = run_method(METHOD, plugin, crane=crane)
+    by_drive = {d.name: c for d, c in zip(crane.drives, characters, strict=True)}
+    upper = {"smooth": 1.5, "sudden": 2.0, "backlash": 3.0}
+    for record in records:
+        assert record.factors["phi5_inertia"].value == upper[by_drive[record.drive]]
+        assert by_drive[record.drive] in record.factors["phi5_inertia"].description
+
+
+def test_a_method_option_chooses_inside_the_band():
+    crane = with_method_options(example_crane(), METHOD, {"phi5_smooth": 1.2})
+    records = run_method(METHOD, plugin, crane=crane)
+    assert_report_ready(records, crane)
+    assert phi5_values(records) == {1.2}
+    assert "phi5_smooth = 1.2" in records[0].factors["phi5_inertia"].description
+    # the assumed Φ5 = 1.5 now covers the method's 1.2 with a margin of +25 %
+    [verdict] = [v for v in records[0].verdicts if v.check == "phi5_assumed ≥ phi5_inertia"]
+    assert verdict.margin == pytest.approx(1.5 / 1.2 - 1)
+
+
+def test_an_option_for_another_character_leaves_this_band_alone():
+    crane = with_method_options(example_crane(), METHOD, {"phi5_sudden": 1.6})
+    assert phi5_values(run_method(METHOD, plugin, crane=crane)) == {1.5}
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"phi5_smooth": 1.6}, "phi5_smooth = 1.6 lies outside the band 1…1.5"),
+        ({"phi5_smooth": 0.9}, "outside the band 1…1.5"),
+        ({"phi5": 1.2}, "unknown method option 'phi5'"),
+        ({"phi5_smoth": 1.2}, "unknown method option 'phi5_smoth'"),
+        ({"phi5_smooth": "1.2"}, "is not a number"),
+        ({"phi5_smooth": True}, "is not a number"),
+    ],
+)
+def test_a_bad_option_is_a_clear_case_error_never_a_default(options, message):
+    crane = with_method_options(example_crane(), METHOD, options)
+    records = run_method(METHOD, plugin, crane=crane)
+    assert {r.status for r in records} == {"error"}
+    assert message in records[0].error
+    assert not records[0].factors  # nothing computed from a value nobody chose
+
+
+def test_a_drive_without_character_is_refused_not_guessed():
+    crane = with_drive_fields(example_crane(), character=None)
+    summary = run_summary(METHOD, plugin, crane=crane)
+    records = summary.for_method(METHOD)
+    assert {r.status for r in records} == {"error"}
+    error = records[0].error
+    assert "states no character" in error and "drives[0].character" in error
+    assert "'smooth' (1…1.5)" in error and "'backlash' (3)" in error
+    assert summary.failed
+    problems = report_problems(records)
+    assert len(problems) == len(records) and "states no character" in problems[0]
+
+
+def test_only_the_drive_without_character_errors():
+    data = example_crane().model_dump(mode="json", exclude_none=True)
+    del data["drives"][2]["character"]
+    crane = type(example_crane()).model_validate(data)
+    records = run_method(METHOD, plugin, crane=crane)
+    bad = {r.drive for r in records if r.status == "error"}
+    assert bad == {crane.drives[2].name}
+    assert "drives[2].character" in next(r.error for r in records if r.status == "error")
+
+
+def test_shipped_data_holds_the_bands_unchecked_with_their_source():
+    data = bands.read_bands()
+    got = {c: (b.minimum, b.maximum) for c, b in data.phi5_inertia.bands.items()}
+    assert got == {"smooth": (1.0, 1.5), "sudden": (1.5, 2.0), "backlash": (3.0, 3.0)}
+    for band in data.phi5_inertia.bands.values():
+        assert band.checked_against_licensed_text is False
+        assert "secondary source" in band.source
+    assert data.phi5_centrifugal.value == 1.0
+    assert data.phi5_centrifugal.checked_against_licensed_text is False
+    assert data.method_id == METHOD
+
+
+def _shipped_text() -> str:
+    return bands.data_path().read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize(
+    ("edit", "key", "message"),
+    [
+        (lambda t: t.replace("maximum = 2.0\n", "", 1), "phi5_inertia.bands.sudden.maximum",
+         "required key is missing"),
+        (lambda t: t.replace("[phi5_inertia.bands.backlash]", "[phi5_inertia.bands.backlsh]"),
+         "phi5_inertia", "no band for backlash"),
+        (lambda t: t.replace("minimum = 1.5", "minimum = 2.5", 1),
+         "phi5_inertia.bands.sudden", "minimum 2.5 is larger than maximum 2"),
+        (lambda t: t.replace("value = 1.0", "valu = 1.0"), "phi5_centrifugal.valu",
+         "unknown key"),
+        (lambda t: t.replace("checked_against_licensed_text = false", "", 1),
+         "phi5_inertia.bands.smooth.checked_against_licensed_text", "required key is missing"),
+    ],
+)
+def test_malformed_data_names_the_file_and_the_key(tmp_path, edit, key, message):
+    path = tmp_path / "en13001-2_2014.toml"
+    path.write_text(edit(_shipped_text()), encoding="utf-8")
+    with pytest.raises(bands.BandDataError) as raised:
+        bands.read_bands(path)
+    assert f"{path}: key '{key}': {message}" in str(raised.value)
+
+
+def test_malformed_data_fails_the_registration_and_the_method_is_absent(tmp_path, monkeypatch):
+    path = tmp_path / "broken.toml"
+    path.write_text(_shipped_text().replace("maximum = 1.5", "maximum = 'a lot'"),
+                    encoding="utf-8")
+    monkeypatch.setattr(bands, "data_path", lambda: path)
+    registry = load_plugins(strict=False, entry_point_list=[], extra_plugins=[("en13001_2",
+                                                                                plugin)])
+    assert METHOD not in registry.methods
+    [error] = [e for e in registry.errors if "en13001_2" in e]
+    assert "failed to register" in error and str(path) in error
+    assert "phi5_inertia.bands.smooth.maximum" in error
+    with pytest.raises(AssertionError, match=r"phi5_inertia\.bands\.smooth\.maximum"):
+        run_method(METHOD, plugin)
+
+
+def test_the_entry_point_is_found_without_installing(entry_point_on_path):
+    registry = load_plugins(strict=False)
+    registered = registry.methods[METHOD]
+    assert registered.origin.name == "en13001_2"
+    assert registered.origin.distribution == "loadcheck-en13001"
+    assert registered.origin.version == entry_point_on_path.version == "1.0.0"
+    summary = engine.run(example_input(), registry, [METHOD, "iso8686-3:2018"])
+    ours = summary.for_method(METHOD)
+    assert len(ours) == 56 and len(summary.for_method("iso8686-3:2018")) == 56
+    assert_report_ready(summary)
+    info = {p.name: p for p in summary.provenance.plugins}["en13001_2"]
+    assert (info.distribution, info.version, info.methods) == ("loadcheck-en13001", "1.0.0",
+                                                               [METHOD])
+    [method] = [m for m in summary.methods if m.id == METHOD]
+    assert (method.plugin, method.plugin_version) == ("en13001_2", "1.0.0")
+
+
+def test_without_the_dist_info_loadcheck_does_not_see_the_plugin():
+    assert METHOD not in load_plugins(strict=False).methods

@@ -1,0 +1,463 @@
+"""Test helpers for plugin authors, as ``tox.pytest`` is for tox's.
+
+A plugin's own tests run its method on the bundled example crane and check that the
+records carry everything the load summary and the PDF report need::
+
+    import my_plugin                      # the plugin module, installed or not
+    from loadcheck.testing import assert_report_ready, run_method
+
+    def test_my_method_is_report_ready():
+        records = run_method("mystandard:2026", my_plugin)
+        assert_report_ready(records, crane=example_crane())
+
+`uninstalled_distribution` writes the distribution metadata of a plugin project that is
+not installed (a ``*.dist-info`` folder with ``METADATA`` and ``entry_points.txt``), so a
+test can show that the plugin is found through its entry point, as after ``pip install``,
+while installing nothing into site-packages.
+
+Nothing here is used by loadcheck itself; it only calls the public API.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import re
+import sys
+import tomllib
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from importlib import invalidate_caches, resources
+from importlib.metadata import EntryPoint, entry_points
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from loadcheck import engine
+from loadcheck.crane import CraneDefinition
+from loadcheck.descriptors import LoadedInput
+from loadcheck.hookspecs import PROJECT_NAME
+from loadcheck.plugin_manager import PluginRegistry, load_plugins
+from loadcheck.readers.json_reader import read_json
+from loadcheck.results import CaseResult, LoadSummary, Quantity
+from loadcheck.rigid_body import HOIST_LOAD
+from loadcheck.standards_data import METHOD_ID_PATTERN
+
+EXAMPLE_CRANE_FILE = "example-crane.json"
+"""The bundled example crane (8 configurations × the 7 drives of Stölzner et al. 2020)."""
+
+TEST_RUN_TIME = datetime(2020, 1, 1, tzinfo=UTC)
+"""The ``created`` time of summaries made here, so that they are reproducible."""
+
+RELATIVE_TOLERANCE = 1e-9
+
+Plugin = ModuleType | object | tuple[str, object]
+"""A plugin to run: a module or object with hook implementations, or (name, plugin)."""
+
+
+# -- the example crane ---------------------------------------------------------------
+
+
+def example_crane_path() -> Path:
+    """Where the bundled example crane's JSON file is installed."""
+    return Path(str(resources.files("loadcheck.templates").joinpath(EXAMPLE_CRANE_FILE)))
+
+
+def example_input() -> LoadedInput:
+    """The bundled example crane as the JSON reader gives it (with its provenance)."""
+    return read_json(example_crane_path())
+
+
+def example_crane() -> CraneDefinition:
+    """The bundled example crane as a `CraneDefinition`."""
+    return example_input().crane
+
+
+def with_drive_fields(crane: CraneDefinition, **fields: Any) -> CraneDefinition:
+    """The crane with the given fields set on every drive (``None`` removes a field),
+    validated again: e.g. ``with_drive_fields(crane, character="sudden")``."""
+    data = crane.model_dump(mode="json", exclude_none=True)
+    for drive in data["drives"]:
+        for key, value in fields.items():
+            if value is None:
+                drive.pop(key, None)
+            else:
+                drive[key] = value
+    return CraneDefinition.model_validate(data)
+
+
+def with_method_options(
+    crane: CraneDefinition, method_id: str, options: Mapping[str, Any]
+) -> CraneDefinition:
+    """The crane with ``method_options[method_id]`` replaced by `options`, validated again."""
+    data = crane.model_dump(mode="json", exclude_none=True)
+    data.setdefault("method_options", {})[method_id] = dict(options)
+    return CraneDefinition.model_validate(data)
+
+
+# -- running one method ----------------------------------------------------------------
+
+
+def load_registry(*plugins: Plugin, installed: bool = True) -> PluginRegistry:
+    """The plugins as loadcheck loads them, plus the given ones (not yet installed).
+
+    :param plugins: plugin modules or objects (or ``(name, plugin)`` pairs) to register
+        besides the installed ones. An installed entry point that names the same module
+        as a given plugin is left out, so a test passes the same way whether the plugin's
+        distribution is installed or not.
+    :param installed: also load the installed entry points (the built-ins among them).
+    """
+    named = [_named(plugin) for plugin in plugins]
+    given_modules = {getattr(p, "__name__", None) for _, p in named if isinstance(p, ModuleType)}
+    points: list[EntryPoint] = []
+    if installed:
+        points = [ep for ep in entry_points(group=PROJECT_NAME) if ep.module not in given_modules]
+    return load_plugins(strict=False, entry_point_list=points, extra_plugins=named)
+
+
+def _named(plugin: Plugin) -> tuple[str, object]:
+    if isinstance(plugin, tuple):
+        name, obj = plugin
+        return str(name), obj
+    name = getattr(plugin, "__name__", None) or type(plugin).__name__
+    return name, plugin
+
+
+def run_summary(
+    method_id: str,
+    *plugins: Plugin,
+    crane: CraneDefinition | LoadedInput | None = None,
+    installed: bool = True,
+) -> LoadSummary:
+    """Run one method on the example crane (or `crane`) and return the whole `LoadSummary`.
+
+    :raises AssertionError: when the method is not registered, with every plugin problem
+        the plugin manager reported (a plugin that failed to import, a malformed data file).
+    """
+    registry = load_registry(*plugins, installed=installed)
+    if method_id not in registry.methods:
+        problems = "".join(f"\n  - {e}" for e in registry.errors) or " none reported"
+        raise AssertionError(
+            f"method {method_id!r} is not registered; registered: "
+            f"{', '.join(sorted(registry.methods)) or 'none'}; plugin problems:{problems}"
+        )
+    return engine.run(_loaded(crane), registry, [method_id], created=TEST_RUN_TIME)
+
+
+def run_method(
+    method_id: str,
+    *plugins: Plugin,
+    crane: CraneDefinition | LoadedInput | None = None,
+    installed: bool = True,
+) -> list[CaseResult]:
+    """Run one method on the example crane (or `crane`); its records, one per case.
+
+    The records are the engine's, with the design verdicts added, in the order
+    configuration × drive.
+    """
+    return run_summary(method_id, *plugins, crane=crane, installed=installed).for_method(
+        method_id
+    )
+
+
+def _loaded(crane: CraneDefinition | LoadedInput | None) -> LoadedInput:
+    if crane is None:
+        return example_input()
+    if isinstance(crane, LoadedInput):
+        return crane
+    text = crane.model_dump_json()
+    return LoadedInput(
+        crane=crane,
+        file_name="(crane built in a test)",
+        sha256=hashlib.sha256(text.encode("utf-8")).hexdigest(),
+        reader="loadcheck.testing",
+    )
+
+
+# -- what the report needs -------------------------------------------------------------
+
+
+def assert_report_ready(
+    results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None
+) -> None:
+    """Fail with every problem `report_problems` finds, one per line."""
+    problems = report_problems(results, crane)
+    if problems:
+        listed = "\n".join(f"  - {p}" for p in problems)
+        raise AssertionError(f"{len(problems)} problem(s) for the report:\n{listed}")
+
+
+def report_problems(
+    results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None
+) -> list[str]:
+    """Everything in a method's results that the load summary or the report cannot use.
+
+    Per record: status ``ok``; factors, each finite with ``source_document`` and
+    ``clause``; ``governing_factors`` non-empty and each among the factors; an inertia
+    and a centrifugal force on every mass item and the hoist load, each with its clause,
+    its factor among the factors and ``design_n = factor × rigid_body_n``; both slewing
+    torques; the quantity ``acceleration_time_s``; every quantity finite with unit,
+    ``source_document`` and ``clause``; tables whose rows fit their columns; ``clauses``
+    non-empty; a record that survives the JSON round trip. With a crane (or a
+    `LoadSummary`, which carries it): one record per configuration × drive, t_a = ω/ω̇
+    and the rigid-body torque ω̇·(Σ m_i·r_i² + J_drive + m1·r²) of each case. With a
+    `LoadSummary`: each method's `MethodInfo` (id ``standard:edition``, title, clauses).
+    """
+    problems: list[str] = []
+    if isinstance(results, LoadSummary):
+        crane = crane or results.crane
+        for info in results.methods:
+            problems.extend(_method_info_problems(info.id, info.standard, info.edition,
+                                                  info.title, info.clauses))
+        records = list(results.results)
+    else:
+        records = list(results)
+    if not records:
+        return [*problems, "no records at all"]
+    for record in records:
+        where = f"{record.method} / {record.configuration} / {record.drive}"
+        problems.extend(f"{where}: {p}" for p in _record_problems(record, crane))
+    if crane is not None:
+        problems.extend(_coverage_problems(records, crane))
+    return problems
+
+
+def _method_info_problems(
+    method_id: str, standard: str, edition: str, title: str, clauses: Sequence[str]
+) -> list[str]:
+    problems = []
+    if not re.match(METHOD_ID_PATTERN, method_id):
+        problems.append(f"method id {method_id!r} does not read 'standard:edition' "
+                        "(lower case, e.g. 'iso8686-3:2018')")
+    for name, value in (("standard", standard), ("edition", edition), ("title", title)):
+        if not value.strip():
+            problems.append(f"method {method_id}: {name} is empty")
+    if not clauses or not all(c.strip() for c in clauses):
+        problems.append(f"method {method_id}: no clauses listed (or an empty one)")
+    return problems
+
+
+def _record_problems(record: CaseResult, crane: CraneDefinition | None) -> list[str]:
+    if record.status != "ok":
+        return [f"status {record.status!r}: {record.error}"]
+    problems: list[str] = []
+    if not re.match(METHOD_ID_PATTERN, record.method):
+        problems.append(f"method id {record.method!r} does not read 'standard:edition'")
+    if not record.factors:
+        problems.append("no factors")
+    for name, factor in record.factors.items():
+        problems.extend(_quantity_problems(f"factor {name}", factor))
+    if not record.governing_factors:
+        problems.append("governing_factors is empty: no verdict checks the assumed Φ5")
+    for name in record.governing_factors:
+        if name not in record.factors:
+            problems.append(f"governing factor {name!r} is not among the factors "
+                            f"{sorted(record.factors)}")
+    if len(set(record.governing_factors)) != len(record.governing_factors):
+        problems.append("governing_factors lists a factor twice")
+    problems.extend(_force_problems(record, crane))
+    for key in ("slewing_torque_rigid_nm", "slewing_torque_design_nm"):
+        torque = getattr(record, key)
+        if torque is None:
+            problems.append(f"{key} is missing")
+        else:
+            problems.extend(_quantity_problems(key, torque, unit="N·m"))
+    t_a = record.quantities.get("acceleration_time_s")
+    if t_a is None:
+        problems.append("quantity 'acceleration_time_s' is missing")
+    elif t_a.unit != "s":
+        problems.append(f"quantity 'acceleration_time_s' has unit {t_a.unit!r}, not 's'")
+    for name, quantity in record.quantities.items():
+        problems.extend(_quantity_problems(f"quantity {name}", quantity))
+    if crane is not None:
+        problems.extend(_physics_problems(record, crane))
+    problems.extend(_table_problems(record))
+    if not record.clauses:
+        problems.append("clauses is empty")
+    if any(not c.strip() for c in record.clauses):
+        problems.append("clauses holds an empty label")
+    if any(not w.strip() for w in record.warnings):
+        problems.append("warnings holds an empty message")
+    try:
+        if CaseResult.model_validate_json(record.model_dump_json()) != record:
+            problems.append("the record changes in the JSON round trip")
+    except ValueError as exc:
+        problems.append(f"the record does not survive the JSON round trip: {exc}")
+    return problems
+
+
+def _quantity_problems(label: str, quantity: Quantity, unit: str | None = None) -> list[str]:
+    problems = []
+    if not math.isfinite(quantity.value):
+        problems.append(f"{label} = {quantity.value} is not a finite number")
+    if unit is not None and quantity.unit != unit:
+        problems.append(f"{label} has unit {quantity.unit!r}, not {unit!r}")
+    if not quantity.unit.strip():
+        problems.append(f"{label} has no unit ('1' for a dimensionless number)")
+    if not quantity.description.strip():
+        problems.append(f"{label} has no description")
+    if not quantity.source_document.strip():
+        problems.append(f"{label} has no source_document")
+    if not (quantity.clause or "").strip():
+        problems.append(f"{label} has no clause (or equation) label")
+    return problems
+
+
+def _force_problems(record: CaseResult, crane: CraneDefinition | None) -> list[str]:
+    problems = []
+    if not record.forces:
+        return ["no forces"]
+    for force in record.forces:
+        label = f"{force.kind} force on {force.item!r}"
+        values = (force.rigid_body_n, force.factor, force.design_n)
+        if not all(math.isfinite(v) for v in values):
+            problems.append(f"{label} is not finite")
+            continue
+        factor = record.factors.get(force.factor_name)
+        if factor is None:
+            problems.append(f"{label}: factor {force.factor_name!r} is not among the factors")
+        elif not _close(factor.value, force.factor):
+            problems.append(f"{label}: factor {force.factor:g} differs from "
+                            f"{force.factor_name} = {factor.value:g}")
+        if not _close(force.design_n, force.factor * force.rigid_body_n):
+            problems.append(f"{label}: design_n {force.design_n:g} N is not factor × "
+                            f"rigid_body_n = {force.factor * force.rigid_body_n:g} N")
+        if not (force.clause or "").strip():
+            problems.append(f"{label} has no clause label")
+    if crane is not None:
+        expected = {(item.name, kind) for item in crane.masses.items
+                    for kind in ("inertia", "centrifugal")}
+        expected |= {(HOIST_LOAD, "inertia"), (HOIST_LOAD, "centrifugal")}
+        found = [(f.item, f.kind) for f in record.forces]
+        for item, kind in sorted(expected - set(found)):
+            problems.append(f"no {kind} force on {item!r}")
+        for item, kind in sorted({x for x in found if found.count(x) > 1}):
+            problems.append(f"two {kind} forces on {item!r}")
+    return problems
+
+
+def _physics_problems(record: CaseResult, crane: CraneDefinition) -> list[str]:
+    """The rigid-body numbers every method shares, recomputed from the crane."""
+    drive = next((d for d in crane.drives if d.name == record.drive), None)
+    configuration = next((c for c in crane.configurations if c.name == record.configuration),
+                         None)
+    if drive is None or configuration is None:
+        return [f"the crane has no drive {record.drive!r} or no configuration "
+                f"{record.configuration!r}"]
+    problems = []
+    t_a = record.quantities.get("acceleration_time_s")
+    if t_a is not None and not _close(t_a.value, drive.acceleration_time_s):
+        problems.append(f"acceleration_time_s = {t_a.value:g} s, but ω/ω̇ = "
+                        f"{drive.acceleration_time_s:g} s")
+    torque = record.slewing_torque_rigid_nm
+    expected = drive.acceleration_rad_s2 * (
+        crane.structure_inertia_kg_m2 + configuration.load_kg * configuration.radius_m**2
+    )
+    if torque is not None and not _close(torque.value, expected):
+        problems.append(f"slewing_torque_rigid_nm = {torque.value:g} N·m, but "
+                        f"ω̇·(Σ m_i·r_i² + J_drive + m1·r²) = {expected:g} N·m")
+    return problems
+
+
+def _table_problems(record: CaseResult) -> list[str]:
+    problems = []
+    for table in record.tables:
+        label = f"table {table.title!r}"
+        if not table.title.strip():
+            problems.append("a table has no title")
+        if len(table.units) != len(table.columns):
+            problems.append(f"{label}: {len(table.columns)} columns but {len(table.units)} units")
+        for number, row in enumerate(table.rows, start=1):
+            if len(row) != len(table.columns):
+                problems.append(f"{label}: row {number} has {len(row)} values for "
+                                f"{len(table.columns)} columns")
+            if not all(math.isfinite(v) for v in row):
+                problems.append(f"{label}: row {number} holds a value that is not finite")
+        for column in table.plot_columns:
+            if column not in table.columns[1:]:
+                problems.append(f"{label}: plot column {column!r} is not one of the columns "
+                                "after the first (the x axis)")
+    return problems
+
+
+def _coverage_problems(records: Iterable[CaseResult], crane: CraneDefinition) -> list[str]:
+    expected = [(c.name, d.name) for c in crane.configurations for d in crane.drives]
+    by_method: dict[str, list[tuple[str, str]]] = {}
+    for record in records:
+        by_method.setdefault(record.method, []).append((record.configuration, record.drive))
+    problems = []
+    for method, cases in by_method.items():
+        missing = [case for case in expected if case not in cases]
+        if missing:
+            problems.append(f"{method}: no record for {len(missing)} of {len(expected)} "
+                            f"cases, e.g. {missing[0]}")
+        if len(set(cases)) != len(cases):
+            problems.append(f"{method}: a configuration × drive has two records")
+    return problems
+
+
+def _close(a: float, b: float) -> bool:
+    return math.isclose(a, b, rel_tol=RELATIVE_TOLERANCE, abs_tol=1e-12)
+
+
+# -- a plugin project's entry point, without installing it -----------------------------
+
+
+@dataclass(frozen=True)
+class UninstalledDistribution:
+    """The metadata written for a plugin project, and the folders to put on ``sys.path``."""
+
+    name: str
+    version: str
+    dist_info: Path
+    sys_path: tuple[Path, ...]
+    """The folder holding the dist-info, then the project's import root (``src/``)."""
+
+    @contextmanager
+    def on_sys_path(self) -> Iterator[UninstalledDistribution]:
+        """Put `sys_path` in front of ``sys.path`` for the ``with`` block."""
+        added = [str(p) for p in self.sys_path]
+        sys.path[:0] = added
+        invalidate_caches()
+        try:
+            yield self
+        finally:
+            for entry in added:
+                if entry in sys.path:
+                    sys.path.remove(entry)
+            invalidate_caches()
+
+
+def uninstalled_distribution(project_dir: Path, into: Path) -> UninstalledDistribution:
+    """Write ``<name>-<version>.dist-info`` for the project at `project_dir` into `into`.
+
+    Name, version and the entry points come from the project's ``pyproject.toml``
+    (``[project]`` ``name``, a literal ``version``, ``[project.entry-points.*]``); the
+    import root is ``src/`` when the project has one, else the project folder. With
+    both folders on ``sys.path``, ``importlib.metadata`` finds the entry points as it
+    would after ``pip install``, though nothing was installed.
+    """
+    project_dir = Path(project_dir)
+    pyproject = project_dir / "pyproject.toml"
+    project = tomllib.loads(pyproject.read_text(encoding="utf-8")).get("project", {})
+    name, version = project.get("name"), project.get("version")
+    if not isinstance(name, str) or not isinstance(version, str):
+        raise ValueError(f"{pyproject}: [project] needs a literal 'name' and 'version'")
+    lines: list[str] = []
+    for group, points in project.get("entry-points", {}).items():
+        lines.append(f"[{group}]")
+        lines.extend(f"{key} = {value}" for key, value in points.items())
+        lines.append("")
+    into.mkdir(parents=True, exist_ok=True)
+    normalized = re.sub(r"[-_.]+", "_", name).lower()
+    dist_info = into / f"{normalized}-{version}.dist-info"
+    dist_info.mkdir(exist_ok=True)
+    (dist_info / "METADATA").write_text(
+        f"Metadata-Version: 2.1\nName: {name}\nVersion: {version}\n", encoding="utf-8"
+    )
+    (dist_info / "entry_points.txt").write_text("\n".join(lines), encoding="utf-8")
+    source = project_dir / "src"
+    import_root = source if source.is_dir() else project_dir
+    return UninstalledDistribution(name, version, dist_info, (into, import_root))
