@@ -227,3 +227,9 @@ def test_the_entry_point_is_found_without_installing(entry_point_on_path):
 
 def test_without_the_dist_info_loadcheck_does_not_see_the_plugin():
     assert METHOD not in load_plugins(strict=False).methods
+
+
+def test_the_helpers_work_the_same_when_the_plugin_is_installed(entry_point_on_path):
+    # installed (entry point found) and passed as module: registered once, no duplicate id
+    records = run_method(METHOD, plugin)
+    assert len(records) == 56 and phi5_values(records) == {1.5}
