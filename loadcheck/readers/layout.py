@@ -1,0 +1,359 @@
+"""Workbook layouts: a declarative file that says where each crane field sits in a workbook.
+
+A layout is a TOML file. It maps every field of `CraneDefinition` either to a single
+cell (``[[cells]]``: sheet, cell, the label cell that carries the unit) or to a column of
+a table (``[[tables]]``: an Excel Table by name, or a header row on a sheet, and for each
+column the header text and the unit). The loadcheck template is itself described by
+such a file (``templates/loadcheck-template-v1.layout.toml``), so a manufacturer's own
+workbook is read by writing a layout file, without code:
+``loadcheck run sheet.xlsx --layout acme.layout.toml``.
+
+Units: a header or label that ends in a unit in brackets (``Mass [t]``, ``Speed (rpm)``)
+gives the unit of its values; otherwise the layout's ``unit`` is used. Either way the
+unit is checked against the field's quantity and converted by `loadcheck.units`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
+
+from loadcheck.errors import InputError, Problem
+from loadcheck.readers.fields import (
+    UnknownFieldError,
+    field_spec,
+    is_number_list,
+    leaf_paths,
+    row_model,
+)
+from loadcheck.units import RATIO, UnitError, conversion
+from loadcheck.validation import json_path, problems_from
+
+BUILTIN_LAYOUT = "loadcheck-template-v1.layout.toml"
+"""The layout of the workbook that ``loadcheck template`` writes (package data)."""
+
+LAYOUT_FORMAT = "loadcheck workbook layout"
+
+CellRef = Annotated[str, StringConstraints(pattern=r"^[A-Z]{1,3}[1-9][0-9]{0,6}$")]
+ColumnRef = Annotated[str, StringConstraints(pattern=r"^[A-Z]{1,3}$")]
+SheetName = Annotated[str, StringConstraints(min_length=1, max_length=31)]
+TableName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_\\][A-Za-z0-9_.]{0,254}$")]
+
+
+class _Spec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class VersionSpec(_Spec):
+    """The cell that holds the template version, and the versions this layout reads."""
+
+    sheet: SheetName
+    cell: CellRef
+    label_cell: CellRef | None = None
+    label: str = "Template version"
+    value: str = Field(description="The version `loadcheck template` writes.")
+    accepted: list[str] = Field(min_length=1)
+
+
+class CellSpec(_Spec):
+    """One field in one cell."""
+
+    field: str = Field(description="Dotted path in the crane definition: 'crane.model'.")
+    sheet: SheetName
+    cell: CellRef
+    label_cell: CellRef | None = Field(
+        None, description="Cell with the label; a unit in brackets at its end is used."
+    )
+    label: str | None = Field(None, description="Label text the template writes.")
+    unit: str | None = Field(None, description="Unit when the label states none.")
+    note: str = ""
+
+
+class ColumnSpec(_Spec):
+    """One column of a table: which field, found by its header text or column letter."""
+
+    field: str = Field(
+        description="Field of one row ('mass_kg'); 'value' for a list of numbers; "
+        "'method', 'option', 'value' for method options."
+    )
+    header: str | list[str] = Field(
+        description="Header text without the unit (or several accepted spellings)."
+    )
+    column: ColumnRef | None = Field(
+        None, description="Fixed column letter; otherwise the header is looked up."
+    )
+    unit: str | None = Field(None, description="Unit when the header states none.")
+    optional: bool = Field(False, description="The column may be left out of the table.")
+    note: str = ""
+    width: float | None = Field(None, gt=0, le=255)
+
+    @property
+    def headers(self) -> tuple[str, ...]:
+        return (self.header,) if isinstance(self.header, str) else tuple(self.header)
+
+
+class TableSpec(_Spec):
+    """A list field as rows of a table."""
+
+    field: str = Field(description="Dotted path of the list: 'masses.items', 'drives'.")
+    shape: Literal["rows", "values", "options"] = Field(
+        "rows",
+        description="'rows': one object per row; 'values': a list of numbers in one "
+        "column; 'options': method options as method / option / value rows.",
+    )
+    sheet: SheetName
+    table: TableName | None = Field(
+        None, description="Name of the Excel Table; without it, the header row is read."
+    )
+    header_cell: CellRef = Field(
+        description="Top-left header cell: where the template puts the table, and the "
+        "header row that is read when there is no Excel Table."
+    )
+    title: str = ""
+    columns: list[ColumnSpec] = Field(min_length=1)
+
+
+class SheetSpec(_Spec):
+    """A sheet of the template: its title and notes (for the template writer)."""
+
+    name: SheetName
+    title: str
+    notes: list[str] = Field(default_factory=list)
+
+
+class LayoutSpec(_Spec):
+    """A whole layout file."""
+
+    format: Literal["loadcheck workbook layout"]
+    format_version: Literal[1]
+    id: Annotated[str, StringConstraints(min_length=1, max_length=100)]
+    title: str
+    description: str = ""
+    template_version: VersionSpec | None = None
+    instructions: list[str] = Field(default_factory=list)
+    sheets: list[SheetSpec] = Field(default_factory=list)
+    cells: list[CellSpec] = Field(default_factory=list)
+    tables: list[TableSpec] = Field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A checked layout, with where it came from."""
+
+    spec: LayoutSpec
+    source: str
+    """File name, or ``built-in`` for the template's own layout."""
+    sha256: str
+
+    @property
+    def id(self) -> str:
+        return self.spec.id
+
+    def sheet_names(self) -> list[str]:
+        """Every sheet the layout reads from, in the order the layout names them."""
+        names = [s.name for s in self.spec.sheets]
+        version = self.spec.template_version
+        for sheet in (
+            *([version.sheet] if version else []),
+            *(c.sheet for c in self.spec.cells),
+            *(t.sheet for t in self.spec.tables),
+        ):
+            if sheet not in names:
+                names.append(sheet)
+        return names
+
+
+    def sheet_names_for_writer(self) -> list[str]:
+        """The sheets in template order: the template-version sheet first."""
+        names = self.sheet_names()
+        version = self.spec.template_version
+        if version is not None:
+            names.remove(version.sheet)
+            names.insert(0, version.sheet)
+        return names
+
+
+OPTION_COLUMNS = ("method", "option", "value")
+
+
+def _check(spec: LayoutSpec) -> list[Problem]:
+    """Checks a schema cannot express: real field paths, fitting units, no duplicates."""
+    problems: list[Problem] = []
+    seen: dict[str, str] = {}
+
+    def claim(path: str, where: str) -> None:
+        if path in seen:
+            problems.append(Problem(where, f"field {path!r} is already mapped at {seen[path]}"))
+        else:
+            seen[path] = where
+
+    def check_unit(unit: str | None, path: tuple[str, ...], where: str) -> None:
+        spec_ = field_spec(path)
+        if unit is not None and spec_.quantity is None:
+            problems.append(Problem(where, f"{'.'.join(path)!r} is not a number; it has no unit"))
+        elif unit is not None and spec_.quantity is not None:
+            try:
+                conversion(unit, spec_.quantity)
+            except UnitError as exc:
+                problems.append(Problem(where, str(exc)))
+
+    for i, cell in enumerate(spec.cells):
+        where = f"cells[{i}]"
+        path = tuple(cell.field.split("."))
+        try:
+            fs = field_spec(path)
+        except UnknownFieldError as exc:
+            problems.append(Problem(f"{where}.field", str(exc)))
+            continue
+        if row_model(path) is not None or is_number_list(path) or fs.value == "any":
+            problems.append(Problem(f"{where}.field", f"{cell.field!r} is a list or a "
+                                    "mapping: map it in [[tables]]"))
+            continue
+        claim(cell.field, where)
+        check_unit(cell.unit, path, f"{where}.unit")
+        if (fs.quantity is not None and fs.quantity is not RATIO and cell.unit is None
+                and cell.label_cell is None):
+            problems.append(Problem(where, f"{cell.field!r} is a {fs.quantity.name}: give "
+                                    "'unit', or a 'label_cell' whose text ends in [unit]"))
+
+    for i, table in enumerate(spec.tables):
+        where = f"tables[{i}]"
+        path = tuple(table.field.split("."))
+        try:
+            field_spec(path)
+        except UnknownFieldError as exc:
+            problems.append(Problem(f"{where}.field", str(exc)))
+            continue
+        claim(table.field, where)
+        names = [c.field for c in table.columns]
+        for name in {n for n in names if names.count(n) > 1}:
+            problems.append(Problem(f"{where}.columns", f"field {name!r} has two columns"))
+        if table.shape == "rows":
+            model = row_model(path)
+            if model is None:
+                problems.append(Problem(f"{where}.field", f"{table.field!r} is not a list of "
+                                        "rows; use shape 'values' or map it in [[cells]]"))
+                continue
+            for j, column in enumerate(table.columns):
+                if column.field not in model.model_fields:
+                    problems.append(Problem(
+                        f"{where}.columns[{j}].field",
+                        f"a row of {table.field!r} has no field {column.field!r} "
+                        f"(fields: {', '.join(model.model_fields)})"))
+                    continue
+                check_unit(column.unit, (*path, column.field), f"{where}.columns[{j}].unit")
+            for name, info in model.model_fields.items():
+                if info.is_required() and name not in names:
+                    problems.append(Problem(f"{where}.columns",
+                                            f"no column for the required field {name!r}"))
+                required_column = next((c for c in table.columns if c.field == name), None)
+                if info.is_required() and required_column is not None and \
+                        required_column.optional:
+                    problems.append(Problem(f"{where}.columns",
+                                            f"the column of required field {name!r} cannot "
+                                            "be optional"))
+        elif table.shape == "values":
+            if not is_number_list(path):
+                problems.append(Problem(f"{where}.field",
+                                        f"{table.field!r} is not a list of numbers"))
+            elif names != ["value"]:
+                problems.append(Problem(f"{where}.columns", "shape 'values' takes exactly one "
+                                        "column, with field 'value'"))
+            else:
+                check_unit(table.columns[0].unit, path, f"{where}.columns[0].unit")
+        else:
+            if path != ("method_options",):
+                problems.append(Problem(f"{where}.shape",
+                                        "shape 'options' is for the field 'method_options'"))
+            elif sorted(names) != sorted(OPTION_COLUMNS):
+                problems.append(Problem(f"{where}.columns", "shape 'options' takes the "
+                                        "columns 'method', 'option' and 'value'"))
+    for unit in _required_units():
+        if ".".join(unit) not in seen:
+            problems.append(Problem("(top level)", f"the required field {'.'.join(unit)!r} "
+                                    "is mapped to no cell or table"))
+    return problems
+
+
+def _required_units() -> list[tuple[str, ...]]:
+    """Fields a layout must map: required scalars and required lists, outside any list."""
+    out: list[tuple[str, ...]] = []
+    for leaf in leaf_paths():
+        unit = leaf
+        for end in range(1, len(leaf) + 1):
+            prefix = leaf[:end]
+            if row_model(prefix) is not None or is_number_list(prefix):
+                unit = prefix
+                break
+        if all(field_spec(unit[:end]).required for end in range(1, len(unit) + 1)) \
+                and unit not in out:
+            out.append(unit)
+    return out
+
+
+def parse_layout(raw: bytes, source: str) -> Layout:
+    """Parse and check a layout file's bytes; every problem with its TOML key.
+
+    :raises InputError: naming the layout file.
+    """
+    try:
+        data = tomllib.loads(raw.decode("utf-8-sig"))
+    except UnicodeDecodeError:
+        raise InputError(source, [Problem("", "a layout file must be UTF-8 text")]) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(source, [Problem("", f"not valid TOML: {exc}")]) from None
+    try:
+        spec = LayoutSpec.model_validate(data)
+    except ValidationError as exc:
+        raise InputError(source, [
+            Problem(json_path(loc) or "(top level)", message)
+            for loc, message in problems_from(exc)
+        ]) from None
+    problems = _check(spec)
+    if problems:
+        raise InputError(source, problems)
+    return Layout(spec=spec, source=source, sha256=hashlib.sha256(raw).hexdigest())
+
+
+def load_layout(path: Path) -> Layout:
+    """Read a layout file (``--layout PATH``)."""
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise InputError(str(path), [Problem("", f"layout file cannot be read: "
+                                                 f"{exc.strerror or exc}")]) from None
+    return parse_layout(raw, str(path))
+
+
+def builtin_layout_bytes() -> bytes:
+    """The bytes of the template's own layout file."""
+    return resources.files("loadcheck.templates").joinpath(BUILTIN_LAYOUT).read_bytes()
+
+
+def builtin_layout() -> Layout:
+    """The layout of the loadcheck template."""
+    return parse_layout(builtin_layout_bytes(), "built-in")
+
+
+_NON_WORD = re.compile(r"\s+")
+
+
+def normalise_header(text: str) -> str:
+    """Header text for matching: case and runs of spaces do not count."""
+    return _NON_WORD.sub(" ", text.strip()).casefold()
+
+
+def split_path(dotted: str) -> tuple[str, ...]:
+    return tuple(dotted.split("."))
+
+
+def describe_headers(headers: Sequence[str]) -> str:
+    return " / ".join(repr(h) for h in headers)
