@@ -4,7 +4,7 @@ A plugin's own tests run its method on the bundled example crane and check that 
 records carry everything the load summary and the PDF report need::
 
     import my_plugin                      # the plugin module, installed or not
-    from loadcheck.testing import assert_report_ready, run_method
+    from loadcheck.testing import assert_report_ready, example_crane, run_method
 
     def test_my_method_is_report_ready():
         records = run_method("mystandard:2026", my_plugin)
