@@ -48,6 +48,12 @@ class MethodDescriptor:
     evaluate: EvaluateCase
     evaluate_batch: EvaluateBatch | None = None
     description: str = ""
+    options: Mapping[str, str] | None = None
+    """The method options it accepts (name → meaning). The engine refuses any other key
+    under ``method_options[id]``; None means the method checks its options itself."""
+    data_file: str | None = None
+    """The data file the method's values come from (a standard edition file), if any."""
+    data_sha256: str | None = None
 
 
 @dataclass(frozen=True)

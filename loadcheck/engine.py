@@ -9,7 +9,7 @@ from datetime import UTC, datetime
 
 from loadcheck import __version__
 from loadcheck.descriptors import Case, LoadedInput
-from loadcheck.errors import UsageError
+from loadcheck.errors import InputError, Problem, UsageError
 from loadcheck.plugin_manager import PluginRegistry, RegisteredMethod
 from loadcheck.results import (
     CaseResult,
@@ -56,6 +56,7 @@ def run(
     and the cause; the rest of the run goes on.
     """
     selected = select_methods(registry, method_ids)
+    check_method_options(loaded, registry)
     crane = loaded.crane
     results: list[CaseResult] = []
     for registered in selected:
@@ -101,11 +102,39 @@ def run(
                 clauses=list(r.descriptor.clauses),
                 plugin=r.origin.name,
                 plugin_version=r.origin.version,
+                data_file=r.descriptor.data_file,
+                data_sha256=r.descriptor.data_sha256,
             )
             for r in selected
         ],
         results=results,
     )
+
+
+def check_method_options(loaded: LoadedInput, registry: PluginRegistry) -> None:
+    """Refuse options for methods that do not exist or keys a method does not take.
+
+    A misspelt method id or option key would otherwise be ignored without a word.
+    """
+    problems: list[Problem] = []
+    known = ", ".join(sorted(registry.methods)) or "none"
+    for method_id, options in loaded.crane.method_options.items():
+        path = f"method_options.{method_id}"
+        registered = registry.methods.get(method_id)
+        if registered is None:
+            problems.append(Problem(loaded.locations.get(path, path),
+                                    f"no method {method_id!r} is registered; registered: {known}"))
+            continue
+        accepted = registered.descriptor.options
+        if accepted is None:
+            continue
+        for key in options:
+            if key not in accepted:
+                takes = ", ".join(accepted) or "no options"
+                problems.append(Problem(loaded.locations.get(f"{path}.{key}", f"{path}.{key}"),
+                                        f"{method_id} has no option {key!r}; it takes: {takes}"))
+    if problems:
+        raise InputError(loaded.file_name, problems)
 
 
 def _evaluate(registered: RegisteredMethod, cases: list[Case]) -> list[CaseResult]:

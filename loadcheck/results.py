@@ -165,6 +165,8 @@ class MethodInfo(_Record):
     clauses: list[str]
     plugin: str
     plugin_version: str | None
+    data_file: str | None = Field(None, description="Data file the method's values came from.")
+    data_sha256: str | None = None
 
 
 class InputInfo(_Record):

@@ -20,6 +20,7 @@ from the one in ``method_id``). Every error names the file and the dotted key.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tomllib
 from dataclasses import dataclass, field
@@ -168,6 +169,7 @@ class Edition:
 
     data: EditionData
     path: str
+    sha256: str = ""
 
 
 @dataclass
@@ -255,7 +257,8 @@ class EditionFileError(Exception):
 def read_edition(path: Path) -> Edition:
     """Read one edition file. Raises `EditionFileError` naming the file and the keys."""
     try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+        content = path.read_bytes()
+        raw = tomllib.loads(content.decode("utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise EditionFileError(f"{path}: cannot be read as TOML: {exc}") from None
     try:
@@ -263,7 +266,7 @@ def read_edition(path: Path) -> Edition:
     except ValidationError as exc:
         lines = [f"{path}: key '{key}': {message}" for key, message in _problems(exc)]
         raise EditionFileError("\n".join(lines)) from None
-    return Edition(data=data, path=str(path))
+    return Edition(data=data, path=str(path), sha256=hashlib.sha256(content).hexdigest())
 
 
 def _problems(exc: ValidationError) -> list[tuple[str, str]]:

@@ -31,6 +31,13 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                 clauses=tuple(data.clauses.values()),
                 evaluate=_evaluator(edition),
                 description=data.notes,
+                options=(
+                    {"phi5": "Φ5 on the inertia forces, within the edition's range"}
+                    if any(f.from_input for f in data.factors.values())
+                    else {}
+                ),
+                data_file=edition.path,
+                data_sha256=edition.sha256,
             )
         )
 

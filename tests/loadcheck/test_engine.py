@@ -8,7 +8,7 @@ import pytest
 
 from loadcheck import engine, hookimpl
 from loadcheck.descriptors import MethodDescriptor
-from loadcheck.errors import UsageError
+from loadcheck.errors import InputError, UsageError
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
 from loadcheck.results import CaseResult, Factor
@@ -86,3 +86,26 @@ def test_source_date_epoch_fixes_the_time(two_mass_data, monkeypatch):
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
     summary = engine.run(_loaded(two_mass_data), load_plugins())
     assert summary.provenance.created.isoformat() == "2023-11-14T22:13:20+00:00"
+
+
+def test_options_for_an_unknown_method_are_refused(two_mass_data):
+    two_mass_data["method_options"] = {"iso8686-1:2021": {"phi5": 1.9}}
+    with pytest.raises(InputError) as info:
+        engine.run(_loaded(two_mass_data), load_plugins())
+    (problem,) = info.value.problems
+    assert problem.location == "method_options.iso8686-1:2021"
+    assert "no method 'iso8686-1:2021' is registered" in problem.message
+
+
+def test_misspelt_option_key_is_refused(two_mass_data):
+    two_mass_data["method_options"] = {"iso8686-1:2012": {"phi_5": 1.9}}
+    with pytest.raises(InputError) as info:
+        engine.run(_loaded(two_mass_data), load_plugins())
+    (problem,) = info.value.problems
+    assert "has no option 'phi_5'; it takes: phi5" in problem.message
+
+
+def test_methods_record_their_data_file(two_mass_data):
+    summary = engine.run(_loaded(two_mass_data), load_plugins(), ["iso8686-3:2018"])
+    (method,) = summary.methods
+    assert method.data_file.endswith("iso8686-3_2018.toml") and len(method.data_sha256) == 64
