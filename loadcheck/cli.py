@@ -44,12 +44,19 @@ exit codes:
   5  an output file could not be written
 """
 
-EXAMPLE_INPUT = "example-crane.json"
+EXAMPLE_INPUT = "example-crane.xlsx"
+EXAMPLE_JSON = "example-crane.json"
+"""The same example crane as JSON; ``loadcheck template --example`` writes it as a workbook."""
 
 
 def example_input_path() -> Path:
-    """The bundled example crane that ``loadcheck demo`` runs on."""
+    """The bundled example crane workbook that ``loadcheck demo`` runs on."""
     return Path(str(resources.files("loadcheck.templates").joinpath(EXAMPLE_INPUT)))
+
+
+def example_json_path() -> Path:
+    """The bundled example crane as JSON (the source of the example workbook)."""
+    return Path(str(resources.files("loadcheck.templates").joinpath(EXAMPLE_JSON)))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -84,8 +91,9 @@ def build_parser() -> argparse.ArgumentParser:
         )
 
     run = add("run", "run the methods on a crane definition and write the load summary")
-    run.add_argument("input", type=Path, help="crane definition (.json)")
+    run.add_argument("input", type=Path, help="crane definition (.json, .xlsx, .xlsm)")
     run.add_argument("--json", type=Path, metavar="PATH", help="write the LoadSummary as JSON")
+    _add_layout_option(run)
     _add_method_option(run)
     run.set_defaults(handler=cmd_run)
 
@@ -95,12 +103,33 @@ def build_parser() -> argparse.ArgumentParser:
     _add_method_option(demo)
     demo.set_defaults(handler=cmd_demo)
 
+    validate = add("validate", "check a crane definition without running anything; list "
+                   "every problem")
+    validate.add_argument("input", type=Path, help="crane definition (.json, .xlsx, .xlsm)")
+    _add_layout_option(validate)
+    validate.set_defaults(handler=cmd_validate)
+
+    template = add("template", "write the blank loadcheck workbook template (or a filled one)")
+    template.add_argument("out", type=Path, metavar="OUT.xlsx", help="workbook to write")
+    filled = template.add_mutually_exclusive_group()
+    filled.add_argument("--from", dest="source", type=Path, metavar="INPUT",
+                        help="fill it with this crane definition (.json or a workbook)")
+    filled.add_argument("--example", action="store_true",
+                        help="fill it with the bundled example crane")
+    template.set_defaults(handler=cmd_template)
+
     plugins = add("plugins", "list the registered methods and readers with their plugins")
     plugins.set_defaults(handler=cmd_plugins)
 
     schema = add("schema", "print the JSON schema of the crane definition")
     schema.set_defaults(handler=cmd_schema)
     return parser
+
+
+def _add_layout_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--layout", type=Path, metavar="PATH",
+                        help="workbook layout file (TOML) for a workbook that is not the "
+                        "loadcheck template")
 
 
 def _add_method_option(parser: argparse.ArgumentParser) -> None:
@@ -154,7 +183,32 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 def reader_options(args: argparse.Namespace) -> dict[str, object]:
     """Options handed to the reader (e.g. a workbook layout file)."""
-    return {}
+    options: dict[str, object] = {}
+    if getattr(args, "layout", None) is not None:
+        options["layout"] = args.layout
+    return options
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    registry = registry_for(args)
+    loaded = read_input(args.input, registry, reader_options(args))
+    crane = loaded.crane
+    print(f"{args.input}: valid, read by {loaded.reader}: {crane.crane.manufacturer} "
+          f"{crane.crane.model}, {len(crane.masses.items)} mass items, "
+          f"{len(crane.drives)} drives, {len(crane.configurations)} configurations")
+    return EXIT_OK
+
+
+def cmd_template(args: argparse.Namespace) -> int:
+    from loadcheck.readers.template_writer import write_template
+
+    crane = None
+    if args.source is not None or args.example:
+        source = args.source if args.source is not None else example_json_path()
+        crane = read_input(source, registry_for(args), {}).crane
+    write_template(args.out, crane)
+    print(f"wrote {args.out}")
+    return EXIT_OK
 
 
 def write_outputs(args: argparse.Namespace, summary: LoadSummary,

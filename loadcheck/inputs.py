@@ -10,6 +10,17 @@ from loadcheck.descriptors import LoadedInput
 from loadcheck.errors import InputError, Problem
 from loadcheck.plugin_manager import PluginRegistry, RegisteredReader
 
+FORMAT_HINTS: dict[str, str] = {
+    ".xls": "an Excel 97–2003 workbook is an older binary format: open it in Excel and save "
+            "it as 'Excel Workbook (*.xlsx)'",
+    ".xlsb": "an Excel binary workbook: open it in Excel and save it as 'Excel Workbook "
+             "(*.xlsx)'",
+    ".ods": "an OpenDocument spreadsheet: save it as 'Excel Workbook (*.xlsx)'",
+    ".csv": "a CSV file holds one sheet without units or tables: write the loadcheck "
+            "template with `loadcheck template crane.xlsx` and paste the values into it",
+}
+"""What to do with common files that no reader takes."""
+
 
 def find_reader(
     path: Path, registry: PluginRegistry, options: Mapping[str, Any] | None = None
@@ -22,11 +33,11 @@ def find_reader(
         if suffix in reader.suffixes and (reader.accepts is None or reader.accepts(path, options)):
             return registered
     known = sorted({s for r in registry.readers.values() for s in r.descriptor.suffixes})
-    raise InputError(
-        str(path),
-        [Problem("", f"no reader takes {suffix or 'files without an ending'!s} files; "
-                     f"readers are registered for: {', '.join(known) or 'none'}")],
-    )
+    message = (f"no reader takes {suffix or 'files without an ending'!s} files; "
+               f"readers are registered for: {', '.join(known) or 'none'}")
+    if suffix in FORMAT_HINTS:
+        message += f" ({FORMAT_HINTS[suffix]})"
+    raise InputError(str(path), [Problem("", message)])
 
 
 def read_input(

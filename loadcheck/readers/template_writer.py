@@ -138,6 +138,10 @@ class _Sheets:
         titles = {s.name: s for s in layout.spec.sheets}
         for name in layout.sheet_names_for_writer():
             ws = workbook.create_sheet(name)
+            ws.page_setup.orientation = "landscape"  # print each sheet one page wide
+            ws.page_setup.fitToWidth = 1
+            ws.page_setup.fitToHeight = 0
+            ws.sheet_properties.pageSetUpPr.fitToPage = True
             self.widths[name] = {}
             spec = titles.get(name)
             if spec is not None:
@@ -243,7 +247,7 @@ def _write_table(sheets: _Sheets, spec: TableSpec, crane_data: dict[str, Any] | 
             numbers = [float(v) for v in values if v is not None]
             unit = _unit_for_values(fs, column.unit, numbers)
         header = _header_text(column.headers[0], unit)
-        ws.cell(row=header_row, column=index, value=header)
+        ws.cell(row=header_row, column=index, value=header).font = BOLD
         sheets.widen(spec.sheet, index, max(column.width or 0, len(header) + 4))
         for i, value in enumerate(values):
             shown = _cell_value(fs, unit, value) if fs is not None else value
