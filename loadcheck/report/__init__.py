@@ -1,0 +1,99 @@
+"""The PDF proof-of-strength load summary.
+
+`write_pdf` collects the figures plugins contribute (hook ``loadcheck_report_figures``)
+and writes the report atomically; `build_report` lays out a `LoadSummary` into any
+binary file object. The report renders every method from the generic result fields, so a
+third party's method appears without the report knowing it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import BinaryIO
+
+from loadcheck.errors import UsageError
+from loadcheck.output import write_with_atomic
+from loadcheck.plugin_manager import PluginRegistry
+from loadcheck.report.document import build_report
+from loadcheck.report.options import DEFAULT_REFERENCE_METHODS, ReportOptions
+from loadcheck.report.sections.method import PluginFigure
+from loadcheck.results import Figure, LoadSummary
+
+__all__ = [
+    "DEFAULT_REFERENCE_METHODS",
+    "PluginFigure",
+    "ReportOptions",
+    "build_report",
+    "collect_figures",
+    "write_pdf",
+]
+
+
+def collect_figures(
+    registry: PluginRegistry | None, summary: LoadSummary
+) -> tuple[dict[str, list[PluginFigure]], dict[str, list[str]]]:
+    """Ask every plugin for the figures of every method's section.
+
+    Each plugin's ``loadcheck_report_figures`` implementation is called on its own, so
+    that a plugin that raises or answers with something else than a list of `Figure`
+    costs only its own figures (recorded as a problem, printed in the method's section).
+
+    :return: (figures by method id, problems by method id).
+    """
+    figures: dict[str, list[PluginFigure]] = {}
+    problems: dict[str, list[str]] = {}
+    if registry is None:
+        return figures, problems
+    caller = registry.manager.hook.loadcheck_report_figures
+    for method in summary.methods:
+        for impl in caller.get_hookimpls():
+            try:
+                answer = impl.function(method_id=method.id, summary=summary)
+            except Exception as exc:  # one plugin's failure must not lose the report
+                problems.setdefault(method.id, []).append(
+                    f"plugin {impl.plugin_name}: {type(exc).__name__}: {exc}")
+                continue
+            if answer is None:
+                continue
+            if not isinstance(answer, Sequence) or not all(isinstance(f, Figure)
+                                                           for f in answer):
+                problems.setdefault(method.id, []).append(
+                    f"plugin {impl.plugin_name} answered {type(answer).__name__}, not a list "
+                    "of loadcheck.results.Figure")
+                continue
+            figures.setdefault(method.id, []).extend(
+                PluginFigure(impl.plugin_name, f) for f in answer)
+    return figures, problems
+
+
+def check_options(options: ReportOptions, summary: LoadSummary) -> None:
+    """Refuse a reference method the run did not use."""
+    ids = [m.id for m in summary.methods]
+    if options.reference_method is not None and options.reference_method not in ids:
+        raise UsageError(
+            f"--reference-method {options.reference_method!r} is not among the methods of "
+            f"this run: {', '.join(ids) or 'none'}")
+
+
+def write_pdf(
+    target: Path,
+    summary: LoadSummary,
+    registry: PluginRegistry | None = None,
+    options: ReportOptions | None = None,
+) -> int:
+    """Write the report of `summary` to `target` atomically; return the number of pages.
+
+    A failure at any point leaves no file at `target` (and an existing one untouched).
+    """
+    options = options or ReportOptions()
+    check_options(options, summary)
+    figures, problems = collect_figures(registry, summary)
+    pages = 0
+
+    def write(handle: BinaryIO) -> None:
+        nonlocal pages
+        pages = build_report(summary, handle, figures, problems, options)
+
+    write_with_atomic(Path(target), write)
+    return pages

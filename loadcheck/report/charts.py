@@ -1,0 +1,267 @@
+"""Vector plots of `loadcheck.results.Figure` data with reportlab.graphics.
+
+A figure is drawn as a line plot with nice axis steps, axis titles with their units, a
+grid, shaded spans (e.g. the acceleration, coast and deceleration phases), vertical
+markers (e.g. t_max), optional horizontal reference lines (e.g. the assumed Φ5) and a
+legend under the plot that names every line, span and marker.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from reportlab.graphics import renderPDF
+from reportlab.graphics.charts.lineplots import LinePlot
+from reportlab.graphics.shapes import Drawing, Group, Line, Rect, String
+from reportlab.graphics.widgets.markers import makeMarker
+from reportlab.lib import colors
+from reportlab.lib.units import mm
+from reportlab.platypus import Flowable, Paragraph
+
+from loadcheck.report import fonts
+from loadcheck.report.formatting import axis_title, display_unit, number, to_display, xml
+from loadcheck.report.styles import (
+    CAPTION,
+    FRAME_WIDTH,
+    GREY,
+    H3,
+    SERIES_COLOURS,
+    SPAN_COLOURS,
+)
+from loadcheck.results import Figure
+
+TICK_SIZE = 7
+LABEL_SIZE = 7.5
+LEGEND_SIZE = 7
+LEGEND_ROW = 10
+SYMBOLS_UP_TO = 40
+"""Series with at most this many points get a marker at every point."""
+
+
+@dataclass(frozen=True)
+class ReferenceLine:
+    """A horizontal line across the plot, e.g. the assumed Φ5."""
+
+    label: str
+    y: float
+
+
+def nice_axis(lo: float, hi: float, target: int = 6) -> tuple[float, float, float]:
+    """An axis range that contains lo…hi with a round step, about `target` steps."""
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return 0.0, 1.0, 0.2
+    if hi < lo:
+        lo, hi = hi, lo
+    if hi == lo:
+        pad = abs(lo) * 0.1 or 1.0
+        lo, hi = lo - pad, hi + pad
+    raw = (hi - lo) / target
+    magnitude = 10 ** math.floor(math.log10(raw))
+    step = magnitude
+    for multiple in (1, 2, 2.5, 5, 10):
+        step = multiple * magnitude
+        if (hi - lo) / step <= target:
+            break
+    start = math.floor(lo / step + 1e-9) * step
+    stop = math.ceil(hi / step - 1e-9) * step
+    return start, stop, step
+
+
+def tick_format(step: float):
+    """A label formatter that shows as many decimals as the step needs."""
+    decimals = max(0, -math.floor(math.log10(step) + 1e-9))
+    if abs(step * 10**decimals - round(step * 10**decimals)) > 1e-6:
+        decimals += 1
+
+    def fmt(value: float) -> str:
+        text = f"{value:.{decimals}f}"
+        if text.lstrip("-").strip("0.") == "":
+            text = "0" if decimals == 0 else f"{0:.{decimals}f}"
+        return text.replace("-", "\u2212")
+
+    return fmt
+
+
+def _finite_points(xs: Sequence[float], ys: Sequence[float]) -> list[tuple[float, float]]:
+    return [(x, y) for x, y in zip(xs, ys, strict=False) if math.isfinite(x) and math.isfinite(y)]
+
+
+def _fit(text: str, width: float, size: float) -> str:
+    """`text` cut with an ellipsis to fit `width` points."""
+    if fonts.text_width(text, size) <= width:
+        return text
+    while text and fonts.text_width(text + "…", size) > width:
+        text = text[:-1]
+    return text + "…"
+
+
+def figure_drawing(
+    figure: Figure,
+    width: float = FRAME_WIDTH,
+    plot_height: float = 62 * mm,
+    reference_lines: Sequence[ReferenceLine] = (),
+    integer_x: bool = False,
+) -> Drawing | None:
+    """The figure as a vector drawing, or None when it has no finite point to draw."""
+    x_factor = to_display(1.0, figure.x_unit)
+    y_factor = to_display(1.0, figure.y_unit)
+    series = []
+    for s in figure.series:
+        points = _finite_points([x * x_factor for x in s.x], [y * y_factor for y in s.y])
+        if points:
+            series.append((s.label, points))
+    if not series:
+        return None
+    xs = [p[0] for _, pts in series for p in pts]
+    ys = [p[1] for _, pts in series for p in pts]
+    xs += [m.x * x_factor for m in figure.markers]
+    xs += [v for s in figure.spans for v in (s.x_start * x_factor, s.x_end * x_factor)]
+    ys += [r.y for r in reference_lines]
+    x0, x1, x_step = nice_axis(min(xs), max(xs))
+    if integer_x:
+        x0, x1 = math.floor(min(xs)) - 0.5, math.ceil(max(xs)) + 0.5
+        x_step = max(1.0, nice_axis(x0, x1, 10)[2])
+    y0, y1, y_step = nice_axis(min(ys), max(ys))
+
+    legend = [(label, "line", SERIES_COLOURS[i % len(SERIES_COLOURS)])
+              for i, (label, _) in enumerate(series)]
+    legend += [(s.label, "span", SPAN_COLOURS[i % len(SPAN_COLOURS)])
+               for i, s in enumerate(figure.spans)]
+    legend += [(f"{m.label} = {number(m.x * x_factor)} {display_unit(figure.x_unit)}".strip(),
+                "marker", colors.black) for m in figure.markers]
+    legend += [(f"{r.label} = {number(r.y)}", "reference", GREY) for r in reference_lines]
+    columns = 3 if width > 120 * mm else 2
+    legend_rows = math.ceil(len(legend) / columns)
+
+    left, right, top = 17 * mm, 4 * mm, 3 * mm
+    bottom_axis = 11 * mm
+    legend_height = legend_rows * LEGEND_ROW + 2
+    height = top + plot_height + bottom_axis + legend_height
+    drawing = Drawing(width, height)
+    plot_x, plot_y = left, legend_height + bottom_axis
+    plot_w = width - left - right
+
+    def x_pos(x: float) -> float:
+        return plot_x + (x - x0) / (x1 - x0) * plot_w
+
+    def y_pos(y: float) -> float:
+        return plot_y + (y - y0) / (y1 - y0) * plot_height
+
+    for i, span in enumerate(figure.spans):
+        a = min(max(x_pos(span.x_start * x_factor), plot_x), plot_x + plot_w)
+        b = min(max(x_pos(span.x_end * x_factor), plot_x), plot_x + plot_w)
+        drawing.add(Rect(a, plot_y, max(b - a, 0.1), plot_height, strokeColor=None,
+                         fillColor=SPAN_COLOURS[i % len(SPAN_COLOURS)]))
+
+    plot = LinePlot()
+    plot.x, plot.y, plot.width, plot.height = plot_x, plot_y, plot_w, plot_height
+    plot.data = [pts for _, pts in series]
+    plot.joinedLines = 1
+    for axis, lo, hi, step in ((plot.xValueAxis, x0, x1, x_step),
+                               (plot.yValueAxis, y0, y1, y_step)):
+        axis.valueMin, axis.valueMax, axis.valueStep = lo, hi, step
+        if axis is plot.xValueAxis and integer_x:
+            axis.valueSteps = [float(v) for v in range(math.ceil(lo), math.floor(hi) + 1,
+                                                        int(step))]
+        axis.labels.fontName = fonts.REGULAR
+        axis.labels.fontSize = TICK_SIZE
+        axis.labelTextFormat = tick_format(step)
+        axis.visibleGrid = 1
+        axis.gridStrokeColor = colors.HexColor("#D5D9DE")
+        axis.gridStrokeWidth = 0.3
+        axis.strokeWidth = 0.6
+        axis.avoidBoundFrac = 0
+        axis.rangeRound = "none"
+    plot.xValueAxis.labels.dy = -2
+    for i, (_, pts) in enumerate(series):
+        colour = SERIES_COLOURS[i % len(SERIES_COLOURS)]
+        plot.lines[i].strokeColor = colour
+        plot.lines[i].strokeWidth = 1.1
+        if len(pts) <= SYMBOLS_UP_TO:
+            marker = makeMarker("FilledCircle")
+            marker.size = 3.2
+            marker.fillColor = colour
+            marker.strokeColor = colour
+            plot.lines[i].symbol = marker
+    drawing.add(plot)
+
+    for reference in reference_lines:
+        y = y_pos(reference.y)
+        drawing.add(Line(plot_x, y, plot_x + plot_w, y, strokeColor=GREY, strokeWidth=0.9,
+                         strokeDashArray=[4, 2]))
+    for marker in figure.markers:
+        x = x_pos(marker.x * x_factor)
+        drawing.add(Line(x, plot_y, x, plot_y + plot_height, strokeColor=colors.black,
+                         strokeWidth=0.8, strokeDashArray=[1.5, 1.5]))
+        label = String(x + 2, plot_y + plot_height - 8, marker.label, fontName=fonts.REGULAR,
+                       fontSize=TICK_SIZE, fillColor=colors.black)
+        if x + 2 + fonts.text_width(marker.label, TICK_SIZE) > plot_x + plot_w:
+            label.x, label.textAnchor = x - 2, "end"
+        drawing.add(label)
+
+    drawing.add(String(plot_x + plot_w / 2, legend_height + 1.5 * mm,
+                       axis_title(figure.x_label, figure.x_unit), fontName=fonts.REGULAR,
+                       fontSize=LABEL_SIZE, textAnchor="middle"))
+    y_title = Group(String(0, 0, axis_title(figure.y_label, figure.y_unit),
+                           fontName=fonts.REGULAR, fontSize=LABEL_SIZE, textAnchor="middle"))
+    y_title.transform = (0, 1, -1, 0, 4 * mm, plot_y + plot_height / 2)
+    drawing.add(y_title)
+
+    column_width = (width - left) / columns
+    for n, (label, kind, colour) in enumerate(legend):
+        row, column = divmod(n, columns)
+        lx = left + column * column_width
+        ly = legend_height - (row + 1) * LEGEND_ROW + 3
+        if kind == "span":
+            drawing.add(Rect(lx, ly - 1, 14, 6, fillColor=colour, strokeColor=None))
+        elif kind == "line":
+            drawing.add(Line(lx, ly + 2, lx + 14, ly + 2, strokeColor=colour, strokeWidth=1.4))
+        else:
+            dash = [1.5, 1.5] if kind == "marker" else [4, 2]
+            drawing.add(Line(lx, ly + 2, lx + 14, ly + 2, strokeColor=colour, strokeWidth=0.9,
+                             strokeDashArray=dash))
+        drawing.add(String(lx + 18, ly, _fit(label, column_width - 22, LEGEND_SIZE),
+                           fontName=fonts.REGULAR, fontSize=LEGEND_SIZE))
+    return drawing
+
+
+class Plot(Flowable):
+    """A drawing as a flowable that can be kept with the caption after it."""
+
+    def __init__(self, drawing: Drawing, keep_with_next: bool = False):
+        super().__init__()
+        self.drawing = drawing
+        self.width, self.height = drawing.width, drawing.height
+        self.keepWithNext = 1 if keep_with_next else 0
+
+    def wrap(self, availWidth: float, availHeight: float) -> tuple[float, float]:
+        return self.width, self.height
+
+    def draw(self) -> None:
+        renderPDF.draw(self.drawing, self.canv, 0, 0)
+
+
+def figure_block(
+    figure: Figure,
+    *,
+    note: str = "",
+    reference_lines: Sequence[ReferenceLine] = (),
+    integer_x: bool = False,
+    width: float = FRAME_WIDTH,
+) -> list[Flowable]:
+    """Title, plot and caption of a figure, kept on one page (and with a heading before)."""
+    drawing = figure_drawing(figure, width=width, reference_lines=reference_lines,
+                             integer_x=integer_x)
+    parts: list[Flowable] = [Paragraph(xml(figure.title), H3)]
+    caption = " ".join(t for t in (figure.caption, note) if t)
+    if drawing is None:
+        parts.append(Paragraph("No finite values to plot.", CAPTION))
+    else:
+        # title, drawing and caption stay together through keepWithNext (a KeepTogether
+        # here would not join the section heading before it).
+        parts.append(Plot(drawing, keep_with_next=bool(caption)))
+    if caption:
+        parts.append(Paragraph(xml(caption), CAPTION))
+    return parts

@@ -1,0 +1,37 @@
+"""What the user can choose about the PDF report."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+DEFAULT_REFERENCE_METHODS: tuple[str, ...] = ("stoelzner2020",)
+"""Methods the comparison divides by when the user names none: the first of these that
+the run used. This is configuration (which method the paper proposes as the reference
+the standards are compared with), not knowledge of any method's internals; the report
+renders every method, this one included, from the generic result fields only."""
+
+
+@dataclass(frozen=True)
+class ReportOptions:
+    """Choices for one PDF report.
+
+    :param reference_method: method id whose governing factor the comparison divides
+        every other method's by; None: the first of `DEFAULT_REFERENCE_METHODS` the run
+        used, and no ratios when it used none of them.
+    :param glance_case_limit: up to this many configuration × drive cases, the summary at
+        a glance lists every case; above it, one line per configuration (its worst drive).
+    :param case_tables: 'worst': a method's tables (e.g. its coast-time sweep) are printed
+        and plotted for its governing case only; 'all': for every case, in the
+        configuration's detail section.
+    """
+
+    reference_method: str | None = None
+    glance_case_limit: int = 120
+    case_tables: Literal["worst", "all"] = "worst"
+
+    def reference_for(self, method_ids: list[str]) -> str | None:
+        """The reference method among `method_ids`, or None."""
+        if self.reference_method is not None:
+            return self.reference_method if self.reference_method in method_ids else None
+        return next((m for m in DEFAULT_REFERENCE_METHODS if m in method_ids), None)

@@ -1,0 +1,140 @@
+"""Design basis: the methods (standard, edition, clauses, plugin), the assumptions, and the
+factor values that nobody checked against the licensed text of their standard."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from reportlab.lib.units import mm
+from reportlab.platypus import Flowable, Paragraph
+
+from loadcheck import GRAVITY_M_S2
+from loadcheck.report.formatting import factor, number, xml
+from loadcheck.report.sections import SectionRef
+from loadcheck.report.sections.common import bullets, head, note, section_heading
+from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH, H2
+from loadcheck.report.tables import data_table
+from loadcheck.report.view import ReportView, distinct
+
+
+def basis_section(view: ReportView, section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    out += _methods(view)
+    out += _plugins(view)
+    out += _assumptions(view)
+    out += _unchecked(view)
+    return out
+
+
+def _methods(view: ReportView) -> list[Flowable]:
+    header = [[head("method id"), head("standard, edition"), head("title"), head("plugin"),
+               head("clauses the method implements")]]
+    rows = []
+    for method in view.methods:
+        clauses = list(dict.fromkeys([*method.info.clauses,
+                                      *(c for r in method.ok_results for c in r.clauses)]))
+        rows.append([
+            Paragraph(xml(method.id), CELL),
+            Paragraph(xml(f"{method.info.standard}, {method.info.edition}"), CELL),
+            Paragraph(xml(method.info.title), CELL_SMALL),
+            Paragraph(xml(view.plugin_label(method.info)), CELL_SMALL),
+            Paragraph("<br/>".join(xml(c) for c in clauses) or "–", CELL_SMALL),
+        ])
+    widths = [24 * mm, 22 * mm, 36 * mm, 28 * mm]
+    widths.append(FRAME_WIDTH - sum(widths))
+    return [Paragraph("Methods", H2), *data_table(header, rows, widths)]
+
+
+def _plugins(view: ReportView) -> list[Flowable]:
+    prov = view.summary.provenance
+    header = [[head("plugin"), head("distribution"), head("version"), head("methods"),
+               head("readers")]]
+    rows = [[Paragraph(xml(p.name), CELL), Paragraph(xml(p.distribution or "–"), CELL),
+             xml(p.version or "–"), Paragraph(xml(", ".join(p.methods) or "–"), CELL),
+             Paragraph(xml(", ".join(p.readers) or "–"), CELL)] for p in prov.plugins]
+    widths = [30 * mm, 30 * mm, 18 * mm, 60 * mm]
+    widths.append(FRAME_WIDTH - sum(widths))
+    out: list[Flowable] = [Paragraph("Plugins loaded", H2), *data_table(header, rows, widths)]
+    if prov.plugin_errors:
+        out.append(Paragraph("Plugins that failed to load and were skipped:", BODY))
+        out += bullets(xml(e) for e in prov.plugin_errors)
+    return out
+
+
+def _assumptions(view: ReportView) -> list[Flowable]:
+    analysis = view.crane.analysis
+    design = view.crane.design
+    damping = analysis.damping_ratio
+    lines = [
+        f"Gravity g = {GRAVITY_M_S2:g} m/s² throughout.",
+        ("No damping (modal damping ratio ζ = 0), as in Stölzner et al. (2020) §4.1."
+         if damping == 0 else
+         f"Modal damping ratio ζ = {number(damping)} on every elastic mode "
+         "(analysis.damping_ratio); the paper computes without damping."),
+        "No partial safety factors: every force and torque here is a characteristic load "
+        "(Stölzner et al. 2020 §2). The partial safety factors of the proof of strength are "
+        "applied downstream, as the standard prescribes.",
+        "Slewing motion: acceleration for t_a = ω/ω̇, coasting at constant speed for t_B, "
+        "deceleration for t_a, the same mean rate (paper Figure 4). Mean tangential "
+        "acceleration at the load radius a_m = r·ω̇.",
+        f"Coast times t_B: {', '.join(number(t) for t in analysis.coast_times_s)} s "
+        f"({analysis.coast_time_search} search); simulated duration "
+        f"{number(analysis.duration_s)} s (for the methods that simulate).",
+        f"Design assumption checked: Φ5 = {design.phi5_assumed:.3f} on the slewing inertia "
+        "forces" + (f"; drive torque limit {number(design.drive_torque_limit_nm / 1e3)} kN·m."
+                    if design.drive_torque_limit_nm is not None
+                    else "; no drive torque limit given."),
+    ]
+    profiles: dict[str, list[str]] = {}
+    for drive in view.drives:
+        text = drive.profile.replace("_", "-")
+        if drive.profile == "jerk_limited" and drive.jerk_time_s is not None:
+            text += f" (jerk time {number(drive.jerk_time_s)} s)"
+        profiles.setdefault(text, []).append(view.drive_code[drive.name])
+    lines.append("Drive acceleration profile: " + "; ".join(
+        f"{profile} for {', '.join(codes)}" for profile, codes in profiles.items()) + ".")
+    characters = {view.drive_code[d.name]: d.character for d in view.drives if d.character}
+    if characters:
+        lines.append("Drive character (for methods that choose Φ5 from bands): " + ", ".join(
+            f"{code} {character}" for code, character in characters.items()) + ".")
+    options = view.crane.method_options
+    if options:
+        lines.append("Method options: " + "; ".join(
+            f"{method}: " + ", ".join(f"{k} = {v}" for k, v in values.items())
+            for method, values in options.items()) + ".")
+    return [Paragraph("Assumptions", H2), *bullets(xml(line) for line in lines)]
+
+
+def _unchecked(view: ReportView) -> list[Flowable]:
+    """Factor values from standards marked as not checked against the licensed text."""
+    found: dict[tuple[str, str], dict[str, Any]] = {}
+    for method in view.methods:
+        for result in method.ok_results:
+            for key, value in result.factors.items():
+                if value.checked_against_licensed_text is False:
+                    entry = found.setdefault((method.id, key), {
+                        "values": [], "source": value.source_document, "clause": value.clause})
+                    entry["values"].append(value.value)
+    out: list[Flowable] = [Paragraph("Values not checked against the licensed standard text",
+                                     H2)]
+    if not found:
+        out.append(Paragraph("Every factor value taken from a standard is marked as checked "
+                             "against its licensed text, or comes from a model.", BODY))
+        return out
+    out.append(note(
+        "These factor values come from a standard whose licensed text nobody on this "
+        "project has checked them against (the values rest on the source named). Check them "
+        "against the licensed text before the summary is relied upon."))
+    header = [[head("method"), head("factor"), head("value(s)", True), head("source"),
+               head("clause")]]
+    rows = []
+    for (method_id, key), entry in found.items():
+        values = distinct(entry["values"])
+        shown = ", ".join(factor(v) for v in values[:6]) + (" …" if len(values) > 6 else "")
+        rows.append([Paragraph(xml(method_id), CELL), Paragraph(xml(key), CELL), shown,
+                     Paragraph(xml(entry["source"]), CELL_SMALL),
+                     Paragraph(xml(entry["clause"] or "–"), CELL_SMALL)])
+    widths = [26 * mm, 28 * mm, 18 * mm, 40 * mm]
+    widths.append(FRAME_WIDTH - sum(widths))
+    out += data_table(header, rows, widths, extra_style=[("ALIGN", (2, 0), (2, -1), "RIGHT")])
+    return out

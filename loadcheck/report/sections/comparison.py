@@ -1,0 +1,263 @@
+"""Comparison: the methods side by side (after Stölzner et al. 2020, Figures 6 and 9).
+
+- the governing factor of every method per configuration (its worst drive setting), and
+  the ratio to the reference method's (`ReportOptions.reference_method`);
+- the quasi-static boom-tip deflection by method, for every method whose results carry
+  a quantity whose key starts with ``boom_tip_deflection`` (unit m) — only a method that
+  knows the structure's stiffness can report it;
+- the governing factors against the acceleration time t_a = ω/ω̇ of the drive setting.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from reportlab.lib.units import mm
+from reportlab.platypus import Flowable, Paragraph
+
+from loadcheck.report.charts import ReferenceLine, figure_block
+from loadcheck.report.formatting import factor, number, xml
+from loadcheck.report.options import ReportOptions
+from loadcheck.report.sections import SectionRef
+from loadcheck.report.sections.common import cell, head, note, section_heading
+from loadcheck.report.styles import BODY, FRAME_WIDTH, H2
+from loadcheck.report.tables import chunks, data_table, spread
+from loadcheck.report.view import MethodView, ReportView, governing_value
+from loadcheck.results import CaseResult, Figure, Series
+
+DEFLECTION_PREFIX = "boom_tip_deflection"
+METHODS_PER_TABLE = 5
+
+
+def comparison_section(view: ReportView, options: ReportOptions,
+                       section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    reference = options.reference_for([m.id for m in view.methods])
+    reference_method = view.method(reference) if reference else None
+    if reference_method is not None:
+        out.append(Paragraph(
+            f"Ratios are taken to the governing factor of <b>{xml(reference)}</b> (the "
+            "reference method of this report; choose another with --reference-method).",
+            BODY))
+    else:
+        out.append(Paragraph(
+            "No reference method: the run used none of the default reference methods and "
+            "none was chosen (--reference-method), so no ratios are given.", BODY))
+    worst = {m.id: _worst_by_configuration(view, m) for m in view.methods}
+    out += _factor_table(view, worst, reference_method)
+    out += _factor_plot(view, worst)
+    if reference_method is not None:
+        out += _ratio_statistics(view, reference_method)
+    out += _deflections(view)
+    out += _against_acceleration_time(view)
+    return out
+
+
+def _worst_by_configuration(view: ReportView,
+                            method: MethodView) -> dict[str, CaseResult | None]:
+    out: dict[str, CaseResult | None] = {}
+    for configuration in view.configurations:
+        best: CaseResult | None = None
+        for drive in view.drives:
+            result = method.by_case.get((configuration.name, drive.name))
+            if result is None or result.status != "ok":
+                continue
+            value = governing_value(result)
+            if value is not None and (best is None or value > (governing_value(best) or 0)):
+                best = result
+        out[configuration.name] = best
+    return out
+
+
+def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None]],
+                  reference: MethodView | None) -> list[Flowable]:
+    out: list[Flowable] = [Paragraph("Governing factor by configuration and method", H2), note(
+        "The largest governing factor over the drive settings of each configuration, with "
+        "the drive (D) where it occurs" + ("; ratio: to the reference method's value in the "
+                                           "same configuration." if reference else "."))]
+    for group in chunks(view.methods, METHODS_PER_TABLE):
+        with_ratio = [reference is not None and m.id != reference.id for m in group]
+        top: list[Any] = [head("configuration")]
+        second: list[Any] = [""]
+        spans: list[tuple[Any, ...]] = [("SPAN", (0, 0), (0, 1))]
+        column = 1
+        for method, ratio in zip(group, with_ratio, strict=True):
+            top += [head(method.id)] + ([""] if ratio else [])
+            second += [head("largest", True)] + ([head("ratio", True)] if ratio else [])
+            if ratio:
+                spans.append(("SPAN", (column, 0), (column + 1, 0)))
+            column += 2 if ratio else 1
+        rows = []
+        for configuration in view.configurations:
+            label = f"{view.config_code[configuration.name]}  {configuration.name}"
+            row: list[Any] = [cell(label, 50 * mm)]
+            ref = worst[reference.id][configuration.name] if reference else None
+            ref_value = governing_value(ref) if ref else None
+            for method, ratio in zip(group, with_ratio, strict=True):
+                result = worst[method.id][configuration.name]
+                value = governing_value(result) if result else None
+                row.append(f"{factor(value)}  {view.drive_code[result.drive]}"
+                           if result is not None else "–")
+                if ratio:
+                    row.append(f"{value / ref_value:.3f}" if value is not None and ref_value
+                               else "–")
+            rows.append(row)
+        widths = spread([50 * mm], column - 1, maximum=22 * mm)
+        out += data_table([top, second], rows, widths, numeric_from=1, extra_style=spans)
+    return out
+
+
+def _factor_plot(view: ReportView,
+                 worst: dict[str, dict[str, CaseResult | None]]) -> list[Flowable]:
+    series = []
+    for method in view.methods:
+        xs, ys = [], []
+        for n, configuration in enumerate(view.configurations, 1):
+            result = worst[method.id][configuration.name]
+            value = governing_value(result) if result else None
+            if value is not None:
+                xs.append(float(n))
+                ys.append(value)
+        if xs:
+            series.append(Series(label=method.id, x=xs, y=ys))
+    if not series:
+        return []
+    figure = Figure(
+        title="Governing factor by configuration (after Stölzner et al. 2020, Figure 6)",
+        x_label="configuration no. (C)", x_unit="1", y_label="largest governing factor",
+        y_unit="1", series=series,
+        caption="Each method's largest governing factor over the drive settings of a "
+                "configuration; the dashed line is the assumed Φ5.")
+    return figure_block(figure, integer_x=True,
+                        reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
+
+
+def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]:
+    header = [[head("method"), head("cases compared", True), head("smallest ratio", True),
+               head("largest ratio", True), head("cases below the reference", True)]]
+    rows = []
+    for method in view.methods:
+        if method.id == reference.id:
+            continue
+        ratios = []
+        for key, result in method.by_case.items():
+            ref = reference.by_case.get(key)
+            if result.status != "ok" or ref is None or ref.status != "ok":
+                continue
+            value, ref_value = governing_value(result), governing_value(ref)
+            if value is not None and ref_value:
+                ratios.append(value / ref_value)
+        below = sum(1 for r in ratios if r < 1 - 1e-9)
+        rows.append([cell(method.id, 40 * mm), str(len(ratios)),
+                     f"{min(ratios):.3f}" if ratios else "–",
+                     f"{max(ratios):.3f}" if ratios else "–", str(below)])
+    if not rows:
+        return []
+    widths = spread([40 * mm], 4)
+    return [Paragraph(f"Ratio to {reference.id}, case by case", H2), note(
+        "ratio = governing factor of the method / governing factor of the reference method "
+        "for the same configuration and drive setting; below 1 the method gives less than "
+        "the reference."), *data_table(header, rows, widths, numeric_from=1)]
+
+
+def _deflection_keys(method: MethodView) -> list[str]:
+    return list(dict.fromkeys(
+        key for r in method.ok_results for key, q in r.quantities.items()
+        if key.startswith(DEFLECTION_PREFIX) and q.unit == "m"))
+
+
+def _deflections(view: ReportView) -> list[Flowable]:
+    out: list[Flowable] = [Paragraph("Quasi-static boom-tip deflection by method", H2)]
+    columns = [(m, key) for m in view.methods for key in _deflection_keys(m)]
+    if not columns:
+        out.append(Paragraph(
+            "No method of this run reports a quasi-static boom-tip deflection (a quantity "
+            f"'{DEFLECTION_PREFIX}…' in m); it needs the structure's stiffness, which the "
+            "rigid-body methods do not know.", BODY))
+        return out
+    out.append(note(
+        "The largest magnitude over the drive settings of each configuration (after "
+        "Stölzner et al. 2020, Figures 6 and 9), as each method reports it; the description "
+        "of each value is in its method's section."))
+    table_values: dict[tuple[str, str], list[float | None]] = {}
+    for method, key in columns:
+        values: list[float | None] = []
+        for configuration in view.configurations:
+            magnitudes = [abs(q.value) for d in view.drives
+                          if (r := method.by_case.get((configuration.name, d.name))) is not None
+                          and r.status == "ok" and (q := r.quantities.get(key)) is not None]
+            values.append(max(magnitudes) if magnitudes else None)
+        table_values[(method.id, key)] = values
+    for group in chunks(columns, METHODS_PER_TABLE):
+        header = [[head("configuration")] + [head(f"{m.id}: {k}", True) for m, k in group],
+                  [""] + [head("m", True) for _ in group]]
+        rows = []
+        for n, configuration in enumerate(view.configurations):
+            label = f"{view.config_code[configuration.name]}  {configuration.name}"
+            rows.append([cell(label, 50 * mm)]
+                        + [number(table_values[(m.id, k)][n]) for m, k in group])
+        widths = spread([50 * mm], len(group), maximum=26 * mm)
+        out += data_table(header, rows, widths, numeric_from=1,
+                          extra_style=[("SPAN", (0, 0), (0, 1))])
+    series = []
+    for (method_id, key), values in table_values.items():
+        points = [(float(n), v) for n, v in enumerate(values, 1) if v is not None]
+        if points:
+            series.append(Series(label=f"{method_id}: {key}", x=[p[0] for p in points],
+                                 y=[p[1] for p in points]))
+    if series:
+        out += figure_block(Figure(
+            title="Quasi-static boom-tip deflection by configuration (after Stölzner et al. "
+                  "2020, Figure 9)",
+            x_label="configuration no. (C)", x_unit="1", y_label="largest |deflection|",
+            y_unit="m", series=series), integer_x=True)
+    return out
+
+
+def _against_acceleration_time(view: ReportView) -> list[Flowable]:
+    series = []
+    table: dict[float, dict[str, float]] = {}
+    labels: list[str] = []
+    for method in view.methods:
+        for name in method.governing_names():
+            by_time: dict[float, float] = {}
+            for result in method.ok_results:
+                drive = view.drive_by_name.get(result.drive)
+                record = result.factors.get(name)
+                if drive is None or record is None or name not in result.governing_factors:
+                    continue
+                t_a = drive.acceleration_time_s
+                by_time[t_a] = max(by_time.get(t_a, record.value), record.value)
+            if by_time:
+                label = f"{method.id}: {name}"
+                labels.append(label)
+                times = sorted(by_time)
+                series.append(Series(label=label, x=times, y=[by_time[t] for t in times]))
+                for t in times:
+                    table.setdefault(t, {})[label] = by_time[t]
+    out: list[Flowable] = [Paragraph("Governing factors against the acceleration time", H2)]
+    if not series:
+        out.append(Paragraph("No governing factor to plot.", BODY))
+        return out
+    out += figure_block(Figure(
+        title="Governing factors against the acceleration time t_a = ω/ω̇",
+        x_label="acceleration time t_a", x_unit="s", y_label="largest governing factor",
+        y_unit="1", series=series,
+        caption="For every drive setting's t_a, the largest value over all configurations "
+                "(and over drive settings with the same t_a); the dashed line is the "
+                "assumed Φ5."), reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
+    out += _time_table(table, labels)
+    return out
+
+
+def _time_table(table: dict[float, dict[str, float]], labels: Sequence[str]) -> list[Flowable]:
+    out: list[Flowable] = []
+    for group in chunks(list(labels), 6):
+        header = [[head("t_a", True)] + [head(label, True) for label in group],
+                  [head("s", True)] + [head("–", True) for _ in group]]
+        rows = [[number(t)] + [factor(table[t].get(label)) if label in table[t] else "–"
+                               for label in group] for t in sorted(table)]
+        widths = spread([16 * mm], len(group), total=FRAME_WIDTH, maximum=27 * mm)
+        out += data_table(header, rows, widths, numeric_from=0)
+    return out

@@ -1,0 +1,51 @@
+"""Index of configurations: where each configuration's details are, in every method section."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from reportlab.lib.units import mm
+from reportlab.platypus import Flowable, Paragraph
+
+from loadcheck.report.formatting import xml
+from loadcheck.report.pages import PageRef
+from loadcheck.report.sections import SectionRef
+from loadcheck.report.sections.common import head, note, section_heading
+from loadcheck.report.sections.inputs import input_value
+from loadcheck.report.styles import CELL
+from loadcheck.report.tables import chunks, data_table, spread
+from loadcheck.report.view import ReportView
+
+METHODS_PER_TABLE = 6
+
+
+def configuration_key(view: ReportView, method_number: int, configuration_number: int) -> str:
+    """The bookmark of one configuration's details in one method's section."""
+    return view.anchor("m", method_number, "c", configuration_number)
+
+
+def index_section(view: ReportView, section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    out.append(note(
+        "Page of each configuration's details (factors, quantities, forces and torques for "
+        "every drive setting) in each method's section; the page numbers are links."))
+    for group in chunks(list(enumerate(view.methods, 1)), METHODS_PER_TABLE):
+        header: list[list[Any]] = [
+            [head("no."), head("configuration"), head("load", True), head("radius", True),
+             head("rope", True)] + [head(m.id, True) for _, m in group],
+            ["", "", head("kg", True), head("m", True), head("m", True)]
+            + [head("page", True) for _ in group],
+        ]
+        rows = []
+        for c_number, configuration in enumerate(view.configurations, 1):
+            rows.append(
+                [view.config_code[configuration.name], Paragraph(xml(configuration.name), CELL),
+                 input_value(configuration.load_kg), input_value(configuration.radius_m),
+                 input_value(configuration.rope_length_m)]
+                + [PageRef(configuration_key(view, m_number, c_number), 12 * mm)
+                   for m_number, _ in group])
+        widths = spread([10 * mm, 58 * mm, 16 * mm, 14 * mm, 14 * mm], len(group),
+                        maximum=22 * mm)
+        spans = [("SPAN", (0, 0), (0, 1)), ("SPAN", (1, 0), (1, 1))]
+        out += data_table(header, rows, widths, numeric_from=2, extra_style=spans)
+    return out

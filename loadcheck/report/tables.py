@@ -1,0 +1,200 @@
+"""Building data tables that paginate cleanly, however many rows they have.
+
+A reportlab `Table` that spans many pages is split again and again, which costs time
+growing with the square of its rows. Long tables are therefore built as blocks of at
+most `BLOCK_ROWS` rows, each with the header rows repeated; a block that does not fit
+a page splits once, with its header repeated too.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from typing import Any, TypeVar
+
+from reportlab.lib.units import mm
+from reportlab.platypus import Flowable, Paragraph, Table, TableStyle
+
+from loadcheck.report import fonts
+from loadcheck.report.formatting import xml
+from loadcheck.report.styles import (
+    FRAME_WIDTH,
+    HEAD,
+    HEAD_RIGHT,
+    SMALL_SIZE,
+    TABLE_SIZE,
+    grid_style,
+)
+
+BLOCK_ROWS = 45
+CELL_PADDING = 5.0
+
+T = TypeVar("T")
+
+_PIECES = re.compile(r"\S*?_|\S+|\s+")
+
+
+class HeaderText(str):
+    """Header cell text; `right` aligns it right (over a column of numbers)."""
+
+    right: bool = False
+
+    def __new__(cls, text: str, right: bool = False) -> HeaderText:
+        obj = super().__new__(cls, text)
+        obj.right = right
+        return obj
+
+
+def wrap_lines(text: str, width: float, size: float = SMALL_SIZE, bold: bool = True) -> list[str]:
+    """`text` broken into lines that fit `width`, at spaces or after underscores (so that
+    ``acceleration_rad_s2`` breaks as ``acceleration_`` / ``rad_s2``, never mid-word)."""
+    lines: list[str] = []
+    current = ""
+    for piece in _PIECES.findall(text):
+        if piece.isspace():
+            current += " " if current else ""
+            continue
+        candidate = current + piece
+        if not current.strip() or fonts.text_width(candidate.rstrip(), size, bold) <= width:
+            current = candidate
+        else:
+            lines.append(current.rstrip())
+            current = piece
+    lines.append(current.rstrip())
+    return lines
+
+
+def header_cell(text: str, width: float, right: bool) -> Paragraph:
+    """A bold header cell that wraps at spaces and underscores."""
+    lines = wrap_lines(text, max(width - CELL_PADDING, 10.0))
+    return Paragraph("<br/>".join(xml(line) for line in lines), HEAD_RIGHT if right else HEAD)
+
+
+def data_table(
+    header: Sequence[Sequence[Any]],
+    rows: Sequence[Sequence[Any]],
+    col_widths: Sequence[float] | None = None,
+    *,
+    numeric_from: int | None = None,
+    group_rows: Sequence[int] = (),
+    extra_style: Sequence[tuple[Any, ...]] = (),
+    row_style: Any = None,
+) -> list[Flowable]:
+    """A header and its rows as one or more tables, header repeated on every page.
+
+    :param group_rows: indices into `rows` of rows that head a group (spanned, shaded).
+    :param row_style: callable (row index in `rows`, row) → style commands for that row,
+        with row coordinates relative to the row itself (0).
+    """
+    n_header = len(header)
+    widths = list(col_widths) if col_widths is not None else None
+    header = _header_cells(header, widths, numeric_from, extra_style)
+    if not rows:
+        rows = [["–"] + [""] * (len(header[0]) - 1)]
+    flowables: list[Flowable] = []
+    groups = set(group_rows)
+    for start in range(0, len(rows), BLOCK_ROWS):
+        block = [list(r) for r in rows[start:start + BLOCK_ROWS]]
+        local_groups = [n_header + i for i in range(len(block)) if start + i in groups]
+        commands = grid_style(n_header, numeric_from, local_groups)
+        if row_style is not None:
+            for i, row in enumerate(block):
+                for command in row_style(start + i, row) or ():
+                    name, (c0, r0), (c1, r1), *args = command
+                    commands.append((name, (c0, n_header + i + r0), (c1, n_header + i + r1),
+                                     *args))
+        commands += list(extra_style)
+        table = Table(header + block, colWidths=widths, repeatRows=n_header,
+                      hAlign="LEFT", splitByRow=1)
+        table.setStyle(TableStyle(commands))
+        flowables.append(table)
+    return flowables
+
+
+def _header_cells(
+    header: Sequence[Sequence[Any]],
+    widths: Sequence[float] | None,
+    numeric_from: int | None,
+    extra_style: Sequence[tuple[Any, ...]],
+) -> list[list[Any]]:
+    """Header rows with their text cells turned into wrapping paragraphs."""
+    spans: dict[tuple[int, int], int] = {}
+    for command in extra_style:
+        if command[0] == "SPAN":
+            (c0, r0), (c1, _r1) = command[1], command[2]
+            spans[(r0, c0)] = c1
+    out: list[list[Any]] = []
+    for r, row in enumerate(header):
+        cells: list[Any] = []
+        for c, value in enumerate(row):
+            if isinstance(value, str) and value and widths is not None:
+                last = spans.get((r, c), c)
+                width = sum(widths[c:last + 1])
+                right = value.right if isinstance(value, HeaderText) else (
+                    numeric_from is not None and c >= numeric_from)
+                cells.append(header_cell(value, width, right))
+            else:
+                cells.append(value)
+        out.append(cells)
+    return out
+
+
+def chunks(items: Sequence[T], size: int) -> list[list[T]]:
+    """`items` in consecutive pieces of at most `size`."""
+    return [list(items[i:i + size]) for i in range(0, len(items), size)] or [[]]
+
+
+def spread(fixed: Sequence[float], count: int, total: float = FRAME_WIDTH,
+           maximum: float | None = None) -> list[float]:
+    """Column widths: the `fixed` ones, then `count` equal ones filling `total`."""
+    rest = max(total - sum(fixed), 0.0)
+    each = rest / count if count else 0.0
+    if maximum is not None:
+        each = min(each, maximum)
+    return [*fixed, *([each] * count)]
+
+
+def auto_widths(
+    header: Sequence[str],
+    rows: Sequence[Sequence[str]],
+    flexible: Sequence[int],
+    total: float = FRAME_WIDTH,
+    minimum_flexible: float = 18 * mm,
+) -> list[float]:
+    """Column widths from the content.
+
+    Every fixed column gets at least its widest cell and its header's longest unbreakable
+    piece; spare width first lets headers stand on one line, then goes to the `flexible`
+    columns (wrapping text), which otherwise share what is left in proportion to their
+    content (at least `minimum_flexible` each).
+    """
+    pad = CELL_PADDING + 1
+    low: list[float] = []
+    high: list[float] = []
+    for c, title in enumerate(header):
+        pieces = [p for p in _PIECES.findall(title) if not p.isspace()] or [""]
+        piece = max(fonts.text_width(p, SMALL_SIZE, True) for p in pieces)
+        full = fonts.text_width(title, SMALL_SIZE, True)
+        body = max((fonts.text_width(r[c], TABLE_SIZE) for r in rows if c < len(r)), default=0)
+        low.append(max(piece, body) + pad)
+        high.append(max(full, body) + pad)
+    fixed = [c for c in range(len(header)) if c not in flexible]
+    widths = list(low)
+    wanted = sum(high[c] for c in flexible)
+    spare = total - sum(low[c] for c in fixed) - wanted
+    growth = sum(high[c] - low[c] for c in fixed)
+    if spare > 0 and growth > 0:
+        used = min(spare, growth)
+        for c in fixed:
+            widths[c] = low[c] + (high[c] - low[c]) * used / growth
+        spare -= used
+    rest = total - sum(widths[c] for c in fixed)
+    if flexible:
+        if spare >= 0:
+            for c in flexible:
+                widths[c] = high[c] + spare / len(flexible)
+        else:
+            for c in flexible:
+                widths[c] = max(minimum_flexible, rest * high[c] / wanted)
+    scale = total / sum(widths) if sum(widths) > total else 1.0
+    return [w * scale for w in widths]

@@ -1,0 +1,184 @@
+"""The summary as the report reads it: cases by method, numbering, governing values.
+
+Everything here uses the generic result fields only (factors, governing_factors,
+quantities, verdicts …); no method is known by name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+
+from loadcheck.crane import Configuration, Drive
+from loadcheck.results import (
+    CaseResult,
+    Factor,
+    LoadSummary,
+    MethodInfo,
+    PluginInfo,
+    Quantity,
+)
+
+
+@dataclass(frozen=True)
+class NamedValue:
+    """A factor or quantity of a result under its key, with what kind of value it is."""
+
+    key: str
+    kind: str  # 'factor' | 'quantity' | 'torque'
+    value: Quantity
+
+
+@dataclass
+class MethodView:
+    """One method's results, indexed by configuration and drive."""
+
+    info: MethodInfo
+    results: list[CaseResult]
+    by_case: dict[tuple[str, str], CaseResult] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.by_case = {(r.configuration, r.drive): r for r in self.results}
+
+    @property
+    def id(self) -> str:
+        return self.info.id
+
+    @property
+    def ok_results(self) -> list[CaseResult]:
+        return [r for r in self.results if r.status == "ok"]
+
+    @property
+    def errored(self) -> list[CaseResult]:
+        return [r for r in self.results if r.status == "error"]
+
+    def governing_names(self) -> list[str]:
+        """Every factor key any of this method's results names as governing, in order."""
+        return list(dict.fromkeys(n for r in self.ok_results for n in r.governing_factors))
+
+    def worst(self) -> CaseResult | None:
+        """The case with the largest governing value (first such case in run order)."""
+        best: CaseResult | None = None
+        best_value = float("-inf")
+        for result in self.ok_results:
+            value = governing_value(result)
+            if value is not None and value > best_value:
+                best, best_value = result, value
+        return best
+
+    def value_keys(self) -> list[tuple[str, str]]:
+        """(kind, key) of every factor, torque and quantity the results carry, in order:
+        governing factors first, then the other factors, torques, quantities."""
+        governing = self.governing_names()
+        factors = dict.fromkeys(k for r in self.ok_results for k in r.factors)
+        quantities = dict.fromkeys(k for r in self.ok_results for k in r.quantities)
+        keys: list[tuple[str, str]] = [("factor", k) for k in governing if k in factors]
+        keys += [("factor", k) for k in factors if k not in governing]
+        for torque in ("slewing_torque_rigid_nm", "slewing_torque_design_nm"):
+            if any(getattr(r, torque) is not None for r in self.ok_results):
+                keys.append(("torque", torque))
+        keys += [("quantity", k) for k in quantities]
+        return keys
+
+    def first_value(self, kind: str, key: str) -> Quantity | None:
+        """The first result's record of this value (for its unit, description, clause)."""
+        for result in self.ok_results:
+            value = value_of(result, kind, key)
+            if value is not None:
+                return value
+        return None
+
+
+def value_of(result: CaseResult, kind: str, key: str) -> Quantity | None:
+    """A factor, torque or quantity of one result by kind and key."""
+    if kind == "factor":
+        return result.factors.get(key)
+    if kind == "torque":
+        return getattr(result, key)
+    return result.quantities.get(key)
+
+
+def governing_value(result: CaseResult) -> float | None:
+    """The largest of a result's governing factors: what the assumed Φ5 must cover."""
+    values = [result.factors[n].value for n in result.governing_factors if n in result.factors]
+    return max(values) if values else None
+
+
+def governing_factor(result: CaseResult) -> tuple[str, Factor] | None:
+    """The governing factor with the largest value, with its key."""
+    pairs = [(n, result.factors[n]) for n in result.governing_factors if n in result.factors]
+    return max(pairs, key=lambda p: p[1].value) if pairs else None
+
+
+def failed_checks(result: CaseResult) -> list[str]:
+    """The checks of a result's verdicts that failed."""
+    return [v.check for v in result.verdicts if v.status == "fail"]
+
+
+class ReportView:
+    """The summary with numbering (C1 …, D1 …) and the results of each method."""
+
+    def __init__(self, summary: LoadSummary, created: datetime):
+        self.summary = summary
+        self.created = created
+        self.crane = summary.crane
+        self.configurations: list[Configuration] = list(summary.crane.configurations)
+        self.drives: list[Drive] = list(summary.crane.drives)
+        self.config_code = {c.name: f"C{i}" for i, c in enumerate(self.configurations, 1)}
+        self.drive_code = {d.name: f"D{i}" for i, d in enumerate(self.drives, 1)}
+        self.drive_by_name = {d.name: d for d in self.drives}
+        self.configurations_by_name = {c.name: c for c in self.configurations}
+        self.methods = [MethodView(m, summary.for_method(m.id)) for m in summary.methods]
+        self.method_index = {m.id: i for i, m in enumerate(self.methods, 1)}
+
+    @property
+    def phi5_assumed(self) -> float:
+        return self.crane.design.phi5_assumed
+
+    @property
+    def case_count(self) -> int:
+        return len(self.configurations) * len(self.drives)
+
+    def margin(self, required: float | None) -> float | None:
+        """assumed Φ5 / required − 1, as the engine's verdicts define it."""
+        if required is None or required <= 0:
+            return None
+        return self.phi5_assumed / required - 1
+
+    def case_code(self, result: CaseResult) -> str:
+        """'C3/D5' for a result."""
+        return f"{self.config_code.get(result.configuration, '?')}/" \
+               f"{self.drive_code.get(result.drive, '?')}"
+
+    def method(self, method_id: str) -> MethodView | None:
+        return next((m for m in self.methods if m.id == method_id), None)
+
+    def plugin(self, name: str) -> PluginInfo | None:
+        return next((p for p in self.summary.provenance.plugins if p.name == name), None)
+
+    def plugin_label(self, info: MethodInfo) -> str:
+        """'rigid_body (loadcheck 0.1.0)' for the plugin that registered a method."""
+        plugin = self.plugin(info.plugin)
+        if plugin is not None and plugin.distribution:
+            return f"{info.plugin} ({plugin.distribution} {plugin.version or '?'})"
+        if info.plugin_version:
+            return f"{info.plugin} ({info.plugin_version})"
+        return f"{info.plugin} (not from an installed distribution)"
+
+    def anchor(self, *parts: object) -> str:
+        """A bookmark key for a place in the document."""
+        return "lc-" + "-".join(str(p) for p in parts)
+
+
+def created_time(summary: LoadSummary, source_date_epoch: str | None) -> datetime:
+    """The report's date: ``SOURCE_DATE_EPOCH`` when set, else the summary's creation."""
+    if source_date_epoch and source_date_epoch.strip().isdigit():
+        return datetime.fromtimestamp(int(source_date_epoch.strip()), tz=UTC)
+    created = summary.provenance.created
+    return created if created.tzinfo else created.replace(tzinfo=UTC)
+
+
+def distinct(values: Iterable[float]) -> list[float]:
+    """Values in first-seen order, without repeats."""
+    return list(dict.fromkeys(values))
