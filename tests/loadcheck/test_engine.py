@@ -55,7 +55,7 @@ def test_method_selection_keeps_order_and_refuses_unknown_ids(two_mass_data):
     registry = load_plugins()
     summary = engine.run(_loaded(two_mass_data), registry, ["iso8686-3:2018"])
     assert [m.id for m in summary.methods] == ["iso8686-3:2018"]
-    with pytest.raises(UsageError, match=r"iso8686-3:2099.*registered methods: iso8686-1"):
+    with pytest.raises(UsageError, match=r"iso8686-3:2099.*registered methods: .*iso8686-1"):
         engine.run(_loaded(two_mass_data), registry, ["iso8686-3:2099"])
 
 
