@@ -1,0 +1,502 @@
+"""Global maximum of |q_k(t)| over a window, exact to rounding, for a batch of cases.
+
+Sampling alone would miss the top of a peak by up to ½·|q̈|·(h/2)²; here sampling only
+brackets, and every bracket that could hold the maximum is refined with the analytic
+derivatives:
+
+1. Each smooth segment of the excitation gets its own grid (knots are grid points) with
+   a step of 1/`POINTS_PER_PERIOD` of the fastest mode's period. Only q is sampled
+   there, with e^{λ(aB+b)h} = e^{λaBh}·e^{λbh} from two short tables per case, so the
+   grid costs a few multiplications per point and no trigonometric function.
+2. With rigorous bounds M2 ≥ |q̈| and M3 ≥ |q⃛| on the segment (from the closed-form
+   amplitudes), an interval of width h can hold a value above its endpoints by at most
+   M2·h²/8; intervals that cannot beat the best sample are dropped.
+3. A remaining interval holds at most one zero of q̇ if q̈ cannot vanish there (q̈ of
+   one sign at both ends with |q̈(a)| + |q̈(b)| > M3·h), or if |q̇| at both ends exceeds
+   M3·h²/2 (q̇ deviates from its chord by at most M3·h²/8, so its zero is simple). If
+   q̇ changes sign, a safeguarded Newton iteration on q̇ = 0 (q̈ as the derivative,
+   bisection as the fallback) finds that zero to machine precision. Intervals that
+   pass neither test are subdivided and tested again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from loadcheck.dynamics.closed_form import SegmentTable, modal_segments
+from loadcheck.dynamics.excitation import Excitation, FloatArray
+from loadcheck.dynamics.modal import ModalSystem
+
+POINTS_PER_PERIOD = 8
+"""Grid points per period of the fastest mode (only for bracketing, not for accuracy)."""
+
+SUBDIVISIONS = 8
+"""Into how many parts an ambiguous interval is split per round."""
+
+MAX_ROUNDS = 12
+"""Subdivision rounds at most (each divides the width by `SUBDIVISIONS`)."""
+
+NEWTON_ITERATIONS = 60
+"""Safeguarded Newton steps at most per bracket (converges in a handful)."""
+
+RELATIVE_GAIN = 1e-13
+"""Brackets that cannot raise the best value by more than this fraction are dropped."""
+
+TABLE_BLOCK = 16
+"""B: grid points per block of the phasor tables (the short table e^{λbh}, b < B)."""
+
+CHUNK_POINTS = 300_000
+"""Grid points evaluated at once (cases × points), to bound memory."""
+
+
+@dataclass(frozen=True)
+class Peak:
+    """Global maximum of |q_dof(t)| over [0, t_end] per case.
+
+    ``t_max`` (n_cases,); ``q``, ``q_dot`` (n_cases, n) every coordinate at t_max;
+    ``value`` (n_cases,) = q_dof(t_max), signed.
+    """
+
+    t_max: FloatArray
+    q: FloatArray
+    q_dot: FloatArray
+    value: FloatArray
+
+
+@dataclass(frozen=True)
+class _Row:
+    """Closed-form coefficients of the one coordinate searched, per case and segment.
+
+    ``poly`` (n_cases, S, 4); ``osc_re``, ``osc_im`` (n_cases, S, 3, n_modes) for the
+    derivative orders 0, 1, 2; ``decay`` ζω and ``omega_d`` (n_cases, n_modes).
+    """
+
+    t_start: FloatArray
+    poly: FloatArray
+    osc_re: FloatArray
+    osc_im: FloatArray
+    decay: FloatArray
+    omega_d: FloatArray
+    undamped: bool
+    cubic: bool
+
+    @classmethod
+    def of(cls, table: SegmentTable, dof: int) -> _Row:
+        osc = table.osc[:, :, :, dof, :]
+        poly = np.ascontiguousarray(table.poly[:, :, dof, :])
+        return cls(
+            t_start=table.t_start,
+            poly=poly,
+            osc_re=np.ascontiguousarray(osc.real),
+            osc_im=np.ascontiguousarray(osc.imag),
+            decay=table.decay,
+            omega_d=table.omega_d,
+            undamped=table.undamped,
+            cubic=bool(np.any(poly[..., 2:] != 0)),
+        )
+
+    @property
+    def n_segments(self) -> int:
+        return int(self.t_start.shape[1])
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.osc_re.shape[-1])
+
+    @cached_property
+    def packed(self) -> FloatArray:
+        """All coefficients of a (case, segment) in one column: (4 + 6·n_modes, n·S)."""
+        n_rows = self.poly.shape[0] * self.poly.shape[1]
+        return np.ascontiguousarray(
+            np.concatenate(
+                [
+                    self.poly.reshape(n_rows, 4),
+                    self.osc_re.reshape(n_rows, -1),
+                    self.osc_im.reshape(n_rows, -1),
+                ],
+                axis=1,
+            ).T
+        )
+
+    def at(
+        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int
+    ) -> list[FloatArray]:
+        """q, q̇, … up to ``orders`` at scattered points (arrays of equal shape)."""
+        shape = tau.shape
+        flat_case = case.ravel()
+        tau = tau.ravel()
+        columns = np.take(self.packed, flat_case * self.n_segments + segment.ravel(), axis=1)
+        n_modes = self.n_modes
+        phase = self.omega_d[flat_case].T * tau  # (n_modes, N)
+        cosine, sine = np.cos(phase), np.sin(phase)
+        if not self.undamped:
+            envelope = np.exp(-self.decay[flat_case].T * tau)
+            cosine *= envelope
+            sine *= envelope
+        c0, c1, c2, c3 = columns[:4]
+        if orders >= 0:
+            out = [c0 + tau * (c1 + tau * (c2 + tau * c3))]
+        if orders >= 1:
+            out.append(c1 + tau * (2 * c2 + tau * 3 * c3))
+        if orders >= 2:
+            out.append(2 * c2 + tau * 6 * c3)
+        re0, im0 = 4, 4 + 3 * n_modes
+        for m in range(orders + 1):
+            for mode in range(n_modes):
+                col = m * n_modes + mode
+                out[m] += columns[re0 + col] * cosine[mode] - columns[im0 + col] * sine[mode]
+        return [o.reshape(shape) for o in out]
+
+
+@dataclass
+class _Best:
+    """Running maximum of |q| per case and where it is (segment, τ)."""
+
+    value: FloatArray
+    segment: NDArray[np.intp]
+    tau: FloatArray
+
+    def update(
+        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, q: FloatArray
+    ) -> None:
+        magnitude = np.abs(q)
+        top = self.value.copy()
+        np.maximum.at(top, case, magnitude)
+        wins = (magnitude == top[case]) & (magnitude > self.value[case])
+        self.segment[case[wins]] = segment[wins]
+        self.tau[case[wins]] = tau[wins]
+        self.value = top
+
+
+def peak_abs(
+    system: ModalSystem, load: ArrayLike, excitation: Excitation, dof: int, t_end: ArrayLike
+) -> Peak:
+    """Global max of |q_dof(t)| over [0, t_end] per case, from rest at t = 0.
+
+    Exact closed form with analytic refinement (module docstring); the value is correct
+    to rounding, far inside 1e-9 relative. Knots must not be negative.
+    """
+    table = modal_segments(system, load, excitation)
+    n_cases = table.n_cases
+    n_dof = table.poly.shape[2]
+    if not 0 <= dof < n_dof:
+        raise ValueError(f"dof {dof} is not a coordinate of a {n_dof}-DOF system")
+    if np.any(table.t_start < 0):
+        raise ValueError("excitation knots must not be negative (the window starts at 0)")
+    window = np.broadcast_to(np.asarray(t_end, dtype=float), (n_cases,)).copy()
+    if np.any(~np.isfinite(window)) or np.any(window <= 0):
+        raise ValueError("the end of the window t_end must be positive and finite")
+    row = _Row.of(table, dof)
+
+    lengths = _segment_lengths(row.t_start, window)
+    curvature, third = _derivative_bounds(row, lengths)
+    step = _target_step(row, window)
+    best = _Best(np.zeros(n_cases), np.zeros(n_cases, dtype=np.intp), np.zeros(n_cases))
+
+    ambiguous_parts, found = [], []
+    for chunk in _chunks(lengths, step):
+        ambiguous, single = _sample_chunk(row, chunk, lengths, step, curvature, third, best)
+        ambiguous_parts.append(ambiguous)
+        found.append(single)
+    ambiguous = _concat(ambiguous_parts)
+    for _ in range(MAX_ROUNDS):
+        if ambiguous[0].size == 0:
+            break
+        ambiguous, single = _subdivide(row, ambiguous, curvature, third, best)
+        found.append(single)
+    _refine_roots(row, _concat(found), best)
+
+    case = np.arange(n_cases)
+    t_max = row.t_start[case, best.segment] + best.tau
+    q, q_dot = table.evaluate(case, best.segment, best.tau, orders=1)
+    return Peak(t_max=t_max, q=q, q_dot=q_dot, value=q[:, dof])
+
+
+def _segment_lengths(t_start: FloatArray, window: FloatArray) -> FloatArray:
+    """Length of each segment inside [0, t_end]; segment 0 (rest) gets length 0."""
+    ends = np.concatenate([t_start[:, 1:], np.full((t_start.shape[0], 1), np.inf)], axis=1)
+    ends = np.minimum(ends, window[:, None])
+    lengths = np.clip(ends - np.minimum(t_start, window[:, None]), 0.0, None)
+    lengths[:, 0] = 0.0
+    return lengths
+
+
+def _derivative_bounds(row: _Row, lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """M2 ≥ |q̈| and M3 ≥ |q⃛| on each segment, shape (n_cases, S)."""
+    poly = row.poly
+    second = np.hypot(row.osc_re[:, :, 2, :], row.osc_im[:, :, 2, :])  # |λ²·D·Φ|
+    omega = np.hypot(row.decay, row.omega_d)[:, None, :]
+    second_poly = np.maximum(
+        np.abs(2 * poly[..., 2]), np.abs(2 * poly[..., 2] + 6 * poly[..., 3] * lengths)
+    )
+    curvature = second_poly + np.sum(second, axis=-1)
+    third = np.abs(6 * poly[..., 3]) + np.sum(second * omega, axis=-1)
+    return curvature * (1 + 1e-12), third * (1 + 1e-12)
+
+
+def _target_step(row: _Row, window: FloatArray) -> FloatArray:
+    """Grid step per case: `POINTS_PER_PERIOD` per period of the fastest mode."""
+    omega = np.max(np.hypot(row.decay, row.omega_d), axis=1)
+    by_period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+    return np.minimum(by_period / POINTS_PER_PERIOD, window / 16)
+
+
+def _chunks(lengths: FloatArray, step: FloatArray):
+    """Groups of similar cases of at most about `CHUNK_POINTS` grid points.
+
+    Cases are ordered by their segment lengths in steps, so that the cases of a chunk
+    need about the same number of points per segment (the grid of a chunk is as long as
+    its longest case needs).
+    """
+    points = np.ceil(lengths / step[:, None])
+    order = np.lexsort(points.T[::-1])
+    total = np.cumsum(np.sum(points + 1, axis=1)[order])
+    bounds = np.searchsorted(total, np.arange(CHUNK_POINTS, total[-1] + CHUNK_POINTS, CHUNK_POINTS))
+    start = 0
+    for stop in np.unique(np.clip(bounds + 1, 1, order.size)):
+        if stop > start:
+            yield order[start:stop]
+            start = stop
+
+
+def _phasors(row: _Row, chunk: NDArray[np.intp], spacing: FloatArray, count: int) -> tuple:
+    """e^{λ·j·spacing} for j < count per mode and case: (n_modes, count, n) real, imag."""
+    tau = np.arange(count)[None, :, None] * spacing[None, None, :]
+    phase = row.omega_d[chunk].T[:, None, :] * tau
+    cosine, sine = np.cos(phase), np.sin(phase)
+    if not row.undamped:
+        envelope = np.exp(-row.decay[chunk].T[:, None, :] * tau)
+        cosine *= envelope
+        sine *= envelope
+    return cosine, sine
+
+
+def _sample_chunk(
+    row: _Row,
+    chunk: NDArray[np.intp],
+    lengths: FloatArray,
+    step: FloatArray,
+    curvature: FloatArray,
+    third: FloatArray,
+    best: _Best,
+) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
+    """Sample q on every segment of the cases of a chunk and screen the intervals.
+
+    Segment s of a case gets the points τ_j = j·h (j·h < L) and its end τ = L. Arrays
+    are laid out points × cases, so that the inner loops run over the cases. Returns the
+    ambiguous intervals and the single-root brackets (see `_screen`).
+    """
+    h = step[chunk]
+    m = chunk.size
+    counts = np.ceil(lengths[chunk] / h[:, None]).astype(np.intp)  # points with j·h < L
+    n_points = np.max(counts, axis=0)
+    block = TABLE_BLOCK
+    n_blocks = int(np.max(-(-n_points // block)))
+    if n_blocks == 0:
+        return _concat([]), _concat([])
+    short = _phasors(row, chunk, h, block)
+    long = _phasors(row, chunk, h * block, n_blocks)
+    every = np.arange(m)
+    samples = []
+    for segment in range(1, row.n_segments):
+        j_count = int(n_points[segment])
+        if j_count == 0:
+            continue
+        blocks = -(-j_count // block)
+        real0 = row.osc_re[chunk, segment, 0].T[:, None, :]  # (n_modes, 1, m)
+        imag0 = row.osc_im[chunk, segment, 0].T[:, None, :]
+        # F = osc·e^{λ a B h}; q_osc[a, b] = Re(F[a]·e^{λ b h}), summed over the modes.
+        f_re = real0 * long[0][:, :blocks] - imag0 * long[1][:, :blocks]
+        f_im = real0 * long[1][:, :blocks] + imag0 * long[0][:, :blocks]
+        q = np.zeros((blocks, block, m))
+        scratch = np.empty_like(q)
+        for mode in range(row.n_modes):
+            np.multiply(f_re[mode][:, None, :], short[0][mode][None, :, :], out=scratch)
+            q += scratch
+            np.multiply(f_im[mode][:, None, :], short[1][mode][None, :, :], out=scratch)
+            q -= scratch
+        q = q.reshape(blocks * block, m)[:j_count]
+        tau = np.arange(j_count)[:, None] * h[None, :]
+        c = row.poly[chunk, segment].T  # (4, m)
+        if row.cubic:
+            q += c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]))
+        else:
+            q += c[0] + tau * c[1]
+        count = counts[:, segment]
+        magnitude = np.abs(q)
+        if np.any(count < j_count):
+            magnitude[np.arange(j_count)[:, None] >= count[None, :]] = -1.0
+        length = lengths[chunk, segment]
+        segments = np.full(m, segment)
+        end = row.at(chunk, segments, length, 2)
+        top = np.argmax(magnitude, axis=0)
+        has = count > 0
+        best.update(chunk[has], segments[has], tau[top, every][has], q[top, every][has])
+        best.update(chunk[has], segments[has], length[has], end[0][has])
+        samples.append((segment, q, magnitude, count, end, length))
+
+    threshold = best.value[chunk] * (1 + RELATIVE_GAIN)
+    parts = []
+    for segment, q, magnitude, count, end, length in samples:
+        m2 = curvature[chunk, segment]
+        # regular intervals [j·h, (j+1)·h], both ends inside the segment (−1 marks outside)
+        highest = np.minimum(magnitude[:-1], magnitude[1:])
+        np.maximum(magnitude[:-1], magnitude[1:], out=highest, where=highest >= 0)
+        cols, rows = np.nonzero(highest > (threshold - m2 * h**2 / 8)[None, :])
+        # and the last interval [(n−1)·h, L] of each case
+        last = np.maximum(count - 1, 0)
+        width = length - last * h
+        top = np.maximum(np.abs(q[last, every]), np.abs(end[0]))
+        take = np.nonzero((count > 0) & (width > 0) & (top + m2 * width**2 / 8 > threshold))[0]
+        j = np.stack([np.concatenate([cols, last[take]]), np.concatenate([cols + 1, last[take]])])
+        c = np.concatenate([rows, take])
+        n_regular = rows.size
+        q_dot, q_ddot = _grid_derivatives(row, chunk, segment, h, short, long, j, c)
+        values = q[j, c]
+        tau_pair = j * h[c]
+        # the end point of the last intervals is τ = L, not a grid point
+        tau_pair[1, n_regular:] = length[take]
+        values[1, n_regular:] = end[0][take]
+        q_dot[1, n_regular:] = end[1][take]
+        q_ddot[1, n_regular:] = end[2][take]
+        parts.append(
+            (chunk[c], np.full(c.size, segment), tau_pair.T, values.T, q_dot.T, q_ddot.T)
+        )
+    if not parts:
+        return _concat([]), _concat([])
+    case, segment_of, tau_pair, values, q_dot, q_ddot = (
+        np.concatenate([part[i] for part in parts]) for i in range(6)
+    )
+    return _screen(case, segment_of, tau_pair, values, q_dot, q_ddot, curvature, third, best)
+
+
+def _grid_derivatives(
+    row: _Row,
+    chunk: NDArray[np.intp],
+    segment: int,
+    h: FloatArray,
+    short: tuple[FloatArray, FloatArray],
+    long: tuple[FloatArray, FloatArray],
+    j: NDArray[np.intp],
+    c: NDArray[np.intp],
+) -> tuple[FloatArray, FloatArray]:
+    """q̇ and q̈ at grid points j of chunk cases c, from the phasor tables."""
+    a, b = j // TABLE_BLOCK, j % TABLE_BLOCK
+    tau = j * h[c]
+    poly = row.poly[chunk[c], segment]  # (..., 4)
+    c1, c2, c3 = poly[..., 1], poly[..., 2], poly[..., 3]
+    q_dot = c1 + tau * (2 * c2 + tau * 3 * c3)
+    q_ddot = 2 * c2 + tau * 6 * c3
+    real = row.osc_re[chunk[c], segment]  # (..., 3, n_modes)
+    imag = row.osc_im[chunk[c], segment]
+    for mode in range(row.n_modes):
+        long_cos, long_sin = long[0][mode][a, c], long[1][mode][a, c]
+        short_cos, short_sin = short[0][mode][b, c], short[1][mode][b, c]
+        e_re = long_cos * short_cos - long_sin * short_sin
+        e_im = long_cos * short_sin + long_sin * short_cos
+        q_dot += real[..., 1, mode] * e_re - imag[..., 1, mode] * e_im
+        q_ddot += real[..., 2, mode] * e_re - imag[..., 2, mode] * e_im
+    return q_dot, q_ddot
+
+
+def _screen(
+    case: NDArray[np.intp],
+    segment: NDArray[np.intp],
+    tau: FloatArray,
+    q: FloatArray,
+    q_dot: FloatArray,
+    q_ddot: FloatArray,
+    curvature: FloatArray,
+    third: FloatArray,
+    best: _Best,
+) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
+    """Split the intervals of rows (case, segment) into ambiguous ones and brackets.
+
+    ``case``, ``segment``: (m,); ``tau``, ``q``, ``q_dot``, ``q_ddot``: (m, n_points),
+    consecutive points bounding the intervals. An interval holds at most one zero of q̇
+    if q̈ keeps its sign there (same sign at both ends and |q̈(a)| + |q̈(b)| > M3·h), or
+    if both |q̇| at the ends exceed M3·h²/2 (then q̇ stays near its chord). Returns
+    (case, segment, τ_a, τ_b) of the ambiguous intervals and of the single-root brackets.
+    """
+    width = tau[:, 1:] - tau[:, :-1]
+    m2 = curvature[case, segment][:, None]
+    m3 = third[case, segment][:, None]
+    magnitude = np.abs(q)
+    highest = np.maximum(magnitude[:, :-1], magnitude[:, 1:])
+    threshold = (best.value * (1 + RELATIVE_GAIN))[case][:, None]
+    keep = (highest + m2 * width**2 / 8 > threshold) & (width > 0)
+    slope_a, slope_b = q_dot[:, :-1], q_dot[:, 1:]
+    bend_a, bend_b = q_ddot[:, :-1], q_ddot[:, 1:]
+    monotone = (np.sign(bend_a) == np.sign(bend_b)) & (np.abs(bend_a) + np.abs(bend_b) > m3 * width)
+    near_chord = np.minimum(np.abs(slope_a), np.abs(slope_b)) > m3 * width**2 / 2
+    clear = monotone | near_chord
+    ambiguous = keep & ~clear
+    single = keep & clear & (slope_a * slope_b < 0)
+
+    def pick(mask: NDArray[np.bool_]) -> tuple[NDArray, ...]:
+        rows, cols = np.nonzero(mask)
+        return case[rows], segment[rows], tau[rows, cols], tau[rows, cols + 1]
+
+    return pick(ambiguous), pick(single)
+
+
+def _subdivide(
+    row: _Row,
+    intervals: tuple[NDArray, ...],
+    curvature: FloatArray,
+    third: FloatArray,
+    best: _Best,
+) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
+    """Sample ambiguous intervals finer and screen them again."""
+    case, segment, start, stop = intervals
+    fractions = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)
+    tau = start[:, None] + (stop - start)[:, None] * fractions[None, :]
+    cases = np.broadcast_to(case[:, None], tau.shape)
+    segments = np.broadcast_to(segment[:, None], tau.shape)
+    q, q_dot, q_ddot = row.at(cases, segments, tau, orders=2)
+    best.update(cases.ravel(), segments.ravel(), tau.ravel(), q.ravel())
+    return _screen(case, segment, tau, q, q_dot, q_ddot, curvature, third, best)
+
+
+def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], best: _Best) -> None:
+    """Safeguarded Newton on q̇ = 0 in each single-root bracket; updates ``best``."""
+    case, segment, low, high = (np.array(a) for a in brackets)
+    if case.size == 0:
+        return
+    f_low = row.at(case, segment, low, orders=1)[1]
+    f_high = row.at(case, segment, high, orders=1)[1]
+    x = low - f_low * (high - low) / (f_high - f_low)
+    x = np.where((x > low) & (x < high), x, 0.5 * (low + high))
+    active = np.arange(case.size)
+    for _ in range(NEWTON_ITERATIONS):
+        if active.size == 0:
+            break
+        c, s, xa = case[active], segment[active], x[active]
+        _, f, slope = row.at(c, s, xa, orders=2)
+        same = np.sign(f) == np.sign(f_low[active])
+        low[active] = np.where(same, xa, low[active])
+        f_low[active] = np.where(same, f, f_low[active])
+        high[active] = np.where(same, high[active], xa)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(slope != 0, f / slope, np.inf)
+        trial = xa - step
+        lo, hi = low[active], high[active]
+        tolerance = 4 * np.finfo(float).eps * np.maximum(np.abs(xa), hi - lo)
+        done = (np.abs(step) <= tolerance) | (f == 0) | (hi - lo <= tolerance)
+        inside = (trial > lo) & (trial < hi)
+        x[active] = np.where(done, xa, np.where(inside, trial, 0.5 * (lo + hi)))
+        active = active[~done]
+    q = row.at(case, segment, x, orders=0)[0]
+    best.update(case, segment, x, q)
+
+
+def _concat(parts: list[tuple[NDArray, ...]]) -> tuple[NDArray, ...]:
+    """Join lists of (case, segment, τ_a, τ_b) arrays."""
+    if not parts:
+        empty = np.zeros(0)
+        return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp), empty, empty
+    return tuple(np.concatenate([p[i] for p in parts]) for i in range(4))
