@@ -103,6 +103,9 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                 evaluate=_single(edition),
                 evaluate_batch=_batch(edition),
                 description=data.notes,
+                options={},
+                data_file=edition.path,
+                data_sha256=edition.sha256,
             )
         )
 

@@ -379,6 +379,9 @@ def test_registered_with_its_data():
     assert method.origin.name == "fem1001_1998"
     assert method.descriptor.standard == "FEM 1.001" and method.descriptor.edition == "1998"
     assert method.descriptor.evaluate_batch is not None
+    assert method.descriptor.options == {}  # takes no method options
+    assert method.descriptor.data_file.endswith("fem1001_1998.toml")
+    assert len(method.descriptor.data_sha256) == 64
     assert not [e for e in registry.errors if "fem1001" in e]
 
 
