@@ -202,7 +202,7 @@ class WorkbookExtractor:
             return None, True
         location = cell_location(sheet, row, column)
         unit_text = split_unit(text)[1] if text else None
-        if unit_text is None:
+        if unit_text is None and self.layout.spec.units_in_headers == "optional":
             unit_text = fallback
         if unit_text is None:
             if fs.quantity is RATIO:
@@ -382,6 +382,7 @@ class WorkbookExtractor:
         count = 0
         first_col = min(c.index for c in columns)
         last_col = max(c.index for c in columns)
+        names: dict[str, int] = {}
         for i, (row, cells) in enumerate(rows):
             count += 1
             self._place((*path, i), range_location(ws.title, row, first_col, row, last_col))
@@ -389,10 +390,43 @@ class WorkbookExtractor:
             for column in columns:
                 value, data_type = cells[column.index]
                 assert column.fs is not None
-                self._read_into((*path, i, column.spec.field), ws, row, column.index,
-                                column.fs, column.unit, value, data_type, have_value=True)
+                loc = (*path, i, column.spec.field)
+                self._read_into(loc, ws, row, column.index, column.fs, column.unit, value,
+                                data_type, have_value=True)
+                if column.spec.field == "name":
+                    self._check_unique_name(ws, loc, row, column.index, names)
         if count == 0 and field_spec(path).required:
             self._set_list(path)  # the model then says the list is empty, at the table
+
+    def _check_unique_name(self, ws: Worksheet, loc: Loc, row: int, column: int,
+                           names: dict[str, int]) -> None:
+        """Names in a table must be unique (the model checks it too, without a cell)."""
+        name = self._get(loc)
+        if not isinstance(name, str):
+            return
+        if name in names:
+            self.problem(ws.title, row, column, cell_location(ws.title, row, column),
+                         f"the name {name!r} is already used in row {names[name]}; names "
+                         "in a table must be unique")
+            self._unset(loc)
+            self._fail(loc)
+        else:
+            names[name] = row
+
+    def _get(self, loc: Loc) -> Any:
+        target: Any = self.result.data
+        for part in loc:
+            try:
+                target = target[part]
+            except (KeyError, IndexError, TypeError):
+                return None
+        return target
+
+    def _unset(self, loc: Loc) -> None:
+        parent = self._get(loc[:-1])
+        if isinstance(parent, dict):
+            parent.pop(loc[-1], None)
+        self.result.locations.pop(json_path(loc), None)
 
     def _set_list(self, path: tuple[str, ...]) -> None:
         target = self.result.data

@@ -137,6 +137,11 @@ class LayoutSpec(_Spec):
     id: Annotated[str, StringConstraints(min_length=1, max_length=100)]
     title: str
     description: str = ""
+    units_in_headers: Literal["required", "optional"] = Field(
+        "optional",
+        description="'required': every label or header of a number must end in its unit "
+        "([t]); 'optional': without one, the layout's 'unit' is used.",
+    )
     template_version: VersionSpec | None = None
     instructions: list[str] = Field(default_factory=list)
     sheets: list[SheetSpec] = Field(default_factory=list)

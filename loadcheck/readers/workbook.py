@@ -15,12 +15,14 @@ from __future__ import annotations
 
 import hashlib
 import io
+import re
 import warnings
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 import openpyxl
+from openpyxl.utils.cell import column_index_from_string
 from openpyxl.workbook.workbook import Workbook
 from pydantic import ValidationError
 
@@ -158,16 +160,18 @@ def _report_formulas_without_results(raw: bytes, file: str, check: ArchiveCheck,
             ws = workbook[sheet]
             rows = [r for r, _ in cells]
             columns = [c for _, c in cells]
-            for line in ws.iter_rows(min_row=min(rows), max_row=max(rows),
-                                     min_col=min(columns), max_col=max(columns)):
-                for cell in line:
-                    key = (cell.row, cell.column)
-                    if key not in cells or cell.data_type != "f":
+            first_row, first_column = min(rows), min(columns)
+            lines = ws.iter_rows(min_row=first_row, max_row=max(rows),
+                                 min_col=first_column, max_col=max(columns))
+            for i, line in enumerate(lines):
+                for j, cell in enumerate(line):
+                    key = (first_row + i, first_column + j)
+                    if key not in cells or getattr(cell, "data_type", None) != "f":
                         continue
                     formula = str(cell.value)
                     shown = formula if len(formula) <= 60 else formula[:57] + "…"
-                    extraction.add_problem(sheet, cell.row, cell.column, Problem(
-                        cell_location(sheet, cell.row, cell.column),
+                    extraction.add_problem(sheet, key[0], key[1], Problem(
+                        cell_location(sheet, key[0], key[1]),
                         f"the formula {shown} has no saved result: the file was written by "
                         "a program that does not calculate formulas. Open it in Excel (or "
                         "LibreOffice Calc) and save it, then read it again"))
@@ -211,8 +215,22 @@ def _model_message(error: dict[str, Any], path: str, place: str,
     return message
 
 
+_LOCATION = re.compile(r"^'(?P<sheet>(?:[^']|'')*)'(?:!(?P<col>[A-Z]+)(?P<row>\d+))?")
+
+
+def _add_model_problem(extraction: Extraction, problem: Problem) -> None:
+    """Add a problem of the model's checks, sorted in by the sheet and cell it names."""
+    match = _LOCATION.match(problem.location)
+    if match is None:
+        extraction.add_problem(None, 0, 0, problem)
+        return
+    sheet = match.group("sheet").replace("''", "'")
+    row = int(match.group("row") or 0)
+    column = column_index_from_string(match.group("col")) if match.group("col") else 0
+    extraction.add_problem(sheet, row, column, problem)
+
+
 def _validate(extraction: Extraction, file: str) -> CraneDefinition:
-    problems = extraction.sorted_problems()
     try:
         crane = CraneDefinition.model_validate(extraction.data)
     except ValidationError as exc:
@@ -222,10 +240,11 @@ def _validate(extraction: Extraction, file: str) -> CraneDefinition:
             if _is_consequence(path, error["type"], extraction.failed):
                 continue
             place = _place_of(loc, extraction)
-            problems.append(Problem(place, _model_message(error, path, place, extraction)))
-        raise InputError(file, _unique(problems)) from None
-    if problems:
-        raise InputError(file, _unique(problems))
+            _add_model_problem(extraction, Problem(
+                place, _model_message(error, path, place, extraction)))
+        raise InputError(file, _unique(extraction.sorted_problems())) from None
+    if extraction.problems:
+        raise InputError(file, _unique(extraction.sorted_problems()))
     return crane
 
 
