@@ -93,6 +93,9 @@ def build_parser() -> argparse.ArgumentParser:
     run = add("run", "run the methods on a crane definition and write the load summary")
     run.add_argument("input", type=Path, help="crane definition (.json, .xlsx, .xlsm)")
     run.add_argument("--json", type=Path, metavar="PATH", help="write the LoadSummary as JSON")
+    run.add_argument("--pdf", type=Path, metavar="PATH",
+                     help="write the load summary as a PDF for the proof of strength")
+    _add_report_options(run)
     _add_layout_option(run)
     _add_method_option(run)
     run.set_defaults(handler=cmd_run)
@@ -101,6 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--out", type=Path, default=Path("loadcheck-demo"), metavar="DIR",
                       help="folder for the results (default: ./loadcheck-demo)")
     _add_method_option(demo)
+    _add_report_options(demo)
     demo.set_defaults(handler=cmd_demo)
 
     validate = add("validate", "check a crane definition without running anything; list "
@@ -130,6 +134,12 @@ def _add_layout_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--layout", type=Path, metavar="PATH",
                         help="workbook layout file (TOML) for a workbook that is not the "
                         "loadcheck template")
+
+
+def _add_report_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--reference-method", metavar="ID",
+                        help="method whose governing factor the PDF's comparison divides the "
+                        "others by (default: stoelzner2020 when it ran)")
 
 
 def _add_method_option(parser: argparse.ArgumentParser) -> None:
@@ -174,6 +184,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     summary = engine.run(loaded, registry, args.method)
     stem = Path(loaded.file_name).stem
     args.json = args.out / f"{stem}.loadcheck.json"
+    args.pdf = args.out / f"{stem}.loadcheck.pdf"
     write_outputs(args, summary, registry)
     print_summary(summary)
     print(f"results written to {args.out}/")
@@ -213,9 +224,18 @@ def cmd_template(args: argparse.Namespace) -> int:
 
 def write_outputs(args: argparse.Namespace, summary: LoadSummary,
                   registry: PluginRegistry) -> None:
+    pdf = getattr(args, "pdf", None)
+    if pdf:
+        from loadcheck import report  # reportlab loads only when a PDF is asked for
+
+        options = report.ReportOptions(reference_method=getattr(args, "reference_method", None))
+        report.check_options(options, summary)
     if getattr(args, "json", None):
         write_bytes_atomic(args.json, summary_json(summary).encode("utf-8"))
         print(f"wrote {args.json}")
+    if pdf:
+        pages = report.write_pdf(pdf, summary, registry, options)
+        print(f"wrote {pdf} ({pages} pages)")
 
 
 def summary_json(summary: LoadSummary) -> str:

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import BinaryIO
 
-from loadcheck.errors import UsageError
+from loadcheck.errors import LoadcheckError, OutputError, UsageError
 from loadcheck.output import write_with_atomic
 from loadcheck.plugin_manager import PluginRegistry
 from loadcheck.report.document import build_report
@@ -25,6 +25,7 @@ __all__ = [
     "PluginFigure",
     "ReportOptions",
     "build_report",
+    "check_options",
     "collect_figures",
     "write_pdf",
 ]
@@ -84,7 +85,8 @@ def write_pdf(
 ) -> int:
     """Write the report of `summary` to `target` atomically; return the number of pages.
 
-    A failure at any point leaves no file at `target` (and an existing one untouched).
+    A failure at any point leaves no file at `target` (and an existing one untouched) and
+    raises `OutputError` naming the file and the cause.
     """
     options = options or ReportOptions()
     check_options(options, summary)
@@ -95,5 +97,13 @@ def write_pdf(
         nonlocal pages
         pages = build_report(summary, handle, figures, problems, options)
 
-    write_with_atomic(Path(target), write)
+    try:
+        write_with_atomic(Path(target), write)
+    except LoadcheckError:
+        raise
+    except OSError as exc:
+        raise OutputError(f"{target}: cannot be written: {exc.strerror or exc}") from None
+    except Exception as exc:  # a report that cannot be laid out is reported, not a traceback
+        raise OutputError(f"{target}: the PDF report could not be written: "
+                          f"{type(exc).__name__}: {exc}") from exc
     return pages

@@ -18,7 +18,7 @@ from reportlab.graphics.shapes import Drawing, Group, Line, Rect, String
 from reportlab.graphics.widgets.markers import makeMarker
 from reportlab.lib import colors
 from reportlab.lib.units import mm
-from reportlab.platypus import Flowable, Paragraph
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph
 
 from loadcheck.report import fonts
 from loadcheck.report.formatting import axis_title, display_unit, number, to_display, xml
@@ -254,7 +254,9 @@ def figure_block(
     """Title, plot and caption of a figure, kept on one page (and with a heading before)."""
     drawing = figure_drawing(figure, width=width, reference_lines=reference_lines,
                              integer_x=integer_x)
-    parts: list[Flowable] = [Paragraph(xml(figure.title), H3)]
+    title = Paragraph(xml(figure.title), H3)
+    title.keepWithNext = 1
+    parts: list[Flowable] = [CondPageBreak(30 * mm), title]
     caption = " ".join(t for t in (figure.caption, note) if t)
     if drawing is None:
         parts.append(Paragraph("No finite values to plot.", CAPTION))

@@ -48,9 +48,9 @@ def _style(name: str, size: float, bold: bool = False, **extra: Any) -> Paragrap
 
 TITLE = _style("title", 18, bold=True, spaceAfter=4 * mm, leading=22)
 SUBTITLE = _style("subtitle", 11, textColor=GREY, spaceAfter=6 * mm)
-H1 = _style("h1", 14, bold=True, spaceBefore=2 * mm, spaceAfter=3 * mm, keepWithNext=1)
-H2 = _style("h2", 11, bold=True, spaceBefore=4 * mm, spaceAfter=2 * mm, keepWithNext=1)
-H3 = _style("h3", 9.5, bold=True, spaceBefore=3 * mm, spaceAfter=1.5 * mm, keepWithNext=1)
+H1 = _style("h1", 14, bold=True, spaceBefore=2 * mm, spaceAfter=3 * mm)
+H2 = _style("h2", 11, bold=True, spaceBefore=4 * mm, spaceAfter=2 * mm)
+H3 = _style("h3", 9.5, bold=True, spaceBefore=3 * mm, spaceAfter=1.5 * mm)
 BODY = _style("body", BODY_SIZE, spaceAfter=2 * mm)
 NOTE = _style("note", SMALL_SIZE + 0.7, textColor=GREY, spaceAfter=2 * mm)
 BULLET = _style("bullet", BODY_SIZE, leftIndent=4 * mm, bulletIndent=0, spaceAfter=1 * mm)

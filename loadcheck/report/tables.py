@@ -64,9 +64,13 @@ def wrap_lines(text: str, width: float, size: float = SMALL_SIZE, bold: bool = T
     return lines
 
 
-def header_cell(text: str, width: float, right: bool) -> Paragraph:
-    """A bold header cell that wraps at spaces and underscores."""
-    lines = wrap_lines(text, max(width - CELL_PADDING, 10.0))
+def header_cell(text: str, width: float, right: bool) -> str | Paragraph:
+    """A bold header cell broken at spaces and underscores: plain lines (fast), or a
+    paragraph that may also break inside a word when one piece is wider than the column."""
+    avail = max(width - CELL_PADDING, 10.0)
+    lines = wrap_lines(text, avail)
+    if all(fonts.text_width(line, SMALL_SIZE, True) <= avail for line in lines):
+        return "\n".join(lines)
     return Paragraph("<br/>".join(xml(line) for line in lines), HEAD_RIGHT if right else HEAD)
 
 
@@ -88,7 +92,7 @@ def data_table(
     """
     n_header = len(header)
     widths = list(col_widths) if col_widths is not None else None
-    header = _header_cells(header, widths, numeric_from, extra_style)
+    header, header_align = _header_cells(header, widths, numeric_from, extra_style)
     if not rows:
         rows = [["–"] + [""] * (len(header[0]) - 1)]
     flowables: list[Flowable] = []
@@ -104,6 +108,7 @@ def data_table(
                     commands.append((name, (c0, n_header + i + r0), (c1, n_header + i + r1),
                                      *args))
         commands += list(extra_style)
+        commands += header_align
         table = Table(header + block, colWidths=widths, repeatRows=n_header,
                       hAlign="LEFT", splitByRow=1)
         table.setStyle(TableStyle(commands))
@@ -116,14 +121,15 @@ def _header_cells(
     widths: Sequence[float] | None,
     numeric_from: int | None,
     extra_style: Sequence[tuple[Any, ...]],
-) -> list[list[Any]]:
-    """Header rows with their text cells turned into wrapping paragraphs."""
+) -> tuple[list[list[Any]], list[tuple[Any, ...]]]:
+    """Header rows with their text broken to the column widths, and their alignment."""
     spans: dict[tuple[int, int], int] = {}
     for command in extra_style:
         if command[0] == "SPAN":
             (c0, r0), (c1, _r1) = command[1], command[2]
             spans[(r0, c0)] = c1
     out: list[list[Any]] = []
+    align: list[tuple[Any, ...]] = []
     for r, row in enumerate(header):
         cells: list[Any] = []
         for c, value in enumerate(row):
@@ -133,10 +139,11 @@ def _header_cells(
                 right = value.right if isinstance(value, HeaderText) else (
                     numeric_from is not None and c >= numeric_from)
                 cells.append(header_cell(value, width, right))
+                align.append(("ALIGN", (c, r), (c, r), "RIGHT" if right else "LEFT"))
             else:
                 cells.append(value)
         out.append(cells)
-    return out
+    return out, align
 
 
 def chunks(items: Sequence[T], size: int) -> list[list[T]]:

@@ -11,8 +11,8 @@ from reportlab.platypus import Flowable, Paragraph
 from loadcheck import GRAVITY_M_S2
 from loadcheck.report.formatting import factor, number, xml
 from loadcheck.report.sections import SectionRef
-from loadcheck.report.sections.common import bullets, head, note, section_heading
-from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH, H2
+from loadcheck.report.sections.common import bullets, head, heading, note, section_heading
+from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
 from loadcheck.report.tables import data_table
 from loadcheck.report.view import ReportView, distinct
 
@@ -42,7 +42,7 @@ def _methods(view: ReportView) -> list[Flowable]:
         ])
     widths = [24 * mm, 22 * mm, 36 * mm, 28 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    return [Paragraph("Methods", H2), *data_table(header, rows, widths)]
+    return [*heading("Methods"), *data_table(header, rows, widths)]
 
 
 def _plugins(view: ReportView) -> list[Flowable]:
@@ -54,7 +54,7 @@ def _plugins(view: ReportView) -> list[Flowable]:
              Paragraph(xml(", ".join(p.readers) or "–"), CELL)] for p in prov.plugins]
     widths = [30 * mm, 30 * mm, 18 * mm, 60 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    out: list[Flowable] = [Paragraph("Plugins loaded", H2), *data_table(header, rows, widths)]
+    out: list[Flowable] = [*heading("Plugins loaded"), *data_table(header, rows, widths)]
     if prov.plugin_errors:
         out.append(Paragraph("Plugins that failed to load and were skipped:", BODY))
         out += bullets(xml(e) for e in prov.plugin_errors)
@@ -102,7 +102,7 @@ def _assumptions(view: ReportView) -> list[Flowable]:
         lines.append("Method options: " + "; ".join(
             f"{method}: " + ", ".join(f"{k} = {v}" for k, v in values.items())
             for method, values in options.items()) + ".")
-    return [Paragraph("Assumptions", H2), *bullets(xml(line) for line in lines)]
+    return [*heading("Assumptions"), *bullets(xml(line) for line in lines)]
 
 
 def _unchecked(view: ReportView) -> list[Flowable]:
@@ -115,8 +115,7 @@ def _unchecked(view: ReportView) -> list[Flowable]:
                     entry = found.setdefault((method.id, key), {
                         "values": [], "source": value.source_document, "clause": value.clause})
                     entry["values"].append(value.value)
-    out: list[Flowable] = [Paragraph("Values not checked against the licensed standard text",
-                                     H2)]
+    out: list[Flowable] = [*heading("Values not checked against the licensed standard text")]
     if not found:
         out.append(Paragraph("Every factor value taken from a standard is marked as checked "
                              "against its licensed text, or comes from a model.", BODY))

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from reportlab.platypus import Flowable, Paragraph
+from reportlab.lib.styles import ParagraphStyle
+from reportlab.lib.units import mm
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph
 
 from loadcheck.report import fonts
 from loadcheck.report.formatting import xml
@@ -27,9 +29,20 @@ def section_heading(section: SectionRef) -> list[Flowable]:
     return [Anchor(section.key, section.heading, level=0), Paragraph(xml(section.heading), H1)]
 
 
+def heading(text: str, style: ParagraphStyle = H2, space: float = 30 * mm,
+            keep: bool = False) -> list[Flowable]:
+    """A heading that starts a new page when less than `space` is left below it (so that
+    it never stands alone at the foot of a page); `keep` also keeps it with what follows
+    (only for something short, such as a figure)."""
+    paragraph = Paragraph(xml(text), style)
+    paragraph.keepWithNext = 1 if keep else 0
+    return [CondPageBreak(space), paragraph]
+
+
 def sub_heading(key: str, text: str, level: int = 1, closed: bool = False) -> list[Flowable]:
     """A second-level heading with its bookmark and outline entry."""
-    return [Anchor(key, text, level=level, closed=closed), Paragraph(xml(text), H2)]
+    return [CondPageBreak(40 * mm), Anchor(key, text, level=level, closed=closed),
+            Paragraph(xml(text), H2)]
 
 
 def head(text: str, right: bool = False) -> HeaderText:

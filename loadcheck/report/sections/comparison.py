@@ -20,8 +20,8 @@ from loadcheck.report.charts import ReferenceLine, figure_block
 from loadcheck.report.formatting import factor, number, xml
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections import SectionRef
-from loadcheck.report.sections.common import cell, head, note, section_heading
-from loadcheck.report.styles import BODY, FRAME_WIDTH, H2
+from loadcheck.report.sections.common import cell, head, heading, note, section_heading
+from loadcheck.report.styles import BODY, FRAME_WIDTH
 from loadcheck.report.tables import chunks, data_table, spread
 from loadcheck.report.view import MethodView, ReportView, governing_value
 from loadcheck.results import CaseResult, Figure, Series
@@ -72,7 +72,7 @@ def _worst_by_configuration(view: ReportView,
 
 def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None]],
                   reference: MethodView | None) -> list[Flowable]:
-    out: list[Flowable] = [Paragraph("Governing factor by configuration and method", H2), note(
+    out: list[Flowable] = [*heading("Governing factor by configuration and method"), note(
         "The largest governing factor over the drive settings of each configuration, with "
         "the drive (D) where it occurs" + ("; ratio: to the reference method's value in the "
                                            "same configuration." if reference else "."))]
@@ -155,7 +155,7 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
     if not rows:
         return []
     widths = spread([40 * mm], 4)
-    return [Paragraph(f"Ratio to {reference.id}, case by case", H2), note(
+    return [*heading(f"Ratio to {reference.id}, case by case"), note(
         "ratio = governing factor of the method / governing factor of the reference method "
         "for the same configuration and drive setting; below 1 the method gives less than "
         "the reference."), *data_table(header, rows, widths, numeric_from=1)]
@@ -168,7 +168,7 @@ def _deflection_keys(method: MethodView) -> list[str]:
 
 
 def _deflections(view: ReportView) -> list[Flowable]:
-    out: list[Flowable] = [Paragraph("Quasi-static boom-tip deflection by method", H2)]
+    out: list[Flowable] = [*heading("Quasi-static boom-tip deflection by method")]
     columns = [(m, key) for m in view.methods for key in _deflection_keys(m)]
     if not columns:
         out.append(Paragraph(
@@ -236,7 +236,7 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
                 series.append(Series(label=label, x=times, y=[by_time[t] for t in times]))
                 for t in times:
                     table.setdefault(t, {})[label] = by_time[t]
-    out: list[Flowable] = [Paragraph("Governing factors against the acceleration time", H2)]
+    out: list[Flowable] = [*heading("Governing factors against the acceleration time", keep=True)]
     if not series:
         out.append(Paragraph("No governing factor to plot.", BODY))
         return out

@@ -19,8 +19,8 @@ from loadcheck.report import fonts
 from loadcheck.report.formatting import factor, percent, xml
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections import SectionRef
-from loadcheck.report.sections.common import case_list, head, note, section_heading
-from loadcheck.report.styles import BODY, CELL, FAIL, FRAME_WIDTH, H2, PASS, WARN
+from loadcheck.report.sections.common import case_list, head, heading, note, section_heading
+from loadcheck.report.styles import BODY, CELL, FAIL, FRAME_WIDTH, PASS, WARN
 from loadcheck.report.tables import chunks, data_table, spread
 from loadcheck.report.view import MethodView, ReportView, failed_checks, governing_value
 from loadcheck.results import CaseResult
@@ -101,7 +101,7 @@ def _method_overview(view: ReportView) -> list[Flowable]:
     widths.append(FRAME_WIDTH - sum(widths))
     table = data_table(header, rows, widths, numeric_from=2,
                        row_style=lambda i, _row: styles.get(i, []))
-    return [Paragraph("Methods", H2), *table, note(
+    return [*heading("Methods"), *table, note(
         "governing factors: the factors of a method that the assumed Φ5 is checked against; "
         "where a method has several, the largest counts. margin = assumed Φ5 / governing "
         "factor − 1; negative means the assumption does not hold. A case fails when any "
@@ -129,7 +129,7 @@ def _failed_checks(view: ReportView) -> list[Flowable]:
         for result in method.errored:
             errors.setdefault(method.id, []).append(view.case_code(result))
     if not groups and not errors:
-        return [Paragraph("Failed checks", H2),
+        return [*heading("Failed checks"),
                 Paragraph("No check failed and no method failed on any case.", BODY)]
     header = [[head("method"), head("check"), head("cases", True), head("which")]]
     rows = [[Paragraph(xml(m), CELL), Paragraph(xml(c), CELL), str(len(codes)),
@@ -139,7 +139,7 @@ def _failed_checks(view: ReportView) -> list[Flowable]:
              for m, codes in errors.items()]
     widths = [30 * mm, 55 * mm, 12 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    return [Paragraph("Failed checks", H2),
+    return [*heading("Failed checks"),
             *data_table(header, rows, widths,
                         extra_style=[("ALIGN", (2, 1), (2, -1), "RIGHT"),
                                      ("TEXTCOLOR", (1, 1), (1, -1), FAIL)])]
@@ -178,7 +178,7 @@ def _method_header(methods: Sequence[MethodView], first: str, value_label: str,
 
 
 def _by_case(view: ReportView) -> list[Flowable]:
-    out: list[Flowable] = [Paragraph("Governing factor by case", H2), note(
+    out: list[Flowable] = [*heading("Governing factor by case"), note(
         f"Each method's governing factor for every configuration (C) × drive setting (D) "
         f"beside the assumed Φ5 = {view.phi5_assumed:.3f}; configurations and drives are "
         "listed with their values in the inputs section. failed: checks that failed, over "
@@ -225,7 +225,7 @@ def _case_counts(view: ReportView, key: tuple[str, str]) -> tuple[int, int]:
 
 
 def _by_configuration(view: ReportView, options: ReportOptions) -> list[Flowable]:
-    out: list[Flowable] = [Paragraph("Governing factor by configuration", H2), note(
+    out: list[Flowable] = [*heading("Governing factor by configuration"), note(
         f"{view.case_count} cases are more than {options.glance_case_limit}: one line per "
         "configuration, with the largest governing factor over its drive settings and the "
         "drive (D) where it occurs. The cases are listed one by one in each method's "

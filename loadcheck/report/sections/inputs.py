@@ -19,8 +19,8 @@ from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck.report.formatting import number, unit_label, unit_of_field, xml
 from loadcheck.report.sections import SectionRef
-from loadcheck.report.sections.common import head, note, section_heading
-from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH, H2
+from loadcheck.report.sections.common import head, heading, note, section_heading
+from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
 from loadcheck.report.tables import auto_widths, data_table
 from loadcheck.report.view import ReportView
 
@@ -138,7 +138,7 @@ def _scalars(view: ReportView, data: Mapping[str, Any]) -> list[Flowable]:
     header = [[head("field"), head("value"), head("unit"), head("source")]]
     widths = [52 * mm, 62 * mm, 14 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    return [Paragraph("Crane, analysis and design", H2), *data_table(header, rows, widths)]
+    return [*heading("Crane, analysis and design"), *data_table(header, rows, widths)]
 
 
 def _list(
@@ -184,7 +184,7 @@ def _list(
              for i, f in enumerate(fields) if _numeric(items, f)]
     align += [("ALIGN", (offset + len(fields) + i, 0), (offset + len(fields) + i, -1), "RIGHT")
               for i in range(len(derived))]
-    return [Paragraph(title, H2), *data_table(header, rows, widths, extra_style=align)]
+    return [*heading(title), *data_table(header, rows, widths, extra_style=align)]
 
 
 def _numeric(items: Sequence[Mapping[str, Any]], field: str) -> bool:

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from reportlab.lib.units import mm
-from reportlab.platypus import Flowable, Paragraph, Spacer
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer
 
 from loadcheck.report.charts import figure_block
 from loadcheck.report.formatting import (
@@ -40,6 +40,7 @@ from loadcheck.report.sections.common import (
     case_list,
     cell,
     head,
+    heading,
     note,
     section_heading,
     sub_heading,
@@ -213,7 +214,7 @@ def _by_drive(view: ReportView, method: MethodView,
     """Values that depend on the drive setting alone, once per drive."""
     if not columns:
         return []
-    out: list[Flowable] = [Paragraph("Values that depend on the drive setting only", H3)]
+    out: list[Flowable] = [*heading("Values that depend on the drive setting only", H3)]
     results = {r.drive: r for r in reversed(method.ok_results)}
     for group in chunks(list(columns), VALUES_PER_TABLE):
         header = [[head("drive")] + [head(c.label(), True) for c in group],
@@ -297,7 +298,7 @@ def _force_detail(forces: Sequence[Force]) -> list[Flowable]:
     widths = [38 * mm, 17 * mm, 17 * mm, 24 * mm, 12 * mm, 17 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
     spans = [("SPAN", (c, 0), (c, 1)) for c in (0, 1, 3, 6)]
-    return [Paragraph("Forces", H3), *data_table(
+    return [*heading("Forces", H3), *data_table(
         header, rows, widths, extra_style=[*spans, ("ALIGN", (2, 0), (2, -1), "RIGHT"),
                                            ("ALIGN", (4, 0), (5, -1), "RIGHT")])]
 
@@ -309,7 +310,7 @@ def table_flowables(table: Table) -> list[Flowable]:
     rows = [[quantity(v, table.units[i] if i < len(table.units) else "")
              for i, v in enumerate(row)] for row in table.rows]
     widths = spread([], len(table.columns), maximum=24 * mm)
-    return [Paragraph(xml(table.title), H3), *data_table(header, rows, widths, numeric_from=0)]
+    return [*heading(table.title, H3), *data_table(header, rows, widths, numeric_from=0)]
 
 
 def table_figure(table: Table) -> Figure | None:
@@ -375,6 +376,7 @@ def _configuration(
     code = view.config_code[name]
     results = [method.by_case.get((name, d.name)) for d in view.drives]
     out: list[Flowable] = [
+        CondPageBreak(45 * mm),
         Anchor(configuration_key(view, method_number, c_number), f"{code} {name}", level=2),
         Paragraph(f"{code}  {xml(name)}", H3),
     ]
