@@ -70,8 +70,9 @@ CRITICISM = (
 PROVENANCE_NOTE = (
     "psi_structure = 2 is the guideline's prescription; psi_load and psi_load_envelope are "
     "solved by loadcheck from the guideline's two-mass model (eq. 2, sign corrected); "
-    "none of these values was checked against the licensed text of FEM 1.001."
+    "nothing of FEM 1.001 here was checked against its licensed text."
 )
+"""Where the factors come from; appended to the method's description."""
 
 GOVERNING_FACTORS = ["psi_structure", "psi_load"]
 """The assumed Φ5 is checked against both factors this method puts on inertia forces.
@@ -102,7 +103,7 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                 clauses=tuple(data.clauses.values()),
                 evaluate=_single(edition),
                 evaluate_batch=_batch(edition),
-                description=data.notes,
+                description=f"{data.notes} {PROVENANCE_NOTE}".strip(),
                 options={},
                 data_file=edition.path,
                 data_sha256=edition.sha256,
@@ -397,7 +398,10 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep) -> 
     def fixed(name: str) -> Factor:
         f = data.factors[name]
         assert f.value is not None
-        return Factor(value=f.value, description=f"{f.description} ({f.source})",
+        checked = "checked" if f.checked_against_licensed_text else "not checked"
+        return Factor(value=f.value,
+                      description=f"{f.description} ({f.source}; {checked} against the "
+                                  "licensed text)",
                       source_document=source, clause=f.clause,
                       checked_against_licensed_text=f.checked_against_licensed_text)
 
@@ -494,7 +498,7 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep) -> 
         quantities=quantities,
         tables=[table],
         clauses=list(clauses.values()),
-        warnings=[CRITICISM, PROVENANCE_NOTE],
+        warnings=[CRITICISM],
     )
 
 

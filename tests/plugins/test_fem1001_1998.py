@@ -405,7 +405,11 @@ def test_example_run_gives_every_factor_and_quantity(example_summary, example_cr
             q["acceleration_time_s"].value / q["period_r_s"].value)
         assert all(x.source_document and x.clause for x in [*q.values(),
                                                            *record.factors.values()])
-        assert fem.CRITICISM in record.warnings
+        assert record.warnings == [fem.CRITICISM]
+        assert "prescribed by the guideline" in record.factors["psi_structure"].description
+        assert "not checked against the licensed text" in (
+            record.factors["psi_structure"].description)
+        assert "solved by loadcheck" in record.factors["psi_load"].description
         (table,) = record.tables
         assert [row[0] for row in table.rows] == example_crane.analysis.coast_times_s
         assert max(row[1] for row in table.rows) == record.factors["psi_load"].value
