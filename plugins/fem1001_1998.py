@@ -282,71 +282,93 @@ def sweeps(cases: Sequence[Case], models: Sequence[TwoMassModel]) -> list[Sweep]
     for i, case in enumerate(cases):
         key = (case.drive.profile, case.crane.analysis.damping_ratio)
         groups.setdefault(key, []).append(i)
-    found: dict[int, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]] = {}
+    result: dict[int, Sweep] = {}
     for (_, damping), members in groups.items():
+        duration = max(cases[i].crane.analysis.duration_s for i in members)
         rows = [(i, t) for i in members for t in cases[i].crane.analysis.coast_times_s]
         psi, t_max = psi_load_of(
-            [models[i] for i, _ in rows],
-            [cases[i].drive for i, _ in rows],
-            np.array([t for _, t in rows]),
-            damping,
-            max(cases[i].crane.analysis.duration_s for i in members),
+            [models[i] for i, _ in rows], [cases[i].drive for i, _ in rows],
+            np.array([t for _, t in rows]), damping, duration,
         )
+        best: dict[int, tuple[float, float, float]] = {}
+        listed: dict[int, tuple[NDArray[np.float64], ...]] = {}
         start = 0
         for i in members:
-            n = len(cases[i].crane.analysis.coast_times_s)
-            found[i] = (
-                np.array(cases[i].crane.analysis.coast_times_s, dtype=float),
-                psi[start:start + n],
-                t_max[start:start + n],
-            )
+            coast = np.array(cases[i].crane.analysis.coast_times_s, dtype=float)
+            n = len(coast)
+            listed[i] = (coast, psi[start:start + n], t_max[start:start + n])
             start += n
-    result = []
-    for i, case in enumerate(cases):
-        coast, psi, t_max = found[i]
-        worst = int(np.argmax(psi))
-        best = (float(coast[worst]), float(psi[worst]), float(t_max[worst]))
-        continuous = case.crane.analysis.coast_time_search == "continuous"
-        if continuous and coast.max() > coast.min():
-            refined = _continuous_search(case, models[i], float(coast.min()), float(coast.max()))
-            if refined[1] > best[1]:
-                best = refined
-        result.append(Sweep(coast, psi, t_max, *best, searched_continuously=continuous))
-    return result
+            worst = int(np.argmax(listed[i][1]))
+            best[i] = (float(coast[worst]), float(listed[i][1][worst]),
+                       float(listed[i][2][worst]))
+        continuous = [i for i in members
+                      if cases[i].crane.analysis.coast_time_search == "continuous"
+                      and listed[i][0].max() > listed[i][0].min()]
+        if continuous:
+            found = _continuous_search(
+                [models[i] for i in continuous], [cases[i].drive for i in continuous],
+                np.array([listed[i][0].min() for i in continuous]),
+                np.array([listed[i][0].max() for i in continuous]), damping, duration,
+            )
+            for i, refined in zip(continuous, found, strict=True):
+                if refined[1] > best[i][1]:
+                    best[i] = refined
+        for i in members:
+            searched = cases[i].crane.analysis.coast_time_search == "continuous"
+            result[i] = Sweep(*listed[i], *best[i], searched_continuously=searched)
+    return [result[i] for i in range(len(cases))]
 
 
 def _continuous_search(
-    case: Case, model: TwoMassModel, low_s: float, high_s: float
-) -> tuple[float, float, float]:
-    """Worst t_B in [low, high]: a grid of T_r/24, then golden-section refinement."""
-    analysis = case.crane.analysis
-    per_period = (high_s - low_s) / model.period_r_s * CONTINUOUS_GRID_PER_PERIOD
-    n = int(min(CONTINUOUS_GRID_MAX, max(3, math.ceil(per_period))))
-    grid = np.linspace(low_s, high_s, n + 1)
+    models: Sequence[TwoMassModel], drives: Sequence[Drive], low_s: NDArray[np.float64],
+    high_s: NDArray[np.float64], damping_ratio: float, duration_s: float,
+) -> list[tuple[float, float, float]]:
+    """Worst t_B in [low, high] per case: a grid of T_r/24, then golden-section refinement.
+
+    All cases advance together, so every step is one solver batch.
+    """
+    n_cases = len(models)
 
     def psi_at(coast: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        return psi_load_of([model] * len(coast), [case.drive] * len(coast), coast,
-                           analysis.damping_ratio, analysis.duration_s)
+        return psi_load_of(models, drives, coast, damping_ratio, duration_s)
 
-    values, _ = psi_at(grid)
-    k = int(np.argmax(values))
-    a, b = grid[max(k - 1, 0)], grid[min(k + 1, n)]
+    sizes = [int(min(CONTINUOUS_GRID_MAX, max(3, math.ceil(
+        (hi - lo) / m.period_r_s * CONTINUOUS_GRID_PER_PERIOD))))
+        for m, lo, hi in zip(models, low_s, high_s, strict=True)]
+    grids = [np.linspace(lo, hi, n + 1) for lo, hi, n in zip(low_s, high_s, sizes, strict=True)]
+    values, _ = psi_load_of(
+        [m for m, g in zip(models, grids, strict=True) for _ in g],
+        [d for d, g in zip(drives, grids, strict=True) for _ in g],
+        np.concatenate(grids), damping_ratio, duration_s,
+    )
+    a, b, grid_best = np.empty(n_cases), np.empty(n_cases), np.empty(n_cases)
+    start = 0
+    for j, grid in enumerate(grids):
+        k = int(np.argmax(values[start:start + len(grid)]))
+        start += len(grid)
+        a[j], b[j] = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+        grid_best[j] = grid[k]
     ratio = (math.sqrt(5) - 1) / 2
     c, d = b - ratio * (b - a), a + ratio * (b - a)
-    (fc, fd), _ = psi_at(np.array([c, d]))
+    fc, fd = psi_at(c)[0], psi_at(d)[0]
     for _ in range(GOLDEN_ITERATIONS):
-        if fc >= fd:
-            b, d, fd = d, c, fc
-            c = b - ratio * (b - a)
-            (fc,), _ = psi_at(np.array([c]))
-        else:
-            a, c, fc = c, d, fd
-            d = a + ratio * (b - a)
-            (fd,), _ = psi_at(np.array([d]))
-    candidates = np.array([grid[k], c, d])
-    psi, t_max = psi_at(candidates)
-    j = int(np.argmax(psi))
-    return float(candidates[j]), float(psi[j]), float(t_max[j])
+        left = fc >= fd  # the maximum lies in [a, d]
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        c_new = np.where(left, b - ratio * (b - a), d)
+        d_new = np.where(left, c, a + ratio * (b - a))
+        probe = np.where(left, c_new, d_new)
+        f_probe = psi_at(probe)[0]
+        fc, fd = np.where(left, f_probe, fd), np.where(left, fc, f_probe)
+        c, d = c_new, d_new
+    candidates = np.stack([grid_best, c, d])  # (3, n_cases)
+    evaluated = [psi_at(row) for row in candidates]
+    psi = np.stack([e[0] for e in evaluated])
+    t_max = np.stack([e[1] for e in evaluated])
+    pick = np.argmax(psi, axis=0)
+    cols = np.arange(n_cases)
+    return [(float(candidates[pick[j], j]), float(psi[pick[j], j]), float(t_max[pick[j], j]))
+            for j in cols]
 
 
 # --------------------------------------------------------------------------- results

@@ -60,6 +60,13 @@ def main() -> None:
         single.append(time.perf_counter() - start)
     print(f"one case at a time: median {statistics.median(single) * 1e3:.1f} ms per case")
 
+    continuous = crane.model_copy(update={"analysis": crane.analysis.model_copy(
+        update={"coast_time_search": "continuous"})})
+    start = time.perf_counter()
+    fem.evaluate_cases(edition, [Case(continuous, c.configuration, c.drive) for c in cases])
+    print(f"coast_time_search = 'continuous', {len(cases)} cases: "
+          f"{(time.perf_counter() - start) * 1e3:.0f} ms")
+
     reference = _reference()
     worst = 0.0
     checked = 0
