@@ -132,10 +132,16 @@ def figure_drawing(
     legend += [(f"{m.label} = {number(m.x * x_factor)} {display_unit(figure.x_unit)}".strip(),
                 "marker", colors.black) for m in figure.markers]
     legend += [(f"{r.label} = {number(r.y)}", "reference", GREY) for r in reference_lines]
-    columns = 3 if width > 120 * mm else 2
+    left = 17 * mm
+    widest = max((fonts.text_width(label, LEGEND_SIZE) for label, _, _ in legend), default=0)
+    columns = 1
+    for candidate in (4, 3, 2):
+        if widest + 26 <= (width - left) / candidate:
+            columns = candidate
+            break
     legend_rows = math.ceil(len(legend) / columns)
 
-    left, right, top = 17 * mm, 4 * mm, 3 * mm
+    right, top = 4 * mm, 3 * mm
     bottom_axis = 11 * mm
     legend_height = legend_rows * LEGEND_ROW + 2
     height = top + plot_height + bottom_axis + legend_height
