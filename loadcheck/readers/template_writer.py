@@ -22,6 +22,7 @@ from __future__ import annotations
 import datetime as dt
 import io
 import math
+import re
 import zipfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -302,8 +303,36 @@ def template_workbook(crane: CraneDefinition | None = None,
     return workbook
 
 
+def _inexact_numbers(workbook: Workbook) -> dict[str, dict[str, str]]:
+    """Numbers openpyxl would round: worksheet part → {cell: shortest exact text}.
+
+    openpyxl writes numbers with 16 significant digits, which loses the last bit of some
+    doubles (1.5660459763365826 → 1.566045976336583); Excel itself keeps 17.
+    """
+    out: dict[str, dict[str, str]] = {}
+    for index, ws in enumerate(workbook.worksheets, start=1):
+        # ws._cells holds only the cells that exist; iter_rows() would create the rest
+        for cell in ws._cells.values():
+            value = cell.value
+            if isinstance(value, float) and float(f"{value:.16g}") != value:
+                out.setdefault(f"xl/worksheets/sheet{index}.xml", {})[
+                    cell.coordinate] = repr(value)
+    return out
+
+
+def _exact(xml: bytes, numbers: dict[str, str]) -> bytes:
+    text = xml.decode("utf-8")
+    for coordinate, number in numbers.items():
+        text, count = re.subn(rf'(<c r="{coordinate}"[^>]*>)<v>[^<]*</v>',
+                              lambda m, n=number: f"{m.group(1)}<v>{n}</v>", text, count=1)
+        if count != 1:
+            raise RuntimeError(f"openpyxl wrote no number for cell {coordinate}")
+    return text.encode("utf-8")
+
+
 def deterministic_bytes(workbook: Workbook) -> bytes:
-    """The workbook as .xlsx bytes that depend only on its content."""
+    """The workbook as .xlsx bytes that depend only on its content, numbers exact."""
+    inexact = _inexact_numbers(workbook)
     first = io.BytesIO()
     archive = zipfile.ZipFile(first, "w", zipfile.ZIP_STORED)
     ExcelWriter(workbook, archive).save()  # closes the archive; sets no time stamp
@@ -315,7 +344,10 @@ def deterministic_bytes(workbook: Workbook) -> bytes:
             fixed.compress_type = zipfile.ZIP_STORED
             fixed.create_system = 0
             fixed.external_attr = 0
-            target.writestr(fixed, source.read(info.filename))
+            data = source.read(info.filename)
+            if info.filename in inexact:
+                data = _exact(data, inexact[info.filename])
+            target.writestr(fixed, data)
     return out.getvalue()
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import openpyxl
+from defusedxml import DefusedXmlException
 from openpyxl.utils.cell import column_index_from_string
 from openpyxl.workbook.workbook import Workbook
 from pydantic import ValidationError
@@ -110,14 +111,25 @@ def open_workbook(raw: bytes, file: str, *, data_only: bool, read_only: bool = F
                 keep_vba=False, keep_links=False,
             )
     except Exception as exc:  # openpyxl raises many kinds on a malformed file
-        name = type(exc).__name__
-        if "Forbidden" in name:  # defusedxml: EntitiesForbidden, DTDForbidden …
+        if _caused_by(exc, DefusedXmlException):  # openpyxl may wrap it in a ValueError
             message = ("the workbook's XML declares entities or a document type, which "
                        "Excel never writes (an XML entity-expansion attack); refused")
         else:
-            message = (f"cannot be read as a workbook ({name}: {exc}); the file may be "
+            message = (f"cannot be read as a workbook ({type(exc).__name__}: "
+                       f"{str(exc).splitlines()[0] if str(exc) else ''}); the file may be "
                        "damaged: open it in Excel and save it again")
         raise InputError(file, [Problem("", message)]) from None
+
+
+def _caused_by(exc: BaseException, kind: type[BaseException]) -> bool:
+    seen: set[int] = set()
+    current: BaseException | None = exc
+    while current is not None and id(current) not in seen:
+        if isinstance(current, kind):
+            return True
+        seen.add(id(current))
+        current = current.__cause__ or current.__context__
+    return False
 
 
 def _check_template_version(workbook: Workbook, layout: Layout, file: str) -> None:
