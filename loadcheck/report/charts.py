@@ -105,6 +105,7 @@ def figure_drawing(
     integer_x: bool = False,
 ) -> Drawing | None:
     """The figure as a vector drawing, or None when it has no finite point to draw."""
+    fonts.register_fonts()
     x_factor = to_display(1.0, figure.x_unit)
     y_factor = to_display(1.0, figure.y_unit)
     series = []

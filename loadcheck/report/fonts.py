@@ -23,8 +23,14 @@ _FILES = {
 }
 
 
+_registered = False
+
+
 def register_fonts() -> None:
     """Register the bundled fonts with reportlab (once per process)."""
+    global _registered
+    if _registered:
+        return
     registered = set(pdfmetrics.getRegisteredFontNames())
     folder = resources.files("loadcheck.report").joinpath("fonts")
     for name, file_name in _FILES.items():
@@ -36,8 +42,10 @@ def register_fonts() -> None:
     addMapping(REGULAR, 1, 0, BOLD)
     addMapping(REGULAR, 0, 1, REGULAR)
     addMapping(REGULAR, 1, 1, BOLD)
+    _registered = True
 
 
 def text_width(text: str, size: float, bold: bool = False) -> float:
     """Width of `text` in points in the report font."""
+    register_fonts()
     return pdfmetrics.stringWidth(text, BOLD if bold else REGULAR, size)

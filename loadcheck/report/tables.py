@@ -35,13 +35,16 @@ _PIECES = re.compile(r"\S*?_|\S+|\s+")
 
 
 class HeaderText(str):
-    """Header cell text; `right` aligns it right (over a column of numbers)."""
+    """Header cell text; `right` aligns it right (over a column of numbers), `centre`
+    centres it (over a group of columns)."""
 
     right: bool = False
+    centre: bool = False
 
-    def __new__(cls, text: str, right: bool = False) -> HeaderText:
+    def __new__(cls, text: str, right: bool = False, centre: bool = False) -> HeaderText:
         obj = super().__new__(cls, text)
         obj.right = right
+        obj.centre = centre
         return obj
 
 
@@ -138,8 +141,10 @@ def _header_cells(
                 width = sum(widths[c:last + 1])
                 right = value.right if isinstance(value, HeaderText) else (
                     numeric_from is not None and c >= numeric_from)
+                centre = isinstance(value, HeaderText) and value.centre
                 cells.append(header_cell(value, width, right))
-                align.append(("ALIGN", (c, r), (c, r), "RIGHT" if right else "LEFT"))
+                align.append(("ALIGN", (c, r), (c, r),
+                              "CENTRE" if centre else "RIGHT" if right else "LEFT"))
             else:
                 cells.append(value)
         out.append(cells)

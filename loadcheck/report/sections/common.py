@@ -45,9 +45,9 @@ def sub_heading(key: str, text: str, level: int = 1, closed: bool = False) -> li
             Paragraph(xml(text), H2)]
 
 
-def head(text: str, right: bool = False) -> HeaderText:
+def head(text: str, right: bool = False, centre: bool = False) -> HeaderText:
     """A header cell; `data_table` wraps it at spaces and underscores to its column."""
-    return HeaderText(text, right)
+    return HeaderText(text, right, centre)
 
 
 def bullets(lines: Iterable[str]) -> list[Flowable]:

@@ -22,7 +22,7 @@ from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import cell, head, heading, note, section_heading
 from loadcheck.report.styles import BODY, FRAME_WIDTH
-from loadcheck.report.tables import chunks, data_table, spread
+from loadcheck.report.tables import auto_widths, chunks, data_table, spread
 from loadcheck.report.view import MethodView, ReportView, governing_value
 from loadcheck.results import CaseResult, Figure, Series
 
@@ -83,7 +83,7 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
         spans: list[tuple[Any, ...]] = [("SPAN", (0, 0), (0, 1))]
         column = 1
         for method, ratio in zip(group, with_ratio, strict=True):
-            top += [head(method.id)] + ([""] if ratio else [])
+            top += [head(method.id, True, centre=ratio)] + ([""] if ratio else [])
             second += [head("largest", True)] + ([head("ratio", True)] if ratio else [])
             if ratio:
                 spans.append(("SPAN", (column, 0), (column + 1, 0)))
@@ -103,7 +103,10 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
                     row.append(f"{value / ref_value:.3f}" if value is not None and ref_value
                                else "–")
             rows.append(row)
-        widths = spread([50 * mm], column - 1, maximum=22 * mm)
+        titles = ["configuration"] + [str(t) for t in top[1:]]
+        texts = [[str(c) for c in row] for row in rows]
+        widths = auto_widths(titles, texts, [0], total=min(FRAME_WIDTH, 50 * mm + 20 * mm
+                                                             * (column - 1)))
         out += data_table([top, second], rows, widths, numeric_from=1, extra_style=spans)
     return out
 
@@ -241,7 +244,7 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
         out.append(Paragraph("No governing factor to plot.", BODY))
         return out
     out += figure_block(Figure(
-        title="Governing factors against the acceleration time t_a = ω/ω̇",
+        title="Largest governing factor of each method against t_a = ω/ω̇",
         x_label="acceleration time t_a", x_unit="s", y_label="largest governing factor",
         y_unit="1", series=series,
         caption="For every drive setting's t_a, the largest value over all configurations "

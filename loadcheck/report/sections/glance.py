@@ -166,7 +166,7 @@ def _method_header(methods: Sequence[MethodView], first: str, value_label: str,
     spans: list[tuple[Any, ...]] = []
     for i, method in enumerate(methods):
         column = 1 + 2 * i
-        top += [head(method.id), ""]
+        top += [head(method.id, centre=True), ""]
         second += [head(value_label, True), head("margin", True)]
         spans.append(("SPAN", (column, 0), (column + 1, 0)))
     top += [head(t, True) for t in tail]

@@ -126,7 +126,7 @@ def crane_data(two_mass: dict[str, Any], configurations: int = 3) -> dict[str, A
                          checked_by="B. Checker")
     data["drives"] = [
         {"name": "slow", "speed_rad_s": 0.02, "acceleration_rad_s2": 0.004},
-        {"name": "fast", "speed_rad_s": 0.03, "acceleration_rad_s2": 0.006},
+        {"name": "fast", "speed_rad_s": 0.03, "acceleration_rad_s2": 0.005},
     ]
     base = data["configurations"][0]
     data["configurations"] = [

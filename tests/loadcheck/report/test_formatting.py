@@ -1,0 +1,74 @@
+"""Numbers, units and names as the report prints them."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from loadcheck.report.formatting import (
+    axis_title,
+    factor,
+    number,
+    percent,
+    quantity,
+    to_display,
+    unit_label,
+    unit_of_field,
+    xml,
+)
+
+
+@pytest.mark.parametrize(("value", "text"), [
+    (0.0, "0"),
+    (1.0, "1.000"),
+    (12.345678, "12.35"),
+    (-0.0012345, "\u22120.001234"),
+    (12345.0, "12345"),
+    (1234567.0, "1234567"),
+    (12345678.0, "1.235e7"),
+    (0.00001234, "1.234e-5".replace("-", "\u2212")),
+    (math.nan, "n/a"),
+    (math.inf, "∞"),
+    (None, "–"),
+])
+def test_number_keeps_four_significant_digits(value, text):
+    assert number(value) == text
+
+
+def test_factors_have_three_decimals_as_in_the_paper():
+    assert factor(1.9994) == "1.999"
+    assert factor(2.0175) in ("2.017", "2.018")  # binary rounding of the last digit
+    assert factor(-0.5) == "\u22120.500"
+    assert factor(None) == "–"
+
+
+def test_forces_and_torques_print_in_kilo_units():
+    assert quantity(337.5, "N") == "0.3375"
+    assert quantity(82160.0, "N·m") == "82.16"
+    assert unit_label("N·m") == "kN·m"
+    assert unit_label("1") == "–"
+    assert to_display(2000.0, "N/m") == 2.0
+    assert quantity(1.23456, "1") == "1.235"
+    assert axis_title("x2", "m") == "x2 in m"
+    assert axis_title("Φ5", "1") == "Φ5"
+
+
+def test_margins_carry_their_sign():
+    assert percent(0.0345) == "+3.5 %"
+    assert percent(-0.256) == "\u221225.6 %"
+    assert percent(None) == "–"
+
+
+@pytest.mark.parametrize(("field", "unit"), [
+    ("load_kg", "kg"), ("radius_m", "m"), ("speed_rad_s", "rad/s"),
+    ("acceleration_rad_s2", "rad/s²"), ("drive_inertia_kg_m2", "kg·m²"),
+    ("duration_s", "s"), ("drive_torque_limit_nm", "N·m"), ("k2_n_per_m", "N/m"),
+    ("tangential_acceleration_m_s2", "m/s²"), ("phi5_assumed", ""), ("name", ""),
+])
+def test_units_come_from_the_field_names(field, unit):
+    assert unit_of_field(field) == unit
+
+
+def test_text_is_escaped_for_paragraphs():
+    assert xml("a < b & c") == "a &lt; b &amp; c"
