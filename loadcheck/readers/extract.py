@@ -163,18 +163,22 @@ class WorkbookExtractor:
 
     # -- reading one cell --------------------------------------------------------------
 
-    def _convert(self, value: Any, data_type: str | None, fs: FieldSpec,
-                 unit: UnitConversion | None) -> Any:
+    @staticmethod
+    def _convert(value: Any, data_type: str | None, fs: FieldSpec,
+                 unit: UnitConversion | None, aliases: dict[str, str]) -> Any:
         if fs.value == "number":
             number = read_number(value, data_type)
             return unit.to_si(number) if unit is not None else number
         if fs.value == "choice":
-            return read_choice(value, fs.choices, data_type)
+            text = read_text(value, data_type)
+            alias = aliases.get(normalise_header(text))
+            return alias if alias is not None else read_choice(text, fs.choices)
         return read_text(value, data_type)
 
     def _read_into(self, loc: Loc, ws: Worksheet, row: int, column: int, fs: FieldSpec,
                    unit: UnitConversion | None, value: Any = None,
-                   data_type: str | None = None, have_value: bool = False) -> None:
+                   data_type: str | None = None, have_value: bool = False,
+                   aliases: dict[str, str] | None = None) -> None:
         location = cell_location(ws.title, row, column)
         self._place(loc, location)
         if not have_value:
@@ -184,7 +188,7 @@ class WorkbookExtractor:
             self.result.empty_cells[(ws.title, row, column)] = json_path(loc)
             return
         try:
-            converted = self._convert(value, data_type, fs, unit)
+            converted = self._convert(value, data_type, fs, unit, aliases or {})
         except CellValueError as exc:
             self.problem(ws.title, row, column, location, str(exc))
             self._fail(loc)
@@ -196,12 +200,15 @@ class WorkbookExtractor:
             )
 
     def _unit_for(self, text: str | None, fallback: str | None, fs: FieldSpec, sheet: str,
-                  row: int, column: int, what: str) -> tuple[UnitConversion | None, bool]:
+                  row: int, column: int, what: str, from_header: bool = True
+                  ) -> tuple[UnitConversion | None, bool]:
         """The unit of a label or header (``Mass [t]``), else the layout's; ok flag."""
         if fs.quantity is None:
             return None, True
         location = cell_location(sheet, row, column)
-        unit_text = split_unit(text)[1] if text else None
+        unit_text = split_unit(text)[1] if text and from_header else None
+        if not from_header:
+            text = None
         if unit_text is None and self.layout.spec.units_in_headers == "optional":
             unit_text = fallback
         if unit_text is None:
@@ -241,12 +248,12 @@ class WorkbookExtractor:
                 raw_label = ws.cell(row=label_row, column=label_column).value
                 label_text = None if is_empty(raw_label) else read_text(raw_label)
             unit, ok = self._unit_for(label_text, spec.unit, fs, ws.title, label_row,
-                                      label_column, "the label")
+                                      label_column, "the label", spec.unit_in_header)
             if not ok:
                 self._fail(path)
                 self._place(path, cell_location(ws.title, row, column))
                 return
-        self._read_into(path, ws, row, column, fs, unit)
+        self._read_into(path, ws, row, column, fs, unit, aliases=_aliases(spec.values))
 
     def read_table(self, spec: TableSpec) -> None:
         path = split_path(spec.field)
@@ -346,7 +353,8 @@ class WorkbookExtractor:
             unit = None
             if fs is not None and fs.quantity is not None:
                 unit, unit_ok = self._unit_for(headers.get(index), column_spec.unit, fs,
-                                               ws.title, header_row, index, "the header")
+                                               ws.title, header_row, index, "the header",
+                                               column_spec.unit_in_header)
                 ok = ok and unit_ok
             found.append(_Column(column_spec, index, unit, fs))
         return found if ok else None
@@ -392,7 +400,8 @@ class WorkbookExtractor:
                 assert column.fs is not None
                 loc = (*path, i, column.spec.field)
                 self._read_into(loc, ws, row, column.index, column.fs, column.unit, value,
-                                data_type, have_value=True)
+                                data_type, have_value=True,
+                                aliases=_aliases(column.spec.values))
                 if column.spec.field == "name":
                     self._check_unique_name(ws, loc, row, column.index, names)
         if count == 0 and field_spec(path).required:
@@ -500,6 +509,10 @@ class WorkbookExtractor:
                              "it would be ignored: extend the table over it (Table Design › "
                              "Resize Table) or clear it")
                 return
+
+
+def _aliases(values: dict[str, str]) -> dict[str, str]:
+    return {normalise_header(text): value for text, value in values.items()}
 
 
 def extract(workbook: Workbook, layout: Layout) -> Extraction:

@@ -74,6 +74,15 @@ class CellSpec(_Spec):
     )
     label: str | None = Field(None, description="Label text the template writes.")
     unit: str | None = Field(None, description="Unit when the label states none.")
+    unit_in_header: bool = Field(
+        True, description="Read a unit in brackets at the end of the label; false: always "
+        "use 'unit' (for labels whose unit pint does not know, such as 'U/min')."
+    )
+    values: dict[str, str] = Field(
+        default_factory=dict,
+        description="Workbook texts and the model values they stand for: "
+        "{ Obendreher = 'top_slewing' }.",
+    )
     note: str = ""
 
 
@@ -91,6 +100,14 @@ class ColumnSpec(_Spec):
         None, description="Fixed column letter; otherwise the header is looked up."
     )
     unit: str | None = Field(None, description="Unit when the header states none.")
+    unit_in_header: bool = Field(
+        True, description="Read a unit in brackets at the end of the header; false: "
+        "always use 'unit'."
+    )
+    values: dict[str, str] = Field(
+        default_factory=dict,
+        description="Workbook texts and the model values they stand for.",
+    )
     optional: bool = Field(False, description="The column may be left out of the table.")
     note: str = ""
     width: float | None = Field(None, gt=0, le=255)
@@ -210,6 +227,17 @@ def _check(spec: LayoutSpec) -> list[Problem]:
             except UnitError as exc:
                 problems.append(Problem(where, str(exc)))
 
+    def check_values(values: dict[str, str], path: tuple[str, ...], where: str) -> None:
+        spec_ = field_spec(path)
+        if values and spec_.value != "choice":
+            problems.append(Problem(where, f"{'.'.join(path)!r} is not a choice; "
+                                    "'values' is for fields with a fixed list of values"))
+            return
+        for text, value in values.items():
+            if value not in spec_.choices:
+                problems.append(Problem(f"{where}.{text}", f"{value!r} is not one of "
+                                        f"{', '.join(map(repr, spec_.choices))}"))
+
     for i, cell in enumerate(spec.cells):
         where = f"cells[{i}]"
         path = tuple(cell.field.split("."))
@@ -224,6 +252,7 @@ def _check(spec: LayoutSpec) -> list[Problem]:
             continue
         claim(cell.field, where)
         check_unit(cell.unit, path, f"{where}.unit")
+        check_values(cell.values, path, f"{where}.values")
         if (fs.quantity is not None and fs.quantity is not RATIO and cell.unit is None
                 and cell.label_cell is None):
             problems.append(Problem(where, f"{cell.field!r} is a {fs.quantity.name}: give "
@@ -255,6 +284,8 @@ def _check(spec: LayoutSpec) -> list[Problem]:
                         f"(fields: {', '.join(model.model_fields)})"))
                     continue
                 check_unit(column.unit, (*path, column.field), f"{where}.columns[{j}].unit")
+                check_values(column.values, (*path, column.field),
+                             f"{where}.columns[{j}].values")
             for name, info in model.model_fields.items():
                 if info.is_required() and name not in names:
                     problems.append(Problem(f"{where}.columns",

@@ -75,7 +75,7 @@ def test_accepted_units_convert_to_si(value, unit, kind, expected):
 
 @pytest.mark.parametrize("kind", [ANGULAR_SPEED, NATURAL_FREQUENCY])
 def test_a_frequency_without_an_angle_is_refused_as_ambiguous(kind):
-    with pytest.raises(UnitError, match="no angle.*ambiguous"):
+    with pytest.raises(UnitError, match=r"no angle.*ambiguous"):
         to_si(1.0, "1/s", kind)
 
 
