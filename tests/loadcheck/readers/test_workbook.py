@@ -267,3 +267,18 @@ def test_read_input_with_a_layout_option_as_text(registry, tmp_path):
     assert "loadcheck-template-v1.layout.toml" in loaded.reader
     assert loaded.crane == read_json(EXAMPLE_JSON).crane
     assert Path(layout).exists()
+
+
+def test_a_workbook_saved_by_libreoffice_with_formulas_is_read(registry):
+    """The example workbook with two cells made formulas (=6*2, =10*2) by openpyxl,
+    then opened and saved by LibreOffice Calc 7.4, which stores their results and
+    writes its own XML (shared strings, its own table parts)."""
+    from .conftest import FIXTURES
+
+    path = FIXTURES / "libreoffice-saved.xlsx"
+    import zipfile
+
+    assert b"LibreOffice" in zipfile.ZipFile(path).read("docProps/app.xml")
+    loaded = read_input(path, registry)
+    assert loaded.crane == read_json(EXAMPLE_JSON).crane
+    assert loaded.locations["configurations[0].radius_m"] == "'Configurations'!D5"
