@@ -27,22 +27,22 @@ ComplexArray = NDArray[np.complex128]
 
 
 @dataclass(frozen=True)
-class SegmentTable:
-    """Coefficients of q_r(τ) = Σ_j poly[j]·τ^j + Σ_i Re(osc[m][i]·e^{λ_i τ}) per segment.
+class ModalSegments:
+    """Modal coefficients η_i(τ) = Σ_j poly[j]·τ^j + Re(amplitude·e^{λ_i τ}) per segment.
 
-    Rows r are coordinates (or any fixed combination of modes). Segment 0 is the rest
-    before the first knot (all zero); segment s ≥ 1 starts at knot s − 1.
-
-    ``t_start``: (n_cases, S); ``poly``: (n_cases, S, r, 4); ``osc``: (n_cases, S, 3, r,
-    n_modes) complex for derivative orders 0, 1, 2 (osc[..., m, :, :] = λ^m·D·Φ_row);
-    ``decay`` ζω and ``omega_d``: (n_cases, n_modes); ``undamped``: ζ = 0 everywhere.
+    Segment 0 is the rest before the first knot (all zero); segment s ≥ 1 starts at knot
+    s − 1. ``t_start``: (n_cases, S); ``poly``: (n_cases, S, n_modes, 4);
+    ``amplitude``: (n_cases, S, n_modes) complex; ``lam`` λ, ``decay`` ζω, ``omega_d``:
+    (n_cases, n_modes); ``modes`` Φ: (n_cases, n_dof, n_modes), q = Φ·η.
     """
 
     t_start: FloatArray
     poly: FloatArray
-    osc: ComplexArray
+    amplitude: ComplexArray
+    lam: ComplexArray
     decay: FloatArray
     omega_d: FloatArray
+    modes: FloatArray
     undamped: bool
 
     @property
@@ -53,75 +53,46 @@ class SegmentTable:
     def n_segments(self) -> int:
         return int(self.t_start.shape[1])
 
-    def rows(self, weights: ArrayLike) -> SegmentTable:
-        """Linear combinations of rows: weights (n_cases, r_new, r) or (r_new, r)."""
-        w = np.asarray(weights, dtype=float)
-        if w.ndim == 2:
-            w = np.broadcast_to(w, (self.n_cases, *w.shape))
-        poly = np.einsum("cnr,csrj->csnj", w, self.poly)
-        osc = np.einsum("cnr,csmri->csmni", w, self.osc)
-        return SegmentTable(self.t_start, poly, osc, self.decay, self.omega_d, self.undamped)
+    @property
+    def n_dof(self) -> int:
+        return int(self.modes.shape[1])
 
     def segment_of(self, times: FloatArray) -> NDArray[np.intp]:
         """Segment index of each time, times shape (n_cases, n_times)."""
         return np.sum(times[:, :, None] >= self.t_start[:, None, 1:], axis=2)
 
+    def row(self, dof: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Coefficients of q_dof alone: poly (n, S, 4), Re and Im of Φ·λ^m·D (n, S, 3, modes)."""
+        weight = self.modes[:, dof, :]  # (n, modes)
+        poly = np.einsum("ci,csij->csj", weight, self.poly)
+        powers = np.stack([np.ones_like(self.lam), self.lam, self.lam**2], axis=1)  # (c, 3, i)
+        osc = (weight[:, None, None, :] * powers[:, None, :, :]) * self.amplitude[:, :, None, :]
+        return poly, np.ascontiguousarray(osc.real), np.ascontiguousarray(osc.imag)
+
     def evaluate(
-        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int = 2
+        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int = 1
     ) -> list[FloatArray]:
-        """q, q̇, … up to ``orders`` at scattered points: case, segment, τ of equal shape.
+        """q, q̇, … up to ``orders`` of every DOF at scattered points.
 
-        Returns arrays of shape (*tau.shape, r).
+        ``case``, ``segment``, ``tau`` of equal shape (...); returns arrays (..., n_dof).
         """
-        return evaluate_terms(
-            self.poly[case, segment],
-            self.osc[case, segment],
-            self.decay[case][..., None, :],
-            self.omega_d[case][..., None, :],
-            tau[..., None],
-            orders,
-            self.undamped,
-        )
+        poly = self.poly[case, segment]  # (..., modes, 4)
+        amplitude = self.amplitude[case, segment]  # (..., modes)
+        lam = self.lam[case]
+        growth = amplitude * np.exp(lam * tau[..., None])
+        c0, c1, c2, c3 = (poly[..., j] for j in range(4))
+        t = tau[..., None]
+        modal = [
+            c0 + t * (c1 + t * (c2 + t * c3)) + growth.real,
+            c1 + t * (2 * c2 + t * 3 * c3) + (lam * growth).real,
+            2 * c2 + t * 6 * c3 + (lam**2 * growth).real,
+        ]
+        modes = self.modes[case]  # (..., dof, modes)
+        return [np.einsum("...di,...i->...d", modes, modal[m]) for m in range(orders + 1)]
 
 
-def evaluate_terms(
-    poly: FloatArray,
-    osc: ComplexArray,
-    decay: FloatArray,
-    omega_d: FloatArray,
-    tau: FloatArray,
-    orders: int,
-    undamped: bool,
-) -> list[FloatArray]:
-    """Σ_j poly_j τ^j + Σ_i Re(osc_i e^{λ_i τ}) and its derivatives, all broadcast.
-
-    ``poly`` (..., r, 4), ``osc`` (..., 3, r, n_modes), ``decay``/``omega_d`` broadcastable
-    to (..., r, n_modes), ``tau`` broadcastable to (..., r). Returns orders + 1 arrays
-    (..., r); the mode axis is summed.
-    """
-    phase = omega_d * tau[..., None]
-    cosine = np.cos(phase)
-    sine = np.sin(phase)
-    if not undamped:
-        envelope = np.exp(-decay * tau[..., None])
-        cosine = cosine * envelope
-        sine = sine * envelope
-    c0, c1, c2, c3 = poly[..., 0], poly[..., 1], poly[..., 2], poly[..., 3]
-    polynomials = [
-        c0 + tau * (c1 + tau * (c2 + tau * c3)),
-        c1 + tau * (2 * c2 + tau * 3 * c3),
-        2 * c2 + tau * 6 * c3,
-    ]
-    out = []
-    for m in range(orders + 1):
-        term = osc[..., m, :, :]
-        oscillation = np.sum(term.real * cosine - term.imag * sine, axis=-1)
-        out.append(polynomials[m] + oscillation)
-    return out
-
-
-def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation) -> SegmentTable:
-    """Per-segment closed-form coefficients of every coordinate q = Φ·η (rows = DOFs)."""
+def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation) -> ModalSegments:
+    """Per-segment closed-form modal coefficients for a batch (system or excitation may be 1)."""
     n_cases = max(system.n_cases, excitation.n_cases)
     if system.n_cases not in (1, n_cases) or excitation.n_cases not in (1, n_cases):
         raise ValueError(
@@ -146,20 +117,20 @@ def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation)
 
     n_modes = system.n_dof
     n_knots = excitation.n_knots
-    n_segments = n_knots + 1
-    poly = np.zeros((n_cases, n_modes, n_segments, 4))
-    amplitude = np.zeros((n_cases, n_modes, n_segments), dtype=complex)
-    t_start = np.empty((n_cases, n_segments))
+    poly = np.zeros((n_cases, n_knots + 1, n_modes, 4))
+    amplitude = np.zeros((n_cases, n_knots + 1, n_modes), dtype=complex)
+    t_start = np.empty((n_cases, n_knots + 1))
     t_start[:, 0] = excitation.t_knots[:, 0]
     t_start[:, 1:] = excitation.t_knots
 
     eta = np.zeros((n_cases, n_modes))
     eta_dot = np.zeros((n_cases, n_modes))
+    any_rigid = bool(np.any(rigid))
     for k in range(n_knots):
         if k > 0:
             length = (excitation.t_knots[:, k] - excitation.t_knots[:, k - 1])[:, None]
-            previous = poly[:, :, k]
-            growth = amplitude[:, :, k] * np.exp(lam * length)
+            previous = poly[:, k]
+            growth = amplitude[:, k] * np.exp(lam * length)
             eta = previous[..., 0] + length * (
                 previous[..., 1] + length * (previous[..., 2] + length * previous[..., 3])
             ) + growth.real
@@ -174,21 +145,24 @@ def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation)
         y1 = eta_dot - c1
         elastic_d = y0 - 1j * (y1 + decay * y0) / safe_omega_d
         s = k + 1
-        poly[:, :, s, 0] = np.where(rigid, eta, c0)
-        poly[:, :, s, 1] = np.where(rigid, eta_dot, c1)
-        poly[:, :, s, 2] = np.where(rigid, v / 2, 0.0)
-        poly[:, :, s, 3] = np.where(rigid, w / 6, 0.0)
-        amplitude[:, :, s] = np.where(rigid, 0.0, elastic_d)
+        if any_rigid:
+            poly[:, s, :, 0] = np.where(rigid, eta, c0)
+            poly[:, s, :, 1] = np.where(rigid, eta_dot, c1)
+            poly[:, s, :, 2] = np.where(rigid, v / 2, 0.0)
+            poly[:, s, :, 3] = np.where(rigid, w / 6, 0.0)
+            amplitude[:, s] = np.where(rigid, 0.0, elastic_d)
+        else:
+            poly[:, s, :, 0] = c0
+            poly[:, s, :, 1] = c1
+            amplitude[:, s] = elastic_d
 
-    modes = system.modes  # (n_cases, n_dof, n_modes)
-    coordinate_poly = np.einsum("cdi,cisj->csdj", modes, poly)
-    powers = np.stack([np.ones_like(lam), lam, lam**2], axis=1)  # (c, 3, i)
-    # osc[c, s, m, d, i] = Φ[c, d, i] · λ_i^m · D[c, i, s]
-    osc = (
-        modes[:, None, None, :, :]
-        * (powers[:, None, :, :] * np.transpose(amplitude, (0, 2, 1))[:, :, None, :])[
-            :, :, :, None, :
-        ]
+    return ModalSegments(
+        t_start=t_start,
+        poly=poly,
+        amplitude=amplitude,
+        lam=lam,
+        decay=decay,
+        omega_d=omega_d,
+        modes=system.modes,
+        undamped=bool(zeta == 0.0 or np.all(rigid)),
     )
-    undamped = bool(zeta == 0.0 or np.all(rigid))
-    return SegmentTable(t_start, coordinate_poly, osc, decay, omega_d, undamped)

@@ -27,7 +27,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from loadcheck.dynamics.closed_form import SegmentTable, modal_segments
+from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 
@@ -85,14 +85,13 @@ class _Row:
     cubic: bool
 
     @classmethod
-    def of(cls, table: SegmentTable, dof: int) -> _Row:
-        osc = table.osc[:, :, :, dof, :]
-        poly = np.ascontiguousarray(table.poly[:, :, dof, :])
+    def of(cls, table: ModalSegments, dof: int) -> _Row:
+        poly, osc_re, osc_im = table.row(dof)
         return cls(
             t_start=table.t_start,
             poly=poly,
-            osc_re=np.ascontiguousarray(osc.real),
-            osc_im=np.ascontiguousarray(osc.imag),
+            osc_re=osc_re,
+            osc_im=osc_im,
             decay=table.decay,
             omega_d=table.omega_d,
             undamped=table.undamped,
@@ -182,7 +181,7 @@ def peak_abs(
     """
     table = modal_segments(system, load, excitation)
     n_cases = table.n_cases
-    n_dof = table.poly.shape[2]
+    n_dof = table.n_dof
     if not 0 <= dof < n_dof:
         raise ValueError(f"dof {dof} is not a coordinate of a {n_dof}-DOF system")
     if np.any(table.t_start < 0):
@@ -301,6 +300,9 @@ def _sample_chunk(
     short = _phasors(row, chunk, h, block)
     long = _phasors(row, chunk, h * block, n_blocks)
     every = np.arange(m)
+    scratch = np.empty((n_blocks, block, m))
+    block_start = np.arange(n_blocks)[:, None] * block
+    in_block = np.arange(block)[:, None]
     samples = []
     for segment in range(1, row.n_segments):
         j_count = int(n_points[segment])
@@ -312,57 +314,64 @@ def _sample_chunk(
         # F = osc·e^{λ a B h}; q_osc[a, b] = Re(F[a]·e^{λ b h}), summed over the modes.
         f_re = real0 * long[0][:, :blocks] - imag0 * long[1][:, :blocks]
         f_im = real0 * long[1][:, :blocks] + imag0 * long[0][:, :blocks]
-        q = np.zeros((blocks, block, m))
-        scratch = np.empty_like(q)
+        q = np.empty((blocks, block, m))
+        work = scratch[:blocks]
         for mode in range(row.n_modes):
-            np.multiply(f_re[mode][:, None, :], short[0][mode][None, :, :], out=scratch)
-            q += scratch
-            np.multiply(f_im[mode][:, None, :], short[1][mode][None, :, :], out=scratch)
-            q -= scratch
-        q = q.reshape(blocks * block, m)[:j_count]
-        tau = np.arange(j_count)[:, None] * h[None, :]
+            target = q if mode == 0 else work
+            np.multiply(f_re[mode][:, None, :], short[0][mode][None, :, :], out=target)
+            if mode:
+                q += work
+            np.multiply(f_im[mode][:, None, :], short[1][mode][None, :, :], out=work)
+            q -= work
         c = row.poly[chunk, segment].T  # (4, m)
         if row.cubic:
+            tau = (block_start[:blocks, :, None] + in_block[None]) * h
             q += c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]))
-        else:
-            q += c[0] + tau * c[1]
+        else:  # c0 + c1·h·(a·B + b), added per block and per place in the block
+            slope = c[1] * h
+            q += (c[0] + block_start[:blocks] * slope)[:, None, :]
+            q += (in_block * slope)[None, :, :]
+        q = q.reshape(blocks * block, m)[:j_count]
         count = counts[:, segment]
-        magnitude = np.abs(q)
+        magnitude = np.abs(q, out=q)
         if np.any(count < j_count):
-            magnitude[np.arange(j_count)[:, None] >= count[None, :]] = -1.0
+            magnitude[np.arange(j_count)[:, None] >= count[None, :]] = -np.inf
         length = lengths[chunk, segment]
         segments = np.full(m, segment)
-        end = row.at(chunk, segments, length, 2)
+        end_q = row.at(chunk, segments, length, 0)[0]
         top = np.argmax(magnitude, axis=0)
         has = count > 0
-        best.update(chunk[has], segments[has], tau[top, every][has], q[top, every][has])
-        best.update(chunk[has], segments[has], length[has], end[0][has])
-        samples.append((segment, q, magnitude, count, end, length))
+        best.update(chunk[has], segments[has], top[has] * h[has], magnitude[top, every][has])
+        best.update(chunk[has], segments[has], length[has], end_q[has])
+        samples.append((segment, magnitude, count, end_q, length))
 
     threshold = best.value[chunk] * (1 + RELATIVE_GAIN)
     parts = []
-    for segment, q, magnitude, count, end, length in samples:
+    for segment, magnitude, count, end_q, length in samples:
         m2 = curvature[chunk, segment]
-        # regular intervals [j·h, (j+1)·h], both ends inside the segment (−1 marks outside)
-        highest = np.minimum(magnitude[:-1], magnitude[1:])
-        np.maximum(magnitude[:-1], magnitude[1:], out=highest, where=highest >= 0)
-        cols, rows = np.nonzero(highest > (threshold - m2 * h**2 / 8)[None, :])
+        # regular intervals [j·h, (j+1)·h] with both ends inside the segment, kept if
+        # either end is above the best value minus the possible gain M2·h²/8
+        above = magnitude > (threshold - m2 * h**2 / 8)[None, :]
+        cols, rows = np.nonzero(above[:-1] | above[1:])
+        inside = cols + 1 < count[rows]
+        cols, rows = cols[inside], rows[inside]
         # and the last interval [(n−1)·h, L] of each case
         last = np.maximum(count - 1, 0)
         width = length - last * h
-        top = np.maximum(np.abs(q[last, every]), np.abs(end[0]))
+        top = np.maximum(magnitude[last, every], np.abs(end_q))
         take = np.nonzero((count > 0) & (width > 0) & (top + m2 * width**2 / 8 > threshold))[0]
+        _, end_dot, end_ddot = row.at(chunk[take], np.full(take.size, segment), length[take], 2)
         j = np.stack([np.concatenate([cols, last[take]]), np.concatenate([cols + 1, last[take]])])
         c = np.concatenate([rows, take])
         n_regular = rows.size
         q_dot, q_ddot = _grid_derivatives(row, chunk, segment, h, short, long, j, c)
-        values = q[j, c]
+        values = magnitude[j, c]
         tau_pair = j * h[c]
         # the end point of the last intervals is τ = L, not a grid point
         tau_pair[1, n_regular:] = length[take]
-        values[1, n_regular:] = end[0][take]
-        q_dot[1, n_regular:] = end[1][take]
-        q_ddot[1, n_regular:] = end[2][take]
+        values[1, n_regular:] = end_q[take]
+        q_dot[1, n_regular:] = end_dot
+        q_ddot[1, n_regular:] = end_ddot
         parts.append(
             (chunk[c], np.full(c.size, segment), tau_pair.T, values.T, q_dot.T, q_ddot.T)
         )

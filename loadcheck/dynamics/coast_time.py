@@ -1,0 +1,162 @@
+"""The worst coast time t_B anywhere in a range, not only at listed values.
+
+For a slewing cycle φ̈(t) = a(t) − a(t − D), D = t_a + t_B, the response is
+q(t; t_B) = u(t) − u(t − D) with u the response to the acceleration phase a alone, so
+
+    ∂q/∂t_B (t) = u̇(t − D).
+
+The peak f(t_B) = max_t |q_k(t; t_B)| over a fixed window is continuous in t_B, and
+where its maximiser t* is unique its slope is (envelope theorem)
+
+    f'(t_B) = sign(q_k(t*))·u̇_k(t* − D).
+
+Where the maximiser jumps from one peak to another, f' can only jump upwards (f is the
+upper envelope of smooth branches), so every interior local maximum of f lies where f'
+passes through zero from + to −. The search samples f and f' on a grid of t_B finer
+than the fastest period, brackets every such sign change and refines it with the
+Illinois variant of regula falsi on f' = 0; each evaluation of f is an exact
+`peak_abs`. The ends of the range are candidates too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from loadcheck.dynamics.excitation import FloatArray
+from loadcheck.dynamics.modal import ModalSystem
+from loadcheck.dynamics.peaks import Peak, peak_abs
+from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
+from loadcheck.dynamics.response import response
+
+GRID_PER_PERIOD = 16
+"""Coast-time grid points per period of the fastest mode."""
+
+GRID_MAX = 4000
+"""Grid points at most per case (ranges longer than that get a coarser grid)."""
+
+ITERATIONS = 80
+"""Illinois steps at most per bracket."""
+
+
+@dataclass(frozen=True)
+class CoastTimeSearch:
+    """Worst coast time per case and the peak there (a `Peak` of the batch)."""
+
+    coast_time_s: FloatArray
+    peak: Peak
+
+
+def worst_coast_time(
+    system: ModalSystem,
+    load: ArrayLike,
+    profile: str,
+    speed_rad_s: ArrayLike,
+    acceleration_rad_s2: ArrayLike,
+    jerk_time_s: ArrayLike | None,
+    coast_time_min_s: ArrayLike,
+    coast_time_max_s: ArrayLike,
+    dof: int,
+    t_end: ArrayLike,
+) -> CoastTimeSearch:
+    """t_B in [min, max] with the largest max_t |q_dof(t)| over [0, t_end], per case.
+
+    Arrays have shape (n_cases,) or broadcast to it; ``system`` has one system per case
+    (or one for all). ``t_end`` is fixed per case, the same for every t_B.
+    """
+    speed, acceleration, low, high, window = (
+        np.atleast_1d(np.asarray(a, dtype=float))
+        for a in np.broadcast_arrays(
+            speed_rad_s, acceleration_rad_s2, coast_time_min_s, coast_time_max_s, t_end
+        )
+    )
+    n_cases = speed.size
+    jerk = None if jerk_time_s is None else np.broadcast_to(
+        np.asarray(jerk_time_s, dtype=float), (n_cases,)
+    )
+    if np.any(low < 0) or np.any(high < low):
+        raise ValueError("the coast-time range must satisfy 0 ≤ min ≤ max")
+    if system.n_cases == 1 and n_cases > 1:
+        system = system.take(np.zeros(n_cases, dtype=np.intp))
+    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
+
+    def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
+        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
+        j = None if jerk is None else jerk[case]
+        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j)
+        rows = system.take(case)
+        peak = peak_abs(rows, b[case], excitation, dof, window[case])
+        braking = speed[case] / acceleration[case] + coast
+        phase = acceleration_phase(profile, speed[case], acceleration[case], j)
+        _, u_dot = response(rows, b[case], phase, (peak.t_max - braking)[:, None])
+        slope = np.sign(peak.value) * u_dot[:, dof, 0]
+        return peak, np.abs(peak.value), slope
+
+    omega = np.max(system.natural_frequencies_rad_s, axis=1)
+    period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+    span = high - low
+    n_grid = np.clip(np.ceil(span / (period / GRID_PER_PERIOD)), 1, GRID_MAX).astype(int) + 1
+    case = np.repeat(np.arange(n_cases), n_grid)
+    offsets = np.concatenate([np.linspace(0.0, 1.0, n) for n in n_grid])
+    coast = low[case] + span[case] * offsets
+    _, value, slope = evaluate(case, coast)
+
+    best_row = _argmax_per_case(case, value, n_cases)
+    best_coast = coast[best_row]
+    best_value = value[best_row]
+
+    starts = np.cumsum(n_grid) - n_grid
+    same_case = np.ones(case.size - 1, dtype=bool)
+    same_case[starts[1:] - 1] = False
+    rising = (slope[:-1] > 0) & (slope[1:] < 0) & same_case
+    index = np.nonzero(rising)[0]
+    if index.size:
+        bracket_case = case[index]
+        lo, hi = coast[index].copy(), coast[index + 1].copy()
+        g_lo, g_hi = slope[index].copy(), slope[index + 1].copy()
+        side = np.zeros(index.size, dtype=int)
+        x = lo.copy()
+        value_x = np.zeros(index.size)
+        active = np.arange(index.size)
+        for _ in range(ITERATIONS):
+            if active.size == 0:
+                break
+            a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
+            trial = (a * gb - bb * ga) / (gb - ga)
+            trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
+            _, v, g = evaluate(bracket_case[active], trial)
+            x[active], value_x[active] = trial, v
+            left = g > 0
+            # Illinois: halve the stale end's slope when the same end is kept twice
+            keep_side = np.where(left, 1, -1)
+            stale = side[active] == keep_side
+            lo[active] = np.where(left, trial, a)
+            g_lo[active] = np.where(left, g, np.where(stale, ga / 2, ga))
+            hi[active] = np.where(left, bb, trial)
+            g_hi[active] = np.where(left, np.where(stale, gb / 2, gb), g)
+            side[active] = keep_side
+            width = hi[active] - lo[active]
+            done = (width <= 1e-12 * (1 + np.abs(trial))) | (g == 0)
+            active = active[~done]
+        better = np.zeros(n_cases)
+        np.maximum.at(better, bracket_case, value_x)
+        for i in np.nonzero(better > best_value)[0]:
+            rows = np.nonzero(bracket_case == i)[0]
+            k = rows[np.argmax(value_x[rows])]
+            best_coast[i], best_value[i] = x[k], value_x[k]
+
+    final, _, _ = evaluate(np.arange(n_cases), best_coast)
+    return CoastTimeSearch(coast_time_s=best_coast, peak=final)
+
+
+def _argmax_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> np.ndarray:
+    """Row of the largest value of each case (rows grouped by case, ascending)."""
+    order = np.lexsort((-value, case))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = case[order][1:] != case[order][:-1]
+    rows = order[first]
+    if rows.size != n_cases:
+        raise ValueError("every case needs at least one coast time")
+    return rows
