@@ -22,6 +22,7 @@ from reportlab.platypus import CondPageBreak, Flowable, Paragraph
 
 from loadcheck.report import fonts
 from loadcheck.report.formatting import axis_title, display_unit, number, to_display, xml
+from loadcheck.report.pages import fit_text
 from loadcheck.report.styles import (
     CAPTION,
     FRAME_WIDTH,
@@ -86,15 +87,6 @@ def tick_format(step: float):
 
 def _finite_points(xs: Sequence[float], ys: Sequence[float]) -> list[tuple[float, float]]:
     return [(x, y) for x, y in zip(xs, ys, strict=False) if math.isfinite(x) and math.isfinite(y)]
-
-
-def _fit(text: str, width: float, size: float) -> str:
-    """`text` cut with an ellipsis to fit `width` points."""
-    if fonts.text_width(text, size) <= width:
-        return text
-    while text and fonts.text_width(text + "…", size) > width:
-        text = text[:-1]
-    return text + "…"
 
 
 def figure_drawing(
@@ -229,7 +221,7 @@ def figure_drawing(
             dash = [1.5, 1.5] if kind == "marker" else [4, 2]
             drawing.add(Line(lx, ly + 2, lx + 14, ly + 2, strokeColor=colour, strokeWidth=0.9,
                              strokeDashArray=dash))
-        drawing.add(String(lx + 18, ly, _fit(label, column_width - 22, LEGEND_SIZE),
+        drawing.add(String(lx + 18, ly, fit_text(label, column_width - 22, LEGEND_SIZE),
                            fontName=fonts.REGULAR, fontSize=LEGEND_SIZE))
     return drawing
 

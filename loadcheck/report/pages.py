@@ -48,8 +48,11 @@ class ReportCanvas(Canvas):
         self.setFont(fonts.REGULAR, HEADER_SIZE)
         self.setFillColor(GREY)
         top = height - 11 * mm
-        self.drawString(MARGIN_SIDE, top, self.furniture.header_left)
-        self.drawRightString(width - MARGIN_SIDE, top, self.furniture.header_right)
+        right = self.furniture.header_right
+        room = width - 2 * MARGIN_SIDE - fonts.text_width(right, HEADER_SIZE) - 8 * mm
+        self.drawString(MARGIN_SIDE, top, fit_text(self.furniture.header_left, room,
+                                                   HEADER_SIZE))
+        self.drawRightString(width - MARGIN_SIDE, top, right)
         self.setStrokeColor(GREY)
         self.setLineWidth(0.4)
         self.line(MARGIN_SIDE, top - 2 * mm, width - MARGIN_SIDE, top - 2 * mm)
@@ -67,7 +70,8 @@ class ReportCanvas(Canvas):
             self.setFont(fonts.REGULAR, FOOTER_SIZE)
             self.setFillColor(GREY)
             self.drawString(MARGIN_SIDE, baseline, f"page {page} of {total}")
-            self.drawCentredString(width / 2, baseline, self.furniture.footer_centre)
+            self.drawCentredString(width / 2, baseline,
+                                   fit_text(self.furniture.footer_centre, width / 2, FOOTER_SIZE))
             self.drawRightString(width - MARGIN_SIDE, baseline, self.furniture.footer_right)
             self.endForm()
         for key in self.refs_used:
@@ -77,6 +81,15 @@ class ReportCanvas(Canvas):
             self.drawRightString(0, 0, str(page) if page is not None else "–")
             self.endForm()
         super().save()
+
+
+def fit_text(text: str, width: float, size: float) -> str:
+    """`text`, cut with an ellipsis where it would be wider than `width` points."""
+    if fonts.text_width(text, size) <= width:
+        return text
+    while text and fonts.text_width(text + "…", size) > width:
+        text = text[:-1]
+    return text + "…"
 
 
 def _footer_form(page: int) -> str:

@@ -9,7 +9,9 @@ from datetime import UTC, datetime
 import pytest
 from pypdf import PdfReader
 
-from loadcheck import hookimpl
+from loadcheck import engine, hookimpl
+from loadcheck.descriptors import MethodDescriptor
+from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report.formatting import factor
 from loadcheck.report.options import ReportOptions
@@ -217,3 +219,28 @@ def test_figure_hook_answers_that_are_no_figures_are_reported(make_summary, rend
     text = " ".join(page_texts(render(summary, registry))).replace("\n", " ")
     assert "plugin wrong_figures answered" in text
     assert "not a list of loadcheck.results.Figure" in text
+
+
+class AlwaysFails:
+    """A method that fails on every case."""
+
+    @hookimpl
+    def loadcheck_register_methods(self, register):
+        register(MethodDescriptor(id="broken:1", standard="Broken", edition="1",
+                                  title="always fails", clauses=(), evaluate=self.evaluate))
+
+    def evaluate(self, case):
+        raise ZeroDivisionError("no result here")
+
+
+def test_a_method_that_fails_everywhere_still_gets_its_section(two_mass_data, write_json,
+                                                               render, flat_text):
+    registry = load_plugins(extra_plugins=[("broken", AlwaysFails())])
+    data = two_mass_data
+    data["crane"]["manufacturer"] = ("A manufacturer with a very long name " * 5).strip()
+    summary = engine.run(read_input(write_json(data), registry, {}), registry)
+    text = flat_text(render(summary, registry))
+    assert "Method broken:1" in text
+    assert "The method gave no result with a governing factor." in text
+    assert "ZeroDivisionError: no result here" in text
+    assert "method failed (error)" in text
