@@ -43,6 +43,7 @@ from loadcheck import GRAVITY_M_S2, hookimpl
 from loadcheck.crane import Configuration, CraneDefinition, Drive
 from loadcheck.descriptors import Case, MethodDescriptor
 from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
+from loadcheck.dynamics.coast_time import worst_coast_time
 from loadcheck.results import (
     CaseResult,
     Factor,
@@ -84,10 +85,6 @@ not checked: it bounds a different drive model (speed held after accelerating) a
 shown for comparison with the guideline's chart; phi5_centrifugal is 1 for every method.
 """
 
-CONTINUOUS_GRID_PER_PERIOD = 24
-"""Coast-time grid points per swing period T_r for the 'continuous' coast-time search."""
-CONTINUOUS_GRID_MAX = 4000
-GOLDEN_ITERATIONS = 60
 
 
 @hookimpl
@@ -323,52 +320,28 @@ def _continuous_search(
     models: Sequence[TwoMassModel], drives: Sequence[Drive], low_s: NDArray[np.float64],
     high_s: NDArray[np.float64], damping_ratio: float, duration_s: float,
 ) -> list[tuple[float, float, float]]:
-    """Worst t_B in [low, high] per case: a grid of T_r/24, then golden-section refinement.
+    """Worst t_B in [low, high] per case by the shared search `worst_coast_time`.
 
-    All cases advance together, so every step is one solver batch.
+    Its window is fixed per case: long enough for the longest cycle plus 2·T_r, which
+    changes no peak (nothing after the motion exceeds the first swing after it).
     """
-    n_cases = len(models)
-
-    def psi_at(coast: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        return psi_load_of(models, drives, coast, damping_ratio, duration_s)
-
-    sizes = [int(min(CONTINUOUS_GRID_MAX, max(3, math.ceil(
-        (hi - lo) / m.period_r_s * CONTINUOUS_GRID_PER_PERIOD))))
-        for m, lo, hi in zip(models, low_s, high_s, strict=True)]
-    grids = [np.linspace(lo, hi, n + 1) for lo, hi, n in zip(low_s, high_s, sizes, strict=True)]
-    values, _ = psi_load_of(
-        [m for m, g in zip(models, grids, strict=True) for _ in g],
-        [d for d, g in zip(drives, grids, strict=True) for _ in g],
-        np.concatenate(grids), damping_ratio, duration_s,
-    )
-    a, b, grid_best = np.empty(n_cases), np.empty(n_cases), np.empty(n_cases)
-    start = 0
-    for j, grid in enumerate(grids):
-        k = int(np.argmax(values[start:start + len(grid)]))
-        start += len(grid)
-        a[j], b[j] = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
-        grid_best[j] = grid[k]
-    ratio = (math.sqrt(5) - 1) / 2
-    c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = psi_at(c)[0], psi_at(d)[0]
-    for _ in range(GOLDEN_ITERATIONS):
-        left = fc >= fd  # the maximum lies in [a, d]
-        b = np.where(left, d, b)
-        a = np.where(left, a, c)
-        c_new = np.where(left, b - ratio * (b - a), d)
-        d_new = np.where(left, c, a + ratio * (b - a))
-        probe = np.where(left, c_new, d_new)
-        f_probe = psi_at(probe)[0]
-        fc, fd = np.where(left, f_probe, fd), np.where(left, fc, f_probe)
-        c, d = c_new, d_new
-    candidates = np.stack([grid_best, c, d])  # (3, n_cases)
-    evaluated = [psi_at(row) for row in candidates]
-    psi = np.stack([e[0] for e in evaluated])
-    t_max = np.stack([e[1] for e in evaluated])
-    pick = np.argmax(psi, axis=0)
-    cols = np.arange(n_cases)
-    return [(float(candidates[pick[j], j]), float(psi[pick[j], j]), float(t_max[pick[j], j]))
-            for j in cols]
+    profile = drives[0].profile
+    system = modal_system(np.stack([m.mass_matrix() for m in models]),
+                          np.stack([m.stiffness_matrix() for m in models]), damping_ratio)
+    speed = np.array([d.speed_rad_s for d in drives])
+    accel = np.array([d.acceleration_rad_s2 for d in drives])
+    jerk = (np.array([float(d.jerk_time_s or 0.0) for d in drives])
+            if profile == "jerk_limited" else None)
+    period = np.array([m.period_r_s for m in models]) / math.sqrt(1.0 - damping_ratio**2)
+    t_end = np.maximum(duration_s, 2 * speed / accel + high_s + 2 * period)
+    search = worst_coast_time(system, np.stack([m.load_vector() for m in models]), profile,
+                              speed, accel, jerk, low_s, high_s, SWING, t_end)
+    k1 = np.array([m.rope_stiffness_n_m for m in models])
+    m1 = np.array([m.load_mass_kg for m in models])
+    a_m = np.array([m.radius_m for m in models]) * accel
+    psi = np.abs(search.peak.value) * k1 / (m1 * a_m)
+    return [(float(t), float(p), float(m))
+            for t, p, m in zip(search.coast_time_s, psi, search.peak.t_max, strict=True)]
 
 
 # --------------------------------------------------------------------------- results
