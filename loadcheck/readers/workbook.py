@@ -34,7 +34,11 @@ from loadcheck.errors import InputError, Problem
 from loadcheck.readers.cells import is_empty, read_text
 from loadcheck.readers.extract import Extraction, cell_location, extract, quote_sheet
 from loadcheck.readers.layout import Layout, builtin_layout, load_layout
-from loadcheck.readers.workbook_safety import ArchiveCheck, check_workbook_archive
+from loadcheck.readers.workbook_safety import (
+    ArchiveCheck,
+    check_file_size,
+    check_workbook_archive,
+)
 from loadcheck.validation import describe_error, json_path
 
 READER_ID = "workbook"
@@ -70,6 +74,7 @@ def read_workbook(path: Path, options: Mapping[str, Any] | None = None) -> Loade
     """
     layout = layout_for(options)
     try:
+        check_file_size(Path(path).stat().st_size, str(path))
         raw = Path(path).read_bytes()
     except OSError as exc:
         raise InputError(str(path), [Problem("", f"cannot be read: {exc.strerror or exc}")]

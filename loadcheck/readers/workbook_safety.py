@@ -10,6 +10,7 @@ the reader makes sure that
   `MAX_UNCOMPRESSED_BYTES` uncompressed in all (a "zip bomb" is refused from its
   directory, before anything is unpacked; Python's zipfile never inflates a part
   beyond the size its directory declares, so the declared sizes bound the real ones);
+- the file itself is at most `MAX_FILE_BYTES` before it is read into memory;
 - no XML part declares a document type or entities (``<!DOCTYPE``, ``<!ENTITY``):
   Office Open XML never uses them (ECMA-376 Part 2 forbids DTDs in a package), and an
   entity declaration is how an "entity expansion bomb" works. defusedxml, which
@@ -34,6 +35,8 @@ MAX_MEMBERS = 10_000
 """Most parts an input workbook may have."""
 MAX_UNCOMPRESSED_BYTES = 256 * 1024 * 1024
 """Most bytes its parts may hold uncompressed, all together (256 MiB)."""
+MAX_FILE_BYTES = MAX_UNCOMPRESSED_BYTES
+"""Largest input file that is read into memory at all."""
 
 ZIP_SIGNATURES = (b"PK\x03\x04", b"PK\x05\x06")
 OLE_SIGNATURE = b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1"
@@ -127,6 +130,13 @@ def _what_zip_is(names: set[str]) -> str | None:
         return "this is a PowerPoint file, not an Excel workbook"
     return ("this is a zip archive but not an Excel workbook (it has no xl/workbook.xml "
             "part)")
+
+
+def check_file_size(size: int, file: str) -> None:
+    """Refuse a file too large to be a crane workbook before reading it."""
+    if size > MAX_FILE_BYTES:
+        raise _refuse(file, f"the file has {size / 2**20:,.0f} MiB, more than the limit of "
+                      f"{MAX_FILE_BYTES // 2**20} MiB for an input workbook; refused unread")
 
 
 def check_workbook_archive(raw: bytes, file: str) -> ArchiveCheck:

@@ -218,3 +218,11 @@ def test_formulas_are_noticed_per_worksheet():
                      .replace(b"<v>12</v>", b"<f>6*2</f><v>12</v>", 1))
     check = check_workbook_archive(raw, "x.xlsx")
     assert check.sheets_with_formulas == {"xl/worksheets/sheet3.xml"}
+
+
+def test_a_file_too_large_is_refused_unread(tmp_path):
+    path = tmp_path / "huge.xlsx"
+    with path.open("wb") as handle:  # sparse: no disk used
+        handle.truncate(workbook_safety.MAX_FILE_BYTES + 1)
+    with pytest.raises(InputError, match=r"more than the limit of 256 MiB.*refused unread"):
+        read_workbook(path)
