@@ -1,0 +1,70 @@
+"""Continuous worst coast time: against a brute-force sweep of t_B."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
+from loadcheck.dynamics.coast_time import worst_coast_time
+from loadcheck.dynamics.vibration_model import STRUCTURE, identify
+
+
+def _brute_force(system, load, profile, speed, acceleration, jerk, low, high, t_end):
+    """max over t_B of |x2| by a fine grid, then a finer grid around the best."""
+    grid = np.linspace(low, high, 4001)
+
+    def values(coast):
+        j = None if jerk is None else np.full(coast.size, jerk)
+        s = slewing_acceleration(profile, np.full(coast.size, speed),
+                                 np.full(coast.size, acceleration), coast, j)
+        rows = system.take(np.zeros(coast.size, dtype=int))
+        return np.abs(peak_abs(rows, load, s, STRUCTURE, t_end).value)
+
+    v = values(grid)
+    k = int(np.argmax(v))
+    fine = np.linspace(grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)], 2001)
+    w = values(fine)
+    return float(fine[np.argmax(w)]), float(w.max())
+
+
+@pytest.mark.parametrize(
+    ("profile", "zeta", "jerk"),
+    [("rectangular", 0.0, None), ("rectangular", 0.04, None), ("jerk_limited", 0.0, 1.2)],
+)
+def test_continuous_search_finds_the_brute_force_maximum(profile, zeta, jerk):
+    p = identify([12000.0, 5000.0, 2500.0], [10.0, 5.0, 46.0], [0.9772, 1.2906, 0.3],
+                 [2.1284, 3.0, 2.0])
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    load = p.load_vector([20.0, 45.0, 75.0])
+    speed = np.array([0.021, 0.0105, 0.042])
+    acceleration = np.array([0.003, 0.0026, 0.0028])
+    jerks = None if jerk is None else np.full(3, jerk)
+    found = worst_coast_time(system, load, profile, speed, acceleration, jerks, 0.0, 20.0,
+                             STRUCTURE, 70.0)
+    for c in range(3):
+        _t_b, value = _brute_force(system.take([c]), load[c], profile, speed[c], acceleration[c],
+                                  jerk, 0.0, 20.0, 70.0)
+        ours = abs(found.peak.value[c])
+        assert ours >= value * (1 - 1e-12)
+        assert ours == pytest.approx(value, rel=1e-9)
+        assert 0.0 <= found.coast_time_s[c] <= 20.0
+
+
+def test_zero_width_range_is_the_listed_value():
+    p = identify(2500.0, 5.0, 1.0, 2.2)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    found = worst_coast_time(system, p.load_vector(75.0), "rectangular", 0.021, 0.003, None,
+                             4.0, 4.0, STRUCTURE, 60.0)
+    s = slewing_acceleration("rectangular", 0.021, 0.003, 4.0)
+    direct = peak_abs(system, p.load_vector(75.0), s, STRUCTURE, 60.0)
+    assert found.coast_time_s[0] == 4.0
+    assert found.peak.value[0] == pytest.approx(direct.value[0], rel=1e-14)
+
+
+def test_bad_range_is_refused():
+    p = identify(2500.0, 5.0, 1.0, 2.2)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    with pytest.raises(ValueError, match="coast-time range"):
+        worst_coast_time(system, p.load_vector(75.0), "rectangular", 0.021, 0.003, None,
+                         5.0, 4.0, STRUCTURE, 60.0)

@@ -1,0 +1,144 @@
+"""`peak_abs`: the global maximum of |q_k(t)|, against dense sampling and integration."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from loadcheck.dynamics import (
+    Excitation,
+    acceleration_phase,
+    modal_system,
+    peak_abs,
+    response,
+    slewing_acceleration,
+)
+from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
+
+
+def _batch(rng: np.random.Generator, random_model, n: int, profile: str):
+    cases = [random_model(rng) for _ in range(n)]
+    p = identify(*(np.array([c[k] for c in cases]) for k in (
+        "load_kg", "rope_length_m", "omega1_rad_s", "omega2_rad_s")))
+    get = lambda k: np.array([c[k] for c in cases])  # noqa: E731
+    jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+    s = slewing_acceleration(profile, get("speed_rad_s"), get("acceleration_rad_s2"),
+                             get("coast_time_s"), jerk)
+    return p, p.load_vector(get("radius_m")), s
+
+
+def _sampled_max(system, load, s, dof, t_end, n_coarse=60001, n_fine=4001):
+    """Dense sampling, then a second dense sampling around the best sample."""
+    t = np.linspace(0.0, t_end, n_coarse)
+    q, _ = response(system, load, s, t)
+    j = int(np.argmax(np.abs(q[0, dof])))
+    fine = np.linspace(t[max(j - 1, 0)], t[min(j + 1, t.size - 1)], n_fine)
+    qf, _ = response(system, load, s, fine)
+    return float(np.max(np.abs(qf[0, dof]))), float(np.max(np.abs(q[0, dof])))
+
+
+@pytest.mark.parametrize(("profile", "zeta"), [("rectangular", 0.0), ("rectangular", 0.05),
+                                               ("jerk_limited", 0.0), ("jerk_limited", 0.2)])
+@pytest.mark.parametrize("dof", [LOAD, STRUCTURE])
+def test_peak_is_the_global_maximum(profile, zeta, dof, random_model):
+    rng = np.random.default_rng(100 + dof + int(100 * zeta) + len(profile))
+    p, load, s = _batch(rng, random_model, 40, profile)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    peak = peak_abs(system, load, s, dof, 60.0)
+    for c in range(0, 40, 4):
+        one = system.take([c])
+        refined, coarse = _sampled_max(one, load[c], s.take([c]), dof, 60.0)
+        ours = abs(peak.value[c])
+        assert ours >= coarse * (1 - 1e-14)  # never below any sample
+        assert ours == pytest.approx(refined, rel=1e-9)
+        # value, q and t_max are consistent
+        q, q_dot = response(one, load[c], s.take([c]), [peak.t_max[c]])
+        np.testing.assert_allclose(peak.q[c], q[0, :, 0], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(peak.q_dot[c], q_dot[0, :, 0], rtol=1e-10,
+                                   atol=1e-10 * np.abs(q_dot).max())
+        assert peak.value[c] == peak.q[c, dof]
+
+
+@pytest.mark.parametrize(("profile", "zeta"), [("rectangular", 0.0), ("jerk_limited", 0.03)])
+def test_peak_agrees_with_integration_events(profile, zeta, random_model, reference_peak):
+    rng = np.random.default_rng(7 + len(profile))
+    p, load, s = _batch(rng, random_model, 4, profile)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    peak = peak_abs(system, load, s, STRUCTURE, 60.0)
+    for c in range(4):
+        ref, _ = reference_peak(p.mass_matrix()[c], p.stiffness_matrix()[c], zeta, load[c],
+                                s.t_knots[c], s.values[c], s.slopes[c], STRUCTURE, 60.0)
+        assert peak.value[c] == pytest.approx(ref.value, rel=1e-8)
+        assert peak.t_max[c] == pytest.approx(ref.t_max, abs=1e-5)
+        assert peak.q[c, LOAD] == pytest.approx(ref.q[LOAD], rel=1e-6)
+
+
+def test_all_equal_peaks_of_a_free_vibration():
+    """One undamped mass after a pulse: every crest is the maximum; the value is exact."""
+    omega, t_a = 2.0, 1.0
+    pulse = acceleration_phase("rectangular", 0.003 * t_a, 0.003)
+    peak = peak_abs(modal_system([[1.0]], [[omega**2]]), [1.0], pulse, 0, 60.0)
+    assert abs(peak.value[0]) == pytest.approx(2 * np.sin(omega * t_a / 2) * 0.003 / omega**2,
+                                               rel=1e-13)
+
+
+def test_window_shorter_than_the_motion_and_maximum_at_its_end():
+    p = identify(2500.0, 5.0, 1.0, 2.2)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    s = slewing_acceleration("rectangular", 0.021, 0.003, 5.0)
+    t_end = 0.4  # early in the acceleration: |x2| still grows
+    peak = peak_abs(system, p.load_vector(75.0), s, STRUCTURE, t_end)
+    assert peak.t_max[0] == pytest.approx(t_end, abs=1e-12)
+    q, _ = response(system, p.load_vector(75.0), s, np.linspace(0, t_end, 2001))
+    assert abs(peak.value[0]) == pytest.approx(np.abs(q[0, STRUCTURE]).max(), rel=1e-12)
+
+
+def test_rigid_body_mode_growth_is_found_at_the_window_end():
+    """FEM 1.001 model: the drive's displacement x grows with the slewing angle."""
+    m1, m2, k1 = 2500.0, 30000.0, 2500.0 * 9.81 / 10.0
+    system = modal_system([[m1, m1], [0.0, m2]], [[k1, 0.0], [-k1, 0.0]])
+    s = slewing_acceleration("rectangular", 0.02, 0.004, 3.0)
+    peak = peak_abs(system, [0.0, (m1 + m2) * 40.0], s, 1, 60.0)
+    t = np.linspace(0, 60, 60001)
+    q, _ = response(system, [0.0, (m1 + m2) * 40.0], s, t)
+    assert abs(peak.value[0]) == pytest.approx(np.abs(q[0, 1]).max(), rel=1e-9)
+    assert abs(peak.value[0]) >= np.abs(q[0, 1]).max() * (1 - 1e-14)
+
+
+def test_zero_response_and_late_start():
+    p = identify(2500.0, 5.0, 1.0, 2.2)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    s = slewing_acceleration("rectangular", 0.021, 0.003, 5.0)
+    zero = peak_abs(system, [0.0, 0.0], s, STRUCTURE, 60.0)
+    assert zero.value[0] == 0.0
+    late = peak_abs(system, p.load_vector(75.0), s.shifted(30.0), STRUCTURE, 31.0)
+    early = peak_abs(system, p.load_vector(75.0), s, STRUCTURE, 1.0)
+    assert late.value[0] == pytest.approx(early.value[0], rel=1e-12)
+    assert late.t_max[0] == pytest.approx(early.t_max[0] + 30.0, abs=1e-9)
+
+
+def test_different_windows_per_case_and_broadcast_system():
+    p = identify(2500.0, 5.0, 1.0, 2.2)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    s = slewing_acceleration("rectangular", [0.021] * 3, [0.003] * 3, [0.0, 5.0, 10.0])
+    windows = np.array([10.0, 30.0, 60.0])
+    together = peak_abs(system, p.load_vector(75.0), s, STRUCTURE, windows)
+    for c in range(3):
+        alone = peak_abs(system, p.load_vector(75.0), s.take([c]), STRUCTURE, windows[c])
+        assert together.value[c] == alone.value[0]
+        assert together.t_max[c] <= windows[c]
+
+
+def test_bad_arguments_are_refused():
+    p = identify(2500.0, 5.0, 1.0, 2.2)
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    s = slewing_acceleration("rectangular", 0.021, 0.003, 5.0)
+    with pytest.raises(ValueError, match="dof 2"):
+        peak_abs(system, p.load_vector(75.0), s, 2, 60.0)
+    with pytest.raises(ValueError, match="t_end"):
+        peak_abs(system, p.load_vector(75.0), s, 1, 0.0)
+    with pytest.raises(ValueError, match="negative"):
+        peak_abs(system, p.load_vector(75.0), s.shifted(-1.0), 1, 60.0)
+    with pytest.raises(ValueError, match="batch sizes"):
+        peak_abs(system.take([0, 0]), p.load_vector(75.0), Excitation.concatenate([s, s, s]), 1,
+                 60.0)
