@@ -185,7 +185,8 @@ class WorkbookExtractor:
             cell = ws.cell(row=row, column=column)
             value, data_type = cell.value, cell.data_type
         if is_empty(value):
-            self.result.empty_cells[(ws.title, row, column)] = json_path(loc)
+            if _maybe_unsaved(value, data_type):
+                self.result.empty_cells[(ws.title, row, column)] = json_path(loc)
             return
         try:
             converted = self._convert(value, data_type, fs, unit, aliases or {})
@@ -379,7 +380,8 @@ class WorkbookExtractor:
                 cells[index] = (cell.value, cell.data_type)
             if all(is_empty(value) for value, _ in cells.values()):
                 for index in indices:
-                    self.result.empty_cells[(ws.title, row, index)] = None
+                    if _maybe_unsaved(*cells[index]):
+                        self.result.empty_cells[(ws.title, row, index)] = None
                 if spec.table is None:  # a plain header-row table ends at an empty row
                     return
                 continue
@@ -509,6 +511,15 @@ class WorkbookExtractor:
                              "it would be ignored: extend the table over it (Table Design › "
                              "Resize Table) or clear it")
                 return
+
+
+def _maybe_unsaved(value: Any, data_type: str | None) -> bool:
+    """An empty cell that may be a formula without a saved result.
+
+    A formula whose saved result is an empty text is stored as type "str" with an empty
+    value (openpyxl then reads None, type "str"): that is a result, not a gap.
+    """
+    return value is None and data_type != "str"
 
 
 def _aliases(values: dict[str, str]) -> dict[str, str]:

@@ -254,7 +254,7 @@ def _check(spec: LayoutSpec) -> list[Problem]:
         check_unit(cell.unit, path, f"{where}.unit")
         check_values(cell.values, path, f"{where}.values")
         if (fs.quantity is not None and fs.quantity is not RATIO and cell.unit is None
-                and cell.label_cell is None):
+                and (cell.label_cell is None or not cell.unit_in_header)):
             problems.append(Problem(where, f"{cell.field!r} is a {fs.quantity.name}: give "
                                     "'unit', or a 'label_cell' whose text ends in [unit]"))
 
@@ -284,6 +284,11 @@ def _check(spec: LayoutSpec) -> list[Problem]:
                         f"(fields: {', '.join(model.model_fields)})"))
                     continue
                 check_unit(column.unit, (*path, column.field), f"{where}.columns[{j}].unit")
+                quantity = field_spec((*path, column.field)).quantity
+                if (not column.unit_in_header and column.unit is None and quantity
+                        is not None and quantity is not RATIO):
+                    problems.append(Problem(f"{where}.columns[{j}]", "unit_in_header = false "
+                                            "needs a 'unit'"))
                 check_values(column.values, (*path, column.field),
                              f"{where}.columns[{j}].values")
             for name, info in model.model_fields.items():

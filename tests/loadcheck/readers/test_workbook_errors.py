@@ -431,3 +431,9 @@ def test_method_option_rows(bad):
         ("'Design'!B10", "the method is missing in this row of method options"),
         ("'Design'!D11", "the value of this method option is missing"),
     ]
+
+
+def test_a_formula_whose_saved_result_is_empty_text_is_an_empty_cell(bad):
+    path = replace_cell_xml(bad(lambda wb: None), "Drives", "F5",
+                            '<c r="F5" t="str"><f>IF(TRUE,"","")</f><v></v></c>')
+    assert read_workbook(path).crane.drives[0].jerk_time_s is None
