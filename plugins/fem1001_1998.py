@@ -375,13 +375,69 @@ def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[CaseResult]:
     if problems:
         raise ValueError("; ".join(problems))
     models = [TwoMassModel.of(c.crane, c.configuration) for c in cases]
+    compared = vibration_model_comparison(cases)
     return [
-        _result(edition, case, model, sweep)
-        for case, model, sweep in zip(cases, models, sweeps(cases, models), strict=True)
+        _result(edition, case, model, sweep, comparison)
+        for case, model, sweep, comparison in zip(
+            cases, models, sweeps(cases, models), compared, strict=True)
     ]
 
 
-def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep) -> CaseResult:
+VIBRATION_MODEL_SOURCE = "Stölzner et al. (2020)"
+VIBRATION_MODEL_CLAUSE = (
+    "§3, eq. 10 (Φ5,p at the t_B and t_max of the largest boom-tip deflection), "
+    "computed by the method stoelzner2020 for the same case"
+)
+
+
+@dataclass(frozen=True)
+class VibrationModelComparison:
+    """The vibration model's hoist-load factor Φ5,p for the same case (paper §3)."""
+
+    coast_time_s: float
+    """The vibration model's worst t_B (largest Φ5,s)."""
+    phi5_load: float
+    """Φ5,p at that t_B, as the stoelzner2020 method reports it (signed)."""
+    phi5_load_by_coast_time: NDArray[np.float64]
+    """Φ5,p at each listed coast time."""
+
+
+def vibration_model_comparison(
+    cases: Sequence[Case],
+) -> list[VibrationModelComparison | str]:
+    """Φ5,p of the vibration model per case, or why it is not available.
+
+    Computed through the public `sweeps` of ``loadcheck.plugins.stoelzner2020`` (the
+    identification of m2 and k2 lives there only); a case it cannot compute gets the
+    reason instead, and the FEM 1.001 result stands without the comparison.
+    """
+    try:
+        from loadcheck.plugins import stoelzner2020
+    except ImportError as exc:
+        return [f"the vibration model is not installed ({exc})"] * len(cases)
+    try:
+        found = stoelzner2020.sweeps(cases)
+    except Exception:  # isolate the cases it cannot compute
+        found = []
+        for case in cases:
+            try:
+                found.extend(stoelzner2020.sweeps([case]))
+            except Exception as exc:  # the comparison is informative only
+                found.append(f"{type(exc).__name__}: {exc}")
+    out: list[VibrationModelComparison | str] = []
+    for sweep in found:
+        if isinstance(sweep, str):
+            out.append(sweep)
+            continue
+        coast, _, phi5_load, *_ = sweep.worst()
+        out.append(VibrationModelComparison(
+            coast_time_s=float(coast), phi5_load=float(phi5_load),
+            phi5_load_by_coast_time=np.asarray(sweep.phi5_load, dtype=float)))
+    return out
+
+
+def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep,
+            comparison: VibrationModelComparison | str) -> CaseResult:
     data = edition.data
     source = data.source_document
     clauses = data.clauses
@@ -472,15 +528,57 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep) -> 
             "(the chart's variant), max(1 − cos min(θ, π), √(2 + μ − 2cos θ − μcos²θ)), "
             "θ = ω_r·t_a", clauses["envelope"]),
     })
-    table = Table(
+    quantities["simulated_duration_s"] = q(
+        max(case.crane.analysis.duration_s,
+            2 * t_a + sweep.worst_coast_time_s + 2 * model.period_r_s), "s",
+        "window searched for the largest rope force: analysis.duration_s, or the motion and "
+        "2·T_r after it if longer (nothing later can exceed the first swing after the motion)",
+        clauses["hoist_load"])
+    warnings = [CRITICISM]
+    rows = [[float(t), float(p), float(m)]
+            for t, p, m in zip(sweep.coast_times_s, sweep.psi_load, sweep.t_max_s, strict=True)]
+    listed_worst = float(np.max(sweep.psi_load))
+    if sweep.worst_psi_load > listed_worst:
+        rows.append([sweep.worst_coast_time_s, sweep.worst_psi_load, sweep.worst_t_max_s])
+        rows.sort(key=lambda r: r[0])
+        if sweep.worst_psi_load > listed_worst * (1 + 1e-6):
+            warnings.append(
+                f"the listed coast times miss the worst case: t_B = "
+                f"{sweep.worst_coast_time_s:.4g} s gives psi_load = {sweep.worst_psi_load:.4f}, "
+                f"{sweep.worst_psi_load / listed_worst - 1:+.2%} above the listed values' "
+                f"{listed_worst:.4f} (continuous coast-time search)")
+    tables = [Table(
         title="FEM 1.001 hoist-load factor over the coast time t_B",
         columns=["coast time t_B", "psi_load", "t_max"],
         units=["s", "1", "s"],
-        rows=[[float(t), float(p), float(m)]
-              for t, p, m in zip(sweep.coast_times_s, sweep.psi_load, sweep.t_max_s,
-                                 strict=True)],
+        rows=rows,
         plot_columns=["psi_load"],
-    )
+    )]
+    if isinstance(comparison, VibrationModelComparison):
+        vibration = comparison.phi5_load
+        quantities["vibration_model_phi5_load"] = Quantity(
+            value=vibration, unit="1",
+            description=(f"Φ5,p of the vibration model for the same case, at its worst "
+                         f"t_B = {comparison.coast_time_s:g} s"),
+            source_document=VIBRATION_MODEL_SOURCE, clause=VIBRATION_MODEL_CLAUSE)
+        if abs(vibration) > 1e-12:
+            quantities["psi_load_to_vibration_model_phi5_load"] = q(
+                sweep.worst_psi_load / abs(vibration), "1",
+                "psi_load / |Φ5,p|: the FEM 1.001 hoist-load factor over the vibration "
+                "model's (Stölzner et al. 2020 §3, eq. 10), each at its own worst t_B",
+                clauses["hoist_load"])
+        tables.append(Table(
+            title="Hoist-load factors over t_B: FEM 1.001 psi_load and the vibration "
+                  "model's Φ5,p (Stölzner et al. 2020 §3, eq. 10)",
+            columns=["coast time t_B", "psi_load", "phi5_load vibration model"],
+            units=["s", "1", "1"],
+            rows=[[float(t), float(p), float(v)] for t, p, v in zip(
+                sweep.coast_times_s, sweep.psi_load, comparison.phi5_load_by_coast_time,
+                strict=True)],
+            plot_columns=["psi_load", "phi5_load vibration model"],
+        ))
+    else:
+        warnings.append(f"no comparison with the vibration model: {comparison}")
     return CaseResult(
         configuration=case.configuration.name,
         drive=drive.name,
@@ -491,9 +589,9 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep) -> 
         slewing_torque_rigid_nm=loads.torque_rigid,
         slewing_torque_design_nm=loads.torque_design,
         quantities=quantities,
-        tables=[table],
+        tables=tables,
         clauses=list(clauses.values()),
-        warnings=[CRITICISM],
+        warnings=warnings,
     )
 
 

@@ -370,7 +370,7 @@ def test_force_excited_factor_depends_on_mass_ratio_only_through_omega_r():
 def example_summary():
     example = Path(__file__).resolve().parents[2] / "templates" / "example-crane.json"
     loaded = parse_json(example.read_bytes(), "example-crane.json")
-    return run(loaded, load_plugins(), [METHOD])
+    return run(loaded, load_plugins(), [METHOD, "stoelzner2020"])
 
 
 def test_registered_with_its_data():
@@ -405,12 +405,12 @@ def test_example_run_gives_every_factor_and_quantity(example_summary, example_cr
             q["acceleration_time_s"].value / q["period_r_s"].value)
         assert all(x.source_document and x.clause for x in [*q.values(),
                                                            *record.factors.values()])
-        assert record.warnings == [fem.CRITICISM]
+        assert record.warnings == [fem.CRITICISM]  # and the comparison is there
         assert "prescribed by the guideline" in record.factors["psi_structure"].description
         assert "not checked against the licensed text" in (
             record.factors["psi_structure"].description)
         assert "solved by loadcheck" in record.factors["psi_load"].description
-        (table,) = record.tables
+        table = record.tables[0]
         assert [row[0] for row in table.rows] == example_crane.analysis.coast_times_s
         assert max(row[1] for row in table.rows) == record.factors["psi_load"].value
         assert record.governing_factors == ["psi_structure", "psi_load"]
@@ -473,6 +473,11 @@ def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
     assert found == pytest.approx(psi.max(), rel=1e-6)
     t_b = result.quantities["worst_coast_time_s"].value
     assert found == pytest.approx(reference_psi_load(model, case.drive, t_b), rel=RTOL)
+    # the worst t_B joins the listed ones in the table, and the warning says so
+    rows = result.tables[0].rows
+    assert [row[0] for row in rows] == sorted([0.0, 5.0, t_b])
+    assert max(row[1] for row in rows) == found
+    assert any("listed coast times miss the worst case" in w for w in result.warnings)
 
 
 def test_crane_without_inertia_is_an_error_of_the_case(two_mass_data):
@@ -502,3 +507,38 @@ def test_report_figure_shows_the_worst_case(example_summary):
     assert max(series.y) >= 0.99 * worst  # sampled at 1200 points
     assert [s.label for s in figure.spans] == ["acceleration", "deceleration"]
     assert fem.loadcheck_report_figures("iso8686-3:2018", example_summary) is None
+
+
+def test_comparison_with_the_vibration_model(example_summary):
+    vibration = {(r.configuration, r.drive): r for r in example_summary.for_method(
+        "stoelzner2020")}
+    for record in example_summary.for_method(METHOD):
+        other = vibration[(record.configuration, record.drive)]
+        phi5_load = other.factors["phi5_load"].value
+        q = record.quantities
+        assert q["vibration_model_phi5_load"].value == pytest.approx(phi5_load, rel=1e-12)
+        assert q["vibration_model_phi5_load"].source_document == "Stölzner et al. (2020)"
+        assert q["psi_load_to_vibration_model_phi5_load"].value == pytest.approx(
+            record.factors["psi_load"].value / abs(phi5_load), rel=1e-12)
+        fem_table, compared = record.tables
+        assert [row[:2] for row in compared.rows] == [row[:2] for row in fem_table.rows]
+        (other_table,) = other.tables
+        phi5_column = other_table.columns.index("phi5_load")
+        np.testing.assert_allclose([row[2] for row in compared.rows],
+                                   [row[phi5_column] for row in other_table.rows], rtol=1e-12)
+
+
+def test_result_stands_without_the_vibration_model(edition, example_crane, monkeypatch):
+    from loadcheck.plugins import stoelzner2020
+
+    def broken(cases, batch=None):
+        raise RuntimeError("identification failed")
+
+    monkeypatch.setattr(stoelzner2020, "sweeps", broken)
+    case = Case(example_crane, example_crane.configurations[0], example_crane.drives[0])
+    (result,) = fem.evaluate_cases(edition, [case])
+    assert result.factors["psi_load"].value > 0
+    assert "vibration_model_phi5_load" not in result.quantities
+    assert len(result.tables) == 1
+    assert result.warnings[1] == ("no comparison with the vibration model: RuntimeError: "
+                                  "identification failed")
