@@ -1,6 +1,7 @@
 """FEM 1.001 (1998) method: run time on the example crane and accuracy against integration.
 
-Run: ``python tests/benchmarks/bench_fem1001.py [--all]``. Times `evaluate_cases` on all
+Run: ``python tests/benchmarks/bench_fem1001.py [--all]``. Times `evaluate_cases` (with the
+vibration model's sweep for the comparison, which it includes) on all
 configuration × drive cases of ``templates/example-crane.json`` (each a sweep of 11 coast
 times), then compares psi_load at each case's worst coast time (``--all``: at every coast
 time of the sweep) with the independent DOP853 integration of the test module.
