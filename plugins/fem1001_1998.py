@@ -28,6 +28,12 @@ holds its speed after accelerating (ẍ = 0 from t_a on, so the load swings at �
 with θ = ω_r·t_a and ω_r²/ω_a² = 1 + μ the swing amplitude ratio after t_a is
 √((1 − cos θ)² + (1 + μ)·sin²θ) = √(2 + μ − 2·cos θ − μ·cos²θ), whose maximum over θ is
 2 for μ ≤ 1 (at cos θ = −1) and (1 + μ)/√μ for μ > 1 (at cos θ = −1/μ).
+
+Forces and torque: psi_structure on the structure's inertia forces, psi_load on the hoist
+load's, 1 on the centrifugal forces (`loadcheck.rigid_body`). Every result carries the
+paper's criticism of the model as a warning, and, for comparison, the vibration model's
+Φ5,p of the same case (through `loadcheck.plugins.stoelzner2020.sweeps`) with the ratio
+psi_load/|Φ5,p| and both factors over the coast times.
 """
 
 from __future__ import annotations
