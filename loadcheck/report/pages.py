@@ -136,7 +136,7 @@ class PageRef(Flowable):
         super().__init__()
         self.key = key
         self.width = width
-        self.height = self.font_size * 1.2
+        self.height = self.font_size  # baseline at the bottom, as a table cell's text
 
     def wrap(self, availWidth: float, availHeight: float) -> tuple[float, float]:
         return self.width, self.height
@@ -144,7 +144,7 @@ class PageRef(Flowable):
     def draw(self) -> None:
         canvas = self.canv
         canvas.saveState()
-        canvas.translate(self.width, 0.25 * self.font_size)
+        canvas.translate(self.width, 0)
         canvas.doForm(_ref_form(self.key))
         canvas.restoreState()
         canvas.linkRect("", self.key, (0, 0, self.width, self.height), relative=1, thickness=0)

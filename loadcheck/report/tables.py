@@ -9,7 +9,7 @@ a page splits once, with its header repeated too.
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 from reportlab.lib.units import mm
@@ -98,25 +98,95 @@ def data_table(
     header, header_align = _header_cells(header, widths, numeric_from, extra_style)
     if not rows:
         rows = [["–"] + [""] * (len(header[0]) - 1)]
-    flowables: list[Flowable] = []
     groups = set(group_rows)
-    for start in range(0, len(rows), BLOCK_ROWS):
-        block = [list(r) for r in rows[start:start + BLOCK_ROWS]]
-        local_groups = [n_header + i for i in range(len(block)) if start + i in groups]
+    body = [list(r) for r in rows]
+
+    def commands_for(lo: int, hi: int) -> list[tuple[Any, ...]]:
+        """The style of a table of the header and body rows lo … hi − 1."""
+        local_groups = [n_header + i - lo for i in range(lo, hi) if i in groups]
         commands = grid_style(n_header, numeric_from, local_groups)
         if row_style is not None:
-            for i, row in enumerate(block):
-                for command in row_style(start + i, row) or ():
+            for i in range(lo, hi):
+                for command in row_style(i, body[i]) or ():
                     name, (c0, r0), (c1, r1), *args = command
-                    commands.append((name, (c0, n_header + i + r0), (c1, n_header + i + r1),
-                                     *args))
-        commands += list(extra_style)
-        commands += header_align
-        table = Table(header + block, colWidths=widths, repeatRows=n_header,
-                      hAlign="LEFT", splitByRow=1)
-        table.setStyle(TableStyle(commands))
-        flowables.append(table)
+                    row = n_header + i - lo
+                    commands.append((name, (c0, row + r0), (c1, row + r1), *args))
+        return commands + list(extra_style) + header_align
+
+    flowables: list[Flowable] = []
+    for lo in range(0, len(body), BLOCK_ROWS):
+        hi = min(lo + BLOCK_ROWS, len(body))
+        if lo == 0:
+            flowables.append(_table(header, body[lo:hi], widths, commands_for(lo, hi)))
+        else:
+            flowables.append(_ContinuedBlock(header, body, lo, hi, widths, commands_for))
     return flowables
+
+
+def _table(header: list[list[Any]], block: list[list[Any]], widths: list[float] | None,
+           commands: list[tuple[Any, ...]]) -> Table:
+    table = Table(header + block, colWidths=widths, repeatRows=len(header), hAlign="LEFT",
+                  splitByRow=1)
+    table.setStyle(TableStyle(commands))
+    return table
+
+
+def _without_header(commands: Sequence[tuple[Any, ...]], n_header: int) -> list[tuple[Any, ...]]:
+    """Style commands of a table with its `n_header` header rows taken away."""
+    out: list[tuple[Any, ...]] = []
+    for name, (c0, r0), (c1, r1), *args in commands:
+        if 0 <= r0 < n_header and 0 <= r1 < n_header:
+            continue
+        r0 = r0 - n_header if r0 >= n_header else (0 if r0 >= 0 else r0)
+        r1 = r1 - n_header if r1 >= n_header else r1
+        out.append((name, (c0, r0), (c1, r1), *args))
+    return out
+
+
+class _ContinuedBlock(Flowable):
+    """A further block (rows lo … hi − 1) of a long table: with the header where it starts
+    a page, without it where it goes on below the block before (no header in mid-page);
+    split there, its rest starts the next page with the header."""
+
+    def __init__(self, header: list[list[Any]], body: list[list[Any]], lo: int, hi: int,
+                 widths: list[float] | None,
+                 commands_for: Callable[[int, int], list[tuple[Any, ...]]]):
+        super().__init__()
+        self.hAlign = "LEFT"
+        self._header, self._body, self._lo, self._hi = header, body, lo, hi
+        self._widths, self._commands_for = widths, commands_for
+        self._tables: dict[bool, Table] = {}
+        self._headed = True
+
+    def _table(self) -> Table:
+        frame = getattr(self, "_frame", None)
+        self._headed = frame is None or bool(getattr(frame, "_atTop", 1))
+        if self._headed not in self._tables:
+            commands = self._commands_for(self._lo, self._hi)
+            rows = self._body[self._lo:self._hi]
+            if self._headed:
+                table = _table(self._header, rows, self._widths, commands)
+            else:
+                table = Table(rows, colWidths=self._widths, hAlign="LEFT", splitByRow=1)
+                table.setStyle(TableStyle(_without_header(commands, len(self._header))))
+            self._tables[self._headed] = table
+        return self._tables[self._headed]
+
+    def wrap(self, availWidth: float, availHeight: float) -> tuple[float, float]:
+        self.width, self.height = self._table().wrapOn(self.canv, availWidth, availHeight)
+        return self.width, self.height
+
+    def split(self, availWidth: float, availHeight: float) -> list[Flowable]:
+        table = self._table()
+        pieces = table.splitOn(self.canv, availWidth, availHeight)
+        if self._headed or len(pieces) != 2:
+            return pieces
+        done = len(pieces[0]._cellvalues)
+        return [pieces[0], _ContinuedBlock(self._header, self._body, self._lo + done,
+                                           self._hi, self._widths, self._commands_for)]
+
+    def drawOn(self, canvas: Any, x: float, y: float, _sW: float = 0) -> None:  # noqa: N802
+        self._tables[self._headed].drawOn(canvas, x, y, _sW)
 
 
 def _header_cells(

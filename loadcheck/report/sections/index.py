@@ -13,7 +13,7 @@ from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import head, note, section_heading
 from loadcheck.report.sections.inputs import input_value
 from loadcheck.report.styles import CELL
-from loadcheck.report.tables import chunks, data_table, spread
+from loadcheck.report.tables import auto_widths, chunks, data_table
 from loadcheck.report.view import ReportView
 
 METHODS_PER_TABLE = 6
@@ -42,10 +42,13 @@ def index_section(view: ReportView, section: SectionRef) -> list[Flowable]:
                 [view.config_code[configuration.name], Paragraph(xml(configuration.name), CELL),
                  input_value(configuration.load_kg), input_value(configuration.radius_m),
                  input_value(configuration.rope_length_m)]
-                + [PageRef(configuration_key(view, m_number, c_number), 12 * mm)
+                + [PageRef(configuration_key(view, m_number, c_number), 9 * mm)
                    for m_number, _ in group])
-        widths = spread([10 * mm, 58 * mm, 16 * mm, 14 * mm, 14 * mm], len(group),
-                        maximum=22 * mm)
+        titles = ["no.", "configuration", "load", "radius", "rope"] + [m.id for _, m in group]
+        texts = [[view.config_code[c.name], c.name, input_value(c.load_kg),
+                  input_value(c.radius_m), input_value(c.rope_length_m)] + ["000"] * len(group)
+                 for c in view.configurations]
+        widths = auto_widths(titles, texts, [1])
         spans = [("SPAN", (0, 0), (0, 1)), ("SPAN", (1, 0), (1, 1))]
         out += data_table(header, rows, widths, numeric_from=2, extra_style=spans)
     return out

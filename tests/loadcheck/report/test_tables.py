@@ -43,13 +43,14 @@ def test_long_tables_come_in_blocks_with_the_header_on_every_page():
     flowables = data_table([[HeaderText("name"), HeaderText("value_kg", right=True)]], rows,
                            [60 * mm, 30 * mm], numeric_from=1)
     assert len(flowables) == 4
-    assert all(isinstance(f, Table) for f in flowables)
+    assert isinstance(flowables[0], Table)
     out = io.BytesIO()
     SimpleDocTemplate(out).build(flowables)
     pages = [p.extract_text() for p in PdfReader(out).pages]
     assert len(pages) > 2
     for page in pages:
         assert page.lstrip().startswith("name")  # the header repeats at the top of each page
+        assert page.count("value_kg") == 1  # and only there, never in mid-page
     text = "\n".join(pages)
     assert all(f"row {i}\n" in text or f"row {i} " in text for i in range(len(rows)))
 
