@@ -542,3 +542,25 @@ def test_result_stands_without_the_vibration_model(edition, example_crane, monke
     assert len(result.tables) == 1
     assert result.warnings[1] == ("no comparison with the vibration model: RuntimeError: "
                                   "identification failed")
+
+
+def test_edition_file_lacking_a_factor_fails_its_cases_with_file_and_key(tmp_path,
+                                                                         two_mass_data):
+    from loadcheck import standards_data
+
+    source = Path(__file__).resolve().parents[2] / "standards" / "fem1001_1998.toml"
+    text = source.read_text(encoding="utf-8").replace('method_id = "fem1001:1998"',
+                                                      'method_id = "fem1001:1998-test"')
+    text = text.replace('edition = "1998"', 'edition = "1998-test"')
+    start = text.index("[factors.psi_structure]")
+    end = text.index("[factors.phi5_centrifugal]")
+    (tmp_path / "broken.toml").write_text(text[:start] + text[end:], encoding="utf-8")
+    standards_data.add_search_dir(tmp_path)
+    try:
+        summary = run(parse_json(json.dumps(two_mass_data).encode(), "crane.json"),
+                      load_plugins(), ["fem1001:1998-test"])
+    finally:
+        standards_data.reset_search_dirs()
+    (record,) = summary.results
+    assert record.status == "error"
+    assert "broken.toml: key 'factors.psi_structure': required" in record.error
