@@ -1,0 +1,390 @@
+"""The vibration model of Stölzner et al. (2020): an independent integration, the plugin.
+
+The reference integrates the paper's eq. 3 as printed (two scalar equations, base
+acceleration ẍ_A = r·φ̈) with m2 and k2 from eqs. 5–6 written out here again, with
+scipy's DOP853 restarted at every corner of φ̈, and finds t_max as the events ẋ2 = 0 on
+the integrator's dense output. It uses neither the plugin nor the shared solver.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+from loadcheck.plugins import stoelzner2020 as vm
+from scipy.integrate import solve_ivp
+
+from loadcheck import GRAVITY_M_S2
+from loadcheck.crane import Configuration, CraneDefinition, Drive
+from loadcheck.descriptors import Case
+from loadcheck.testing import example_crane, report_problems, run_method, run_summary
+
+RTOL = 1e-6
+TABLE1_T_A = [7.0, 5.0, 4.0, 10.0, 7.0, 12.0, 15.0]  # t_a = ω/ω̇ of the paper's Table 1
+
+
+# ----------------------------------------------------------------- reference integration
+
+
+def phi_ddot_pieces(drive: Drive, coast_s: float) -> list[tuple[float, float, float, float]]:
+    """φ̈ as (start, end, value at start, slope): +ω̇ for t_a, 0 for t_B, −ω̇ for t_a."""
+    t_a, a = drive.acceleration_time_s, drive.acceleration_rad_s2
+    if drive.profile == "rectangular":
+        return [(0.0, t_a, a, 0.0), (t_a, t_a + coast_s, 0.0, 0.0),
+                (t_a + coast_s, 2 * t_a + coast_s, -a, 0.0)]
+    t_j = drive.jerk_time_s
+    plateau = drive.speed_rad_s / (t_a - t_j)
+    pieces = []
+    for start, sign in ((0.0, 1.0), (t_a + coast_s, -1.0)):
+        pieces += [(start, start + t_j, 0.0, sign * plateau / t_j),
+                   (start + t_j, start + t_a - t_j, sign * plateau, 0.0),
+                   (start + t_a - t_j, start + t_a, sign * plateau, -sign * plateau / t_j)]
+    pieces.insert(3, (t_a, t_a + coast_s, 0.0, 0.0))
+    return pieces
+
+
+def reference_factors(
+    configuration: Configuration, drive: Drive, coast_s: float, zeta: float, t_end: float
+) -> tuple[float, float, float]:
+    """Φ5,s, Φ5,p and t_max by integrating eq. 3."""
+    m1, length, r = configuration.load_kg, configuration.rope_length_m, configuration.radius_m
+    w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
+    k1 = m1 * GRAVITY_M_S2 / length                                           # eq. 1
+    denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
+    m2 = -(k1**2) * m1 / denominator                                          # eq. 5
+    k2 = -k1 * m1**2 * w1**2 * w2**2 / denominator                            # eq. 6, corrected
+    mass = np.array([[m1, m1], [0.0, m2]])
+    stiffness = np.array([[k1, 0.0], [-k1, k2]])
+    values, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
+    damping = mass @ vectors @ np.diag(2 * zeta * np.sqrt(values.real)) @ np.linalg.inv(vectors)
+    damping = damping.real
+
+    state = np.zeros(4)
+    candidates = [(0.0, 0.0, 0.0)]
+    pieces = phi_ddot_pieces(drive, coast_s)
+    pieces.append((pieces[-1][1], t_end, 0.0, 0.0))
+    for start, stop, value, slope in pieces:
+        if stop <= start:
+            continue
+
+        def rhs(t, y, start=start, value=value, slope=slope):
+            x1, x2, v1, v2 = y
+            base = r * (value + slope * (t - start))                          # ẍ_A = r·φ̈
+            c1, c2 = damping @ np.array([v1, v2])
+            a2 = (k1 * x1 - k2 * x2 - m2 * base - c2) / m2                    # eq. 3, line 2
+            a1 = (-k1 * x1 - m1 * base - c1) / m1 - a2                        # eq. 3, line 1
+            return [v1, v2, a1, a2]
+
+        def turning(t, y):
+            return y[3]
+
+        solution = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-11,
+                             atol=1e-15, events=turning, dense_output=True)
+        assert solution.success
+        candidates += [(t, y[0], y[1]) for t, y in zip(solution.t_events[0],
+                                                       solution.y_events[0], strict=True)]
+        candidates.append((stop, *solution.y[:2, -1]))
+        state = solution.y[:, -1]
+    t_max, x1, x2 = max(candidates, key=lambda c: abs(c[2]))
+    a_m = r * drive.acceleration_rad_s2
+    x1_m, x2_m = -m1 * a_m / k1, -(m1 + m2) * a_m / k2                        # eqs. 7–8
+    direction = math.copysign(1.0, x2 / x2_m)
+    return abs(x2 / x2_m), direction * x1 / x1_m, t_max
+
+
+def random_crane(two_mass_data, rng, profile: str, zeta: float) -> CraneDefinition:
+    data = copy.deepcopy(two_mass_data)
+    rope = float(rng.uniform(0.7, 46.0))
+    pendulum = math.sqrt(GRAVITY_M_S2 / rope)
+    speed, acceleration = float(rng.uniform(0.01, 0.045)), float(rng.uniform(0.0012, 0.004))
+    data["configurations"] = [{
+        "name": "drawn", "load_kg": float(rng.uniform(1000, 12000)), "radius_m": float(
+            rng.uniform(10, 75)), "rope_length_m": rope,
+        "omega1_rad_s": pendulum * float(rng.uniform(0.3, 0.95)),
+        "omega2_rad_s": max(pendulum * float(rng.uniform(1.05, 3.0)), float(rng.uniform(1, 4.5))),
+    }]
+    drive = {"name": "drawn", "speed_rad_s": speed, "acceleration_rad_s2": acceleration,
+             "profile": profile}
+    if profile == "jerk_limited":
+        drive["jerk_time_s"] = float(rng.uniform(0.05, 0.45)) * speed / acceleration
+    data["drives"] = [drive]
+    data["analysis"] = {"coast_times_s": [float(rng.uniform(0, 20))], "duration_s": 60.0,
+                        "damping_ratio": zeta}
+    return CraneDefinition.model_validate(data)
+
+
+@pytest.mark.parametrize(
+    ("profile", "zeta"),
+    [("rectangular", 0.0), ("rectangular", 0.05), ("jerk_limited", 0.0), ("jerk_limited", 0.03)],
+)
+def test_factors_agree_with_integrating_equation_3(profile, zeta, two_mass_data):
+    rng = np.random.default_rng(2020 + len(profile) + int(1000 * zeta))
+    for _ in range(3):
+        crane = random_crane(two_mass_data, rng, profile, zeta)
+        configuration, drive = crane.configurations[0], crane.drives[0]
+        result = vm.evaluate(Case(crane, configuration, drive))
+        window = result.quantities["simulated_duration_s"].value
+        phi_s, phi_p, t_max = reference_factors(
+            configuration, drive, crane.analysis.coast_times_s[0], zeta, window)
+        assert result.factors["phi5_structure"].value == pytest.approx(phi_s, rel=RTOL)
+        assert result.factors["phi5_load"].value == pytest.approx(phi_p, rel=RTOL, abs=RTOL)
+        assert result.quantities["t_max_s"].value == pytest.approx(t_max, abs=1e-5)
+
+
+def test_example_cases_agree_with_integration():
+    """Three cases of the bundled example, the whole t_B sweep of each."""
+    crane = example_crane()
+    for c, d in [(0, 4), (4, 3), (7, 6)]:
+        configuration, drive = crane.configurations[c], crane.drives[d]
+        result = vm.evaluate(Case(crane, configuration, drive))
+        window = result.quantities["simulated_duration_s"].value
+        (table,) = result.tables
+        for coast, phi_s, phi_p, t_max in table.rows[::3]:
+            ref_s, ref_p, ref_t = reference_factors(configuration, drive, coast, 0.0, window)
+            assert phi_s == pytest.approx(ref_s, rel=RTOL)
+            assert phi_p == pytest.approx(ref_p, rel=RTOL, abs=RTOL)
+            assert t_max == pytest.approx(ref_t, abs=1e-5)
+
+
+# ----------------------------------------------------------------------------- the plugin
+
+
+@pytest.fixture(scope="module")
+def example_records():
+    return run_method(vm.METHOD_ID)
+
+
+def _grid(records, name: str) -> np.ndarray:
+    """factor[configuration, drive] of the example's 8 × 7 records (run order)."""
+    return np.array([r.factors[name].value for r in records]).reshape(8, 7)
+
+
+def test_every_example_case_is_report_ready(example_records):
+    assert len(example_records) == 56
+    assert all(r.status == "ok" for r in example_records)
+    # The issue fixes the id 'stoelzner2020' (the report's default reference method uses
+    # it), which loadcheck.testing's 'standard:edition' rule does not accept; every other
+    # check passes.
+    problems = [p for p in report_problems(example_records, crane=example_crane())
+                if "does not read 'standard:edition'" not in p]
+    assert problems == []
+
+
+def test_record_contents(example_records):
+    r = example_records[0]
+    assert r.governing_factors == ["phi5_structure", "phi5_load"]
+    assert set(r.factors) == {"phi5_structure", "phi5_load", "phi5_centrifugal"}
+    assert r.factors["phi5_centrifugal"].value == 1.0
+    for name in ("coast_time_s", "t_max_s", "m2_kg", "k2_n_per_m", "x1_static_m", "x2_static_m",
+                 "boom_tip_deflection_m", "phi5_load_max_over_sweep", "acceleration_time_s",
+                 "rope_stiffness_n_per_m", "simulated_duration_s"):
+        q = r.quantities[name]
+        assert q.source_document and q.clause and math.isfinite(q.value), name
+    (table,) = r.tables
+    assert table.columns == ["coast time t_B", "phi5_structure", "phi5_load", "t_max"]
+    assert table.plot_columns == ["phi5_structure", "phi5_load"]
+    assert [row[0] for row in table.rows] == [float(t) for t in range(0, 21, 2)]
+    worst = max(table.rows, key=lambda row: row[1])
+    assert r.quantities["coast_time_s"].value == worst[0]
+    assert r.factors["phi5_structure"].value == worst[1]
+    assert r.factors["phi5_load"].value == worst[2]  # Φ5,p at the structure's worst t_B
+    assert r.quantities["phi5_load_max_over_sweep"].value == max(row[2] for row in table.rows)
+    boom = r.quantities["boom_tip_deflection_m"].value
+    assert boom == pytest.approx(worst[1] * r.quantities["x2_static_m"].value)
+    assert r.quantities["acceleration_time_s"].value == pytest.approx(7.0)
+    assert [v.check for v in r.verdicts][:1] == ["ω1 < √(g/l) < ω2"]
+
+
+def test_forces_carry_the_two_factors(example_records):
+    r = example_records[10]
+    by_name = {(f.item, f.kind): f for f in r.forces}
+    load = by_name[("hoist load", "inertia")]
+    assert load.factor_name == "phi5_load"
+    assert load.design_n == pytest.approx(r.factors["phi5_load"].value * load.rigid_body_n)
+    jib = by_name[("jib section 50-75 m", "inertia")]
+    assert jib.design_n == pytest.approx(r.factors["phi5_structure"].value * jib.rigid_body_n)
+    assert all(f.factor == 1.0 for f in r.forces if f.kind == "centrifugal")
+
+
+def test_batch_equals_one_case_at_a_time():
+    crane = example_crane()
+    cases = [Case(crane, c, d) for c in crane.configurations[:3] for d in crane.drives]
+    together = vm.evaluate_cases(cases)
+    for case, batched in zip(cases[::5], together[::5], strict=True):
+        alone = vm.evaluate(case)
+        assert alone.factors == batched.factors
+        assert alone.tables == batched.tables
+
+
+def test_sign_convention_of_the_factors():
+    """Φ5,s is a magnitude; Φ5,p is relative to the structure's direction at t_max."""
+    phi_s, phi_p = vm.factors_at(np.array([-2.0, 3.0, 3.0]), np.array([-4.0, 6.0, 6.0]),
+                                 -1.0, -2.0)
+    np.testing.assert_allclose(phi_s, [2.0, 3.0, 3.0])
+    np.testing.assert_allclose(phi_p, [2.0, 3.0, 3.0])  # in phase: positive both ways
+    _, against = vm.factors_at(np.array([1.0]), np.array([-4.0]), -1.0, -2.0)
+    assert against[0] == -1.0  # load swings against the structure's deflection
+
+
+def test_deceleration_peaks_give_positive_factors(example_records):
+    """Some worst instants fall where x2 has the sign opposite to x2,m (while braking)."""
+    flipped = [r for r in example_records if r.quantities["x2_at_t_max_m"].value
+               * r.quantities["x2_static_m"].value < 0]
+    assert flipped, "expected some t_max in the deceleration or after it"
+    for r in flipped:
+        assert r.factors["phi5_structure"].value > 0
+        assert r.quantities["t_max_s"].value > r.quantities["acceleration_time_s"].value
+
+
+# ------------------------------------------------- the paper's findings on the example crane
+
+
+def test_phi5_exceeds_iso_8686_3_in_most_cases(example_records):
+    """Paper §4.2.2: the recommended Φ5 = 1.5 'cannot lead to satisfactory results in most
+    cases'. Holds on the example: Φ5,s > 1.5 in every one of the 56 cases (2.01 … 3.99)."""
+    phi_s = _grid(example_records, "phi5_structure")
+    assert np.mean(phi_s > 1.5) > 0.5
+    assert np.all(phi_s > 1.5)
+
+
+def test_factors_depend_on_speed_and_acceleration_only_through_t_a(example_records):
+    """Paper §4.2.2: the factors depend on ω̇, 'considerably' less on ω.
+
+    In the linear model the response is ω̇ times a function of t_a = ω/ω̇ (and t_B), and
+    so is x_m: Φ5 depends on ω and ω̇ only through t_a. Drives 1 and 5 of Table 1 (t_a = 7
+    s) give identical factors in every configuration — as they do in the paper's Table 2
+    (1.999 / 2.017 at t_B = 0 for both).
+    """
+    for name in ("phi5_structure", "phi5_load"):
+        grid = _grid(example_records, name)
+        np.testing.assert_allclose(grid[:, 0], grid[:, 4], rtol=1e-12)
+    # changing ω̇ at fixed ω (drives 1–3: t_a 7, 5, 4 s) changes them
+    phi_s = _grid(example_records, "phi5_structure")
+    assert np.all(np.ptp(phi_s[:, 0:3], axis=1) > 0.05)
+
+
+def test_little_dependence_on_speed_does_not_hold_on_the_example(example_records):
+    """Where the paper's 'little dependence on ω' fails on the example crane.
+
+    At fixed ω̇ = 0.0021 rad/s² (drives 2 and 4, t_a = 5 s and 10 s), doubling ω changes
+    Φ5,s by 0.30 … 1.27 — as much as changing ω̇ at fixed ω (drives 1–3: 0.34 … 1.27).
+    ω matters exactly as much as it changes t_a; the paper's observation reflects its
+    drive table, not the model.
+    """
+    phi_s = _grid(example_records, "phi5_structure")
+    with_speed = np.abs(phi_s[:, 1] - phi_s[:, 3])
+    with_acceleration = np.ptp(phi_s[:, 0:3], axis=1)
+    assert np.mean(with_speed) > 0.5 * np.mean(with_acceleration)
+    assert np.all(with_speed > 0.2)
+
+
+def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
+    """Paper §4.2.2: 'in all cases' Φ5,p > Φ5,s. On the example it holds in 27 of 56
+    cases: for every drive only at 12 t / 20 m / rope 0.7 m (the stiffest pendulum); with
+    long ropes the load is often swinging back at the structure's worst instant (Φ5,p
+    down to 0.45)."""
+    phi_s = _grid(example_records, "phi5_structure")
+    phi_p = _grid(example_records, "phi5_load")
+    above = phi_p > phi_s
+    assert above.sum() == 27
+    assert above[0].all()  # 12 t at 20 m, rope 0.7 m
+    assert not above.all(axis=1)[1:].any()
+    assert phi_p.min() < 0.5
+
+
+# ---------------------------------------------------------------- analysis options, errors
+
+
+def test_continuous_search_finds_at_least_the_listed_worst():
+    crane = example_crane()
+    data = crane.model_dump(mode="json", exclude_none=True)
+    data["analysis"]["coast_time_search"] = "continuous"
+    continuous = CraneDefinition.model_validate(data)
+    cases = [Case(continuous, c, d) for c in continuous.configurations[:2]
+             for d in continuous.drives[:3]]
+    listed = vm.evaluate_cases([Case(crane, c.configuration, c.drive) for c in cases])
+    searched = vm.evaluate_cases(cases)
+    gained = 0
+    for a, b in zip(listed, searched, strict=True):
+        assert b.factors["phi5_structure"].value >= a.factors["phi5_structure"].value * (1 - 1e-12)
+        assert "phi5_structure_continuous" in b.quantities
+        assert len(b.tables[0].rows) == 12
+        if b.factors["phi5_structure"].value > a.factors["phi5_structure"].value * (1 + 1e-6):
+            gained += 1
+            assert any("listed coast times miss the worst case" in w for w in b.warnings)
+            assert "continuous search" in b.factors["phi5_structure"].description
+    assert gained > 0
+
+
+def test_short_duration_is_extended_with_a_warning(two_mass_data):
+    data = copy.deepcopy(two_mass_data)
+    data["analysis"] = {"duration_s": 10.0, "coast_times_s": [0.0, 4.0]}
+    crane = CraneDefinition.model_validate(data)
+    result = vm.evaluate(Case(crane, crane.configurations[0], crane.drives[0]))
+    t_a = crane.drives[0].acceleration_time_s
+    needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / crane.configurations[0].omega1_rad_s
+    assert result.quantities["simulated_duration_s"].value == pytest.approx(needed)
+    assert any("duration_s = 10 s" in w for w in result.warnings)
+
+
+def test_damping_lowers_the_factors_in_most_cases(example_records):
+    """ζ = 5 % lowers Φ5,s in 54 of the 56 cases, by a fifth on average. Not in all: where
+    t_a is close to a whole number of periods the undamped residual vibration after the
+    acceleration cancels, and damping spoils that cancellation (2.5 t at 75 m, rope 0.7
+    m: Φ5,s 2.013 → 2.088 and 2.010 → 2.373)."""
+    crane = example_crane()
+    data = crane.model_dump(mode="json", exclude_none=True)
+    data["analysis"]["damping_ratio"] = 0.05
+    damped = CraneDefinition.model_validate(data)
+    records = vm.evaluate_cases([Case(damped, c, d) for c in damped.configurations
+                                 for d in damped.drives])
+    undamped = _grid(example_records, "phi5_structure")
+    lowered = np.array([r.factors["phi5_structure"].value for r in records]).reshape(8, 7)
+    assert np.sum(lowered < undamped) == 54
+    assert np.mean(lowered) < 0.85 * np.mean(undamped)
+
+
+def test_wrong_frequency_order_is_a_clear_error_per_case():
+    crane = example_crane()
+    good = crane.configurations[0]
+    bad = Configuration.model_construct(**{**good.model_dump(), "omega1_rad_s": 5.0})
+    with pytest.raises(ValueError, match=r"ω1 < √\(g/l\) < ω2"):
+        vm.evaluate(Case(crane, bad, crane.drives[0]))
+
+
+# --------------------------------------------------------------------------- report figure
+
+
+def test_report_figure_is_the_worst_case_time_history():
+    summary = run_summary(vm.METHOD_ID)
+    assert vm.loadcheck_report_figures("iso8686-3:2018", summary) is None
+    (figure,) = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
+    records = summary.for_method(vm.METHOD_ID)
+    worst = max(records, key=lambda r: r.factors["phi5_structure"].value)
+    assert worst.configuration in figure.title and worst.drive in figure.title
+    x2, x1 = figure.series
+    assert len(x2.x) == vm.FIGURE_POINTS and x1.x == x2.x
+    assert [m.x for m in figure.markers] == [worst.quantities["t_max_s"].value]
+    assert [s.label for s in figure.spans] == ["acceleration", "coast", "deceleration"]
+    # the sampled curve comes close to, and never exceeds, the exact peak
+    peak = abs(worst.quantities["x2_at_t_max_m"].value)
+    assert max(abs(v) for v in x2.y) <= peak * (1 + 1e-12)
+    assert max(abs(v) for v in x2.y) > 0.98 * peak
+    t_a = worst.quantities["acceleration_time_s"].value
+    coast = worst.quantities["coast_time_s"].value
+    assert figure.spans[2].x_end == pytest.approx(2 * t_a + coast)
+
+
+def test_registered_through_the_entry_point():
+    summary = run_summary(vm.METHOD_ID)
+    (info,) = [m for m in summary.methods if m.id == vm.METHOD_ID]
+    assert info.plugin == "stoelzner2020"
+    assert info.edition == "2020"
+
+
+def test_table1_acceleration_times_in_the_example():
+    crane = example_crane()
+    assert [d.acceleration_time_s for d in crane.drives] == pytest.approx(TABLE1_T_A, rel=1e-2)
+    assert crane.analysis.coast_times_s == [float(t) for t in range(0, 21, 2)]
