@@ -118,3 +118,22 @@ def xml(text: object) -> str:
 def short_hash(sha256: str, length: int = 12) -> str:
     """The first `length` hex digits of a SHA-256."""
     return sha256[:length]
+
+
+def column_texts(values: list[float | None], unit: str, significant: int = 4) -> list[str]:
+    """A column of values in the printed unit with the same decimals throughout when
+    their magnitudes are close (within a factor of 100), so the decimal points line up;
+    otherwise each with `significant` digits. Factors: always three decimals."""
+    if unit == "1":
+        return [factor(v) for v in values]
+    shown = [to_display(v, unit) if v is not None and math.isfinite(v) else None
+             for v in values]
+    magnitudes = [abs(v) for v in shown if v is not None and v != 0]
+    if not magnitudes or max(magnitudes) / min(magnitudes) >= 100:
+        return [quantity(v, unit) for v in values]
+    exponent = math.floor(math.log10(max(magnitudes)))
+    if exponent >= 7 or exponent < -4:
+        return [quantity(v, unit) for v in values]
+    decimals = max(0, significant - 1 - exponent)
+    return [number(v) if v is None else f"{v:.{decimals}f}".replace("-", MINUS)
+            for v in shown]

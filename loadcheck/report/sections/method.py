@@ -24,6 +24,7 @@ from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer
 
 from loadcheck.report.charts import figure_block
 from loadcheck.report.formatting import (
+    column_texts,
     factor,
     number,
     percent,
@@ -219,14 +220,10 @@ def _by_drive(view: ReportView, method: MethodView,
     for group in chunks(list(columns), VALUES_PER_TABLE):
         header = [[head("drive")] + [head(c.label(), True) for c in group],
                   [""] + [head(unit_label(c.unit), True) for c in group]]
-        rows = []
-        for drive in view.drives:
-            result = results.get(drive.name)
-            row: list[Any] = [view.drive_code[drive.name]]
-            for column in group:
-                record = value_of(result, column.kind, column.key) if result else None
-                row.append(quantity(record.value, record.unit) if record else "–")
-            rows.append(row)
+        texts = [column_texts([_value(results.get(d.name), c) for d in view.drives], c.unit)
+                 for c in group]
+        rows = [[view.drive_code[d.name]] + [t[i] for t in texts]
+                for i, d in enumerate(view.drives)]
         widths = spread([12 * mm], len(group), maximum=24 * mm)
         out += data_table(header, rows, widths, numeric_from=1,
                           extra_style=[("SPAN", (0, 0), (0, 1))])
@@ -307,8 +304,10 @@ def table_flowables(table: Table) -> list[Flowable]:
     """A method's own table with its title and units."""
     header = [[head(c, True) for c in table.columns],
               [head(unit_label(u), True) for u in table.units]]
-    rows = [[quantity(v, table.units[i] if i < len(table.units) else "")
-             for i, v in enumerate(row)] for row in table.rows]
+    columns = [column_texts([row[i] if i < len(row) else None for row in table.rows],
+                      table.units[i] if i < len(table.units) else "")
+               for i in range(len(table.columns))]
+    rows = [[texts[r] for texts in columns] for r in range(len(table.rows))]
     widths = spread([], len(table.columns), maximum=24 * mm)
     return [*heading(table.title, H3), *data_table(header, rows, widths, numeric_from=0)]
 
@@ -403,18 +402,18 @@ def _configuration(
                   [""] + [head(unit_label(c.unit), True) for c in group]]
         rows = []
         styles: dict[int, list[tuple[Any, ...]]] = {}
+        texts = [column_texts([_value(r, c) for r in results], c.unit) for c in group]
         for i, (drive, result) in enumerate(zip(view.drives, results, strict=True)):
             row: list[Any] = [view.drive_code[drive.name]]
             if result is None or result.status == "error":
                 row += ["error" if result is not None else "–"] + [""] * (len(group) - 1)
                 styles[i] = [("TEXTCOLOR", (1, 0), (1, 0), FAIL)]
             else:
-                for column in group:
-                    record = value_of(result, column.kind, column.key)
-                    row.append(quantity(record.value, record.unit) if record else "–")
-                    if column.governing and record is not None and \
-                            (view.margin(record.value) or 0) < -1e-9:
-                        n = 1 + group.index(column)
+                for n, value_column in enumerate(group, 1):
+                    value = _value(result, value_column)
+                    row.append(texts[n - 1][i])
+                    if value_column.governing and value is not None and \
+                            (view.margin(value) or 0) < -1e-9:
                         styles.setdefault(i, []).append(("TEXTCOLOR", (n, 0), (n, 0), FAIL))
             rows.append(row)
         widths = spread([12 * mm], len(group), maximum=21 * mm)
@@ -435,6 +434,14 @@ def _configuration(
                     out += table_flowables(table.model_copy(update={
                         "title": f"{view.case_code(result)}: {table.title}"}))
     return out
+
+
+def _value(result: CaseResult | None, column: ValueColumn) -> float | None:
+    """A result's value of a column, None when the result or the value is missing."""
+    if result is None or result.status != "ok":
+        return None
+    record = value_of(result, column.kind, column.key)
+    return record.value if record is not None else None
 
 
 def _force_matrix(view: ReportView, results: Sequence[CaseResult | None]) -> list[Flowable]:

@@ -8,6 +8,7 @@ import pytest
 
 from loadcheck.report.formatting import (
     axis_title,
+    column_texts,
     factor,
     number,
     percent,
@@ -72,3 +73,12 @@ def test_units_come_from_the_field_names(field, unit):
 
 def test_text_is_escaped_for_paragraphs():
     assert xml("a < b & c") == "a &lt; b &amp; c"
+
+
+def test_a_column_of_close_values_lines_up_its_decimals():
+    assert column_texts([0.0, 2.0, 20.0], "s") == ["0.00", "2.00", "20.00"]
+    assert column_texts([82160.0, 164300.0], "N·m") == ["82.2", "164.3"]
+    # magnitudes far apart: each value keeps its significant digits
+    assert column_texts([0.0003308, 2.5], "m") == ["0.0003308", "2.500"]
+    assert column_texts([1.23456, None], "1") == ["1.235", "–"]
+    assert column_texts([None, None], "m") == ["–", "–"]
