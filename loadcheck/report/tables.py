@@ -111,6 +111,16 @@ def data_table(
                     name, (c0, r0), (c1, r1), *args = command
                     row = n_header + i - lo
                     commands.append((name, (c0, row + r0), (c1, row + r1), *args))
+        # no widows and orphans: the header with the first rows, the last rows together,
+        # a group's heading row with its first row
+        count = hi - lo
+        if lo == 0:
+            commands.append(("NOSPLIT", (0, 0), (-1, n_header + min(2, count - 1))))
+        if hi == len(body):
+            commands.append(("NOSPLIT", (0, n_header + max(count - 3, 0)), (-1, -1)))
+        for row in local_groups:
+            if row + 1 < n_header + count:
+                commands.append(("NOSPLIT", (0, row), (-1, row + 1)))
         return commands + list(extra_style) + header_align
 
     flowables: list[Flowable] = []

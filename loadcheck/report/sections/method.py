@@ -420,7 +420,7 @@ def _configuration(
         out += data_table(header, rows, widths, numeric_from=1,
                           extra_style=[("SPAN", (0, 0), (0, 1))],
                           row_style=lambda i, _r, s=styles: s.get(i, []))
-    out.append(Spacer(1, 1.5 * mm))
+    out += [Spacer(1, 1.5 * mm), CondPageBreak(30 * mm)]
     out += _force_matrix(view, results)
     for result in results:
         if result is not None and result.status == "error":
