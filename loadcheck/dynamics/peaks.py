@@ -49,7 +49,7 @@ RELATIVE_GAIN = 1e-13
 TABLE_BLOCK = 16
 """B: grid points per block of the phasor tables (the short table e^{λbh}, b < B)."""
 
-CHUNK_POINTS = 300_000
+CHUNK_POINTS = 200_000
 """Grid points evaluated at once (cases × points), to bound memory."""
 
 
@@ -198,16 +198,18 @@ def peak_abs(
 
     ambiguous_parts, found = [], []
     for chunk in _chunks(lengths, step):
-        ambiguous, single = _sample_chunk(row, chunk, lengths, step, curvature, third, best)
+        ambiguous, single = _sample_chunk(
+            row, chunk, window, lengths, step, curvature, third, best
+        )
         ambiguous_parts.append(ambiguous)
         found.append(single)
-    ambiguous = _concat(ambiguous_parts)
+    ambiguous = _concat(ambiguous_parts, 4)
     for _ in range(MAX_ROUNDS):
         if ambiguous[0].size == 0:
             break
         ambiguous, single = _subdivide(row, ambiguous, curvature, third, best)
         found.append(single)
-    _refine_roots(row, _concat(found), best)
+    _refine_roots(row, _concat(found, 8), best)
 
     case = np.arange(n_cases)
     t_max = row.t_start[case, best.segment] + best.tau
@@ -277,6 +279,7 @@ def _phasors(row: _Row, chunk: NDArray[np.intp], spacing: FloatArray, count: int
 def _sample_chunk(
     row: _Row,
     chunk: NDArray[np.intp],
+    window: FloatArray,
     lengths: FloatArray,
     step: FloatArray,
     curvature: FloatArray,
@@ -296,7 +299,7 @@ def _sample_chunk(
     block = TABLE_BLOCK
     n_blocks = int(np.max(-(-n_points // block)))
     if n_blocks == 0:
-        return _concat([]), _concat([])
+        return _concat([], 4), _concat([], 8)
     short = _phasors(row, chunk, h, block)
     long = _phasors(row, chunk, h * block, n_blocks)
     every = np.arange(m)
@@ -338,7 +341,7 @@ def _sample_chunk(
             magnitude[np.arange(j_count)[:, None] >= count[None, :]] = -np.inf
         length = lengths[chunk, segment]
         segments = np.full(m, segment)
-        end_q = row.at(chunk, segments, length, 0)[0]
+        end_q = _segment_end_values(row, chunk, segment, length, window[chunk])
         top = np.argmax(magnitude, axis=0)
         has = count > 0
         best.update(chunk[has], segments[has], top[has] * h[has], magnitude[top, every][has])
@@ -376,11 +379,29 @@ def _sample_chunk(
             (chunk[c], np.full(c.size, segment), tau_pair.T, values.T, q_dot.T, q_ddot.T)
         )
     if not parts:
-        return _concat([]), _concat([])
+        return _concat([], 4), _concat([], 8)
     case, segment_of, tau_pair, values, q_dot, q_ddot = (
         np.concatenate([part[i] for part in parts]) for i in range(6)
     )
     return _screen(case, segment_of, tau_pair, values, q_dot, q_ddot, curvature, third, best)
+
+
+def _segment_end_values(
+    row: _Row, chunk: NDArray[np.intp], segment: int, length: FloatArray, window: FloatArray
+) -> FloatArray:
+    """q at the end of a segment: the next segment's start value (q is continuous there,
+    no trigonometric function needed), or the closed form where the window ends first."""
+    if segment + 1 < row.n_segments:
+        nxt = segment + 1
+        end = row.poly[chunk, nxt, 0] + np.sum(row.osc_re[chunk, nxt, 0], axis=-1)
+        cut = row.t_start[chunk, nxt] > window
+    else:
+        end = np.zeros(chunk.size)
+        cut = np.ones(chunk.size, dtype=bool)
+    if np.any(cut):
+        rows = np.nonzero(cut)[0]
+        end[rows] = row.at(chunk[rows], np.full(rows.size, segment), length[rows], 0)[0]
+    return end
 
 
 def _grid_derivatives(
@@ -446,11 +467,14 @@ def _screen(
     ambiguous = keep & ~clear
     single = keep & clear & (slope_a * slope_b < 0)
 
-    def pick(mask: NDArray[np.bool_]) -> tuple[NDArray, ...]:
-        rows, cols = np.nonzero(mask)
-        return case[rows], segment[rows], tau[rows, cols], tau[rows, cols + 1]
-
-    return pick(ambiguous), pick(single)
+    rows, cols = np.nonzero(ambiguous)
+    unclear_intervals = (case[rows], segment[rows], tau[rows, cols], tau[rows, cols + 1])
+    rows, cols = np.nonzero(single)
+    brackets = (
+        case[rows], segment[rows], tau[rows, cols], tau[rows, cols + 1],
+        slope_a[rows, cols], slope_b[rows, cols], bend_a[rows, cols], bend_b[rows, cols],
+    )
+    return unclear_intervals, brackets
 
 
 def _subdivide(
@@ -473,13 +497,11 @@ def _subdivide(
 
 def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], best: _Best) -> None:
     """Safeguarded Newton on q̇ = 0 in each single-root bracket; updates ``best``."""
-    case, segment, low, high = (np.array(a) for a in brackets)
+    case, segment, low, high, f_low, f_high, g_low, g_high = (np.array(a) for a in brackets)
     if case.size == 0:
         return
-    f_low = row.at(case, segment, low, orders=1)[1]
-    f_high = row.at(case, segment, high, orders=1)[1]
-    x = low - f_low * (high - low) / (f_high - f_low)
-    x = np.where((x > low) & (x < high), x, 0.5 * (low + high))
+    x = low + (high - low) * _hermite_root(f_low, f_high, g_low * (high - low),
+                                           g_high * (high - low))
     active = np.arange(case.size)
     for _ in range(NEWTON_ITERATIONS):
         if active.size == 0:
@@ -503,9 +525,29 @@ def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], best: _Best) -> None
     best.update(case, segment, x, q)
 
 
-def _concat(parts: list[tuple[NDArray, ...]]) -> tuple[NDArray, ...]:
-    """Join lists of (case, segment, τ_a, τ_b) arrays."""
+def _hermite_root(f_a: FloatArray, f_b: FloatArray, g_a: FloatArray, g_b: FloatArray):
+    """Root θ in (0, 1) of the cubic Hermite interpolant of q̇ (values f, slopes g·h).
+
+    A start for Newton accurate to O(h⁴), found by a few Newton steps on the cubic from
+    the chord's root; falls back to the chord's root where they stray.
+    """
+    theta = f_a / (f_a - f_b)
+    chord = theta
+    for _ in range(4):
+        t2, t3 = theta**2, theta**3
+        value = ((2 * t3 - 3 * t2 + 1) * f_a + (t3 - 2 * t2 + theta) * g_a
+                 + (3 * t2 - 2 * t3) * f_b + (t3 - t2) * g_b)
+        slope = ((6 * t2 - 6 * theta) * (f_a - f_b) + (3 * t2 - 4 * theta + 1) * g_a
+                 + (3 * t2 - 2 * theta) * g_b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            theta = theta - value / slope
+        theta = np.where(np.isfinite(theta) & (theta > 0) & (theta < 1), theta, chord)
+    return theta
+
+
+def _concat(parts: list[tuple[NDArray, ...]], width: int) -> tuple[NDArray, ...]:
+    """Join lists of (case, segment, τ_a, τ_b[, q̇_a, q̇_b, q̈_a, q̈_b]) arrays."""
     if not parts:
-        empty = np.zeros(0)
-        return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp), empty, empty
-    return tuple(np.concatenate([p[i] for p in parts]) for i in range(4))
+        index = np.zeros(0, dtype=np.intp)
+        return (index, index, *(np.zeros(0) for _ in range(width - 2)))
+    return tuple(np.concatenate([p[i] for p in parts]) for i in range(width))
