@@ -7,9 +7,11 @@ from collections.abc import Sequence
 from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph, Spacer, Table, TableStyle
 
+from loadcheck.report import fonts
 from loadcheck.report.formatting import xml
 from loadcheck.report.pages import PageRef
 from loadcheck.report.sections import SectionRef
+from loadcheck.report.sections.common import cell
 from loadcheck.report.styles import (
     BODY,
     CELL,
@@ -20,6 +22,7 @@ from loadcheck.report.styles import (
     NOTE,
     RULE,
     SUBTITLE,
+    TABLE_SIZE,
     TITLE,
 )
 from loadcheck.report.view import ReportView
@@ -77,11 +80,12 @@ def title_section(view: ReportView, contents: Sequence[SectionRef]) -> list[Flow
         "dynamic factor Φ5 the design assumed. No partial safety factors are applied.",
         BODY))
     out.append(Paragraph("Contents", H2))
-    toc = [[Paragraph(xml(s.heading), CELL), PageRef(s.key)] for s in contents]
+    toc = [[cell(s.heading, FRAME_WIDTH - 14 * mm), PageRef(s.key)] for s in contents]
     table = Table(toc, colWidths=[FRAME_WIDTH - 14 * mm, 14 * mm], hAlign="LEFT")
     table.setStyle(TableStyle([
         ("LINEBELOW", (0, 0), (-1, -1), 0.2, RULE),
-        ("VALIGN", (0, 0), (-1, -1), "BOTTOM"),
+        ("FONT", (0, 0), (-1, -1), fonts.REGULAR, TABLE_SIZE),
+        ("VALIGN", (0, 0), (-1, -1), "TOP"),
         ("TOPPADDING", (0, 0), (-1, -1), 1.5),
         ("BOTTOMPADDING", (0, 0), (-1, -1), 2),
     ]))
