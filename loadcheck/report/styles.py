@@ -58,7 +58,6 @@ BULLET = _style("bullet", BODY_SIZE, leftIndent=4 * mm, bulletIndent=0, spaceAft
 CELL = _style("cell", TABLE_SIZE, alignment=TA_LEFT)
 CELL_BOLD = _style("cell-bold", TABLE_SIZE, bold=True)
 CELL_SMALL = _style("cell-small", SMALL_SIZE, leading=SMALL_SIZE * 1.2)
-CELL_RIGHT = _style("cell-right", TABLE_SIZE, alignment=TA_RIGHT)
 HEAD = _style("head", SMALL_SIZE, bold=True, leading=SMALL_SIZE * 1.2)
 HEAD_RIGHT = _style("head-right", SMALL_SIZE, bold=True, leading=SMALL_SIZE * 1.2,
                     alignment=TA_RIGHT)

@@ -21,15 +21,6 @@ from loadcheck.results import (
 )
 
 
-@dataclass(frozen=True)
-class NamedValue:
-    """A factor or quantity of a result under its key, with what kind of value it is."""
-
-    key: str
-    kind: str  # 'factor' | 'quantity' | 'torque'
-    value: Quantity
-
-
 @dataclass
 class MethodView:
     """One method's results, indexed by configuration and drive."""
@@ -130,7 +121,6 @@ class ReportView:
         self.drive_by_name = {d.name: d for d in self.drives}
         self.configurations_by_name = {c.name: c for c in self.configurations}
         self.methods = [MethodView(m, summary.for_method(m.id)) for m in summary.methods]
-        self.method_index = {m.id: i for i, m in enumerate(self.methods, 1)}
 
     @property
     def phi5_assumed(self) -> float:

@@ -49,8 +49,7 @@ def _statement(view: ReportView) -> str:
             f"{len(view.methods)} method{'s' if len(view.methods) != 1 else ''}. ")
     holds, fails = [], []
     for method in view.methods:
-        failing = [r for r in method.ok_results if _margin(view, r) is not None
-                   and (_margin(view, r) or 0) < -1e-9]
+        failing = [r for r in method.ok_results if (_margin(view, r) or 0.0) < -1e-9]
         (fails if failing else holds).append((method, failing))
     if holds:
         text += "The assumed Φ5 covers every case of " + ", ".join(

@@ -61,7 +61,6 @@ from loadcheck.results import CaseResult, Figure, Force, Series, Table
 
 VALUES_PER_TABLE = 8
 DRIVES_PER_TABLE = 7
-DESIGN_CHECK_PREFIX = "phi5_assumed"
 
 
 @dataclass(frozen=True)
