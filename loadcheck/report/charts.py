@@ -55,8 +55,9 @@ def nice_axis(lo: float, hi: float, target: int = 6) -> tuple[float, float, floa
         return 0.0, 1.0, 0.2
     if hi < lo:
         lo, hi = hi, lo
-    if hi == lo:
-        pad = abs(lo) * 0.1 or 1.0
+    if hi - lo <= 1e-9 * max(abs(lo), abs(hi)) or hi - lo < 1e-200:
+        # (nearly) constant: a band around the value
+        pad = max(abs(lo), abs(hi)) * 0.1 or 1.0
         lo, hi = lo - pad, hi + pad
     raw = (hi - lo) / target
     magnitude = 10 ** math.floor(math.log10(raw))
@@ -72,6 +73,8 @@ def nice_axis(lo: float, hi: float, target: int = 6) -> tuple[float, float, floa
 
 def tick_format(step: float):
     """A label formatter that shows as many decimals as the step needs."""
+    if not 1e-4 <= step < 1e7:
+        return lambda value: number(value, 3)
     decimals = max(0, -math.floor(math.log10(step) + 1e-9))
     if abs(step * 10**decimals - round(step * 10**decimals)) > 1e-6:
         decimals += 1

@@ -81,3 +81,15 @@ def test_integer_axes_for_configuration_numbers(n):
                     series=[Series(label="m", x=[float(i) for i in range(1, n + 1)],
                                    y=[1.5] * n)])
     assert figure_drawing(figure, integer_x=True) is not None
+
+
+@pytest.mark.parametrize(("lo", "hi"), [(0.0, 5e-324), (1e6, 1e6 - 1e-10), (0.0, 0.0)])
+def test_nice_axis_of_a_vanishing_range_is_a_band(lo, hi):
+    start, stop, step = nice_axis(lo, hi)
+    assert start < stop and step > 0
+    assert start <= min(lo, hi) and stop >= max(lo, hi)
+
+
+def test_tick_labels_of_extreme_steps_use_exponents():
+    assert tick_format(2e-9)(4e-9) == "4.00e\u22129"
+    assert tick_format(5e8)(1e9) == "1.00e9"
