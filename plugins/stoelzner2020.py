@@ -498,9 +498,13 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
             ],
             markers=[Marker(label="t_max", x=t_max)],
             spans=[
-                Span(label="acceleration", x_start=0.0, x_end=t_a),
-                Span(label="coast", x_start=t_a, x_end=t_a + coast),
-                Span(label="deceleration", x_start=t_a + coast, x_end=2 * t_a + coast),
+                span
+                for span in (
+                    Span(label="acceleration", x_start=0.0, x_end=t_a),
+                    Span(label="coast", x_start=t_a, x_end=t_a + coast),
+                    Span(label="deceleration", x_start=t_a + coast, x_end=2 * t_a + coast),
+                )
+                if span.x_end > span.x_start
             ],
             caption=(
                 f"Φ5,s = {worst.factors['phi5_structure'].value:.3f}, "

@@ -367,14 +367,16 @@ def test_report_figure_is_the_worst_case_time_history():
     x2, x1 = figure.series
     assert len(x2.x) == vm.FIGURE_POINTS and x1.x == x2.x
     assert [m.x for m in figure.markers] == [worst.quantities["t_max_s"].value]
-    assert [s.label for s in figure.spans] == ["acceleration", "coast", "deceleration"]
+    coast = worst.quantities["coast_time_s"].value
+    labels = ["acceleration", "coast", "deceleration"] if coast > 0 else [
+        "acceleration", "deceleration"]
+    assert [s.label for s in figure.spans] == labels  # an empty coast (t_B = 0) is left out
     # the sampled curve comes close to, and never exceeds, the exact peak
     peak = abs(worst.quantities["x2_at_t_max_m"].value)
     assert max(abs(v) for v in x2.y) <= peak * (1 + 1e-12)
     assert max(abs(v) for v in x2.y) > 0.98 * peak
     t_a = worst.quantities["acceleration_time_s"].value
-    coast = worst.quantities["coast_time_s"].value
-    assert figure.spans[2].x_end == pytest.approx(2 * t_a + coast)
+    assert figure.spans[-1].x_end == pytest.approx(2 * t_a + coast)
 
 
 def test_registered_through_the_entry_point():
