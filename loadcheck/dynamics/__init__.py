@@ -21,7 +21,19 @@ Contract details (refinements of the shared API, same meaning):
   knot.
 - `Peak` also carries ``q_dot`` (n_cases, n), the velocities at t_max.
 - `slewing_acceleration` builds the cycle from one acceleration phase a(t) (defined once
-  per profile in `PROFILES`): φ̈(t) = a(t) − a(t − t_a − t_B).
+  per profile in `PROFILES`): φ̈(t) = a(t) − a(t − t_a − t_B). `acceleration_phase`
+  gives a(t) alone.
+- "From rest" means at rest before the first knot; `peak_abs` searches [0, t_end] and
+  needs knots ≥ 0. A system or excitation batch of one case broadcasts to the other's
+  batch; `ModalSystem.take` repeats systems without decomposing again.
+
+Beyond the contract: `loadcheck.dynamics.coast_time.worst_coast_time` (the worst t_B
+anywhere in a range, for ``coast_time_search = 'continuous'``) and
+`loadcheck.dynamics.vibration_model` (eqs. 1, 4–8 of the paper: m2, k2 from ω1, ω2).
+
+Modules: `excitation`, `profiles`, `modal` (M⁻¹K = Φ·diag(ω²)·Φ⁻¹), `closed_form` (exact
+per-segment modal coefficients), `response` (time histories), `peaks` (global maximum,
+with the accuracy argument in its docstring), `coast_time`, `vibration_model`.
 """
 
 from __future__ import annotations
