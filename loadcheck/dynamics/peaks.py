@@ -286,39 +286,46 @@ def _sample_chunk(
     third: FloatArray,
     best: _Best,
 ) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
-    """Sample q on every segment of the cases of a chunk and screen the intervals.
+    """Sample q on the segments of the cases of a chunk and screen the intervals.
 
-    Segment s of a case gets the points τ_j = j·h (j·h < L) and its end τ = L. Arrays
-    are laid out points × cases, so that the inner loops run over the cases. Returns the
-    ambiguous intervals and the single-root brackets (see `_screen`).
+    Segment s of a case gets the points τ_j = j·h (j·h < L) and its end τ = L. A segment
+    whose bound on |q| (`_magnitude_bounds`) cannot beat the best value found so far is
+    not sampled at all; segments are visited in the order of falling bounds, so that a
+    high best value comes early. Arrays are laid out points × cases, so that the inner
+    loops run over the cases. Returns the ambiguous intervals and the single-root
+    brackets (see `_screen`).
     """
-    h = step[chunk]
-    m = chunk.size
-    counts = np.ceil(lengths[chunk] / h[:, None]).astype(np.intp)  # points with j·h < L
-    n_points = np.max(counts, axis=0)
+    h_all = step[chunk]
+    counts_all = np.ceil(lengths[chunk] / h_all[:, None]).astype(np.intp)  # j·h < L
     block = TABLE_BLOCK
-    n_blocks = int(np.max(-(-n_points // block)))
-    if n_blocks == 0:
+    n_blocks_all = int(-(-np.max(counts_all) // block))
+    if n_blocks_all == 0:
         return _concat([], 4), _concat([], 8)
-    short = _phasors(row, chunk, h, block)
-    long = _phasors(row, chunk, h * block, n_blocks)
-    every = np.arange(m)
-    scratch = np.empty((n_blocks, block, m))
-    block_start = np.arange(n_blocks)[:, None] * block
-    in_block = np.arange(block)[:, None]
+    short_all = _phasors(row, chunk, h_all, block)
+    long_all = _phasors(row, chunk, h_all * block, n_blocks_all)
+    bound = _magnitude_bounds(row, chunk, lengths[chunk])
+    order = 1 + np.argsort(-np.mean(bound[:, 1:], axis=0), kind="stable")
     samples = []
-    for segment in range(1, row.n_segments):
-        j_count = int(n_points[segment])
-        if j_count == 0:
+    for segment in order:
+        needed = (counts_all[:, segment] > 0) & (
+            bound[:, segment] > best.value[chunk] * (1 + RELATIVE_GAIN)
+        )
+        rows = np.nonzero(needed)[0]
+        if rows.size == 0:
             continue
+        sub, h, count = chunk[rows], h_all[rows], counts_all[rows, segment]
+        m = rows.size
+        j_count = int(np.max(count))
         blocks = -(-j_count // block)
-        real0 = row.osc_re[chunk, segment, 0].T[:, None, :]  # (n_modes, 1, m)
-        imag0 = row.osc_im[chunk, segment, 0].T[:, None, :]
+        short = (short_all[0][:, :, rows], short_all[1][:, :, rows])
+        long = (long_all[0][:, :blocks, rows], long_all[1][:, :blocks, rows])
+        real0 = row.osc_re[sub, segment, 0].T[:, None, :]  # (n_modes, 1, m)
+        imag0 = row.osc_im[sub, segment, 0].T[:, None, :]
         # F = osc·e^{λ a B h}; q_osc[a, b] = Re(F[a]·e^{λ b h}), summed over the modes.
-        f_re = real0 * long[0][:, :blocks] - imag0 * long[1][:, :blocks]
-        f_im = real0 * long[1][:, :blocks] + imag0 * long[0][:, :blocks]
+        f_re = real0 * long[0] - imag0 * long[1]
+        f_im = real0 * long[1] + imag0 * long[0]
         q = np.empty((blocks, block, m))
-        work = scratch[:blocks]
+        work = np.empty_like(q)
         for mode in range(row.n_modes):
             target = q if mode == 0 else work
             np.multiply(f_re[mode][:, None, :], short[0][mode][None, :, :], out=target)
@@ -326,48 +333,51 @@ def _sample_chunk(
                 q += work
             np.multiply(f_im[mode][:, None, :], short[1][mode][None, :, :], out=work)
             q -= work
-        c = row.poly[chunk, segment].T  # (4, m)
+        c = row.poly[sub, segment].T  # (4, m)
+        in_block = np.arange(block)[:, None]
+        block_start = np.arange(blocks)[:, None] * block
         if row.cubic:
-            tau = (block_start[:blocks, :, None] + in_block[None]) * h
+            tau = (block_start[:, :, None] + in_block[None]) * h
             q += c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]))
         else:  # c0 + c1·h·(a·B + b), added per block and per place in the block
             slope = c[1] * h
-            q += (c[0] + block_start[:blocks] * slope)[:, None, :]
+            q += (c[0] + block_start * slope)[:, None, :]
             q += (in_block * slope)[None, :, :]
         q = q.reshape(blocks * block, m)[:j_count]
-        count = counts[:, segment]
         magnitude = np.abs(q, out=q)
         if np.any(count < j_count):
             magnitude[np.arange(j_count)[:, None] >= count[None, :]] = -np.inf
-        length = lengths[chunk, segment]
+        length = lengths[sub, segment]
         segments = np.full(m, segment)
-        end_q = _segment_end_values(row, chunk, segment, length, window[chunk])
+        end_q = _segment_end_values(row, sub, segment, length, window[sub])
         top = np.argmax(magnitude, axis=0)
-        has = count > 0
-        best.update(chunk[has], segments[has], top[has] * h[has], magnitude[top, every][has])
-        best.update(chunk[has], segments[has], length[has], end_q[has])
-        samples.append((segment, magnitude, count, end_q, length))
+        every = np.arange(m)
+        best.update(sub, segments, top * h, magnitude[top, every])
+        best.update(sub, segments, length, end_q)
+        samples.append((segment, rows, magnitude, count, end_q, length, short, long))
 
     threshold = best.value[chunk] * (1 + RELATIVE_GAIN)
     parts = []
-    for segment, magnitude, count, end_q, length in samples:
-        m2 = curvature[chunk, segment]
+    for segment, rows, magnitude, count, end_q, length, short, long in samples:
+        sub, h, limit = chunk[rows], h_all[rows], threshold[rows]
+        every = np.arange(rows.size)
+        m2 = curvature[sub, segment]
         # regular intervals [j·h, (j+1)·h] with both ends inside the segment, kept if
         # either end is above the best value minus the possible gain M2·h²/8
-        above = magnitude > (threshold - m2 * h**2 / 8)[None, :]
-        cols, rows = np.nonzero(above[:-1] | above[1:])
-        inside = cols + 1 < count[rows]
-        cols, rows = cols[inside], rows[inside]
+        above = magnitude > (limit - m2 * h**2 / 8)[None, :]
+        cols, local = np.nonzero(above[:-1] | above[1:])
+        inside = cols + 1 < count[local]
+        cols, local = cols[inside], local[inside]
         # and the last interval [(n−1)·h, L] of each case
         last = np.maximum(count - 1, 0)
         width = length - last * h
         top = np.maximum(magnitude[last, every], np.abs(end_q))
-        take = np.nonzero((count > 0) & (width > 0) & (top + m2 * width**2 / 8 > threshold))[0]
-        _, end_dot, end_ddot = row.at(chunk[take], np.full(take.size, segment), length[take], 2)
+        take = np.nonzero((width > 0) & (top + m2 * width**2 / 8 > limit))[0]
+        _, end_dot, end_ddot = row.at(sub[take], np.full(take.size, segment), length[take], 2)
         j = np.stack([np.concatenate([cols, last[take]]), np.concatenate([cols + 1, last[take]])])
-        c = np.concatenate([rows, take])
-        n_regular = rows.size
-        q_dot, q_ddot = _grid_derivatives(row, chunk, segment, h, short, long, j, c)
+        c = np.concatenate([local, take])
+        n_regular = local.size
+        q_dot, q_ddot = _grid_derivatives(row, sub, segment, h, short, long, j, c)
         values = magnitude[j, c]
         tau_pair = j * h[c]
         # the end point of the last intervals is τ = L, not a grid point
@@ -376,7 +386,7 @@ def _sample_chunk(
         q_dot[1, n_regular:] = end_dot
         q_ddot[1, n_regular:] = end_ddot
         parts.append(
-            (chunk[c], np.full(c.size, segment), tau_pair.T, values.T, q_dot.T, q_ddot.T)
+            (sub[c], np.full(c.size, segment), tau_pair.T, values.T, q_dot.T, q_ddot.T)
         )
     if not parts:
         return _concat([], 4), _concat([], 8)
@@ -384,6 +394,15 @@ def _sample_chunk(
         np.concatenate([part[i] for part in parts]) for i in range(6)
     )
     return _screen(case, segment_of, tau_pair, values, q_dot, q_ddot, curvature, third, best)
+
+
+def _magnitude_bounds(row: _Row, chunk: NDArray[np.intp], lengths: FloatArray) -> FloatArray:
+    """Upper bound of |q| on each segment: Σ|c_j|·L^j + Σ_i |D_i| (envelopes ≤ 1)."""
+    poly = np.abs(row.poly[chunk])  # (m, S, 4)
+    growth = poly[..., 0] + lengths * (poly[..., 1] + lengths * (poly[..., 2] + lengths
+                                                                  * poly[..., 3]))
+    oscillation = np.sum(np.hypot(row.osc_re[chunk, :, 0], row.osc_im[chunk, :, 0]), axis=-1)
+    return (growth + oscillation) * (1 + 1e-12)
 
 
 def _segment_end_values(
