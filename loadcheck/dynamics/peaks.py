@@ -5,8 +5,10 @@ brackets, and every bracket that could hold the maximum is refined with the anal
 derivatives:
 
 1. Each smooth segment of the excitation gets its own grid (knots are grid points) with
-   a step of 1/`POINTS_PER_PERIOD` of the fastest mode's period. Only q is sampled
-   there, with e^{λ(aB+b)h} = e^{λaBh}·e^{λbh} from two short tables per case, so the
+   a step of 1/`POINTS_PER_PERIOD` of the fastest mode's period — unless a bound on |q|
+   over the segment (polynomial part plus the sum of the modal amplitudes) cannot beat
+   the best value found so far: then the segment is skipped, rigorously. Only q is
+   sampled, with e^{λ(aB+b)h} = e^{λaBh}·e^{λbh} from two short tables per case, so the
    grid costs a few multiplications per point and no trigonometric function.
 2. With rigorous bounds M2 ≥ |q̈| and M3 ≥ |q⃛| on the segment (from the closed-form
    amplitudes), an interval of width h can hold a value above its endpoints by at most
