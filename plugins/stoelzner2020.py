@@ -71,6 +71,15 @@ CLAUSES = {
     "cycle": "§4.1, Figure 4 (acceleration, coast t_B, deceleration; 60 s simulated)",
     "centrifugal": "§3, last paragraph (Φ5 = 1 on centrifugal forces, as in ISO 8686-3)",
 }
+DESCRIPTION = (
+    "Base-excited two-mass model of Stölzner et al. (2020) §3: k1 = m1·g/l, m2 and k2 from "
+    "the crane's natural frequencies ω1 < √(g/l) < ω2, the slewing gear imposing the "
+    "drive's motion profile (acceleration, coast t_B, deceleration, rest). The exact "
+    "response gives t_max, the time of the largest boom-tip deflection |x2|, and the "
+    "factors Φ5,s = |x2(t_max)/x2,m| on the structure's inertia forces and Φ5,p = "
+    "x1(t_max)/x1,m (relative to the structure's direction) on the hoist load's, at the "
+    "coast time with the largest Φ5,s; Φ5 = 1 on centrifugal forces."
+)
 GOVERNING_FACTORS = ["phi5_structure", "phi5_load"]
 PERIODS_AFTER_MOTION = 2
 """The window must hold the motion and this many periods of the slowest mode (2π/ω1)."""
@@ -88,7 +97,7 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
             clauses=tuple(CLAUSES.values()),
             evaluate=evaluate,
             evaluate_batch=evaluate_cases,
-            description=__doc__.split("\n\n")[1].replace("\n", " "),
+            description=DESCRIPTION,
             options={},
         )
     )
