@@ -66,8 +66,10 @@ class ModalSegments:
         weight = self.modes[:, dof, :]  # (n, modes)
         poly = np.einsum("ci,csij->csj", weight, self.poly)
         powers = np.stack([np.ones_like(self.lam), self.lam, self.lam**2], axis=1)  # (c, 3, i)
-        osc = (weight[:, None, None, :] * powers[:, None, :, :]) * self.amplitude[:, :, None, :]
-        return poly, np.ascontiguousarray(osc.real), np.ascontiguousarray(osc.imag)
+        scaled = weight[:, None, :] * powers  # Φ_dof,i·λ_i^m, (c, 3, i)
+        p_re, p_im = scaled.real[:, None], scaled.imag[:, None]  # (c, 1, 3, i)
+        a_re, a_im = self.amplitude.real[:, :, None], self.amplitude.imag[:, :, None]
+        return poly, p_re * a_re - p_im * a_im, p_re * a_im + p_im * a_re
 
     def evaluate(
         self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int = 1

@@ -110,18 +110,14 @@ class _Row:
 
     @cached_property
     def packed(self) -> FloatArray:
-        """All coefficients of a (case, segment) in one column: (4 + 6·n_modes, n·S)."""
-        n_rows = self.poly.shape[0] * self.poly.shape[1]
-        return np.ascontiguousarray(
-            np.concatenate(
-                [
-                    self.poly.reshape(n_rows, 4),
-                    self.osc_re.reshape(n_rows, -1),
-                    self.osc_im.reshape(n_rows, -1),
-                ],
-                axis=1,
-            ).T
-        )
+        """All coefficients of a (case, segment) in one column: (4 + 6·n_modes, n·S).
+
+        Built row by row (strided gathers), not as a transposed copy, which is slow.
+        """
+        rows = [self.poly[..., j].ravel() for j in range(4)]
+        for part in (self.osc_re, self.osc_im):
+            rows += [part[:, :, m, i].ravel() for m in range(3) for i in range(self.n_modes)]
+        return np.stack(rows)
 
     def at(
         self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int
@@ -267,15 +263,23 @@ def _chunks(lengths: FloatArray, step: FloatArray):
 
 
 def _phasors(row: _Row, chunk: NDArray[np.intp], spacing: FloatArray, count: int) -> tuple:
-    """e^{λ·j·spacing} for j < count per mode and case: (n_modes, count, n) real, imag."""
-    tau = np.arange(count)[None, :, None] * spacing[None, None, :]
-    phase = row.omega_d[chunk].T[:, None, :] * tau
-    cosine, sine = np.cos(phase), np.sin(phase)
-    if not row.undamped:
-        envelope = np.exp(-row.decay[chunk].T[:, None, :] * tau)
-        cosine *= envelope
-        sine *= envelope
-    return cosine, sine
+    """e^{λ·j·spacing} for j < count per mode and case: (n_modes, count, n) real, imag.
+
+    One complex exponential per mode and case, then powers by repeated doubling
+    (e^{λ(j+k)s} = e^{λjs}·e^{λks}): rounding grows with log2(count) only. The grid
+    values serve the bracketing; every value reported is evaluated afresh.
+    """
+    lam = (-row.decay[chunk] + 1j * row.omega_d[chunk]).T  # (n_modes, n)
+    power = np.exp(lam * spacing[None, :])
+    out = np.empty((lam.shape[0], count, lam.shape[1]), dtype=complex)
+    out[:, 0] = 1.0
+    filled = 1
+    while filled < count:
+        step = min(filled, count - filled)
+        np.multiply(out[:, :step], power[:, None, :], out=out[:, filled:filled + step])
+        filled += step
+        power = power * power
+    return np.ascontiguousarray(out.real), np.ascontiguousarray(out.imag)
 
 
 def _sample_chunk(
