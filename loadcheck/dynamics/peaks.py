@@ -45,6 +45,10 @@ MAX_ROUNDS = 12
 NEWTON_ITERATIONS = 60
 """Safeguarded Newton steps at most per bracket (converges in a handful)."""
 
+NEWTON_STEP_TOLERANCE = 1e-6
+"""Newton stops after a step below this fraction of the bracket (quadratic convergence:
+the error left is of order ω·h·1e-12·h, its effect on the value below 1e-20)."""
+
 RELATIVE_GAIN = 1e-13
 """Brackets that cannot raise the best value by more than this fraction are dropped."""
 
@@ -525,8 +529,8 @@ def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], best: _Best) -> None
     case, segment, low, high, f_low, f_high, g_low, g_high = (np.array(a) for a in brackets)
     if case.size == 0:
         return
-    x = low + (high - low) * _hermite_root(f_low, f_high, g_low * (high - low),
-                                           g_high * (high - low))
+    width = high - low
+    x = low + width * _hermite_root(f_low, f_high, g_low * width, g_high * width)
     active = np.arange(case.size)
     for _ in range(NEWTON_ITERATIONS):
         if active.size == 0:
@@ -541,10 +545,13 @@ def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], best: _Best) -> None
             step = np.where(slope != 0, f / slope, np.inf)
         trial = xa - step
         lo, hi = low[active], high[active]
-        tolerance = 4 * np.finfo(float).eps * np.maximum(np.abs(xa), hi - lo)
-        done = (np.abs(step) <= tolerance) | (f == 0) | (hi - lo <= tolerance)
         inside = (trial > lo) & (trial < hi)
-        x[active] = np.where(done, xa, np.where(inside, trial, 0.5 * (lo + hi)))
+        # A Newton step below NEWTON_STEP_TOLERANCE·h leaves an error of order
+        # (ω·step)·step after it: far below rounding in the value, so stop there.
+        tolerance = np.maximum(4 * np.finfo(float).eps * np.abs(xa),
+                               NEWTON_STEP_TOLERANCE * width[active])
+        done = (np.abs(step) <= tolerance) | (f == 0) | (hi - lo <= tolerance)
+        x[active] = np.where(inside, trial, np.where(done, xa, 0.5 * (lo + hi)))
         active = active[~done]
     q = row.at(case, segment, x, orders=0)[0]
     best.update(case, segment, x, q)
