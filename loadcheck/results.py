@@ -140,6 +140,16 @@ class CaseResult(_Record):
     warnings: list[str] = Field(default_factory=list)
 
     @property
+    def governing_value(self) -> float | None:
+        """The largest of the governing factors: what the assumed Φ5 must cover.
+
+        The report's governing case of a method is the case with the largest such value;
+        a method's own figures use the same rule, so both name one worst case.
+        """
+        values = [self.factors[n].value for n in self.governing_factors if n in self.factors]
+        return max(values) if values else None
+
+    @property
     def failed(self) -> bool:
         """True when the case errored or any verdict failed."""
         return self.status == "error" or any(v.status == "fail" for v in self.verdicts)

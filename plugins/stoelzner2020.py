@@ -480,13 +480,17 @@ def _warnings(case: Case, sweep: Sweep) -> list[str]:
 
 @hookimpl
 def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figure] | None:
-    """x1(t) and x2(t) of the case with the largest Φ5,s at its worst t_B (paper Fig. 8)."""
+    """x1(t) and x2(t) of the run's governing case at its worst t_B (paper Fig. 8).
+
+    The governing case is the one with the largest governing factor (max of Φ5,s and
+    Φ5,p, `CaseResult.governing_value`), the same case the report names for this method.
+    """
     if method_id != METHOD_ID:
         return None
     records = [r for r in summary.for_method(method_id) if r.status == "ok"]
     if not records:
         return None
-    worst = max(records, key=lambda r: r.factors["phi5_structure"].value)
+    worst = max(records, key=lambda r: r.governing_value or float("-inf"))
     crane = summary.crane
     configuration = next(c for c in crane.configurations if c.name == worst.configuration)
     drive = next(d for d in crane.drives if d.name == worst.drive)
@@ -517,8 +521,8 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
             ],
             caption=(
                 f"Φ5,s = {worst.factors['phi5_structure'].value:.3f}, "
-                f"Φ5,p = {worst.factors['phi5_load'].value:.3f}: the largest boom-tip "
-                "deflection of the run (cf. Stölzner et al. 2020, Figure 8)."
+                f"Φ5,p = {worst.factors['phi5_load'].value:.3f}: the case with the largest "
+                "governing factor of the run (cf. Stölzner et al. 2020, Figure 8)."
             ),
         )
     ]

@@ -92,8 +92,7 @@ def value_of(result: CaseResult, kind: str, key: str) -> Quantity | None:
 
 def governing_value(result: CaseResult) -> float | None:
     """The largest of a result's governing factors: what the assumed Φ5 must cover."""
-    values = [result.factors[n].value for n in result.governing_factors if n in result.factors]
-    return max(values) if values else None
+    return result.governing_value
 
 
 def governing_factor(result: CaseResult) -> tuple[str, Factor] | None:
