@@ -157,10 +157,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("loadcheck: interrupted", file=sys.stderr)
         return 130
+    finally:
+        standards_data.reset_search_dirs()
 
 
 def registry_for(args: argparse.Namespace) -> PluginRegistry:
-    """Load the plugins as the options say; report skipped plugins on stderr."""
+    """Load the plugins as the options say; report skipped plugins on stderr.
+
+    The standards folders are exactly those of this command: `main` forgets them when
+    the command ends, so a later call in the same process does not see them.
+    """
     for folder in args.standards_dir:
         standards_data.add_search_dir(folder)
     registry = load_plugins(strict=True if args.strict_plugins else None)

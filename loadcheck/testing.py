@@ -43,7 +43,11 @@ from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.readers.json_reader import read_json
 from loadcheck.results import CaseResult, LoadSummary, Quantity
 from loadcheck.rigid_body import HOIST_LOAD
-from loadcheck.standards_data import METHOD_ID_PATTERN
+
+METHOD_ID_PATTERN = r"^[a-z0-9][a-z0-9.\-]*(:[A-Za-z0-9.\-]+)?$"
+"""A method id: ``standard:edition`` for a standard edition (``iso8686-3:2018``), or an
+author-year id for a model from the literature (``stoelzner2020``). Edition data files
+(`loadcheck.standards_data`) always need the ``standard:edition`` form."""
 
 EXAMPLE_CRANE_FILE = "example-crane.json"
 """The bundled example crane (8 configurations × the 7 drives of Stölzner et al. 2020)."""
@@ -230,7 +234,8 @@ def _method_info_problems(
     problems = []
     if not re.match(METHOD_ID_PATTERN, method_id):
         problems.append(f"method id {method_id!r} does not read 'standard:edition' "
-                        "(lower case, e.g. 'iso8686-3:2018')")
+                        "(lower case, e.g. 'iso8686-3:2018') or an author-year id "
+                        "(e.g. 'stoelzner2020')")
     for name, value in (("standard", standard), ("edition", edition), ("title", title)):
         if not value.strip():
             problems.append(f"method {method_id}: {name} is empty")
@@ -244,7 +249,8 @@ def _record_problems(record: CaseResult, crane: CraneDefinition | None) -> list[
         return [f"status {record.status!r}: {record.error}"]
     problems: list[str] = []
     if not re.match(METHOD_ID_PATTERN, record.method):
-        problems.append(f"method id {record.method!r} does not read 'standard:edition'")
+        problems.append(f"method id {record.method!r} does not read 'standard:edition' "
+                        "or an author-year id")
     if not record.factors:
         problems.append("no factors")
     for name, factor in record.factors.items():

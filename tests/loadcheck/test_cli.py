@@ -118,3 +118,12 @@ def test_plugins_lists_id_standard_edition_plugin_version(capsys):
     row = [line.split() for line in out.splitlines() if line.startswith("iso8686-3:2018")][0]
     assert row[:6] == ["iso8686-3:2018", "ISO", "8686-3", "2018", "rigid_body", "loadcheck"]
     assert row[6] == __version__
+
+
+def test_standards_dir_does_not_outlive_the_command(tmp_path, capsys):
+    from loadcheck import standards_data
+
+    folder = tmp_path / "editions"
+    folder.mkdir()
+    assert main(["plugins", "--standards-dir", str(folder)]) == 0
+    assert folder not in standards_data.search_dirs()

@@ -164,12 +164,7 @@ def _grid(records, name: str) -> np.ndarray:
 def test_every_example_case_is_report_ready(example_records):
     assert len(example_records) == 56
     assert all(r.status == "ok" for r in example_records)
-    # The issue fixes the id 'stoelzner2020' (the report's default reference method uses
-    # it), which loadcheck.testing's 'standard:edition' rule does not accept; every other
-    # check passes.
-    problems = [p for p in report_problems(example_records, crane=example_crane())
-                if "does not read 'standard:edition'" not in p]
-    assert problems == []
+    assert report_problems(example_records, crane=example_crane()) == []
 
 
 def test_record_contents(example_records):
