@@ -47,6 +47,7 @@ from numpy.typing import NDArray
 
 from loadcheck import GRAVITY_M_S2, hookimpl
 from loadcheck.crane import Configuration, CraneDefinition, Drive
+from loadcheck.deflection import boom_tip_deflection
 from loadcheck.descriptors import Case, MethodDescriptor
 from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
 from loadcheck.dynamics.coast_time import worst_coast_time
@@ -508,6 +509,9 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep,
 
     freq = clauses["frequency_check"]
     quantities = dict(loads.quantities)
+    quantities.update(boom_tip_deflection(
+        case.configuration, drive,
+        AppliedFactor("psi_structure", factors["psi_structure"].value)))
     quantities.update({
         "load_mass_kg": q(model.load_mass_kg, "kg", "m1, the hoist load"),
         "reduced_mass_kg": q(model.reduced_mass_kg, "kg",

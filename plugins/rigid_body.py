@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from loadcheck import hookimpl
+from loadcheck.deflection import boom_tip_deflection
 from loadcheck.descriptors import Case, MethodDescriptor
 from loadcheck.results import CaseResult, Factor, Quantity
 from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
@@ -101,6 +102,7 @@ def evaluate_rigid_body(edition: Edition, case: Case) -> CaseResult:
         centrifugal_clause=data.clauses.get("centrifugal"),
     )
     quantities: dict[str, Quantity] = dict(loads.quantities)
+    quantities.update(boom_tip_deflection(case.configuration, case.drive, inertia))
     return CaseResult(
         configuration=case.configuration.name,
         drive=case.drive.name,
