@@ -8,12 +8,14 @@ Exit codes (also in ``loadcheck --help`` and the README):
 3  plugin error: two plugins claim one id, or a plugin failed in strict mode
 4  the run finished but a method failed on at least one case (recorded in the results)
 5  an output file could not be written
+6  internal error: a bug in loadcheck or a plugin (``LOADCHECK_DEBUG=1`` shows the traceback)
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from importlib import resources
@@ -21,7 +23,7 @@ from pathlib import Path
 
 from loadcheck import __version__, engine, standards_data
 from loadcheck.crane import CraneDefinition
-from loadcheck.errors import LoadcheckError
+from loadcheck.errors import LoadcheckError, UsageError
 from loadcheck.inputs import read_input
 from loadcheck.output import write_bytes_atomic
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
@@ -33,6 +35,7 @@ EXIT_BAD_INPUT = 2
 EXIT_PLUGIN_ERROR = 3
 EXIT_CASE_ERROR = 4
 EXIT_OUTPUT_ERROR = 5
+EXIT_INTERNAL_ERROR = 6
 
 EXIT_CODES = """\
 exit codes:
@@ -42,6 +45,7 @@ exit codes:
   3  plugin error (duplicate id, or a plugin failed with --strict-plugins)
   4  finished, but a method failed on at least one case (recorded in the results)
   5  an output file could not be written
+  6  internal error (a bug in loadcheck or a plugin; LOADCHECK_DEBUG=1 shows the traceback)
 """
 
 EXAMPLE_INPUT = "example-crane.xlsx"
@@ -157,6 +161,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("loadcheck: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug: say so in one line, the traceback only on request
+        if os.environ.get("LOADCHECK_DEBUG"):
+            raise
+        print(f"loadcheck: internal error ({type(exc).__name__}: {exc}); this is a bug in "
+              "loadcheck or a plugin, please report it with the input "
+              "(set LOADCHECK_DEBUG=1 for the traceback)", file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
     finally:
         standards_data.reset_search_dirs()
 
@@ -175,7 +186,25 @@ def registry_for(args: argparse.Namespace) -> PluginRegistry:
     return registry
 
 
+def check_output_paths(inputs: Sequence[Path | None], outputs: Sequence[Path | None]) -> None:
+    """Refuse an output that would overwrite an input, or two outputs on one file."""
+    seen: dict[Path, Path] = {}
+    for path in inputs:
+        if path is not None:
+            seen[path.resolve()] = path
+    for path in outputs:
+        if path is None:
+            continue
+        key = path.resolve()
+        if key in seen:
+            raise UsageError(f"{path} would overwrite {seen[key]}: inputs are never written, "
+                             "and each output needs its own file")
+        seen[key] = path
+
+
 def cmd_run(args: argparse.Namespace) -> int:
+    check_output_paths([args.input, getattr(args, "layout", None)],
+                       [args.json, getattr(args, "pdf", None)])
     registry = registry_for(args)
     loaded = read_input(args.input, registry, reader_options(args))
     summary = engine.run(loaded, registry, args.method)
@@ -209,6 +238,7 @@ def reader_options(args: argparse.Namespace) -> dict[str, object]:
 def cmd_validate(args: argparse.Namespace) -> int:
     registry = registry_for(args)
     loaded = read_input(args.input, registry, reader_options(args))
+    engine.check_method_options(loaded, registry)
     crane = loaded.crane
     print(f"{args.input}: valid, read by {loaded.reader}: {crane.crane.manufacturer} "
           f"{crane.crane.model}, {len(crane.masses.items)} mass items, "
@@ -219,6 +249,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_template(args: argparse.Namespace) -> int:
     from loadcheck.readers.template_writer import write_template
 
+    if args.out.suffix.lower() not in {".xlsx", ".xlsm"}:
+        raise UsageError(f"{args.out}: a workbook template is written as .xlsx")
+    check_output_paths([args.source], [args.out])
     crane = None
     if args.source is not None or args.example:
         source = args.source if args.source is not None else example_json_path()
@@ -271,6 +304,8 @@ def print_summary(summary: LoadSummary) -> None:
         names = dict.fromkeys(n for r in ok for n in r.governing_factors)
         for name in names:
             values = [r.factors[name].value for r in ok if name in r.factors]
+            if not values:
+                continue
             parts.append(f"{name} {min(values):.3f}…{max(values):.3f}")
         failed = sum(1 for r in ok if any(v.status == "fail" for v in r.verdicts))
         line = f"  {method.id:<18} {', '.join(parts) or '-'}; verdicts failed in " \

@@ -31,8 +31,18 @@ PAPER_COAST_TIMES_S: tuple[float, ...] = tuple(float(t) for t in range(0, 21, 2)
 Name = Annotated[str, Field(min_length=1, max_length=200)]
 
 
+MAX_TIME_S = 3600.0
+"""Longest acceleration time, coast time and simulated duration accepted (one hour): a
+slewing cycle is seconds to minutes; far larger values are typing errors that would make
+the exact solution search millions of oscillation periods."""
+MAX_FREQUENCY_RAD_S = 100.0
+"""Highest natural frequency accepted (about 16 Hz): a tower crane's slewing modes lie
+far below; a larger value is a unit error (Hz typed as rad/s the other way round …)."""
+
+
 class _Block(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # No NaN or infinity, and no true/false where a number belongs.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
 
 class CraneInfo(_Block):
@@ -118,6 +128,17 @@ class Drive(_Block):
 
     @model_validator(mode="after")
     def _jerk_time_fits(self) -> Drive:
+        t_a = self.acceleration_time_s
+        if t_a > MAX_TIME_S:
+            raise ValueError(
+                f"the acceleration time t_a = ω/ω̇ = {t_a:.4g} s exceeds {MAX_TIME_S:g} s; "
+                "check the units of speed_rad_s and acceleration_rad_s2"
+            )
+        if self.profile != "jerk_limited" and self.jerk_time_s is not None:
+            raise ValueError(
+                f"jerk_time_s is only used with profile 'jerk_limited' (profile is "
+                f"{self.profile!r}); remove it or change the profile"
+            )
         if self.profile == "jerk_limited":
             if self.jerk_time_s is None:
                 raise ValueError("profile 'jerk_limited' needs jerk_time_s")
@@ -139,6 +160,7 @@ class Configuration(_Block):
     rope_length_m: float = Field(gt=0, description="Pendulum length l in m.")
     omega1_rad_s: float = Field(
         gt=0,
+        le=MAX_FREQUENCY_RAD_S,
         description=(
             "Lowest natural angular frequency ω1 (boom tip and load in phase), rad/s, "
             "from the crane's FE modal analysis."
@@ -146,6 +168,7 @@ class Configuration(_Block):
     )
     omega2_rad_s: float = Field(
         gt=0,
+        le=MAX_FREQUENCY_RAD_S,
         description=(
             "Lowest natural angular frequency ω2 with boom tip and load out of phase, rad/s."
         ),
@@ -188,12 +211,14 @@ class Configuration(_Block):
 class Analysis(_Block):
     """How the dynamic methods sweep and simulate."""
 
-    coast_times_s: list[Annotated[float, Field(ge=0)]] = Field(
+    coast_times_s: list[Annotated[float, Field(ge=0, le=MAX_TIME_S)]] = Field(
         default_factory=lambda: list(PAPER_COAST_TIMES_S),
         min_length=1,
         description="Coast times t_B at constant speed, s (default 0, 2, …, 20 as in the paper).",
     )
-    duration_s: float = Field(60.0, gt=0, description="Simulated time from the start, s.")
+    duration_s: float = Field(
+        60.0, gt=0, le=MAX_TIME_S, description="Simulated time from the start, s."
+    )
     damping_ratio: float = Field(
         0.0, ge=0, lt=1, description="Modal damping ratio ζ of every elastic mode (paper: 0)."
     )

@@ -68,16 +68,17 @@ def run(
             for d in crane.drives
         ]
         for case, result in zip(cases, _evaluate(registered, cases), strict=True):
-            result = result.model_copy(
+            verdicts = list(result.verdicts)
+            if result.status == "ok":
+                verdicts += design_verdicts(crane, result)
+            results.append(result.model_copy(
                 update={
                     "configuration": case.configuration.name,
                     "drive": case.drive.name,
                     "method": method.id,
+                    "verdicts": verdicts,
                 }
-            )
-            if result.status == "ok":
-                result.verdicts.extend(design_verdicts(crane, result))
-            results.append(result)
+            ))
     return LoadSummary(
         provenance=Provenance(
             loadcheck_version=__version__,

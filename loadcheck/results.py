@@ -10,7 +10,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from loadcheck.crane import CraneDefinition
 
@@ -141,13 +141,26 @@ class CaseResult(_Record):
 
     @property
     def governing_value(self) -> float | None:
-        """The largest of the governing factors: what the assumed Φ5 must cover.
+        """The largest magnitude of the governing factors: what the assumed Φ5 must cover.
+
+        A negative factor (a force reversed against the rigid-body direction, e.g. the
+        vibration model's Φ5,p when the load pulls against the structure) counts by its
+        magnitude.
 
         The report's governing case of a method is the case with the largest such value;
         a method's own figures use the same rule, so both name one worst case.
         """
-        values = [self.factors[n].value for n in self.governing_factors if n in self.factors]
+        values = [abs(self.factors[n].value) for n in self.governing_factors
+                  if n in self.factors]
         return max(values) if values else None
+
+    @model_validator(mode="after")
+    def _governing_factors_exist(self) -> CaseResult:
+        missing = [n for n in self.governing_factors if n not in self.factors]
+        if missing:
+            raise ValueError(f"governing_factors {missing} are not among the factors "
+                             f"{sorted(self.factors)}")
+        return self
 
     @property
     def failed(self) -> bool:

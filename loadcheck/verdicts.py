@@ -10,11 +10,13 @@ TOLERANCE = 1e-9
 
 
 def design_verdicts(crane: CraneDefinition, result: CaseResult) -> list[Verdict]:
-    """Assumed Φ5 against each governing factor; rigid-body torque against the drive limit."""
+    """Assumed Φ5 against each governing factor's magnitude; rigid-body torque against the
+    drive limit."""
     verdicts: list[Verdict] = []
     assumed = crane.design.phi5_assumed
     for name in result.governing_factors:
-        required = result.factors[name].value
+        signed = result.factors[name].value
+        required = abs(signed)  # a reversed force needs covering by its magnitude
         margin = assumed / required - 1 if required > 0 else None
         ok = assumed >= required * (1 - TOLERANCE)
         verdicts.append(
@@ -24,7 +26,8 @@ def design_verdicts(crane: CraneDefinition, result: CaseResult) -> list[Verdict]
                 margin=margin,
                 message=(
                     f"assumed Φ5 = {assumed:.3f} "
-                    f"{'covers' if ok else 'does not cover'} {name} = {required:.3f}"
+                    f"{'covers' if ok else 'does not cover'} {name} = {signed:.3f}"
+                    + (" (by its magnitude)" if signed < 0 else "")
                     + (f" (margin {margin:+.1%})" if margin is not None else "")
                 ),
             )

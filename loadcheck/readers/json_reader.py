@@ -30,6 +30,9 @@ def loadcheck_register_readers(register: Callable[[ReaderDescriptor], None]) -> 
 
 def read_json(path: Path, options: Mapping[str, Any] | None = None) -> LoadedInput:
     """Read a crane definition from a JSON file (read only, never written)."""
+    if options and options.get("layout"):
+        raise InputError(str(path), [Problem("", "--layout applies to workbooks only; a JSON "
+                                                 "crane definition has one fixed form")])
     try:
         raw = path.read_bytes()
     except OSError as exc:
@@ -60,6 +63,11 @@ def parse_json(raw: bytes, file: str) -> LoadedInput:
         raise InputError(
             file, [Problem(f"line {exc.lineno}, column {exc.colno}", f"not valid JSON: {exc.msg}")]
         ) from None
+    except RecursionError:
+        raise InputError(file, [Problem("", "nested too deeply to be a crane definition")]
+                         ) from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise InputError(file, [Problem("", f"not usable JSON: {exc}")]) from None
     try:
         crane = validate_crane(data, file)
     except InputError as exc:

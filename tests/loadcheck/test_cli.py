@@ -127,3 +127,50 @@ def test_standards_dir_does_not_outlive_the_command(tmp_path, capsys):
     folder.mkdir()
     assert main(["plugins", "--standards-dir", str(folder)]) == 0
     assert folder not in standards_data.search_dirs()
+
+
+def test_outputs_never_overwrite_the_input(two_mass_data, write_json, tmp_path, capsys):
+    path = write_json(two_mass_data)
+    before = path.read_bytes()
+    assert main(["run", str(path), "--json", str(path)]) == 2
+    assert "would overwrite" in capsys.readouterr().err
+    same = tmp_path / "out"
+    assert main(["run", str(path), "--json", str(same), "--pdf", str(same)]) == 2
+    assert main(["template", str(path), "--from", str(path)]) == 2
+    assert main(["template", str(tmp_path / "t.json")]) == 2
+    assert "written as .xlsx" in capsys.readouterr().err
+    assert path.read_bytes() == before and not same.exists()
+
+
+def test_validate_checks_method_options(two_mass_data, write_json, capsys):
+    two_mass_data["method_options"] = {"iso8686-1:2021": {"phi5": 1.6}}
+    assert main(["validate", str(write_json(two_mass_data))]) == 2
+    assert "no method 'iso8686-1:2021' is registered" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text", ['{"a": ' + "1" * 5000 + "}", "[" * 100000])
+def test_pathological_json_is_bad_input_not_a_crash(tmp_path, capsys, text):
+    path = tmp_path / "odd.json"
+    path.write_text(text, encoding="utf-8")
+    assert main(["run", str(path)]) == 2
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_layout_with_json_is_refused(two_mass_data, write_json, tmp_path, capsys):
+    layout = tmp_path / "l.toml"
+    layout.write_text("", encoding="utf-8")
+    assert main(["run", str(write_json(two_mass_data)), "--layout", str(layout)]) == 2
+    assert "--layout applies to workbooks only" in capsys.readouterr().err
+
+
+def test_a_bug_is_one_line_with_its_own_exit_code(monkeypatch, capsys):
+    from loadcheck import cli
+
+    def broken(args):
+        raise AttributeError("oops")
+
+    monkeypatch.setattr(cli, "cmd_schema", broken)
+    monkeypatch.delenv("LOADCHECK_DEBUG", raising=False)
+    assert main(["schema"]) == 6
+    err = capsys.readouterr().err
+    assert "internal error (AttributeError: oops)" in err and "Traceback" not in err

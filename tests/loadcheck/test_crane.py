@@ -134,3 +134,37 @@ def test_schema_has_units_in_field_names():
     fields = schema["$defs"]["Configuration"]["properties"]
     assert {"load_kg", "radius_m", "rope_length_m", "omega1_rad_s", "omega2_rad_s"} <= set(fields)
     assert schema["properties"]["schema_version"]["const"] == "1"
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf")])
+def test_nan_and_infinity_are_refused(two_mass_data, value):
+    two_mass_data["masses"]["items"][0]["radius_m"] = value
+    two_mass_data["configurations"][0]["load_kg"] = value
+    errors = _errors(two_mass_data)
+    assert ("masses", "items", 0, "radius_m") in errors
+    assert ("configurations", 0, "load_kg") in errors
+
+
+def test_true_is_not_a_number(two_mass_data):
+    two_mass_data["masses"]["items"][0]["mass_kg"] = True
+    assert ("masses", "items", 0, "mass_kg") in _errors(two_mass_data)
+
+
+def test_jerk_time_without_jerk_limited_profile_is_an_error(two_mass_data):
+    two_mass_data["drives"][0]["jerk_time_s"] = 1.0
+    assert "only used with profile 'jerk_limited'" in _errors(two_mass_data)[("drives", 0)]
+
+
+@pytest.mark.parametrize(
+    ("path", "value"),
+    [(("analysis", "duration_s"), 1e9), (("analysis", "coast_times_s"), [0.0, 1e12]),
+     (("drives", 0, "acceleration_rad_s2"), 1e-300),
+     (("configurations", 0, "omega2_rad_s"), 1e4)],
+)
+def test_time_scales_that_cannot_be_a_slewing_cycle_are_refused(two_mass_data, path, value):
+    target = two_mass_data
+    for key in path[:-1]:
+        target = target.setdefault(key, {}) if isinstance(key, str) else target[key]
+    target[path[-1]] = value
+    errors = _errors(two_mass_data)
+    assert any(loc[: len(path) - 1] == path[:-1] for loc in errors), errors

@@ -109,3 +109,22 @@ def test_methods_record_their_data_file(two_mass_data):
     summary = engine.run(_loaded(two_mass_data), load_plugins(), ["iso8686-3:2018"])
     (method,) = summary.methods
     assert method.data_file.endswith("iso8686-3_2018.toml") and len(method.data_sha256) == 64
+
+
+class _Inconsistent:
+    """A method naming a governing factor it does not report."""
+
+    @hookimpl
+    def loadcheck_register_methods(self, register):
+        def evaluate(case):
+            return CaseResult(configuration="?", drive="?", method="?",
+                              governing_factors=["phi"])
+
+        register(MethodDescriptor(id="inconsistent:1", standard="I", edition="1", title="t",
+                                  clauses=("c",), evaluate=evaluate))
+
+
+def test_an_inconsistent_result_is_a_case_error(two_mass_data):
+    registry = load_plugins(extra_plugins=[("inconsistent", _Inconsistent())])
+    (result,) = engine.run(_loaded(two_mass_data), registry, ["inconsistent:1"]).results
+    assert result.status == "error" and "governing_factors ['phi']" in result.error

@@ -37,3 +37,11 @@ def test_drive_torque_limit(two_mass_data):
     assert torque.status == "fail" and "57.0 kN·m" in torque.message
     _, torque = design_verdicts(crane, _result(1.0, torque=-45000.0))
     assert torque.status == "pass"
+
+
+def test_a_negative_factor_counts_by_its_magnitude(two_mass_data):
+    crane = CraneDefinition.model_validate(two_mass_data)  # Φ5 assumed 1.5
+    (verdict,) = design_verdicts(crane, _result(-1.8))
+    assert verdict.status == "fail" and "by its magnitude" in verdict.message
+    (verdict,) = design_verdicts(crane, _result(-0.5))
+    assert verdict.status == "pass"

@@ -357,8 +357,8 @@ def test_report_figure_is_the_worst_case_time_history():
     assert vm.loadcheck_report_figures("iso8686-3:2018", summary) is None
     (figure,) = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
     records = summary.for_method(vm.METHOD_ID)
-    worst = max(records, key=lambda r: max(r.factors["phi5_structure"].value,
-                                            r.factors["phi5_load"].value))
+    worst = max(records, key=lambda r: max(abs(r.factors["phi5_structure"].value),
+                                            abs(r.factors["phi5_load"].value)))
     assert worst.configuration in figure.title and worst.drive in figure.title
     x2, x1 = figure.series
     assert len(x2.x) == vm.FIGURE_POINTS and x1.x == x2.x

@@ -147,13 +147,14 @@ def cranes(draw) -> CraneDefinition:
     length = draw(st.floats(min_value=0.5, max_value=100))
     pendulum = (9.81 / length) ** 0.5
     items = draw(st.lists(st.tuples(positive, st.floats(-80, 80)), min_size=1, max_size=4))
+    speed = draw(positive)
+    acceleration = draw(st.floats(speed / 3000, 1e6))  # t_a = ω/ω̇ within the model's hour
     return CraneDefinition.model_validate({
         "crane": {"manufacturer": draw(names), "model": draw(names), "type": "top_slewing"},
         "masses": {"items": [{"name": f"item {i}", "mass_kg": m, "radius_m": r}
                              for i, (m, r) in enumerate(items)],
                    "drive_inertia_kg_m2": draw(st.floats(0, 1e7))},
-        "drives": [{"name": "d", "speed_rad_s": draw(positive),
-                    "acceleration_rad_s2": draw(positive)}],
+        "drives": [{"name": "d", "speed_rad_s": speed, "acceleration_rad_s2": acceleration}],
         "configurations": [{
             "name": "c", "load_kg": draw(positive), "radius_m": draw(positive),
             "rope_length_m": length,
