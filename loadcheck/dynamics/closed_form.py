@@ -11,6 +11,9 @@ On that segment the exact solution is
 The state at each knot is carried over from the previous segment, from rest before the
 first knot. Every derivative is again of this form: d/dτ multiplies D by λ and
 differentiates the polynomial, so q, q̇ and q̈ are exact at any time.
+
+Arrays are laid out modes first and cases last ((M, …, n)): numpy's elementwise loops
+then run over the long case axis, not over the two or three modes.
 """
 
 from __future__ import annotations
@@ -28,12 +31,13 @@ ComplexArray = NDArray[np.complex128]
 
 @dataclass(frozen=True)
 class ModalSegments:
-    """Modal coefficients η_i(τ) = Σ_j poly[j]·τ^j + Re(amplitude·e^{λ_i τ}) per segment.
+    """Modal coefficients η_i(τ) = Σ_j poly[i, j]·τ^j + Re(amplitude[i]·e^{λ_i τ}) per segment.
 
     Segment 0 is the rest before the first knot (all zero); segment s ≥ 1 starts at knot
-    s − 1. ``t_start``: (n_cases, S); ``poly``: (n_cases, S, n_modes, 4);
-    ``amplitude``: (n_cases, S, n_modes) complex; ``lam`` λ, ``decay`` ζω, ``omega_d``:
-    (n_cases, n_modes); ``modes`` Φ: (n_cases, n_dof, n_modes), q = Φ·η.
+    s − 1. ``t_start``: (n_cases, S); ``poly``: (n_modes, 4, S, n_cases); ``amplitude``:
+    (n_modes, S, n_cases) complex; ``lam`` λ, ``decay`` ζω, ``omega_d``: (n_modes,
+    n_cases); ``modes`` Φ: (n_dof, n_modes, n_cases), q = Φ·η; ``degree`` the highest
+    power of τ in ``poly`` (3 with rigid-body modes, 1 with ramps, else 0).
     """
 
     t_start: FloatArray
@@ -44,6 +48,7 @@ class ModalSegments:
     omega_d: FloatArray
     modes: FloatArray
     undamped: bool
+    degree: int
 
     @property
     def n_cases(self) -> int:
@@ -55,46 +60,59 @@ class ModalSegments:
 
     @property
     def n_dof(self) -> int:
+        return int(self.modes.shape[0])
+
+    @property
+    def n_modes(self) -> int:
         return int(self.modes.shape[1])
 
     def segment_of(self, times: FloatArray) -> NDArray[np.intp]:
         """Segment index of each time, times shape (n_cases, n_times)."""
         return np.sum(times[:, :, None] >= self.t_start[:, None, 1:], axis=2)
 
-    def row(self, dof: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Coefficients of q_dof alone: poly (n, S, 4), Re and Im of Φ·λ^m·D (n, S, 3, modes)."""
-        weight = self.modes[:, dof, :]  # (n, modes)
-        poly = np.einsum("ci,csij->csj", weight, self.poly)
-        powers = np.stack([np.ones_like(self.lam), self.lam, self.lam**2], axis=1)  # (c, 3, i)
-        scaled = weight[:, None, :] * powers  # Φ_dof,i·λ_i^m, (c, 3, i)
-        p_re, p_im = scaled.real[:, None], scaled.imag[:, None]  # (c, 1, 3, i)
-        a_re, a_im = self.amplitude.real[:, :, None], self.amplitude.imag[:, :, None]
-        return poly, p_re * a_re - p_im * a_im, p_re * a_im + p_im * a_re
+    def modal(
+        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int = 1
+    ) -> list[FloatArray]:
+        """η, η̇, … up to ``orders`` (≤ 3) of every mode: arrays (n_modes, ...)."""
+        poly = self.poly[:, :, segment, case]  # (M, 4, ...)
+        lam = self.lam[:, case]
+        growth = self.amplitude[:, segment, case] * np.exp(lam * tau)
+        c0, c1, c2, c3 = poly[:, 0], poly[:, 1], poly[:, 2], poly[:, 3]
+        out = [c0 + tau * (c1 + tau * (c2 + tau * c3)) + growth.real]
+        polynomial = (
+            lambda: c1 + tau * (2 * c2 + tau * 3 * c3),
+            lambda: 2 * c2 + tau * 6 * c3,
+            lambda: 6 * c3,
+        )
+        for order in range(orders):
+            growth = growth * lam
+            out.append(polynomial[order]() + growth.real)
+        return out
 
     def evaluate(
         self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int = 1
     ) -> list[FloatArray]:
-        """q, q̇, … up to ``orders`` of every DOF at scattered points.
+        """q, q̇, … up to ``orders`` (≤ 3) of every DOF at scattered points.
 
         ``case``, ``segment``, ``tau`` of equal shape (...); returns arrays (..., n_dof).
         """
-        poly = self.poly[case, segment]  # (..., modes, 4)
-        amplitude = self.amplitude[case, segment]  # (..., modes)
-        lam = self.lam[case]
-        growth = amplitude * np.exp(lam * tau[..., None])
-        c0, c1, c2, c3 = (poly[..., j] for j in range(4))
-        t = tau[..., None]
-        modal = [
-            c0 + t * (c1 + t * (c2 + t * c3)) + growth.real,
-            c1 + t * (2 * c2 + t * 3 * c3) + (lam * growth).real,
-            2 * c2 + t * 6 * c3 + (lam**2 * growth).real,
-        ]
-        modes = self.modes[case]  # (..., dof, modes)
-        return [np.einsum("...di,...i->...d", modes, modal[m]) for m in range(orders + 1)]
+        case, segment, tau = np.broadcast_arrays(case, segment, np.asarray(tau, dtype=float))
+        modes = self.modes[:, :, case]  # (dof, M, ...)
+        out = []
+        for eta in self.modal(case, segment, tau, orders):
+            q = modes[:, 0] * eta[0]  # q = Φ·η, mode by mode
+            for i in range(1, self.n_modes):
+                q += modes[:, i] * eta[i]
+            out.append(np.moveaxis(q, 0, -1))
+        return out
 
 
 def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation) -> ModalSegments:
-    """Per-segment closed-form modal coefficients for a batch (system or excitation may be 1)."""
+    """Per-segment closed-form modal coefficients for a batch (system or excitation may be 1).
+
+    The particular parts c0, c1 of all segments at once; then the state (η, η̇) is carried
+    from knot to knot (one complex exponential per mode and segment) to fix D.
+    """
     n_cases = max(system.n_cases, excitation.n_cases)
     if system.n_cases not in (1, n_cases) or excitation.n_cases not in (1, n_cases):
         raise ValueError(
@@ -107,56 +125,74 @@ def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation)
     b = np.asarray(load, dtype=float)
     if b.shape[-1] != system.n_dof:
         raise ValueError(f"load vector has {b.shape[-1]} entries for {system.n_dof} DOFs")
-    p = system.participation(np.broadcast_to(np.atleast_2d(b), (n_cases, system.n_dof)))
+    p = system.participation(np.broadcast_to(np.atleast_2d(b), (n_cases, system.n_dof))).T
 
     zeta = system.damping_ratio
-    rigid = system.rigid
-    omega = np.where(rigid, 1.0, np.sqrt(system.omega_squared))  # 1.0: placeholder
-    decay = np.where(rigid, 0.0, zeta * omega)
-    omega_d = np.where(rigid, 0.0, omega * np.sqrt(1.0 - zeta**2))
+    rigid = np.ascontiguousarray(system.rigid.T)  # (M, n)
+    any_rigid = bool(np.any(rigid))
+    omega = np.sqrt(system.omega_squared.T)
+    if any_rigid:
+        omega = np.where(rigid, 1.0, omega)  # 1.0: placeholder, the rigid modes are apart
+    decay = zeta * omega
+    omega_d = omega * np.sqrt(1.0 - zeta**2)
+    if any_rigid:
+        decay = np.where(rigid, 0.0, decay)
+        omega_d = np.where(rigid, 0.0, omega_d)
     lam = -decay + 1j * omega_d
-    safe_omega_d = np.where(rigid, 1.0, omega_d)
+    inverse_omega_d = 1.0 / np.where(omega_d > 0, omega_d, 1.0)
+    inverse_square = 1.0 / omega**2
 
     n_modes = system.n_dof
     n_knots = excitation.n_knots
-    poly = np.zeros((n_cases, n_knots + 1, n_modes, 4))
-    amplitude = np.zeros((n_cases, n_knots + 1, n_modes), dtype=complex)
+    knots = excitation.t_knots.T  # (K, n)
+    ramps = bool(np.any(excitation.slopes != 0))
+    v = p[:, None, :] * excitation.values.T  # modal load at each knot, (M, K, n)
+    c0 = v * inverse_square[:, None, :]
+    if ramps:
+        w = p[:, None, :] * excitation.slopes.T
+        c1 = w * inverse_square[:, None, :]
+        if zeta:
+            c0 -= (2 * zeta) * c1 / omega[:, None, :]
+    lengths = knots[1:] - knots[:-1]  # (K − 1, n)
+    rotation = np.exp(lam[:, None, :] * lengths)  # e^{λL} over each segment, (M, K − 1, n)
+
+    poly = np.zeros((n_modes, 4, n_knots + 1, n_cases))
+    amplitude = np.zeros((n_modes, n_knots + 1, n_cases), dtype=complex)
     t_start = np.empty((n_cases, n_knots + 1))
     t_start[:, 0] = excitation.t_knots[:, 0]
     t_start[:, 1:] = excitation.t_knots
+    poly[:, 0, 1:] = c0
+    if ramps:
+        poly[:, 1, 1:] = c1
+    if any_rigid:
+        poly[:, 2, 1:] = np.where(rigid[:, None, :], v / 2, 0.0)
+        if ramps:
+            poly[:, 3, 1:] = np.where(rigid[:, None, :], w / 6, 0.0)
 
-    eta = np.zeros((n_cases, n_modes))
-    eta_dot = np.zeros((n_cases, n_modes))
-    any_rigid = bool(np.any(rigid))
+    eta = np.zeros((n_modes, n_cases))
+    eta_dot = np.zeros((n_modes, n_cases))
     for k in range(n_knots):
         if k > 0:
-            length = (excitation.t_knots[:, k] - excitation.t_knots[:, k - 1])[:, None]
-            previous = poly[:, k]
-            growth = amplitude[:, k] * np.exp(lam * length)
-            eta = previous[..., 0] + length * (
-                previous[..., 1] + length * (previous[..., 2] + length * previous[..., 3])
-            ) + growth.real
-            eta_dot = previous[..., 1] + length * (
-                2 * previous[..., 2] + length * 3 * previous[..., 3]
-            ) + (lam * growth).real
-        v = p * excitation.values[:, k, None]
-        w = p * excitation.slopes[:, k, None]
-        c0 = (v - 2 * zeta * w / omega) / omega**2
-        c1 = w / omega**2
-        y0 = eta - c0
-        y1 = eta_dot - c1
-        elastic_d = y0 - 1j * (y1 + decay * y0) / safe_omega_d
-        s = k + 1
+            length = lengths[k - 1]
+            growth = amplitude[:, k] * rotation[:, k - 1]
+            previous = poly[:, :, k]
+            eta = previous[:, 0] + growth.real
+            eta_dot = (lam * growth).real
+            if ramps or any_rigid:
+                eta += length * previous[:, 1]
+                eta_dot += previous[:, 1]
+            if any_rigid:
+                eta += length**2 * (previous[:, 2] + length * previous[:, 3])
+                eta_dot += length * (2 * previous[:, 2] + length * 3 * previous[:, 3])
+        y0 = eta - c0[:, k]
+        y1 = eta_dot - c1[:, k] if ramps else eta_dot
+        target = amplitude[:, k + 1]
+        target.real = y0
+        target.imag = -(y1 + decay * y0) * inverse_omega_d
         if any_rigid:
-            poly[:, s, :, 0] = np.where(rigid, eta, c0)
-            poly[:, s, :, 1] = np.where(rigid, eta_dot, c1)
-            poly[:, s, :, 2] = np.where(rigid, v / 2, 0.0)
-            poly[:, s, :, 3] = np.where(rigid, w / 6, 0.0)
-            amplitude[:, s] = np.where(rigid, 0.0, elastic_d)
-        else:
-            poly[:, s, :, 0] = c0
-            poly[:, s, :, 1] = c1
-            amplitude[:, s] = elastic_d
+            target[rigid] = 0.0
+            poly[:, 0, k + 1] = np.where(rigid, eta, c0[:, k])
+            poly[:, 1, k + 1] = np.where(rigid, eta_dot, c1[:, k] if ramps else 0.0)
 
     return ModalSegments(
         t_start=t_start,
@@ -165,6 +201,7 @@ def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation)
         lam=lam,
         decay=decay,
         omega_d=omega_d,
-        modes=system.modes,
+        modes=np.ascontiguousarray(np.moveaxis(system.modes, 0, -1)),
         undamped=bool(zeta == 0.0 or np.all(rigid)),
+        degree=3 if any_rigid else (1 if ramps else 0),
     )

@@ -27,7 +27,8 @@ class ModalSystem:
     exactly 0 for rigid-body modes; ``modes`` Φ and ``modes_inverse`` Φ⁻¹: (n_cases, n, n),
     q = Φ·η; ``rigid``: (n_cases, n) True for zero-frequency modes (undamped, their
     response is a polynomial); ``damping_ratio`` ζ of every elastic mode, so that the
-    modal equations are η̈ + 2ζω·η̇ + ω²·η = (Φ⁻¹M⁻¹b)·s(t).
+    modal equations are η̈ + 2ζω·η̇ + ω²·η = (Φ⁻¹M⁻¹b)·s(t). ``source`` (n_cases,) or
+    None: see below.
     """
 
     mass: FloatArray
@@ -37,6 +38,9 @@ class ModalSystem:
     modes_inverse: FloatArray
     rigid: NDArray[np.bool_]
     damping_ratio: float
+    source: NDArray[np.intp] | None = None
+    """Which decomposed system each case repeats (set by `take`; None: all distinct).
+    Cases of one source share their frequencies, so a solver may share work among them."""
 
     @property
     def n_cases(self) -> int:
@@ -57,6 +61,14 @@ class ModalSystem:
         """Modal loads Φ⁻¹·M⁻¹·b per case, shape (n_cases, n); b shape (n,) or (n_cases, n)."""
         b = np.asarray(load, dtype=float)
         b = np.broadcast_to(np.atleast_2d(b), (self.n_cases, self.n_dof))
+        if self.n_dof == 2:  # the adjugate: LAPACK's per-matrix cost is high for 2×2
+            (m00, m01), (m10, m11) = self.mass[:, 0].T, self.mass[:, 1].T
+            determinant = m00 * m11 - m01 * m10
+            x0 = (m11 * b[:, 0] - m01 * b[:, 1]) / determinant
+            x1 = (m00 * b[:, 1] - m10 * b[:, 0]) / determinant
+            phi = self.modes_inverse
+            return np.stack([phi[:, 0, 0] * x0 + phi[:, 0, 1] * x1,
+                             phi[:, 1, 0] * x0 + phi[:, 1, 1] * x1], axis=1)
         mass_inverse_b = np.linalg.solve(self.mass, b[:, :, None])
         return (self.modes_inverse @ mass_inverse_b)[:, :, 0]
 
@@ -71,6 +83,7 @@ class ModalSystem:
             self.modes_inverse[i],
             self.rigid[i],
             self.damping_ratio,
+            source=i if self.source is None else self.source[i],
         )
 
 
@@ -96,11 +109,14 @@ def modal_system(mass: ArrayLike, stiffness: ArrayLike, damping_ratio: float = 0
         raise ValueError(f"mass and stiffness must be square matrices, got shape {m.shape}")
     if not (np.all(np.isfinite(m)) and np.all(np.isfinite(k))):
         raise ValueError("mass and stiffness matrices must be finite")
-    try:
-        dynamic = np.linalg.solve(m, k)
-    except np.linalg.LinAlgError as error:
-        raise ValueError("the mass matrix is singular") from error
-    eigenvalues, vectors = np.linalg.eig(dynamic)
+    if m.shape[1] == 2:
+        eigenvalues, vectors = _eig_2x2(_solve_2x2(m, k))
+    else:
+        try:
+            dynamic = np.linalg.solve(m, k)
+        except np.linalg.LinAlgError as error:
+            raise ValueError("the mass matrix is singular") from error
+        eigenvalues, vectors = np.linalg.eig(dynamic)
     scale = np.max(np.abs(eigenvalues), axis=1, keepdims=True)
     scale = np.where(scale > 0, scale, 1.0)
     if np.any(np.abs(np.imag(eigenvalues)) > COMPLEX_TOLERANCE * scale):
@@ -115,14 +131,85 @@ def modal_system(mass: ArrayLike, stiffness: ArrayLike, damping_ratio: float = 0
     omega_squared = np.take_along_axis(omega_squared, order, axis=1)
     rigid = np.take_along_axis(rigid, order, axis=1)
     vectors = np.take_along_axis(vectors, order[:, None, :], axis=2)
-    if np.any(np.linalg.cond(vectors) > CONDITION_LIMIT):
+    if vectors.shape[1] == 2:
+        condition, inverse = _condition_and_inverse_2x2(vectors)
+    else:
+        condition, inverse = np.linalg.cond(vectors), None
+    if np.any(~(condition <= CONDITION_LIMIT)):
         raise ValueError("M⁻¹K is defective (repeated modes without independent shapes)")
     return ModalSystem(
         mass=m,
         stiffness=k,
         omega_squared=omega_squared,
         modes=vectors,
-        modes_inverse=np.linalg.inv(vectors),
+        modes_inverse=np.linalg.inv(vectors) if inverse is None else inverse,
         rigid=rigid,
         damping_ratio=float(damping_ratio),
     )
+
+
+def _solve_2x2(mass: FloatArray, stiffness: FloatArray) -> FloatArray:
+    """M⁻¹K for a batch of 2×2 matrices by the adjugate (LAPACK's per-matrix cost is high)."""
+    (a, b), (c, d) = mass[:, 0].T, mass[:, 1].T
+    determinant = a * d - b * c
+    if np.any(determinant == 0):
+        raise ValueError("the mass matrix is singular")
+    adjugate = np.empty_like(mass)
+    adjugate[:, 0, 0], adjugate[:, 0, 1] = d, -b
+    adjugate[:, 1, 0], adjugate[:, 1, 1] = -c, a
+    return (adjugate @ stiffness) / determinant[:, None, None]
+
+
+def _eig_2x2(dynamic: FloatArray) -> tuple[NDArray[np.complex128], FloatArray]:
+    """Eigenvalues and unit eigenvectors of a batch of real 2×2 matrices, in closed form.
+
+    λ = (tr ± √Δ)/2 with Δ = (a − d)² + 4bc, the smaller root as det/λ_big (no
+    cancellation, exactly 0 for a singular matrix). The eigenvector of λ is (b, λ − a) or
+    (λ − d, c), whichever is longer (both solve (A − λI)v = 0); e1, e2 for A = λI.
+    Complex roots come back complex, for the caller's check.
+    """
+    a, b = dynamic[:, 0, 0], dynamic[:, 0, 1]
+    c, d = dynamic[:, 1, 0], dynamic[:, 1, 1]
+    trace = a + d
+    determinant = a * d - b * c
+    discriminant = (a - d) ** 2 + 4 * b * c
+    root = np.sqrt(np.abs(discriminant))
+    real = discriminant >= 0
+    big = 0.5 * (trace + np.where(trace < 0, -root, root))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        small = np.where(big != 0, determinant / big, 0.0)
+    eigenvalues = np.where(
+        real[:, None],
+        np.stack([big, small], axis=1),
+        (0.5 * trace)[:, None] + 0.5j * np.stack([root, -root], axis=1),
+    )
+    vectors = np.zeros_like(dynamic)
+    for i in range(2):
+        lam = eigenvalues[:, i].real
+        first = np.stack([b, lam - a], axis=1)
+        second = np.stack([lam - d, c], axis=1)
+        n_first = np.hypot(first[:, 0], first[:, 1])
+        n_second = np.hypot(second[:, 0], second[:, 1])
+        pick = np.where((n_first >= n_second)[:, None], first, second)
+        norm = np.maximum(n_first, n_second)
+        unit = np.eye(2)[i]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            vectors[:, :, i] = np.where((norm > 0)[:, None], pick / norm[:, None], unit)
+    return eigenvalues, vectors
+
+
+def _condition_and_inverse_2x2(vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """2-norm condition number and inverse of unit-column 2×2 matrices, in closed form.
+
+    With unit columns at an angle θ the singular values are √(1 ± |cos θ|).
+    """
+    cosine = np.abs(np.einsum("ci,ci->c", vectors[:, :, 0], vectors[:, :, 1]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        condition = np.sqrt((1 + cosine) / (1 - cosine))
+        (a, b), (c, d) = vectors[:, 0].T, vectors[:, 1].T
+        determinant = a * d - b * c
+        inverse = np.empty_like(vectors)
+        inverse[:, 0, 0], inverse[:, 0, 1] = d, -b
+        inverse[:, 1, 0], inverse[:, 1, 1] = -c, a
+        inverse /= determinant[:, None, None]
+    return np.where(np.isfinite(condition), condition, np.inf), inverse

@@ -2,29 +2,43 @@
 
 Sampling alone would miss the top of a peak by up to ½·|q̈|·(h/2)²; here sampling only
 brackets, and every bracket that could hold the maximum is refined with the analytic
-derivatives:
+derivatives. On a segment of the excitation q_k(τ) = P(τ) + Σ_i Re(G_i·e^{λ_i τ}) (P a
+polynomial of degree ≤ 3, G_i the modal amplitudes seen by coordinate k, `closed_form`).
 
-1. Each smooth segment of the excitation gets its own grid (knots are grid points) with
-   a step of 1/`POINTS_PER_PERIOD` of the fastest mode's period — unless a bound on |q|
-   over the segment (polynomial part plus the sum of the modal amplitudes) cannot beat
-   the best value found so far: then the segment is skipped, rigorously. Only q is
-   sampled, with e^{λ(aB+b)h} = e^{λaBh}·e^{λbh} from two short tables per case, so the
-   grid costs a few multiplications per point and no trigonometric function.
+0. Free lower bounds: q at every knot (the start values of the segments need no
+   trigonometry) and at the window's end. A segment whose bound on |q| (|P| plus Σ|G_i|,
+   envelopes ≤ 1) cannot reach the best value found so far is skipped, rigorously.
+   Undamped segments with one oscillating mode and a constant P are solved outright:
+   |q| = |c0 + a·cos(ωτ + φ)| peaks at |c0| + a where cos(ωτ + φ) = sign(c0), or at the
+   opposite crest or an end (the FEM 1.001 rope force: no search at all).
+1. Every other segment gets a grid τ_j = j·h (j·h < L) and its end τ = L, with a step h of
+   1/`POINTS_PER_PERIOD` of the fastest mode's period; the segment with the largest bound
+   of each case first, then the others that can still matter. The grid values are one
+   matrix product per case: writing j = a·B + b (B = `BLOCK`), q_j = Σ_k A[a, k]·S[k, b]
+   with A the block coefficients (Re and Im of G_i·e^{λ_i a B h}, P Taylor-shifted to
+   a·B·h) and S the case's short table (Re and −Im of e^{λ_i b h}, (b·h)^p), both built by
+   repeated multiplication from one complex exponential per mode — no trigonometric
+   function per point.
 2. With rigorous bounds M2 ≥ |q̈| and M3 ≥ |q⃛| on the segment (from the closed-form
    amplitudes), an interval of width h can hold a value above its endpoints by at most
-   M2·h²/8; intervals that cannot beat the best sample are dropped.
+   M2·h²/8; intervals that cannot reach the best sample are dropped.
 3. A remaining interval holds at most one zero of q̇ if q̈ cannot vanish there (q̈ of
    one sign at both ends with |q̈(a)| + |q̈(b)| > M3·h), or if |q̇| at both ends exceeds
    M3·h²/2 (q̇ deviates from its chord by at most M3·h²/8, so its zero is simple). If
    q̇ changes sign, a safeguarded Newton iteration on q̇ = 0 (q̈ as the derivative,
    bisection as the fallback) finds that zero to machine precision. Intervals that
    pass neither test are subdivided and tested again.
+
+Ties: in undamped free vibration equal crests recur (exactly, for one mode), so the
+crest reported is the EARLIEST whose |q| is within `TIE_TOLERANCE` (relative) of the
+global maximum; every pruning test above keeps what could come within that tolerance.
+t_max is then stable under rounding-level changes of the input, and the value reported is
+the global maximum to `TIE_TOLERANCE` (exactly it unless two crests are that close).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -33,8 +47,17 @@ from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 
+ComplexArray = NDArray[np.complex128]
+IndexArray = NDArray[np.intp]
+
+TIE_TOLERANCE = 1e-9
+"""Crests within this fraction of the global maximum count as equal: the earliest wins."""
+
 POINTS_PER_PERIOD = 8
 """Grid points per period of the fastest mode (only for bracketing, not for accuracy)."""
+
+BLOCK = 16
+"""B: grid points per row of the matrix product (the length of the short table)."""
 
 SUBDIVISIONS = 8
 """Into how many parts an ambiguous interval is split per round."""
@@ -43,28 +66,32 @@ MAX_ROUNDS = 12
 """Subdivision rounds at most (each divides the width by `SUBDIVISIONS`)."""
 
 NEWTON_ITERATIONS = 60
-"""Safeguarded Newton steps at most per bracket (converges in a handful)."""
+"""Safeguarded Halley steps at most per bracket (converges in two or three)."""
 
-NEWTON_STEP_TOLERANCE = 1e-6
-"""Newton stops after a step below this fraction of the bracket (quadratic convergence:
-the error left is of order ω·h·1e-12·h, its effect on the value below 1e-20)."""
+NEWTON_STEP_TOLERANCE = 1e-4
+"""The iteration stops after a step below this fraction of the bracket (cubic
+convergence: the error left is of order (ωh)²·1e-12·h, in the value below 1e-20)."""
 
-RELATIVE_GAIN = 1e-13
-"""Brackets that cannot raise the best value by more than this fraction are dropped."""
-
-TABLE_BLOCK = 16
-"""B: grid points per block of the phasor tables (the short table e^{λbh}, b < B)."""
+ROUNDING = 1e-12
+"""Slack, relative to a segment's bound on |q|, for the rounding of grid values."""
 
 CHUNK_POINTS = 200_000
 """Grid points evaluated at once (cases × points), to bound memory."""
+
+PADDING = 1.25
+"""Cases of a chunk have at most this ratio of grid rows (each is padded to the longest)."""
+
+_KEEP = 1.0 - TIE_TOLERANCE - ROUNDING
+"""Fraction of the best value that a candidate must be able to reach to be kept."""
 
 
 @dataclass(frozen=True)
 class Peak:
     """Global maximum of |q_dof(t)| over [0, t_end] per case.
 
-    ``t_max`` (n_cases,); ``q``, ``q_dot`` (n_cases, n) every coordinate at t_max;
-    ``value`` (n_cases,) = q_dof(t_max), signed.
+    ``t_max`` (n_cases,) the earliest crest within `TIE_TOLERANCE` of the maximum;
+    ``q``, ``q_dot`` (n_cases, n) every coordinate at t_max; ``value`` (n_cases,) =
+    q_dof(t_max), signed.
     """
 
     t_max: FloatArray
@@ -75,102 +102,219 @@ class Peak:
 
 @dataclass(frozen=True)
 class _Row:
-    """Closed-form coefficients of the one coordinate searched, per case and segment.
+    """Closed-form coefficients of the one coordinate searched, per segment and case.
 
-    ``poly`` (n_cases, S, 4); ``osc_re``, ``osc_im`` (n_cases, S, 3, n_modes) for the
-    derivative orders 0, 1, 2; ``decay`` ζω and ``omega_d`` (n_cases, n_modes).
+    q(τ) = Σ_p poly[p]·τ^p + Σ_i Re(osc[i]·e^{λ_i τ}) on segment s (the excitation's
+    segments after the rest: s = table segment − 1), τ = t − t_s. ``t_start``,
+    ``length`` (inside the window): (S, n); ``poly`` (4, S, n); ``osc`` (M, S, n) complex;
+    ``lam`` (M, n); ``degree`` the highest power of τ in use. A pair (segment, case) is
+    addressed flat as s·n + c, in ``flat_poly`` (4, S·n) and ``flat_osc`` (M, S·n).
     """
 
     t_start: FloatArray
+    length: FloatArray
     poly: FloatArray
-    osc_re: FloatArray
-    osc_im: FloatArray
-    decay: FloatArray
-    omega_d: FloatArray
+    osc: ComplexArray
+    lam: ComplexArray
     undamped: bool
-    cubic: bool
+    degree: int
 
     @classmethod
-    def of(cls, table: ModalSegments, dof: int) -> _Row:
-        poly, osc_re, osc_im = table.row(dof)
+    def of(cls, table: ModalSegments, dof: int, window: FloatArray) -> _Row:
+        weight = table.modes[dof]  # Φ_dof,i, (M, n)
+        n_modes, _, n_segments, n = table.poly.shape
+        poly = np.zeros((4, n_segments - 1, n))
+        degree = 0
+        for p in range(table.degree + 1):
+            column = poly[p]
+            for i in range(n_modes):
+                column += table.poly[i, p, 1:] * weight[i]
+            if p and np.any(column != 0):
+                degree = p
+        t_start = np.ascontiguousarray(table.t_start[:, 1:].T)
         return cls(
-            t_start=table.t_start,
+            t_start=t_start,
+            length=_segment_lengths(t_start, window),
             poly=poly,
-            osc_re=osc_re,
-            osc_im=osc_im,
-            decay=table.decay,
-            omega_d=table.omega_d,
+            osc=table.amplitude[:, 1:] * weight[:, None, :],
+            lam=table.lam,
             undamped=table.undamped,
-            cubic=bool(np.any(poly[..., 2:] != 0)),
+            degree=degree,
         )
 
     @property
-    def n_segments(self) -> int:
+    def n_cases(self) -> int:
         return int(self.t_start.shape[1])
 
     @property
+    def n_segments(self) -> int:
+        return int(self.t_start.shape[0])
+
+    @property
     def n_modes(self) -> int:
-        return int(self.osc_re.shape[-1])
+        return int(self.osc.shape[0])
 
-    @cached_property
-    def packed(self) -> FloatArray:
-        """All coefficients of a (case, segment) in one column: (4 + 6·n_modes, n·S).
+    @property
+    def flat_poly(self) -> FloatArray:
+        return self.poly.reshape(4, -1)
 
-        Built row by row (strided gathers), not as a transposed copy, which is slow.
-        """
-        rows = [self.poly[..., j].ravel() for j in range(4)]
-        for part in (self.osc_re, self.osc_im):
-            rows += [part[:, :, m, i].ravel() for m in range(3) for i in range(self.n_modes)]
-        return np.stack(rows)
+    @property
+    def flat_osc(self) -> ComplexArray:
+        return self.osc.reshape(self.n_modes, -1)
 
     def at(
-        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, orders: int
+        self, case: IndexArray, segment: IndexArray, tau: FloatArray, orders: int
     ) -> list[FloatArray]:
-        """q, q̇, … up to ``orders`` at scattered points (arrays of equal shape)."""
-        shape = tau.shape
-        flat_case = case.ravel()
-        tau = tau.ravel()
-        columns = np.take(self.packed, flat_case * self.n_segments + segment.ravel(), axis=1)
-        n_modes = self.n_modes
-        phase = self.omega_d[flat_case].T * tau  # (n_modes, N)
-        cosine, sine = np.cos(phase), np.sin(phase)
-        if not self.undamped:
-            envelope = np.exp(-self.decay[flat_case].T * tau)
-            cosine *= envelope
-            sine *= envelope
-        c0, c1, c2, c3 = columns[:4]
-        if orders >= 0:
-            out = [c0 + tau * (c1 + tau * (c2 + tau * c3))]
-        if orders >= 1:
-            out.append(c1 + tau * (2 * c2 + tau * 3 * c3))
-        if orders >= 2:
-            out.append(2 * c2 + tau * 6 * c3)
-        re0, im0 = 4, 4 + 3 * n_modes
-        for m in range(orders + 1):
-            for mode in range(n_modes):
-                col = m * n_modes + mode
-                out[m] += columns[re0 + col] * cosine[mode] - columns[im0 + col] * sine[mode]
-        return [o.reshape(shape) for o in out]
+        """q, q̇, … up to ``orders`` (≤ 3) at scattered points (1-D arrays of equal size)."""
+        pair = segment * self.n_cases + case
+        c0, c1, c2, c3 = self.flat_poly[:, pair]
+        polynomial = [
+            lambda: c0 + tau * (c1 + tau * (c2 + tau * c3)),
+            lambda: c1 + tau * (2 * c2 + tau * 3 * c3),
+            lambda: 2 * c2 + tau * 6 * c3,
+            lambda: 6 * c3,
+        ]
+        return [polynomial[m]() + part for m, part in enumerate(
+            _oscillation(self.flat_osc[:, pair], self.lam[:, case], tau, orders, self.undamped)
+        )]
+
+
+def _oscillation(
+    amplitude: ComplexArray, lam: ComplexArray, tau: FloatArray, orders: int, undamped: bool
+) -> list[FloatArray]:
+    """Σ_i Re(λ_i^m·G_i·e^{λ_i τ}) for m = 0 … orders, from (M, N) arrays.
+
+    Undamped (λ = iω): with F = G·e^{iωτ} the sums are Re F, −ω·Im F, −ω²·Re F, ω³·Im F,
+    so one cosine and one sine per mode and point, no complex exponential.
+    """
+    if not undamped:
+        z = amplitude * np.exp(lam * tau)
+        out = [_mode_sum(z.real)]
+        for _ in range(orders):
+            z = z * lam
+            out.append(_mode_sum(z.real))
+        return out
+    omega = lam.imag
+    phase = omega * tau
+    cosine, sine = np.cos(phase), np.sin(phase)
+    real = amplitude.real * cosine - amplitude.imag * sine
+    if orders == 0:
+        return [_mode_sum(real)]
+    imag = amplitude.real * sine + amplitude.imag * cosine
+    return _undamped_orders(real, imag, omega, orders)
+
+
+def _undamped_orders(
+    real: FloatArray, imag: FloatArray, omega: FloatArray, orders: int
+) -> list[FloatArray]:
+    """Σ_i Re(λ_i^m·F_i) for λ = iω, m = 0 … orders, from Re F and Im F (M, N)."""
+    out = [_mode_sum(real)]
+    if orders >= 1:
+        weighted = omega * imag
+        out.append(-_mode_sum(weighted))
+    if orders >= 2:
+        weighted_real = omega * omega * real
+        out.append(-_mode_sum(weighted_real))
+    if orders >= 3:
+        out.append(_mode_sum(omega * omega * weighted))
+    return out
+
+
+def _mode_sum(x: NDArray) -> NDArray:
+    """Sum over the first (short) axis by adding slices: far faster than a reduction."""
+    out = x[0].copy()
+    for part in x[1:]:
+        out += part
+    return out
 
 
 @dataclass
-class _Best:
-    """Running maximum of |q| per case and where it is (segment, τ)."""
+class _Search:
+    """The running best value per case (for pruning) and the crests found so far."""
 
-    value: FloatArray
-    segment: NDArray[np.intp]
-    tau: FloatArray
+    best: FloatArray
+    best_segment: IndexArray
+    best_tau: FloatArray
+    crests: list[tuple[IndexArray, IndexArray, FloatArray, FloatArray]] = field(
+        default_factory=list
+    )
+    ambiguous: list[tuple[NDArray, ...]] = field(default_factory=list)
+    brackets: list[tuple[NDArray, ...]] = field(default_factory=list)
 
-    def update(
-        self, case: NDArray[np.intp], segment: NDArray[np.intp], tau: FloatArray, q: FloatArray
+    def offer(
+        self, case: IndexArray, segment: IndexArray, tau: FloatArray, magnitude: FloatArray
     ) -> None:
-        magnitude = np.abs(q)
-        top = self.value.copy()
+        """Raise the best values by true values |q| at (case, segment, τ)."""
+        top = self.best.copy()
         np.maximum.at(top, case, magnitude)
-        wins = (magnitude == top[case]) & (magnitude > self.value[case])
-        self.segment[case[wins]] = segment[wins]
-        self.tau[case[wins]] = tau[wins]
-        self.value = top
+        wins = (magnitude == top[case]) & (magnitude > self.best[case])
+        self.best_segment[case[wins]] = segment[wins]
+        self.best_tau[case[wins]] = tau[wins]
+        self.best = top
+
+    def offer_distinct(
+        self, case: IndexArray, segment: IndexArray, tau: FloatArray, magnitude: FloatArray
+    ) -> None:
+        """`offer` for cases that occur once each."""
+        wins = magnitude > self.best[case]
+        self.best_segment[case[wins]] = segment[wins]
+        self.best_tau[case[wins]] = tau[wins]
+        self.best[case[wins]] = magnitude[wins]
+
+    def crest(
+        self, case: IndexArray, segment: IndexArray, tau: FloatArray, magnitude: FloatArray
+    ) -> None:
+        """Record local maxima of |q| (or the window's end): candidates for t_max."""
+        self.offer(case, segment, tau, magnitude)
+        self.crests.append((case, segment, tau, magnitude))
+
+    def limit(self, case: IndexArray | slice) -> FloatArray:
+        """What a candidate of these cases must be able to reach to be kept."""
+        return self.best[case] * _KEEP
+
+
+@dataclass(frozen=True)
+class _Tables:
+    """Phasor tables of the grid, shared by the cases of one system and step.
+
+    ``group`` (n_cases,) the table of each case; ``short`` (M, B, G) e^{λ b h};
+    ``long`` (M, A, G) e^{λ a B h}; ``right`` (G, K, B) the right factor of the grid's
+    matrix product: Re e^{λ_i b h}, −Im e^{λ_i b h} and (b·h)^p.
+    """
+
+    group: IndexArray
+    short: ComplexArray
+    long: ComplexArray
+    right: FloatArray
+
+    @classmethod
+    def of(
+        cls, row: _Row, step: FloatArray, source: IndexArray | None, n_blocks: int
+    ) -> _Tables:
+        n = row.n_cases
+        if source is None:
+            group, first = np.arange(n), np.arange(n)
+        else:  # cases of one decomposed system and one step share their tables
+            order = np.lexsort((step, source))
+            new = np.ones(n, dtype=bool)
+            new[1:] = (source[order][1:] != source[order][:-1]) | (
+                step[order][1:] != step[order][:-1]
+            )
+            group = np.empty(n, dtype=np.intp)
+            group[order] = np.cumsum(new) - 1
+            first = order[new]
+        lam, h = row.lam[:, first], step[first]
+        short = _powers(np.exp(lam * h), BLOCK)
+        long = _powers(np.exp(lam * (h * BLOCK)), max(n_blocks, 1))
+        n_modes = row.n_modes
+        right = np.empty((first.size, 2 * n_modes + row.degree + 1, BLOCK))
+        for i in range(n_modes):
+            right[:, i] = short[i].real.T
+            right[:, n_modes + i] = -short[i].imag.T
+        sigma = np.arange(BLOCK) * h[:, None]
+        for p in range(row.degree + 1):
+            right[:, 2 * n_modes + p] = sigma**p
+        return cls(group=group, short=short, long=long, right=right)
 
 
 def peak_abs(
@@ -179,7 +323,8 @@ def peak_abs(
     """Global max of |q_dof(t)| over [0, t_end] per case, from rest at t = 0.
 
     Exact closed form with analytic refinement (module docstring); the value is correct
-    to rounding, far inside 1e-9 relative. Knots must not be negative.
+    to rounding, far inside 1e-9 relative; of crests within `TIE_TOLERANCE` of each
+    other the earliest is reported. Knots must not be negative.
     """
     table = modal_segments(system, load, excitation)
     n_cases = table.n_cases
@@ -191,319 +336,419 @@ def peak_abs(
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n_cases,)).copy()
     if np.any(~np.isfinite(window)) or np.any(window <= 0):
         raise ValueError("the end of the window t_end must be positive and finite")
-    row = _Row.of(table, dof)
+    source = np.zeros(n_cases, dtype=np.intp) if system.n_cases == 1 else system.source
+    row = _Row.of(table, dof, window)
+    search = _Search(np.zeros(n_cases), np.full(n_cases, -1, dtype=np.intp), np.zeros(n_cases))
 
-    lengths = _segment_lengths(row.t_start, window)
-    curvature, third = _derivative_bounds(row, lengths)
+    start_values, end_values = _knot_and_end_values(row, window, search)
+    bound, curvature, third = _bounds(row)
+    analytic = _single_mode_segments(row)
+    if np.any(analytic):
+        _solve_single_mode(row, analytic, start_values, end_values, search)
     step = _target_step(row, window)
-    best = _Best(np.zeros(n_cases), np.zeros(n_cases, dtype=np.intp), np.zeros(n_cases))
+    counts = np.ceil(row.length / step).astype(np.intp)  # j·h < L; 0 for L = 0
+    gridded = (counts > 0) & ~analytic
+    blocks = -(-counts // BLOCK)
+    tables = _Tables.of(row, step, source, int(np.max(blocks[gridded], initial=0)))
+    grid = _Grid(row, tables, step, counts, bound, curvature, third, end_values)
 
-    ambiguous_parts, found = [], []
-    for chunk in _chunks(lengths, step):
-        ambiguous, single = _sample_chunk(
-            row, chunk, window, lengths, step, curvature, third, best
-        )
-        ambiguous_parts.append(ambiguous)
-        found.append(single)
-    ambiguous = _concat(ambiguous_parts, 4)
+    # the most promising segment of each case first, then the rest that can still matter
+    score = np.where(gridded, bound, -np.inf)
+    first = np.zeros_like(gridded)
+    first[np.argmax(score, axis=0), np.arange(n_cases)] = True
+    for selection in (first & gridded, ~first & gridded):
+        selection &= bound > search.limit(slice(None))
+        grid.sample(np.where(selection, blocks, 0), search)
+
+    ambiguous = _concat(search.ambiguous, 4)
     for _ in range(MAX_ROUNDS):
         if ambiguous[0].size == 0:
             break
-        ambiguous, single = _subdivide(row, ambiguous, curvature, third, best)
-        found.append(single)
-    _refine_roots(row, _concat(found, 8), best)
+        ambiguous = _subdivide(row, ambiguous, curvature, third, search)
+    _refine_roots(row, _concat(search.brackets, 9), search)
 
     case = np.arange(n_cases)
-    t_max = row.t_start[case, best.segment] + best.tau
-    q, q_dot = table.evaluate(case, best.segment, best.tau, orders=1)
+    segment, tau = _earliest_top_crest(row, search)
+    rest = segment < 0  # nothing but rest in the window: q = 0 throughout
+    t_max = np.where(rest, 0.0, row.t_start[np.maximum(segment, 0), case] + tau)
+    q, q_dot = table.evaluate(case, segment + 1, np.where(rest, 0.0, tau), orders=1)
     return Peak(t_max=t_max, q=q, q_dot=q_dot, value=q[:, dof])
 
 
 def _segment_lengths(t_start: FloatArray, window: FloatArray) -> FloatArray:
-    """Length of each segment inside [0, t_end]; segment 0 (rest) gets length 0."""
-    ends = np.concatenate([t_start[:, 1:], np.full((t_start.shape[0], 1), np.inf)], axis=1)
-    ends = np.minimum(ends, window[:, None])
-    lengths = np.clip(ends - np.minimum(t_start, window[:, None]), 0.0, None)
-    lengths[:, 0] = 0.0
-    return lengths
+    """Length of each segment inside [0, t_end], (S, n) from segment starts (S, n)."""
+    ends = np.empty_like(t_start)
+    ends[:-1] = np.minimum(t_start[1:], window)
+    ends[-1] = window
+    return np.maximum(ends - np.minimum(t_start, window), 0.0)
 
 
-def _derivative_bounds(row: _Row, lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """M2 ≥ |q̈| and M3 ≥ |q⃛| on each segment, shape (n_cases, S)."""
+def _knot_and_end_values(
+    row: _Row, window: FloatArray, search: _Search
+) -> tuple[FloatArray, FloatArray]:
+    """q at the start and at the end (inside the window) of every segment, (S, n) each.
+
+    Start values are P(0) + Σ Re(G_i): no trigonometry. A segment's end is the next one's
+    start (q is continuous), except for the segment the window ends in, evaluated there:
+    that point is a candidate for t_max (a maximum at the edge of the window). All are
+    true values of q and raise the best values.
+    """
+    n = row.n_cases
+    case = np.arange(n)
+    start = row.poly[0] + _mode_sum(row.osc.real)
+    inside = row.t_start <= window
+    last = np.count_nonzero(inside, axis=0) - 1  # the segment holding t_end (−1: rest)
+    held = last >= 0
+    end = np.zeros_like(start)
+    end[:-1] = start[1:]
+    c, s = case[held], last[held]
+    tau_end = window[held] - row.t_start[s, c]
+    at_end = row.at(c, s, tau_end, 0)[0]
+    end[s, c] = at_end
+    magnitude = np.where(inside, np.abs(start), 0.0)
+    top = np.argmax(magnitude, axis=0)
+    search.offer_distinct(case, top, np.zeros(n), magnitude[top, case])
+    search.crest(c, s, tau_end, np.abs(at_end))
+    return start, end
+
+
+def _bounds(row: _Row) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Bounds on |q|, |q̈| and |q⃛| over each segment, (S, n) each."""
     poly = row.poly
-    second = np.hypot(row.osc_re[:, :, 2, :], row.osc_im[:, :, 2, :])  # |λ²·D·Φ|
-    omega = np.hypot(row.decay, row.omega_d)[:, None, :]
-    second_poly = np.maximum(
-        np.abs(2 * poly[..., 2]), np.abs(2 * poly[..., 2] + 6 * poly[..., 3] * lengths)
-    )
-    curvature = second_poly + np.sum(second, axis=-1)
-    third = np.abs(6 * poly[..., 3]) + np.sum(second * omega, axis=-1)
-    return curvature * (1 + 1e-12), third * (1 + 1e-12)
+    lengths = row.length
+    amplitude = np.abs(row.osc)  # (M, S, n)
+    omega = np.abs(row.lam)[:, None, :]
+    magnitude = np.abs(poly[0]) + _mode_sum(amplitude)
+    second = amplitude * omega**2
+    curvature = _mode_sum(second)
+    third = _mode_sum(second * omega)
+    if row.degree:
+        absolute = np.abs(poly)
+        magnitude += lengths * (absolute[1] + lengths * (absolute[2] + lengths * absolute[3]))
+        curvature += np.maximum(np.abs(2 * poly[2]), np.abs(2 * poly[2] + 6 * poly[3] * lengths))
+        third += 6 * absolute[3]
+    slack = 1 + 1e-12
+    return magnitude * slack, curvature * slack, third * slack
+
+
+def _single_mode_segments(row: _Row) -> NDArray[np.bool_]:
+    """Segments solved in closed form: undamped, constant P, at most one mode in q."""
+    if not row.undamped:
+        return np.zeros(row.length.shape, dtype=bool)
+    few_modes = _mode_sum((row.osc != 0).astype(np.intp)) <= 1
+    if row.degree:
+        few_modes &= (row.poly[1] == 0) & (row.poly[2] == 0) & (row.poly[3] == 0)
+    return few_modes & (row.length > 0)
+
+
+def _solve_single_mode(
+    row: _Row,
+    analytic: NDArray[np.bool_],
+    start_values: FloatArray,
+    end_values: FloatArray,
+    search: _Search,
+) -> None:
+    """Exact maxima of |c0 + a·cos(ωτ + φ)| on [0, L]: crests where cos = ±1, else ends.
+
+    The first crest of each kind after τ = 0 is the earliest of its (equal) repetitions.
+    An end is offered as a value (it is a knot, the neighbour segment holds its crest,
+    or the window's end, already a candidate).
+    """
+    segment, case = np.nonzero(analytic)
+    c0 = row.poly[0, segment, case]
+    osc = row.osc[:, segment, case]  # (M, m), one nonzero entry at most
+    mode = np.argmax(np.abs(osc), axis=0)
+    g = osc[mode, np.arange(case.size)]
+    amplitude = np.abs(g)
+    phase = np.angle(g)
+    omega = row.lam[mode, case].imag
+    length = row.length[segment, case]
+    oscillates = (amplitude > 0) & (omega > 0)
+    safe_omega = np.where(oscillates, omega, 1.0)
+    two_pi = 2 * np.pi
+    for target, height in (
+        (np.where(c0 < 0, np.pi, 0.0), np.abs(c0) + amplitude),  # cos = sign(c0)
+        (np.where(c0 < 0, 0.0, np.pi), np.abs(np.abs(c0) - amplitude)),  # the other crest
+    ):
+        angle = np.mod(target - phase, two_pi)
+        angle = np.where(angle > two_pi * (1 - 1e-13), 0.0, angle)
+        tau = angle / safe_omega
+        if np.any(c0 == 0):  # both crests are equal when c0 = 0: the first of the two
+            other = np.mod(target + np.pi - phase, two_pi)
+            other = np.where(other > two_pi * (1 - 1e-13), 0.0, other) / safe_omega
+            tau = np.where(c0 == 0, np.minimum(tau, other), tau)
+        hit = oscillates & (tau <= length)
+        search.crest(case[hit], segment[hit], tau[hit], height[hit])
+    search.offer(case, segment, np.zeros(case.size), np.abs(start_values[segment, case]))
+    search.offer(case, segment, length, np.abs(end_values[segment, case]))
 
 
 def _target_step(row: _Row, window: FloatArray) -> FloatArray:
     """Grid step per case: `POINTS_PER_PERIOD` per period of the fastest mode."""
-    omega = np.max(np.hypot(row.decay, row.omega_d), axis=1)
+    omega = np.max(np.abs(row.lam), axis=0)
     by_period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     return np.minimum(by_period / POINTS_PER_PERIOD, window / 16)
 
 
-def _chunks(lengths: FloatArray, step: FloatArray):
-    """Groups of similar cases of at most about `CHUNK_POINTS` grid points.
+def _powers(base: ComplexArray, count: int) -> ComplexArray:
+    """base^j for j < count: (M, count, G) from base (M, G), by repeated doubling.
 
-    Cases are ordered by their segment lengths in steps, so that the cases of a chunk
-    need about the same number of points per segment (the grid of a chunk is as long as
-    its longest case needs).
+    e^{λ(j+k)s} = e^{λjs}·e^{λks}: rounding grows with log2(count) only. The grid values
+    serve the bracketing (with `ROUNDING` slack); every value reported is evaluated afresh.
     """
-    points = np.ceil(lengths / step[:, None])
-    order = np.lexsort(points.T[::-1])
-    total = np.cumsum(np.sum(points + 1, axis=1)[order])
-    bounds = np.searchsorted(total, np.arange(CHUNK_POINTS, total[-1] + CHUNK_POINTS, CHUNK_POINTS))
-    start = 0
-    for stop in np.unique(np.clip(bounds + 1, 1, order.size)):
-        if stop > start:
-            yield order[start:stop]
-            start = stop
-
-
-def _phasors(row: _Row, chunk: NDArray[np.intp], spacing: FloatArray, count: int) -> tuple:
-    """e^{λ·j·spacing} for j < count per mode and case: (n_modes, count, n) real, imag.
-
-    One complex exponential per mode and case, then powers by repeated doubling
-    (e^{λ(j+k)s} = e^{λjs}·e^{λks}): rounding grows with log2(count) only. The grid
-    values serve the bracketing; every value reported is evaluated afresh.
-    """
-    lam = (-row.decay[chunk] + 1j * row.omega_d[chunk]).T  # (n_modes, n)
-    power = np.exp(lam * spacing[None, :])
-    out = np.empty((lam.shape[0], count, lam.shape[1]), dtype=complex)
+    out = np.empty((base.shape[0], count, base.shape[1]), dtype=complex)
     out[:, 0] = 1.0
     filled = 1
+    power = base
     while filled < count:
-        step = min(filled, count - filled)
-        np.multiply(out[:, :step], power[:, None, :], out=out[:, filled:filled + step])
-        filled += step
+        n = min(filled, count - filled)
+        np.multiply(out[:, :n], power[:, None, :], out=out[:, filled:filled + n])
+        filled += n
         power = power * power
-    return np.ascontiguousarray(out.real), np.ascontiguousarray(out.imag)
+    return out
 
 
-def _sample_chunk(
-    row: _Row,
-    chunk: NDArray[np.intp],
-    window: FloatArray,
-    lengths: FloatArray,
-    step: FloatArray,
-    curvature: FloatArray,
-    third: FloatArray,
-    best: _Best,
-) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
-    """Sample q on the segments of the cases of a chunk and screen the intervals.
+@dataclass(frozen=True)
+class _Grid:
+    """The grids of step 1 (module docstring) and their screening, chunk by chunk."""
 
-    Segment s of a case gets the points τ_j = j·h (j·h < L) and its end τ = L. A segment
-    whose bound on |q| (`_magnitude_bounds`) cannot beat the best value found so far is
-    not sampled at all; segments are visited in the order of falling bounds, so that a
-    high best value comes early. Arrays are laid out points × cases, so that the inner
-    loops run over the cases. Returns the ambiguous intervals and the single-root
-    brackets (see `_screen`).
-    """
-    h_all = step[chunk]
-    counts_all = np.ceil(lengths[chunk] / h_all[:, None]).astype(np.intp)  # j·h < L
-    block = TABLE_BLOCK
-    n_blocks_all = int(-(-np.max(counts_all) // block))
-    if n_blocks_all == 0:
-        return _concat([], 4), _concat([], 8)
-    short_all = _phasors(row, chunk, h_all, block)
-    long_all = _phasors(row, chunk, h_all * block, n_blocks_all)
-    bound = _magnitude_bounds(row, chunk, lengths[chunk])
-    order = 1 + np.argsort(-np.mean(bound[:, 1:], axis=0), kind="stable")
-    samples = []
-    for segment in order:
-        needed = (counts_all[:, segment] > 0) & (
-            bound[:, segment] > best.value[chunk] * (1 + RELATIVE_GAIN)
+    row: _Row
+    tables: _Tables
+    step: FloatArray
+    counts: IndexArray
+    bound: FloatArray
+    curvature: FloatArray
+    third: FloatArray
+    end_values: FloatArray
+
+    def sample(self, blocks: IndexArray, search: _Search) -> None:
+        """Grid the (segment, case) pairs with blocks > 0; raise the best, screen intervals."""
+        rows = _mode_sum(blocks)
+        cases = np.nonzero(rows)[0]
+        if cases.size == 0:
+            return
+        order = cases[np.argsort(rows[cases], kind="stable")]
+        sorted_rows = rows[order]
+        total = np.cumsum(sorted_rows) * BLOCK
+        start = 0
+        while start < order.size:
+            # at most CHUNK_POINTS points, and rows within PADDING of the chunk's first
+            before = total[start] - sorted_rows[start] * BLOCK
+            stop = min(int(np.searchsorted(total, before + CHUNK_POINTS, side="right")),
+                       int(np.searchsorted(sorted_rows, sorted_rows[start] * PADDING,
+                                           side="right")))
+            chunk = order[start:max(stop, start + 1)]
+            self._chunk(chunk, np.ascontiguousarray(blocks[:, chunk].T), search)
+            start = max(stop, start + 1)
+
+    def _chunk(self, chunk: IndexArray, blocks: IndexArray, search: _Search) -> None:
+        """Evaluate the grid of a chunk of cases as one batched matrix product, then screen.
+
+        ``blocks`` (n_chunk, S). Rows of the product are (segment, block) of a case, padded
+        to the chunk's longest case; grid point j = a·B + b of a segment is row a, column b.
+        """
+        row, tables = self.row, self.tables
+        n_chunk, n_cases, n_modes = chunk.size, row.n_cases, row.n_modes
+        h = self.step[chunk]
+        position, segment = np.nonzero(blocks)  # the pairs, ordered by case and segment
+        case = chunk[position]
+        pair = segment * n_cases + case
+        pair_blocks = blocks[position, segment]
+        count = self.counts.reshape(-1)[pair]
+        n_rows = int(pair_blocks.sum())
+        pair_first_row = np.cumsum(pair_blocks) - pair_blocks
+        pair_of_row = np.repeat(np.arange(pair.size), pair_blocks)
+        block_of_row = np.arange(n_rows) - pair_first_row[pair_of_row]
+        case_rows = blocks.sum(axis=1)
+        width = int(case_rows.max())
+        row_position = position[pair_of_row]
+        slot = np.arange(n_rows) - (np.cumsum(case_rows) - case_rows)[row_position]
+        cell = row_position * width + slot  # the row's place in the padded product
+        group = tables.group[chunk]
+        row_group = group[row_position]
+
+        # left factor: per row Re and Im of G·e^{λ a B h}, and P Taylor-shifted to a·B·h
+        amplitude = row.flat_osc[:, pair[pair_of_row]] * tables.long[:, block_of_row, row_group]
+        degree = row.degree
+        k_width = 2 * n_modes + degree + 1
+        left = np.zeros((n_chunk * width, k_width))
+        for i in range(n_modes):
+            left[cell, i] = amplitude[i].real
+            left[cell, n_modes + i] = amplitude[i].imag
+        poly = row.flat_poly[:, pair][:, pair_of_row]  # (4, rows)
+        if degree == 0:
+            left[cell, 2 * n_modes] = poly[0]
+        else:
+            origin = block_of_row * (BLOCK * h[row_position])
+            shifted = _taylor_shift(poly, origin)
+            for p in range(degree + 1):
+                left[cell, 2 * n_modes + p] = shifted[p]
+        magnitude = np.matmul(left.reshape(n_chunk, width, k_width), tables.right[group])
+        np.abs(magnitude, out=magnitude)  # |q| on the grid, (n_chunk, width, B)
+        flat = magnitude.reshape(-1)
+
+        # mask the points past a segment's end and the padding rows
+        valid = np.minimum(count[pair_of_row] - block_of_row * BLOCK, BLOCK)
+        partial = np.nonzero(valid < BLOCK)[0]
+        tails = magnitude.reshape(-1, BLOCK)[cell[partial]]
+        tails[np.arange(BLOCK)[None, :] >= valid[partial][:, None]] = -np.inf
+        magnitude.reshape(-1, BLOCK)[cell[partial]] = tails
+        if n_rows < n_chunk * width:
+            padding = np.ones(n_chunk * width, dtype=bool)
+            padding[cell] = False
+            magnitude.reshape(-1, BLOCK)[padding] = -np.inf
+        row_id = np.zeros(n_chunk * width, dtype=np.intp)
+        row_id[cell] = np.arange(n_rows)
+
+        # the best grid value of each case
+        top = np.argmax(magnitude.reshape(n_chunk, width * BLOCK), axis=1)
+        top_flat = np.arange(n_chunk) * (width * BLOCK) + top
+        top_row = row_id[top_flat // BLOCK]
+        top_j = block_of_row[top_row] * BLOCK + top % BLOCK
+        search.offer_distinct(chunk, segment[pair_of_row[top_row]], top_j * h,
+                              flat[top_flat])
+
+        # intervals [j·h, (j+1)·h ∧ L] that could reach the best value: an end above it
+        # minus the possible gain M2·h²/8 (and the rounding slack)
+        pair_h = h[position]
+        threshold = search.limit(case) - (
+            self.curvature.reshape(-1)[pair] * pair_h**2 / 8
+            + ROUNDING * self.bound.reshape(-1)[pair]
         )
-        rows = np.nonzero(needed)[0]
-        if rows.size == 0:
-            continue
-        sub, h, count = chunk[rows], h_all[rows], counts_all[rows, segment]
-        m = rows.size
-        j_count = int(np.max(count))
-        blocks = -(-j_count // block)
-        short = (short_all[0][:, :, rows], short_all[1][:, :, rows])
-        long = (long_all[0][:, :blocks, rows], long_all[1][:, :blocks, rows])
-        real0 = row.osc_re[sub, segment, 0].T[:, None, :]  # (n_modes, 1, m)
-        imag0 = row.osc_im[sub, segment, 0].T[:, None, :]
-        # F = osc·e^{λ a B h}; q_osc[a, b] = Re(F[a]·e^{λ b h}), summed over the modes.
-        f_re = real0 * long[0] - imag0 * long[1]
-        f_im = real0 * long[1] + imag0 * long[0]
-        q = np.empty((blocks, block, m))
-        work = np.empty_like(q)
-        for mode in range(row.n_modes):
-            target = q if mode == 0 else work
-            np.multiply(f_re[mode][:, None, :], short[0][mode][None, :, :], out=target)
-            if mode:
-                q += work
-            np.multiply(f_im[mode][:, None, :], short[1][mode][None, :, :], out=work)
-            q -= work
-        c = row.poly[sub, segment].T  # (4, m)
-        in_block = np.arange(block)[:, None]
-        block_start = np.arange(blocks)[:, None] * block
-        if row.cubic:
-            tau = (block_start[:, :, None] + in_block[None]) * h
-            q += c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]))
-        else:  # c0 + c1·h·(a·B + b), added per block and per place in the block
-            slope = c[1] * h
-            q += (c[0] + block_start * slope)[:, None, :]
-            q += (in_block * slope)[None, :, :]
-        q = q.reshape(blocks * block, m)[:j_count]
-        magnitude = np.abs(q, out=q)
-        if np.any(count < j_count):
-            magnitude[np.arange(j_count)[:, None] >= count[None, :]] = -np.inf
-        length = lengths[sub, segment]
-        segments = np.full(m, segment)
-        end_q = _segment_end_values(row, sub, segment, length, window[sub])
-        top = np.argmax(magnitude, axis=0)
-        every = np.arange(m)
-        best.update(sub, segments, top * h, magnitude[top, every])
-        best.update(sub, segments, length, end_q)
-        samples.append((segment, rows, magnitude, count, end_q, length, short, long))
+        row_threshold = np.full(n_chunk * width, np.inf)
+        row_threshold[cell] = threshold[pair_of_row]
+        hot = (magnitude.reshape(-1, BLOCK) > row_threshold[:, None]).reshape(-1)
+        interval = hot.copy()  # by its left end: an end is hot ...
+        interval[:-1] |= hot[1:]
+        first_points = cell[pair_first_row] * BLOCK
+        inner = first_points > 0
+        interval[first_points[inner] - 1] = hot[first_points[inner] - 1]  # ... in its pair
+        last_points = cell[pair_first_row + pair_blocks - 1] * BLOCK + (count - 1) % BLOCK
+        end_hot = np.abs(self.end_values.reshape(-1)[pair]) > threshold
+        interval[last_points[end_hot]] = True  # ... or the segment's end
+        interval &= flat >= 0
+        left_point = np.flatnonzero(interval)
+        if left_point.size == 0:
+            return
+        r = row_id[left_point // BLOCK]
+        i_pair = pair_of_row[r]
+        j_left = block_of_row[r] * BLOCK + left_point % BLOCK
+        at_end = j_left + 1 >= count[i_pair]
+        right_point = np.where(at_end, left_point, left_point + 1)
+        i_case, i_segment = case[i_pair], segment[i_pair]
+        lam = row.lam[:, i_case]
+        tau_a = j_left * pair_h[i_pair]
+        tau_b = tau_a + pair_h[i_pair]
+        c0, c1, c2, c3 = row.flat_poly[:, pair[i_pair]]
 
-    threshold = best.value[chunk] * (1 + RELATIVE_GAIN)
-    parts = []
-    for segment, rows, magnitude, count, end_q, length, short, long in samples:
-        sub, h, limit = chunk[rows], h_all[rows], threshold[rows]
-        every = np.arange(rows.size)
-        m2 = curvature[sub, segment]
-        # regular intervals [j·h, (j+1)·h] with both ends inside the segment, kept if
-        # either end is above the best value minus the possible gain M2·h²/8
-        above = magnitude > (limit - m2 * h**2 / 8)[None, :]
-        cols, local = np.nonzero(above[:-1] | above[1:])
-        inside = cols + 1 < count[local]
-        cols, local = cols[inside], local[inside]
-        # and the last interval [(n−1)·h, L] of each case
-        last = np.maximum(count - 1, 0)
-        width = length - last * h
-        top = np.maximum(magnitude[last, every], np.abs(end_q))
-        take = np.nonzero((width > 0) & (top + m2 * width**2 / 8 > limit))[0]
-        _, end_dot, end_ddot = row.at(sub[take], np.full(take.size, segment), length[take], 2)
-        j = np.stack([np.concatenate([cols, last[take]]), np.concatenate([cols + 1, last[take]])])
-        c = np.concatenate([local, take])
-        n_regular = local.size
-        q_dot, q_ddot = _grid_derivatives(row, sub, segment, h, short, long, j, c)
-        values = magnitude[j, c]
-        tau_pair = j * h[c]
-        # the end point of the last intervals is τ = L, not a grid point
-        tau_pair[1, n_regular:] = length[take]
-        values[1, n_regular:] = end_q[take]
-        q_dot[1, n_regular:] = end_dot
-        q_ddot[1, n_regular:] = end_ddot
-        parts.append(
-            (sub[c], np.full(c.size, segment), tau_pair.T, values.T, q_dot.T, q_ddot.T)
-        )
-    if not parts:
-        return _concat([], 4), _concat([], 8)
-    case, segment_of, tau_pair, values, q_dot, q_ddot = (
-        np.concatenate([part[i] for part in parts]) for i in range(6)
-    )
-    return _screen(case, segment_of, tau_pair, values, q_dot, q_ddot, curvature, third, best)
+        def derivatives(
+            point: IndexArray, tau: FloatArray
+        ) -> tuple[FloatArray, FloatArray, FloatArray]:
+            """q, q̇ and q̈ at grid points, from the tables: F = G·e^{λ a B h}·e^{λ b h}."""
+            r = row_id[point // BLOCK]
+            f = amplitude[:, r] * tables.short[:, point % BLOCK, row_group[r]]
+            if row.undamped:
+                value, slope, bend = _undamped_orders(f.real, f.imag, lam.imag, 2)
+            else:
+                value = _mode_sum(f.real)
+                f = f * lam
+                slope = _mode_sum(f.real)
+                bend = _mode_sum((f * lam).real)
+            value += c0
+            if degree:
+                value += tau * (c1 + tau * (c2 + tau * c3))
+                slope += c1 + tau * (2 * c2 + tau * 3 * c3)
+                bend += 2 * c2 + tau * 6 * c3
+            return value, slope, bend
+
+        value_a, slope_a, bend_a = derivatives(left_point, tau_a)
+        value_b, slope_b, bend_b = derivatives(right_point, tau_b)
+        ends = np.nonzero(at_end)[0]
+        if ends.size:
+            e_case, e_segment = i_case[ends], i_segment[ends]
+            length = row.length[e_segment, e_case]
+            _, slope_b[ends], bend_b[ends] = row.at(e_case, e_segment, length, 2)
+            value_b[ends] = self.end_values[e_segment, e_case]
+            tau_b[ends] = length
+        _screen(i_case, i_segment,
+                (tau_a, tau_b, value_a, value_b, slope_a, slope_b, bend_a, bend_b),
+                self.curvature, self.third, search)
 
 
-def _magnitude_bounds(row: _Row, chunk: NDArray[np.intp], lengths: FloatArray) -> FloatArray:
-    """Upper bound of |q| on each segment: Σ|c_j|·L^j + Σ_i |D_i| (envelopes ≤ 1)."""
-    poly = np.abs(row.poly[chunk])  # (m, S, 4)
-    growth = poly[..., 0] + lengths * (poly[..., 1] + lengths * (poly[..., 2] + lengths
-                                                                  * poly[..., 3]))
-    oscillation = np.sum(np.hypot(row.osc_re[chunk, :, 0], row.osc_im[chunk, :, 0]), axis=-1)
-    return (growth + oscillation) * (1 + 1e-12)
-
-
-def _segment_end_values(
-    row: _Row, chunk: NDArray[np.intp], segment: int, length: FloatArray, window: FloatArray
-) -> FloatArray:
-    """q at the end of a segment: the next segment's start value (q is continuous there,
-    no trigonometric function needed), or the closed form where the window ends first."""
-    if segment + 1 < row.n_segments:
-        nxt = segment + 1
-        end = row.poly[chunk, nxt, 0] + np.sum(row.osc_re[chunk, nxt, 0], axis=-1)
-        cut = row.t_start[chunk, nxt] > window
-    else:
-        end = np.zeros(chunk.size)
-        cut = np.ones(chunk.size, dtype=bool)
-    if np.any(cut):
-        rows = np.nonzero(cut)[0]
-        end[rows] = row.at(chunk[rows], np.full(rows.size, segment), length[rows], 0)[0]
-    return end
-
-
-def _grid_derivatives(
-    row: _Row,
-    chunk: NDArray[np.intp],
-    segment: int,
-    h: FloatArray,
-    short: tuple[FloatArray, FloatArray],
-    long: tuple[FloatArray, FloatArray],
-    j: NDArray[np.intp],
-    c: NDArray[np.intp],
-) -> tuple[FloatArray, FloatArray]:
-    """q̇ and q̈ at grid points j of chunk cases c, from the phasor tables."""
-    a, b = j // TABLE_BLOCK, j % TABLE_BLOCK
-    tau = j * h[c]
-    poly = row.poly[chunk[c], segment]  # (..., 4)
-    c1, c2, c3 = poly[..., 1], poly[..., 2], poly[..., 3]
-    q_dot = c1 + tau * (2 * c2 + tau * 3 * c3)
-    q_ddot = 2 * c2 + tau * 6 * c3
-    real = row.osc_re[chunk[c], segment]  # (..., 3, n_modes)
-    imag = row.osc_im[chunk[c], segment]
-    for mode in range(row.n_modes):
-        long_cos, long_sin = long[0][mode][a, c], long[1][mode][a, c]
-        short_cos, short_sin = short[0][mode][b, c], short[1][mode][b, c]
-        e_re = long_cos * short_cos - long_sin * short_sin
-        e_im = long_cos * short_sin + long_sin * short_cos
-        q_dot += real[..., 1, mode] * e_re - imag[..., 1, mode] * e_im
-        q_ddot += real[..., 2, mode] * e_re - imag[..., 2, mode] * e_im
-    return q_dot, q_ddot
+def _taylor_shift(c: FloatArray, origin: FloatArray) -> FloatArray:
+    """Coefficients of P(origin + σ) in powers of σ, from those of P(τ): (4, rows)."""
+    c0, c1, c2, c3 = c
+    return np.stack([
+        c0 + origin * (c1 + origin * (c2 + origin * c3)),
+        c1 + origin * (2 * c2 + origin * 3 * c3),
+        c2 + origin * 3 * c3,
+        c3,
+    ])
 
 
 def _screen(
-    case: NDArray[np.intp],
-    segment: NDArray[np.intp],
-    tau: FloatArray,
-    q: FloatArray,
-    q_dot: FloatArray,
-    q_ddot: FloatArray,
+    case: IndexArray,
+    segment: IndexArray,
+    ends: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+                FloatArray, FloatArray],
     curvature: FloatArray,
     third: FloatArray,
-    best: _Best,
-) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
-    """Split the intervals of rows (case, segment) into ambiguous ones and brackets.
+    search: _Search,
+) -> None:
+    """Sort intervals [τ_a, τ_b] of (case, segment) into ambiguous ones and brackets.
 
-    ``case``, ``segment``: (m,); ``tau``, ``q``, ``q_dot``, ``q_ddot``: (m, n_points),
-    consecutive points bounding the intervals. An interval holds at most one zero of q̇
-    if q̈ keeps its sign there (same sign at both ends and |q̈(a)| + |q̈(b)| > M3·h), or
-    if both |q̇| at the ends exceed M3·h²/2 (then q̇ stays near its chord). Returns
-    (case, segment, τ_a, τ_b) of the ambiguous intervals and of the single-root brackets.
+    ``ends`` = (τ_a, τ_b, q_a, q_b, q̇_a, q̇_b, q̈_a, q̈_b), 1-D arrays. An interval is kept
+    if it could reach the best value: by the gain bound M2·w²/8 above its higher end, or
+    (tighter) by the Taylor polynomial of degree 2 from each end over its half plus
+    M3·(w/2)³/6. A kept interval holds at most one zero of q̇ if q̈ keeps its sign there
+    (same sign at both ends and |q̈(a)| + |q̈(b)| > M3·w), or if both |q̇| at the ends
+    exceed M3·w²/2 (then q̇ stays near its chord). Adds (case, segment, τ_a, τ_b) of the
+    ambiguous intervals, and of the single-root brackets with their ends' q̇, q̈ and
+    their bound on |q|, to ``search``.
     """
-    width = tau[:, 1:] - tau[:, :-1]
-    m2 = curvature[case, segment][:, None]
-    m3 = third[case, segment][:, None]
-    magnitude = np.abs(q)
-    highest = np.maximum(magnitude[:, :-1], magnitude[:, 1:])
-    threshold = (best.value * (1 + RELATIVE_GAIN))[case][:, None]
-    keep = (highest + m2 * width**2 / 8 > threshold) & (width > 0)
-    slope_a, slope_b = q_dot[:, :-1], q_dot[:, 1:]
-    bend_a, bend_b = q_ddot[:, :-1], q_ddot[:, 1:]
+    tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b = ends
+    width = tau_b - tau_a
+    pair = segment * curvature.shape[1] + case
+    m2 = curvature.reshape(-1)[pair]
+    m3 = third.reshape(-1)[pair]
+    sign_a, sign_b = np.sign(q_a), np.sign(q_b)
+    magnitude_a, magnitude_b = np.abs(q_a), np.abs(q_b)
+    half = width / 2
+    taylor = np.maximum(
+        _quadratic_reach(magnitude_a, sign_a * slope_a, sign_a * bend_a, half),
+        _quadratic_reach(magnitude_b, -sign_b * slope_b, sign_b * bend_b, half),
+    ) + m3 * half**3 / 6
+    reach = np.minimum(np.maximum(magnitude_a, magnitude_b) + m2 * width**2 / 8, taylor)
+    keep = (reach > search.limit(case)) & (width > 0)
     monotone = (np.sign(bend_a) == np.sign(bend_b)) & (np.abs(bend_a) + np.abs(bend_b) > m3 * width)
     near_chord = np.minimum(np.abs(slope_a), np.abs(slope_b)) > m3 * width**2 / 2
     clear = monotone | near_chord
-    ambiguous = keep & ~clear
-    single = keep & clear & (slope_a * slope_b < 0)
+    ambiguous = np.nonzero(keep & ~clear)[0]
+    search.ambiguous.append((case[ambiguous], segment[ambiguous], tau_a[ambiguous],
+                             tau_b[ambiguous]))
+    single = np.nonzero(keep & clear & (slope_a * slope_b <= 0)
+                        & ((slope_a != 0) | (slope_b != 0)))[0]
+    search.brackets.append((
+        case[single], segment[single], tau_a[single], tau_b[single], slope_a[single],
+        slope_b[single], bend_a[single], bend_b[single], reach[single],
+    ))
 
-    rows, cols = np.nonzero(ambiguous)
-    unclear_intervals = (case[rows], segment[rows], tau[rows, cols], tau[rows, cols + 1])
-    rows, cols = np.nonzero(single)
-    brackets = (
-        case[rows], segment[rows], tau[rows, cols], tau[rows, cols + 1],
-        slope_a[rows, cols], slope_b[rows, cols], bend_a[rows, cols], bend_b[rows, cols],
-    )
-    return unclear_intervals, brackets
+
+def _quadratic_reach(
+    value: FloatArray, slope: FloatArray, bend: FloatArray, span: FloatArray
+) -> FloatArray:
+    """max of |v + s·δ + b·δ²/2| over δ in [0, span] (the Taylor part of a bound).
+
+    Called with v = |q| at an interval's end and s, b the slope and curvature of
+    sign(q)·q towards the interval's inside (so that the remainder M3·δ³/6 completes a
+    rigorous bound on |q| over the half next to that end).
+    """
+    end = np.abs(value + span * (slope + span * bend / 2))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vertex = -slope / bend
+    inside = (vertex > 0) & (vertex < span)
+    top = np.abs(value + vertex * (slope + vertex * bend / 2))
+    return np.maximum(np.maximum(np.abs(value), end), np.where(inside, top, 0.0))
 
 
 def _subdivide(
@@ -511,61 +756,82 @@ def _subdivide(
     intervals: tuple[NDArray, ...],
     curvature: FloatArray,
     third: FloatArray,
-    best: _Best,
-) -> tuple[tuple[NDArray, ...], tuple[NDArray, ...]]:
-    """Sample ambiguous intervals finer and screen them again."""
+    search: _Search,
+) -> tuple[NDArray, ...]:
+    """Sample ambiguous intervals finer and screen them again; the new ambiguous ones."""
     case, segment, start, stop = intervals
     fractions = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)
     tau = start[:, None] + (stop - start)[:, None] * fractions[None, :]
-    cases = np.broadcast_to(case[:, None], tau.shape)
-    segments = np.broadcast_to(segment[:, None], tau.shape)
-    q, q_dot, q_ddot = row.at(cases, segments, tau, orders=2)
-    best.update(cases.ravel(), segments.ravel(), tau.ravel(), q.ravel())
-    return _screen(case, segment, tau, q, q_dot, q_ddot, curvature, third, best)
+    cases = np.broadcast_to(case[:, None], tau.shape).ravel()
+    segments = np.broadcast_to(segment[:, None], tau.shape).ravel()
+    q, q_dot, q_ddot = (v.reshape(tau.shape) for v in row.at(cases, segments, tau.ravel(), 2))
+    search.offer(cases, segments, tau.ravel(), np.abs(q).ravel())
+    search.ambiguous = []
+    left, right = (slice(None), slice(None, -1)), (slice(None), slice(1, None))
+    _screen(
+        np.repeat(case, SUBDIVISIONS), np.repeat(segment, SUBDIVISIONS),
+        tuple(a[part].ravel() for a in (tau, q, q_dot, q_ddot) for part in (left, right)),
+        curvature, third, search,
+    )
+    return _concat(search.ambiguous, 4)
 
 
-def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], best: _Best) -> None:
-    """Safeguarded Newton on q̇ = 0 in each single-root bracket; updates ``best``."""
-    case, segment, low, high, f_low, f_high, g_low, g_high = (np.array(a) for a in brackets)
+def _refine_roots(row: _Row, brackets: tuple[NDArray, ...], search: _Search) -> None:
+    """Safeguarded Halley iteration on q̇ = 0 in each single-root bracket; records the crests.
+
+    Brackets that can no longer reach the best value (raised since they were found) are
+    dropped first. From the Hermite start (error ≈ (ωh)³·h/400) one step leaves an error
+    of order its cube, so an iteration usually ends after two evaluations of q … q⃛; the
+    value at the root is the Taylor polynomial about the last point (error ∝ step⁴).
+    """
+    live = brackets[8] > search.limit(brackets[0])
+    case, segment, low, high, f_low, f_high, g_low, g_high = (
+        np.array(a[live]) for a in brackets[:8]
+    )
     if case.size == 0:
         return
     width = high - low
     x = low + width * _hermite_root(f_low, f_high, g_low * width, g_high * width)
+    value = np.zeros(case.size)
     active = np.arange(case.size)
     for _ in range(NEWTON_ITERATIONS):
         if active.size == 0:
             break
         c, s, xa = case[active], segment[active], x[active]
-        _, f, slope = row.at(c, s, xa, orders=2)
+        q, f, slope, bend = row.at(c, s, xa, orders=3)
         same = np.sign(f) == np.sign(f_low[active])
         low[active] = np.where(same, xa, low[active])
         f_low[active] = np.where(same, f, f_low[active])
         high[active] = np.where(same, high[active], xa)
+        denominator = 2 * slope * slope - f * bend
         with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(slope != 0, f / slope, np.inf)
+            step = np.where(denominator != 0, 2 * f * slope / denominator, np.inf)
+            step = np.where(np.isfinite(step) & (np.abs(step) < width[active]), step,
+                            np.where(slope != 0, f / slope, np.inf))
         trial = xa - step
         lo, hi = low[active], high[active]
-        inside = (trial > lo) & (trial < hi)
-        # A Newton step below NEWTON_STEP_TOLERANCE·h leaves an error of order
-        # (ω·step)·step after it: far below rounding in the value, so stop there.
+        inside = (trial >= lo) & (trial <= hi)
+        # A Halley step below NEWTON_STEP_TOLERANCE·h leaves an error of order its cube
+        # (times (ωh)²): far below rounding in the value and in t_max, so stop there.
         tolerance = np.maximum(4 * np.finfo(float).eps * np.abs(xa),
                                NEWTON_STEP_TOLERANCE * width[active])
-        done = (np.abs(step) <= tolerance) | (f == 0) | (hi - lo <= tolerance)
+        done = ((np.abs(step) <= tolerance) & inside) | (f == 0) | (hi - lo <= tolerance)
+        exact = np.where(f == 0, 0.0, np.where(inside, -step, 0.0))
+        value[active] = q + exact * (f + exact * (slope / 2 + exact * bend / 6))
         x[active] = np.where(inside, trial, np.where(done, xa, 0.5 * (lo + hi)))
         active = active[~done]
-    q = row.at(case, segment, x, orders=0)[0]
-    best.update(case, segment, x, q)
+    search.crest(case, segment, x, np.abs(value))
 
 
 def _hermite_root(f_a: FloatArray, f_b: FloatArray, g_a: FloatArray, g_b: FloatArray):
-    """Root θ in (0, 1) of the cubic Hermite interpolant of q̇ (values f, slopes g·h).
+    """Root θ in [0, 1] of the cubic Hermite interpolant of q̇ (values f, slopes g·h).
 
-    A start for Newton accurate to O(h⁴), found by a few Newton steps on the cubic from
-    the chord's root; falls back to the chord's root where they stray.
+    A start for the iteration accurate to O(h⁴), found by a few Newton steps on the cubic
+    from the chord's root; falls back to the chord's root where they stray.
     """
     theta = f_a / (f_a - f_b)
     chord = theta
-    for _ in range(4):
+    for _ in range(3):
         t2, t3 = theta**2, theta**3
         value = ((2 * t3 - 3 * t2 + 1) * f_a + (t3 - 2 * t2 + theta) * g_a
                  + (3 * t2 - 2 * t3) * f_b + (t3 - t2) * g_b)
@@ -577,8 +843,33 @@ def _hermite_root(f_a: FloatArray, f_b: FloatArray, g_a: FloatArray, g_b: FloatA
     return theta
 
 
+def _earliest_top_crest(row: _Row, search: _Search) -> tuple[IndexArray, FloatArray]:
+    """(segment, τ) per case of the earliest crest within `TIE_TOLERANCE` of the maximum.
+
+    The maximum is the best value of all true values seen; should no recorded crest come
+    within the tolerance of it (it cannot, up to rounding), the best point itself is taken.
+    Where q = 0 throughout, the segment is −1 (the rest, t_max = 0).
+    """
+    segment, tau = search.best_segment.copy(), search.best_tau.copy()
+    if not search.crests:
+        return segment, tau
+    case, seg, t, value = (np.concatenate([c[i] for c in search.crests]) for i in range(4))
+    top = search.best.copy()
+    np.maximum.at(top, case, value)
+    qualifies = (value >= top[case] * (1 - TIE_TOLERANCE)) & (top[case] > 0)
+    case, seg, t = case[qualifies], seg[qualifies], t[qualifies]
+    time = row.t_start[seg, case] + t
+    order = np.lexsort((time, case))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = case[order][1:] != case[order][:-1]
+    chosen = order[first]
+    segment[case[chosen]] = seg[chosen]
+    tau[case[chosen]] = t[chosen]
+    return segment, tau
+
+
 def _concat(parts: list[tuple[NDArray, ...]], width: int) -> tuple[NDArray, ...]:
-    """Join lists of (case, segment, τ_a, τ_b[, q̇_a, q̇_b, q̈_a, q̈_b]) arrays."""
+    """Join lists of (case, segment, τ_a, τ_b[, q̇_a, q̇_b, q̈_a, q̈_b, bound]) arrays."""
     if not parts:
         index = np.zeros(0, dtype=np.intp)
         return (index, index, *(np.zeros(0) for _ in range(width - 2)))
