@@ -51,6 +51,9 @@ class MethodDescriptor:
     options: Mapping[str, str] | None = None
     """The method options it accepts (name → meaning). The engine refuses any other key
     under ``method_options[id]``; None means the method checks its options itself."""
+    check_options: Callable[[Mapping[str, Any]], list[tuple[str, str]]] | None = None
+    """Checks the values of the method's options before anything runs: returns (option
+    key, sentence) for each bad value. The engine reports them as input errors."""
     data_file: str | None = None
     """The data file the method's values come from (a standard edition file), if any."""
     data_sha256: str | None = None

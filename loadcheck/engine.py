@@ -123,19 +123,28 @@ def check_method_options(loaded: LoadedInput, registry: PluginRegistry) -> None:
         path = f"method_options.{method_id}"
         registered = registry.methods.get(method_id)
         if registered is None:
-            problems.append(Problem(loaded.locations.get(path, path),
+            problems.append(Problem(_where(loaded, path),
                                     f"no method {method_id!r} is registered; registered: {known}"))
             continue
         accepted = registered.descriptor.options
-        if accepted is None:
-            continue
-        for key in options:
-            if key not in accepted:
-                takes = ", ".join(accepted) or "no options"
-                problems.append(Problem(loaded.locations.get(f"{path}.{key}", f"{path}.{key}"),
-                                        f"{method_id} has no option {key!r}; it takes: {takes}"))
+        if accepted is not None:
+            for key in options:
+                if key not in accepted:
+                    takes = ", ".join(accepted) or "no options"
+                    problems.append(Problem(_where(loaded, f"{path}.{key}"),
+                                            f"{method_id} has no option {key!r}; it takes: "
+                                            f"{takes}"))
+        check = registered.descriptor.check_options
+        if check is not None:
+            for key, message in check(options):
+                problems.append(Problem(_where(loaded, f"{path}.{key}"), message))
     if problems:
         raise InputError(loaded.file_name, problems)
+
+
+def _where(loaded: LoadedInput, path: str) -> str:
+    """Where an input value came from (a cell, a JSON path), else its JSON path."""
+    return loaded.locations.get(path, path)
 
 
 def _evaluate(registered: RegisteredMethod, cases: list[Case]) -> list[CaseResult]:

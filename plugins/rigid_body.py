@@ -9,7 +9,8 @@ to the inertia forces of structure and hoist load alike, 1.0 to the centrifugal 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from typing import Any
 
 from loadcheck import hookimpl
 from loadcheck.deflection import boom_tip_deflection
@@ -37,6 +38,7 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                     if any(f.from_input for f in data.factors.values())
                     else {}
                 ),
+                check_options=_option_checker(edition),
                 data_file=edition.path,
                 data_sha256=edition.sha256,
             )
@@ -48,6 +50,27 @@ def _evaluator(edition: Edition) -> Callable[[Case], CaseResult]:
         return evaluate_rigid_body(edition, case)
 
     return evaluate
+
+
+def _option_checker(edition: Edition) -> Callable[[Mapping[str, Any]], list[tuple[str, str]]]:
+    """The check of the ``phi5`` option's value against the edition's range."""
+    data = edition.data
+
+    def check(options: Mapping[str, Any]) -> list[tuple[str, str]]:
+        if "phi5" not in options:
+            return []
+        value = options["phi5"]
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return [("phi5", f"must be a number, found {value!r}")]
+        ranges = [f for f in data.factors.values() if f.from_input]
+        for factor in ranges:
+            assert factor.minimum is not None and factor.maximum is not None
+            if not factor.minimum <= value <= factor.maximum:
+                return [("phi5", f"Φ5 = {value:g} lies outside the range {factor.minimum:g}…"
+                                 f"{factor.maximum:g} that {data.method_id} allows")]
+        return []
+
+    return check
 
 
 def choose_factor(

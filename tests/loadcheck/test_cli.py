@@ -83,7 +83,7 @@ def test_run_writes_the_summary_and_exit_code_follows_verdicts(two_mass_data, wr
 
 
 def test_case_error_exit_code(two_mass_data, write_json, capsys):
-    two_mass_data["method_options"] = {"iso8686-1:2012": {"phi5": 2.4}}
+    two_mass_data["design"]["phi5_assumed"] = 2.4  # outside ISO 8686-1's 1…2: cannot apply
     path = write_json(two_mass_data)
     assert main(["run", str(path), "--method", "iso8686-1:2012"]) == 4
     assert "1 cases errored" in capsys.readouterr().out

@@ -57,3 +57,22 @@ def test_iso8686_1_refuses_phi5_outside_1_to_2(registry, two_mass_data):
     two_mass_data["design"]["phi5_assumed"] = 2.5
     with pytest.raises(ValueError, match=r"outside the range 1…2"):
         registry.methods["iso8686-1:2012"].descriptor.evaluate(_case(two_mass_data))
+
+
+@pytest.mark.parametrize(("value", "message"), [
+    ("abc", "must be a number, found 'abc'"), (True, "must be a number, found True"),
+    (2.5, "Φ5 = 2.5 lies outside the range 1…2")])
+def test_iso8686_1_option_values_are_input_errors(two_mass_data, value, message):
+    import json
+
+    from loadcheck import engine
+    from loadcheck.errors import InputError
+    from loadcheck.readers.json_reader import parse_json
+
+    two_mass_data["method_options"] = {"iso8686-1:2012": {"phi5": value}}
+    loaded = parse_json(json.dumps(two_mass_data).encode(), "c.json")
+    with pytest.raises(InputError) as info:
+        engine.run(loaded, load_plugins())
+    (problem,) = info.value.problems
+    assert problem.location == "JSON method_options.iso8686-1:2012.phi5"
+    assert message in problem.message
