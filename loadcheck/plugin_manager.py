@@ -110,7 +110,7 @@ def load_plugins(
     if strict is None:
         strict = strict_from_environment()
     registry = PluginRegistry(manager=new_manager())
-    load_editions().claimed_kinds.clear()
+    load_editions().start_claims()
     if entry_point_list is None:
         entry_point_list = entry_points(group=hookspecs.PROJECT_NAME)
     candidates: list[tuple[PluginOrigin, Callable[[], object]]] = []
@@ -152,7 +152,7 @@ def load_plugins(
 def _check_standards_data(registry: PluginRegistry, strict: bool) -> None:
     """Report edition files that could not be read or that no plugin computes."""
     editions = load_editions()
-    for message in editions.errors:
+    for message in [*editions.errors, *editions.kind_errors]:
         _fail(registry, strict, f"standards data: {message}")
     for edition in editions.unclaimed():
         _fail(registry, strict, f"standards data: {edition.path}: kind {edition.data.kind!r} "

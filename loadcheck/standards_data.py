@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import os
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -32,11 +33,6 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 STANDARDS_PATH_ENV = "LOADCHECK_STANDARDS_PATH"
 METHOD_ID_PATTERN = r"^[a-z0-9][a-z0-9.\-]*:[A-Za-z0-9.\-]+$"
-
-RIGID_BODY_FACTORS = ("phi5_inertia", "phi5_centrifugal")
-"""The factors a ``rigid_body`` edition gives, no more and no fewer (plugins/rigid_body.py)."""
-RIGID_BODY_CLAUSES = ("inertia", "centrifugal")
-"""The clause keys a ``rigid_body`` edition must label its forces with."""
 
 Text = Annotated[str, Field(min_length=1)]
 FactorValue = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -120,47 +116,13 @@ class EditionData(_Data):
     notes: str = ""
 
     @model_validator(mode="after")
-    def _rigid_body_factors(self) -> EditionData:
-        if self.kind == "rigid_body":
-            problems = rigid_body_problems(self)
-            if problems:
-                raise EditionKeyError(problems)
+    def _edition_matches_id(self) -> EditionData:
+        edition_of_id = self.method_id.partition(":")[2]
+        if edition_of_id != self.edition:
+            raise EditionKeyError([("edition", f"{self.edition!r} differs from the edition in "
+                                               f"method_id {self.method_id!r}; make the two "
+                                               "agree")])
         return self
-
-
-def rigid_body_problems(data: EditionData) -> list[tuple[str, str]]:
-    """What a ``rigid_body`` edition lacks or holds that its computation would not use.
-
-    The computation (plugins/rigid_body.py) applies exactly `RIGID_BODY_FACTORS` and labels
-    its forces with the `RIGID_BODY_CLAUSES`; anything else would be silently ignored, so
-    it is refused. ``phi5_centrifugal`` cannot be taken from the input (the input option
-    ``phi5`` is the inertia factor's).
-    """
-    problems: list[tuple[str, str]] = []
-    for name in RIGID_BODY_FACTORS:
-        if name not in data.factors:
-            problems.append((f"factors.{name}", "required key is missing: a rigid_body "
-                                                "edition needs the factors "
-                                                + " and ".join(RIGID_BODY_FACTORS)))
-    for name in data.factors:
-        if name not in RIGID_BODY_FACTORS:
-            problems.append((f"factors.{name}", "unknown factor: the rigid_body computation "
-                                                "applies only " + " and ".join(RIGID_BODY_FACTORS)
-                                                + "; a plugin is needed for other factors"))
-    centrifugal = data.factors.get("phi5_centrifugal")
-    if centrifugal is not None and centrifugal.from_input:
-        problems.append(("factors.phi5_centrifugal.from_input",
-                         "the centrifugal factor must be a fixed 'value' in a rigid_body edition"))
-    for key in RIGID_BODY_CLAUSES:
-        if key not in data.clauses:
-            problems.append((f"clauses.{key}", "required key is missing: a rigid_body edition "
-                                               "labels its forces with the clauses "
-                                               + " and ".join(RIGID_BODY_CLAUSES)))
-    edition_of_id = data.method_id.partition(":")[2]
-    if edition_of_id and edition_of_id != data.edition:
-        problems.append(("edition", f"{data.edition!r} differs from the edition in method_id "
-                                    f"{data.method_id!r}; make the two agree"))
-    return problems
 
 
 @dataclass(frozen=True)
@@ -179,11 +141,35 @@ class EditionSet:
     editions: list[Edition] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     claimed_kinds: set[str] = field(default_factory=set)
+    kind_errors: list[str] = field(default_factory=list)
+    """Editions a plugin refused when it claimed its kind (reported like `errors`)."""
 
-    def of_kind(self, kind: str) -> list[Edition]:
-        """The editions a plugin computes; marks the kind as claimed."""
+    def start_claims(self) -> None:
+        """Forget earlier claims: the plugin manager calls this before loading plugins."""
+        self.claimed_kinds.clear()
+        self.kind_errors.clear()
+
+    def of_kind(
+        self, kind: str, check: Callable[[Edition], list[str]] | None = None
+    ) -> list[Edition]:
+        """The editions of a kind a plugin computes; marks the kind as claimed.
+
+        `check` is the plugin's own test of an edition (what its computation needs beyond
+        the common format); it returns sentences naming the file and the key. An edition
+        that fails it is left out and its problems are reported by the plugin manager, so
+        a malformed file is refused when the plugins load, not when a case runs.
+        """
         self.claimed_kinds.add(kind)
-        return [e for e in self.editions if e.data.kind == kind]
+        usable = []
+        for edition in self.editions:
+            if edition.data.kind != kind:
+                continue
+            problems = check(edition) if check is not None else []
+            if problems:
+                self.kind_errors.extend(problems)
+            else:
+                usable.append(edition)
+        return usable
 
     def unclaimed(self) -> list[Edition]:
         """Editions whose kind no plugin has asked for."""

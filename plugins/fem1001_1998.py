@@ -96,7 +96,7 @@ shown for comparison with the guideline's chart; phi5_centrifugal is 1 for every
 
 @hookimpl
 def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
-    for edition in load_editions().of_kind(KIND):
+    for edition in load_editions().of_kind(KIND, check=edition_problems):
         data = edition.data
         register(
             MethodDescriptor(

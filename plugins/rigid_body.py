@@ -22,7 +22,7 @@ from loadcheck.standards_data import Edition, FactorData, load_editions
 
 @hookimpl
 def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
-    for edition in load_editions().of_kind("rigid_body"):
+    for edition in load_editions().of_kind("rigid_body", check=edition_problems):
         data = edition.data
         register(
             MethodDescriptor(
@@ -43,6 +43,43 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                 data_sha256=edition.sha256,
             )
         )
+
+
+FACTORS = ("phi5_inertia", "phi5_centrifugal")
+"""The factors a ``rigid_body`` edition gives, no more and no fewer."""
+CLAUSES = ("inertia", "centrifugal")
+"""The clause keys a ``rigid_body`` edition must label its forces with."""
+
+
+def edition_problems(edition: Edition) -> list[str]:
+    """What a ``rigid_body`` edition lacks or holds that this computation would not use.
+
+    The computation applies exactly `FACTORS` and labels its forces with the `CLAUSES`;
+    anything else would be silently ignored, so it is refused. ``phi5_centrifugal``
+    cannot be taken from the input (the input option ``phi5`` is the inertia factor's).
+    """
+    data = edition.data
+    problems: list[tuple[str, str]] = []
+    for name in FACTORS:
+        if name not in data.factors:
+            problems.append((f"factors.{name}", "required key is missing: a rigid_body "
+                                                "edition needs the factors "
+                                                + " and ".join(FACTORS)))
+    for name in data.factors:
+        if name not in FACTORS:
+            problems.append((f"factors.{name}", "unknown factor: the rigid_body computation "
+                                                "applies only " + " and ".join(FACTORS)
+                                                + "; a plugin is needed for other factors"))
+    centrifugal = data.factors.get("phi5_centrifugal")
+    if centrifugal is not None and centrifugal.from_input:
+        problems.append(("factors.phi5_centrifugal.from_input",
+                         "the centrifugal factor must be a fixed 'value' in a rigid_body edition"))
+    for key in CLAUSES:
+        if key not in data.clauses:
+            problems.append((f"clauses.{key}", "required key is missing: a rigid_body edition "
+                                               "labels its forces with the clauses "
+                                               + " and ".join(CLAUSES)))
+    return [f"{edition.path}: key '{key}': {message}" for key, message in problems]
 
 
 def _evaluator(edition: Edition) -> Callable[[Case], CaseResult]:

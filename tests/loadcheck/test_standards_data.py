@@ -21,9 +21,7 @@ from loadcheck.errors import PluginError
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.standards_data import (
     STANDARDS_PATH_ENV,
-    EditionFileError,
     load_editions,
-    read_edition,
 )
 from loadcheck.testing import assert_report_ready, example_crane_path, example_input
 
@@ -200,16 +198,14 @@ MALFORMED = [
 def test_a_malformed_file_names_the_file_and_the_key(edition_folder, edit, key, message):
     folder = edition_folder(edit(new_edition_text("1.7")))
     path = folder / "iso8686-3_2026.toml"
-    with pytest.raises(EditionFileError) as raised:
-        read_edition(path)
-    assert f"{path}: key '{key}':" in str(raised.value)
-    assert message in str(raised.value)
-
     standards_data.add_search_dir(folder)
     registry = load_plugins(strict=False)
     assert "iso8686-3:2026" not in registry.methods  # no method from a broken file
     [error] = errors_about(registry, folder)
-    assert error.startswith("standards data: ") and f"key '{key}'" in error
+    # the common format is refused by the reader, what the rigid-body computation needs
+    # by its plugin when it claims the kind: either way, named when the plugins load
+    assert error.startswith("standards data: ") and f"{path}: key '{key}':" in error
+    assert message in error
     with pytest.raises(PluginError, match="strict plugin loading") as strict:
         load_plugins(strict=True)
     assert str(path) in str(strict.value)

@@ -544,8 +544,7 @@ def test_result_stands_without_the_vibration_model(edition, example_crane, monke
                                   "identification failed")
 
 
-def test_edition_file_lacking_a_factor_fails_its_cases_with_file_and_key(tmp_path,
-                                                                         two_mass_data):
+def test_edition_file_lacking_a_factor_is_refused_when_the_plugins_load(tmp_path):
     from loadcheck import standards_data
 
     source = Path(__file__).resolve().parents[2] / "standards" / "fem1001_1998.toml"
@@ -557,10 +556,10 @@ def test_edition_file_lacking_a_factor_fails_its_cases_with_file_and_key(tmp_pat
     (tmp_path / "broken.toml").write_text(text[:start] + text[end:], encoding="utf-8")
     standards_data.add_search_dir(tmp_path)
     try:
-        summary = run(parse_json(json.dumps(two_mass_data).encode(), "crane.json"),
-                      load_plugins(), ["fem1001:1998-test"])
+        registry = load_plugins()
     finally:
         standards_data.reset_search_dirs()
-    (record,) = summary.results
-    assert record.status == "error"
-    assert "broken.toml: key 'factors.psi_structure': required" in record.error
+    assert "fem1001:1998-test" not in registry.methods
+    assert "fem1001:1998" in registry.methods
+    assert any("broken.toml: key 'factors.psi_structure': required" in e
+               for e in registry.errors)
