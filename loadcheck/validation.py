@@ -50,8 +50,12 @@ def _inner_model(annotation: Any) -> Any:
     return None
 
 
-def describe_error(error: dict[str, Any]) -> str:
-    """One pydantic error as a sentence: what was found and what is expected."""
+def describe_error(error: dict[str, Any], model: type[BaseModel] = CraneDefinition) -> str:
+    """One pydantic error as a sentence: what was found and what is expected.
+
+    `model` is the model that was validated, for the fields an unknown one may be a
+    misspelling of.
+    """
     kind = error["type"]
     loc: Loc = tuple(error["loc"])
     found = error.get("input")
@@ -59,7 +63,7 @@ def describe_error(error: dict[str, Any]) -> str:
         return "required value is missing"
     if kind == "extra_forbidden":
         name = str(loc[-1]) if loc else "?"
-        parent = _model_at(loc[:-1])
+        parent = _model_at(loc[:-1], model)
         message = f"unknown field {name!r}"
         if parent is not None:
             close = difflib.get_close_matches(name, list(parent.model_fields), n=1)
@@ -78,9 +82,11 @@ def describe_error(error: dict[str, Any]) -> str:
     return message
 
 
-def problems_from(exc: ValidationError) -> list[tuple[Loc, str]]:
-    """Every error of a validation, as (location tuple, sentence), in input order."""
-    return [(tuple(err["loc"]), describe_error(err)) for err in exc.errors()]
+def problems_from(
+    exc: ValidationError, model: type[BaseModel] = CraneDefinition
+) -> list[tuple[Loc, str]]:
+    """Every error of a validation of `model`, as (location tuple, sentence), in order."""
+    return [(tuple(err["loc"]), describe_error(err, model)) for err in exc.errors()]
 
 
 def validate_crane(data: Any, file: str) -> CraneDefinition:

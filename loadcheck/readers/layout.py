@@ -356,7 +356,7 @@ def parse_layout(raw: bytes, source: str) -> Layout:
     except ValidationError as exc:
         raise InputError(source, [
             Problem(json_path(loc) or "(top level)", message)
-            for loc, message in problems_from(exc)
+            for loc, message in problems_from(exc, LayoutSpec)
         ]) from None
     problems = _check(spec)
     if problems:

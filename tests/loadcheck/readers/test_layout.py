@@ -182,3 +182,11 @@ def test_a_bad_layout_on_the_command_line_names_the_layout_file(tmp_path, capsys
 def test_the_built_in_layout_is_a_layout_file_like_any_other():
     path = REPO / "templates" / "loadcheck-template-v1.layout.toml"
     assert load_layout(path).spec == builtin_layout().spec
+
+
+def test_unknown_layout_keys_are_compared_with_the_layout_format():
+    with pytest.raises(InputError) as info:
+        parse_layout(b'method_id = "x"\n', "bad.toml")
+    (unknown,) = [p for p in info.value.problems if p.location == "method_id"]
+    assert "allowed: format, format_version" in unknown.message
+    assert "method_options" not in unknown.message
