@@ -83,10 +83,11 @@ class Masses(_Block):
         description="Rotating drive parts reduced to the slewing axis, in kg·m².",
     )
 
-    @model_validator(mode="after")
-    def _unique_names(self) -> Masses:
-        _check_unique([item.name for item in self.items], "mass item")
-        return self
+    @field_validator("items")
+    @classmethod
+    def _unique_names(cls, items: list[MassItem]) -> list[MassItem]:
+        _check_unique([item.name for item in items], "mass item")
+        return items
 
 
 DriveProfile = Literal["rectangular", "jerk_limited"]
@@ -262,11 +263,18 @@ class CraneDefinition(_Block):
         ),
     )
 
-    @model_validator(mode="after")
-    def _unique_names(self) -> CraneDefinition:
-        _check_unique([d.name for d in self.drives], "drive")
-        _check_unique([c.name for c in self.configurations], "configuration")
-        return self
+    @field_validator("drives")
+    @classmethod
+    def _unique_drive_names(cls, drives: list[Drive]) -> list[Drive]:
+        _check_unique([d.name for d in drives], "drive")
+        return drives
+
+    @field_validator("configurations")
+    @classmethod
+    def _unique_configuration_names(cls, configurations: list[Configuration]
+                                    ) -> list[Configuration]:
+        _check_unique([c.name for c in configurations], "configuration")
+        return configurations
 
     @property
     def structure_inertia_kg_m2(self) -> float:

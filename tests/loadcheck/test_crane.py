@@ -112,9 +112,12 @@ def test_jerk_limited_needs_a_jerk_time_that_fits(two_mass_data):
     assert crane.drives[0].acceleration_time_s == pytest.approx(5.0)
 
 
-def test_duplicate_names_are_errors(two_mass_data):
+def test_duplicate_names_are_errors_at_their_list(two_mass_data):
     two_mass_data["drives"].append(dict(two_mass_data["drives"][0]))
-    assert any("used twice" in m for m in _errors(two_mass_data).values())
+    two_mass_data["masses"]["items"].append(dict(two_mass_data["masses"]["items"][0]))
+    errors = _errors(two_mass_data)
+    assert "drive name 'slow' is used twice" in errors[("drives",)]
+    assert "mass item name 'jib' is used twice" in errors[("masses", "items")]
 
 
 def test_structure_inertia(two_mass_data):
