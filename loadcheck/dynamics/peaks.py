@@ -78,8 +78,12 @@ ROUNDING = 1e-12
 CHUNK_POINTS = 200_000
 """Grid points evaluated at once (cases × points), to bound memory."""
 
-PADDING = 1.25
+PADDING = 2.0
 """Cases of a chunk have at most this ratio of grid rows (each is padded to the longest)."""
+
+GROUP_ROWS = 512
+"""Rows per shared table, on average, from which one matrix product per table beats a
+batched product (numpy's per-case overhead against a Python loop over the tables)."""
 
 _KEEP = 1.0 - TIE_TOLERANCE - ROUNDING
 """Fraction of the best value that a candidate must be able to reach to be kept."""
@@ -538,6 +542,7 @@ class _Grid:
                        int(np.searchsorted(sorted_rows, sorted_rows[start] * PADDING,
                                            side="right")))
             chunk = order[start:max(stop, start + 1)]
+            chunk = chunk[np.argsort(self.tables.group[chunk], kind="stable")]
             self._chunk(chunk, np.ascontiguousarray(blocks[:, chunk].T), search)
             start = max(stop, start + 1)
 
@@ -583,7 +588,7 @@ class _Grid:
             shifted = _taylor_shift(poly, origin)
             for p in range(degree + 1):
                 left[cell, 2 * n_modes + p] = shifted[p]
-        magnitude = np.matmul(left.reshape(n_chunk, width, k_width), tables.right[group])
+        magnitude = _product(left.reshape(n_chunk, width, k_width), tables.right, group)
         np.abs(magnitude, out=magnitude)  # |q| on the grid, (n_chunk, width, B)
         flat = magnitude.reshape(-1)
 
@@ -591,7 +596,7 @@ class _Grid:
         valid = np.minimum(count[pair_of_row] - block_of_row * BLOCK, BLOCK)
         partial = np.nonzero(valid < BLOCK)[0]
         tails = magnitude.reshape(-1, BLOCK)[cell[partial]]
-        tails[np.arange(BLOCK)[None, :] >= valid[partial][:, None]] = -np.inf
+        np.copyto(tails, -np.inf, where=np.arange(BLOCK)[None, :] >= valid[partial][:, None])
         magnitude.reshape(-1, BLOCK)[cell[partial]] = tails
         if n_rows < n_chunk * width:
             padding = np.ones(n_chunk * width, dtype=bool)
@@ -642,27 +647,38 @@ class _Grid:
         c0, c1, c2, c3 = row.flat_poly[:, pair[i_pair]]
 
         def derivatives(
-            point: IndexArray, tau: FloatArray
+            point: IndexArray, tau: FloatArray, which: IndexArray | slice
         ) -> tuple[FloatArray, FloatArray, FloatArray]:
-            """q, q̇ and q̈ at grid points, from the tables: F = G·e^{λ a B h}·e^{λ b h}."""
+            """q, q̇ and q̈ at grid points of intervals ``which``, from the tables:
+            F = G·e^{λ a B h}·e^{λ b h}."""
             r = row_id[point // BLOCK]
             f = amplitude[:, r] * tables.short[:, point % BLOCK, row_group[r]]
+            lam_w = lam[:, which]
             if row.undamped:
-                value, slope, bend = _undamped_orders(f.real, f.imag, lam.imag, 2)
+                value, slope, bend = _undamped_orders(f.real, f.imag, lam_w.imag, 2)
             else:
                 value = _mode_sum(f.real)
-                f = f * lam
+                f = f * lam_w
                 slope = _mode_sum(f.real)
-                bend = _mode_sum((f * lam).real)
-            value += c0
+                bend = _mode_sum((f * lam_w).real)
+            value += c0[which]
             if degree:
-                value += tau * (c1 + tau * (c2 + tau * c3))
-                slope += c1 + tau * (2 * c2 + tau * 3 * c3)
-                bend += 2 * c2 + tau * 6 * c3
+                k1, k2, k3 = c1[which], c2[which], c3[which]
+                value += tau * (k1 + tau * (k2 + tau * k3))
+                slope += k1 + tau * (2 * k2 + tau * 3 * k3)
+                bend += 2 * k2 + tau * 6 * k3
             return value, slope, bend
 
-        value_a, slope_a, bend_a = derivatives(left_point, tau_a)
-        value_b, slope_b, bend_b = derivatives(right_point, tau_b)
+        value_a, slope_a, bend_a = derivatives(left_point, tau_a, slice(None))
+        # a right end that is the next interval's left end is known already
+        shared = np.zeros(left_point.size, dtype=bool)
+        shared[:-1] = (left_point[1:] == right_point[:-1]) & ~at_end[:-1]
+        value_b, slope_b, bend_b = np.empty_like(tau_a), np.empty_like(tau_a), np.empty_like(tau_a)
+        value_b[:-1][shared[:-1]] = value_a[1:][shared[:-1]]
+        slope_b[:-1][shared[:-1]] = slope_a[1:][shared[:-1]]
+        bend_b[:-1][shared[:-1]] = bend_a[1:][shared[:-1]]
+        own = np.nonzero(~shared & ~at_end)[0]
+        value_b[own], slope_b[own], bend_b[own] = derivatives(right_point[own], tau_b[own], own)
         ends = np.nonzero(at_end)[0]
         if ends.size:
             e_case, e_segment = i_case[ends], i_segment[ends]
@@ -673,6 +689,25 @@ class _Grid:
         _screen(i_case, i_segment,
                 (tau_a, tau_b, value_a, value_b, slope_a, slope_b, bend_a, bend_b),
                 self.curvature, self.third, search)
+
+
+def _product(left: FloatArray, right: FloatArray, group: IndexArray) -> FloatArray:
+    """left[c] @ right[group[c]] for each case c, ``group`` ascending.
+
+    Where many cases share a table (a t_B sweep), one matrix product per table over all
+    their rows; else one batched product (numpy loops over the cases).
+    """
+    starts = np.flatnonzero(np.diff(group, prepend=-1))
+    n_chunk, width, k_width = left.shape
+    if starts.size * GROUP_ROWS > n_chunk * width:
+        return np.matmul(left, right[group])
+    out = np.empty((n_chunk, width, right.shape[2]))
+    for start, stop in zip(starts, [*starts[1:], n_chunk], strict=True):
+        rows = slice(start, stop)
+        out[rows].reshape(-1, right.shape[2])[:] = (
+            left[rows].reshape(-1, k_width) @ right[group[start]]
+        )
+    return out
 
 
 def _taylor_shift(c: FloatArray, origin: FloatArray) -> FloatArray:

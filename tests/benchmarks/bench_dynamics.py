@@ -4,13 +4,16 @@
 
 1. Closed form against scipy's solve_ivp (DOP853, rtol 1e-10, restarted at every corner
    of the profile, t_max from the events ẋ2 = 0) on the same random cases: agreement of
-   Φ5,s and Φ5,p, and the time per case (closed form: a sweep evaluated in one batch).
-2. Evaluations (configuration × drive × t_B) per second in a batch, on one core.
+   Φ5,s and Φ5,p, and the time per case. The closed form evaluates random configuration
+   × drive sweeps over 11 coast times in one batch (identification, modal decomposition
+   and excitations included); for comparison also a batch of wholly unrelated cases
+   (every case its own system).
+2. Evaluations (configuration × drive × t_B) per second at several batch sizes.
 3. The whole bundled example crane through the plugin (8 × 7 × 11 evaluations).
 4. How the cost grows with the number of cases and with duration_s.
 
-Times are wall-clock best-of-n on one thread (BLAS threads pinned to 1 below); the
-machine's other load shows as noise.
+Times are CPU-time best-of-n of this process on one thread (BLAS threads pinned to 1
+below), so that the other load of a shared machine shows as little as it can.
 """
 
 from __future__ import annotations
@@ -32,8 +35,12 @@ from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration  # n
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify  # noqa: E402
 from loadcheck.testing import example_crane  # noqa: E402
 
+COAST_TIMES_S = np.linspace(0.0, 20.0, 11)
+"""The paper's t_B grid, as in the bundled example."""
 
-def random_cases(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+
+def random_configurations(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+    """n random configuration × drive pairs of the vibration model's physical range."""
     rope = rng.uniform(0.7, 46.0, n)
     pendulum = np.sqrt(9.81 / rope)
     return {
@@ -44,11 +51,35 @@ def random_cases(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
         "radius_m": rng.uniform(10.0, 75.0, n),
         "speed_rad_s": rng.uniform(0.01, 0.045, n),
         "acceleration_rad_s2": rng.uniform(0.0012, 0.004, n),
-        "coast_time_s": rng.uniform(0.0, 20.0, n),
     }
 
 
-def closed_form_factors(c: dict[str, np.ndarray], duration_s: float):
+def sweep_cases(configurations: dict[str, np.ndarray], coast_times_s: np.ndarray):
+    """Every configuration × drive with every t_B: (cases, index of the configuration)."""
+    n = configurations["load_kg"].size
+    index = np.repeat(np.arange(n), coast_times_s.size)
+    cases = {k: v[index] for k, v in configurations.items()}
+    cases["coast_time_s"] = np.tile(coast_times_s, n)
+    return cases, index
+
+
+def closed_form_sweeps(c: dict[str, np.ndarray], index: np.ndarray, duration_s: float):
+    """Φ5,s and Φ5,p of sweep cases: one decomposition per configuration, one batch."""
+    first = np.flatnonzero(np.diff(index, prepend=-1))
+    p = identify(*(c[k][first] for k in ("load_kg", "rope_length_m", "omega1_rad_s",
+                                          "omega2_rad_s")))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix()).take(index)
+    s = slewing_acceleration("rectangular", c["speed_rad_s"], c["acceleration_rad_s2"],
+                             c["coast_time_s"])
+    load = p.load_vector(c["radius_m"][first])[index]
+    peak = peak_abs(system, load, s, STRUCTURE, duration_s)
+    x1_m, x2_m = p.quasi_static(c["radius_m"][first] * c["acceleration_rad_s2"][first])
+    ratio = peak.q[:, STRUCTURE] / x2_m[index]
+    return np.abs(ratio), np.sign(ratio) * peak.q[:, LOAD] / x1_m[index]
+
+
+def closed_form_unrelated(c: dict[str, np.ndarray], duration_s: float):
+    """Φ5,s and Φ5,p of cases that share nothing: one decomposition per case."""
     p = identify(c["load_kg"], c["rope_length_m"], c["omega1_rad_s"], c["omega2_rad_s"])
     system = modal_system(p.mass_matrix(), p.stiffness_matrix())
     s = slewing_acceleration("rectangular", c["speed_rad_s"], c["acceleration_rad_s2"],
@@ -101,11 +132,13 @@ def integrated_factors(c: dict[str, np.ndarray], i: int, duration_s: float):
 
 
 def best_time(fn, repeat: int) -> float:
+    """Least CPU time of ``repeat`` calls (after one warm-up call)."""
+    fn()
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return min(times)
 
 
@@ -130,79 +163,66 @@ def example_sweep_batch(n_coast: int, duration_s: float = 60.0):
     return run, ci.size
 
 
-def example_cases(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
-    """n configuration × drive × t_B cases of the bundled example, drawn at random."""
-    crane = example_crane()
-    conf = [crane.configurations[i] for i in rng.integers(0, len(crane.configurations), n)]
-    drives = [crane.drives[i] for i in rng.integers(0, len(crane.drives), n)]
-    return {
-        "load_kg": np.array([c.load_kg for c in conf]),
-        "rope_length_m": np.array([c.rope_length_m for c in conf]),
-        "omega1_rad_s": np.array([c.omega1_rad_s for c in conf]),
-        "omega2_rad_s": np.array([c.omega2_rad_s for c in conf]),
-        "radius_m": np.array([c.radius_m for c in conf]),
-        "speed_rad_s": np.array([d.speed_rad_s for d in drives]),
-        "acceleration_rad_s2": np.array([d.acceleration_rad_s2 for d in drives]),
-        "coast_time_s": rng.uniform(0.0, 20.0, n),
-    }
-
-
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer reference integrations")
     args = parser.parse_args()
-    repeat = 3 if args.quick else 5
+    repeat = 3 if args.quick else 7
+    n_ref = 8 if args.quick else 30
 
     print("1. closed form against solve_ivp (DOP853, rtol 1e-10), duration 60 s")
-    rng = np.random.default_rng(1)
-    n_ref = 8 if args.quick else 30
-    batch = 20_000
-    cases = random_cases(rng, batch)
-    phi_s, phi_p = closed_form_factors(cases, 60.0)
-    per_case_closed = best_time(lambda: closed_form_factors(cases, 60.0), repeat) / batch
-    t0 = time.perf_counter()
-    reference = [integrated_factors(cases, i, 60.0) for i in range(n_ref)]
-    per_case_ivp = (time.perf_counter() - t0) / n_ref
-    err_s = max(abs(phi_s[i] / ref[0] - 1) for i, ref in enumerate(reference))
-    err_p = max(abs(phi_p[i] - ref[1]) / max(abs(ref[1]), 1.0) for i, ref in enumerate(reference))
-    print(f"   {n_ref} cases: max relative difference Φ5,s {err_s:.1e}, Φ5,p {err_p:.1e}")
-    print(f"   solve_ivp {per_case_ivp * 1e3:.1f} ms/case; closed form in a batch of {batch}: "
-          f"{per_case_closed * 1e6:.1f} µs/case; ratio {per_case_ivp / per_case_closed:,.0f}×")
+    configurations = random_configurations(np.random.default_rng(1), 2000)
+    cases, index = sweep_cases(configurations, COAST_TIMES_S)
+    n = index.size
+    phi_s, phi_p = closed_form_sweeps(cases, index, 60.0)
+    reference_rows = np.random.default_rng(2).choice(n, n_ref, replace=False)
+    t0 = time.process_time()
+    reference = [integrated_factors(cases, i, 60.0) for i in reference_rows]
+    per_case_ivp = (time.process_time() - t0) / n_ref
+    err_s = max(abs(phi_s[i] / ref[0] - 1) for i, ref in zip(reference_rows, reference,
+                                                               strict=True))
+    err_p = max(abs(phi_p[i] - ref[1]) / max(abs(ref[1]), 1.0)
+                for i, ref in zip(reference_rows, reference, strict=True))
+    per_case = best_time(lambda: closed_form_sweeps(cases, index, 60.0), repeat) / n
+    print(f"   {n_ref} random cases: max relative difference Φ5,s {err_s:.1e}, Φ5,p {err_p:.1e}")
+    print(f"   solve_ivp {per_case_ivp * 1e3:.1f} ms/case")
+    print(f"   closed form, 2000 random configuration × drive sweeps of 11 t_B ({n} cases in "
+          f"one batch): {per_case * 1e6:.2f} µs/case; ratio {per_case_ivp / per_case:,.0f}×")
+    unrelated = {**random_configurations(np.random.default_rng(3), 20_000),
+                 "coast_time_s": np.random.default_rng(4).uniform(0.0, 20.0, 20_000)}
+    per_unrelated = best_time(lambda: closed_form_unrelated(unrelated, 60.0), repeat) / 20_000
+    print(f"   closed form, 20000 unrelated cases in one batch (a system each): "
+          f"{per_unrelated * 1e6:.2f} µs/case; ratio {per_case_ivp / per_unrelated:,.0f}×")
 
     print("2. evaluations per second in a batch (example crane × t_B grid, 60 s)")
-    for n_coast in (11, 100, 1000):
+    for n_coast in (1, 11, 100, 1000):
         run, n = example_sweep_batch(n_coast)
         seconds = best_time(run, repeat)
-        print(f"   {n:7d} evaluations: {seconds:7.3f} s  {n / seconds:9,.0f} /s")
-    example = example_cases(np.random.default_rng(2), n_ref)
-    t0 = time.perf_counter()
-    for i in range(n_ref):
-        integrated_factors(example, i, 60.0)
-    per_case_example = (time.perf_counter() - t0) / n_ref
-    print(f"   solve_ivp on {n_ref} example cases: {per_case_example * 1e3:.1f} ms/case; against "
-          f"the batch of {n}: ratio {per_case_example / (seconds / n):,.0f}×")
+        print(f"   {n:7d} evaluations: {seconds * 1e3:8.2f} ms  {n / seconds:9,.0f} /s  "
+              f"{seconds / n * 1e6:6.2f} µs each")
 
     print("3. the bundled example through the plugin (8 × 7 drives × 11 t_B)")
     from loadcheck.plugins import stoelzner2020 as vm
 
     crane = example_crane()
     example = [Case(crane, c, d) for c in crane.configurations for d in crane.drives]
-    vm.evaluate_cases(example)
     sweeps = best_time(lambda: vm.sweeps(example), repeat)
     records = best_time(lambda: vm.evaluate_cases(example), repeat)
     print(f"   solver sweeps {sweeps * 1e3:.1f} ms; with the result records {records * 1e3:.1f} ms")
 
-    print("4. cost growth")
-    for n in (1, 10, 100, 1_000, 10_000, 100_000):
-        c = random_cases(np.random.default_rng(5), n)
-        seconds = best_time(lambda c=c: closed_form_factors(c, 60.0), repeat if n < 1e5 else 2)
-        print(f"   n = {n:7d} cases, 60 s: {seconds * 1e3:9.2f} ms  "
-              f"{seconds / n * 1e6:8.1f} µs/case")
-    c = random_cases(np.random.default_rng(6), 5_000)
+    print("4. cost growth (random configuration × drive sweeps of 11 t_B)")
+    for n_configurations in (1, 10, 100, 1_000, 10_000):
+        c, i = sweep_cases(random_configurations(np.random.default_rng(5), n_configurations),
+                           COAST_TIMES_S)
+        seconds = best_time(lambda c=c, i=i: closed_form_sweeps(c, i, 60.0),
+                            repeat if n_configurations < 10_000 else 2)
+        print(f"   {i.size:7d} cases, 60 s: {seconds * 1e3:9.2f} ms  "
+              f"{seconds / i.size * 1e6:8.2f} µs/case")
+    c, i = sweep_cases(random_configurations(np.random.default_rng(6), 500), COAST_TIMES_S)
     for duration in (30.0, 60.0, 120.0, 240.0, 480.0):
-        seconds = best_time(lambda d=duration: closed_form_factors(c, d), repeat)
-        print(f"   duration {duration:5.0f} s, 5000 cases: {seconds * 1e3:8.1f} ms  "
-              f"{seconds / 5000 * 1e6:6.1f} µs/case")
+        seconds = best_time(lambda d=duration: closed_form_sweeps(c, i, d), repeat)
+        print(f"   duration {duration:5.0f} s, {i.size} cases: {seconds * 1e3:8.1f} ms  "
+              f"{seconds / i.size * 1e6:6.2f} µs/case")
 
 
 if __name__ == "__main__":

@@ -142,3 +142,67 @@ def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="batch sizes"):
         peak_abs(system.take([0, 0]), p.load_vector(75.0), Excitation.concatenate([s, s, s]), 1,
                  60.0)
+
+
+def _fem_swing_model(rope_length_m: float):
+    """FEM 1.001's model (q = [z, x]): the swing z after the motion is one undamped mode."""
+    m1, m2 = 2500.0, 30000.0
+    k1 = m1 * 9.81 / rope_length_m
+    system = modal_system([[m1, m1], [0.0, m2]], [[k1, 0.0], [-k1, 0.0]])
+    return system, np.array([0.0, (m1 + m2) * 40.0]), np.sqrt(9.81 / rope_length_m + k1 / m2)
+
+
+def _refined_maximum(system, load, s, dof, t_from, t_to):
+    """max |q_dof| on [t_from, t_to] by dense sampling, each local maximum resampled finely."""
+    t = np.linspace(t_from, t_to, 40001)
+    q = np.abs(response(system, load, s, t)[0][0, dof])
+    local = np.nonzero((q[1:-1] >= q[:-2]) & (q[1:-1] >= q[2:]))[0] + 1
+    best = max(q[0], q[-1])
+    step = t[1] - t[0]
+    for k in local:
+        fine = np.linspace(t[k] - step, t[k] + step, 2001)
+        best = max(best, np.abs(response(system, load, s, fine)[0][0, dof]).max())
+    return best
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+def test_t_max_among_equal_crests_is_the_earliest_and_stable(profile):
+    """Equal crests recur after the motion; t_max is the first, whatever the rounding.
+
+    The speed arrives as 0.0105 rad/s, through an rpm round trip (as from a workbook) and
+    perturbed by ±1e-12 relative: t_max must not jump from crest to crest (a period apart).
+    """
+    system, load, omega = _fem_swing_model(rope_length_m=10.0)
+    speed, acceleration = 0.0105, 0.01
+    # a short t_a (< T/2) and t_B such that the residual swing after braking is largest
+    coast = 3 * np.pi / omega - speed / acceleration
+    rpm = speed * 60 / (2 * np.pi)
+    speeds = np.array([speed, rpm * 2 * np.pi / 60, speed * (1 + 1e-12), speed * (1 - 1e-12)])
+    jerk = np.full(4, 0.3) if profile == "jerk_limited" else None
+    s = slewing_acceleration(profile, speeds, acceleration, coast, jerk)
+    peak = peak_abs(system.take(np.zeros(4, dtype=int)), load, s, 0, 60.0)
+    end_of_motion = float(s.end_time_s[0])
+    period = 2 * np.pi / omega
+    # the premise: the maximum is one of the equal crests of the free vibration
+    assert end_of_motion < peak.t_max[0] < end_of_motion + period / 2
+    assert np.ptp(peak.t_max) < 1e-6
+    assert np.ptp(np.abs(peak.value)) <= 1e-11 * abs(peak.value[0])
+    # no earlier crest comes within the tolerance (independent check by dense sampling)
+    one = (system, load, s.take([0]))
+    earlier = _refined_maximum(*one, 0, 0.0, peak.t_max[0] - period / 8)
+    assert earlier < abs(peak.value[0]) * (1 - 1e-9)
+    later = _refined_maximum(*one, 0, peak.t_max[0] + period / 8, 60.0)
+    assert later == pytest.approx(abs(peak.value[0]), rel=1e-9)  # the crests do recur
+
+
+def test_t_max_is_the_first_of_the_equal_crests_after_a_pulse():
+    """One undamped mass after a rectangular pulse: q = A·cos(ω(t − t_a) + φ) for t ≥ t_a."""
+    omega, t_a, acceleration = 2.0, 1.0, 0.003
+    pulse = acceleration_phase("rectangular", acceleration * t_a, acceleration)
+    system = modal_system([[1.0]], [[omega**2]])
+    peak = peak_abs(system, [1.0], pulse, 0, 60.0)
+    # from the state at t_a: the first crest of |q| after it
+    q, q_dot = response(system, [1.0], pulse, [t_a])
+    phase = np.arctan2(-q_dot[0, 0, 0] / omega, q[0, 0, 0])  # q = A·cos(ωτ + phase)
+    first = t_a + np.mod(-phase, np.pi) / omega
+    assert peak.t_max[0] == pytest.approx(first, abs=1e-9)
