@@ -19,21 +19,27 @@ Contract details (refinements of the shared API, same meaning):
   Repeated knots (zero-length segments) are allowed, so cases with different numbers of
   knots can be padded into one batch (`Excitation.concatenate`). `end_time_s` is the last
   knot.
-- `Peak` also carries ``q_dot`` (n_cases, n), the velocities at t_max.
+- `Peak` also carries ``q_dot`` (n_cases, n), the velocities at t_max. Of crests within
+  `peaks.TIE_TOLERANCE` (1e-9 relative) of the global maximum — equal crests recur in
+  undamped free vibration — t_max is the earliest, so that it does not jump under
+  rounding-level changes of the input; the value is the maximum to that tolerance.
 - `slewing_acceleration` builds the cycle from one acceleration phase a(t) (defined once
   per profile in `PROFILES`): φ̈(t) = a(t) − a(t − t_a − t_B). `acceleration_phase`
   gives a(t) alone.
 - "From rest" means at rest before the first knot; `peak_abs` searches [0, t_end] and
   needs knots ≥ 0. A system or excitation batch of one case broadcasts to the other's
-  batch; `ModalSystem.take` repeats systems without decomposing again.
+  batch; `ModalSystem.take` repeats systems without decomposing again and records the
+  repeated system in ``ModalSystem.source``, so that `peak_abs` shares its phasor tables
+  among the cases of one system (a t_B sweep).
 
 Beyond the contract: `loadcheck.dynamics.coast_time.worst_coast_time` (the worst t_B
 anywhere in a range, for ``coast_time_search = 'continuous'``) and
 `loadcheck.dynamics.vibration_model` (eqs. 1, 4–8 of the paper: m2, k2 from ω1, ω2).
 
-Modules: `excitation`, `profiles`, `modal` (M⁻¹K = Φ·diag(ω²)·Φ⁻¹), `closed_form` (exact
-per-segment modal coefficients), `response` (time histories), `peaks` (global maximum,
-with the accuracy argument in its docstring), `coast_time`, `vibration_model`.
+Modules: `excitation`, `profiles`, `modal` (M⁻¹K = Φ·diag(ω²)·Φ⁻¹, in closed form for
+2×2), `closed_form` (exact per-segment modal coefficients, laid out modes first and cases
+last), `response` (time histories), `peaks` (global maximum, with the accuracy argument
+in its docstring), `coast_time`, `vibration_model`. Speed: `tests/benchmarks/bench_dynamics.py`.
 """
 
 from __future__ import annotations

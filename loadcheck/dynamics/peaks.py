@@ -12,21 +12,26 @@ polynomial of degree ≤ 3, G_i the modal amplitudes seen by coordinate k, `clos
    |q| = |c0 + a·cos(ωτ + φ)| peaks at |c0| + a where cos(ωτ + φ) = sign(c0), or at the
    opposite crest or an end (the FEM 1.001 rope force: no search at all).
 1. Every other segment gets a grid τ_j = j·h (j·h < L) and its end τ = L, with a step h of
-   1/`POINTS_PER_PERIOD` of the fastest mode's period; the segment with the largest bound
-   of each case first, then the others that can still matter. The grid values are one
-   matrix product per case: writing j = a·B + b (B = `BLOCK`), q_j = Σ_k A[a, k]·S[k, b]
-   with A the block coefficients (Re and Im of G_i·e^{λ_i a B h}, P Taylor-shifted to
-   a·B·h) and S the case's short table (Re and −Im of e^{λ_i b h}, (b·h)^p), both built by
-   repeated multiplication from one complex exponential per mode — no trigonometric
-   function per point.
+   1/`POINTS_PER_PERIOD` of the fastest mode's period: first the segment with the largest
+   bound of each case, refined to its crests (steps 2–3), then the others that can still
+   matter. The grid values are one matrix product: writing j = a·B + b (B = `BLOCK`),
+   q_j = Σ_k A[a, k]·S[k, b] with A the block coefficients (Re and Im of G_i·e^{λ_i a B h},
+   P Taylor-shifted to a·B·h) and S the short table (Re and −Im of e^{λ_i b h}, (b·h)^p),
+   both built by repeated multiplication from one complex exponential per mode — no
+   trigonometric function per point. Cases of one decomposed system (`ModalSystem.source`,
+   a t_B sweep) share S and the block phasors; then one product per table serves all
+   their rows.
 2. With rigorous bounds M2 ≥ |q̈| and M3 ≥ |q⃛| on the segment (from the closed-form
-   amplitudes), an interval of width h can hold a value above its endpoints by at most
-   M2·h²/8; intervals that cannot reach the best sample are dropped.
+   amplitudes), an interval of width w can hold a value above its endpoints by at most
+   M2·w²/8, and none above the degree-2 Taylor polynomial from either end over its half
+   plus M3·(w/2)³/6 (q̇, q̈ at the ends from the same tables); intervals that cannot
+   reach the best value are dropped.
 3. A remaining interval holds at most one zero of q̇ if q̈ cannot vanish there (q̈ of
-   one sign at both ends with |q̈(a)| + |q̈(b)| > M3·h), or if |q̇| at both ends exceeds
-   M3·h²/2 (q̇ deviates from its chord by at most M3·h²/8, so its zero is simple). If
-   q̇ changes sign, a safeguarded Newton iteration on q̇ = 0 (q̈ as the derivative,
-   bisection as the fallback) finds that zero to machine precision. Intervals that
+   one sign at both ends with |q̈(a)| + |q̈(b)| > M3·w), or if |q̇| at both ends exceeds
+   M3·w²/2 (q̇ deviates from its chord by at most M3·w²/8, so its zero is simple). If
+   q̇ changes sign, a safeguarded Halley iteration on q̇ = 0 (q̈, q⃛ as derivatives,
+   bisection as the fallback) from the root of the cubic Hermite interpolant of q̇
+   finds that zero to machine precision, in two evaluations as a rule. Intervals that
    pass neither test are subdivided and tested again.
 
 Ties: in undamped free vibration equal crests recur (exactly, for one mode), so the
@@ -356,20 +361,21 @@ def peak_abs(
     tables = _Tables.of(row, step, source, int(np.max(blocks[gridded], initial=0)))
     grid = _Grid(row, tables, step, counts, bound, curvature, third, end_values)
 
-    # the most promising segment of each case first, then the rest that can still matter
+    # the most promising segment of each case first, refined to its crests (a high best
+    # value prunes the most), then the rest that can still matter
     score = np.where(gridded, bound, -np.inf)
     first = np.zeros_like(gridded)
     first[np.argmax(score, axis=0), np.arange(n_cases)] = True
     for selection in (first & gridded, ~first & gridded):
         selection &= bound > search.limit(slice(None))
         grid.sample(np.where(selection, blocks, 0), search)
-
-    ambiguous = _concat(search.ambiguous, 4)
-    for _ in range(MAX_ROUNDS):
-        if ambiguous[0].size == 0:
-            break
-        ambiguous = _subdivide(row, ambiguous, curvature, third, search)
-    _refine_roots(row, _concat(search.brackets, 9), search)
+        ambiguous = _concat(search.ambiguous, 4)
+        for _ in range(MAX_ROUNDS):
+            if ambiguous[0].size == 0:
+                break
+            ambiguous = _subdivide(row, ambiguous, curvature, third, search)
+        _refine_roots(row, _concat(search.brackets, 9), search)
+        search.ambiguous, search.brackets = [], []
 
     case = np.arange(n_cases)
     segment, tau = _earliest_top_crest(row, search)
