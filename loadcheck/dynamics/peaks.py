@@ -900,10 +900,9 @@ def _earliest_top_crest(row: _Row, search: _Search) -> tuple[IndexArray, FloatAr
     qualifies = (value >= top[case] * (1 - TIE_TOLERANCE)) & (top[case] > 0)
     case, seg, t = case[qualifies], seg[qualifies], t[qualifies]
     time = row.t_start[seg, case] + t
-    order = np.lexsort((time, case))
-    first = np.ones(order.size, dtype=bool)
-    first[1:] = case[order][1:] != case[order][:-1]
-    chosen = order[first]
+    earliest = np.full(segment.size, np.inf)
+    np.minimum.at(earliest, case, time)
+    chosen = np.nonzero(time == earliest[case])[0]  # (repeats pick the same time)
     segment[case[chosen]] = seg[chosen]
     tau[case[chosen]] = t[chosen]
     return segment, tau

@@ -106,14 +106,10 @@ def slewing_acceleration(
     if np.any(coast < 0):
         raise ValueError("coast time t_B must not be negative")
     phase = acceleration_phase(profile, speed, acceleration, jerk)
-    start_of_braking = np.atleast_1d(speed / acceleration + coast)
-    return _append(phase, -phase.shifted(start_of_braking))
-
-
-def _append(first: Excitation, second: Excitation) -> Excitation:
-    """first + second where second starts once first has returned to zero for good."""
+    start_of_braking = np.atleast_1d(speed / acceleration + coast).reshape(-1, 1)
+    # a(t) then −a(t − t_a − t_B): the braking phase starts once a has returned to zero
     return Excitation(
-        np.concatenate([first.t_knots, second.t_knots], axis=1),
-        np.concatenate([first.values, second.values], axis=1),
-        np.concatenate([first.slopes, second.slopes], axis=1),
+        np.concatenate([phase.t_knots, phase.t_knots + start_of_braking], axis=1),
+        np.concatenate([phase.values, -phase.values], axis=1),
+        np.concatenate([phase.slopes, -phase.slopes], axis=1),
     )

@@ -163,6 +163,23 @@ def example_sweep_batch(n_coast: int, duration_s: float = 60.0):
     return run, ci.size
 
 
+def example_cases(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+    """n configuration × drive × t_B cases of the bundled example, drawn at random."""
+    crane = example_crane()
+    conf = [crane.configurations[i] for i in rng.integers(0, len(crane.configurations), n)]
+    drives = [crane.drives[i] for i in rng.integers(0, len(crane.drives), n)]
+    return {
+        "load_kg": np.array([c.load_kg for c in conf]),
+        "rope_length_m": np.array([c.rope_length_m for c in conf]),
+        "omega1_rad_s": np.array([c.omega1_rad_s for c in conf]),
+        "omega2_rad_s": np.array([c.omega2_rad_s for c in conf]),
+        "radius_m": np.array([c.radius_m for c in conf]),
+        "speed_rad_s": np.array([d.speed_rad_s for d in drives]),
+        "acceleration_rad_s2": np.array([d.acceleration_rad_s2 for d in drives]),
+        "coast_time_s": rng.choice(COAST_TIMES_S, n),
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer reference integrations")
@@ -200,6 +217,13 @@ def main() -> None:
         seconds = best_time(run, repeat)
         print(f"   {n:7d} evaluations: {seconds * 1e3:8.2f} ms  {n / seconds:9,.0f} /s  "
               f"{seconds / n * 1e6:6.2f} µs each")
+    example = example_cases(np.random.default_rng(7), n_ref)
+    t0 = time.process_time()
+    for i in range(n_ref):
+        integrated_factors(example, i, 60.0)
+    per_case_example = (time.process_time() - t0) / n_ref
+    print(f"   solve_ivp on {n_ref} example cases: {per_case_example * 1e3:.1f} ms/case; against "
+          f"the batch of {n}: ratio {per_case_example / (seconds / n):,.0f}×")
 
     print("3. the bundled example through the plugin (8 × 7 drives × 11 t_B)")
     from loadcheck.plugins import stoelzner2020 as vm
