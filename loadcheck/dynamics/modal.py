@@ -39,8 +39,8 @@ class ModalSystem:
     rigid: NDArray[np.bool_]
     damping_ratio: float
     source: NDArray[np.intp] | None = None
-    """Which decomposed system each case repeats (set by `take`; None: all distinct).
-    Cases of one source share their frequencies, so a solver may share work among them."""
+    """Which decomposed system each case repeats (set by `take`; None: not known to repeat
+    one). Cases of one source share their frequencies, so a solver may share work."""
 
     @property
     def n_cases(self) -> int:

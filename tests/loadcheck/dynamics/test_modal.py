@@ -51,3 +51,30 @@ def test_systems_that_do_not_vibrate_are_refused(mass, stiffness, message):
 def test_damping_ratio_must_be_below_one():
     with pytest.raises(ValueError, match="damping ratio"):
         modal_system(np.eye(2), np.eye(2), 1.0)
+
+
+def test_closed_form_two_by_two_agrees_with_lapack():
+    """The 2×2 path (adjugate, trace/determinant roots) against numpy's general eig."""
+    rng = np.random.default_rng(8)
+    n = 500
+    m1, m2 = rng.uniform(500.0, 20000.0, n), rng.uniform(1000.0, 90000.0, n)
+    k1, k2 = rng.uniform(100.0, 1e5, n), rng.uniform(1e3, 1e6, n)
+    mass = np.zeros((n, 2, 2))
+    mass[:, 0, 0], mass[:, 0, 1], mass[:, 1, 1] = m1, m1, m2
+    stiffness = np.zeros((n, 2, 2))
+    stiffness[:, 0, 0], stiffness[:, 1, 0], stiffness[:, 1, 1] = k1, -k1, k2
+    s = modal_system(mass, stiffness)
+    dynamic = np.linalg.solve(mass, stiffness)
+    expected = np.sort(np.linalg.eigvals(dynamic).real, axis=1)
+    np.testing.assert_allclose(s.omega_squared, expected, rtol=1e-12)
+    rebuilt = s.modes @ (s.omega_squared[:, :, None] * s.modes_inverse)
+    np.testing.assert_allclose(rebuilt, dynamic, rtol=1e-11, atol=1e-12 * np.abs(dynamic).max())
+    np.testing.assert_allclose(np.linalg.norm(s.modes, axis=1), 1.0, rtol=1e-14)
+
+
+def test_take_records_the_repeated_system():
+    s = modal_system(np.eye(2)[None].repeat(3, 0), np.diag([1.0, 4.0])[None] * np.array(
+        [1.0, 2.0, 3.0])[:, None, None])
+    assert s.source is None
+    t = s.take([2, 0, 2]).take([1, 2])
+    assert t.source.tolist() == [0, 2]

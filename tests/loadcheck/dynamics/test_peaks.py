@@ -10,6 +10,7 @@ from loadcheck.dynamics import (
     acceleration_phase,
     modal_system,
     peak_abs,
+    peaks,
     response,
     slewing_acceleration,
 )
@@ -206,3 +207,25 @@ def test_t_max_is_the_first_of_the_equal_crests_after_a_pulse():
     phase = np.arctan2(-q_dot[0, 0, 0] / omega, q[0, 0, 0])  # q = A·cos(ωτ + phase)
     first = t_a + np.mod(-phase, np.pi) / omega
     assert peak.t_max[0] == pytest.approx(first, abs=1e-9)
+
+
+@pytest.mark.parametrize("group_rows", [1, 10**9])  # one product per table, or batched
+@pytest.mark.parametrize(("profile", "zeta"), [("rectangular", 0.0), ("jerk_limited", 0.05)])
+def test_shared_tables_of_a_sweep_change_nothing(profile, zeta, group_rows, random_model,
+                                                 monkeypatch):
+    """Cases repeating one decomposed system (a t_B sweep) share their phasor tables."""
+    monkeypatch.setattr(peaks, "GROUP_ROWS", group_rows)
+    rng = np.random.default_rng(31 + len(profile))
+    p, load, _ = _batch(rng, random_model, 6, profile)
+    case = np.repeat(np.arange(6), 9)
+    coast = np.tile(np.linspace(0.0, 20.0, 9), 6)
+    c = random_model(rng)
+    jerk = np.full(case.size, c["jerk_time_s"]) if profile == "jerk_limited" else None
+    s = slewing_acceleration(profile, c["speed_rad_s"], c["acceleration_rad_s2"], coast, jerk)
+    shared = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta).take(case)
+    alone = modal_system(p.mass_matrix()[case], p.stiffness_matrix()[case], zeta)
+    assert shared.source is not None and alone.source is None
+    a = peak_abs(shared, load[case], s, STRUCTURE, 60.0)
+    b = peak_abs(alone, load[case], s, STRUCTURE, 60.0)
+    np.testing.assert_allclose(a.value, b.value, rtol=1e-12)
+    np.testing.assert_allclose(a.t_max, b.t_max, atol=1e-9)
