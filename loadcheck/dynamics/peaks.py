@@ -44,6 +44,7 @@ the global maximum to `TIE_TOLERANCE` (exactly it unless two crests are that clo
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -162,6 +163,11 @@ class _Row:
     @property
     def n_modes(self) -> int:
         return int(self.osc.shape[0])
+
+    @cached_property
+    def omega(self) -> FloatArray:
+        """ω_d = Im λ per mode and case, (M, n)."""
+        return np.ascontiguousarray(self.lam.imag)
 
     @property
     def flat_poly(self) -> FloatArray:
@@ -579,17 +585,19 @@ class _Grid:
         row_group = group[row_position]
 
         # left factor: per row Re and Im of G·e^{λ a B h}, and P Taylor-shifted to a·B·h
-        amplitude = row.flat_osc[:, pair[pair_of_row]] * tables.long[:, block_of_row, row_group]
+        n_groups = tables.long.shape[2]
+        amplitude = np.take(row.flat_osc, pair[pair_of_row], axis=1) * np.take(
+            tables.long.reshape(n_modes, -1), block_of_row * n_groups + row_group, axis=1)
         degree = row.degree
         k_width = 2 * n_modes + degree + 1
         left = np.zeros((n_chunk * width, k_width))
         for i in range(n_modes):
             left[cell, i] = amplitude[i].real
             left[cell, n_modes + i] = amplitude[i].imag
-        poly = row.flat_poly[:, pair][:, pair_of_row]  # (4, rows)
         if degree == 0:
-            left[cell, 2 * n_modes] = poly[0]
+            left[cell, 2 * n_modes] = row.flat_poly[0, pair][pair_of_row]
         else:
+            poly = np.take(row.flat_poly, pair, axis=1)[:, pair_of_row]  # (4, rows)
             origin = block_of_row * (BLOCK * h[row_position])
             shifted = _taylor_shift(poly, origin)
             for p in range(degree + 1):
@@ -647,10 +655,13 @@ class _Grid:
         at_end = j_left + 1 >= count[i_pair]
         right_point = np.where(at_end, left_point, left_point + 1)
         i_case, i_segment = case[i_pair], segment[i_pair]
-        lam = row.lam[:, i_case]
+        lam = row.omega[:, i_case] if row.undamped else row.lam[:, i_case]
         tau_a = j_left * pair_h[i_pair]
         tau_b = tau_a + pair_h[i_pair]
-        c0, c1, c2, c3 = row.flat_poly[:, pair[i_pair]]
+        if degree:
+            c0, c1, c2, c3 = np.take(row.flat_poly, pair[i_pair], axis=1)
+        else:
+            c0 = row.flat_poly[0, pair[i_pair]]
 
         def derivatives(
             point: IndexArray, tau: FloatArray, which: IndexArray | slice
@@ -658,10 +669,12 @@ class _Grid:
             """q, q̇ and q̈ at grid points of intervals ``which``, from the tables:
             F = G·e^{λ a B h}·e^{λ b h}."""
             r = row_id[point // BLOCK]
-            f = amplitude[:, r] * tables.short[:, point % BLOCK, row_group[r]]
+            f = np.take(amplitude, r, axis=1) * np.take(
+                tables.short.reshape(n_modes, -1), point % BLOCK * n_groups + row_group[r],
+                axis=1)
             lam_w = lam[:, which]
             if row.undamped:
-                value, slope, bend = _undamped_orders(f.real, f.imag, lam_w.imag, 2)
+                value, slope, bend = _undamped_orders(f.real, f.imag, lam_w, 2)
             else:
                 value = _mode_sum(f.real)
                 f = f * lam_w
