@@ -221,7 +221,13 @@ class Analysis(_Block):
         60.0, gt=0, le=MAX_TIME_S, description="Simulated time from the start, s."
     )
     damping_ratio: float = Field(
-        0.0, ge=0, lt=1, description="Modal damping ratio ζ of every elastic mode (paper: 0)."
+        0.0,
+        ge=0,
+        le=0.5,
+        description=(
+            "Modal damping ratio ζ of every elastic mode (paper: 0). Steel crane structures "
+            "have a few per cent; values above 0.5 are refused as not structural damping."
+        ),
     )
     coast_time_search: Literal["discrete", "continuous"] = Field(
         "discrete",

@@ -78,6 +78,10 @@ NEWTON_STEP_TOLERANCE = 1e-4
 """The iteration stops after a step below this fraction of the bracket (cubic
 convergence: the error left is of order (ωh)²·1e-12·h, in the value below 1e-20)."""
 
+FLAT_TOLERANCE = 1e-10
+"""An ambiguous interval that cannot rise more than this fraction of the best value above
+its ends is settled by its ends (far inside the 1e-9 accuracy of the maximum)."""
+
 ROUNDING = 1e-12
 """Slack, relative to a segment's bound on |q|, for the rounding of grid values."""
 
@@ -777,7 +781,18 @@ def _screen(
     monotone = (np.sign(bend_a) == np.sign(bend_b)) & (np.abs(bend_a) + np.abs(bend_b) > m3 * width)
     near_chord = np.minimum(np.abs(slope_a), np.abs(slope_b)) > m3 * width**2 / 2
     clear = monotone | near_chord
-    ambiguous = np.nonzero(keep & ~clear)[0]
+    # A flat stretch (e.g. near-critical damping settling on its static value) keeps every
+    # interval near the best value ambiguous round after round. Once an ambiguous
+    # interval cannot rise more than FLAT_TOLERANCE·best above its ends, its ends (true
+    # values, offered) settle it: record them as candidates and stop dividing it.
+    higher_end = np.maximum(magnitude_a, magnitude_b)
+    flat = keep & ~clear & (reach - higher_end <= FLAT_TOLERANCE * search.best[case])
+    if np.any(flat):
+        f = np.nonzero(flat)[0]
+        search.crest(np.concatenate([case[f], case[f]]), np.concatenate([segment[f]] * 2),
+                     np.concatenate([tau_a[f], tau_b[f]]),
+                     np.concatenate([magnitude_a[f], magnitude_b[f]]))
+    ambiguous = np.nonzero(keep & ~clear & ~flat)[0]
     search.ambiguous.append((case[ambiguous], segment[ambiguous], tau_a[ambiguous],
                              tau_b[ambiguous]))
     single = np.nonzero(keep & clear & (slope_a * slope_b <= 0)

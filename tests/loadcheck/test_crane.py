@@ -64,7 +64,7 @@ def test_unknown_field_is_an_error(two_mass_data):
         (("drives", 0), "acceleration_rad_s2", 0.0),
         (("drives", 0), "speed_rad_s", -0.1),
         (("analysis",), "duration_s", 0.0),
-        (("analysis",), "damping_ratio", 1.0),
+        (("analysis",), "damping_ratio", 0.6),
         (("design",), "phi5_assumed", 0.9),
     ],
 )

@@ -229,3 +229,23 @@ def test_shared_tables_of_a_sweep_change_nothing(profile, zeta, group_rows, rand
     b = peak_abs(alone, load[case], s, STRUCTURE, 60.0)
     np.testing.assert_allclose(a.value, b.value, rtol=1e-12)
     np.testing.assert_allclose(a.t_max, b.t_max, atol=1e-9)
+
+
+def test_a_flat_stretch_near_critical_damping_is_settled_quickly():
+    """Near-critical damping settles on its static value: |q| is flat near the best value,
+    which must not make every interval ambiguous round after round (it used to explode in
+    time and memory)."""
+    from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
+
+    mass = np.array([[[2500.0, 2500.0], [0.0, 8884.0]]])
+    stiffness = np.array([[[4905.0, 0.0], [-4905.0, 29600.0]]])
+    load = -np.array([[2500.0, 8884.0]]) * 75.0
+    excitation = slewing_acceleration("rectangular", 0.021, 0.003, 10.0)
+    for zeta in (0.3, 0.5, 0.9):
+        system = modal_system(mass, stiffness, zeta)
+        peak = peak_abs(system, load, excitation, 1, 60.0)
+        times = np.linspace(0.0, 60.0, 60001)
+        q, _ = response(system, load, excitation, times)
+        sampled = np.max(np.abs(q[0, 1]))
+        assert sampled <= abs(peak.value[0]) * (1 + 1e-9)
+        assert abs(peak.value[0]) <= sampled * (1 + 1e-6)  # dense samples come close
