@@ -270,14 +270,22 @@ def psi_load_of(
         jerk = np.array([float(d.jerk_time_s or 0.0) for d in drives])
     excitation = slewing_acceleration(profiles.pop(), speed, accel, coast, jerk)
     system = modal_system(mass, stiffness, damping_ratio)
-    period = np.array([m.period_r_s for m in models]) / math.sqrt(1.0 - damping_ratio**2)
-    t_end = np.maximum(duration_s, excitation.end_time_s + 2 * period)
+    t_end = search_window_s(duration_s, excitation.end_time_s,
+                            np.array([m.period_r_s for m in models]), damping_ratio)
     peak = peak_abs(system, load, excitation, SWING, t_end)
     k1 = np.array([m.rope_stiffness_n_m for m in models])
     m1 = np.array([m.load_mass_kg for m in models])
     a_m = np.array([m.radius_m for m in models]) * accel
     psi = np.abs(np.asarray(peak.value)) * k1 / (m1 * a_m)
     return psi, np.asarray(peak.t_max, dtype=float)
+
+
+def search_window_s(duration_s: float, motion_end_s, period_r_s, damping_ratio: float):
+    """The window searched: analysis.duration_s, or the motion and two (damped) periods
+    2·T_r/√(1 − ζ²) after it if longer. Nothing later can exceed the first swing after the
+    motion, so the maximum is that of the whole time axis. Works on arrays too."""
+    return np.maximum(duration_s,
+                      motion_end_s + 2 * period_r_s / math.sqrt(1.0 - damping_ratio**2))
 
 
 def sweeps(cases: Sequence[Case], models: Sequence[TwoMassModel]) -> list[Sweep]:
@@ -339,8 +347,8 @@ def _continuous_search(
     accel = np.array([d.acceleration_rad_s2 for d in drives])
     jerk = (np.array([float(d.jerk_time_s or 0.0) for d in drives])
             if profile == "jerk_limited" else None)
-    period = np.array([m.period_r_s for m in models]) / math.sqrt(1.0 - damping_ratio**2)
-    t_end = np.maximum(duration_s, 2 * speed / accel + high_s + 2 * period)
+    t_end = search_window_s(duration_s, 2 * speed / accel + high_s,
+                            np.array([m.period_r_s for m in models]), damping_ratio)
     search = worst_coast_time(system, np.stack([m.load_vector() for m in models]), profile,
                               speed, accel, jerk, low_s, high_s, SWING, t_end)
     k1 = np.array([m.rope_stiffness_n_m for m in models])
@@ -539,10 +547,12 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep,
             "θ = ω_r·t_a", clauses["envelope"]),
     })
     quantities["simulated_duration_s"] = q(
-        max(case.crane.analysis.duration_s,
-            2 * t_a + sweep.worst_coast_time_s + 2 * model.period_r_s), "s",
+        float(search_window_s(case.crane.analysis.duration_s,
+                              2 * t_a + sweep.worst_coast_time_s, model.period_r_s,
+                              case.crane.analysis.damping_ratio)), "s",
         "window searched for the largest rope force: analysis.duration_s, or the motion and "
-        "2·T_r after it if longer (nothing later can exceed the first swing after the motion)",
+        "2·T_r/√(1 − ζ²) after it if longer (nothing later can exceed the first swing after "
+        "the motion)",
         clauses["hoist_load"])
     warnings = [CRITICISM]
     rows = [[float(t), float(p), float(m)]
@@ -648,8 +658,8 @@ def rope_force_history(
     excitation = slewing_acceleration(drive.profile, np.array([drive.speed_rad_s]),
                                       np.array([drive.acceleration_rad_s2]),
                                       np.array([coast_time_s]), jerk)
-    t_end = max(crane.analysis.duration_s,
-                float(excitation.end_time_s[0]) + 2 * model.period_r_s)
+    t_end = float(search_window_s(crane.analysis.duration_s, float(excitation.end_time_s[0]),
+                                  model.period_r_s, zeta))
     times = np.linspace(0.0, t_end, n_times)
     q, _ = response(system, model.load_vector()[None], excitation, times)
     a_m = model.radius_m * drive.acceleration_rad_s2
