@@ -444,7 +444,8 @@ def vibration_model_comparison(
         if isinstance(sweep, str):
             out.append(sweep)
             continue
-        coast, _, phi5_load, *_ = sweep.worst()
+        worst = sweep.worst()
+        coast, phi5_load = worst.coast_time_s, worst.phi5_load
         out.append(VibrationModelComparison(
             coast_time_s=float(coast), phi5_load=float(phi5_load),
             phi5_load_by_coast_time=np.asarray(sweep.phi5_load, dtype=float)))

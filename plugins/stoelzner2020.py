@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -111,6 +112,19 @@ def evaluate(case: Case) -> CaseResult:
 # --------------------------------------------------------------------------- the sweep
 
 
+class WorstCoastTime(NamedTuple):
+    """The worst point of a t_B sweep."""
+
+    coast_time_s: float
+    phi5_structure: float
+    phi5_load: float
+    t_max_s: float
+    x1_m: float
+    x2_m: float
+    from_continuous: bool
+    """True when the continuous search found it between the listed coast times."""
+
+
 @dataclass(frozen=True)
 class Sweep:
     """The t_B sweep of one case and its worst point."""
@@ -126,8 +140,8 @@ class Sweep:
     continuous: tuple[float, float, float, float, float, float] | None
     """(t_B, Φ5,s, Φ5,p, t_max, x1, x2) of the continuous search, if it ran."""
 
-    def worst(self) -> tuple[float, float, float, float, float, float, bool]:
-        """(t_B, Φ5,s, Φ5,p, t_max, x1, x2, from_continuous) with the largest Φ5,s."""
+    def worst(self) -> WorstCoastTime:
+        """The point of the sweep with the largest Φ5,s (the structure governs)."""
         i = int(np.argmax(self.phi5_structure))
         listed = (
             float(self.coast_times_s[i]), float(self.phi5_structure[i]),
@@ -135,8 +149,8 @@ class Sweep:
             float(self.x1_m[i]), float(self.x2_m[i]),
         )
         if self.continuous is not None and self.continuous[1] > listed[1]:
-            return (*self.continuous, True)
-        return (*listed, False)
+            return WorstCoastTime(*self.continuous, True)
+        return WorstCoastTime(*listed, False)
 
 
 @dataclass(frozen=True)
