@@ -19,7 +19,7 @@ def test_version(capsys):
     assert capsys.readouterr().out.strip() == f"loadcheck {__version__}"
 
 
-@pytest.mark.parametrize("command", ["run", "demo", "plugins", "schema"])
+@pytest.mark.parametrize("command", ["run", "demo", "validate", "template", "plugins", "schema"])
 def test_help_on_each_command(command, capsys):
     with pytest.raises(SystemExit) as info:
         main([command, "--help"])
