@@ -17,7 +17,7 @@ from loadcheck.deflection import boom_tip_deflection
 from loadcheck.descriptors import Case, MethodDescriptor
 from loadcheck.results import CaseResult, Factor, Quantity
 from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
-from loadcheck.standards_data import Edition, FactorData, load_editions
+from loadcheck.standards_data import Edition, EditionData, FactorData, load_editions
 
 
 @hookimpl
@@ -174,4 +174,15 @@ def evaluate_rigid_body(edition: Edition, case: Case) -> CaseResult:
         slewing_torque_design_nm=loads.torque_design,
         quantities=quantities,
         clauses=list(data.clauses.values()),
+        warnings=_warnings(data, case),
     )
+
+
+def _warnings(data: EditionData, case: Case) -> list[str]:
+    """Say so when Φ5 is the design's own assumption: its verdict then checks nothing."""
+    from_design = data.factors["phi5_inertia"].from_input and "phi5" not in case.options
+    if not from_design:
+        return []
+    return [f"phi5_inertia is design.phi5_assumed itself, so the check phi5_assumed ≥ "
+            f"phi5_inertia passes by construction; give method_options['{data.method_id}']"
+            ".phi5 to check another choice within the range"]

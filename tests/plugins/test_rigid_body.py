@@ -76,3 +76,12 @@ def test_iso8686_1_option_values_are_input_errors(two_mass_data, value, message)
     (problem,) = info.value.problems
     assert problem.location == "JSON method_options.iso8686-1:2012.phi5"
     assert message in problem.message
+
+
+def test_iso8686_1_says_when_its_verdict_passes_by_construction(registry, two_mass_data):
+    method = registry.methods["iso8686-1:2012"].descriptor
+    (warning,) = method.evaluate(_case(two_mass_data)).warnings
+    assert "passes by construction" in warning
+    assert method.evaluate(_case(two_mass_data, {"phi5": 1.2})).warnings == []
+    assert registry.methods["iso8686-3:2018"].descriptor.evaluate(
+        _case(two_mass_data)).warnings == []
