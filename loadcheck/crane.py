@@ -180,33 +180,23 @@ class Configuration(_Block):
         """√(g/l), the rigid-suspension pendulum frequency."""
         return math.sqrt(GRAVITY_M_S2 / self.rope_length_m)
 
-    @field_validator("omega1_rad_s")
+    @field_validator("omega1_rad_s", "omega2_rad_s")
     @classmethod
-    def _omega1_below_pendulum(cls, value: float, info: ValidationInfo) -> float:
+    def _either_side_of_the_pendulum(cls, value: float, info: ValidationInfo) -> float:
+        """ω1 < √(g/l) < ω2 (Stölzner et al. 2020 §3), checked at the frequency at fault."""
         length = info.data.get("rope_length_m")
-        if length is not None and value > 0:
-            limit = math.sqrt(GRAVITY_M_S2 / length)
-            if not value < limit:
-                raise ValueError(
-                    f"ω1 = {value:.6g} rad/s must be below the pendulum frequency "
-                    f"√(g/l) = {limit:.6g} rad/s for rope length {length:g} m "
-                    "(Stölzner et al. 2020 §3: ω1 < √(g/l) < ω2)"
-                )
-        return value
-
-    @field_validator("omega2_rad_s")
-    @classmethod
-    def _omega2_above_pendulum(cls, value: float, info: ValidationInfo) -> float:
-        length = info.data.get("rope_length_m")
-        if length is not None and value > 0:
-            limit = math.sqrt(GRAVITY_M_S2 / length)
-            if not value > limit:
-                raise ValueError(
-                    f"ω2 = {value:.6g} rad/s must be above the pendulum frequency "
-                    f"√(g/l) = {limit:.6g} rad/s for rope length {length:g} m "
-                    "(Stölzner et al. 2020 §3: ω1 < √(g/l) < ω2)"
-                )
-        return value
+        if length is None or not value > 0:
+            return value
+        limit = math.sqrt(GRAVITY_M_S2 / length)
+        below = info.field_name == "omega1_rad_s"
+        if (value < limit) if below else (value > limit):
+            return value
+        name, side = ("ω1", "below") if below else ("ω2", "above")
+        raise ValueError(
+            f"{name} = {value:.6g} rad/s must be {side} the pendulum frequency "
+            f"√(g/l) = {limit:.6g} rad/s for rope length {length:g} m "
+            "(Stölzner et al. 2020 §3: ω1 < √(g/l) < ω2)"
+        )
 
 
 class Analysis(_Block):

@@ -45,12 +45,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from loadcheck import GRAVITY_M_S2, hookimpl
+from loadcheck import hookimpl
 from loadcheck.crane import Configuration, CraneDefinition, Drive
 from loadcheck.deflection import boom_tip_deflection
 from loadcheck.descriptors import Case, MethodDescriptor
 from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
 from loadcheck.dynamics.coast_time import worst_coast_time
+from loadcheck.dynamics.vibration_model import rope_stiffness
 from loadcheck.results import (
     CaseResult,
     Factor,
@@ -162,7 +163,7 @@ class TwoMassModel:
         return cls(
             load_mass_kg=m1,
             reduced_mass_kg=m2,
-            rope_stiffness_n_m=m1 * GRAVITY_M_S2 / configuration.rope_length_m,
+            rope_stiffness_n_m=float(rope_stiffness(m1, configuration.rope_length_m)),
             radius_m=configuration.radius_m,
         )
 

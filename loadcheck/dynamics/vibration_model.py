@@ -106,7 +106,7 @@ def identify(
             f"ω1 = {w1[i]:.6g} rad/s, √(g/l) = {pendulum[i]:.6g} rad/s for l = "
             f"{length[i]:g} m, ω2 = {w2[i]:.6g} rad/s"
         )
-    k1 = m1 * GRAVITY_M_S2 / length
+    k1 = rope_stiffness(m1, length)
     a1 = k1 - m1 * w1**2
     a2 = k1 - m1 * w2**2
     m2 = -(k1**2) * m1 / (a1 * a2)

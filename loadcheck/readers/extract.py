@@ -147,6 +147,14 @@ class WorkbookExtractor:
         for part in path[:-1]:
             target = target.setdefault(part, {})
 
+    def _sheet_for(self, path: Loc, name: str) -> Worksheet | None:
+        """The sheet a field is read from; if it is missing, the field fails there."""
+        ws = self.sheet(name)
+        if ws is None:
+            self._fail(path)
+            self._place(path, quote_sheet(name))
+        return ws
+
     def sheet(self, name: str) -> Worksheet | None:
         """The worksheet of that name (Excel's sheet names ignore case), or None."""
         key = name.casefold()
@@ -232,10 +240,8 @@ class WorkbookExtractor:
         path = split_path(spec.field)
         fs = field_spec(path)
         self._ensure_parent(path)
-        ws = self.sheet(spec.sheet)
+        ws = self._sheet_for(path, spec.sheet)
         if ws is None:
-            self._fail(path)
-            self._place(path, quote_sheet(spec.sheet))
             return
         column_letter, row = coordinate_from_string(spec.cell)
         column = column_index_from_string(column_letter)
@@ -259,10 +265,8 @@ class WorkbookExtractor:
     def read_table(self, spec: TableSpec) -> None:
         path = split_path(spec.field)
         self._ensure_parent(path)
-        ws = self.sheet(spec.sheet)
+        ws = self._sheet_for(path, spec.sheet)
         if ws is None:
-            self._fail(path)
-            self._place(path, quote_sheet(spec.sheet))
             return
         bounds = self._table_bounds(ws, spec)
         if bounds is None:
