@@ -2,23 +2,36 @@
 
 from __future__ import annotations
 
+import copy
 import os
 import platform
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from datetime import UTC, datetime
+from types import MappingProxyType
 
 from loadcheck import __version__
-from loadcheck.descriptors import Case, LoadedInput
+from loadcheck.case_results import (
+    Outcome,
+    case_arrays,
+    configuration_table,
+    finite_problem,
+    method_results,
+    rigid_body_table,
+)
+from loadcheck.crane import Configuration, CraneDefinition
+from loadcheck.descriptors import Case, LoadedInput, MethodDescriptor, MethodResult, NotApplicable
 from loadcheck.errors import InputError, Problem, UsageError
+from loadcheck.plausibility import input_warnings
 from loadcheck.plugin_manager import PluginRegistry, RegisteredMethod
 from loadcheck.results import (
-    CaseResult,
+    SUMMARY_SCHEMA_VERSION,
+    Cases,
     InputInfo,
     LoadSummary,
     MethodInfo,
+    MethodResults,
     Provenance,
 )
-from loadcheck.verdicts import design_verdicts
 
 
 def select_methods(
@@ -44,42 +57,57 @@ def run_time() -> datetime:
     return datetime.now(tz=UTC).replace(microsecond=0)
 
 
+CHUNK_CASES = 4096
+"""Cases handed to a method at once: large enough for vectorised solvers, small enough
+that memory stays bounded and progress moves."""
+
+Progress = Callable[[int, int], None]
+"""Called with (cases done, cases in all) over every method of the run."""
+
+
 def run(
     loaded: LoadedInput,
     registry: PluginRegistry,
     method_ids: Sequence[str] | None = None,
     created: datetime | None = None,
+    *,
+    keep_tables: str = "governing",
+    progress: Progress | None = None,
 ) -> LoadSummary:
     """Run the selected methods on every case of the input and collect the summary.
 
-    A method that raises on a case gives that case a record with ``status = 'error'``
-    and the cause; the rest of the run goes on.
+    Each method gets its own deep copy of the crane definition, so nothing a method does
+    to it reaches another method or the summary, which records the definition as read.
+    A method that raises on a case gives that case ``status = 'error'`` with the cause;
+    the rest of the run goes on. ``keep_tables='all'`` keeps every case's tables, else
+    only those of the governing cases (overall and per drive).
     """
     selected = select_methods(registry, method_ids)
     check_method_options(loaded, registry)
     crane = loaded.crane
-    results: list[CaseResult] = []
+    as_read = crane.model_copy(deep=True)
+    configurations = configurations_of(crane)
+    table = configuration_table(configurations)
+    arrays = case_arrays(crane, configurations, crane.drives, table)
+    total = arrays.size * len(selected)
+    done = 0
+    results: list[MethodResults] = []
     for registered in selected:
         method = registered.descriptor
-        options = crane.method_options.get(method.id, {})
-        cases = [
-            Case(crane=crane, configuration=c, drive=d, options=options)
-            for c in crane.configurations
-            for d in crane.drives
-        ]
-        for case, result in zip(cases, _evaluate(registered, cases), strict=True):
-            verdicts = list(result.verdicts)
-            if result.status == "ok":
-                verdicts += design_verdicts(crane, result)
-            results.append(result.model_copy(
-                update={
-                    "configuration": case.configuration.name,
-                    "drive": case.drive.name,
-                    "method": method.id,
-                    "verdicts": verdicts,
-                }
-            ))
-    return LoadSummary(
+        own = crane.model_copy(deep=True)
+        options = MappingProxyType(copy.deepcopy(dict(own.method_options.get(method.id, {}))))
+        cases = [Case(crane=own, configuration=c, drive=d, options=options)
+                 for c in configurations_of(own) for d in own.drives]
+        outcomes: list[Outcome] = []
+        for start in range(0, len(cases), CHUNK_CASES):
+            chunk = cases[start:start + CHUNK_CASES]
+            outcomes += evaluate_cases(method, chunk)
+            done += len(chunk)
+            if progress is not None:
+                progress(done, total)
+        results.append(method_results(method, outcomes, as_read, arrays, keep_tables))
+    return LoadSummary.model_construct(
+        summary_schema_version=SUMMARY_SCHEMA_VERSION,
         provenance=Provenance(
             loadcheck_version=__version__,
             python_version=platform.python_version(),
@@ -93,7 +121,7 @@ def run(
             plugins=registry.plugin_infos(),
             plugin_errors=list(registry.errors),
         ),
-        crane=crane,
+        crane=as_read,
         methods=[
             MethodInfo(
                 id=r.descriptor.id,
@@ -108,8 +136,19 @@ def run(
             )
             for r in selected
         ],
+        configurations=table,
+        configuration_names=[c.name for c in configurations],
+        cases=Cases.model_construct(configuration=arrays.configuration.tolist(),
+                                    drive=arrays.drive.tolist()),
+        rigid_body=rigid_body_table(crane, arrays),
         results=results,
+        warnings=input_warnings(crane, configurations),
     )
+
+
+def configurations_of(crane: CraneDefinition) -> list[Configuration]:
+    """Every configuration to run, in order."""
+    return list(crane.configurations)
 
 
 def check_method_options(loaded: LoadedInput, registry: PluginRegistry) -> None:
@@ -147,29 +186,60 @@ def _where(loaded: LoadedInput, path: str) -> str:
     return loaded.locations.get(path, path)
 
 
-def _evaluate(registered: RegisteredMethod, cases: list[Case]) -> list[CaseResult]:
-    method = registered.descriptor
-    if method.evaluate_batch is not None and cases:
-        try:
-            batch = list(method.evaluate_batch(cases))
-            if len(batch) == len(cases) and all(isinstance(r, CaseResult) for r in batch):
-                return batch
-        except Exception:  # isolate the failing case below
-            pass
-    return [_evaluate_one(registered, case) for case in cases]
+def evaluate_cases(method: MethodDescriptor, cases: Sequence[Case]) -> list[Outcome]:
+    """The method's outcome for each case, in case order: a `MethodResult`, a
+    `NotApplicable`, or the text of the error that case gave.
 
-
-def _evaluate_one(registered: RegisteredMethod, case: Case) -> CaseResult:
+    The method evaluates the whole batch; if that raises, each case again on its own, so
+    one bad case does not take the batch down. Results are matched to cases by identity.
+    """
+    if not cases:
+        return []
     try:
-        result = registered.descriptor.evaluate(case)
-        if not isinstance(result, CaseResult):
-            raise TypeError(f"evaluate() returned {type(result).__name__}, not a CaseResult")
-        return result
-    except Exception as exc:  # recorded for the case, the run goes on
-        return CaseResult(
-            configuration=case.configuration.name,
-            drive=case.drive.name,
-            method=registered.descriptor.id,
-            status="error",
-            error=f"{type(exc).__name__}: {exc}",
-        )
+        answers = list(method.evaluate(cases))
+    except MemoryError:
+        raise
+    except (Exception, SystemExit) as exc:  # isolate the failing case below
+        if len(cases) == 1:
+            return [_failure(method, exc)]
+        return [evaluate_cases(method, [case])[0] for case in cases]
+    return _matched(method, cases, answers)
+
+
+def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[object]
+             ) -> list[Outcome]:
+    index = {id(case): k for k, case in enumerate(cases)}
+    out: list[Outcome | None] = [None] * len(cases)
+    stray = []
+    for answer in answers:
+        case = getattr(answer, "case", None)
+        k = index.get(id(case))
+        if not isinstance(answer, MethodResult | NotApplicable) or k is None \
+                or cases[k] is not case:
+            stray.append(answer)
+            continue
+        if out[k] is not None:
+            out[k] = f"{method.id} returned more than one result for this case"
+            continue
+        out[k] = _checked(method, answer)
+    missing = f"{method.id} returned no result for this case"
+    if stray:
+        missing += (f" (it returned {len(stray)} object(s) that are not a MethodResult or "
+                    "NotApplicable of a case it was given, e.g. "
+                    f"{type(stray[0]).__name__})")
+    return [missing if o is None else o for o in out]
+
+
+def _checked(method: MethodDescriptor, answer: MethodResult | NotApplicable) -> Outcome:
+    if isinstance(answer, NotApplicable):
+        if not isinstance(answer.reason, str) or not answer.reason.strip():
+            return f"{method.id} said the method does not apply but gave no reason"
+        return answer
+    problem = finite_problem(method, answer)
+    return problem if problem is not None else answer
+
+
+def _failure(method: MethodDescriptor, exc: BaseException) -> str:
+    if isinstance(exc, SystemExit):
+        return f"{method.id} tried to end loadcheck (SystemExit({exc.code!r}))"
+    return f"{type(exc).__name__}: {exc}"

@@ -1,8 +1,10 @@
-"""The result model: `LoadSummary`, one `CaseResult` per configuration × drive × method.
+"""The result model: a columnar `LoadSummary`, one table of cases per method.
 
-Every computed number carries where it comes from: the `source_document` (a standard
-edition or the paper) and the clause or equation label. The report renders any method
-from these generic fields alone, so it never needs to know a method by name.
+Per method, one column per factor and quantity, each column's unit, description, source
+document and clause stored once (`ColumnInfo`); the rigid-body forces and torque, which
+every method shares, once for the run. `LoadSummary.for_method` gives the same content
+as one `CaseResult` per case (every value with its unit and source), built on demand,
+for readers that want records, such as the report and the plugin-test helpers.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field
 
 from loadcheck.crane import CraneDefinition
 
@@ -115,14 +117,21 @@ class Verdict(_Record):
     )
 
 
+
+Status = Literal["ok", "error", "not_applicable"]
+RoleName = Literal["structure_inertia", "load_inertia", "centrifugal"]
+
+
 class CaseResult(_Record):
-    """What one method gives for one configuration × drive."""
+    """One method's results for one configuration × drive, as a record (a view of the
+    columnar summary, `LoadSummary.for_method`)."""
 
     configuration: str
     drive: str
     method: str = Field(description="Method id, e.g. 'iso8686-3:2018'.")
-    status: Literal["ok", "error"] = "ok"
-    error: str | None = Field(None, description="Why the method failed on this case.")
+    status: Status = "ok"
+    error: str | None = Field(
+        None, description="Why the method failed on this case, or why it does not apply.")
     factors: dict[str, Factor] = Field(default_factory=dict)
     governing_factors: list[str] = Field(
         default_factory=list,
@@ -145,22 +154,11 @@ class CaseResult(_Record):
 
         A negative factor (a force reversed against the rigid-body direction, e.g. the
         vibration model's Φ5,p when the load pulls against the structure) counts by its
-        magnitude.
-
-        The report's governing case of a method is the case with the largest such value;
-        a method's own figures use the same rule, so both name one worst case.
+        magnitude. The governing case of a method is the case with the largest value.
         """
         values = [abs(self.factors[n].value) for n in self.governing_factors
                   if n in self.factors]
         return max(values) if values else None
-
-    @model_validator(mode="after")
-    def _governing_factors_exist(self) -> CaseResult:
-        missing = [n for n in self.governing_factors if n not in self.factors]
-        if missing:
-            raise ValueError(f"governing_factors {missing} are not among the factors "
-                             f"{sorted(self.factors)}")
-        return self
 
     @property
     def failed(self) -> bool:
@@ -220,19 +218,151 @@ class Provenance(_Record):
     )
 
 
-class LoadSummary(_Record):
-    """The whole run: the input, the methods, one record per case, and the provenance."""
+# --------------------------------------------------------------------------- columnar
 
+SUMMARY_SCHEMA_VERSION = "2"
+"""Version of the LoadSummary JSON (`loadcheck schema --summary`)."""
+
+Number = float | None
+"""A cell of a numeric column: None where the case has no value (error, not applicable)."""
+
+
+class ColumnInfo(_Record):
+    """Unit, description, source and clause of one column, stored once."""
+
+    name: str = Field(description="Column name, with its unit in the name (SI).")
+    unit: str = Field(description="SI unit, '1' for a dimensionless number.")
+    description: str
+    source_document: str | None = None
+    clause: str | None = None
+    kind: Literal["input", "factor", "quantity"] = "quantity"
+    role: RoleName | None = Field(
+        None, description="For factors: which rigid-body forces the factor multiplies.")
+    checked_against_licensed_text: bool | None = None
+
+
+class ColumnTable(_Record):
+    """Columns of equal length, one row per entry, with their metadata once."""
+
+    columns: list[ColumnInfo]
+    values: dict[str, list[Number]]
+
+    def column(self, name: str) -> ColumnInfo:
+        for column in self.columns:
+            if column.name == name:
+                return column
+        raise KeyError(name)
+
+
+class Cases(_Record):
+    """The cases of the run: every configuration × drive, configuration-major."""
+
+    configuration: list[int] = Field(description="Index into `LoadSummary.configurations`.")
+    drive: list[int] = Field(description="Index into `crane.drives`.")
+
+
+class RigidBody(_Record):
+    """Rigid-body kinetics of every case, the same for every method (ISO 8686-1 model:
+    the hoist load fixed at the load radius). Forces signed: + in the slewing sense while
+    accelerating (inertia), + away from the slewing axis (centrifugal)."""
+
+    items: list[str] = Field(description="Mass item names, then 'hoist load'.")
+    inertia_n: list[list[float]] = Field(
+        description="Per case, per item: tangential inertia force m·r·ω̇, N.")
+    centrifugal_n: list[list[float]] = Field(
+        description="Per case, per item: centrifugal force m·r·ω², N.")
+    quantities: ColumnTable = Field(description="Rigid-body torque and kinematics per case.")
+
+
+class DesignForces(_Record):
+    """A method's design forces: rigid-body force × max(|factor|, 1), per case and item
+    (a factor below 1 never lowers a force below the rigid-body force)."""
+
+    inertia_n: list[list[Number]]
+    centrifugal_n: list[list[Number]]
+
+
+class VerdictColumn(_Record):
+    """One check over every case of a method."""
+
+    check: str = Field(description="e.g. 'phi5_assumed ≥ phi5_structure'.")
+    subject: str = Field(description="The factor or quantity column checked.")
+    limit: float = Field(description="The assumed Φ5, or the drive torque limit in N·m.")
+    status: list[Literal["pass", "fail"] | None]
+    margin: list[Number] = Field(
+        description="Relative margin (limit / value − 1); negative when failed.")
+
+
+class CaseWarning(_Record):
+    """A warning and the cases (row indices) it concerns."""
+
+    message: str
+    cases: list[int]
+
+
+class CaseTables(_Record):
+    """The tables a method gave for one case (kept for governing cases unless all asked)."""
+
+    case: int
+    tables: list[Table]
+
+
+class MethodResults(_Record):
+    """One method's results: one row per case of `LoadSummary.cases`."""
+
+    method: str
+    roles: dict[RoleName, str] = Field(description="Factor column per role.")
+    governing_factors: list[str]
+    table: ColumnTable = Field(description="Factors, the method's quantities, then the "
+                                           "core's (design torque, boom-tip deflection).")
+    status: list[Status]
+    reason: list[str | None] = Field(description="Why a case errored or does not apply.")
+    governing_value: list[Number] = Field(
+        description="Largest magnitude of the governing factors per case.")
+    governing_case: int | None = Field(description="Row with the largest governing value.")
+    design_forces: DesignForces
+    verdicts: list[VerdictColumn]
+    warnings: list[CaseWarning]
+    tables: list[CaseTables]
+    clauses: list[str]
+
+
+class LoadSummary(_Record):
+    """The whole run: the input as read, the methods, and per method a table of cases."""
+
+    summary_schema_version: Literal["2"] = SUMMARY_SCHEMA_VERSION
     provenance: Provenance
     crane: CraneDefinition
     methods: list[MethodInfo]
-    results: list[CaseResult]
+    configurations: ColumnTable = Field(
+        description="Every configuration run (explicit and generated), with its inputs; "
+                    "names in `configuration_names`.")
+    configuration_names: list[str]
+    cases: Cases
+    rigid_body: RigidBody
+    results: list[MethodResults]
+    warnings: list[str] = Field(default_factory=list,
+                                description="Plausibility warnings on the input itself.")
+
+    @property
+    def case_count(self) -> int:
+        return len(self.cases.configuration)
 
     @property
     def failed(self) -> bool:
         """True when any case errored or any verdict failed."""
-        return any(r.failed for r in self.results)
+        return any(
+            s == "error" for m in self.results for s in m.status
+        ) or any(s == "fail" for m in self.results for v in m.verdicts for s in v.status)
+
+    def method_results(self, method_id: str) -> MethodResults:
+        for results in self.results:
+            if results.method == method_id:
+                return results
+        raise KeyError(method_id)
 
     def for_method(self, method_id: str) -> list[CaseResult]:
-        """The records of one method, in run order."""
-        return [r for r in self.results if r.method == method_id]
+        """The records of one method, one per case, in run order."""
+        from loadcheck.case_results import case_records
+
+        return case_records(self, method_id)

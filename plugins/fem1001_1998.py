@@ -29,11 +29,12 @@ with θ = ω_r·t_a and ω_r²/ω_a² = 1 + μ the swing amplitude ratio after t
 √((1 − cos θ)² + (1 + μ)·sin²θ) = √(2 + μ − 2·cos θ − μ·cos²θ), whose maximum over θ is
 2 for μ ≤ 1 (at cos θ = −1) and (1 + μ)/√μ for μ > 1 (at cos θ = −1/μ).
 
-Forces and torque: psi_structure on the structure's inertia forces, psi_load on the hoist
-load's, 1 on the centrifugal forces (`loadcheck.rigid_body`). Every result carries the
+Roles: psi_structure on the structure's inertia forces, psi_load on the hoist load's, 1 on
+the centrifugal forces; the core builds the forces and torques. The coast-time sweep is
+the one both dynamic methods share (`loadcheck.dynamics.sweep`). Every result carries the
 paper's criticism of the model as a warning, and, for comparison, the vibration model's
-Φ5,p of the same case (through `loadcheck.plugins.stoelzner2020.sweeps`) with the ratio
-psi_load/|Φ5,p| and both factors over the coast times.
+Φ5,p of the same case (`loadcheck.dynamics.vibration_model.vibration_model_sweeps`) with
+the ratio psi_load/|Φ5,p| and both factors over the coast times.
 """
 
 from __future__ import annotations
@@ -47,23 +48,16 @@ from numpy.typing import NDArray
 
 from loadcheck import hookimpl
 from loadcheck.crane import Configuration, CraneDefinition, Drive
-from loadcheck.deflection import boom_tip_deflection
-from loadcheck.descriptors import Case, MethodDescriptor
-from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
-from loadcheck.dynamics.coast_time import worst_coast_time
-from loadcheck.dynamics.vibration_model import rope_stiffness
-from loadcheck.results import (
-    CaseResult,
-    Factor,
-    Figure,
-    LoadSummary,
-    Marker,
-    Quantity,
-    Series,
-    Span,
-    Table,
+from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
+from loadcheck.dynamics import modal_system, response, slewing_acceleration
+from loadcheck.dynamics.sweep import (
+    PERIODS_AFTER_MOTION,
+    CoastTimeSweep,
+    coast_time_sweeps,
+    damped_period_s,
 )
-from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
+from loadcheck.dynamics.vibration_model import rope_stiffness, vibration_model_sweeps
+from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 from loadcheck.standards_data import Edition, load_editions
 
 KIND = "fem1001_two_mass"
@@ -106,8 +100,13 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                 edition=data.edition,
                 title=data.title,
                 clauses=tuple(data.clauses.values()),
-                evaluate=_single(edition),
-                evaluate_batch=_batch(edition),
+                evaluate=_evaluator(edition),
+                source_document=data.source_document,
+                factors=factor_columns(edition),
+                roles={"structure_inertia": "psi_structure", "load_inertia": "psi_load",
+                       "centrifugal": "phi5_centrifugal"},
+                governing=tuple(GOVERNING_FACTORS),
+                quantities=quantity_columns(edition),
                 description=f"{data.notes} {PROVENANCE_NOTE}".strip(),
                 options={},
                 data_file=edition.path,
@@ -116,18 +115,11 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
         )
 
 
-def _single(edition: Edition) -> Callable[[Case], CaseResult]:
-    def evaluate(case: Case) -> CaseResult:
-        return evaluate_cases(edition, [case])[0]
-
-    return evaluate
-
-
-def _batch(edition: Edition) -> Callable[[Sequence[Case]], list[CaseResult]]:
-    def evaluate_batch(cases: Sequence[Case]) -> list[CaseResult]:
+def _evaluator(edition: Edition) -> Callable[[Sequence[Case]], list[MethodResult]]:
+    def evaluate(cases: Sequence[Case]) -> list[MethodResult]:
         return evaluate_cases(edition, cases)
 
-    return evaluate_batch
+    return evaluate
 
 
 # --------------------------------------------------------------------------- the model
@@ -228,138 +220,6 @@ def psi_load_envelope(mass_ratio: float) -> float:
     return (1.0 + mass_ratio) / math.sqrt(mass_ratio)
 
 
-# --------------------------------------------------------------------------- the sweep
-
-
-@dataclass(frozen=True)
-class Sweep:
-    """psi_load over the coast times of one case, and the worst of them."""
-
-    coast_times_s: NDArray[np.float64]
-    psi_load: NDArray[np.float64]
-    t_max_s: NDArray[np.float64]
-    worst_coast_time_s: float
-    worst_psi_load: float
-    worst_t_max_s: float
-    searched_continuously: bool
-
-
-def psi_load_of(
-    models: Sequence[TwoMassModel],
-    drives: Sequence[Drive],
-    coast_times_s: NDArray[np.float64],
-    damping_ratio: float,
-    duration_s: float,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """psi_load and t_max of each (model, drive, t_B), all of one profile, in one batch.
-
-    The window runs to max(duration_s, end of motion + 2·T_r): the swing after the motion
-    is a free (decaying) oscillation of one mode, so nothing beyond it can be larger and
-    the maximum is that of the whole time axis.
-    """
-    profiles = {d.profile for d in drives}
-    if len(profiles) != 1:
-        raise ValueError("one batch must share one drive profile")
-    mass = np.stack([m.mass_matrix() for m in models])
-    stiffness = np.stack([m.stiffness_matrix() for m in models])
-    load = np.stack([m.load_vector() for m in models])
-    speed = np.array([d.speed_rad_s for d in drives])
-    accel = np.array([d.acceleration_rad_s2 for d in drives])
-    coast = np.asarray(coast_times_s, dtype=float)
-    jerk = None
-    if profiles == {"jerk_limited"}:
-        jerk = np.array([float(d.jerk_time_s or 0.0) for d in drives])
-    excitation = slewing_acceleration(profiles.pop(), speed, accel, coast, jerk)
-    system = modal_system(mass, stiffness, damping_ratio)
-    t_end = search_window_s(duration_s, excitation.end_time_s,
-                            np.array([m.period_r_s for m in models]), damping_ratio)
-    peak = peak_abs(system, load, excitation, SWING, t_end)
-    k1 = np.array([m.rope_stiffness_n_m for m in models])
-    m1 = np.array([m.load_mass_kg for m in models])
-    a_m = np.array([m.radius_m for m in models]) * accel
-    psi = np.abs(np.asarray(peak.value)) * k1 / (m1 * a_m)
-    return psi, np.asarray(peak.t_max, dtype=float)
-
-
-def search_window_s(duration_s: float, motion_end_s, period_r_s, damping_ratio: float):
-    """The window searched: analysis.duration_s, or the motion and two (damped) periods
-    2·T_r/√(1 − ζ²) after it if longer. Nothing later can exceed the first swing after the
-    motion, so the maximum is that of the whole time axis. Works on arrays too."""
-    return np.maximum(duration_s,
-                      motion_end_s + 2 * period_r_s / math.sqrt(1.0 - damping_ratio**2))
-
-
-def sweeps(cases: Sequence[Case], models: Sequence[TwoMassModel]) -> list[Sweep]:
-    """The coast-time sweep of every case, batched by (profile, damping ratio)."""
-    groups: dict[tuple[str, float], list[int]] = {}
-    for i, case in enumerate(cases):
-        key = (case.drive.profile, case.crane.analysis.damping_ratio)
-        groups.setdefault(key, []).append(i)
-    result: dict[int, Sweep] = {}
-    for (_, damping), members in groups.items():
-        duration = max(cases[i].crane.analysis.duration_s for i in members)
-        rows = [(i, t) for i in members for t in cases[i].crane.analysis.coast_times_s]
-        psi, t_max = psi_load_of(
-            [models[i] for i, _ in rows], [cases[i].drive for i, _ in rows],
-            np.array([t for _, t in rows]), damping, duration,
-        )
-        best: dict[int, tuple[float, float, float]] = {}
-        listed: dict[int, tuple[NDArray[np.float64], ...]] = {}
-        start = 0
-        for i in members:
-            coast = np.array(cases[i].crane.analysis.coast_times_s, dtype=float)
-            n = len(coast)
-            listed[i] = (coast, psi[start:start + n], t_max[start:start + n])
-            start += n
-            worst = int(np.argmax(listed[i][1]))
-            best[i] = (float(coast[worst]), float(listed[i][1][worst]),
-                       float(listed[i][2][worst]))
-        continuous = [i for i in members
-                      if cases[i].crane.analysis.coast_time_search == "continuous"
-                      and listed[i][0].max() > listed[i][0].min()]
-        if continuous:
-            found = _continuous_search(
-                [models[i] for i in continuous], [cases[i].drive for i in continuous],
-                np.array([listed[i][0].min() for i in continuous]),
-                np.array([listed[i][0].max() for i in continuous]), damping, duration,
-            )
-            for i, refined in zip(continuous, found, strict=True):
-                if refined[1] > best[i][1]:
-                    best[i] = refined
-        for i in members:
-            searched = cases[i].crane.analysis.coast_time_search == "continuous"
-            result[i] = Sweep(*listed[i], *best[i], searched_continuously=searched)
-    return [result[i] for i in range(len(cases))]
-
-
-def _continuous_search(
-    models: Sequence[TwoMassModel], drives: Sequence[Drive], low_s: NDArray[np.float64],
-    high_s: NDArray[np.float64], damping_ratio: float, duration_s: float,
-) -> list[tuple[float, float, float]]:
-    """Worst t_B in [low, high] per case by the shared search `worst_coast_time`.
-
-    Its window is fixed per case: long enough for the longest cycle plus 2·T_r, which
-    changes no peak (nothing after the motion exceeds the first swing after it).
-    """
-    profile = drives[0].profile
-    system = modal_system(np.stack([m.mass_matrix() for m in models]),
-                          np.stack([m.stiffness_matrix() for m in models]), damping_ratio)
-    speed = np.array([d.speed_rad_s for d in drives])
-    accel = np.array([d.acceleration_rad_s2 for d in drives])
-    jerk = (np.array([float(d.jerk_time_s or 0.0) for d in drives])
-            if profile == "jerk_limited" else None)
-    t_end = search_window_s(duration_s, 2 * speed / accel + high_s,
-                            np.array([m.period_r_s for m in models]), damping_ratio)
-    search = worst_coast_time(system, np.stack([m.load_vector() for m in models]), profile,
-                              speed, accel, jerk, low_s, high_s, SWING, t_end)
-    k1 = np.array([m.rope_stiffness_n_m for m in models])
-    m1 = np.array([m.load_mass_kg for m in models])
-    a_m = np.array([m.radius_m for m in models]) * accel
-    psi = np.abs(search.peak.value) * k1 / (m1 * a_m)
-    return [(float(t), float(p), float(m))
-            for t, p, m in zip(search.coast_time_s, psi, search.peak.t_max, strict=True)]
-
-
 # --------------------------------------------------------------------------- results
 
 
@@ -385,234 +245,193 @@ def edition_problems(edition: Edition) -> list[str]:
     return problems
 
 
-def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[CaseResult]:
-    """FEM 1.001 results of every case; the sweeps run as few solver batches."""
-    problems = edition_problems(edition)
-    if problems:
-        raise ValueError("; ".join(problems))
+def factor_columns(edition: Edition) -> dict[str, Column]:
+    """The factors of the method, described once."""
+    data = edition.data
+    source, clauses = data.source_document, data.clauses
+
+    def fixed(name: str) -> Column:
+        f = data.factors[name]
+        checked = "checked" if f.checked_against_licensed_text else "not checked"
+        return Column(unit="1", description=f"{f.description} ({f.source}; {checked} against "
+                                            "the licensed text)",
+                      source_document=source, clause=f.clause,
+                      checked_against_licensed_text=f.checked_against_licensed_text)
+
+    return {
+        "psi_structure": fixed("psi_structure"),
+        "psi_load": Column(
+            unit="1", description=(
+                "ψ on the hoist load's inertia force, max |k1·z(t)|/(m1·a_m) over "
+                "acceleration, coast, deceleration and the swing after, at the worst coast "
+                "time t_B (coast_time_s); solved by loadcheck from the guideline's model, not "
+                "a prescribed value"),
+            source_document=source, clause=clauses["hoist_load"]),
+        "psi_load_envelope": Column(
+            unit="1", description=(
+                "upper envelope of the guideline's chart for a drive that holds its speed "
+                "after accelerating: 2 for μ ≤ 1, (1+μ)/√μ for μ > 1; derived by loadcheck "
+                "from the model, not read from the chart; informative"),
+            source_document=source, clause=clauses["envelope"]),
+        "phi5_centrifugal": fixed("phi5_centrifugal"),
+    }
+
+
+def quantity_columns(edition: Edition) -> dict[str, Column]:
+    """The method's own quantities, described once."""
+    data = edition.data
+    source, clauses = data.source_document, data.clauses
+    freq, load, model = clauses["frequency_check"], clauses["hoist_load"], clauses["model"]
+
+    def q(unit: str, description: str, clause: str = model,
+          source_document: str = source) -> Column:
+        return Column(unit=unit, description=description, source_document=source_document,
+                      clause=clause)
+
+    return {
+        "reduced_mass_kg": q("kg", "m2 of FEM 1.001 = (Σ m_i·r_i² + J_drive)/r², the slewing "
+                                   "part reduced to the load radius"),
+        "rope_stiffness_n_per_m": q("N/m", "k1 = m1·g/l (eq. 1)"),
+        "mass_ratio": q("1", "μ = m1/m2"),
+        "omega_a_rad_s": q("rad/s", "ω_a = √(g/l)", freq),
+        "omega_b_rad_s": q("rad/s", "ω_b = √(k1/m2)", freq),
+        "omega_r_rad_s": q("rad/s", "ω_r = √(ω_a² + ω_b²)", freq),
+        "period_r_s": q("s", "T_r = 2π/ω_r", freq),
+        "beta": q("1", "β = t_a/T_r, acceleration (and deceleration) time over the period",
+                  freq),
+        "driving_force_n": q("N", "F = (m1 + m2)·a_m on m2 while accelerating"),
+        "coast_time_s": q("s", "coast time t_B that gives psi_load", load),
+        "t_max_s": q("s", "time of the largest rope force at the worst t_B", load),
+        "rope_force_max_n": q("N", "max |k1·z| = psi_load·m1·a_m", load),
+        "psi_load_speed_held": q(
+            "1", "ψ of the load for this t_a if the drive held its speed after accelerating "
+            "(the chart's variant), max(1 − cos min(θ, π), √(2 + μ − 2cos θ − μcos²θ)), "
+            "θ = ω_r·t_a", clauses["envelope"]),
+        "simulated_duration_s": q(
+            "s", "window searched for the largest rope force: analysis.duration_s, or the "
+            "longest cycle and two damped periods 2π/(ω_r·√(1 − ζ²)) after it if longer "
+            "(nothing later can exceed the first swing after the motion)", load),
+        "vibration_model_phi5_load": q(
+            "1", "Φ5,p of the vibration model for the same case, at its worst t_B",
+            VIBRATION_MODEL_CLAUSE, VIBRATION_MODEL_SOURCE),
+        "psi_load_to_vibration_model_phi5_load": q(
+            "1", "psi_load / |Φ5,p|: the FEM 1.001 hoist-load factor over the vibration "
+            "model's (Stölzner et al. 2020 §3, eq. 10), each at its own worst t_B", load),
+    }
+
+
+def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[MethodResult]:
+    """FEM 1.001 factors of every case; the sweeps run as few solver batches."""
     models = [TwoMassModel.of(c.crane, c.configuration) for c in cases]
+    found = coast_time_sweeps(
+        cases, np.stack([m.mass_matrix() for m in models]),
+        np.stack([m.stiffness_matrix() for m in models]),
+        np.stack([m.load_vector() for m in models]),
+        np.array([m.omega_r_rad_s for m in models]), SWING)
     compared = vibration_model_comparison(cases)
     return [
         _result(edition, case, model, sweep, comparison)
-        for case, model, sweep, comparison in zip(
-            cases, models, sweeps(cases, models), compared, strict=True)
+        for case, model, sweep, comparison in zip(cases, models, found, compared, strict=True)
     ]
 
 
 VIBRATION_MODEL_SOURCE = "Stölzner et al. (2020)"
 VIBRATION_MODEL_CLAUSE = (
     "§3, eq. 10 (Φ5,p at the t_B and t_max of the largest boom-tip deflection), "
-    "computed by the method stoelzner2020 for the same case"
+    "computed by the vibration model for the same case"
 )
 
 
-@dataclass(frozen=True)
-class VibrationModelComparison:
-    """The vibration model's hoist-load factor Φ5,p for the same case (paper §3)."""
-
-    coast_time_s: float
-    """The vibration model's worst t_B (largest Φ5,s)."""
-    phi5_load: float
-    """Φ5,p at that t_B, as the stoelzner2020 method reports it (signed)."""
-    phi5_load_by_coast_time: NDArray[np.float64]
-    """Φ5,p at each listed coast time."""
-
-
-def vibration_model_comparison(
-    cases: Sequence[Case],
-) -> list[VibrationModelComparison | str]:
-    """Φ5,p of the vibration model per case, or why it is not available.
-
-    Computed through the public `sweeps` of ``loadcheck.plugins.stoelzner2020`` (the
-    identification of m2 and k2 lives there only); a case it cannot compute gets the
-    reason instead, and the FEM 1.001 result stands without the comparison.
-    """
+def vibration_model_comparison(cases: Sequence[Case]) -> list[NDArray[np.float64] | str]:
+    """Φ5,p of the vibration model per case at each listed t_B, its worst t_B's value
+    last, or why it is not available (the FEM 1.001 result then stands without it)."""
     try:
-        from loadcheck.plugins import stoelzner2020
-    except ImportError as exc:
-        return [f"the vibration model is not installed ({exc})"] * len(cases)
-    try:
-        found = stoelzner2020.sweeps(cases)
-    except Exception:  # isolate the cases it cannot compute
-        found = []
-        for case in cases:
-            try:
-                found.extend(stoelzner2020.sweeps([case]))
-            except Exception as exc:  # the comparison is informative only
-                found.append(f"{type(exc).__name__}: {exc}")
-    out: list[VibrationModelComparison | str] = []
-    for sweep in found:
-        if isinstance(sweep, str):
-            out.append(sweep)
-            continue
-        worst = sweep.worst()
-        coast, phi5_load = worst.coast_time_s, worst.phi5_load
-        out.append(VibrationModelComparison(
-            coast_time_s=float(coast), phi5_load=float(phi5_load),
-            phi5_load_by_coast_time=np.asarray(sweep.phi5_load, dtype=float)))
+        parameters, found = vibration_model_sweeps(cases)
+    except Exception as exc:  # isolate the cases it cannot compute; it is informative only
+        if len(cases) == 1:
+            return [f"{type(exc).__name__}: {exc}"]
+        return [vibration_model_comparison([c])[0] for c in cases]
+    a_m = np.array([c.configuration.radius_m * c.drive.acceleration_rad_s2 for c in cases])
+    x1_static, x2_static = parameters.quasi_static(a_m)
+    out: list[NDArray[np.float64] | str] = []
+    for i, sweep in enumerate(found):
+        direction = np.where(sweep.q_m[:, 1] / x2_static[i] < 0, -1.0, 1.0)
+        by_coast = direction * sweep.q_m[:, 0] / x1_static[i]
+        _, q, _, _ = sweep.worst()
+        worst = (-1.0 if q[1] / x2_static[i] < 0 else 1.0) * q[0] / x1_static[i]
+        out.append(np.append(by_coast, worst))
     return out
 
 
-def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: Sweep,
-            comparison: VibrationModelComparison | str) -> CaseResult:
+def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: CoastTimeSweep,
+            comparison: NDArray[np.float64] | str) -> MethodResult:
     data = edition.data
-    source = data.source_document
-    clauses = data.clauses
     drive = case.drive
     t_a = drive.acceleration_time_s
     a_m = model.radius_m * drive.acceleration_rad_s2
     mu = model.mass_ratio
-
-    def fixed(name: str) -> Factor:
-        f = data.factors[name]
-        assert f.value is not None
-        checked = "checked" if f.checked_against_licensed_text else "not checked"
-        return Factor(value=f.value,
-                      description=f"{f.description} ({f.source}; {checked} against the "
-                                  "licensed text)",
-                      source_document=source, clause=f.clause,
-                      checked_against_licensed_text=f.checked_against_licensed_text)
-
-    search = "continuous search between the listed values" if sweep.searched_continuously \
-        else "listed values"
-    factors = {
-        "psi_structure": fixed("psi_structure"),
-        "psi_load": Factor(
-            value=sweep.worst_psi_load,
-            description=(
-                "ψ on the hoist load's inertia force, max |k1·z(t)|/(m1·a_m) over "
-                "acceleration, coast, deceleration and the swing after, worst coast time "
-                f"t_B = {sweep.worst_coast_time_s:g} s ({search}); solved by loadcheck "
-                "from the guideline's model, not a prescribed value"
-            ),
-            source_document=source, clause=clauses["hoist_load"],
-        ),
-        "psi_load_envelope": Factor(
-            value=psi_load_envelope(mu),
-            description=(
-                "upper envelope of the guideline's chart for a drive that holds its speed "
-                "after accelerating: 2 for μ ≤ 1, (1+μ)/√μ for μ > 1; derived by loadcheck "
-                "from the model, not read from the chart; informative"
-            ),
-            source_document=source, clause=clauses["envelope"],
-        ),
-        "phi5_centrifugal": fixed("phi5_centrifugal"),
+    scale = model.rope_stiffness_n_m / (model.load_mass_kg * a_m)
+    coast, _, t_max, _ = sweep.worst()
+    psi_by_coast = sweep.peak * scale
+    psi = float(abs(sweep.worst()[1][SWING]) * scale)
+    quantities = {
+        "reduced_mass_kg": model.reduced_mass_kg,
+        "rope_stiffness_n_per_m": model.rope_stiffness_n_m,
+        "mass_ratio": mu,
+        "omega_a_rad_s": model.omega_a_rad_s,
+        "omega_b_rad_s": model.omega_b_rad_s,
+        "omega_r_rad_s": model.omega_r_rad_s,
+        "period_r_s": model.period_r_s,
+        "beta": t_a / model.period_r_s,
+        "driving_force_n": (model.load_mass_kg + model.reduced_mass_kg) * a_m,
+        "coast_time_s": coast,
+        "t_max_s": t_max,
+        "rope_force_max_n": psi * model.load_mass_kg * a_m,
+        "psi_load_speed_held": psi_load_speed_held(mu, model.omega_r_rad_s * t_a),
+        "simulated_duration_s": sweep.window_s,
     }
-    loads = rigid_body_loads(
-        case.crane, case.configuration, drive,
-        structure_inertia=AppliedFactor("psi_structure", factors["psi_structure"].value),
-        load_inertia=AppliedFactor("psi_load", factors["psi_load"].value),
-        centrifugal=AppliedFactor("phi5_centrifugal", factors["phi5_centrifugal"].value),
-        source_document=source,
-        inertia_clause=clauses["structure"],
-        centrifugal_clause=clauses["centrifugal"],
-    )
-    forces = [
-        f.model_copy(update={"clause": clauses["hoist_load"]})
-        if f.kind == "inertia" and f.factor_name == "psi_load" else f
-        for f in loads.forces
-    ]
-
-    def q(value: float, unit: str, description: str, clause: str | None = None) -> Quantity:
-        return Quantity(value=value, unit=unit, description=description,
-                        source_document=source, clause=clause or clauses["model"])
-
-    freq = clauses["frequency_check"]
-    quantities = dict(loads.quantities)
-    quantities.update(boom_tip_deflection(
-        case.configuration, drive,
-        AppliedFactor("psi_structure", factors["psi_structure"].value)))
-    quantities.update({
-        "load_mass_kg": q(model.load_mass_kg, "kg", "m1, the hoist load"),
-        "reduced_mass_kg": q(model.reduced_mass_kg, "kg",
-                             "m2 = (Σ m_i·r_i² + J_drive)/r², reduced to the load radius"),
-        "rope_stiffness_n_m": q(model.rope_stiffness_n_m, "N/m", "k1 = m1·g/l (eq. 1)"),
-        "mass_ratio": q(mu, "1", "μ = m1/m2"),
-        "omega_a_rad_s": q(model.omega_a_rad_s, "rad/s", "ω_a = √(g/l)", freq),
-        "omega_b_rad_s": q(model.omega_b_rad_s, "rad/s", "ω_b = √(k1/m2)", freq),
-        "omega_r_rad_s": q(model.omega_r_rad_s, "rad/s", "ω_r = √(ω_a² + ω_b²)", freq),
-        "period_r_s": q(model.period_r_s, "s", "T_r = 2π/ω_r", freq),
-        "beta": q(t_a / model.period_r_s, "1",
-                  "β = t_a/T_r, acceleration (and deceleration) time over the period", freq),
-        "driving_force_n": q((model.load_mass_kg + model.reduced_mass_kg) * a_m, "N",
-                             "F = (m1 + m2)·a_m on m2 while accelerating"),
-        "worst_coast_time_s": q(sweep.worst_coast_time_s, "s",
-                                "coast time t_B that gives psi_load", clauses["hoist_load"]),
-        "t_max_s": q(sweep.worst_t_max_s, "s",
-                     "time of the largest rope force at the worst t_B", clauses["hoist_load"]),
-        "rope_force_max_n": q(sweep.worst_psi_load * model.load_mass_kg * a_m, "N",
-                              "max |k1·z| = psi_load·m1·a_m", clauses["hoist_load"]),
-        "psi_load_speed_held": q(
-            psi_load_speed_held(mu, model.omega_r_rad_s * t_a), "1",
-            "ψ of the load for this t_a if the drive held its speed after accelerating "
-            "(the chart's variant), max(1 − cos min(θ, π), √(2 + μ − 2cos θ − μcos²θ)), "
-            "θ = ω_r·t_a", clauses["envelope"]),
-    })
-    quantities["simulated_duration_s"] = q(
-        float(search_window_s(case.crane.analysis.duration_s,
-                              2 * t_a + sweep.worst_coast_time_s, model.period_r_s,
-                              case.crane.analysis.damping_ratio)), "s",
-        "window searched for the largest rope force: analysis.duration_s, or the motion and "
-        "2·T_r/√(1 − ζ²) after it if longer (nothing later can exceed the first swing after "
-        "the motion)",
-        clauses["hoist_load"])
     warnings = [CRITICISM]
-    rows = [[float(t), float(p), float(m)]
-            for t, p, m in zip(sweep.coast_times_s, sweep.psi_load, sweep.t_max_s, strict=True)]
-    listed_worst = float(np.max(sweep.psi_load))
-    if sweep.worst_psi_load > listed_worst:
-        rows.append([sweep.worst_coast_time_s, sweep.worst_psi_load, sweep.worst_t_max_s])
+    rows = [[float(t), float(v), float(m)]
+            for t, v, m in zip(sweep.coast_times_s, psi_by_coast, sweep.t_max_s, strict=True)]
+    if sweep.continuous is not None and psi > float(np.max(psi_by_coast)):
+        rows.append([coast, psi, t_max])
         rows.sort(key=lambda r: r[0])
-        if sweep.worst_psi_load > listed_worst * (1 + 1e-6):
-            warnings.append(
-                f"the listed coast times miss the worst case: t_B = "
-                f"{sweep.worst_coast_time_s:.4g} s gives psi_load = {sweep.worst_psi_load:.4f}, "
-                f"{sweep.worst_psi_load / listed_worst - 1:+.2%} above the listed values' "
-                f"{listed_worst:.4f} (continuous coast-time search)")
-    tables = [Table(
+    missed = sweep.missed_worst("psi_load", scale)
+    if missed is not None:
+        warnings.append(missed)
+    tables = [Table.model_construct(
         title="FEM 1.001 hoist-load factor over the coast time t_B",
         columns=["coast time t_B", "psi_load", "t_max"],
         units=["s", "1", "s"],
         rows=rows,
         plot_columns=["psi_load"],
     )]
-    if isinstance(comparison, VibrationModelComparison):
-        vibration = comparison.phi5_load
-        quantities["vibration_model_phi5_load"] = Quantity(
-            value=vibration, unit="1",
-            description=(f"Φ5,p of the vibration model for the same case, at its worst "
-                         f"t_B = {comparison.coast_time_s:g} s"),
-            source_document=VIBRATION_MODEL_SOURCE, clause=VIBRATION_MODEL_CLAUSE)
+    if isinstance(comparison, str):
+        warnings.append(f"no comparison with the vibration model: {comparison}")
+    else:
+        vibration = float(comparison[-1])
+        quantities["vibration_model_phi5_load"] = vibration
         if abs(vibration) > 1e-12:
-            quantities["psi_load_to_vibration_model_phi5_load"] = q(
-                sweep.worst_psi_load / abs(vibration), "1",
-                "psi_load / |Φ5,p|: the FEM 1.001 hoist-load factor over the vibration "
-                "model's (Stölzner et al. 2020 §3, eq. 10), each at its own worst t_B",
-                clauses["hoist_load"])
-        tables.append(Table(
+            quantities["psi_load_to_vibration_model_phi5_load"] = psi / abs(vibration)
+        tables.append(Table.model_construct(
             title="Hoist-load factors over t_B: FEM 1.001 psi_load and the vibration "
                   "model's Φ5,p (Stölzner et al. 2020 §3, eq. 10)",
             columns=["coast time t_B", "psi_load", "phi5_load vibration model"],
             units=["s", "1", "1"],
             rows=[[float(t), float(p), float(v)] for t, p, v in zip(
-                sweep.coast_times_s, sweep.psi_load, comparison.phi5_load_by_coast_time,
-                strict=True)],
+                sweep.coast_times_s, psi_by_coast, comparison[:-1], strict=True)],
             plot_columns=["psi_load", "phi5_load vibration model"],
         ))
-    else:
-        warnings.append(f"no comparison with the vibration model: {comparison}")
-    return CaseResult(
-        configuration=case.configuration.name,
-        drive=drive.name,
-        method=data.method_id,
-        factors=factors,
-        governing_factors=GOVERNING_FACTORS,
-        forces=forces,
-        slewing_torque_rigid_nm=loads.torque_rigid,
-        slewing_torque_design_nm=loads.torque_design,
+    return MethodResult(
+        case,
+        factors={
+            "psi_structure": float(data.factors["psi_structure"].value or 0.0),
+            "psi_load": psi,
+            "psi_load_envelope": psi_load_envelope(mu),
+            "phi5_centrifugal": float(data.factors["phi5_centrifugal"].value or 0.0),
+        },
         quantities=quantities,
         tables=tables,
-        clauses=list(clauses.values()),
         warnings=warnings,
     )
 
@@ -633,7 +452,7 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
     crane = summary.crane
     configuration = next(c for c in crane.configurations if c.name == worst.configuration)
     drive = next(d for d in crane.drives if d.name == worst.drive)
-    coast = worst.quantities["worst_coast_time_s"].value
+    coast = worst.quantities["coast_time_s"].value
     times, ratio = rope_force_history(crane, configuration, drive, coast)
     t_a = drive.acceleration_time_s
     return [Figure(
@@ -660,8 +479,8 @@ def rope_force_history(
     excitation = slewing_acceleration(drive.profile, np.array([drive.speed_rad_s]),
                                       np.array([drive.acceleration_rad_s2]),
                                       np.array([coast_time_s]), jerk)
-    t_end = float(search_window_s(crane.analysis.duration_s, float(excitation.end_time_s[0]),
-                                  model.period_r_s, zeta))
+    t_end = max(crane.analysis.duration_s, float(excitation.end_time_s[0])
+                + PERIODS_AFTER_MOTION * damped_period_s(model.omega_r_rad_s, zeta))
     times = np.linspace(0.0, t_end, n_times)
     q, _ = response(system, model.load_vector()[None], excitation, times)
     a_m = model.radius_m * drive.acceleration_rad_s2

@@ -3,20 +3,26 @@
 Every edition file of kind ``rigid_body`` on the standards search path
 (`loadcheck.standards_data`) becomes one method: ``iso8686-3:2018`` (Φ5 = 1.5 fixed),
 ``iso8686-1:2012`` (Φ5 chosen by the user in 1…2), and any further edition a user adds
-as a data file. The computation is `loadcheck.rigid_body.rigid_body_loads`; Φ5 applies
-to the inertia forces of structure and hoist load alike, 1.0 to the centrifugal forces.
+as a data file. The method gives the edition's factors; the core builds the rigid-body
+and design forces and torques from them. Φ5 applies to the inertia forces of structure
+and hoist load alike, 1.0 to the centrifugal forces.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from loadcheck import hookimpl
-from loadcheck.deflection import boom_tip_deflection
-from loadcheck.descriptors import Case, MethodDescriptor
-from loadcheck.results import CaseResult, Factor, Quantity
-from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
+from loadcheck.descriptors import (
+    Case,
+    Column,
+    MethodDescriptor,
+    MethodResult,
+    NotApplicable,
+    Outcome,
+    Role,
+)
 from loadcheck.standards_data import Edition, EditionData, FactorData, load_editions
 
 
@@ -32,6 +38,10 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
                 title=data.title,
                 clauses=tuple(data.clauses.values()),
                 evaluate=_evaluator(edition),
+                source_document=data.source_document,
+                factors=_factor_columns(data),
+                roles=ROLES,
+                governing=("phi5_inertia",),
                 description=data.notes,
                 options=(
                     {"phi5": "Φ5 on the inertia forces, within the edition's range"}
@@ -47,6 +57,12 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
 
 FACTORS = ("phi5_inertia", "phi5_centrifugal")
 """The factors a ``rigid_body`` edition gives, no more and no fewer."""
+ROLES: dict[Role, str] = {
+    "structure_inertia": "phi5_inertia",
+    "load_inertia": "phi5_inertia",
+    "centrifugal": "phi5_centrifugal",
+}
+"""Φ5 applies to the inertia forces of structure and hoist load alike."""
 CLAUSES = ("inertia", "centrifugal")
 """The clause keys a ``rigid_body`` edition must label its forces with."""
 
@@ -82,11 +98,29 @@ def edition_problems(edition: Edition) -> list[str]:
     return [f"{edition.path}: key '{key}': {message}" for key, message in problems]
 
 
-def _evaluator(edition: Edition) -> Callable[[Case], CaseResult]:
-    def evaluate(case: Case) -> CaseResult:
-        return evaluate_rigid_body(edition, case)
+def _evaluator(edition: Edition) -> Callable[[Sequence[Case]], list[Outcome]]:
+    def evaluate(cases: Sequence[Case]) -> list[Outcome]:
+        return [evaluate_rigid_body(edition, case) for case in cases]
 
     return evaluate
+
+
+def _factor_columns(data: EditionData) -> dict[str, Column]:
+    """Each factor with where its value comes from, once for every case."""
+    columns = {}
+    for name in FACTORS:
+        factor = data.factors[name]
+        if factor.from_input:
+            origin = (f"chosen by the user: method option method_options['{data.method_id}']"
+                      f".phi5, else design.phi5_assumed (allowed {factor.minimum:g}…"
+                      f"{factor.maximum:g})")
+        else:
+            origin = f"fixed by the edition ({factor.source})"
+        columns[name] = Column(
+            unit="1", description=f"{factor.description}; {origin}",
+            source_document=data.source_document, clause=factor.clause,
+            checked_against_licensed_text=factor.checked_against_licensed_text)
+    return columns
 
 
 def _option_checker(edition: Edition) -> Callable[[Mapping[str, Any]], list[tuple[str, str]]]:
@@ -110,72 +144,31 @@ def _option_checker(edition: Edition) -> Callable[[Mapping[str, Any]], list[tupl
     return check
 
 
-def choose_factor(
-    name: str, factor: FactorData, case: Case, method_id: str
-) -> tuple[float, str]:
-    """The factor's value for this case and a sentence saying where it came from."""
+def choose_factor(factor: FactorData, case: Case) -> float | str:
+    """The factor's value for this case, or why the edition does not apply to it."""
     if not factor.from_input:
         assert factor.value is not None
-        return factor.value, f"fixed by the edition ({factor.source})"
+        return factor.value
     option = case.options.get("phi5")
     if option is not None:
-        value, origin = float(option), f"method option method_options['{method_id}'].phi5"
-    else:
-        value, origin = case.crane.design.phi5_assumed, "design.phi5_assumed"
+        return float(option)  # its range is checked before the run (check_options)
+    value = case.crane.design.phi5_assumed
     assert factor.minimum is not None and factor.maximum is not None
     if not factor.minimum <= value <= factor.maximum:
-        raise ValueError(
-            f"{name} = {value:g} from {origin} lies outside the range "
-            f"{factor.minimum:g}…{factor.maximum:g} that {method_id} allows"
-        )
-    return value, f"chosen by the user: {origin} = {value:g} (allowed {factor.minimum:g}…" \
-        f"{factor.maximum:g})"
+        return (f"design.phi5_assumed = {value:g} lies outside the range {factor.minimum:g}…"
+                f"{factor.maximum:g} of this edition; give the method option phi5 to check a "
+                "value within it")
+    return value
 
 
-def evaluate_rigid_body(edition: Edition, case: Case) -> CaseResult:
-    """Rigid-body forces and torque of one case with the edition's factors."""
+def evaluate_rigid_body(edition: Edition, case: Case) -> Outcome:
+    """The edition's factors for one case (the core builds the forces and torques)."""
     data = edition.data
-    chosen = {
-        name: choose_factor(name, factor, case, data.method_id)
-        for name, factor in data.factors.items()
-    }
-    factors = {
-        name: Factor(
-            value=value,
-            description=f"{data.factors[name].description}; {origin}",
-            source_document=data.source_document,
-            clause=data.factors[name].clause,
-            checked_against_licensed_text=data.factors[name].checked_against_licensed_text,
-        )
-        for name, (value, origin) in chosen.items()
-    }
-    inertia = AppliedFactor("phi5_inertia", chosen["phi5_inertia"][0])
-    loads = rigid_body_loads(
-        case.crane,
-        case.configuration,
-        case.drive,
-        structure_inertia=inertia,
-        load_inertia=inertia,
-        centrifugal=AppliedFactor("phi5_centrifugal", chosen["phi5_centrifugal"][0]),
-        source_document=data.source_document,
-        inertia_clause=data.clauses.get("inertia"),
-        centrifugal_clause=data.clauses.get("centrifugal"),
-    )
-    quantities: dict[str, Quantity] = dict(loads.quantities)
-    quantities.update(boom_tip_deflection(case.configuration, case.drive, inertia))
-    return CaseResult(
-        configuration=case.configuration.name,
-        drive=case.drive.name,
-        method=data.method_id,
-        factors=factors,
-        governing_factors=["phi5_inertia"],
-        forces=loads.forces,
-        slewing_torque_rigid_nm=loads.torque_rigid,
-        slewing_torque_design_nm=loads.torque_design,
-        quantities=quantities,
-        clauses=list(data.clauses.values()),
-        warnings=_warnings(data, case),
-    )
+    chosen = {name: choose_factor(data.factors[name], case) for name in FACTORS}
+    for value in chosen.values():
+        if isinstance(value, str):
+            return NotApplicable(case, value)
+    return MethodResult(case, factors=chosen, warnings=_warnings(data, case))
 
 
 def _warnings(data: EditionData, case: Case) -> list[str]:

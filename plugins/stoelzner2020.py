@@ -23,38 +23,31 @@ Over the coast-time sweep the worst case is the t_B with the largest Φ5,s (the 
 governs, as in the paper's Table 2); the method's factors are both factors at that t_B.
 With ``analysis.coast_time_search = 'continuous'`` the worst t_B is also searched
 between the smallest and largest listed value (`loadcheck.dynamics.coast_time`).
-Forces: Φ5,s on the structure's inertia forces, Φ5,p on the hoist load's, 1 on the
-centrifugal forces (paper §3, last paragraphs).
+Roles: Φ5,s on the structure's inertia forces, Φ5,p on the hoist load's, 1 on the
+centrifugal forces (paper §3, last paragraphs); the core builds the forces and torques.
+The coast-time sweep is the one both dynamic methods share (`loadcheck.dynamics.sweep`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck import hookimpl
 from loadcheck.crane import Configuration, CraneDefinition, Drive
-from loadcheck.descriptors import Case, MethodDescriptor
-from loadcheck.dynamics import modal_system, peak_abs, response, slewing_acceleration
-from loadcheck.dynamics.coast_time import worst_coast_time
-from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, TwoMassParameters, identify
-from loadcheck.results import (
-    CaseResult,
-    Factor,
-    Figure,
-    LoadSummary,
-    Marker,
-    Quantity,
-    Series,
-    Span,
-    Table,
-    Verdict,
+from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
+from loadcheck.dynamics import modal_system, response, slewing_acceleration
+from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, CoastTimeSweep
+from loadcheck.dynamics.vibration_model import (
+    LOAD,
+    STRUCTURE,
+    TwoMassParameters,
+    identify,
+    vibration_model_sweeps,
 )
-from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
+from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 
 METHOD_ID = "stoelzner2020"
 SOURCE = "Stölzner et al. (2020)"
@@ -81,10 +74,48 @@ DESCRIPTION = (
     "x1(t_max)/x1,m (relative to the structure's direction) on the hoist load's, at the "
     "coast time with the largest Φ5,s; Φ5 = 1 on centrifugal forces."
 )
-GOVERNING_FACTORS = ["phi5_structure", "phi5_load"]
-PERIODS_AFTER_MOTION = 2
-"""The window must hold the motion and this many periods of the slowest mode (2π/ω1)."""
 FIGURE_POINTS = 600
+
+
+def _column(unit: str, description: str, clause_key: str) -> Column:
+    return Column(unit=unit, description=description, source_document=SOURCE,
+                  clause=CLAUSES[clause_key])
+
+
+FACTORS = {
+    "phi5_structure": _column(
+        "1", "Φ5,s = |x2(t_max)/x2,m| on the structure's inertia forces: the largest boom-tip "
+        "deflection over its quasi-static value, at the worst coast time t_B (coast_time_s)",
+        "structure"),
+    "phi5_load": _column(
+        "1", "Φ5,p = sign(x2/x2,m)·x1(t_max)/x1,m on the hoist load's inertia force: the load's "
+        "swing at the structure's worst instant over its quasi-static value, relative to the "
+        "structure's direction then (negative: the load pulls against it); same t_B", "load"),
+    "phi5_centrifugal": Column(
+        unit="1", description="Φ5 = 1 on the centrifugal forces, the ISO 8686-3 value the "
+        "paper keeps", source_document=SOURCE, clause=CLAUSES["centrifugal"],
+        checked_against_licensed_text=False),
+}
+QUANTITIES = {
+    "coast_time_s": _column("s", "worst coast time t_B, largest Φ5,s (listed values, or the "
+                                 "continuous search between them)", "cycle"),
+    "t_max_s": _column("s", "time of the largest |x2| at the worst t_B", "structure"),
+    "rope_stiffness_n_per_m": _column("N/m", "k1 = m1·g/l", "rope"),
+    "pendulum_frequency_rad_s": _column("rad/s", "√(g/l), between ω1 and ω2", "identification"),
+    "x1_static_m": _column("m", "x1,m = −m1·a_m/k1, quasi-static swing of the load",
+                           "quasi_static"),
+    "x1_at_t_max_m": _column("m", "x1(t_max), the load's swing at the worst instant", "load"),
+    "x2_at_t_max_m": _column("m", "x2(t_max), the largest boom-tip deflection", "structure"),
+    "phi5_load_max_over_sweep": _column(
+        "1", "largest Φ5,p over the listed coast times (not at the governing t_B)", "load"),
+    "simulated_duration_s": _column("s", "window searched for t_max (analysis.duration_s or "
+                                         "longer)", "cycle"),
+    "coast_time_continuous_s": _column(
+        "s", "worst t_B of the continuous search between the smallest and largest listed "
+        "value", "cycle"),
+    "phi5_structure_continuous": _column("1", "Φ5,s at the continuous search's worst t_B",
+                                         "structure"),
+}
 
 
 @hookimpl
@@ -96,168 +127,17 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
             edition="2020",
             title=TITLE,
             clauses=tuple(CLAUSES.values()),
-            evaluate=evaluate,
-            evaluate_batch=evaluate_cases,
+            evaluate=evaluate_cases,
+            source_document=SOURCE,
+            factors=FACTORS,
+            roles={"structure_inertia": "phi5_structure", "load_inertia": "phi5_load",
+                   "centrifugal": "phi5_centrifugal"},
+            governing=("phi5_structure", "phi5_load"),
+            quantities=QUANTITIES,
             description=DESCRIPTION,
             options={},
         )
     )
-
-
-def evaluate(case: Case) -> CaseResult:
-    """The vibration model for one configuration × drive (its whole t_B sweep)."""
-    return evaluate_cases([case])[0]
-
-
-# --------------------------------------------------------------------------- the sweep
-
-
-class WorstCoastTime(NamedTuple):
-    """The worst point of a t_B sweep."""
-
-    coast_time_s: float
-    phi5_structure: float
-    phi5_load: float
-    t_max_s: float
-    x1_m: float
-    x2_m: float
-    from_continuous: bool
-    """True when the continuous search found it between the listed coast times."""
-
-
-@dataclass(frozen=True)
-class Sweep:
-    """The t_B sweep of one case and its worst point."""
-
-    coast_times_s: NDArray[np.float64]
-    phi5_structure: NDArray[np.float64]
-    phi5_load: NDArray[np.float64]
-    t_max_s: NDArray[np.float64]
-    x1_m: NDArray[np.float64]
-    x2_m: NDArray[np.float64]
-    window_s: float
-    window_extended: bool
-    continuous: tuple[float, float, float, float, float, float] | None
-    """(t_B, Φ5,s, Φ5,p, t_max, x1, x2) of the continuous search, if it ran."""
-
-    def worst(self) -> WorstCoastTime:
-        """The point of the sweep with the largest Φ5,s (the structure governs)."""
-        i = int(np.argmax(self.phi5_structure))
-        listed = (
-            float(self.coast_times_s[i]), float(self.phi5_structure[i]),
-            float(self.phi5_load[i]), float(self.t_max_s[i]),
-            float(self.x1_m[i]), float(self.x2_m[i]),
-        )
-        if self.continuous is not None and self.continuous[1] > listed[1]:
-            return WorstCoastTime(*self.continuous, True)
-        return WorstCoastTime(*listed, False)
-
-
-@dataclass(frozen=True)
-class _Batch:
-    """Per-case arrays of a batch of cases."""
-
-    parameters: TwoMassParameters
-    radius_m: NDArray[np.float64]
-    speed_rad_s: NDArray[np.float64]
-    acceleration_rad_s2: NDArray[np.float64]
-    jerk_time_s: NDArray[np.float64]
-    x1_static_m: NDArray[np.float64]
-    x2_static_m: NDArray[np.float64]
-    window_s: NDArray[np.float64]
-    window_extended: NDArray[np.bool_]
-    profile: list[str]
-    damping_ratio: list[float]
-
-
-def _batch(cases: Sequence[Case]) -> _Batch:
-    configurations = [c.configuration for c in cases]
-    drives = [c.drive for c in cases]
-    parameters = identify(
-        [c.load_kg for c in configurations],
-        [c.rope_length_m for c in configurations],
-        [c.omega1_rad_s for c in configurations],
-        [c.omega2_rad_s for c in configurations],
-    )
-    radius = np.array([c.radius_m for c in configurations])
-    speed = np.array([d.speed_rad_s for d in drives])
-    acceleration = np.array([d.acceleration_rad_s2 for d in drives])
-    x1_static, x2_static = parameters.quasi_static(radius * acceleration)
-    longest_coast = np.array([max(c.crane.analysis.coast_times_s) for c in cases])
-    slowest_period = 2 * np.pi / np.array([c.omega1_rad_s for c in configurations])
-    needed = 2 * speed / acceleration + longest_coast + PERIODS_AFTER_MOTION * slowest_period
-    duration = np.array([c.crane.analysis.duration_s for c in cases])
-    return _Batch(
-        parameters=parameters,
-        radius_m=radius,
-        speed_rad_s=speed,
-        acceleration_rad_s2=acceleration,
-        jerk_time_s=np.array([d.jerk_time_s or 0.0 for d in drives]),
-        x1_static_m=x1_static,
-        x2_static_m=x2_static,
-        window_s=np.maximum(duration, needed),
-        window_extended=needed > duration,
-        profile=[d.profile for d in drives],
-        damping_ratio=[c.crane.analysis.damping_ratio for c in cases],
-    )
-
-
-def _groups(batch: _Batch, case_of_row: NDArray[np.intp]) -> dict[tuple[float, str], NDArray]:
-    """Rows by (damping ratio, profile): each group is one solver call."""
-    keys = [(batch.damping_ratio[i], batch.profile[i]) for i in case_of_row]
-    groups: dict[tuple[float, str], list[int]] = {}
-    for row, key in enumerate(keys):
-        groups.setdefault(key, []).append(row)
-    return {key: np.array(rows, dtype=np.intp) for key, rows in groups.items()}
-
-
-def _system_rows(batch: _Batch, cases: NDArray[np.intp], damping_ratio: float):
-    """One modal system per distinct case of ``cases``, repeated to the rows."""
-    unique, index = np.unique(cases, return_inverse=True)
-    p = batch.parameters
-    mass = p.mass_matrix()[unique]
-    stiffness = p.stiffness_matrix()[unique]
-    return modal_system(mass, stiffness, damping_ratio).take(index)
-
-
-def sweeps(cases: Sequence[Case], batch: _Batch | None = None) -> list[Sweep]:
-    """The t_B sweeps of all cases, one solver call per (damping ratio, profile)."""
-    batch = batch or _batch(cases)
-    coast_lists = [np.asarray(c.crane.analysis.coast_times_s, dtype=float) for c in cases]
-    case_of_row = np.repeat(np.arange(len(cases)), [c.size for c in coast_lists])
-    coast_of_row = np.concatenate(coast_lists)
-    n_rows = case_of_row.size
-    x1, x2, t_max = np.empty(n_rows), np.empty(n_rows), np.empty(n_rows)
-    loads = batch.parameters.load_vector(batch.radius_m)
-    for (zeta, profile), rows in _groups(batch, case_of_row).items():
-        c = case_of_row[rows]
-        jerk = batch.jerk_time_s[c] if profile == "jerk_limited" else None
-        excitation = slewing_acceleration(
-            profile, batch.speed_rad_s[c], batch.acceleration_rad_s2[c], coast_of_row[rows], jerk
-        )
-        peak = peak_abs(_system_rows(batch, c, zeta), loads[c], excitation, STRUCTURE,
-                        batch.window_s[c])
-        x1[rows], x2[rows], t_max[rows] = peak.q[:, LOAD], peak.q[:, STRUCTURE], peak.t_max
-
-    continuous = _continuous(cases, batch, coast_lists, loads)
-    out = []
-    for i, coast in enumerate(coast_lists):
-        rows = np.nonzero(case_of_row == i)[0]
-        phi_s, phi_p = factors_at(x1[rows], x2[rows], batch.x1_static_m[i], batch.x2_static_m[i])
-        out.append(
-            Sweep(
-                coast_times_s=coast,
-                phi5_structure=phi_s,
-                phi5_load=phi_p,
-                t_max_s=t_max[rows],
-                x1_m=x1[rows],
-                x2_m=x2[rows],
-                window_s=float(batch.window_s[i]),
-                window_extended=bool(batch.window_extended[i]),
-                continuous=continuous.get(i),
-            )
-        )
-    return out
 
 
 def factors_at(
@@ -269,167 +149,47 @@ def factors_at(
     return np.abs(ratio_structure), direction * x1 / x1_static
 
 
-def _continuous(
-    cases: Sequence[Case],
-    batch: _Batch,
-    coast_lists: list[NDArray[np.float64]],
-    loads: NDArray[np.float64],
-) -> dict[int, tuple[float, float, float, float, float, float]]:
-    """Continuous worst t_B of the cases that ask for it, by (damping, profile) group."""
-    wanted = np.array(
-        [i for i, c in enumerate(cases) if c.crane.analysis.coast_time_search == "continuous"],
-        dtype=np.intp,
-    )
-    out: dict[int, tuple[float, float, float, float, float, float]] = {}
-    if wanted.size == 0:
-        return out
-    for (zeta, profile), rows in _groups(batch, wanted).items():
-        c = wanted[rows]
-        jerk = batch.jerk_time_s[c] if profile == "jerk_limited" else None
-        search = worst_coast_time(
-            _system_rows(batch, c, zeta), loads[c], profile, batch.speed_rad_s[c],
-            batch.acceleration_rad_s2[c], jerk,
-            np.array([coast_lists[i].min() for i in c]),
-            np.array([coast_lists[i].max() for i in c]),
-            STRUCTURE, batch.window_s[c],
-        )
-        for k, i in enumerate(c):
-            x1, x2 = search.peak.q[k, LOAD], search.peak.q[k, STRUCTURE]
-            phi_s, phi_p = factors_at(
-                np.array([x1]), np.array([x2]), batch.x1_static_m[i], batch.x2_static_m[i]
-            )
-            out[int(i)] = (
-                float(search.coast_time_s[k]), float(phi_s[0]), float(phi_p[0]),
-                float(search.peak.t_max[k]), float(x1), float(x2),
-            )
-    return out
-
-
-# --------------------------------------------------------------------------- results
-
-
-def evaluate_cases(cases: Sequence[Case]) -> list[CaseResult]:
-    """Results of every case; all t_B sweeps of the batch run vectorised."""
-    batch = _batch(cases)
+def evaluate_cases(cases: Sequence[Case]) -> list[MethodResult]:
+    """Factors of every case; all t_B sweeps of the batch run vectorised."""
+    parameters, found = vibration_model_sweeps(cases)
+    a_m = np.array([c.configuration.radius_m * c.drive.acceleration_rad_s2 for c in cases])
+    x1_static, x2_static = parameters.quasi_static(a_m)
     return [
-        _result(case, batch, i, sweep)
-        for i, (case, sweep) in enumerate(zip(cases, sweeps(cases, batch), strict=True))
+        _result(case, parameters, i, sweep, float(x1_static[i]), float(x2_static[i]))
+        for i, (case, sweep) in enumerate(zip(cases, found, strict=True))
     ]
 
 
-def _quantity(value: float, unit: str, description: str, clause: str) -> Quantity:
-    return Quantity(value=value, unit=unit, description=description, source_document=SOURCE,
-                    clause=clause)
-
-
-def _result(case: Case, batch: _Batch, i: int, sweep: Sweep) -> CaseResult:
-    configuration, drive = case.configuration, case.drive
-    analysis = case.crane.analysis
-    p = batch.parameters
-    coast, phi_s, phi_p, t_max, x1, x2, from_continuous = sweep.worst()
-    where = (
-        "continuous search between the listed values" if from_continuous else "listed values"
-    )
-    factors = {
-        "phi5_structure": Factor(
-            value=phi_s,
-            description=(
-                "Φ5,s = |x2(t_max)/x2,m| on the structure's inertia forces: the largest boom-"
-                f"tip deflection over its quasi-static value; worst coast time t_B = {coast:g} s "
-                f"({where}), t_max = {t_max:.3f} s"
-            ),
-            source_document=SOURCE,
-            clause=CLAUSES["structure"],
-        ),
-        "phi5_load": Factor(
-            value=phi_p,
-            description=(
-                "Φ5,p = sign(x2/x2,m)·x1(t_max)/x1,m on the hoist load's inertia force: the "
-                "load's swing at the structure's worst instant over its quasi-static value, "
-                "relative to the structure's direction then (negative: the load pulls "
-                f"against it); same t_B = {coast:g} s"
-            ),
-            source_document=SOURCE,
-            clause=CLAUSES["load"],
-        ),
-        "phi5_centrifugal": Factor(
-            value=1.0,
-            description="Φ5 = 1 on the centrifugal forces, the ISO 8686-3 value the paper keeps",
-            source_document=SOURCE,
-            clause=CLAUSES["centrifugal"],
-            checked_against_licensed_text=False,
-        ),
+def _result(case: Case, p: TwoMassParameters, i: int, sweep: CoastTimeSweep,
+            x1_static: float, x2_static: float) -> MethodResult:
+    coast, q, t_max, _ = sweep.worst()
+    x1, x2 = float(q[LOAD]), float(q[STRUCTURE])
+    phi_s, phi_p = (float(v[0]) for v in factors_at(np.array([x1]), np.array([x2]),
+                                                     x1_static, x2_static))
+    sweep_s, sweep_p = factors_at(sweep.q_m[:, LOAD], sweep.q_m[:, STRUCTURE],
+                                  x1_static, x2_static)
+    quantities = {
+        "coast_time_s": coast,
+        "t_max_s": t_max,
+        "rope_stiffness_n_per_m": float(p.rope_stiffness_n_per_m[i]),
+        "pendulum_frequency_rad_s": case.configuration.pendulum_frequency_rad_s,
+        "x1_static_m": x1_static,
+        "x1_at_t_max_m": x1,
+        "x2_at_t_max_m": x2,
+        "phi5_load_max_over_sweep": float(np.max(sweep_p)),
+        "simulated_duration_s": sweep.window_s,
     }
-    loads = rigid_body_loads(
-        case.crane, configuration, drive,
-        structure_inertia=AppliedFactor("phi5_structure", phi_s),
-        load_inertia=AppliedFactor("phi5_load", phi_p),
-        centrifugal=AppliedFactor("phi5_centrifugal", 1.0),
-        source_document=SOURCE,
-        inertia_clause=CLAUSES["structure"],
-        centrifugal_clause=CLAUSES["centrifugal"],
-    )
-    forces = [
-        f.model_copy(update={"clause": CLAUSES["load"]}) if f.factor_name == "phi5_load" else f
-        for f in loads.forces
-    ]
-    best_load = int(np.argmax(sweep.phi5_load))
-    x1_static, x2_static = float(batch.x1_static_m[i]), float(batch.x2_static_m[i])
-    q = _quantity
-    quantities = dict(loads.quantities)
-    quantities.update({
-        "coast_time_s": q(coast, "s", f"worst coast time t_B, largest Φ5,s ({where})",
-                          CLAUSES["cycle"]),
-        "t_max_s": q(t_max, "s", "time of the largest |x2| at the worst t_B", CLAUSES["structure"]),
-        "rope_stiffness_n_per_m": q(float(p.rope_stiffness_n_per_m[i]), "N/m", "k1 = m1·g/l",
-                                    CLAUSES["rope"]),
-        "m2_kg": q(float(p.structure_mass_kg[i]), "kg",
-                   "m2, structure reduced to the load suspension point, from ω1 and ω2",
-                   CLAUSES["identification"]),
-        "k2_n_per_m": q(float(p.structure_stiffness_n_per_m[i]), "N/m",
-                        "k2, lateral stiffness of the structure at the load suspension point",
-                        CLAUSES["identification"]),
-        "pendulum_frequency_rad_s": q(configuration.pendulum_frequency_rad_s, "rad/s",
-                                      "√(g/l), between ω1 and ω2", CLAUSES["identification"]),
-        "x1_static_m": q(x1_static, "m", "x1,m = −m1·a_m/k1, quasi-static swing of the load",
-                         CLAUSES["quasi_static"]),
-        "x2_static_m": q(x2_static, "m",
-                         "x2,m = −(m1 + m2)·a_m/k2, quasi-static boom-tip deflection",
-                         CLAUSES["quasi_static"]),
-        "x1_at_t_max_m": q(x1, "m", "x1(t_max), the load's swing at the worst instant",
-                           CLAUSES["load"]),
-        "x2_at_t_max_m": q(x2, "m", "x2(t_max), the largest boom-tip deflection",
-                           CLAUSES["structure"]),
-        "boom_tip_deflection_m": q(
-            phi_s * x2_static, "m",
-            "Φ5,s·x2,m, quasi-static boom-tip deflection with the dynamic factor (signed as "
-            "x2,m: negative for a positive slewing acceleration)", CLAUSES["structure"]),
-        "phi5_load_max_over_sweep": q(
-            float(sweep.phi5_load[best_load]), "1",
-            f"largest Φ5,p over the listed coast times, at t_B = "
-            f"{sweep.coast_times_s[best_load]:g} s (not the governing t_B)", CLAUSES["load"]),
-        "simulated_duration_s": q(sweep.window_s, "s",
-                                  "window searched for t_max (analysis.duration_s or longer)",
-                                  CLAUSES["cycle"]),
-        "damping_ratio": q(analysis.damping_ratio, "1", "modal damping ratio ζ (paper: 0)",
-                           CLAUSES["model"]),
-    })
+    rows = np.column_stack([sweep.coast_times_s, sweep_s, sweep_p, sweep.t_max_s]).tolist()
     if sweep.continuous is not None:
-        quantities["coast_time_continuous_s"] = q(
-            sweep.continuous[0], "s",
-            "worst t_B of the continuous search between the smallest and largest listed value",
-            CLAUSES["cycle"])
-        quantities["phi5_structure_continuous"] = q(
-            sweep.continuous[1], "1", "Φ5,s at the continuous search's worst t_B",
-            CLAUSES["structure"])
-
-    rows = [[float(t), float(s), float(pl), float(m)] for t, s, pl, m in zip(
-        sweep.coast_times_s, sweep.phi5_structure, sweep.phi5_load, sweep.t_max_s, strict=True)]
-    if sweep.continuous is not None:
-        rows.append([sweep.continuous[0], sweep.continuous[1], sweep.continuous[2],
-                     sweep.continuous[3]])
+        t_b, q_c, t_c = sweep.continuous
+        c_s, c_p = (float(v[0]) for v in factors_at(np.array([q_c[LOAD]]),
+                                                     np.array([q_c[STRUCTURE]]),
+                                                     x1_static, x2_static))
+        quantities["coast_time_continuous_s"] = t_b
+        quantities["phi5_structure_continuous"] = c_s
+        rows.append([t_b, c_s, c_p, t_c])
         rows.sort(key=lambda r: r[0])
-    table = Table(
+    table = Table.model_construct(
         title="Vibration model: dynamic factors over the coast time t_B"
         + (" (with the continuous search's worst t_B)" if sweep.continuous is not None else ""),
         columns=["coast time t_B", "phi5_structure", "phi5_load", "t_max"],
@@ -437,55 +197,25 @@ def _result(case: Case, batch: _Batch, i: int, sweep: Sweep) -> CaseResult:
         rows=rows,
         plot_columns=["phi5_structure", "phi5_load"],
     )
-    return CaseResult(
-        configuration=configuration.name,
-        drive=drive.name,
-        method=METHOD_ID,
-        factors=factors,
-        governing_factors=list(GOVERNING_FACTORS),
-        forces=forces,
-        slewing_torque_rigid_nm=loads.torque_rigid,
-        slewing_torque_design_nm=loads.torque_design,
+    return MethodResult(
+        case,
+        factors={"phi5_structure": phi_s, "phi5_load": phi_p, "phi5_centrifugal": 1.0},
         quantities=quantities,
         tables=[table],
-        clauses=list(CLAUSES.values()),
-        verdicts=[_frequency_verdict(configuration)],
-        warnings=_warnings(case, sweep),
+        warnings=_warnings(case, sweep, abs(1.0 / x2_static)),
     )
 
 
-def _frequency_verdict(configuration: Configuration) -> Verdict:
-    pendulum = configuration.pendulum_frequency_rad_s
-    w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
-    return Verdict(
-        check="ω1 < √(g/l) < ω2",
-        status="pass",
-        margin=min(pendulum / w1, w2 / pendulum) - 1,
-        message=(
-            f"ω1 = {w1:.4g} rad/s < √(g/l) = {pendulum:.4g} rad/s < ω2 = {w2:.4g} rad/s: "
-            "m2 and k2 are positive, the vibration model applies (Stölzner et al. 2020 §3)"
-        ),
-    )
-
-
-def _warnings(case: Case, sweep: Sweep) -> list[str]:
+def _warnings(case: Case, sweep: CoastTimeSweep, scale: float) -> list[str]:
     analysis = case.crane.analysis
     out = []
     if sweep.window_extended:
         out.append(
             f"analysis.duration_s = {analysis.duration_s:g} s does not hold the longest motion "
-            f"and {PERIODS_AFTER_MOTION} periods 2π/ω1 after it; simulated "
-            f"{sweep.window_s:.4g} s instead"
-        )
-    if sweep.continuous is not None:
-        listed = float(np.max(sweep.phi5_structure))
-        t_b, phi_s = sweep.continuous[0], sweep.continuous[1]
-        if phi_s > listed * (1 + 1e-6):
-            out.append(
-                f"the listed coast times miss the worst case: t_B = {t_b:.4g} s gives Φ5,s = "
-                f"{phi_s:.4f}, {phi_s / listed - 1:+.2%} above the listed values' "
-                f"{listed:.4f} (continuous coast-time search); the factors use t_B = {t_b:.4g} s"
-            )
+            f"and {PERIODS_AFTER_MOTION} periods 2π/ω1 after it; simulated a longer window")
+    missed = sweep.missed_worst("Φ5,s", scale)
+    if missed is not None:
+        out.append(missed)
     return out
 
 

@@ -17,13 +17,17 @@ x2,m = −(m1 + m2)·a_m/k2 (eq. 8).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from loadcheck import GRAVITY_M_S2
+from loadcheck.crane import Configuration
+from loadcheck.descriptors import Case
 from loadcheck.dynamics.excitation import FloatArray
+from loadcheck.dynamics.sweep import CoastTimeSweep, coast_time_sweeps
 
 LOAD = 0
 """Index of x1, the hoist load's swing relative to the boom tip."""
@@ -128,3 +132,23 @@ def natural_frequencies(parameters: TwoMassParameters) -> tuple[FloatArray, Floa
     # the two roots without cancellation: q = −(b − √Δ)/2 (b < 0), ω² = q/a and c/q
     big = (-b + root) / 2
     return np.sqrt(c / big), np.sqrt(big / a)
+
+
+def case_parameters(configurations: Sequence[Configuration]) -> TwoMassParameters:
+    """m1, k1, m2, k2 of a sequence of configurations (eqs. 1, 4–6)."""
+    return identify(
+        [c.load_kg for c in configurations], [c.rope_length_m for c in configurations],
+        [c.omega1_rad_s for c in configurations], [c.omega2_rad_s for c in configurations],
+    )
+
+
+def vibration_model_sweeps(cases: Sequence[Case]) -> tuple[TwoMassParameters,
+                                                           list[CoastTimeSweep]]:
+    """The coast-time sweep of x2 (the boom tip) for every case, and the model's
+    parameters: the vibration model of eq. 3 over each case's slewing cycles."""
+    configurations = [c.configuration for c in cases]
+    p = case_parameters(configurations)
+    radius = np.array([c.radius_m for c in configurations])
+    omega1 = np.array([c.omega1_rad_s for c in configurations])
+    return p, coast_time_sweeps(cases, p.mass_matrix(), p.stiffness_matrix(),
+                                p.load_vector(radius), omega1, STRUCTURE)

@@ -12,19 +12,19 @@ Registered through the entry point ``en13001_2 = "loadcheck_en13001.plugin"`` in
   ``"method_options": {"en13001-2:2014": {"phi5_smooth": 1.3}}``;
 - ``phi5_centrifugal`` = 1 on the centrifugal forces.
 
-A drive without a ``character`` is a case error: the band decides the factor, and a
-method that guessed it would make the proof depend on an assumption nobody stated.
+A drive without a ``character`` is recorded as *not applicable* with the reason: the band
+decides the factor, and a method that guessed it would make the proof depend on an
+assumption nobody stated. The method answers only its factors; loadcheck's core builds
+the forces, torques, boom-tip deflection and verdicts from them, as for every method.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from loadcheck import hookimpl
-from loadcheck.descriptors import Case, MethodDescriptor
-from loadcheck.results import CaseResult, Factor, Quantity
-from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
+from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult, NotApplicable
 
 from loadcheck_en13001.bands import CHARACTERS, Band, EditionBands, read_bands
 
@@ -36,9 +36,10 @@ OPTION_PREFIX = "phi5_"
 def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
     data = read_bands()  # a malformed file fails the registration, with file and key
 
-    def evaluate(case: Case) -> CaseResult:
-        return evaluate_en13001(data, case)
+    def evaluate(cases: Sequence[Case]) -> list[MethodResult | NotApplicable]:
+        return [evaluate_en13001(data, case) for case in cases]
 
+    inertia, centrifugal = data.phi5_inertia, data.phi5_centrifugal
     register(
         MethodDescriptor(
             id=data.method_id,
@@ -47,113 +48,84 @@ def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> 
             title=data.title,
             clauses=tuple(data.clauses.model_dump().values()),
             evaluate=evaluate,
+            source_document=data.source_document,
+            factors={
+                "phi5_inertia": Column(
+                    unit="1", description=f"{inertia.description}: from the band of the "
+                    "drive's character, its upper value unless the option phi5_<character> "
+                    "chooses another within the band", source_document=data.source_document,
+                    clause=inertia.clause, checked_against_licensed_text=all(
+                        b.checked_against_licensed_text for b in inertia.bands.values())),
+                "phi5_centrifugal": Column(
+                    unit="1", description=f"{centrifugal.description}; fixed by the edition "
+                    f"({centrifugal.source})", source_document=data.source_document,
+                    clause=centrifugal.clause,
+                    checked_against_licensed_text=centrifugal.checked_against_licensed_text),
+            },
+            roles={"structure_inertia": "phi5_inertia", "load_inertia": "phi5_inertia",
+                   "centrifugal": "phi5_centrifugal"},
+            governing=("phi5_inertia",),
+            quantities={
+                name: Column(unit="1", description=f"{which} of the Φ5 band of the drive's "
+                             "character", source_document=data.source_document,
+                             clause=data.clauses.character)
+                for name, which in (("phi5_band_minimum", "lower end"),
+                                    ("phi5_band_maximum", "upper end"))
+            },
             description=data.notes,
+            check_options=lambda options: option_problems(data, options),
         )
     )
 
 
-def choose_phi5(data: EditionBands, case: Case) -> tuple[float, str, Band]:
-    """Φ5 on the inertia forces for the case's drive, a sentence saying why, and its band.
-
-    :raises ValueError: the drive states no character, an option is unknown or not a
-        number, or the chosen value lies outside the band.
-    """
-    check_options(case.options)
+def choose_phi5(data: EditionBands, case: Case) -> tuple[float, Band] | str:
+    """Φ5 on the inertia forces for the case's drive and its band, or why none applies."""
     drive = case.drive
     character = drive.character
     if character is None:
-        index = next(i for i, d in enumerate(case.crane.drives) if d.name == drive.name)
         bands = ", ".join(f"'{c}' ({_band_text(data.phi5_inertia.bands[c])})"
                           for c in CHARACTERS)
-        raise ValueError(
-            f"drive {drive.name!r} states no character: {data.method_id} takes Φ5 from the "
-            f"band of the drive's character; set drives[{index}].character to one of {bands}"
-        )
+        return (f"drive {drive.name!r} states no character: {data.method_id} takes Φ5 from "
+                f"the band of the drive's character; set its character to one of {bands}")
     band = data.phi5_inertia.bands.get(character)
     if band is None:
-        raise ValueError(f"{data.method_id} has no Φ5 band for the drive character "
-                         f"{character!r} of drive {drive.name!r}")
+        return (f"{data.method_id} has no Φ5 band for the drive character {character!r} of "
+                f"drive {drive.name!r}")
     key = OPTION_PREFIX + character
     if key not in case.options:
-        return band.maximum, f"upper value of the band {_band_text(band)}", band
-    value = float(case.options[key])
-    if not band.minimum <= value <= band.maximum:
-        raise ValueError(
-            f"method option method_options['{data.method_id}'].{key} = {value:g} lies outside "
-            f"the band {_band_text(band)} of character {character!r}"
-        )
-    return value, (f"chosen by method option {key} = {value:g} within the band "
-                   f"{_band_text(band)}"), band
+        return band.maximum, band
+    return float(case.options[key]), band  # within the band: checked before the run
 
 
-def check_options(options: Mapping[str, Any]) -> None:
-    """Refuse options the method would not use (a misspelt key must not go unnoticed)."""
+def option_problems(data: EditionBands, options: Mapping[str, Any]) -> list[tuple[str, str]]:
+    """Options the method would not use (a misspelt key must not go unnoticed), and values
+    outside their character's band; checked before anything runs."""
     known = [OPTION_PREFIX + c for c in CHARACTERS]
+    problems = []
     for key, value in options.items():
         if key not in known:
-            raise ValueError(f"unknown method option {key!r}; the options are "
-                             f"{', '.join(known)} (Φ5 within that character's band)")
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ValueError(f"method option {key} = {value!r} is not a number")
+            problems.append((key, f"unknown method option {key!r}; the options are "
+                                  f"{', '.join(known)} (Φ5 within that character's band)"))
+        elif isinstance(value, bool) or not isinstance(value, int | float):
+            problems.append((key, f"method option {key} = {value!r} is not a number"))
+        else:
+            band = data.phi5_inertia.bands[key.removeprefix(OPTION_PREFIX)]
+            if not band.minimum <= value <= band.maximum:
+                problems.append((key, f"{value:g} lies outside the band {_band_text(band)} "
+                                      f"of character {key.removeprefix(OPTION_PREFIX)!r}"))
+    return problems
 
 
-def evaluate_en13001(data: EditionBands, case: Case) -> CaseResult:
-    """Rigid-body forces and torque of one case with Φ5 from the drive's band."""
-    phi5, origin, band = choose_phi5(data, case)
-    character = case.drive.character
-    inertia = data.phi5_inertia
-    centrifugal = data.phi5_centrifugal
-    factors = {
-        "phi5_inertia": Factor(
-            value=phi5,
-            description=(f"{inertia.description}: '{character}', {band.description}; "
-                         f"{origin} ({band.source})"),
-            source_document=data.source_document,
-            clause=inertia.clause,
-            checked_against_licensed_text=band.checked_against_licensed_text,
-        ),
-        "phi5_centrifugal": Factor(
-            value=centrifugal.value,
-            description=f"{centrifugal.description}; fixed by the edition ({centrifugal.source})",
-            source_document=data.source_document,
-            clause=centrifugal.clause,
-            checked_against_licensed_text=centrifugal.checked_against_licensed_text,
-        ),
-    }
-    applied = AppliedFactor("phi5_inertia", phi5)
-    loads = rigid_body_loads(
-        case.crane,
-        case.configuration,
-        case.drive,
-        structure_inertia=applied,
-        load_inertia=applied,
-        centrifugal=AppliedFactor("phi5_centrifugal", centrifugal.value),
-        source_document=data.source_document,
-        inertia_clause=data.clauses.inertia,
-        centrifugal_clause=data.clauses.centrifugal,
-    )
-
-    def band_end(value: float, which: str) -> Quantity:
-        return Quantity(value=value, unit="1",
-                        description=f"{which} of the Φ5 band for '{character}' drives",
-                        source_document=data.source_document, clause=data.clauses.character)
-
-    quantities = {
-        **loads.quantities,
-        "phi5_band_minimum": band_end(band.minimum, "lower end"),
-        "phi5_band_maximum": band_end(band.maximum, "upper end"),
-    }
-    return CaseResult(
-        configuration=case.configuration.name,
-        drive=case.drive.name,
-        method=data.method_id,
-        factors=factors,
-        governing_factors=["phi5_inertia"],
-        forces=loads.forces,
-        slewing_torque_rigid_nm=loads.torque_rigid,
-        slewing_torque_design_nm=loads.torque_design,
-        quantities=quantities,
-        clauses=list(data.clauses.model_dump().values()),
+def evaluate_en13001(data: EditionBands, case: Case) -> MethodResult | NotApplicable:
+    """Φ5 of one case from the drive's band (the core builds forces and torque)."""
+    chosen = choose_phi5(data, case)
+    if isinstance(chosen, str):
+        return NotApplicable(case, chosen)
+    phi5, band = chosen
+    return MethodResult(
+        case,
+        factors={"phi5_inertia": phi5, "phi5_centrifugal": data.phi5_centrifugal.value},
+        quantities={"phi5_band_minimum": band.minimum, "phi5_band_maximum": band.maximum},
     )
 
 

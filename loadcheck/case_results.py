@@ -1,0 +1,471 @@
+"""The core's share of every result: what a method does not compute itself.
+
+A method returns factors by role and its own quantities (`loadcheck.descriptors`). From
+them, the same way for every method, this module builds its columnar `MethodResults`:
+
+- design forces per mass item and hoist load: rigid-body force × max(|factor|, 1) of the
+  factor of the item's role (a factor below 1 never lowers a force below the rigid-body
+  force; the factor itself is reported as computed, with a warning);
+- the design slewing torque ω̇·(a_s·(Σ m_i·r_i² + J_drive) + a_p·m1·r²), a = max(|Φ|, 1);
+- the quasi-static boom-tip deflection Φ_s·x2,m (Stölzner et al. 2020, eq. 8, with k2, m2
+  of the configuration), so every method can be compared as in the paper's Figs. 6 and 9;
+- the hoist load's swing angle |Φ_load|·a_m/g;
+- verdicts (`loadcheck.verdicts`), plausibility warnings (`loadcheck.plausibility`), the
+  governing case, and the tables of the governing cases.
+
+The rigid-body kinetics every method shares (ISO 8686-1: the hoist load fixed at the load
+radius) is computed once per run (`rigid_body_table`). `case_records` turns a method's
+columns back into one `CaseResult` per case.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from loadcheck import GRAVITY_M_S2
+from loadcheck.crane import Configuration, CraneDefinition, Drive
+from loadcheck.descriptors import Column, MethodDescriptor, MethodResult, NotApplicable
+from loadcheck.dynamics.vibration_model import identify
+from loadcheck.plausibility import case_warnings
+from loadcheck.results import (
+    CaseResult,
+    CaseTables,
+    CaseWarning,
+    ColumnInfo,
+    ColumnTable,
+    DesignForces,
+    Factor,
+    Force,
+    LoadSummary,
+    MethodResults,
+    Quantity,
+    RigidBody,
+    Table,
+    Verdict,
+)
+from loadcheck.verdicts import factor_verdict, nullable, torque_verdict, verdict_message
+
+HOIST_LOAD = "hoist load"
+RIGID_SOURCE = "ISO 8686-1:2012 rigid-body model"
+RIGID_CLAUSE = "rigid-body kinetics of slewing (hoist load fixed at the load radius)"
+DEFLECTION_SOURCE = "Stölzner et al. (2020)"
+DEFLECTION_CLAUSE = "§3, eq. 8 (x2,m = −(m1 + m2)·a_m/k2)"
+
+CONFIGURATION_COLUMNS = {
+    "load_kg": ("kg", "hoist load m1"),
+    "radius_m": ("m", "load radius r"),
+    "rope_length_m": ("m", "pendulum length l"),
+    "omega1_rad_s": ("rad/s", "ω1, lowest natural frequency (boom tip and load in phase)"),
+    "omega2_rad_s": ("rad/s", "ω2, natural frequency with boom tip and load out of phase"),
+    "structure_stiffness_n_per_m": ("N/m", "k2, lateral stiffness of the structure at the "
+                                           "load radius (eqs. 4–6)"),
+    "structure_mass_kg": ("kg", "m2, the structure's mass reduced to the load radius "
+                                "(eqs. 4–6)"),
+}
+"""The inputs of each configuration, as columns of the summary and the exports."""
+
+RIGID_COLUMNS = {
+    "slewing_torque_rigid_nm": ("N·m", "ω̇·(Σ m_i·r_i² + J_drive + m1·r²), rigid-body slewing "
+                                       "torque"),
+    "tangential_acceleration_m_s2": ("m/s²", "a_m = r·ω̇ at the load radius"),
+    "acceleration_time_s": ("s", "t_a = ω/ω̇"),
+    "structure_inertia_kg_m2": ("kg·m²", "Σ m_i·r_i² + J_drive of the slewing part"),
+    "load_inertia_kg_m2": ("kg·m²", "m1·r² of the hoist load at the load radius"),
+    "x2_static_m": ("m", "x2,m = −(m1 + m2)·a_m/k2, quasi-static boom-tip deflection "
+                         "(negative for a positive slewing acceleration)"),
+}
+
+
+def configuration_values(configuration: Configuration) -> dict[str, float]:
+    """The inputs of one configuration by column name (k2, m2 identified if not given)."""
+    values = {name: getattr(configuration, name, None) for name in CONFIGURATION_COLUMNS}
+    if values["structure_stiffness_n_per_m"] is None or values["structure_mass_kg"] is None:
+        p = identify(configuration.load_kg, configuration.rope_length_m,
+                     configuration.omega1_rad_s, configuration.omega2_rad_s)
+        values["structure_stiffness_n_per_m"] = float(p.structure_stiffness_n_per_m[0])
+        values["structure_mass_kg"] = float(p.structure_mass_kg[0])
+    return {k: float(v) for k, v in values.items()}
+
+
+def configuration_table(configurations: Sequence[Configuration]) -> ColumnTable:
+    rows = [configuration_values(c) for c in configurations]
+    return ColumnTable.model_construct(
+        columns=[ColumnInfo.model_construct(name=n, unit=u, description=d, kind="input",
+                                            source_document=None, clause=None, role=None,
+                                            checked_against_licensed_text=None)
+                 for n, (u, d) in CONFIGURATION_COLUMNS.items()],
+        values={n: [row[n] for row in rows] for n in CONFIGURATION_COLUMNS},
+    )
+
+
+@dataclass(frozen=True)
+class CaseArrays:
+    """Per-case inputs of the run as arrays (n cases, configuration-major)."""
+
+    configuration: NDArray[np.intp]
+    drive: NDArray[np.intp]
+    load_kg: NDArray[np.float64]
+    radius_m: NDArray[np.float64]
+    speed_rad_s: NDArray[np.float64]
+    acceleration_rad_s2: NDArray[np.float64]
+    structure_inertia_kg_m2: float
+    inertia_n: NDArray[np.float64]
+    """(n, items + 1): rigid-body inertia forces, the hoist load last."""
+    centrifugal_n: NDArray[np.float64]
+    x2_static_m: NDArray[np.float64]
+
+    @property
+    def size(self) -> int:
+        return int(self.configuration.size)
+
+    @property
+    def load_inertia_kg_m2(self) -> NDArray[np.float64]:
+        return self.load_kg * self.radius_m**2
+
+    @property
+    def tangential_acceleration_m_s2(self) -> NDArray[np.float64]:
+        return self.radius_m * self.acceleration_rad_s2
+
+
+def case_arrays(crane: CraneDefinition, configurations: Sequence[Configuration],
+                drives: Sequence[Drive], table: ColumnTable) -> CaseArrays:
+    n_c, n_d = len(configurations), len(drives)
+    ci = np.repeat(np.arange(n_c), n_d)
+    di = np.tile(np.arange(n_d), n_c)
+    col = {k: np.asarray(v, dtype=float) for k, v in table.values.items()}
+    m1, r = col["load_kg"][ci], col["radius_m"][ci]
+    m2, k2 = col["structure_mass_kg"][ci], col["structure_stiffness_n_per_m"][ci]
+    w = np.array([d.speed_rad_s for d in drives])[di]
+    wd = np.array([d.acceleration_rad_s2 for d in drives])[di]
+    item_mr = np.array([i.mass_kg * i.radius_m for i in crane.masses.items])
+    inertia = np.empty((ci.size, item_mr.size + 1))
+    inertia[:, :-1] = wd[:, None] * item_mr
+    inertia[:, -1] = m1 * r * wd
+    centrifugal = np.empty_like(inertia)
+    centrifugal[:, :-1] = (w**2)[:, None] * item_mr
+    centrifugal[:, -1] = m1 * r * w**2
+    return CaseArrays(
+        configuration=ci, drive=di, load_kg=m1, radius_m=r, speed_rad_s=w,
+        acceleration_rad_s2=wd, structure_inertia_kg_m2=crane.structure_inertia_kg_m2,
+        inertia_n=inertia, centrifugal_n=centrifugal,
+        x2_static_m=-(m1 + m2) * r * wd / k2,
+    )
+
+
+def _info(name: str, column: Column | tuple[str, str], kind: str, source: str | None,
+          clause: str | None, role: str | None = None) -> ColumnInfo:
+    if isinstance(column, Column):
+        return ColumnInfo.model_construct(
+            name=name, unit=column.unit, description=column.description,
+            source_document=column.source_document, clause=column.clause, kind=kind,
+            role=role, checked_against_licensed_text=column.checked_against_licensed_text)
+    unit, description = column
+    return ColumnInfo.model_construct(name=name, unit=unit, description=description,
+                                      source_document=source, clause=clause, kind=kind,
+                                      role=role, checked_against_licensed_text=None)
+
+
+def rigid_body_table(crane: CraneDefinition, arrays: CaseArrays) -> RigidBody:
+    """The rigid-body kinetics of every case, once for the run."""
+    values = {
+        "slewing_torque_rigid_nm": arrays.acceleration_rad_s2
+        * (arrays.structure_inertia_kg_m2 + arrays.load_inertia_kg_m2),
+        "tangential_acceleration_m_s2": arrays.tangential_acceleration_m_s2,
+        "acceleration_time_s": arrays.speed_rad_s / arrays.acceleration_rad_s2,
+        "structure_inertia_kg_m2": np.full(arrays.size, arrays.structure_inertia_kg_m2),
+        "load_inertia_kg_m2": arrays.load_inertia_kg_m2,
+        "x2_static_m": arrays.x2_static_m,
+    }
+    columns = [
+        _info(n, spec, "quantity",
+              DEFLECTION_SOURCE if n == "x2_static_m" else RIGID_SOURCE,
+              DEFLECTION_CLAUSE if n == "x2_static_m" else RIGID_CLAUSE)
+        for n, spec in RIGID_COLUMNS.items()
+    ]
+    return RigidBody.model_construct(
+        items=[*(i.name for i in crane.masses.items), HOIST_LOAD],
+        inertia_n=arrays.inertia_n.tolist(),
+        centrifugal_n=arrays.centrifugal_n.tolist(),
+        quantities=ColumnTable.model_construct(
+            columns=columns, values={n: v.tolist() for n, v in values.items()}),
+    )
+
+
+# --------------------------------------------------------------------------- one method
+
+
+Outcome = MethodResult | NotApplicable | str
+"""What the engine hands in per case: the method's answer, or the error text."""
+
+
+def method_results(
+    descriptor: MethodDescriptor,
+    outcomes: Sequence[Outcome],
+    crane: CraneDefinition,
+    arrays: CaseArrays,
+    keep_tables: str = "governing",
+) -> MethodResults:
+    """The columnar results of one method from its outcome per case (in case order)."""
+    n = arrays.size
+    status = ["ok"] * n
+    reason: list[str | None] = [None] * n
+    factor_names = list(descriptor.factors)
+    quantity_names = list(descriptor.quantities)
+    factors = {name: np.full(n, np.nan) for name in factor_names}
+    quantities = {name: np.full(n, np.nan) for name in quantity_names}
+    warnings: dict[str, list[int]] = {}
+    tables: dict[int, list[Table]] = {}
+    for i, outcome in enumerate(outcomes):
+        if isinstance(outcome, str):
+            status[i], reason[i] = "error", outcome
+            continue
+        if isinstance(outcome, NotApplicable):
+            status[i], reason[i] = "not_applicable", outcome.reason
+            continue
+        for name in factor_names:
+            factors[name][i] = outcome.factors[name]
+        for name, value in outcome.quantities.items():
+            quantities[name][i] = value
+        for message in outcome.warnings:
+            warnings.setdefault(message, []).append(i)
+        if outcome.tables:
+            tables[i] = list(outcome.tables)
+
+    roles = dict(descriptor.roles)
+    raw_s = factors[roles["structure_inertia"]]
+    raw_p = factors[roles["load_inertia"]]
+    raw_c = factors[roles["centrifugal"]]
+    applied_s, applied_p, applied_c = (np.maximum(np.abs(f), 1.0) for f in (raw_s, raw_p, raw_c))
+    design_inertia = arrays.inertia_n.copy()
+    design_inertia[:, :-1] *= applied_s[:, None]
+    design_inertia[:, -1] *= applied_p
+    design_centrifugal = arrays.centrifugal_n * applied_c[:, None]
+    wd = arrays.acceleration_rad_s2
+    core = {
+        "slewing_torque_design_nm": wd * (applied_s * arrays.structure_inertia_kg_m2
+                                          + applied_p * arrays.load_inertia_kg_m2),
+        "boom_tip_deflection_m": raw_s * arrays.x2_static_m,
+        "load_swing_angle_rad": np.abs(raw_p) * arrays.tangential_acceleration_m_s2
+        / GRAVITY_M_S2,
+    }
+    s_name, p_name = roles["structure_inertia"], roles["load_inertia"]
+    core_columns = {
+        "slewing_torque_design_nm": ("N·m", f"ω̇·(max(|{s_name}|, 1)·(Σ m_i·r_i² + J_drive) + "
+                                            f"max(|{p_name}|, 1)·m1·r²), design slewing torque"),
+        "boom_tip_deflection_m": ("m", f"{s_name}·x2,m, quasi-static boom-tip deflection with "
+                                       "this method's factor on the structure (signed as x2,m)"),
+        "load_swing_angle_rad": ("rad", f"|{p_name}|·a_m/g, the hoist load's swing angle the "
+                                        "factor implies (small-angle pendulum)"),
+    }
+    ok = np.array([s == "ok" for s in status])
+    for values in (*factors.values(), *quantities.values(), *core.values(),
+                   design_inertia, design_centrifugal):
+        values[~ok] = np.nan
+
+    governing = list(descriptor.governing)
+    governing_value = (np.max(np.abs(np.stack([factors[g] for g in governing])), axis=0)
+                       if governing else np.full(n, np.nan))
+    governing_case = (int(np.nanargmax(governing_value))
+                      if ok.any() and not np.all(np.isnan(governing_value)) else None)
+
+    verdicts = [factor_verdict(g, crane.design.phi5_assumed, factors[g]) for g in governing]
+    limit = crane.design.drive_torque_limit_nm
+    if limit is not None:
+        rigid_torque = wd * (arrays.structure_inertia_kg_m2 + arrays.load_inertia_kg_m2)
+        rigid_torque = np.where(ok, rigid_torque, np.nan)
+        verdicts.append(torque_verdict("slewing_torque_rigid_nm", limit, rigid_torque))
+        verdicts.append(torque_verdict("slewing_torque_design_nm", limit,
+                                       core["slewing_torque_design_nm"]))
+
+    for message, concerned in case_warnings(
+            list(dict.fromkeys([*governing, s_name, p_name])), factors, p_name,
+            core["load_swing_angle_rad"]):
+        warnings.setdefault(message, []).extend(np.nonzero(concerned)[0].tolist())
+
+    kept = _kept_tables(tables, governing_value, arrays, governing_case, keep_tables)
+    source, clause = descriptor.source_document, None
+    columns = [
+        _info(name, column, "factor", None, None,
+              role=next((r for r, f in roles.items() if f == name), None))
+        for name, column in descriptor.factors.items()
+    ]
+    columns += [_info(name, column, "quantity", None, None)
+                for name, column in descriptor.quantities.items()]
+    columns += [_info(name, spec, "quantity",
+                      DEFLECTION_SOURCE if name == "boom_tip_deflection_m" else source,
+                      DEFLECTION_CLAUSE if name == "boom_tip_deflection_m" else clause)
+                for name, spec in core_columns.items()]
+    values = {name: nullable(v) for name, v in (*factors.items(), *quantities.items(),
+                                                *core.items())}
+    return MethodResults.model_construct(
+        method=descriptor.id,
+        roles=roles,
+        governing_factors=governing,
+        table=ColumnTable.model_construct(columns=columns, values=values),
+        status=status,
+        reason=reason,
+        governing_value=nullable(governing_value),
+        governing_case=governing_case,
+        design_forces=DesignForces.model_construct(
+            inertia_n=_nullable_rows(design_inertia, ok),
+            centrifugal_n=_nullable_rows(design_centrifugal, ok)),
+        verdicts=verdicts,
+        warnings=[CaseWarning.model_construct(message=m, cases=sorted(set(c)))
+                  for m, c in warnings.items()],
+        tables=[CaseTables.model_construct(case=i, tables=t) for i, t in sorted(kept.items())],
+        clauses=list(descriptor.clauses),
+    )
+
+
+def _nullable_rows(values: NDArray[np.float64], ok: NDArray[np.bool_]) -> list:
+    rows = values.tolist()
+    if not ok.all():
+        width = values.shape[1]
+        for i in np.nonzero(~ok)[0]:
+            rows[i] = [None] * width
+    return rows
+
+
+def _kept_tables(tables: Mapping[int, list[Table]], governing_value: NDArray[np.float64],
+                 arrays: CaseArrays, governing_case: int | None,
+                 keep: str) -> dict[int, list[Table]]:
+    """All tables, or those of the governing case overall and of each drive."""
+    if keep == "all":
+        return dict(tables)
+    wanted = set() if governing_case is None else {governing_case}
+    for d in np.unique(arrays.drive):
+        rows = np.nonzero(arrays.drive == d)[0]
+        values = governing_value[rows]
+        if not np.all(np.isnan(values)):
+            wanted.add(int(rows[np.nanargmax(values)]))
+    return {i: tables[i] for i in sorted(wanted) if i in tables}
+
+
+# --------------------------------------------------------------------------- records
+
+
+def case_records(summary: LoadSummary, method_id: str) -> list[CaseResult]:
+    """One `CaseResult` per case of a method, from the columns (every value with its unit,
+    description, source and clause)."""
+    results = summary.method_results(method_id)
+    crane = summary.crane
+    rigid = summary.rigid_body
+    names = summary.configuration_names
+    drives = [d.name for d in crane.drives]
+    table = results.table
+    infos = {c.name: c for c in table.columns}
+    rigid_infos = {c.name: c for c in rigid.quantities.columns}
+    tables = {t.case: t.tables for t in results.tables}
+    warnings_of: dict[int, list[str]] = {}
+    for warning in results.warnings:
+        for i in warning.cases:
+            warnings_of.setdefault(i, []).append(warning.message)
+    roles = results.roles
+    item_factor = [roles["structure_inertia"]] * (len(rigid.items) - 1) + [roles["load_inertia"]]
+    out = []
+    for i, (ci, di) in enumerate(zip(summary.cases.configuration, summary.cases.drive,
+                                     strict=True)):
+        base = {"configuration": names[ci], "drive": drives[di], "method": method_id,
+                "status": results.status[i], "error": results.reason[i],
+                "clauses": list(results.clauses),
+                "warnings": warnings_of.get(i, [])}
+        if results.status[i] != "ok":
+            out.append(CaseResult.model_construct(
+                **base, factors={}, governing_factors=list(results.governing_factors),
+                forces=[], slewing_torque_rigid_nm=None, slewing_torque_design_nm=None,
+                quantities={}, tables=[], verdicts=[]))
+            continue
+        factors = {}
+        quantities = {}
+        for column in table.columns:
+            value = table.values[column.name][i]
+            if value is None:
+                continue
+            if column.kind == "factor":
+                factors[column.name] = _factor(column, value)
+            else:
+                quantities[column.name] = _quantity(column, value)
+        for name, column in rigid_infos.items():
+            if name != "slewing_torque_rigid_nm":
+                quantities[name] = _quantity(column, rigid.quantities.values[name][i])
+        torque_design = quantities.pop("slewing_torque_design_nm")
+        forces = _forces(rigid, results, i, item_factor, factors, infos)
+        verdicts = [
+            Verdict.model_construct(
+                check=v.check, status=v.status[i], margin=v.margin[i],
+                message=verdict_message(v, _subject_value(v.subject, factors, torque_design,
+                                                          rigid, i),
+                                        v.status[i], v.margin[i]))
+            for v in results.verdicts if v.status[i] is not None
+        ]
+        out.append(CaseResult.model_construct(
+            **base, factors=factors, governing_factors=list(results.governing_factors),
+            forces=forces,
+            slewing_torque_rigid_nm=_quantity(rigid_infos["slewing_torque_rigid_nm"],
+                                              rigid.quantities.values[
+                                                  "slewing_torque_rigid_nm"][i]),
+            slewing_torque_design_nm=torque_design,
+            quantities=quantities, tables=tables.get(i, []), verdicts=verdicts))
+    return out
+
+
+def _subject_value(subject: str, factors: dict[str, Factor], torque_design: Quantity,
+                   rigid: RigidBody, i: int) -> float:
+    if subject == "slewing_torque_design_nm":
+        return torque_design.value
+    if subject == "slewing_torque_rigid_nm":
+        return float(rigid.quantities.values[subject][i])
+    return factors[subject].value
+
+
+def _factor(column: ColumnInfo, value: float) -> Factor:
+    return Factor.model_construct(
+        value=value, unit=column.unit, description=column.description,
+        source_document=column.source_document or "", clause=column.clause,
+        checked_against_licensed_text=column.checked_against_licensed_text)
+
+
+def _quantity(column: ColumnInfo, value: float) -> Quantity:
+    return Quantity.model_construct(
+        value=value, unit=column.unit, description=column.description,
+        source_document=column.source_document or "", clause=column.clause)
+
+
+def _forces(rigid: RigidBody, results: MethodResults, i: int, item_factor: list[str],
+            factors: dict[str, Factor], infos: dict[str, ColumnInfo]) -> list[Force]:
+    centrifugal = results.roles["centrifugal"]
+    forces = []
+    for kind, rigid_rows, design_rows in (
+            ("inertia", rigid.inertia_n, results.design_forces.inertia_n),
+            ("centrifugal", rigid.centrifugal_n, results.design_forces.centrifugal_n)):
+        for k, item in enumerate(rigid.items):
+            name = item_factor[k] if kind == "inertia" else centrifugal
+            applied = max(abs(factors[name].value), 1.0)
+            forces.append(Force.model_construct(
+                item=item, kind=kind, rigid_body_n=rigid_rows[i][k], factor_name=name,
+                factor=applied, design_n=design_rows[i][k], clause=infos[name].clause))
+    return forces
+
+
+def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | None:
+    """Why a method's result cannot be used (missing, unknown or non-finite values)."""
+    missing = [n for n in descriptor.factors if n not in result.factors]
+    if missing:
+        return f"{descriptor.id} gave no value for the factors {missing}"
+    unknown = [n for n in result.factors if n not in descriptor.factors]
+    unknown += [n for n in result.quantities if n not in descriptor.quantities]
+    if unknown:
+        return (f"{descriptor.id} gave values {unknown} it does not declare in its "
+                "MethodDescriptor (factors, quantities)")
+    for kind, values in (("factor", result.factors), ("quantity", result.quantities)):
+        for name, value in values.items():
+            if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+                return f"{descriptor.id} gave {kind} {name} = {value!r}, not a number"
+            if not math.isfinite(value):
+                return f"{descriptor.id} gave {kind} {name} = {float(value)!r}, not a finite number"
+    return None
