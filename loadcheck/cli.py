@@ -21,12 +21,14 @@ from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 
-from loadcheck import __version__, engine, standards_data
+from loadcheck import __version__, engine, exports, standards_data
 from loadcheck.crane import CraneDefinition
+from loadcheck.descriptors import LoadedInput
 from loadcheck.errors import LoadcheckError, UsageError
 from loadcheck.inputs import read_input
 from loadcheck.output import write_bytes_atomic
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
+from loadcheck.progress import progress_bar
 from loadcheck.results import LoadSummary
 
 EXIT_OK = 0
@@ -99,6 +101,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--json", type=Path, metavar="PATH", help="write the LoadSummary as JSON")
     run.add_argument("--pdf", type=Path, metavar="PATH",
                      help="write the load summary as a PDF for the proof of strength")
+    run.add_argument("--csv", type=Path, metavar="DIR",
+                     help="write one CSV per method into DIR (<method id, ':' as '_'>.csv)")
+    run.add_argument("--xlsx", type=Path, metavar="PATH",
+                     help="write the results as a workbook, one sheet per method")
+    _add_run_options(run)
     _add_report_options(run)
     _add_layout_option(run)
     _add_method_option(run)
@@ -109,6 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="folder for the results (default: ./loadcheck-demo)")
     _add_method_option(demo)
     _add_report_options(demo)
+    _add_run_options(demo)
     demo.set_defaults(handler=cmd_demo)
 
     validate = add("validate", "check a crane definition without running anything; list "
@@ -129,7 +137,10 @@ def build_parser() -> argparse.ArgumentParser:
     plugins = add("plugins", "list the registered methods and readers with their plugins")
     plugins.set_defaults(handler=cmd_plugins)
 
-    schema = add("schema", "print the JSON schema of the crane definition")
+    schema = add("schema", "print the JSON schema of the crane definition (or of the "
+                 "load summary)")
+    schema.add_argument("--summary", action="store_true",
+                        help="the schema of the LoadSummary JSON that run --json writes")
     schema.set_defaults(handler=cmd_schema)
     return parser
 
@@ -144,6 +155,14 @@ def _add_report_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--reference-method", metavar="ID",
                         help="method whose governing factor the PDF's comparison divides the "
                         "others by (default: stoelzner2020 when it ran)")
+
+
+def _add_run_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--tables", choices=("governing", "all"), default="governing",
+                        help="keep the per-case tables (t_B sweeps) of the governing cases "
+                        "only (default) or of every case")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress display on stderr")
 
 
 def _add_method_option(parser: argparse.ArgumentParser) -> None:
@@ -204,10 +223,10 @@ def check_output_paths(inputs: Sequence[Path | None], outputs: Sequence[Path | N
 
 def cmd_run(args: argparse.Namespace) -> int:
     check_output_paths([args.input, getattr(args, "layout", None)],
-                       [args.json, getattr(args, "pdf", None)])
+                       [args.json, args.pdf, args.xlsx, args.csv])
     registry = registry_for(args)
     loaded = read_input(args.input, registry, reader_options(args))
-    summary = engine.run(loaded, registry, args.method)
+    summary = run_engine(args, loaded, registry)
     write_outputs(args, summary, registry)
     print_summary(summary)
     return exit_code_for(summary)
@@ -216,7 +235,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     registry = registry_for(args)
     loaded = read_input(example_input_path(), registry, {})
-    summary = engine.run(loaded, registry, args.method)
+    summary = run_engine(args, loaded, registry)
     stem = Path(loaded.file_name).stem
     args.json = args.out / f"{stem}.loadcheck.json"
     args.pdf = args.out / f"{stem}.loadcheck.pdf"
@@ -225,6 +244,14 @@ def cmd_demo(args: argparse.Namespace) -> int:
     print(f"results written to {args.out}/")
     code = exit_code_for(summary)
     return EXIT_OK if code == EXIT_VERDICT_FAILED else code
+
+
+def run_engine(args: argparse.Namespace, loaded: LoadedInput,
+               registry: PluginRegistry) -> LoadSummary:
+    """The engine with the command's options, and progress on stderr when it is a terminal."""
+    with progress_bar(quiet=getattr(args, "quiet", False)) as progress:
+        return engine.run(loaded, registry, args.method, keep_tables=args.tables,
+                          progress=progress)
 
 
 def reader_options(args: argparse.Namespace) -> dict[str, object]:
@@ -272,17 +299,26 @@ def write_outputs(args: argparse.Namespace, summary: LoadSummary,
     if getattr(args, "json", None):
         write_bytes_atomic(args.json, summary_json(summary).encode("utf-8"))
         print(f"wrote {args.json}")
+    if getattr(args, "csv", None):
+        for name, data in exports.csv_files(summary).items():
+            write_bytes_atomic(args.csv / name, data)
+        print(f"wrote {len(summary.methods)} CSV file(s) to {args.csv}/")
+    if getattr(args, "xlsx", None):
+        write_bytes_atomic(args.xlsx, exports.xlsx_bytes(summary))
+        print(f"wrote {args.xlsx}")
     if pdf:
         pages = report.write_pdf(pdf, summary, registry, options)
         print(f"wrote {pdf} ({pages} pages)")
 
 
 def summary_json(summary: LoadSummary) -> str:
-    return summary.model_dump_json(indent=2) + "\n"
+    """The LoadSummary as JSON (schema: ``loadcheck schema --summary``), compact: one
+    load chart can hold hundreds of thousands of numbers."""
+    return summary.model_dump_json() + "\n"
 
 
 def exit_code_for(summary: LoadSummary) -> int:
-    if any(r.status == "error" for r in summary.results):
+    if any(s == "error" for m in summary.results for s in m.status):
         return EXIT_CASE_ERROR
     if summary.failed:
         return EXIT_VERDICT_FAILED
@@ -294,24 +330,29 @@ def print_summary(summary: LoadSummary) -> None:
     prov = summary.provenance
     print(f"loadcheck {prov.loadcheck_version}: {crane.manufacturer} {crane.model} "
           f"({prov.input.file_name}, sha256 {prov.input.sha256[:12]}…)")
-    print(f"{len(summary.crane.configurations)} configurations × {len(summary.crane.drives)} "
+    print(f"{len(summary.configuration_names)} configurations × {len(summary.crane.drives)} "
           f"drives; assumed Φ5 = {summary.crane.design.phi5_assumed:g}")
-    for method in summary.methods:
-        records = summary.for_method(method.id)
-        ok = [r for r in records if r.status == "ok"]
-        errors = len(records) - len(ok)
+    for warning in summary.warnings:
+        print(f"  warning: {warning}")
+    for results in summary.results:
+        n = len(results.status)
         parts = []
-        names = dict.fromkeys(n for r in ok for n in r.governing_factors)
-        for name in names:
-            values = [r.factors[name].value for r in ok if name in r.factors]
-            if not values:
-                continue
-            parts.append(f"{name} {min(values):.3f}…{max(values):.3f}")
-        failed = sum(1 for r in ok if any(v.status == "fail" for v in r.verdicts))
-        line = f"  {method.id:<18} {', '.join(parts) or '-'}; verdicts failed in " \
-               f"{failed}/{len(records)} cases"
+        for name in results.governing_factors:
+            values = [v for v in results.table.values[name] if v is not None]
+            if values:
+                parts.append(f"{name} {min(values):.3f}…{max(values):.3f}")
+        failed = sum(1 for i in range(n) if results.status[i] == "ok"
+                     and any(v.status[i] == "fail" for v in results.verdicts))
+        line = f"  {results.method:<18} {', '.join(parts) or '-'}; verdicts failed in " \
+               f"{failed}/{n} cases"
+        errors = results.status.count("error")
         if errors:
             line += f"; {errors} cases errored"
+        not_applicable = results.status.count("not_applicable")
+        if not_applicable:
+            reason = next(r for r, s in zip(results.reason, results.status, strict=True)
+                          if s == "not_applicable")
+            line += f"; does not apply to {not_applicable} cases ({reason})"
         print(line)
 
 
@@ -346,7 +387,8 @@ def _print_table(rows: list[tuple[str, ...]]) -> None:
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
-    print(json.dumps(CraneDefinition.model_json_schema(), indent=2, ensure_ascii=False))
+    model = LoadSummary if args.summary else CraneDefinition
+    print(json.dumps(model.model_json_schema(), indent=2, ensure_ascii=False))
     return EXIT_OK
 
 
