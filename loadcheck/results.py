@@ -18,7 +18,8 @@ from loadcheck.crane import CraneDefinition
 
 
 class _Record(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # built on first use: a run that writes no JSON never needs the summary's schema
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
 
 class Quantity(_Record):
