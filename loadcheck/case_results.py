@@ -21,7 +21,7 @@ columns back into one `CaseResult` per case.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -203,39 +203,75 @@ Outcome = MethodResult | NotApplicable | str
 """What the engine hands in per case: the method's answer, or the error text."""
 
 
+class MethodColumns:
+    """A method's outcomes gathered chunk by chunk into columns (memory stays bounded:
+    only the tables that can still be a governing case's are kept)."""
+
+    def __init__(self, descriptor: MethodDescriptor, arrays: CaseArrays,
+                 keep_tables: str = "governing") -> None:
+        n = arrays.size
+        self.descriptor, self.arrays, self.keep_tables = descriptor, arrays, keep_tables
+        self.status = ["ok"] * n
+        self.reason: list[str | None] = [None] * n
+        self.factors = {name: np.full(n, np.nan) for name in descriptor.factors}
+        self.quantities = {name: np.full(n, np.nan) for name in descriptor.quantities}
+        self.warnings: dict[str, list[int]] = {}
+        self.tables: dict[int, list[Table]] = {}
+        self._best: dict[object, tuple[float, int]] = {}
+
+    def add(self, start: int, outcomes: Sequence[Outcome]) -> None:
+        """The outcomes of cases start, start + 1, …"""
+        candidates: dict[int, list[Table]] = {}
+        for i, outcome in enumerate(outcomes, start):
+            if isinstance(outcome, str):
+                self.status[i], self.reason[i] = "error", outcome
+                continue
+            if isinstance(outcome, NotApplicable):
+                self.status[i], self.reason[i] = "not_applicable", outcome.reason
+                continue
+            for name, value in outcome.factors.items():
+                self.factors[name][i] = value
+            for name, value in outcome.quantities.items():
+                self.quantities[name][i] = value
+            for message in outcome.warnings:
+                self.warnings.setdefault(message, []).append(i)
+            if outcome.tables:
+                candidates[i] = list(outcome.tables)
+        if self.keep_tables == "all":
+            self.tables.update(candidates)
+            return
+        governing = list(self.descriptor.governing)
+        for i, tables in candidates.items():
+            value = max((abs(self.factors[g][i]) for g in governing), default=0.0)
+            for key in ("all", int(self.arrays.drive[i])):
+                best = self._best.get(key)
+                if best is None or value > best[0]:
+                    self._best[key] = (value, i)
+                    self.tables[i] = tables
+        wanted = {i for _, i in self._best.values()}
+        for i in [i for i in self.tables if i not in wanted]:
+            del self.tables[i]
+
+    def finish(self, crane: CraneDefinition) -> MethodResults:
+        return method_results(self.descriptor, self, crane, self.arrays)
+
+
 def method_results(
     descriptor: MethodDescriptor,
-    outcomes: Sequence[Outcome],
+    gathered: MethodColumns | Sequence[Outcome],
     crane: CraneDefinition,
     arrays: CaseArrays,
     keep_tables: str = "governing",
 ) -> MethodResults:
-    """The columnar results of one method from its outcome per case (in case order)."""
+    """The columnar results of one method from its outcomes (in case order)."""
+    if not isinstance(gathered, MethodColumns):
+        columns = MethodColumns(descriptor, arrays, keep_tables)
+        columns.add(0, gathered)
+        gathered = columns
     n = arrays.size
-    status = ["ok"] * n
-    reason: list[str | None] = [None] * n
-    factor_names = list(descriptor.factors)
-    quantity_names = list(descriptor.quantities)
-    factors = {name: np.full(n, np.nan) for name in factor_names}
-    quantities = {name: np.full(n, np.nan) for name in quantity_names}
-    warnings: dict[str, list[int]] = {}
-    tables: dict[int, list[Table]] = {}
-    for i, outcome in enumerate(outcomes):
-        if isinstance(outcome, str):
-            status[i], reason[i] = "error", outcome
-            continue
-        if isinstance(outcome, NotApplicable):
-            status[i], reason[i] = "not_applicable", outcome.reason
-            continue
-        for name in factor_names:
-            factors[name][i] = outcome.factors[name]
-        for name, value in outcome.quantities.items():
-            quantities[name][i] = value
-        for message in outcome.warnings:
-            warnings.setdefault(message, []).append(i)
-        if outcome.tables:
-            tables[i] = list(outcome.tables)
-
+    status, reason = gathered.status, gathered.reason
+    factors, quantities = gathered.factors, gathered.quantities
+    warnings, tables = gathered.warnings, gathered.tables
     roles = dict(descriptor.roles)
     raw_s = factors[roles["structure_inertia"]]
     raw_p = factors[roles["load_inertia"]]
@@ -287,7 +323,7 @@ def method_results(
             core["load_swing_angle_rad"]):
         warnings.setdefault(message, []).extend(np.nonzero(concerned)[0].tolist())
 
-    kept = _kept_tables(tables, governing_value, arrays, governing_case, keep_tables)
+    kept = tables
     source, clause = descriptor.source_document, None
     columns = [
         _info(name, column, "factor", None, None,
@@ -329,21 +365,6 @@ def _nullable_rows(values: NDArray[np.float64], ok: NDArray[np.bool_]) -> list:
         for i in np.nonzero(~ok)[0]:
             rows[i] = [None] * width
     return rows
-
-
-def _kept_tables(tables: Mapping[int, list[Table]], governing_value: NDArray[np.float64],
-                 arrays: CaseArrays, governing_case: int | None,
-                 keep: str) -> dict[int, list[Table]]:
-    """All tables, or those of the governing case overall and of each drive."""
-    if keep == "all":
-        return dict(tables)
-    wanted = set() if governing_case is None else {governing_case}
-    for d in np.unique(arrays.drive):
-        rows = np.nonzero(arrays.drive == d)[0]
-        values = governing_value[rows]
-        if not np.all(np.isnan(values)):
-            wanted.add(int(rows[np.nanargmax(values)]))
-    return {i: tables[i] for i in sorted(wanted) if i in tables}
 
 
 # --------------------------------------------------------------------------- records
@@ -454,16 +475,21 @@ def _forces(rigid: RigidBody, results: MethodResults, i: int, item_factor: list[
 
 def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | None:
     """Why a method's result cannot be used (missing, unknown or non-finite values)."""
-    missing = [n for n in descriptor.factors if n not in result.factors]
-    if missing:
-        return f"{descriptor.id} gave no value for the factors {missing}"
-    unknown = [n for n in result.factors if n not in descriptor.factors]
-    unknown += [n for n in result.quantities if n not in descriptor.quantities]
-    if unknown:
-        return (f"{descriptor.id} gave values {unknown} it does not declare in its "
-                "MethodDescriptor (factors, quantities)")
-    for kind, values in (("factor", result.factors), ("quantity", result.quantities)):
+    factors, quantities = result.factors, result.quantities
+    if factors.keys() != descriptor.factors.keys():
+        missing = [n for n in descriptor.factors if n not in factors]
+        if missing:
+            return f"{descriptor.id} gave no value for the factors {missing}"
+        unknown = [n for n in factors if n not in descriptor.factors]
+        return f"{descriptor.id} gave factors {unknown} it does not declare in its MethodDescriptor"
+    if not quantities.keys() <= descriptor.quantities.keys():
+        unknown = [n for n in quantities if n not in descriptor.quantities]
+        return (f"{descriptor.id} gave quantities {unknown} it does not declare in its "
+                "MethodDescriptor")
+    for kind, values in (("factor", factors), ("quantity", quantities)):
         for name, value in values.items():
+            if type(value) is float and value - value == 0.0:
+                continue  # the common case: a finite float
             if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
                 return f"{descriptor.id} gave {kind} {name} = {value!r}, not a number"
             if not math.isfinite(value):

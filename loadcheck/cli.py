@@ -297,7 +297,7 @@ def write_outputs(args: argparse.Namespace, summary: LoadSummary,
         options = report.ReportOptions(reference_method=getattr(args, "reference_method", None))
         report.check_options(options, summary)
     if getattr(args, "json", None):
-        write_bytes_atomic(args.json, summary_json(summary).encode("utf-8"))
+        write_bytes_atomic(args.json, summary_json_bytes(summary))
         print(f"wrote {args.json}")
     if getattr(args, "csv", None):
         for name, data in exports.csv_files(summary).items():
@@ -312,9 +312,14 @@ def write_outputs(args: argparse.Namespace, summary: LoadSummary,
 
 
 def summary_json(summary: LoadSummary) -> str:
-    """The LoadSummary as JSON (schema: ``loadcheck schema --summary``), compact: one
-    load chart can hold hundreds of thousands of numbers."""
-    return summary.model_dump_json() + "\n"
+    """The LoadSummary as JSON text (`summary_json_bytes`)."""
+    return summary_json_bytes(summary).decode("utf-8")
+
+
+def summary_json_bytes(summary: LoadSummary) -> bytes:
+    """The LoadSummary as UTF-8 JSON (schema: ``loadcheck schema --summary``), compact and
+    straight to bytes: one load chart can hold hundreds of thousands of numbers."""
+    return summary.__pydantic_serializer__.to_json(summary) + b"\n"
 
 
 def exit_code_for(summary: LoadSummary) -> int:

@@ -11,11 +11,11 @@ from types import MappingProxyType
 
 from loadcheck import __version__
 from loadcheck.case_results import (
+    MethodColumns,
     Outcome,
     case_arrays,
     configuration_table,
     finite_problem,
-    method_results,
     rigid_body_table,
 )
 from loadcheck.crane import Configuration, CraneDefinition
@@ -98,14 +98,15 @@ def run(
         options = MappingProxyType(copy.deepcopy(dict(own.method_options.get(method.id, {}))))
         cases = [Case(crane=own, configuration=c, drive=d, options=options)
                  for c in configurations_of(own) for d in own.drives]
-        outcomes: list[Outcome] = []
+        gathered = MethodColumns(method, arrays, keep_tables)
         for start in range(0, len(cases), CHUNK_CASES):
             chunk = cases[start:start + CHUNK_CASES]
-            outcomes += evaluate_cases(method, chunk)
+            gathered.add(start, evaluate_cases(method, chunk))
             done += len(chunk)
             if progress is not None:
                 progress(done, total)
-        results.append(method_results(method, outcomes, as_read, arrays, keep_tables))
+        del cases
+        results.append(gathered.finish(as_read))
     return LoadSummary.model_construct(
         summary_schema_version=SUMMARY_SCHEMA_VERSION,
         provenance=Provenance(

@@ -32,9 +32,8 @@ with θ = ω_r·t_a and ω_r²/ω_a² = 1 + μ the swing amplitude ratio after t
 Roles: psi_structure on the structure's inertia forces, psi_load on the hoist load's, 1 on
 the centrifugal forces; the core builds the forces and torques. The coast-time sweep is
 the one both dynamic methods share (`loadcheck.dynamics.sweep`). Every result carries the
-paper's criticism of the model as a warning, and, for comparison, the vibration model's
-Φ5,p of the same case (`loadcheck.dynamics.vibration_model.vibration_model_sweeps`) with
-the ratio psi_load/|Φ5,p| and both factors over the coast times.
+paper's criticism of the model as a warning. The comparison with the vibration model's
+factors is the report's (it compares every method, case by case), not this method's.
 """
 
 from __future__ import annotations
@@ -56,7 +55,7 @@ from loadcheck.dynamics.sweep import (
     coast_time_sweeps,
     damped_period_s,
 )
-from loadcheck.dynamics.vibration_model import rope_stiffness, vibration_model_sweeps
+from loadcheck.dynamics.vibration_model import rope_stiffness
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 from loadcheck.standards_data import Edition, load_editions
 
@@ -311,12 +310,6 @@ def quantity_columns(edition: Edition) -> dict[str, Column]:
             "s", "window searched for the largest rope force: analysis.duration_s, or the "
             "longest cycle and two damped periods 2π/(ω_r·√(1 − ζ²)) after it if longer "
             "(nothing later can exceed the first swing after the motion)", load),
-        "vibration_model_phi5_load": q(
-            "1", "Φ5,p of the vibration model for the same case, at its worst t_B",
-            VIBRATION_MODEL_CLAUSE, VIBRATION_MODEL_SOURCE),
-        "psi_load_to_vibration_model_phi5_load": q(
-            "1", "psi_load / |Φ5,p|: the FEM 1.001 hoist-load factor over the vibration "
-            "model's (Stölzner et al. 2020 §3, eq. 10), each at its own worst t_B", load),
     }
 
 
@@ -328,52 +321,21 @@ def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[MethodResult
         np.stack([m.stiffness_matrix() for m in models]),
         np.stack([m.load_vector() for m in models]),
         np.array([m.omega_r_rad_s for m in models]), SWING)
-    compared = vibration_model_comparison(cases)
-    return [
-        _result(edition, case, model, sweep, comparison)
-        for case, model, sweep, comparison in zip(cases, models, found, compared, strict=True)
-    ]
+    return [_result(edition, case, model, sweep)
+            for case, model, sweep in zip(cases, models, found, strict=True)]
 
 
-VIBRATION_MODEL_SOURCE = "Stölzner et al. (2020)"
-VIBRATION_MODEL_CLAUSE = (
-    "§3, eq. 10 (Φ5,p at the t_B and t_max of the largest boom-tip deflection), "
-    "computed by the vibration model for the same case"
-)
-
-
-def vibration_model_comparison(cases: Sequence[Case]) -> list[NDArray[np.float64] | str]:
-    """Φ5,p of the vibration model per case at each listed t_B, its worst t_B's value
-    last, or why it is not available (the FEM 1.001 result then stands without it)."""
-    try:
-        parameters, found = vibration_model_sweeps(cases)
-    except Exception as exc:  # isolate the cases it cannot compute; it is informative only
-        if len(cases) == 1:
-            return [f"{type(exc).__name__}: {exc}"]
-        return [vibration_model_comparison([c])[0] for c in cases]
-    a_m = np.array([c.configuration.radius_m * c.drive.acceleration_rad_s2 for c in cases])
-    x1_static, x2_static = parameters.quasi_static(a_m)
-    out: list[NDArray[np.float64] | str] = []
-    for i, sweep in enumerate(found):
-        direction = np.where(sweep.q_m[:, 1] / x2_static[i] < 0, -1.0, 1.0)
-        by_coast = direction * sweep.q_m[:, 0] / x1_static[i]
-        _, q, _, _ = sweep.worst()
-        worst = (-1.0 if q[1] / x2_static[i] < 0 else 1.0) * q[0] / x1_static[i]
-        out.append(np.append(by_coast, worst))
-    return out
-
-
-def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: CoastTimeSweep,
-            comparison: NDArray[np.float64] | str) -> MethodResult:
+def _result(edition: Edition, case: Case, model: TwoMassModel,
+            sweep: CoastTimeSweep) -> MethodResult:
     data = edition.data
     drive = case.drive
     t_a = drive.acceleration_time_s
     a_m = model.radius_m * drive.acceleration_rad_s2
     mu = model.mass_ratio
     scale = model.rope_stiffness_n_m / (model.load_mass_kg * a_m)
-    coast, _, t_max, _ = sweep.worst()
+    coast, q, t_max, _ = sweep.worst()
+    psi = abs(float(q[SWING])) * scale
     psi_by_coast = sweep.peak * scale
-    psi = float(abs(sweep.worst()[1][SWING]) * scale)
     quantities = {
         "reduced_mass_kg": model.reduced_mass_kg,
         "rope_stiffness_n_per_m": model.rope_stiffness_n_m,
@@ -391,8 +353,7 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: CoastTimeS
         "simulated_duration_s": sweep.window_s,
     }
     warnings = [CRITICISM]
-    rows = [[float(t), float(v), float(m)]
-            for t, v, m in zip(sweep.coast_times_s, psi_by_coast, sweep.t_max_s, strict=True)]
+    rows = np.column_stack([sweep.coast_times_s, psi_by_coast, sweep.t_max_s]).tolist()
     if sweep.continuous is not None and psi > float(np.max(psi_by_coast)):
         rows.append([coast, psi, t_max])
         rows.sort(key=lambda r: r[0])
@@ -406,22 +367,6 @@ def _result(edition: Edition, case: Case, model: TwoMassModel, sweep: CoastTimeS
         rows=rows,
         plot_columns=["psi_load"],
     )]
-    if isinstance(comparison, str):
-        warnings.append(f"no comparison with the vibration model: {comparison}")
-    else:
-        vibration = float(comparison[-1])
-        quantities["vibration_model_phi5_load"] = vibration
-        if abs(vibration) > 1e-12:
-            quantities["psi_load_to_vibration_model_phi5_load"] = psi / abs(vibration)
-        tables.append(Table.model_construct(
-            title="Hoist-load factors over t_B: FEM 1.001 psi_load and the vibration "
-                  "model's Φ5,p (Stölzner et al. 2020 §3, eq. 10)",
-            columns=["coast time t_B", "psi_load", "phi5_load vibration model"],
-            units=["s", "1", "1"],
-            rows=[[float(t), float(p), float(v)] for t, p, v in zip(
-                sweep.coast_times_s, psi_by_coast, comparison[:-1], strict=True)],
-            plot_columns=["psi_load", "phi5_load vibration model"],
-        ))
     return MethodResult(
         case,
         factors={

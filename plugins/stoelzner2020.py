@@ -149,6 +149,13 @@ def factors_at(
     return np.abs(ratio_structure), direction * x1 / x1_static
 
 
+def factor_pair(x1: float, x2: float, x1_static: float, x2_static: float
+                ) -> tuple[float, float]:
+    """`factors_at` of one instant."""
+    ratio = x2 / x2_static
+    return abs(ratio), (-1.0 if ratio < 0 else 1.0) * x1 / x1_static
+
+
 def evaluate_cases(cases: Sequence[Case]) -> list[MethodResult]:
     """Factors of every case; all t_B sweeps of the batch run vectorised."""
     parameters, found = vibration_model_sweeps(cases)
@@ -164,8 +171,7 @@ def _result(case: Case, p: TwoMassParameters, i: int, sweep: CoastTimeSweep,
             x1_static: float, x2_static: float) -> MethodResult:
     coast, q, t_max, _ = sweep.worst()
     x1, x2 = float(q[LOAD]), float(q[STRUCTURE])
-    phi_s, phi_p = (float(v[0]) for v in factors_at(np.array([x1]), np.array([x2]),
-                                                     x1_static, x2_static))
+    phi_s, phi_p = factor_pair(x1, x2, x1_static, x2_static)
     sweep_s, sweep_p = factors_at(sweep.q_m[:, LOAD], sweep.q_m[:, STRUCTURE],
                                   x1_static, x2_static)
     quantities = {
@@ -182,9 +188,7 @@ def _result(case: Case, p: TwoMassParameters, i: int, sweep: CoastTimeSweep,
     rows = np.column_stack([sweep.coast_times_s, sweep_s, sweep_p, sweep.t_max_s]).tolist()
     if sweep.continuous is not None:
         t_b, q_c, t_c = sweep.continuous
-        c_s, c_p = (float(v[0]) for v in factors_at(np.array([q_c[LOAD]]),
-                                                     np.array([q_c[STRUCTURE]]),
-                                                     x1_static, x2_static))
+        c_s, c_p = factor_pair(float(q_c[LOAD]), float(q_c[STRUCTURE]), x1_static, x2_static)
         quantities["coast_time_continuous_s"] = t_b
         quantities["phi5_structure_continuous"] = c_s
         rows.append([t_b, c_s, c_p, t_c])

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -53,14 +54,18 @@ class CoastTimeSweep:
     continuous: tuple[float, FloatArray, float] | None
     """(t_B, q at t_max, t_max) of the continuous search, if it ran."""
 
-    @property
+    @cached_property
     def peak(self) -> FloatArray:
         """|q_dof(t_max)| per listed t_B."""
         return np.abs(self.q_m[:, self.dof])
 
     def worst(self) -> tuple[float, FloatArray, float, bool]:
         """(t_B, q at t_max, t_max, found by the continuous search) of the largest peak."""
-        i = int(np.argmax(self.peak))
+        return self._worst
+
+    @cached_property
+    def _worst(self) -> tuple[float, FloatArray, float, bool]:
+        i = int(self.peak.argmax())
         if self.continuous is not None and abs(self.continuous[1][self.dof]) > self.peak[i]:
             t_b, q, t_max = self.continuous
             return t_b, q, t_max, True
