@@ -6,8 +6,9 @@ omega2_rad_s, structure_stiffness_n_per_m, structure_mass_kg), every factor unde
 name, then the quantities under their names (the method's, the core's design torque,
 boom-tip deflection and swing angle, and the rigid-body kinematics), and ``reason``
 (why a case errored or does not apply). Plain numbers in SI units, as in the names,
-with full precision (the shortest text that reads back to the same float). The
-workbook has the same columns with the unit of each in a second header row.
+with full precision in the CSV (the shortest text that reads back to the same float).
+The workbook has the same columns with the unit of each in a second header row; its
+numbers carry 16 significant digits (openpyxl's number format: within 1e-15 relative).
 """
 
 from __future__ import annotations

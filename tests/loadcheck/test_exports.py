@@ -84,7 +84,10 @@ def test_xlsx_reads_back_to_the_json_numbers(outputs):
             got = tuple(got) + (None,) * (len(names) - len(got))  # empty cells at the end
             row = dict(zip(names, got, strict=True))
             for key, value in want.items():
-                assert row[key] == value, (method.id, key)
+                if isinstance(value, float):  # openpyxl writes 16 significant digits
+                    assert row[key] == pytest.approx(value, rel=1e-15, abs=0), (method.id, key)
+                else:
+                    assert row[key] == value, (method.id, key)
 
 
 def test_factor_columns_carry_every_factor(outputs):
