@@ -57,19 +57,28 @@ def case_warnings(
     return out
 
 
+LISTED_NAMES = 5
+"""Configurations named in one warning before the rest are counted."""
+
+
 def input_warnings(crane: CraneDefinition, configurations: Sequence[Configuration]) -> list[str]:
     """Warnings on the input itself: frequency separation, coarse listed coast times."""
     out = []
-    for c in configurations:
-        pendulum = c.pendulum_frequency_rad_s
-        for label, omega in (("ω1", c.omega1_rad_s), ("ω2", c.omega2_rad_s)):
-            if abs(omega / pendulum - 1) < FREQUENCY_SEPARATION:
-                out.append(
-                    f"configuration {c.name!r}: {label} = {omega:.4g} rad/s lies within "
-                    f"{FREQUENCY_SEPARATION:.0%} of the pendulum frequency √(g/l) = "
-                    f"{pendulum:.4g} rad/s: m2 and k2 (Stölzner et al. 2020 §3, eqs. 5–6) are "
-                    "ill-conditioned and the vibration model's factors can be implausibly "
-                    "large; check the frequencies of the modal analysis")
+    for label in ("ω1", "ω2"):
+        close = []
+        for c in configurations:
+            omega = c.omega1_rad_s if label == "ω1" else c.omega2_rad_s
+            if abs(omega / c.pendulum_frequency_rad_s - 1) < FREQUENCY_SEPARATION:
+                close.append(f"{c.name!r} ({label} = {omega:.4g} rad/s, √(g/l) = "
+                             f"{c.pendulum_frequency_rad_s:.4g} rad/s)")
+        if close:
+            named = ", ".join(close[:LISTED_NAMES])
+            more = f" and {len(close) - LISTED_NAMES} more" if len(close) > LISTED_NAMES else ""
+            out.append(
+                f"{label} lies within {FREQUENCY_SEPARATION:.0%} of the pendulum frequency "
+                f"√(g/l) in configuration {named}{more}: m2 and k2 (Stölzner et al. 2020 §3, "
+                "eqs. 5–6) are then ill-conditioned and the vibration model's factors can be "
+                "implausibly large; check the frequencies of the modal analysis")
     analysis = crane.analysis
     times = sorted(set(analysis.coast_times_s))
     if analysis.coast_time_search == "discrete" and len(times) > 1 and configurations:
