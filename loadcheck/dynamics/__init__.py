@@ -20,7 +20,7 @@ Contract details (refinements of the shared API, same meaning):
   knots can be padded into one batch (`Excitation.concatenate`). `end_time_s` is the last
   knot.
 - `Peak` also carries ``q_dot`` (n_cases, n), the velocities at t_max. Of crests within
-  `peaks.TIE_TOLERANCE` (1e-9 relative) of the global maximum — equal crests recur in
+  `peaks.tuning.TIE_TOLERANCE` (1e-9 relative) of the global maximum — equal crests recur in
   undamped free vibration — t_max is the earliest, so that it does not jump under
   rounding-level changes of the input; the value is the maximum to that tolerance.
 - `slewing_acceleration` builds the cycle from one acceleration phase a(t) (defined once

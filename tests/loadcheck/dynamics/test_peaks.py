@@ -10,10 +10,10 @@ from loadcheck.dynamics import (
     acceleration_phase,
     modal_system,
     peak_abs,
-    peaks,
     response,
     slewing_acceleration,
 )
+from loadcheck.dynamics.peaks import grid
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
 
@@ -214,7 +214,7 @@ def test_t_max_is_the_first_of_the_equal_crests_after_a_pulse():
 def test_shared_tables_of_a_sweep_change_nothing(profile, zeta, group_rows, random_model,
                                                  monkeypatch):
     """Cases repeating one decomposed system (a t_B sweep) share their phasor tables."""
-    monkeypatch.setattr(peaks, "GROUP_ROWS", group_rows)
+    monkeypatch.setattr(grid, "GROUP_ROWS", group_rows)  # read where the product is formed
     rng = np.random.default_rng(31 + len(profile))
     p, load, _ = _batch(rng, random_model, 6, profile)
     case = np.repeat(np.arange(6), 9)
