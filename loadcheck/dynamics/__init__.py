@@ -17,8 +17,8 @@ Contract details (refinements of the shared API, same meaning):
   [t_k, t_k+1) and the entry of the last knot describes t ≥ t_last; its slope must be 0
   (s holds its last value, zero for every slewing profile). s = 0 before the first knot.
   Repeated knots (zero-length segments) are allowed, so cases with different numbers of
-  knots can be padded into one batch (`Excitation.concatenate`). `end_time_s` is the last
-  knot.
+  knots can be padded into one batch (repeat the last knot with its value and slope 0).
+  `end_time_s` is the last knot.
 - `Peak` also carries ``q_dot`` (n_cases, n), the velocities at t_max. Of crests within
   `peaks.tuning.TIE_TOLERANCE` (1e-9 relative) of the global maximum — equal crests recur in
   undamped free vibration — t_max is the earliest, so that it does not jump under
@@ -38,8 +38,9 @@ anywhere in a range, for ``coast_time_search = 'continuous'``) and
 
 Modules: `excitation`, `profiles`, `modal` (M⁻¹K = Φ·diag(ω²)·Φ⁻¹, in closed form for
 2×2), `closed_form` (exact per-segment modal coefficients, laid out modes first and cases
-last), `response` (time histories), `peaks` (global maximum, with the accuracy argument
-in its docstring), `coast_time`, `vibration_model`. Speed: `tests/benchmarks/bench_dynamics.py`.
+last), `response` (time histories), `peaks` (global maximum, one module per step of the
+search, with the accuracy argument in its docstring), `coast_time`, `vibration_model`.
+Speed: `tests/benchmarks/bench_dynamics.py`.
 """
 
 from __future__ import annotations

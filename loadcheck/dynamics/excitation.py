@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,95 +55,10 @@ class Excitation:
         """End of the motion: the last knot of each case, shape (n_cases,)."""
         return self.t_knots[:, -1]
 
-    def segment_index(self, times: FloatArray) -> NDArray[np.intp]:
-        """Index of the last knot ≤ t per case and time (−1 before the first knot)."""
-        return np.sum(times[:, :, None] >= self.t_knots[:, None, :], axis=2) - 1
-
-    def __call__(self, times: ArrayLike) -> FloatArray:
-        """s(t) at ``times`` (n_times,) or (n_cases, n_times) → (n_cases, n_times)."""
-        t = _as_case_times(times, self.n_cases)
-        index = self.segment_index(t)
-        safe = np.maximum(index, 0)
-        knot = np.take_along_axis(self.t_knots, safe, axis=1)
-        value = np.take_along_axis(self.values, safe, axis=1)
-        slope = np.take_along_axis(self.slopes, safe, axis=1)
-        return np.where(index >= 0, value + slope * (t - knot), 0.0)
-
-    def shifted(self, delay_s: ArrayLike) -> Excitation:
-        """s(t − delay) per case (delay shape () or (n_cases,))."""
-        delay = np.asarray(delay_s, dtype=float).reshape(-1, 1)
-        return Excitation(self.t_knots + delay, self.values, self.slopes)
-
-    def scaled(self, factor: ArrayLike) -> Excitation:
-        """factor·s(t) per case (factor shape () or (n_cases,))."""
-        f = np.asarray(factor, dtype=float).reshape(-1, 1)
-        return Excitation(
-            np.broadcast_to(self.t_knots, np.broadcast_shapes(self.t_knots.shape, f.shape)),
-            self.values * f,
-            self.slopes * f,
-        )
-
-    def __neg__(self) -> Excitation:
-        return Excitation(self.t_knots, -self.values, -self.slopes)
-
-    def __add__(self, other: Excitation) -> Excitation:
-        """Pointwise sum: knots are the union, values and slopes add."""
-        n = max(self.n_cases, other.n_cases)
-        knots = np.sort(
-            np.concatenate(
-                [
-                    np.broadcast_to(self.t_knots, (n, self.n_knots)),
-                    np.broadcast_to(other.t_knots, (n, other.n_knots)),
-                ],
-                axis=1,
-            ),
-            axis=1,
-        )
-        value = np.zeros_like(knots)
-        slope = np.zeros_like(knots)
-        for part in (self, other):
-            full = part if part.n_cases == n else part._broadcast(n)
-            index = full.segment_index(knots)
-            safe = np.maximum(index, 0)
-            at = np.take_along_axis(full.t_knots, safe, axis=1)
-            v = np.take_along_axis(full.values, safe, axis=1)
-            s = np.take_along_axis(full.slopes, safe, axis=1)
-            value += np.where(index >= 0, v + s * (knots - at), 0.0)
-            slope += np.where(index >= 0, s, 0.0)
-        return Excitation(knots, value, slope)
-
-    def _broadcast(self, n_cases: int) -> Excitation:
-        shape = (n_cases, self.n_knots)
-        return Excitation(
-            np.broadcast_to(self.t_knots, shape),
-            np.broadcast_to(self.values, shape),
-            np.broadcast_to(self.slopes, shape),
-        )
-
     def take(self, indices: ArrayLike) -> Excitation:
         """The cases at ``indices`` (repetition allowed)."""
         i = np.asarray(indices, dtype=np.intp)
         return Excitation(self.t_knots[i], self.values[i], self.slopes[i])
-
-    @staticmethod
-    def concatenate(parts: Sequence[Excitation]) -> Excitation:
-        """Stack batches with possibly different knot counts.
-
-        Shorter ones are padded by repeating their last knot with its value and zero
-        slope, which leaves s(t) unchanged.
-        """
-        if not parts:
-            raise ValueError("nothing to concatenate")
-        width = max(p.n_knots for p in parts)
-        knots, values, slopes = [], [], []
-        for p in parts:
-            pad = width - p.n_knots
-            knots.append(np.pad(p.t_knots, ((0, 0), (0, pad)), mode="edge"))
-            values.append(np.pad(p.values, ((0, 0), (0, pad)), mode="edge"))
-            slopes.append(np.pad(p.slopes, ((0, 0), (0, pad))))
-        return Excitation(
-            np.concatenate(knots), np.concatenate(values), np.concatenate(slopes)
-        )
 
 
 def _as_case_times(times: ArrayLike, n_cases: int) -> FloatArray:

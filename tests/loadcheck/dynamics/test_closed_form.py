@@ -8,6 +8,8 @@ from loadcheck.dynamics import modal_system, slewing_acceleration
 from loadcheck.dynamics.closed_form import modal_segments
 from loadcheck.dynamics.vibration_model import identify
 
+from .signals import shifted
+
 
 def test_state_is_continuous_and_acceleration_jumps_by_the_step():
     p = identify([2500.0, 12000.0], [5.0, 0.7], [1.0, 1.97], [2.2, 3.98])
@@ -33,7 +35,7 @@ def test_state_is_continuous_and_acceleration_jumps_by_the_step():
 
 def test_rest_before_the_first_knot():
     p = identify(2500.0, 5.0, 1.0, 2.2)
-    s = slewing_acceleration("rectangular", 0.021, 0.003, 3.0).shifted(2.0)
+    s = shifted(slewing_acceleration("rectangular", 0.021, 0.003, 3.0), 2.0)
     table = modal_segments(modal_system(p.mass_matrix(), p.stiffness_matrix()), p.load_vector(75.0),
                            s)
     q, q_dot = table.evaluate(np.zeros(3, dtype=int), np.zeros(3, dtype=int), np.array(

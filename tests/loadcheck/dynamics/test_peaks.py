@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from loadcheck.dynamics import (
-    Excitation,
     acceleration_phase,
     modal_system,
     peak_abs,
@@ -15,6 +14,8 @@ from loadcheck.dynamics import (
 )
 from loadcheck.dynamics.peaks import grid
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
+
+from .signals import concatenate, shifted
 
 
 def _batch(rng: np.random.Generator, random_model, n: int, profile: str):
@@ -112,7 +113,7 @@ def test_zero_response_and_late_start():
     s = slewing_acceleration("rectangular", 0.021, 0.003, 5.0)
     zero = peak_abs(system, [0.0, 0.0], s, STRUCTURE, 60.0)
     assert zero.value[0] == 0.0
-    late = peak_abs(system, p.load_vector(75.0), s.shifted(30.0), STRUCTURE, 31.0)
+    late = peak_abs(system, p.load_vector(75.0), shifted(s, 30.0), STRUCTURE, 31.0)
     early = peak_abs(system, p.load_vector(75.0), s, STRUCTURE, 1.0)
     assert late.value[0] == pytest.approx(early.value[0], rel=1e-12)
     assert late.t_max[0] == pytest.approx(early.t_max[0] + 30.0, abs=1e-9)
@@ -139,9 +140,9 @@ def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="t_end"):
         peak_abs(system, p.load_vector(75.0), s, 1, 0.0)
     with pytest.raises(ValueError, match="negative"):
-        peak_abs(system, p.load_vector(75.0), s.shifted(-1.0), 1, 60.0)
+        peak_abs(system, p.load_vector(75.0), shifted(s, -1.0), 1, 60.0)
     with pytest.raises(ValueError, match="batch sizes"):
-        peak_abs(system.take([0, 0]), p.load_vector(75.0), Excitation.concatenate([s, s, s]), 1,
+        peak_abs(system.take([0, 0]), p.load_vector(75.0), concatenate([s, s, s]), 1,
                  60.0)
 
 

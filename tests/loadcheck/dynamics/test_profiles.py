@@ -10,12 +10,14 @@ from scipy.integrate import quad
 
 from loadcheck.dynamics import PROFILES, Excitation, acceleration_phase, slewing_acceleration
 
+from .signals import values_at
+
 
 def _integrals(s: Excitation, case: int, t_end: float) -> tuple[float, float]:
     """Speed and angle at t_end by quadrature over each segment."""
     knots = s.t_knots[case]
     knots = np.unique(np.concatenate([knots[knots < t_end], [0.0, t_end]]))
-    f = lambda t: s(np.array([t]))[case, 0]  # noqa: E731
+    f = lambda t: values_at(s, [t])[case, 0]  # noqa: E731
     speed = sum(quad(f, a, b)[0] for a, b in itertools.pairwise(knots))
     angle = sum(
         quad(lambda t: (t_end - t) * f(t), a, b)[0]
@@ -39,13 +41,14 @@ def test_cycle_reaches_speed_then_stops(profile):
         assert abs(stopped) < 1e-12
         # angle slewed: ω·(t_a + t_B) for any profile symmetric in time within each phase
         assert angle == pytest.approx(speed[case] * (t_a[case] + coast[case]), rel=1e-10)
-        assert s(np.array([float(s.end_time_s[case]) + 5.0]))[case, 0] == 0.0
+        assert values_at(s, [float(s.end_time_s[case]) + 5.0])[case, 0] == 0.0
 
 
 def test_rectangular_is_plus_minus_mean_acceleration():
     s = slewing_acceleration("rectangular", 0.021, 0.003, 2.0)
     t = np.array([0.0, 3.5, 6.999, 7.0, 8.9, 9.0, 15.999, 16.0, 20.0])
-    np.testing.assert_allclose(s(t)[0], [0.003, 0.003, 0.003, 0, 0, -0.003, -0.003, 0, 0])
+    np.testing.assert_allclose(values_at(s, t)[0],
+                               [0.003, 0.003, 0.003, 0, 0, -0.003, -0.003, 0, 0])
 
 
 def test_jerk_limited_plateau_keeps_the_mean():
@@ -53,7 +56,7 @@ def test_jerk_limited_plateau_keeps_the_mean():
     t_a = speed / acceleration
     s = slewing_acceleration("jerk_limited", speed, acceleration, 0.0, jerk)
     plateau = speed / (t_a - jerk)
-    np.testing.assert_allclose(s([0.0, jerk / 2, jerk, t_a / 2, t_a - jerk / 2])[0],
+    np.testing.assert_allclose(values_at(s, [0.0, jerk / 2, jerk, t_a / 2, t_a - jerk / 2])[0],
                                [0.0, plateau / 2, plateau, plateau, plateau / 2], rtol=1e-12)
     assert plateau > acceleration
 
