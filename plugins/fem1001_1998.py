@@ -1,6 +1,6 @@
 """Built-in plugin: FEM 1.001 (1998), the two-degree-of-freedom model of horizontal movements.
 
-The model (Stölzner et al. 2020 §2.2, Fig. 1, eqs. 1–2; DESIGN.md "FEM 1.001"):
+The model (Stölzner et al. 2020 §2.2, Fig. 1, eqs. 1–2, with the sign of eq. 2 corrected):
 
 - m1 = hoist load; m2 = the slewing part reduced to the load suspension point,
   m2 = (Σ m_i·r_i² + J_drive)/r²; rope stiffness k1 = m1·g/l (eq. 1); μ = m1/m2;

@@ -9,9 +9,9 @@ swing relative to the boom tip. With the base motion x_A(t) = r·φ(t) (eq. 3):
 
 i.e. M·q̈ + K·q = b·φ̈ with M = [[m1, m1], [0, m2]], K = [[k1, 0], [−k1, k2]] (not
 symmetric) and b = −[m1, m2]·r. k1 = m1·g/l (eq. 1); m2 and k2 follow from the crane's
-two natural frequencies ω1 < √(g/l) < ω2 (eqs. 4–6, eq. 6 in the dimensionally correct
-form of DESIGN.md); the quasi-static displacements under the mean acceleration a_m = r·ω̇
-are x1,m = −m1·a_m/k1 (eq. 7 with the misprinted k2 corrected to k1) and
+two natural frequencies ω1 < √(g/l) < ω2 (eqs. 4–6, eq. 6 with m1² where the paper
+prints m1, which is dimensionally wrong); the quasi-static displacements under the mean
+acceleration a_m = r·ω̇ are x1,m = −m1·a_m/k1 (eq. 7 with the misprinted k2 corrected to k1) and
 x2,m = −(m1 + m2)·a_m/k2 (eq. 8).
 """
 

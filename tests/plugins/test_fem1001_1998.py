@@ -1,6 +1,6 @@
 """FEM 1.001 (1998) two-mass model: closed forms, an independent integration, the plugin.
 
-The reference here integrates the equations of motion as DESIGN.md writes them,
+The reference here integrates eq. 2 with its sign misprint corrected (the rope pulls back),
 m1·(ẍ + z̈) = −k1·z and m2·ẍ = k1·z + F, with scipy's DOP853 segment by segment
 (restarted at every kink of the force history), never through the plugin's matrices or
 the shared solver, and finds max |z| on its dense output by sampling and refining.
