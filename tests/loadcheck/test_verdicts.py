@@ -35,8 +35,12 @@ def test_drive_torque_limit(two_mass_data):
     crane = CraneDefinition.model_validate(two_mass_data)
     _, torque = design_verdicts(crane, _result(1.0, torque=57000.0))
     assert torque.status == "fail" and "57.0 kN·m" in torque.message
-    _, torque = design_verdicts(crane, _result(1.0, torque=-45000.0))
-    assert torque.status == "pass"
+    _, torque = design_verdicts(crane, _result(1.0, torque=45000.0))
+    assert torque.status == "pass" and torque.margin == pytest.approx(50000.0 / 45000.0 - 1)
+    # braking reverses the torque: its magnitude counts (a signed comparison would pass)
+    _, torque = design_verdicts(crane, _result(1.0, torque=-57000.0))
+    assert torque.status == "fail" and "57.0 kN·m" in torque.message
+    assert torque.margin == pytest.approx(50000.0 / 57000.0 - 1)
 
 
 def test_a_negative_factor_counts_by_its_magnitude(two_mass_data):

@@ -276,17 +276,24 @@ def test_little_dependence_on_speed_does_not_hold_on_the_example(example_records
 
 
 def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
-    """Paper §4.2.2: 'in all cases' Φ5,p > Φ5,s. On the example it holds in 27 of 56
-    cases: for every drive only at 12 t / 20 m / rope 0.7 m (the stiffest pendulum); with
-    long ropes the load is often swinging back at the structure's worst instant (Φ5,p
-    down to 0.45)."""
+    """Paper §4.2.2: 'in all cases' Φ5,p > Φ5,s. On the example it holds for every drive
+    only with the stiffest pendulum (12 t / 20 m / rope 0.7 m, the largest k1 = m1·g/l);
+    elsewhere the load is often swinging back at the structure's worst instant, down to
+    Φ5,p < 1 < Φ5,s. The counter-example is confirmed by integrating eq. 3."""
+    crane = example_crane()
     phi_s = _grid(example_records, "phi5_structure")
     phi_p = _grid(example_records, "phi5_load")
     above = phi_p > phi_s
-    assert above.sum() == 27
-    assert above[0].all()  # 12 t at 20 m, rope 0.7 m
-    assert not above.all(axis=1)[1:].any()
-    assert phi_p.min() < 0.5
+    stiffest = int(np.argmax([c.load_kg / c.rope_length_m for c in crane.configurations]))
+    assert np.flatnonzero(above.all(axis=1)).tolist() == [stiffest]
+    # the paper's claim fails, and not by a rounding-level margin: the load swings back
+    c, d = np.unravel_index(np.argmin(phi_p / phi_s), phi_s.shape)
+    assert phi_p[c, d] < 1 < phi_s[c, d]
+    record = example_records[c * len(crane.drives) + d]
+    ref_s, ref_p, _ = reference_factors(
+        crane.configurations[c], crane.drives[d], record.quantities["coast_time_s"].value,
+        0.0, record.quantities["simulated_duration_s"].value)
+    assert ref_p < 1 < ref_s
 
 
 # ---------------------------------------------------------------- analysis options, errors
@@ -325,10 +332,11 @@ def test_short_duration_is_extended_with_a_warning(two_mass_data):
 
 
 def test_damping_lowers_the_factors_in_most_cases(example_records):
-    """ζ = 5 % lowers Φ5,s in 54 of the 56 cases, by a fifth on average. Not in all: where
-    t_a is close to a whole number of periods the undamped residual vibration after the
-    acceleration cancels, and damping spoils that cancellation (2.5 t at 75 m, rope 0.7
-    m: Φ5,s 2.013 → 2.088 and 2.010 → 2.373)."""
+    """ζ = 5 % lowers Φ5,s, by a fifth on average, except where t_a is within 2 % of a
+    whole number of periods 2π/ω1: there the undamped residual vibration of the first
+    mode after the acceleration (∝ |sin(ω1·t_a/2)|) cancels, and damping spoils that
+    cancellation (on the example 2.5 t at 75 m, rope 0.7 m: Φ5,s 2.010 → 2.373 at t_a =
+    3.003 periods, confirmed by integrating eq. 3)."""
     crane = example_crane()
     data = crane.model_dump(mode="json", exclude_none=True)
     data["analysis"]["damping_ratio"] = 0.05
@@ -337,8 +345,21 @@ def test_damping_lowers_the_factors_in_most_cases(example_records):
                                  for d in damped.drives])
     undamped = _grid(example_records, "phi5_structure")
     lowered = np.array([r.factors["phi5_structure"].value for r in records]).reshape(8, 7)
-    assert np.sum(lowered < undamped) == 54
+    periods = np.array([[d.acceleration_time_s * c.omega1_rad_s / (2 * math.pi)
+                         for d in crane.drives] for c in crane.configurations])
+    cancels = (np.abs(periods - np.round(periods)) < 0.02) & (np.round(periods) >= 1)
+    assert np.all((lowered < undamped) | cancels)
     assert np.mean(lowered) < 0.85 * np.mean(undamped)
+    # where the residual cancels damping can raise Φ5,s: the integration says so too
+    raised = np.argwhere(lowered >= undamped)
+    assert raised.size
+    c, d = max(raised, key=lambda cd: lowered[tuple(cd)] / undamped[tuple(cd)])
+    record = records[c * len(crane.drives) + d]
+    ref_s, _, _ = reference_factors(
+        crane.configurations[c], crane.drives[d], record.quantities["coast_time_s"].value,
+        0.05, record.quantities["simulated_duration_s"].value)
+    assert ref_s == pytest.approx(lowered[c, d], rel=RTOL)
+    assert ref_s > undamped[c, d] * 1.05
 
 
 def test_wrong_frequency_order_is_a_clear_error_per_case():
