@@ -55,10 +55,6 @@ class ModalSegments:
         return int(self.t_start.shape[0])
 
     @property
-    def n_segments(self) -> int:
-        return int(self.t_start.shape[1])
-
-    @property
     def n_dof(self) -> int:
         return int(self.modes.shape[0])
 

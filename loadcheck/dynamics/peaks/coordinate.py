@@ -62,10 +62,6 @@ class Coordinate:
         return int(self.t_start.shape[1])
 
     @property
-    def n_segments(self) -> int:
-        return int(self.t_start.shape[0])
-
-    @property
     def n_modes(self) -> int:
         return int(self.osc.shape[0])
 
