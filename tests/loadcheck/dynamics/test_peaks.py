@@ -6,15 +6,16 @@ import numpy as np
 import pytest
 
 from loadcheck.dynamics import (
-    Excitation,
     acceleration_phase,
     modal_system,
     peak_abs,
-    peaks,
     response,
     slewing_acceleration,
 )
+from loadcheck.dynamics.peaks import grid
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
+
+from .signals import concatenate, shifted
 
 
 def _batch(rng: np.random.Generator, random_model, n: int, profile: str):
@@ -112,7 +113,7 @@ def test_zero_response_and_late_start():
     s = slewing_acceleration("rectangular", 0.021, 0.003, 5.0)
     zero = peak_abs(system, [0.0, 0.0], s, STRUCTURE, 60.0)
     assert zero.value[0] == 0.0
-    late = peak_abs(system, p.load_vector(75.0), s.shifted(30.0), STRUCTURE, 31.0)
+    late = peak_abs(system, p.load_vector(75.0), shifted(s, 30.0), STRUCTURE, 31.0)
     early = peak_abs(system, p.load_vector(75.0), s, STRUCTURE, 1.0)
     assert late.value[0] == pytest.approx(early.value[0], rel=1e-12)
     assert late.t_max[0] == pytest.approx(early.t_max[0] + 30.0, abs=1e-9)
@@ -139,9 +140,9 @@ def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="t_end"):
         peak_abs(system, p.load_vector(75.0), s, 1, 0.0)
     with pytest.raises(ValueError, match="negative"):
-        peak_abs(system, p.load_vector(75.0), s.shifted(-1.0), 1, 60.0)
+        peak_abs(system, p.load_vector(75.0), shifted(s, -1.0), 1, 60.0)
     with pytest.raises(ValueError, match="batch sizes"):
-        peak_abs(system.take([0, 0]), p.load_vector(75.0), Excitation.concatenate([s, s, s]), 1,
+        peak_abs(system.take([0, 0]), p.load_vector(75.0), concatenate([s, s, s]), 1,
                  60.0)
 
 
@@ -214,7 +215,7 @@ def test_t_max_is_the_first_of_the_equal_crests_after_a_pulse():
 def test_shared_tables_of_a_sweep_change_nothing(profile, zeta, group_rows, random_model,
                                                  monkeypatch):
     """Cases repeating one decomposed system (a t_B sweep) share their phasor tables."""
-    monkeypatch.setattr(peaks, "GROUP_ROWS", group_rows)
+    monkeypatch.setattr(grid, "GROUP_ROWS", group_rows)  # read where the product is formed
     rng = np.random.default_rng(31 + len(profile))
     p, load, _ = _batch(rng, random_model, 6, profile)
     case = np.repeat(np.arange(6), 9)
