@@ -12,16 +12,24 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    ValidationError,
     ValidationInfo,
     field_validator,
     model_validator,
 )
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from loadcheck import GRAVITY_M_S2
+from loadcheck.dynamics.vibration_model import (
+    TwoMassParameters,
+    natural_frequencies,
+    rope_stiffness,
+)
 
 SCHEMA_VERSION = "1"
 
@@ -152,27 +160,55 @@ class Drive(_Block):
         return self
 
 
+FREQUENCY_AGREEMENT = 1e-6
+"""Relative tolerance within which ω1, ω2 given beside k2, m2 must agree with eq. 4."""
+
+
 class Configuration(_Block):
-    """One position of the hoist load with the crane's natural frequencies there."""
+    """One position of the hoist load, with the crane's dynamics there.
+
+    The structure is given either by the two natural frequencies ω1, ω2 of the FE modal
+    analysis or by k2 and m2 (lateral stiffness and mass of the supporting structure at
+    the load radius); the other pair follows from eqs. 4–6 of Stölzner et al. (2020)
+    (`loadcheck.working_range.configurations_of` resolves it). Both pairs at once must
+    agree within `FREQUENCY_AGREEMENT`. This model holds what the user gave; fields not
+    given are None.
+    """
 
     name: Name
     load_kg: float = Field(gt=0, description="Hoist load m1 in kg.")
     radius_m: float = Field(gt=0, description="Load radius r from the slewing axis in m.")
     rope_length_m: float = Field(gt=0, description="Pendulum length l in m.")
-    omega1_rad_s: float = Field(
+    omega1_rad_s: float | None = Field(
+        None,
         gt=0,
         le=MAX_FREQUENCY_RAD_S,
         description=(
             "Lowest natural angular frequency ω1 (boom tip and load in phase), rad/s, "
-            "from the crane's FE modal analysis."
+            "from the crane's FE modal analysis; or give k2 and m2 instead."
         ),
     )
-    omega2_rad_s: float = Field(
+    omega2_rad_s: float | None = Field(
+        None,
         gt=0,
         le=MAX_FREQUENCY_RAD_S,
         description=(
             "Lowest natural angular frequency ω2 with boom tip and load out of phase, rad/s."
         ),
+    )
+    structure_stiffness_n_per_m: float | None = Field(
+        None,
+        gt=0,
+        description=(
+            "k2: lateral stiffness of the supporting structure at the load radius, N/m "
+            "(e.g. a unit lateral force at the trolley in a static FE run); with "
+            "structure_mass_kg instead of ω1, ω2."
+        ),
+    )
+    structure_mass_kg: float | None = Field(
+        None,
+        gt=0,
+        description="m2: mass of the slewing structure reduced to the load radius, kg.",
     )
 
     @property
@@ -182,10 +218,11 @@ class Configuration(_Block):
 
     @field_validator("omega1_rad_s", "omega2_rad_s")
     @classmethod
-    def _either_side_of_the_pendulum(cls, value: float, info: ValidationInfo) -> float:
+    def _either_side_of_the_pendulum(cls, value: float | None, info: ValidationInfo
+                                     ) -> float | None:
         """ω1 < √(g/l) < ω2 (Stölzner et al. 2020 §3), checked at the frequency at fault."""
         length = info.data.get("rope_length_m")
-        if length is None or not value > 0:
+        if value is None or length is None or not value > 0:
             return value
         limit = math.sqrt(GRAVITY_M_S2 / length)
         below = info.field_name == "omega1_rad_s"
@@ -197,6 +234,199 @@ class Configuration(_Block):
             f"√(g/l) = {limit:.6g} rad/s for rope length {length:g} m "
             "(Stölzner et al. 2020 §3: ω1 < √(g/l) < ω2)"
         )
+
+    @model_validator(mode="after")
+    def _frequencies_or_structure(self) -> Configuration:
+        """One complete pair (ω1, ω2 or k2, m2), or both pairs in agreement (eq. 4)."""
+        problems: list[tuple[tuple[str | int, ...], str]] = []
+        frequencies = (self.omega1_rad_s, self.omega2_rad_s)
+        structure = (self.structure_stiffness_n_per_m, self.structure_mass_kg)
+        for pair, fields, what in (
+            (frequencies, ("omega1_rad_s", "omega2_rad_s"), "ω1 and ω2"),
+            (structure, ("structure_stiffness_n_per_m", "structure_mass_kg"), "k2 and m2"),
+        ):
+            for value, field, other in ((pair[0], fields[0], fields[1]),
+                                        (pair[1], fields[1], fields[0])):
+                if value is None and getattr(self, other) is not None:
+                    problems.append(((field,), f"missing: {other} is given, and {what} "
+                                               "go together"))
+        if problems:
+            raise located_errors(type(self).__name__, problems)
+        if None in frequencies and None in structure:
+            raise ValueError(
+                "give the structure's dynamics: omega1_rad_s and omega2_rad_s (the natural "
+                "frequencies of the FE modal analysis), or structure_stiffness_n_per_m and "
+                "structure_mass_kg (k2 and m2 at the load radius)"
+            )
+        if None in structure:
+            return self
+        k2, m2 = structure
+        assert k2 is not None and m2 is not None
+        implied = implied_frequencies(self.load_kg, self.rope_length_m, k2, m2)
+        if isinstance(implied, str):
+            raise located_errors(type(self).__name__, [(("structure_stiffness_n_per_m",),
+                                                       implied)])
+        if None in frequencies:
+            return self
+        for field, name, given, derived in (("omega1_rad_s", "ω1", frequencies[0], implied[0]),
+                                            ("omega2_rad_s", "ω2", frequencies[1], implied[1])):
+            assert given is not None
+            difference = abs(given - derived) / derived
+            if difference > FREQUENCY_AGREEMENT:
+                problems.append(((field,), (
+                    f"{name} = {given:.9g} rad/s is given, but k2 = {k2:.9g} N/m and "
+                    f"m2 = {m2:.9g} kg imply {name} = {derived:.9g} rad/s (eq. 4): relative "
+                    f"difference {difference:.2g}, more than {FREQUENCY_AGREEMENT:g}; give "
+                    "one pair only, or make them agree")))
+        if problems:
+            raise located_errors(type(self).__name__, problems)
+        return self
+
+
+def implied_frequencies(load_kg: float, rope_length_m: float, stiffness_n_per_m: float,
+                        mass_kg: float) -> tuple[float, float] | str:
+    """ω1, ω2 of eq. 4 with k1 = m1·g/l, or what is wrong with them (`frequency_problem`)."""
+    w1, w2 = natural_frequencies(TwoMassParameters(
+        np.array([load_kg], dtype=float), rope_stiffness([load_kg], [rope_length_m]),
+        np.array([mass_kg], dtype=float), np.array([stiffness_n_per_m], dtype=float)))
+    omega1, omega2 = float(w1[0]), float(w2[0])
+    problem = frequency_problem(load_kg, rope_length_m, stiffness_n_per_m, mass_kg,
+                                omega1, omega2)
+    return (omega1, omega2) if problem is None else problem
+
+
+def frequency_problem(load_kg: float, rope_length_m: float, stiffness_n_per_m: float,
+                      mass_kg: float, omega1_rad_s: float, omega2_rad_s: float) -> str | None:
+    """What is wrong with the ω1, ω2 that k2, m2 imply (eq. 4), as a sentence, or None.
+
+    For positive k2, m2 the roots of eq. 4 always satisfy ω1 < √(g/l) < ω2 (the
+    characteristic polynomial is −k1² < 0 at ω² = g/l); this is checked anyway, in case
+    rounding breaks it, together with the frequency limit that catches unit errors.
+    """
+    omega1, omega2 = omega1_rad_s, omega2_rad_s
+    pendulum = math.sqrt(GRAVITY_M_S2 / rope_length_m)
+    stated = (f"k2 = {stiffness_n_per_m:.6g} N/m and m2 = {mass_kg:.6g} kg with m1 = "
+              f"{load_kg:.6g} kg and l = {rope_length_m:g} m give ω1 = {omega1:.6g} rad/s, "
+              f"ω2 = {omega2:.6g} rad/s (eq. 4)")
+    if not (math.isfinite(omega1) and math.isfinite(omega2)
+            and 0 < omega1 < pendulum < omega2):
+        return (f"{stated}, not ω1 < √(g/l) = {pendulum:.6g} rad/s < ω2 as eq. 4 implies: "
+                "the ratio of the values is beyond what double precision resolves; check "
+                "k2 and m2")
+    if omega2 > MAX_FREQUENCY_RAD_S:
+        return (f"{stated}: ω2 is above {MAX_FREQUENCY_RAD_S:g} rad/s, far above a tower "
+                "crane's slewing modes; check the units of k2 (N/m) and m2 (kg)")
+    return None
+
+
+def located_errors(title: str, problems: list[tuple[tuple[str | int, ...], str]]
+                   ) -> ValidationError:
+    """Several problems of one block, each at its own field (relative location)."""
+    return ValidationError.from_exception_data(title, [
+        InitErrorDetails(type=PydanticCustomError("value_error", "Value error, {message}",
+                                                  {"message": message}),
+                         loc=loc, input=None)
+        for loc, message in problems
+    ])
+
+
+MAX_GENERATED_CONFIGURATIONS = 10_000
+"""Most configurations a working range may generate (radii × load fractions × rope
+lengths): 50 radii × 4 fractions × 10 rope lengths is 2,000; far more is a typing error."""
+
+
+class LoadChartPoint(_Block):
+    """One point of the load chart: the rated load at a radius."""
+
+    radius_m: float = Field(gt=0, description="Load radius r, m.")
+    load_kg: float = Field(gt=0, description="Rated hoist load at this radius, kg.")
+
+
+class StructurePoint(_Block):
+    """The supporting structure at one load radius: k2 and m2 (Stölzner et al. 2020 §3)."""
+
+    radius_m: float = Field(gt=0, description="Load radius r, m.")
+    stiffness_n_per_m: float = Field(
+        gt=0, description="k2: lateral stiffness of the structure at the load radius, N/m."
+    )
+    mass_kg: float = Field(
+        gt=0, description="m2: mass of the slewing structure reduced to the load radius, kg."
+    )
+
+
+class WorkingRange(_Block):
+    """The configurations of the whole working range: radii × load fractions × rope lengths.
+
+    The load at a radius is the load chart's, linear between its points; k2 and m2 are
+    interpolated through their rotational equivalents k2·r² and m2·r², linear in r. There
+    is no extrapolation: every radius must lie within the load chart and the structure
+    table. `loadcheck.working_range.configurations_of` generates the configurations.
+    """
+
+    load_chart: list[LoadChartPoint] = Field(
+        min_length=1, description="Rated load at each radius, by increasing radius."
+    )
+    radii_m: list[Annotated[float, Field(gt=0)]] = Field(
+        min_length=1, description="The load radii to check, m."
+    )
+    rope_lengths_m: list[Annotated[float, Field(gt=0)]] = Field(
+        min_length=1, description="The rope (pendulum) lengths l to check, m."
+    )
+    load_fractions: list[Annotated[float, Field(gt=0, le=1)]] = Field(
+        default_factory=lambda: [1.0],
+        min_length=1,
+        description="Fractions of the rated load at each radius to check (default [1.0]).",
+    )
+    structure: list[StructurePoint] = Field(
+        min_length=1, description="k2 and m2 at each radius, by increasing radius."
+    )
+
+    @model_validator(mode="after")
+    def _within_the_tables(self) -> WorkingRange:
+        """Tables by increasing radius, no value twice, every radius inside both tables,
+        and the frequencies of every generated configuration."""
+        problems: list[tuple[tuple[str | int, ...], str]] = []
+        for table in ("load_chart", "structure"):
+            points = getattr(self, table)
+            for i in range(1, len(points)):
+                if not points[i].radius_m > points[i - 1].radius_m:
+                    problems.append(((table, i, "radius_m"), (
+                        f"{points[i].radius_m:g} m is not above {table}[{i - 1}].radius_m = "
+                        f"{points[i - 1].radius_m:g} m: list the table by increasing radius, "
+                        "each radius once")))
+        for field in ("radii_m", "rope_lengths_m", "load_fractions"):
+            values = getattr(self, field)
+            first: dict[float, int] = {}
+            for i, value in enumerate(values):
+                if value in first:
+                    problems.append(((field, i), f"{value:g} repeats {field}[{first[value]}]; "
+                                                 "give each value once"))
+                first.setdefault(value, i)
+        for table, what in (("load_chart", "load chart"), ("structure", "structure table")):
+            low, high = getattr(self, table)[0].radius_m, getattr(self, table)[-1].radius_m
+            for i, radius in enumerate(self.radii_m):
+                if not low <= radius <= high:
+                    problems.append((("radii_m", i), (
+                        f"{radius:g} m lies outside the {what} ({low:g} m to {high:g} m); "
+                        f"loadcheck does not extrapolate: extend {table} or drop the radius")))
+        count = len(self.radii_m) * len(self.load_fractions) * len(self.rope_lengths_m)
+        if count > MAX_GENERATED_CONFIGURATIONS:
+            problems.append(((), (
+                f"{len(self.radii_m)} radii × {len(self.load_fractions)} load fractions × "
+                f"{len(self.rope_lengths_m)} rope lengths = {count} configurations, more than "
+                f"{MAX_GENERATED_CONFIGURATIONS}; check the lists")))
+        if problems:
+            raise located_errors(type(self).__name__, problems)
+        from loadcheck.working_range import generate  # the expansion needs this model
+
+        for point in generate(self):
+            problem = point.frequency_problem()
+            if problem is not None:
+                problems.append((("radii_m", point.radius_index), (
+                    f"configuration {point.name!r}: {problem}")))
+        if problems:
+            raise located_errors(type(self).__name__, problems)
+        return self
 
 
 class Analysis(_Block):
@@ -248,7 +478,13 @@ class CraneDefinition(_Block):
     crane: CraneInfo
     masses: Masses
     drives: list[Drive] = Field(min_length=1)
-    configurations: list[Configuration] = Field(min_length=1)
+    configurations: list[Configuration] = Field(
+        default_factory=list,
+        description="Configurations written out one by one (beside or instead of a working range).",
+    )
+    working_range: WorkingRange | None = Field(
+        None, description="Generates the configurations of the whole working range."
+    )
     analysis: Analysis = Field(default_factory=Analysis)
     design: Design
     method_options: dict[str, dict[str, float | int | str | bool]] = Field(
@@ -271,6 +507,28 @@ class CraneDefinition(_Block):
                                     ) -> list[Configuration]:
         _check_unique([c.name for c in configurations], "configuration")
         return configurations
+
+    @model_validator(mode="after")
+    def _configurations_given(self) -> CraneDefinition:
+        """Explicit configurations or a working range; no generated name given twice."""
+        if self.working_range is None:
+            if not self.configurations:
+                raise located_errors(type(self).__name__, [(("configurations",), (
+                    "no configurations: list at least one, or give a working_range"))])
+            return self
+        from loadcheck.working_range import generate
+
+        generated = {point.name: point for point in generate(self.working_range)}
+        problems: list[tuple[tuple[str | int, ...], str]] = []
+        for i, configuration in enumerate(self.configurations):
+            point = generated.get(configuration.name)
+            if point is not None:
+                problems.append((("configurations", i, "name"), (
+                    f"{configuration.name!r} is also the name of a configuration the "
+                    f"working range generates ({point.origin}); rename this one")))
+        if problems:
+            raise located_errors(type(self).__name__, problems)
+        return self
 
     @property
     def structure_inertia_kg_m2(self) -> float:
