@@ -10,13 +10,14 @@ that name the offending value and the limit.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    ModelWrapValidatorHandler,
     ValidationError,
     ValidationInfo,
     field_validator,
@@ -479,8 +480,10 @@ class CraneDefinition(_Block):
     masses: Masses
     drives: list[Drive] = Field(min_length=1)
     configurations: list[Configuration] = Field(
-        default_factory=list,
-        description="Configurations written out one by one (beside or instead of a working range).",
+        description=(
+            "Configurations written out one by one; at least one, unless a working_range "
+            "generates them (then it may be empty or left out)."
+        ),
     )
     working_range: WorkingRange | None = Field(
         None, description="Generates the configurations of the whole working range."
@@ -508,13 +511,47 @@ class CraneDefinition(_Block):
         _check_unique([c.name for c in configurations], "configuration")
         return configurations
 
+    @model_validator(mode="wrap")
+    @classmethod
+    def _configurations_or_working_range(
+        cls, data: Any, handler: ModelWrapValidatorHandler[CraneDefinition]
+    ) -> CraneDefinition:
+        """Explicit configurations, a working range or both: reported with every other
+        problem of the definition in one pass."""
+        absent: InitErrorDetails | None = None
+        if isinstance(data, dict) and data.get("working_range") is not None:
+            data = {"configurations": [], **data}  # may be left out beside a working range
+        elif isinstance(data, dict) and data.get("configurations") == []:
+            absent = InitErrorDetails(
+                type="too_short", loc=("configurations",), input=[],
+                ctx={"field_type": "List", "min_length": 1, "actual_length": 0})
+        try:
+            crane = handler(data)
+        except ValidationError as exc:
+            if absent is None:
+                raise
+            order = list(cls.model_fields)
+            errors: list[InitErrorDetails] = [
+                InitErrorDetails(type=PydanticCustomError(e["type"], "{msg}", {"msg": e["msg"]}),
+                                 loc=e["loc"], input=e["input"])
+                for e in exc.errors()
+            ]
+            rank = order.index("configurations")
+            before = [e for e in errors
+                      if e["loc"] and e["loc"][0] in order and order.index(e["loc"][0]) < rank]
+            raise ValidationError.from_exception_data(
+                cls.__name__, [*before, absent, *(e for e in errors if e not in before)]
+            ) from None
+        if absent is not None:
+            raise ValidationError.from_exception_data(cls.__name__, [absent])
+        return crane
+
     @model_validator(mode="after")
-    def _configurations_given(self) -> CraneDefinition:
-        """Explicit configurations or a working range; no generated name given twice."""
+    def _names_of_the_range(self) -> CraneDefinition:
+        """No explicit configuration has the name of a generated one."""
         if self.working_range is None:
             if not self.configurations:
-                raise located_errors(type(self).__name__, [(("configurations",), (
-                    "no configurations: list at least one, or give a working_range"))])
+                raise ValueError("no configurations: list at least one, or give a working_range")
             return self
         from loadcheck.working_range import generate
 
