@@ -34,6 +34,7 @@ __all__ = [
     "NATURAL_FREQUENCY",
     "QUANTITY_KINDS",
     "RATIO",
+    "STIFFNESS",
     "TIME",
     "TORQUE",
     "QuantityKind",
@@ -69,10 +70,11 @@ NATURAL_FREQUENCY = QuantityKind("natural frequency", "rad/s", "rad/s", ("rad/s"
 MOMENT_OF_INERTIA = QuantityKind("moment of inertia", "kg*m**2", "kg·m²", ("kg·m²", "t·m²"))
 TORQUE = QuantityKind("torque", "N*m", "N·m", ("N·m", "kN·m"))
 RATIO = QuantityKind("ratio", "dimensionless", "-", ("-", "%"))
+STIFFNESS = QuantityKind("stiffness", "N/m", "N/m", ("N/m", "kN/m", "N/mm", "kN/mm"))
 
 QUANTITY_KINDS: tuple[QuantityKind, ...] = (
     MASS, LENGTH, TIME, ANGULAR_SPEED, ANGULAR_ACCELERATION, NATURAL_FREQUENCY,
-    MOMENT_OF_INERTIA, TORQUE, RATIO,
+    MOMENT_OF_INERTIA, TORQUE, RATIO, STIFFNESS,
 )
 
 _DIMENSIONLESS_TEXTS = {"", "-", "–", "1"}

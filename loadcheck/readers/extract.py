@@ -23,6 +23,7 @@ from openpyxl.utils.cell import (
 from openpyxl.workbook.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
+from loadcheck.crane import CraneDefinition
 from loadcheck.errors import Problem
 from loadcheck.readers.cells import (
     CellValueError,
@@ -531,10 +532,41 @@ def _aliases(values: dict[str, str]) -> dict[str, str]:
 
 
 def extract(workbook: Workbook, layout: Layout) -> Extraction:
-    """Read every cell and table of `layout` from `workbook`."""
+    """Read every cell and table of `layout` from `workbook`.
+
+    A block the crane definition may leave out (``working_range``) is read only from a
+    sheet the workbook has (workbooks older than the block lack it), and is left out
+    when none of its cells or tables holds a value.
+    """
     extractor = WorkbookExtractor(workbook, layout)
+    sheets = {ws.title.casefold() for ws in workbook.worksheets}
+
+    def present(spec: CellSpec | TableSpec) -> bool:
+        return _optional_block(spec.field) is None or spec.sheet.casefold() in sheets
+
     for cell_spec in layout.spec.cells:
-        extractor.read_cell_field(cell_spec)
+        if present(cell_spec):
+            extractor.read_cell_field(cell_spec)
     for table_spec in layout.spec.tables:
-        extractor.read_table(table_spec)
+        if present(table_spec):
+            extractor.read_table(table_spec)
+    data = extractor.result.data
+    for block in {_optional_block(s.field) for s in (*layout.spec.cells, *layout.spec.tables)}:
+        if block is not None and block in data and _holds_nothing(data[block]):
+            del data[block]
     return extractor.result
+
+
+def _optional_block(dotted: str) -> str | None:
+    """The top-level block a field sits in, if the crane definition may leave it out."""
+    top = split_path(dotted)[0]
+    info = CraneDefinition.model_fields.get(top)
+    if info is None or info.is_required() or info.default is not None:
+        return None
+    return top
+
+
+def _holds_nothing(value: Any) -> bool:
+    if isinstance(value, dict):
+        return all(_holds_nothing(v) for v in value.values())
+    return isinstance(value, list) and not value

@@ -28,6 +28,7 @@ from loadcheck.units import (
     MOMENT_OF_INERTIA,
     NATURAL_FREQUENCY,
     RATIO,
+    STIFFNESS,
     TIME,
     TORQUE,
     QuantityKind,
@@ -49,6 +50,12 @@ FIELD_QUANTITIES: dict[str, QuantityKind] = {
     "damping_ratio": RATIO,
     "phi5_assumed": RATIO,
     "drive_torque_limit_nm": TORQUE,
+    "structure_stiffness_n_per_m": STIFFNESS,
+    "structure_mass_kg": MASS,
+    "stiffness_n_per_m": STIFFNESS,
+    "radii_m": LENGTH,
+    "rope_lengths_m": LENGTH,
+    "load_fractions": RATIO,
 }
 """The physical quantity of every number field, by field name (ω1, ω2 are natural
 frequencies, so a value in Hz is a cycle frequency: ω = 2π·f)."""

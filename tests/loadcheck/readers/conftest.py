@@ -21,6 +21,7 @@ KG_PER_T = 1000.0
 RAD_S_PER_RPM = 2 * math.pi / 60
 RAD_S_PER_HZ = 2 * math.pi
 NM_PER_KNM = 1000.0
+N_PER_M_PER_KN_PER_M = 1000.0
 
 
 def _write_table(ws: Any, table: str, header_row: int, first_col: int,
@@ -52,11 +53,28 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
          d.get("profile"), d.get("jerk_time_s"), d.get("character")]
         for d in data["drives"]
     ])
+    def per(value: float | None, factor: float) -> float | None:
+        return None if value is None else value / factor
+
     _write_table(wb["Configurations"], "Configurations", 4, 2, [
         [c["name"], c["load_kg"] / KG_PER_T, c["radius_m"], c["rope_length_m"],
-         c["omega1_rad_s"] / RAD_S_PER_HZ, c["omega2_rad_s"] / RAD_S_PER_HZ]
-        for c in data["configurations"]
+         per(c.get("omega1_rad_s"), RAD_S_PER_HZ), per(c.get("omega2_rad_s"), RAD_S_PER_HZ),
+         per(c.get("structure_stiffness_n_per_m"), N_PER_M_PER_KN_PER_M),
+         per(c.get("structure_mass_kg"), KG_PER_T)]
+        for c in data.get("configurations", [])
     ])
+    working_range = data.get("working_range")
+    if working_range is not None:
+        ws = wb["Working range"]
+        _write_table(ws, "LoadChart", 6, 2, [[p["radius_m"], p["load_kg"] / KG_PER_T]
+                                             for p in working_range["load_chart"]])
+        _write_table(ws, "Structure", 6, 5, [
+            [p["radius_m"], p["stiffness_n_per_m"] / N_PER_M_PER_KN_PER_M,
+             p["mass_kg"] / KG_PER_T] for p in working_range["structure"]])
+        _write_table(ws, "Radii", 6, 9, [[r] for r in working_range["radii_m"]])
+        _write_table(ws, "LoadFractions", 6, 11,
+                     [[f] for f in working_range.get("load_fractions", [])])
+        _write_table(ws, "RopeLengths", 6, 13, [[r] for r in working_range["rope_lengths_m"]])
     analysis = data.get("analysis", {})
     ws = wb["Analysis"]
     if "duration_s" in analysis:

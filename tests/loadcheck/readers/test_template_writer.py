@@ -76,10 +76,11 @@ def test_zip_entries_and_document_properties_carry_fixed_dates():
 def test_template_structure():
     wb = openpyxl.load_workbook(TEMPLATE)
     assert wb.sheetnames == ["Instructions", "Crane", "Masses", "Drives", "Configurations",
-                             "Analysis", "Design"]
+                             "Analysis", "Design", "Working range"]
     assert wb["Instructions"]["C3"].value == "1"
     tables = {name for ws in wb.worksheets for name in ws.tables}
-    assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions"}
+    assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions",
+                      "LoadChart", "Structure", "Radii", "LoadFractions", "RopeLengths"}
     assert [c.value for c in wb["Masses"][6][1:4]] == ["Name", "Mass [t]", "Radius [m]"]
     assert [c.value for c in wb["Drives"][4][1:7]] == [
         "Name", "Speed [rpm]", "Acceleration [rad/s²]", "Profile", "Jerk time [s]",
@@ -134,7 +135,7 @@ def test_the_blank_template_lists_what_is_still_to_fill_in():
         read_workbook(TEMPLATE)
     assert [p.location for p in caught.value.problems] == [
         "'Crane'!C4", "'Crane'!C5", "'Crane'!C6", "'Masses'!B6:D7", "'Drives'!B4:G5",
-        "'Configurations'!B4:G5", "'Design'!C4"]
+        "'Configurations'!B4:I5", "'Design'!C4"]
 
 
 names = st.text(st.characters(codec="utf-8", categories=["L", "N", "Zs"]), min_size=1,

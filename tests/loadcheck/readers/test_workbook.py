@@ -229,7 +229,7 @@ def test_validate_lists_every_problem_and_exits_2(capsys):
     assert main(["validate", str(TEMPLATE)]) == 2
     err = capsys.readouterr().err
     for where in ["'Crane'!C4", "'Crane'!C5", "'Crane'!C6", "'Masses'!B6:D7",
-                  "'Drives'!B4:G5", "'Configurations'!B4:G5", "'Design'!C4"]:
+                  "'Drives'!B4:G5", "'Configurations'!B4:I5", "'Design'!C4"]:
         assert where in err
     assert "Traceback" not in err
 
@@ -280,5 +280,8 @@ def test_a_workbook_saved_by_libreoffice_with_formulas_is_read(registry):
 
     assert b"LibreOffice" in zipfile.ZipFile(path).read("docProps/app.xml")
     loaded = read_input(path, registry)
-    assert loaded.crane == read_json(EXAMPLE_JSON).crane
+    # the fixture was saved before the template had the sheet Working range: it reads
+    # as the example without one
+    example = read_json(EXAMPLE_JSON).crane
+    assert loaded.crane == example.model_copy(update={"working_range": None})
     assert loaded.locations["configurations[0].radius_m"] == "'Configurations'!D5"

@@ -98,16 +98,18 @@ def test_empty_required_value_in_a_table_row(bad):
     assert only(bad(clear)) == ("'Masses'!C9", "required value is missing")
 
 
-def test_a_table_without_rows(bad):
+def test_a_table_without_rows(bad, example_data):
+    del example_data["working_range"]  # beside a working range, no configurations is fine
+
     def empty(wb):
         ws = wb["Configurations"]
         for row in range(5, 13):
             for column in range(2, 8):
                 ws.cell(row=row, column=column).value = None
-        ws.tables["Configurations"].ref = "B4:G5"
+        ws.tables["Configurations"].ref = "B4:I5"
 
-    location, message = only(bad(empty))
-    assert location == "'Configurations'!B4:G5"
+    location, message = only(bad(empty, example_data))
+    assert location == "'Configurations'!B4:I5"
     assert "no rows" in message
 
 
