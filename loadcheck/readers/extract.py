@@ -454,10 +454,14 @@ class WorkbookExtractor:
                 rows: Iterator[tuple[int, dict[int, tuple[Any, str]]]]) -> None:
         fs = column.fs
         assert fs is not None
+        count = 0
         for i, (row, cells) in enumerate(rows):
+            count += 1
             value, data_type = cells[column.index]
             self._read_into((*path, i), ws, row, column.index, fs, column.unit, value,
                             data_type, have_value=True)
+        if count == 0 and fs.required:
+            self._set_list(path)  # the model then says the list is empty, at the table
 
     def _options(self, ws: Worksheet, path: tuple[str, ...], columns: list[_Column],
                  rows: Iterator[tuple[int, dict[int, tuple[Any, str]]]]) -> None:
