@@ -367,59 +367,76 @@ class WorkingRange(_Block):
     load_chart: list[LoadChartPoint] = Field(
         min_length=1, description="Rated load at each radius, by increasing radius."
     )
+    structure: list[StructurePoint] = Field(
+        min_length=1, description="k2 and m2 at each radius, by increasing radius."
+    )
     radii_m: list[Annotated[float, Field(gt=0)]] = Field(
         min_length=1, description="The load radii to check, m."
-    )
-    rope_lengths_m: list[Annotated[float, Field(gt=0)]] = Field(
-        min_length=1, description="The rope (pendulum) lengths l to check, m."
     )
     load_fractions: list[Annotated[float, Field(gt=0, le=1)]] = Field(
         default_factory=lambda: [1.0],
         min_length=1,
         description="Fractions of the rated load at each radius to check (default [1.0]).",
     )
-    structure: list[StructurePoint] = Field(
-        min_length=1, description="k2 and m2 at each radius, by increasing radius."
+    rope_lengths_m: list[Annotated[float, Field(gt=0)]] = Field(
+        min_length=1, description="The rope (pendulum) lengths l to check, m."
     )
 
-    @model_validator(mode="after")
-    def _within_the_tables(self) -> WorkingRange:
-        """Tables by increasing radius, no value twice, every radius inside both tables,
-        and the frequencies of every generated configuration."""
+    @field_validator("load_chart", "structure")
+    @classmethod
+    def _by_increasing_radius(cls, points: list[LoadChartPoint] | list[StructurePoint],
+                              info: ValidationInfo) -> list[Any]:
         problems: list[tuple[tuple[str | int, ...], str]] = []
-        for table in ("load_chart", "structure"):
-            points = getattr(self, table)
-            for i in range(1, len(points)):
-                if not points[i].radius_m > points[i - 1].radius_m:
-                    problems.append(((table, i, "radius_m"), (
-                        f"{points[i].radius_m:g} m is not above {table}[{i - 1}].radius_m = "
-                        f"{points[i - 1].radius_m:g} m: list the table by increasing radius, "
-                        "each radius once")))
-        for field in ("radii_m", "rope_lengths_m", "load_fractions"):
-            values = getattr(self, field)
-            first: dict[float, int] = {}
-            for i, value in enumerate(values):
-                if value in first:
-                    problems.append(((field, i), f"{value:g} repeats {field}[{first[value]}]; "
-                                                 "give each value once"))
-                first.setdefault(value, i)
-        for table, what in (("load_chart", "load chart"), ("structure", "structure table")):
-            low, high = getattr(self, table)[0].radius_m, getattr(self, table)[-1].radius_m
-            for i, radius in enumerate(self.radii_m):
-                if not low <= radius <= high:
-                    problems.append((("radii_m", i), (
-                        f"{radius:g} m lies outside the {what} ({low:g} m to {high:g} m); "
-                        f"loadcheck does not extrapolate: extend {table} or drop the radius")))
+        for i in range(1, len(points)):
+            if not points[i].radius_m > points[i - 1].radius_m:
+                problems.append(((i, "radius_m"), (
+                    f"{points[i].radius_m:g} m is not above {info.field_name}[{i - 1}].radius_m "
+                    f"= {points[i - 1].radius_m:g} m: list the table by increasing radius, "
+                    "each radius once")))
+        if problems:
+            raise located_errors(cls.__name__, problems)
+        return points
+
+    @field_validator("radii_m", "load_fractions", "rope_lengths_m")
+    @classmethod
+    def _each_once_and_radii_within_the_tables(cls, values: list[float], info: ValidationInfo
+                                               ) -> list[float]:
+        problems: list[tuple[tuple[str | int, ...], str]] = []
+        first: dict[float, int] = {}
+        for i, value in enumerate(values):
+            if value in first:
+                problems.append(((i,), f"{value:g} repeats {info.field_name}[{first[value]}]; "
+                                       "give each value once"))
+            first.setdefault(value, i)
+        if info.field_name == "radii_m":
+            for table, what in (("load_chart", "load chart"), ("structure", "structure table")):
+                points = info.data.get(table)
+                if not points:
+                    continue  # reported at the table
+                low, high = points[0].radius_m, points[-1].radius_m
+                for i, radius in enumerate(values):
+                    if not low <= radius <= high:
+                        problems.append(((i,), (
+                            f"{radius:g} m lies outside the {what} ({low:g} m to {high:g} m); "
+                            f"loadcheck does not extrapolate: extend {table} or drop the "
+                            "radius")))
+        if problems:
+            raise located_errors(cls.__name__, problems)
+        return values
+
+    @model_validator(mode="after")
+    def _size_and_frequencies(self) -> WorkingRange:
+        """At most `MAX_GENERATED_CONFIGURATIONS`, and every generated configuration's
+        ω1, ω2 (eq. 4) either side of √(g/l) and in range."""
         count = len(self.radii_m) * len(self.load_fractions) * len(self.rope_lengths_m)
         if count > MAX_GENERATED_CONFIGURATIONS:
-            problems.append(((), (
+            raise ValueError(
                 f"{len(self.radii_m)} radii × {len(self.load_fractions)} load fractions × "
                 f"{len(self.rope_lengths_m)} rope lengths = {count} configurations, more than "
-                f"{MAX_GENERATED_CONFIGURATIONS}; check the lists")))
-        if problems:
-            raise located_errors(type(self).__name__, problems)
+                f"{MAX_GENERATED_CONFIGURATIONS}; check the lists")
         from loadcheck.working_range import generate  # the expansion needs this model
 
+        problems: list[tuple[tuple[str | int, ...], str]] = []
         for point in generate(self):
             problem = point.frequency_problem()
             if problem is not None:
