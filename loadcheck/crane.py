@@ -306,6 +306,8 @@ def frequency_problem(load_kg: float, rope_length_m: float, stiffness_n_per_m: f
     """
     omega1, omega2 = omega1_rad_s, omega2_rad_s
     pendulum = math.sqrt(GRAVITY_M_S2 / rope_length_m)
+    if 0 < omega1 < pendulum < omega2 <= MAX_FREQUENCY_RAD_S:  # also False for NaN
+        return None
     stated = (f"k2 = {stiffness_n_per_m:.6g} N/m and m2 = {mass_kg:.6g} kg with m1 = "
               f"{load_kg:.6g} kg and l = {rope_length_m:g} m give ω1 = {omega1:.6g} rad/s, "
               f"ω2 = {omega2:.6g} rad/s (eq. 4)")
@@ -570,8 +572,10 @@ class CraneDefinition(_Block):
             if not self.configurations:
                 raise ValueError("no configurations: list at least one, or give a working_range")
             return self
-        from loadcheck.working_range import generate
+        from loadcheck.working_range import generate, generated_names
 
+        if not {c.name for c in self.configurations} & set(generated_names(self.working_range)):
+            return self
         generated = {point.name: point for point in generate(self.working_range)}
         problems: list[tuple[tuple[str | int, ...], str]] = []
         for i, configuration in enumerate(self.configurations):

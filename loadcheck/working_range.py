@@ -219,17 +219,23 @@ def generate(working_range: WorkingRange) -> list[GeneratedPoint]:
     load = rated[i] * fractions[j]
     omega1, omega2 = frequencies_of(load, ropes[k], k2[i], m2[i])
     names = configuration_names(radii[i], load, ropes[k])
-    return [
-        GeneratedPoint(
-            name=names[n], radius_index=int(i[n]), fraction_index=int(j[n]),
-            rope_index=int(k[n]), radius_m=float(radii[i[n]]),
-            load_fraction=float(fractions[j[n]]), rated_load_kg=float(rated[i[n]]),
-            load_kg=float(load[n]), rope_length_m=float(ropes[k[n]]),
-            structure_stiffness_n_per_m=float(k2[i[n]]), structure_mass_kg=float(m2[i[n]]),
-            omega1_rad_s=float(omega1[n]), omega2_rad_s=float(omega2[n]),
-        )
-        for n in range(i.size)
-    ]
+    columns = zip(names, i.tolist(), j.tolist(), k.tolist(), radii[i].tolist(),
+                  fractions[j].tolist(), rated[i].tolist(), load.tolist(), ropes[k].tolist(),
+                  k2[i].tolist(), m2[i].tolist(), omega1.tolist(), omega2.tolist(), strict=True)
+    return [GeneratedPoint(*row) for row in columns]
+
+
+def generated_names(working_range: WorkingRange) -> list[str]:
+    """The names `generate` gives, without computing the rest."""
+    w = working_range
+    radii = np.asarray(w.radii_m, dtype=float)
+    rated = rated_load_kg([p.radius_m for p in w.load_chart],
+                          [p.load_kg for p in w.load_chart], radii)
+    i, j, k = (a.ravel() for a in np.meshgrid(np.arange(radii.size),
+                                               np.arange(len(w.load_fractions)),
+                                               np.arange(len(w.rope_lengths_m)), indexing="ij"))
+    load = rated[i] * np.asarray(w.load_fractions, dtype=float)[j]
+    return configuration_names(radii[i], load, np.asarray(w.rope_lengths_m, dtype=float)[k])
 
 
 def configuration_name(radius_m: float, load_kg: float, rope_length_m: float,
@@ -244,7 +250,9 @@ def configuration_names(radii_m: Sequence[float] | FloatArray,
                         loads_kg: Sequence[float] | FloatArray,
                         rope_lengths_m: Sequence[float] | FloatArray) -> list[str]:
     """Names of configurations, unique: names that round alike get more digits."""
-    values = list(zip(radii_m, loads_kg, rope_lengths_m, strict=True))
+    values = list(zip(np.asarray(radii_m, dtype=float).tolist(),
+                      np.asarray(loads_kg, dtype=float).tolist(),
+                      np.asarray(rope_lengths_m, dtype=float).tolist(), strict=True))
     extra = [0] * len(values)
     names = [configuration_name(*v) for v in values]
     for _ in range(12):  # 17 significant digits tell every two doubles apart
