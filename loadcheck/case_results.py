@@ -28,9 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck import GRAVITY_M_S2
-from loadcheck.crane import Configuration, CraneDefinition, Drive
+from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Column, MethodDescriptor, MethodResult, NotApplicable
-from loadcheck.dynamics.vibration_model import identify
 from loadcheck.plausibility import case_warnings
 from loadcheck.results import (
     CaseResult,
@@ -49,6 +48,7 @@ from loadcheck.results import (
     Verdict,
 )
 from loadcheck.verdicts import factor_verdict, nullable, torque_verdict, verdict_message
+from loadcheck.working_range import ResolvedConfiguration
 
 HOIST_LOAD = "hoist load"
 RIGID_SOURCE = "ISO 8686-1:2012 rigid-body model"
@@ -66,6 +66,8 @@ CONFIGURATION_COLUMNS = {
                                            "load radius (eqs. 4–6)"),
     "structure_mass_kg": ("kg", "m2, the structure's mass reduced to the load radius "
                                 "(eqs. 4–6)"),
+    "load_fraction": ("1", "fraction of the load chart's rated load (working range; empty "
+                           "for an explicit configuration)"),
 }
 """The inputs of each configuration, as columns of the summary and the exports."""
 
@@ -81,19 +83,9 @@ RIGID_COLUMNS = {
 }
 
 
-def configuration_values(configuration: Configuration) -> dict[str, float]:
-    """The inputs of one configuration by column name (k2, m2 identified if not given)."""
-    values = {name: getattr(configuration, name, None) for name in CONFIGURATION_COLUMNS}
-    if values["structure_stiffness_n_per_m"] is None or values["structure_mass_kg"] is None:
-        p = identify(configuration.load_kg, configuration.rope_length_m,
-                     configuration.omega1_rad_s, configuration.omega2_rad_s)
-        values["structure_stiffness_n_per_m"] = float(p.structure_stiffness_n_per_m[0])
-        values["structure_mass_kg"] = float(p.structure_mass_kg[0])
-    return {k: float(v) for k, v in values.items()}
-
-
-def configuration_table(configurations: Sequence[Configuration]) -> ColumnTable:
-    rows = [configuration_values(c) for c in configurations]
+def configuration_table(configurations: Sequence[ResolvedConfiguration]) -> ColumnTable:
+    """The inputs of every configuration run, a column each."""
+    rows = [{name: getattr(c, name) for name in CONFIGURATION_COLUMNS} for c in configurations]
     return ColumnTable.model_construct(
         columns=[ColumnInfo.model_construct(name=n, unit=u, description=d, kind="input",
                                             source_document=None, clause=None, role=None,
@@ -132,7 +124,7 @@ class CaseArrays:
         return self.radius_m * self.acceleration_rad_s2
 
 
-def case_arrays(crane: CraneDefinition, configurations: Sequence[Configuration],
+def case_arrays(crane: CraneDefinition, configurations: Sequence[ResolvedConfiguration],
                 drives: Sequence[Drive], table: ColumnTable) -> CaseArrays:
     n_c, n_d = len(configurations), len(drives)
     ci = np.repeat(np.arange(n_c), n_d)

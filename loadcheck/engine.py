@@ -18,7 +18,6 @@ from loadcheck.case_results import (
     finite_problem,
     rigid_body_table,
 )
-from loadcheck.crane import Configuration, CraneDefinition
 from loadcheck.descriptors import Case, LoadedInput, MethodDescriptor, MethodResult, NotApplicable
 from loadcheck.errors import InputError, Problem, UsageError
 from loadcheck.plausibility import input_warnings
@@ -32,6 +31,7 @@ from loadcheck.results import (
     MethodResults,
     Provenance,
 )
+from loadcheck.working_range import configurations_of
 
 
 def select_methods(
@@ -145,11 +145,6 @@ def run(
         results=results,
         warnings=input_warnings(crane, configurations),
     )
-
-
-def configurations_of(crane: CraneDefinition) -> list[Configuration]:
-    """Every configuration to run, in order."""
-    return list(crane.configurations)
 
 
 def check_method_options(loaded: LoadedInput, registry: PluginRegistry) -> None:

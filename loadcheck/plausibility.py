@@ -20,7 +20,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from loadcheck.crane import Configuration, CraneDefinition
+from loadcheck.crane import CraneDefinition
+from loadcheck.working_range import ResolvedConfiguration
 
 SWING_ANGLE_LIMIT_RAD = math.radians(10.0)
 """Beyond about 10° the linear pendulum (sin θ ≈ θ, eq. 1's k1 = m1·g/l) is no longer exact."""
@@ -61,7 +62,8 @@ LISTED_NAMES = 5
 """Configurations named in one warning before the rest are counted."""
 
 
-def input_warnings(crane: CraneDefinition, configurations: Sequence[Configuration]) -> list[str]:
+def input_warnings(crane: CraneDefinition,
+                   configurations: Sequence[ResolvedConfiguration]) -> list[str]:
     """Warnings on the input itself: frequency separation, coarse listed coast times."""
     out = []
     for label in ("ω1", "ω2"):

@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck import hookimpl
-from loadcheck.crane import Configuration, CraneDefinition, Drive
+from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
 from loadcheck.dynamics import modal_system, response, slewing_acceleration
 from loadcheck.dynamics.sweep import (
@@ -58,6 +58,7 @@ from loadcheck.dynamics.sweep import (
 from loadcheck.dynamics.vibration_model import rope_stiffness
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 from loadcheck.standards_data import Edition, load_editions
+from loadcheck.working_range import ResolvedConfiguration, configurations_of
 
 KIND = "fem1001_two_mass"
 SWING = 0
@@ -143,7 +144,7 @@ class TwoMassModel:
     """r, where m2 is reduced to and where a_m = r·ω̇ acts."""
 
     @classmethod
-    def of(cls, crane: CraneDefinition, configuration: Configuration) -> TwoMassModel:
+    def of(cls, crane: CraneDefinition, configuration: ResolvedConfiguration) -> TwoMassModel:
         m2 = reduced_mass_kg(crane, configuration.radius_m)
         if not m2 > 0:
             raise ValueError(
@@ -395,7 +396,7 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
         return None
     worst = max(records, key=lambda r: r.factors["psi_load"].value)
     crane = summary.crane
-    configuration = next(c for c in crane.configurations if c.name == worst.configuration)
+    configuration = next(c for c in configurations_of(crane) if c.name == worst.configuration)
     drive = next(d for d in crane.drives if d.name == worst.drive)
     coast = worst.quantities["coast_time_s"].value
     times, ratio = rope_force_history(crane, configuration, drive, coast)
@@ -413,7 +414,7 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
 
 
 def rope_force_history(
-    crane: CraneDefinition, configuration: Configuration, drive: Drive, coast_time_s: float,
+    crane: CraneDefinition, configuration: ResolvedConfiguration, drive: Drive, coast_time_s: float,
     n_times: int = 1200,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Times and k1·|z(t)|/(m1·a_m) of one cycle, exact, up to the end of the window."""

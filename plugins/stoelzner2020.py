@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck import hookimpl
-from loadcheck.crane import Configuration, CraneDefinition, Drive
+from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
 from loadcheck.dynamics import modal_system, response, slewing_acceleration
 from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, CoastTimeSweep
@@ -44,10 +44,11 @@ from loadcheck.dynamics.vibration_model import (
     LOAD,
     STRUCTURE,
     TwoMassParameters,
-    identify,
+    case_parameters,
     vibration_model_sweeps,
 )
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
+from loadcheck.working_range import ResolvedConfiguration, configurations_of
 
 METHOD_ID = "stoelzner2020"
 SOURCE = "Stölzner et al. (2020)"
@@ -240,7 +241,7 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
         return None
     worst = max(records, key=lambda r: r.governing_value or float("-inf"))
     crane = summary.crane
-    configuration = next(c for c in crane.configurations if c.name == worst.configuration)
+    configuration = next(c for c in configurations_of(crane) if c.name == worst.configuration)
     drive = next(d for d in crane.drives if d.name == worst.drive)
     coast = worst.quantities["coast_time_s"].value
     window = worst.quantities["simulated_duration_s"].value
@@ -278,15 +279,14 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
 
 def time_history(
     crane: CraneDefinition,
-    configuration: Configuration,
+    configuration: ResolvedConfiguration,
     drive: Drive,
     coast_time_s: float,
     window_s: float,
     n_times: int = FIGURE_POINTS,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Times, x1(t) and x2(t) of one slewing cycle, exact, over [0, window]."""
-    p = identify(configuration.load_kg, configuration.rope_length_m,
-                 configuration.omega1_rad_s, configuration.omega2_rad_s)
+    p = case_parameters([configuration])
     system = modal_system(p.mass_matrix(), p.stiffness_matrix(), crane.analysis.damping_ratio)
     jerk = drive.jerk_time_s if drive.profile == "jerk_limited" else None
     excitation = slewing_acceleration(drive.profile, drive.speed_rad_s,

@@ -20,16 +20,19 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from loadcheck.descriptors import Case
 from loadcheck.dynamics.coast_time import worst_coast_time
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import modal_system
 from loadcheck.dynamics.peaks import peak_abs
 from loadcheck.dynamics.profiles import slewing_acceleration
+
+if TYPE_CHECKING:
+    from loadcheck.descriptors import Case
 
 PERIODS_AFTER_MOTION = 2
 """The window holds the longest cycle and this many damped periods of the slowest mode."""

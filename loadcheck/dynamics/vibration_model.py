@@ -19,15 +19,18 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from loadcheck import GRAVITY_M_S2
-from loadcheck.crane import Configuration
-from loadcheck.descriptors import Case
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.sweep import CoastTimeSweep, coast_time_sweeps
+
+if TYPE_CHECKING:
+    from loadcheck.descriptors import Case
+    from loadcheck.working_range import ResolvedConfiguration
 
 LOAD = 0
 """Index of x1, the hoist load's swing relative to the boom tip."""
@@ -134,12 +137,14 @@ def natural_frequencies(parameters: TwoMassParameters) -> tuple[FloatArray, Floa
     return np.sqrt(c / big), np.sqrt(big / a)
 
 
-def case_parameters(configurations: Sequence[Configuration]) -> TwoMassParameters:
-    """m1, k1, m2, k2 of a sequence of configurations (eqs. 1, 4–6)."""
-    return identify(
-        [c.load_kg for c in configurations], [c.rope_length_m for c in configurations],
-        [c.omega1_rad_s for c in configurations], [c.omega2_rad_s for c in configurations],
-    )
+def case_parameters(configurations: Sequence[ResolvedConfiguration]) -> TwoMassParameters:
+    """m1, k1 (eq. 1), m2, k2 of a sequence of configurations: k2, m2 as the configuration
+    carries them (given, interpolated, or identified from ω1, ω2 by eqs. 4–6)."""
+    m1 = np.array([c.load_kg for c in configurations], dtype=float)
+    k1 = rope_stiffness(m1, [c.rope_length_m for c in configurations])
+    m2 = np.array([c.structure_mass_kg for c in configurations], dtype=float)
+    k2 = np.array([c.structure_stiffness_n_per_m for c in configurations], dtype=float)
+    return TwoMassParameters(m1, k1, m2, k2)
 
 
 def vibration_model_sweeps(cases: Sequence[Case]) -> tuple[TwoMassParameters,
