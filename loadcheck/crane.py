@@ -40,6 +40,38 @@ MAX_FREQUENCY_RAD_S = 100.0
 far below; a larger value is a unit error (Hz typed as rad/s the other way round …)."""
 
 
+PLAUSIBLE_LIMITS: dict[str, tuple[float, str, str, str]] = {
+    "mass_kg": (1e7, "kg", "a mass item above 10,000 t", "kg typed where t were meant"),
+    "load_kg": (1e7, "kg", "a hoist load above 10,000 t", "kg typed where t were meant"),
+    "radius_m": (300.0, "m", "a radius beyond 300 m", "mm or cm typed where m were meant"),
+    "rope_length_m": (1000.0, "m", "a rope length above 1000 m", "mm or cm typed where m were "
+                      "meant"),
+    "speed_rad_s": (1.0, "rad/s", "a slewing speed above 1 rad/s (9.5 rpm)", "rpm or °/s typed "
+                    "where rad/s were meant"),
+    "acceleration_rad_s2": (1.0, "rad/s²", "a slewing acceleration above 1 rad/s²", "°/s² typed "
+                            "where rad/s² were meant"),
+    "drive_inertia_kg_m2": (1e10, "kg·m²", "a drive inertia above 10⁷ t·m²", "kg·m² typed where "
+                            "t·m² were meant"),
+    "drive_torque_limit_nm": (1e8, "N·m", "a drive torque above 100 MN·m", "N·m typed where "
+                              "kN·m were meant"),
+}
+"""Plausibility limits on the physical inputs, in SI (field → limit, SI unit, what, probable
+cause).
+
+Tower cranes slew below about 1 rpm with accelerations of a few mrad/s², carry masses of
+tonnes to hundreds of tonnes at radii below 100 m: a value beyond these limits is a unit
+error, and the message says which unit it probably was."""
+
+
+def _plausible(value: float | None, info: ValidationInfo) -> float | None:
+    """Refuse a value beyond its `PLAUSIBLE_LIMITS` entry, saying the probable unit."""
+    limit = PLAUSIBLE_LIMITS.get(info.field_name or "")
+    if value is None or limit is None or not abs(value) > limit[0]:
+        return value
+    raise ValueError(f"{value:.6g} {limit[1]} is {limit[2]}, not plausible for a tower "
+                     f"crane: probably {limit[3]}; check the unit")
+
+
 class _Block(BaseModel):
     # No NaN or infinity, and no true/false where a number belongs.
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
@@ -72,6 +104,8 @@ class MassItem(_Block):
         )
     )
 
+    _plausible_values = field_validator("mass_kg", "radius_m")(_plausible)
+
 
 class Masses(_Block):
     """The slewing part of the crane: structural mass items and the drive's inertia."""
@@ -82,6 +116,8 @@ class Masses(_Block):
         ge=0,
         description="Rotating drive parts reduced to the slewing axis, in kg·m².",
     )
+
+    _plausible_values = field_validator("drive_inertia_kg_m2")(_plausible)
 
     @field_validator("items")
     @classmethod
@@ -121,6 +157,8 @@ class Drive(_Block):
             "'backlash' (considerable backlash). Used by methods that choose Φ5 from bands."
         ),
     )
+
+    _plausible_values = field_validator("speed_rad_s", "acceleration_rad_s2")(_plausible)
 
     @property
     def acceleration_time_s(self) -> float:
@@ -174,6 +212,8 @@ class Configuration(_Block):
             "Lowest natural angular frequency ω2 with boom tip and load out of phase, rad/s."
         ),
     )
+
+    _plausible_values = field_validator("load_kg", "radius_m", "rope_length_m")(_plausible)
 
     @property
     def pendulum_frequency_rad_s(self) -> float:
@@ -237,6 +277,8 @@ class Design(_Block):
     drive_torque_limit_nm: float | None = Field(
         None, gt=0, description="Largest torque the slewing drive can deliver, N·m."
     )
+
+    _plausible_values = field_validator("drive_torque_limit_nm")(_plausible)
 
 
 class CraneDefinition(_Block):

@@ -68,6 +68,7 @@ class LoadedInput:
     sha256: str
     reader: str
     locations: Mapping[str, str] = field(default_factory=dict)
+    notices: tuple[str, ...] = ()
 
 
 ReadInput = Callable[[Path, Mapping[str, Any]], LoadedInput]

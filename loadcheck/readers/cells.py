@@ -68,8 +68,43 @@ def _number_from_text(text: str) -> str:
     return f"found the text {text!r} where a number is expected"
 
 
-def read_number(value: Any, data_type: str | None = None) -> float:
+_COMMA_NUMBER = re.compile(r"^[+-]?(?:\d+|\d{1,3}(?:\.\d{3})+)(?:,\d+)?$")
+_POINT_ONLY = re.compile(r"^[+-]?\d*\.\d+$")
+
+
+def number_from_text(text: str, *, stored_as_text: bool, decimal_comma: bool) -> float | None:
+    """A number written as text, read only as the layout allows; None where it does not.
+
+    `decimal_comma`: ``12,5`` → 12.5 and ``1.234,5`` → 1234.5 (dots only as thousands
+    separators, in groups of three, before a comma); a text with a point and no comma
+    (``1.234``) could be either, and is refused. `stored_as_text`: ``12.5`` → 12.5.
+
+    :raises CellValueError: a text that the decimal-comma rule cannot read unambiguously.
+    """
+    stripped = text.strip().replace("\u00a0", "").replace(" ", "")
+    if decimal_comma:
+        if _COMMA_NUMBER.match(stripped) and ("," in stripped or "." not in stripped):
+            number = float(stripped.replace(".", "").replace(",", "."))
+            if math.isfinite(number):
+                return number
+        if _POINT_ONLY.match(stripped) or (_PLAIN_NUMBER.match(stripped) and "." in stripped):
+            raise CellValueError(
+                f"found the text {text!r}: the layout reads numbers with a decimal comma, "
+                "so the point could be a decimal point or a thousands separator; type the "
+                "number with a decimal comma (or as a number, not as text)")
+    if stored_as_text and _PLAIN_NUMBER.match(stripped):
+        number = float(stripped)
+        if math.isfinite(number):
+            return number
+    return None
+
+
+def read_number(value: Any, data_type: str | None = None, *, stored_as_text: bool = False,
+                decimal_comma: bool = False) -> float:
     """A finite number from a cell value.
+
+    Text is a number only where the layout says so (`stored_as_text`, `decimal_comma`,
+    see `number_from_text`).
 
     :raises CellValueError: for text (including ``12,5``), dates, TRUE/FALSE and
         Excel error values.
@@ -89,6 +124,11 @@ def read_number(value: Any, data_type: str | None = None) -> float:
         raise CellValueError("found a date or time where a number is expected: the cell is "
                              "formatted as a date; format it as Number and type the value")
     if isinstance(value, str):
+        if stored_as_text or decimal_comma:
+            number = number_from_text(value, stored_as_text=stored_as_text,
+                                      decimal_comma=decimal_comma)
+            if number is not None:
+                return number
         raise CellValueError(_number_from_text(value))
     raise CellValueError(f"found {value!r} where a number is expected")
 

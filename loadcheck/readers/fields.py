@@ -55,6 +55,12 @@ frequencies, so a value in Hz is a cycle frequency: ω = 2π·f)."""
 
 ValueKind = Literal["number", "text", "choice", "any"]
 
+ACCELERATION_TIME = "acceleration_time_s"
+"""A column a layout may give instead of ``acceleration_rad_s2``: the run-up time t_a of a
+drive, from which the reader takes ω̇ = ω/t_a (the model's definition of t_a)."""
+DERIVED_FIELDS: dict[tuple[str, ...], str] = {("drives", ACCELERATION_TIME): "acceleration_rad_s2"}
+"""Layout fields that are not model fields: path → the model field they fill."""
+
 
 @dataclass(frozen=True)
 class Bound:
@@ -163,6 +169,10 @@ def field_spec(path: Sequence[str]) -> FieldSpec:
     :raises UnknownFieldError: no such field in `CraneDefinition`.
     """
     path = tuple(path)
+    if path in DERIVED_FIELDS:
+        return FieldSpec(path=path, value="number", quantity=TIME, choices=(), required=False,
+                         lower=Bound(0.0, inclusive=False), upper=None,
+                         description="run-up time t_a of the drive; ω̇ = ω/t_a")
     info, name = _field(path)
     annotation = _unwrap_optional(info.annotation)
     metadata: list[Any] = list(info.metadata)

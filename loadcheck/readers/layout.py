@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, Validation
 
 from loadcheck.errors import InputError, Problem
 from loadcheck.readers.fields import (
+    DERIVED_FIELDS,
     UnknownFieldError,
     field_spec,
     is_number_list,
@@ -72,7 +73,12 @@ class CellSpec(_Spec):
     label_cell: CellRef | None = Field(
         None, description="Cell with the label; a unit in brackets at its end is used."
     )
-    label: str | None = Field(None, description="Label text the template writes.")
+    label: str | list[str] | None = Field(
+        None, description="Label text (or accepted spellings) the label cell must hold, "
+        "without its unit; checked whenever 'label_cell' is given, so that a row inserted "
+        "or deleted above is found instead of every value below being read from the wrong "
+        "cell. The template writes the first spelling."
+    )
     unit: str | None = Field(None, description="Unit when the label states none.")
     unit_in_header: bool = Field(
         True, description="Read a unit in brackets at the end of the label; false: always "
@@ -84,6 +90,12 @@ class CellSpec(_Spec):
         "{ Obendreher = 'top_slewing' }.",
     )
     note: str = ""
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        if self.label is None:
+            return ()
+        return (self.label,) if isinstance(self.label, str) else tuple(self.label)
 
 
 class ColumnSpec(_Spec):
@@ -136,6 +148,46 @@ class TableSpec(_Spec):
     )
     title: str = ""
     columns: list[ColumnSpec] = Field(min_length=1)
+    direction: Literal["down", "across"] = Field(
+        "down",
+        description="'down': headers in a row, one entry per row below; 'across': headers "
+        "in a column, one entry per column to the right (a list laid out in a row).",
+    )
+    header_rows: Literal[1, 2] = Field(
+        1, description="2: the unit of each column is in the row below its header "
+        "(name above unit; for 'across', in the column to the right of the header)."
+    )
+    end_row: Annotated[int, Field(ge=1, le=1_048_576)] | None = Field(
+        None, description="Last row of the table (direction 'down', no Excel Table)."
+    )
+    end_column: ColumnRef | None = Field(
+        None, description="Last column of the table (direction 'across')."
+    )
+    end_marker: list[Annotated[str, StringConstraints(min_length=1)]] = Field(
+        default_factory=list,
+        description="Texts that end the table where a cell of its columns holds one (case "
+        "and a trailing colon do not count), e.g. ['Summe', 'Total']. The marker row is "
+        "not read; for the mass items its mass and centre of gravity are checked against "
+        "the rows read.",
+    )
+    skip_blank_rows: bool = Field(
+        False, description="Blank rows inside the table are skipped; without it, a blank "
+        "row with values below it (before the table's end) is an error.",
+    )
+    skip_headings: list[str] = Field(
+        default_factory=list,
+        description="Regular expressions for block headings: a row whose only filled cell "
+        "matches one is skipped (a heading row with other values is an error).",
+    )
+    skip_rows: list[str] = Field(
+        default_factory=list,
+        description="Regular expressions: a row whose first filled cell matches one is "
+        "skipped whatever else it holds (e.g. subtotals: '^Zwischensumme').",
+    )
+    check_totals: bool = Field(
+        True, description="For the mass items: compare the end-marker row's mass and "
+        "centre of gravity with the rows read."
+    )
 
 
 class SheetSpec(_Spec):
@@ -158,6 +210,14 @@ class LayoutSpec(_Spec):
         "optional",
         description="'required': every label or header of a number must end in its unit "
         "([t]); 'optional': without one, the layout's 'unit' is used.",
+    )
+    numbers_stored_as_text: bool = Field(
+        False, description="Read a number stored as text ('12.5' in a cell formatted as "
+        "Text) as the number; otherwise it is an error."
+    )
+    decimal_comma: bool = Field(
+        False, description="Read a text with a decimal comma ('12,5', '1.234,5') as the "
+        "number; a text with a decimal point only is then refused as ambiguous."
     )
     template_version: VersionSpec | None = None
     instructions: list[str] = Field(default_factory=list)
@@ -267,6 +327,7 @@ def _check(spec: LayoutSpec) -> list[Problem]:
             problems.append(Problem(f"{where}.field", str(exc)))
             continue
         claim(table.field, where)
+        problems.extend(_check_table_rules(table, where))
         names = [c.field for c in table.columns]
         for name in {n for n in names if names.count(n) > 1}:
             problems.append(Problem(f"{where}.columns", f"field {name!r} has two columns"))
@@ -277,6 +338,16 @@ def _check(spec: LayoutSpec) -> list[Problem]:
                                         "rows; use shape 'values' or map it in [[cells]]"))
                 continue
             for j, column in enumerate(table.columns):
+                if (*path, column.field) in DERIVED_FIELDS:
+                    target = DERIVED_FIELDS[(*path, column.field)]
+                    if target in names:
+                        problems.append(Problem(
+                            f"{where}.columns[{j}].field",
+                            f"give either {column.field!r} or {target!r}, not both"))
+                    names = [target if n == column.field else n for n in names]
+                    check_unit(column.unit, (*path, column.field),
+                               f"{where}.columns[{j}].unit")
+                    continue
                 if column.field not in model.model_fields:
                     problems.append(Problem(
                         f"{where}.columns[{j}].field",
@@ -321,6 +392,38 @@ def _check(spec: LayoutSpec) -> list[Problem]:
         if ".".join(unit) not in seen:
             problems.append(Problem("(top level)", f"the required field {'.'.join(unit)!r} "
                                     "is mapped to no cell or table"))
+    return problems
+
+
+def _check_table_rules(table: TableSpec, where: str) -> list[Problem]:
+    """End, skip and direction rules that contradict each other or cannot be compiled."""
+    problems: list[Problem] = []
+    if table.table is not None:
+        for key in ("end_row", "end_column"):
+            if getattr(table, key) is not None:
+                problems.append(Problem(f"{where}.{key}", "an Excel Table ends at its own "
+                                        "range; remove 'table' or this key"))
+        if table.direction == "across":
+            problems.append(Problem(f"{where}.direction", "an Excel Table lists its entries "
+                                    "down; 'across' is for a plain range"))
+    if table.direction == "down" and table.end_column is not None:
+        problems.append(Problem(f"{where}.end_column", "'end_column' is for direction "
+                                "'across'; a table read down ends at 'end_row'"))
+    if table.direction == "across":
+        if table.end_row is not None:
+            problems.append(Problem(f"{where}.end_row", "'end_row' is for direction 'down'; "
+                                    "a table read across ends at 'end_column'"))
+        for j, column in enumerate(table.columns):
+            if column.column is not None:
+                problems.append(Problem(f"{where}.columns[{j}].column", "a table read across "
+                                        "finds its fields by their header text"))
+    for key in ("skip_headings", "skip_rows"):
+        for j, pattern in enumerate(getattr(table, key)):
+            try:
+                re.compile(pattern)
+            except re.error as exc:
+                problems.append(Problem(f"{where}.{key}[{j}]",
+                                        f"not a regular expression: {exc}"))
     return problems
 
 

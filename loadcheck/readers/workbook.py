@@ -43,6 +43,9 @@ from loadcheck.validation import describe_error, json_path
 
 READER_ID = "workbook"
 SUFFIXES = (".xlsx", ".xlsm")
+MACRO_NOTICE = ("the workbook contains macros (VBA); they were not run: the values read are "
+                "those Excel last saved, so anything a macro would compute or change is not "
+                "in them")
 
 
 @hookimpl
@@ -93,6 +96,9 @@ def parse_workbook(raw: bytes, file: str, layout: Layout) -> LoadedInput:
         workbook.close()
     _report_formulas_without_results(raw, file, check, extraction)
     crane = _validate(extraction, file)
+    notices = list(extraction.notices)
+    if check.has_macros:
+        notices.append(MACRO_NOTICE)
     reader = f"{READER_ID} (layout {layout.id}"
     if layout.source != "built-in":
         reader += f", {Path(layout.source).name}, sha256 {layout.sha256[:12]}"
@@ -102,6 +108,7 @@ def parse_workbook(raw: bytes, file: str, layout: Layout) -> LoadedInput:
         sha256=hashlib.sha256(raw).hexdigest(),
         reader=reader + ")",
         locations=extraction.locations,
+        notices=tuple(notices),
     )
 
 

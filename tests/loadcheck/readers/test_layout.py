@@ -136,8 +136,8 @@ def test_a_layout_naming_a_field_that_does_not_exist():
 def test_a_layout_with_a_unit_that_does_not_fit_the_field():
     ((location, message),) = _layout_problems(ACME.replace('unit = "kN*m"', 'unit = "kN"'))
     assert location == "cells[5].unit"
-    assert message.startswith("unit 'kN' is not a unit of torque (it measures ")
-    assert message.endswith("write one of: N·m, kN·m")
+    assert message.startswith("unit 'kN' is not a unit of torque (it measures force)")
+    assert message.endswith("write one of: N·m, Nm, kN·m, kNm, MN·m, MNm")
 
 
 def test_a_layout_with_a_misspelt_key_and_a_bad_cell():

@@ -147,8 +147,10 @@ def cranes(draw) -> CraneDefinition:
     length = draw(st.floats(min_value=0.5, max_value=100))
     pendulum = (9.81 / length) ** 0.5
     items = draw(st.lists(st.tuples(positive, st.floats(-80, 80)), min_size=1, max_size=4))
-    speed = draw(positive)
-    acceleration = draw(st.floats(speed / 3000, 1e6))  # t_a = ω/ω̇ within the model's hour
+    # within the model's plausibility limits (ω ≤ 1 rad/s, ω̇ ≤ 1 rad/s², r ≤ 300 m) and
+    # t_a = ω/ω̇ within its hour
+    speed = draw(st.floats(min_value=1e-3, max_value=1.0))
+    acceleration = draw(st.floats(speed / 3000, 1.0))
     return CraneDefinition.model_validate({
         "crane": {"manufacturer": draw(names), "model": draw(names), "type": "top_slewing"},
         "masses": {"items": [{"name": f"item {i}", "mass_kg": m, "radius_m": r}
@@ -156,7 +158,8 @@ def cranes(draw) -> CraneDefinition:
                    "drive_inertia_kg_m2": draw(st.floats(0, 1e7))},
         "drives": [{"name": "d", "speed_rad_s": speed, "acceleration_rad_s2": acceleration}],
         "configurations": [{
-            "name": "c", "load_kg": draw(positive), "radius_m": draw(positive),
+            "name": "c", "load_kg": draw(positive),
+            "radius_m": draw(st.floats(min_value=1e-3, max_value=300)),
             "rope_length_m": length,
             "omega1_rad_s": pendulum * draw(st.floats(0.05, 0.95)),
             "omega2_rad_s": pendulum * draw(st.floats(1.05, 5))}],

@@ -236,11 +236,11 @@ def test_a_choice_is_forgiven_case_and_spaces(bad):
 
 def test_unknown_unit_names_the_header_cell(bad):
     def unit(wb):
-        wb["Masses"]["C6"] = "Mass [tonnen]"
+        wb["Masses"]["C6"] = "Mass [tonns]"
 
     location, message = only(bad(unit))
     assert location == "'Masses'!C6"
-    assert "unknown unit 'tonnen'" in message and "kg, t" in message
+    assert "unknown unit 'tonns'" in message and "kg, t, to, tonne" in message
 
 
 def test_dimensionally_wrong_unit_names_the_header_cell(bad):
