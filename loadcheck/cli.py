@@ -124,6 +124,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="fill it with this crane definition (.json or a workbook)")
     filled.add_argument("--example", action="store_true",
                         help="fill it with the bundled example crane")
+    template.add_argument("--layout", type=Path, metavar="PATH",
+                          help="layout file (TOML) of the workbook given with --from: "
+                          "converts a manufacturer's own workbook into the template")
+    template.add_argument("--force", action="store_true",
+                          help="overwrite OUT.xlsx if it exists (never done without)")
     template.set_defaults(handler=cmd_template)
 
     plugins = add("plugins", "list the registered methods and readers with their plugins")
@@ -251,11 +256,21 @@ def cmd_template(args: argparse.Namespace) -> int:
 
     if args.out.suffix.lower() not in {".xlsx", ".xlsm"}:
         raise UsageError(f"{args.out}: a workbook template is written as .xlsx")
-    check_output_paths([args.source], [args.out])
+    if args.layout is not None and args.source is None:
+        raise UsageError("--layout is the layout of the workbook given with --from; give "
+                         "--from WORKBOOK too")
+    check_output_paths([args.source, args.layout], [args.out])
+    if args.out.exists() and not args.force:
+        raise UsageError(f"{args.out} exists and may be a filled workbook: it is not "
+                         "overwritten; choose another name, or add --force to replace it")
     crane = None
     if args.source is not None or args.example:
         source = args.source if args.source is not None else example_json_path()
-        crane = read_input(source, registry_for(args), {}).crane
+        options = {"layout": args.layout} if args.layout is not None else {}
+        loaded = read_input(source, registry_for(args), options)
+        for notice in loaded.notices:
+            print(f"loadcheck: notice: {notice}", file=sys.stderr)
+        crane = loaded.crane
     write_template(args.out, crane)
     print(f"wrote {args.out}")
     return EXIT_OK

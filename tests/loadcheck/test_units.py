@@ -1,4 +1,4 @@
-"""Units at the reader boundary: pint conversions, with Hz as a cycle frequency."""
+"""Units at the reader boundary: a curated vocabulary, pint behind it, Hz a cycle frequency."""
 
 from __future__ import annotations
 
@@ -30,7 +30,6 @@ from loadcheck.units import (
 def test_one_hertz_natural_frequency_is_two_pi_radians_per_second():
     assert to_si(1.0, "Hz", NATURAL_FREQUENCY) == pytest.approx(6.2832, abs=5e-5)
     assert to_si(1.0, "Hz", NATURAL_FREQUENCY) == pytest.approx(2 * math.pi, rel=1e-15)
-    assert to_si(0.5, "kHz", NATURAL_FREQUENCY) == pytest.approx(1000 * math.pi)
 
 
 def test_plain_pint_would_not_add_the_two_pi():
@@ -47,22 +46,37 @@ def test_angular_frequency_in_rad_s_is_kept():
     ("value", "unit", "kind", "expected"),
     [
         (12.0, "t", MASS, 12000.0),
+        (12.0, "to", MASS, 12000.0),  # German abbreviation of Tonne
+        (12.0, "tonne", MASS, 12000.0),
+        (12.0, "Tonnen", MASS, 12000.0),
+        (12.0, "metric ton", MASS, 12000.0),
+        (12.0, "mt", MASS, 12000.0),  # metric tonne, never millitonne
+        (12.0, "MT", MASS, 12000.0),
         (12000.0, "kg", MASS, 12000.0),
         (750.0, "mm", LENGTH, 0.75),
+        (75.0, "cm", LENGTH, 0.75),
         (75.0, "m", LENGTH, 75.0),
         (1.0, "rpm", ANGULAR_SPEED, 2 * math.pi / 60),
+        (1.0, "U/min", ANGULAR_SPEED, 2 * math.pi / 60),  # Umdrehungen pro Minute
+        (1.0, "1/min", ANGULAR_SPEED, 2 * math.pi / 60),
+        (1.0, "min^-1", ANGULAR_SPEED, 2 * math.pi / 60),
         (1.0, "°/s", ANGULAR_SPEED, math.pi / 180),
         (1.0, "deg/s", ANGULAR_SPEED, math.pi / 180),
+        (1.0, "Grad/s", ANGULAR_SPEED, math.pi / 180),  # German Grad = degree
         (0.0105, "rad/s", ANGULAR_SPEED, 0.0105),
-        (1.0, "Hz", ANGULAR_SPEED, 2 * math.pi),  # one revolution per second
         (0.0015, "rad/s²", ANGULAR_ACCELERATION, 0.0015),
+        (0.0015, "rad/s^2", ANGULAR_ACCELERATION, 0.0015),
         (1.0, "°/s²", ANGULAR_ACCELERATION, math.pi / 180),
+        (1.0, "Grad/s²", ANGULAR_ACCELERATION, math.pi / 180),
         (1.0, "rad/s**2", ANGULAR_ACCELERATION, 1.0),
         (450.0, "t·m²", MOMENT_OF_INERTIA, 450000.0),
         (1.0, "kg*m^2", MOMENT_OF_INERTIA, 1.0),
         (400.0, "kN·m", TORQUE, 400000.0),
         (400.0, "kNm", TORQUE, 400000.0),
+        (400.0, "kN*m", TORQUE, 400000.0),
         (1.0, "N m", TORQUE, 1.0),
+        (1.0, "Nm", TORQUE, 1.0),
+        (0.4, "MN·m", TORQUE, 400000.0),
         (2.0, "min", TIME, 120.0),
         (5.0, "%", RATIO, 0.05),
         (1.5, "-", RATIO, 1.5),
@@ -84,6 +98,50 @@ def test_angular_acceleration_needs_an_angle_too():
         to_si(1.0, "1/s²", ANGULAR_ACCELERATION)
 
 
+@pytest.mark.parametrize(("unit", "kind", "reason"), [
+    ("ton", MASS, "short ton is 907 kg"),
+    ("tons", MASS, "long ton"),
+    ("1/s", NATURAL_FREQUENCY, "cycles or radians per second"),
+    ("1/s", ANGULAR_SPEED, "cycles or radians per second"),
+    ("grad/s", ANGULAR_SPEED, "gon"),
+    ("Hz", ANGULAR_SPEED, "revolutions per second"),
+])
+def test_ambiguous_spellings_are_refused_with_why(unit, kind, reason):
+    with pytest.raises(UnitError, match="ambiguous") as caught:
+        to_si(1.0, unit, kind)
+    assert reason in str(caught.value)
+
+
+@pytest.mark.parametrize(("unit", "kind"), [
+    ("Mm", LENGTH),     # megametre: the case of mm matters
+    ("mNm", TORQUE),    # millinewton metre
+    ("kHz", NATURAL_FREQUENCY),
+    ("lbs", MASS),
+    ("Gs", TIME),
+    ("grad", ANGULAR_SPEED),
+])
+def test_spellings_outside_the_vocabulary_are_refused_with_the_list(unit, kind):
+    """pint would read these (and "mt" as millitonnes, "Grad/s" as gigaradians per
+    second); the vocabulary does not."""
+    with pytest.raises(UnitError, match="write one of: ") as caught:
+        to_si(1.0, unit, kind)
+    assert ", ".join(units.accepted_units(kind)) in str(caught.value)
+
+
+def test_pint_alone_would_misread_the_spellings_the_vocabulary_fixes():
+    ureg = units.registry()
+    assert ureg.Quantity(1.0, "mt").to("kg").magnitude == pytest.approx(1.0)  # millitonne
+    assert ureg.Quantity(1.0, "Grad/s").to("rad/s").magnitude == pytest.approx(1e9)
+    assert to_si(1.0, "mt", MASS) == 1000.0
+    assert to_si(1.0, "Grad/s", ANGULAR_SPEED) == pytest.approx(math.pi / 180)
+
+
+def test_every_spelling_of_the_vocabulary_converts_through_pint():
+    for kind in QUANTITY_KINDS:
+        for spelling in units.accepted_units(kind):
+            assert units.conversion(spelling, kind).factor > 0, (kind.name, spelling)
+
+
 def test_a_unit_of_the_wrong_quantity_names_what_it_measures():
     with pytest.raises(UnitError, match=r"'m' is not a unit of mass \(it measures length\)"):
         to_si(1.0, "m", MASS)
@@ -92,7 +150,8 @@ def test_a_unit_of_the_wrong_quantity_names_what_it_measures():
 
 
 def test_an_unknown_unit_suggests_units_that_would_do():
-    with pytest.raises(UnitError, match=r"unknown unit 'tonnes metric'.*kg, t"):
+    with pytest.raises(UnitError, match=r"unknown unit 'tonnes metric' for a mass; "
+                       r"write one of: kg, t, to, tonne"):
         to_si(1.0, "tonnes metric", MASS)
 
 

@@ -48,13 +48,13 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
         [m["name"], m["mass_kg"] / KG_PER_T, m["radius_m"]] for m in data["masses"]["items"]
     ])
     _write_table(wb["Drives"], "Drives", 4, 2, [
-        [d["name"], d["speed_rad_s"] / RAD_S_PER_RPM, d["acceleration_rad_s2"],
+        [d["name"], d["speed_rad_s"], d["acceleration_rad_s2"],
          d.get("profile"), d.get("jerk_time_s"), d.get("character")]
         for d in data["drives"]
     ])
     _write_table(wb["Configurations"], "Configurations", 4, 2, [
         [c["name"], c["load_kg"] / KG_PER_T, c["radius_m"], c["rope_length_m"],
-         c["omega1_rad_s"] / RAD_S_PER_HZ, c["omega2_rad_s"] / RAD_S_PER_HZ]
+         c["omega1_rad_s"], c["omega2_rad_s"]]
         for c in data["configurations"]
     ])
     analysis = data.get("analysis", {})

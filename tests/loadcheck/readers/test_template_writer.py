@@ -82,16 +82,32 @@ def test_template_structure():
     assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions"}
     assert [c.value for c in wb["Masses"][6][1:4]] == ["Name", "Mass [t]", "Radius [m]"]
     assert [c.value for c in wb["Drives"][4][1:7]] == [
-        "Name", "Speed [rpm]", "Acceleration [rad/s²]", "Profile", "Jerk time [s]",
+        "Name", "Speed [rad/s]", "Acceleration [rad/s²]", "Profile", "Jerk time [s]",
         "Character"]
     assert [c.value for c in wb["Configurations"][4][1:7]] == [
-        "Name", "Load [t]", "Radius [m]", "Rope length [m]", "ω1 [Hz]", "ω2 [Hz]"]
+        "Name", "Load [t]", "Radius [m]", "Rope length [m]", "ω1 [rad/s]", "ω2 [rad/s]"]
     assert wb["Masses"]["B4"].value == "Drive inertia [t·m²]"
     assert wb["Design"]["B4"].value == "Φ5 assumed [-]"
     # the analysis defaults of the paper are filled in
     assert wb["Analysis"]["C4"].value == 60
     assert [wb["Analysis"].cell(row=r, column=2).value for r in range(9, 20)] == \
         list(range(0, 21, 2))
+
+
+def test_the_blank_template_and_the_example_show_the_same_units():
+    blank, example = openpyxl.load_workbook(TEMPLATE), openpyxl.load_workbook(EXAMPLE_XLSX)
+    for sheet, row in [("Masses", 6), ("Drives", 4), ("Configurations", 4), ("Analysis", 8)]:
+        assert [c.value for c in blank[sheet][row]] == [c.value for c in example[sheet][row]]
+
+
+def test_no_prompt_names_a_unit_other_than_its_header():
+    """The prompt under 'Mass [t]' once said 'in kg' (the model's description)."""
+    wb = openpyxl.load_workbook(TEMPLATE)
+    for ws in wb.worksheets:
+        for dv in ws.data_validations.dataValidation:
+            prompt = dv.prompt or ""
+            for unit in (" kg", " rad/s", " N·m", " kg·m²", ", s ", " in s"):
+                assert unit not in prompt, (ws.title, str(dv.sqref), prompt)
 
 
 def _validations(ws) -> dict[str, object]:

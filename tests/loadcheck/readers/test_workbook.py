@@ -127,12 +127,12 @@ def test_a_unit_changed_in_the_header_is_the_unit_read(fill_template, example_da
         for row in range(7, 15):
             masses.cell(row=row, column=3).value *= 1000
         configurations = wb["Configurations"]
-        configurations["F4"] = "ω1 [rad/s]"
+        configurations["F4"] = "ω1 [Hz]"
         for row in range(5, 13):
-            configurations.cell(row=row, column=6).value *= 2 * math.pi
+            configurations.cell(row=row, column=6).value /= 2 * math.pi
         wb["Drives"]["C4"] = "Speed [°/s]"
         for row in range(5, 12):
-            wb["Drives"].cell(row=row, column=3).value *= 6  # rpm → °/s
+            wb["Drives"].cell(row=row, column=3).value *= 180 / math.pi  # rad/s → °/s
 
     loaded = read_workbook(fill_template(example_data, edit=to_kg_and_rad_s))
     assert loaded.crane.masses.items[2].mass_kg == pytest.approx(6000.0)

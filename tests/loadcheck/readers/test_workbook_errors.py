@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import math
 import struct
 
 import pytest
@@ -185,6 +186,10 @@ def test_value_out_of_physical_range_names_the_cell_and_what_it_holds(bad):
 
 def test_frequency_ordering_is_checked_at_the_cell(bad):
     def too_high(wb):
+        wb["Configurations"]["F4"] = "ω1 [Hz]"
+        for row in range(5, 13):  # the example's ω1 as cycle frequencies, except F5
+            ws = wb["Configurations"]
+            ws.cell(row=row, column=6).value /= 2 * math.pi
         wb["Configurations"]["F5"] = 1.0  # 1 Hz = 6.28 rad/s > √(9.81/0.7) = 3.74 rad/s
 
     location, message = only(bad(too_high))
