@@ -175,10 +175,10 @@ class WorkbookExtractor:
                          None)
             self._sheets[key] = found
             if found is not None and found.sheet_state != "visible":
-                how = "very hidden (only the VBA editor shows it)" \
-                    if found.sheet_state == "veryHidden" else "hidden"
+                how = "very hidden in the workbook (only the VBA editor shows it)" \
+                    if found.sheet_state == "veryHidden" else "hidden in the workbook"
                 self.result.notices.append(
-                    f"sheet {found.title!r} is {how} in the workbook; its values were read")
+                    f"sheet {found.title!r} is {how}; its values were read")
             if found is None and key not in self._missing_reported:
                 self._missing_reported.add(key)
                 self.problem(name, 0, 0, quote_sheet(name),
@@ -622,8 +622,8 @@ class WorkbookExtractor:
         self.result.cell_texts[json_path(loc)] = (
             f"the cell holds t_a = {value:g} {unit}, so ω̇ = ω/t_a = {acceleration:.6g} rad/s²")
 
-    _TOTALS = re.compile(r"(?:^|\b)(?:Σ|summe|gesamt|gesamtsumme|total|sum|subtotal|"
-                         r"zwischensumme)\b", re.IGNORECASE)
+    _TOTALS = re.compile(r"(?:^|\b|(?<=\W))(?:Σ|summe|gesamt|gesamtsumme|gesamtmasse|"
+                         r"gesamtgewicht|total|sum|subtotal|zwischensumme)\b", re.IGNORECASE)
 
     def _check_not_a_total(self, ws: Worksheet, loc: Loc, row: int, column: int) -> None:
         """A mass item named like a totals row would count every mass twice."""
