@@ -236,8 +236,9 @@ class WorkbookExtractor:
         if limit is None or fs.quantity is None or not abs(si_value) > limit[0]:
             return
         probable = _probable_unit(typed, unit, fs.quantity, limit[0])
-        hint = (f"the values are probably in {probable}: write [{probable}] in its label or "
-                "header (or the layout's unit)" if probable else "check the value and its unit")
+        hint = (f"it was probably typed in {probable}, not {unit.unit}: correct the value, or "
+                "the unit in its label or header (or the layout's unit)" if probable
+                else "check the value and its unit")
         self.problem(sheet, row, column, cell_location(sheet, row, column),
                      f"{typed:g} {unit.unit} = {si_value:.6g} {fs.quantity.si_label} is "
                      f"{limit[2]}, not plausible for a tower crane; {hint}")
@@ -341,7 +342,7 @@ class WorkbookExtractor:
                          f"the labels {names} are {abs(shift)} row{'s' * (abs(shift) != 1)} "
                          f"{'lower' if shift > 0 else 'higher'} than the layout expects "
                          f"(here it expects {first.spec.labels[0]!r}, found "
-                         f"{first.found!r}): a row was probably {way} row "
+                         f"{_shown(first.found)}): a row was probably {way} row "
                          f"{first.row if shift > 0 else first.row + shift}; undo that, or "
                          "correct the cells in the layout. Nothing of these fields was read")
             reported.update(id(i) for i in items)
@@ -351,7 +352,7 @@ class WorkbookExtractor:
             where = cell_location(item.sheet, item.row, item.column)
             message = (f"expected the label {item.spec.labels[0]!r} here (the layout reads "
                        f"{item.spec.field} from {quote_sheet(item.sheet)}!{item.spec.cell}), "
-                       f"found {item.found!r}")
+                       f"found {_shown(item.found)}")
             if item.moved_to is not None:
                 moved = cell_location(item.sheet, item.moved_to, item.column)
                 message += (f"; the label is in {moved}: the row probably moved (a row "
@@ -646,7 +647,9 @@ class WorkbookExtractor:
         items = self._get(path) or []
         masses = [item.get("mass_kg") for item in items if isinstance(item, dict)]
         radii = [item.get("radius_m") for item in items if isinstance(item, dict)]
-        if not masses or not all(isinstance(m, float) for m in masses):
+        prefix = json_path(path)
+        if not masses or not all(isinstance(m, float) for m in masses) or any(
+                gone.startswith(prefix) for gone in self.result.failed):
             return  # a row's own problem is reported
         total = sum(masses)
         mass_column = by_field.get("mass_kg")
@@ -890,6 +893,10 @@ class _Grid:
 
     def line_name(self, line: int) -> str:
         return f"column {get_column_letter(line)}" if self.across else f"row {line}"
+
+
+def _shown(text: str | None) -> str:
+    return "an empty cell" if text is None else repr(text)
 
 
 def _lines_text(grid: _Grid, lines: list[int]) -> str:

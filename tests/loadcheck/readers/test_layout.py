@@ -107,7 +107,7 @@ def test_problems_in_a_manufacturer_workbook_name_its_own_cells(tmp_path):
     assert "'Turmdrehkran'" in found["'Kran'!C4"]
 
 
-def test_a_plain_table_ends_at_the_first_empty_row(tmp_path):
+def test_the_totals_row_ends_the_plain_table_and_is_not_an_item(tmp_path):
     loaded = read_workbook(acme_workbook(tmp_path / "acme.xlsx"), {"layout": ACME_LAYOUT})
     assert "Summe" not in [m.name for m in loaded.crane.masses.items]
 

@@ -274,6 +274,7 @@ def test_a_row_inserted_on_the_cover_sheet_is_one_located_message(tmp_path):
     assert "1 row lower than the layout expects" in message
     assert "a row was probably inserted above row 4" in message
     assert "'Bauart'" in message and "'Massenträgheit Antrieb'" in message
+    assert "found an empty cell" in message
 
 
 def test_a_row_inserted_in_the_template_cover_sheet(fill_template, example_data):
@@ -348,9 +349,10 @@ def test_an_implausible_value_names_its_cell_and_the_unit_it_probably_was(tmp_pa
     rows = list(MASS_ROWS)
     rows[9] = (5, "Ballast", 18000.0, -11.5, None)
     found = refused(german_datasheet(tmp_path / "d.xlsx", mass_rows=rows))
+    assert list(found) == ["'Massen'!C12"]  # and not the totals row: one cause, one message
     message = found["'Massen'!C12"]
     assert "18000 t = 1.8e+07 kg is a mass item above 10,000 t" in message
-    assert "probably in kg" in message
+    assert "probably typed in kg, not t" in message
 
 
 def test_a_slewing_speed_in_rpm_typed_as_rad_s(tmp_path):
@@ -359,7 +361,7 @@ def test_a_slewing_speed_in_rpm_typed_as_rad_s(tmp_path):
                             or wb["Antrieb"].__setitem__("B4", 8))
     found = refused(path)
     assert "8 rad/s = 8 rad/s is a slewing speed above 1 rad/s" in found["'Antrieb'!B4"]
-    assert "probably in rpm" in found["'Antrieb'!B4"]
+    assert "probably typed in rpm, not rad/s" in found["'Antrieb'!B4"]
 
 
 # -- two-row headers, row lists, empty lists, text numbers -----------------------------
