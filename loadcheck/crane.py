@@ -41,19 +41,21 @@ far below; a larger value is a unit error (Hz typed as rad/s the other way round
 
 
 PLAUSIBLE_LIMITS: dict[str, tuple[float, str, str, str]] = {
-    "mass_kg": (1e7, "kg", "a mass item above 10,000 t", "kg typed where t were meant"),
-    "load_kg": (1e7, "kg", "a hoist load above 10,000 t", "kg typed where t were meant"),
-    "radius_m": (300.0, "m", "a radius beyond 300 m", "mm or cm typed where m were meant"),
-    "rope_length_m": (1000.0, "m", "a rope length above 1000 m", "mm or cm typed where m were "
-                      "meant"),
-    "speed_rad_s": (1.0, "rad/s", "a slewing speed above 1 rad/s (9.5 rpm)", "rpm or °/s typed "
-                    "where rad/s were meant"),
-    "acceleration_rad_s2": (1.0, "rad/s²", "a slewing acceleration above 1 rad/s²", "°/s² typed "
-                            "where rad/s² were meant"),
-    "drive_inertia_kg_m2": (1e10, "kg·m²", "a drive inertia above 10⁷ t·m²", "kg·m² typed where "
-                            "t·m² were meant"),
-    "drive_torque_limit_nm": (1e8, "N·m", "a drive torque above 100 MN·m", "N·m typed where "
-                              "kN·m were meant"),
+    "mass_kg": (1e7, "kg", "a mass item above 10,000 t",
+                "converted to kg twice, or given in g"),
+    "load_kg": (1e7, "kg", "a hoist load above 10,000 t",
+                "converted to kg twice, or given in g"),
+    "radius_m": (300.0, "m", "a radius beyond 300 m", "given in mm or cm, not in m"),
+    "rope_length_m": (1000.0, "m", "a rope length above 1000 m",
+                      "given in mm or cm, not in m"),
+    "speed_rad_s": (1.0, "rad/s", "a slewing speed above 1 rad/s (9.5 rpm)",
+                    "given in rpm or °/s, not in rad/s"),
+    "acceleration_rad_s2": (1.0, "rad/s²", "a slewing acceleration above 1 rad/s²",
+                            "given in °/s², not in rad/s²"),
+    "drive_inertia_kg_m2": (1e10, "kg·m²", "a drive inertia above 10⁷ t·m²",
+                            "converted to kg·m² twice"),
+    "drive_torque_limit_nm": (1e8, "N·m", "a drive torque above 100 MN·m",
+                              "converted to N·m twice, or given in N·mm"),
 }
 """Plausibility limits on the physical inputs, in SI (field → limit, SI unit, what, probable
 cause).

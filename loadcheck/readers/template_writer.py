@@ -196,7 +196,7 @@ def _write_cell(sheets: _Sheets, spec: CellSpec, crane_data: dict[str, Any] | No
     elif fs.quantity is RATIO and unit is None:
         unit = "-"
     row, column = _index(spec.cell)
-    label = spec.label or path[-1]
+    label = spec.labels[0] if spec.labels else path[-1]
     if spec.label_cell is not None:
         label_row, label_column = _index(spec.label_cell)
         text = _header_text(label, unit)

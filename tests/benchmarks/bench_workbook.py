@@ -1,10 +1,12 @@
 """Benchmark: reading workbooks (targets: example well under 1 s, 1,000 configurations < 2 s).
 
 Run: ``python tests/benchmarks/bench_workbook.py``. Prints, for the bundled example
-workbook and for a generated workbook with 1,000 configurations (the example crane's
-masses and drives, written by the template writer), the time of one full read
-— archive checks, openpyxl, layout, units, validation — as the median of several runs,
-and the one-time cost of the first read in a fresh process (imports, pint's registry).
+workbook, for a generated workbook with 1,000 configurations (the example crane's
+masses and drives, written by the template writer) and for a manufacturer's data sheet
+read through a layout (1,000 mass items in 100 blocks with headings, blank rows and a
+totals row, no Excel Table), the time of one full read — archive checks, openpyxl,
+layout rules, units, validation — as the median of several runs, and the one-time cost
+of the first read in a fresh process (imports, pint's registry).
 """
 
 from __future__ import annotations
@@ -37,11 +39,30 @@ def big_crane(configurations: int) -> CraneDefinition:
     return CraneDefinition.model_validate(data)
 
 
-def median_read(path: Path) -> tuple[float, float]:
+def block_datasheet(path: Path, blocks: int = 100, per_block: int = 10) -> Path:
+    """The German data sheet of docs/workbook-layouts.md with a long mass list."""
+    sys.path.insert(0, str(REPO))
+    from tests.loadcheck.readers.test_workbook_layouts import MASS_ROWS, german_datasheet
+
+    rows: list[tuple] = list(MASS_ROWS[:2])
+    total = moment = 0.0
+    for block in range(blocks):
+        rows.append((None, f"Gruppe {block + 1}", None, None, None))
+        for item in range(per_block):
+            mass, radius = 0.1 + 0.01 * item, -10.0 + 0.5 * item
+            rows.append((block * per_block + item + 1, f"Teil {block}.{item}", mass, radius,
+                         None))
+            total, moment = total + mass, moment + mass * radius
+        rows.append((None, None, None, None, None))
+    rows.append((None, "Summe", round(total, 6), round(moment / total, 4), None))
+    return german_datasheet(path, mass_rows=rows)
+
+
+def median_read(path: Path, options: dict | None = None) -> tuple[float, float]:
     times = []
     for _ in range(RUNS):
         start = time.perf_counter()
-        read_workbook(path)
+        read_workbook(path, options)
         times.append(time.perf_counter() - start)
     return statistics.median(times), min(times)
 
@@ -64,14 +85,19 @@ def main() -> None:
         big.write_bytes(template_bytes(big_crane(1000)))
         written = time.perf_counter() - start
         assert len(read_workbook(big).crane.configurations) == 1000
+        sheet = block_datasheet(Path(folder) / "datenblatt.xlsx")
+        layout = {"layout": REPO / "tests" / "loadcheck" / "readers" / "fixtures" /
+                  "german-datasheet.layout.toml"}
+        assert len(read_workbook(sheet, layout).crane.masses.items) == 1000
         rows = [
-            ("example-crane.xlsx (8 configurations × 7 drives)", EXAMPLE),
-            ("generated, 1,000 configurations × 7 drives", big),
+            ("example-crane.xlsx (8 configurations × 7 drives)", EXAMPLE, None),
+            ("generated, 1,000 configurations × 7 drives", big, None),
+            ("data sheet + layout, 1,000 mass items in 100 blocks", sheet, layout),
         ]
         print(f"workbook read, median of {RUNS} runs (min in brackets); Python "
               f"{sys.version.split()[0]}")
-        for label, path in rows:
-            median, fastest = median_read(path)
+        for label, path, options in rows:
+            median, fastest = median_read(path, options)
             size = path.stat().st_size / 1024
             print(f"  {label:<50} {median * 1000:7.1f} ms  ({fastest * 1000:.1f} ms)"
                   f"  {size:,.0f} KiB")

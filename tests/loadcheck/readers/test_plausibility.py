@@ -26,14 +26,14 @@ def _with(path: tuple, value: float) -> dict:
 
 
 @pytest.mark.parametrize(("path", "value", "said"), [
-    (("masses", "items", 0, "mass_kg"), 1.2e7, "kg typed where t were meant"),
-    (("masses", "items", 1, "radius_m"), -22000.0, "mm or cm typed where m were meant"),
-    (("masses", "drive_inertia_kg_m2"), 4.5e11, "kg·m² typed where t·m² were meant"),
-    (("drives", 0, "speed_rad_s"), 6.0, "rpm or °/s typed where rad/s were meant"),
-    (("drives", 0, "acceleration_rad_s2"), 2.0, "°/s² typed where rad/s² were meant"),
-    (("configurations", 0, "load_kg"), 3e7, "kg typed where t were meant"),
-    (("configurations", 0, "rope_length_m"), 7000.0, "mm or cm typed"),
-    (("design", "drive_torque_limit_nm"), 4e11, "N·m typed where kN·m were meant"),
+    (("masses", "items", 0, "mass_kg"), 1.2e7, "converted to kg twice, or given in g"),
+    (("masses", "items", 1, "radius_m"), -22000.0, "given in mm or cm, not in m"),
+    (("masses", "drive_inertia_kg_m2"), 4.5e11, "converted to kg·m² twice"),
+    (("drives", 0, "speed_rad_s"), 6.0, "given in rpm or °/s, not in rad/s"),
+    (("drives", 0, "acceleration_rad_s2"), 2.0, "given in °/s², not in rad/s²"),
+    (("configurations", 0, "load_kg"), 3e7, "converted to kg twice"),
+    (("configurations", 0, "rope_length_m"), 7000.0, "given in mm or cm"),
+    (("design", "drive_torque_limit_nm"), 4e11, "converted to N·m twice, or given in N·mm"),
 ])
 def test_implausible_values_are_refused_at_their_path(path, value, said):
     with pytest.raises(InputError) as caught:
