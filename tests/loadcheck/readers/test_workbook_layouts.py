@@ -510,3 +510,51 @@ def test_a_layout_giving_both_acceleration_and_run_up_time():
     with pytest.raises(InputError) as caught:
         parse_layout(text.encode("utf-8"), "x.toml")
     assert any("not both" in p.message for p in caught.value.problems)
+
+
+# -- the template with the spellings of the vocabulary ------------------------------------
+
+
+@pytest.mark.parametrize("unit", ["mt", "to", "tonne", "t"])
+def test_template_mass_header_in_metric_tonnes(fill_template, example_data, unit):
+    """'Mass [mt]' was read as millitonnes (12 kg instead of 12 t), and the run passed."""
+    loaded = read_workbook(fill_template(
+        example_data, edit=lambda wb: wb["Masses"].__setitem__("C6", f"Mass [{unit}]")))
+    assert [m.mass_kg for m in loaded.crane.masses.items] == [
+        m["mass_kg"] for m in example_data["masses"]["items"]]
+
+
+def test_template_mass_header_in_tons_is_refused(fill_template, example_data):
+    """'Mass [ton]' was read as US short tons (907 kg)."""
+    with pytest.raises(InputError) as caught:
+        read_workbook(fill_template(
+            example_data, edit=lambda wb: wb["Masses"].__setitem__("C6", "Mass [ton]")))
+    ((location, message),) = [(p.location, p.message) for p in caught.value.problems]
+    assert location == "'Masses'!C6" and "ambiguous" in message
+
+
+def test_subtotal_rows_are_skipped_when_the_layout_says_so(tmp_path):
+    rows = list(MASS_ROWS)
+    rows[6] = (None, "Zwischensumme Ausleger", 5.1, None, None)  # instead of a blank row
+    path = german_datasheet(tmp_path / "d.xlsx", mass_rows=rows)
+    found = refused(path)
+    assert "looks like a totals row" in found["'Massen'!B9"]
+    layout = GERMAN.replace("skip_headings = ['^Gruppe \\d']",
+                            "skip_headings = ['^Gruppe \\d']\nskip_rows = ['^Zwischensumme']")
+    assert [m.name for m in read(path, layout).crane.masses.items] == [n for n, _, _ in ITEMS]
+
+
+def test_an_excel_table_with_the_units_in_its_first_row(tmp_path):
+    """Two header rows inside an Excel Table: the first data row holds the units."""
+    def as_table(wb):
+        ws = wb["Antrieb"]
+        ws.insert_rows(2)
+        put(ws, "A2", [(None, "[U/min]", "[s]")])
+        ws["B1"], ws["C1"] = "Drehzahl", "Hochlaufzeit"
+        ws.add_table(Table(displayName="Stufen", ref="A1:C5"))
+
+    layout = GERMAN.replace('header_cell = "A1"\n', 'header_cell = "A1"\ntable = "Stufen"\n'
+                            'header_rows = 2\n', 1)
+    crane = read(german_datasheet(tmp_path / "d.xlsx", edit=as_table), layout).crane
+    assert [d.speed_rad_s for d in crane.drives] == [
+        pytest.approx(rpm * RAD_S_PER_RPM, rel=1e-15) for _, rpm, _ in DRIVES]
