@@ -4,46 +4,40 @@ The result is the crane definition as a JSON-like object in SI units, where each
 came from (``masses.items[0].mass_kg`` → ``'Masses'!C7``), and every problem found on
 the way — a missing sheet, table or column, a unit that does not fit, a cell that holds
 text where a number belongs —, each at its sheet and cell. Nothing stops at the first
-problem. The model's own checks come after, in `loadcheck.readers.workbook`.
+problem. Fixed cells are read here, with their label checked; tables in
+`loadcheck.readers.tables`. The model's own checks come after, in
+`loadcheck.readers.workbook`.
 """
 
 from __future__ import annotations
 
 import itertools
-import math
-import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from openpyxl.utils.cell import (
-    column_index_from_string,
-    coordinate_from_string,
-    get_column_letter,
-    range_boundaries,
-)
+from openpyxl.utils.cell import column_index_from_string, coordinate_from_string
 from openpyxl.workbook.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
 from loadcheck.crane import PLAUSIBLE_LIMITS
 from loadcheck.errors import Problem
-from loadcheck.readers.cells import (
-    CellValueError,
-    is_empty,
-    read_choice,
-    read_number,
-    read_option_value,
-    read_text,
+from loadcheck.readers.cells import CellValueError, is_empty, read_choice, read_number, read_text
+from loadcheck.readers.fields import FieldSpec, field_spec
+from loadcheck.readers.grid import (
+    cell_location,
+    cell_value,
+    maybe_unsaved,
+    quote_sheet,
+    range_location,
 )
-from loadcheck.readers.fields import DERIVED_FIELDS, FieldSpec, field_spec
 from loadcheck.readers.layout import (
     CellSpec,
-    ColumnSpec,
     Layout,
-    TableSpec,
-    describe_headers,
     normalise_header,
     split_path,
+    value_aliases,
 )
+from loadcheck.readers.tables import Column, TableReader
 from loadcheck.units import (
     RATIO,
     UnitConversion,
@@ -54,22 +48,10 @@ from loadcheck.units import (
 )
 from loadcheck.validation import json_path
 
+__all__ = ["Column", "Extraction", "WorkbookExtractor", "cell_location", "extract",
+           "quote_sheet", "range_location"]
+
 Loc = tuple[str | int, ...]
-
-
-def cell_location(sheet: str, row: int, column: int) -> str:
-    """``'Masses'!C7``: the sheet name always in quotes, as Excel writes it in formulas."""
-    return f"{quote_sheet(sheet)}!{get_column_letter(column)}{row}"
-
-
-def range_location(sheet: str, min_row: int, min_col: int, max_row: int, max_col: int) -> str:
-    start = f"{get_column_letter(min_col)}{min_row}"
-    end = f"{get_column_letter(max_col)}{max_row}"
-    return f"{quote_sheet(sheet)}!{start}" + (f":{end}" if end != start else "")
-
-
-def quote_sheet(sheet: str) -> str:
-    return "'" + sheet.replace("'", "''") + "'"
 
 
 @dataclass
@@ -101,15 +83,7 @@ class Extraction:
         return [p for _, p in sorted(self.problems, key=lambda item: item[0])]
 
 
-@dataclass(frozen=True)
-class _Column:
-    spec: ColumnSpec
-    index: int
-    unit: UnitConversion | None
-    fs: FieldSpec | None
-
-
-class WorkbookExtractor:
+class WorkbookExtractor(TableReader):
     """Walks a layout over an opened workbook (values as Excel last calculated them)."""
 
     def __init__(self, workbook: Workbook, layout: Layout):
@@ -210,7 +184,7 @@ class WorkbookExtractor:
         if not have_value:
             value, data_type = cell_value(ws, row, column)
         if is_empty(value):
-            if _maybe_unsaved(value, data_type):
+            if maybe_unsaved(value, data_type):
                 self.result.empty_cells[(ws.title, row, column)] = json_path(loc)
             return
         try:
@@ -301,7 +275,7 @@ class WorkbookExtractor:
                 self._fail(path)
                 self._place(path, cell_location(ws.title, row, column))
                 return
-        self._read_into(path, ws, row, column, fs, unit, aliases=_aliases(spec.values))
+        self._read_into(path, ws, row, column, fs, unit, aliases=value_aliases(spec.values))
 
     def _label_matches(self, spec: CellSpec, ws: Worksheet, text: str | None, row: int,
                        column: int) -> bool:
@@ -360,340 +334,6 @@ class WorkbookExtractor:
             self.problem(item.sheet, item.row, item.column, where,
                          message + "; the value was not read")
 
-    def read_table(self, spec: TableSpec) -> None:
-        path = split_path(spec.field)
-        self._ensure_parent(path)
-        ws = self._sheet_for(path, spec.sheet)
-        if ws is None:
-            return
-        grid = _Grid(ws, spec.direction == "across")
-        bounds = self._table_bounds(ws, grid, spec)
-        if bounds is None:
-            self._fail(path)
-            return
-        self._place(path, grid.span(bounds.header, bounds.first_pos,
-                                    max(bounds.last_data, bounds.header), bounds.last_pos))
-        columns = self._columns(grid, spec, path, bounds)
-        if columns is None:
-            self._fail(path)
-            return
-        lines, marker = self._data_lines(grid, spec, columns, bounds)
-        if spec.shape == "rows":
-            self._rows(grid, path, columns, lines)
-            if marker is not None and path == ("masses", "items") and spec.check_totals:
-                self._check_totals(grid, path, columns, marker, len(lines))
-        elif spec.shape == "values":
-            self._values(grid, path, columns[0], lines, bounds)
-        else:
-            self._options(grid, path, columns, lines)
-        if bounds.table is not None:
-            self._check_below(grid, spec, bounds)
-
-    def _table_bounds(self, ws: Worksheet, grid: _Grid, spec: TableSpec) -> _Bounds | None:
-        """Where the header and the data of a table are, as the layout says."""
-        if spec.table is not None:
-            table = next((t for t in ws.tables.values()
-                          if t.name.casefold() == spec.table.casefold()), None)
-            if table is None:
-                names = ", ".join(repr(t.name) for t in ws.tables.values()) or "none"
-                self.problem(ws.title, 0, 0, quote_sheet(ws.title),
-                             f"missing Excel table {spec.table!r} on sheet {ws.title!r} "
-                             f"(tables there: {names}); keep the template's tables and their "
-                             "names, and add rows inside them")
-                return None
-            min_col, min_row, max_col, max_row = range_boundaries(table.ref)
-            if table.headerRowCount == 0:
-                self.problem(ws.title, min_row, min_col, range_location(
-                    ws.title, min_row, min_col, max_row, max_col),
-                    f"table {table.name!r} has no header row; switch it on "
-                    "(Table Design › Header Row)")
-                return None
-            totals = int(table.totalsRowCount or 0)
-            return _Bounds(min_row, min_col, max_col, min_row + spec.header_rows,
-                           max_row - totals, table.name, max_row)
-        letter, header_row = coordinate_from_string(spec.header_cell)
-        first_col = column_index_from_string(letter)
-        header, first_pos = grid.line_pos(header_row, first_col)
-        last_pos = first_pos
-        for pos in range(first_pos, grid.max_pos() + 1):
-            if not is_empty(grid.value(header, pos)[0]):
-                last_pos = pos
-        if spec.end_row is not None:
-            last = spec.end_row
-        elif spec.end_column is not None:
-            last = column_index_from_string(spec.end_column)
-        else:
-            last = grid.max_line()
-        return _Bounds(header, first_pos, last_pos, header + spec.header_rows, last, None,
-                       last)
-
-    def _columns(self, grid: _Grid, spec: TableSpec, path: tuple[str, ...],
-                 bounds: _Bounds) -> list[_Column] | None:
-        ws = grid.ws
-        header_line = bounds.header
-        headers: dict[int, str] = {}
-        for pos in range(bounds.first_pos, bounds.last_pos + 1):
-            value = grid.value(header_line, pos)[0]
-            if not is_empty(value):
-                headers[pos] = read_text(value)
-        by_name: dict[str, list[int]] = {}
-        for pos, text in headers.items():
-            by_name.setdefault(normalise_header(split_unit(text)[0]), []).append(pos)
-        what = f"table {bounds.table!r}" if bounds.table else \
-            f"the table at {spec.header_cell}"
-        header_place = grid.span(header_line, bounds.first_pos, header_line, bounds.last_pos)
-        header_row, header_col = grid.rc(header_line, bounds.first_pos)
-        found: list[_Column] = []
-        ok = True
-        for column_spec in spec.columns:
-            fs = self._column_field(path, spec, column_spec)
-            if column_spec.column is not None:
-                index: int | None = column_index_from_string(column_spec.column)
-            else:
-                matches = sorted({c for h in column_spec.headers
-                                  for c in by_name.get(normalise_header(h), [])})
-                if len(matches) > 1:
-                    row, col = grid.rc(header_line, matches[1])
-                    self.problem(ws.title, row, col, cell_location(ws.title, row, col),
-                                 f"two columns of {what} are headed "
-                                 f"{describe_headers(column_spec.headers)}; keep one")
-                    ok = False
-                    continue
-                index = matches[0] if matches else None
-            if index is None:
-                if not column_spec.optional:
-                    present = ", ".join(repr(h) for h in headers.values()) or "none"
-                    self.problem(ws.title, header_row, header_col, header_place,
-                                 f"{what} has no {grid.column_word} "
-                                 f"{describe_headers(column_spec.headers)}"
-                                 f" (headers found: {present})")
-                    ok = False
-                continue
-            unit = None
-            if fs is not None and fs.quantity is not None:
-                unit_line = header_line
-                text = headers.get(index)
-                if spec.header_rows == 2:
-                    unit_line = header_line + 1
-                    below = grid.value(unit_line, index)[0]
-                    below_text = None if is_empty(below) else read_text(below)
-                    if below_text is not None and split_unit(below_text)[1] is None:
-                        below_text = f"[{below_text}]"
-                    text = below_text
-                row, col = grid.rc(unit_line, index)
-                unit, unit_ok = self._unit_for(
-                    text, column_spec.unit, fs, ws.title, row, col,
-                    "the unit cell" if spec.header_rows == 2 else "the header",
-                    column_spec.unit_in_header)
-                ok = ok and unit_ok
-            found.append(_Column(column_spec, index, unit, fs))
-        return found if ok else None
-
-    @staticmethod
-    def _column_field(path: tuple[str, ...], spec: TableSpec,
-                      column: ColumnSpec) -> FieldSpec | None:
-        if spec.shape == "rows":
-            return field_spec((*path, column.field))
-        if spec.shape == "values":
-            return field_spec(path)
-        return None
-
-    def _data_lines(self, grid: _Grid, spec: TableSpec, columns: list[_Column],
-                    bounds: _Bounds) -> tuple[list[_Line], _Line | None]:
-        """The entries of a table: its end and skip rules applied, guesses refused.
-
-        Returns the lines to read and the end-marker line (None if the table ended
-        otherwise). A plain range (no Excel Table) with a blank line and values after it
-        is an error unless the layout skips blank rows or ends the table before.
-        """
-        ws = grid.ws
-        indices = [c.index for c in columns]
-        span = sorted(set(range(bounds.first_pos, bounds.last_pos + 1)) | set(indices))
-        markers = {normalise_marker(m) for m in spec.end_marker}
-        headings = [re.compile(p, re.IGNORECASE) for p in spec.skip_headings]
-        skips = [re.compile(p, re.IGNORECASE) for p in spec.skip_rows]
-        lines: list[_Line] = []
-        blanks: list[int] = []
-        gap_reported = False
-        for line in range(bounds.first_data, bounds.last_data + 1):
-            cells = {index: grid.value(line, index) for index in indices}
-            texts = [(pos, value) for pos in span
-                     if isinstance(value := grid.value(line, pos)[0], str) and value.strip()]
-            filled = [pos for pos in span if not is_empty(grid.value(line, pos)[0])]
-            if markers and any(normalise_marker(t) in markers for _, t in texts):
-                return lines, (line, cells)
-            first_text = texts[0][1] if texts and texts[0][0] == filled[0] else None
-            if first_text is not None and any(p.search(first_text) for p in skips):
-                continue
-            heading = next(((pos, t) for pos, t in texts
-                            if any(p.search(t) for p in headings)), None)
-            if heading is not None:
-                if len(filled) == 1:
-                    continue
-                row, col = grid.rc(line, heading[0])
-                self.problem(ws.title, row, col, cell_location(ws.title, row, col),
-                             f"{heading[1]!r} matches a block heading of the layout "
-                             f"(skip_headings), but this {grid.line_word} holds other values "
-                             f"too; a heading {grid.line_word} holds only its text: move the "
-                             "values or change the pattern")
-                continue
-            if all(is_empty(value) for value, _ in cells.values()):
-                for index in indices:
-                    if _maybe_unsaved(*cells[index]):
-                        row, col = grid.rc(line, index)
-                        self.result.empty_cells[(ws.title, row, col)] = None
-                blanks.append(line)
-                continue
-            if blanks and bounds.table is None and not spec.skip_blank_rows \
-                    and not gap_reported:
-                gap_reported = True
-                row, col = grid.rc(blanks[0], bounds.first_pos)
-                self.problem(
-                    ws.title, row, col, grid.span(blanks[0], bounds.first_pos, blanks[-1],
-                                                  bounds.last_pos),
-                    f"the table at {spec.header_cell} has {_lines_text(grid, blanks)} "
-                    f"empty, with values below in {grid.line_name(line)}: does the table end "
-                    "there or go on? The layout must say: skip_blank_rows = true to read "
-                    "on, or end_row / end_column / end_marker to end it (nothing below an end "
-                    "is read)")
-            blanks = []
-            lines.append((line, cells))
-        return lines, None
-
-    def _rows(self, grid: _Grid, path: tuple[str, ...], columns: list[_Column],
-              lines: list[_Line]) -> None:
-        ws = grid.ws
-        first_col = min(c.index for c in columns)
-        last_col = max(c.index for c in columns)
-        names: dict[str, int] = {}
-        for i, (line, cells) in enumerate(lines):
-            self._place((*path, i), grid.span(line, first_col, line, last_col))
-            self._set((*path, i), {}, None)
-            derived: list[_Column] = []
-            for column in columns:
-                assert column.fs is not None
-                if (*path, column.spec.field) in DERIVED_FIELDS:
-                    derived.append(column)
-                    continue
-                value, data_type = cells[column.index]
-                loc = (*path, i, column.spec.field)
-                row, col = grid.rc(line, column.index)
-                self._read_into(loc, ws, row, col, column.fs, column.unit, value,
-                                data_type, have_value=True,
-                                aliases=_aliases(column.spec.values))
-                if column.spec.field == "name":
-                    self._check_unique_name(ws, loc, row, col, names)
-                    if path == ("masses", "items"):
-                        self._check_not_a_total(ws, loc, row, col)
-            for column in derived:
-                self._acceleration_from_time(grid, path, i, line, column, cells)
-        if not lines and field_spec(path).required:
-            self._set_list(path)  # the model then says the list is empty, at the table
-
-    def _acceleration_from_time(self, grid: _Grid, path: tuple[str, ...], i: int, line: int,
-                                column: _Column, cells: dict[int, tuple[Any, str]]) -> None:
-        """ω̇ = ω/t_a from a run-up time column (the model's definition of t_a)."""
-        assert column.fs is not None
-        target = DERIVED_FIELDS[(*path, column.spec.field)]
-        loc = (*path, i, target)
-        row, col = grid.rc(line, column.index)
-        location = cell_location(grid.ws.title, row, col)
-        self._place(loc, location)
-        value, data_type = cells[column.index]
-        if is_empty(value):
-            return
-        try:
-            t_a = self._convert(value, data_type, column.fs, column.unit, {})
-        except CellValueError as exc:
-            self.problem(grid.ws.title, row, col, location, str(exc))
-            self._fail(loc)
-            return
-        if not t_a > 0:
-            self.problem(grid.ws.title, row, col, location,
-                         f"the run-up time t_a must be greater than 0 (found {value!r})")
-            self._fail(loc)
-            return
-        speed = self._get((*path, i, "speed_rad_s"))
-        if not isinstance(speed, float):
-            self._fail(loc)  # the speed's own problem is reported
-            return
-        acceleration = speed / t_a
-        self._set(loc, acceleration, location)
-        unit = column.unit.unit if column.unit is not None else "s"
-        self.result.cell_texts[json_path(loc)] = (
-            f"the cell holds t_a = {value:g} {unit}, so ω̇ = ω/t_a = {acceleration:.6g} rad/s²")
-
-    _TOTALS = re.compile(r"(?:^|\b|(?<=\W))(?:Σ|summe|gesamt|gesamtsumme|gesamtmasse|"
-                         r"gesamtgewicht|total|sum|subtotal|zwischensumme)\b", re.IGNORECASE)
-
-    def _check_not_a_total(self, ws: Worksheet, loc: Loc, row: int, column: int) -> None:
-        """A mass item named like a totals row would count every mass twice."""
-        name = self._get(loc)
-        if not isinstance(name, str) or not self._TOTALS.search(name):
-            return
-        self.problem(ws.title, row, column, cell_location(ws.title, row, column),
-                     f"{name!r} looks like a totals row: read as a mass item it would count "
-                     "the masses above it twice. If it is a total, end the table before it "
-                     "(in a layout: end_marker = [...] or skip_rows; in the template: delete "
-                     "the row, loadcheck adds the masses itself); if it is a mass item, "
-                     "give it a name that does not say total")
-        self._fail(loc[:-1])
-
-    def _check_totals(self, grid: _Grid, path: tuple[str, ...], columns: list[_Column],
-                      marker: _Line, count: int) -> None:
-        """The end-marker row's mass and centre of gravity against the items read."""
-        line, cells = marker
-        by_field = {c.spec.field: c for c in columns}
-        items = self._get(path) or []
-        masses = [item.get("mass_kg") for item in items if isinstance(item, dict)]
-        radii = [item.get("radius_m") for item in items if isinstance(item, dict)]
-        prefix = json_path(path)
-        if not masses or not all(isinstance(m, float) for m in masses) or any(
-                gone.startswith(prefix) for gone in self.result.failed):
-            return  # a row's own problem is reported
-        total = sum(masses)
-        mass_column = by_field.get("mass_kg")
-        stated = self._marker_number(cells, mass_column)
-        ws = grid.ws
-        if stated is not None and mass_column is not None and mass_column.unit is not None:
-            stated_kg = mass_column.unit.to_si(stated)
-            if not math.isclose(stated_kg, total, rel_tol=TOTALS_REL_TOL):
-                row, col = grid.rc(line, mass_column.index)
-                unit = mass_column.unit
-                self.problem(ws.title, row, col, cell_location(ws.title, row, col),
-                             f"the totals row gives {stated:g} {unit.unit}, but the {count} "
-                             f"mass items read add up to {unit.from_si(total):.6g} {unit.unit}: "
-                             "rows were missed or read twice; check the table's end and skip "
-                             "rules, or the totals row")
-                self._fail(path)
-                return
-        radius_column = by_field.get("radius_m")
-        stated_r = self._marker_number(cells, radius_column)
-        if stated_r is None or radius_column is None or radius_column.unit is None or \
-                not all(isinstance(r, float) for r in radii) or total <= 0:
-            return
-        centre = sum(m * r for m, r in zip(masses, radii, strict=True)) / total
-        stated_m = radius_column.unit.to_si(stated_r)
-        tolerance = max(TOTALS_ABS_TOL_M, TOTALS_REL_TOL * max(abs(r) for r in radii))
-        if abs(stated_m - centre) > tolerance:
-            row, col = grid.rc(line, radius_column.index)
-            self.problem(ws.title, row, col, cell_location(ws.title, row, col),
-                         f"the totals row gives the centre of gravity at {stated_r:g} "
-                         f"{radius_column.unit.unit}, but the mass items read have it at "
-                         f"{radius_column.unit.from_si(centre):.4g} {radius_column.unit.unit} "
-                         "(Σ m·r / Σ m): rows were missed, or read twice or with another "
-                         "radius")
-            self._fail(path)
-
-    def _marker_number(self, cells: dict[int, tuple[Any, str]],
-                       column: _Column | None) -> float | None:
-        if column is None:
-            return None
-        value = cells[column.index][0]
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            return None
-        return float(value)
-
     def _check_unique_name(self, ws: Worksheet, loc: Loc, row: int, column: int,
                            names: dict[str, int]) -> None:
         """Names in a table must be unique (the model checks it too, without a cell)."""
@@ -730,124 +370,9 @@ class WorkbookExtractor:
             target = target.setdefault(part, {})
         target.setdefault(path[-1], [])
 
-    def _values(self, grid: _Grid, path: tuple[str, ...], column: _Column,
-                lines: list[_Line], bounds: _Bounds) -> None:
-        fs = column.fs
-        assert fs is not None
-        if not lines:
-            row, col = grid.rc(bounds.header, column.index)
-            self.problem(grid.ws.title, row, col, cell_location(grid.ws.title, row, col),
-                         f"the list {'.'.join(path)} has its header here but no values: "
-                         "fill them in (they are not taken from the defaults), or remove "
-                         "the header and the layout's entry to use the defaults")
-            self._fail(path)
-            return
-        for i, (line, cells) in enumerate(lines):
-            value, data_type = cells[column.index]
-            row, col = grid.rc(line, column.index)
-            self._read_into((*path, i), grid.ws, row, col, fs, column.unit, value,
-                            data_type, have_value=True)
-
-    def _options(self, grid: _Grid, path: tuple[str, ...], columns: list[_Column],
-                 lines: list[_Line]) -> None:
-        ws = grid.ws
-        index = {c.spec.field: c.index for c in columns}
-        seen: dict[tuple[str, str], int] = {}
-        for line, cells in lines:
-            texts: dict[str, str] = {}
-            ok = True
-            for part in ("method", "option"):
-                value, data_type = cells[index[part]]
-                row, col = grid.rc(line, index[part])
-                location = cell_location(ws.title, row, col)
-                if is_empty(value):
-                    self.problem(ws.title, row, col, location,
-                                 f"the {part} is missing in this row of method options")
-                    ok = False
-                    continue
-                try:
-                    texts[part] = read_text(value, data_type)
-                except CellValueError as exc:
-                    self.problem(ws.title, row, col, location, str(exc))
-                    ok = False
-            value, data_type = cells[index["value"]]
-            row, col = grid.rc(line, index["value"])
-            value_location = cell_location(ws.title, row, col)
-            if is_empty(value):
-                self.problem(ws.title, row, col, value_location,
-                             "the value of this method option is missing")
-                continue
-            if not ok:
-                continue
-            key = (texts["method"], texts["option"])
-            if key in seen:
-                option_row, option_col = grid.rc(line, index["option"])
-                self.problem(ws.title, option_row, option_col,
-                             cell_location(ws.title, option_row, option_col),
-                             f"option {key[1]!r} of method {key[0]!r} is given twice (also "
-                             f"in row {seen[key]}); keep one")
-                continue
-            seen[key] = row
-            try:
-                option_value = read_option_value(value, data_type)
-            except CellValueError as exc:
-                self.problem(ws.title, row, col, value_location, str(exc))
-                continue
-            loc = (*path, key[0], key[1])
-            self._place(loc, value_location)
-            self._set(loc, option_value, value_location)
-
-    def _check_below(self, grid: _Grid, spec: TableSpec, bounds: _Bounds) -> None:
-        """Values below an Excel Table, next to it or after a gap, are outside it: say
-        so, with the rows, rather than drop them (an end-marker row there is allowed)."""
-        ws = grid.ws
-        markers = {normalise_marker(m) for m in spec.end_marker}
-        rows: list[int] = []
-        first_cell: tuple[int, int] | None = None
-        for line in range(bounds.below_from + 1, grid.max_line() + 1):
-            filled = [pos for pos in range(bounds.first_pos, bounds.last_pos + 1)
-                      if not is_empty(grid.value(line, pos)[0])]
-            if not filled:
-                continue
-            if not rows and markers and any(
-                    isinstance(v := grid.value(line, pos)[0], str)
-                    and normalise_marker(v) in markers for pos in filled):
-                return
-            rows.append(line)
-            if first_cell is None:
-                first_cell = grid.rc(line, filled[0])
-        if first_cell is None:
-            return
-        row, col = first_cell
-        self.problem(ws.title, row, col, cell_location(ws.title, row, col),
-                     f"{_lines_text(grid, rows)} below table {bounds.table!r} "
-                     f"(which ends at row {bounds.below_from}) hold values but are not part "
-                     "of it, so they would be ignored: extend the table over them (Table "
-                     "Design › Resize Table) or clear them")
-
 
 LABEL_SEARCH_ROWS = 20
 """How far above and below its expected cell a moved label is looked for."""
-TOTALS_REL_TOL = 5e-3
-"""A totals row's mass may differ from the sum of the items read by its rounding (0.5 %)."""
-TOTALS_ABS_TOL_M = 0.05
-"""… and its centre of gravity by 5 cm (or 0.5 % of the largest radius)."""
-
-_Line = tuple[int, dict[int, tuple[Any, str]]]
-
-
-@dataclass(frozen=True)
-class _Bounds:
-    """Where a table is, in lines (rows when read down) and positions (columns)."""
-
-    header: int
-    first_pos: int
-    last_pos: int
-    first_data: int
-    last_data: int
-    table: str | None
-    below_from: int
-    """Last line of the Excel Table's range (values after it are outside)."""
 
 
 @dataclass(frozen=True)
@@ -860,70 +385,8 @@ class _LabelProblem:
     moved_to: int | None
 
 
-class _Grid:
-    """A sheet seen along a table: lines are rows (read down) or columns (read across)."""
-
-    def __init__(self, ws: Worksheet, across: bool):
-        self.ws = ws
-        self.across = across
-        self._max_row = ws.max_row
-        self._max_column = ws.max_column
-        self.line_word = "column" if across else "row"
-        self.column_word = "row" if across else "column"
-
-    def rc(self, line: int, pos: int) -> tuple[int, int]:
-        return (pos, line) if self.across else (line, pos)
-
-    def line_pos(self, row: int, column: int) -> tuple[int, int]:
-        return (column, row) if self.across else (row, column)
-
-    def value(self, line: int, pos: int) -> tuple[Any, str | None]:
-        return cell_value(self.ws, *self.rc(line, pos))
-
-    def max_line(self) -> int:
-        return self._max_column if self.across else self._max_row
-
-    def max_pos(self) -> int:
-        return self._max_row if self.across else self._max_column
-
-    def span(self, line0: int, pos0: int, line1: int, pos1: int) -> str:
-        r0, c0 = self.rc(line0, pos0)
-        r1, c1 = self.rc(line1, pos1)
-        return range_location(self.ws.title, r0, c0, r1, c1)
-
-    def line_name(self, line: int) -> str:
-        return f"column {get_column_letter(line)}" if self.across else f"row {line}"
-
-
 def _shown(text: str | None) -> str:
     return "an empty cell" if text is None else repr(text)
-
-
-def _lines_text(grid: _Grid, lines: list[int]) -> str:
-    """``rows 15, 17–18`` / ``row 7`` / ``columns H–J``."""
-    runs: list[list[int]] = []
-    for line in lines:
-        if runs and line == runs[-1][-1] + 1:
-            runs[-1].append(line)
-        else:
-            runs.append([line])
-    name = get_column_letter if grid.across else str
-    parts = [name(r[0]) if len(r) == 1 else f"{name(r[0])}–{name(r[-1])}" for r in runs]
-    word = grid.line_word + ("s" if len(lines) > 1 else "")
-    return f"{word} {', '.join(parts)}"
-
-
-def normalise_marker(text: str) -> str:
-    """End-marker text for matching: case, spaces and a trailing colon do not count."""
-    return normalise_header(text).rstrip(":").strip()
-
-
-def cell_value(ws: Worksheet, row: int, column: int) -> tuple[Any, str | None]:
-    """A cell's value and type, without creating the cell (which would grow the sheet)."""
-    cell = ws._cells.get((row, column))
-    if cell is None:
-        return None, None
-    return cell.value, cell.data_type
 
 
 def _probable_unit(typed: float, unit: UnitConversion, kind: Any, limit: float) -> str | None:
@@ -934,19 +397,6 @@ def _probable_unit(typed: float, unit: UnitConversion, kind: Any, limit: float) 
         if factor < unit.factor and abs(typed) * factor <= limit:
             return candidate
     return None
-
-
-def _maybe_unsaved(value: Any, data_type: str | None) -> bool:
-    """An empty cell that may be a formula without a saved result.
-
-    A formula whose saved result is an empty text is stored as type "str" with an empty
-    value (openpyxl then reads None, type "str"): that is a result, not a gap.
-    """
-    return value is None and data_type != "str"
-
-
-def _aliases(values: dict[str, str]) -> dict[str, str]:
-    return {normalise_header(text): value for text, value in values.items()}
 
 
 def extract(workbook: Workbook, layout: Layout) -> Extraction:

@@ -501,3 +501,8 @@ def split_path(dotted: str) -> tuple[str, ...]:
 
 def describe_headers(headers: Sequence[str]) -> str:
     return " / ".join(repr(h) for h in headers)
+
+
+def value_aliases(values: dict[str, str]) -> dict[str, str]:
+    """A layout's ``values`` mapping, its workbook texts normalised for matching."""
+    return {normalise_header(text): value for text, value in values.items()}
