@@ -209,9 +209,10 @@ def registry() -> pint.UnitRegistry:
 def _canonical(unit: str) -> str:
     """One spelling per way of writing: ``kN*m``, ``kN m``, ``kN⋅m`` → ``kN·m``;
     ``rad/s^2``, ``rad/s**2``, ``rad/s2`` → ``rad/s²``; ``min^-1`` → ``min⁻¹``;
-    ``deg/sec`` → ``deg/s``; spaces around ``/`` do not count."""
+    ``deg/sec`` → ``deg/s``; ``º/s`` → ``°/s``; spaces around ``/`` do not count."""
     text = " ".join(unit.strip().split())
     text = re.sub(r"\s*/\s*", "/", text)
+    text = text.replace("º", "°").replace("˚", "°")  # ordinal and ring signs typed for °
     for dot in ("⋅", "×", "∙", "*", "・", "."):
         text = text.replace(dot, "·")
     text = re.sub(r"\s*·\s*", "·", text)

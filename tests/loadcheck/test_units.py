@@ -62,6 +62,8 @@ def test_angular_frequency_in_rad_s_is_kept():
         (1.0, "min^-1", ANGULAR_SPEED, 2 * math.pi / 60),
         (1.0, "°/s", ANGULAR_SPEED, math.pi / 180),
         (1.0, "deg/s", ANGULAR_SPEED, math.pi / 180),
+        (1.0, "º/s", ANGULAR_SPEED, math.pi / 180),  # the ordinal sign, typed for °
+        (1.0, "deg/sec", ANGULAR_SPEED, math.pi / 180),
         (1.0, "Grad/s", ANGULAR_SPEED, math.pi / 180),  # German Grad = degree
         (0.0105, "rad/s", ANGULAR_SPEED, 0.0105),
         (0.0015, "rad/s²", ANGULAR_ACCELERATION, 0.0015),
