@@ -245,6 +245,8 @@ class TableReader:
                      if isinstance(value := grid.value(line, pos)[0], str) and value.strip()]
             filled = [pos for pos in span if not is_empty(grid.value(line, pos)[0])]
             if markers and any(normalise_marker(t) in markers for _, t in texts):
+                if bounds.table is not None:
+                    self._check_after_marker(grid, bounds, line)
                 return lines, (line, cells)
             first_text = texts[0][1] if texts and texts[0][0] == filled[0] else None
             if first_text is not None and any(p.search(first_text) for p in skips):
@@ -283,6 +285,19 @@ class TableReader:
             blanks = []
             lines.append((line, cells))
         return lines, None
+
+    def _check_after_marker(self, grid: Grid, bounds: _Bounds, marker: int) -> None:
+        """Rows of an Excel Table after its end-marker row would not be read: refuse."""
+        after = [line for line in range(marker + 1, bounds.last_data + 1)
+                 if any(not is_empty(grid.value(line, pos)[0])
+                        for pos in range(bounds.first_pos, bounds.last_pos + 1))]
+        if not after:
+            return
+        row, col = grid.rc(after[0], bounds.first_pos)
+        self.problem(grid.ws.title, row, col, cell_location(grid.ws.title, row, col),
+                     f"{lines_text(grid, after)} of table {bounds.table!r} are below its end "
+                     f"marker ({grid.line_name(marker)}), so they would not be read: move "
+                     "the end-marker row to the end of the table, or these rows above it")
 
     def _rows(self, grid: Grid, path: tuple[str, ...], columns: list[Column],
               lines: list[_Line]) -> None:

@@ -263,6 +263,21 @@ def test_an_excel_table_with_a_totals_row_below_it_in_a_layout(tmp_path):
     assert len(read(path, layout).crane.drives) == 3
 
 
+def test_rows_of_an_excel_table_after_its_end_marker_are_refused(tmp_path):
+    def marker_inside(wb):
+        ws = wb["Antrieb"]
+        ws.insert_rows(3)
+        ws["A3"] = "Summe"
+        ws.add_table(Table(displayName="Stufen", ref="A1:C5"))
+
+    layout = GERMAN.replace('header_cell = "A1"\n', 'header_cell = "A1"\ntable = "Stufen"\n'
+                            'end_marker = ["Summe"]\n', 1)
+    found = refused(german_datasheet(tmp_path / "d.xlsx", edit=marker_inside), layout)
+    assert list(found) == ["'Antrieb'!A4"]
+    assert found["'Antrieb'!A4"].startswith("rows 4–5 of table 'Stufen' are below its end "
+                                            "marker (row 3)")
+
+
 # -- inserted rows, labels ------------------------------------------------------------
 
 
