@@ -573,3 +573,14 @@ def test_an_excel_table_with_the_units_in_its_first_row(tmp_path):
     crane = read(german_datasheet(tmp_path / "d.xlsx", edit=as_table), layout).crane
     assert [d.speed_rad_s for d in crane.drives] == [
         pytest.approx(rpm * RAD_S_PER_RPM, rel=1e-15) for _, rpm, _ in DRIVES]
+
+
+def test_template_coast_times_cleared_are_an_error_not_the_defaults(fill_template, example_data):
+    def clear(wb):
+        for row in range(9, 20):
+            wb["Analysis"].cell(row=row, column=2).value = None
+
+    with pytest.raises(InputError) as caught:
+        read_workbook(fill_template(example_data, edit=clear))
+    ((location, message),) = [(p.location, p.message) for p in caught.value.problems]
+    assert location == "'Analysis'!B8" and "no values" in message
