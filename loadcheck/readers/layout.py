@@ -11,6 +11,11 @@ workbook is read by writing a layout file, without code:
 Units: a header or label that ends in a unit in brackets (``Mass [t]``, ``Speed (rpm)``)
 gives the unit of its values; otherwise the layout's ``unit`` is used. Either way the
 unit is checked against the field's quantity and converted by `loadcheck.units`.
+
+A table says where it ends (its Excel Table, ``end_row``, ``end_marker``, else the used
+range) and which rows it skips (``skip_blank_rows``, ``skip_headings``, ``skip_rows``);
+whatever it leaves open, the reader refuses rather than guesses. Every key is described
+in ``docs/workbook-layouts.md``.
 """
 
 from __future__ import annotations

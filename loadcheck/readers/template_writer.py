@@ -13,7 +13,7 @@ committed ``templates/loadcheck-template.xlsx`` be checked against ``loadcheck t
 
 Filled workbooks keep a column in the template's unit when every value is a short
 decimal there that converts back to exactly the same SI value (12000 kg → 12 t);
-otherwise the column is written in the SI unit of the model (``Speed [rad/s]``), so a
+otherwise the column is written in the SI unit of the model (``Mass [kg]``), so a
 workbook written from a crane definition reads back to identical numbers.
 """
 
