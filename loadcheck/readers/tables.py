@@ -240,10 +240,10 @@ class TableReader:
         blanks: list[int] = []
         gap_reported = False
         for line in range(bounds.first_data, bounds.last_data + 1):
-            cells = {index: grid.value(line, index) for index in indices}
-            texts = [(pos, value) for pos in span
-                     if isinstance(value := grid.value(line, pos)[0], str) and value.strip()]
-            filled = [pos for pos in span if not is_empty(grid.value(line, pos)[0])]
+            values = {pos: grid.value(line, pos) for pos in span}
+            cells = {index: values[index] for index in indices}
+            filled = [pos for pos in span if not is_empty(values[pos][0])]
+            texts = [(pos, text) for pos in filled if isinstance(text := values[pos][0], str)]
             if markers and any(normalise_marker(t) in markers for _, t in texts):
                 if bounds.table is not None:
                     self._check_after_marker(grid, bounds, line)
