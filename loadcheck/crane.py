@@ -49,6 +49,40 @@ MAX_FREQUENCY_RAD_S = 100.0
 far below; a larger value is a unit error (Hz typed as rad/s the other way round …)."""
 
 
+PLAUSIBLE_LIMITS: dict[str, tuple[float, str, str, str]] = {
+    "mass_kg": (1e7, "kg", "a mass item above 10,000 t",
+                "converted to kg twice, or given in g"),
+    "load_kg": (1e7, "kg", "a hoist load above 10,000 t",
+                "converted to kg twice, or given in g"),
+    "radius_m": (300.0, "m", "a radius beyond 300 m", "given in mm or cm, not in m"),
+    "rope_length_m": (1000.0, "m", "a rope length above 1000 m",
+                      "given in mm or cm, not in m"),
+    "speed_rad_s": (1.0, "rad/s", "a slewing speed above 1 rad/s (9.5 rpm)",
+                    "given in rpm or °/s, not in rad/s"),
+    "acceleration_rad_s2": (1.0, "rad/s²", "a slewing acceleration above 1 rad/s²",
+                            "given in °/s², not in rad/s²"),
+    "drive_inertia_kg_m2": (1e10, "kg·m²", "a drive inertia above 10⁷ t·m²",
+                            "converted to kg·m² twice"),
+    "drive_torque_limit_nm": (1e8, "N·m", "a drive torque above 100 MN·m",
+                              "converted to N·m twice, or given in N·mm"),
+}
+"""Plausibility limits on the physical inputs, in SI (field → limit, SI unit, what, probable
+cause).
+
+Tower cranes slew below about 1 rpm with accelerations of a few mrad/s², carry masses of
+tonnes to hundreds of tonnes at radii below 100 m: a value beyond these limits is a unit
+error, and the message says which unit it probably was."""
+
+
+def _plausible(value: float | None, info: ValidationInfo) -> float | None:
+    """Refuse a value beyond its `PLAUSIBLE_LIMITS` entry, saying the probable unit."""
+    limit = PLAUSIBLE_LIMITS.get(info.field_name or "")
+    if value is None or limit is None or not abs(value) > limit[0]:
+        return value
+    raise ValueError(f"{value:.6g} {limit[1]} is {limit[2]}, not plausible for a tower "
+                     f"crane: probably {limit[3]}; check the unit")
+
+
 class _Block(BaseModel):
     # No NaN or infinity, and no true/false where a number belongs.
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
@@ -81,6 +115,8 @@ class MassItem(_Block):
         )
     )
 
+    _plausible_values = field_validator("mass_kg", "radius_m")(_plausible)
+
 
 class Masses(_Block):
     """The slewing part of the crane: structural mass items and the drive's inertia."""
@@ -91,6 +127,8 @@ class Masses(_Block):
         ge=0,
         description="Rotating drive parts reduced to the slewing axis, in kg·m².",
     )
+
+    _plausible_values = field_validator("drive_inertia_kg_m2")(_plausible)
 
     @field_validator("items")
     @classmethod
@@ -130,6 +168,8 @@ class Drive(_Block):
             "'backlash' (considerable backlash). Used by methods that choose Φ5 from bands."
         ),
     )
+
+    _plausible_values = field_validator("speed_rad_s", "acceleration_rad_s2")(_plausible)
 
     @property
     def acceleration_time_s(self) -> float:
@@ -211,6 +251,8 @@ class Configuration(_Block):
         gt=0,
         description="m2: mass of the slewing structure reduced to the load radius, kg.",
     )
+
+    _plausible_values = field_validator("load_kg", "radius_m", "rope_length_m")(_plausible)
 
     @property
     def pendulum_frequency_rad_s(self) -> float:
@@ -487,6 +529,8 @@ class Design(_Block):
     drive_torque_limit_nm: float | None = Field(
         None, gt=0, description="Largest torque the slewing drive can deliver, N·m."
     )
+
+    _plausible_values = field_validator("drive_torque_limit_nm")(_plausible)
 
 
 class CraneDefinition(_Block):

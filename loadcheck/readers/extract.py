@@ -4,64 +4,54 @@ The result is the crane definition as a JSON-like object in SI units, where each
 came from (``masses.items[0].mass_kg`` → ``'Masses'!C7``), and every problem found on
 the way — a missing sheet, table or column, a unit that does not fit, a cell that holds
 text where a number belongs —, each at its sheet and cell. Nothing stops at the first
-problem. The model's own checks come after, in `loadcheck.readers.workbook`.
+problem. Fixed cells are read here, with their label checked; tables in
+`loadcheck.readers.tables`. The model's own checks come after, in
+`loadcheck.readers.workbook`.
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from openpyxl.utils.cell import (
-    column_index_from_string,
-    coordinate_from_string,
-    get_column_letter,
-    range_boundaries,
-)
+from openpyxl.utils.cell import column_index_from_string, coordinate_from_string
 from openpyxl.workbook.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
-from loadcheck.crane import CraneDefinition
+from loadcheck.crane import PLAUSIBLE_LIMITS, CraneDefinition
 from loadcheck.errors import Problem
-from loadcheck.readers.cells import (
-    CellValueError,
-    is_empty,
-    read_choice,
-    read_number,
-    read_option_value,
-    read_text,
-)
+from loadcheck.readers.cells import CellValueError, is_empty, read_choice, read_number, read_text
 from loadcheck.readers.fields import FieldSpec, field_spec
+from loadcheck.readers.grid import (
+    cell_location,
+    cell_value,
+    maybe_unsaved,
+    quote_sheet,
+    range_location,
+)
 from loadcheck.readers.layout import (
     CellSpec,
-    ColumnSpec,
     Layout,
-    TableSpec,
-    describe_headers,
     normalise_header,
     split_path,
+    value_aliases,
 )
-from loadcheck.units import RATIO, UnitConversion, UnitError, conversion, split_unit
+from loadcheck.readers.tables import Column, TableReader
+from loadcheck.units import (
+    RATIO,
+    UnitConversion,
+    UnitError,
+    accepted_units,
+    conversion,
+    split_unit,
+)
 from loadcheck.validation import json_path
 
+__all__ = ["Column", "Extraction", "WorkbookExtractor", "cell_location", "extract",
+           "quote_sheet", "range_location"]
+
 Loc = tuple[str | int, ...]
-
-
-def cell_location(sheet: str, row: int, column: int) -> str:
-    """``'Masses'!C7``: the sheet name always in quotes, as Excel writes it in formulas."""
-    return f"{quote_sheet(sheet)}!{get_column_letter(column)}{row}"
-
-
-def range_location(sheet: str, min_row: int, min_col: int, max_row: int, max_col: int) -> str:
-    start = f"{get_column_letter(min_col)}{min_row}"
-    end = f"{get_column_letter(max_col)}{max_row}"
-    return f"{quote_sheet(sheet)}!{start}" + (f":{end}" if end != start else "")
-
-
-def quote_sheet(sheet: str) -> str:
-    return "'" + sheet.replace("'", "''") + "'"
 
 
 @dataclass
@@ -82,6 +72,8 @@ class Extraction:
     """Cells that read empty (sheet, row, column) → JSON path, to look for formulas."""
     sheet_order: dict[str, int] = field(default_factory=dict)
     """Sheet name (case-folded) → position in the layout, to sort the problems."""
+    notices: list[str] = field(default_factory=list)
+    """What the user should know about how the workbook was read (hidden sheets)."""
 
     def add_problem(self, sheet: str | None, row: int, column: int, problem: Problem) -> None:
         order = self.sheet_order.get((sheet or "").casefold(), len(self.sheet_order))
@@ -91,15 +83,7 @@ class Extraction:
         return [p for _, p in sorted(self.problems, key=lambda item: item[0])]
 
 
-@dataclass(frozen=True)
-class _Column:
-    spec: ColumnSpec
-    index: int
-    unit: UnitConversion | None
-    fs: FieldSpec | None
-
-
-class WorkbookExtractor:
+class WorkbookExtractor(TableReader):
     """Walks a layout over an opened workbook (values as Excel last calculated them)."""
 
     def __init__(self, workbook: Workbook, layout: Layout):
@@ -110,6 +94,7 @@ class WorkbookExtractor:
         )
         self._sheets: dict[str, Worksheet | None] = {}
         self._missing_reported: set[str] = set()
+        self._label_problems: list[_LabelProblem] = []
 
     # -- bookkeeping -------------------------------------------------------------------
 
@@ -163,6 +148,11 @@ class WorkbookExtractor:
             found = next((ws for ws in self.workbook.worksheets if ws.title.casefold() == key),
                          None)
             self._sheets[key] = found
+            if found is not None and found.sheet_state != "visible":
+                how = "very hidden in the workbook (only the VBA editor shows it)" \
+                    if found.sheet_state == "veryHidden" else "hidden in the workbook"
+                self.result.notices.append(
+                    f"sheet {found.title!r} is {how}; its values were read")
             if found is None and key not in self._missing_reported:
                 self._missing_reported.add(key)
                 self.problem(name, 0, 0, quote_sheet(name),
@@ -172,11 +162,12 @@ class WorkbookExtractor:
 
     # -- reading one cell --------------------------------------------------------------
 
-    @staticmethod
-    def _convert(value: Any, data_type: str | None, fs: FieldSpec,
+    def _convert(self, value: Any, data_type: str | None, fs: FieldSpec,
                  unit: UnitConversion | None, aliases: dict[str, str]) -> Any:
         if fs.value == "number":
-            number = read_number(value, data_type)
+            spec = self.layout.spec
+            number = read_number(value, data_type, stored_as_text=spec.numbers_stored_as_text,
+                                 decimal_comma=spec.decimal_comma)
             return unit.to_si(number) if unit is not None else number
         if fs.value == "choice":
             text = read_text(value, data_type)
@@ -191,10 +182,9 @@ class WorkbookExtractor:
         location = cell_location(ws.title, row, column)
         self._place(loc, location)
         if not have_value:
-            cell = ws.cell(row=row, column=column)
-            value, data_type = cell.value, cell.data_type
+            value, data_type = cell_value(ws, row, column)
         if is_empty(value):
-            if _maybe_unsaved(value, data_type):
+            if maybe_unsaved(value, data_type):
                 self.result.empty_cells[(ws.title, row, column)] = json_path(loc)
             return
         try:
@@ -204,10 +194,29 @@ class WorkbookExtractor:
             self._fail(loc)
             return
         self._set(loc, converted, location)
-        if unit is not None and unit.factor != 1.0 and fs.quantity is not None:
-            self.result.cell_texts[json_path(loc)] = (
-                f"the cell holds {value:g} {unit.unit} = {converted:.6g} {fs.quantity.si_label}"
-            )
+        if unit is not None and fs.quantity is not None:
+            shown = value if isinstance(value, int | float) else converted / unit.factor
+            if unit.factor != 1.0:
+                self.result.cell_texts[json_path(loc)] = (
+                    f"the cell holds {shown:g} {unit.unit} = {converted:.6g} "
+                    f"{fs.quantity.si_label}")
+            self._check_plausible(loc, ws.title, row, column, fs, unit, shown, converted)
+
+    def _check_plausible(self, loc: Loc, sheet: str, row: int, column: int, fs: FieldSpec,
+                         unit: UnitConversion, typed: float, si_value: float) -> None:
+        """A value beyond `PLAUSIBLE_LIMITS` is a unit error: say the unit it probably was."""
+        name = next((part for part in reversed(loc) if isinstance(part, str)), "")
+        limit = PLAUSIBLE_LIMITS.get(name)
+        if limit is None or fs.quantity is None or not abs(si_value) > limit[0]:
+            return
+        probable = _probable_unit(typed, unit, fs.quantity, limit[0])
+        hint = (f"it was probably typed in {probable}, not {unit.unit}: correct the value, or "
+                "the unit in its label or header (or the layout's unit)" if probable
+                else "check the value and its unit")
+        self.problem(sheet, row, column, cell_location(sheet, row, column),
+                     f"{typed:g} {unit.unit} = {si_value:.6g} {fs.quantity.si_label} is "
+                     f"{limit[2]}, not plausible for a tower crane; {hint}")
+        self._fail(loc)
 
     def _unit_for(self, text: str | None, fallback: str | None, fs: FieldSpec, sheet: str,
                   row: int, column: int, what: str, from_header: bool = True
@@ -246,173 +255,84 @@ class WorkbookExtractor:
             return
         column_letter, row = coordinate_from_string(spec.cell)
         column = column_index_from_string(column_letter)
+        label_text = None
+        label_row, label_column = row, column
+        if spec.label_cell is not None:
+            label_letter, label_row = coordinate_from_string(spec.label_cell)
+            label_column = column_index_from_string(label_letter)
+            raw_label = cell_value(ws, label_row, label_column)[0]
+            label_text = None if is_empty(raw_label) else read_text(raw_label)
+            if spec.labels and not self._label_matches(spec, ws, label_text, label_row,
+                                                       label_column):
+                self._fail(path)
+                self._place(path, cell_location(ws.title, row, column))
+                return
         unit: UnitConversion | None = None
         if fs.quantity is not None:
-            label_text = None
-            label_row, label_column = row, column
-            if spec.label_cell is not None:
-                label_letter, label_row = coordinate_from_string(spec.label_cell)
-                label_column = column_index_from_string(label_letter)
-                raw_label = ws.cell(row=label_row, column=label_column).value
-                label_text = None if is_empty(raw_label) else read_text(raw_label)
             unit, ok = self._unit_for(label_text, spec.unit, fs, ws.title, label_row,
                                       label_column, "the label", spec.unit_in_header)
             if not ok:
                 self._fail(path)
                 self._place(path, cell_location(ws.title, row, column))
                 return
-        self._read_into(path, ws, row, column, fs, unit, aliases=_aliases(spec.values))
+        self._read_into(path, ws, row, column, fs, unit, aliases=value_aliases(spec.values))
 
-    def read_table(self, spec: TableSpec) -> None:
-        path = split_path(spec.field)
-        self._ensure_parent(path)
-        ws = self._sheet_for(path, spec.sheet)
-        if ws is None:
-            return
-        bounds = self._table_bounds(ws, spec)
-        if bounds is None:
-            self._fail(path)
-            return
-        header_row, first_col, last_col, first_data, last_data, name = bounds
-        self._place(path, range_location(ws.title, header_row, first_col,
-                                         max(last_data, header_row), last_col))
-        columns = self._columns(ws, spec, path, header_row, first_col, last_col, name)
-        if columns is None:
-            self._fail(path)
-            return
-        rows = self._data_rows(ws, spec, columns, first_data, last_data)
-        if spec.shape == "rows":
-            self._rows(ws, path, columns, rows)
-        elif spec.shape == "values":
-            self._values(ws, path, columns[0], rows)
-        else:
-            self._options(ws, path, columns, rows)
-        if name is not None:
-            self._check_below(ws, name, columns, last_data + 1)
-
-    def _table_bounds(self, ws: Worksheet, spec: TableSpec
-                      ) -> tuple[int, int, int, int, int, str | None] | None:
-        """(header row, first column, last column, first and last data row, table name)."""
-        if spec.table is not None:
-            table = next((t for t in ws.tables.values()
-                          if t.name.casefold() == spec.table.casefold()), None)
-            if table is None:
-                names = ", ".join(repr(t.name) for t in ws.tables.values()) or "none"
-                self.problem(ws.title, 0, 0, quote_sheet(ws.title),
-                             f"missing Excel table {spec.table!r} on sheet {ws.title!r} "
-                             f"(tables there: {names}); keep the template's tables and their "
-                             "names, and add rows inside them")
-                return None
-            min_col, min_row, max_col, max_row = range_boundaries(table.ref)
-            header_rows = 0 if table.headerRowCount == 0 else 1
-            if header_rows == 0:
-                self.problem(ws.title, min_row, min_col, range_location(
-                    ws.title, min_row, min_col, max_row, max_col),
-                    f"table {table.name!r} has no header row; switch it on "
-                    "(Table Design › Header Row)")
-                return None
-            totals = int(table.totalsRowCount or 0)
-            return min_row, min_col, max_col, min_row + 1, max_row - totals, table.name
-        letter, header_row = coordinate_from_string(spec.header_cell)
-        first_col = column_index_from_string(letter)
-        last_col = max(ws.max_column, first_col)
-        last_row = ws.max_row
-        return header_row, first_col, last_col, header_row + 1, last_row, None
-
-    def _columns(self, ws: Worksheet, spec: TableSpec, path: tuple[str, ...], header_row: int,
-                 first_col: int, last_col: int, table_name: str | None) -> list[_Column] | None:
-        headers: dict[int, str] = {}
-        for column in range(first_col, last_col + 1):
-            value = ws.cell(row=header_row, column=column).value
-            if not is_empty(value):
-                headers[column] = read_text(value)
-        by_name: dict[str, list[int]] = {}
-        for column, text in headers.items():
-            by_name.setdefault(normalise_header(split_unit(text)[0]), []).append(column)
-        what = f"table {table_name!r}" if table_name else f"the table at {spec.header_cell}"
-        header_place = range_location(ws.title, header_row, first_col, header_row, last_col)
-        found: list[_Column] = []
-        ok = True
-        for column_spec in spec.columns:
-            fs = self._column_field(path, spec, column_spec)
-            if column_spec.column is not None:
-                index: int | None = column_index_from_string(column_spec.column)
-            else:
-                matches = sorted({c for h in column_spec.headers
-                                  for c in by_name.get(normalise_header(h), [])})
-                if len(matches) > 1:
-                    self.problem(ws.title, header_row, matches[1],
-                                 cell_location(ws.title, header_row, matches[1]),
-                                 f"two columns of {what} are headed "
-                                 f"{describe_headers(column_spec.headers)}; keep one")
-                    ok = False
+    def _label_matches(self, spec: CellSpec, ws: Worksheet, text: str | None, row: int,
+                       column: int) -> bool:
+        """The label cell holds the layout's label; else note where the label went."""
+        wanted = {normalise_header(label) for label in spec.labels}
+        if text is not None and normalise_header(split_unit(text)[0]) in wanted:
+            return True
+        moved_to = None
+        for distance in range(1, LABEL_SEARCH_ROWS + 1):
+            for candidate in (row + distance, row - distance):
+                if candidate < 1:
                     continue
-                index = matches[0] if matches else None
-            if index is None:
-                if not column_spec.optional:
-                    present = ", ".join(repr(h) for h in headers.values()) or "none"
-                    self.problem(ws.title, header_row, first_col, header_place,
-                                 f"{what} has no column {describe_headers(column_spec.headers)}"
-                                 f" (headers found: {present})")
-                    ok = False
+                value = cell_value(ws, candidate, column)[0]
+                if not is_empty(value) and isinstance(value, str) and \
+                        normalise_header(split_unit(value)[0]) in wanted:
+                    moved_to = candidate
+                    break
+            if moved_to is not None:
+                break
+        self._label_problems.append(_LabelProblem(spec, ws.title, row, column, text, moved_to))
+        return False
+
+    def report_labels(self) -> None:
+        """One problem per sheet where labels moved together, else one per label."""
+        by_shift: dict[tuple[str, int], list[_LabelProblem]] = {}
+        for item in self._label_problems:
+            if item.moved_to is not None:
+                by_shift.setdefault((item.sheet, item.moved_to - item.row), []).append(item)
+        reported: set[int] = set()
+        for (sheet, shift), items in by_shift.items():
+            if len(items) < 2:
                 continue
-            unit = None
-            if fs is not None and fs.quantity is not None:
-                unit, unit_ok = self._unit_for(headers.get(index), column_spec.unit, fs,
-                                               ws.title, header_row, index, "the header",
-                                               column_spec.unit_in_header)
-                ok = ok and unit_ok
-            found.append(_Column(column_spec, index, unit, fs))
-        return found if ok else None
-
-    @staticmethod
-    def _column_field(path: tuple[str, ...], spec: TableSpec,
-                      column: ColumnSpec) -> FieldSpec | None:
-        if spec.shape == "rows":
-            return field_spec((*path, column.field))
-        if spec.shape == "values":
-            return field_spec(path)
-        return None
-
-    def _data_rows(self, ws: Worksheet, spec: TableSpec, columns: list[_Column],
-                   first: int, last: int) -> Iterator[tuple[int, dict[int, tuple[Any, str]]]]:
-        """(row number, {column: (value, data type)}) of every row that is not empty."""
-        indices = [c.index for c in columns]
-        for row in range(first, last + 1):
-            cells = {}
-            for index in indices:
-                cell = ws.cell(row=row, column=index)
-                cells[index] = (cell.value, cell.data_type)
-            if all(is_empty(value) for value, _ in cells.values()):
-                for index in indices:
-                    if _maybe_unsaved(*cells[index]):
-                        self.result.empty_cells[(ws.title, row, index)] = None
-                if spec.table is None:  # a plain header-row table ends at an empty row
-                    return
+            first = min(items, key=lambda i: i.row)
+            names = ", ".join(repr(i.spec.labels[0]) for i in items)
+            way = ("inserted above" if shift > 0 else "deleted above")
+            self.problem(sheet, first.row, first.column,
+                         cell_location(sheet, first.row, first.column),
+                         f"the labels {names} are {abs(shift)} row{'s' * (abs(shift) != 1)} "
+                         f"{'lower' if shift > 0 else 'higher'} than the layout expects "
+                         f"(here it expects {first.spec.labels[0]!r}, found "
+                         f"{_shown(first.found)}): a row was probably {way} row "
+                         f"{first.row if shift > 0 else first.row + shift}; undo that, or "
+                         "correct the cells in the layout. Nothing of these fields was read")
+            reported.update(id(i) for i in items)
+        for item in self._label_problems:
+            if id(item) in reported:
                 continue
-            yield row, cells
-
-    def _rows(self, ws: Worksheet, path: tuple[str, ...], columns: list[_Column],
-              rows: Iterator[tuple[int, dict[int, tuple[Any, str]]]]) -> None:
-        count = 0
-        first_col = min(c.index for c in columns)
-        last_col = max(c.index for c in columns)
-        names: dict[str, int] = {}
-        for i, (row, cells) in enumerate(rows):
-            count += 1
-            self._place((*path, i), range_location(ws.title, row, first_col, row, last_col))
-            self._set((*path, i), {}, None)
-            for column in columns:
-                value, data_type = cells[column.index]
-                assert column.fs is not None
-                loc = (*path, i, column.spec.field)
-                self._read_into(loc, ws, row, column.index, column.fs, column.unit, value,
-                                data_type, have_value=True,
-                                aliases=_aliases(column.spec.values))
-                if column.spec.field == "name":
-                    self._check_unique_name(ws, loc, row, column.index, names)
-        if count == 0 and field_spec(path).required:
-            self._set_list(path)  # the model then says the list is empty, at the table
+            where = cell_location(item.sheet, item.row, item.column)
+            message = (f"expected the label {item.spec.labels[0]!r} here (the layout reads "
+                       f"{item.spec.field} from {quote_sheet(item.sheet)}!{item.spec.cell}), "
+                       f"found {_shown(item.found)}")
+            if item.moved_to is not None:
+                moved = cell_location(item.sheet, item.moved_to, item.column)
+                message += (f"; the label is in {moved}: the row probably moved (a row "
+                            "inserted or deleted above)")
+            self.problem(item.sheet, item.row, item.column, where,
+                         message + "; the value was not read")
 
     def _check_unique_name(self, ws: Worksheet, loc: Loc, row: int, column: int,
                            names: dict[str, int]) -> None:
@@ -450,89 +370,33 @@ class WorkbookExtractor:
             target = target.setdefault(part, {})
         target.setdefault(path[-1], [])
 
-    def _values(self, ws: Worksheet, path: tuple[str, ...], column: _Column,
-                rows: Iterator[tuple[int, dict[int, tuple[Any, str]]]]) -> None:
-        fs = column.fs
-        assert fs is not None
-        count = 0
-        for i, (row, cells) in enumerate(rows):
-            count += 1
-            value, data_type = cells[column.index]
-            self._read_into((*path, i), ws, row, column.index, fs, column.unit, value,
-                            data_type, have_value=True)
-        if count == 0 and fs.required:
-            self._set_list(path)  # the model then says the list is empty, at the table
 
-    def _options(self, ws: Worksheet, path: tuple[str, ...], columns: list[_Column],
-                 rows: Iterator[tuple[int, dict[int, tuple[Any, str]]]]) -> None:
-        index = {c.spec.field: c.index for c in columns}
-        seen: dict[tuple[str, str], int] = {}
-        for row, cells in rows:
-            texts: dict[str, str] = {}
-            ok = True
-            for part in ("method", "option"):
-                value, data_type = cells[index[part]]
-                location = cell_location(ws.title, row, index[part])
-                if is_empty(value):
-                    self.problem(ws.title, row, index[part], location,
-                                 f"the {part} is missing in this row of method options")
-                    ok = False
-                    continue
-                try:
-                    texts[part] = read_text(value, data_type)
-                except CellValueError as exc:
-                    self.problem(ws.title, row, index[part], location, str(exc))
-                    ok = False
-            value, data_type = cells[index["value"]]
-            value_location = cell_location(ws.title, row, index["value"])
-            if is_empty(value):
-                self.problem(ws.title, row, index["value"], value_location,
-                             "the value of this method option is missing")
-                continue
-            if not ok:
-                continue
-            key = (texts["method"], texts["option"])
-            if key in seen:
-                self.problem(ws.title, row, index["option"],
-                             cell_location(ws.title, row, index["option"]),
-                             f"option {key[1]!r} of method {key[0]!r} is given twice (also "
-                             f"in row {seen[key]}); keep one")
-                continue
-            seen[key] = row
-            try:
-                option_value = read_option_value(value, data_type)
-            except CellValueError as exc:
-                self.problem(ws.title, row, index["value"], value_location, str(exc))
-                continue
-            loc = (*path, key[0], key[1])
-            self._place(loc, value_location)
-            self._set(loc, option_value, value_location)
-
-    def _check_below(self, ws: Worksheet, table: str, columns: list[_Column], row: int) -> None:
-        """Values just below an Excel Table are outside it: say so rather than drop them."""
-        if row > ws.max_row:
-            return
-        for column in columns:
-            if not is_empty(ws.cell(row=row, column=column.index).value):
-                self.problem(ws.title, row, column.index,
-                             cell_location(ws.title, row, column.index),
-                             f"this row is just below table {table!r} but not part of it, so "
-                             "it would be ignored: extend the table over it (Table Design › "
-                             "Resize Table) or clear it")
-                return
+LABEL_SEARCH_ROWS = 20
+"""How far above and below its expected cell a moved label is looked for."""
 
 
-def _maybe_unsaved(value: Any, data_type: str | None) -> bool:
-    """An empty cell that may be a formula without a saved result.
+@dataclass(frozen=True)
+class _LabelProblem:
+    spec: CellSpec
+    sheet: str
+    row: int
+    column: int
+    found: str | None
+    moved_to: int | None
 
-    A formula whose saved result is an empty text is stored as type "str" with an empty
-    value (openpyxl then reads None, type "str"): that is a result, not a gap.
-    """
-    return value is None and data_type != "str"
+
+def _shown(text: str | None) -> str:
+    return "an empty cell" if text is None else repr(text)
 
 
-def _aliases(values: dict[str, str]) -> dict[str, str]:
-    return {normalise_header(text): value for text, value in values.items()}
+def _probable_unit(typed: float, unit: UnitConversion, kind: Any, limit: float) -> str | None:
+    """The unit of the quantity in which the typed number would be plausible."""
+    candidates = [u for u in (*kind.examples, *accepted_units(kind)) if u != unit.unit]
+    for candidate in dict.fromkeys(candidates):
+        factor = conversion(candidate, kind).factor
+        if factor < unit.factor and abs(typed) * factor <= limit:
+            return candidate
+    return None
 
 
 def extract(workbook: Workbook, layout: Layout) -> Extraction:
@@ -551,6 +415,7 @@ def extract(workbook: Workbook, layout: Layout) -> Extraction:
     for cell_spec in layout.spec.cells:
         if present(cell_spec):
             extractor.read_cell_field(cell_spec)
+    extractor.report_labels()
     for table_spec in layout.spec.tables:
         if present(table_spec):
             extractor.read_table(table_spec)

@@ -13,7 +13,7 @@ committed ``templates/loadcheck-template.xlsx`` be checked against ``loadcheck t
 
 Filled workbooks keep a column in the template's unit when every value is a short
 decimal there that converts back to exactly the same SI value (12000 kg → 12 t);
-otherwise the column is written in the SI unit of the model (``Speed [rad/s]``), so a
+otherwise the column is written in the SI unit of the model (``Mass [kg]``), so a
 workbook written from a crane definition reads back to identical numbers.
 """
 
@@ -196,7 +196,7 @@ def _write_cell(sheets: _Sheets, spec: CellSpec, crane_data: dict[str, Any] | No
     elif fs.quantity is RATIO and unit is None:
         unit = "-"
     row, column = _index(spec.cell)
-    label = spec.label or path[-1]
+    label = spec.labels[0] if spec.labels else path[-1]
     if spec.label_cell is not None:
         label_row, label_column = _index(spec.label_cell)
         text = _header_text(label, unit)

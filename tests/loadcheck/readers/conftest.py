@@ -49,7 +49,7 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
         [m["name"], m["mass_kg"] / KG_PER_T, m["radius_m"]] for m in data["masses"]["items"]
     ])
     _write_table(wb["Drives"], "Drives", 4, 2, [
-        [d["name"], d["speed_rad_s"] / RAD_S_PER_RPM, d["acceleration_rad_s2"],
+        [d["name"], d["speed_rad_s"], d["acceleration_rad_s2"],
          d.get("profile"), d.get("jerk_time_s"), d.get("character")]
         for d in data["drives"]
     ])
@@ -58,7 +58,7 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
 
     _write_table(wb["Configurations"], "Configurations", 4, 2, [
         [c["name"], c["load_kg"] / KG_PER_T, c["radius_m"], c["rope_length_m"],
-         per(c.get("omega1_rad_s"), RAD_S_PER_HZ), per(c.get("omega2_rad_s"), RAD_S_PER_HZ),
+         c.get("omega1_rad_s"), c.get("omega2_rad_s"),
          per(c.get("structure_stiffness_n_per_m"), N_PER_M_PER_KN_PER_M),
          per(c.get("structure_mass_kg"), KG_PER_T)]
         for c in data.get("configurations", [])

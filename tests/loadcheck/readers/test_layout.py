@@ -107,7 +107,7 @@ def test_problems_in_a_manufacturer_workbook_name_its_own_cells(tmp_path):
     assert "'Turmdrehkran'" in found["'Kran'!C4"]
 
 
-def test_a_plain_table_ends_at_the_first_empty_row(tmp_path):
+def test_the_totals_row_ends_the_plain_table_and_is_not_an_item(tmp_path):
     loaded = read_workbook(acme_workbook(tmp_path / "acme.xlsx"), {"layout": ACME_LAYOUT})
     assert "Summe" not in [m.name for m in loaded.crane.masses.items]
 
@@ -136,8 +136,8 @@ def test_a_layout_naming_a_field_that_does_not_exist():
 def test_a_layout_with_a_unit_that_does_not_fit_the_field():
     ((location, message),) = _layout_problems(ACME.replace('unit = "kN*m"', 'unit = "kN"'))
     assert location == "cells[5].unit"
-    assert message.startswith("unit 'kN' is not a unit of torque (it measures ")
-    assert message.endswith("write one of: N·m, kN·m")
+    assert message.startswith("unit 'kN' is not a unit of torque (it measures force)")
+    assert message.endswith("write one of: N·m, Nm, kN·m, kNm, MN·m, MNm")
 
 
 def test_a_layout_with_a_misspelt_key_and_a_bad_cell():

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import math
 import struct
 
 import pytest
@@ -187,6 +188,10 @@ def test_value_out_of_physical_range_names_the_cell_and_what_it_holds(bad):
 
 def test_frequency_ordering_is_checked_at_the_cell(bad):
     def too_high(wb):
+        wb["Configurations"]["F4"] = "ω1 [Hz]"
+        for row in range(5, 13):  # the example's ω1 as cycle frequencies, except F5
+            ws = wb["Configurations"]
+            ws.cell(row=row, column=6).value /= 2 * math.pi
         wb["Configurations"]["F5"] = 1.0  # 1 Hz = 6.28 rad/s > √(9.81/0.7) = 3.74 rad/s
 
     location, message = only(bad(too_high))
@@ -238,11 +243,11 @@ def test_a_choice_is_forgiven_case_and_spaces(bad):
 
 def test_unknown_unit_names_the_header_cell(bad):
     def unit(wb):
-        wb["Masses"]["C6"] = "Mass [tonnen]"
+        wb["Masses"]["C6"] = "Mass [tonns]"
 
     location, message = only(bad(unit))
     assert location == "'Masses'!C6"
-    assert "unknown unit 'tonnen'" in message and "kg, t" in message
+    assert "unknown unit 'tonns'" in message and "kg, t, to, tonne" in message
 
 
 def test_dimensionally_wrong_unit_names_the_header_cell(bad):
