@@ -19,10 +19,10 @@ from openpyxl.utils.cell import column_index_from_string, coordinate_from_string
 from openpyxl.workbook.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
-from loadcheck.crane import PLAUSIBLE_LIMITS, CraneDefinition
+from loadcheck.crane import PLAUSIBLE_LIMITS
 from loadcheck.errors import Problem
 from loadcheck.readers.cells import CellValueError, is_empty, read_choice, read_number, read_text
-from loadcheck.readers.fields import FieldSpec, field_spec
+from loadcheck.readers.fields import FieldSpec, field_spec, optional_block
 from loadcheck.readers.grid import (
     cell_location,
     cell_value,
@@ -33,6 +33,7 @@ from loadcheck.readers.grid import (
 from loadcheck.readers.layout import (
     CellSpec,
     Layout,
+    TableSpec,
     normalise_header,
     split_path,
     value_aliases,
@@ -427,12 +428,7 @@ def extract(workbook: Workbook, layout: Layout) -> Extraction:
 
 
 def _optional_block(dotted: str) -> str | None:
-    """The top-level block a field sits in, if the crane definition may leave it out."""
-    top = split_path(dotted)[0]
-    info = CraneDefinition.model_fields.get(top)
-    if info is None or info.is_required() or info.default is not None:
-        return None
-    return top
+    return optional_block(split_path(dotted))
 
 
 def _holds_nothing(value: Any) -> bool:

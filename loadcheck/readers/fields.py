@@ -228,3 +228,13 @@ def leaf_paths(model: type[BaseModel] = CraneDefinition,
         else:
             out.append((*prefix, name))
     return out
+
+
+def optional_block(path: Sequence[str]) -> str | None:
+    """The top-level block a field sits in, if the crane definition may leave it out
+    (``working_range``): a workbook without it, or with it left empty, has none."""
+    top = path[0]
+    info = CraneDefinition.model_fields.get(top)
+    if info is None or info.is_required() or info.default is not None:
+        return None
+    return top

@@ -21,7 +21,7 @@ from openpyxl.utils.cell import (
 from openpyxl.worksheet.worksheet import Worksheet
 
 from loadcheck.readers.cells import CellValueError, is_empty, read_option_value, read_text
-from loadcheck.readers.fields import DERIVED_FIELDS, FieldSpec, field_spec
+from loadcheck.readers.fields import DERIVED_FIELDS, FieldSpec, field_spec, optional_block
 from loadcheck.readers.grid import (
     Grid,
     cell_location,
@@ -437,6 +437,14 @@ class TableReader:
                 lines: list[_Line], bounds: _Bounds) -> None:
         fs = column.fs
         assert fs is not None
+        if not lines and optional_block(path) is not None:
+            # in a block the definition may leave out (the working range): an empty sheet
+            # is no block (`extract` drops it); in a filled one, an empty list takes the
+            # model's default (load fractions: the rated load), a required one is reported
+            # by the model as a table without rows
+            if fs.required:
+                self._set_list(path)
+            return
         if not lines:
             row, col = grid.rc(bounds.header, column.index)
             self.problem(grid.ws.title, row, col, cell_location(grid.ws.title, row, col),
