@@ -1,16 +1,16 @@
 """A third party's method the report has never heard of, and summaries that use it.
 
-The fake method ``acme-sway:2031`` reports factors, governing factors, forces, torques,
-quantities (one named ``boom_tip_deflection_m``), a table with ``plot_columns``, clauses,
-warnings, and one failing case; its plugin also answers the figures hook. The report must
-render all of it from the generic result fields.
+The fake method ``acme-sway:2031`` returns factors by role, governing factors, its own
+quantities, a table with ``plot_columns``, warnings, and one failing case; the core adds
+forces, torques and the boom-tip deflection; its plugin also answers the figures hook.
+The report must render all of it from the generic result fields.
 """
 
 from __future__ import annotations
 
 import copy
 import io
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -18,23 +18,19 @@ import pytest
 from pypdf import PdfReader
 
 from loadcheck import engine, hookimpl
-from loadcheck.descriptors import Case, MethodDescriptor
+from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
 from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.report import build_report, collect_figures
 from loadcheck.report.options import ReportOptions
 from loadcheck.results import (
-    CaseResult,
-    Factor,
     Figure,
     LoadSummary,
     Marker,
-    Quantity,
     Series,
     Span,
     Table,
 )
-from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
 
 FAKE_ID = "acme-sway:2031"
 FAKE_SOURCE = "ACME Sway Guide 2031"
@@ -57,48 +53,37 @@ class AcmeSwayPlugin:
         register(MethodDescriptor(
             id=FAKE_ID, standard="ACME Sway Guide", edition="2031",
             title="ACME sway model (a test double)", clauses=("ACME §4.2", "ACME §4.3"),
-            evaluate=self.evaluate))
+            evaluate=self.evaluate, source_document=FAKE_SOURCE,
+            factors={
+                "phi_sway": Column("1", "sway factor on the structure", FAKE_SOURCE,
+                                   "ACME eq. 8"),
+                "phi_sway_load": Column("1", "sway factor on the load", FAKE_SOURCE,
+                                        "ACME eq. 8a"),
+                "phi_centrifugal": Column("1", "on centrifugal forces", FAKE_SOURCE,
+                                          "ACME §4.3", checked_against_licensed_text=False),
+            },
+            roles={"structure_inertia": "phi_sway", "load_inertia": "phi_sway_load",
+                   "centrifugal": "phi_centrifugal"},
+            governing=("phi_sway", "phi_sway_load"),
+            quantities={"sway_stiffness_n_per_m": Column("N/m", "made-up stiffness",
+                                                         FAKE_SOURCE, "ACME eq. 7")},
+        ))
 
-    def evaluate(self, case: Case) -> CaseResult:
+    def evaluate(self, cases: Sequence[Case]) -> list[MethodResult]:
+        return [self._one(case) for case in cases]
+
+    def _one(self, case: Case) -> MethodResult:
         if case.configuration.name == FAILING_CONFIGURATION and case.drive.name == "fast":
             raise ValueError("sway model undefined for this case")
         phi = fake_sway_factor(case)
-        loads = rigid_body_loads(
-            case.crane, case.configuration, case.drive,
-            structure_inertia=AppliedFactor("phi_sway", phi),
-            load_inertia=AppliedFactor("phi_sway_load", phi + 0.05),
-            centrifugal=AppliedFactor("phi_centrifugal", 1.0),
-            source_document=FAKE_SOURCE, inertia_clause="ACME §4.2",
-            centrifugal_clause="ACME §4.3")
-        quantities = dict(loads.quantities)
-        quantities["sway_stiffness_n_per_m"] = Quantity(
-            value=1000.0 * case.configuration.load_kg, unit="N/m",
-            description="made-up stiffness", source_document=FAKE_SOURCE, clause="ACME eq. 7")
-        quantities["boom_tip_deflection_m"] = Quantity(
-            value=-0.01 * phi * case.configuration.radius_m, unit="m",
-            description="made-up quasi-static boom-tip deflection",
-            source_document=FAKE_SOURCE, clause="ACME eq. 9")
-        return CaseResult(
-            configuration=case.configuration.name, drive=case.drive.name, method=FAKE_ID,
-            factors={
-                "phi_sway": Factor(value=phi, description="sway factor on the structure",
-                                   source_document=FAKE_SOURCE, clause="ACME eq. 8"),
-                "phi_sway_load": Factor(value=phi + 0.05, description="sway factor on the load",
-                                        source_document=FAKE_SOURCE, clause="ACME eq. 8a"),
-                "phi_centrifugal": Factor(value=1.0, description="on centrifugal forces",
-                                          source_document=FAKE_SOURCE, clause="ACME §4.3",
-                                          checked_against_licensed_text=False),
-            },
-            governing_factors=["phi_sway", "phi_sway_load"],
-            forces=loads.forces,
-            slewing_torque_rigid_nm=loads.torque_rigid,
-            slewing_torque_design_nm=loads.torque_design,
-            quantities=quantities,
+        return MethodResult(
+            case,
+            factors={"phi_sway": phi, "phi_sway_load": phi + 0.05, "phi_centrifugal": 1.0},
+            quantities={"sway_stiffness_n_per_m": 1000.0 * case.configuration.load_kg},
             tables=[Table(title="ACME sweep", columns=["t_B", "phi_sway", "t_max"],
                           units=["s", "1", "s"],
                           rows=[[0.0, phi - 0.1, 3.0], [2.0, phi, 5.0], [4.0, phi - 0.2, 7.0]],
                           plot_columns=["phi_sway"])],
-            clauses=["ACME §4.2", "ACME §4.3"],
             warnings=(["ACME: the rope is long"] if case.configuration.rope_length_m > 5
                       else []),
         )
