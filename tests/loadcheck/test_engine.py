@@ -1,40 +1,75 @@
-"""The engine: every method × configuration × drive; failures stay with their case."""
+"""The engine: every method × configuration × drive; failures stay with their case.
+
+A method returns, per case, a `MethodResult` or `NotApplicable`; the engine matches them
+to the cases by identity, and everything that cannot be used (a raise, a SystemExit, a
+missing, duplicate or stray result, a value that is not finite) becomes an error of its
+case with a message, while the run goes on.
+"""
 
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Callable, Sequence
 
 import pytest
 
 from loadcheck import engine, hookimpl
-from loadcheck.descriptors import MethodDescriptor
+from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult, NotApplicable
 from loadcheck.errors import InputError, UsageError
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
-from loadcheck.results import CaseResult, Factor
 
 
 def _loaded(data):
     return parse_json(json.dumps(data).encode(), "crane.json")
 
 
-class _Fragile:
-    """A method that fails on one drive only, and batches that always raise."""
+def make_method(method_id: str, evaluate: Callable[[Sequence[Case]], object],
+                **fields) -> MethodDescriptor:
+    """A method with one factor `phi` on every inertia force, 1 on the centrifugal ones."""
+    column = Column("1", "a test factor", "test source", "§1")
+    return MethodDescriptor(
+        id=method_id, standard="T", edition="1", title="a test method", clauses=("§1",),
+        evaluate=evaluate, source_document="test source",
+        factors={"phi": column, "phi_c": column},
+        roles={"structure_inertia": "phi", "load_inertia": "phi", "centrifugal": "phi_c"},
+        **{"governing": ("phi",), **fields})
+
+
+class Methods:
+    """A plugin registering the given descriptors."""
+
+    def __init__(self, *descriptors: MethodDescriptor) -> None:
+        self.descriptors = descriptors
 
     @hookimpl
     def loadcheck_register_methods(self, register):
-        def evaluate(case):
-            if case.drive.name == "bad":
-                raise ZeroDivisionError("no period")
-            factor = Factor(value=2.0, description="d", source_document="s", clause="c")
-            return CaseResult(configuration="?", drive="?", method="?",
-                              factors={"phi": factor}, governing_factors=["phi"])
+        for descriptor in self.descriptors:
+            register(descriptor)
 
-        def batch(cases):
-            raise RuntimeError("batch path broken")
 
-        register(MethodDescriptor(id="fragile:1", standard="F", edition="1", title="t",
-                                  clauses=("c",), evaluate=evaluate, evaluate_batch=batch))
+def _run(data, *descriptors, methods=None):
+    registry = load_plugins(extra_plugins=[("test_methods", Methods(*descriptors))])
+    ids = methods if methods is not None else [d.id for d in descriptors]
+    return engine.run(_loaded(data), registry, ids)
+
+
+def _two_drives(data):
+    data["drives"].append({"name": "fast", "speed_rad_s": 0.03, "acceleration_rad_s2": 0.006})
+    data["configurations"].append({**data["configurations"][0], "name": "3 t at 40 m",
+                                   "load_kg": 3000.0})
+    return data
+
+
+def own_factor(case: Case) -> float:
+    """A factor only this case gives: 1 + load in t + 100·ω̇."""
+    return 1.0 + case.configuration.load_kg / 1000 + 100 * case.drive.acceleration_rad_s2
+
+
+def _result(case: Case, phi: float | None = None, **more) -> MethodResult:
+    return MethodResult(case, factors={"phi": own_factor(case) if phi is None else phi,
+                                       "phi_c": 1.0}, **more)
 
 
 def test_runs_every_case_of_every_method(example_data):
@@ -60,26 +95,219 @@ def test_method_selection_keeps_order_and_refuses_unknown_ids(two_mass_data):
 
 
 def test_a_failing_case_is_recorded_and_the_run_goes_on(two_mass_data):
+    """The batch raises, so each case runs alone; only the bad one stays an error."""
     two_mass_data["drives"].append(
         {"name": "bad", "speed_rad_s": 0.01, "acceleration_rad_s2": 0.002})
-    registry = load_plugins(extra_plugins=[("fragile", _Fragile())])
-    summary = engine.run(_loaded(two_mass_data), registry, ["fragile:1"])
-    by_drive = {r.drive: r for r in summary.results}
+    calls = []
+
+    def evaluate(cases):
+        calls.append(len(cases))
+        if any(c.drive.name == "bad" for c in cases):
+            raise ZeroDivisionError("no period")
+        return [_result(c) for c in cases]
+
+    summary = _run(two_mass_data, make_method("fragile:1", evaluate))
+    by_drive = {r.drive: r for r in summary.for_method("fragile:1")}
     assert by_drive["bad"].status == "error"
     assert by_drive["bad"].error == "ZeroDivisionError: no period"
     assert by_drive["slow"].status == "ok" and by_drive["slow"].method == "fragile:1"
     assert by_drive["slow"].configuration == "2 t at 40 m"
+    assert by_drive["slow"].factors["phi"].value == pytest.approx(1 + 2 + 0.4)
+    assert calls == [2, 1, 1]  # the batch, then each case on its own
     assert summary.failed
 
 
 def test_design_verdicts_compare_phi5_assumed(two_mass_data):
-    registry = load_plugins(extra_plugins=[("fragile", _Fragile())])
-    summary = engine.run(_loaded(two_mass_data), registry, ["fragile:1", "iso8686-3:2018"])
-    fragile = summary.for_method("fragile:1")[0]
-    (verdict,) = fragile.verdicts
+    """Φ5 assumed 1.5: a method giving 2 fails by 1.5/2 − 1, ISO 8686-3's 1.5 passes."""
+    summary = _run(two_mass_data,
+                   make_method("two:1", lambda cases: [_result(c, 2.0) for c in cases]),
+                   methods=["two:1", "iso8686-3:2018"])
+    (record,) = summary.for_method("two:1")
+    (verdict,) = record.verdicts
     assert verdict.status == "fail" and verdict.margin == pytest.approx(1.5 / 2.0 - 1)
-    iso = summary.for_method("iso8686-3:2018")[0]
+    (iso,) = summary.for_method("iso8686-3:2018")
     assert [v.status for v in iso.verdicts] == ["pass"]
+
+
+def test_results_in_reversed_order_still_reach_their_own_case(two_mass_data):
+    data = _two_drives(two_mass_data)
+    summary = _run(data, make_method(
+        "reversed:1", lambda cases: [_result(c) for c in reversed(list(cases))]))
+    records = summary.for_method("reversed:1")
+    crane = summary.crane
+    configurations = {c.name: c for c in crane.configurations}
+    drives = {d.name: d for d in crane.drives}
+    assert len(records) == 4
+    for record in records:
+        assert record.status == "ok"
+        expected = 1 + configurations[record.configuration].load_kg / 1000 \
+            + 100 * drives[record.drive].acceleration_rad_s2
+        assert record.factors["phi"].value == pytest.approx(expected, rel=1e-15)
+    assert len({r.factors["phi"].value for r in records}) == 4  # each case its own
+
+
+def test_a_missing_duplicate_or_stray_result_is_a_case_error(two_mass_data):
+    data = _two_drives(two_mass_data)
+
+    def evaluate(cases):
+        first, second, _third, fourth = cases
+        stranger = Case(crane=fourth.crane, configuration=fourth.configuration,
+                        drive=fourth.drive, options=fourth.options)
+        # first twice, second once, third never, fourth only through an equal copy
+        return [_result(first), _result(first, 3.0), _result(second), _result(stranger)]
+
+    summary = _run(data, make_method("sloppy:1", evaluate))
+    records = summary.for_method("sloppy:1")
+    assert [r.status for r in records] == ["error", "ok", "error", "error"]
+    assert records[0].error == "sloppy:1 returned more than one result for this case"
+    assert records[1].factors["phi"].value == pytest.approx(own_factor_of(summary, records[1]))
+    assert records[2].error.startswith("sloppy:1 returned no result for this case")
+    assert records[3].error.startswith("sloppy:1 returned no result for this case")
+    assert "not a MethodResult or NotApplicable of a case it was given" in records[3].error
+    assert summary.failed
+
+
+def own_factor_of(summary, record) -> float:
+    configuration = next(c for c in summary.crane.configurations
+                         if c.name == record.configuration)
+    drive = next(d for d in summary.crane.drives if d.name == record.drive)
+    return 1 + configuration.load_kg / 1000 + 100 * drive.acceleration_rad_s2
+
+
+def test_something_else_than_a_result_is_a_case_error(two_mass_data):
+    summary = _run(two_mass_data, make_method("junk:1", lambda cases: [{"phi": 2.0}]))
+    (record,) = summary.for_method("junk:1")
+    assert record.status == "error" and "e.g. dict" in record.error
+
+
+@pytest.mark.parametrize(("kind", "value"), [("factor", math.nan), ("factor", math.inf),
+                                             ("quantity", -math.inf), ("quantity", math.nan)])
+def test_a_value_that_is_not_finite_is_a_case_error_naming_method_and_value(
+        two_mass_data, kind, value):
+    data = _two_drives(two_mass_data)
+    quantity = {"sway_m": Column("m", "a test quantity", "test source", "§2")}
+
+    def evaluate(cases):
+        out = []
+        for case in cases:
+            bad = case.drive.name == "fast" and case.configuration.name == "2 t at 40 m"
+            phi = value if bad and kind == "factor" else None
+            sway = value if bad and kind == "quantity" else 0.1
+            out.append(_result(case, phi, quantities={"sway_m": sway}))
+        return out
+
+    summary = _run(data, make_method("nan:1", evaluate, quantities=quantity))
+    records = {(r.configuration, r.drive): r for r in summary.for_method("nan:1")}
+    bad = records[("2 t at 40 m", "fast")]
+    name = "phi" if kind == "factor" else "sway_m"
+    assert bad.status == "error"
+    assert bad.error == f"nan:1 gave {kind} {name} = {value!r}, not a finite number"
+    assert bad.factors == {} and bad.forces == [] and bad.verdicts == []
+    others = [r for key, r in records.items() if key != ("2 t at 40 m", "fast")]
+    assert [r.status for r in others] == ["ok"] * 3
+    assert all(math.isfinite(r.quantities["sway_m"].value) for r in others)
+    # the JSON stays valid JSON: no NaN anywhere
+    json.loads(summary.model_dump_json(), parse_constant=_no_constants)
+
+
+def _no_constants(name):
+    raise AssertionError(f"the summary's JSON holds {name}")
+
+
+def test_an_undeclared_or_missing_factor_is_a_case_error(two_mass_data):
+    def evaluate(cases):
+        (case,) = cases
+        return [MethodResult(case, factors={"phi_c": 1.0})]
+
+    (record,) = _run(two_mass_data, make_method("short:1", evaluate)).for_method("short:1")
+    assert record.status == "error"
+    assert record.error == "short:1 gave no value for the factors ['phi']"
+
+    def extra(cases):
+        return [_result(c, quantities={"undeclared_m": 1.0}) for c in cases]
+
+    (record,) = _run(two_mass_data, make_method("extra:1", extra)).for_method("extra:1")
+    assert record.status == "error" and "['undeclared_m']" in record.error
+    assert "does not declare" in record.error
+
+
+def test_not_applicable_is_recorded_with_its_reason_and_is_no_error(two_mass_data):
+    data = _two_drives(two_mass_data)
+    reason = "this drive has no character the method could use"
+
+    def evaluate(cases):
+        return [NotApplicable(c, reason) if c.drive.name == "fast" else _result(c, 1.2)
+                for c in cases]
+
+    summary = _run(data, make_method("partial:1", evaluate))
+    records = summary.for_method("partial:1")
+    assert [(r.drive, r.status) for r in records] == [
+        ("slow", "ok"), ("fast", "not_applicable")] * 2
+    for record in records:
+        if record.status == "not_applicable":
+            assert record.error == reason
+            assert record.factors == {} and record.verdicts == []
+    assert not summary.failed  # Φ5 = 1.5 covers 1.2 and a case that does not apply is no error
+    results = summary.method_results("partial:1")
+    assert results.reason == [None, reason, None, reason]
+
+
+def test_not_applicable_without_a_reason_is_an_error(two_mass_data):
+    summary = _run(two_mass_data, make_method(
+        "silent:1", lambda cases: [NotApplicable(c, " ") for c in cases]))
+    (record,) = summary.for_method("silent:1")
+    assert record.status == "error" and "gave no reason" in record.error
+
+
+def test_system_exit_inside_a_method_is_a_case_error_and_loadcheck_goes_on(two_mass_data):
+    data = _two_drives(two_mass_data)
+
+    def evaluate(cases):
+        if any(c.drive.name == "fast" for c in cases):
+            raise SystemExit(3)
+        return [_result(c) for c in cases]
+
+    summary = _run(data, make_method("quitter:1", evaluate),
+                   methods=["quitter:1", "iso8686-3:2018"])
+    records = summary.for_method("quitter:1")
+    assert [r.status for r in records] == ["ok", "error", "ok", "error"]
+    assert records[1].error == "quitter:1 tried to end loadcheck (SystemExit(3))"
+    assert [r.status for r in summary.for_method("iso8686-3:2018")] == ["ok"] * 4
+
+
+def test_a_method_changing_its_crane_changes_nothing_else(two_mass_data):
+    """Each method gets its own copy: a method that writes into its crane (past the frozen
+    models, or into a list inside them) reaches neither another method's results nor the
+    summary's crane nor the verdicts."""
+    two_mass_data["method_options"] = {}
+
+    def vandal(cases):
+        for case in cases:
+            object.__setattr__(case.crane.design, "phi5_assumed", 9.0)
+            case.crane.analysis.coast_times_s.append(99.0)
+            case.crane.masses.items.clear()
+            object.__setattr__(case.configuration, "load_kg", 1.0)
+        return [_result(c, 2.0) for c in cases]
+
+    summary = _run(two_mass_data, make_method("vandal:1", vandal),
+                   methods=["vandal:1", "iso8686-1:2012", "stoelzner2020"])
+    clean = engine.run(_loaded(two_mass_data), load_plugins(),
+                       ["iso8686-1:2012", "stoelzner2020"])
+    assert summary.crane == clean.crane
+    assert summary.crane.design.phi5_assumed == 1.5
+    assert 99.0 not in summary.crane.analysis.coast_times_s
+    for method in ("iso8686-1:2012", "stoelzner2020"):
+        (after,) = summary.for_method(method)
+        (before,) = clean.for_method(method)
+        assert after.factors == before.factors and after.forces == before.forces
+        assert after.verdicts == before.verdicts
+    (iso,) = summary.for_method("iso8686-1:2012")
+    assert iso.factors["phi5_inertia"].value == 1.5  # design.phi5_assumed as read
+    (vandal_record,) = summary.for_method("vandal:1")
+    (verdict,) = vandal_record.verdicts
+    assert verdict.status == "fail" and "assumed Φ5 = 1.500" in verdict.message
+    assert summary.rigid_body == clean.rigid_body
+    assert len(summary.rigid_body.items) == 3  # jib, counterweight, hoist load
 
 
 def test_source_date_epoch_fixes_the_time(two_mass_data, monkeypatch):
@@ -111,20 +339,6 @@ def test_methods_record_their_data_file(two_mass_data):
     assert method.data_file.endswith("iso8686-3_2018.toml") and len(method.data_sha256) == 64
 
 
-class _Inconsistent:
-    """A method naming a governing factor it does not report."""
-
-    @hookimpl
-    def loadcheck_register_methods(self, register):
-        def evaluate(case):
-            return CaseResult(configuration="?", drive="?", method="?",
-                              governing_factors=["phi"])
-
-        register(MethodDescriptor(id="inconsistent:1", standard="I", edition="1", title="t",
-                                  clauses=("c",), evaluate=evaluate))
-
-
-def test_an_inconsistent_result_is_a_case_error(two_mass_data):
-    registry = load_plugins(extra_plugins=[("inconsistent", _Inconsistent())])
-    (result,) = engine.run(_loaded(two_mass_data), registry, ["inconsistent:1"]).results
-    assert result.status == "error" and "governing_factors ['phi']" in result.error
+def test_a_descriptor_whose_roles_name_no_factor_is_refused():
+    with pytest.raises(ValueError, match="roles or governing name factors"):
+        make_method("bad:1", lambda cases: [], governing=("psi",))
