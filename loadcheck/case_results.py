@@ -288,7 +288,12 @@ def method_results(
         warnings.setdefault(message, []).extend(np.nonzero(concerned)[0].tolist())
 
     kept = _kept_tables(tables, governing_value, arrays, governing_case, keep_tables)
-    source, clause = descriptor.source_document, None
+    source = descriptor.source_document
+    core_clauses = {
+        "slewing_torque_design_nm": f"{RIGID_CLAUSE}, with the factors by role",
+        "boom_tip_deflection_m": DEFLECTION_CLAUSE,
+        "load_swing_angle_rad": f"{RIGID_CLAUSE}; small-angle pendulum",
+    }
     columns = [
         _info(name, column, "factor", None, None,
               role=next((r for r, f in roles.items() if f == name), None))
@@ -298,7 +303,7 @@ def method_results(
                 for name, column in descriptor.quantities.items()]
     columns += [_info(name, spec, "quantity",
                       DEFLECTION_SOURCE if name == "boom_tip_deflection_m" else source,
-                      DEFLECTION_CLAUSE if name == "boom_tip_deflection_m" else clause)
+                      core_clauses[name])
                 for name, spec in core_columns.items()]
     values = {name: nullable(v) for name, v in (*factors.items(), *quantities.items(),
                                                 *core.items())}

@@ -1,19 +1,24 @@
 """Test helpers for plugin authors, as ``tox.pytest`` is for tox's.
 
-A plugin's own tests run its method on the bundled example crane and check that the
-records carry everything the load summary and the PDF report need::
+A method plugin returns factors by role and its own quantities; loadcheck's core builds
+the forces, torques, deflection and verdicts. A plugin's own tests check both halves:
+the `MethodDescriptor` it registers (every factor and quantity described with unit,
+source and clause) and its results on the bundled example crane::
 
     import my_plugin                      # the plugin module, installed or not
-    from loadcheck.testing import assert_report_ready, example_crane, run_method
+    from loadcheck.testing import assert_report_ready, method_descriptor, run_summary
 
     def test_my_method_is_report_ready():
-        records = run_method("mystandard:2026", my_plugin)
-        assert_report_ready(records, crane=example_crane())
+        summary = run_summary("mystandard:2026", my_plugin)
+        assert_report_ready(summary, descriptor=method_descriptor("mystandard:2026",
+                                                                  my_plugin))
 
-`uninstalled_distribution` writes the distribution metadata of a plugin project that is
-not installed (a ``*.dist-info`` folder with ``METADATA`` and ``entry_points.txt``), so a
-test can show that the plugin is found through its entry point, as after ``pip install``,
-while installing nothing into site-packages.
+`run_method` gives the records of one method (`loadcheck.results.CaseResult`, one per
+configuration × drive) for assertions on single values. `uninstalled_distribution`
+writes the distribution metadata of a plugin project that is not installed (a
+``*.dist-info`` folder with ``METADATA`` and ``entry_points.txt``), so a test can show
+that the plugin is found through its entry point, as after ``pip install``, while
+installing nothing into site-packages.
 
 Nothing here is used by loadcheck itself; it only calls the public API.
 """
@@ -36,13 +41,13 @@ from types import ModuleType
 from typing import Any
 
 from loadcheck import engine
+from loadcheck.case_results import CONFIGURATION_COLUMNS, HOIST_LOAD, RIGID_COLUMNS
 from loadcheck.crane import CraneDefinition
-from loadcheck.descriptors import LoadedInput
+from loadcheck.descriptors import Column, LoadedInput, MethodDescriptor
 from loadcheck.hookspecs import PROJECT_NAME
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.readers.json_reader import read_json
 from loadcheck.results import CaseResult, LoadSummary, Quantity
-from loadcheck.rigid_body import HOIST_LOAD
 
 METHOD_ID_PATTERN = r"^[a-z0-9][a-z0-9.\-]*(:[A-Za-z0-9.\-]+)?$"
 """A method id: ``standard:edition`` for a standard edition (``iso8686-3:2018``), or an
@@ -158,12 +163,29 @@ def run_method(
 ) -> list[CaseResult]:
     """Run one method on the example crane (or `crane`); its records, one per case.
 
-    The records are the engine's, with the design verdicts added, in the order
-    configuration × drive.
+    The records are the core's (`LoadSummary.for_method`): the method's factors and
+    quantities with the forces, torques, deflection and verdicts the core adds, in the
+    order configuration × drive.
     """
     return run_summary(method_id, *plugins, crane=crane, installed=installed).for_method(
         method_id
     )
+
+
+def method_descriptor(method_id: str, *plugins: Plugin, installed: bool = True
+                      ) -> MethodDescriptor:
+    """The `MethodDescriptor` registered under `method_id`, as loadcheck loads it.
+
+    :raises AssertionError: when the method is not registered (with the plugin problems).
+    """
+    registry = load_registry(*plugins, installed=installed)
+    if method_id not in registry.methods:
+        problems = "".join(f"\n  - {e}" for e in registry.errors) or " none reported"
+        raise AssertionError(
+            f"method {method_id!r} is not registered; registered: "
+            f"{', '.join(sorted(registry.methods)) or 'none'}; plugin problems:{problems}"
+        )
+    return registry.methods[method_id].descriptor
 
 
 def _loaded(crane: CraneDefinition | LoadedInput | None) -> LoadedInput:
@@ -182,40 +204,55 @@ def _loaded(crane: CraneDefinition | LoadedInput | None) -> LoadedInput:
 
 # -- what the report needs -------------------------------------------------------------
 
+CORE_NAMES = frozenset({*CONFIGURATION_COLUMNS, *RIGID_COLUMNS, "slewing_torque_design_nm",
+                        "boom_tip_deflection_m", "load_swing_angle_rad",
+                        "configuration", "drive", "status"})
+"""Column names the core gives every method (inputs, rigid-body kinetics, design torque,
+deflection, swing angle, and the export's key columns): a method's factor or quantity of
+the same name would be shadowed."""
+
 
 def assert_report_ready(
-    results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None
+    results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None,
+    descriptor: MethodDescriptor | None = None,
 ) -> None:
     """Fail with every problem `report_problems` finds, one per line."""
-    problems = report_problems(results, crane)
+    problems = report_problems(results, crane, descriptor)
     if problems:
         listed = "\n".join(f"  - {p}" for p in problems)
         raise AssertionError(f"{len(problems)} problem(s) for the report:\n{listed}")
 
 
 def report_problems(
-    results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None
+    results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None,
+    descriptor: MethodDescriptor | None = None,
 ) -> list[str]:
-    """Everything in a method's results that the load summary or the report cannot use.
+    """Everything in a method's descriptor and results that the load summary or the report
+    cannot use.
 
-    Per record: status ``ok``; factors, each finite with ``source_document`` and
-    ``clause``; ``governing_factors`` non-empty and each among the factors; an inertia
-    and a centrifugal force on every mass item and the hoist load, each with its clause,
-    its factor among the factors and ``design_n = factor × rigid_body_n``; both slewing
-    torques; the quantity ``acceleration_time_s``; every quantity finite with unit,
-    ``source_document`` and ``clause``; tables whose rows fit their columns; ``clauses``
-    non-empty; a record that survives the JSON round trip. With a crane (or a
-    `LoadSummary`, which carries it): one record per configuration × drive, t_a = ω/ω̇
-    and the rigid-body torque ω̇·(Σ m_i·r_i² + J_drive + m1·r²) of each case. With a
-    `LoadSummary`: each method's `MethodInfo` (id ``standard:edition``, title, clauses).
+    With a `descriptor`: `descriptor_problems`, and every case with a result gives each
+    factor it declares. Per record: status ``ok`` (``not_applicable`` only with its
+    reason); factors, each finite with ``source_document`` and ``clause``;
+    ``governing_factors`` non-empty and each among the factors; an inertia and a
+    centrifugal force on every mass item and the hoist load, each with its clause, its
+    factor max(|factor|, 1) of a factor among the factors and ``design_n = factor ×
+    rigid_body_n``; both slewing torques; the quantity ``acceleration_time_s``; every
+    quantity finite with unit, ``source_document`` and ``clause``; tables whose rows fit
+    their columns; ``clauses`` non-empty; a record that survives the JSON round trip.
+    With a crane (or a `LoadSummary`, which carries it): one record per configuration ×
+    drive, t_a = ω/ω̇ and the rigid-body torque ω̇·(Σ m_i·r_i² + J_drive + m1·r²) of each
+    case. With a `LoadSummary`: each method's `MethodInfo` (id ``standard:edition``,
+    title, clauses), and its records.
     """
     problems: list[str] = []
+    if descriptor is not None:
+        problems.extend(descriptor_problems(descriptor))
     if isinstance(results, LoadSummary):
         crane = crane or results.crane
         for info in results.methods:
             problems.extend(_method_info_problems(info.id, info.standard, info.edition,
                                                   info.title, info.clauses))
-        records = list(results.results)
+        records = [r for info in results.methods for r in results.for_method(info.id)]
     else:
         records = list(results)
     if not records:
@@ -223,8 +260,54 @@ def report_problems(
     for record in records:
         where = f"{record.method} / {record.configuration} / {record.drive}"
         problems.extend(f"{where}: {p}" for p in _record_problems(record, crane))
+        if descriptor is not None and record.method == descriptor.id and record.status == "ok":
+            missing = [n for n in descriptor.factors if n not in record.factors]
+            if missing:
+                problems.append(f"{where}: no value for the declared factors {missing}")
+    if descriptor is not None and not any(r.method == descriptor.id for r in records):
+        problems.append(f"no record of method {descriptor.id}")
     if crane is not None:
         problems.extend(_coverage_problems(records, crane))
+    return problems
+
+
+def descriptor_problems(descriptor: MethodDescriptor) -> list[str]:
+    """What a `MethodDescriptor` lacks for the summary and the report: id, standard,
+    edition, title and clauses; each factor and quantity with unit (``1`` for a factor),
+    description, ``source_document`` and ``clause``; governing factors, each once; no
+    name the core gives every method (`CORE_NAMES`)."""
+    d = descriptor
+    problems = _method_info_problems(d.id, d.standard, d.edition, d.title, d.clauses)
+    if not d.source_document.strip():
+        problems.append(f"method {d.id}: source_document is empty")
+    for kind, columns in (("factor", d.factors), ("quantity", d.quantities)):
+        for name, column in columns.items():
+            problems.extend(f"method {d.id}: {kind} {name} {p}"
+                            for p in _column_problems(column, factor=kind == "factor"))
+            if name in CORE_NAMES:
+                problems.append(f"method {d.id}: {kind} {name} has the name of a column the "
+                                "core gives every method; choose another name")
+    if not d.factors:
+        problems.append(f"method {d.id}: no factors")
+    if not d.governing:
+        problems.append(f"method {d.id}: governing is empty: no verdict checks the assumed Φ5")
+    if len(set(d.governing)) != len(d.governing):
+        problems.append(f"method {d.id}: governing lists a factor twice")
+    return problems
+
+
+def _column_problems(column: Column, factor: bool) -> list[str]:
+    problems = []
+    if factor and column.unit != "1":
+        problems.append(f"has unit {column.unit!r}, not '1' (a factor is dimensionless)")
+    if not column.unit.strip():
+        problems.append("has no unit ('1' for a dimensionless number)")
+    if not column.description.strip():
+        problems.append("has no description")
+    if not column.source_document.strip():
+        problems.append("has no source_document")
+    if not (column.clause or "").strip():
+        problems.append("has no clause (or equation) label")
     return problems
 
 
@@ -245,6 +328,8 @@ def _method_info_problems(
 
 
 def _record_problems(record: CaseResult, crane: CraneDefinition | None) -> list[str]:
+    if record.status == "not_applicable" and (record.error or "").strip():
+        return []
     if record.status != "ok":
         return [f"status {record.status!r}: {record.error}"]
     problems: list[str] = []
@@ -324,9 +409,9 @@ def _force_problems(record: CaseResult, crane: CraneDefinition | None) -> list[s
         factor = record.factors.get(force.factor_name)
         if factor is None:
             problems.append(f"{label}: factor {force.factor_name!r} is not among the factors")
-        elif not _close(factor.value, force.factor):
+        elif not _close(max(abs(factor.value), 1.0), force.factor):
             problems.append(f"{label}: factor {force.factor:g} differs from "
-                            f"{force.factor_name} = {factor.value:g}")
+                            f"max(|{force.factor_name}|, 1) = {max(abs(factor.value), 1.0):g}")
         if not _close(force.design_n, force.factor * force.rigid_body_n):
             problems.append(f"{label}: design_n {force.design_n:g} N is not factor × "
                             f"rigid_body_n = {force.factor * force.rigid_body_n:g} N")

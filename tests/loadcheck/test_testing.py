@@ -11,13 +11,15 @@ from loadcheck.plugins import rigid_body as rigid_body_plugin
 from pydantic import ValidationError
 
 from loadcheck import hookimpl
-from loadcheck.descriptors import MethodDescriptor
+from loadcheck.descriptors import Column, MethodDescriptor, MethodResult, NotApplicable
 from loadcheck.results import CaseResult, Factor, Quantity, Table
 from loadcheck.testing import (
     assert_report_ready,
+    descriptor_problems,
     example_crane,
     example_input,
     load_registry,
+    method_descriptor,
     report_problems,
     run_method,
     run_summary,
@@ -72,8 +74,7 @@ def test_an_unregistered_method_fails_with_what_is_registered():
 
 
 def test_only_the_given_plugins_without_the_installed_ones():
-    registry = load_registry(("mine", _plugin_returning(lambda case: _bare(case))),
-                             installed=False)
+    registry = load_registry(("mine", _plugin_returning(_bare)), installed=False)
     assert set(registry.methods) == {"mine:1"}
 
 
@@ -121,7 +122,7 @@ GAPS = [
     ("force factor differs",
      lambda r: _changed(r, forces=[r.forces[0].model_copy(update={"factor": 2.0}),
                                    *r.forces[1:]]),
-     "differs from phi5_inertia = 1.5"),
+     "differs from max(|phi5_inertia|, 1) = 1.5"),
     ("design force wrong",
      lambda r: _changed(r, forces=[r.forces[0].model_copy(update={"design_n": 1.0}),
                                    *r.forces[1:]]),
@@ -192,32 +193,106 @@ def test_no_records_is_a_problem():
     assert report_problems([]) == ["no records at all"]
 
 
-def _bare(case) -> CaseResult:
-    return CaseResult(configuration=case.configuration.name, drive=case.drive.name,
-                      method="mine:1",
-                      factors={"phi5_inertia": Factor(value=1.2, description="d",
-                                                      source_document="Mine", clause="§1")},
-                      governing_factors=["phi5_inertia"], clauses=["§1"])
+def _bare(cases) -> list[MethodResult]:
+    return [MethodResult(c, factors={"phi5_mine": 1.2, "phi5_centrifugal": 1.0}) for c in cases]
 
 
-def _plugin_returning(evaluate):
+MINE = Column("1", "my factor", "Mine", "§1")
+
+
+def _descriptor(evaluate, **changes) -> MethodDescriptor:
+    fields = dict(id="mine:1", standard="Mine", edition="1", title="t", clauses=("§1",),
+                  evaluate=evaluate, source_document="Mine",
+                  factors={"phi5_mine": MINE, "phi5_centrifugal": MINE},
+                  roles={"structure_inertia": "phi5_mine", "load_inertia": "phi5_mine",
+                         "centrifugal": "phi5_centrifugal"},
+                  governing=("phi5_mine",))
+    fields.update(changes)
+    return MethodDescriptor(**fields)
+
+
+def _plugin_returning(evaluate, **changes):
     class Plugin:
         @hookimpl
         def loadcheck_register_methods(self, register):
-            register(MethodDescriptor(id="mine:1", standard="Mine", edition="1", title="t",
-                                      clauses=("§1",), evaluate=evaluate))
+            register(_descriptor(evaluate, **changes))
 
     return Plugin()
 
 
-def test_a_method_without_forces_and_torques_is_not_report_ready():
-    records = run_method("mine:1", ("mine", _plugin_returning(_bare)))
+def test_a_small_method_is_report_ready_with_its_descriptor():
+    """Factors by role are all a method gives: forces, torques and t_a come from the core."""
+    plugin = ("mine", _plugin_returning(_bare))
+    summary = run_summary("mine:1", plugin)
+    descriptor = method_descriptor("mine:1", plugin)
+    assert descriptor.id == "mine:1" and descriptor.roles["load_inertia"] == "phi5_mine"
+    assert_report_ready(summary, descriptor=descriptor)
+    (record, *_) = summary.for_method("mine:1")
+    assert record.forces and record.slewing_torque_design_nm is not None
+    assert "acceleration_time_s" in record.quantities
+
+
+DESCRIPTOR_GAPS = [
+    ("quantity without clause", {"quantities": {"sway_m": Column("m", "sway", "Mine")}},
+     "method mine:1: quantity sway_m has no clause"),
+    ("factor with a unit", {"factors": {"phi5_mine": Column("m", "d", "Mine", "§1"),
+                                        "phi5_centrifugal": MINE}},
+     "factor phi5_mine has unit 'm', not '1'"),
+    ("factor without source", {"factors": {"phi5_mine": Column("1", "d", " ", "§1"),
+                                           "phi5_centrifugal": MINE}},
+     "factor phi5_mine has no source_document"),
+    ("quantity without description", {"quantities": {"sway_m": Column("m", "", "Mine", "§")}},
+     "quantity sway_m has no description"),
+    ("a core name", {"quantities": {"boom_tip_deflection_m": Column("m", "d", "Mine", "§")}},
+     "quantity boom_tip_deflection_m has the name of a column the core gives"),
+    ("no governing", {"governing": ()}, "governing is empty"),
+    ("governing twice", {"governing": ("phi5_mine", "phi5_mine")},
+     "governing lists a factor twice"),
+    ("no clauses", {"clauses": ()}, "no clauses listed"),
+    ("bad id", {"id": "Mine 1"}, "does not read 'standard:edition'"),
+    ("empty title", {"title": " "}, "title is empty"),
+]
+
+
+@pytest.mark.parametrize(("changes", "message"), [g[1:] for g in DESCRIPTOR_GAPS],
+                         ids=[g[0] for g in DESCRIPTOR_GAPS])
+def test_descriptor_problems_catches_each_gap(changes, message):
+    assert descriptor_problems(_descriptor(_bare)) == []
+    problems = descriptor_problems(_descriptor(_bare, **changes))
+    assert any(message in p for p in problems), problems
+
+
+def test_a_declared_factor_missing_from_the_records_is_found():
+    summary = run_summary("mine:1", ("mine", _plugin_returning(_bare)))
+    more = _descriptor(_bare, factors={"phi5_mine": MINE, "phi5_centrifugal": MINE,
+                                       "phi5_other": MINE})
+    problems = report_problems(summary, descriptor=more)
+    assert any("no value for the declared factors ['phi5_other']" in p for p in problems)
+
+
+def test_a_case_that_does_not_apply_needs_its_reason_only():
+    def partly(cases):
+        return [NotApplicable(c, "no character") if c.drive.name == c.crane.drives[0].name
+                else MethodResult(c, factors={"phi5_mine": 1.2, "phi5_centrifugal": 1.0})
+                for c in cases]
+
+    summary = run_summary("mine:1", ("mine", _plugin_returning(partly)))
+    assert report_problems(summary) == []
+    records = summary.for_method("mine:1")
+    assert {r.status for r in records} == {"ok", "not_applicable"}
+    silent = [r.model_copy(update={"error": ""}) if r.status == "not_applicable" else r
+              for r in records]
+    assert any("status 'not_applicable'" in p for p in report_problems(silent))
+
+
+def test_a_failing_method_is_not_report_ready():
+    def broken(cases):
+        raise ValueError("no model here")
+
+    summary = run_summary("mine:1", ("mine", _plugin_returning(broken)))
     with pytest.raises(AssertionError) as raised:
-        assert_report_ready(records, example_crane())
-    text = str(raised.value)
-    for gap in ("no forces", "slewing_torque_rigid_nm is missing",
-                "quantity 'acceleration_time_s' is missing"):
-        assert gap in text
+        assert_report_ready(summary)
+    assert "status 'error': ValueError: no model here" in str(raised.value)
 
 
 # -- metadata of a project that is not installed -----------------------------------------

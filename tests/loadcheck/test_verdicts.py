@@ -1,47 +1,71 @@
-"""Verdicts: assumed Φ5 against the governing factors, torque against the drive limit."""
+"""Verdicts: assumed Φ5 against the governing factors, torque against the drive limit.
+
+The verdicts are columns over every case of a method; NaN (a case without a value) has
+no verdict; the sentence of one case is made from its numbers.
+"""
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 
-from loadcheck.crane import CraneDefinition
-from loadcheck.results import CaseResult, Factor, Quantity
-from loadcheck.verdicts import design_verdicts
+from loadcheck.verdicts import factor_verdict, torque_verdict, verdict_message
 
 
-def _result(phi: float, torque: float | None = None) -> CaseResult:
-    return CaseResult(
-        configuration="c", drive="d", method="m",
-        factors={"phi5_load": Factor(value=phi, description="d", source_document="s")},
-        governing_factors=["phi5_load"],
-        slewing_torque_rigid_nm=None if torque is None else Quantity(
-            value=torque, unit="N·m", description="t", source_document="s"),
-    )
+def _one(verdict, i, value):
+    return verdict.status[i], verdict.margin[i], verdict_message(
+        verdict, value, verdict.status[i], verdict.margin[i])
 
 
-def test_pass_fail_and_margin(two_mass_data):
-    crane = CraneDefinition.model_validate(two_mass_data)  # Φ5 assumed 1.5
-    (ok,) = design_verdicts(crane, _result(1.2))
-    assert ok.status == "pass" and ok.margin == pytest.approx(0.25)
-    (bad,) = design_verdicts(crane, _result(1.8))
-    assert bad.status == "fail" and bad.margin == pytest.approx(1.5 / 1.8 - 1)
-    assert "does not cover phi5_load = 1.800" in bad.message
-    (equal,) = design_verdicts(crane, _result(1.5))
-    assert equal.status == "pass"
+def test_pass_fail_and_margin():
+    values = np.array([1.2, 1.8, 1.5, 1.5 * (1 + 1e-12)])
+    verdict = factor_verdict("phi5_load", 1.5, values)  # Φ5 assumed 1.5
+    assert verdict.check == "phi5_assumed ≥ phi5_load" and verdict.limit == 1.5
+    assert verdict.status == ["pass", "fail", "pass", "pass"]  # equal, and equal to 1e-9
+    assert verdict.margin[0] == pytest.approx(0.25)
+    assert verdict.margin[1] == pytest.approx(1.5 / 1.8 - 1)
+    status, _, message = _one(verdict, 1, 1.8)
+    assert status == "fail" and "does not cover phi5_load = 1.800" in message
+    status, _, message = _one(verdict, 0, 1.2)
+    assert "assumed Φ5 = 1.500 covers phi5_load = 1.200" in message and "+25.0%" in message
 
 
-def test_drive_torque_limit(two_mass_data):
-    two_mass_data["design"]["drive_torque_limit_nm"] = 50000.0
-    crane = CraneDefinition.model_validate(two_mass_data)
-    _, torque = design_verdicts(crane, _result(1.0, torque=57000.0))
-    assert torque.status == "fail" and "57.0 kN·m" in torque.message
-    _, torque = design_verdicts(crane, _result(1.0, torque=-45000.0))
-    assert torque.status == "pass"
+def test_a_factor_just_above_the_assumption_fails():
+    (status,) = factor_verdict("phi", 1.5, np.array([1.5 * (1 + 1e-6)])).status
+    assert status == "fail"
 
 
-def test_a_negative_factor_counts_by_its_magnitude(two_mass_data):
-    crane = CraneDefinition.model_validate(two_mass_data)  # Φ5 assumed 1.5
-    (verdict,) = design_verdicts(crane, _result(-1.8))
-    assert verdict.status == "fail" and "by its magnitude" in verdict.message
-    (verdict,) = design_verdicts(crane, _result(-0.5))
-    assert verdict.status == "pass"
+def test_drive_torque_limit():
+    verdict = torque_verdict("slewing_torque_rigid_nm", 50000.0,
+                             np.array([57000.0, -45000.0]))
+    assert verdict.status == ["fail", "pass"]  # the torque counts by its magnitude
+    assert verdict.margin[0] == pytest.approx(50000 / 57000 - 1)
+    status, _, message = _one(verdict, 0, 57000.0)
+    assert status == "fail" and "57.0 kN·m" in message and "50.0 kN·m" in message
+    assert "rigid-body" in message
+    design = torque_verdict("slewing_torque_design_nm", 50000.0, np.array([40000.0]))
+    assert design.check == "design slewing torque ≤ drive_torque_limit_nm"
+    assert design.status == ["pass"]
+    assert "the design slewing torque is 40.0 kN·m" in _one(design, 0, 40000.0)[2]
+
+
+def test_a_negative_factor_counts_by_its_magnitude():
+    verdict = factor_verdict("phi5_load", 1.5, np.array([-1.8, -0.5]))
+    assert verdict.status == ["fail", "pass"]
+    assert "by its magnitude" in _one(verdict, 0, -1.8)[2]
+    assert verdict.margin[0] == pytest.approx(1.5 / 1.8 - 1)
+
+
+def test_a_case_without_a_value_has_no_verdict():
+    verdict = factor_verdict("phi", 1.5, np.array([math.nan, 2.0]))
+    assert verdict.status == [None, "fail"]
+    assert verdict.margin[0] is None  # JSON null, not NaN
+    torque = torque_verdict("slewing_torque_design_nm", 1.0, np.array([math.nan]))
+    assert torque.status == [None] and torque.margin == [None]
+
+
+def test_a_zero_factor_passes_without_a_margin():
+    verdict = factor_verdict("phi", 1.5, np.array([0.0]))
+    assert verdict.status == ["pass"] and verdict.margin == [None]

@@ -3,8 +3,8 @@
 Registered through the entry point ``en13001_2 = "loadcheck_en13001.plugin"`` in the group
 ``loadcheck`` (this distribution's pyproject.toml). One method, ``en13001-2:2014``:
 
-- forces and torque: the rigid-body kinetics every loadcheck method shares
-  (`loadcheck.rigid_body.rigid_body_loads`, hoist load fixed at the jib head);
+- forces and torque: the rigid-body kinetics every loadcheck method shares, built by
+  loadcheck's core (`loadcheck.case_results`, hoist load fixed at the jib head);
 - ``phi5_inertia`` on the inertia forces of structure and hoist load: from the band of the
   drive's ``character`` (smooth 1.0…1.5, sudden 1.5…2.0, backlash 3.0 — values in the
   shipped data file, from a secondary source), the band's upper value unless the method
