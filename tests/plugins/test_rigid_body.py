@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
+from loadcheck import engine
 from loadcheck.crane import CraneDefinition
-from loadcheck.descriptors import Case
+from loadcheck.descriptors import Case, NotApplicable
+from loadcheck.errors import InputError
 from loadcheck.plugin_manager import load_plugins
+from loadcheck.readers.json_reader import parse_json
 
 
 @pytest.fixture(scope="module")
@@ -19,6 +24,20 @@ def _case(data, options=None):
     return Case(crane, crane.configurations[0], crane.drives[0], options or {})
 
 
+def _evaluate(registry, method_id, case):
+    """The method's one outcome for one case, from its batch evaluation."""
+    (outcome,) = registry.methods[method_id].descriptor.evaluate([case])
+    assert outcome.case is case
+    return outcome
+
+
+def _record(registry, data, method_id):
+    """The core's record of the case (forces, torques and verdicts built from the factors)."""
+    loaded = parse_json(json.dumps(data).encode(), "c.json")
+    (record,) = engine.run(loaded, registry, [method_id]).for_method(method_id)
+    return record
+
+
 def test_both_editions_registered_with_their_data(registry):
     iso3 = registry.methods["iso8686-3:2018"]
     assert iso3.descriptor.standard == "ISO 8686-3" and iso3.origin.name == "rigid_body"
@@ -26,49 +45,63 @@ def test_both_editions_registered_with_their_data(registry):
 
 
 def test_iso8686_3_uses_phi5_1_5_on_inertia_and_1_on_centrifugal(registry, two_mass_data):
-    result = registry.methods["iso8686-3:2018"].descriptor.evaluate(_case(two_mass_data))
-    assert result.factors["phi5_inertia"].value == 1.5
-    assert result.factors["phi5_centrifugal"].value == 1.0
-    assert result.factors["phi5_inertia"].checked_against_licensed_text is False
-    assert result.factors["phi5_inertia"].source_document == "ISO 8686-3:2018"
-    load = [f for f in result.forces if f.item == "hoist load" and f.kind == "inertia"][0]
+    method = registry.methods["iso8686-3:2018"].descriptor
+    result = _evaluate(registry, "iso8686-3:2018", _case(two_mass_data))
+    assert result.factors == {"phi5_inertia": 1.5, "phi5_centrifugal": 1.0}
+    assert method.factors["phi5_inertia"].checked_against_licensed_text is False
+    assert method.factors["phi5_inertia"].source_document == "ISO 8686-3:2018"
+    assert method.roles == {"structure_inertia": "phi5_inertia",
+                            "load_inertia": "phi5_inertia", "centrifugal": "phi5_centrifugal"}
+    assert method.clauses and method.governing == ("phi5_inertia",)
+    record = _record(registry, two_mass_data, "iso8686-3:2018")
+    load = [f for f in record.forces if f.item == "hoist load" and f.kind == "inertia"][0]
     assert load.design_n == pytest.approx(1.5 * 2000 * 40 * 0.004)
-    jib_c = [f for f in result.forces if f.item == "jib" and f.kind == "centrifugal"][0]
+    jib_c = [f for f in record.forces if f.item == "jib" and f.kind == "centrifugal"][0]
     assert jib_c.design_n == pytest.approx(10000 * 30 * 0.02**2)
-    assert result.slewing_torque_design_nm.value == pytest.approx(1.5 * 57000.0)
-    assert result.clauses and result.governing_factors == ["phi5_inertia"]
+    assert record.slewing_torque_design_nm.value == pytest.approx(1.5 * 57000.0)
+    assert record.clauses and record.governing_factors == ["phi5_inertia"]
+    assert record.factors["phi5_inertia"].source_document == "ISO 8686-3:2018"
 
 
 def test_iso8686_1_takes_phi5_from_the_design(registry, two_mass_data):
     two_mass_data["design"]["phi5_assumed"] = 1.7
-    result = registry.methods["iso8686-1:2012"].descriptor.evaluate(_case(two_mass_data))
-    assert result.factors["phi5_inertia"].value == 1.7
-    assert "design.phi5_assumed" in result.factors["phi5_inertia"].description
+    result = _evaluate(registry, "iso8686-1:2012", _case(two_mass_data))
+    assert result.factors["phi5_inertia"] == 1.7
+    method = registry.methods["iso8686-1:2012"].descriptor
+    assert "design.phi5_assumed" in method.factors["phi5_inertia"].description
 
 
 def test_iso8686_1_method_option_wins(registry, two_mass_data):
     case = _case(two_mass_data, {"phi5": 1.2})
-    result = registry.methods["iso8686-1:2012"].descriptor.evaluate(case)
-    assert result.factors["phi5_inertia"].value == 1.2
-    assert "method option" in result.factors["phi5_inertia"].description
+    result = _evaluate(registry, "iso8686-1:2012", case)
+    assert result.factors["phi5_inertia"] == 1.2
+    method = registry.methods["iso8686-1:2012"].descriptor
+    assert "method option" in method.factors["phi5_inertia"].description
 
 
-def test_iso8686_1_refuses_phi5_outside_1_to_2(registry, two_mass_data):
+def test_iso8686_1_does_not_apply_with_phi5_outside_1_to_2(registry, two_mass_data):
+    """Φ5 assumed 2.5 lies outside ISO 8686-1's 1…2: not applicable, with the reason; not
+    an error (so the run does not exit 4), and no verdict for that method."""
     two_mass_data["design"]["phi5_assumed"] = 2.5
-    with pytest.raises(ValueError, match=r"outside the range 1…2"):
-        registry.methods["iso8686-1:2012"].descriptor.evaluate(_case(two_mass_data))
+    outcome = _evaluate(registry, "iso8686-1:2012", _case(two_mass_data))
+    assert isinstance(outcome, NotApplicable)
+    assert "outside the range 1…2" in outcome.reason and "phi5" in outcome.reason
+    loaded = parse_json(json.dumps(two_mass_data).encode(), "c.json")
+    summary = engine.run(loaded, registry, ["iso8686-1:2012", "iso8686-3:2018"])
+    (record,) = summary.for_method("iso8686-1:2012")
+    assert record.status == "not_applicable" and "outside the range 1…2" in record.error
+    assert record.verdicts == [] and not record.failed
+    assert not summary.failed  # ISO 8686-3's 1.5 is covered by 2.5
+    # an option inside the range makes it apply again
+    two_mass_data["method_options"] = {"iso8686-1:2012": {"phi5": 1.8}}
+    record = _record(registry, two_mass_data, "iso8686-1:2012")
+    assert record.status == "ok" and record.factors["phi5_inertia"].value == 1.8
 
 
 @pytest.mark.parametrize(("value", "message"), [
     ("abc", "must be a number, found 'abc'"), (True, "must be a number, found True"),
     (2.5, "Φ5 = 2.5 lies outside the range 1…2")])
 def test_iso8686_1_option_values_are_input_errors(two_mass_data, value, message):
-    import json
-
-    from loadcheck import engine
-    from loadcheck.errors import InputError
-    from loadcheck.readers.json_reader import parse_json
-
     two_mass_data["method_options"] = {"iso8686-1:2012": {"phi5": value}}
     loaded = parse_json(json.dumps(two_mass_data).encode(), "c.json")
     with pytest.raises(InputError) as info:
@@ -79,9 +112,10 @@ def test_iso8686_1_option_values_are_input_errors(two_mass_data, value, message)
 
 
 def test_iso8686_1_says_when_its_verdict_passes_by_construction(registry, two_mass_data):
-    method = registry.methods["iso8686-1:2012"].descriptor
-    (warning,) = method.evaluate(_case(two_mass_data)).warnings
+    (warning,) = _evaluate(registry, "iso8686-1:2012", _case(two_mass_data)).warnings
     assert "passes by construction" in warning
-    assert method.evaluate(_case(two_mass_data, {"phi5": 1.2})).warnings == []
-    assert registry.methods["iso8686-3:2018"].descriptor.evaluate(
-        _case(two_mass_data)).warnings == []
+    assert _evaluate(registry, "iso8686-1:2012", _case(two_mass_data, {"phi5": 1.2})
+                     ).warnings == []
+    assert _evaluate(registry, "iso8686-3:2018", _case(two_mass_data)).warnings == []
+    assert "passes by construction" in _record(registry, two_mass_data,
+                                               "iso8686-1:2012").warnings[0]
