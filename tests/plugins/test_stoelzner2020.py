@@ -18,11 +18,24 @@ from scipy.integrate import solve_ivp
 
 from loadcheck import GRAVITY_M_S2
 from loadcheck.crane import Configuration, CraneDefinition, Drive
-from loadcheck.descriptors import Case
-from loadcheck.testing import example_crane, report_problems, run_method, run_summary
+from loadcheck.descriptors import Case, MethodResult
+from loadcheck.testing import (
+    assert_report_ready,
+    example_crane,
+    method_descriptor,
+    report_problems,
+    run_summary,
+)
 
 RTOL = 1e-6
 TABLE1_T_A = [7.0, 5.0, 4.0, 10.0, 7.0, 12.0, 15.0]  # t_a = ω/ω̇ of the paper's Table 1
+
+
+def evaluate(case: Case) -> MethodResult:
+    """The method's result for one case, evaluated on its own."""
+    (result,) = vm.evaluate_cases([case])
+    assert result.case is case
+    return result
 
 
 # ----------------------------------------------------------------- reference integration
@@ -124,13 +137,13 @@ def test_factors_agree_with_integrating_equation_3(profile, zeta, two_mass_data)
     for _ in range(3):
         crane = random_crane(two_mass_data, rng, profile, zeta)
         configuration, drive = crane.configurations[0], crane.drives[0]
-        result = vm.evaluate(Case(crane, configuration, drive))
-        window = result.quantities["simulated_duration_s"].value
+        result = evaluate(Case(crane, configuration, drive))
+        window = result.quantities["simulated_duration_s"]
         phi_s, phi_p, t_max = reference_factors(
             configuration, drive, crane.analysis.coast_times_s[0], zeta, window)
-        assert result.factors["phi5_structure"].value == pytest.approx(phi_s, rel=RTOL)
-        assert result.factors["phi5_load"].value == pytest.approx(phi_p, rel=RTOL, abs=RTOL)
-        assert result.quantities["t_max_s"].value == pytest.approx(t_max, abs=1e-5)
+        assert result.factors["phi5_structure"] == pytest.approx(phi_s, rel=RTOL)
+        assert result.factors["phi5_load"] == pytest.approx(phi_p, rel=RTOL, abs=RTOL)
+        assert result.quantities["t_max_s"] == pytest.approx(t_max, abs=1e-5)
 
 
 def test_example_cases_agree_with_integration():
@@ -138,8 +151,8 @@ def test_example_cases_agree_with_integration():
     crane = example_crane()
     for c, d in [(0, 4), (4, 3), (7, 6)]:
         configuration, drive = crane.configurations[c], crane.drives[d]
-        result = vm.evaluate(Case(crane, configuration, drive))
-        window = result.quantities["simulated_duration_s"].value
+        result = evaluate(Case(crane, configuration, drive))
+        window = result.quantities["simulated_duration_s"]
         (table,) = result.tables
         for coast, phi_s, phi_p, t_max in table.rows[::3]:
             ref_s, ref_p, ref_t = reference_factors(configuration, drive, coast, 0.0, window)
@@ -152,8 +165,13 @@ def test_example_cases_agree_with_integration():
 
 
 @pytest.fixture(scope="module")
-def example_records():
-    return run_method(vm.METHOD_ID)
+def example_summary():
+    return run_summary(vm.METHOD_ID)
+
+
+@pytest.fixture(scope="module")
+def example_records(example_summary):
+    return example_summary.for_method(vm.METHOD_ID)
 
 
 def _grid(records, name: str) -> np.ndarray:
@@ -161,22 +179,45 @@ def _grid(records, name: str) -> np.ndarray:
     return np.array([r.factors[name].value for r in records]).reshape(8, 7)
 
 
-def test_every_example_case_is_report_ready(example_records):
-    assert len(example_records) == 56
+def test_every_example_case_is_report_ready(example_summary, example_records):
+    crane = example_crane()
+    assert len(example_records) == len(crane.configurations) * len(crane.drives)
     assert all(r.status == "ok" for r in example_records)
-    assert report_problems(example_records, crane=example_crane()) == []
+    assert report_problems(example_records, crane=crane) == []
+    assert_report_ready(example_summary, descriptor=method_descriptor(vm.METHOD_ID))
 
 
-def test_record_contents(example_records):
+def test_record_contents(example_summary, example_records):
     r = example_records[0]
     assert r.governing_factors == ["phi5_structure", "phi5_load"]
     assert set(r.factors) == {"phi5_structure", "phi5_load", "phi5_centrifugal"}
     assert r.factors["phi5_centrifugal"].value == 1.0
-    for name in ("coast_time_s", "t_max_s", "m2_kg", "k2_n_per_m", "x1_static_m", "x2_static_m",
+    for name in ("coast_time_s", "t_max_s", "x1_static_m", "x2_static_m",
                  "boom_tip_deflection_m", "phi5_load_max_over_sweep", "acceleration_time_s",
                  "rope_stiffness_n_per_m", "simulated_duration_s"):
         q = r.quantities[name]
         assert q.source_document and q.clause and math.isfinite(q.value), name
+    # m2 and k2 of eqs. 5–6 are the configuration's, in the summary's configuration table
+    configuration = example_crane().configurations[0]
+    m1, w1, w2 = configuration.load_kg, configuration.omega1_rad_s, configuration.omega2_rad_s
+    k1 = m1 * GRAVITY_M_S2 / configuration.rope_length_m
+    denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
+    inputs = example_summary.configurations.values
+    assert inputs["structure_mass_kg"][0] == pytest.approx(-(k1**2) * m1 / denominator,
+                                                           rel=1e-12)
+    assert inputs["structure_stiffness_n_per_m"][0] == pytest.approx(
+        -k1 * m1**2 * w1**2 * w2**2 / denominator, rel=1e-12)
+    assert r.quantities["rope_stiffness_n_per_m"].value == pytest.approx(k1, rel=1e-15)
+    # the t_B sweep is kept for the governing case of each drive (not for every case)
+    results = example_summary.method_results(vm.METHOD_ID)
+    r = example_records[results.governing_case]
+    drives = [d.name for d in example_crane().drives]
+    kept = {example_records[t.case].drive for t in results.tables}
+    assert kept == set(drives) and len(results.tables) == len(drives)
+    for t in results.tables:
+        same_drive = [x for x in example_records if x.drive == example_records[t.case].drive]
+        assert example_records[t.case].governing_value == max(x.governing_value
+                                                              for x in same_drive)
     (table,) = r.tables
     assert table.columns == ["coast time t_B", "phi5_structure", "phi5_load", "t_max"]
     assert table.plot_columns == ["phi5_structure", "phi5_load"]
@@ -188,28 +229,43 @@ def test_record_contents(example_records):
     assert r.quantities["phi5_load_max_over_sweep"].value == max(row[2] for row in table.rows)
     boom = r.quantities["boom_tip_deflection_m"].value
     assert boom == pytest.approx(worst[1] * r.quantities["x2_static_m"].value)
-    assert r.quantities["acceleration_time_s"].value == pytest.approx(7.0)
-    assert [v.check for v in r.verdicts][:1] == ["ω1 < √(g/l) < ω2"]
+    drive = next(d for d in example_crane().drives if d.name == r.drive)
+    assert r.quantities["acceleration_time_s"].value == pytest.approx(drive.acceleration_time_s)
+    # one verdict per governing factor: the assumed Φ5 against its magnitude
+    assumed = example_crane().design.phi5_assumed
+    factor_verdicts = [v for v in r.verdicts if v.check.startswith("phi5_assumed")]
+    assert [v.check for v in factor_verdicts] == ["phi5_assumed ≥ phi5_structure",
+                                                  "phi5_assumed ≥ phi5_load"]
+    for verdict, name in zip(factor_verdicts, r.governing_factors, strict=True):
+        covered = assumed >= abs(r.factors[name].value)
+        assert verdict.status == ("pass" if covered else "fail")
+    assert any(v.status == "fail" for v in factor_verdicts)  # Φ5,s > 1.5 everywhere
 
 
 def test_forces_carry_the_two_factors(example_records):
-    r = example_records[10]
-    by_name = {(f.item, f.kind): f for f in r.forces}
-    load = by_name[("hoist load", "inertia")]
-    assert load.factor_name == "phi5_load"
-    assert load.design_n == pytest.approx(r.factors["phi5_load"].value * load.rigid_body_n)
-    jib = by_name[("jib section 50-75 m", "inertia")]
-    assert jib.design_n == pytest.approx(r.factors["phi5_structure"].value * jib.rigid_body_n)
-    assert all(f.factor == 1.0 for f in r.forces if f.kind == "centrifugal")
+    """The core applies Φ5,p to the hoist load and Φ5,s to the structure, by magnitude and
+    never below 1 (Φ5,p can be negative or small where the load swings back)."""
+    for r in example_records:
+        by_name = {(f.item, f.kind): f for f in r.forces}
+        load = by_name[("hoist load", "inertia")]
+        applied = max(abs(r.factors["phi5_load"].value), 1.0)
+        assert load.factor_name == "phi5_load"
+        assert load.design_n == pytest.approx(applied * load.rigid_body_n)
+        jib = by_name[("jib section 50-75 m", "inertia")]
+        assert jib.design_n == pytest.approx(r.factors["phi5_structure"].value
+                                             * jib.rigid_body_n)
+        assert all(f.factor == 1.0 for f in r.forces if f.kind == "centrifugal")
 
 
 def test_batch_equals_one_case_at_a_time():
     crane = example_crane()
     cases = [Case(crane, c, d) for c in crane.configurations[:3] for d in crane.drives]
     together = vm.evaluate_cases(cases)
+    assert [r.case for r in together] == cases
     for case, batched in zip(cases[::5], together[::5], strict=True):
-        alone = vm.evaluate(case)
+        alone = evaluate(case)
         assert alone.factors == batched.factors
+        assert alone.quantities == batched.quantities
         assert alone.tables == batched.tables
 
 
@@ -303,13 +359,19 @@ def test_continuous_search_finds_at_least_the_listed_worst():
     searched = vm.evaluate_cases(cases)
     gained = 0
     for a, b in zip(listed, searched, strict=True):
-        assert b.factors["phi5_structure"].value >= a.factors["phi5_structure"].value * (1 - 1e-12)
+        assert b.factors["phi5_structure"] >= a.factors["phi5_structure"] * (1 - 1e-12)
         assert "phi5_structure_continuous" in b.quantities
-        assert len(b.tables[0].rows) == 12
-        if b.factors["phi5_structure"].value > a.factors["phi5_structure"].value * (1 + 1e-6):
+        assert len(b.tables[0].rows) == len(a.tables[0].rows) + 1  # the search's t_B added
+        if b.factors["phi5_structure"] > a.factors["phi5_structure"] * (1 + 1e-6):
             gained += 1
             assert any("listed coast times miss the worst case" in w for w in b.warnings)
-            assert "continuous search" in b.factors["phi5_structure"].description
+            # the governing t_B is the search's, between the listed ones
+            assert b.quantities["coast_time_s"] == b.quantities["coast_time_continuous_s"]
+            assert b.quantities["coast_time_s"] not in crane.analysis.coast_times_s
+            assert b.factors["phi5_structure"] == b.quantities["phi5_structure_continuous"]
+        else:
+            assert not any("miss the worst case" in w for w in b.warnings)
+    assert "continuous search" in vm.QUANTITIES["coast_time_s"].description
     assert gained > 0
 
 
@@ -317,10 +379,10 @@ def test_short_duration_is_extended_with_a_warning(two_mass_data):
     data = copy.deepcopy(two_mass_data)
     data["analysis"] = {"duration_s": 10.0, "coast_times_s": [0.0, 4.0]}
     crane = CraneDefinition.model_validate(data)
-    result = vm.evaluate(Case(crane, crane.configurations[0], crane.drives[0]))
+    result = evaluate(Case(crane, crane.configurations[0], crane.drives[0]))
     t_a = crane.drives[0].acceleration_time_s
     needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / crane.configurations[0].omega1_rad_s
-    assert result.quantities["simulated_duration_s"].value == pytest.approx(needed)
+    assert result.quantities["simulated_duration_s"] == pytest.approx(needed)
     assert any("duration_s = 10 s" in w for w in result.warnings)
 
 
@@ -336,7 +398,7 @@ def test_damping_lowers_the_factors_in_most_cases(example_records):
     records = vm.evaluate_cases([Case(damped, c, d) for c in damped.configurations
                                  for d in damped.drives])
     undamped = _grid(example_records, "phi5_structure")
-    lowered = np.array([r.factors["phi5_structure"].value for r in records]).reshape(8, 7)
+    lowered = np.array([r.factors["phi5_structure"] for r in records]).reshape(8, 7)
     assert np.sum(lowered < undamped) == 54
     assert np.mean(lowered) < 0.85 * np.mean(undamped)
 
@@ -346,7 +408,7 @@ def test_wrong_frequency_order_is_a_clear_error_per_case():
     good = crane.configurations[0]
     bad = Configuration.model_construct(**{**good.model_dump(), "omega1_rad_s": 5.0})
     with pytest.raises(ValueError, match=r"ω1 < √\(g/l\) < ω2"):
-        vm.evaluate(Case(crane, bad, crane.drives[0]))
+        vm.evaluate_cases([Case(crane, bad, crane.drives[0])])
 
 
 # --------------------------------------------------------------------------- report figure
