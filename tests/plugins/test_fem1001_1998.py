@@ -8,9 +8,12 @@ the shared solver, and finds max |z| on its dense output by sampling and refinin
 
 from __future__ import annotations
 
+import ast
+import inspect
 import itertools
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +26,7 @@ from loadcheck import GRAVITY_M_S2
 from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Case
 from loadcheck.dynamics import modal_system, response, slewing_acceleration
+from loadcheck.dynamics.sweep import coast_time_sweeps
 from loadcheck.engine import run
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
@@ -166,6 +170,42 @@ def drive(speed: float, accel: float, **extra) -> Drive:
     return Drive(name="d", speed_rad_s=speed, acceleration_rad_s2=accel, **extra)
 
 
+def sweep_crane(coast_times_s: Sequence[float], damping_ratio: float = 0.0,
+                duration_s: float = 60.0) -> CraneDefinition:
+    """A crane that only carries the analysis settings the coast-time sweep reads."""
+    return CraneDefinition.model_validate({
+        "crane": {"manufacturer": "test", "model": "sweep", "type": "top_slewing"},
+        "masses": {"items": [{"name": "jib", "mass_kg": 1000.0, "radius_m": 10.0}]},
+        "drives": [{"name": "d", "speed_rad_s": 0.02, "acceleration_rad_s2": 0.004}],
+        "configurations": [{"name": "c", "load_kg": 1000.0, "radius_m": 10.0,
+                            "rope_length_m": 10.0, "omega1_rad_s": 0.5,
+                            "omega2_rad_s": 2.0}],
+        "analysis": {"coast_times_s": [float(t) for t in coast_times_s],
+                     "damping_ratio": damping_ratio, "duration_s": duration_s},
+        "design": {"phi5_assumed": 1.5},
+    })
+
+
+def psi_load_sweep(model: fem.TwoMassModel, d: Drive, coast_times_s: Sequence[float],
+                   damping_ratio: float = 0.0, duration_s: float = 60.0
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """psi_load = max |k1·z|/(m1·a_m) and t_max at each t_B, through the coast-time sweep
+    both dynamic methods share (the plugin's own path, with the model's matrices)."""
+    crane = sweep_crane(coast_times_s, damping_ratio, duration_s)
+    case = Case(crane, crane.configurations[0], d)
+    (sweep,) = coast_time_sweeps(
+        [case], model.mass_matrix()[None], model.stiffness_matrix()[None],
+        model.load_vector()[None], np.array([model.omega_r_rad_s]), fem.SWING)
+    scale = model.rope_stiffness_n_m / (model.load_mass_kg * model.radius_m
+                                        * d.acceleration_rad_s2)
+    return sweep.peak * scale, sweep.t_max_s
+
+
+JUST_THE_CYCLE_S = 1e-3
+"""A duration_s shorter than any cycle: the sweep's window is then the cycle and the
+periods after it, nothing more."""
+
+
 def swing_history(model: fem.TwoMassModel, d: Drive, coast_s: float, times, zeta=0.0):
     """z(t), ż(t) of the model from the shared solver."""
     system = modal_system(model.mass_matrix()[None], model.stiffness_matrix()[None], zeta)
@@ -251,7 +291,7 @@ def test_rope_force_oscillates_with_two_sin_half_theta_after_the_force_stops(the
     amplitude = np.hypot(z, z_dot / model.omega_r_rad_s)
     scale = model.load_mass_kg * 75.0 * accel / model.rope_stiffness_n_m
     np.testing.assert_allclose(amplitude / scale, 2 * abs(math.sin(theta / 2)), atol=1e-9)
-    psi, _ = fem.psi_load_of([model], [d], np.array([10 * model.period_r_s]), 0.0, 0.0)
+    psi, _ = psi_load_sweep(model, d, [10 * model.period_r_s], duration_s=JUST_THE_CYCLE_S)
     # the cycle's maximum is at least the larger of the two single-step maxima
     assert psi[0] >= max(1 - math.cos(min(theta, math.pi)), 2 * abs(math.sin(theta / 2))) - 1e-9
 
@@ -268,7 +308,7 @@ def test_psi_load_agrees_with_numerical_integration(example_crane, config, drive
     configuration = example_crane.configurations[config]
     d = example_crane.drives[drive_index]
     model = fem.TwoMassModel.of(example_crane, configuration)
-    psi, t_max = fem.psi_load_of([model], [d], np.array([coast_s]), 0.0, 60.0)
+    psi, t_max = psi_load_sweep(model, d, [coast_s])
     assert psi[0] == pytest.approx(reference_psi_load(model, d, coast_s), rel=RTOL)
     # and the whole swing history, not only its peak
     f = (model.load_mass_kg + model.reduced_mass_kg) * model.radius_m
@@ -288,10 +328,10 @@ def test_jerk_limited_and_damped_cycles_agree_with_numerical_integration(example
     configuration = example_crane.configurations[5]
     model = fem.TwoMassModel.of(example_crane, configuration)
     jerky = drive(0.021, 0.003, profile="jerk_limited", jerk_time_s=1.5)
-    psi, _ = fem.psi_load_of([model], [jerky], np.array([6.0]), 0.0, 60.0)
+    psi, _ = psi_load_sweep(model, jerky, [6.0])
     assert psi[0] == pytest.approx(reference_psi_load(model, jerky, 6.0), rel=RTOL)
     rect = example_crane.drives[4]
-    psi, _ = fem.psi_load_of([model], [rect], np.array([6.0]), 0.05, 60.0)
+    psi, _ = psi_load_sweep(model, rect, [6.0], damping_ratio=0.05)
     assert psi[0] == pytest.approx(reference_psi_load(model, rect, 6.0, 0.05), rel=RTOL)
 
 
@@ -333,7 +373,7 @@ def test_small_mass_ratio_reduces_to_the_pendulum_under_imposed_acceleration():
     model = model_with(2500.0, 2500.0 / 1e-9, 5.0, radius_m=75.0)
     d = drive(0.021, 0.003)
     coast = 4.0
-    psi, _ = fem.psi_load_of([model], [d], np.array([coast]), 0.0, 60.0)
+    psi, _ = psi_load_sweep(model, d, [coast])
     omega_a = model.omega_a_rad_s
 
     def rhs(t, y):
@@ -357,7 +397,7 @@ def test_force_excited_factor_depends_on_mass_ratio_only_through_omega_r():
     d = drive(0.021, 0.003)
     models = [model_with(2500.0, 2500.0 / mu, GRAVITY_M_S2 * (1 + mu) / omega_r**2)
               for mu in (0.01, 1.0, 100.0)]
-    psi, _ = fem.psi_load_of(models, [d] * 3, np.array([6.0] * 3), 0.0, 60.0)
+    psi = np.concatenate([psi_load_sweep(m, d, [6.0])[0] for m in models])
     np.testing.assert_allclose(psi, psi[0], rtol=1e-9)
     assert psi.max() <= 4.0
     assert fem.psi_load_envelope(100.0) == pytest.approx(10.1)
@@ -378,7 +418,10 @@ def test_registered_with_its_data():
     method = registry.methods[METHOD]
     assert method.origin.name == "fem1001_1998"
     assert method.descriptor.standard == "FEM 1.001" and method.descriptor.edition == "1998"
-    assert method.descriptor.evaluate_batch is not None
+    assert method.descriptor.roles == {"structure_inertia": "psi_structure",
+                                       "load_inertia": "psi_load",
+                                       "centrifugal": "phi5_centrifugal"}
+    assert method.descriptor.governing == ("psi_structure", "psi_load")
     assert method.descriptor.options == {}  # takes no method options
     assert method.descriptor.data_file.endswith("fem1001_1998.toml")
     assert len(method.descriptor.data_sha256) == 64
@@ -388,10 +431,13 @@ def test_registered_with_its_data():
 def test_example_run_gives_every_factor_and_quantity(example_summary, example_crane):
     records = example_summary.for_method(METHOD)
     assert len(records) == len(example_crane.configurations) * len(example_crane.drives)
-    expected = {"reduced_mass_kg", "rope_stiffness_n_m", "mass_ratio", "omega_a_rad_s",
-                "omega_b_rad_s", "omega_r_rad_s", "period_r_s", "beta", "worst_coast_time_s",
+    expected = {"reduced_mass_kg", "rope_stiffness_n_per_m", "mass_ratio", "omega_a_rad_s",
+                "omega_b_rad_s", "omega_r_rad_s", "period_r_s", "beta", "coast_time_s",
                 "t_max_s", "psi_load_speed_held"}
-    for record in records:
+    results = example_summary.method_results(METHOD)
+    tables = {t.case: t.tables for t in results.tables}
+    assert tables and results.governing_case in tables
+    for i, record in enumerate(records):
         assert record.status == "ok", record.error
         assert record.factors["psi_structure"].value == 2.0
         assert record.factors["psi_structure"].checked_against_licensed_text is False
@@ -410,9 +456,10 @@ def test_example_run_gives_every_factor_and_quantity(example_summary, example_cr
         assert "not checked against the licensed text" in (
             record.factors["psi_structure"].description)
         assert "solved by loadcheck" in record.factors["psi_load"].description
-        table = record.tables[0]
-        assert [row[0] for row in table.rows] == example_crane.analysis.coast_times_s
-        assert max(row[1] for row in table.rows) == record.factors["psi_load"].value
+        assert record.tables == tables.get(i, [])  # the sweep kept for governing cases
+        for table in record.tables[:1]:
+            assert [row[0] for row in table.rows] == example_crane.analysis.coast_times_s
+            assert max(row[1] for row in table.rows) == record.factors["psi_load"].value
         assert record.governing_factors == ["psi_structure", "psi_load"]
         # Φ5 = 1.5 assumed never covers the guideline's 2 on the structure
         verdict = [v for v in record.verdicts if v.check == "phi5_assumed ≥ psi_structure"]
@@ -421,7 +468,7 @@ def test_example_run_gives_every_factor_and_quantity(example_summary, example_cr
 
 def test_forces_and_torque_use_psi_structure_and_psi_load(example_summary, example_crane):
     record = example_summary.for_method(METHOD)[0]
-    psi = record.factors["psi_load"].value
+    psi = max(record.factors["psi_load"].value, 1.0)  # never below the rigid-body force
     for force in record.forces:
         if force.kind == "centrifugal":
             assert force.factor == 1.0
@@ -442,9 +489,10 @@ def test_batch_and_single_evaluation_agree(edition, example_crane):
              for d in example_crane.drives[:3]]
     batch = fem.evaluate_cases(edition, cases)
     for case, result in zip(cases, batch, strict=True):
-        single = fem.evaluate_cases(edition, [case])[0]
-        assert single.factors["psi_load"].value == pytest.approx(
-            result.factors["psi_load"].value, rel=1e-12)
+        (single,) = fem.evaluate_cases(edition, [case])
+        assert result.case is case and single.case is case
+        assert single.factors["psi_load"] == pytest.approx(result.factors["psi_load"],
+                                                           rel=1e-12)
         assert single.tables == result.tables
 
 
@@ -452,10 +500,11 @@ def test_sweep_picks_the_worst_coast_time(edition, example_crane):
     case = Case(example_crane, example_crane.configurations[6], example_crane.drives[4])
     model = fem.TwoMassModel.of(example_crane, case.configuration)
     coast = np.array(example_crane.analysis.coast_times_s)
-    psi, _ = fem.psi_load_of([model] * len(coast), [case.drive] * len(coast), coast, 0.0, 60.0)
+    psi, _ = psi_load_sweep(model, case.drive, coast)
     result = fem.evaluate_cases(edition, [case])[0]
-    assert result.factors["psi_load"].value == pytest.approx(psi.max(), rel=1e-12)
-    assert result.quantities["worst_coast_time_s"].value == coast[int(np.argmax(psi))]
+    assert result.factors["psi_load"] == pytest.approx(psi.max(), rel=1e-12)
+    assert result.quantities["coast_time_s"] == coast[int(np.argmax(psi))]
+    assert psi.max() > psi.min() * (1 + 1e-3)  # the sweep has a worst t_B to pick
 
 
 def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
@@ -467,11 +516,11 @@ def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
     result = fem.evaluate_cases(edition, [case])[0]
     model = fem.TwoMassModel.of(crane, case.configuration)
     fine = np.linspace(0.0, 5.0, 5001)
-    psi, _ = fem.psi_load_of([model] * len(fine), [case.drive] * len(fine), fine, 0.0, 60.0)
-    found = result.factors["psi_load"].value
+    psi, _ = psi_load_sweep(model, case.drive, fine)
+    found = result.factors["psi_load"]
     assert found >= psi.max() - 1e-9
     assert found == pytest.approx(psi.max(), rel=1e-6)
-    t_b = result.quantities["worst_coast_time_s"].value
+    t_b = result.quantities["coast_time_s"]
     assert found == pytest.approx(reference_psi_load(model, case.drive, t_b), rel=RTOL)
     # the worst t_B joins the listed ones in the table, and the warning says so
     rows = result.tables[0].rows
@@ -510,8 +559,12 @@ def test_report_figure_shows_the_worst_case(example_summary):
 
 
 def test_comparison_with_the_vibration_model(example_summary):
+    from loadcheck.plugins import stoelzner2020
+
     vibration = {(r.configuration, r.drive): r for r in example_summary.for_method(
         "stoelzner2020")}
+    crane = example_summary.crane
+    compared_cases = 0
     for record in example_summary.for_method(METHOD):
         other = vibration[(record.configuration, record.drive)]
         phi5_load = other.factors["phi5_load"].value
@@ -520,24 +573,30 @@ def test_comparison_with_the_vibration_model(example_summary):
         assert q["vibration_model_phi5_load"].source_document == "Stölzner et al. (2020)"
         assert q["psi_load_to_vibration_model_phi5_load"].value == pytest.approx(
             record.factors["psi_load"].value / abs(phi5_load), rel=1e-12)
+        if not record.tables:
+            continue
+        compared_cases += 1
         fem_table, compared = record.tables
         assert [row[:2] for row in compared.rows] == [row[:2] for row in fem_table.rows]
-        (other_table,) = other.tables
+        # the vibration model's own sweep of the same case, from its plugin
+        configuration = next(c for c in crane.configurations if c.name == record.configuration)
+        drive = next(d for d in crane.drives if d.name == record.drive)
+        (own,) = stoelzner2020.evaluate_cases([Case(crane, configuration, drive)])
+        (other_table,) = own.tables
         phi5_column = other_table.columns.index("phi5_load")
         np.testing.assert_allclose([row[2] for row in compared.rows],
                                    [row[phi5_column] for row in other_table.rows], rtol=1e-12)
+    assert compared_cases > 0
 
 
 def test_result_stands_without_the_vibration_model(edition, example_crane, monkeypatch):
-    from loadcheck.plugins import stoelzner2020
-
-    def broken(cases, batch=None):
+    def broken(cases):
         raise RuntimeError("identification failed")
 
-    monkeypatch.setattr(stoelzner2020, "sweeps", broken)
+    monkeypatch.setattr(fem, "vibration_model_sweeps", broken)
     case = Case(example_crane, example_crane.configurations[0], example_crane.drives[0])
     (result,) = fem.evaluate_cases(edition, [case])
-    assert result.factors["psi_load"].value > 0
+    assert result.factors["psi_load"] > 0
     assert "vibration_model_phi5_load" not in result.quantities
     assert len(result.tables) == 1
     assert result.warnings[1] == ("no comparison with the vibration model: RuntimeError: "
@@ -563,3 +622,13 @@ def test_edition_file_lacking_a_factor_is_refused_when_the_plugins_load(tmp_path
     assert "fem1001:1998" in registry.methods
     assert any("broken.toml: key 'factors.psi_structure': required" in e
                for e in registry.errors)
+
+
+def test_fem_does_not_import_another_plugin():
+    """The comparison with the vibration model goes through the shared dynamics, not
+    through the stoelzner2020 plugin module."""
+    tree = ast.parse(inspect.getsource(fem))
+    imported = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+    imported |= {a.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+                 for a in node.names}
+    assert not [m for m in imported if m and ("plugins" in m or "stoelzner" in m)], imported
