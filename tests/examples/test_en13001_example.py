@@ -32,8 +32,7 @@ from loadcheck.testing import (
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "loadcheck-en13001"
 METHOD = "en13001-2:2014"
-PUBLIC_API = {"loadcheck", "loadcheck.crane", "loadcheck.descriptors", "loadcheck.results",
-              "loadcheck.rigid_body"}
+PUBLIC_API = {"loadcheck", "loadcheck.crane", "loadcheck.descriptors", "loadcheck.results"}
 """The modules the guide tells plugin authors to import (docs/plugin-authors.md)."""
 
 CORE_PACKAGES = ("loadcheck", "loadcheck.plugins", "loadcheck.standards", "loadcheck.templates")
@@ -76,10 +75,15 @@ def test_the_cli_runs_the_example_beside_iso8686(dist, tmp_path):
     methods = {m["id"]: m for m in summary["methods"]}
     assert methods[METHOD]["plugin"] == "en13001_2"
     assert methods[METHOD]["plugin_version"] == example_version()
-    counts: dict[str, int] = {}
-    for record in summary["results"]:
-        counts[record["method"]] = counts.get(record["method"], 0) + 1
-    assert counts == {METHOD: 56, "iso8686-3:2018": 56}
+    crane = example_input().crane
+    cases = len(crane.configurations) * len(crane.drives)
+    assert len(summary["cases"]["configuration"]) == cases
+    results = {r["method"]: r for r in summary["results"]}
+    assert set(results) == {METHOD, "iso8686-3:2018"}
+    for result in results.values():  # one row per configuration × drive, every one computed
+        assert result["status"] == ["ok"] * cases
+        assert len(result["table"]["values"]["phi5_inertia"]) == cases
+    assert set(results[METHOD]["table"]["values"]["phi5_inertia"]) == {1.5}
 
 
 def test_the_example_imports_only_the_public_api():

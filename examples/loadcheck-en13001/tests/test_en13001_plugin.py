@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import pytest
 from loadcheck import engine
+from loadcheck.errors import InputError
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.testing import (
     assert_report_ready,
+    descriptor_problems,
     example_crane,
     example_input,
+    method_descriptor,
     report_problems,
     run_method,
     run_summary,
@@ -27,7 +30,7 @@ def phi5_values(records) -> set[float]:
 
 def test_the_example_crane_gives_report_ready_records():
     summary = run_summary(METHOD, plugin)
-    assert_report_ready(summary)
+    assert_report_ready(summary, descriptor=method_descriptor(METHOD, plugin))
     records = summary.for_method(METHOD)
     crane = summary.crane
     assert len(records) == len(crane.configurations) * len(crane.drives) == 56
@@ -90,10 +93,13 @@ def test_each_drive_gets_the_band_of_its_own_character():
     crane = type(example_crane()).model_validate(data)
     records = run_method(METHOD, plugin, crane=crane)
     by_drive = {d.name: c for d, c in zip(crane.drives, characters, strict=True)}
-    upper = {"smooth": 1.5, "sudden": 2.0, "backlash": 3.0}
+    band = {"smooth": (1.0, 1.5), "sudden": (1.5, 2.0), "backlash": (3.0, 3.0)}
     for record in records:
-        assert record.factors["phi5_inertia"].value == upper[by_drive[record.drive]]
-        assert by_drive[record.drive] in record.factors["phi5_inertia"].description
+        low, high = band[by_drive[record.drive]]
+        assert record.factors["phi5_inertia"].value == high
+        assert record.quantities["phi5_band_minimum"].value == low
+        assert record.quantities["phi5_band_maximum"].value == high
+    assert {r.factors["phi5_inertia"].value for r in records} == {1.5, 2.0, 3.0}
 
 
 def test_a_method_option_chooses_inside_the_band():
@@ -101,7 +107,10 @@ def test_a_method_option_chooses_inside_the_band():
     records = run_method(METHOD, plugin, crane=crane)
     assert_report_ready(records, crane)
     assert phi5_values(records) == {1.2}
-    assert "phi5_smooth = 1.2" in records[0].factors["phi5_inertia"].description
+    # chosen inside the drive's band, which the records state
+    assert {(r.quantities["phi5_band_minimum"].value, r.quantities["phi5_band_maximum"].value)
+            for r in records} == {(1.0, 1.5)}
+    assert "phi5_<character>" in records[0].factors["phi5_inertia"].description
     # the assumed Φ5 = 1.5 now covers the method's 1.2 with a margin of +25 %
     [verdict] = [v for v in records[0].verdicts if v.check == "phi5_assumed ≥ phi5_inertia"]
     assert verdict.margin == pytest.approx(1.5 / 1.2 - 1)
@@ -115,7 +124,7 @@ def test_an_option_for_another_character_leaves_this_band_alone():
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        ({"phi5_smooth": 1.6}, "phi5_smooth = 1.6 lies outside the band 1…1.5"),
+        ({"phi5_smooth": 1.6}, "1.6 lies outside the band 1…1.5 of character 'smooth'"),
         ({"phi5_smooth": 0.9}, "outside the band 1…1.5"),
         ({"phi5": 1.2}, "unknown method option 'phi5'"),
         ({"phi5_smoth": 1.2}, "unknown method option 'phi5_smoth'"),
@@ -123,25 +132,30 @@ def test_an_option_for_another_character_leaves_this_band_alone():
         ({"phi5_smooth": True}, "is not a number"),
     ],
 )
-def test_a_bad_option_is_a_clear_case_error_never_a_default(options, message):
+def test_a_bad_option_is_refused_before_the_run_never_a_default(options, message):
     crane = with_method_options(example_crane(), METHOD, options)
-    records = run_method(METHOD, plugin, crane=crane)
-    assert {r.status for r in records} == {"error"}
-    assert message in records[0].error
-    assert not records[0].factors  # nothing computed from a value nobody chose
+    with pytest.raises(InputError) as raised:  # nothing computed from a value nobody chose
+        run_method(METHOD, plugin, crane=crane)
+    (problem,) = raised.value.problems
+    (key,) = options
+    assert problem.location == f"method_options.{METHOD}.{key}"
+    assert message in problem.message
 
 
-def test_a_drive_without_character_is_refused_not_guessed():
+def test_a_drive_without_character_does_not_apply_and_is_not_guessed():
+    """Not applicable with the reason, not an error: installing the plugin does not turn
+    every run on a crane without drive characters into exit 4."""
     crane = with_drive_fields(example_crane(), character=None)
     summary = run_summary(METHOD, plugin, crane=crane)
     records = summary.for_method(METHOD)
-    assert {r.status for r in records} == {"error"}
-    error = records[0].error
-    assert "states no character" in error and "drives[0].character" in error
-    assert "'smooth' (1…1.5)" in error and "'backlash' (3)" in error
-    assert summary.failed
-    problems = report_problems(records)
-    assert len(problems) == len(records) and "states no character" in problems[0]
+    assert {r.status for r in records} == {"not_applicable"}
+    for record in records:
+        reason = record.error
+        assert "states no character" in reason and repr(record.drive) in reason
+        assert "'smooth' (1…1.5)" in reason and "'backlash' (3)" in reason
+        assert not record.factors and not record.verdicts  # nothing from a guessed Φ5
+    assert not summary.failed
+    assert report_problems(records) == []  # each with its reason
 
 
 def test_only_the_drive_without_character_errors():
@@ -149,9 +163,19 @@ def test_only_the_drive_without_character_errors():
     del data["drives"][2]["character"]
     crane = type(example_crane()).model_validate(data)
     records = run_method(METHOD, plugin, crane=crane)
-    bad = {r.drive for r in records if r.status == "error"}
-    assert bad == {crane.drives[2].name}
-    assert "drives[2].character" in next(r.error for r in records if r.status == "error")
+    skipped = {r.drive for r in records if r.status == "not_applicable"}
+    assert skipped == {crane.drives[2].name}
+    assert {r.status for r in records if r.drive != crane.drives[2].name} == {"ok"}
+    reason = next(r.error for r in records if r.status == "not_applicable")
+    assert f"drive {crane.drives[2].name!r} states no character" in reason
+
+
+def test_the_descriptor_describes_every_factor_and_quantity():
+    descriptor = method_descriptor(METHOD, plugin)
+    assert descriptor_problems(descriptor) == []
+    assert descriptor.roles["load_inertia"] == descriptor.roles["structure_inertia"] == (
+        "phi5_inertia")
+    assert descriptor.governing == ("phi5_inertia",)
 
 
 def test_shipped_data_holds_the_bands_unchecked_with_their_source():
