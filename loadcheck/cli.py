@@ -282,7 +282,7 @@ def summary_json(summary: LoadSummary) -> str:
 
 
 def exit_code_for(summary: LoadSummary) -> int:
-    if any(r.status == "error" for r in summary.results):
+    if any(s == "error" for r in summary.results for s in r.status):
         return EXIT_CASE_ERROR
     if summary.failed:
         return EXIT_VERDICT_FAILED
@@ -299,7 +299,8 @@ def print_summary(summary: LoadSummary) -> None:
     for method in summary.methods:
         records = summary.for_method(method.id)
         ok = [r for r in records if r.status == "ok"]
-        errors = len(records) - len(ok)
+        errors = sum(1 for r in records if r.status == "error")
+        not_applicable = sum(1 for r in records if r.status == "not_applicable")
         parts = []
         names = dict.fromkeys(n for r in ok for n in r.governing_factors)
         for name in names:
@@ -312,6 +313,8 @@ def print_summary(summary: LoadSummary) -> None:
                f"{failed}/{len(records)} cases"
         if errors:
             line += f"; {errors} cases errored"
+        if not_applicable:
+            line += f"; {not_applicable} cases not applicable"
         print(line)
 
 

@@ -78,15 +78,29 @@ def test_run_writes_the_summary_and_exit_code_follows_verdicts(two_mass_data, wr
     path = write_json(two_mass_data, "low.json")
     assert main(["run", str(path), "--method", "iso8686-3:2018", "--json", str(out)]) == 1
     summary = LoadSummary.model_validate_json(out.read_text(encoding="utf-8"))
-    assert summary.results[0].verdicts[0].status == "fail"
+    (verdict, *_) = summary.results[0].verdicts
+    assert verdict.check == "phi5_assumed ≥ phi5_inertia" and verdict.status == ["fail"]
     assert [p for p in os.listdir(out.parent) if p.endswith(".tmp")] == []
 
 
 def test_case_error_exit_code(two_mass_data, write_json, capsys):
+    for item in two_mass_data["masses"]["items"]:  # no inertia: FEM 1.001's m2 would be 0
+        item["radius_m"] = 0.0
+    two_mass_data["masses"]["drive_inertia_kg_m2"] = 0.0
+    path = write_json(two_mass_data)
+    assert main(["run", str(path), "--method", "fem1001:1998",
+                 "--method", "iso8686-3:2018"]) == 4
+    out = capsys.readouterr().out
+    assert "1 cases errored" in out and "not applicable" not in out
+
+
+def test_a_method_that_does_not_apply_is_no_case_error(two_mass_data, write_json, capsys):
     two_mass_data["design"]["phi5_assumed"] = 2.4  # outside ISO 8686-1's 1…2: cannot apply
     path = write_json(two_mass_data)
-    assert main(["run", str(path), "--method", "iso8686-1:2012"]) == 4
-    assert "1 cases errored" in capsys.readouterr().out
+    assert main(["run", str(path), "--method", "iso8686-1:2012",
+                 "--method", "iso8686-3:2018"]) == 0
+    out = capsys.readouterr().out
+    assert "1 cases not applicable" in out and "errored" not in out
 
 
 def test_unknown_method_is_a_usage_error(two_mass_data, write_json, capsys):
