@@ -30,8 +30,13 @@ def registry():
     return load_plugins()
 
 
+def _records(summary):
+    """Every method's records (one per configuration × drive), in run order."""
+    return [r for m in summary.methods for r in summary.for_method(m.id)]
+
+
 def _results(summary):
-    return [r.model_dump(mode="json") for r in summary.results]
+    return [r.model_dump(mode="json") for r in _records(summary)]
 
 
 def test_the_workbook_reader_is_a_registered_plugin(registry):
@@ -48,7 +53,9 @@ def test_example_workbook_gives_the_same_load_summary_as_the_example_json(regist
     xlsx_summary = engine.run(from_xlsx, registry)
     json_summary = engine.run(from_json, registry)
     assert [m.id for m in xlsx_summary.methods] == [m.id for m in json_summary.methods]
-    assert len(xlsx_summary.results) == 8 * 7 * len(json_summary.methods)
+    crane = from_json.crane
+    assert len(_records(xlsx_summary)) == (len(crane.configurations) * len(crane.drives)
+                                           * len(json_summary.methods))
     assert _results(xlsx_summary) == _results(json_summary)
 
 
@@ -75,8 +82,8 @@ def test_round_trip_template_filled_by_openpyxl_equals_the_json(
     assert _approx_equal(a, b)
     xlsx = engine.run(from_xlsx, registry)
     js = engine.run(from_json, registry)
-    assert len(xlsx.results) == len(js.results) > 0
-    for left, right in zip(xlsx.results, js.results, strict=True):
+    assert len(_records(xlsx)) == len(_records(js)) > 0
+    for left, right in zip(_records(xlsx), _records(js), strict=True):
         assert (left.configuration, left.drive, left.method, left.status) == \
             (right.configuration, right.drive, right.method, right.status)
         assert _approx_equal(_comparable(left), _comparable(right)), (left.method, left.drive)
