@@ -34,6 +34,21 @@ load's inertia force, or the centrifugal forces of both."""
 
 ROLES: tuple[Role, ...] = ("structure_inertia", "load_inertia", "centrifugal")
 
+CORE_NAMES = frozenset({
+    # the configuration's inputs
+    "load_kg", "radius_m", "rope_length_m", "omega1_rad_s", "omega2_rad_s",
+    "structure_stiffness_n_per_m", "structure_mass_kg",
+    # the rigid-body kinetics of every case
+    "slewing_torque_rigid_nm", "tangential_acceleration_m_s2", "acceleration_time_s",
+    "structure_inertia_kg_m2", "load_inertia_kg_m2", "x2_static_m",
+    # what the core adds to every method's results
+    "slewing_torque_design_nm", "boom_tip_deflection_m", "load_swing_angle_rad",
+    # the key columns of the exports
+    "configuration", "drive", "status",
+})
+"""Column names the core gives every method's results: a factor or quantity of a method
+may not take one (its values would be shadowed)."""
+
 
 @dataclass(frozen=True)
 class Column:
@@ -141,6 +156,10 @@ class MethodDescriptor:
         clash = sorted(set(self.factors) & set(self.quantities))
         if clash:
             raise ValueError(f"method {self.id!r}: {clash} are both factors and quantities")
+        taken = sorted((set(self.factors) | set(self.quantities)) & CORE_NAMES)
+        if taken:
+            raise ValueError(f"method {self.id!r}: {taken} are names of columns loadcheck's "
+                             "core gives every method; name the method's values otherwise")
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ from types import ModuleType
 from typing import Any
 
 from loadcheck import engine
-from loadcheck.case_results import CONFIGURATION_COLUMNS, HOIST_LOAD, RIGID_COLUMNS
+from loadcheck.case_results import HOIST_LOAD
 from loadcheck.crane import CraneDefinition
 from loadcheck.descriptors import Column, LoadedInput, MethodDescriptor
 from loadcheck.hookspecs import PROJECT_NAME
@@ -204,14 +204,6 @@ def _loaded(crane: CraneDefinition | LoadedInput | None) -> LoadedInput:
 
 # -- what the report needs -------------------------------------------------------------
 
-CORE_NAMES = frozenset({*CONFIGURATION_COLUMNS, *RIGID_COLUMNS, "slewing_torque_design_nm",
-                        "boom_tip_deflection_m", "load_swing_angle_rad",
-                        "configuration", "drive", "status"})
-"""Column names the core gives every method (inputs, rigid-body kinetics, design torque,
-deflection, swing angle, and the export's key columns): a method's factor or quantity of
-the same name would be shadowed."""
-
-
 def assert_report_ready(
     results: LoadSummary | Sequence[CaseResult], crane: CraneDefinition | None = None,
     descriptor: MethodDescriptor | None = None,
@@ -274,8 +266,8 @@ def report_problems(
 def descriptor_problems(descriptor: MethodDescriptor) -> list[str]:
     """What a `MethodDescriptor` lacks for the summary and the report: id, standard,
     edition, title and clauses; each factor and quantity with unit (``1`` for a factor),
-    description, ``source_document`` and ``clause``; governing factors, each once; no
-    name the core gives every method (`CORE_NAMES`)."""
+    description, ``source_document`` and ``clause``; governing factors, each once (names
+    the core uses are refused when the descriptor is made)."""
     d = descriptor
     problems = _method_info_problems(d.id, d.standard, d.edition, d.title, d.clauses)
     if not d.source_document.strip():
@@ -284,9 +276,6 @@ def descriptor_problems(descriptor: MethodDescriptor) -> list[str]:
         for name, column in columns.items():
             problems.extend(f"method {d.id}: {kind} {name} {p}"
                             for p in _column_problems(column, factor=kind == "factor"))
-            if name in CORE_NAMES:
-                problems.append(f"method {d.id}: {kind} {name} has the name of a column the "
-                                "core gives every method; choose another name")
     if not d.factors:
         problems.append(f"method {d.id}: no factors")
     if not d.governing:

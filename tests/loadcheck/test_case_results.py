@@ -16,7 +16,7 @@ import pytest
 
 from loadcheck import GRAVITY_M_S2, engine, hookimpl
 from loadcheck.case_results import HOIST_LOAD
-from loadcheck.descriptors import Column, MethodDescriptor, MethodResult
+from loadcheck.descriptors import CORE_NAMES, Column, MethodDescriptor, MethodResult
 from loadcheck.plausibility import below_one_warning
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
@@ -187,3 +187,17 @@ def test_design_torque_limit_verdicts(two_mass_data):
     assert design.status == "fail" and design.margin == pytest.approx(60000 / design_torque - 1)
     assert f"{design_torque / 1e3:.1f} kN·m" in design.message
     assert not math.isclose(design_torque, 57000.0)
+
+
+def test_every_column_the_core_adds_is_a_reserved_name(example_data):
+    """A method may not name a value like a column of the core (`CORE_NAMES`), so every
+    column the core writes must be among them."""
+    registry = load_plugins()
+    summary = engine.run(parse_json(json.dumps(example_data).encode(), "x.json"), registry)
+    core = {c.name for c in summary.configurations.columns}
+    core |= {c.name for c in summary.rigid_body.quantities.columns}
+    for results in summary.results:
+        descriptor = registry.methods[results.method].descriptor
+        own = {*descriptor.factors, *descriptor.quantities}
+        core |= {c.name for c in results.table.columns if c.name not in own}
+    assert core and core <= CORE_NAMES, core - CORE_NAMES

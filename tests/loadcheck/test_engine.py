@@ -342,3 +342,22 @@ def test_methods_record_their_data_file(two_mass_data):
 def test_a_descriptor_whose_roles_name_no_factor_is_refused():
     with pytest.raises(ValueError, match="roles or governing name factors"):
         make_method("bad:1", lambda cases: [], governing=("psi",))
+
+
+@pytest.mark.parametrize("name", ["boom_tip_deflection_m", "acceleration_time_s", "load_kg"])
+def test_a_method_value_named_like_a_core_column_is_refused(two_mass_data, name):
+    """The core's column would silently shadow the method's value: refused when the
+    descriptor is made, so the plugin fails to register with the cause."""
+    with pytest.raises(ValueError, match=rf"\['{name}'\] are names of columns"):
+        make_method("shadowed:1", lambda cases: [],
+                    quantities={name: Column("m", "mine", "test source", "§2")})
+
+    class Shadowing:
+        @hookimpl
+        def loadcheck_register_methods(self, register):
+            register(make_method("shadowed:1", lambda cases: [],
+                                 quantities={name: Column("m", "mine", "test source", "§2")}))
+
+    registry = load_plugins(extra_plugins=[("shadowing", Shadowing())])
+    assert "shadowed:1" not in registry.methods
+    assert any("shadowing" in e and name in e for e in registry.errors), registry.errors

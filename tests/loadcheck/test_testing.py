@@ -243,8 +243,6 @@ DESCRIPTOR_GAPS = [
      "factor phi5_mine has no source_document"),
     ("quantity without description", {"quantities": {"sway_m": Column("m", "", "Mine", "§")}},
      "quantity sway_m has no description"),
-    ("a core name", {"quantities": {"boom_tip_deflection_m": Column("m", "d", "Mine", "§")}},
-     "quantity boom_tip_deflection_m has the name of a column the core gives"),
     ("no governing", {"governing": ()}, "governing is empty"),
     ("governing twice", {"governing": ("phi5_mine", "phi5_mine")},
      "governing lists a factor twice"),
