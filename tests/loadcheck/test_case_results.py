@@ -9,6 +9,7 @@ hoist load 2 t at 40 m on a 10 m rope; ω1 = 0.9, ω2 = 2.0 rad/s; Φ5 assumed 1
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -17,9 +18,10 @@ import pytest
 from loadcheck import GRAVITY_M_S2, engine, hookimpl
 from loadcheck.case_results import HOIST_LOAD
 from loadcheck.descriptors import CORE_NAMES, Column, MethodDescriptor, MethodResult
-from loadcheck.plausibility import below_one_warning
+from loadcheck.plausibility import SWING_ANGLE_LIMIT_RAD, below_one_warning, swing_warning
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
+from loadcheck.results import Table
 
 COLUMN = Column("1", "a test factor", "test source", "§1")
 
@@ -201,3 +203,51 @@ def test_every_column_the_core_adds_is_a_reserved_name(example_data):
         own = {*descriptor.factors, *descriptor.quantities}
         core |= {c.name for c in results.table.columns if c.name not in own}
     assert core and core <= CORE_NAMES, core - CORE_NAMES
+
+
+def test_swing_angle_beyond_the_small_angle_range_is_warned(two_mass_data):
+    """|Φ_p|·a_m/g with a_m = 0.16 m/s²: the limit 10° is crossed at Φ_p ≈ 10.7."""
+    limit = SWING_ANGLE_LIMIT_RAD * GRAVITY_M_S2 / 0.16
+    below = _record(two_mass_data, load=0.99 * limit)
+    above = _record(two_mass_data, load=-1.01 * limit)  # by its magnitude
+    assert swing_warning("phi_p") not in below.warnings
+    assert swing_warning("phi_p") in above.warnings
+    assert above.quantities["load_swing_angle_rad"].value == pytest.approx(
+        1.01 * SWING_ANGLE_LIMIT_RAD)
+
+
+def test_the_governing_case_has_the_largest_governing_factor_by_magnitude(two_mass_data):
+    """Three drives; the governing value is max(|Φ_s|, |Φ_p|) per case; a negative factor
+    counts by its magnitude; tables are kept for the governing cases only (one per drive
+    and overall here, as every drive has one case), all of them on request."""
+    two_mass_data["drives"] = [
+        {"name": n, "speed_rad_s": 0.02, "acceleration_rad_s2": a}
+        for n, a in (("a", 0.004), ("b", 0.005), ("c", 0.002))]
+    two_mass_data["configurations"].append({**two_mass_data["configurations"][0],
+                                            "name": "3 t at 40 m", "load_kg": 3000.0})
+    factors = {("2 t at 40 m", "a"): (1.2, 1.1), ("2 t at 40 m", "b"): (1.3, -2.5),
+               ("2 t at 40 m", "c"): (1.0, 1.0), ("3 t at 40 m", "a"): (2.0, 1.0),
+               ("3 t at 40 m", "b"): (1.1, 1.1), ("3 t at 40 m", "c"): (1.4, 1.0)}
+
+    def evaluate(cases):
+        return [MethodResult(c, factors={
+            "phi_s": factors[(c.configuration.name, c.drive.name)][0],
+            "phi_p": factors[(c.configuration.name, c.drive.name)][1], "phi_c": 1.0},
+            tables=[Table(title="t", columns=["x", "y"], units=["1", "1"],
+                          rows=[[1.0, 2.0]])]) for c in cases]
+
+    descriptor = dataclasses.replace(_method(1.0, 1.0), evaluate=evaluate)
+    registry = load_plugins(extra_plugins=[("hand", _Plugin(descriptor))])
+    loaded = parse_json(json.dumps(two_mass_data).encode(), "x.json")
+    summary = engine.run(loaded, registry, ["hand:1"])
+    results = summary.method_results("hand:1")
+    records = summary.for_method("hand:1")
+    keys = [(r.configuration, r.drive) for r in records]
+    expected = [max(abs(a), abs(b)) for a, b in (factors[k] for k in keys)]
+    assert results.governing_value == pytest.approx(expected)
+    assert keys[results.governing_case] == ("2 t at 40 m", "b")  # |−2.5|
+    kept = {keys[t.case] for t in results.tables}
+    assert kept == {("2 t at 40 m", "b"), ("3 t at 40 m", "a"), ("3 t at 40 m", "c")}
+    every = engine.run(loaded, registry, ["hand:1"], keep_tables="all")
+    assert len(every.method_results("hand:1").tables) == len(records)
+    assert all(r.tables for r in every.for_method("hand:1"))
