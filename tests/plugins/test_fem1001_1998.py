@@ -632,3 +632,26 @@ def test_fem_does_not_import_another_plugin():
     imported |= {a.name for node in ast.walk(tree) if isinstance(node, ast.Import)
                  for a in node.names}
     assert not [m for m in imported if m and ("plugins" in m or "stoelzner" in m)], imported
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.1])
+def test_search_window_is_the_duration_or_the_cycle_and_two_damped_periods(
+        edition, two_mass_data, zeta):
+    """A fixed window per case: analysis.duration_s, or, when that is shorter, the longest
+    cycle (2·t_a + largest t_B) and two damped periods 2π/(ω_r·√(1 − ζ²)) after it."""
+    two_mass_data["analysis"] = {"duration_s": 5.0, "coast_times_s": [0.0, 4.0],
+                                 "damping_ratio": zeta}
+    crane = CraneDefinition.model_validate(two_mass_data)
+    model = fem.TwoMassModel.of(crane, crane.configurations[0])
+    t_a = crane.drives[0].acceleration_time_s
+    needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / (model.omega_r_rad_s * math.sqrt(1 - zeta**2))
+    (short,) = fem.evaluate_cases(edition, [Case(crane, crane.configurations[0],
+                                                 crane.drives[0])])
+    assert short.quantities["simulated_duration_s"] == pytest.approx(needed, rel=1e-12)
+    two_mass_data["analysis"]["duration_s"] = 2 * needed
+    crane = CraneDefinition.model_validate(two_mass_data)
+    (long,) = fem.evaluate_cases(edition, [Case(crane, crane.configurations[0],
+                                                crane.drives[0])])
+    assert long.quantities["simulated_duration_s"] == 2 * needed
+    # nothing after the first swings past the motion exceeds them: the same peak
+    assert long.factors["psi_load"] == pytest.approx(short.factors["psi_load"], rel=1e-12)
