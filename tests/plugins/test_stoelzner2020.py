@@ -395,10 +395,9 @@ def test_damping_lowers_the_factors_in_most_cases(example_records):
     data = crane.model_dump(mode="json", exclude_none=True)
     data["analysis"]["damping_ratio"] = 0.05
     damped = CraneDefinition.model_validate(data)
-    records = vm.evaluate_cases([Case(damped, c, d) for c in damped.configurations
-                                 for d in damped.drives])
+    records = run_summary(vm.METHOD_ID, crane=damped).for_method(vm.METHOD_ID)
     undamped = _grid(example_records, "phi5_structure")
-    lowered = np.array([r.factors["phi5_structure"] for r in records]).reshape(8, 7)
+    lowered = np.array([r.factors["phi5_structure"].value for r in records]).reshape(8, 7)
     assert np.sum(lowered < undamped) == 54
     assert np.mean(lowered) < 0.85 * np.mean(undamped)
 
