@@ -21,6 +21,7 @@ its peak memory (max RSS of the child) read from the OS:
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -102,7 +103,7 @@ def integrated_phi5(c: dict, d: dict, coast: float, duration: float = 60.0) -> f
     accel = [d["acceleration_rad_s2"], 0.0, -d["acceleration_rad_s2"], 0.0]
     state = np.zeros(4)
     peak = 0.0
-    for (t0, t1), a in zip(zip(corners, corners[1:], strict=False), accel, strict=True):
+    for (t0, t1), a in zip(itertools.pairwise(corners), accel, strict=True):
         if t1 <= t0:
             continue
         force = inverse @ (b * a)

@@ -91,7 +91,7 @@ def test_xlsx_reads_back_to_the_json_numbers(outputs):
 
 
 def test_factor_columns_carry_every_factor(outputs):
-    folder, summary = outputs
+    folder, _summary = outputs
     with open(folder / "csv" / "stoelzner2020.csv", encoding="utf-8") as handle:
         head = next(csv.reader(handle))
     for name in ("phi5_structure", "phi5_load", "phi5_centrifugal", "coast_time_s",
