@@ -38,6 +38,7 @@ from loadcheck.results import (
     ColumnInfo,
     ColumnTable,
     DesignForces,
+    EnvelopePoint,
     Factor,
     Force,
     LoadSummary,
@@ -48,7 +49,11 @@ from loadcheck.results import (
     Verdict,
 )
 from loadcheck.verdicts import factor_verdict, nullable, torque_verdict, verdict_message
-from loadcheck.working_range import ResolvedConfiguration
+from loadcheck.working_range import (
+    ResolvedConfiguration,
+    envelope_over_rope_length,
+    maximum_by,
+)
 
 HOIST_LOAD = "hoist load"
 RIGID_SOURCE = "ISO 8686-1:2012 rigid-body model"
@@ -110,6 +115,9 @@ class CaseArrays:
     """(n, items + 1): rigid-body inertia forces, the hoist load last."""
     centrifugal_n: NDArray[np.float64]
     x2_static_m: NDArray[np.float64]
+    rope_length_m: NDArray[np.float64]
+    load_fraction: NDArray[np.object_]
+    """None for an explicit configuration."""
 
     @property
     def size(self) -> int:
@@ -129,7 +137,8 @@ def case_arrays(crane: CraneDefinition, configurations: Sequence[ResolvedConfigu
     n_c, n_d = len(configurations), len(drives)
     ci = np.repeat(np.arange(n_c), n_d)
     di = np.tile(np.arange(n_d), n_c)
-    col = {k: np.asarray(v, dtype=float) for k, v in table.values.items()}
+    col = {k: np.asarray(v, dtype=float) for k, v in table.values.items()
+           if k != "load_fraction"}
     m1, r = col["load_kg"][ci], col["radius_m"][ci]
     m2, k2 = col["structure_mass_kg"][ci], col["structure_stiffness_n_per_m"][ci]
     w = np.array([d.speed_rad_s for d in drives])[di]
@@ -146,6 +155,8 @@ def case_arrays(crane: CraneDefinition, configurations: Sequence[ResolvedConfigu
         acceleration_rad_s2=wd, structure_inertia_kg_m2=crane.structure_inertia_kg_m2,
         inertia_n=inertia, centrifugal_n=centrifugal,
         x2_static_m=-(m1 + m2) * r * wd / k2,
+        rope_length_m=col["rope_length_m"][ci],
+        load_fraction=np.array(table.values["load_fraction"], dtype=object)[ci],
     )
 
 
@@ -298,6 +309,7 @@ def method_results(
     governing = list(descriptor.governing)
     governing_value = (np.max(np.abs(np.stack([factors[g] for g in governing])), axis=0)
                        if governing else np.full(n, np.nan))
+    drive_names = [d.name for d in crane.drives]
     governing_case = (int(np.nanargmax(governing_value))
                       if ok.any() and not np.all(np.isnan(governing_value)) else None)
 
@@ -344,6 +356,15 @@ def method_results(
         reason=reason,
         governing_value=nullable(governing_value),
         governing_case=governing_case,
+        governing_by_drive={drive_names[d]: w.index for d, w in maximum_by(
+            arrays.drive.tolist(), governing_value.tolist()).items()},
+        envelope=[EnvelopePoint.model_construct(
+            drive=p.drive, load_fraction=p.load_fraction, radius_m=p.radius_m,
+            rope_length_m=p.rope_length_m, case=p.index, value=p.value)
+            for p in envelope_over_rope_length(
+                [drive_names[d] for d in arrays.drive.tolist()],
+                arrays.load_fraction.tolist(), arrays.radius_m.tolist(),
+                arrays.rope_length_m.tolist(), governing_value.tolist())],
         design_forces=DesignForces.model_construct(
             inertia_n=_nullable_rows(design_inertia, ok),
             centrifugal_n=_nullable_rows(design_centrifugal, ok)),

@@ -308,6 +308,18 @@ class CaseTables(_Record):
     tables: list[Table]
 
 
+class EnvelopePoint(_Record):
+    """The largest governing value over the rope lengths at one radius (per drive and
+    load fraction): the envelope of a working range."""
+
+    drive: str
+    load_fraction: float | None
+    radius_m: float
+    rope_length_m: float = Field(description="The rope length that governs there.")
+    case: int
+    value: float
+
+
 class MethodResults(_Record):
     """One method's results: one row per case of `LoadSummary.cases`."""
 
@@ -321,6 +333,11 @@ class MethodResults(_Record):
     governing_value: list[Number] = Field(
         description="Largest magnitude of the governing factors per case.")
     governing_case: int | None = Field(description="Row with the largest governing value.")
+    governing_by_drive: dict[str, int] = Field(
+        default_factory=dict, description="Per drive, the row of its governing configuration.")
+    envelope: list[EnvelopePoint] = Field(
+        default_factory=list,
+        description="Per drive, load fraction and radius: the worst rope length.")
     design_forces: DesignForces
     verdicts: list[VerdictColumn]
     warnings: list[CaseWarning]
