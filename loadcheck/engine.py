@@ -118,6 +118,7 @@ def run(
                 sha256=loaded.sha256,
                 reader=loaded.reader,
                 locations=dict(loaded.locations),
+                notices=list(loaded.notices),
             ),
             plugins=registry.plugin_infos(),
             plugin_errors=list(registry.errors),

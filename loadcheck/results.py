@@ -204,6 +204,10 @@ class InputInfo(_Record):
             "(e.g. 'masses.items[0].mass_kg' → \"'Masses'!C7\")."
         ),
     )
+    notices: list[str] = Field(
+        default_factory=list,
+        description="What the reader noticed about the file (hidden sheets read, macros "
+                    "present and not run).")
 
 
 class Provenance(_Record):
