@@ -45,8 +45,24 @@ class _Block(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
 
+DATE_PATTERN = r"^\d{4}-\d{2}-\d{2}$"
+"""A date as text, YYYY-MM-DD."""
+
+
+class RevisionEntry(_Block):
+    """One line of the load summary's revision history."""
+
+    revision: Name
+    date: str | None = Field(None, pattern=DATE_PATTERN, description="YYYY-MM-DD.")
+    description: str | None = Field(None, max_length=2000, description="What changed.")
+
+
 class CraneInfo(_Block):
-    """What the crane is. Only manufacturer, model and type are needed to run."""
+    """What the crane is. Only manufacturer, model and type are needed to run.
+
+    The approval fields (prepared / checked / approved by, their dates, the document
+    number and the revision history) are printed in the report's approval block.
+    """
 
     manufacturer: Name
     model: Name
@@ -58,6 +74,13 @@ class CraneInfo(_Block):
     prepared_by: str | None = None
     checked_by: str | None = None
     description: str | None = None
+    approved_by: str | None = None
+    prepared_date: str | None = Field(None, pattern=DATE_PATTERN, description="YYYY-MM-DD.")
+    checked_date: str | None = Field(None, pattern=DATE_PATTERN, description="YYYY-MM-DD.")
+    approved_date: str | None = Field(None, pattern=DATE_PATTERN, description="YYYY-MM-DD.")
+    document_number: str | None = Field(None, description="Number of the load summary document.")
+    revision_history: list[RevisionEntry] = Field(
+        default_factory=list, description="Revisions of the load summary, oldest first.")
 
 
 class MassItem(_Block):
@@ -236,6 +259,14 @@ class Design(_Block):
     )
     drive_torque_limit_nm: float | None = Field(
         None, gt=0, description="Largest torque the slewing drive can deliver, N·m."
+    )
+    proof_method: str | None = Field(
+        None,
+        min_length=1,
+        description=(
+            "Id of the method the proof of strength rests on (binding); the others are "
+            "informative. None: no method is binding."
+        ),
     )
 
 

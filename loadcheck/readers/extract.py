@@ -268,6 +268,9 @@ class WorkbookExtractor:
         ws = self._sheet_for(path, spec.sheet)
         if ws is None:
             return
+        if spec.optional and spec.table is not None and not field_spec(path).required \
+                and not any(t.casefold() == spec.table.casefold() for t in ws.tables):
+            return  # a workbook from before the table was added: the model's default
         bounds = self._table_bounds(ws, spec)
         if bounds is None:
             self._fail(path)

@@ -136,6 +136,12 @@ class TableSpec(_Spec):
     )
     title: str = ""
     columns: list[ColumnSpec] = Field(min_length=1)
+    optional: bool = Field(
+        False,
+        description="The named Excel Table may be missing from the workbook (a workbook "
+        "made before the table was added to the template); its field then keeps the "
+        "model's default. Only for a field that is not required.",
+    )
 
 
 class SheetSpec(_Spec):

@@ -42,6 +42,12 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
     for row, key in enumerate(["manufacturer", "model", "type", "identifier", "revision",
                                "prepared_by", "checked_by", "description"], start=4):
         ws.cell(row=row, column=3).value = crane.get(key)
+    for row, key in enumerate(["prepared_date", "checked_date", "approved_by", "approved_date",
+                               "document_number"], start=12):
+        ws.cell(row=row, column=3).value = crane.get(key)
+    _write_table(ws, "RevisionHistory", 19, 2, [
+        [r["revision"], r.get("date"), r.get("description")]
+        for r in crane.get("revision_history", [])])
     ws = wb["Masses"]
     ws["C4"] = data["masses"].get("drive_inertia_kg_m2", 0.0) / KG_PER_T
     _write_table(ws, "MassItems", 6, 2, [
@@ -70,6 +76,7 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
             ws.cell(row=row, column=2).value = None
         _write_table(ws, "CoastTimes", 8, 2, [[t] for t in analysis["coast_times_s"]])
     ws = wb["Design"]
+    ws["C3"] = data["design"].get("proof_method")
     ws["C4"] = data["design"]["phi5_assumed"]
     limit = data["design"].get("drive_torque_limit_nm")
     ws["C5"] = None if limit is None else limit / NM_PER_KNM

@@ -129,7 +129,9 @@ def test_a_layout_naming_a_field_that_does_not_exist():
     found = _layout_problems(ACME.replace('field = "crane.model"', 'field = "crane.modell"'))
     assert ("cells[1].field", "'crane.modell': crane has no field 'modell' (fields there: "
             "manufacturer, model, type, identifier, revision, prepared_by, checked_by, "
-            "description)") in found
+            "description, approved_by, prepared_date, checked_date, approved_date, "
+            "document_number, "
+            "revision_history)") in found
     assert any("'crane.model' is mapped to no cell" in m for _, m in found)
 
 

@@ -79,7 +79,8 @@ def test_template_structure():
                              "Analysis", "Design"]
     assert wb["Instructions"]["C3"].value == "1"
     tables = {name for ws in wb.worksheets for name in ws.tables}
-    assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions"}
+    assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions",
+                      "RevisionHistory"}
     assert [c.value for c in wb["Masses"][6][1:4]] == ["Name", "Mass [t]", "Radius [m]"]
     assert [c.value for c in wb["Drives"][4][1:7]] == [
         "Name", "Speed [rpm]", "Acceleration [rad/s²]", "Profile", "Jerk time [s]",

@@ -280,5 +280,13 @@ def test_a_workbook_saved_by_libreoffice_with_formulas_is_read(registry):
 
     assert b"LibreOffice" in zipfile.ZipFile(path).read("docProps/app.xml")
     loaded = read_input(path, registry)
-    assert loaded.crane == read_json(EXAMPLE_JSON).crane
+    expected = read_json(EXAMPLE_JSON).crane
+    # the fixture was saved before the approval fields and the binding method existed
+    expected = expected.model_copy(update={
+        "crane": expected.crane.model_copy(update={
+            "checked_by": None, "approved_by": None, "prepared_date": None,
+            "checked_date": None, "approved_date": None, "document_number": None,
+            "revision_history": []}),
+        "design": expected.design.model_copy(update={"proof_method": None})})
+    assert loaded.crane == expected
     assert loaded.locations["configurations[0].radius_m"] == "'Configurations'!D5"
