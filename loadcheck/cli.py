@@ -144,6 +144,9 @@ def _add_report_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--reference-method", metavar="ID",
                         help="method whose governing factor the PDF's comparison divides the "
                         "others by (default: stoelzner2020 when it ran)")
+    parser.add_argument("--appendix", action="store_true",
+                        help="add the PDF's appendix: every configuration's values and design "
+                        "forces for every drive setting, per method (long for a load chart)")
 
 
 def _add_method_option(parser: argparse.ArgumentParser) -> None:
@@ -267,7 +270,8 @@ def write_outputs(args: argparse.Namespace, summary: LoadSummary,
     if pdf:
         from loadcheck import report  # reportlab loads only when a PDF is asked for
 
-        options = report.ReportOptions(reference_method=getattr(args, "reference_method", None))
+        options = report.ReportOptions(reference_method=getattr(args, "reference_method", None),
+                                       appendix=bool(getattr(args, "appendix", False)))
         report.check_options(options, summary)
     if getattr(args, "json", None):
         write_bytes_atomic(args.json, summary_json(summary).encode("utf-8"))

@@ -3,7 +3,10 @@
 A figure is drawn as a line plot with nice axis steps, axis titles with their units, a
 grid, shaded spans (e.g. the acceleration, coast and deceleration phases), vertical
 markers (e.g. t_max), optional horizontal reference lines (e.g. the assumed Φ5) and a
-legend under the plot that names every line, span and marker.
+legend under the plot that names every line, span and marker. Every series has its own
+`LineStyle` (colour, dash pattern and marker shape), so that a black-and-white print
+still separates them; a caller that plots methods passes each method's fixed style, the
+same in every figure. Points over unordered categories (configurations) are not joined.
 """
 
 from __future__ import annotations
@@ -28,15 +31,16 @@ from loadcheck.report.styles import (
     FRAME_WIDTH,
     GREY,
     H3,
-    SERIES_COLOURS,
     SPAN_COLOURS,
+    LineStyle,
+    line_style,
 )
 from loadcheck.results import Figure
 
-TICK_SIZE = 7
-LABEL_SIZE = 7.5
-LEGEND_SIZE = 7
-LEGEND_ROW = 10
+TICK_SIZE = 7.5
+LABEL_SIZE = 8
+LEGEND_SIZE = 7.5
+LEGEND_ROW = 10.5
 SYMBOLS_UP_TO = 40
 """Series with at most this many points get a marker at every point."""
 
@@ -98,16 +102,26 @@ def figure_drawing(
     plot_height: float = 62 * mm,
     reference_lines: Sequence[ReferenceLine] = (),
     integer_x: bool = False,
+    styles: Sequence[LineStyle] | None = None,
+    points_only: bool = False,
 ) -> Drawing | None:
-    """The figure as a vector drawing, or None when it has no finite point to draw."""
+    """The figure as a vector drawing, or None when it has no finite point to draw.
+
+    :param styles: one style per series of `figure` (default: `line_style` by position).
+    :param points_only: markers without joining lines (for unordered categories).
+    """
     fonts.register_fonts()
+    all_styles = list(styles) if styles is not None else []
+    all_styles += [line_style(i) for i in range(len(all_styles), len(figure.series))]
     x_factor = to_display(1.0, figure.x_unit)
     y_factor = to_display(1.0, figure.y_unit)
     series = []
-    for s in figure.series:
+    series_styles: list[LineStyle] = []
+    for s, style in zip(figure.series, all_styles, strict=False):
         points = _finite_points([x * x_factor for x in s.x], [y * y_factor for y in s.y])
         if points:
             series.append((s.label, points))
+            series_styles.append(style)
     if not series:
         return None
     xs = [p[0] for _, pts in series for p in pts]
@@ -121,8 +135,8 @@ def figure_drawing(
         x_step = max(1.0, nice_axis(x0, x1, 10)[2])
     y0, y1, y_step = nice_axis(min(ys), max(ys))
 
-    legend = [(label, "line", SERIES_COLOURS[i % len(SERIES_COLOURS)])
-              for i, (label, _) in enumerate(series)]
+    legend: list[tuple[str, str, object]] = [
+        (label, "line", series_styles[i]) for i, (label, _) in enumerate(series)]
     legend += [(s.label, "span", SPAN_COLOURS[i % len(SPAN_COLOURS)])
                for i, s in enumerate(figure.spans)]
     legend += [(f"{m.label} = {number(m.x * x_factor)} {display_unit(figure.x_unit)}".strip(),
@@ -160,7 +174,7 @@ def figure_drawing(
     plot = LinePlot()
     plot.x, plot.y, plot.width, plot.height = plot_x, plot_y, plot_w, plot_height
     plot.data = [pts for _, pts in series]
-    plot.joinedLines = 1
+    plot.joinedLines = 0 if points_only else 1
     for axis, lo, hi, step in ((plot.xValueAxis, x0, x1, x_step),
                                (plot.yValueAxis, y0, y1, y_step)):
         axis.valueMin, axis.valueMax, axis.valueStep = lo, hi, step
@@ -178,15 +192,13 @@ def figure_drawing(
         axis.rangeRound = "none"
     plot.xValueAxis.labels.dy = -2
     for i, (_, pts) in enumerate(series):
-        colour = SERIES_COLOURS[i % len(SERIES_COLOURS)]
-        plot.lines[i].strokeColor = colour
+        style = series_styles[i]
+        plot.lines[i].strokeColor = style.colour
         plot.lines[i].strokeWidth = 1.1
-        if len(pts) <= SYMBOLS_UP_TO:
-            marker = makeMarker("FilledCircle")
-            marker.size = 3.2
-            marker.fillColor = colour
-            marker.strokeColor = colour
-            plot.lines[i].symbol = marker
+        if style.dash is not None:
+            plot.lines[i].strokeDashArray = list(style.dash)
+        if points_only or len(pts) <= SYMBOLS_UP_TO:
+            plot.lines[i].symbol = _marker(style, 4.2 if points_only else 3.4)
     drawing.add(plot)
 
     for reference in reference_lines:
@@ -203,11 +215,9 @@ def figure_drawing(
             label.x, label.textAnchor = x - 2, "end"
         drawing.add(label)
 
-    drawing.add(String(plot_x + plot_w / 2, legend_height + 1.5 * mm,
-                       axis_title(figure.x_label, figure.x_unit), fontName=fonts.REGULAR,
-                       fontSize=LABEL_SIZE, textAnchor="middle"))
-    y_title = Group(String(0, 0, axis_title(figure.y_label, figure.y_unit),
-                           fontName=fonts.REGULAR, fontSize=LABEL_SIZE, textAnchor="middle"))
+    drawing.add(_text(plot_x + plot_w / 2, legend_height + 1.5 * mm,
+                      axis_title(figure.x_label, figure.x_unit), LABEL_SIZE, "middle"))
+    y_title = _text(0, 0, axis_title(figure.y_label, figure.y_unit), LABEL_SIZE, "middle")
     y_title.transform = (0, 1, -1, 0, 4 * mm, plot_y + plot_height / 2)
     drawing.add(y_title)
 
@@ -217,16 +227,44 @@ def figure_drawing(
         lx = left + column * column_width
         ly = legend_height - (row + 1) * LEGEND_ROW + 3
         if kind == "span":
-            drawing.add(Rect(lx, ly - 1, 14, 6, fillColor=colour, strokeColor=None))
+            drawing.add(Rect(lx, ly - 1, 18, 6, fillColor=colour, strokeColor=None))
         elif kind == "line":
-            drawing.add(Line(lx, ly + 2, lx + 14, ly + 2, strokeColor=colour, strokeWidth=1.4))
+            assert isinstance(colour, LineStyle)
+            if not points_only:
+                drawing.add(Line(lx, ly + 2, lx + 18, ly + 2, strokeColor=colour.colour,
+                                 strokeWidth=1.2,
+                                 strokeDashArray=list(colour.dash) if colour.dash else None))
+            sample = _marker(colour, 4.2)
+            sample.x, sample.y = lx + 9, ly + 2
+            drawing.add(sample)
         else:
             dash = [1.5, 1.5] if kind == "marker" else [4, 2]
-            drawing.add(Line(lx, ly + 2, lx + 14, ly + 2, strokeColor=colour, strokeWidth=0.9,
+            drawing.add(Line(lx, ly + 2, lx + 18, ly + 2, strokeColor=colour, strokeWidth=0.9,
                              strokeDashArray=dash))
-        drawing.add(String(lx + 18, ly, fit_text(label, column_width - 22, LEGEND_SIZE),
-                           fontName=fonts.REGULAR, fontSize=LEGEND_SIZE))
+        drawing.add(_text(lx + 22, ly, fit_text(label, column_width - 26, LEGEND_SIZE),
+                          LEGEND_SIZE))
     return drawing
+
+
+def _marker(style: LineStyle, size: float):
+    marker = makeMarker(style.marker)
+    marker.size = size
+    hollow = not style.marker.startswith("Filled") and style.marker != "Cross"
+    marker.fillColor = colors.white if hollow else style.colour
+    marker.strokeColor = style.colour
+    marker.strokeWidth = 0.8
+    return marker
+
+
+def _text(x: float, y: float, text: str, size: float, anchor: str = "start") -> Group:
+    """A label in the report font, the fallback font where it lacks a glyph."""
+    width = fonts.text_width(text, size)
+    start = x - width if anchor == "end" else x - width / 2 if anchor == "middle" else x
+    group = Group()
+    for font, piece in fonts.runs(text):
+        group.add(String(start, y, piece, fontName=font, fontSize=size))
+        start += fonts.text_width(piece, size)
+    return group
 
 
 class Plot(Flowable):
@@ -252,10 +290,14 @@ def figure_block(
     reference_lines: Sequence[ReferenceLine] = (),
     integer_x: bool = False,
     width: float = FRAME_WIDTH,
+    styles: Sequence[LineStyle] | None = None,
+    points_only: bool = False,
+    plot_height: float = 62 * mm,
 ) -> list[Flowable]:
     """Title, plot and caption of a figure, kept on one page (and with a heading before)."""
-    drawing = figure_drawing(figure, width=width, reference_lines=reference_lines,
-                             integer_x=integer_x)
+    drawing = figure_drawing(figure, width=width, plot_height=plot_height,
+                             reference_lines=reference_lines, integer_x=integer_x,
+                             styles=styles, points_only=points_only)
     title = Paragraph(xml(figure.title), H3)
     title.keepWithNext = 1
     parts: list[Flowable] = [CondPageBreak(30 * mm), title]

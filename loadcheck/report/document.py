@@ -1,7 +1,10 @@
 """Assembling the report and laying it out with reportlab platypus.
 
-Order: title block and contents; summary at a glance; design basis; inputs; index of
-configurations; one section per method; comparison. The output is deterministic:
+Order: page 1 the title block, the verdict of the binding method and the approval
+block; then contents; summary at a glance; design load cases; design basis; inputs; one
+section per group of methods with identical numbers; comparison; limitations; references;
+symbols and formulas; with ``ReportOptions.appendix`` the index of configurations and
+every configuration's details per method. The output is deterministic:
 reportlab's invariant mode, a creation date from ``SOURCE_DATE_EPOCH`` or the summary,
 fonts bundled with the package, every list in a fixed order.
 """
@@ -15,8 +18,16 @@ from collections.abc import Mapping, Sequence
 from datetime import datetime
 from typing import BinaryIO
 
+from reportlab.lib.units import mm
 from reportlab.lib.utils import TimeStamp
-from reportlab.platypus import BaseDocTemplate, Flowable, Frame, PageBreak, PageTemplate
+from reportlab.platypus import (
+    BaseDocTemplate,
+    CondPageBreak,
+    Flowable,
+    Frame,
+    PageBreak,
+    PageTemplate,
+)
 
 from loadcheck.report import fonts
 from loadcheck.report.formatting import short_hash
@@ -24,12 +35,19 @@ from loadcheck.report.options import ReportOptions
 from loadcheck.report.pages import PageFurniture, ReportCanvas
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.basis import basis_section
+from loadcheck.report.sections.closing import (
+    limitations_section,
+    references_section,
+    symbols_section,
+)
 from loadcheck.report.sections.comparison import comparison_section
-from loadcheck.report.sections.glance import glance_section
+from loadcheck.report.sections.design_loads import design_loads_section
+from loadcheck.report.sections.glance import by_case_tables, glance_section
 from loadcheck.report.sections.index import index_section
 from loadcheck.report.sections.inputs import inputs_section
-from loadcheck.report.sections.method import PluginFigure, method_section
-from loadcheck.report.sections.title import TITLE_TEXT, title_section
+from loadcheck.report.sections.method import PluginFigure, details_section, method_section
+from loadcheck.report.sections.title import TITLE_TEXT, contents_section, title_section
+from loadcheck.report.sections.verdict import approval_section, verdict_section
 from loadcheck.report.styles import (
     FRAME_WIDTH,
     MARGIN_BOTTOM,
@@ -60,30 +78,56 @@ def build_report(
     figure_problems = figure_problems or {}
     view = ReportView(summary, created_time(summary, os.environ.get("SOURCE_DATE_EPOCH")))
 
-    sections = [
-        SectionRef("1", view.anchor("glance"), "Summary at a glance"),
-        SectionRef("2", view.anchor("basis"), "Design basis"),
-        SectionRef("3", view.anchor("inputs"), "Inputs"),
-        SectionRef("4", view.anchor("index"), "Index of configurations"),
-    ]
-    method_sections = [
-        SectionRef(str(4 + n), view.anchor("m", n), f"Method {m.id}")
-        for n, m in enumerate(view.methods, 1)
-    ]
-    comparison = SectionRef(str(5 + len(view.methods)), view.anchor("comparison"),
-                            "Comparison of the methods")
-    contents = [*sections, *method_sections, comparison]
+    numbers = iter(range(1, 1000))
 
-    story: list[Flowable] = title_section(view, contents)
-    story += [PageBreak(), *glance_section(view, options, sections[0])]
-    story += [PageBreak(), *basis_section(view, sections[1])]
-    story += [PageBreak(), *inputs_section(view, sections[2])]
-    story += [PageBreak(), *index_section(view, sections[3])]
-    for n, (method, section) in enumerate(zip(view.methods, method_sections, strict=True), 1):
-        story += [PageBreak(), *method_section(
-            view, n, method, figures.get(method.id, ()), figure_problems.get(method.id, ()),
-            options, section)]
-    story += [PageBreak(), *comparison_section(view, options, comparison)]
+    def ref(key: str, title: str) -> SectionRef:
+        return SectionRef(str(next(numbers)), view.anchor(key), title)
+
+    verdict = ref("verdict", "Verdict")
+    approval = ref("approval", "Approval")
+    glance = ref("glance", "Summary at a glance")
+    loads = ref("loads", "Design load cases")
+    basis = ref("basis", "Design basis")
+    inputs = ref("inputs", "Inputs")
+    method_refs = [SectionRef(str(next(numbers)), view.anchor("m", n),
+                              f"Method{'s' if len(g.methods) > 1 else ''} {g.label}")
+                   for n, g in enumerate(view.groups, 1)]
+    comparison = ref("comparison", "Comparison of the methods")
+    limitations = ref("limitations", "Limitations")
+    references = ref("references", "References")
+    symbols = ref("symbols", "Symbols and formulas")
+    contents = [verdict, approval, glance, loads, basis, inputs, *method_refs, comparison,
+                limitations, references, symbols]
+    appendix: list[SectionRef] = []
+    if options.with_appendix:
+        appendix = [SectionRef("A", view.anchor("index"),
+                               "Appendix: every case, index of configurations")]
+        appendix += [SectionRef(f"A{n}", view.anchor("d", n),
+                                f"Appendix: details by configuration, {g.label}")
+                     for n, g in enumerate(view.groups, 1)]
+        contents += appendix
+
+    story: list[Flowable] = title_section(view)
+    story += verdict_section(view, verdict)
+    story += [CondPageBreak(70 * mm), *approval_section(view, approval)]
+    story += [PageBreak(), *contents_section(contents)]
+    story += [CondPageBreak(80 * mm), *glance_section(view, options, glance)]
+    story += [CondPageBreak(120 * mm), *design_loads_section(view, options, loads)]
+    story += [CondPageBreak(120 * mm), *basis_section(view, basis)]
+    story += [CondPageBreak(90 * mm), *inputs_section(view, inputs)]
+    for n, (group, section) in enumerate(zip(view.groups, method_refs, strict=True), 1):
+        group_figures = [f for m in group.methods for f in figures.get(m.id, ())]
+        group_problems = [p for m in group.methods for p in figure_problems.get(m.id, ())]
+        story += [CondPageBreak(120 * mm), *method_section(
+            view, n, group, group_figures, group_problems, options, section)]
+    story += [CondPageBreak(120 * mm), *comparison_section(view, options, comparison)]
+    story += [CondPageBreak(90 * mm), *limitations_section(limitations)]
+    story += [CondPageBreak(70 * mm), *references_section(references)]
+    story += [CondPageBreak(90 * mm), *symbols_section(view, symbols)]
+    if appendix:
+        story += [PageBreak(), *index_section(view, appendix[0]), *by_case_tables(view)]
+        for n, (group, section) in enumerate(zip(view.groups, appendix[1:], strict=True), 1):
+            story += [PageBreak(), *details_section(view, n, group, options, section)]
 
     crane = summary.crane.crane
     prov = summary.provenance

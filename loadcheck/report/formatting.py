@@ -1,14 +1,17 @@
 """How numbers, units and names are printed in the report.
 
 Values stay SI in the results; the report prints forces in kN, torques in kN·m and
-stiffnesses in kN/m because engineers read those, and says so in every header.
-Dynamic factors get three decimals, as in Stölzner et al. (2020), Table 2.
+stiffnesses in kN/m because engineers read those, and says so in every header. Each
+printed unit has its fixed number of decimals (`DECIMALS`); dynamic factors get three,
+as in Stölzner et al. (2020), Table 2. Value keys are printed as engineering symbols
+(`symbol`: ``phi5_structure`` → Φ5,s, ``slewing_torque_rigid_nm`` → T_rig).
 """
 
 from __future__ import annotations
 
 import math
-from xml.sax.saxutils import escape
+
+from loadcheck.report import fonts
 
 MINUS = "\u2212"
 
@@ -32,6 +35,62 @@ FIELD_UNITS: tuple[tuple[str, str], ...] = (
     ("_n", "N"),
 )
 """Field-name endings of the input model and the SI unit each one stands for."""
+
+
+DECIMALS: dict[str, int] = {
+    "1": 3,
+    "kN": 3,
+    "kN·m": 1,
+    "kN/m": 1,
+    "m": 4,
+    "s": 2,
+    "rad/s": 4,
+    "rad/s²": 5,
+    "m/s²": 4,
+    "kg": 0,
+    "kg·m²": 0,
+}
+"""Printed unit → decimals of every value printed in it (one rule per quantity)."""
+
+GREEK: dict[str, str] = {
+    "phi": "Φ", "psi": "ψ", "omega": "ω", "mu": "μ", "zeta": "ζ", "beta": "β",
+    "alpha": "α", "gamma": "γ", "delta": "δ", "eta": "η", "lambda": "λ", "sigma": "σ",
+    "tau": "τ", "xi": "ξ", "rho": "ρ", "nu": "ν", "kappa": "κ", "theta": "θ",
+    "epsilon": "ε", "chi": "χ",
+}
+"""Greek letters written out in result keys (Φ upper case, as the standards write Φ5)."""
+
+
+def symbol(key: str) -> str:
+    """The printed symbol of a result key, by rule (the report knows no key by name):
+    the unit ending goes (it is in the header), a Greek letter written out becomes the
+    letter, a one-letter or Greek base keeps up to two subscripts (``phi5_load`` → Φ5,load,
+    ``psi_load`` → ψ_load, ``t_max_s`` → t_max), anything else reads as words
+    (``mass_ratio`` → mass ratio)."""
+    if " " in key:
+        return key  # already a label ('coast time t_B')
+    text = key
+    for ending, _unit in FIELD_UNITS:
+        if text.endswith(ending) and len(text) > len(ending):
+            text = text[: -len(ending)]
+            break
+    tokens = [t for t in text.split("_") if t]
+    if not tokens:
+        return key
+    head, rest = tokens[0], tokens[1:]
+    letters = head.rstrip("0123456789")
+    digits = head[len(letters):]
+    if letters.lower() in GREEK:
+        base = GREEK[letters.lower()] + digits
+    elif len(letters) == 1:
+        base = head
+    else:
+        return " ".join(tokens)
+    if not rest:
+        return base
+    if len(rest) > 2:
+        return base + " " + " ".join(rest)
+    return base + ("," if digits else "_") + ",".join(rest)
 
 
 def unit_of_field(name: str) -> str:
@@ -83,12 +142,20 @@ def factor(value: float | None) -> str:
 
 
 def quantity(value: float | None, unit: str) -> str:
-    """A value of SI unit `unit` in the printed unit (factors with three decimals)."""
+    """A value of SI unit `unit` in the printed unit, with that unit's fixed decimals
+    (`DECIMALS`; four significant digits for a unit not listed)."""
     if value is None:
         return "–"
     if unit == "1":
         return factor(value)
-    return number(to_display(value, unit))
+    shown = to_display(value, unit)
+    decimals = DECIMALS.get(display_unit(unit))
+    if decimals is None or not math.isfinite(shown) or abs(shown) >= 1e9:
+        return number(shown)
+    text = f"{shown:.{decimals}f}"
+    if text.lstrip("-").strip("0.") == "":
+        text = f"{0.0:.{decimals}f}"
+    return text.replace("-", MINUS)
 
 
 def percent(value: float | None) -> str:
@@ -111,8 +178,8 @@ def axis_title(label: str, unit: str) -> str:
 
 
 def xml(text: object) -> str:
-    """Text made safe for a reportlab Paragraph."""
-    return escape(str(text))
+    """Text made safe for a reportlab Paragraph (the fallback font where needed)."""
+    return fonts.markup(str(text))
 
 
 def short_hash(sha256: str, length: int = 12) -> str:
@@ -126,6 +193,8 @@ def column_texts(values: list[float | None], unit: str, significant: int = 4) ->
     otherwise each with `significant` digits. Factors: always three decimals."""
     if unit == "1":
         return [factor(v) for v in values]
+    if display_unit(unit) in DECIMALS:
+        return [quantity(v, unit) for v in values]
     shown = [to_display(v, unit) if v is not None and math.isfinite(v) else None
              for v in values]
     magnitudes = [abs(v) for v in shown if v is not None and v != 0]

@@ -19,16 +19,24 @@ class ReportOptions:
     :param reference_method: method id whose governing factor the comparison divides
         every other method's by; None: the first of `DEFAULT_REFERENCE_METHODS` the run
         used, and no ratios when it used none of them.
-    :param glance_case_limit: up to this many configuration × drive cases, the summary at
-        a glance lists every case; above it, one line per configuration (its worst drive).
     :param case_tables: 'worst': a method's tables (e.g. its coast-time sweep) are printed
-        and plotted for its governing case only; 'all': for every case, in the
-        configuration's detail section.
+        and plotted for its governing case only; 'all': also for every case, in the
+        appendix's configuration details (implies `appendix`).
+    :param appendix: print the appendix: the index of configurations and, per method,
+        every configuration's values and design forces for every drive setting.
+    :param design_case_limit: up to this many configurations, the design load cases list
+        every mass item's forces per configuration; above it, one line per configuration
+        (the item forces are then in the appendix and the JSON).
     """
 
     reference_method: str | None = None
-    glance_case_limit: int = 120
     case_tables: Literal["worst", "all"] = "worst"
+    appendix: bool = False
+    design_case_limit: int = 12
+
+    @property
+    def with_appendix(self) -> bool:
+        return self.appendix or self.case_tables == "all"
 
     def reference_for(self, method_ids: list[str]) -> str | None:
         """The reference method among `method_ids`, or None."""

@@ -50,9 +50,9 @@ class ReportCanvas(Canvas):
         top = height - 11 * mm
         right = self.furniture.header_right
         room = width - 2 * MARGIN_SIDE - fonts.text_width(right, HEADER_SIZE) - 8 * mm
-        self.drawString(MARGIN_SIDE, top, fit_text(self.furniture.header_left, room,
-                                                   HEADER_SIZE))
-        self.drawRightString(width - MARGIN_SIDE, top, right)
+        fonts.draw_string(self, MARGIN_SIDE, top,
+                          fit_text(self.furniture.header_left, room, HEADER_SIZE), HEADER_SIZE)
+        fonts.draw_string(self, width - MARGIN_SIDE, top, right, HEADER_SIZE, anchor="end")
         self.setStrokeColor(GREY)
         self.setLineWidth(0.4)
         self.line(MARGIN_SIDE, top - 2 * mm, width - MARGIN_SIDE, top - 2 * mm)
@@ -70,8 +70,10 @@ class ReportCanvas(Canvas):
             self.setFont(fonts.REGULAR, FOOTER_SIZE)
             self.setFillColor(GREY)
             self.drawString(MARGIN_SIDE, baseline, f"page {page} of {total}")
-            self.drawCentredString(width / 2, baseline,
-                                   fit_text(self.furniture.footer_centre, width / 2, FOOTER_SIZE))
+            fonts.draw_string(self, width / 2, baseline,
+                              fit_text(self.furniture.footer_centre, width / 2, FOOTER_SIZE),
+                              FOOTER_SIZE, anchor="middle")
+            self.setFont(fonts.REGULAR, FOOTER_SIZE)
             self.drawRightString(width - MARGIN_SIDE, baseline, self.furniture.footer_right)
             self.endForm()
         for key in self.refs_used:
@@ -130,7 +132,7 @@ class Anchor(Flowable):
 class PageRef(Flowable):
     """The page number an `Anchor` landed on, right-aligned, linked to it."""
 
-    font_size = 7.5
+    font_size = 8.0
 
     def __init__(self, key: str, width: float = 10 * mm):
         super().__init__()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from reportlab.lib import colors
@@ -22,8 +23,9 @@ FRAME_WIDTH = PAGE_SIZE[0] - 2 * MARGIN_SIDE
 HEADER_SIZE = 7.5
 FOOTER_SIZE = 7.5
 BODY_SIZE = 9
-TABLE_SIZE = 7.5
-SMALL_SIZE = 6.8
+TABLE_SIZE = 8.0
+SMALL_SIZE = 8.0
+"""Tables never print below 8 pt."""
 
 GREY = colors.HexColor("#555555")
 LIGHT = colors.HexColor("#E8ECF2")
@@ -40,6 +42,33 @@ SERIES_COLOURS = [
 SPAN_COLOURS = [colors.HexColor(c) for c in ("#DCE9F7", "#FBE3C8", "#E2F2DF", "#EFE0F5")]
 
 
+@dataclass(frozen=True)
+class LineStyle:
+    """How one series is drawn: colour, dash pattern and marker shape. Two styles of
+    `LINE_STYLES` always differ in dash pattern and in marker shape, so a greyscale print
+    still tells them apart."""
+
+    colour: Any
+    dash: tuple[float, ...] | None
+    marker: str
+
+
+_DASHES: tuple[tuple[float, ...] | None, ...] = (
+    None, (6, 2), (1.5, 1.5), (6, 2, 1.5, 2), (3, 3), (9, 2, 2, 2, 2, 2), (12, 3),
+    (1, 3), (5, 1.5, 1, 1.5, 1, 1.5))
+_MARKERS = ("FilledCircle", "FilledSquare", "FilledDiamond", "FilledTriangle", "Cross",
+            "FilledStarFive", "Circle", "Square", "Diamond")
+LINE_STYLES: tuple[LineStyle, ...] = tuple(
+    LineStyle(SERIES_COLOURS[i], _DASHES[i], _MARKERS[i]) for i in range(len(_DASHES)))
+"""The n-th method of a report (or series of a figure) is drawn in LINE_STYLES[n] in every
+figure; beyond nine, the styles repeat."""
+
+
+def line_style(n: int) -> LineStyle:
+    """The style of the n-th method or series (0-based)."""
+    return LINE_STYLES[n % len(LINE_STYLES)]
+
+
 def _style(name: str, size: float, bold: bool = False, **extra: Any) -> ParagraphStyle:
     extra.setdefault("leading", size * 1.25)
     return ParagraphStyle(name, fontName=fonts.BOLD if bold else fonts.REGULAR, fontSize=size,
@@ -52,7 +81,7 @@ H1 = _style("h1", 14, bold=True, spaceBefore=2 * mm, spaceAfter=3 * mm)
 H2 = _style("h2", 11, bold=True, spaceBefore=4 * mm, spaceAfter=2 * mm)
 H3 = _style("h3", 9.5, bold=True, spaceBefore=3 * mm, spaceAfter=1.5 * mm)
 BODY = _style("body", BODY_SIZE, spaceAfter=2 * mm)
-NOTE = _style("note", SMALL_SIZE + 0.7, textColor=GREY, spaceAfter=2 * mm)
+NOTE = _style("note", SMALL_SIZE + 0.5, textColor=GREY, spaceAfter=2 * mm)
 BULLET = _style("bullet", BODY_SIZE, leftIndent=4 * mm, bulletIndent=0, spaceAfter=1 * mm,
                 bulletFontName=fonts.REGULAR)
 CELL = _style("cell", TABLE_SIZE, alignment=TA_LEFT)

@@ -44,6 +44,11 @@ class MethodView:
     def errored(self) -> list[CaseResult]:
         return [r for r in self.results if r.status == "error"]
 
+    @property
+    def not_applicable(self) -> list[CaseResult]:
+        """Cases the method does not apply to (`error` holds the reason)."""
+        return [r for r in self.results if r.status == "not_applicable"]
+
     def governing_names(self) -> list[str]:
         """Every factor key any of this method's results names as governing, in order."""
         return list(dict.fromkeys(n for r in self.ok_results for n in r.governing_factors))
@@ -96,9 +101,42 @@ def governing_value(result: CaseResult) -> float | None:
 
 
 def governing_factor(result: CaseResult) -> tuple[str, Factor] | None:
-    """The governing factor with the largest value, with its key."""
+    """The governing factor with the largest magnitude, with its key."""
     pairs = [(n, result.factors[n]) for n in result.governing_factors if n in result.factors]
-    return max(pairs, key=lambda p: p[1].value) if pairs else None
+    return max(pairs, key=lambda p: abs(p[1].value)) if pairs else None
+
+
+def numbers_of(result: CaseResult) -> tuple:
+    """What a result computed, as comparable numbers (its factors by key, design forces,
+    torques), for telling whether two methods give identical numbers."""
+    torques = tuple(q.value if q is not None else None
+                    for q in (result.slewing_torque_rigid_nm, result.slewing_torque_design_nm))
+    return (result.status,
+            tuple(sorted((k, f.value) for k, f in result.factors.items())),
+            tuple(sorted(result.governing_factors)),
+            tuple((f.item, f.kind, f.design_n) for f in result.forces),
+            torques)
+
+
+@dataclass
+class MethodGroup:
+    """Methods that gave identical numbers in every case: they share one section."""
+
+    methods: list[MethodView]
+    style_index: int
+
+    @property
+    def first(self) -> MethodView:
+        return self.methods[0]
+
+    @property
+    def label(self) -> str:
+        """'a:1' or 'a:1 = b:2'."""
+        return " = ".join(m.id for m in self.methods)
+
+    @property
+    def ids(self) -> list[str]:
+        return [m.id for m in self.methods]
 
 
 def failed_checks(result: CaseResult) -> list[str]:
@@ -120,6 +158,19 @@ class ReportView:
         self.drive_by_name = {d.name: d for d in self.drives}
         self.configurations_by_name = {c.name: c for c in self.configurations}
         self.methods = [MethodView(m, summary.for_method(m.id)) for m in summary.methods]
+        self.groups = _group_identical(self.methods)
+        self.group_of = {m.id: g for g in self.groups for m in g.methods}
+
+    @property
+    def proof_method_id(self) -> str | None:
+        """design.proof_method as the user gave it."""
+        return self.crane.design.proof_method
+
+    @property
+    def binding(self) -> MethodView | None:
+        """The binding method's results, None when none is named or it did not run."""
+        name = self.proof_method_id
+        return self.method(name) if name is not None else None
 
     @property
     def phi5_assumed(self) -> float:
@@ -158,6 +209,23 @@ class ReportView:
     def anchor(self, *parts: object) -> str:
         """A bookmark key for a place in the document."""
         return "lc-" + "-".join(str(p) for p in parts)
+
+
+def _group_identical(methods: list[MethodView]) -> list[MethodGroup]:
+    """Methods in run order, those with identical numbers in every case together; each
+    group gets the next line style."""
+    groups: list[MethodGroup] = []
+    keys: list[tuple] = []
+    for method in methods:
+        key = tuple((r.configuration, r.drive, numbers_of(r)) for r in method.results)
+        for group, existing in zip(groups, keys, strict=True):
+            if existing == key and method.results:
+                group.methods.append(method)
+                break
+        else:
+            groups.append(MethodGroup([method], len(groups)))
+            keys.append(key)
+    return groups
 
 
 def created_time(summary: LoadSummary, source_date_epoch: str | None) -> datetime:

@@ -9,7 +9,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck import GRAVITY_M_S2
-from loadcheck.report.formatting import factor, number, xml
+from loadcheck.report.formatting import factor, number, symbol, xml
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import bullets, head, heading, note, section_heading
 from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
@@ -19,6 +19,10 @@ from loadcheck.report.view import ReportView, distinct
 
 def basis_section(view: ReportView, section: SectionRef) -> list[Flowable]:
     out = section_heading(section)
+    description = view.crane.crane.description
+    if description:
+        out += [Paragraph("<b>The crane</b> (crane.description)", BODY),
+                Paragraph(xml(description), BODY)]
     out += _methods(view)
     out += _plugins(view)
     out += _assumptions(view)
@@ -28,13 +32,13 @@ def basis_section(view: ReportView, section: SectionRef) -> list[Flowable]:
 
 def _methods(view: ReportView) -> list[Flowable]:
     header = [[head("method id"), head("standard, edition"), head("title"), head("plugin"),
-               head("clauses the method implements")]]
+               head("clauses the method implements (each value's clause: in its section)")]]
     rows = []
     for method in view.methods:
-        clauses = list(dict.fromkeys([*method.info.clauses,
-                                      *(c for r in method.ok_results for c in r.clauses)]))
+        role = "binding" if method.id == view.proof_method_id else "informative"
+        clauses = list(dict.fromkeys(method.info.clauses))
         rows.append([
-            Paragraph(xml(method.id), CELL),
+            Paragraph(xml(method.id) + f"<br/><font color='#555555'>{role}</font>", CELL),
             Paragraph(xml(f"{method.info.standard}, {method.info.edition}"), CELL),
             Paragraph(xml(method.info.title), CELL_SMALL),
             Paragraph(xml(view.plugin_label(method.info)), CELL_SMALL),
@@ -81,7 +85,8 @@ def _assumptions(view: ReportView) -> list[Flowable]:
         f"({analysis.coast_time_search} search); simulated duration "
         f"{number(analysis.duration_s)} s (for the methods that simulate).",
         f"Design assumption checked: Φ5 = {design.phi5_assumed:.3f} on the slewing inertia "
-        "forces" + (f"; drive torque limit {number(design.drive_torque_limit_nm / 1e3)} kN·m."
+        "forces" + (f"; drive torque limit {design.drive_torque_limit_nm / 1e3:g} "
+                    "kN·m (design.drive_torque_limit_nm)."
                     if design.drive_torque_limit_nm is not None
                     else "; no drive torque limit given."),
     ]
@@ -106,34 +111,38 @@ def _assumptions(view: ReportView) -> list[Flowable]:
 
 
 def _unchecked(view: ReportView) -> list[Flowable]:
-    """Factor values from standards marked as not checked against the licensed text."""
-    found: dict[tuple[str, str], dict[str, Any]] = {}
+    """Factor values from standards marked as not checked against the licensed text,
+    each value once, with the methods that use it."""
+    found: dict[tuple[str, str | None, str], dict[str, Any]] = {}
     for method in view.methods:
         for result in method.ok_results:
             for key, value in result.factors.items():
                 if value.checked_against_licensed_text is False:
-                    entry = found.setdefault((method.id, key), {
-                        "values": [], "source": value.source_document, "clause": value.clause})
+                    entry = found.setdefault((value.source_document, value.clause, key), {
+                        "values": [], "methods": []})
                     entry["values"].append(value.value)
+                    if method.id not in entry["methods"]:
+                        entry["methods"].append(method.id)
     out: list[Flowable] = [*heading("Values not checked against the licensed standard text")]
     if not found:
         out.append(Paragraph("Every factor value taken from a standard is marked as checked "
                              "against its licensed text, or comes from a model.", BODY))
         return out
     out.append(note(
-        "These factor values come from a standard whose licensed text nobody on this "
-        "project has checked them against (the values rest on the source named). Check them "
-        "against the licensed text before the summary is relied upon."))
-    header = [[head("method"), head("factor"), head("value(s)", True), head("source"),
-               head("clause")]]
+        "These factor values (marked † in the methods' sections) come from a standard whose "
+        "licensed text nobody on this project has checked them against; nor were the clause "
+        "numbers verified. Check them against the licensed text before the summary is "
+        "relied upon. Each is listed once."))
+    header = [[head("factor"), head("value(s)", True), head("source, clause"),
+               head("used by")]]
     rows = []
-    for (method_id, key), entry in found.items():
+    for (source, clause, key), entry in found.items():
         values = distinct(entry["values"])
         shown = ", ".join(factor(v) for v in values[:6]) + (" …" if len(values) > 6 else "")
-        rows.append([Paragraph(xml(method_id), CELL), Paragraph(xml(key), CELL), shown,
-                     Paragraph(xml(entry["source"]), CELL_SMALL),
-                     Paragraph(xml(entry["clause"] or "–"), CELL_SMALL)])
-    widths = [26 * mm, 28 * mm, 18 * mm, 40 * mm]
+        rows.append([Paragraph(xml(symbol(key)), CELL), shown,
+                     Paragraph(xml(source + (f"; {clause}" if clause else "")), CELL_SMALL),
+                     Paragraph(xml(", ".join(entry["methods"])), CELL_SMALL)])
+    widths = [22 * mm, 18 * mm, 100 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    out += data_table(header, rows, widths, extra_style=[("ALIGN", (2, 0), (2, -1), "RIGHT")])
+    out += data_table(header, rows, widths, extra_style=[("ALIGN", (1, 0), (1, -1), "RIGHT")])
     return out

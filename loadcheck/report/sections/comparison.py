@@ -17,11 +17,11 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck.report.charts import ReferenceLine, figure_block
-from loadcheck.report.formatting import factor, number, xml
+from loadcheck.report.formatting import factor, number, quantity, symbol, xml
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import cell, head, heading, note, section_heading
-from loadcheck.report.styles import BODY, FRAME_WIDTH
+from loadcheck.report.styles import BODY, FRAME_WIDTH, line_style
 from loadcheck.report.tables import auto_widths, chunks, data_table, spread
 from loadcheck.report.view import MethodView, ReportView, governing_value
 from loadcheck.results import CaseResult, Figure, Series
@@ -44,6 +44,10 @@ def comparison_section(view: ReportView, options: ReportOptions,
         out.append(Paragraph(
             "No reference method: the run used none of the default reference methods and "
             "none was chosen (--reference-method), so no ratios are given.", BODY))
+    out.append(note(
+        "Each method is drawn in one line style (colour, dash pattern, marker) in every "
+        "figure; methods with identical numbers share one (a = b). Points over the "
+        "configurations are not joined: the configurations have no order."))
     worst = {m.id: _worst_by_configuration(view, m) for m in view.methods}
     out += _factor_table(view, worst, reference_method)
     out += _factor_plot(view, worst)
@@ -76,14 +80,17 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
         "The largest governing factor over the drive settings of each configuration, with "
         "the drive (D) where it occurs" + ("; ratio: to the reference method's value in the "
                                            "same configuration." if reference else "."))]
-    for group in chunks(view.methods, METHODS_PER_TABLE):
-        with_ratio = [reference is not None and m.id != reference.id for m in group]
+    for chunk in chunks(view.groups, METHODS_PER_TABLE):
+        group = [g.first for g in chunk]
+        labels = {g.first.id: g.label for g in chunk}
+        with_ratio = [reference is not None and reference.id not in view.group_of[m.id].ids
+                      for m in group]
         top: list[Any] = [head("configuration")]
         second: list[Any] = [""]
         spans: list[tuple[Any, ...]] = [("SPAN", (0, 0), (0, 1))]
         column = 1
         for method, ratio in zip(group, with_ratio, strict=True):
-            top += [head(method.id, True, centre=ratio)] + ([""] if ratio else [])
+            top += [head(labels[method.id], True, centre=ratio)] + ([""] if ratio else [])
             second += [head("largest", True)] + ([head("ratio", True)] if ratio else [])
             if ratio:
                 spans.append(("SPAN", (column, 0), (column + 1, 0)))
@@ -114,16 +121,18 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
 def _factor_plot(view: ReportView,
                  worst: dict[str, dict[str, CaseResult | None]]) -> list[Flowable]:
     series = []
-    for method in view.methods:
+    styles = []
+    for group in view.groups:
         xs, ys = [], []
         for n, configuration in enumerate(view.configurations, 1):
-            result = worst[method.id][configuration.name]
+            result = worst[group.first.id][configuration.name]
             value = governing_value(result) if result else None
             if value is not None:
                 xs.append(float(n))
                 ys.append(value)
         if xs:
-            series.append(Series(label=method.id, x=xs, y=ys))
+            series.append(Series(label=group.label, x=xs, y=ys))
+            styles.append(line_style(group.style_index))
     if not series:
         return []
     figure = Figure(
@@ -132,7 +141,7 @@ def _factor_plot(view: ReportView,
         y_unit="1", series=series,
         caption="Each method's largest governing factor over the drive settings of a "
                 "configuration; the dashed line is the assumed Φ5.")
-    return figure_block(figure, integer_x=True,
+    return figure_block(figure, integer_x=True, styles=styles, points_only=True,
                         reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
 
 
@@ -140,8 +149,9 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
     header = [[head("method"), head("cases compared", True), head("smallest ratio", True),
                head("largest ratio", True), head("cases below the reference", True)]]
     rows = []
-    for method in view.methods:
-        if method.id == reference.id:
+    for group in view.groups:
+        method = group.first
+        if reference.id in group.ids:
             continue
         ratios = []
         for key, result in method.by_case.items():
@@ -152,7 +162,7 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
             if value is not None and ref_value:
                 ratios.append(value / ref_value)
         below = sum(1 for r in ratios if r < 1 - 1e-9)
-        rows.append([cell(method.id, 40 * mm), str(len(ratios)),
+        rows.append([cell(group.label, 40 * mm), str(len(ratios)),
                      f"{min(ratios):.3f}" if ratios else "–",
                      f"{max(ratios):.3f}" if ratios else "–", str(below)])
     if not rows:
@@ -172,7 +182,7 @@ def _deflection_keys(method: MethodView) -> list[str]:
 
 def _deflections(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = [*heading("Quasi-static boom-tip deflection by method")]
-    columns = [(m, key) for m in view.methods for key in _deflection_keys(m)]
+    columns = [(g.first, key) for g in view.groups for key in _deflection_keys(g.first)]
     if not columns:
         out.append(Paragraph(
             "No method of this run reports a quasi-static boom-tip deflection (a quantity "
@@ -193,37 +203,44 @@ def _deflections(view: ReportView) -> list[Flowable]:
             values.append(max(magnitudes) if magnitudes else None)
         table_values[(method.id, key)] = values
     for group in chunks(columns, METHODS_PER_TABLE):
-        header = [[head("configuration")] + [head(f"{m.id}: {k}", True) for m, k in group],
+        header = [[head("configuration")]
+                  + [head(f"{view.group_of[m.id].label}: {symbol(k)}", True)
+                     for m, k in group],
                   [""] + [head("m", True) for _ in group]]
         rows = []
         for n, configuration in enumerate(view.configurations):
             label = f"{view.config_code[configuration.name]}  {configuration.name}"
             rows.append([cell(label, 50 * mm)]
-                        + [number(table_values[(m.id, k)][n]) for m, k in group])
+                        + [quantity(table_values[(m.id, k)][n], "m") for m, k in group])
         widths = spread([50 * mm], len(group), maximum=26 * mm)
         out += data_table(header, rows, widths, numeric_from=1,
                           extra_style=[("SPAN", (0, 0), (0, 1))])
     series = []
+    styles = []
     for (method_id, key), values in table_values.items():
         points = [(float(n), v) for n, v in enumerate(values, 1) if v is not None]
         if points:
-            series.append(Series(label=f"{method_id}: {key}", x=[p[0] for p in points],
-                                 y=[p[1] for p in points]))
+            group = view.group_of[method_id]
+            series.append(Series(label=f"{group.label}: {symbol(key)}",
+                                 x=[p[0] for p in points], y=[p[1] for p in points]))
+            styles.append(line_style(group.style_index))
     if series:
         out += figure_block(Figure(
             title="Quasi-static boom-tip deflection by configuration (after Stölzner et al. "
                   "2020, Figure 9)",
             x_label="configuration no. (C)", x_unit="1", y_label="largest |deflection|",
-            y_unit="m", series=series), integer_x=True)
+            y_unit="m", series=series), integer_x=True, styles=styles, points_only=True)
     return out
 
 
 def _against_acceleration_time(view: ReportView) -> list[Flowable]:
     series = []
+    styles = []
     table: dict[float, dict[str, float]] = {}
     labels: list[str] = []
-    for method in view.methods:
-        for name in method.governing_names():
+    for group in view.groups:
+        method = group.first
+        for k, name in enumerate(method.governing_names()):
             by_time: dict[float, float] = {}
             for result in method.ok_results:
                 drive = view.drive_by_name.get(result.drive)
@@ -231,15 +248,20 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
                 if drive is None or record is None or name not in result.governing_factors:
                     continue
                 t_a = drive.acceleration_time_s
-                by_time[t_a] = max(by_time.get(t_a, record.value), record.value)
+                by_time[t_a] = max(by_time.get(t_a, abs(record.value)), abs(record.value))
             if by_time:
-                label = f"{method.id}: {name}"
+                label = f"{group.label}: {symbol(name)}"
                 labels.append(label)
                 times = sorted(by_time)
                 series.append(Series(label=label, x=times, y=[by_time[t] for t in times]))
+                base = line_style(group.style_index)
+                # a method's second factor: its colour and marker, a lighter dash
+                styles.append(base if k == 0 else type(base)(
+                    base.colour, (2, 2) if base.dash != (2, 2) else (4, 1), base.marker))
                 for t in times:
                     table.setdefault(t, {})[label] = by_time[t]
-    out: list[Flowable] = [*heading("Governing factors against the acceleration time", keep=True)]
+    out: list[Flowable] = [*heading("Governing factors against the acceleration time",
+                                    space=110 * mm)]
     if not series:
         out.append(Paragraph("No governing factor to plot.", BODY))
         return out
@@ -249,7 +271,8 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
         y_unit="1", series=series,
         caption="For every drive setting's t_a, the largest value over all configurations "
                 "(and over drive settings with the same t_a); the dashed line is the "
-                "assumed Φ5."), reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
+                "assumed Φ5."), reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)],
+        styles=styles)
     out += _time_table(table, labels)
     return out
 

@@ -28,11 +28,12 @@ def index_section(view: ReportView, section: SectionRef) -> list[Flowable]:
     out = section_heading(section)
     out.append(note(
         "Page of each configuration's details (factors, quantities, forces and torques for "
-        "every drive setting) in each method's section; the page numbers are links."))
-    for group in chunks(list(enumerate(view.methods, 1)), METHODS_PER_TABLE):
+        "every drive setting) in each method's appendix section; the page numbers are "
+        "links."))
+    for group in chunks(list(enumerate(view.groups, 1)), METHODS_PER_TABLE):
         header: list[list[Any]] = [
             [head("no."), head("configuration"), head("load", True), head("radius", True),
-             head("rope", True)] + [head(m.id, True) for _, m in group],
+             head("rope", True)] + [head(m.label, True) for _, m in group],
             ["", "", head("kg", True), head("m", True), head("m", True)]
             + [head("page", True) for _ in group],
         ]
@@ -44,7 +45,7 @@ def index_section(view: ReportView, section: SectionRef) -> list[Flowable]:
                  input_value(configuration.rope_length_m)]
                 + [PageRef(configuration_key(view, m_number, c_number), 9 * mm)
                    for m_number, _ in group])
-        titles = ["no.", "configuration", "load", "radius", "rope"] + [m.id for _, m in group]
+        titles = ["no.", "configuration", "load", "radius", "rope"] + [m.label for _, m in group]
         texts = [[view.config_code[c.name], c.name, input_value(c.load_kg),
                   input_value(c.radius_m), input_value(c.rope_length_m)] + ["000"] * len(group)
                  for c in view.configurations]

@@ -17,7 +17,13 @@ from typing import Any
 from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
-from loadcheck.report.formatting import number, unit_label, unit_of_field, xml
+from loadcheck.report.formatting import (
+    display_unit,
+    number,
+    to_display,
+    unit_of_field,
+    xml,
+)
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import head, heading, note, section_heading
 from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
@@ -125,20 +131,44 @@ def inputs_section(view: ReportView, section: SectionRef) -> list[Flowable]:
     return out
 
 
+LONG_VALUE = 240
+"""Characters above which a value is printed in full below its table (a table row must
+fit on a page)."""
+
+
+def _shown(field: str, value: Any) -> tuple[str, str]:
+    """A scalar input as printed, and its unit: converted to the report's unit where the
+    report prints one (N·m → kN·m), else as given."""
+    unit = unit_of_field(field)
+    if not unit:
+        return input_value(value), ""
+    if isinstance(value, int | float) and not isinstance(value, bool) \
+            and display_unit(unit) != unit:
+        return input_value(to_display(float(value), unit)), display_unit(unit)
+    return input_value(value), unit
+
+
 def _scalars(view: ReportView, data: Mapping[str, Any]) -> list[Flowable]:
     locations = view.summary.provenance.input.locations
     rows = []
+    long_values: list[tuple[str, str]] = []
     for path, value in flatten(data):
         if any(path.startswith(block + "[") for block in LIST_BLOCKS):
             continue
         field = path.rsplit(".", 1)[-1]
-        rows.append([Paragraph(xml(path), CELL), Paragraph(xml(input_value(value)), CELL),
-                     unit_label(unit_of_field(field) or "1") if unit_of_field(field) else "",
+        text, unit = _shown(field, value)
+        if len(text) > LONG_VALUE:
+            long_values.append((path, text))
+            text = f"{text[:80]} … (in full below the table)"
+        rows.append([Paragraph(xml(path), CELL), Paragraph(xml(text), CELL), unit,
                      Paragraph(xml(locations.get(path, DEFAULT)), CELL_SMALL)])
     header = [[head("field"), head("value"), head("unit"), head("source")]]
-    widths = [52 * mm, 62 * mm, 14 * mm]
+    widths = [50 * mm, 66 * mm, 14 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    return [*heading("Crane, analysis and design"), *data_table(header, rows, widths)]
+    out = [*heading("Crane, analysis and design"), *data_table(header, rows, widths)]
+    for path, text in long_values:
+        out.append(Paragraph(f"<b>{xml(path)}</b>: {xml(text)}", CELL_SMALL))
+    return out
 
 
 def _list(
@@ -156,7 +186,7 @@ def _list(
         + [head(f, _numeric(items, f)) for f in fields] + [head(d[0], True) for d in derived]
         + [head("source")],
         ([""] if code is not None else [])
-        + [head(unit_label(unit_of_field(f)) if unit_of_field(f) else "", True) for f in fields]
+        + [head(unit_of_field(f), True) for f in fields]
         + [head(d[1], True) for d in derived] + [""],
     ]
     rows = []

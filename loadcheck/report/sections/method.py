@@ -15,21 +15,22 @@
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from reportlab.lib.units import mm
-from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer, TableStyle
+from reportlab.platypus import Table as LayoutTable
 
-from loadcheck.report.charts import figure_block
+from loadcheck.report.charts import Plot, figure_block, figure_drawing
 from loadcheck.report.formatting import (
     column_texts,
     factor,
-    number,
     percent,
     quantity,
-    to_display,
+    symbol,
     unit_label,
     xml,
 )
@@ -48,9 +49,19 @@ from loadcheck.report.sections.common import (
 )
 from loadcheck.report.sections.index import configuration_key
 from loadcheck.report.sections.inputs import input_value
-from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FAIL, FRAME_WIDTH, H3, NOTE
+from loadcheck.report.styles import (
+    BODY,
+    CAPTION,
+    CELL,
+    CELL_SMALL,
+    FAIL,
+    FRAME_WIDTH,
+    H3,
+    NOTE,
+)
 from loadcheck.report.tables import chunks, data_table, spread
 from loadcheck.report.view import (
+    MethodGroup,
     MethodView,
     ReportView,
     governing_factor,
@@ -59,6 +70,7 @@ from loadcheck.report.view import (
 )
 from loadcheck.results import CaseResult, Figure, Force, Series, Table
 
+_NUMBER = re.compile(r"\d+(?:\.\d+)?")
 VALUES_PER_TABLE = 8
 DRIVES_PER_TABLE = 7
 
@@ -82,38 +94,65 @@ class ValueColumn:
     governing: bool
 
     def label(self) -> str:
-        return self.key + ("*" if self.governing else "")
+        """The value's symbol (* governing factor)."""
+        return value_symbol(self.kind, self.key) + ("*" if self.governing else "")
+
+
+def value_symbol(kind: str, key: str) -> str:
+    """The printed symbol of a factor, quantity or slewing torque."""
+    if kind == "torque":
+        return "T_rig" if "rigid" in key else "T_des"
+    return symbol(key)
 
 
 def method_section(
     view: ReportView,
     method_number: int,
-    method: MethodView,
+    group: MethodGroup,
     figures: Sequence[PluginFigure],
     problems: Sequence[str],
     options: ReportOptions,
     section: SectionRef,
 ) -> list[Flowable]:
+    """One section for a group of methods that gave identical numbers (usually one)."""
+    method = group.first
     columns = value_columns(view, method)
     out = section_heading(section)
-    out += _about(view, method)
+    if len(group.methods) > 1:
+        out.append(Paragraph(
+            f"These {len(group.methods)} methods gave identical numbers (factors, forces and "
+            "torques) in every case; they share this section. Their warnings and checks are "
+            "listed for each.", BODY))
+    for member in group.methods:
+        out += _about(view, member)
     out += sub_heading(view.anchor("m", method_number, "values"),
-                       f"{section.number}.1 Values and clauses")
-    out += _legend(view, method, columns)
-    out += sub_heading(view.anchor("m", method_number, "governing"),
-                       f"{section.number}.2 Governing case")
+                       f"{section.number}.1 Values, clauses and the governing case")
     out += _governing_case(view, method, columns, figures, problems)
     out += sub_heading(view.anchor("m", method_number, "notes"),
-                       f"{section.number}.3 Warnings, errors and failed checks")
-    out += _notes(view, method)
-    out += sub_heading(view.anchor("m", method_number, "details"),
-                       f"{section.number}.4 Details by configuration", closed=True)
+                       f"{section.number}.2 Warnings, errors and failed checks")
+    for member in group.methods:
+        if len(group.methods) > 1:
+            out.append(Paragraph(f"<b>{xml(member.id)}</b>", BODY))
+        out += _notes(view, member)
+    return out
+
+
+def details_section(
+    view: ReportView,
+    method_number: int,
+    group: MethodGroup,
+    options: ReportOptions,
+    section: SectionRef,
+) -> list[Flowable]:
+    """Appendix: one group's values and design forces per configuration and drive."""
+    method = group.first
+    columns = value_columns(view, method)
+    out = section_heading(section)
     out.append(note(
         "Per configuration: the values that vary with the drive setting (* governing "
         "factor), then the factored (design) forces on every mass item and the hoist load in "
-        "kN for every drive setting (design force = factor × rigid-body force; the rigid-body "
-        "forces of the governing case are listed in full above). Values the same in every "
-        "case are in the table of values and clauses."))
+        "kN for every drive setting (design force = factor × rigid-body force). Values the "
+        "same in every case are in the method's table of values and clauses."))
     for c_number, configuration in enumerate(view.configurations, 1):
         out += _configuration(view, method, method_number, c_number, configuration.name,
                               columns, options)
@@ -162,49 +201,65 @@ def _about(view: ReportView, method: MethodView) -> list[Flowable]:
     info = method.info
     values = [v for r in method.ok_results if (v := governing_value(r)) is not None]
     text = (f"<b>{xml(info.title)}</b> — {xml(info.standard)}, edition {xml(info.edition)}; "
-            f"plugin {xml(view.plugin_label(info))}. {len(method.results)} cases, "
-            f"{len(method.errored)} failed. ")
+            f"plugin {xml(view.plugin_label(info))}. Method id <b>{xml(info.id)}</b>"
+            f"{' (binding)' if info.id == view.proof_method_id else ' (informative)'}. "
+            f"{len(method.results)} cases: {len(method.ok_results)} computed, "
+            f"{len(method.errored)} could not be computed, {len(method.not_applicable)} "
+            "not applicable. ")
     if values:
-        text += (f"Governing factors ({xml(', '.join(method.governing_names()))}) from "
+        text += (f"Governing factors "
+                 f"({xml(', '.join(symbol(n) for n in method.governing_names()))}) from "
                  f"{factor(min(values))} to {factor(max(values))} against the assumed "
                  f"Φ5 = {view.phi5_assumed:.3f}.")
-    out: list[Flowable] = [Paragraph(text, BODY)]
-    if info.clauses:
-        out.append(Paragraph("Clauses: " + "; ".join(xml(c) for c in info.clauses), NOTE))
-    return out
+    return [Paragraph(text, BODY)]
 
 
-def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]) -> list[Flowable]:
-    header = [[head("value"), head("unit"), head("in every case", True),
-               head("description"), head("source, clause")]]
+def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn],
+            worst: CaseResult | None) -> list[Flowable]:
+    """Every value: symbol, unit, its value in the governing case, whether it varies,
+    description and JSON key, source and clause."""
+    header = [[head("value"), head("unit"),
+               head(f"governing case {view.case_code(worst)}" if worst else "governing case",
+                    True),
+               head("varies by", False), head("description [JSON key]"),
+               head("source", True)]]
     rows = []
+    sources: dict[str, int] = {}
+
+    def source_ref(text: str) -> str:
+        return f"[{sources.setdefault(text, len(sources) + 1)}]"
+
     for column in columns:
         first = method.first_value(column.kind, column.key)
         assert first is not None
-        if column.varies == "nothing":
-            shown = quantity(first.value, first.unit)
-        else:
-            shown = f"by {column.varies}"
+        record = value_of(worst, column.kind, column.key) if worst is not None else None
+        value = quantity(record.value, record.unit) if record is not None else "–"
+        shown = "–" if column.varies == "nothing" else column.varies
         checked = getattr(first, "checked_against_licensed_text", None)
         source = first.source_document + (f"; {first.clause}" if first.clause else "")
-        if checked is False:
-            source += " (not checked against the licensed text)"
         rows.append([Paragraph(xml(column.label()), CELL), unit_label(first.unit),
-                     shown, Paragraph(xml(first.description), CELL_SMALL),
-                     Paragraph(xml(source), CELL_SMALL)])
+                     value, shown, Paragraph(xml(first.description) + f" <font color='#555555'>"
+                                             f"[{xml(column.key)}]</font>", CELL_SMALL),
+                     source_ref(source) + (" †" if checked is False else "")])
     force_clauses = dict.fromkeys(
         (f.kind, f.factor_name, f.clause) for r in method.ok_results[:1] for f in r.forces)
     for kind, factor_name, clause in force_clauses:
-        rows.append([Paragraph(xml(f"{kind} forces"), CELL), "kN", "by case",
-                     Paragraph(xml(f"rigid-body {kind} force × {factor_name}"), CELL_SMALL),
-                     Paragraph(xml(clause or "–"), CELL_SMALL)])
-    widths = [36 * mm, 12 * mm, 20 * mm, 50 * mm]
-    widths.append(FRAME_WIDTH - sum(widths))
-    out = [*data_table(header, rows, widths, extra_style=[("ALIGN", (2, 0), (2, -1), "RIGHT")]),
-           note("* governing factor: the assumed Φ5 is checked against it. in every case: the "
-                "value where it is the same in every case; else what it depends on: the "
-                "configuration (then given in each configuration's details), the drive "
-                "setting (table below) or both (the case).")]
+        rows.append([Paragraph(xml(f"{kind} forces"), CELL), "kN", "below", "case",
+                     Paragraph(xml(f"rigid-body {kind} force × {symbol(factor_name)}"),
+                               CELL_SMALL), source_ref(clause or "–")])
+    widths = [30 * mm, 13 * mm, 21 * mm, 19 * mm]
+    widths.append(FRAME_WIDTH - sum(widths) - 14 * mm)
+    widths.append(14 * mm)
+    out = [*data_table(header, rows, widths, extra_style=[("ALIGN", (2, 0), (2, -1), "RIGHT"),
+                                                          ("ALIGN", (5, 0), (5, -1), "RIGHT")]),
+           note("Sources and clauses: " + "; ".join(
+               f"<b>[{n}]</b> {xml(text)}" for text, n in sources.items()) + "."),
+           note("* governing factor: the assumed Φ5 is checked against it. varies by: – the "
+                "same in every case; else what the value depends on: the configuration, the "
+                "drive setting (table below) or both (the case; every case in the appendix, "
+                "--appendix). [key]: the value's name in the JSON summary. †: a value from a "
+                "standard not checked against its licensed text (listed once in the design "
+                "basis).")]
     out += _by_drive(view, method, [c for c in columns if c.varies == "drive"])
     return out
 
@@ -214,8 +269,19 @@ def _by_drive(view: ReportView, method: MethodView,
     """Values that depend on the drive setting alone, once per drive."""
     if not columns:
         return []
-    out: list[Flowable] = [*heading("Values that depend on the drive setting only", H3)]
     results = {r.drive: r for r in reversed(method.ok_results)}
+    if len(columns) <= 2:
+        lines = []
+        for column in columns:
+            texts = column_texts([_value(results.get(d.name), column) for d in view.drives],
+                                 column.unit)
+            unit = unit_label(column.unit)
+            lines.append(f"<b>{xml(column.label())}</b> [{xml(unit)}]: " + ", ".join(
+                f"{view.drive_code[d.name]} {t}" for d, t in zip(view.drives, texts,
+                                                                  strict=True)))
+        return [Paragraph("Depending on the drive setting only: " + "; ".join(lines) + ".",
+                          BODY)]
+    out: list[Flowable] = [*heading("Values that depend on the drive setting only", H3)]
     for group in chunks(list(columns), VALUES_PER_TABLE):
         header = [[head("drive")] + [head(c.label(), True) for c in group],
                   [""] + [head(unit_label(c.unit), True) for c in group]]
@@ -246,69 +312,83 @@ def _governing_case(
         name, record = pair
         out.append(Paragraph(
             f"<b>{xml(view.case_code(worst))}</b>: configuration {xml(worst.configuration)}, "
-            f"drive {xml(worst.drive)}. Largest governing factor <b>{xml(name)} = "
+            f"drive {xml(worst.drive)}. Largest governing factor <b>{xml(symbol(name))} = "
             f"{factor(record.value)}</b> ({xml(record.clause or record.source_document)}), "
-            f"margin of the assumed Φ5 {percent(view.margin(record.value))}.", BODY))
-        out += _case_values(worst, columns)
+            f"margin of the assumed Φ5 {percent(view.margin(abs(record.value)))}.", BODY))
+    out += _legend(view, method, columns, worst)
+    if worst is not None:
         out += _force_detail(worst.forces)
         for table in worst.tables:
-            out += table_flowables(table)
-            figure = table_figure(table)
-            if figure is not None:
-                out += figure_block(figure, note=f"From the results of {view.case_code(worst)}.")
+            out += _table_with_plot(view, worst, table)
     for entry in figures:
-        out += figure_block(entry.figure, note=f"Figure data from plugin {entry.plugin}.")
+        out += figure_block(entry.figure, note=f"Figure data from plugin {entry.plugin}.",
+                            plot_height=52 * mm)
     if problems:
         out.append(Paragraph("Figures that could not be drawn:", BODY))
         out += bullets(xml(p) for p in problems)
     return out
 
 
-def _case_values(result: CaseResult, columns: Sequence[ValueColumn]) -> list[Flowable]:
-    header = [[head("value"), head("value", True), head("unit"), head("source, clause")]]
-    rows = []
-    for column in columns:
-        record = value_of(result, column.kind, column.key)
-        if record is None:
-            continue
-        rows.append([Paragraph(xml(column.label()), CELL), quantity(record.value, record.unit),
-                     unit_label(record.unit),
-                     Paragraph(xml(record.source_document
-                                   + (f"; {record.clause}" if record.clause else "")),
-                               CELL_SMALL)])
-    widths = [42 * mm, 22 * mm, 14 * mm]
-    widths.append(FRAME_WIDTH - sum(widths))
-    return data_table(header, rows, widths, extra_style=[("ALIGN", (1, 0), (1, -1), "RIGHT")])
-
-
 def _force_detail(forces: Sequence[Force]) -> list[Flowable]:
+    """The governing case's inertia forces (the centrifugal ones are in the design load
+    cases; their factor is in the table above)."""
+    forces = [f for f in forces if f.kind == "inertia"]
     if not forces:
         return []
-    header = [[head("item"), head("kind"), head("rigid-body", True), head("factor"),
-               head("value", True), head("design", True), head("clause")],
-              ["", "", head("kN", True), "", head("–", True), head("kN", True), ""]]
-    rows = [[Paragraph(xml(f.item), CELL), f.kind, number(to_display(f.rigid_body_n, "N")),
-             Paragraph(xml(f.factor_name), CELL_SMALL), factor(f.factor),
-             number(to_display(f.design_n, "N")), Paragraph(xml(f.clause or "–"), CELL_SMALL)]
-            for f in forces]
-    widths = [38 * mm, 17 * mm, 17 * mm, 24 * mm, 12 * mm, 17 * mm]
-    widths.append(FRAME_WIDTH - sum(widths))
-    spans = [("SPAN", (c, 0), (c, 1)) for c in (0, 1, 3, 6)]
-    return [*heading("Forces", H3), *data_table(
-        header, rows, widths, extra_style=[*spans, ("ALIGN", (2, 0), (2, -1), "RIGHT"),
-                                           ("ALIGN", (4, 0), (5, -1), "RIGHT")])]
+    header = [[head("item"), head("kind"), head("F_rig", True), head("factor"),
+               head("", True), head("F_des", True)],
+              ["", "", head("kN", True), "", "", head("kN", True)]]
+    rows = [[cell(f.item, 52 * mm), f.kind, quantity(f.rigid_body_n, "N"),
+             cell(symbol(f.factor_name), 30 * mm), factor(f.factor),
+             quantity(f.design_n, "N")] for f in forces]
+    widths = [52 * mm, 22 * mm, 20 * mm, 30 * mm, 16 * mm, 20 * mm]
+    spans = [("SPAN", (c, 0), (c, 1)) for c in (0, 1)] + [("SPAN", (3, 0), (4, 0))]
+    return [*heading("Inertia forces of the governing case (accelerating; braking with the "
+                     "opposite sign)", H3),
+            *data_table(header, rows, widths,
+                        extra_style=[*spans, ("ALIGN", (2, 0), (2, -1), "RIGHT"),
+                                     ("ALIGN", (4, 0), (5, -1), "RIGHT")])]
 
 
-def table_flowables(table: Table) -> list[Flowable]:
+SIDE_BY_SIDE_ROWS = 24
+"""A method's table of up to this many rows and four columns stands beside its plot."""
+
+
+def _table_with_plot(view: ReportView, worst: CaseResult, table: Table) -> list[Flowable]:
+    """A method's table and the plot of its `plot_columns`: side by side when the table
+    is small, else one below the other."""
+    figure = table_figure(table)
+    if figure is None:
+        return table_flowables(table)
+    caption = f"From the results of {view.case_code(worst)}."
+    if len(table.rows) > SIDE_BY_SIDE_ROWS or len(table.columns) > 4:
+        return [*table_flowables(table),
+                *figure_block(figure, note=caption, plot_height=48 * mm)]
+    left = 16 * mm * len(table.columns) + 4 * mm
+    right = FRAME_WIDTH - left
+    plot = figure_drawing(figure, width=right, plot_height=44 * mm)
+    table_part = table_flowables(table, width=left - 4 * mm, with_title=False)
+    block = LayoutTable([[table_part, Plot(plot) if plot is not None else ""]],
+                        colWidths=[left, right], hAlign="LEFT")
+    block.setStyle(TableStyle([("VALIGN", (0, 0), (-1, -1), "TOP"),
+                               ("LEFTPADDING", (0, 0), (-1, -1), 0),
+                               ("RIGHTPADDING", (0, 0), (-1, -1), 0)]))
+    return [*heading(table.title, H3, space=70 * mm, keep=True), block,
+            Paragraph(xml(f"{figure.title}. {caption}"), CAPTION)]
+
+
+def table_flowables(table: Table, width: float = FRAME_WIDTH,
+                    with_title: bool = True) -> list[Flowable]:
     """A method's own table with its title and units."""
-    header = [[head(c, True) for c in table.columns],
+    header = [[head(symbol(c), True) for c in table.columns],
               [head(unit_label(u), True) for u in table.units]]
     columns = [column_texts([row[i] if i < len(row) else None for row in table.rows],
                       table.units[i] if i < len(table.units) else "")
                for i in range(len(table.columns))]
     rows = [[texts[r] for texts in columns] for r in range(len(table.rows))]
-    widths = spread([], len(table.columns), maximum=24 * mm)
-    return [*heading(table.title, H3), *data_table(header, rows, widths, numeric_from=0)]
+    widths = spread([], len(table.columns), total=width, maximum=24 * mm)
+    body = data_table(header, rows, widths, numeric_from=0)
+    return [*heading(table.title, H3), *body] if with_title else body
 
 
 def table_figure(table: Table) -> Figure | None:
@@ -322,14 +402,15 @@ def table_figure(table: Table) -> Figure | None:
         if name not in table.columns:
             continue
         i = table.columns.index(name)
-        series.append(Series(label=name, x=x, y=[row[i] for row in table.rows]))
+        series.append(Series(label=symbol(name), x=x, y=[row[i] for row in table.rows]))
         units.append(table.units[i] if i < len(table.units) else "")
     if not series:
         return None
     same_unit = len(set(units)) == 1
     return Figure(
-        title=f"{table.title}: {', '.join(s.label for s in series)} against {table.columns[0]}",
-        x_label=table.columns[0], x_unit=table.units[0] if table.units else "",
+        title=f"{table.title}: {', '.join(s.label for s in series)} against "
+              f"{symbol(table.columns[0])}",
+        x_label=symbol(table.columns[0]), x_unit=table.units[0] if table.units else "",
         y_label=", ".join(s.label for s in series), y_unit=units[0] if same_unit else "",
         series=series,
     )
@@ -337,9 +418,19 @@ def table_figure(table: Table) -> Figure | None:
 
 def _notes(view: ReportView, method: MethodView) -> list[Flowable]:
     warnings: dict[str, list[str]] = {}
+    similar: dict[str, str] = {}
+    variants: dict[str, set[str]] = {}
     for result in method.results:
         for warning in result.warnings:
-            warnings.setdefault(warning, []).append(view.case_code(result))
+            # warnings that differ only in their numbers are listed once
+            pattern = _NUMBER.sub("#", warning)
+            first = similar.setdefault(pattern, warning)
+            variants.setdefault(first, set()).add(warning)
+            warnings.setdefault(first, []).append(view.case_code(result))
+    warnings = {(text if len(variants[text]) == 1 else
+                 f"{text} (the numbers differ between the cases: {len(variants[text])} "
+                 "variants; each case's text in the JSON summary)"): codes
+                for text, codes in warnings.items()}
     errors: dict[str, list[str]] = {}
     for result in method.errored:
         errors.setdefault(result.error or "unknown error", []).append(view.case_code(result))
@@ -348,11 +439,16 @@ def _notes(view: ReportView, method: MethodView) -> list[Flowable]:
         for verdict in result.verdicts:
             if verdict.status == "fail":
                 checks.setdefault(verdict.check, []).append(view.case_code(result))
+    not_applicable: dict[str, list[str]] = {}
+    for result in method.not_applicable:
+        not_applicable.setdefault(result.error or "no reason given", []).append(
+            view.case_code(result))
     out: list[Flowable] = []
-    if not (warnings or errors or checks):
+    if not (warnings or errors or checks or not_applicable):
         return [Paragraph("None: no warning, no error, every check passed.", BODY)]
     for title, groups, colour in (("Errors", errors, "#B00020"),
                                   ("Failed checks", checks, "#B00020"),
+                                  ("Did not apply", not_applicable, "#555555"),
                                   ("Warnings", warnings, "#8A5A00")):
         if groups:
             out.append(Paragraph(f"<font color='{colour}'><b>{title}</b></font>", BODY))
@@ -404,8 +500,10 @@ def _configuration(
         texts = [column_texts([_value(r, c) for r in results], c.unit) for c in group]
         for i, (drive, result) in enumerate(zip(view.drives, results, strict=True)):
             row: list[Any] = [view.drive_code[drive.name]]
-            if result is None or result.status == "error":
-                row += ["error" if result is not None else "–"] + [""] * (len(group) - 1)
+            if result is None or result.status != "ok":
+                shown = "–" if result is None else (
+                    "error" if result.status == "error" else "n/a")
+                row += [shown] + [""] * (len(group) - 1)
                 styles[i] = [("TEXTCOLOR", (1, 0), (1, 0), FAIL)]
             else:
                 for n, value_column in enumerate(group, 1):
@@ -426,6 +524,10 @@ def _configuration(
             out.append(Paragraph(
                 f"<font color='#B00020'>{xml(view.case_code(result))}: method failed: "
                 f"{xml(result.error or '')}</font>", NOTE))
+        elif result is not None and result.status == "not_applicable":
+            out.append(Paragraph(
+                f"{xml(view.case_code(result))}: not applicable: {xml(result.error or '')}",
+                NOTE))
     if options.case_tables == "all":
         for result in results:
             if result is not None:
@@ -462,10 +564,10 @@ def _force_matrix(view: ReportView, results: Sequence[CaseResult | None]) -> lis
         rows = []
         for (item, kind), factor_name in keys.items():
             row: list[Any] = [cell(item, 40 * mm, small=True), kind,
-                              cell(factor_name, 24 * mm, small=True)]
+                              cell(symbol(factor_name), 24 * mm, small=True)]
             for d in group:
                 force = lookup[d].get((item, kind))
-                row.append(number(to_display(force.design_n, "N")) if force else "–")
+                row.append(quantity(force.design_n, "N") if force else "–")
             rows.append(row)
         widths = spread([40 * mm, 17 * mm, 24 * mm], len(group), maximum=17 * mm)
         spans = [("SPAN", (c, 0), (c, 1)) for c in (0, 1, 2)]

@@ -1,4 +1,4 @@
-"""Title page: the title block (what crane, who, when, which software and input) and contents."""
+"""Title block (what crane, which run, which input) and the table of contents."""
 
 from __future__ import annotations
 
@@ -13,7 +13,6 @@ from loadcheck.report.pages import PageRef
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import cell
 from loadcheck.report.styles import (
-    BODY,
     CELL,
     CELL_BOLD,
     FRAME_WIDTH,
@@ -30,64 +29,62 @@ from loadcheck.report.view import ReportView
 TITLE_TEXT = "Slewing load summary for the proof of strength"
 
 
-def title_section(view: ReportView, contents: Sequence[SectionRef]) -> list[Flowable]:
-    """The title block and the table of contents."""
+def title_section(view: ReportView) -> list[Flowable]:
+    """The title block: what crane, which run, which input (short, so that the verdict and
+    the approval block fit on page 1)."""
     crane = view.crane.crane
     prov = view.summary.provenance
     subtitle = f"{crane.manufacturer} · {crane.model}"
     if crane.identifier:
         subtitle += f" · {crane.identifier}"
+    binding = view.proof_method_id
     rows = [
-        ("Manufacturer", crane.manufacturer),
-        ("Model", crane.model),
-        ("Identifier", crane.identifier or "–"),
-        ("Crane type", crane.type.replace("_", " ")),
-        ("Revision", crane.revision or "–"),
-        ("Configurations", f"{len(view.configurations)} configurations × {len(view.drives)} "
-                           f"drive settings = {view.case_count} cases (see the index of "
-                           "configurations)"),
+        ("Crane", f"{crane.manufacturer}, {crane.model}, {crane.type.replace('_', '-')}"
+                  + (f", {crane.identifier}" if crane.identifier else "")),
+        ("Cases", f"{len(view.configurations)} configurations × {len(view.drives)} drive "
+                  f"settings = {view.case_count} cases"),
         ("Methods", ", ".join(m.id for m in view.methods) or "none"),
+        ("Binding method", f"{binding} (design.proof_method)" if binding
+         else "none named (design.proof_method): every method is informative"),
         ("Assumed Φ5", f"{view.phi5_assumed:.3f} (design.phi5_assumed)"),
-        ("Prepared by", crane.prepared_by or "–"),
-        ("Checked by", crane.checked_by or "–"),
-        ("Date", view.created.strftime("%Y-%m-%d %H:%M UTC")),
-        ("Software", f"loadcheck {prov.loadcheck_version} (Python {prov.python_version})"),
-        ("Input file", prov.input.file_name),
-        ("Input SHA-256", prov.input.sha256),
-        ("Read by", f"reader {prov.input.reader}"),
+        ("Run", f"{view.created.strftime('%Y-%m-%d %H:%M UTC')}, loadcheck "
+                f"{prov.loadcheck_version} (Python {prov.python_version})"),
+        ("Input", f"{prov.input.file_name}, read by {prov.input.reader}; SHA-256 "
+                  f"{prov.input.sha256}"),
     ]
     cells = [[Paragraph(xml(k), CELL_BOLD), Paragraph(xml(v), CELL)] for k, v in rows]
-    block = Table(cells, colWidths=[32 * mm, FRAME_WIDTH - 32 * mm], hAlign="LEFT")
+    block = Table(cells, colWidths=[30 * mm, FRAME_WIDTH - 30 * mm], hAlign="LEFT")
     block.setStyle(TableStyle([
         ("BOX", (0, 0), (-1, -1), 0.8, RULE),
         ("LINEBELOW", (0, 0), (-1, -2), 0.25, RULE),
         ("BACKGROUND", (0, 0), (0, -1), LIGHT),
         ("VALIGN", (0, 0), (-1, -1), "TOP"),
-        ("TOPPADDING", (0, 0), (-1, -1), 2.2),
-        ("BOTTOMPADDING", (0, 0), (-1, -1), 2.6),
+        ("TOPPADDING", (0, 0), (-1, -1), 1.6),
+        ("BOTTOMPADDING", (0, 0), (-1, -1), 2.0),
     ]))
-    out: list[Flowable] = [
+    return [
         Paragraph(TITLE_TEXT, TITLE),
         Paragraph(xml(subtitle), SUBTITLE),
         block,
-        Spacer(1, 3 * mm),
+        Spacer(1, 2 * mm),
+        Paragraph(
+            "Characteristic loads from slewing (acceleration and deceleration of the slewing "
+            "drive), by every method the run used, with the verdict on the dynamic factor Φ5 "
+            "the design assumed. No partial safety factors are applied.", NOTE),
     ]
-    if crane.description:
-        out.append(Paragraph(xml(crane.description), NOTE))
-    out.append(Paragraph(
-        "Characteristic loads from slewing (acceleration and deceleration of the slewing "
-        "drive), by every method the run used, side by side, with the verdict on the "
-        "dynamic factor Φ5 the design assumed. No partial safety factors are applied.",
-        BODY))
-    out.append(Paragraph("Contents", H2))
+
+
+def contents_section(contents: Sequence[SectionRef]) -> list[Flowable]:
+    """The table of contents, page numbers linked."""
+    out: list[Flowable] = [Paragraph("Contents", H2)]
     toc = [[cell(s.heading, FRAME_WIDTH - 14 * mm), PageRef(s.key)] for s in contents]
     table = Table(toc, colWidths=[FRAME_WIDTH - 14 * mm, 14 * mm], hAlign="LEFT")
     table.setStyle(TableStyle([
         ("LINEBELOW", (0, 0), (-1, -1), 0.2, RULE),
         ("FONT", (0, 0), (-1, -1), fonts.REGULAR, TABLE_SIZE),
         ("VALIGN", (0, 0), (-1, -1), "TOP"),
-        ("TOPPADDING", (0, 0), (-1, -1), 1.5),
-        ("BOTTOMPADDING", (0, 0), (-1, -1), 2),
+        ("TOPPADDING", (0, 0), (-1, -1), 1.2),
+        ("BOTTOMPADDING", (0, 0), (-1, -1), 1.6),
     ]))
     out.append(table)
     return out

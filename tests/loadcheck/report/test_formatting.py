@@ -45,8 +45,10 @@ def test_factors_have_three_decimals_as_in_the_paper():
 
 
 def test_forces_and_torques_print_in_kilo_units():
-    assert quantity(337.5, "N") == "0.3375"
-    assert quantity(82160.0, "N·m") == "82.16"
+    assert quantity(337.5, "N") == "0.338"  # kN: three decimals
+    assert quantity(82160.0, "N·m") == "82.2"  # kN·m: one decimal
+    assert quantity(400000.0, "N·m") == "400.0"
+    assert quantity(0.0003308, "N") == "0.000"  # never 3.308e−7
     assert unit_label("N·m") == "kN·m"
     assert unit_label("1") == "–"
     assert to_display(2000.0, "N/m") == 2.0
@@ -78,7 +80,21 @@ def test_text_is_escaped_for_paragraphs():
 def test_a_column_of_close_values_lines_up_its_decimals():
     assert column_texts([0.0, 2.0, 20.0], "s") == ["0.00", "2.00", "20.00"]
     assert column_texts([82160.0, 164300.0], "N·m") == ["82.2", "164.3"]
-    # magnitudes far apart: each value keeps its significant digits
-    assert column_texts([0.0003308, 2.5], "m") == ["0.0003308", "2.500"]
+    # one number of decimals per quantity, whatever the magnitudes
+    assert column_texts([0.0003308, 2.5], "m") == ["0.0003", "2.5000"]
+    # a unit without a fixed rule keeps its significant digits
+    assert column_texts([0.0003308, 2.5], "m³") == ["0.0003308", "2.500"]
     assert column_texts([1.23456, None], "1") == ["1.235", "–"]
     assert column_texts([None, None], "m") == ["–", "–"]
+
+
+def test_result_keys_print_as_symbols_by_rule():
+    from loadcheck.report.formatting import symbol
+    assert symbol("phi5_load") == "Φ5,load"
+    assert symbol("psi_load") == "ψ_load"
+    assert symbol("t_max_s") == "t_max"
+    assert symbol("k2_n_per_m") == "k2"
+    assert symbol("omega_r_rad_s") == "ω_r"
+    assert symbol("mass_ratio") == "mass ratio"
+    assert symbol("x1_at_t_max_m") == "x1 at t max"
+    assert "_" not in symbol("boom_tip_deflection_m")

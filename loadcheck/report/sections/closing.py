@@ -1,0 +1,136 @@
+"""The closing sections: limitations, references, symbols and the formulas as used.
+
+The formulas are those of the models the built-in methods implement (Stölzner et al.
+2020, eqs. 1 and 3–10; the two-mass model of FEM 1.001, eq. 2), written in this report's
+notation, with the corrections of the printed eqs. 2, 6 and 7 stated.
+"""
+
+from __future__ import annotations
+
+from reportlab.lib.units import mm
+from reportlab.platypus import Flowable, Paragraph
+
+from loadcheck import GRAVITY_M_S2
+from loadcheck.report.sections import SectionRef
+from loadcheck.report.sections.common import bullets, head, heading, note, section_heading
+from loadcheck.report.styles import BODY, CELL, FRAME_WIDTH
+from loadcheck.report.tables import data_table
+from loadcheck.report.view import ReportView
+
+DOI = "10.5220/0009816300590067"
+
+LIMITATIONS = (
+    "Linear pendulum, small swing angles: the rope stiffness k1 = m1·g/l holds while the "
+    "swing angle x1/l stays small (some 10°); larger swings are outside the models.",
+    "Imposed drive motion: the slewing gear imposes the slewing angle φ(t) of the chosen "
+    "acceleration profile (the drive control follows it closely); drive elasticity, "
+    "backlash and controller dynamics are not modelled.",
+    "Two modes: the vibration model keeps the two lowest natural frequencies ω1, ω2 of "
+    "the crane out of the jib plane; higher modes are neglected (the paper finds them "
+    "negligible for slewing).",
+    "Slewing alone: no wind, no hoisting, no trolley travel and no other motion is "
+    "combined with slewing; the load combinations of the standard are formed downstream.",
+    "Characteristic loads only: no partial safety factors are applied; the proof of "
+    "strength applies them as its standard prescribes. No proof of fatigue.",
+    "The natural frequencies (or k2, m2) come from the manufacturer's FE modal analysis "
+    "and are taken as constant over the slewing motion.",
+    "Values from standards were not checked against their licensed text unless marked; "
+    "see the design basis.",
+)
+
+REFERENCES = (
+    ("[1]", "Stölzner, M., Kleeberger, M., Moll, M., Fottner, J.: Investigation of the "
+            "Dynamic Loads on Tower Cranes During Slewing Operations. SIMULTECH 2020, "
+            f"pp. 59–67. DOI {DOI}"),
+    ("[2]", "ISO 8686-1:2012, Cranes — Design principles for loads and load combinations "
+            "— Part 1: General."),
+    ("[3]", "ISO 8686-3:2018, Cranes — Design principles for loads and load combinations "
+            "— Part 3: Tower cranes."),
+    ("[4]", "FEM 1.001 (1998), Rules for the design of hoisting appliances, 3rd edition "
+            "revised."),
+    ("[5]", "EN 13001-2, Crane safety — General design — Part 2: Load actions."),
+    ("[6]", "EN 14439, Cranes — Tower cranes."),
+)
+
+SYMBOLS = (
+    ("m1", "kg", "hoist load"),
+    ("r", "m", "load radius (horizontal distance of the load from the slewing axis)"),
+    ("l", "m", "pendulum (rope) length"),
+    ("g", "m/s²", f"acceleration of gravity, {GRAVITY_M_S2:g}"),
+    ("k1", "N/m", "lateral stiffness of the load pendulum, m1·g/l"),
+    ("m2, k2", "kg, N/m", "structure's mass and lateral stiffness reduced to the load "
+                          "suspension point"),
+    ("ω1, ω2", "rad/s", "lowest natural frequencies: load and boom tip in phase (ω1), out of "
+                        "phase (ω2); ω1 < √(g/l) < ω2"),
+    ("ω, ω̇", "rad/s, rad/s²", "slewing speed; mean angular acceleration"),
+    ("t_a", "s", "acceleration time ω/ω̇ (the same for deceleration)"),
+    ("t_B", "s", "coast time at constant speed between acceleration and deceleration"),
+    ("a_m", "m/s²", "mean tangential acceleration at the load radius, r·ω̇"),
+    ("x1, x2", "m", "hoist load's swing relative to the boom tip; boom tip's lateral "
+                    "deflection"),
+    ("x1,m, x2,m", "m", "quasi-static values of x1, x2 under a_m"),
+    ("t_max", "s", "time of the largest |x2(t)| over the motion"),
+    ("Φ5", "–", "dynamic factor on the slewing inertia forces (ISO 8686); Φ5,s on the "
+                "structure's, Φ5,p on the hoist load's (vibration model)"),
+    ("ψ", "–", "dynamic factor of the FEM 1.001 two-mass model"),
+    ("μ", "–", "mass ratio m1/m2 of the FEM 1.001 model"),
+    ("F_t, F_r", "N (kN)", "tangential (inertia) and radial (centrifugal) force of a mass "
+                           "item or the hoist load; rig: rigid body, des: design"),
+    ("T_rig, T_des", "N·m (kN·m)", "rigid-body and design slewing torque"),
+    ("J_drive", "kg·m²", "rotating drive parts reduced to the slewing axis"),
+)
+
+FORMULAS = (
+    ("eq. 1", "k1 = m1·g/l"),
+    ("rigid body (ISO 8686)", "F_t,i = m_i·r_i·ω̇; F_r,i = m_i·r_i·ω²; "
+                              "T = ω̇·(Σ m_i·r_i² + J_drive + m1·r²); design force = Φ·F"),
+    ("eq. 2 (FEM 1.001), corrected", "m1·(ẍ + z̈) = −k1·z; m2·ẍ = k1·z + F with z = y − x. "
+                                     "The printed eq. 2 has the opposite sign of k1·z in "
+                                     "the first line (an unstable pendulum)."),
+    ("eq. 3", "m1·(ẍ1 + ẍ2) + k1·x1 = −m1·ẍ_A(t); m2·ẍ2 − k1·x1 + k2·x2 = −m2·ẍ_A(t); "
+              "x_A(t) = r·φ(t)"),
+    ("eq. 4", "det(M·λ² + K) = 0, M = [[m1, m1], [0, m2]], K = [[k1, 0], [−k1, k2]], "
+              "λ1² = −ω1², λ2² = −ω2²"),
+    ("eq. 5", "m2 = −k1²·m1 / ((k1 − m1·ω1²)·(k1 − m1·ω2²))"),
+    ("eq. 6, corrected", "k2 = −k1·m1²·ω1²·ω2² / ((k1 − m1·ω1²)·(k1 − m1·ω2²)). The paper "
+                         "prints m1 for m1², dimensionally wrong; this form gives back ω1 "
+                         "and ω2 through eq. 4."),
+    ("eq. 7, corrected", "x1,m = −m1·a_m/k1. The paper prints k2 for k1; x1,m is the static "
+                         "equilibrium of the first line of eq. 3."),
+    ("eq. 8", "x2,m = −(m1 + m2)·a_m/k2"),
+    ("eq. 9", "Φ5,s = x2(t_max)/x2,m (used by its magnitude)"),
+    ("eq. 10", "Φ5,p = x1(t_max)/x1,m (signed relative to the structure's direction)"),
+)
+
+
+def limitations_section(section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    out += bullets(LIMITATIONS)
+    return out
+
+
+def references_section(section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    header = [[head("ref."), head("document")]]
+    rows = [[key, Paragraph(text, CELL)] for key, text in REFERENCES]
+    out += data_table(header, rows, [12 * mm, FRAME_WIDTH - 12 * mm])
+    out.append(note("Standards are cited by number only; nothing of their wording is "
+                    "reproduced."))
+    return out
+
+
+def symbols_section(view: ReportView, section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    header = [[head("symbol"), head("unit"), head("meaning")]]
+    rows = [[Paragraph(s, CELL), Paragraph(u, CELL), Paragraph(m, CELL)]
+            for s, u, m in SYMBOLS]
+    out += data_table(header, rows, [26 * mm, 26 * mm, FRAME_WIDTH - 52 * mm])
+    out += heading("Formulas as used")
+    out.append(Paragraph(
+        "The models of the built-in methods in this report's notation (equation numbers "
+        "of [1]; a method's own values and clauses are in its section). The solution of "
+        "eq. 3 is exact (modal superposition), not a numerical integration.", BODY))
+    rows = [[Paragraph(k, CELL), Paragraph(f, CELL)] for k, f in FORMULAS]
+    out += data_table([[head("equation"), head("as used")]], rows,
+                      [40 * mm, FRAME_WIDTH - 40 * mm])
+    return out

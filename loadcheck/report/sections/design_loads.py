@@ -1,0 +1,269 @@
+"""Design load cases: what the static calculation takes over, per configuration.
+
+Per configuration the governing drive setting under the binding method (the case with its
+largest governing factor; without a binding method, the envelope of all methods), and
+for every mass item and the hoist load: the rigid-body tangential force, the design
+tangential force while accelerating (+) and while braking (the opposite sign), the
+largest design tangential force over every drive setting (the envelope), and the radial
+(centrifugal) force at full speed; then the rigid and design slewing torque beside the
+drive's torque limit. Every number is a record's own (`Force.rigid_body_n`,
+`Force.design_n`, the torques); the report adds only the sign of braking.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from reportlab.graphics.shapes import Circle, Drawing, Line, Polygon, String
+from reportlab.lib import colors
+from reportlab.lib.units import mm
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph
+
+from loadcheck.report import fonts
+from loadcheck.report.charts import Plot
+from loadcheck.report.formatting import MINUS, factor, quantity, symbol, xml
+from loadcheck.report.options import ReportOptions
+from loadcheck.report.sections import SectionRef
+from loadcheck.report.sections.common import cell, head, note, section_heading
+from loadcheck.report.sections.inputs import input_value
+from loadcheck.report.styles import BODY, FAIL, FRAME_WIDTH, GREY
+from loadcheck.report.tables import data_table
+from loadcheck.report.view import MethodView, ReportView, failed_checks, governing_value
+from loadcheck.results import CaseResult, Force
+
+INERTIA = "inertia"
+CENTRIFUGAL = "centrifugal"
+
+
+def design_loads_section(view: ReportView, options: ReportOptions,
+                         section: SectionRef) -> list[Flowable]:
+    out = section_heading(section)
+    binding = view.binding
+    methods = [binding] if binding is not None else [g.first for g in view.groups]
+    if binding is not None:
+        out.append(Paragraph(
+            f"From the binding method <b>{xml(binding.id)}</b>: per configuration its "
+            "governing drive setting (largest governing factor).", BODY))
+    else:
+        out.append(Paragraph(
+            "<b>No method is binding</b> (design.proof_method): per configuration the case "
+            "with the largest governing factor of all methods (the envelope), with its "
+            "method. Informative until a binding method is named.", BODY))
+    out += _sign_sketch()
+    limit = view.crane.design.drive_torque_limit_nm
+    limit_text = (f"the drive's torque limit is {input_value(limit / 1e3)} kN·m "
+                  "(design.drive_torque_limit_nm)" if limit is not None
+                  else "no drive torque limit is given (design.drive_torque_limit_nm)")
+    out.append(note(
+        "F_t: tangential force in kN, + in the slewing direction of the jib side "
+        "(accelerating), the opposite sign while braking (a mass on the counter-jib side, "
+        "r < 0, has the opposite sign). F_r: radial (centrifugal) force at full speed, + away "
+        "from the axis towards the jib head. rig: rigid-body force; des: design force "
+        "(factor × rigid-body force, as the method's results give it). max |F_t,des|: the "
+        "envelope over every drive setting of the configuration, and where (D). T_rig, T_des: "
+        f"rigid and design slewing torque; {limit_text}. Characteristic values: no partial "
+        "safety factors."))
+    governing = [(c, _governing(view, methods, c.name)) for c in view.configurations]
+    if len(view.configurations) <= options.design_case_limit:
+        for configuration, pick in governing:
+            out += _configuration_block(view, configuration.name, pick,
+                                        show_method=binding is None)
+    else:
+        out += _compact(view, governing, options, show_method=binding is None)
+    return out
+
+
+def _governing(view: ReportView, methods: Sequence[MethodView],
+               configuration: str) -> tuple[MethodView, CaseResult] | None:
+    best: tuple[MethodView, CaseResult] | None = None
+    best_value = float("-inf")
+    for method in methods:
+        for drive in view.drives:
+            result = method.by_case.get((configuration, drive.name))
+            if result is None or result.status != "ok":
+                continue
+            value = governing_value(result)
+            if value is not None and value > best_value:
+                best, best_value = (method, result), value
+    return best
+
+
+def _torque_text(result: CaseResult) -> str:
+    parts = []
+    for label, record in (("T_rig", result.slewing_torque_rigid_nm),
+                          ("T_des", result.slewing_torque_design_nm)):
+        if record is not None:
+            parts.append(f"{label} = {quantity(record.value, record.unit)} kN·m")
+    return ", ".join(parts) or "no slewing torque given"
+
+
+def _configuration_block(view: ReportView, name: str,
+                         pick: tuple[MethodView, CaseResult] | None,
+                         show_method: bool) -> list[Flowable]:
+    code = view.config_code[name]
+    out: list[Flowable] = [CondPageBreak(45 * mm)]
+    if pick is None:
+        out.append(Paragraph(f"<b>{code} {xml(name)}</b>: no result with a governing "
+                             "factor.", BODY))
+        return out
+    method, result = pick
+    drive = view.drive_by_name[result.drive]
+    factors = ", ".join(f"{xml(symbol(k))} = {factor(result.factors[k].value)}"
+                        for k in result.governing_factors if k in result.factors)
+    failed = failed_checks(result)
+    text = (f"<b>{code} {xml(name)}</b> — governing drive {view.drive_code[drive.name]} "
+            f"({xml(drive.name)})" + (f", method {xml(method.id)}" if show_method else "")
+            + f"; {factors}; {_torque_text(result)}.")
+    if failed:
+        text += (f" <font color='#B00020'>Failed checks: {xml('; '.join(failed))}.</font>")
+    out.append(Paragraph(text, BODY))
+    out += _force_table(view, method, result)
+    return out
+
+
+def _force_table(view: ReportView, method: MethodView, result: CaseResult) -> list[Flowable]:
+    radius = {item.name: item.radius_m for item in view.crane.masses.items}
+    configuration = view.configurations_by_name[result.configuration]
+    tangential = [f for f in result.forces if f.kind == INERTIA]
+    radial = {f.item: f for f in result.forces if f.kind == CENTRIFUGAL}
+    envelope = _envelope(view, method, result.configuration)
+    header = [[head("item"), head("r", True), head("factor"), head("", True),
+               head("F_t,rig", True), head("F_t,des accel.", True),
+               head("F_t,des braking", True), head("max |F_t,des|", True),
+               head("F_r", True)],
+              ["", head("m", True), "", "", head("kN", True), head("kN", True),
+               head("kN", True), head("kN", True), head("kN", True)]]
+    rows: list[list[Any]] = []
+    for force in tangential:
+        r = radius.get(force.item, configuration.radius_m)
+        env = envelope.get(force.item)
+        rows.append([
+            cell(force.item, 36 * mm), input_value(r),
+            cell(symbol(force.factor_name), 22 * mm), factor(force.factor),
+            quantity(force.rigid_body_n, "N"), quantity(force.design_n, "N"),
+            _braking(force), f"{quantity(env[0], 'N')} {env[1]}" if env else "–",
+            quantity(radial[force.item].design_n, "N") if force.item in radial else "–"])
+    widths = [36 * mm, 13 * mm, 22 * mm, 13 * mm, 16 * mm, 18 * mm, 18 * mm, 24 * mm, 16 * mm]
+    spans = [("SPAN", (c, 0), (c, 1)) for c in (0, 2)] + [("SPAN", (2, 0), (3, 0))]
+    return data_table(header, rows, widths, numeric_from=4,
+                      extra_style=[*spans, ("ALIGN", (1, 0), (1, -1), "RIGHT"),
+                                   ("ALIGN", (3, 0), (3, -1), "RIGHT")])
+
+
+def _braking(force: Force) -> str:
+    value = -force.design_n
+    text = quantity(value, "N")
+    return text if text.lstrip(MINUS).strip("0.") else text.lstrip(MINUS)
+
+
+def _envelope(view: ReportView, method: MethodView,
+              configuration: str) -> dict[str, tuple[float, str]]:
+    """Per item, the largest |design tangential force| over the drive settings, and where."""
+    out: dict[str, tuple[float, str]] = {}
+    for drive in view.drives:
+        result = method.by_case.get((configuration, drive.name))
+        if result is None or result.status != "ok":
+            continue
+        for force in result.forces:
+            if force.kind != INERTIA:
+                continue
+            value = abs(force.design_n)
+            if force.item not in out or value > out[force.item][0]:
+                out[force.item] = (value, view.drive_code[drive.name])
+    return out
+
+
+def _compact(view: ReportView, governing: list, options: ReportOptions,
+             show_method: bool) -> list[Flowable]:
+    out: list[Flowable] = [note(
+        f"{len(view.configurations)} configurations are more than "
+        f"{options.design_case_limit}: one line per configuration, with the hoist load's "
+        "forces; every mass item's forces are in the appendix (--appendix) and in the JSON "
+        "summary.")]
+    header = [[head("no."), head("configuration"), head("drive")]
+              + ([head("method")] if show_method else [])
+              + [head("largest factor", True), head("hoist load F_t,des", True),
+                 head("hoist load F_r", True), head("T_rig", True), head("T_des", True),
+                 head("failed checks", True)],
+              ["", "", ""] + ([""] if show_method else [])
+              + [head("–", True), head("kN", True), head("kN", True), head("kN·m", True),
+                 head("kN·m", True), ""]]
+    rows = []
+    styles: dict[int, list[tuple[Any, ...]]] = {}
+    for n, (configuration, pick) in enumerate(governing):
+        code = view.config_code[configuration.name]
+        if pick is None:
+            rows.append([code, cell(configuration.name, 50 * mm), "–"]
+                        + (["–"] if show_method else []) + ["–"] * 6)
+            continue
+        method, result = pick
+        load = next((f for f in result.forces if f.kind == INERTIA
+                     and f.item not in {i.name for i in view.crane.masses.items}), None)
+        load_r = next((f for f in result.forces if f.kind == CENTRIFUGAL
+                       and f.item not in {i.name for i in view.crane.masses.items}), None)
+        failed = failed_checks(result)
+        if failed:
+            styles[n] = [("TEXTCOLOR", (-1, 0), (-1, 0), FAIL)]
+        rows.append([code, cell(configuration.name, 50 * mm), view.drive_code[result.drive]]
+                    + ([cell(method.id, 24 * mm)] if show_method else [])
+                    + [factor(governing_value(result)),
+                       quantity(load.design_n, "N") if load else "–",
+                       quantity(load_r.design_n, "N") if load_r else "–",
+                       quantity(result.slewing_torque_rigid_nm.value, "N·m")
+                       if result.slewing_torque_rigid_nm else "–",
+                       quantity(result.slewing_torque_design_nm.value, "N·m")
+                       if result.slewing_torque_design_nm else "–",
+                       str(len(failed)) if failed else ""])
+    fixed = [12 * mm, 50 * mm, 12 * mm] + ([24 * mm] if show_method else [])
+    rest = (FRAME_WIDTH - sum(fixed)) / 6
+    spans = [("SPAN", (c, 0), (c, 1)) for c in range(len(fixed))]
+    out += data_table(header, rows, [*fixed, *([rest] * 6)], numeric_from=len(fixed),
+                      extra_style=spans, row_style=lambda i, _r: styles.get(i, []))
+    return out
+
+
+def _sign_sketch() -> list[Flowable]:
+    """Plan view: the jib along +x, the slewing direction (+y at the jib side), the signs."""
+    fonts.register_fonts()
+    width, height = FRAME_WIDTH, 34 * mm
+    d = Drawing(width, height)
+    axis_x, axis_y = 62 * mm, 15 * mm
+    jib_end, counter_end = axis_x + 70 * mm, axis_x - 36 * mm
+    size = 7.5
+
+    def text(x: float, y: float, label: str, anchor: str = "start") -> None:
+        d.add(String(x, y, label, fontName=fonts.REGULAR, fontSize=size, textAnchor=anchor))
+
+    def arrow(x0: float, y0: float, x1: float, y1: float, dashed: bool = False) -> None:
+        d.add(Line(x0, y0, x1, y1, strokeWidth=1.1,
+                   strokeDashArray=[3, 2] if dashed else None))
+        ux, uy = (x1 - x0), (y1 - y0)
+        length = (ux * ux + uy * uy) ** 0.5
+        ux, uy = ux / length, uy / length
+        head = 2.2 * mm
+        d.add(Polygon([x1, y1,
+                       x1 - head * ux + head * 0.4 * uy, y1 - head * uy - head * 0.4 * ux,
+                       x1 - head * ux - head * 0.4 * uy, y1 - head * uy + head * 0.4 * ux],
+                      fillColor=colors.black, strokeColor=colors.black, strokeWidth=0.3))
+
+    d.add(Line(counter_end, axis_y, jib_end, axis_y, strokeWidth=2.4, strokeColor=GREY))
+    d.add(Circle(axis_x, axis_y, 2.2 * mm, fillColor=colors.white, strokeColor=colors.black,
+                 strokeWidth=0.8))
+    d.add(Line(axis_x - 1.2 * mm, axis_y, axis_x + 1.2 * mm, axis_y, strokeWidth=0.6))
+    d.add(Line(axis_x, axis_y - 1.2 * mm, axis_x, axis_y + 1.2 * mm, strokeWidth=0.6))
+    text(axis_x, axis_y - 7 * mm, "slewing axis", "middle")
+    text((axis_x + jib_end) / 2, axis_y - 5 * mm, "jib, r > 0", "middle")
+    text((axis_x + counter_end) / 2, axis_y - 5 * mm, "counter-jib, r < 0", "middle")
+    arrow(jib_end, axis_y, jib_end, axis_y + 13 * mm)
+    text(jib_end + 2 * mm, axis_y + 11 * mm, "+F_t: slewing direction, accelerating")
+    arrow(jib_end, axis_y, jib_end, axis_y - 11 * mm, dashed=True)
+    text(jib_end + 2 * mm, axis_y - 10 * mm, "braking: the opposite sign")
+    arrow(jib_end, axis_y, jib_end + 13 * mm, axis_y)
+    text(jib_end + 15 * mm, axis_y - 1 * mm, "+F_r")
+    arrow(counter_end, axis_y, counter_end, axis_y + 13 * mm)
+    text(counter_end + 2 * mm, axis_y + 11 * mm, "+F_t (a mass here: F_t < 0)")
+    arrow(counter_end, axis_y, counter_end - 13 * mm, axis_y)
+    text(counter_end - 13 * mm, axis_y + 2 * mm, "F_r < 0")
+    text(0, height - size, "Plan view, signs of the forces:")
+    return [Plot(d)]
