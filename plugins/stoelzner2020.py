@@ -494,7 +494,8 @@ def _warnings(case: Case, sweep: Sweep) -> list[str]:
 
 @hookimpl
 def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figure] | None:
-    """x1(t) and x2(t) of the run's governing case at its worst t_B (paper Fig. 8).
+    """x2(t) for every listed t_B with the quasi-static ±x2,m (paper Fig. 5), and x1(t),
+    x2(t) at the worst t_B (paper Fig. 8), both of the run's governing case.
 
     The governing case is the one with the largest governing factor (max of Φ5,s and
     Φ5,p, `CaseResult.governing_value`), the same case the report names for this method.
@@ -514,6 +515,8 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
     t_a = drive.acceleration_time_s
     t_max = worst.quantities["t_max_s"].value
     return [
+        coast_time_figure(crane, configuration, drive, worst.configuration, worst.drive,
+                          coast, window),
         Figure(
             title=f"Vibration model, {worst.configuration}, {worst.drive}, t_B = {coast:g} s",
             x_label="time t", x_unit="s", y_label="lateral displacement", y_unit="m",
@@ -560,4 +563,67 @@ def time_history(
     times = np.linspace(0.0, window_s, n_times)
     q, _ = response(system, p.load_vector(configuration.radius_m), excitation, times)
     return times, q[0, LOAD], q[0, STRUCTURE]
+
+
+# --------------------------------------------------------------------------- figure 5
+
+FIGURE5_MAX_COAST_TIMES = 11
+"""At most this many t_B curves in the coast-time figure (evenly chosen, the worst among
+them); more would be unreadable."""
+
+
+def figure5_coast_times(listed: Sequence[float], worst: float,
+                        limit: int = FIGURE5_MAX_COAST_TIMES) -> list[float]:
+    """The t_B to draw: every listed one, or `limit` of them evenly spread with the worst."""
+    times = sorted(dict.fromkeys(float(t) for t in listed))
+    if len(times) > limit:
+        picks = {times[round(i * (len(times) - 1) / (limit - 2))] for i in range(limit - 1)}
+        times = sorted(picks)
+    if worst not in times:
+        times = sorted([*times, float(worst)])
+    return times
+
+
+def quasi_static_x2_m(configuration: Configuration, drive: Drive) -> float:
+    """x2,m = −(m1 + m2)·a_m/k2 with a_m = r·ω̇ (eq. 8)."""
+    p = identify(configuration.load_kg, configuration.rope_length_m,
+                 configuration.omega1_rad_s, configuration.omega2_rad_s)
+    m2 = float(np.ravel(p.structure_mass_kg)[0])
+    k2 = float(np.ravel(p.structure_stiffness_n_per_m)[0])
+    a_m = configuration.radius_m * drive.acceleration_rad_s2
+    return -(configuration.load_kg + m2) * a_m / k2
+
+
+def coast_time_figure(crane: CraneDefinition, configuration: Configuration, drive: Drive,
+                      configuration_name: str, drive_name: str, worst_coast_s: float,
+                      window_s: float) -> Figure:
+    """x2(t) for every listed coast time t_B with the quasi-static ±x2,m lines of the
+    rigid-body approach (Stölzner et al. 2020, Figure 5)."""
+    listed = crane.analysis.coast_times_s
+    times_b = figure5_coast_times(listed, worst_coast_s)
+    series = []
+    for t_b in times_b:
+        times, _x1, x2 = time_history(crane, configuration, drive, t_b, window_s)
+        label = f"t_B = {t_b:g} s" + (" (worst)" if t_b == worst_coast_s else "")
+        series.append(Series(label=label, x=times.tolist(), y=x2.tolist()))
+    x2_m = quasi_static_x2_m(configuration, drive)
+    for sign, label in ((1.0, "+|x2,m| quasi-static (rigid body)"),
+                        (-1.0, "−|x2,m| quasi-static (rigid body)")):
+        series.append(Series(label=label, x=[0.0, window_s], y=[sign * abs(x2_m)] * 2))
+    caption = (f"Boom-tip deflection x2(t) for {len(times_b)} coast times t_B; the straight "
+               f"lines are the quasi-static deflection ±|x2,m| = {abs(x2_m):.4g} m under the "
+               "mean acceleration, what the rigid-body approach assumes "
+               "(cf. Stölzner et al. 2020, Figure 5).")
+    if len(times_b) < len(set(listed)):
+        caption += f" {len(set(listed))} t_B are listed; {len(times_b)} are drawn."
+    steps = np.diff(sorted(set(float(t) for t in listed)))
+    quarter = 0.25 * 2 * np.pi / configuration.omega1_rad_s
+    if steps.size and crane.analysis.coast_time_search == "discrete" and steps.max() > quarter:
+        caption += (f" The listed t_B are up to {steps.max():.3g} s apart, more than a quarter "
+                    f"of the lower mode's period 2π/ω1 ({quarter:.3g} s): the worst t_B may "
+                    "lie between them; set analysis.coast_time_search = \"continuous\".")
+    return Figure(
+        title=f"Vibration model, {configuration_name}, {drive_name}: x2(t) for every t_B",
+        x_label="time t", x_unit="s", y_label="boom-tip deflection x2", y_unit="m",
+        series=series, caption=caption)
 

@@ -42,7 +42,11 @@ from loadcheck.report.sections.closing import (
 )
 from loadcheck.report.sections.comparison import comparison_section
 from loadcheck.report.sections.design_loads import design_loads_section
-from loadcheck.report.sections.glance import by_case_tables, glance_section
+from loadcheck.report.sections.glance import (
+    by_case_tables,
+    failed_checks_table,
+    glance_section,
+)
 from loadcheck.report.sections.index import index_section
 from loadcheck.report.sections.inputs import inputs_section
 from loadcheck.report.sections.method import PluginFigure, details_section, method_section
@@ -118,14 +122,15 @@ def build_report(
     for n, (group, section) in enumerate(zip(view.groups, method_refs, strict=True), 1):
         group_figures = [f for m in group.methods for f in figures.get(m.id, ())]
         group_problems = [p for m in group.methods for p in figure_problems.get(m.id, ())]
-        story += [CondPageBreak(120 * mm), *method_section(
+        story += [CondPageBreak(80 * mm), *method_section(
             view, n, group, group_figures, group_problems, options, section)]
-    story += [CondPageBreak(120 * mm), *comparison_section(view, options, comparison)]
+    story += [CondPageBreak(100 * mm), *comparison_section(view, options, comparison)]
     story += [CondPageBreak(90 * mm), *limitations_section(limitations)]
     story += [CondPageBreak(70 * mm), *references_section(references)]
     story += [CondPageBreak(90 * mm), *symbols_section(view, symbols)]
     if appendix:
-        story += [PageBreak(), *index_section(view, appendix[0]), *by_case_tables(view)]
+        story += [PageBreak(), *index_section(view, appendix[0]), *by_case_tables(view),
+                  *failed_checks_table(view)]
         for n, (group, section) in enumerate(zip(view.groups, appendix[1:], strict=True), 1):
             story += [PageBreak(), *details_section(view, n, group, options, section)]
 

@@ -31,22 +31,24 @@ def basis_section(view: ReportView, section: SectionRef) -> list[Flowable]:
 
 
 def _methods(view: ReportView) -> list[Flowable]:
-    header = [[head("method id"), head("standard, edition"), head("title"), head("plugin"),
-               head("clauses the method implements (each value's clause: in its section)")]]
+    header = [[head("method id"), head("role"), head("standard, edition"), head("title"),
+               head("plugin")]]
     rows = []
     for method in view.methods:
         role = "binding" if method.id == view.proof_method_id else "informative"
-        clauses = list(dict.fromkeys(method.info.clauses))
         rows.append([
-            Paragraph(xml(method.id) + f"<br/><font color='#555555'>{role}</font>", CELL),
+            Paragraph(xml(method.id), CELL),
+            role,
             Paragraph(xml(f"{method.info.standard}, {method.info.edition}"), CELL),
             Paragraph(xml(method.info.title), CELL_SMALL),
             Paragraph(xml(view.plugin_label(method.info)), CELL_SMALL),
-            Paragraph("<br/>".join(xml(c) for c in clauses) or "–", CELL_SMALL),
         ])
-    widths = [24 * mm, 22 * mm, 36 * mm, 28 * mm]
+    widths = [28 * mm, 18 * mm, 26 * mm, 70 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    return [*heading("Methods"), *data_table(header, rows, widths)]
+    return [*heading("Methods"), *data_table(header, rows, widths), note(
+        "The clauses and equations each method applied are listed with every value in the "
+        "method's section; the standards' values not checked against their licensed text "
+        "are listed once below.")]
 
 
 def _plugins(view: ReportView) -> list[Flowable]:

@@ -121,10 +121,8 @@ def references_section(section: SectionRef) -> list[Flowable]:
 
 def symbols_section(view: ReportView, section: SectionRef) -> list[Flowable]:
     out = section_heading(section)
-    header = [[head("symbol"), head("unit"), head("meaning")]]
-    rows = [[Paragraph(s, CELL), Paragraph(u, CELL), Paragraph(m, CELL)]
-            for s, u, m in SYMBOLS]
-    out += data_table(header, rows, [26 * mm, 26 * mm, FRAME_WIDTH - 52 * mm])
+    out.append(Paragraph("; ".join(f"<b>{s}</b> [{u}] {m}" for s, u, m in SYMBOLS) + ".",
+                         BODY))
     out += heading("Formulas as used")
     out.append(Paragraph(
         "The models of the built-in methods in this report's notation (equation numbers "

@@ -49,7 +49,8 @@ def comparison_section(view: ReportView, options: ReportOptions,
         "figure; methods with identical numbers share one (a = b). Points over the "
         "configurations are not joined: the configurations have no order."))
     worst = {m.id: _worst_by_configuration(view, m) for m in view.methods}
-    out += _factor_table(view, worst, reference_method)
+    out.append(note("The governing factor of every method per configuration, with the drive "
+                    "where it occurs and the margin, is tabled in the summary at a glance."))
     out += _factor_plot(view, worst)
     if reference_method is not None:
         out += _ratio_statistics(view, reference_method)
@@ -142,6 +143,7 @@ def _factor_plot(view: ReportView,
         caption="Each method's largest governing factor over the drive settings of a "
                 "configuration; the dashed line is the assumed Φ5.")
     return figure_block(figure, integer_x=True, styles=styles, points_only=True,
+                        plot_height=50 * mm,
                         reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
 
 
@@ -229,7 +231,8 @@ def _deflections(view: ReportView) -> list[Flowable]:
             title="Quasi-static boom-tip deflection by configuration (after Stölzner et al. "
                   "2020, Figure 9)",
             x_label="configuration no. (C)", x_unit="1", y_label="largest |deflection|",
-            y_unit="m", series=series), integer_x=True, styles=styles, points_only=True)
+            y_unit="m", series=series), integer_x=True, styles=styles, points_only=True,
+            plot_height=50 * mm)
     return out
 
 
@@ -272,8 +275,7 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
         caption="For every drive setting's t_a, the largest value over all configurations "
                 "(and over drive settings with the same t_a); the dashed line is the "
                 "assumed Φ5."), reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)],
-        styles=styles)
-    out += _time_table(table, labels)
+        styles=styles, plot_height=50 * mm)
     return out
 
 

@@ -102,7 +102,7 @@ def _configuration_block(view: ReportView, name: str,
                          pick: tuple[MethodView, CaseResult] | None,
                          show_method: bool) -> list[Flowable]:
     code = view.config_code[name]
-    out: list[Flowable] = [CondPageBreak(45 * mm)]
+    out: list[Flowable] = [CondPageBreak(38 * mm)]
     if pick is None:
         out.append(Paragraph(f"<b>{code} {xml(name)}</b>: no result with a governing "
                              "factor.", BODY))
@@ -112,11 +112,12 @@ def _configuration_block(view: ReportView, name: str,
     factors = ", ".join(f"{xml(symbol(k))} = {factor(result.factors[k].value)}"
                         for k in result.governing_factors if k in result.factors)
     failed = failed_checks(result)
-    text = (f"<b>{code} {xml(name)}</b> — governing drive {view.drive_code[drive.name]} "
-            f"({xml(drive.name)})" + (f", method {xml(method.id)}" if show_method else "")
+    text = (f"<b>{code} {xml(name)}</b> — governing drive {view.drive_code[drive.name]}"
+            + (f", method {xml(method.id)}" if show_method else "")
             + f"; {factors}; {_torque_text(result)}.")
     if failed:
-        text += (f" <font color='#B00020'>Failed checks: {xml('; '.join(failed))}.</font>")
+        text += (f" <font color='#B00020'>{len(failed)} check{'s' if len(failed) > 1 else ''} "
+                 "fail.</font>")
     out.append(Paragraph(text, BODY))
     out += _force_table(view, method, result)
     return out
@@ -128,24 +129,22 @@ def _force_table(view: ReportView, method: MethodView, result: CaseResult) -> li
     tangential = [f for f in result.forces if f.kind == INERTIA]
     radial = {f.item: f for f in result.forces if f.kind == CENTRIFUGAL}
     envelope = _envelope(view, method, result.configuration)
-    header = [[head("item"), head("r", True), head("factor"), head("", True),
-               head("F_t,rig", True), head("F_t,des accel.", True),
-               head("F_t,des braking", True), head("max |F_t,des|", True),
-               head("F_r", True)],
-              ["", head("m", True), "", "", head("kN", True), head("kN", True),
-               head("kN", True), head("kN", True), head("kN", True)]]
+    header = [[head("item"), head("r [m]", True), head("factor"), head("", True),
+               head("F_t,rig [kN]", True), head("F_t,des accel. [kN]", True),
+               head("F_t,des braking [kN]", True), head("max |F_t,des| [kN]", True),
+               head("F_r [kN]", True)]]
     rows: list[list[Any]] = []
     for force in tangential:
         r = radius.get(force.item, configuration.radius_m)
         env = envelope.get(force.item)
         rows.append([
-            cell(force.item, 36 * mm), input_value(r),
-            cell(symbol(force.factor_name), 22 * mm), factor(force.factor),
+            cell(force.item, 44 * mm), input_value(r),
+            cell(symbol(force.factor_name), 20 * mm), factor(force.factor),
             quantity(force.rigid_body_n, "N"), quantity(force.design_n, "N"),
             _braking(force), f"{quantity(env[0], 'N')} {env[1]}" if env else "–",
             quantity(radial[force.item].design_n, "N") if force.item in radial else "–"])
-    widths = [36 * mm, 13 * mm, 22 * mm, 13 * mm, 16 * mm, 18 * mm, 18 * mm, 24 * mm, 16 * mm]
-    spans = [("SPAN", (c, 0), (c, 1)) for c in (0, 2)] + [("SPAN", (2, 0), (3, 0))]
+    widths = [44 * mm, 11 * mm, 20 * mm, 12 * mm, 17 * mm, 18 * mm, 18 * mm, 22 * mm, 15 * mm]
+    spans = [("SPAN", (2, 0), (3, 0))]
     return data_table(header, rows, widths, numeric_from=4,
                       extra_style=[*spans, ("ALIGN", (1, 0), (1, -1), "RIGHT"),
                                    ("ALIGN", (3, 0), (3, -1), "RIGHT")])

@@ -47,7 +47,7 @@ def glance_section(view: ReportView, options: ReportOptions,
     out = section_heading(section)
     out.append(Paragraph(_statement(view), BODY))
     out += _method_overview(view)
-    out += _failed_checks(view)
+    out += _not_applicable(view)
     out += _by_configuration(view, options)
     return out
 
@@ -144,7 +144,21 @@ def _margin_style(margin: float | None, column: int) -> list[tuple[Any, ...]]:
     return [("TEXTCOLOR", (column, 0), (column, 0), PASS)]
 
 
-def _failed_checks(view: ReportView) -> list[Flowable]:
+def _not_applicable(view: ReportView) -> list[Flowable]:
+    """The methods that did not apply to some cases, with the reasons (from the results)."""
+    reasons: dict[tuple[str, str], list[str]] = {}
+    for method in view.methods:
+        for result in method.not_applicable:
+            reasons.setdefault((method.id, result.error or "no reason given"), []).append(
+                view.case_code(result))
+    if not reasons:
+        return []
+    return [*heading("Methods that did not apply", space=25 * mm), *bullets(
+        f"<b>{xml(m)}</b>: {xml(reason)} — {xml(case_list(codes))}"
+        for (m, reason), codes in reasons.items())]
+
+
+def failed_checks_table(view: ReportView) -> list[Flowable]:
     """Every failed check, grouped by method and check, with the cases."""
     groups: dict[tuple[str, str], list[str]] = {}
     for method in view.methods:

@@ -127,7 +127,9 @@ def method_section(
         out += _about(view, member)
     out += sub_heading(view.anchor("m", method_number, "values"),
                        f"{section.number}.1 Values, clauses and the governing case")
-    out += _governing_case(view, method, columns, figures, problems)
+    full = view.binding is None or view.binding.id in group.ids or options.with_appendix
+    out += _governing_case(view, method, columns, figures, problems,
+                           full=full)
     out += sub_heading(view.anchor("m", method_number, "notes"),
                        f"{section.number}.2 Warnings, errors and failed checks")
     for member in group.methods:
@@ -221,7 +223,7 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
     header = [[head("value"), head("unit"),
                head(f"governing case {view.case_code(worst)}" if worst else "governing case",
                     True),
-               head("varies by", False), head("description [JSON key]"),
+               head("varies by", False), head("description"),
                head("source", True)]]
     rows = []
     sources: dict[str, int] = {}
@@ -237,9 +239,9 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
         shown = "–" if column.varies == "nothing" else column.varies
         checked = getattr(first, "checked_against_licensed_text", None)
         source = first.source_document + (f"; {first.clause}" if first.clause else "")
-        rows.append([Paragraph(xml(column.label()), CELL), unit_label(first.unit),
-                     value, shown, Paragraph(xml(first.description) + f" <font color='#555555'>"
-                                             f"[{xml(column.key)}]</font>", CELL_SMALL),
+        rows.append([Paragraph(xml(column.label()) + f"<br/><font color='#555555'>"
+                               f"{xml(column.key)}</font>", CELL_SMALL), unit_label(first.unit),
+                     value, shown, Paragraph(xml(first.description), CELL_SMALL),
                      source_ref(source) + (" †" if checked is False else "")])
     force_clauses = dict.fromkeys(
         (f.kind, f.factor_name, f.clause) for r in method.ok_results[:1] for f in r.forces)
@@ -247,7 +249,7 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
         rows.append([Paragraph(xml(f"{kind} forces"), CELL), "kN", "below", "case",
                      Paragraph(xml(f"rigid-body {kind} force × {symbol(factor_name)}"),
                                CELL_SMALL), source_ref(clause or "–")])
-    widths = [30 * mm, 13 * mm, 21 * mm, 19 * mm]
+    widths = [38 * mm, 13 * mm, 21 * mm, 19 * mm]
     widths.append(FRAME_WIDTH - sum(widths) - 14 * mm)
     widths.append(14 * mm)
     out = [*data_table(header, rows, widths, extra_style=[("ALIGN", (2, 0), (2, -1), "RIGHT"),
@@ -257,9 +259,9 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
            note("* governing factor: the assumed Φ5 is checked against it. varies by: – the "
                 "same in every case; else what the value depends on: the configuration, the "
                 "drive setting (table below) or both (the case; every case in the appendix, "
-                "--appendix). [key]: the value's name in the JSON summary. †: a value from a "
-                "standard not checked against its licensed text (listed once in the design "
-                "basis).")]
+                "--appendix). Below each symbol in grey: the value's name in the JSON summary. "
+                "†: a value from a standard not checked against its licensed text (listed "
+                "once in the design basis).")]
     out += _by_drive(view, method, [c for c in columns if c.varies == "drive"])
     return out
 
@@ -301,6 +303,7 @@ def _governing_case(
     columns: Sequence[ValueColumn],
     figures: Sequence[PluginFigure],
     problems: Sequence[str],
+    full: bool = True,
 ) -> list[Flowable]:
     out: list[Flowable] = []
     worst = method.worst()
@@ -316,6 +319,22 @@ def _governing_case(
             f"{factor(record.value)}</b> ({xml(record.clause or record.source_document)}), "
             f"margin of the assumed Φ5 {percent(view.margin(abs(record.value)))}.", BODY))
     out += _legend(view, method, columns, worst)
+    if not full:
+        if worst is not None and (worst.tables or figures):
+            out.append(note(
+                "An informative method: its governing case's forces, tables and figures are "
+                "in the appendix (--appendix); the design loads rest on the binding method."))
+        return out
+    out += governing_extras(view, method, figures, problems)
+    return out
+
+
+def governing_extras(view: ReportView, method: MethodView, figures: Sequence[PluginFigure],
+                     problems: Sequence[str]) -> list[Flowable]:
+    """The governing case's inertia forces, the method's tables with their plots, and the
+    figures plugins gave for the method."""
+    out: list[Flowable] = []
+    worst = method.worst()
     if worst is not None:
         out += _force_detail(worst.forces)
         for table in worst.tables:
@@ -452,7 +471,7 @@ def _notes(view: ReportView, method: MethodView) -> list[Flowable]:
                                   ("Warnings", warnings, "#8A5A00")):
         if groups:
             out.append(Paragraph(f"<font color='{colour}'><b>{title}</b></font>", BODY))
-            out += bullets(f"{xml(text)} — {xml(case_list(codes))}"
+            out += bullets(f"{xml(text)} — {xml(case_list(codes, 8))}"
                            for text, codes in groups.items())
     return out
 
