@@ -122,12 +122,12 @@ def build_report(
     for n, (group, section) in enumerate(zip(view.groups, method_refs, strict=True), 1):
         group_figures = [f for m in group.methods for f in figures.get(m.id, ())]
         group_problems = [p for m in group.methods for p in figure_problems.get(m.id, ())]
-        story += [CondPageBreak(80 * mm), *method_section(
+        story += [CondPageBreak(75 * mm), *method_section(
             view, n, group, group_figures, group_problems, options, section)]
     story += [CondPageBreak(100 * mm), *comparison_section(view, options, comparison)]
-    story += [CondPageBreak(90 * mm), *limitations_section(limitations)]
-    story += [CondPageBreak(70 * mm), *references_section(references)]
-    story += [CondPageBreak(90 * mm), *symbols_section(view, symbols)]
+    story += [CondPageBreak(50 * mm), *limitations_section(limitations)]
+    story += [CondPageBreak(50 * mm), *references_section(references)]
+    story += [CondPageBreak(50 * mm), *symbols_section(view, symbols)]
     if appendix:
         story += [PageBreak(), *index_section(view, appendix[0]), *by_case_tables(view),
                   *failed_checks_table(view)]

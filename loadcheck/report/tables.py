@@ -115,7 +115,7 @@ def data_table(
         # a group's heading row with its first row
         count = hi - lo
         if lo == 0:
-            commands.append(("NOSPLIT", (0, 0), (-1, n_header + min(2, count - 1))))
+            commands.append(("NOSPLIT", (0, 0), (-1, n_header + min(1, count - 1))))
         if hi == len(body):
             commands.append(("NOSPLIT", (0, n_header + max(count - 3, 0)), (-1, -1)))
         for row in local_groups:

@@ -52,15 +52,15 @@ def _methods(view: ReportView) -> list[Flowable]:
 
 
 def _plugins(view: ReportView) -> list[Flowable]:
+    """The loaded plugins with their versions, in one paragraph (the methods' plugins are
+    in the table above)."""
     prov = view.summary.provenance
-    header = [[head("plugin"), head("distribution"), head("version"), head("methods"),
-               head("readers")]]
-    rows = [[Paragraph(xml(p.name), CELL), Paragraph(xml(p.distribution or "–"), CELL),
-             xml(p.version or "–"), Paragraph(xml(", ".join(p.methods) or "–"), CELL),
-             Paragraph(xml(", ".join(p.readers) or "–"), CELL)] for p in prov.plugins]
-    widths = [30 * mm, 30 * mm, 18 * mm, 60 * mm]
-    widths.append(FRAME_WIDTH - sum(widths))
-    out: list[Flowable] = [*heading("Plugins loaded"), *data_table(header, rows, widths)]
+    parts = []
+    for p in prov.plugins:
+        what = ", ".join([*p.methods, *(f"reader {r}" for r in p.readers)]) or "nothing"
+        parts.append(f"<b>{xml(p.name)}</b> ({xml(p.distribution or 'no distribution')} "
+                     f"{xml(p.version or '?')}): {xml(what)}")
+    out: list[Flowable] = [Paragraph("Plugins loaded: " + "; ".join(parts) + ".", BODY)]
     if prov.plugin_errors:
         out.append(Paragraph("Plugins that failed to load and were skipped:", BODY))
         out += bullets(xml(e) for e in prov.plugin_errors)

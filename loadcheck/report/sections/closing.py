@@ -12,7 +12,7 @@ from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck import GRAVITY_M_S2
 from loadcheck.report.sections import SectionRef
-from loadcheck.report.sections.common import bullets, head, heading, note, section_heading
+from loadcheck.report.sections.common import head, heading, note, section_heading
 from loadcheck.report.styles import BODY, CELL, FRAME_WIDTH
 from loadcheck.report.tables import data_table
 from loadcheck.report.view import ReportView
@@ -91,21 +91,23 @@ FORMULAS = (
               "x_A(t) = r·φ(t)"),
     ("eq. 4", "det(M·λ² + K) = 0, M = [[m1, m1], [0, m2]], K = [[k1, 0], [−k1, k2]], "
               "λ1² = −ω1², λ2² = −ω2²"),
-    ("eq. 5", "m2 = −k1²·m1 / ((k1 − m1·ω1²)·(k1 − m1·ω2²))"),
-    ("eq. 6, corrected", "k2 = −k1·m1²·ω1²·ω2² / ((k1 − m1·ω1²)·(k1 − m1·ω2²)). The paper "
-                         "prints m1 for m1², dimensionally wrong; this form gives back ω1 "
-                         "and ω2 through eq. 4."),
-    ("eq. 7, corrected", "x1,m = −m1·a_m/k1. The paper prints k2 for k1; x1,m is the static "
-                         "equilibrium of the first line of eq. 3."),
-    ("eq. 8", "x2,m = −(m1 + m2)·a_m/k2"),
-    ("eq. 9", "Φ5,s = x2(t_max)/x2,m (used by its magnitude)"),
-    ("eq. 10", "Φ5,p = x1(t_max)/x1,m (signed relative to the structure's direction)"),
+    ("eqs. 5 and 6, eq. 6 corrected",
+     "m2 = −k1²·m1 / ((k1 − m1·ω1²)·(k1 − m1·ω2²)); k2 = −k1·m1²·ω1²·ω2² / ((k1 − m1·ω1²)·"
+     "(k1 − m1·ω2²)). The paper prints m1 for m1² in eq. 6, dimensionally wrong; this form "
+     "gives back ω1 and ω2 through eq. 4."),
+    ("eqs. 7 and 8, eq. 7 corrected",
+     "x1,m = −m1·a_m/k1; x2,m = −(m1 + m2)·a_m/k2. The paper prints k2 for k1 in eq. 7; x1,m "
+     "is the static equilibrium of the first line of eq. 3."),
+    ("eqs. 9 and 10", "Φ5,s = x2(t_max)/x2,m (used by its magnitude); Φ5,p = x1(t_max)/x1,m "
+                      "(signed relative to the structure's direction)"),
 )
 
 
 def limitations_section(section: SectionRef) -> list[Flowable]:
     out = section_heading(section)
-    out += bullets(LIMITATIONS)
+    out.append(Paragraph("The loads of this summary hold within these limits: "
+                         + " ".join(f"({n}) {text}" for n, text in enumerate(LIMITATIONS, 1)),
+                         BODY))
     return out
 
 

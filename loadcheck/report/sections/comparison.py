@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from reportlab.lib.units import mm
-from reportlab.platypus import Flowable, Paragraph
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph
 
 from loadcheck.report.charts import ReferenceLine, figure_block
 from loadcheck.report.formatting import factor, number, quantity, symbol, xml
@@ -143,7 +143,7 @@ def _factor_plot(view: ReportView,
         caption="Each method's largest governing factor over the drive settings of a "
                 "configuration; the dashed line is the assumed Φ5.")
     return figure_block(figure, integer_x=True, styles=styles, points_only=True,
-                        plot_height=50 * mm,
+                        plot_height=44 * mm,
                         reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
 
 
@@ -183,7 +183,8 @@ def _deflection_keys(method: MethodView) -> list[str]:
 
 
 def _deflections(view: ReportView) -> list[Flowable]:
-    out: list[Flowable] = [*heading("Quasi-static boom-tip deflection by method")]
+    out: list[Flowable] = [*heading("Quasi-static boom-tip deflection by method",
+                                    space=70 * mm)]
     columns = [(g.first, key) for g in view.groups for key in _deflection_keys(g.first)]
     if not columns:
         out.append(Paragraph(
@@ -232,7 +233,7 @@ def _deflections(view: ReportView) -> list[Flowable]:
                   "2020, Figure 9)",
             x_label="configuration no. (C)", x_unit="1", y_label="largest |deflection|",
             y_unit="m", series=series), integer_x=True, styles=styles, points_only=True,
-            plot_height=50 * mm)
+            plot_height=44 * mm)
     return out
 
 
@@ -263,8 +264,7 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
                     base.colour, (2, 2) if base.dash != (2, 2) else (4, 1), base.marker))
                 for t in times:
                     table.setdefault(t, {})[label] = by_time[t]
-    out: list[Flowable] = [*heading("Governing factors against the acceleration time",
-                                    space=110 * mm)]
+    out: list[Flowable] = [CondPageBreak(85 * mm)]
     if not series:
         out.append(Paragraph("No governing factor to plot.", BODY))
         return out
@@ -275,7 +275,7 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
         caption="For every drive setting's t_a, the largest value over all configurations "
                 "(and over drive settings with the same t_a); the dashed line is the "
                 "assumed Φ5."), reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)],
-        styles=styles, plot_height=50 * mm)
+        styles=styles, plot_height=44 * mm)
     return out
 
 
