@@ -12,9 +12,11 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import BinaryIO
 
-from loadcheck.errors import LoadcheckError, OutputError, UsageError
+from loadcheck.crane import CraneDefinition
+from loadcheck.errors import InputError, LoadcheckError, OutputError, Problem, UsageError
 from loadcheck.output import write_with_atomic
 from loadcheck.plugin_manager import PluginRegistry
+from loadcheck.report import fonts
 from loadcheck.report.document import build_report
 from loadcheck.report.options import DEFAULT_REFERENCE_METHODS, ReportOptions
 from loadcheck.report.sections.method import PluginFigure
@@ -27,6 +29,7 @@ __all__ = [
     "build_report",
     "check_options",
     "collect_figures",
+    "unprintable_text",
     "write_pdf",
 ]
 
@@ -68,13 +71,42 @@ def collect_figures(
     return figures, problems
 
 
+def unprintable_text(crane: CraneDefinition) -> list[Problem]:
+    """Every text of the crane definition with a character no bundled font can print
+    (e.g. an emoji), located by its JSON path: the PDF would lose it."""
+    problems: list[Problem] = []
+
+    def walk(value: object, path: str) -> None:
+        if isinstance(value, str):
+            missing = fonts.unprintable(value)
+            if missing:
+                shown = ", ".join(f"{ch!r} (U+{ord(ch):04X})" for ch in missing)
+                problems.append(Problem(path or "(top level)",
+                                        f"{shown} cannot be printed in the PDF report (no "
+                                        "font for it); write it without that character"))
+        elif isinstance(value, dict):
+            for key, item in value.items():
+                walk(key, f"{path}.{key}" if path else str(key))
+                walk(item, f"{path}.{key}" if path else str(key))
+        elif isinstance(value, list):
+            for i, item in enumerate(value):
+                walk(item, f"{path}[{i}]")
+
+    walk(crane.model_dump(mode="json"), "")
+    return problems
+
+
 def check_options(options: ReportOptions, summary: LoadSummary) -> None:
-    """Refuse a reference method the run did not use."""
+    """Refuse a reference method the run did not use, and input text the PDF cannot
+    print (every problem at its JSON path)."""
     ids = [m.id for m in summary.methods]
     if options.reference_method is not None and options.reference_method not in ids:
         raise UsageError(
             f"--reference-method {options.reference_method!r} is not among the methods of "
             f"this run: {', '.join(ids) or 'none'}")
+    problems = unprintable_text(summary.crane)
+    if problems:
+        raise InputError(summary.provenance.input.file_name, problems)
 
 
 def write_pdf(

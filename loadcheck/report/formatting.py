@@ -4,7 +4,7 @@ Values stay SI in the results; the report prints forces in kN, torques in kN·m 
 stiffnesses in kN/m because engineers read those, and says so in every header. Each
 printed unit has its fixed number of decimals (`DECIMALS`); dynamic factors get three,
 as in Stölzner et al. (2020), Table 2. Value keys are printed as engineering symbols
-(`symbol`: ``phi5_structure`` → Φ5,s, ``slewing_torque_rigid_nm`` → T_rig).
+by rule (`symbol`: ``psi_hoist`` → ψ_hoist, ``t_peak_s`` → t_peak).
 """
 
 from __future__ import annotations
@@ -64,8 +64,8 @@ GREEK: dict[str, str] = {
 def symbol(key: str) -> str:
     """The printed symbol of a result key, by rule (the report knows no key by name):
     the unit ending goes (it is in the header), a Greek letter written out becomes the
-    letter, a one-letter or Greek base keeps up to two subscripts (``phi5_load`` → Φ5,load,
-    ``psi_load`` → ψ_load, ``t_max_s`` → t_max), anything else reads as words
+    letter, a one-letter or Greek base keeps up to two subscripts (``phi5_hoist`` → Φ5,hoist,
+    ``psi_rope`` → ψ_rope, ``t_max_s`` → t_max), anything else reads as words
     (``mass_ratio`` → mass ratio)."""
     if " " in key:
         return key  # already a label ('coast time t_B')

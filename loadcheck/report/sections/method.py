@@ -316,7 +316,7 @@ def _governing_case(
         out.append(Paragraph(
             f"<b>{xml(view.case_code(worst))}</b>: configuration {xml(worst.configuration)}, "
             f"drive {xml(worst.drive)}. Largest governing factor <b>{xml(symbol(name))} = "
-            f"{factor(record.value)}</b> ({xml(record.clause or record.source_document)}), "
+            f"{factor(record.value)}</b>, "
             f"margin of the assumed Φ5 {percent(view.margin(abs(record.value)))}.", BODY))
     out += _legend(view, method, columns, worst)
     if not full:
@@ -490,7 +490,7 @@ def _configuration(
     results = [method.by_case.get((name, d.name)) for d in view.drives]
     out: list[Flowable] = [
         CondPageBreak(45 * mm),
-        Anchor(configuration_key(view, method_number, c_number), f"{code} {name}", level=2),
+        Anchor(configuration_key(view, method_number, c_number), f"{code} {name}", level=1),
         Paragraph(f"{code}  {xml(name)}", H3),
     ]
     facts = [f"m1 = {input_value(configuration.load_kg)} kg",

@@ -15,14 +15,14 @@ from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report.formatting import factor
 from loadcheck.report.options import ReportOptions
-from loadcheck.report.view import governing_value
+from loadcheck.report.view import ReportView, governing_value
 
 FAKE_ID = "acme-sway:2031"
 
 
 def test_finds_crane_methods_factors_pages_and_hash(make_summary, registry, render, page_texts):
     summary = make_summary()
-    pdf = render(summary, registry)
+    pdf = render(summary, registry, ReportOptions(appendix=True))
     pages = page_texts(pdf)
     text = "\n".join(pages)
     crane = summary.crane.crane
@@ -36,7 +36,7 @@ def test_finds_crane_methods_factors_pages_and_hash(make_summary, registry, rend
         assert f"page {number} of {len(pages)}" in page
         assert sha[:12] in page
         assert f"loadcheck {summary.provenance.loadcheck_version}" in page
-    # the fake method's factors of one case, to the printed precision (three decimals)
+    # with the appendix: the fake method's factors of one case, to three decimals
     case = next(r for r in summary.for_method(FAKE_ID) if r.status == "ok")
     for name in ("phi_sway", "phi_sway_load"):
         assert f"{case.factors[name].value:.3f}" in text
@@ -50,7 +50,7 @@ def test_the_glance_page_says_where_the_assumption_fails(make_summary, registry,
                                                          page_texts):
     summary = make_summary()
     pages = page_texts(render(summary, registry))
-    glance = next(p for p in pages if "1 Summary at a glance" in p and "does not" in p)
+    glance = next(p for p in pages if "3 Summary at a glance" in p and "does not" in p)
     worst = max((r for r in summary.for_method(FAKE_ID) if r.status == "ok"),
                 key=lambda r: governing_value(r) or 0)
     value = governing_value(worst)
@@ -67,7 +67,7 @@ def test_third_party_method_gets_a_full_section(make_summary, registry, render, 
     assert f"Method {FAKE_ID}" in text
     # its own table, its plot of the plot_columns, the hook's figure with its legend
     assert "ACME sweep" in text
-    assert "ACME sweep: phi_sway against t_B" in text
+    assert "ACME sweep: Φ_sway against t_B" in text  # a symbol, not the key
     assert "ACME time history of the worst case" in text
     assert "Figure data from plugin acme_sway" in text
     assert "t_max = 1.000 s" in text
@@ -98,7 +98,7 @@ def test_comparison_divides_by_the_chosen_reference(make_summary, registry, rend
     assert f"{ratio:.3f}" in text
     # the boom-tip deflection the fake method reports is compared
     assert "Quasi-static boom-tip deflection by configuration" in text
-    assert f"{FAKE_ID}: boom_tip_deflection_m" in text
+    assert f"{FAKE_ID}: boom tip deflection" in text
 
 
 def test_without_a_reference_the_comparison_says_so(make_summary, registry, render, page_texts):
@@ -111,32 +111,33 @@ def test_without_a_reference_the_comparison_says_so(make_summary, registry, rend
 def test_index_page_numbers_point_at_the_configuration_details(make_summary, registry, render,
                                                                 page_texts):
     summary = make_summary(configurations=4)
-    pdf = render(summary, registry)
+    pdf = render(summary, registry, ReportOptions(appendix=True))
     pages = page_texts(pdf)
-    ids = [m.id for m in summary.methods]
+    groups = ReportView(summary, summary.provenance.created).groups
     index_page = next(i for i, p in enumerate(pages) if "Page of each configuration" in p)
-    # each row: the configuration, then one page number per method (each drawn from a form,
-    # so each comes out on its own line)
-    row = re.compile(r"^(C\d) [^\n]*" + r"\n(\d+)" * len(ids), re.MULTILINE)
+    # each row: the configuration, then one page number per method group (each drawn from
+    # a form, so each comes out on its own line)
+    row = re.compile(r"^(C\d) [^\n]*" + r"\n(\d+)" * len(groups), re.MULTILINE)
     listed = {m.group(1): [int(g) for g in m.groups()[1:]]
               for m in row.finditer(pages[index_page])}
     assert sorted(listed) == ["C1", "C2", "C3", "C4"]
-    for n, method_id in enumerate(ids, 1):
-        start = next(i for i, p in enumerate(pages)
-                     if i > 0 and f"{4 + n} Method {method_id}" in p)  # not the contents
+    for n, group in enumerate(groups, 1):
+        start = next(i for i, p in enumerate(pages) if i > 1 and
+                     f"A{n} Appendix: details by configuration, {group.label}"
+                     in p.replace("\n", " "))
         for code, numbers in listed.items():
-            # the page where the configuration's details of this method really begin
+            # the page where the configuration's details of this group really begin
             actual = next(i + 1 for i, p in enumerate(pages) if i >= start and
                           re.search(rf"^{code}\s.*\n\s*m1 = ", p, re.MULTILINE))
-            assert numbers[n - 1] == actual, (method_id, code)
+            assert numbers[n - 1] == actual, (group.label, code)
     # and the numbers are links
     annotations = PdfReader(io.BytesIO(pdf)).pages[index_page].get("/Annots") or []
-    assert len(annotations) == 4 * len(ids)
+    assert len(annotations) == 4 * len(groups)
 
 
 def test_outline_has_sections_methods_and_configurations(make_summary, registry, render):
     summary = make_summary()
-    reader = PdfReader(io.BytesIO(render(summary, registry)))
+    reader = PdfReader(io.BytesIO(render(summary, registry, ReportOptions(appendix=True))))
 
     def titles(outline) -> list[str]:
         out = []
@@ -145,17 +146,20 @@ def test_outline_has_sections_methods_and_configurations(make_summary, registry,
         return out
 
     found = titles(reader.outline)
-    assert "1 Summary at a glance" in found
+    assert "3 Summary at a glance" in found and "1 Verdict" in found
     assert any(t.endswith(f"Method {FAKE_ID}") for t in found)
     assert "C3 4 t at 20 m" in found
 
 
-def test_many_cases_switch_the_glance_to_configurations(make_summary, registry, render,
-                                                        page_texts):
+def test_the_glance_lists_configurations_and_the_appendix_every_case(
+        make_summary, registry, render, page_texts):
     summary = make_summary(configurations=3)
-    text = " ".join(page_texts(render(summary, registry, ReportOptions(glance_case_limit=4))))
-    assert "Governing factor by configuration" in text
-    assert "Governing factor by case" not in text
+    concise = " ".join(page_texts(render(summary, registry)))
+    assert "Governing factor by configuration" in concise
+    assert "Governing factor by case" not in concise
+    assert "Appendix" not in concise
+    full = " ".join(page_texts(render(summary, registry, ReportOptions(appendix=True))))
+    assert "Governing factor by case" in full and "Appendix" in full
 
 
 def test_all_case_tables_on_request(make_summary, registry, render, page_texts):
@@ -243,4 +247,4 @@ def test_a_method_that_fails_everywhere_still_gets_its_section(two_mass_data, wr
     assert "Method broken:1" in text
     assert "The method gave no result with a governing factor." in text
     assert "ZeroDivisionError: no result here" in text
-    assert "method failed (error)" in text
+    assert "could not be computed" in text

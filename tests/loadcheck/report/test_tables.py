@@ -33,7 +33,7 @@ def test_header_breaks_after_underscores_not_inside_words():
 
 def test_header_cell_is_plain_text_when_the_pieces_fit():
     fonts.register_fonts()
-    assert header_cell("rope_length_m", 14 * mm, right=True) == "rope_\nlength_m"
+    assert header_cell("rope_length_m", 16 * mm, right=True) == "rope_\nlength_m"
     assert not isinstance(header_cell("x" * 60, 10 * mm, right=False), str)
 
 
