@@ -135,8 +135,10 @@ def figure_drawing(
         x_step = max(1.0, nice_axis(x0, x1, 10)[2])
     y0, y1, y_step = nice_axis(min(ys), max(ys))
 
+    with_markers = [points_only or len(pts) <= SYMBOLS_UP_TO for _, pts in series]
     legend: list[tuple[str, str, object]] = [
-        (label, "line", series_styles[i]) for i, (label, _) in enumerate(series)]
+        (label, "line" if with_markers[i] else "plain line", series_styles[i])
+        for i, (label, _) in enumerate(series)]
     legend += [(s.label, "span", SPAN_COLOURS[i % len(SPAN_COLOURS)])
                for i, s in enumerate(figure.spans)]
     legend += [(f"{m.label} = {number(m.x * x_factor)} {display_unit(figure.x_unit)}".strip(),
@@ -228,15 +230,16 @@ def figure_drawing(
         ly = legend_height - (row + 1) * LEGEND_ROW + 3
         if kind == "span":
             drawing.add(Rect(lx, ly - 1, 18, 6, fillColor=colour, strokeColor=None))
-        elif kind == "line":
+        elif kind in ("line", "plain line"):
             assert isinstance(colour, LineStyle)
             if not points_only:
                 drawing.add(Line(lx, ly + 2, lx + 18, ly + 2, strokeColor=colour.colour,
                                  strokeWidth=1.2,
                                  strokeDashArray=list(colour.dash) if colour.dash else None))
-            sample = _marker(colour, 4.2)
-            sample.x, sample.y = lx + 9, ly + 2
-            drawing.add(sample)
+            if kind == "line":
+                sample = _marker(colour, 4.2)
+                sample.x, sample.y = lx + 9, ly + 2
+                drawing.add(sample)
         else:
             dash = [1.5, 1.5] if kind == "marker" else [4, 2]
             drawing.add(Line(lx, ly + 2, lx + 18, ly + 2, strokeColor=colour, strokeWidth=0.9,

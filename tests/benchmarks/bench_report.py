@@ -1,6 +1,8 @@
-"""How long the PDF report takes: the demo's (target < 2 s) and a 1,000-configuration one.
+"""How long the PDF report takes and how long it is: the demo's (target < 2 s, at most 16
+pages) and a 1,000-configuration one (concise by default; `--appendix` also measures the
+appendix with every case).
 
-    python tests/benchmarks/bench_report.py [--configurations 1000] [--repeat 5]
+    python tests/benchmarks/bench_report.py [--configurations 1000] [--repeat 5] [--appendix]
 
 Prints, for the bundled example (all registered methods) the time of the PDF alone
 (figures hook included) and of the whole ``loadcheck demo``, and for a crane with many
@@ -25,7 +27,7 @@ from loadcheck import __version__, engine
 from loadcheck.cli import example_input_path
 from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
-from loadcheck.report import write_pdf
+from loadcheck.report import ReportOptions, write_pdf
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -62,6 +64,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--configurations", type=int, default=1000)
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--appendix", action="store_true",
+                        help="also time the PDFs with the appendix (every case)")
     args = parser.parse_args()
     os.environ.setdefault("SOURCE_DATE_EPOCH", "1700000000")
     registry = load_plugins()
@@ -78,6 +82,9 @@ def main() -> None:
               f"{len(summary.results)} results; {pages} pages, "
               f"{target.stat().st_size / 1024:.0f} KiB")
         print(line("demo PDF (figures hook + layout + write)", times))
+        appendix = ReportOptions(appendix=True)
+        app_times, app_pages = timed(lambda: write_pdf(target, summary, registry, appendix), 1)
+        print(line("demo PDF with --appendix", app_times) + f"; {app_pages} pages")
         demo_times = []
         for _ in range(max(1, args.repeat // 2)):
             start = time.perf_counter()
@@ -97,6 +104,10 @@ def main() -> None:
         print(line(f"{args.configurations}-configuration PDF", big_times)
               + f"; {big_pages} pages, {target.stat().st_size / 1024 / 1024:.1f} MiB, "
               f"{big_times[0] / big_pages * 1000:.1f} ms per page")
+        if args.appendix:
+            app_times, app_pages = timed(lambda: write_pdf(target, big, registry, appendix), 1)
+            print(line(f"{args.configurations}-configuration PDF with --appendix", app_times)
+                  + f"; {app_pages} pages")
 
 
 if __name__ == "__main__":

@@ -83,7 +83,7 @@ def _assumptions(view: ReportView) -> list[Flowable]:
         "Slewing motion: acceleration for t_a = ω/ω̇, coasting at constant speed for t_B, "
         "deceleration for t_a, the same mean rate (paper Figure 4). Mean tangential "
         "acceleration at the load radius a_m = r·ω̇.",
-        f"Coast times t_B: {', '.join(number(t) for t in analysis.coast_times_s)} s "
+        f"Coast times t_B: {', '.join(f'{t:g}' for t in analysis.coast_times_s)} s "
         f"({analysis.coast_time_search} search); simulated duration "
         f"{number(analysis.duration_s)} s (for the methods that simulate).",
         f"Design assumption checked: Φ5 = {design.phi5_assumed:.3f} on the slewing inertia "

@@ -18,7 +18,7 @@ from typing import Any
 from reportlab.graphics.shapes import Circle, Drawing, Line, Polygon, String
 from reportlab.lib import colors
 from reportlab.lib.units import mm
-from reportlab.platypus import CondPageBreak, Flowable, Paragraph
+from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer
 
 from loadcheck.report import fonts
 from loadcheck.report.charts import Plot
@@ -102,7 +102,7 @@ def _configuration_block(view: ReportView, name: str,
                          pick: tuple[MethodView, CaseResult] | None,
                          show_method: bool) -> list[Flowable]:
     code = view.config_code[name]
-    out: list[Flowable] = [CondPageBreak(38 * mm)]
+    out: list[Flowable] = [CondPageBreak(38 * mm), Spacer(1, 1.5 * mm)]
     if pick is None:
         out.append(Paragraph(f"<b>{code} {xml(name)}</b>: no result with a governing "
                              "factor.", BODY))

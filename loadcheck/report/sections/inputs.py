@@ -20,6 +20,7 @@ from reportlab.platypus import Flowable, Paragraph
 from loadcheck.report.formatting import (
     display_unit,
     number,
+    symbol,
     to_display,
     unit_of_field,
     xml,
@@ -158,8 +159,11 @@ def _scalars(view: ReportView, data: Mapping[str, Any]) -> list[Flowable]:
         field = path.rsplit(".", 1)[-1]
         text, unit = _shown(field, value)
         if len(text) > LONG_VALUE:
-            long_values.append((path, text))
-            text = f"{text[:80]} … (in full below the table)"
+            if path == "crane.description":
+                text = f"{text[:80]} … (in full in the design basis)"
+            else:
+                long_values.append((path, text))
+                text = f"{text[:80]} … (in full below the table)"
         rows.append([Paragraph(xml(path), CELL), Paragraph(xml(text), CELL), unit,
                      Paragraph(xml(locations.get(path, DEFAULT)), CELL_SMALL)])
     header = [[head("field"), head("value"), head("unit"), head("source")]]
@@ -183,7 +187,8 @@ def _list(
     fields = list(items[0].keys()) if items else []
     header: list[list[Any]] = [
         ([head("no.")] if code is not None else [])
-        + [head(f, _numeric(items, f)) for f in fields] + [head(d[0], True) for d in derived]
+        + [head(symbol(f), _numeric(items, f)) for f in fields]
+        + [head(d[0], True) for d in derived]
         + [head("source")],
         ([""] if code is not None else [])
         + [head(unit_of_field(f), True) for f in fields]
@@ -205,7 +210,7 @@ def _list(
         text_row += [*derived_values, source]
         rows.append(row)
         texts.append(text_row)
-    titles = ([" no."] if code is not None else []) + list(fields) \
+    titles = ([" no."] if code is not None else []) + [symbol(f) for f in fields] \
         + [d[0] for d in derived] + ["source"]
     offset = 1 if code is not None else 0
     flexible = [offset + fields.index("name")] if "name" in fields else []

@@ -24,6 +24,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer, TableStyle
 from reportlab.platypus import Table as LayoutTable
 
+from loadcheck.report import fonts
 from loadcheck.report.charts import Plot, figure_block, figure_drawing
 from loadcheck.report.formatting import (
     column_texts,
@@ -58,6 +59,8 @@ from loadcheck.report.styles import (
     FRAME_WIDTH,
     H3,
     NOTE,
+    SMALL_SIZE,
+    TABLE_SIZE,
 )
 from loadcheck.report.tables import chunks, data_table, spread
 from loadcheck.report.view import (
@@ -238,7 +241,7 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
         value = quantity(record.value, record.unit) if record is not None else "–"
         shown = "–" if column.varies == "nothing" else column.varies
         checked = getattr(first, "checked_against_licensed_text", None)
-        source = first.source_document + (f"; {first.clause}" if first.clause else "")
+        source = _source_text(first.source_document, first.clause)
         rows.append([Paragraph(xml(column.label()) + f"<br/><font color='#555555'>"
                                f"{xml(column.key)}</font>", CELL_SMALL), unit_label(first.unit),
                      value, shown, Paragraph(xml(first.description), CELL_SMALL),
@@ -264,6 +267,13 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
                 "once in the design basis).")]
     out += _by_drive(view, method, [c for c in columns if c.varies == "drive"])
     return out
+
+
+def _source_text(source: str, clause: str | None) -> str:
+    """'source; clause', without the source twice when the clause begins with it."""
+    if not clause:
+        return source
+    return clause if clause.startswith(source) else f"{source}; {clause}"
 
 
 def _by_drive(view: ReportView, method: MethodView,
@@ -383,10 +393,11 @@ def _table_with_plot(view: ReportView, worst: CaseResult, table: Table) -> list[
     if len(table.rows) > SIDE_BY_SIDE_ROWS or len(table.columns) > 4:
         return [*table_flowables(table),
                 *figure_block(figure, note=caption, plot_height=48 * mm)]
-    left = 16 * mm * len(table.columns) + 4 * mm
+    widths = _column_widths(table)
+    left = sum(widths) + 4 * mm
     right = FRAME_WIDTH - left
     plot = figure_drawing(figure, width=right, plot_height=44 * mm)
-    table_part = table_flowables(table, width=left - 4 * mm, with_title=False)
+    table_part = table_flowables(table, widths=widths, with_title=False)
     block = LayoutTable([[table_part, Plot(plot) if plot is not None else ""]],
                         colWidths=[left, right], hAlign="LEFT")
     block.setStyle(TableStyle([("VALIGN", (0, 0), (-1, -1), "TOP"),
@@ -396,8 +407,22 @@ def _table_with_plot(view: ReportView, worst: CaseResult, table: Table) -> list[
             Paragraph(xml(f"{figure.title}. {caption}"), CAPTION)]
 
 
-def table_flowables(table: Table, width: float = FRAME_WIDTH,
-                    with_title: bool = True) -> list[Flowable]:
+def _column_widths(table: Table) -> list[float]:
+    """Each column as wide as its widest value or its widest header word (never a header
+    broken inside a word), at least 14 mm."""
+    out = []
+    for i, name in enumerate(table.columns):
+        unit = table.units[i] if i < len(table.units) else ""
+        texts = column_texts([row[i] if i < len(row) else None for row in table.rows], unit)
+        words = symbol(name).split() or [""]
+        wide = max([fonts.text_width(w, SMALL_SIZE, True) for w in words]
+                   + [fonts.text_width(t, TABLE_SIZE) for t in texts])
+        out.append(max(14 * mm, wide + 8))
+    return out
+
+
+def table_flowables(table: Table, width: float = FRAME_WIDTH, with_title: bool = True,
+                    widths: Sequence[float] | None = None) -> list[Flowable]:
     """A method's own table with its title and units."""
     header = [[head(symbol(c), True) for c in table.columns],
               [head(unit_label(u), True) for u in table.units]]
@@ -405,7 +430,8 @@ def table_flowables(table: Table, width: float = FRAME_WIDTH,
                       table.units[i] if i < len(table.units) else "")
                for i in range(len(table.columns))]
     rows = [[texts[r] for texts in columns] for r in range(len(table.rows))]
-    widths = spread([], len(table.columns), total=width, maximum=24 * mm)
+    if widths is None:
+        widths = spread([], len(table.columns), total=width, maximum=24 * mm)
     body = data_table(header, rows, widths, numeric_from=0)
     return [*heading(table.title, H3), *body] if with_title else body
 

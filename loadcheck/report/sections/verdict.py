@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from reportlab.lib.units import mm
-from reportlab.platypus import Flowable, Paragraph, Table, TableStyle
+from reportlab.platypus import Flowable, Paragraph, Spacer, Table, TableStyle
 
 from loadcheck.report.formatting import factor, percent, symbol, xml
 from loadcheck.report.sections import SectionRef
@@ -59,7 +59,9 @@ def _binding_verdict(view: ReportView, method: MethodView) -> list[Flowable]:
                  f"({xml(case_list([view.case_code(r) for r in failing], 8))}).")
     out: list[Flowable] = [Paragraph(text, BODY)]
     out += _required_factors(view, method)
+    out.append(Spacer(1, 2 * mm))
     out += _checks(view, method)
+    out.append(Spacer(1, 2 * mm))
     if method.errored:
         out.append(Paragraph(
             f"<font color='#B00020'>The method failed on {len(method.errored)} cases</font>: "
