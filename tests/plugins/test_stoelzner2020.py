@@ -355,7 +355,7 @@ def test_wrong_frequency_order_is_a_clear_error_per_case():
 def test_report_figure_is_the_worst_case_time_history():
     summary = run_summary(vm.METHOD_ID)
     assert vm.loadcheck_report_figures("iso8686-3:2018", summary) is None
-    (figure,) = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
+    _figure5, figure = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
     records = summary.for_method(vm.METHOD_ID)
     worst = max(records, key=lambda r: max(abs(r.factors["phi5_structure"].value),
                                             abs(r.factors["phi5_load"].value)))
@@ -373,6 +373,32 @@ def test_report_figure_is_the_worst_case_time_history():
     assert max(abs(v) for v in x2.y) > 0.98 * peak
     t_a = worst.quantities["acceleration_time_s"].value
     assert figure.spans[-1].x_end == pytest.approx(2 * t_a + coast)
+
+
+def test_report_figure_5_is_x2_for_every_coast_time_with_the_quasi_static_lines():
+    """After Stölzner et al. (2020), Figure 5: x2(t) of the governing case for every listed
+    t_B, and ±x2,m; the worst t_B is the one whose curve reaches furthest."""
+    summary = run_summary(vm.METHOD_ID)
+    figure, _figure8 = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
+    worst = max(summary.for_method(vm.METHOD_ID), key=lambda r: r.governing_value or 0)
+    listed = summary.crane.analysis.coast_times_s
+    curves, (upper, lower) = figure.series[:-2], figure.series[-2:]
+    assert [c.label.split(" (")[0] for c in curves] == [f"t_B = {t:g} s" for t in listed]
+    x2_m = abs(worst.quantities["x2_static_m"].value)
+    assert upper.y == [pytest.approx(x2_m)] * 2 and lower.y == [pytest.approx(-x2_m)] * 2
+    peak = abs(worst.quantities["x2_at_t_max_m"].value)
+    for curve in curves:  # no listed t_B reaches beyond the worst one's exact peak
+        assert max(abs(v) for v in curve.y) <= peak * (1 + 1e-12)
+    (marked,) = [c for c in curves if c.label.endswith("(worst)")]
+    assert marked.label == f"t_B = {worst.quantities['coast_time_s'].value:g} s (worst)"
+    assert max(abs(v) for v in marked.y) > 0.98 * peak
+    assert figure.caption.count("Figure 5") == 1
+
+
+def test_figure_5_draws_at_most_eleven_coast_times_the_worst_among_them():
+    times = vm.figure5_coast_times([0.5 * i for i in range(700)], worst=123.5)
+    assert len(times) <= vm.FIGURE5_MAX_COAST_TIMES and 123.5 in times
+    assert times == sorted(times) and times[0] == 0.0 and times[-1] == 349.5
 
 
 def test_registered_through_the_entry_point():

@@ -229,7 +229,8 @@ def test_long_texts_and_many_coast_times_still_give_a_pdf(two_mass_data, write_j
     registry = load_plugins()
     summary = engine.run(read_input(write_json(data), registry, {}), registry)
     pages = page_texts(render(summary, registry))
-    text = _flat(" ".join(pages))
+    # without the page furniture (header and footer lines) a text may run across pages
+    text = _flat(" ".join(p.split("\n", 2)[2] for p in pages))
     assert _flat(description[:5000]) in text  # every character, wrapped over the pages
     assert "349.5" in text  # the last coast time
 
