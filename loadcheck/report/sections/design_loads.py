@@ -56,12 +56,11 @@ def design_loads_section(view: ReportView, options: ReportOptions,
                   "(design.drive_torque_limit_nm)" if limit is not None
                   else "no drive torque limit is given (design.drive_torque_limit_nm)")
     out.append(note(
-        "F_t: tangential force in kN, + in the slewing direction of the jib side "
-        "(accelerating), the opposite sign while braking (a mass on the counter-jib side, "
-        "r < 0, has the opposite sign). F_r: radial (centrifugal) force at full speed, + away "
-        "from the axis towards the jib head. rig: rigid-body force; des: design force "
-        "(factor × rigid-body force, as the method's results give it). max |F_t,des|: the "
-        "envelope over every drive setting of the configuration, and where (D). T_rig, T_des: "
+        "F_t: tangential force, + in the slewing direction of the jib side while "
+        "accelerating, the opposite sign while braking (r < 0: the opposite sign). F_r: "
+        "radial (centrifugal) force at full speed, + away from the axis towards the jib head. "
+        "rig: rigid body; des: design (factor × rigid-body force, as the results give it). "
+        "max |F_t,des|: the envelope over every drive setting, and where (D). T_rig, T_des: "
         f"rigid and design slewing torque; {limit_text}. Characteristic values: no partial "
         "safety factors."))
     governing = [(c, _governing(view, methods, c.name)) for c in view.configurations]

@@ -127,12 +127,10 @@ def _method_overview(view: ReportView) -> list[Flowable]:
     table = data_table(header, rows, widths, numeric_from=2,
                        row_style=lambda i, _row: styles.get(i, []))
     return [*heading("Methods"), *table, note(
-        "governing factors: the factors of a method that the assumed Φ5 is checked against; "
-        "where a method has several, the largest counts. margin = assumed Φ5 / governing "
-        "factor − 1; negative means the assumption does not hold. A case fails when any "
-        "check of the method fails (also the applicability limits and the drive torque). "
-        "n/a: cases the method does not apply to (the reasons are in its section). Methods "
-        "with identical numbers in every case share a line (a = b).")]
+        "governing factors: those the assumed Φ5 is checked against (the largest counts). "
+        "margin = assumed Φ5 / governing factor − 1, negative: the assumption does not "
+        "hold. A case fails when any check of the method fails. n/a: cases the method does "
+        "not apply to. a = b: methods with identical numbers in every case.")]
 
 
 def _margin_style(margin: float | None, column: int) -> list[tuple[Any, ...]]:

@@ -73,6 +73,12 @@ from loadcheck.report.view import (
 )
 from loadcheck.results import CaseResult, Figure, Force, Series, Table
 
+LEGEND_NOTE = (
+    "* governing factor: the assumed Φ5 is checked against it. varies by: – the same in "
+    "every case; else what the value depends on: the configuration, the drive setting "
+    "(table below) or both (the case; every case in the appendix, --appendix). Below each "
+    "symbol in grey: the value's name in the JSON summary. †: a value from a standard not "
+    "checked against its licensed text (listed once in the design basis).")
 _NUMBER = re.compile(r"\d+(?:\.\d+)?")
 VALUES_PER_TABLE = 8
 DRIVES_PER_TABLE = 7
@@ -259,12 +265,9 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
                                                           ("ALIGN", (5, 0), (5, -1), "RIGHT")]),
            note("Sources and clauses: " + "; ".join(
                f"<b>[{n}]</b> {xml(text)}" for text, n in sources.items()) + "."),
-           note("* governing factor: the assumed Φ5 is checked against it. varies by: – the "
-                "same in every case; else what the value depends on: the configuration, the "
-                "drive setting (table below) or both (the case; every case in the appendix, "
-                "--appendix). Below each symbol in grey: the value's name in the JSON summary. "
-                "†: a value from a standard not checked against its licensed text (listed "
-                "once in the design basis).")]
+           note(LEGEND_NOTE if method.id == view.groups[0].first.id else
+                "* governing factor; varies by, grey names and † as in the first method's "
+                "section.")]
     out += _by_drive(view, method, [c for c in columns if c.varies == "drive"])
     return out
 
@@ -351,7 +354,7 @@ def governing_extras(view: ReportView, method: MethodView, figures: Sequence[Plu
             out += _table_with_plot(view, worst, table)
     for entry in figures:
         out += figure_block(entry.figure, note=f"Figure data from plugin {entry.plugin}.",
-                            plot_height=52 * mm)
+                            plot_height=46 * mm)
     if problems:
         out.append(Paragraph("Figures that could not be drawn:", BODY))
         out += bullets(xml(p) for p in problems)
@@ -396,7 +399,7 @@ def _table_with_plot(view: ReportView, worst: CaseResult, table: Table) -> list[
     widths = _column_widths(table)
     left = sum(widths) + 4 * mm
     right = FRAME_WIDTH - left
-    plot = figure_drawing(figure, width=right, plot_height=44 * mm)
+    plot = figure_drawing(figure, width=right, plot_height=40 * mm)
     table_part = table_flowables(table, widths=widths, with_title=False)
     block = LayoutTable([[table_part, Plot(plot) if plot is not None else ""]],
                         colWidths=[left, right], hAlign="LEFT")
