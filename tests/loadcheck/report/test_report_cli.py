@@ -51,3 +51,15 @@ def test_an_unwritable_pdf_is_exit_code_5(two_mass_data, write_json, tmp_path, c
     code = cli.main(["run", str(source), "--pdf", str(blocker / "s.pdf")])
     assert code == cli.EXIT_OUTPUT_ERROR
     assert "cannot be written" in capsys.readouterr().err
+
+
+def test_run_with_appendix_adds_every_case(two_mass_data, write_json, tmp_path):
+    source = write_json(two_mass_data)
+    concise, full = tmp_path / "concise.pdf", tmp_path / "full.pdf"
+    cli.main(["run", str(source), "--pdf", str(concise)])
+    cli.main(["run", str(source), "--pdf", str(full), "--appendix"])
+    concise_text = " ".join(p.extract_text() for p in PdfReader(concise).pages)
+    full_text = " ".join(p.extract_text() for p in PdfReader(full).pages)
+    assert "Appendix: every case" not in concise_text
+    assert "Appendix: every case" in full_text
+    assert len(PdfReader(full).pages) > len(PdfReader(concise).pages)
