@@ -193,6 +193,12 @@ class TableSpec(_Spec):
         True, description="For the mass items: compare the end-marker row's mass and "
         "centre of gravity with the rows read."
     )
+    optional: bool = Field(
+        False,
+        description="The named Excel Table may be missing from the workbook (a workbook "
+        "made before the table was added to the template); its field then keeps the "
+        "model's default. Only for a field that is not required.",
+    )
 
 
 class SheetSpec(_Spec):

@@ -90,6 +90,9 @@ class TableReader:
         ws = self._sheet_for(path, spec.sheet)
         if ws is None:
             return
+        if spec.optional and spec.table is not None and not field_spec(path).required \
+                and not any(t.casefold() == spec.table.casefold() for t in ws.tables):
+            return  # a workbook from before the table was added: the model's default
         grid = Grid(ws, spec.direction == "across")
         bounds = self._table_bounds(ws, grid, spec)
         if bounds is None:

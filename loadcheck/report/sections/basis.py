@@ -9,7 +9,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck import GRAVITY_M_S2
-from loadcheck.report.formatting import factor, number, xml
+from loadcheck.report.formatting import factor, number, symbol, xml
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import bullets, head, heading, note, section_heading
 from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
@@ -19,6 +19,10 @@ from loadcheck.report.view import ReportView, distinct
 
 def basis_section(view: ReportView, section: SectionRef) -> list[Flowable]:
     out = section_heading(section)
+    description = view.crane.crane.description
+    if description:
+        out += [Paragraph("<b>The crane</b> (crane.description)", BODY),
+                Paragraph(xml(description), BODY)]
     out += _methods(view)
     out += _plugins(view)
     out += _assumptions(view)
@@ -27,34 +31,36 @@ def basis_section(view: ReportView, section: SectionRef) -> list[Flowable]:
 
 
 def _methods(view: ReportView) -> list[Flowable]:
-    header = [[head("method id"), head("standard, edition"), head("title"), head("plugin"),
-               head("clauses the method implements")]]
+    header = [[head("method id"), head("role"), head("standard, edition"), head("title"),
+               head("plugin")]]
     rows = []
     for method in view.methods:
-        clauses = list(dict.fromkeys([*method.info.clauses,
-                                      *(c for r in method.ok_results for c in r.clauses)]))
+        role = "binding" if method.id == view.proof_method_id else "informative"
         rows.append([
             Paragraph(xml(method.id), CELL),
+            role,
             Paragraph(xml(f"{method.info.standard}, {method.info.edition}"), CELL),
             Paragraph(xml(method.info.title), CELL_SMALL),
             Paragraph(xml(view.plugin_label(method.info)), CELL_SMALL),
-            Paragraph("<br/>".join(xml(c) for c in clauses) or "–", CELL_SMALL),
         ])
-    widths = [24 * mm, 22 * mm, 36 * mm, 28 * mm]
+    widths = [28 * mm, 18 * mm, 26 * mm, 70 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    return [*heading("Methods"), *data_table(header, rows, widths)]
+    return [*heading("Methods"), *data_table(header, rows, widths), note(
+        "The clauses and equations each method applied are listed with every value in the "
+        "method's section; the standards' values not checked against their licensed text "
+        "are listed once below.")]
 
 
 def _plugins(view: ReportView) -> list[Flowable]:
+    """The loaded plugins with their versions, in one paragraph (the methods' plugins are
+    in the table above)."""
     prov = view.summary.provenance
-    header = [[head("plugin"), head("distribution"), head("version"), head("methods"),
-               head("readers")]]
-    rows = [[Paragraph(xml(p.name), CELL), Paragraph(xml(p.distribution or "–"), CELL),
-             xml(p.version or "–"), Paragraph(xml(", ".join(p.methods) or "–"), CELL),
-             Paragraph(xml(", ".join(p.readers) or "–"), CELL)] for p in prov.plugins]
-    widths = [30 * mm, 30 * mm, 18 * mm, 60 * mm]
-    widths.append(FRAME_WIDTH - sum(widths))
-    out: list[Flowable] = [*heading("Plugins loaded"), *data_table(header, rows, widths)]
+    parts = []
+    for p in prov.plugins:
+        what = ", ".join([*p.methods, *(f"reader {r}" for r in p.readers)]) or "nothing"
+        parts.append(f"<b>{xml(p.name)}</b> ({xml(p.distribution or 'no distribution')} "
+                     f"{xml(p.version or '?')}): {xml(what)}")
+    out: list[Flowable] = [Paragraph("Plugins loaded: " + "; ".join(parts) + ".", BODY)]
     if prov.plugin_errors:
         out.append(Paragraph("Plugins that failed to load and were skipped:", BODY))
         out += bullets(xml(e) for e in prov.plugin_errors)
@@ -77,11 +83,12 @@ def _assumptions(view: ReportView) -> list[Flowable]:
         "Slewing motion: acceleration for t_a = ω/ω̇, coasting at constant speed for t_B, "
         "deceleration for t_a, the same mean rate (paper Figure 4). Mean tangential "
         "acceleration at the load radius a_m = r·ω̇.",
-        f"Coast times t_B: {', '.join(number(t) for t in analysis.coast_times_s)} s "
+        f"Coast times t_B: {', '.join(f'{t:g}' for t in analysis.coast_times_s)} s "
         f"({analysis.coast_time_search} search); simulated duration "
         f"{number(analysis.duration_s)} s (for the methods that simulate).",
         f"Design assumption checked: Φ5 = {design.phi5_assumed:.3f} on the slewing inertia "
-        "forces" + (f"; drive torque limit {number(design.drive_torque_limit_nm / 1e3)} kN·m."
+        "forces" + (f"; drive torque limit {design.drive_torque_limit_nm / 1e3:g} "
+                    "kN·m (design.drive_torque_limit_nm)."
                     if design.drive_torque_limit_nm is not None
                     else "; no drive torque limit given."),
     ]
@@ -106,34 +113,38 @@ def _assumptions(view: ReportView) -> list[Flowable]:
 
 
 def _unchecked(view: ReportView) -> list[Flowable]:
-    """Factor values from standards marked as not checked against the licensed text."""
-    found: dict[tuple[str, str], dict[str, Any]] = {}
+    """Factor values from standards marked as not checked against the licensed text,
+    each value once, with the methods that use it."""
+    found: dict[tuple[str, str | None, str], dict[str, Any]] = {}
     for method in view.methods:
         for result in method.ok_results:
             for key, value in result.factors.items():
                 if value.checked_against_licensed_text is False:
-                    entry = found.setdefault((method.id, key), {
-                        "values": [], "source": value.source_document, "clause": value.clause})
+                    entry = found.setdefault((value.source_document, value.clause, key), {
+                        "values": [], "methods": []})
                     entry["values"].append(value.value)
+                    if method.id not in entry["methods"]:
+                        entry["methods"].append(method.id)
     out: list[Flowable] = [*heading("Values not checked against the licensed standard text")]
     if not found:
         out.append(Paragraph("Every factor value taken from a standard is marked as checked "
                              "against its licensed text, or comes from a model.", BODY))
         return out
     out.append(note(
-        "These factor values come from a standard whose licensed text nobody on this "
-        "project has checked them against (the values rest on the source named). Check them "
-        "against the licensed text before the summary is relied upon."))
-    header = [[head("method"), head("factor"), head("value(s)", True), head("source"),
-               head("clause")]]
+        "These factor values (marked † in the methods' sections) come from a standard whose "
+        "licensed text nobody on this project has checked them against; nor were the clause "
+        "numbers verified. Check them against the licensed text before the summary is "
+        "relied upon. Each is listed once."))
+    header = [[head("factor"), head("value(s)", True), head("source, clause"),
+               head("used by")]]
     rows = []
-    for (method_id, key), entry in found.items():
+    for (source, clause, key), entry in found.items():
         values = distinct(entry["values"])
         shown = ", ".join(factor(v) for v in values[:6]) + (" …" if len(values) > 6 else "")
-        rows.append([Paragraph(xml(method_id), CELL), Paragraph(xml(key), CELL), shown,
-                     Paragraph(xml(entry["source"]), CELL_SMALL),
-                     Paragraph(xml(entry["clause"] or "–"), CELL_SMALL)])
-    widths = [26 * mm, 28 * mm, 18 * mm, 40 * mm]
+        rows.append([Paragraph(xml(symbol(key)), CELL), shown,
+                     Paragraph(xml(source + (f"; {clause}" if clause else "")), CELL_SMALL),
+                     Paragraph(xml(", ".join(entry["methods"])), CELL_SMALL)])
+    widths = [22 * mm, 18 * mm, 100 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
-    out += data_table(header, rows, widths, extra_style=[("ALIGN", (2, 0), (2, -1), "RIGHT")])
+    out += data_table(header, rows, widths, extra_style=[("ALIGN", (1, 0), (1, -1), "RIGHT")])
     return out

@@ -80,7 +80,8 @@ def test_template_structure():
     assert wb["Instructions"]["C3"].value == "1"
     tables = {name for ws in wb.worksheets for name in ws.tables}
     assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions",
-                      "LoadChart", "Structure", "Radii", "LoadFractions", "RopeLengths"}
+                      "LoadChart", "Structure", "Radii", "LoadFractions", "RopeLengths",
+                      "RevisionHistory"}
     assert [c.value for c in wb["Masses"][6][1:4]] == ["Name", "Mass [t]", "Radius [m]"]
     assert [c.value for c in wb["Drives"][4][1:7]] == [
         "Name", "Speed [rad/s]", "Acceleration [rad/s²]", "Profile", "Jerk time [s]",
