@@ -149,12 +149,18 @@ def run(
 
 
 def check_method_options(loaded: LoadedInput, registry: PluginRegistry) -> None:
-    """Refuse options for methods that do not exist or keys a method does not take.
+    """Refuse options for methods that do not exist or keys a method does not take, and a
+    binding method (``design.proof_method``) that no plugin registered.
 
     A misspelt method id or option key would otherwise be ignored without a word.
     """
     problems: list[Problem] = []
     known = ", ".join(sorted(registry.methods)) or "none"
+    proof = loaded.crane.design.proof_method
+    if proof is not None and proof not in registry.methods:
+        problems.append(Problem(_where(loaded, "design.proof_method"),
+                                f"the binding method {proof!r} is not registered; "
+                                f"registered: {known}"))
     for method_id, options in loaded.crane.method_options.items():
         path = f"method_options.{method_id}"
         registered = registry.methods.get(method_id)

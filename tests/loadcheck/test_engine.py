@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import pytest
 
@@ -19,6 +20,7 @@ from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult, 
 from loadcheck.errors import InputError, UsageError
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
+from loadcheck.testing import example_input, load_registry
 
 
 def _loaded(data):
@@ -361,3 +363,14 @@ def test_a_method_value_named_like_a_core_column_is_refused(two_mass_data, name)
     registry = load_plugins(extra_plugins=[("shadowing", Shadowing())])
     assert "shadowed:1" not in registry.methods
     assert any("shadowing" in e and name in e for e in registry.errors), registry.errors
+
+
+def test_an_unregistered_binding_method_is_an_input_error_at_its_field():
+    loaded = example_input()
+    crane = loaded.crane.model_copy(update={"design": loaded.crane.design.model_copy(
+        update={"proof_method": "stoelzner2021"})})
+    with pytest.raises(InputError) as raised:
+        engine.check_method_options(replace(loaded, crane=crane), load_registry())
+    (problem,) = raised.value.problems
+    assert problem.location.endswith("design.proof_method")  # its JSON path (or cell)
+    assert "'stoelzner2021' is not registered" in problem.message
