@@ -10,9 +10,11 @@ that name the offending value and the limit.
 from __future__ import annotations
 
 import math
+import unicodedata
 from typing import Annotated, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
@@ -28,7 +30,41 @@ SCHEMA_VERSION = "1"
 PAPER_COAST_TIMES_S: tuple[float, ...] = tuple(float(t) for t in range(0, 21, 2))
 """The 11 coast times t_B = 0, 2, …, 20 s of Stölzner et al. (2020) §4.1."""
 
-Name = Annotated[str, Field(min_length=1, max_length=200)]
+MAX_CELL_CHARACTERS = 32_767
+"""The most characters an Excel cell holds: longer text could not go back into a workbook."""
+_BIDI_CONTROLS = frozenset("\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e"
+                           "\u2066\u2067\u2068\u2069")
+
+
+def _plain_text(value: str, *, multiline: bool) -> str:
+    """Refuse text a terminal, a report or a workbook cell would show other than typed.
+
+    Control characters (ANSI escape sequences start with one), bidirectional overrides
+    and isolates (U+202E …), lone surrogates (not encodable) and text longer than an
+    Excel cell are refused; free text may hold line breaks and tabs.
+    """
+    allowed = "\n\t" if multiline else ""
+    for index, char in enumerate(value):
+        category = unicodedata.category(char)
+        if char in _BIDI_CONTROLS:
+            raise ValueError(f"holds the bidirectional control U+{ord(char):04X} at "
+                             f"character {index + 1}; it would reorder the text where it "
+                             "is shown: remove it")
+        if category == "Cc" and char not in allowed:
+            raise ValueError(f"holds the control character U+{ord(char):04X} at character "
+                             f"{index + 1} (an ANSI escape or a line break?); remove it")
+        if category == "Cs":
+            raise ValueError(f"holds a lone surrogate U+{ord(char):04X} at character "
+                             f"{index + 1}, which no file can encode; remove it")
+    if len(value) > MAX_CELL_CHARACTERS:
+        raise ValueError(f"has {len(value):,} characters; a workbook cell holds at most "
+                         f"{MAX_CELL_CHARACTERS:,}")
+    return value
+
+
+Name = Annotated[str, Field(min_length=1, max_length=200),
+                 AfterValidator(lambda v: _plain_text(v, multiline=False))]
+FreeText = Annotated[str, AfterValidator(lambda v: _plain_text(v, multiline=True))]
 
 
 MAX_TIME_S = 3600.0
@@ -53,11 +89,11 @@ class CraneInfo(_Block):
     type: Literal["top_slewing", "bottom_slewing"] = Field(
         description="Slewing level, as ISO 4306-3 classifies tower cranes."
     )
-    identifier: str | None = Field(None, description="Serial number or project identifier.")
-    revision: str | None = None
-    prepared_by: str | None = None
-    checked_by: str | None = None
-    description: str | None = None
+    identifier: FreeText | None = Field(None, description="Serial number or project identifier.")
+    revision: FreeText | None = None
+    prepared_by: FreeText | None = None
+    checked_by: FreeText | None = None
+    description: FreeText | None = None
 
 
 class MassItem(_Block):

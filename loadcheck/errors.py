@@ -58,3 +58,26 @@ class OutputError(LoadcheckError):
     """An output file could not be written."""
 
     exit_code = 5
+
+
+class LimitError(LoadcheckError):
+    """The input would need more work or memory than the run's budget allows."""
+
+    exit_code = 2
+
+
+class TimeLimitExceeded(BaseException):  # noqa: N818 - it is a stop, not a bug
+    """The run took longer than ``--time-limit``: nothing was written.
+
+    A `BaseException`, like `KeyboardInterrupt`, so that no ``except Exception`` around a
+    case or a plugin call takes it for that case's failure and goes on.
+    """
+
+    exit_code = 7
+
+    def __init__(self, limit_s: float):
+        self.limit_s = limit_s
+        super().__init__(
+            f"stopped after the time limit of {limit_s:g} s (--time-limit or "
+            "LOADCHECK_TIME_LIMIT); nothing was written. Raise the limit, or run fewer "
+            "methods or cases")

@@ -3,13 +3,16 @@
 The built-in files live in ``standards/`` (installed as ``loadcheck.standards``). More
 folders can be added without touching the installed package: the environment variable
 ``LOADCHECK_STANDARDS_PATH`` (folders separated by ``os.pathsep``) or the command-line
-option ``--standards-dir``. A file in such a folder that is malformed or incomplete is
+option ``--standards-dir`` (handed to the plugin manager, never kept in a module). Only
+regular files of at most `MAX_EDITION_FILE_BYTES` are read; a method id defined twice is
+an error naming both files, and neither is used; a factor below 1 is refused. A file in such a folder that is malformed or incomplete is
 reported with its path and the offending key, and its method is not registered; no
 value is ever taken from another edition instead.
 
 What a file may hold is the model `EditionData`; the ``kind`` key says which plugin
-computes the method (``rigid_body`` for ISO 8686-style rigid-body methods). A plugin asks
-for its kinds with `EditionSet.of_kind`; a file whose kind no loaded plugin asks for is
+computes the method (``rigid_body`` for ISO 8686-style rigid-body methods). A plugin
+registers its kinds (hook ``loadcheck_register_edition_kinds``) and the plugin manager
+hands it the editions of those kinds; a file whose kind no loaded plugin registered is
 reported by the plugin manager, so a file is never silently ignored.
 
 Nor is a key: unknown keys are refused, and so is whatever a file's computation would not
@@ -20,10 +23,12 @@ from the one in ``method_id``). Every error names the file and the dotted key.
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import os
+import stat
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -35,7 +40,8 @@ STANDARDS_PATH_ENV = "LOADCHECK_STANDARDS_PATH"
 METHOD_ID_PATTERN = r"^[a-z0-9][a-z0-9.\-]*:[A-Za-z0-9.\-]+$"
 
 Text = Annotated[str, Field(min_length=1)]
-FactorValue = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+FactorValue = Annotated[float, Field(ge=1, allow_inf_nan=False)]
+"""A dynamic factor multiplies a rigid-body force: below 1 it would lower the force."""
 
 
 class EditionKeyError(ValueError):
@@ -136,85 +142,51 @@ class Edition:
 
 @dataclass
 class EditionSet:
-    """Every edition found on the search path, and the files that could not be used."""
+    """Every edition found in the folders read, and the files that could not be used.
+
+    An instance is built by `load_editions` for one command (one plugin load); nothing
+    of it is kept at module level, so two loads never see each other's folders.
+    """
 
     editions: list[Edition] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
-    claimed_kinds: set[str] = field(default_factory=set)
-    kind_errors: list[str] = field(default_factory=list)
-    """Editions a plugin refused when it claimed its kind (reported like `errors`)."""
-
-    def start_claims(self) -> None:
-        """Forget earlier claims: the plugin manager calls this before loading plugins."""
-        self.claimed_kinds.clear()
-        self.kind_errors.clear()
 
     def of_kind(
         self, kind: str, check: Callable[[Edition], list[str]] | None = None
     ) -> list[Edition]:
-        """The editions of a kind a plugin computes; marks the kind as claimed.
+        """The editions of one kind that pass `check` (sentences naming file and key).
 
-        `check` is the plugin's own test of an edition (what its computation needs beyond
-        the common format); it returns sentences naming the file and the key. An edition
-        that fails it is left out and its problems are reported by the plugin manager, so
-        a malformed file is refused when the plugins load, not when a case runs.
+        The plugin manager hands each plugin the editions of the kinds it registered
+        (`loadcheck.hookspecs.loadcheck_register_edition_kinds`); this is the same
+        selection for code that holds an `EditionSet` itself (tests, benchmarks).
         """
-        self.claimed_kinds.add(kind)
-        usable = []
-        for edition in self.editions:
-            if edition.data.kind != kind:
-                continue
-            problems = check(edition) if check is not None else []
-            if problems:
-                self.kind_errors.extend(problems)
-            else:
-                usable.append(edition)
-        return usable
-
-    def unclaimed(self) -> list[Edition]:
-        """Editions whose kind no plugin has asked for."""
-        return [e for e in self.editions if e.data.kind not in self.claimed_kinds]
+        return [e for e in self.editions
+                if e.data.kind == kind and not (check(e) if check is not None else [])]
 
 
-_extra_dirs: list[Path] = []
-_cache: dict[tuple[str, ...], EditionSet] = {}
+MAX_EDITION_FILE_BYTES = 1_000_000
+"""An edition file is a page of TOML; anything larger is refused unread."""
 
 
-def add_search_dir(folder: str | os.PathLike[str]) -> None:
-    """Add a folder of edition files (the ``--standards-dir`` option)."""
-    _extra_dirs.append(Path(folder))
-    _cache.clear()
-
-
-def reset_search_dirs() -> None:
-    """Forget folders added with `add_search_dir` (for tests)."""
-    _extra_dirs.clear()
-    _cache.clear()
-
-
-def search_dirs() -> list[Path]:
-    """The built-in folder first, then ``LOADCHECK_STANDARDS_PATH``, then added folders."""
+def search_dirs(extra_dirs: Sequence[str | os.PathLike[str]] = ()) -> list[Path]:
+    """The built-in folder first, then ``LOADCHECK_STANDARDS_PATH``, then `extra_dirs`."""
     builtin = Path(str(resources.files("loadcheck.standards")))
     env = [Path(p) for p in os.environ.get(STANDARDS_PATH_ENV, "").split(os.pathsep) if p]
     unique: dict[Path, Path] = {}
-    for folder in (builtin, *env, *_extra_dirs):
+    for folder in (builtin, *env, *(Path(d) for d in extra_dirs)):
         unique.setdefault(folder.resolve(), folder)  # a folder named twice is read once
     return list(unique.values())
 
 
-def load_editions() -> EditionSet:
-    """Read and validate every ``*.toml`` edition file on the search path (cached)."""
-    dirs = search_dirs()
-    key = tuple(str(d) for d in dirs)
-    if key not in _cache:
-        _cache[key] = _load(dirs)
-    return _cache[key]
+def load_editions(extra_dirs: Sequence[str | os.PathLike[str]] = ()) -> EditionSet:
+    """Read and validate every ``*.toml`` edition file of `search_dirs` (no cache).
 
-
-def _load(dirs: list[Path]) -> EditionSet:
+    A method id defined by two files is an error naming both; neither is used, so
+    which value applies never depends on the order of the folders.
+    """
     found = EditionSet()
-    seen: dict[str, str] = {}
-    for folder in dirs:
+    by_id: dict[str, list[Edition]] = {}
+    for folder in search_dirs(extra_dirs):
         if not folder.is_dir():
             found.errors.append(f"standards folder {folder} does not exist or is not a folder")
             continue
@@ -224,15 +196,14 @@ def _load(dirs: list[Path]) -> EditionSet:
             except EditionFileError as exc:
                 found.errors.append(str(exc))
                 continue
-            previous = seen.get(edition.data.method_id)
-            if previous is not None:
-                found.errors.append(
-                    f"{path}: method_id {edition.data.method_id!r} is already defined by "
-                    f"{previous}; this file is ignored"
-                )
-                continue
-            seen[edition.data.method_id] = str(path)
-            found.editions.append(edition)
+            by_id.setdefault(edition.data.method_id, []).append(edition)
+    for method_id, editions in by_id.items():
+        if len(editions) > 1:
+            files = " and ".join(e.path for e in editions)
+            found.errors.append(f"method_id {method_id!r} is defined by two files, {files}; "
+                                "neither is used: remove or rename one of them")
+            continue
+        found.editions.append(editions[0])
     return found
 
 
@@ -240,12 +211,37 @@ class EditionFileError(Exception):
     """An edition file that cannot be used; the message names the file and the key."""
 
 
+def read_regular_file(path: Path, limit_bytes: int) -> bytes:
+    """The bytes of a regular file of at most `limit_bytes`; `OSError` otherwise.
+
+    The file is opened without blocking, so a FIFO or device named like a data file is
+    refused instead of waiting for a writer forever.
+    """
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    fd = os.open(path, flags)
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise OSError(errno.EINVAL, "not a regular file")
+        if info.st_size > limit_bytes:
+            raise OSError(errno.EFBIG, f"larger than {limit_bytes:,} bytes")
+        with os.fdopen(fd, "rb", closefd=False) as handle:
+            content = handle.read(limit_bytes + 1)
+    finally:
+        os.close(fd)
+    if len(content) > limit_bytes:
+        raise OSError(errno.EFBIG, f"larger than {limit_bytes:,} bytes")
+    return content
+
+
 def read_edition(path: Path) -> Edition:
     """Read one edition file. Raises `EditionFileError` naming the file and the keys."""
     try:
-        content = path.read_bytes()
+        content = read_regular_file(path, MAX_EDITION_FILE_BYTES)
         raw = tomllib.loads(content.decode("utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+    except OSError as exc:
+        raise EditionFileError(f"{path}: cannot be read: {exc.strerror or exc}") from None
+    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise EditionFileError(f"{path}: cannot be read as TOML: {exc}") from None
     try:
         data = EditionData.model_validate(raw)

@@ -96,8 +96,17 @@ shown for comparison with the guideline's chart; phi5_centrifugal is 1 for every
 
 
 @hookimpl
-def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
-    for edition in load_editions().of_kind(KIND, check=edition_problems):
+def loadcheck_register_edition_kinds(
+    register: Callable[[str, Callable[[Edition], list[str]]], None],
+) -> None:
+    register(KIND, edition_problems)
+
+
+@hookimpl
+def loadcheck_register_methods(
+    register: Callable[[MethodDescriptor], None], editions: Sequence[Edition]
+) -> None:
+    for edition in editions:
         data = edition.data
         register(
             MethodDescriptor(

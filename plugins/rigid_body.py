@@ -9,7 +9,7 @@ to the inertia forces of structure and hoist load alike, 1.0 to the centrifugal 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from loadcheck import hookimpl
@@ -17,12 +17,21 @@ from loadcheck.deflection import boom_tip_deflection
 from loadcheck.descriptors import Case, MethodDescriptor
 from loadcheck.results import CaseResult, Factor, Quantity
 from loadcheck.rigid_body import AppliedFactor, rigid_body_loads
-from loadcheck.standards_data import Edition, EditionData, FactorData, load_editions
+from loadcheck.standards_data import Edition, EditionData, FactorData
 
 
 @hookimpl
-def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
-    for edition in load_editions().of_kind("rigid_body", check=edition_problems):
+def loadcheck_register_edition_kinds(
+    register: Callable[[str, Callable[[Edition], list[str]]], None],
+) -> None:
+    register("rigid_body", edition_problems)
+
+
+@hookimpl
+def loadcheck_register_methods(
+    register: Callable[[MethodDescriptor], None], editions: Sequence[Edition]
+) -> None:
+    for edition in editions:
         data = edition.data
         register(
             MethodDescriptor(
