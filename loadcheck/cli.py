@@ -9,6 +9,9 @@ Exit codes (also in ``loadcheck --help`` and the README):
 4  the run finished but a method failed on at least one case (recorded in the results)
 5  an output file could not be written
 6  internal error: a bug in loadcheck or a plugin (``LOADCHECK_DEBUG=1`` shows the traceback)
+7  the run exceeded ``--time-limit``: nothing was written
+130, 143  interrupted by SIGINT (Ctrl-C) or SIGTERM: nothing was written
+141  standard output was closed by its reader (``| head -1``): the run ends quietly
 """
 
 from __future__ import annotations
@@ -16,18 +19,33 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
-from collections.abc import Sequence
+import uuid
+from builtins import print as builtins_print
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, BinaryIO, TextIO
 
-from loadcheck import __version__, engine, standards_data
+from loadcheck import __version__, budget, engine
 from loadcheck.crane import CraneDefinition
-from loadcheck.errors import LoadcheckError, UsageError
+from loadcheck.errors import (
+    LimitError,
+    LoadcheckError,
+    OutputError,
+    TimeLimitExceeded,
+    UsageError,
+    terminal_text,
+)
 from loadcheck.inputs import read_input
-from loadcheck.output import write_bytes_atomic
+from loadcheck.output import STDOUT, Output, Terminated, check_targets, publish
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.results import LoadSummary
+
+if TYPE_CHECKING:
+    from loadcheck.report import ReportOptions
 
 EXIT_OK = 0
 EXIT_VERDICT_FAILED = 1
@@ -36,6 +54,10 @@ EXIT_PLUGIN_ERROR = 3
 EXIT_CASE_ERROR = 4
 EXIT_OUTPUT_ERROR = 5
 EXIT_INTERNAL_ERROR = 6
+EXIT_TIME_LIMIT = TimeLimitExceeded.exit_code
+EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 128 + 13
+TIME_LIMIT_ENV = "LOADCHECK_TIME_LIMIT"
 
 EXIT_CODES = """\
 exit codes:
@@ -46,6 +68,8 @@ exit codes:
   4  finished, but a method failed on at least one case (recorded in the results)
   5  an output file could not be written
   6  internal error (a bug in loadcheck or a plugin; LOADCHECK_DEBUG=1 shows the traceback)
+  7  the time limit was exceeded (--time-limit, LOADCHECK_TIME_LIMIT); nothing written
+  130/143 interrupted (SIGINT/SIGTERM), 141 standard output closed by its reader
 """
 
 EXAMPLE_INPUT = "example-crane.xlsx"
@@ -96,12 +120,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = add("run", "run the methods on a crane definition and write the load summary")
     run.add_argument("input", type=Path, help="crane definition (.json, .xlsx, .xlsm)")
-    run.add_argument("--json", type=Path, metavar="PATH", help="write the LoadSummary as JSON")
+    run.add_argument("--json", type=Path, metavar="PATH",
+                     help="write the LoadSummary as JSON ('-' for standard output)")
     run.add_argument("--pdf", type=Path, metavar="PATH",
                      help="write the load summary as a PDF for the proof of strength")
     _add_report_options(run)
     _add_layout_option(run)
     _add_method_option(run)
+    _add_limit_options(run)
     run.set_defaults(handler=cmd_run)
 
     demo = add("demo", "run every method on the bundled example crane")
@@ -109,12 +135,15 @@ def build_parser() -> argparse.ArgumentParser:
                       help="folder for the results (default: ./loadcheck-demo)")
     _add_method_option(demo)
     _add_report_options(demo)
+    _add_limit_options(demo)
     demo.set_defaults(handler=cmd_demo)
 
     validate = add("validate", "check a crane definition without running anything; list "
                    "every problem")
     validate.add_argument("input", type=Path, help="crane definition (.json, .xlsx, .xlsm)")
     _add_layout_option(validate)
+    _add_method_option(validate)
+    _add_limit_options(validate)
     validate.set_defaults(handler=cmd_validate)
 
     template = add("template", "write the blank loadcheck workbook template (or a filled one)")
@@ -146,54 +175,225 @@ def _add_report_options(parser: argparse.ArgumentParser) -> None:
                         "others by (default: stoelzner2020 when it ran)")
 
 
+def _add_limit_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--time-limit", metavar="SECONDS",
+                        help="stop the run after this many seconds, writing nothing (exit 7; "
+                        f"also {TIME_LIMIT_ENV}; default: no limit)")
+    parser.add_argument("--max-work", metavar="UNITS",
+                        help="refuse inputs estimated above this much work (default "
+                        f"{budget.DEFAULT_MAX_WORK:.3g}; 'inf' for none; also "
+                        f"{budget.MAX_WORK_ENV})")
+    parser.add_argument("--max-memory", metavar="BYTES",
+                        help="refuse inputs estimated to need more memory (e.g. 8G; default "
+                        f"{budget.DEFAULT_MAX_MEMORY_BYTES / 1e9:g}G; 'inf' for none; also "
+                        f"{budget.MAX_MEMORY_ENV})")
+
+
 def _add_method_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", action="append", default=[], metavar="ID",
                         help="run only this method (repeatable; default: all)")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; every outcome is an exit code and at most a few lines on stderr."""
     args = build_parser().parse_args(argv)
+    _replace_unencodable(sys.stdout)
+    _replace_unencodable(sys.stderr)
     try:
-        return int(args.handler(args))
+        with _signals_handled(), _time_limit(args):
+            check_environment()
+            code = int(args.handler(args))
+            sys.stdout.flush()
+            return code
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+    except TimeLimitExceeded as exc:
+        _error(str(exc))
+        return EXIT_TIME_LIMIT
     except LoadcheckError as exc:
-        print(f"loadcheck: {exc}", file=sys.stderr)
+        _error(str(exc))
         return exc.exit_code
+    except MemoryError:
+        _error(budget.OUT_OF_MEMORY)
+        return LimitError.exit_code
     except KeyboardInterrupt:
-        print("loadcheck: interrupted", file=sys.stderr)
-        return 130
+        _error("interrupted; nothing was written")
+        return EXIT_INTERRUPTED
+    except Terminated:
+        _error("terminated; nothing was written")
+        return Terminated.exit_code
+    except OSError as exc:  # the environment, not a bug: a one-line message
+        where = f"{exc.filename}: " if exc.filename else ""
+        _error(f"{where}{exc.strerror or exc} (an operating-system error; nothing was written)")
+        return EXIT_OUTPUT_ERROR if _phase.outputs else EXIT_BAD_INPUT
+    except SystemExit as exc:  # a plugin (or a library) ended the process
+        if os.environ.get("LOADCHECK_DEBUG"):
+            raise
+        _error(f"internal error: something called sys.exit({exc.code!r}) during the run "
+               "(a plugin?); nothing was written. This is a bug in loadcheck or a plugin "
+               "(set LOADCHECK_DEBUG=1 for the traceback)")
+        return EXIT_INTERNAL_ERROR
     except Exception as exc:  # a bug: say so in one line, the traceback only on request
         if os.environ.get("LOADCHECK_DEBUG"):
             raise
-        print(f"loadcheck: internal error ({type(exc).__name__}: {exc}); this is a bug in "
-              "loadcheck or a plugin, please report it with the input "
-              "(set LOADCHECK_DEBUG=1 for the traceback)", file=sys.stderr)
+        _error(f"internal error ({type(exc).__name__}: {exc}); this is a bug in "
+               "loadcheck or a plugin, please report it with the input "
+               "(set LOADCHECK_DEBUG=1 for the traceback)")
         return EXIT_INTERNAL_ERROR
     finally:
-        standards_data.reset_search_dirs()
+        _phase.outputs = False
+
+
+class _Phase:
+    outputs = False
+    """True while the outputs are written: an OS error then means exit 5, else 2."""
+
+
+_phase = _Phase()
+
+
+def _error(message: str) -> None:
+    try:
+        print(f"loadcheck: {terminal_text(message)}", file=sys.stderr)
+    except (OSError, ValueError):  # stderr closed too: nothing more can be said
+        pass
+
+
+def _replace_unencodable(stream: TextIO) -> None:
+    """Characters the terminal's encoding lacks (cp1252, ascii) become replacements."""
+    reconfigure = getattr(stream, "reconfigure", None)
+    if reconfigure is not None:
+        try:
+            reconfigure(errors="replace")
+        except (ValueError, OSError):
+            pass
+
+
+def _silence_stdout() -> None:
+    """After a closed pipe, point stdout at /dev/null so the exit flush stays quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+@contextmanager
+def _signals_handled() -> Iterator[None]:
+    """SIGTERM unwinds like Ctrl-C, so temporary files are removed; restored after."""
+    try:
+        previous = signal.getsignal(signal.SIGTERM)
+        signal.signal(signal.SIGTERM, _raise_terminated)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+class _Timer:
+    """The time limit of the running command (stopped before the outputs are renamed)."""
+
+    limit_s: float | None = None
+
+    def stop(self) -> None:
+        if self.limit_s is not None and hasattr(signal, "setitimer"):
+            signal.setitimer(signal.ITIMER_REAL, 0)
+
+
+_timer = _Timer()
+
+
+@contextmanager
+def _time_limit(args: argparse.Namespace) -> Iterator[None]:
+    """Raise `TimeLimitExceeded` in the main thread once the limit has passed."""
+    limit = time_limit_of(getattr(args, "time_limit", None))
+    if limit is None or not hasattr(signal, "setitimer"):
+        yield
+        return
+
+    def expire(signum: int, frame: object) -> None:
+        raise TimeLimitExceeded(limit)
+
+    try:
+        previous = signal.signal(signal.SIGALRM, expire)
+    except ValueError:  # not the main thread: no way to interrupt the run
+        yield
+        return
+    _timer.limit_s = limit
+    signal.setitimer(signal.ITIMER_REAL, limit)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        _timer.limit_s = None
+
+
+def time_limit_of(option: str | None) -> float | None:
+    """The time limit in seconds from ``--time-limit`` or ``LOADCHECK_TIME_LIMIT``."""
+    raw, name = (option, "--time-limit") if option is not None else (
+        os.environ.get(TIME_LIMIT_ENV), TIME_LIMIT_ENV)
+    if raw is None or not raw.strip():
+        return None
+    try:
+        value = float(raw)
+    except ValueError:
+        value = float("nan")
+    if not (value > 0 and value < 1e9):
+        raise UsageError(f"{name} = {raw!r}: give the time limit as a number of seconds "
+                         "greater than 0 (e.g. 600)")
+    return value
+
+
+SOURCE_DATE_EPOCH = "SOURCE_DATE_EPOCH"
+MAX_EPOCH = 253_402_300_799
+"""The last second of the year 9999, the last date a timestamp can show."""
+
+
+def check_environment() -> None:
+    """Refuse environment variables loadcheck would otherwise misread or ignore."""
+    raw = os.environ.get(SOURCE_DATE_EPOCH)
+    if raw is not None and raw != "":
+        text = raw.strip()
+        if not text.isdecimal() or not text.isascii() or int(text) > MAX_EPOCH:
+            raise UsageError(f"{SOURCE_DATE_EPOCH}={raw!r} is not a time: give whole seconds "
+                             f"since 1970-01-01 UTC (0 to {MAX_EPOCH}), or unset it")
+    from loadcheck.plugin_manager import strict_from_environment
+
+    strict_from_environment()
 
 
 def registry_for(args: argparse.Namespace) -> PluginRegistry:
     """Load the plugins as the options say; report skipped plugins on stderr.
 
-    The standards folders are exactly those of this command: `main` forgets them when
-    the command ends, so a later call in the same process does not see them.
+    The standards folders of ``--standards-dir`` are handed to this load only.
     """
-    for folder in args.standards_dir:
-        standards_data.add_search_dir(folder)
-    registry = load_plugins(strict=True if args.strict_plugins else None)
+    registry = load_plugins(strict=True if args.strict_plugins else None,
+                            standards_dirs=list(args.standards_dir))
     for message in registry.errors:
-        print(f"loadcheck: warning: {message}", file=sys.stderr)
+        print(f"loadcheck: warning: {terminal_text(message)}", file=sys.stderr)
     return registry
 
 
 def check_output_paths(inputs: Sequence[Path | None], outputs: Sequence[Path | None]) -> None:
-    """Refuse an output that would overwrite an input, or two outputs on one file."""
+    """Refuse an output that would overwrite an input, two outputs on one file, or an
+    output that is not a regular file (a device, a FIFO, a folder); ``-`` is stdout."""
+    check_targets(outputs)
     seen: dict[Path, Path] = {}
     for path in inputs:
         if path is not None:
             seen[path.resolve()] = path
     for path in outputs:
-        if path is None:
+        if path is None or str(path) == STDOUT:
             continue
         key = path.resolve()
         if key in seen:
@@ -202,29 +402,61 @@ def check_output_paths(inputs: Sequence[Path | None], outputs: Sequence[Path | N
         seen[key] = path
 
 
+def _out(args: argparse.Namespace) -> TextIO:
+    """Where the human-readable lines go: stderr when stdout carries the JSON."""
+    return sys.stderr if str(getattr(args, "json", None)) == STDOUT else sys.stdout
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     check_output_paths([args.input, getattr(args, "layout", None)],
                        [args.json, getattr(args, "pdf", None)])
+    limits = budget.limits_of(args.max_work, args.max_memory)
     registry = registry_for(args)
     loaded = read_input(args.input, registry, reader_options(args))
-    summary = engine.run(loaded, registry, args.method)
+    selected = engine.select_methods(registry, args.method)
+    budget.check(budget.estimate(loaded.crane, [r.descriptor.id for r in selected]), limits)
+    summary = with_run_id(engine.run(loaded, registry, args.method))
     write_outputs(args, summary, registry)
-    print_summary(summary)
+    print_summary(summary, file=_out(args))
     return exit_code_for(summary)
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
+    limits = budget.limits_of(args.max_work, args.max_memory)
     registry = registry_for(args)
     loaded = read_input(example_input_path(), registry, {})
-    summary = engine.run(loaded, registry, args.method)
     stem = Path(loaded.file_name).stem
     args.json = args.out / f"{stem}.loadcheck.json"
     args.pdf = args.out / f"{stem}.loadcheck.pdf"
+    check_output_paths([], [args.json, args.pdf])
+    selected = engine.select_methods(registry, args.method)
+    budget.check(budget.estimate(loaded.crane, [r.descriptor.id for r in selected]), limits)
+    summary = with_run_id(engine.run(loaded, registry, args.method))
     write_outputs(args, summary, registry)
     print_summary(summary)
-    print(f"results written to {args.out}/")
+    print(f"results written to {terminal_text(str(args.out))}/")
     code = exit_code_for(summary)
     return EXIT_OK if code == EXIT_VERDICT_FAILED else code
+
+
+def with_run_id(summary: LoadSummary) -> LoadSummary:
+    """The summary with a fresh run id, which every output of the run names."""
+    provenance = summary.provenance.model_copy(update={"run_id": new_run_id(summary)})
+    return summary.model_copy(update={"provenance": provenance})
+
+
+def new_run_id(summary: LoadSummary) -> str:
+    """A random id; with ``SOURCE_DATE_EPOCH`` one derived from what the run was.
+
+    Derived (reproducible builds): from the time, the input's SHA-256, the version and
+    the methods with their data files, so the same run gives the same bytes.
+    """
+    if os.environ.get(SOURCE_DATE_EPOCH):
+        prov = summary.provenance
+        key = "|".join([prov.created.isoformat(), prov.input.sha256, prov.loadcheck_version,
+                        *(f"{m.id}:{m.data_sha256}" for m in summary.methods)])
+        return uuid.uuid5(uuid.NAMESPACE_URL, "loadcheck:" + key).hex
+    return uuid.uuid4().hex
 
 
 def reader_options(args: argparse.Namespace) -> dict[str, object]:
@@ -236,13 +468,19 @@ def reader_options(args: argparse.Namespace) -> dict[str, object]:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    limits = budget.limits_of(args.max_work, args.max_memory)
     registry = registry_for(args)
     loaded = read_input(args.input, registry, reader_options(args))
     engine.check_method_options(loaded, registry)
+    selected = engine.select_methods(registry, args.method)
     crane = loaded.crane
-    print(f"{args.input}: valid, read by {loaded.reader}: {crane.crane.manufacturer} "
-          f"{crane.crane.model}, {len(crane.masses.items)} mass items, "
-          f"{len(crane.drives)} drives, {len(crane.configurations)} configurations")
+    print(terminal_text(
+        f"{args.input}: valid, read by {loaded.reader}: {crane.crane.manufacturer} "
+        f"{crane.crane.model}, {len(crane.masses.items)} mass items, "
+        f"{len(crane.drives)} drives, {len(crane.configurations)} configurations"))
+    estimate = budget.estimate(crane, [r.descriptor.id for r in selected])
+    print(estimate.describe())
+    budget.check(estimate, limits)
     return EXIT_OK
 
 
@@ -261,20 +499,62 @@ def cmd_template(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def write_outputs(args: argparse.Namespace, summary: LoadSummary,
-                  registry: PluginRegistry) -> None:
+def output_list(args: argparse.Namespace, summary: LoadSummary,
+                registry: PluginRegistry) -> list[Output]:
+    """Every output the options ask for, as (target, producer), published together."""
+    outputs: list[Output] = []
+    if getattr(args, "json", None):
+        outputs.append(Output(args.json, lambda handle: handle.write(
+            summary_json(summary).encode("utf-8")), "JSON"))
     pdf = getattr(args, "pdf", None)
     if pdf:
         from loadcheck import report  # reportlab loads only when a PDF is asked for
 
         options = report.ReportOptions(reference_method=getattr(args, "reference_method", None))
         report.check_options(options, summary)
-    if getattr(args, "json", None):
-        write_bytes_atomic(args.json, summary_json(summary).encode("utf-8"))
-        print(f"wrote {args.json}")
-    if pdf:
-        pages = report.write_pdf(pdf, summary, registry, options)
-        print(f"wrote {pdf} ({pages} pages)")
+        outputs.append(Output(pdf, pdf_producer(summary, registry, options), "PDF"))
+    return outputs
+
+
+def pdf_producer(summary: LoadSummary, registry: PluginRegistry,
+                 options: ReportOptions) -> Callable[[BinaryIO], None]:
+    """Lays out the report into a file object; a layout failure is an output error."""
+    def produce(handle: BinaryIO) -> None:
+        from loadcheck import report
+
+        figures, problems = report.collect_figures(registry, summary)
+        try:
+            produce.pages = report.build_report(  # type: ignore[attr-defined]
+                summary, handle, figures, problems, options)
+        except (LoadcheckError, OSError):
+            raise
+        except Exception as exc:  # a report that cannot be laid out is reported
+            raise OutputError(f"the PDF report could not be written: "
+                              f"{type(exc).__name__}: {exc}") from exc
+
+    produce.pages = 0  # type: ignore[attr-defined]
+    return produce
+
+
+def write_outputs(args: argparse.Namespace, summary: LoadSummary,
+                  registry: PluginRegistry) -> None:
+    """Produce every output, then publish them all; say what was written."""
+    outputs = output_list(args, summary, registry)
+    _phase.outputs = True
+    try:
+        publish(outputs, before_rename=_timer.stop)
+    except OSError as exc:
+        raise OutputError(f"{exc.filename or 'output'}: cannot be written: "
+                          f"{exc.strerror or exc}") from None
+    finally:
+        _phase.outputs = False
+    out = _out(args)
+    for output in outputs:
+        if output.to_stdout:
+            continue
+        pages = getattr(output.produce, "pages", None)
+        extra = f" ({pages} pages)" if pages else ""
+        print(terminal_text(f"wrote {output.target}{extra}"), file=out)
 
 
 def summary_json(summary: LoadSummary) -> str:
@@ -289,7 +569,10 @@ def exit_code_for(summary: LoadSummary) -> int:
     return EXIT_OK
 
 
-def print_summary(summary: LoadSummary) -> None:
+def print_summary(summary: LoadSummary, file: TextIO | None = None) -> None:
+    def print(text: str) -> None:
+        builtins_print(terminal_text(text), file=file or sys.stdout)
+
     crane = summary.crane.crane
     prov = summary.provenance
     print(f"loadcheck {prov.loadcheck_version}: {crane.manufacturer} {crane.model} "
@@ -342,7 +625,8 @@ def _version(distribution: str | None, version: str | None) -> str:
 def _print_table(rows: list[tuple[str, ...]]) -> None:
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     for row in rows:
-        print("  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)).rstrip())
+        print(terminal_text("  ".join(cell.ljust(w)
+                                      for cell, w in zip(row, widths, strict=True)).rstrip()))
 
 
 def cmd_schema(args: argparse.Namespace) -> int:

@@ -43,7 +43,7 @@ def _plain_text(value: str, *, multiline: bool) -> str:
     and isolates (U+202E …), lone surrogates (not encodable) and text longer than an
     Excel cell are refused; free text may hold line breaks and tabs.
     """
-    allowed = "\n\t" if multiline else ""
+    allowed = "\n\r\t" if multiline else ""
     for index, char in enumerate(value):
         category = unicodedata.category(char)
         if char in _BIDI_CONTROLS:
@@ -64,7 +64,6 @@ def _plain_text(value: str, *, multiline: bool) -> str:
 
 Name = Annotated[str, Field(min_length=1, max_length=200),
                  AfterValidator(lambda v: _plain_text(v, multiline=False))]
-FreeText = Annotated[str, AfterValidator(lambda v: _plain_text(v, multiline=True))]
 
 
 MAX_TIME_S = 3600.0
@@ -89,11 +88,16 @@ class CraneInfo(_Block):
     type: Literal["top_slewing", "bottom_slewing"] = Field(
         description="Slewing level, as ISO 4306-3 classifies tower cranes."
     )
-    identifier: FreeText | None = Field(None, description="Serial number or project identifier.")
-    revision: FreeText | None = None
-    prepared_by: FreeText | None = None
-    checked_by: FreeText | None = None
-    description: FreeText | None = None
+    identifier: str | None = Field(None, description="Serial number or project identifier.")
+    revision: str | None = None
+    prepared_by: str | None = None
+    checked_by: str | None = None
+    description: str | None = None
+
+    @field_validator("identifier", "revision", "prepared_by", "checked_by", "description")
+    @classmethod
+    def _plain_free_text(cls, value: str | None) -> str | None:
+        return None if value is None else _plain_text(value, multiline=True)
 
 
 class MassItem(_Block):

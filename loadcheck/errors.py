@@ -2,7 +2,28 @@
 
 from __future__ import annotations
 
+import unicodedata
 from dataclasses import dataclass
+
+_BIDI_CONTROLS = frozenset("\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e"
+                           "\u2066\u2067\u2068\u2069")
+
+
+def terminal_text(text: str) -> str:
+    """`text` safe to print: control characters (but line breaks) and bidirectional
+    controls are shown as escapes (``\\x1b``, ``\\u202e``), so nothing from an input
+    file or a plugin can move the cursor, colour the terminal or reorder a line."""
+    if text.isprintable():
+        return text
+    out = []
+    for char in text:
+        if char == "\n" or not (unicodedata.category(char) in {"Cc", "Cs"}
+                                or char in _BIDI_CONTROLS):
+            out.append(char)
+        else:
+            out.append(char.encode("unicode_escape", "backslashreplace").decode("ascii")
+                       if ord(char) < 0x10000 else f"\\U{ord(char):08x}")
+    return "".join(out)
 
 
 @dataclass(frozen=True)
@@ -66,7 +87,7 @@ class LimitError(LoadcheckError):
     exit_code = 2
 
 
-class TimeLimitExceeded(BaseException):  # noqa: N818 - it is a stop, not a bug
+class TimeLimitExceeded(BaseException):
     """The run took longer than ``--time-limit``: nothing was written.
 
     A `BaseException`, like `KeyboardInterrupt`, so that no ``except Exception`` around a

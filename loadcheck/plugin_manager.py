@@ -50,8 +50,8 @@ RESERVED_NAMES = frozenset(
 )
 """Entry-point names of loadcheck's own plugins: no other distribution may use them."""
 
-PLUGIN_NAME = r"^[a-z][a-z0-9_]{0,63}$"
-"""An entry-point (plugin) name: lower-case letters, digits and ``_``, at most 64."""
+PLUGIN_NAME = r"^[A-Za-z_][A-Za-z0-9_.\-]{0,99}$"
+"""A plugin name (the entry-point name): letters, digits, ``_``, ``.``, ``-``; at most 100."""
 METHOD_ID = r"^[a-z0-9][a-z0-9.\-]{0,63}(:[A-Za-z0-9][A-Za-z0-9.\-]{0,31})?$"
 """A method id: ``standard:edition`` (``iso8686-3:2018``) or a plain name
 (``stoelzner2020``); no spaces, no control characters."""
@@ -173,6 +173,8 @@ def load_plugins(
     if strict is None:
         strict = strict_from_environment()
     registry = PluginRegistry(manager=new_manager(), editions=load_editions(standards_dirs))
+    if registry.editions.duplicates:
+        raise PluginError("standards data: " + "; ".join(registry.editions.duplicates))
     for message in registry.editions.errors:
         _fail(registry, strict, f"standards data: {message}")
     candidates = _candidates(registry.manager, entry_point_list)

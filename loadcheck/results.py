@@ -218,6 +218,7 @@ class Provenance(_Record):
     plugin_errors: list[str] = Field(
         default_factory=list, description="Plugins that failed to load and were skipped."
     )
+    run_id: str = Field("", description="Shared by every output file of one run.")
 
 
 class LoadSummary(_Record):

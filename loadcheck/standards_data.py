@@ -5,9 +5,10 @@ folders can be added without touching the installed package: the environment var
 ``LOADCHECK_STANDARDS_PATH`` (folders separated by ``os.pathsep``) or the command-line
 option ``--standards-dir`` (handed to the plugin manager, never kept in a module). Only
 regular files of at most `MAX_EDITION_FILE_BYTES` are read; a method id defined twice is
-an error naming both files, and neither is used; a factor below 1 is refused. A file in such a folder that is malformed or incomplete is
-reported with its path and the offending key, and its method is not registered; no
-value is ever taken from another edition instead.
+an error naming both files (exit 3); a factor below 1 is refused. A file in
+such a folder that is malformed or incomplete is reported with its path and the
+offending key, and its method is not registered; no value is ever taken from another
+edition instead.
 
 What a file may hold is the model `EditionData`; the ``kind`` key says which plugin
 computes the method (``rigid_body`` for ISO 8686-style rigid-body methods). A plugin
@@ -150,6 +151,9 @@ class EditionSet:
 
     editions: list[Edition] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
+    """Files that could not be used (reported; fatal in strict mode)."""
+    duplicates: list[str] = field(default_factory=list)
+    """Method ids defined by two files: always an error (`loadcheck.errors.PluginError`)."""
 
     def of_kind(
         self, kind: str, check: Callable[[Edition], list[str]] | None = None
@@ -181,8 +185,8 @@ def search_dirs(extra_dirs: Sequence[str | os.PathLike[str]] = ()) -> list[Path]
 def load_editions(extra_dirs: Sequence[str | os.PathLike[str]] = ()) -> EditionSet:
     """Read and validate every ``*.toml`` edition file of `search_dirs` (no cache).
 
-    A method id defined by two files is an error naming both; neither is used, so
-    which value applies never depends on the order of the folders.
+    A method id defined by two files is recorded in `EditionSet.duplicates` and used
+    from neither file, so which value applies never depends on the order of folders.
     """
     found = EditionSet()
     by_id: dict[str, list[Edition]] = {}
@@ -200,8 +204,8 @@ def load_editions(extra_dirs: Sequence[str | os.PathLike[str]] = ()) -> EditionS
     for method_id, editions in by_id.items():
         if len(editions) > 1:
             files = " and ".join(e.path for e in editions)
-            found.errors.append(f"method_id {method_id!r} is defined by two files, {files}; "
-                                "neither is used: remove or rename one of them")
+            found.duplicates.append(f"method_id {method_id!r} is defined by two files, "
+                                    f"{files}; remove or rename one of them")
             continue
         found.editions.append(editions[0])
     return found

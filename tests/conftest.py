@@ -13,16 +13,6 @@ REPO = Path(__file__).resolve().parent.parent
 EXAMPLE_JSON = REPO / "templates" / "example-crane.json"
 
 
-@pytest.fixture(autouse=True)
-def _fresh_standards_search_path():
-    """No test sees standards folders another test added (``--standards-dir``)."""
-    from loadcheck import standards_data
-
-    standards_data.reset_search_dirs()
-    yield
-    standards_data.reset_search_dirs()
-
-
 @pytest.fixture
 def example_data() -> dict[str, Any]:
     """The bundled example crane as a JSON object (a fresh copy per test)."""

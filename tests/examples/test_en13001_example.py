@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from loadcheck import engine, standards_data
+from loadcheck import engine
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.testing import (
     UninstalledDistribution,
@@ -122,14 +122,10 @@ def test_both_extensions_live_outside_loadcheck_and_change_nothing_there(dist, t
             assert not path.resolve().is_relative_to(root), f"{path} lies inside {root}"
 
     before = _core_files()
-    standards_data.add_search_dir(edition_folder)
-    try:
-        with dist.on_sys_path():
-            registry = load_plugins(strict=False)
-            summary = engine.run(example_input(), registry,
-                                 [METHOD, "iso8686-3:2018", "iso8686-3:2026"])
-    finally:
-        standards_data.reset_search_dirs()
+    with dist.on_sys_path():
+        registry = load_plugins(strict=False, standards_dirs=[edition_folder])
+        summary = engine.run(example_input(), registry,
+                             [METHOD, "iso8686-3:2018", "iso8686-3:2026"])
     assert_report_ready(summary)
     phi5 = {m.id: {r.factors["phi5_inertia"].value for r in summary.for_method(m.id)}
             for m in summary.methods}

@@ -10,7 +10,7 @@ import json
 import os
 import subprocess
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 
@@ -38,13 +38,6 @@ def new_edition_text(phi5: str = "1.7") -> str:
                         'source_document = "ISO 8686-3:2026"')
     assert "value = 1.5" in text
     return text.replace("value = 1.5", f"value = {phi5}", 1)
-
-
-@pytest.fixture(autouse=True)
-def _forget_added_folders() -> Iterator[None]:
-    standards_data.reset_search_dirs()
-    yield
-    standards_data.reset_search_dirs()
 
 
 @pytest.fixture
@@ -82,8 +75,7 @@ def test_builtin_editions_are_valid_and_say_they_are_unchecked():
 
 def test_a_new_edition_file_runs_beside_the_old_one(edition_folder):
     folder = edition_folder(new_edition_text("1.7"))
-    standards_data.add_search_dir(folder)
-    registry = load_plugins(strict=False)
+    registry = load_plugins(strict=False, standards_dirs=[folder])
     assert errors_about(registry, folder) == []
     new, old = registry.methods["iso8686-3:2026"], registry.methods["iso8686-3:2018"]
     assert (new.descriptor.standard, new.descriptor.edition) == ("ISO 8686-3", "2026")
@@ -141,8 +133,8 @@ def test_a_user_range_edition_takes_phi5_from_the_input(edition_folder):
     text = text.replace("iso8686-1:2012", "certbody:2027").replace('edition = "2012"',
                                                                    'edition = "2027"')
     text = text.replace("minimum = 1.0", "minimum = 1.4")
-    standards_data.add_search_dir(edition_folder(text, "certbody_2027.toml"))
-    registry = load_plugins(strict=False)
+    registry = load_plugins(strict=False,
+                            standards_dirs=[edition_folder(text, "certbody_2027.toml")])
     records = engine.run(example_input(), registry, ["certbody:2027"]).results
     assert {r.factors["phi5_inertia"].value for r in records} == {1.5}  # design.phi5_assumed
 
@@ -160,7 +152,7 @@ MALFORMED = [
     ("wrong type", lambda t: t.replace("value = 1.7", 'value = "one point seven"'),
      "factors.phi5_inertia.value", "valid number"),
     ("zero factor", lambda t: t.replace("value = 1.7", "value = 0"),
-     "factors.phi5_inertia.value", "greater than 0"),
+     "factors.phi5_inertia.value", "greater than or equal to 1"),
     ("factor the computation ignores",
      lambda t: t + '\n[factors.phi5_load]\nvalue = 1.2\nclause = "c"\ndescription = "d"\n'
                    'source = "s"\nchecked_against_licensed_text = false\n',
@@ -198,8 +190,7 @@ MALFORMED = [
 def test_a_malformed_file_names_the_file_and_the_key(edition_folder, edit, key, message):
     folder = edition_folder(edit(new_edition_text("1.7")))
     path = folder / "iso8686-3_2026.toml"
-    standards_data.add_search_dir(folder)
-    registry = load_plugins(strict=False)
+    registry = load_plugins(strict=False, standards_dirs=[folder])
     assert "iso8686-3:2026" not in registry.methods  # no method from a broken file
     [error] = errors_about(registry, folder)
     # the common format is refused by the reader, what the rigid-body computation needs
@@ -207,14 +198,13 @@ def test_a_malformed_file_names_the_file_and_the_key(edition_folder, edit, key, 
     assert error.startswith("standards data: ") and f"{path}: key '{key}':" in error
     assert message in error
     with pytest.raises(PluginError, match="strict plugin loading") as strict:
-        load_plugins(strict=True)
+        load_plugins(strict=True, standards_dirs=[folder])
     assert str(path) in str(strict.value)
 
 
 def test_a_file_that_is_not_toml_is_reported_with_its_line(edition_folder):
     folder = edition_folder(new_edition_text().replace("value = 1.7", "value = "))
-    standards_data.add_search_dir(folder)
-    [error] = errors_about(load_plugins(strict=False), folder)
+    [error] = errors_about(load_plugins(strict=False, standards_dirs=[folder]), folder)
     assert "cannot be read as TOML" in error and "line" in error
 
 
@@ -243,24 +233,73 @@ def test_strict_plugins_makes_a_broken_edition_fatal_on_the_command_line(edition
     assert "factors.phi5_inertia.value" in run.stderr and "Traceback" not in run.stderr
 
 
-def test_an_id_defined_twice_keeps_the_first_and_names_both_files(edition_folder):
+def test_an_id_defined_twice_is_an_error_naming_both_files(edition_folder):
     folder = edition_folder(ISO_2018.replace("value = 1.5", "value = 1.9", 1),
                             "my_iso8686-3_2018.toml")
-    standards_data.add_search_dir(folder)
-    registry = load_plugins(strict=False)
+    with pytest.raises(PluginError) as error:  # not strict: a duplicate is always an error
+        load_plugins(strict=False, standards_dirs=[folder])
+    message = str(error.value)
+    assert "'iso8686-3:2018' is defined by two files" in message
+    assert str(BUILTIN / "iso8686-3_2018.toml") in message
+    assert str(folder / "my_iso8686-3_2018.toml") in message
+
+
+def test_an_id_defined_twice_is_exit_3_on_the_command_line(edition_folder, capsys):
+    folder = edition_folder(ISO_2018.replace("value = 1.5", "value = 1.9", 1),
+                            "my_iso8686-3_2018.toml")
+    assert cli.main(["plugins", "--standards-dir", str(folder)]) == cli.EXIT_PLUGIN_ERROR
+    assert "defined by two files" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("value", ["0.99", "1e-300"])
+def test_a_factor_below_one_is_refused(edition_folder, value):
+    folder = edition_folder(new_edition_text(value))
+    registry = load_plugins(strict=False, standards_dirs=[folder])
+    assert "iso8686-3:2026" not in registry.methods
     [error] = errors_about(registry, folder)
-    assert "'iso8686-3:2018' is already defined by" in error
-    assert str(BUILTIN / "iso8686-3_2018.toml") in error
-    records = engine.run(example_input(), registry, ["iso8686-3:2018"]).results
-    assert {r.factors["phi5_inertia"].value for r in records} == {1.5}
+    assert "factors.phi5_inertia.value" in error and "greater than or equal to 1" in error
     with pytest.raises(PluginError):
-        load_plugins(strict=True)
+        load_plugins(strict=True, standards_dirs=[folder])
+
+
+def test_a_factor_range_reaching_below_one_is_refused(edition_folder):
+    text = (BUILTIN / "iso8686-1_2012.toml").read_text(encoding="utf-8")
+    text = text.replace("iso8686-1:2012", "low:2027").replace('edition = "2012"',
+                                                              'edition = "2027"')
+    folder = edition_folder(text.replace("minimum = 1.0", "minimum = 0.5"), "low.toml")
+    registry = load_plugins(strict=False, standards_dirs=[folder])
+    assert "low:2027" not in registry.methods
+    assert "factors.phi5_inertia.minimum" in errors_about(registry, folder)[0]
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="FIFOs are POSIX")
+def test_a_fifo_named_toml_is_refused_without_waiting(tmp_path):
+    folder = tmp_path / "editions"
+    folder.mkdir()
+    os.mkfifo(folder / "hang.toml")
+    run = subprocess.run(
+        [sys.executable, "-m", "loadcheck.cli", "plugins", "--standards-dir", str(folder)],
+        capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0
+    assert f"{folder / 'hang.toml'}: cannot be read: not a regular file" in run.stderr
+
+
+def test_an_edition_file_over_the_size_limit_is_refused_unread(edition_folder):
+    text = new_edition_text() + "#" * standards_data.MAX_EDITION_FILE_BYTES + "\n"
+    folder = edition_folder(text)
+    [error] = errors_about(load_plugins(strict=False, standards_dirs=[folder]), folder)
+    assert "cannot be read" in error and "larger than" in error
+
+
+def test_loads_share_no_folders(edition_folder):
+    folder = edition_folder(new_edition_text("1.7"))
+    assert "iso8686-3:2026" in load_plugins(strict=False, standards_dirs=[folder]).methods
+    assert "iso8686-3:2026" not in load_plugins(strict=False).methods
 
 
 def test_a_kind_no_plugin_computes_is_reported(edition_folder):
     text = new_edition_text().replace('kind = "rigid_body"', 'kind = "finite_elements"')
-    standards_data.add_search_dir(edition_folder(text))
-    registry = load_plugins(strict=False)
+    registry = load_plugins(strict=False, standards_dirs=[edition_folder(text)])
     assert "iso8686-3:2026" not in registry.methods
     assert any("kind 'finite_elements' is computed by no loaded plugin" in e
                and "iso8686-3:2026" in e for e in registry.errors)
@@ -268,6 +307,5 @@ def test_a_kind_no_plugin_computes_is_reported(edition_folder):
 
 def test_a_folder_that_does_not_exist_is_reported(tmp_path):
     missing = tmp_path / "nowhere"
-    standards_data.add_search_dir(missing)
     assert any(str(missing) in e and "does not exist" in e
-               for e in load_plugins(strict=False).errors)
+               for e in load_plugins(strict=False, standards_dirs=[missing]).errors)

@@ -545,8 +545,6 @@ def test_result_stands_without_the_vibration_model(edition, example_crane, monke
 
 
 def test_edition_file_lacking_a_factor_is_refused_when_the_plugins_load(tmp_path):
-    from loadcheck import standards_data
-
     source = Path(__file__).resolve().parents[2] / "standards" / "fem1001_1998.toml"
     text = source.read_text(encoding="utf-8").replace('method_id = "fem1001:1998"',
                                                       'method_id = "fem1001:1998-test"')
@@ -554,11 +552,7 @@ def test_edition_file_lacking_a_factor_is_refused_when_the_plugins_load(tmp_path
     start = text.index("[factors.psi_structure]")
     end = text.index("[factors.phi5_centrifugal]")
     (tmp_path / "broken.toml").write_text(text[:start] + text[end:], encoding="utf-8")
-    standards_data.add_search_dir(tmp_path)
-    try:
-        registry = load_plugins()
-    finally:
-        standards_data.reset_search_dirs()
+    registry = load_plugins(standards_dirs=[tmp_path])
     assert "fem1001:1998-test" not in registry.methods
     assert "fem1001:1998" in registry.methods
     assert any("broken.toml: key 'factors.psi_structure': required" in e

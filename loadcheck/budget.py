@@ -1,0 +1,208 @@
+"""How much a run will cost, estimated before anything is computed, and the limits.
+
+The work of one case (configuration × drive) of a dynamic method is the number of exact
+peak searches it needs times the oscillations each one follows:
+
+    work = coast times searched × (window × ω_fast / 2π)
+
+- coast times searched: the listed t_B, plus for ``coast_time_search = 'continuous'``
+  the grid of the continuous search (`GRID_PER_PERIOD` points per period of the fastest
+  mode over the t_B range, at most `GRID_MAX`) and its refinement (`REFINE_FACTOR`);
+- window: the longer of ``analysis.duration_s`` and the slewing cycle (2·t_a + t_B,max)
+  — the time over which the largest response is searched;
+- ω_fast: the fastest natural frequency either dynamic model follows, the larger of
+  ω2 (vibration model, Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM 1.001
+  two-mass model with m2 = (Σ m_i r_i² + J_drive)/r².
+
+Every selected method is counted as one such sweep per case, an upper bound (rigid-body
+methods cost far less). The memory of a run is the input and its results — one record
+per case and method (`RECORD_BYTES`) — plus the peak search's working arrays of the
+largest batch (`SEARCH_BYTES_PER_WORK` per unit of one case's work, for all cases of a
+method at once).
+
+Calibration (``tests/benchmarks/bench_budget.py``, a fresh process per run on this
+2-core machine, wall time and peak RSS against the estimate): see the constants'
+docstrings. The defaults keep a run within about two minutes and a few gigabytes; the
+user raises them with ``--max-work`` / ``--max-memory`` or ``LOADCHECK_MAX_WORK`` /
+``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from loadcheck import GRAVITY_M_S2
+from loadcheck.crane import Configuration, CraneDefinition
+from loadcheck.errors import LimitError, UsageError
+
+MAX_WORK_ENV = "LOADCHECK_MAX_WORK"
+MAX_MEMORY_ENV = "LOADCHECK_MAX_MEMORY"
+
+GRID_PER_PERIOD = 16
+"""Continuous t_B search: grid points per period of the fastest mode (as the search)."""
+GRID_MAX = 4000
+"""Continuous t_B search: grid points at most per case (as the search)."""
+REFINE_FACTOR = 1.5
+"""Continuous search: evaluations per grid point, refinement of brackets included."""
+
+SECONDS_PER_WORK = 2.0e-7
+"""Measured wall time per work unit of one dynamic method (see the module docstring)."""
+RECORD_BYTES = 100_000
+"""Peak memory per result record (case × method): the record, its JSON and the report
+data (issue measurement: 50,000 records took 4.6 GB)."""
+SEARCH_BYTES_PER_WORK = 40.0
+"""Peak memory of the peak search per work unit of the cases searched together."""
+BASE_BYTES = 150_000_000
+"""The interpreter with numpy, pydantic and the plugins loaded."""
+
+DEFAULT_MAX_WORK = 6.0e8
+"""About two minutes of a dynamic method on this machine (`SECONDS_PER_WORK`)."""
+DEFAULT_MAX_MEMORY_BYTES = 6.0e9
+"""A quarter of this 24 GB machine: room for the rest of the system."""
+
+OUT_OF_MEMORY = (
+    "the run ran out of memory: the input is too large for this machine. Check the input's "
+    "size with 'loadcheck validate' (it prints the estimate), then split the input, select "
+    "fewer methods (--method) or lower the estimate's driver it names"
+)
+
+
+def case_count(crane: CraneDefinition) -> int:
+    """The configuration × drive cases of one method."""
+    return len(crane.configurations) * len(crane.drives)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The estimated cost of a run, and the input that drives it."""
+
+    cases: int
+    methods: int
+    work: float
+    """Work units over all cases and methods."""
+    memory_bytes: float
+    driver: str
+    """Which input makes the cost, in a sentence."""
+
+    @property
+    def seconds(self) -> float:
+        return self.work * SECONDS_PER_WORK
+
+    def describe(self) -> str:
+        return (f"estimate: {self.cases:,} cases × {self.methods} methods, work "
+                f"{self.work:.3g} units (about {_duration(self.seconds)}), memory about "
+                f"{self.memory_bytes / 1e9:.2g} GB; cost driven by {self.driver}")
+
+
+@dataclass(frozen=True)
+class Limits:
+    max_work: float = DEFAULT_MAX_WORK
+    max_memory_bytes: float = DEFAULT_MAX_MEMORY_BYTES
+
+
+def fastest_frequency_rad_s(crane: CraneDefinition, configuration: Configuration) -> float:
+    """ω_fast: the larger of ω2 and the FEM 1.001 two-mass model's ω_r (rad/s)."""
+    omega2 = float(getattr(configuration, "omega2_rad_s", 0.0) or 0.0)
+    m1, r, length = configuration.load_kg, configuration.radius_m, configuration.rope_length_m
+    m2 = crane.structure_inertia_kg_m2 / r**2
+    omega_r = math.sqrt(GRAVITY_M_S2 / length * (1.0 + m1 / m2)) if m2 > 0 else omega2
+    return max(omega2, omega_r)
+
+
+def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
+    """The work and memory of running `method_ids` on every case of `crane`."""
+    analysis = crane.analysis
+    t_b = list(analysis.coast_times_s)
+    t_b_range = max(t_b) - min(t_b)
+    continuous = analysis.coast_time_search == "continuous"
+    longest_cycle = 2 * max(d.acceleration_time_s for d in crane.drives) + max(t_b)
+    window_s = max(analysis.duration_s, longest_cycle)
+    per_configuration = []
+    for configuration in crane.configurations:
+        omega = fastest_frequency_rad_s(crane, configuration)
+        periods = max(1.0, window_s * omega / (2 * math.pi))
+        searched = len(t_b)
+        if continuous:
+            grid = min(GRID_MAX, max(2.0, GRID_PER_PERIOD * t_b_range * omega / (2 * math.pi)))
+            searched += grid * REFINE_FACTOR
+        per_configuration.append((searched * periods, omega, periods, searched))
+    methods = max(1, len(method_ids))
+    cases = case_count(crane)
+    one_method = sum(w for w, *_ in per_configuration) * len(crane.drives)
+    work = one_method * methods
+    memory = (BASE_BYTES + cases * methods * RECORD_BYTES
+              + one_method * SEARCH_BYTES_PER_WORK)
+    _, omega, periods, searched = max(per_configuration)
+    driver = (f"{cases:,} cases ({len(crane.configurations):,} configurations × "
+              f"{len(crane.drives)} drives)")
+    if searched * periods > 1000:
+        search = f" (continuous search over {t_b_range:g} s)" if continuous else ""
+        driver += (f"; per case {searched:,.0f} coast times searched{search}"
+                   f" × {periods:,.0f} oscillations (window {window_s:g} s, "
+                   f"ω = {omega:.3g} rad/s)")
+    return Estimate(cases, methods, work, memory, driver)
+
+
+def check(found: Estimate, limits: Limits) -> None:
+    """Refuse a run over either limit, saying how big it is and how to go on."""
+    problems = []
+    if found.work > limits.max_work:
+        problems.append(
+            f"the run would take about {_duration(found.seconds)}: work {found.work:.3g} "
+            f"units over the limit {limits.max_work:.3g} (--max-work or {MAX_WORK_ENV})")
+    if found.memory_bytes > limits.max_memory_bytes:
+        problems.append(
+            f"it would need about {found.memory_bytes / 1e9:.3g} GB of memory, over the limit "
+            f"{limits.max_memory_bytes / 1e9:.3g} GB (--max-memory or {MAX_MEMORY_ENV})")
+    if problems:
+        raise LimitError(
+            "; ".join(problems) + f". The cost is driven by {found.driver}. Shorten the "
+            "duration or the coast-time range, search coast times 'discrete', split the "
+            "input, select fewer methods (--method), or raise the limit if the machine can "
+            "take it ('inf' for none)")
+
+
+def limits_of(max_work: str | None, max_memory: str | None) -> Limits:
+    """The limits from the options, else the environment, else the defaults."""
+    work = _number(max_work, "--max-work", MAX_WORK_ENV, DEFAULT_MAX_WORK, bytes_=False)
+    memory = _number(max_memory, "--max-memory", MAX_MEMORY_ENV, DEFAULT_MAX_MEMORY_BYTES,
+                     bytes_=True)
+    return Limits(work, memory)
+
+
+_SUFFIX = {"": 1.0, "k": 1e3, "m": 1e6, "g": 1e9, "t": 1e12}
+
+
+def _number(option: str | None, flag: str, env: str, default: float, *, bytes_: bool) -> float:
+    raw, name = (option, flag) if option is not None else (os.environ.get(env), env)
+    if raw is None or not raw.strip():
+        return default
+    text = raw.strip().lower()
+    if text in {"inf", "infinity", "none"}:
+        return math.inf
+    match = re.fullmatch(r"([0-9.]+(?:e[+-]?[0-9]+)?)\s*([kmgt]?)b?", text)
+    value = float("nan")
+    if match:
+        try:
+            value = float(match.group(1)) * _SUFFIX[match.group(2)]
+        except ValueError:
+            pass
+    if not value > 0:
+        example = "8G or 8e9" if bytes_ else "2e9"
+        raise UsageError(f"{name} = {raw!r}: give a number greater than 0 (e.g. {example}) "
+                         "or 'inf' for no limit")
+    return value
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 1:
+        return "under a second"
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
