@@ -35,8 +35,11 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+from numpy.typing import NDArray
+
 from loadcheck import GRAVITY_M_S2
-from loadcheck.crane import Configuration, CraneDefinition
+from loadcheck.crane import CraneDefinition
 from loadcheck.errors import LimitError, UsageError
 
 MAX_WORK_ENV = "LOADCHECK_MAX_WORK"
@@ -104,13 +107,19 @@ class Limits:
     max_memory_bytes: float = DEFAULT_MAX_MEMORY_BYTES
 
 
-def fastest_frequency_rad_s(crane: CraneDefinition, configuration: Configuration) -> float:
-    """ω_fast: the larger of ω2 and the FEM 1.001 two-mass model's ω_r (rad/s)."""
-    omega2 = float(getattr(configuration, "omega2_rad_s", 0.0) or 0.0)
-    m1, r, length = configuration.load_kg, configuration.radius_m, configuration.rope_length_m
-    m2 = crane.structure_inertia_kg_m2 / r**2
-    omega_r = math.sqrt(GRAVITY_M_S2 / length * (1.0 + m1 / m2)) if m2 > 0 else omega2
-    return max(omega2, omega_r)
+def fastest_frequencies_rad_s(crane: CraneDefinition) -> NDArray[np.float64]:
+    """ω_fast per configuration: the larger of ω2 and the FEM 1.001 model's ω_r (rad/s)."""
+    configurations = crane.configurations
+    omega2 = np.array([float(getattr(c, "omega2_rad_s", 0.0) or 0.0) for c in configurations])
+    load = np.array([c.load_kg for c in configurations])
+    radius = np.array([c.radius_m for c in configurations])
+    length = np.array([c.rope_length_m for c in configurations])
+    inertia = crane.structure_inertia_kg_m2
+    if inertia <= 0:
+        return omega2
+    m2 = inertia / radius**2
+    omega_r = np.sqrt(GRAVITY_M_S2 / length * (1.0 + load / m2))
+    return np.maximum(omega2, omega_r)
 
 
 def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
@@ -121,29 +130,28 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
     continuous = analysis.coast_time_search == "continuous"
     longest_cycle = 2 * max(d.acceleration_time_s for d in crane.drives) + max(t_b)
     window_s = max(analysis.duration_s, longest_cycle)
-    per_configuration = []
-    for configuration in crane.configurations:
-        omega = fastest_frequency_rad_s(crane, configuration)
-        periods = max(1.0, window_s * omega / (2 * math.pi))
-        searched = len(t_b)
-        if continuous:
-            grid = min(GRID_MAX, max(2.0, GRID_PER_PERIOD * t_b_range * omega / (2 * math.pi)))
-            searched += grid * REFINE_FACTOR
-        per_configuration.append((searched * periods, omega, periods, searched))
+    omega = fastest_frequencies_rad_s(crane)
+    periods = np.maximum(1.0, window_s * omega / (2 * math.pi))
+    searched = np.full_like(omega, float(len(t_b)))
+    if continuous:
+        grid = np.clip(GRID_PER_PERIOD * t_b_range * omega / (2 * math.pi), 2.0, GRID_MAX)
+        searched += grid * REFINE_FACTOR
+    per_configuration = searched * periods
     methods = max(1, len(method_ids))
     cases = case_count(crane)
-    one_method = sum(w for w, *_ in per_configuration) * len(crane.drives)
+    one_method = float(per_configuration.sum()) * len(crane.drives)
     work = one_method * methods
     memory = (BASE_BYTES + cases * methods * RECORD_BYTES
               + one_method * SEARCH_BYTES_PER_WORK)
-    _, omega, periods, searched = max(per_configuration)
+    worst = int(np.argmax(per_configuration))
     driver = (f"{cases:,} cases ({len(crane.configurations):,} configurations × "
               f"{len(crane.drives)} drives)")
-    if searched * periods > 1000:
+    if per_configuration[worst] > 1000:
         search = f" (continuous search over {t_b_range:g} s)" if continuous else ""
-        driver += (f"; per case {searched:,.0f} coast times searched{search}"
-                   f" × {periods:,.0f} oscillations (window {window_s:g} s, "
-                   f"ω = {omega:.3g} rad/s)")
+        driver += (f"; per case up to {searched[worst]:,.0f} coast times searched{search}"
+                   f" × {periods[worst]:,.0f} oscillations (window {window_s:g} s, "
+                   f"ω = {omega[worst]:.3g} rad/s, configuration "
+                   f"{crane.configurations[worst].name!r})")
     return Estimate(cases, methods, work, memory, driver)
 
 

@@ -543,6 +543,8 @@ def write_outputs(args: argparse.Namespace, summary: LoadSummary,
     _phase.outputs = True
     try:
         publish(outputs, before_rename=_timer.stop)
+    except BrokenPipeError:  # standard output closed by its reader: ends quietly
+        raise
     except OSError as exc:
         raise OutputError(f"{exc.filename or 'output'}: cannot be written: "
                           f"{exc.strerror or exc}") from None

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 from collections.abc import Callable, Mapping
@@ -11,9 +12,13 @@ from typing import Any
 from loadcheck import hookimpl
 from loadcheck.descriptors import LoadedInput, ReaderDescriptor
 from loadcheck.errors import InputError, Problem
+from loadcheck.standards_data import read_regular_file
 from loadcheck.validation import json_path, validate_crane
 
 READER_ID = "json"
+MAX_JSON_BYTES = 50_000_000
+"""The largest crane definition read (about 200,000 configurations). Larger files are
+refused unread: parsing and validating one takes several times its size in memory."""
 
 
 @hookimpl
@@ -34,10 +39,19 @@ def read_json(path: Path, options: Mapping[str, Any] | None = None) -> LoadedInp
         raise InputError(str(path), [Problem("", "--layout applies to workbooks only; a JSON "
                                                  "crane definition has one fixed form")])
     try:
-        raw = path.read_bytes()
+        raw = read_regular_file(path, MAX_JSON_BYTES)
     except OSError as exc:
-        raise InputError(str(path), [Problem("", f"cannot be read: {exc.strerror}")]) from None
-    return parse_json(raw, str(path))
+        reason = exc.strerror or str(exc)
+        if exc.errno == errno.EFBIG:
+            reason += (" (a crane definition this large would exhaust the memory; split it "
+                       "into several files)")
+        raise InputError(str(path), [Problem("", f"cannot be read: {reason}")]) from None
+    try:
+        return parse_json(raw, str(path))
+    except MemoryError:
+        raise InputError(str(path), [Problem("", f"too large to read in the memory available "
+                                                 f"({len(raw):,} bytes); split it into "
+                                                 "several files")]) from None
 
 
 def parse_json(raw: bytes, file: str) -> LoadedInput:

@@ -116,6 +116,7 @@ class _Document(BaseDocTemplate):
             subject=f"input {view.summary.provenance.input.file_name}, SHA-256 "
                     f"{view.summary.provenance.input.sha256}",
             creator=f"loadcheck {view.summary.provenance.loadcheck_version}",
+            keywords=f"loadcheck run {view.summary.provenance.run_id}",
             producer=f"loadcheck {view.summary.provenance.loadcheck_version} (reportlab)",
             invariant=1,
             pageCompression=1,

@@ -55,7 +55,7 @@ def variant(configurations: int, drives: int, coast_max_s: float, duration_s: fl
 def measure(data: dict, method: str, folder: Path) -> tuple[int, float, int, str]:
     path = folder / "crane.json"
     path.write_text(json.dumps(data), encoding="utf-8")
-    estimate = subprocess.run([sys.executable, "-m", "loadcheck", "validate", str(path),
+    estimate = subprocess.run([sys.executable, "-m", "loadcheck.cli", "validate", str(path),
                                "--method", method, "--max-work", "inf",
                                "--max-memory", "inf"],
                               capture_output=True, text=True, cwd=REPO)

@@ -174,3 +174,361 @@ def test_a_bug_is_one_line_with_its_own_exit_code(monkeypatch, capsys):
     assert main(["schema"]) == 6
     err = capsys.readouterr().err
     assert "internal error (AttributeError: oops)" in err and "Traceback" not in err
+
+
+# -- issue 13: outputs, the environment, exit codes, limits, hygiene -----------------------
+
+import copy  # noqa: E402
+import signal  # noqa: E402
+import stat  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import textwrap  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from loadcheck import budget, cli  # noqa: E402
+from loadcheck.crane import CraneDefinition  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+EXAMPLE_JSON = REPO / "templates" / "example-crane.json"
+
+
+def _cli(*args: str, env: dict[str, str] | None = None, **kwargs):
+    return subprocess.run([sys.executable, "-m", "loadcheck.cli", *args], capture_output=True,
+                          env={**os.environ, **(env or {})}, timeout=120, **kwargs)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/null"), reason="needs /dev/null")
+def test_a_device_as_output_is_refused_before_any_work(two_mass_data, write_json, capsys):
+    code = main(["run", str(write_json(two_mass_data)), "--json", "/dev/null"])
+    assert code == cli.EXIT_BAD_INPUT
+    assert "/dev/null: is a device, not a regular file" in capsys.readouterr().err
+    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+
+
+def test_a_folder_as_json_target_is_exit_2_before_any_work(two_mass_data, write_json,
+                                                            tmp_path, capsys, monkeypatch):
+    ran = []
+    monkeypatch.setattr(cli.engine, "run", lambda *a, **k: ran.append(1))
+    code = main(["run", str(write_json(two_mass_data)), "--json", str(tmp_path)])
+    assert code == cli.EXIT_BAD_INPUT and ran == []
+    assert "is a folder, not a regular file" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="FIFOs are POSIX")
+def test_a_fifo_as_pdf_target_is_refused(two_mass_data, write_json, tmp_path, capsys):
+    fifo = tmp_path / "s.pdf"
+    os.mkfifo(fifo)
+    assert main(["run", str(write_json(two_mass_data)), "--pdf", str(fifo)]) == 2
+    assert "FIFO" in capsys.readouterr().err and stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+def test_json_to_stdout(two_mass_data, write_json, capsys):
+    code = main(["run", str(write_json(two_mass_data)), "--json", "-"])
+    assert code in (cli.EXIT_OK, cli.EXIT_VERDICT_FAILED)
+    captured = capsys.readouterr()
+    summary = LoadSummary.model_validate_json(captured.out)  # nothing else on stdout
+    assert summary.provenance.run_id
+    assert "configurations ×" in captured.err
+
+
+def test_the_outputs_of_one_run_share_a_run_id(two_mass_data, write_json, tmp_path, capsys):
+    from pypdf import PdfReader
+
+    json_path, pdf_path = tmp_path / "s.json", tmp_path / "s.pdf"
+    main(["run", str(write_json(two_mass_data)), "--json", str(json_path), "--pdf",
+          str(pdf_path)])
+    run_id = json.loads(json_path.read_text(encoding="utf-8"))["provenance"]["run_id"]
+    assert len(run_id) == 32
+    assert run_id in PdfReader(pdf_path).metadata.get("/Keywords", "")
+    main(["run", str(write_json(two_mass_data)), "--json", str(json_path)])
+    assert json.loads(json_path.read_text(encoding="utf-8"))["provenance"]["run_id"] != run_id
+
+
+def test_a_failing_pdf_leaves_the_old_json_in_place(two_mass_data, write_json, tmp_path,
+                                                    capsys, monkeypatch):
+    from loadcheck import report
+
+    json_path, pdf_path = tmp_path / "s.json", tmp_path / "s.pdf"
+    json_path.write_text("old", encoding="utf-8")
+
+    def crash(*args, **kwargs):
+        raise RuntimeError("layout failed")
+
+    monkeypatch.setattr(report, "build_report", crash)
+    code = main(["run", str(write_json(two_mass_data)), "--json", str(json_path), "--pdf",
+                 str(pdf_path)])
+    assert code == cli.EXIT_OUTPUT_ERROR
+    assert json_path.read_text(encoding="utf-8") == "old" and not pdf_path.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["crane.json", "s.json"]
+
+
+def test_a_full_disk_is_exit_5_in_one_line(two_mass_data, write_json, tmp_path, capsys,
+                                           monkeypatch):
+    import errno
+
+    def no_space(fd):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", no_space)
+    code = main(["run", str(write_json(two_mass_data)), "--json", str(tmp_path / "s.json")])
+    assert code == cli.EXIT_OUTPUT_ERROR
+    err = capsys.readouterr().err
+    assert "No space left on device" in err and len(err.strip().splitlines()) == 1
+
+
+def test_an_os_error_outside_the_outputs_is_exit_2(two_mass_data, write_json, capsys,
+                                                   monkeypatch):
+    import errno
+
+    def too_many(*args, **kwargs):
+        raise OSError(errno.EMFILE, "Too many open files")
+
+    monkeypatch.setattr(cli, "read_input", too_many)
+    assert main(["run", str(write_json(two_mass_data))]) == cli.EXIT_BAD_INPUT
+    assert "Too many open files" in capsys.readouterr().err
+
+
+def test_memory_error_becomes_the_size_limit_message(two_mass_data, write_json, capsys,
+                                                     monkeypatch):
+    def exhausted(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(cli.engine, "run", exhausted)
+    assert main(["run", str(write_json(two_mass_data))]) == cli.EXIT_BAD_INPUT
+    assert "ran out of memory" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("value", ["yesterday", "-1", "1e9", "99999999999999"])
+def test_an_invalid_source_date_epoch_is_a_usage_error(two_mass_data, write_json, capsys,
+                                                       monkeypatch, value):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", value)
+    assert main(["run", str(write_json(two_mass_data))]) == cli.EXIT_BAD_INPUT
+    assert "SOURCE_DATE_EPOCH" in capsys.readouterr().err
+
+
+def test_a_closed_pipe_ends_quietly():
+    proc = subprocess.Popen([sys.executable, "-m", "loadcheck.cli", "run", str(EXAMPLE_JSON),
+                             "--json", "-"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # the reader is gone before anything is written, as after `| head`
+    err = proc.stderr.read().decode("utf-8", "replace")
+    assert proc.wait(timeout=120) == cli.EXIT_BROKEN_PIPE
+    assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+@pytest.mark.parametrize("encoding", ["ascii", "cp1252"])
+def test_a_non_utf8_terminal_gets_replacement_characters(tmp_path, encoding):
+    out = tmp_path / "s.json"
+    run = _cli("run", str(EXAMPLE_JSON), "--json", str(out),
+               env={"PYTHONIOENCODING": encoding, "PYTHONUTF8": "0"})
+    stdout = run.stdout.decode(encoding)
+    assert run.returncode == cli.EXIT_VERDICT_FAILED, run.stderr
+    assert "Φ5" not in stdout and "?5" in stdout  # Φ is neither ascii nor cp1252
+    assert b"Traceback" not in run.stderr and out.exists()
+
+
+SLOW_PLUGIN = '''
+import time
+from loadcheck import hookimpl
+from loadcheck.descriptors import MethodDescriptor
+
+
+def evaluate(case):
+    time.sleep(60)
+
+
+@hookimpl
+def loadcheck_register_methods(register):
+    register(MethodDescriptor(id="slow:1", standard="S", edition="1", title="hangs",
+                              clauses=(), evaluate=evaluate))
+'''
+HANGING_REGISTRATION = '''
+import time
+from loadcheck import hookimpl
+
+
+@hookimpl
+def loadcheck_register_readers(register):
+    time.sleep(60)
+'''
+
+
+def _site(tmp_path: Path, module: str, source: str) -> Path:
+    site = tmp_path / "site"
+    site.mkdir()
+    (site / f"{module}.py").write_text(textwrap.dedent(source), encoding="utf-8")
+    info = site / f"{module}-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {module}\nVersion: 1.0\n",
+                                   encoding="utf-8")
+    (info / "entry_points.txt").write_text(f"[loadcheck]\n{module} = {module}\n",
+                                           encoding="utf-8")
+    return site
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="POSIX timers")
+def test_a_hanging_method_stops_at_the_time_limit_writing_nothing(tmp_path):
+    site = _site(tmp_path, "slow_plugin", SLOW_PLUGIN)
+    out = tmp_path / "s.json"
+    env = {"PYTHONPATH": os.pathsep.join([str(site), *sys.path])}
+    run = _cli("run", str(EXAMPLE_JSON), "--json", str(out), "--time-limit", "3", env=env)
+    assert run.returncode == cli.EXIT_TIME_LIMIT, run.stderr
+    assert b"time limit of 3 s" in run.stderr and not out.exists()
+    assert list(tmp_path.glob(".s.json*")) == []
+    env[cli.TIME_LIMIT_ENV] = "3"
+    run = _cli("run", str(EXAMPLE_JSON), "--json", str(out), env=env)
+    assert run.returncode == cli.EXIT_TIME_LIMIT and not out.exists()
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="POSIX timers")
+def test_a_plugin_hanging_in_registration_stops_at_the_time_limit(tmp_path):
+    site = _site(tmp_path, "hanging_plugin", HANGING_REGISTRATION)
+    run = _cli("plugins", "--strict-plugins", env={
+        "PYTHONPATH": os.pathsep.join([str(site), *sys.path]), cli.TIME_LIMIT_ENV: "3"})
+    assert run.returncode == cli.EXIT_TIME_LIMIT, run.stderr
+
+
+def test_the_time_limit_is_a_base_exception():
+    from loadcheck.errors import TimeLimitExceeded
+
+    assert not issubclass(TimeLimitExceeded, Exception)
+
+
+@pytest.mark.parametrize("value", ["soon", "0", "-5", "nan"])
+def test_an_invalid_time_limit_is_a_usage_error(two_mass_data, write_json, capsys, value,
+                                                monkeypatch):
+    assert main(["run", str(write_json(two_mass_data)), "--time-limit", value]) == 2
+    assert "--time-limit" in capsys.readouterr().err
+    monkeypatch.setenv(cli.TIME_LIMIT_ENV, value)
+    assert main(["run", str(write_json(two_mass_data))]) == 2
+    assert cli.TIME_LIMIT_ENV in capsys.readouterr().err
+
+
+def _issue_13_crane(example_data):
+    """Issue 13's input: continuous t_B over 0–3600 s, duration 3600 s, ω2 = 100 rad/s."""
+    data = copy.deepcopy(example_data)
+    for configuration in data["configurations"]:
+        configuration["omega2_rad_s"] = 100.0
+    data["analysis"] = {"coast_times_s": [0.0, 3600.0], "duration_s": 3600.0,
+                        "coast_time_search": "continuous"}
+    return data
+
+
+def test_unbounded_work_is_refused_up_front_saying_what_drives_it(example_data, write_json,
+                                                                  capsys, monkeypatch):
+    ran = []
+    monkeypatch.setattr(cli.engine, "run", lambda *a, **k: ran.append(1))
+    path = write_json(_issue_13_crane(example_data))
+    assert main(["run", str(path), "--json", str(path.with_suffix(".out.json"))]) == 2
+    err = capsys.readouterr().err
+    assert ran == [] and not path.with_suffix(".out.json").exists()
+    assert "56 cases" in err and "continuous search over 3600 s" in err
+    assert "--max-work" in err and "ω = 100 rad/s" in err
+
+
+def test_validate_prints_the_estimate_and_the_refusal(example_data, write_json, capsys):
+    path = write_json(_issue_13_crane(example_data))
+    assert main(["validate", str(path)]) == 2
+    captured = capsys.readouterr()
+    assert "estimate: 56 cases" in captured.out and "--max-work" in captured.err
+    assert main(["validate", str(path), "--max-work", "inf", "--max-memory", "inf"]) == 0
+    assert "estimate: 56 cases" in capsys.readouterr().out
+
+
+def test_a_raised_limit_lets_the_estimate_through(example_data, write_json, capsys):
+    crane = CraneDefinition.model_validate(_issue_13_crane(example_data))
+    found = budget.estimate(crane, ["stoelzner2020"])
+    budget.check(found, budget.Limits(max_work=found.work, max_memory_bytes=found.memory_bytes))
+    with pytest.raises(budget.LimitError):
+        budget.check(found, budget.Limits(max_work=found.work / 2,
+                                          max_memory_bytes=found.memory_bytes))
+
+
+@pytest.mark.parametrize("value", ["lots", "-1", "0"])
+def test_an_invalid_limit_is_a_usage_error(two_mass_data, write_json, capsys, value):
+    assert main(["run", str(write_json(two_mass_data)), "--max-memory", value]) == 2
+    assert "--max-memory" in capsys.readouterr().err
+
+
+def test_200000_configurations_are_refused_up_front(example_data):
+    crane = CraneDefinition.model_validate({**example_data, "drives": example_data["drives"][:1]})
+    base = crane.configurations[0]
+    crane = crane.model_copy(update={"configurations": [
+        base.model_copy(update={"name": f"c{i}"}) for i in range(200_000)]})
+    assert budget.case_count(crane) == 200_000
+    found = budget.estimate(crane, ["fem1001:1998", "iso8686-1:2012", "iso8686-3:2018",
+                                    "stoelzner2020"])
+    with pytest.raises(budget.LimitError) as error:
+        budget.check(found, budget.limits_of(None, None))
+    assert "200,000 configurations × 1 drives" in str(error.value)
+    assert "GB of memory" in str(error.value)
+
+
+def test_names_with_escapes_never_reach_the_terminal(example_data, write_json, capsys):
+    data = copy.deepcopy(example_data)
+    data["crane"]["manufacturer"] = "ACME\x1b[2J\x1b[31m"
+    data["configurations"][0]["name"] = "fine\u202eenif"
+    data["drives"][0]["name"] = "slow\x07"
+    assert main(["validate", str(write_json(data))]) == 2
+    err = capsys.readouterr().err
+    assert "\x1b" not in err and "\u202e" not in err and "\x07" not in err
+    assert "crane.manufacturer" in err and "U+001B" in err
+    assert "configurations[0].name" in err and "U+202E" in err
+    assert "drives[0].name" in err
+
+
+def test_text_that_no_workbook_cell_holds_is_refused(example_data, write_json, capsys):
+    data = copy.deepcopy(example_data)
+    data["crane"]["description"] = "x" * 40_000
+    data["crane"]["revision"] = "A\x00"
+    assert main(["validate", str(write_json(data))]) == 2
+    err = capsys.readouterr().err
+    assert "crane.description" in err and "32,767" in err
+    assert "crane.revision" in err and "U+0000" in err
+
+
+def test_a_plugin_message_with_escapes_is_shown_escaped(capsys, monkeypatch):
+    from loadcheck import plugin_manager
+
+    real = plugin_manager.load_plugins
+
+    def with_noise(**kwargs):
+        registry = real(**kwargs)
+        registry.errors.append("plugin 'x' failed: \x1b[2Jgone")
+        return registry
+
+    monkeypatch.setattr(cli, "load_plugins", with_noise)
+    assert main(["plugins"]) == 0
+    err = capsys.readouterr().err
+    assert "\x1b" not in err and "\\x1b[2Jgone" in err
+
+
+def test_a_json_input_that_is_a_fifo_is_refused_without_waiting(tmp_path):
+    if not hasattr(os, "mkfifo"):
+        pytest.skip("FIFOs are POSIX")
+    fifo = tmp_path / "crane.json"
+    os.mkfifo(fifo)
+    run = _cli("validate", str(fifo))
+    assert run.returncode == 2 and b"is not a file" in run.stderr
+
+
+def test_a_json_input_over_the_size_limit_is_refused_unread(two_mass_data, write_json, capsys,
+                                                            monkeypatch):
+    from loadcheck.readers import json_reader
+
+    path = write_json(two_mass_data)
+    monkeypatch.setattr(json_reader, "MAX_JSON_BYTES", path.stat().st_size - 1)
+    assert main(["validate", str(path)]) == 2
+    assert "larger than" in capsys.readouterr().err
+
+
+def test_sys_exit_in_a_method_never_ends_loadcheck_with_0(two_mass_data, write_json, tmp_path,
+                                                         capsys, monkeypatch):
+    def leaves(*args, **kwargs):
+        sys.exit(0)
+
+    monkeypatch.setattr(cli.engine, "run", leaves)
+    out = tmp_path / "s.json"
+    code = main(["run", str(write_json(two_mass_data)), "--json", str(out)])
+    assert code == cli.EXIT_INTERNAL_ERROR and not out.exists()
+    assert "sys.exit(0)" in capsys.readouterr().err
