@@ -1,29 +1,39 @@
 """How much a run will cost, estimated before anything is computed, and the limits.
 
 The work of one case (configuration × drive) of a dynamic method is the number of exact
-peak searches it needs times the oscillations each one follows:
+peak evaluations its coast-time sweep needs, each weighted by the depth of the peak
+search over the time window:
 
-    work = coast times searched × (window × ω_fast / 2π)
+    work = coast times searched × (1 + log2(window × ω_fast / 2π)) + RECORD_WORK
 
-- coast times searched: the listed t_B, plus for ``coast_time_search = 'continuous'``
+- coast times searched: the listed t_B, weighted `LISTED_WEIGHT` (they are evaluated
+  for all cases in one vectorised batch), plus for ``coast_time_search = 'continuous'``
   the grid of the continuous search (`GRID_PER_PERIOD` points per period of the fastest
-  mode over the t_B range, at most `GRID_MAX`) and its refinement (`REFINE_FACTOR`);
-- window: the longer of ``analysis.duration_s`` and the slewing cycle (2·t_a + t_B,max)
-  — the time over which the largest response is searched;
-- ω_fast: the fastest natural frequency either dynamic model follows, the larger of
-  ω2 (vibration model, Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM 1.001
-  two-mass model with m2 = (Σ m_i r_i² + J_drive)/r².
+  mode over the t_B range, at most `GRID_MAX`) and its refinement (`REFINE_FACTOR`),
+  searched case by case;
+- `RECORD_WORK`: building and writing the case's result record;
+- window × ω_fast / 2π: the oscillations followed. The window is the longer of
+  ``analysis.duration_s`` and the slewing cycle (2·t_a + t_B,max); ω_fast is the larger
+  of ω2 (vibration model, Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM
+  1.001 two-mass model, m2 = (Σ m_i r_i² + J_drive)/r². The peak search bounds whole
+  stretches of the window at once and divides only where the maximum can lie, so its
+  cost grows with the logarithm of the oscillations, not with their number (measured:
+  ten times the window cost 1.3 times the time).
 
-Every selected method is counted as one such sweep per case, an upper bound (rigid-body
-methods cost far less). The memory of a run is the input and its results — one record
-per case and method (`RECORD_BYTES`) — plus the peak search's working arrays of the
-largest batch (`SEARCH_BYTES_PER_WORK` per unit of one case's work, for all cases of a
+Every selected method is counted as one such sweep per case: an upper bound (the
+rigid-body methods cost far less). The memory of a run is the interpreter
+(`BASE_BYTES`), one result record per case and method (`RECORD_BYTES`), and the sweep's
+working arrays (`SEARCH_BYTES_PER_EVALUATION` per coast time searched, all cases of a
 method at once).
 
-Calibration (``tests/benchmarks/bench_budget.py``, a fresh process per run on this
-2-core machine, wall time and peak RSS against the estimate): see the constants'
-docstrings. The defaults keep a run within about two minutes and a few gigabytes; the
-user raises them with ``--max-work`` / ``--max-memory`` or ``LOADCHECK_MAX_WORK`` /
+Calibration: ``tests/benchmarks/bench_budget.py`` runs ``loadcheck run`` in a fresh
+process on variants of the example crane and prints wall time and peak RSS beside the
+estimate. Issue 13's input (continuous t_B over 0–3600 s, duration 3600 s, ω2 = 100
+rad/s) costs 5–7 s per case and method on this shared 2-core machine (about 1 s when
+it is idle), 1.0e5 work units each, so `SECONDS_PER_WORK` = 5e-5 errs on the slow side;
+1,000 configurations × 1 drive took 125 kB of peak memory per record over the
+interpreter's 65 MB (`RECORD_BYTES`). The defaults allow about two minutes and 6 GB;
+raise them with ``--max-work`` / ``--max-memory`` or ``LOADCHECK_MAX_WORK`` /
 ``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
 """
 
@@ -51,19 +61,27 @@ GRID_MAX = 4000
 """Continuous t_B search: grid points at most per case (as the search)."""
 REFINE_FACTOR = 1.5
 """Continuous search: evaluations per grid point, refinement of brackets included."""
+LISTED_WEIGHT = 0.02
+"""A listed coast time against a continuous-search evaluation: the solver needs about
+4 µs per case and listed t_B in a batch (issue 10), a continuous evaluation about 60 µs
+per unit here."""
 
-SECONDS_PER_WORK = 2.0e-7
+SECONDS_PER_WORK = 5.0e-5
 """Measured wall time per work unit of one dynamic method (see the module docstring)."""
-RECORD_BYTES = 100_000
+RECORD_WORK = 70e-6 / SECONDS_PER_WORK
+"""One result record end to end, about 70 µs (issue 10's measurement through the CLI)."""
+RECORD_BYTES = 125_000
 """Peak memory per result record (case × method): the record, its JSON and the report
-data (issue measurement: 50,000 records took 4.6 GB)."""
-SEARCH_BYTES_PER_WORK = 40.0
-"""Peak memory of the peak search per work unit of the cases searched together."""
+data (measured 125 kB; issue 10 measured 4.6 GB for 50,000 records)."""
+SEARCH_BYTES_PER_EVALUATION = 2_500.0
+"""Peak memory of the sweep per coast time searched, all cases of a method together
+(issue 13's input: 0.7 GB peak for 56 cases × 6,002 coast times, 2 kB each)."""
 BASE_BYTES = 150_000_000
-"""The interpreter with numpy, pydantic and the plugins loaded."""
+"""The interpreter with numpy, pydantic and the plugins loaded (measured 65 MB), with
+room for the report."""
 
-DEFAULT_MAX_WORK = 6.0e8
-"""About two minutes of a dynamic method on this machine (`SECONDS_PER_WORK`)."""
+DEFAULT_MAX_WORK = 2.4e6
+"""About two minutes of work at `SECONDS_PER_WORK`."""
 DEFAULT_MAX_MEMORY_BYTES = 6.0e9
 """A quarter of this 24 GB machine: room for the rest of the system."""
 
@@ -133,20 +151,22 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
     omega = fastest_frequencies_rad_s(crane)
     periods = np.maximum(1.0, window_s * omega / (2 * math.pi))
     searched = np.full_like(omega, float(len(t_b)))
+    weighted = searched * LISTED_WEIGHT
     if continuous:
         grid = np.clip(GRID_PER_PERIOD * t_b_range * omega / (2 * math.pi), 2.0, GRID_MAX)
         searched += grid * REFINE_FACTOR
-    per_configuration = searched * periods
+        weighted += grid * REFINE_FACTOR
+    per_configuration = weighted * (1.0 + np.log2(periods)) + RECORD_WORK
     methods = max(1, len(method_ids))
     cases = case_count(crane)
     one_method = float(per_configuration.sum()) * len(crane.drives)
     work = one_method * methods
     memory = (BASE_BYTES + cases * methods * RECORD_BYTES
-              + one_method * SEARCH_BYTES_PER_WORK)
+              + float(searched.sum()) * len(crane.drives) * SEARCH_BYTES_PER_EVALUATION)
     worst = int(np.argmax(per_configuration))
     driver = (f"{cases:,} cases ({len(crane.configurations):,} configurations × "
               f"{len(crane.drives)} drives)")
-    if per_configuration[worst] > 1000:
+    if per_configuration[worst] > 10_000:
         search = f" (continuous search over {t_b_range:g} s)" if continuous else ""
         driver += (f"; per case up to {searched[worst]:,.0f} coast times searched{search}"
                    f" × {periods[worst]:,.0f} oscillations (window {window_s:g} s, "
@@ -200,7 +220,7 @@ def _number(option: str | None, flag: str, env: str, default: float, *, bytes_: 
         except ValueError:
             pass
     if not value > 0:
-        example = "8G or 8e9" if bytes_ else "2e9"
+        example = "8G or 8e9" if bytes_ else "1e7"
         raise UsageError(f"{name} = {raw!r}: give a number greater than 0 (e.g. {example}) "
                          "or 'inf' for no limit")
     return value
