@@ -28,13 +28,16 @@ method at once).
 
 Calibration: ``tests/benchmarks/bench_budget.py`` runs ``loadcheck run`` in a fresh
 process on variants of the example crane and prints wall time and peak RSS beside the
-estimate. Issue 13's input (continuous t_B over 0–3600 s, duration 3600 s, ω2 = 100
-rad/s) costs 5–7 s per case and method on this shared 2-core machine (about 1 s when
-it is idle), 1.0e5 work units each, so `SECONDS_PER_WORK` = 5e-5 errs on the slow side;
-1,000 configurations × 1 drive took 125 kB of peak memory per record over the
-interpreter's 65 MB (`RECORD_BYTES`). The defaults allow about two minutes and 6 GB;
-raise them with ``--max-work`` / ``--max-memory`` or ``LOADCHECK_MAX_WORK`` /
-``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
+estimate. On this shared 2-core machine issue 13's input (56 cases, continuous t_B over
+0–3600 s, duration 3600 s, ω2 = 100 rad/s, all four methods) took 20.6 min and 1.35 GB
+peak, against an estimate of 2.26e7 units (19 min at `SECONDS_PER_WORK`) and 1 GB; one
+case and dynamic method alone took 2–7 s, but the one with the 46 m rope and the slowest
+drive took 57 s (FEM 1.001) and more than 90 s (vibration model): the refinement of
+many brackets is not predictable from the inputs. The estimate is therefore an average;
+``--time-limit`` bounds the rest. 1,000 configurations × 1 drive took 125 kB of peak
+memory per record over the interpreter's 65 MB (`RECORD_BYTES`). The defaults allow
+about two minutes and 6 GB; raise them with ``--max-work`` / ``--max-memory`` or
+``LOADCHECK_MAX_WORK`` / ``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
 """
 
 from __future__ import annotations
@@ -73,9 +76,9 @@ RECORD_WORK = 70e-6 / SECONDS_PER_WORK
 RECORD_BYTES = 125_000
 """Peak memory per result record (case × method): the record, its JSON and the report
 data (measured 125 kB; issue 10 measured 4.6 GB for 50,000 records)."""
-SEARCH_BYTES_PER_EVALUATION = 2_500.0
+SEARCH_BYTES_PER_EVALUATION = 4_000.0
 """Peak memory of the sweep per coast time searched, all cases of a method together
-(issue 13's input: 0.7 GB peak for 56 cases × 6,002 coast times, 2 kB each)."""
+(issue 13's input: 0.7–1.35 GB peak for 56 cases × 6,002 coast times, 2–4 kB each)."""
 BASE_BYTES = 150_000_000
 """The interpreter with numpy, pydantic and the plugins loaded (measured 65 MB), with
 room for the report."""

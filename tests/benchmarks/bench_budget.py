@@ -6,7 +6,12 @@ the estimated work and memory, the wall time and the peak resident memory of the
 (``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss`` of a fresh interpreter per run).
 Seconds per work unit and bytes per unit follow as ratios. Nothing is asserted.
 
-    .venv/bin/python tests/benchmarks/bench_budget.py [--quick]
+    .venv/bin/python tests/benchmarks/bench_budget.py [--quick] [--issue]
+
+``--issue`` adds issue 13's input itself (8 configurations × 7 drives, continuous t_B
+over 0–3600 s, duration 3600 s, ω2 = 100 rad/s, every method): 20.6 min and 1.35 GB on
+this shared machine, estimated 19 min and 1 GB. Figures measured for the calibration
+are in `loadcheck.budget`'s docstring.
 """
 
 from __future__ import annotations
@@ -55,12 +60,12 @@ def variant(configurations: int, drives: int, coast_max_s: float, duration_s: fl
 def measure(data: dict, method: str, folder: Path) -> tuple[int, float, int, str]:
     path = folder / "crane.json"
     path.write_text(json.dumps(data), encoding="utf-8")
+    methods = [] if method == "all" else ["--method", method]
     estimate = subprocess.run([sys.executable, "-m", "loadcheck.cli", "validate", str(path),
-                               "--method", method, "--max-work", "inf",
-                               "--max-memory", "inf"],
+                               *methods, "--max-work", "inf", "--max-memory", "inf"],
                               capture_output=True, text=True, cwd=REPO)
     line = next((x for x in estimate.stdout.splitlines() if "estimate" in x), estimate.stdout)
-    proc = subprocess.run([sys.executable, "-c", MEASURE, "run", str(path), "--method", method,
+    proc = subprocess.run([sys.executable, "-c", MEASURE, "run", str(path), *methods,
                            "--max-work", "inf", "--max-memory", "inf",
                            "--json", str(folder / "out.json")],
                           capture_output=True, text=True, cwd=REPO)
@@ -85,9 +90,12 @@ def main() -> None:
         (8, 7, 20.0, 60.0, None, True, "fem1001:1998"),
         (1000, 1, 20.0, 60.0, None, False, "stoelzner2020"),
         (1000, 1, 20.0, 60.0, None, False, "iso8686-3:2018"),
+        (200_000, 1, 20.0, 60.0, None, False, "all"),  # refused up front (exit 2)
     ]
     if quick:
         runs = runs[:4]
+    if "--issue" in sys.argv:
+        runs.append((8, 7, 3600.0, 3600.0, 100.0, True, "all"))
     with tempfile.TemporaryDirectory() as tmp:
         for n_conf, n_drive, t_b, duration, omega2, continuous, method in runs:
             data = variant(n_conf, n_drive, t_b, duration, omega2, continuous)
