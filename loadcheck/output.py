@@ -138,7 +138,8 @@ def publish(outputs: Sequence[Output], before_rename: Callable[[], None] | None 
             _fill(temp, output.produce)
         if before_rename is not None:
             before_rename()
-        with _folder_locks([p.final.parent for p in pending if p.final is not None]):
+        with _signals_deferred(), _folder_locks([p.final.parent for p in pending
+                                                  if p.final is not None]):
             for item in pending:
                 if item.final is not None and item.temp is not None:
                     _set_mode(item.temp, item.final)
@@ -186,6 +187,21 @@ def _set_mode(temp: Path, final: Path) -> None:
     except FileNotFoundError:
         mode = 0o666 & ~_current_umask()
     os.chmod(temp, mode)
+
+
+@contextlib.contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back while the renames run, so a set is never half moved."""
+    block = getattr(signal, "pthread_sigmask", None)
+    if block is None:
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    previous = block(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        block(signal.SIG_SETMASK, previous)
 
 
 @contextlib.contextmanager

@@ -36,6 +36,7 @@ import pluggy
 from loadcheck import hookspecs
 from loadcheck.descriptors import MethodDescriptor, ReaderDescriptor
 from loadcheck.errors import PluginError, TimeLimitExceeded, UsageError
+from loadcheck.output import Terminated
 from loadcheck.results import PluginInfo
 from loadcheck.standards_data import Edition, EditionSet, load_editions
 
@@ -60,11 +61,8 @@ READER_ID = r"^[a-z0-9][a-z0-9_.\-]{0,63}$"
 KIND = r"^[a-z0-9_]{1,64}$"
 """An edition kind, as in the ``kind`` key of an edition file."""
 
-_REGISTRATION_HOOKS = (
-    "loadcheck_register_edition_kinds",
-    "loadcheck_register_methods",
-    "loadcheck_register_readers",
-)
+_STOPS: tuple[type[BaseException], ...] = (TimeLimitExceeded, Terminated)
+"""What stops the whole run, never one plugin's failure: the time limit and SIGTERM."""
 
 
 @dataclass(frozen=True)
@@ -188,7 +186,7 @@ def load_plugins(
     for candidate in candidates:
         try:
             plugin = candidate.load(registry.manager)
-        except TimeLimitExceeded:
+        except _STOPS:
             raise
         except BaseException as exc:  # a broken plugin must not take the others down
             _fail(registry, strict, f"plugin {candidate.origin} failed to load: {_cause(exc)}")
@@ -199,7 +197,7 @@ def load_plugins(
     for origin, plugin in loaded:
         try:
             kinds[origin.name] = _collect_kinds(registry, origin, plugin)
-        except (PluginError, TimeLimitExceeded):
+        except (PluginError, *_STOPS):
             raise
         except BaseException as exc:
             registry.manager.unregister(plugin)
@@ -210,7 +208,7 @@ def load_plugins(
         try:
             editions = _editions_for(registry, strict, kinds[origin.name])
             methods, readers = _collect(registry.manager, origin.name, plugin, editions)
-        except (PluginError, TimeLimitExceeded):
+        except (PluginError, *_STOPS):
             raise
         except BaseException as exc:
             registry.manager.unregister(plugin)

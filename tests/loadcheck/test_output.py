@@ -170,3 +170,27 @@ def test_sigterm_while_writing_removes_the_temporary_files(tmp_path):
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 128 + signal.SIGTERM, run.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="flock is POSIX")
+def test_a_run_publishing_into_a_folder_waits_for_the_one_publishing_there(tmp_path):
+    import fcntl
+    import threading
+
+    first, second = tmp_path / "a.json", tmp_path / "a.pdf"
+    first.write_bytes(b"run 1")
+    second.write_bytes(b"run 1")
+    folder = os.open(tmp_path, os.O_RDONLY)
+    fcntl.flock(folder, fcntl.LOCK_EX)  # another run is between its two renames
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (publish([Output(first, _write(b"run 2")),
+                                                       Output(second, _write(b"run 2"))]),
+                                              done.set()))
+    worker.start()
+    try:
+        assert not done.wait(0.5)
+        assert first.read_bytes() == second.read_bytes() == b"run 1"
+    finally:
+        os.close(folder)  # releases the lock
+    worker.join(10)
+    assert done.is_set() and first.read_bytes() == second.read_bytes() == b"run 2"
