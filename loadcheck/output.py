@@ -215,7 +215,10 @@ def _folder_locks(folders: Sequence[Path]) -> Iterator[None]:
     handles: list[int] = []
     try:
         for folder in sorted({f.resolve() for f in folders}):
-            fd = os.open(folder, os.O_RDONLY)
+            try:
+                fd = os.open(folder, os.O_RDONLY)
+            except OSError:  # a folder we may write but not read: no lock, still atomic
+                continue
             handles.append(fd)
             fcntl.flock(fd, fcntl.LOCK_EX)
         yield

@@ -198,12 +198,17 @@ def _cli(*args: str, env: dict[str, str] | None = None, **kwargs):
                           env={**os.environ, **(env or {})}, timeout=120, **kwargs)
 
 
-@pytest.mark.skipif(not os.path.exists("/dev/null"), reason="needs /dev/null")
-def test_a_device_as_output_is_refused_before_any_work(two_mass_data, write_json, capsys):
-    code = main(["run", str(write_json(two_mass_data)), "--json", "/dev/null"])
+def test_a_device_as_output_is_refused_before_any_work(two_mass_data, write_json, tmp_path,
+                                                       capsys):
+    # a copy of /dev/null in tmp_path: a regression must never replace the real one
+    if not hasattr(os, "mknod") or os.geteuid() != 0:
+        pytest.skip("making a device node needs root")
+    node = tmp_path / "null"
+    os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    code = main(["run", str(write_json(two_mass_data)), "--json", str(node)])
     assert code == cli.EXIT_BAD_INPUT
-    assert "/dev/null: is a device, not a regular file" in capsys.readouterr().err
-    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    assert f"{node}: is a device, not a regular file" in capsys.readouterr().err
+    assert stat.S_ISCHR(os.stat(node).st_mode)
 
 
 def test_a_folder_as_json_target_is_exit_2_before_any_work(two_mass_data, write_json,

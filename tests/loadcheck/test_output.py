@@ -62,14 +62,23 @@ def test_a_fifo_target_is_refused(tmp_path):
         check_targets([fifo])
 
 
-@pytest.mark.skipif(not os.path.exists("/dev/null"), reason="needs /dev/null")
-def test_a_device_target_is_refused_and_left_a_device():
+@pytest.fixture
+def device_node(tmp_path):
+    """A character device like /dev/null, made in tmp_path (so a regression replaces
+    only this copy, never the system's /dev/null)."""
+    if not hasattr(os, "mknod") or os.geteuid() != 0:
+        pytest.skip("making a device node needs root")
+    node = tmp_path / "null"
+    os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    return node
+
+
+def test_a_device_target_is_refused_and_left_a_device(device_node):
     with pytest.raises(UsageError, match="is a device"):
-        check_targets(["/dev/null"])
-    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+        check_targets([device_node])
     with pytest.raises(OutputError, match="is a device"):
-        write_bytes_atomic("/dev/null", b"{}")
-    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+        write_bytes_atomic(device_node, b"{}")
+    assert stat.S_ISCHR(os.stat(device_node).st_mode)
 
 
 def test_stdout_once_is_allowed_twice_is_not():
