@@ -36,7 +36,7 @@ drive took 57 s (FEM 1.001) and more than 90 s (vibration model): the refinement
 many brackets is not predictable from the inputs. The estimate is therefore an average;
 ``--time-limit`` bounds the rest. 1,000 configurations × 1 drive took 125 kB of peak
 memory per record over the interpreter's 65 MB (`RECORD_BYTES`). The defaults allow
-about two minutes and 6 GB; raise them with ``--max-work`` / ``--max-memory`` or
+about two minutes and 8 GB; raise them with ``--max-work`` / ``--max-memory`` or
 ``LOADCHECK_MAX_WORK`` / ``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
 """
 
@@ -85,8 +85,8 @@ room for the report."""
 
 DEFAULT_MAX_WORK = 2.4e6
 """About two minutes of work at `SECONDS_PER_WORK`."""
-DEFAULT_MAX_MEMORY_BYTES = 6.0e9
-"""A quarter of this 24 GB machine: room for the rest of the system."""
+DEFAULT_MAX_MEMORY_BYTES = 8.0e9
+"""A third of this 24 GB machine: room for the rest of the system."""
 
 OUT_OF_MEMORY = (
     "the run ran out of memory: the input is too large for this machine. Check the input's "
