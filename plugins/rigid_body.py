@@ -23,12 +23,21 @@ from loadcheck.descriptors import (
     Outcome,
     Role,
 )
-from loadcheck.standards_data import Edition, EditionData, FactorData, load_editions
+from loadcheck.standards_data import Edition, EditionData, FactorData
 
 
 @hookimpl
-def loadcheck_register_methods(register: Callable[[MethodDescriptor], None]) -> None:
-    for edition in load_editions().of_kind("rigid_body", check=edition_problems):
+def loadcheck_register_edition_kinds(
+    register: Callable[[str, Callable[[Edition], list[str]]], None],
+) -> None:
+    register("rigid_body", edition_problems)
+
+
+@hookimpl
+def loadcheck_register_methods(
+    register: Callable[[MethodDescriptor], None], editions: Sequence[Edition]
+) -> None:
+    for edition in editions:
         data = edition.data
         register(
             MethodDescriptor(

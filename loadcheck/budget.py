@@ -1,0 +1,239 @@
+"""How much a run will cost, estimated before anything is computed, and the limits.
+
+The work of one case (configuration × drive) of a dynamic method is the number of exact
+peak evaluations its coast-time sweep needs, each weighted by the depth of the peak
+search over the time window:
+
+    work = coast times searched × (1 + log2(window × ω_fast / 2π)) + RECORD_WORK
+
+- coast times searched: the listed t_B, weighted `LISTED_WEIGHT` (they are evaluated
+  for all cases in one vectorised batch), plus for ``coast_time_search = 'continuous'``
+  the grid of the continuous search (`GRID_PER_PERIOD` points per period of the fastest
+  mode over the t_B range, at most `GRID_MAX`) and its refinement (`REFINE_FACTOR`),
+  searched case by case;
+- `RECORD_WORK`: building and writing the case's result record;
+- window × ω_fast / 2π: the oscillations followed. The window is the longer of
+  ``analysis.duration_s`` and the slewing cycle (2·t_a + t_B,max); ω_fast is the larger
+  of ω2 (vibration model, Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM
+  1.001 two-mass model, m2 = (Σ m_i r_i² + J_drive)/r². The peak search bounds whole
+  stretches of the window at once and divides only where the maximum can lie, so its
+  cost grows with the logarithm of the oscillations, not with their number (measured:
+  ten times the window cost 1.3 times the time).
+
+Every selected method is counted as one such sweep per case: an upper bound (the
+rigid-body methods cost far less). The memory of a run is the interpreter
+(`BASE_BYTES`), one result record per case and method (`RECORD_BYTES`), and the sweep's
+working arrays (`SEARCH_BYTES_PER_EVALUATION` per coast time searched, all cases of a
+method at once).
+
+Calibration: ``tests/benchmarks/bench_budget.py`` runs ``loadcheck run`` in a fresh
+process on variants of the example crane and prints wall time and peak RSS beside the
+estimate. On this shared 2-core machine issue 13's input (56 cases, continuous t_B over
+0–3600 s, duration 3600 s, ω2 = 100 rad/s, all four methods) took 20.6 min and 1.35 GB
+peak, against an estimate of 2.26e7 units (19 min at `SECONDS_PER_WORK`) and 1 GB; one
+case and dynamic method alone took 2–7 s, but the one with the 46 m rope and the slowest
+drive took 57 s (FEM 1.001) and more than 90 s (vibration model): the refinement of
+many brackets is not predictable from the inputs. The estimate is therefore an average;
+``--time-limit`` bounds the rest. 1,000 configurations × 1 drive took 125 kB of peak
+memory per record over the interpreter's 65 MB (`RECORD_BYTES`). The defaults allow
+about two minutes and 8 GB; raise them with ``--max-work`` / ``--max-memory`` or
+``LOADCHECK_MAX_WORK`` / ``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from loadcheck import GRAVITY_M_S2
+from loadcheck.crane import CraneDefinition
+from loadcheck.errors import LimitError, UsageError
+
+MAX_WORK_ENV = "LOADCHECK_MAX_WORK"
+MAX_MEMORY_ENV = "LOADCHECK_MAX_MEMORY"
+
+GRID_PER_PERIOD = 16
+"""Continuous t_B search: grid points per period of the fastest mode (as the search)."""
+GRID_MAX = 4000
+"""Continuous t_B search: grid points at most per case (as the search)."""
+REFINE_FACTOR = 1.5
+"""Continuous search: evaluations per grid point, refinement of brackets included."""
+LISTED_WEIGHT = 0.02
+"""A listed coast time against a continuous-search evaluation: the solver needs about
+4 µs per case and listed t_B in a batch (issue 10), a continuous evaluation about 60 µs
+per unit here."""
+
+SECONDS_PER_WORK = 5.0e-5
+"""Measured wall time per work unit of one dynamic method (see the module docstring)."""
+RECORD_WORK = 70e-6 / SECONDS_PER_WORK
+"""One result record end to end, about 70 µs (issue 10's measurement through the CLI)."""
+RECORD_BYTES = 125_000
+"""Peak memory per result record (case × method): the record, its JSON and the report
+data (measured 125 kB; issue 10 measured 4.6 GB for 50,000 records)."""
+SEARCH_BYTES_PER_EVALUATION = 4_000.0
+"""Peak memory of the sweep per coast time searched, all cases of a method together
+(issue 13's input: 0.7–1.35 GB peak for 56 cases × 6,002 coast times, 2–4 kB each)."""
+BASE_BYTES = 150_000_000
+"""The interpreter with numpy, pydantic and the plugins loaded (measured 65 MB), with
+room for the report."""
+
+DEFAULT_MAX_WORK = 2.4e6
+"""About two minutes of work at `SECONDS_PER_WORK`."""
+DEFAULT_MAX_MEMORY_BYTES = 8.0e9
+"""A third of this 24 GB machine: room for the rest of the system."""
+
+OUT_OF_MEMORY = (
+    "the run ran out of memory: the input is too large for this machine. Check the input's "
+    "size with 'loadcheck validate' (it prints the estimate), then split the input, select "
+    "fewer methods (--method) or lower the estimate's driver it names"
+)
+
+
+def case_count(crane: CraneDefinition) -> int:
+    """The configuration × drive cases of one method."""
+    return len(crane.configurations) * len(crane.drives)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The estimated cost of a run, and the input that drives it."""
+
+    cases: int
+    methods: int
+    work: float
+    """Work units over all cases and methods."""
+    memory_bytes: float
+    driver: str
+    """Which input makes the cost, in a sentence."""
+
+    @property
+    def seconds(self) -> float:
+        return self.work * SECONDS_PER_WORK
+
+    def describe(self) -> str:
+        return (f"estimate: {self.cases:,} cases × {self.methods} methods, work "
+                f"{self.work:.3g} units (about {_duration(self.seconds)}), memory about "
+                f"{self.memory_bytes / 1e9:.2g} GB; cost driven by {self.driver}")
+
+
+@dataclass(frozen=True)
+class Limits:
+    max_work: float = DEFAULT_MAX_WORK
+    max_memory_bytes: float = DEFAULT_MAX_MEMORY_BYTES
+
+
+def fastest_frequencies_rad_s(crane: CraneDefinition) -> NDArray[np.float64]:
+    """ω_fast per configuration: the larger of ω2 and the FEM 1.001 model's ω_r (rad/s)."""
+    configurations = crane.configurations
+    omega2 = np.array([float(getattr(c, "omega2_rad_s", 0.0) or 0.0) for c in configurations])
+    load = np.array([c.load_kg for c in configurations])
+    radius = np.array([c.radius_m for c in configurations])
+    length = np.array([c.rope_length_m for c in configurations])
+    inertia = crane.structure_inertia_kg_m2
+    if inertia <= 0:
+        return omega2
+    m2 = inertia / radius**2
+    omega_r = np.sqrt(GRAVITY_M_S2 / length * (1.0 + load / m2))
+    return np.maximum(omega2, omega_r)
+
+
+def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
+    """The work and memory of running `method_ids` on every case of `crane`."""
+    analysis = crane.analysis
+    t_b = list(analysis.coast_times_s)
+    t_b_range = max(t_b) - min(t_b)
+    continuous = analysis.coast_time_search == "continuous"
+    longest_cycle = 2 * max(d.acceleration_time_s for d in crane.drives) + max(t_b)
+    window_s = max(analysis.duration_s, longest_cycle)
+    omega = fastest_frequencies_rad_s(crane)
+    periods = np.maximum(1.0, window_s * omega / (2 * math.pi))
+    searched = np.full_like(omega, float(len(t_b)))
+    weighted = searched * LISTED_WEIGHT
+    if continuous:
+        grid = np.clip(GRID_PER_PERIOD * t_b_range * omega / (2 * math.pi), 2.0, GRID_MAX)
+        searched += grid * REFINE_FACTOR
+        weighted += grid * REFINE_FACTOR
+    per_configuration = weighted * (1.0 + np.log2(periods)) + RECORD_WORK
+    methods = max(1, len(method_ids))
+    cases = case_count(crane)
+    one_method = float(per_configuration.sum()) * len(crane.drives)
+    work = one_method * methods
+    memory = (BASE_BYTES + cases * methods * RECORD_BYTES
+              + float(searched.sum()) * len(crane.drives) * SEARCH_BYTES_PER_EVALUATION)
+    worst = int(np.argmax(per_configuration))
+    driver = (f"{cases:,} cases ({len(crane.configurations):,} configurations × "
+              f"{len(crane.drives)} drives)")
+    if per_configuration[worst] > 10_000:
+        search = f" (continuous search over {t_b_range:g} s)" if continuous else ""
+        driver += (f"; per case up to {searched[worst]:,.0f} coast times searched{search}"
+                   f" × {periods[worst]:,.0f} oscillations (window {window_s:g} s, "
+                   f"ω = {omega[worst]:.3g} rad/s, configuration "
+                   f"{crane.configurations[worst].name!r})")
+    return Estimate(cases, methods, work, memory, driver)
+
+
+def check(found: Estimate, limits: Limits) -> None:
+    """Refuse a run over either limit, saying how big it is and how to go on."""
+    problems = []
+    if found.work > limits.max_work:
+        problems.append(
+            f"the run would take about {_duration(found.seconds)}: work {found.work:.3g} "
+            f"units over the limit {limits.max_work:.3g} (--max-work or {MAX_WORK_ENV})")
+    if found.memory_bytes > limits.max_memory_bytes:
+        problems.append(
+            f"it would need about {found.memory_bytes / 1e9:.3g} GB of memory, over the limit "
+            f"{limits.max_memory_bytes / 1e9:.3g} GB (--max-memory or {MAX_MEMORY_ENV})")
+    if problems:
+        raise LimitError(
+            "; ".join(problems) + f". The cost is driven by {found.driver}. Shorten the "
+            "duration or the coast-time range, search coast times 'discrete', split the "
+            "input, select fewer methods (--method), or raise the limit if the machine can "
+            "take it ('inf' for none)")
+
+
+def limits_of(max_work: str | None, max_memory: str | None) -> Limits:
+    """The limits from the options, else the environment, else the defaults."""
+    work = _number(max_work, "--max-work", MAX_WORK_ENV, DEFAULT_MAX_WORK, bytes_=False)
+    memory = _number(max_memory, "--max-memory", MAX_MEMORY_ENV, DEFAULT_MAX_MEMORY_BYTES,
+                     bytes_=True)
+    return Limits(work, memory)
+
+
+_SUFFIX = {"": 1.0, "k": 1e3, "m": 1e6, "g": 1e9, "t": 1e12}
+
+
+def _number(option: str | None, flag: str, env: str, default: float, *, bytes_: bool) -> float:
+    raw, name = (option, flag) if option is not None else (os.environ.get(env), env)
+    if raw is None or not raw.strip():
+        return default
+    text = raw.strip().lower()
+    if text in {"inf", "infinity", "none"}:
+        return math.inf
+    match = re.fullmatch(r"([0-9.]+(?:e[+-]?[0-9]+)?)\s*([kmgt]?)b?", text)
+    value = float("nan")
+    if match:
+        try:
+            value = float(match.group(1)) * _SUFFIX[match.group(2)]
+        except ValueError:
+            pass
+    if not value > 0:
+        example = "8G or 8e9" if bytes_ else "1e7"
+        raise UsageError(f"{name} = {raw!r}: give a number greater than 0 (e.g. {example}) "
+                         "or 'inf' for no limit")
+    return value
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 1:
+        return "under a second"
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
