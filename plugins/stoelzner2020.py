@@ -318,17 +318,15 @@ def figure5_coast_times(listed: Sequence[float], worst: float,
     return times
 
 
-def quasi_static_x2_m(configuration: Configuration, drive: Drive) -> float:
+def quasi_static_x2_m(configuration: ResolvedConfiguration, drive: Drive) -> float:
     """x2,m = −(m1 + m2)·a_m/k2 with a_m = r·ω̇ (eq. 8)."""
-    p = identify(configuration.load_kg, configuration.rope_length_m,
-                 configuration.omega1_rad_s, configuration.omega2_rad_s)
-    m2 = float(np.ravel(p.structure_mass_kg)[0])
-    k2 = float(np.ravel(p.structure_stiffness_n_per_m)[0])
     a_m = configuration.radius_m * drive.acceleration_rad_s2
-    return -(configuration.load_kg + m2) * a_m / k2
+    return (-(configuration.load_kg + configuration.structure_mass_kg) * a_m
+            / configuration.structure_stiffness_n_per_m)
 
 
-def coast_time_figure(crane: CraneDefinition, configuration: Configuration, drive: Drive,
+def coast_time_figure(crane: CraneDefinition, configuration: ResolvedConfiguration,
+                      drive: Drive,
                       configuration_name: str, drive_name: str, worst_coast_s: float,
                       window_s: float) -> Figure:
     """x2(t) for every listed coast time t_B with the quasi-static ±x2,m lines of the
