@@ -54,6 +54,7 @@ from numpy.typing import NDArray
 from loadcheck import GRAVITY_M_S2
 from loadcheck.crane import CraneDefinition
 from loadcheck.errors import LimitError, UsageError
+from loadcheck.working_range import configurations_of
 
 MAX_WORK_ENV = "LOADCHECK_MAX_WORK"
 MAX_MEMORY_ENV = "LOADCHECK_MAX_MEMORY"
@@ -130,8 +131,8 @@ class Limits:
 
 def fastest_frequencies_rad_s(crane: CraneDefinition) -> NDArray[np.float64]:
     """ω_fast per configuration: the larger of ω2 and the FEM 1.001 model's ω_r (rad/s)."""
-    configurations = crane.configurations
-    omega2 = np.array([float(getattr(c, "omega2_rad_s", 0.0) or 0.0) for c in configurations])
+    configurations = configurations_of(crane)
+    omega2 = np.array([c.omega2_rad_s for c in configurations])
     load = np.array([c.load_kg for c in configurations])
     radius = np.array([c.radius_m for c in configurations])
     length = np.array([c.rope_length_m for c in configurations])
@@ -167,14 +168,15 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
     memory = (BASE_BYTES + cases * methods * RECORD_BYTES
               + float(searched.sum()) * len(crane.drives) * SEARCH_BYTES_PER_EVALUATION)
     worst = int(np.argmax(per_configuration))
-    driver = (f"{cases:,} cases ({len(crane.configurations):,} configurations × "
+    configurations = configurations_of(crane)
+    driver = (f"{cases:,} cases ({len(configurations):,} configurations × "
               f"{len(crane.drives)} drives)")
     if per_configuration[worst] > 10_000:
         search = f" (continuous search over {t_b_range:g} s)" if continuous else ""
         driver += (f"; per case up to {searched[worst]:,.0f} coast times searched{search}"
                    f" × {periods[worst]:,.0f} oscillations (window {window_s:g} s, "
                    f"ω = {omega[worst]:.3g} rad/s, configuration "
-                   f"{crane.configurations[worst].name!r})")
+                   f"{configurations[worst].name!r})")
     return Estimate(cases, methods, work, memory, driver)
 
 
