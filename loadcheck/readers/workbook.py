@@ -17,7 +17,7 @@ import hashlib
 import io
 import re
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -27,13 +27,13 @@ from openpyxl.utils.cell import column_index_from_string
 from openpyxl.workbook.workbook import Workbook
 from pydantic import ValidationError
 
-from loadcheck import hookimpl
 from loadcheck.crane import CraneDefinition
-from loadcheck.descriptors import LoadedInput, ReaderDescriptor
+from loadcheck.descriptors import LoadedInput
 from loadcheck.errors import InputError, Problem
 from loadcheck.readers.cells import is_empty, read_text
 from loadcheck.readers.extract import Extraction, cell_location, extract, quote_sheet
 from loadcheck.readers.layout import Layout, builtin_layout, load_layout
+from loadcheck.readers.workbook_plugin import READER_ID
 from loadcheck.readers.workbook_safety import (
     ArchiveCheck,
     check_file_size,
@@ -41,23 +41,9 @@ from loadcheck.readers.workbook_safety import (
 )
 from loadcheck.validation import describe_error, json_path
 
-READER_ID = "workbook"
-SUFFIXES = (".xlsx", ".xlsm")
 MACRO_NOTICE = ("the workbook contains macros (VBA); they were not run: the values read are "
                 "those Excel last saved, so anything a macro would compute or change is not "
                 "in them")
-
-
-@hookimpl
-def loadcheck_register_readers(register: Callable[[ReaderDescriptor], None]) -> None:
-    register(
-        ReaderDescriptor(
-            id=READER_ID,
-            title="Excel workbook: the loadcheck template, or any workbook with --layout",
-            suffixes=SUFFIXES,
-            read=read_workbook,
-        )
-    )
 
 
 def layout_for(options: Mapping[str, Any] | None) -> Layout:

@@ -1,0 +1,36 @@
+"""Built-in plugin: the Excel workbook reader (`loadcheck.readers.workbook`).
+
+Registered without importing openpyxl, pint or the layout machinery: those load when a
+workbook is read, so a run on a JSON input does not pay for them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from loadcheck import hookimpl
+from loadcheck.descriptors import LoadedInput, ReaderDescriptor
+
+READER_ID = "workbook"
+SUFFIXES = (".xlsx", ".xlsm")
+
+
+def read(path: Path, options: Mapping[str, Any] | None = None) -> LoadedInput:
+    """`loadcheck.readers.workbook.read_workbook`, imported on first use."""
+    from loadcheck.readers.workbook import read_workbook
+
+    return read_workbook(path, options)
+
+
+@hookimpl
+def loadcheck_register_readers(register: Callable[[ReaderDescriptor], None]) -> None:
+    register(
+        ReaderDescriptor(
+            id=READER_ID,
+            title="Excel workbook: the loadcheck template, or any workbook with --layout",
+            suffixes=SUFFIXES,
+            read=read,
+        )
+    )
