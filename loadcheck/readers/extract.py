@@ -263,8 +263,10 @@ class WorkbookExtractor(TableReader):
             label_column = column_index_from_string(label_letter)
             raw_label = cell_value(ws, label_row, label_column)[0]
             label_text = None if is_empty(raw_label) else read_text(raw_label)
+            absent = (label_text is None and not fs.required
+                      and is_empty(cell_value(ws, row, column)[0]))
             if spec.labels and not self._label_matches(spec, ws, label_text, label_row,
-                                                       label_column):
+                                                       label_column, absent):
                 self._fail(path)
                 self._place(path, cell_location(ws.title, row, column))
                 return
@@ -279,8 +281,12 @@ class WorkbookExtractor(TableReader):
         self._read_into(path, ws, row, column, fs, unit, aliases=value_aliases(spec.values))
 
     def _label_matches(self, spec: CellSpec, ws: Worksheet, text: str | None, row: int,
-                       column: int) -> bool:
-        """The label cell holds the layout's label; else note where the label went."""
+                       column: int, absent: bool = False) -> bool:
+        """The label cell holds the layout's label; else note where the label went.
+
+        `absent`: label and value cell are both empty and the field is optional — a
+        workbook from before the field was added to the template. Unless the label turns
+        up in another row (rows moved), there is nothing to read and nothing is lost."""
         wanted = {normalise_header(label) for label in spec.labels}
         if text is not None and normalise_header(split_unit(text)[0]) in wanted:
             return True
@@ -296,6 +302,8 @@ class WorkbookExtractor(TableReader):
                     break
             if moved_to is not None:
                 break
+        if absent and moved_to is None:
+            return True
         self._label_problems.append(_LabelProblem(spec, ws.title, row, column, text, moved_to))
         return False
 

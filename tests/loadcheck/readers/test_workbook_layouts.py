@@ -298,8 +298,12 @@ def test_a_row_inserted_in_the_template_cover_sheet(fill_template, example_data)
 
     with pytest.raises(InputError) as caught:
         read_workbook(fill_template(example_data, edit=insert))
-    ((location, message),) = [(p.location, p.message) for p in caught.value.problems]
+    problems = [(p.location, p.message) for p in caught.value.problems]
+    # every moved label in one message; openpyxl's insert_rows does not move the sheet's
+    # Excel Table (Excel would), so that table's header is reported too
+    (location, message), *others = problems
     assert location == "'Crane'!B5" and "inserted above row 5" in message
+    assert all("RevisionHistory" in text for _, text in others)
 
 
 def test_a_label_that_does_not_match_names_what_it_found(tmp_path):
