@@ -14,7 +14,12 @@ source and clause) and its results on the bundled example crane::
                                                                   my_plugin))
 
 `run_method` gives the records of one method (`loadcheck.results.CaseResult`, one per
-configuration × drive) for assertions on single values. `uninstalled_distribution`
+configuration × drive) for assertions on single values. Both run the full example (its
+explicit configurations and its working range); ``example_input(working_range=False)``
+is the same crane with its explicit configurations only, for fast tests::
+
+    records = run_method("mystandard:2026", my_plugin,
+                         crane=example_input(working_range=False)) `uninstalled_distribution`
 writes the distribution metadata of a plugin project that is not installed (a
 ``*.dist-info`` folder with ``METADATA`` and ``entry_points.txt``), so a test can show
 that the plugin is found through its entry point, as after ``pip install``, while
@@ -48,6 +53,7 @@ from loadcheck.hookspecs import PROJECT_NAME
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.readers.json_reader import read_json
 from loadcheck.results import CaseResult, LoadSummary, Quantity
+from loadcheck.working_range import ResolvedConfiguration, configurations_of
 
 METHOD_ID_PATTERN = r"^[a-z0-9][a-z0-9.\-]*(:[A-Za-z0-9.\-]+)?$"
 """A method id: ``standard:edition`` for a standard edition (``iso8686-3:2018``), or an
@@ -55,7 +61,8 @@ author-year id for a model from the literature (``stoelzner2020``). Edition data
 (`loadcheck.standards_data`) always need the ``standard:edition`` form."""
 
 EXAMPLE_CRANE_FILE = "example-crane.json"
-"""The bundled example crane (8 configurations × the 7 drives of Stölzner et al. 2020)."""
+"""The bundled example crane: 8 explicit configurations and a working range that generates
+180 more, × the 7 drives of Stölzner et al. (2020)."""
 
 TEST_RUN_TIME = datetime(2020, 1, 1, tzinfo=UTC)
 """The ``created`` time of summaries made here, so that they are reproducible."""
@@ -74,14 +81,37 @@ def example_crane_path() -> Path:
     return Path(str(resources.files("loadcheck.templates").joinpath(EXAMPLE_CRANE_FILE)))
 
 
-def example_input() -> LoadedInput:
-    """The bundled example crane as the JSON reader gives it (with its provenance)."""
-    return read_json(example_crane_path())
+def example_input(working_range: bool = True) -> LoadedInput:
+    """The bundled example crane as the JSON reader gives it (with its provenance).
+
+    :param working_range: keep the example's ``working_range`` (its 8 explicit
+        configurations, then the 180 it generates: 1,316 cases per method). False gives
+        the same crane without the ``working_range`` block, validated again: only the 8
+        explicit configurations × 7 drives, 56 cases, for fast tests of a method's
+        physics and verdicts per configuration. Its provenance then names the file
+        ``... (without working_range)`` and hashes the crane, not the file.
+    """
+    loaded = read_json(example_crane_path())
+    if working_range:
+        return loaded
+    data = loaded.crane.model_dump(mode="json", exclude_none=True)
+    data.pop("working_range", None)
+    crane = CraneDefinition.model_validate(data)
+    return LoadedInput(
+        crane=crane,
+        file_name=f"{loaded.file_name} (without working_range)",
+        sha256=hashlib.sha256(crane.model_dump_json().encode("utf-8")).hexdigest(),
+        reader=loaded.reader,
+        locations={k: v for k, v in loaded.locations.items()
+                   if not k.startswith("working_range")},
+        notices=loaded.notices,
+    )
 
 
-def example_crane() -> CraneDefinition:
-    """The bundled example crane as a `CraneDefinition`."""
-    return example_input().crane
+def example_crane(working_range: bool = True) -> CraneDefinition:
+    """The bundled example crane as a `CraneDefinition` (`working_range` as in
+    `example_input`: False leaves out the generated configurations)."""
+    return example_input(working_range).crane
 
 
 def with_drive_fields(crane: CraneDefinition, **fields: Any) -> CraneDefinition:
@@ -142,6 +172,9 @@ def run_summary(
 ) -> LoadSummary:
     """Run one method on the example crane (or `crane`) and return the whole `LoadSummary`.
 
+    The example is the full one, with its working range (1,316 cases per method); pass
+    ``crane=example_input(working_range=False)`` for its 56 explicit cases only.
+
     :raises AssertionError: when the method is not registered, with every plugin problem
         the plugin manager reported (a plugin that failed to import, a malformed data file).
     """
@@ -165,7 +198,9 @@ def run_method(
 
     The records are the core's (`LoadSummary.for_method`): the method's factors and
     quantities with the forces, torques, deflection and verdicts the core adds, in the
-    order configuration × drive.
+    order configuration × drive, the configurations as `configurations_of(crane)` lists
+    them (the explicit ones, then the working range's). On the full example that is
+    1,316 records; ``crane=example_input(working_range=False)`` gives the 56 explicit ones.
     """
     return run_summary(method_id, *plugins, crane=crane, installed=installed).for_method(
         method_id
@@ -232,7 +267,8 @@ def report_problems(
     quantity finite with unit, ``source_document`` and ``clause``; tables whose rows fit
     their columns; ``clauses`` non-empty; a record that survives the JSON round trip.
     With a crane (or a `LoadSummary`, which carries it): one record per configuration ×
-    drive, t_a = ω/ω̇ and the rigid-body torque ω̇·(Σ m_i·r_i² + J_drive + m1·r²) of each
+    drive (every configuration of `configurations_of(crane)`: the explicit ones, then the
+    working range's), t_a = ω/ω̇ and the rigid-body torque ω̇·(Σ m_i·r_i² + J_drive + m1·r²) of each
     case. With a `LoadSummary`: each method's `MethodInfo` (id ``standard:edition``,
     title, clauses), and its records.
     """
@@ -249,9 +285,12 @@ def report_problems(
         records = list(results)
     if not records:
         return [*problems, "no records at all"]
+    configurations = ({c.name: c for c in configurations_of(crane)} if crane is not None
+                      else None)
     for record in records:
         where = f"{record.method} / {record.configuration} / {record.drive}"
-        problems.extend(f"{where}: {p}" for p in _record_problems(record, crane))
+        problems.extend(f"{where}: {p}"
+                        for p in _record_problems(record, crane, configurations))
         if descriptor is not None and record.method == descriptor.id and record.status == "ok":
             missing = [n for n in descriptor.factors if n not in record.factors]
             if missing:
@@ -316,7 +355,8 @@ def _method_info_problems(
     return problems
 
 
-def _record_problems(record: CaseResult, crane: CraneDefinition | None) -> list[str]:
+def _record_problems(record: CaseResult, crane: CraneDefinition | None,
+                     configurations: Mapping[str, ResolvedConfiguration] | None) -> list[str]:
     if record.status == "not_applicable" and (record.error or "").strip():
         return []
     if record.status != "ok":
@@ -351,8 +391,8 @@ def _record_problems(record: CaseResult, crane: CraneDefinition | None) -> list[
         problems.append(f"quantity 'acceleration_time_s' has unit {t_a.unit!r}, not 's'")
     for name, quantity in record.quantities.items():
         problems.extend(_quantity_problems(f"quantity {name}", quantity))
-    if crane is not None:
-        problems.extend(_physics_problems(record, crane))
+    if crane is not None and configurations is not None:
+        problems.extend(_physics_problems(record, crane, configurations))
     problems.extend(_table_problems(record))
     if not record.clauses:
         problems.append("clauses is empty")
@@ -418,11 +458,12 @@ def _force_problems(record: CaseResult, crane: CraneDefinition | None) -> list[s
     return problems
 
 
-def _physics_problems(record: CaseResult, crane: CraneDefinition) -> list[str]:
-    """The rigid-body numbers every method shares, recomputed from the crane."""
+def _physics_problems(record: CaseResult, crane: CraneDefinition,
+                      configurations: Mapping[str, ResolvedConfiguration]) -> list[str]:
+    """The rigid-body numbers every method shares, recomputed from the crane (the
+    configurations by name, as `configurations_of` gives them)."""
     drive = next((d for d in crane.drives if d.name == record.drive), None)
-    configuration = next((c for c in crane.configurations if c.name == record.configuration),
-                         None)
+    configuration = configurations.get(record.configuration)
     if drive is None or configuration is None:
         return [f"the crane has no drive {record.drive!r} or no configuration "
                 f"{record.configuration!r}"]
@@ -463,17 +504,18 @@ def _table_problems(record: CaseResult) -> list[str]:
 
 
 def _coverage_problems(records: Iterable[CaseResult], crane: CraneDefinition) -> list[str]:
-    expected = [(c.name, d.name) for c in crane.configurations for d in crane.drives]
+    expected = [(c.name, d.name) for c in configurations_of(crane) for d in crane.drives]
     by_method: dict[str, list[tuple[str, str]]] = {}
     for record in records:
         by_method.setdefault(record.method, []).append((record.configuration, record.drive))
     problems = []
     for method, cases in by_method.items():
-        missing = [case for case in expected if case not in cases]
+        found = set(cases)
+        missing = [case for case in expected if case not in found]
         if missing:
             problems.append(f"{method}: no record for {len(missing)} of {len(expected)} "
                             f"cases, e.g. {missing[0]}")
-        if len(set(cases)) != len(cases):
+        if len(found) != len(cases):
             problems.append(f"{method}: a configuration × drive has two records")
     return problems
 
