@@ -27,13 +27,15 @@ from loadcheck.testing import (
     with_drive_fields,
     with_method_options,
 )
+from loadcheck.working_range import configurations_of
 
 ISO = "iso8686-3:2018"
 
 
 @pytest.fixture(scope="module")
 def iso_records() -> list[CaseResult]:
-    return run_method(ISO)
+    """The explicit cases of the example (8 configurations × 7 drives)."""
+    return run_method(ISO, crane=example_input(working_range=False))
 
 
 def test_example_crane_is_the_bundled_one():
@@ -42,20 +44,35 @@ def test_example_crane_is_the_bundled_one():
     assert len(loaded.sha256) == 64
     crane = example_crane()
     assert (len(crane.configurations), len(crane.drives)) == (8, 7)
+    assert crane.working_range is not None
 
 
-def test_run_method_gives_one_record_per_case_in_order(iso_records):
+def test_the_example_without_its_working_range_keeps_everything_else():
+    full, explicit = example_crane(), example_crane(working_range=False)
+    assert explicit.working_range is None
+    assert explicit.configurations == full.configurations
+    assert explicit.drives == full.drives and explicit.masses == full.masses
+    assert [c.name for c in configurations_of(explicit)] == [c.name for c in
+                                                             full.configurations]
+    loaded = example_input(working_range=False)
+    assert loaded.sha256 != example_input().sha256  # not the file's hash: not the file
+    assert not any(path.startswith("working_range") for path in loaded.locations)
+
+
+def test_run_method_gives_one_record_per_case_in_order():
     crane = example_crane()
-    expected = [(c.name, d.name) for c in crane.configurations for d in crane.drives]
-    assert [(r.configuration, r.drive) for r in iso_records] == expected
-    assert {r.method for r in iso_records} == {ISO}
-    assert all(r.verdicts for r in iso_records)  # the engine's verdicts are added
-    assert report_problems(iso_records, crane) == []
+    records = run_method(ISO)
+    expected = [(c.name, d.name) for c in configurations_of(crane) for d in crane.drives]
+    assert len(expected) > len(crane.configurations) * len(crane.drives)  # generated too
+    assert [(r.configuration, r.drive) for r in records] == expected
+    assert {r.method for r in records} == {ISO}
+    assert all(r.verdicts for r in records)  # the engine's verdicts are added
+    assert report_problems(records, crane) == []
     assert_report_ready(run_summary(ISO))
 
 
 def test_run_method_on_a_crane_of_the_test(iso_records):
-    crane = with_drive_fields(example_crane(), acceleration_rad_s2=0.003)
+    crane = with_drive_fields(example_crane(working_range=False), acceleration_rad_s2=0.003)
     records = run_method(ISO, crane=crane)
     assert_report_ready(records, crane)
     assert records[0].slewing_torque_rigid_nm.value == pytest.approx(
@@ -167,7 +184,7 @@ GAPS = [
 
 @pytest.mark.parametrize(("break_it", "message"), [g[1:] for g in GAPS], ids=[g[0] for g in GAPS])
 def test_report_problems_catches_each_gap(iso_records, break_it, message):
-    crane = example_crane()
+    crane = example_crane(working_range=False)
     broken = [break_it(iso_records[0]), *iso_records[1:]]
     problems = report_problems(broken, crane)
     assert any(message in p for p in problems), problems
@@ -177,14 +194,14 @@ def test_report_problems_catches_each_gap(iso_records, break_it, message):
 
 
 def test_missing_cases_are_found_with_the_crane(iso_records):
-    problems = report_problems(iso_records[:-1], example_crane())
+    problems = report_problems(iso_records[:-1], example_crane(working_range=False))
     assert problems == [f"{ISO}: no record for 1 of 56 cases, e.g. "
                         f"{(iso_records[-1].configuration, iso_records[-1].drive)}"]
     assert report_problems(iso_records[:-1]) == []  # without the crane nothing to compare
 
 
 def test_method_info_is_checked_in_a_summary():
-    summary = run_summary(ISO)
+    summary = run_summary(ISO, crane=example_input(working_range=False))
     summary.methods[0] = summary.methods[0].model_copy(update={"clauses": []})
     assert report_problems(summary) == [f"method {ISO}: no clauses listed (or an empty one)"]
 
