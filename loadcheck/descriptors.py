@@ -40,7 +40,7 @@ ROLES: tuple[Role, ...] = ("structure_inertia", "load_inertia", "centrifugal")
 CORE_NAMES = frozenset({
     # the configuration's inputs
     "load_kg", "radius_m", "rope_length_m", "omega1_rad_s", "omega2_rad_s",
-    "structure_stiffness_n_per_m", "structure_mass_kg",
+    "structure_stiffness_n_per_m", "structure_mass_kg", "load_fraction",
     # the rigid-body kinetics of every case
     "slewing_torque_rigid_nm", "tangential_acceleration_m_s2", "acceleration_time_s",
     "structure_inertia_kg_m2", "load_inertia_kg_m2", "x2_static_m",

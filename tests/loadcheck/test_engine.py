@@ -19,6 +19,7 @@ from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult, 
 from loadcheck.errors import InputError, UsageError
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
+from loadcheck.working_range import configurations_of
 
 
 def _loaded(data):
@@ -74,14 +75,16 @@ def _result(case: Case, phi: float | None = None, **more) -> MethodResult:
 
 def test_runs_every_case_of_every_method(example_data):
     registry = load_plugins()
-    summary = engine.run(_loaded(example_data), registry)
-    cases = len(example_data["configurations"]) * len(example_data["drives"])
+    loaded = _loaded(example_data)
+    summary = engine.run(loaded, registry)
+    configurations = configurations_of(loaded.crane)  # the explicit ones, then generated
+    assert len(configurations) > len(example_data["configurations"])
+    assert [c.name for c in configurations[:len(example_data["configurations"])]] == [
+        c["name"] for c in example_data["configurations"]]
+    expected = [(c.name, d["name"]) for c in configurations for d in example_data["drives"]]
     for method in ("iso8686-1:2012", "iso8686-3:2018"):
         records = summary.for_method(method)
-        assert len(records) == cases
-        assert {(r.configuration, r.drive) for r in records} == {
-            (c["name"], d["name"]) for c in example_data["configurations"]
-            for d in example_data["drives"]}
+        assert [(r.configuration, r.drive) for r in records] == expected
     assert summary.provenance.input.sha256 and summary.provenance.input.file_name == "crane.json"
     assert {p.name for p in summary.provenance.plugins} >= {"rigid_body", "json_reader"}
 
