@@ -31,6 +31,8 @@ from loadcheck.engine import run
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
 from loadcheck.standards_data import load_editions
+from loadcheck.testing import example_input, load_registry
+from loadcheck.working_range import configurations_of
 
 METHOD = "fem1001:1998"
 RTOL = 1e-6
@@ -192,7 +194,7 @@ def psi_load_sweep(model: fem.TwoMassModel, d: Drive, coast_times_s: Sequence[fl
     """psi_load = max |k1·z|/(m1·a_m) and t_max at each t_B, through the coast-time sweep
     both dynamic methods share (the plugin's own path, with the model's matrices)."""
     crane = sweep_crane(coast_times_s, damping_ratio, duration_s)
-    case = Case(crane, crane.configurations[0], d)
+    case = Case(crane, configurations_of(crane)[0], d)
     (sweep,) = coast_time_sweeps(
         [case], model.mass_matrix()[None], model.stiffness_matrix()[None],
         model.load_vector()[None], np.array([model.omega_r_rad_s]), fem.SWING)
@@ -222,7 +224,7 @@ def swing_history(model: fem.TwoMassModel, d: Drive, coast_s: float, times, zeta
 
 def test_reduced_mass_and_frequencies_by_hand(two_mass_data):
     crane = CraneDefinition.model_validate(two_mass_data)
-    model = fem.TwoMassModel.of(crane, crane.configurations[0])
+    model = fem.TwoMassModel.of(crane, configurations_of(crane)[0])
     # Σ m_i r_i² + J = 10 t·30² + 20 t·10² + 50 000 = 11 050 000 kg·m², r = 40 m
     assert fem.reduced_mass_kg(crane, 40.0) == pytest.approx(11_050_000 / 1600)
     assert model.reduced_mass_kg == pytest.approx(6906.25)
@@ -305,7 +307,7 @@ def test_rope_force_oscillates_with_two_sin_half_theta_after_the_force_stops(the
 ])
 def test_psi_load_agrees_with_numerical_integration(example_crane, config, drive_index,
                                                     coast_s):
-    configuration = example_crane.configurations[config]
+    configuration = configurations_of(example_crane)[config]
     d = example_crane.drives[drive_index]
     model = fem.TwoMassModel.of(example_crane, configuration)
     psi, t_max = psi_load_sweep(model, d, [coast_s])
@@ -325,7 +327,7 @@ def test_psi_load_agrees_with_numerical_integration(example_crane, config, drive
 
 
 def test_jerk_limited_and_damped_cycles_agree_with_numerical_integration(example_crane):
-    configuration = example_crane.configurations[5]
+    configuration = configurations_of(example_crane)[5]
     model = fem.TwoMassModel.of(example_crane, configuration)
     jerky = drive(0.021, 0.003, profile="jerk_limited", jerk_time_s=1.5)
     psi, _ = psi_load_sweep(model, jerky, [6.0])
@@ -430,7 +432,8 @@ def test_registered_with_its_data():
 
 def test_example_run_gives_every_factor_and_quantity(example_summary, example_crane):
     records = example_summary.for_method(METHOD)
-    assert len(records) == len(example_crane.configurations) * len(example_crane.drives)
+    assert [(r.configuration, r.drive) for r in records] == [
+        (c.name, d.name) for c in configurations_of(example_crane) for d in example_crane.drives]
     expected = {"reduced_mass_kg", "rope_stiffness_n_per_m", "mass_ratio", "omega_a_rad_s",
                 "omega_b_rad_s", "omega_r_rad_s", "period_r_s", "beta", "coast_time_s",
                 "t_max_s", "psi_load_speed_held"}
@@ -477,7 +480,7 @@ def test_forces_and_torque_use_psi_structure_and_psi_load(example_summary, examp
         else:
             assert (force.factor_name, force.factor) == ("psi_structure", 2.0)
         assert force.design_n == pytest.approx(force.factor * force.rigid_body_n)
-    configuration = example_crane.configurations[0]
+    configuration = configurations_of(example_crane)[0]
     d = example_crane.drives[0]
     j_load = configuration.load_kg * configuration.radius_m**2
     assert record.slewing_torque_design_nm.value == pytest.approx(
@@ -485,7 +488,7 @@ def test_forces_and_torque_use_psi_structure_and_psi_load(example_summary, examp
 
 
 def test_batch_and_single_evaluation_agree(edition, example_crane):
-    cases = [Case(example_crane, c, d) for c in example_crane.configurations[:3]
+    cases = [Case(example_crane, c, d) for c in configurations_of(example_crane)[:3]
              for d in example_crane.drives[:3]]
     batch = fem.evaluate_cases(edition, cases)
     for case, result in zip(cases, batch, strict=True):
@@ -497,7 +500,7 @@ def test_batch_and_single_evaluation_agree(edition, example_crane):
 
 
 def test_sweep_picks_the_worst_coast_time(edition, example_crane):
-    case = Case(example_crane, example_crane.configurations[6], example_crane.drives[4])
+    case = Case(example_crane, configurations_of(example_crane)[6], example_crane.drives[4])
     model = fem.TwoMassModel.of(example_crane, case.configuration)
     coast = np.array(example_crane.analysis.coast_times_s)
     psi, _ = psi_load_sweep(model, case.drive, coast)
@@ -512,7 +515,7 @@ def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
     example_data["analysis"]["coast_time_search"] = "continuous"
     example_data["analysis"]["coast_times_s"] = [0.0, 5.0]
     crane = CraneDefinition.model_validate(example_data)
-    case = Case(crane, crane.configurations[6], crane.drives[4])
+    case = Case(crane, configurations_of(crane)[6], crane.drives[4])
     result = fem.evaluate_cases(edition, [case])[0]
     model = fem.TwoMassModel.of(crane, case.configuration)
     fine = np.linspace(0.0, 5.0, 5001)
@@ -558,49 +561,33 @@ def test_report_figure_shows_the_worst_case(example_summary):
     assert fem.loadcheck_report_figures("iso8686-3:2018", example_summary) is None
 
 
-def test_comparison_with_the_vibration_model(example_summary):
-    from loadcheck.plugins import stoelzner2020
-
-    vibration = {(r.configuration, r.drive): r for r in example_summary.for_method(
-        "stoelzner2020")}
-    crane = example_summary.crane
-    compared_cases = 0
-    for record in example_summary.for_method(METHOD):
-        other = vibration[(record.configuration, record.drive)]
-        phi5_load = other.factors["phi5_load"].value
-        q = record.quantities
-        assert q["vibration_model_phi5_load"].value == pytest.approx(phi5_load, rel=1e-12)
-        assert q["vibration_model_phi5_load"].source_document == "Stölzner et al. (2020)"
-        assert q["psi_load_to_vibration_model_phi5_load"].value == pytest.approx(
-            record.factors["psi_load"].value / abs(phi5_load), rel=1e-12)
-        if not record.tables:
-            continue
-        compared_cases += 1
-        fem_table, compared = record.tables
-        assert [row[:2] for row in compared.rows] == [row[:2] for row in fem_table.rows]
-        # the vibration model's own sweep of the same case, from its plugin
-        configuration = next(c for c in crane.configurations if c.name == record.configuration)
-        drive = next(d for d in crane.drives if d.name == record.drive)
-        (own,) = stoelzner2020.evaluate_cases([Case(crane, configuration, drive)])
-        (other_table,) = own.tables
-        phi5_column = other_table.columns.index("phi5_load")
-        np.testing.assert_allclose([row[2] for row in compared.rows],
-                                   [row[phi5_column] for row in other_table.rows], rtol=1e-12)
-    assert compared_cases > 0
+def test_the_comparison_with_the_vibration_model_is_left_to_the_report(example_summary):
+    """FEM 1.001 does not recompute the vibration model (the report compares the methods
+    case by case): its records carry no vibration-model values, and both methods have a
+    record of every case, so the report can pair them."""
+    fem_records = example_summary.for_method(METHOD)
+    vibration = example_summary.for_method("stoelzner2020")
+    assert [(r.configuration, r.drive) for r in fem_records] == [
+        (r.configuration, r.drive) for r in vibration]
+    for record in fem_records:
+        assert not [name for name in record.quantities if "vibration_model" in name]
+        assert len(record.tables) <= 1  # its own coast-time sweep, nothing compared
+    assert all(r.status == "ok" for r in vibration)
 
 
-def test_result_stands_without_the_vibration_model(edition, example_crane, monkeypatch):
-    def broken(cases):
-        raise RuntimeError("identification failed")
-
-    monkeypatch.setattr(fem, "vibration_model_sweeps", broken)
-    case = Case(example_crane, example_crane.configurations[0], example_crane.drives[0])
-    (result,) = fem.evaluate_cases(edition, [case])
-    assert result.factors["psi_load"] > 0
-    assert "vibration_model_phi5_load" not in result.quantities
-    assert len(result.tables) == 1
-    assert result.warnings[1] == ("no comparison with the vibration model: RuntimeError: "
-                                  "identification failed")
+def test_result_stands_without_the_vibration_model(example_summary):
+    """FEM 1.001 alone, with no vibration model registered, gives the same factors."""
+    alone = run(example_input(working_range=False), load_registry(fem, installed=False),
+                [METHOD])
+    assert "stoelzner2020" not in {m.id for m in alone.methods}
+    together = {(r.configuration, r.drive): r for r in example_summary.for_method(METHOD)}
+    records = alone.for_method(METHOD)
+    assert records
+    for record in records:
+        assert record.status == "ok", record.error
+        other = together[(record.configuration, record.drive)]
+        assert record.factors == other.factors
+        assert record.quantities == other.quantities
 
 
 def test_edition_file_lacking_a_factor_is_refused_when_the_plugins_load(tmp_path):
@@ -642,15 +629,15 @@ def test_search_window_is_the_duration_or_the_cycle_and_two_damped_periods(
     two_mass_data["analysis"] = {"duration_s": 5.0, "coast_times_s": [0.0, 4.0],
                                  "damping_ratio": zeta}
     crane = CraneDefinition.model_validate(two_mass_data)
-    model = fem.TwoMassModel.of(crane, crane.configurations[0])
+    model = fem.TwoMassModel.of(crane, configurations_of(crane)[0])
     t_a = crane.drives[0].acceleration_time_s
     needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / (model.omega_r_rad_s * math.sqrt(1 - zeta**2))
-    (short,) = fem.evaluate_cases(edition, [Case(crane, crane.configurations[0],
+    (short,) = fem.evaluate_cases(edition, [Case(crane, configurations_of(crane)[0],
                                                  crane.drives[0])])
     assert short.quantities["simulated_duration_s"] == pytest.approx(needed, rel=1e-12)
     two_mass_data["analysis"]["duration_s"] = 2 * needed
     crane = CraneDefinition.model_validate(two_mass_data)
-    (long,) = fem.evaluate_cases(edition, [Case(crane, crane.configurations[0],
+    (long,) = fem.evaluate_cases(edition, [Case(crane, configurations_of(crane)[0],
                                                 crane.drives[0])])
     assert long.quantities["simulated_duration_s"] == 2 * needed
     # nothing after the first swings past the motion exceeds them: the same peak
