@@ -22,10 +22,12 @@ from loadcheck.descriptors import Case, MethodResult
 from loadcheck.testing import (
     assert_report_ready,
     example_crane,
+    example_input,
     method_descriptor,
     report_problems,
     run_summary,
 )
+from loadcheck.working_range import configurations_of, resolve
 
 RTOL = 1e-6
 TABLE1_T_A = [7.0, 5.0, 4.0, 10.0, 7.0, 12.0, 15.0]  # t_a = ω/ω̇ of the paper's Table 1
@@ -136,7 +138,7 @@ def test_factors_agree_with_integrating_equation_3(profile, zeta, two_mass_data)
     rng = np.random.default_rng(2020 + len(profile) + int(1000 * zeta))
     for _ in range(3):
         crane = random_crane(two_mass_data, rng, profile, zeta)
-        configuration, drive = crane.configurations[0], crane.drives[0]
+        configuration, drive = configurations_of(crane)[0], crane.drives[0]
         result = evaluate(Case(crane, configuration, drive))
         window = result.quantities["simulated_duration_s"]
         phi_s, phi_p, t_max = reference_factors(
@@ -148,9 +150,9 @@ def test_factors_agree_with_integrating_equation_3(profile, zeta, two_mass_data)
 
 def test_example_cases_agree_with_integration():
     """Three cases of the bundled example, the whole t_B sweep of each."""
-    crane = example_crane()
+    crane = example_crane(working_range=False)
     for c, d in [(0, 4), (4, 3), (7, 6)]:
-        configuration, drive = crane.configurations[c], crane.drives[d]
+        configuration, drive = configurations_of(crane)[c], crane.drives[d]
         result = evaluate(Case(crane, configuration, drive))
         window = result.quantities["simulated_duration_s"]
         (table,) = result.tables
@@ -166,6 +168,13 @@ def test_example_cases_agree_with_integration():
 
 @pytest.fixture(scope="module")
 def example_summary():
+    """The example's explicit configurations (8 × 7 cases, the paper's findings)."""
+    return run_summary(vm.METHOD_ID, crane=example_input(working_range=False))
+
+
+@pytest.fixture(scope="module")
+def full_summary():
+    """The whole example: its explicit configurations, then its working range's."""
     return run_summary(vm.METHOD_ID)
 
 
@@ -179,12 +188,15 @@ def _grid(records, name: str) -> np.ndarray:
     return np.array([r.factors[name].value for r in records]).reshape(8, 7)
 
 
-def test_every_example_case_is_report_ready(example_summary, example_records):
+def test_every_example_case_is_report_ready(full_summary):
     crane = example_crane()
-    assert len(example_records) == len(crane.configurations) * len(crane.drives)
-    assert all(r.status == "ok" for r in example_records)
-    assert report_problems(example_records, crane=crane) == []
-    assert_report_ready(example_summary, descriptor=method_descriptor(vm.METHOD_ID))
+    records = full_summary.for_method(vm.METHOD_ID)
+    assert [(r.configuration, r.drive) for r in records] == [
+        (c.name, d.name) for c in configurations_of(crane) for d in crane.drives]
+    assert len(records) > len(crane.configurations) * len(crane.drives)  # generated too
+    assert all(r.status == "ok" for r in records)
+    assert report_problems(records, crane=crane) == []
+    assert_report_ready(full_summary, descriptor=method_descriptor(vm.METHOD_ID))
 
 
 def test_record_contents(example_summary, example_records):
@@ -198,7 +210,7 @@ def test_record_contents(example_summary, example_records):
         q = r.quantities[name]
         assert q.source_document and q.clause and math.isfinite(q.value), name
     # m2 and k2 of eqs. 5–6 are the configuration's, in the summary's configuration table
-    configuration = example_crane().configurations[0]
+    configuration = configurations_of(example_crane())[0]
     m1, w1, w2 = configuration.load_kg, configuration.omega1_rad_s, configuration.omega2_rad_s
     k1 = m1 * GRAVITY_M_S2 / configuration.rope_length_m
     denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
@@ -258,8 +270,8 @@ def test_forces_carry_the_two_factors(example_records):
 
 
 def test_batch_equals_one_case_at_a_time():
-    crane = example_crane()
-    cases = [Case(crane, c, d) for c in crane.configurations[:3] for d in crane.drives]
+    crane = example_crane(working_range=False)
+    cases = [Case(crane, c, d) for c in configurations_of(crane)[:3] for d in crane.drives]
     together = vm.evaluate_cases(cases)
     assert [r.case for r in together] == cases
     for case, batched in zip(cases[::5], together[::5], strict=True):
@@ -336,7 +348,7 @@ def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
     only with the stiffest pendulum (12 t / 20 m / rope 0.7 m, the largest k1 = m1·g/l);
     elsewhere the load is often swinging back at the structure's worst instant, down to
     Φ5,p < 1 < Φ5,s. The counter-example is confirmed by integrating eq. 3."""
-    crane = example_crane()
+    crane = example_crane(working_range=False)
     phi_s = _grid(example_records, "phi5_structure")
     phi_p = _grid(example_records, "phi5_load")
     above = phi_p > phi_s
@@ -347,7 +359,7 @@ def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
     assert phi_p[c, d] < 1 < phi_s[c, d]
     record = example_records[c * len(crane.drives) + d]
     ref_s, ref_p, _ = reference_factors(
-        crane.configurations[c], crane.drives[d], record.quantities["coast_time_s"].value,
+        configurations_of(crane)[c], crane.drives[d], record.quantities["coast_time_s"].value,
         0.0, record.quantities["simulated_duration_s"].value)
     assert ref_p < 1 < ref_s
 
@@ -356,11 +368,11 @@ def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
 
 
 def test_continuous_search_finds_at_least_the_listed_worst():
-    crane = example_crane()
+    crane = example_crane(working_range=False)
     data = crane.model_dump(mode="json", exclude_none=True)
     data["analysis"]["coast_time_search"] = "continuous"
     continuous = CraneDefinition.model_validate(data)
-    cases = [Case(continuous, c, d) for c in continuous.configurations[:2]
+    cases = [Case(continuous, c, d) for c in configurations_of(continuous)[:2]
              for d in continuous.drives[:3]]
     listed = vm.evaluate_cases([Case(crane, c.configuration, c.drive) for c in cases])
     searched = vm.evaluate_cases(cases)
@@ -386,9 +398,9 @@ def test_short_duration_is_extended_with_a_warning(two_mass_data):
     data = copy.deepcopy(two_mass_data)
     data["analysis"] = {"duration_s": 10.0, "coast_times_s": [0.0, 4.0]}
     crane = CraneDefinition.model_validate(data)
-    result = evaluate(Case(crane, crane.configurations[0], crane.drives[0]))
+    result = evaluate(Case(crane, configurations_of(crane)[0], crane.drives[0]))
     t_a = crane.drives[0].acceleration_time_s
-    needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / crane.configurations[0].omega1_rad_s
+    needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / configurations_of(crane)[0].omega1_rad_s
     assert result.quantities["simulated_duration_s"] == pytest.approx(needed)
     assert any("duration_s = 10 s" in w for w in result.warnings)
 
@@ -399,7 +411,7 @@ def test_damping_lowers_the_factors_in_most_cases(example_records):
     mode after the acceleration (∝ |sin(ω1·t_a/2)|) cancels, and damping spoils that
     cancellation (on the example 2.5 t at 75 m, rope 0.7 m: Φ5,s 2.010 → 2.373 at t_a =
     3.003 periods, confirmed by integrating eq. 3)."""
-    crane = example_crane()
+    crane = example_crane(working_range=False)
     data = crane.model_dump(mode="json", exclude_none=True)
     data["analysis"]["damping_ratio"] = 0.05
     damped = CraneDefinition.model_validate(data)
@@ -417,25 +429,26 @@ def test_damping_lowers_the_factors_in_most_cases(example_records):
     c, d = max(raised, key=lambda cd: lowered[tuple(cd)] / undamped[tuple(cd)])
     record = records[c * len(crane.drives) + d]
     ref_s, _, _ = reference_factors(
-        crane.configurations[c], crane.drives[d], record.quantities["coast_time_s"].value,
+        configurations_of(crane)[c], crane.drives[d], record.quantities["coast_time_s"].value,
         0.05, record.quantities["simulated_duration_s"].value)
     assert ref_s == pytest.approx(lowered[c, d], rel=RTOL)
     assert ref_s > undamped[c, d] * 1.05
 
 
-def test_wrong_frequency_order_is_a_clear_error_per_case():
-    crane = example_crane()
-    good = crane.configurations[0]
+def test_wrong_frequency_order_is_a_clear_error_per_configuration():
+    """ω1 above √(g/l) gives no positive m2, k2 (eqs. 5–6): refused when the configuration
+    is resolved, before any case of the method runs."""
+    good = example_crane(working_range=False).configurations[0]
     bad = Configuration.model_construct(**{**good.model_dump(), "omega1_rad_s": 5.0})
     with pytest.raises(ValueError, match=r"ω1 < √\(g/l\) < ω2"):
-        vm.evaluate_cases([Case(crane, bad, crane.drives[0])])
+        resolve(bad, 0)
 
 
 # --------------------------------------------------------------------------- report figure
 
 
-def test_report_figure_is_the_worst_case_time_history():
-    summary = run_summary(vm.METHOD_ID)
+def test_report_figure_is_the_worst_case_time_history(full_summary):
+    summary = full_summary
     assert vm.loadcheck_report_figures("iso8686-3:2018", summary) is None
     (figure,) = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
     records = summary.for_method(vm.METHOD_ID)
@@ -457,8 +470,8 @@ def test_report_figure_is_the_worst_case_time_history():
     assert figure.spans[-1].x_end == pytest.approx(2 * t_a + coast)
 
 
-def test_registered_through_the_entry_point():
-    summary = run_summary(vm.METHOD_ID)
+def test_registered_through_the_entry_point(full_summary):
+    summary = full_summary
     (info,) = [m for m in summary.methods if m.id == vm.METHOD_ID]
     assert info.plugin == "stoelzner2020"
     assert info.edition == "2020"
