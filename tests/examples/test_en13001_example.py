@@ -28,6 +28,7 @@ from loadcheck.testing import (
     example_input,
     uninstalled_distribution,
 )
+from loadcheck.working_range import configurations_of
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "loadcheck-en13001"
@@ -76,7 +77,8 @@ def test_the_cli_runs_the_example_beside_iso8686(dist, tmp_path):
     assert methods[METHOD]["plugin"] == "en13001_2"
     assert methods[METHOD]["plugin_version"] == example_version()
     crane = example_input().crane
-    cases = len(crane.configurations) * len(crane.drives)
+    cases = len(configurations_of(crane)) * len(crane.drives)  # the working range's too
+    assert cases > len(crane.configurations) * len(crane.drives)
     assert len(summary["cases"]["configuration"]) == cases
     results = {r["method"]: r for r in summary["results"]}
     assert set(results) == {METHOD, "iso8686-3:2018"}

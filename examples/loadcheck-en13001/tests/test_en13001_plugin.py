@@ -18,6 +18,7 @@ from loadcheck.testing import (
     with_drive_fields,
     with_method_options,
 )
+from loadcheck.working_range import configurations_of
 
 from loadcheck_en13001 import bands, plugin
 
@@ -33,7 +34,9 @@ def test_the_example_crane_gives_report_ready_records():
     assert_report_ready(summary, descriptor=method_descriptor(METHOD, plugin))
     records = summary.for_method(METHOD)
     crane = summary.crane
-    assert len(records) == len(crane.configurations) * len(crane.drives) == 56
+    # every case the engine runs: the explicit configurations, then the working range's
+    assert [(r.configuration, r.drive) for r in records] == [
+        (c.name, d.name) for c in configurations_of(crane) for d in crane.drives]
     # every drive of the example is stated 'smooth': the upper value of 1.0…1.5
     assert phi5_values(records) == {1.5}
     assert {r.factors["phi5_centrifugal"].value for r in records} == {1.0}
@@ -51,7 +54,7 @@ def test_the_example_crane_gives_report_ready_records():
 @pytest.mark.parametrize(("character", "phi5"), [("smooth", 1.5), ("sudden", 2.0),
                                                  ("backlash", 3.0)])
 def test_phi5_is_the_upper_value_of_the_band_of_the_drive_character(character, phi5):
-    crane = with_drive_fields(example_crane(), character=character)
+    crane = with_drive_fields(example_crane(working_range=False), character=character)
     records = run_method(METHOD, plugin, crane=crane)
     assert_report_ready(records, crane)
     assert phi5_values(records) == {phi5}
@@ -63,7 +66,7 @@ def test_phi5_is_the_upper_value_of_the_band_of_the_drive_character(character, p
 
 
 def test_forces_are_iso8686_rigid_body_forces_with_the_band_factor():
-    crane = with_drive_fields(example_crane(), character="sudden")
+    crane = with_drive_fields(example_crane(working_range=False), character="sudden")
     ours = run_method(METHOD, plugin, crane=crane)
     iso = run_method("iso8686-3:2018", crane=crane)  # Φ5 = 1.5 on the same rigid body
     for mine, theirs in zip(ours, iso, strict=True):
@@ -75,7 +78,7 @@ def test_forces_are_iso8686_rigid_body_forces_with_the_band_factor():
 
 
 def test_hoist_load_inertia_force_by_hand():
-    crane = with_drive_fields(example_crane(), character="sudden")
+    crane = with_drive_fields(example_crane(working_range=False), character="sudden")
     record = run_method(METHOD, plugin, crane=crane)[0]
     configuration = next(c for c in crane.configurations if c.name == record.configuration)
     drive = next(d for d in crane.drives if d.name == record.drive)
@@ -86,11 +89,11 @@ def test_hoist_load_inertia_force_by_hand():
 
 
 def test_each_drive_gets_the_band_of_its_own_character():
-    data = example_crane().model_dump(mode="json", exclude_none=True)
+    data = example_crane(working_range=False).model_dump(mode="json", exclude_none=True)
     characters = ["smooth", "sudden", "backlash", "smooth", "sudden", "backlash", "sudden"]
     for drive, character in zip(data["drives"], characters, strict=True):
         drive["character"] = character
-    crane = type(example_crane()).model_validate(data)
+    crane = type(example_crane(working_range=False)).model_validate(data)
     records = run_method(METHOD, plugin, crane=crane)
     by_drive = {d.name: c for d, c in zip(crane.drives, characters, strict=True)}
     band = {"smooth": (1.0, 1.5), "sudden": (1.5, 2.0), "backlash": (3.0, 3.0)}
@@ -103,7 +106,7 @@ def test_each_drive_gets_the_band_of_its_own_character():
 
 
 def test_a_method_option_chooses_inside_the_band():
-    crane = with_method_options(example_crane(), METHOD, {"phi5_smooth": 1.2})
+    crane = with_method_options(example_crane(working_range=False), METHOD, {"phi5_smooth": 1.2})
     records = run_method(METHOD, plugin, crane=crane)
     assert_report_ready(records, crane)
     assert phi5_values(records) == {1.2}
@@ -117,7 +120,7 @@ def test_a_method_option_chooses_inside_the_band():
 
 
 def test_an_option_for_another_character_leaves_this_band_alone():
-    crane = with_method_options(example_crane(), METHOD, {"phi5_sudden": 1.6})
+    crane = with_method_options(example_crane(working_range=False), METHOD, {"phi5_sudden": 1.6})
     assert phi5_values(run_method(METHOD, plugin, crane=crane)) == {1.5}
 
 
@@ -133,7 +136,7 @@ def test_an_option_for_another_character_leaves_this_band_alone():
     ],
 )
 def test_a_bad_option_is_refused_before_the_run_never_a_default(options, message):
-    crane = with_method_options(example_crane(), METHOD, options)
+    crane = with_method_options(example_crane(working_range=False), METHOD, options)
     with pytest.raises(InputError) as raised:  # nothing computed from a value nobody chose
         run_method(METHOD, plugin, crane=crane)
     (problem,) = raised.value.problems
@@ -145,7 +148,7 @@ def test_a_bad_option_is_refused_before_the_run_never_a_default(options, message
 def test_a_drive_without_character_does_not_apply_and_is_not_guessed():
     """Not applicable with the reason, not an error: installing the plugin does not turn
     every run on a crane without drive characters into exit 4."""
-    crane = with_drive_fields(example_crane(), character=None)
+    crane = with_drive_fields(example_crane(working_range=False), character=None)
     summary = run_summary(METHOD, plugin, crane=crane)
     records = summary.for_method(METHOD)
     assert {r.status for r in records} == {"not_applicable"}
@@ -159,9 +162,9 @@ def test_a_drive_without_character_does_not_apply_and_is_not_guessed():
 
 
 def test_only_the_drive_without_character_errors():
-    data = example_crane().model_dump(mode="json", exclude_none=True)
+    data = example_crane(working_range=False).model_dump(mode="json", exclude_none=True)
     del data["drives"][2]["character"]
-    crane = type(example_crane()).model_validate(data)
+    crane = type(example_crane(working_range=False)).model_validate(data)
     records = run_method(METHOD, plugin, crane=crane)
     skipped = {r.drive for r in records if r.status == "not_applicable"}
     assert skipped == {crane.drives[2].name}
@@ -238,7 +241,8 @@ def test_the_entry_point_is_found_without_installing(entry_point_on_path):
     assert registered.origin.name == "en13001_2"
     assert registered.origin.distribution == "loadcheck-en13001"
     assert registered.origin.version == entry_point_on_path.version == "1.0.0"
-    summary = engine.run(example_input(), registry, [METHOD, "iso8686-3:2018"])
+    summary = engine.run(example_input(working_range=False), registry,
+                         [METHOD, "iso8686-3:2018"])
     ours = summary.for_method(METHOD)
     assert len(ours) == 56 and len(summary.for_method("iso8686-3:2018")) == 56
     assert_report_ready(summary)
@@ -255,5 +259,5 @@ def test_without_the_dist_info_loadcheck_does_not_see_the_plugin():
 
 def test_the_helpers_work_the_same_when_the_plugin_is_installed(entry_point_on_path):
     # installed (entry point found) and passed as module: registered once, no duplicate id
-    records = run_method(METHOD, plugin)
+    records = run_method(METHOD, plugin, crane=example_input(working_range=False))
     assert len(records) == 56 and phi5_values(records) == {1.5}
