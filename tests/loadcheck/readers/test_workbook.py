@@ -19,6 +19,7 @@ from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import read_json
 from loadcheck.readers.workbook import READER_ID, read_workbook
+from loadcheck.working_range import configurations_of
 
 from .conftest import EXAMPLE_XLSX, REPO, TEMPLATE
 
@@ -54,7 +55,8 @@ def test_example_workbook_gives_the_same_load_summary_as_the_example_json(regist
     json_summary = engine.run(from_json, registry)
     assert [m.id for m in xlsx_summary.methods] == [m.id for m in json_summary.methods]
     crane = from_json.crane
-    assert len(_records(xlsx_summary)) == (len(crane.configurations) * len(crane.drives)
+    assert crane.working_range is not None  # the working range's sheet is read too
+    assert len(_records(xlsx_summary)) == (len(configurations_of(crane)) * len(crane.drives)
                                            * len(json_summary.methods))
     assert _results(xlsx_summary) == _results(json_summary)
 
