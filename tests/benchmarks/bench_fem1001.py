@@ -1,10 +1,12 @@
 """FEM 1.001 (1998) method: run time on the example crane and accuracy against integration.
 
-Run: ``python tests/benchmarks/bench_fem1001.py [--all]``. Times `evaluate_cases` (with the
-vibration model's sweep for the comparison, which it includes) on all
-configuration × drive cases of ``templates/example-crane.json`` (each a sweep of 11 coast
-times), then compares psi_load at each case's worst coast time (``--all``: at every coast
-time of the sweep) with the independent DOP853 integration of the test module.
+Run: ``python tests/benchmarks/bench_fem1001.py [--all] [--quick]``. Times
+`evaluate_cases` on every configuration × drive case of ``templates/example-crane.json``
+(the explicit configurations, then the working range's; each a sweep of 11 coast times),
+then compares psi_load at each case's worst coast time (``--all``: at every coast time of
+the sweep), computed through the coast-time sweep both dynamic methods share
+(``psi_load_sweep`` of the test module), with the independent DOP853 integration of the
+test module. ``--quick``: the example's explicit configurations only, fewer repeats.
 """
 
 from __future__ import annotations
@@ -15,12 +17,12 @@ import statistics
 import time
 from pathlib import Path
 
-import numpy as np
 from loadcheck.plugins import fem1001_1998 as fem
 
-from loadcheck.crane import CraneDefinition
 from loadcheck.descriptors import Case
 from loadcheck.standards_data import load_editions
+from loadcheck.testing import example_crane
+from loadcheck.working_range import configurations_of
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -38,22 +40,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--all", action="store_true", help="check every coast time")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--quick", action="store_true",
+                        help="the explicit configurations only (no working range), 2 runs")
     args = parser.parse_args()
 
-    crane = CraneDefinition.model_validate_json(
-        (REPO / "templates" / "example-crane.json").read_text(encoding="utf-8"))
+    crane = example_crane(working_range=not args.quick)
+    repeat = 2 if args.quick else args.repeat
     (edition,) = load_editions().of_kind(fem.KIND)
-    cases = [Case(crane, c, d) for c in crane.configurations for d in crane.drives]
+    cases = [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
     fem.evaluate_cases(edition, cases)  # warm-up
     timings = []
-    for _ in range(args.repeat):
+    for _ in range(repeat):
         start = time.perf_counter()
         results = fem.evaluate_cases(edition, cases)
         timings.append(time.perf_counter() - start)
     n_points = len(cases) * len(crane.analysis.coast_times_s)
     print(f"evaluate_cases, {len(cases)} cases × {len(crane.analysis.coast_times_s)} coast "
           f"times = {n_points} cycles: median {statistics.median(timings) * 1e3:.1f} ms, "
-          f"min {min(timings) * 1e3:.1f} ms over {args.repeat} runs")
+          f"min {min(timings) * 1e3:.1f} ms over {repeat} runs")
     single = []
     for case in cases[:8]:
         start = time.perf_counter()
@@ -75,19 +79,19 @@ def main() -> None:
     for case, result in zip(cases, results, strict=True):
         model = fem.TwoMassModel.of(crane, case.configuration)
         coasts = (crane.analysis.coast_times_s if args.all
-                  else [result.quantities["worst_coast_time_s"].value])
-        psi, _ = fem.psi_load_of([model] * len(coasts), [case.drive] * len(coasts),
-                                 np.array(coasts), 0.0, crane.analysis.duration_s)
+                  else [result.quantities["coast_time_s"]])
+        psi, _ = reference.psi_load_sweep(model, case.drive, coasts, 0.0,
+                                          crane.analysis.duration_s)
         for coast, value in zip(coasts, psi, strict=True):
             ref = reference.reference_psi_load(model, case.drive, coast)
             worst = max(worst, abs(value / ref - 1))
             checked += 1
     print(f"psi_load against DOP853 (rtol 1e-12): {checked} cycles, largest relative "
           f"difference {worst:.2e} ({time.perf_counter() - start:.1f} s for the reference)")
-    values = [r.factors["psi_load"].value for r in results]
+    values = [r.factors["psi_load"] for r in results]
     print(f"psi_load on the example: {min(values):.4f} … {max(values):.4f}; μ "
-          f"{min(r.quantities['mass_ratio'].value for r in results):.4f} … "
-          f"{max(r.quantities['mass_ratio'].value for r in results):.4f}")
+          f"{min(r.quantities['mass_ratio'] for r in results):.4f} … "
+          f"{max(r.quantities['mass_ratio'] for r in results):.4f}")
 
 
 if __name__ == "__main__":
