@@ -9,7 +9,8 @@
    and excitations included); for comparison also a batch of wholly unrelated cases
    (every case its own system).
 2. Evaluations (configuration × drive × t_B) per second at several batch sizes.
-3. The whole bundled example crane through the plugin (8 × 7 × 11 evaluations).
+3. The whole bundled example crane through the plugin: every configuration
+   `configurations_of` gives (8 explicit, then the working range's) × 7 drives × 11 t_B.
 4. How the cost grows with the number of cases and with duration_s.
 
 Times are CPU-time best-of-n of this process on one thread (BLAS threads pinned to 1
@@ -32,8 +33,14 @@ from scipy.integrate import solve_ivp  # noqa: E402
 
 from loadcheck.descriptors import Case  # noqa: E402
 from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration  # noqa: E402
-from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify  # noqa: E402
+from loadcheck.dynamics.vibration_model import (  # noqa: E402
+    LOAD,
+    STRUCTURE,
+    identify,
+    vibration_model_sweeps,
+)
 from loadcheck.testing import example_crane  # noqa: E402
+from loadcheck.working_range import configurations_of  # noqa: E402
 
 COAST_TIMES_S = np.linspace(0.0, 20.0, 11)
 """The paper's t_B grid, as in the bundled example."""
@@ -143,8 +150,9 @@ def best_time(fn, repeat: int) -> float:
 
 
 def example_sweep_batch(n_coast: int, duration_s: float = 60.0):
-    """All configurations × drives of the example × n_coast t_B values in [0, 20] s."""
-    crane = example_crane()
+    """The explicit configurations × drives of the example × n_coast t_B values in
+    [0, 20] s."""
+    crane = example_crane(working_range=False)
     conf, drives = crane.configurations, crane.drives
     p = identify([c.load_kg for c in conf], [c.rope_length_m for c in conf],
                  [c.omega1_rad_s for c in conf], [c.omega2_rad_s for c in conf])
@@ -164,8 +172,9 @@ def example_sweep_batch(n_coast: int, duration_s: float = 60.0):
 
 
 def example_cases(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
-    """n configuration × drive × t_B cases of the bundled example, drawn at random."""
-    crane = example_crane()
+    """n configuration × drive × t_B cases of the bundled example's explicit
+    configurations, drawn at random."""
+    crane = example_crane(working_range=False)
     conf = [crane.configurations[i] for i in rng.integers(0, len(crane.configurations), n)]
     drives = [crane.drives[i] for i in rng.integers(0, len(crane.drives), n)]
     return {
@@ -211,7 +220,8 @@ def main() -> None:
     print(f"   closed form, 20000 unrelated cases in one batch (a system each): "
           f"{per_unrelated * 1e6:.2f} µs/case; ratio {per_case_ivp / per_unrelated:,.0f}×")
 
-    print("2. evaluations per second in a batch (example crane × t_B grid, 60 s)")
+    print("2. evaluations per second in a batch (the example's explicit configurations × "
+          "drives × t_B grid, 60 s)")
     for n_coast in (1, 11, 100, 1000):
         run, n = example_sweep_batch(n_coast)
         seconds = best_time(run, repeat)
@@ -225,14 +235,17 @@ def main() -> None:
     print(f"   solve_ivp on {n_ref} example cases: {per_case_example * 1e3:.1f} ms/case; against "
           f"the batch of {n}: ratio {per_case_example / (seconds / n):,.0f}×")
 
-    print("3. the bundled example through the plugin (8 × 7 drives × 11 t_B)")
-    from loadcheck.plugins import stoelzner2020 as vm
+    from loadcheck.plugins import stoelzner2020
 
     crane = example_crane()
-    example = [Case(crane, c, d) for c in crane.configurations for d in crane.drives]
-    sweeps = best_time(lambda: vm.sweeps(example), repeat)
-    records = best_time(lambda: vm.evaluate_cases(example), repeat)
-    print(f"   solver sweeps {sweeps * 1e3:.1f} ms; with the result records {records * 1e3:.1f} ms")
+    resolved = configurations_of(crane)
+    print(f"3. the bundled example through the plugin ({len(resolved)} configurations × "
+          f"{len(crane.drives)} drives × {len(crane.analysis.coast_times_s)} t_B)")
+    example = [Case(crane, c, d) for c in resolved for d in crane.drives]
+    sweeps = best_time(lambda: vibration_model_sweeps(example), repeat)
+    records = best_time(lambda: stoelzner2020.evaluate_cases(example), repeat)
+    print(f"   {len(example)} cases: solver sweeps {sweeps * 1e3:.1f} ms; with the result "
+          f"records {records * 1e3:.1f} ms")
 
     print("4. cost growth (random configuration × drive sweeps of 11 t_B)")
     for n_configurations in (1, 10, 100, 1_000, 10_000):
