@@ -157,6 +157,7 @@ def test_a_factor_below_one_never_lowers_a_design_force(two_mass_data):
 
 
 def test_every_method_reports_the_deflection_with_its_own_structure_factor(example_data):
+    del example_data["working_range"]  # the explicit configurations: physics per case
     summary = engine.run(parse_json(json.dumps(example_data).encode(), "x.json"),
                          load_plugins())
     structure_factor = {"iso8686-3:2018": "phi5_inertia", "iso8686-1:2012": "phi5_inertia",
