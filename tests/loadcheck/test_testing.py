@@ -278,7 +278,8 @@ def test_descriptor_problems_catches_each_gap(changes, message):
 
 
 def test_a_declared_factor_missing_from_the_records_is_found():
-    summary = run_summary("mine:1", ("mine", _plugin_returning(_bare)))
+    summary = run_summary("mine:1", ("mine", _plugin_returning(_bare)),
+                          crane=example_input(working_range=False))
     more = _descriptor(_bare, factors={"phi5_mine": MINE, "phi5_centrifugal": MINE,
                                        "phi5_other": MINE})
     problems = report_problems(summary, descriptor=more)
@@ -291,7 +292,8 @@ def test_a_case_that_does_not_apply_needs_its_reason_only():
                 else MethodResult(c, factors={"phi5_mine": 1.2, "phi5_centrifugal": 1.0})
                 for c in cases]
 
-    summary = run_summary("mine:1", ("mine", _plugin_returning(partly)))
+    summary = run_summary("mine:1", ("mine", _plugin_returning(partly)),
+                          crane=example_input(working_range=False))
     assert report_problems(summary) == []
     records = summary.for_method("mine:1")
     assert {r.status for r in records} == {"ok", "not_applicable"}
