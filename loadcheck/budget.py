@@ -36,7 +36,7 @@ drive took 57 s (FEM 1.001) and more than 90 s (vibration model): the refinement
 many brackets is not predictable from the inputs. The estimate is therefore an average;
 ``--time-limit`` bounds the rest. 1,000 configurations × 1 drive took 125 kB of peak
 memory per record over the interpreter's 65 MB (`RECORD_BYTES`). The defaults allow
-about two minutes and 8 GB; raise them with ``--max-work`` / ``--max-memory`` or
+about two minutes and 4 GB; raise them with ``--max-work`` / ``--max-memory`` or
 ``LOADCHECK_MAX_WORK`` / ``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
 """
 
@@ -72,22 +72,27 @@ per unit here."""
 
 SECONDS_PER_WORK = 5.0e-5
 """Measured wall time per work unit of one dynamic method (see the module docstring)."""
-RECORD_WORK = 70e-6 / SECONDS_PER_WORK
-"""One result record end to end, about 70 µs (issue 10's measurement through the CLI)."""
-RECORD_BYTES = 125_000
-"""Peak memory per result record (case × method): the record, its JSON and the report
-data (measured 125 kB; issue 10 measured 4.6 GB for 50,000 records)."""
+RECORD_WORK = 150e-6 / SECONDS_PER_WORK
+"""One case × method end to end with the columnar results, about 150 µs of CPU (40,000
+configurations × 1 drive × the 4 built-in methods: 24 s; 10,000 × 4: 3.3 s)."""
+RECORD_BYTES = 7_500
+"""Peak memory per case × method of the columnar results with their JSON (40,000 ×
+4: 0.9 GB during the run, 1.27 GB with the 171 MB JSON, over a 110 MB interpreter)."""
 SEARCH_BYTES_PER_EVALUATION = 4_000.0
-"""Peak memory of the sweep per coast time searched, all cases of a method together
-(issue 13's input: 0.7–1.35 GB peak for 56 cases × 6,002 coast times, 2–4 kB each)."""
+"""Peak memory of the sweep per coast time searched, for the cases a method evaluates at
+once (`CHUNK_CASES`; issue 13's input: 0.7–1.35 GB peak for 56 cases × 6,002 coast
+times, 2–4 kB each)."""
+CHUNK_CASES = 4096
+"""As `loadcheck.engine.CHUNK_CASES` (not imported: the engine imports the plugins)."""
 BASE_BYTES = 150_000_000
 """The interpreter with numpy, pydantic and the plugins loaded (measured 65 MB), with
 room for the report."""
 
 DEFAULT_MAX_WORK = 2.4e6
 """About two minutes of work at `SECONDS_PER_WORK`."""
-DEFAULT_MAX_MEMORY_BYTES = 8.0e9
-"""A third of this 24 GB machine: room for the rest of the system."""
+DEFAULT_MAX_MEMORY_BYTES = 4.0e9
+"""A sixth of this 24 GB machine: room for the rest of the system and for a PDF; raise
+it for larger load charts (``--max-memory 12G``)."""
 
 OUT_OF_MEMORY = (
     "the run ran out of memory: the input is too large for this machine. Check the input's "
@@ -165,8 +170,10 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
     cases = case_count(crane)
     one_method = float(per_configuration.sum()) * len(crane.drives)
     work = one_method * methods
+    in_flight = min(1.0, CHUNK_CASES / max(1, cases))  # the engine hands out chunks of cases
     memory = (BASE_BYTES + cases * methods * RECORD_BYTES
-              + float(searched.sum()) * len(crane.drives) * SEARCH_BYTES_PER_EVALUATION)
+              + float(searched.sum()) * len(crane.drives) * in_flight
+              * SEARCH_BYTES_PER_EVALUATION)
     worst = int(np.argmax(per_configuration))
     configurations = configurations_of(crane)
     driver = (f"{cases:,} cases ({len(configurations):,} configurations × "

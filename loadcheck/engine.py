@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import gc
 import os
 import platform
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from datetime import UTC, datetime
 from types import MappingProxyType
 
@@ -84,6 +86,26 @@ def run(
     """
     selected = select_methods(registry, method_ids)
     check_method_options(loaded, registry)
+    with _no_cyclic_collection():
+        return _run(loaded, registry, selected, created, keep_tables, progress)
+
+
+@contextlib.contextmanager
+def _no_cyclic_collection() -> Iterator[None]:
+    """Python's cyclic garbage collector off during a run: the results are large acyclic
+    lists of numbers, which it would rescan at every generation threshold (a quarter of
+    the run's time at 40,000 configurations); reference counting frees them as usual."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _run(loaded: LoadedInput, registry: PluginRegistry, selected: list[RegisteredMethod],
+         created: datetime | None, keep_tables: str, progress: Progress | None) -> LoadSummary:
     crane = loaded.crane
     as_read = crane.model_copy(deep=True)
     configurations = configurations_of(crane)
