@@ -142,6 +142,20 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--summary", action="store_true",
                         help="the schema of the LoadSummary JSON that run --json writes")
     schema.set_defaults(handler=cmd_schema)
+
+    tune = add("tune", "find the jerk time of each slewing drive's ramp (profile "
+               "'jerk_limited') that keeps every governing factor within the target")
+    tune.add_argument("input", type=Path, help="crane definition (.json, .xlsx, .xlsm)")
+    tune.add_argument("--json", type=Path, metavar="OUT", help="write the tuning as JSON")
+    tune.add_argument("--pdf", type=Path, metavar="OUT",
+                      help="write the tuning curves and the settings to enter as a PDF")
+    tune.add_argument("--method", metavar="ID", help="the method to tune with (default: "
+                      "design.proof_method, else stoelzner2020)")
+    tune.add_argument("--target", type=float, metavar="PHI", help="the largest factor "
+                      "allowed, 1 to 3 (default: design.phi5_assumed)")
+    tune.add_argument("--quiet", action="store_true", help="no progress display on stderr")
+    _add_layout_option(tune)
+    tune.set_defaults(handler=cmd_tune)
     return parser
 
 
@@ -260,6 +274,30 @@ def reader_options(args: argparse.Namespace) -> dict[str, object]:
     if getattr(args, "layout", None) is not None:
         options["layout"] = args.layout
     return options
+
+
+def cmd_tune(args: argparse.Namespace) -> int:
+    """``loadcheck tune``: the computation is `loadcheck.tuning`."""
+    from loadcheck import tuning
+
+    check_output_paths([args.input, args.layout], [args.json, args.pdf])
+    if args.target is not None and (problem := tuning.check_target(args.target, "--target")):
+        raise UsageError(problem)
+    registry = registry_for(args)
+    loaded = read_input(args.input, registry, reader_options(args))
+    with progress_bar(quiet=args.quiet) as progress:
+        result = tuning.tune(loaded, registry, args.method, args.target, progress=progress)
+    if args.json:
+        write_bytes_atomic(args.json, result.to_json_bytes())
+        print(f"wrote {args.json}")
+    if args.pdf:
+        from loadcheck.report.tuning import tuning_pdf_bytes
+
+        data, pages = tuning_pdf_bytes(result)
+        write_bytes_atomic(args.pdf, data)
+        print(f"wrote {args.pdf} ({pages} pages)")
+    print("\n".join(tuning.summary_lines(result)))
+    return tuning.exit_code(result)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

@@ -1,0 +1,807 @@
+"""Drive tuning: the jerk time of the slewing ramp that keeps the dynamic factors within a
+target (``loadcheck tune``).
+
+Each drive keeps its speed ω and its mean acceleration ω̇ (t_a = ω/ω̇); its acceleration
+phase is rounded with the ``jerk_limited`` profile: linear ramps over t_j at both ends
+and the plateau raised to ω/(t_a − t_j), so that the mean stays ω̇. Every t_j that is a
+multiple of `JERK_STEP_S` up to t_a/2 is evaluated (t_j = 0 is the ``rectangular``
+profile) with one method, over every configuration the engine runs
+(`loadcheck.engine.configurations_of`: a working range too) and every coast time between
+the smallest and the largest listed t_B (``coast_time_search = 'continuous'``). A t_j is
+**feasible** when every governing factor of the method, by magnitude, is at most the
+target in every one of them.
+
+The dynamic factor is not monotone in t_j: a longer ramp smooths each change of
+acceleration (one-mass peak factor 1 + |sin(ω_n·t_j/2)|/(ω_n·t_j/2)) but raises the
+plateau (factor t_a/(t_a − t_j), 2 at t_j = t_a/2). So the answer is a set of feasible
+intervals (runs of consecutive feasible grid values); the recommendation is the middle
+grid value of the widest one, the most tolerant to an error in the natural frequencies;
+ties go to the shorter t_j.
+
+If no t_j is feasible, the smallest largest-factor and its t_j are reported, and the
+shortest acceleration time t_a ≥ the drive's own, on a `ACCELERATION_STEP_S` grid at the
+drive's speed, for which some t_j is feasible. There the factors are measured against
+the quasi-static response at the drive's *stated* ω̇ (the design basis of the static
+calculation): a factor f at the slower mean acceleration ω̇' = ω/t_a counts as
+f·ω̇'/ω̇, the load on the structure relative to the one the static calculation used.
+
+All (drive, t_j) variants go to the method's ``evaluate`` as one batch of cases (in
+chunks of `loadcheck.engine.CHUNK_CASES`). The acceleration-time search screens its
+candidates first with the listed coast times only, dropping a candidate as soon as one
+configuration's factor on the structure's inertia forces exceeds the target there (that
+factor can only grow when coast times are added: it is the one the coast-time sweep
+maximises; every factor of a rigid-body method is independent of t_B); the survivors are
+evaluated in full. `tune` checks its own answer by running the method with the
+recommended settings through `loadcheck.engine.run`, the path of ``loadcheck run``.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from datetime import datetime
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from loadcheck import __version__, engine
+from loadcheck.crane import MAX_TIME_S, Configuration, CraneDefinition, Drive
+from loadcheck.descriptors import Case, LoadedInput, MethodDescriptor, MethodResult, NotApplicable
+from loadcheck.errors import InputError, Problem, UsageError
+from loadcheck.plugin_manager import PluginRegistry
+
+JERK_STEP_S = 0.05
+"""Grid of the jerk times t_j: every multiple of this up to t_a/2."""
+ACCELERATION_STEP_S = 0.1
+"""Grid of the acceleration times of the search when no t_j is feasible."""
+ACCELERATION_SEARCH_LIMIT = 5.0
+"""The search goes up to this multiple of the drive's own t_a (and at most MAX_TIME_S)."""
+ACCELERATION_CHUNK = 10
+"""Acceleration times screened at once (one batch of the method)."""
+TARGET_MIN, TARGET_MAX = 1.0, 3.0
+"""Targets accepted: a dynamic factor; above 3 no drive needs tuning, below 1 none can."""
+DEFAULT_METHOD = "stoelzner2020"
+CHECK_TOLERANCE = 1e-9
+"""The check passes when the rerun's factors are at most the target × (1 + this)."""
+
+BASIS_NOTE = (
+    "The acceleration time needed is searched on a {step:g} s grid at the drive's speed; "
+    "there the factors are measured against the quasi-static response at the drive's "
+    "stated mean acceleration ω̇ (the design basis of the static calculation): a factor f "
+    "at the slower ω̇' = ω/t_a counts as f·ω̇'/ω̇."
+)
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True)
+class CurvePoint:
+    """The largest governing factor over the range at one jerk time."""
+
+    jerk_time_s: float
+    governing_factor: float | None
+    """Largest magnitude of the method's governing factors over every configuration and
+    coast time; None when the method failed on a case."""
+    governing_configuration: str | None
+    governing_factor_name: str | None
+    feasible: bool
+
+
+@dataclass(frozen=True)
+class AccelerationTimeNeeded:
+    """The shortest acceleration time for which some t_j is feasible (factors against the
+    quasi-static response at the drive's stated ω̇)."""
+
+    acceleration_time_s: float
+    acceleration_rad_s2: float
+    jerk_time_s: float
+    """The recommended t_j at that t_a (middle of the widest feasible interval)."""
+    feasible_jerk_times_s: tuple[tuple[float, float], ...]
+    governing_factor: float
+    """Largest governing factor there, relative to the stated ω̇."""
+    governing_configuration: str
+
+
+@dataclass(frozen=True)
+class DriveTuning:
+    """The tuning of one drive."""
+
+    drive: Drive
+    curve: tuple[CurvePoint, ...]
+    feasible_jerk_times_s: tuple[tuple[float, float], ...]
+    jerk_time_s: float | None
+    """Recommended t_j: the middle grid value of the widest feasible interval, or None."""
+    governing_factor: float | None
+    """Largest factor at the recommended t_j, or the smallest largest-factor reached."""
+    governing_configuration: str | None
+    governing_jerk_time_s: float | None
+    """The t_j at which `governing_factor` is reached."""
+    needed: AccelerationTimeNeeded | None = None
+    searched_up_to_s: float | None = None
+    """Longest acceleration time searched when no t_j is feasible at the drive's own."""
+    problems: tuple[str, ...] = ()
+
+    @property
+    def acceleration_time_s(self) -> float:
+        return self.drive.acceleration_time_s
+
+    @property
+    def feasible(self) -> bool:
+        return self.jerk_time_s is not None
+
+
+@dataclass(frozen=True)
+class DriveCheck:
+    """The rerun of one drive with its recommended settings through `engine.run`."""
+
+    drive: str
+    acceleration_time_s: float
+    jerk_time_s: float
+    governing_factor: float | None
+    """Largest governing factor of the rerun (relative to the stated ω̇ for a drive whose
+    recommendation needs a longer t_a)."""
+    governing_configuration: str | None
+    passed: bool
+    problems: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class TuningCheck:
+    passed: bool
+    drives: tuple[DriveCheck, ...]
+
+
+@dataclass(frozen=True)
+class Tuning:
+    """The answer of ``loadcheck tune``."""
+
+    method: str
+    method_title: str
+    method_source: str
+    """Where the method came from: '--method', 'design.proof_method' or 'default'."""
+    target: float
+    target_source: str
+    crane: CraneDefinition
+    file_name: str
+    sha256: str
+    created: datetime
+    configuration_names: tuple[str, ...]
+    coast_time_range_s: tuple[float, float]
+    drives: tuple[DriveTuning, ...]
+    check: TuningCheck | None = None
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def all_feasible(self) -> bool:
+        return all(d.feasible for d in self.drives)
+
+    @property
+    def problems(self) -> list[str]:
+        return [p for d in self.drives for p in d.problems]
+
+    def to_json(self) -> dict[str, Any]:
+        """The JSON form: method, target, and per drive the recommendation."""
+        return {
+            "method": self.method,
+            "target": self.target,
+            "target_source": self.target_source,
+            "method_source": self.method_source,
+            "loadcheck_version": __version__,
+            "input": {"file_name": self.file_name, "sha256": self.sha256},
+            "created": self.created.isoformat(),
+            "jerk_time_step_s": JERK_STEP_S,
+            "coast_time_search": "continuous",
+            "coast_times_s": list(self.coast_time_range_s),
+            "configurations": len(self.configuration_names),
+            "drives": [_drive_json(d) for d in self.drives],
+            "check": None if self.check is None else {
+                "passed": self.check.passed,
+                "drives": [_check_json(c) for c in self.check.drives],
+            },
+            "notes": list(self.notes),
+        }
+
+    def to_json_bytes(self) -> bytes:
+        return (json.dumps(self.to_json(), indent=2, ensure_ascii=False) + "\n").encode()
+
+
+def drive_settings(jerk_time_s: float) -> dict[str, Any]:
+    """The drive fields to enter for a jerk time (t_j = 0: the rectangular profile)."""
+    if jerk_time_s == 0:
+        return {"profile": "rectangular"}
+    return {"profile": "jerk_limited", "jerk_time_s": jerk_time_s}
+
+
+def settings_text(jerk_time_s: float) -> str:
+    """The settings as the engineer types them, e.g. ``profile = "jerk_limited", …``."""
+    settings = drive_settings(jerk_time_s)
+    return ", ".join(f"{k} = {json.dumps(v)}" for k, v in settings.items())
+
+
+def _drive_json(d: DriveTuning) -> dict[str, Any]:
+    needed = d.needed
+    return {
+        "name": d.drive.name,
+        "speed_rad_s": d.drive.speed_rad_s,
+        "acceleration_rad_s2": d.drive.acceleration_rad_s2,
+        "acceleration_time_s": d.acceleration_time_s,
+        "jerk_time_s": d.jerk_time_s,
+        "feasible_jerk_times_s": [list(i) for i in d.feasible_jerk_times_s],
+        "governing_factor": d.governing_factor,
+        "governing_configuration": d.governing_configuration,
+        "governing_jerk_time_s": d.governing_jerk_time_s,
+        "acceleration_time_s_needed": None if needed is None else needed.acceleration_time_s,
+        "settings": None if d.jerk_time_s is None else drive_settings(d.jerk_time_s),
+        "at_acceleration_time_needed": None if needed is None else {
+            "acceleration_time_s": needed.acceleration_time_s,
+            "acceleration_rad_s2": needed.acceleration_rad_s2,
+            "jerk_time_s": needed.jerk_time_s,
+            "feasible_jerk_times_s": [list(i) for i in needed.feasible_jerk_times_s],
+            "governing_factor": needed.governing_factor,
+            "governing_configuration": needed.governing_configuration,
+            "settings": {"acceleration_rad_s2": needed.acceleration_rad_s2,
+                         **drive_settings(needed.jerk_time_s)},
+            "basis": "factors against the quasi-static response at the stated "
+                     f"acceleration_rad_s2 = {d.drive.acceleration_rad_s2!r}",
+        },
+        "acceleration_time_searched_up_to_s": d.searched_up_to_s,
+        "tuning_curve": {
+            "jerk_time_s": [p.jerk_time_s for p in d.curve],
+            "governing_factor": [p.governing_factor for p in d.curve],
+            "governing_factor_name": [p.governing_factor_name for p in d.curve],
+            "governing_configuration": [p.governing_configuration for p in d.curve],
+            "feasible": [p.feasible for p in d.curve],
+        },
+        "problems": list(d.problems),
+    }
+
+
+def _check_json(c: DriveCheck) -> dict[str, Any]:
+    return {
+        "name": c.drive,
+        "acceleration_time_s": c.acceleration_time_s,
+        "jerk_time_s": c.jerk_time_s,
+        "governing_factor": c.governing_factor,
+        "governing_configuration": c.governing_configuration,
+        "passed": c.passed,
+        "problems": list(c.problems),
+    }
+
+
+# --------------------------------------------------------------------------- grids
+
+
+def jerk_time_grid(drive: Drive) -> list[float]:
+    """Every multiple of `JERK_STEP_S` from 0 up to t_a/2 that the profile accepts.
+
+    t_a/2 itself (the triangular profile) is in when the drive's t_a = ω/ω̇, computed
+    in floating point, holds two ramps of it.
+    """
+    t_a = drive.speed_rad_s / drive.acceleration_rad_s2
+    grid = []
+    k = 0
+    while True:
+        t_j = round(k * JERK_STEP_S, 10)
+        if 2 * t_j > t_a or t_a - t_j < t_j:
+            return grid
+        grid.append(t_j)
+        k += 1
+
+
+def drive_variant(drive: Drive, jerk_time_s: float,
+                  acceleration_rad_s2: float | None = None) -> Drive:
+    """The drive with the ramp of `jerk_time_s` (0: rectangular), same ω, same or given ω̇."""
+    update: dict[str, Any] = dict(drive_settings(jerk_time_s))
+    update.setdefault("jerk_time_s", None)
+    if acceleration_rad_s2 is not None:
+        update["acceleration_rad_s2"] = acceleration_rad_s2
+    return drive.model_copy(update=update)
+
+
+def feasible_intervals(grid: Sequence[float], feasible: Sequence[bool]
+                       ) -> list[tuple[int, int]]:
+    """Runs of consecutive feasible grid points, as (first index, last index)."""
+    runs: list[tuple[int, int]] = []
+    start: int | None = None
+    for i, ok in enumerate(feasible):
+        if ok and start is None:
+            start = i
+        if not ok and start is not None:
+            runs.append((start, i - 1))
+            start = None
+    if start is not None:
+        runs.append((start, len(feasible) - 1))
+    return runs
+
+
+def recommended_index(runs: Sequence[tuple[int, int]]) -> int | None:
+    """The middle grid point of the widest run; ties (equal runs, or the two middles of
+    an even run) go to the shorter jerk time."""
+    if not runs:
+        return None
+    first, last = max(runs, key=lambda r: (r[1] - r[0], -r[0]))
+    return first + (last - first) // 2
+
+
+# --------------------------------------------------------------------------- evaluation
+
+
+@dataclass(frozen=True)
+class _Evaluated:
+    """Governing factors (magnitudes) of a list of (configuration, drive) cases."""
+
+    values: NDArray[np.float64]
+    """(cases, governing factors); NaN where the case failed."""
+    failures: dict[int, str]
+
+
+class _Evaluator:
+    """One method on one crane: batches of (configuration, drive) through ``evaluate``."""
+
+    def __init__(self, method: MethodDescriptor, crane: CraneDefinition):
+        self.method = method
+        self.crane = crane
+        self.options = MappingProxyType(copy.deepcopy(dict(crane.method_options.get(method.id,
+                                                                                     {}))))
+        self.cases_evaluated = 0
+
+    def __call__(self, pairs: Sequence[tuple[Configuration, Drive]],
+                 progress: Callable[[int], None] | None = None) -> _Evaluated:
+        names = self.method.governing
+        values = np.full((len(pairs), len(names)), np.nan)
+        failures: dict[int, str] = {}
+        for start in range(0, len(pairs), engine.CHUNK_CASES):
+            chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options)
+                     for c, d in pairs[start:start + engine.CHUNK_CASES]]
+            for k, outcome in enumerate(engine.evaluate_cases(self.method, chunk)):
+                if isinstance(outcome, MethodResult):
+                    values[start + k] = [abs(outcome.factors[n]) for n in names]
+                elif isinstance(outcome, NotApplicable):
+                    failures[start + k] = f"{self.method.id} does not apply: {outcome.reason}"
+                else:
+                    failures[start + k] = str(outcome)
+            self.cases_evaluated += len(chunk)
+            if progress is not None:
+                progress(len(chunk))
+        return _Evaluated(values, failures)
+
+
+def _failure_text(configuration: Configuration, drive: Drive, jerk_time_s: float,
+                  reason: str) -> str:
+    return (f"{configuration.name}, {drive.name}, t_a = {drive.acceleration_time_s:.4g} s, "
+            f"t_j = {jerk_time_s:g} s: {reason}")
+
+
+# --------------------------------------------------------------------------- tune
+
+
+Progress = Callable[[int, int], None]
+
+
+def tune(
+    loaded: LoadedInput,
+    registry: PluginRegistry,
+    method_id: str | None = None,
+    target: float | None = None,
+    *,
+    created: datetime | None = None,
+    check: bool = True,
+    progress: Progress | None = None,
+) -> Tuning:
+    """Tune every drive of the input (module docstring); check the answer with `run`."""
+    crane = loaded.crane
+    method_id, method_source = _choose_method(loaded, registry, method_id)
+    method = registry.methods[method_id].descriptor
+    engine.check_method_options(loaded, registry)
+    target, target_source = _choose_target(loaded, target)
+    full = _with_search(crane, "continuous")
+    configurations = engine.configurations_of(full)
+    evaluate = _Evaluator(method, full)
+
+    grids = [jerk_time_grid(d) for d in crane.drives]
+    variants = [(i, t_j, drive_variant(d, t_j))
+                for i, (d, grid) in enumerate(zip(crane.drives, grids, strict=True))
+                for t_j in grid]
+    pairs = [(c, v) for c in configurations for _, _, v in variants]
+    total = len(pairs)
+    done = 0
+
+    def step(n: int) -> None:
+        nonlocal done
+        done += n
+        if progress is not None:
+            progress(done, total)
+
+    evaluated = evaluate(pairs, step)
+    n_conf, n_var = len(configurations), len(variants)
+    values = evaluated.values.reshape(n_conf, n_var, -1)
+    failed = np.zeros((n_conf, n_var), dtype=bool)
+    failure_texts: dict[int, list[str]] = {}
+    for row, reason in evaluated.failures.items():
+        c, v = divmod(row, n_var)
+        failed[c, v] = True
+        i, t_j, variant = variants[v]
+        failure_texts.setdefault(i, []).append(
+            _failure_text(configurations[c], variant, t_j, reason))
+
+    tunings = []
+    offset = 0
+    for i, (drive, grid) in enumerate(zip(crane.drives, grids, strict=True)):
+        block = values[:, offset:offset + len(grid)]
+        block_failed = failed[:, offset:offset + len(grid)]
+        offset += len(grid)
+        tunings.append(_drive_tuning(drive, grid, block, block_failed, configurations,
+                                     method, target, tuple(failure_texts.get(i, ()))))
+    screen = _Evaluator(method, _with_search(crane, "discrete"))
+    tunings = [t if t.feasible or t.governing_factor is None
+               else _search_acceleration_time(t, configurations, evaluate, screen, method,
+                                              target)
+               for t in tunings]
+    notes = [
+        f"Jerk times t_j: every multiple of {JERK_STEP_S:g} s up to t_a/2 (t_j = 0: the "
+        "rectangular profile); feasible where every governing factor "
+        f"({', '.join(method.governing)}) is at most the target {target:g} over every "
+        f"configuration ({n_conf}) and every coast time t_B from "
+        f"{min(crane.analysis.coast_times_s):g} s to {max(crane.analysis.coast_times_s):g} s "
+        "(continuous search).",
+        "Recommended: the middle grid value of the widest feasible interval (the most "
+        "tolerant to an error in the natural frequencies); ties: the shorter t_j.",
+    ]
+    if any(not t.feasible for t in tunings):
+        notes.append(BASIS_NOTE.format(step=ACCELERATION_STEP_S))
+    if crane.analysis.coast_time_search != "continuous":
+        notes.append("The input's analysis.coast_time_search is 'discrete'; tuning searches "
+                     "the coast times continuously, and so does its check.")
+    result = Tuning(
+        method=method.id, method_title=method.title, method_source=method_source,
+        target=target, target_source=target_source, crane=crane,
+        file_name=loaded.file_name, sha256=loaded.sha256,
+        created=created or engine.run_time(),
+        configuration_names=tuple(c.name for c in configurations),
+        coast_time_range_s=(float(min(crane.analysis.coast_times_s)),
+                            float(max(crane.analysis.coast_times_s))),
+        drives=tuple(tunings), notes=tuple(notes))
+    if check:
+        result = _replace(result, check=check_tuning(result, loaded, registry))
+    return result
+
+
+def _replace(tuning: Tuning, **changes: Any) -> Tuning:
+    from dataclasses import replace
+
+    return replace(tuning, **changes)
+
+
+def _with_search(crane: CraneDefinition, search: str) -> CraneDefinition:
+    analysis = crane.analysis.model_copy(update={"coast_time_search": search})
+    return crane.model_copy(update={"analysis": analysis})
+
+
+def _choose_method(loaded: LoadedInput, registry: PluginRegistry, method_id: str | None
+                   ) -> tuple[str, str]:
+    known = ", ".join(sorted(registry.methods)) or "none"
+    if method_id is not None:
+        if method_id not in registry.methods:
+            raise UsageError(f"--method {method_id!r}: no such method is registered; "
+                             f"registered: {known}")
+        return method_id, "--method"
+    proof = getattr(loaded.crane.design, "proof_method", None)
+    if proof is not None:
+        if proof not in registry.methods:
+            where = loaded.locations.get("design.proof_method", "design.proof_method")
+            raise InputError(loaded.file_name, [Problem(
+                where, f"the proof method {proof!r} is not registered; registered: {known}; "
+                       "or choose the method with --method")])
+        return proof, "design.proof_method"
+    if DEFAULT_METHOD not in registry.methods:
+        raise UsageError(f"the default method {DEFAULT_METHOD!r} is not registered; choose "
+                         f"one with --method (registered: {known})")
+    return DEFAULT_METHOD, "default"
+
+
+def check_target(value: float, where: str) -> str | None:
+    """Why `value` cannot be a target (None when it can)."""
+    if not math.isfinite(value):
+        return f"{where}: {value} is not a number; give a dynamic factor from " \
+               f"{TARGET_MIN:g} to {TARGET_MAX:g}"
+    if value < TARGET_MIN:
+        return (f"{where}: {value:g} is below {TARGET_MIN:g}; no drive setting brings a "
+                f"dynamic factor below the rigid-body value (give {TARGET_MIN:g} to "
+                f"{TARGET_MAX:g})")
+    if value > TARGET_MAX:
+        return (f"{where}: {value:g} is above {TARGET_MAX:g}; give a dynamic factor from "
+                f"{TARGET_MIN:g} to {TARGET_MAX:g} (the Φ5 the static calculation uses)")
+    return None
+
+
+def _choose_target(loaded: LoadedInput, target: float | None) -> tuple[float, str]:
+    if target is not None:
+        problem = check_target(target, "--target")
+        if problem:
+            raise UsageError(problem)
+        return float(target), "--target"
+    value = loaded.crane.design.phi5_assumed
+    where = loaded.locations.get("design.phi5_assumed", "design.phi5_assumed")
+    problem = check_target(value, "the target design.phi5_assumed")
+    if problem:
+        raise InputError(loaded.file_name, [Problem(where, problem + "; or give --target")])
+    return float(value), "design.phi5_assumed"
+
+
+def _largest(values: NDArray[np.float64], failed: NDArray[np.bool_]
+             ) -> tuple[NDArray[np.float64], NDArray[np.intp], NDArray[np.intp]]:
+    """Per column of (configurations, points, factors): the largest factor over the
+    configurations and factors (NaN where any case failed), its configuration and factor."""
+    per_case = np.where(np.isnan(values), -np.inf, values)
+    best_factor = per_case.argmax(axis=2)
+    per_conf = np.take_along_axis(per_case, best_factor[..., None], axis=2)[..., 0]
+    conf = per_conf.argmax(axis=0)
+    largest = per_conf[conf, np.arange(per_conf.shape[1])]
+    largest = np.where(failed.any(axis=0) | ~np.isfinite(largest), np.nan, largest)
+    factor = best_factor[conf, np.arange(per_conf.shape[1])]
+    return largest, conf, factor
+
+
+def _drive_tuning(drive: Drive, grid: list[float], values: NDArray[np.float64],
+                  failed: NDArray[np.bool_], configurations: Sequence[Configuration],
+                  method: MethodDescriptor, target: float, problems: tuple[str, ...]
+                  ) -> DriveTuning:
+    largest, conf, factor = _largest(values, failed)
+    feasible = [bool(v <= target) for v in largest]  # NaN (a failed case) is never feasible
+    curve = tuple(
+        CurvePoint(
+            jerk_time_s=t_j,
+            governing_factor=None if np.isnan(largest[k]) else float(largest[k]),
+            governing_configuration=None if np.isnan(largest[k])
+            else configurations[conf[k]].name,
+            governing_factor_name=None if np.isnan(largest[k])
+            else method.governing[factor[k]],
+            feasible=feasible[k])
+        for k, t_j in enumerate(grid))
+    runs = feasible_intervals(grid, feasible)
+    pick = recommended_index(runs)
+    if pick is None:
+        finite = ~np.isnan(largest)
+        pick_best = int(np.nanargmin(largest)) if finite.any() else None
+    else:
+        pick_best = pick
+    return DriveTuning(
+        drive=drive, curve=curve,
+        feasible_jerk_times_s=tuple((grid[a], grid[b]) for a, b in runs),
+        jerk_time_s=None if pick is None else grid[pick],
+        governing_factor=None if pick_best is None else curve[pick_best].governing_factor,
+        governing_configuration=None if pick_best is None
+        else curve[pick_best].governing_configuration,
+        governing_jerk_time_s=None if pick_best is None else grid[pick_best],
+        problems=problems)
+
+
+# --------------------------------------------------------------------------- t_a search
+
+
+def acceleration_time_grid(drive: Drive) -> list[float]:
+    """t_a on the `ACCELERATION_STEP_S` grid above the drive's own, up to the limit."""
+    own = drive.acceleration_time_s
+    limit = min(MAX_TIME_S, ACCELERATION_SEARCH_LIMIT * own)
+    k = math.floor(own / ACCELERATION_STEP_S + 1e-9) + 1
+    out = []
+    while (t_a := round(k * ACCELERATION_STEP_S, 10)) <= limit:
+        out.append(t_a)
+        k += 1
+    return out
+
+
+def _screen_order(tuning: DriveTuning, configurations: Sequence[Configuration]) -> list[int]:
+    """Configurations by how often they govern the drive's curve, most often first."""
+    index = {c.name: k for k, c in enumerate(configurations)}
+    count = [0] * len(configurations)
+    for point in tuning.curve:
+        if point.governing_configuration is not None:
+            count[index[point.governing_configuration]] += 1
+    return sorted(range(len(configurations)), key=lambda k: -count[k])
+
+
+def _search_acceleration_time(
+    tuning: DriveTuning, configurations: Sequence[Configuration], evaluate: _Evaluator,
+    screen: _Evaluator, method: MethodDescriptor, target: float,
+) -> DriveTuning:
+    """The shortest grid t_a ≥ the drive's own for which some t_j is feasible.
+
+    Candidates (t_a, t_j) are taken `ACCELERATION_CHUNK` acceleration times at a time:
+    screened with the listed coast times on the structure factor, configuration by
+    configuration (each candidate dropped at the first configuration over the target),
+    then evaluated in full, one t_a after the other, until one has a feasible t_j.
+    Configurations are tried in the order of how many candidates they ruled out so far.
+    """
+    drive = tuning.drive
+    stated = drive.acceleration_rad_s2
+    kills = np.array([float(-k) for k in range(len(configurations))]) * 1e-9
+    for k, c in enumerate(_screen_order(tuning, configurations)):
+        kills[c] = (len(configurations) - k) * 1e-6  # the curve's order until kills count
+    structure = method.roles["structure_inertia"]
+    screened = [method.governing.index(structure)] if structure in method.governing else []
+    problems: list[str] = []
+
+    def rule_out(evaluator: _Evaluator, alive: NDArray[np.bool_], factors: list[int] | None,
+                 largest: NDArray[np.float64], where: NDArray[np.intp]) -> None:
+        """Drop the candidates over the target: `factors` those governing factors only (a
+        screen: a failed case is left to the full stage), None: the full evaluation."""
+        for c in np.argsort(-kills, kind="stable"):
+            rows = np.nonzero(alive)[0]
+            if rows.size == 0:
+                return
+            got = evaluator([(configurations[c], candidates[r][2]) for r in rows])
+            scaled = got.values * scales[rows, None]
+            if factors is not None:
+                over = np.any(np.nan_to_num(scaled[:, factors], nan=-np.inf) > target, axis=1)
+            else:
+                problems.extend(_failure_text(configurations[c], candidates[rows[k]][2],
+                                              candidates[rows[k]][1], reason)
+                                for k, reason in got.failures.items())
+                value = scaled.max(axis=1)
+                over = np.isnan(value) | (value > target)
+                better = ~over & (value > largest[rows])
+                largest[rows[better]], where[rows[better]] = value[better], c
+            alive[rows[over]] = False
+            kills[c] += np.count_nonzero(over)
+
+    t_as = acceleration_time_grid(drive)
+    for start in range(0, len(t_as), ACCELERATION_CHUNK):
+        candidates: list[tuple[float, float, Drive]] = []
+        for t_a in t_as[start:start + ACCELERATION_CHUNK]:
+            acceleration = drive.speed_rad_s / t_a
+            slower = drive_variant(drive, 0.0, acceleration)
+            candidates += [(t_a, t_j, drive_variant(drive, t_j, acceleration))
+                           for t_j in jerk_time_grid(slower)]
+        scales = np.array([c[2].acceleration_rad_s2 / stated for c in candidates])
+        t_a_of = np.array([c[0] for c in candidates])
+        alive = np.ones(len(candidates), dtype=bool)
+        largest = np.full(len(candidates), -np.inf)
+        where = np.zeros(len(candidates), dtype=np.intp)
+        if screened:
+            rule_out(screen, alive, screened, largest, where)
+        for t_a in t_as[start:start + ACCELERATION_CHUNK]:
+            this = alive & (t_a_of == t_a)
+            if not this.any():
+                continue
+            rule_out(evaluate, this, None, largest, where)
+            if not this.any():
+                continue
+            rows = np.nonzero(t_a_of == t_a)[0]
+            grid = [candidates[r][1] for r in rows]
+            runs = feasible_intervals(grid, [bool(this[r]) for r in rows])
+            pick = int(rows[recommended_index(runs)])  # type: ignore[index]
+            needed = AccelerationTimeNeeded(
+                acceleration_time_s=t_a, acceleration_rad_s2=candidates[pick][2]
+                .acceleration_rad_s2, jerk_time_s=candidates[pick][1],
+                feasible_jerk_times_s=tuple((grid[a], grid[b]) for a, b in runs),
+                governing_factor=float(largest[pick]),
+                governing_configuration=configurations[int(where[pick])].name)
+            return _replace_drive(tuning, needed=needed,
+                                  problems=tuning.problems + tuple(problems))
+    return _replace_drive(tuning, searched_up_to_s=t_as[-1] if t_as else None,
+                          problems=tuning.problems + tuple(problems))
+
+
+def _replace_drive(tuning: DriveTuning, **changes: Any) -> DriveTuning:
+    from dataclasses import replace
+
+    return replace(tuning, **changes)
+
+
+# --------------------------------------------------------------------------- check
+
+
+def recommended_crane(tuning: Tuning) -> tuple[CraneDefinition, dict[str, float]]:
+    """The crane with every drive that has a recommendation set to it (at the t_a needed
+    where its own has none), with the continuous coast-time search; and per drive name
+    ω̇'/ω̇, which turns the run's factors into factors against the stated ω̇."""
+    drives: list[Drive] = []
+    scale: dict[str, float] = {}
+    for d in tuning.drives:
+        if d.jerk_time_s is not None:
+            drives.append(drive_variant(d.drive, d.jerk_time_s))
+            scale[d.drive.name] = 1.0
+        elif d.needed is not None:
+            drives.append(drive_variant(d.drive, d.needed.jerk_time_s,
+                                        d.needed.acceleration_rad_s2))
+            scale[d.drive.name] = d.needed.acceleration_rad_s2 / d.drive.acceleration_rad_s2
+    crane = _with_search(tuning.crane, "continuous")
+    return crane.model_copy(update={"drives": drives}), scale
+
+
+def check_tuning(tuning: Tuning, loaded: LoadedInput, registry: PluginRegistry
+                 ) -> TuningCheck | None:
+    """Run the method with the recommended settings through `engine.run` (the path of
+    ``loadcheck run``) and compare every governing factor with the target."""
+    crane, scale = recommended_crane(tuning)
+    if not crane.drives:
+        return None
+    rerun = LoadedInput(crane=crane, file_name=loaded.file_name, sha256=loaded.sha256,
+                        reader=loaded.reader, locations=dict(loaded.locations))
+    summary = engine.run(rerun, registry, [tuning.method], created=tuning.created)
+    results = summary.method_results(tuning.method)
+    checks = []
+    for k, drive in enumerate(crane.drives):
+        rows = [i for i, d in enumerate(summary.cases.drive) if d == k]
+        problems = tuple(f"{summary.configuration_names[summary.cases.configuration[i]]}: "
+                         f"{results.reason[i]}" for i in rows if results.status[i] != "ok")
+        values = [(results.governing_value[i] * scale[drive.name], i) for i in rows
+                  if results.status[i] == "ok" and results.governing_value[i] is not None]
+        worst = max(values, default=None)
+        checks.append(DriveCheck(
+            drive=drive.name, acceleration_time_s=drive.acceleration_time_s,
+            jerk_time_s=drive.jerk_time_s or 0.0,
+            governing_factor=None if worst is None else worst[0],
+            governing_configuration=None if worst is None
+            else summary.configuration_names[summary.cases.configuration[worst[1]]],
+            passed=not problems and worst is not None
+            and worst[0] <= tuning.target * (1 + CHECK_TOLERANCE),
+            problems=problems))
+    return TuningCheck(passed=all(c.passed for c in checks), drives=tuple(checks))
+
+
+# --------------------------------------------------------------------------- text
+
+
+def summary_lines(tuning: Tuning) -> list[str]:
+    """What ``loadcheck tune`` prints: per drive the answer and the settings to enter."""
+    lines = [f"drive tuning with {tuning.method} ({tuning.method_source}), target "
+             f"{tuning.target:g} ({tuning.target_source}), {len(tuning.configuration_names)} "
+             f"configurations, t_B {tuning.coast_time_range_s[0]:g}…"
+             f"{tuning.coast_time_range_s[1]:g} s continuous"]
+    for d in tuning.drives:
+        head = f"  {d.drive.name} (t_a = {d.acceleration_time_s:.4g} s): "
+        if d.feasible:
+            intervals = ", ".join(f"{a:g}…{b:g} s" for a, b in d.feasible_jerk_times_s)
+            lines.append(head + f"t_j = {d.jerk_time_s:g} s, largest factor "
+                         f"{d.governing_factor:.3f} ({d.governing_configuration}); feasible "
+                         f"t_j {intervals}")
+            lines.append(f"      enter: {settings_text(d.jerk_time_s)}")  # type: ignore[arg-type]
+            continue
+        if d.governing_factor is None:
+            lines.append(head + "no result (the method failed on every jerk time)")
+        else:
+            lines.append(head + f"no t_j reaches {tuning.target:g}: the smallest largest "
+                         f"factor is {d.governing_factor:.3f} at t_j = "
+                         f"{d.governing_jerk_time_s:g} s ({d.governing_configuration})")
+        if d.needed is not None:
+            n = d.needed
+            lines.append(f"      t_a = {n.acceleration_time_s:g} s (ω̇ = "
+                         f"{n.acceleration_rad_s2:.5g} rad/s²) would, with t_j = "
+                         f"{n.jerk_time_s:g} s: largest factor {n.governing_factor:.3f} "
+                         f"against the quasi-static response at the stated ω̇")
+            lines.append(f"      enter: acceleration_rad_s2 = {n.acceleration_rad_s2!r}, "
+                         f"{settings_text(n.jerk_time_s)}")
+        elif d.searched_up_to_s is not None:
+            lines.append(f"      no acceleration time up to {d.searched_up_to_s:g} s reaches "
+                         "it either")
+    for problem in tuning.problems:
+        lines.append(f"  problem: {problem}")
+    if tuning.check is not None:
+        state = "passed" if tuning.check.passed else "FAILED"
+        lines.append(f"check ({tuning.method} rerun with the recommended settings, as "
+                     f"loadcheck run): {state}")
+        for c in tuning.check.drives:
+            value = "–" if c.governing_factor is None else f"{c.governing_factor:.3f}"
+            lines.append(f"  {c.drive}: largest factor {value} "
+                         f"({c.governing_configuration}) {'≤' if c.passed else '>'} "
+                         f"{tuning.target:g}")
+    return lines
+
+
+def exit_code(tuning: Tuning) -> int:
+    """As ``loadcheck run``: 4 when the method failed on a case, 6 when the check found a
+    factor above the target (a bug), 1 when a drive cannot reach the target at its own
+    acceleration time, else 0."""
+    if tuning.problems:
+        return 4
+    if tuning.check is not None and not tuning.check.passed:
+        return 6
+    return 0 if tuning.all_feasible else 1
