@@ -1,0 +1,310 @@
+"""Drive tuning (`loadcheck.tuning`, ``loadcheck tune``): closed forms, the answer fed back
+into `run`, the acceleration-time search, the command line."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from loadcheck import engine, tuning
+from loadcheck.cli import main
+from loadcheck.crane import CraneDefinition
+from loadcheck.descriptors import LoadedInput
+from loadcheck.dynamics import Excitation, acceleration_phase, modal_system, peak_abs
+from loadcheck.inputs import read_input
+from loadcheck.plugin_manager import load_plugins
+
+# --------------------------------------------------------------------------- one mass
+
+
+def _one_mass_peak(omega_n: float, excitation: Excitation, t_end: float) -> float:
+    """Largest |q| of q̈ + ω_n²·q = s(t) from rest (one degree of freedom)."""
+    system = modal_system(np.array([[1.0]]), np.array([[omega_n**2]]))
+    return float(abs(peak_abs(system, np.array([1.0]), excitation, 0, t_end).value[0]))
+
+
+@pytest.mark.parametrize("omega_n, t_j", [(2.0, 0.4), (2.0, 1.3), (3.7, 2.05), (1.1, 5.0)])
+def test_one_jerk_limited_step_gives_the_closed_form_peak(omega_n, t_j):
+    """A ramp to A over t_j, then A held: peak/static = 1 + |sin(ω t_j/2)|/(ω t_j/2)."""
+    plateau = 0.3
+    step = Excitation(np.array([[0.0, t_j]]), np.array([[0.0, plateau]]),
+                      np.array([[plateau / t_j, 0.0]]))
+    peak = _one_mass_peak(omega_n, step, t_j + 4 * 2 * math.pi / omega_n)
+    half = omega_n * t_j / 2
+    assert peak / (plateau / omega_n**2) == pytest.approx(1 + abs(math.sin(half)) / half,
+                                                          rel=1e-9)
+
+
+@pytest.mark.parametrize("t_a, t_j, k", [(7.0, 1.0, 1), (7.0, 2.5, 3), (5.0, 2.5, 2)])
+def test_the_plateau_raises_the_factor_by_t_a_over_t_a_minus_t_j(t_a, t_j, k):
+    """At the same mean acceleration ω/t_a, a ramp with ω_n·t_j = 2πk leaves no vibration,
+    so the peak is the plateau's quasi-static response: t_a/(t_a − t_j) times the mean's."""
+    omega_n = 2 * math.pi * k / t_j
+    speed = 0.021
+    phase = acceleration_phase("jerk_limited", speed, speed / t_a, t_j)
+    peak = _one_mass_peak(omega_n, phase, t_a + 10.0)
+    mean_static = (speed / t_a) / omega_n**2
+    assert peak / mean_static == pytest.approx(t_a / (t_a - t_j), rel=1e-9)
+
+
+def test_the_triangular_ramp_doubles_the_mean_acceleration():
+    t_a = 6.0
+    phase = acceleration_phase("jerk_limited", 0.02, 0.02 / t_a, t_a / 2)
+    peak = _one_mass_peak(2 * math.pi / (t_a / 2), phase, 20.0)  # ω_n·t_j = 2π
+    assert peak / ((0.02 / t_a) / (2 * math.pi / 3) ** 2) == pytest.approx(2.0, rel=1e-9)
+
+
+# --------------------------------------------------------------------------- grids
+
+
+def test_intervals_and_the_recommendation():
+    feasible = [False, True, True, False, True, True, True, True, False, True]
+    runs = tuning.feasible_intervals(range(10), feasible)
+    assert runs == [(1, 2), (4, 7), (9, 9)]
+    assert tuning.recommended_index(runs) == 5  # widest run 4…7: the lower middle
+    assert tuning.recommended_index([(0, 2), (5, 7)]) == 1  # equal runs: the shorter t_j
+    assert tuning.recommended_index([]) is None
+
+
+def test_the_jerk_time_grid_reaches_half_the_acceleration_time(example_data):
+    crane = CraneDefinition.model_validate(example_data)
+    for drive in crane.drives:
+        grid = tuning.jerk_time_grid(drive)
+        t_a = drive.acceleration_time_s
+        assert grid[0] == 0.0
+        assert np.allclose(np.diff(grid), tuning.JERK_STEP_S)
+        assert 2 * grid[-1] <= t_a < 2 * (grid[-1] + tuning.JERK_STEP_S) + 1e-9
+        for t_j in grid[1:]:  # every grid value is a valid drive setting
+            tuning.drive_variant(drive, t_j).model_validate(
+                tuning.drive_variant(drive, t_j).model_dump())
+
+
+# --------------------------------------------------------------------------- tuning
+
+
+def _crane_data(example_data, configurations, drives, damping=0.05):
+    data = dict(example_data)
+    data["configurations"] = [example_data["configurations"][i] for i in configurations]
+    data["drives"] = [example_data["drives"][i] for i in drives]
+    data["analysis"] = {"damping_ratio": damping, "coast_times_s": [0.0, 5.0, 10.0]}
+    return data
+
+
+@pytest.fixture(scope="module")
+def registry():
+    return load_plugins()
+
+
+def _loaded(data) -> LoadedInput:
+    return LoadedInput(crane=CraneDefinition.model_validate(data), file_name="crane.json",
+                       sha256="0" * 64, reader="json")
+
+
+def _run_factors(data, drives, registry) -> list[float]:
+    """The largest governing factor of each drive, through `engine.run` on a crane whose
+    drives are `drives` (dicts), continuous coast-time search."""
+    changed = json.loads(json.dumps(data))
+    changed["drives"] = drives
+    changed["analysis"]["coast_time_search"] = "continuous"
+    summary = engine.run(_loaded(changed), registry, ["stoelzner2020"])
+    results = summary.method_results("stoelzner2020")
+    assert all(s == "ok" for s in results.status)
+    worst = [0.0] * len(drives)
+    for i, k in enumerate(summary.cases.drive):
+        worst[k] = max(worst[k], results.governing_value[i])
+    return worst
+
+
+def _jerk_drive(drive: dict, t_j: float, name: str, acceleration: float | None = None) -> dict:
+    out = dict(drive, name=name)
+    if acceleration is not None:
+        out["acceleration_rad_s2"] = acceleration
+    if t_j > 0:
+        out.update(profile="jerk_limited", jerk_time_s=t_j)
+    return out
+
+
+TARGET = 2.4
+EXAMPLE_JSON = Path(__file__).resolve().parents[2] / "templates" / "example-crane.json"
+
+
+@pytest.fixture(scope="module")
+def tuned(registry):
+    example = json.loads(EXAMPLE_JSON.read_text(encoding="utf-8"))
+    data = _crane_data(example, [0, 4], [4])
+    return data, tuning.tune(_loaded(data), registry, target=TARGET)
+
+
+def test_the_recommended_jerk_time_keeps_every_factor_within_the_target(tuned, registry):
+    data, result = tuned
+    drive = result.drives[0]
+    assert drive.feasible and drive.jerk_time_s is not None
+    assert result.check is not None and result.check.passed
+    (first, last), = [i for i in drive.feasible_jerk_times_s
+                      if i[0] <= drive.jerk_time_s <= i[1]]
+    assert last > first  # an interval with a middle, so the test says something
+    base = data["drives"][0]
+    names = ["recommended", "below", "above"]
+    settings = [drive.jerk_time_s, round(first - tuning.JERK_STEP_S, 10),
+                round(last + tuning.JERK_STEP_S, 10)]
+    t_a = base["speed_rad_s"] / base["acceleration_rad_s2"]
+    wanted = [(n, t) for n, t in zip(names, settings, strict=True) if 0 <= 2 * t <= t_a]
+    assert len(wanted) >= 2
+    factors = _run_factors(data, [_jerk_drive(base, t, n) for n, t in wanted], registry)
+    assert factors[0] <= TARGET
+    assert factors[0] == pytest.approx(drive.governing_factor, rel=1e-9)
+    for factor in factors[1:]:  # just outside the interval: above the target
+        assert factor > TARGET
+
+
+def test_the_curve_is_the_largest_factor_of_every_configuration(tuned, registry):
+    data, result = tuned
+    drive = result.drives[0]
+    points = drive.curve[::17]
+    base = data["drives"][0]
+    factors = _run_factors(data, [_jerk_drive(base, p.jerk_time_s, f"t_j {p.jerk_time_s}")
+                                  for p in points], registry)
+    for point, factor in zip(points, factors, strict=True):
+        assert point.governing_factor == pytest.approx(factor, rel=1e-9)
+        assert point.feasible == (factor <= TARGET)
+
+
+def test_a_drive_that_cannot_reach_the_target_gets_the_acceleration_time_that_would(
+        example_data, registry):
+    data = _crane_data(example_data, [0], [2])
+    target = 2.0
+    result = tuning.tune(_loaded(data), registry, target=target)
+    drive = result.drives[0]
+    assert not drive.feasible and drive.jerk_time_s is None
+    assert drive.feasible_jerk_times_s == ()
+    assert drive.governing_factor > target
+    assert drive.governing_factor == pytest.approx(min(p.governing_factor for p in drive.curve))
+    needed = drive.needed
+    assert needed is not None
+    own_t_a = drive.acceleration_time_s
+    assert needed.acceleration_time_s >= own_t_a
+    assert needed.acceleration_time_s == pytest.approx(round(needed.acceleration_time_s, 1))
+    base = data["drives"][0]
+    stated = base["acceleration_rad_s2"]
+    speed = base["speed_rad_s"]
+    # at the t_a needed: within the target against the stated ω̇, through run
+    slower = speed / needed.acceleration_time_s
+    (factor,) = _run_factors(data, [_jerk_drive(base, needed.jerk_time_s, "needed", slower)],
+                             registry)
+    assert factor * slower / stated <= target
+    assert factor * slower / stated == pytest.approx(needed.governing_factor, rel=1e-9)
+    assert result.check is not None and result.check.passed
+    # 0.1 s shorter (still ≥ the drive's own): no jerk time reaches it
+    shorter = round(needed.acceleration_time_s - tuning.ACCELERATION_STEP_S, 10)
+    if shorter >= own_t_a:
+        acceleration = speed / shorter
+        grid = tuning.jerk_time_grid(tuning.drive_variant(
+            CraneDefinition.model_validate(data).drives[0], 0.0, acceleration))
+        factors = _run_factors(data, [_jerk_drive(base, t, f"t_j {t}", acceleration)
+                                      for t in grid], registry)
+        assert min(factors) * acceleration / stated > target
+
+
+# --------------------------------------------------------------------------- command line
+
+
+@pytest.fixture
+def small_crane(example_data, write_json):
+    return write_json(_crane_data(example_data, [0], [4]))
+
+
+def test_tune_writes_the_json_of_the_issue(small_crane, tmp_path, capsys):
+    out = tmp_path / "tuning.json"
+    assert main(["tune", str(small_crane), "--json", str(out), "--target", "2.05"]) == 0
+    printed = capsys.readouterr().out
+    assert 'profile = "jerk_limited", jerk_time_s = ' in printed
+    assert "check" in printed and "passed" in printed
+    data = json.loads(out.read_text(encoding="utf-8"))
+    assert data["method"] == "stoelzner2020" and data["target"] == 2.05
+    (drive,) = data["drives"]
+    for key in ("name", "jerk_time_s", "feasible_jerk_times_s", "governing_factor",
+                "governing_configuration", "acceleration_time_s_needed"):
+        assert key in drive
+    assert drive["acceleration_time_s_needed"] is None
+    first, last = drive["feasible_jerk_times_s"][0]
+    assert first <= drive["jerk_time_s"] <= last
+    assert drive["settings"] == {"profile": "jerk_limited",
+                                 "jerk_time_s": drive["jerk_time_s"]}
+    assert drive["governing_factor"] <= 2.05
+    assert data["check"]["passed"] is True
+
+
+def test_tune_says_when_no_jerk_time_reaches_the_target(example_data, write_json, tmp_path,
+                                                        capsys):
+    path = write_json(_crane_data(example_data, [0], [2]))
+    out = tmp_path / "tuning.json"
+    assert main(["tune", str(path), "--json", str(out), "--target", "2"]) == 1
+    printed = capsys.readouterr().out
+    assert "no t_j reaches 2" in printed
+    assert "against the quasi-static response at the stated ω̇" in printed
+    (drive,) = json.loads(out.read_text(encoding="utf-8"))["drives"]
+    assert drive["jerk_time_s"] is None and drive["feasible_jerk_times_s"] == []
+    assert drive["acceleration_time_s_needed"] >= drive["acceleration_time_s"]
+    assert "stated" in drive["at_acceleration_time_needed"]["basis"]
+
+
+@pytest.mark.parametrize("value, words", [("0.9", "below 1"), ("3.5", "above 3"),
+                                          ("nan", "not a number")])
+def test_a_target_outside_1_to_3_is_refused(small_crane, value, words, capsys):
+    assert main(["tune", str(small_crane), "--target", value]) == 2
+    err = capsys.readouterr().err
+    assert f"--target: {value}" in err and words in err
+    assert "Traceback" not in err
+
+
+def test_an_assumed_phi5_above_3_as_default_target_is_refused_at_its_place(
+        example_data, write_json, capsys):
+    example_data["design"]["phi5_assumed"] = 3.2
+    assert main(["tune", str(write_json(example_data))]) == 2
+    err = capsys.readouterr().err
+    assert "design.phi5_assumed" in err and "above 3" in err and "--target" in err
+
+
+def test_unknown_method_and_bad_input_are_refused(small_crane, example_data, write_json,
+                                                  tmp_path, capsys):
+    assert main(["tune", str(small_crane), "--method", "nonesuch"]) == 2
+    assert "--method 'nonesuch'" in capsys.readouterr().err
+    example_data["drives"][0]["speed_rad_s"] = -1.0
+    assert main(["tune", str(write_json(example_data, "bad.json"))]) == 2
+    err = capsys.readouterr().err
+    assert "drives[0].speed_rad_s" in err and "Traceback" not in err
+    assert main(["tune", str(small_crane), "--json", str(small_crane)]) == 2
+    assert "would overwrite" in capsys.readouterr().err
+    assert main(["tune", str(tmp_path / "missing.json")]) == 2
+
+
+def test_tune_runs_a_rigid_body_method_too(small_crane, tmp_path, capsys):
+    """ISO 8686-3's Φ5 = 1.5 does not depend on t_j: every t_j is feasible for a target
+    of 1.5, none for less, and then t_a must grow by 1.5/target."""
+    out = tmp_path / "t.json"
+    assert main(["tune", str(small_crane), "--method", "iso8686-3:2018", "--target", "1.5",
+                 "--json", str(out)]) == 0
+    (drive,) = json.loads(out.read_text(encoding="utf-8"))["drives"]
+    grid = drive["tuning_curve"]["jerk_time_s"]
+    assert drive["feasible_jerk_times_s"] == [[grid[0], grid[-1]]]
+    assert main(["tune", str(small_crane), "--method", "iso8686-3:2018", "--target", "1.2",
+                 "--json", str(out)]) == 1
+    (drive,) = json.loads(out.read_text(encoding="utf-8"))["drives"]
+    needed = math.ceil(drive["acceleration_time_s"] * 1.5 / 1.2 / 0.1 - 1e-9) * 0.1
+    assert drive["acceleration_time_s_needed"] == pytest.approx(needed)
+    capsys.readouterr()
+
+
+def test_tune_help():
+    with pytest.raises(SystemExit) as info:
+        main(["tune", "--help"])
+    assert info.value.code == 0
+
+
+def test_read_input_is_what_tune_reads(small_crane, registry):
+    loaded = read_input(small_crane, registry, {})
+    assert tuning.tune(loaded, registry, target=2.05, check=False).check is None
