@@ -392,9 +392,14 @@ def tune(
     *,
     created: datetime | None = None,
     check: bool = True,
+    search_acceleration_time: bool = True,
     progress: Progress | None = None,
 ) -> Tuning:
-    """Tune every drive of the input (module docstring); check the answer with `run`."""
+    """Tune every drive of the input (module docstring); check the answer with `run`.
+
+    ``search_acceleration_time=False`` skips the search for the acceleration time a
+    drive without a feasible t_j needs (the jerk-time grid alone).
+    """
     crane = loaded.crane
     method_id, method_source = _choose_method(loaded, registry, method_id)
     method = registry.methods[method_id].descriptor
@@ -439,7 +444,7 @@ def tune(
         tunings.append(_drive_tuning(drive, grid, block, block_failed, configurations,
                                      method, target, tuple(failure_texts.get(i, ()))))
     screen = _Evaluator(method, _with_search(crane, "discrete"))
-    tunings = [t if t.feasible or t.governing_factor is None
+    tunings = [t if t.feasible or t.governing_factor is None or not search_acceleration_time
                else _search_acceleration_time(t, configurations, evaluate, screen, method,
                                               target)
                for t in tunings]
