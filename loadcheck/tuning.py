@@ -66,6 +66,8 @@ ACCELERATION_CHUNK = 10
 TARGET_MIN, TARGET_MAX = 1.0, 3.0
 """Targets accepted: a dynamic factor; above 3 no drive needs tuning, below 1 none can."""
 DEFAULT_METHOD = "stoelzner2020"
+PROBLEMS_SHOWN = 10
+"""Cases the method failed on that the printed summary and the PDF list (the JSON: all)."""
 CHECK_TOLERANCE = 1e-9
 """The check passes when the rerun's factors are at most the target × (1 + this)."""
 
@@ -787,8 +789,11 @@ def summary_lines(tuning: Tuning) -> list[str]:
         elif d.searched_up_to_s is not None:
             lines.append(f"      no acceleration time up to {d.searched_up_to_s:g} s reaches "
                          "it either")
-    for problem in tuning.problems:
+    problems = tuning.problems
+    for problem in problems[:PROBLEMS_SHOWN]:
         lines.append(f"  problem: {problem}")
+    if len(problems) > PROBLEMS_SHOWN:
+        lines.append(f"  … and {len(problems) - PROBLEMS_SHOWN} more problems (in the JSON)")
     if tuning.check is not None:
         state = "passed" if tuning.check.passed else "FAILED"
         lines.append(f"check ({tuning.method} rerun with the recommended settings, as "

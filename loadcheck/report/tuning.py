@@ -53,7 +53,13 @@ from loadcheck.report.styles import (
 )
 from loadcheck.report.tables import HeaderText, data_table
 from loadcheck.results import Figure, Series, Span
-from loadcheck.tuning import JERK_STEP_S, DriveTuning, Tuning, settings_text
+from loadcheck.tuning import (
+    JERK_STEP_S,
+    PROBLEMS_SHOWN,
+    DriveTuning,
+    Tuning,
+    settings_text,
+)
 
 TITLE_TEXT = "Slewing drive tuning: the jerk time of the acceleration ramp"
 CURVE_GROUPS = 3
@@ -240,8 +246,12 @@ def _notes(tuning: Tuning) -> list[Flowable]:
         "acceleration (one-mass peak factor 1 + |sin(ω t_j/2)|/(ω t_j/2)) but raises the "
         "plateau of the acceleration to ω/(t_a − t_j), twice the mean at t_j = t_a/2. "
         "Hence the feasible jerk times form intervals."), BULLET, bulletText="•"))
-    for problem in tuning.problems:
+    problems = tuning.problems
+    for problem in problems[:PROBLEMS_SHOWN]:
         out.append(Paragraph(xml(f"Problem: {problem}"), BULLET, bulletText="•"))
+    if len(problems) > PROBLEMS_SHOWN:
+        out.append(Paragraph(xml(f"… and {len(problems) - PROBLEMS_SHOWN} more problems "
+                                 "(all of them in the JSON)."), BULLET, bulletText="•"))
     return out
 
 
