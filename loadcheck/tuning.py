@@ -26,7 +26,7 @@ calculation): a factor f at the slower mean acceleration ω̇' = ω/t_a counts a
 f·ω̇'/ω̇, the load on the structure relative to the one the static calculation used.
 
 All (drive, t_j) variants go to the method's ``evaluate`` as one batch of cases (in
-chunks of `loadcheck.engine.CHUNK_CASES`). The acceleration-time search screens its
+chunks of `CHUNK_CASES`). The acceleration-time search screens its
 candidates first with the listed coast times only, dropping a candidate as soon as one
 configuration's factor on the structure's inertia forces exceeds the target there (that
 factor can only grow when coast times are added: it is the one the coast-time sweep
@@ -66,6 +66,11 @@ ACCELERATION_CHUNK = 10
 TARGET_MIN, TARGET_MAX = 1.0, 3.0
 """Targets accepted: a dynamic factor; above 3 no drive needs tuning, below 1 none can."""
 DEFAULT_METHOD = "stoelzner2020"
+CHUNK_CASES = 512
+"""Cases handed to the method at once. Smaller than the engine's chunk: the continuous
+coast-time search holds its whole t_B grid of a batch at once; on the bundled example
+512 cases need about 0.4 GB and 12 s CPU for the jerk-time grid, 4,096 cases 1.7 GB
+and 17 s."""
 PROBLEMS_SHOWN = 10
 """Cases the method failed on that the printed summary and the PDF list (the JSON: all)."""
 CHECK_TOLERANCE = 1e-9
@@ -358,9 +363,9 @@ class _Evaluator:
         names = self.method.governing
         values = np.full((len(pairs), len(names)), np.nan)
         failures: dict[int, str] = {}
-        for start in range(0, len(pairs), engine.CHUNK_CASES):
+        for start in range(0, len(pairs), CHUNK_CASES):
             chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options)
-                     for c, d in pairs[start:start + engine.CHUNK_CASES]]
+                     for c, d in pairs[start:start + CHUNK_CASES]]
             for k, outcome in enumerate(engine.evaluate_cases(self.method, chunk)):
                 if isinstance(outcome, MethodResult):
                     values[start + k] = [abs(outcome.factors[n]) for n in names]
