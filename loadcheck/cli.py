@@ -533,16 +533,20 @@ def cmd_tune(args: argparse.Namespace) -> int:
     loaded = read_input(args.input, registry, reader_options(args))
     with progress_bar(quiet=args.quiet) as progress:
         result = tuning.tune(loaded, registry, args.method, args.target, progress=progress)
+    outputs = []
     if args.json:
-        write_bytes_atomic(args.json, result.to_json_bytes())
-        print(f"wrote {args.json}")
+        outputs.append(Output(args.json, lambda handle: handle.write(result.to_json_bytes()),
+                              "JSON"))
     if args.pdf:
         from loadcheck.report.tuning import tuning_pdf_bytes
 
-        data, pages = tuning_pdf_bytes(result)
-        write_bytes_atomic(args.pdf, data)
-        print(f"wrote {args.pdf} ({pages} pages)")
-    print("\n".join(tuning.summary_lines(result)))
+        def pdf(handle: BinaryIO) -> None:
+            data, pdf.pages = tuning_pdf_bytes(result)  # type: ignore[attr-defined]
+            handle.write(data)
+
+        outputs.append(Output(args.pdf, pdf, "PDF"))
+    _publish(outputs, args)
+    print("\n".join(tuning.summary_lines(result)), file=_out(args))
     return tuning.exit_code(result)
 
 
@@ -636,7 +640,10 @@ def pdf_producer(summary: LoadSummary, registry: PluginRegistry,
 def write_outputs(args: argparse.Namespace, summary: LoadSummary,
                   registry: PluginRegistry) -> None:
     """Produce every output, then publish them all; say what was written."""
-    outputs = output_list(args, summary, registry)
+    _publish(output_list(args, summary, registry), args)
+
+
+def _publish(outputs: list[Output], args: argparse.Namespace) -> None:
     _phase.outputs = True
     try:
         publish(outputs, before_rename=_timer.stop)
