@@ -87,7 +87,10 @@ def test_the_jerk_time_grid_reaches_half_the_acceleration_time(example_data):
 
 
 def _crane_data(example_data, configurations, drives, damping=0.05):
+    """The example cut to the given explicit configurations and drives (no working range:
+    these tests are about the tuning of a few cases)."""
     data = dict(example_data)
+    data.pop("working_range", None)
     data["configurations"] = [example_data["configurations"][i] for i in configurations]
     data["drives"] = [example_data["drives"][i] for i in drives]
     data["analysis"] = {"damping_ratio": damping, "coast_times_s": [0.0, 5.0, 10.0]}
