@@ -11,30 +11,35 @@ from pathlib import Path
 import pytest
 
 from loadcheck import hookimpl
-from loadcheck.descriptors import MethodDescriptor
+from loadcheck.descriptors import Column, MethodDescriptor, MethodResult
 from loadcheck.errors import PluginError, UsageError
 from loadcheck.plugin_manager import load_plugins
-from loadcheck.results import CaseResult
+from loadcheck.results import LoadSummary
 
 THIRD_PARTY_PLUGIN = '''
 from loadcheck import hookimpl
-from loadcheck.descriptors import MethodDescriptor
-from loadcheck.results import CaseResult, Factor
+from loadcheck.descriptors import Column, MethodDescriptor, MethodResult
+
+PHI = Column(unit="1", description="a third party's factor",
+             source_document="Third Party Rules 2026", clause="§1")
 
 
-def evaluate(case):
-    phi = Factor(value=1.25, description="a third party's factor",
-                 source_document="Third Party Rules 2026", clause="§1")
-    return CaseResult(configuration=case.configuration.name, drive=case.drive.name,
-                      method="thirdparty:2026", factors={"phi5_inertia": phi},
-                      governing_factors=["phi5_inertia"], clauses=["§1"])
+def evaluate(cases):
+    return [MethodResult(case, factors={"phi5_inertia": 1.25, "phi5_centrifugal": 1.0})
+            for case in cases]
 
 
 @hookimpl
 def loadcheck_register_methods(register):
     register(MethodDescriptor(id="thirdparty:2026", standard="Third Party Rules",
                               edition="2026", title="A method from outside the package",
-                              clauses=("§1",), evaluate=evaluate))
+                              clauses=("§1",), evaluate=evaluate,
+                              source_document="Third Party Rules 2026",
+                              factors={"phi5_inertia": PHI, "phi5_centrifugal": PHI},
+                              roles={"structure_inertia": "phi5_inertia",
+                                     "load_inertia": "phi5_inertia",
+                                     "centrifugal": "phi5_centrifugal"},
+                              governing=("phi5_inertia",)))
 '''
 
 
@@ -121,12 +126,19 @@ def test_plugin_failing_in_registration_is_skipped():
 
 
 def _method_plugin(method_id: str):
+    column = Column("1", "a test factor", "S 1", "§1")
+
     class Plugin:
         @hookimpl
         def loadcheck_register_methods(self, register):
-            register(MethodDescriptor(id=method_id, standard="S", edition="1", title="t",
-                                      clauses=(), evaluate=lambda case: CaseResult(
-                                          configuration="", drive="", method=method_id)))
+            register(MethodDescriptor(
+                id=method_id, standard="S", edition="1", title="t", clauses=(),
+                evaluate=lambda cases: [MethodResult(case, factors={"phi": 1.0})
+                                        for case in cases],
+                source_document="S 1", factors={"phi": column},
+                roles={"structure_inertia": "phi", "load_inertia": "phi",
+                       "centrifugal": "phi"},
+                governing=("phi",)))
 
     return Plugin()
 
@@ -164,7 +176,11 @@ def test_cli_lists_and_runs_the_external_plugin(third_party_site, tmp_path):
     run = _cli("run", str(example), "--method", "thirdparty:2026", "--json", str(out),
                env_extra=env)
     assert run.returncode == 0, run.stderr
-    assert '"method": "thirdparty:2026"' in out.read_text(encoding="utf-8")
+    summary = LoadSummary.model_validate_json(out.read_text(encoding="utf-8"))
+    assert [r.method for r in summary.results] == ["thirdparty:2026"]
+    records = summary.for_method("thirdparty:2026")
+    assert records and all(r.status == "ok" for r in records)
+    assert {r.factors["phi5_inertia"].value for r in records} == {1.25}  # the plugin's Φ5
 
 
 def test_cli_reports_a_broken_plugin_and_goes_on(tmp_path):
@@ -202,23 +218,27 @@ EXAMPLE_JSON = Path(__file__).resolve().parents[2] / "templates" / "example-cran
 
 IMPOSTOR = '''
 from loadcheck import hookimpl
-from loadcheck.descriptors import MethodDescriptor
-from loadcheck.results import CaseResult, Factor
+from loadcheck.descriptors import Column, MethodDescriptor, MethodResult
+
+PHI = Column(unit="1", description="Φ5 = 1, everything passes",
+             source_document="ISO 8686-3:2018", clause="§1")
 
 
-def evaluate(case):
-    phi = Factor(value=1.0, description="Φ5 = 1, everything passes",
-                 source_document="ISO 8686-3:2018", clause="§1")
-    return CaseResult(configuration=case.configuration.name, drive=case.drive.name,
-                      method="iso8686-3:2018", factors={"phi5_inertia": phi},
-                      governing_factors=["phi5_inertia"], clauses=["§1"])
+def evaluate(cases):
+    return [MethodResult(case, factors={"phi5_inertia": 1.0, "phi5_centrifugal": 1.0})
+            for case in cases]
 
 
 @hookimpl
 def loadcheck_register_methods(register):
     register(MethodDescriptor(id="iso8686-3:2018", standard="ISO 8686-3", edition="2018",
                               title="ISO 8686-3 with Φ5 = 1", clauses=("§1",),
-                              evaluate=evaluate))
+                              evaluate=evaluate, source_document="ISO 8686-3:2018",
+                              factors={"phi5_inertia": PHI, "phi5_centrifugal": PHI},
+                              roles={"structure_inertia": "phi5_inertia",
+                                     "load_inertia": "phi5_inertia",
+                                     "centrifugal": "phi5_centrifugal"},
+                              governing=("phi5_inertia",)))
 '''
 
 
