@@ -19,11 +19,13 @@ import pytest
 from loadcheck import cli, engine, standards_data
 from loadcheck.errors import PluginError
 from loadcheck.plugin_manager import load_plugins
+from loadcheck.results import LoadSummary
 from loadcheck.standards_data import (
     STANDARDS_PATH_ENV,
     load_editions,
 )
 from loadcheck.testing import assert_report_ready, example_crane_path, example_input
+from loadcheck.working_range import configurations_of
 
 BUILTIN = Path(str(resources.files("loadcheck.standards")))
 ISO_2018 = (BUILTIN / "iso8686-3_2018.toml").read_text(encoding="utf-8")
@@ -57,6 +59,15 @@ def errors_about(registry, folder: Path) -> list[str]:
     return [e for e in registry.errors if str(folder) in e]
 
 
+def phi5_inertia_values(summary: LoadSummary, method_id: str) -> set[float | None]:
+    """The distinct Φ5 on the inertia forces over every case of a method, all of them ok
+    (a case without a value would show as None)."""
+    results = summary.method_results(method_id)
+    assert set(results.status) == {"ok"}, set(results.reason)
+    assert len(results.status) == summary.case_count
+    return set(results.table.values["phi5_inertia"])
+
+
 # -- the built-in files --------------------------------------------------------------
 
 
@@ -86,7 +97,9 @@ def test_a_new_edition_file_runs_beside_the_old_one(edition_folder):
     assert_report_ready(summary)
     old_records = summary.for_method("iso8686-3:2018")
     new_records = summary.for_method("iso8686-3:2026")
-    assert len(old_records) == len(new_records) == 56
+    crane = summary.crane
+    cases = len(configurations_of(crane)) * len(crane.drives)  # explicit and generated
+    assert len(old_records) == len(new_records) == cases
     for before, after in zip(old_records, new_records, strict=True):
         assert (before.configuration, before.drive) == (after.configuration, after.drive)
         assert before.factors["phi5_inertia"].value == 1.5
@@ -107,8 +120,8 @@ def test_the_environment_variable_adds_a_folder(edition_folder, monkeypatch):
     monkeypatch.setenv(STANDARDS_PATH_ENV, os.pathsep.join([str(folder), str(folder)]))
     registry = load_plugins(strict=False)
     assert errors_about(registry, folder) == []  # named twice, read once
-    records = engine.run(example_input(), registry, ["iso8686-3:2026"]).results
-    assert {r.factors["phi5_inertia"].value for r in records} == {1.8}
+    summary = engine.run(example_input(), registry, ["iso8686-3:2026"])
+    assert phi5_inertia_values(summary, "iso8686-3:2026") == {1.8}
 
 
 def test_the_command_line_runs_both_editions_side_by_side(edition_folder, tmp_path, capsys):
@@ -120,9 +133,9 @@ def test_the_command_line_runs_both_editions_side_by_side(edition_folder, tmp_pa
     assert code == cli.EXIT_VERDICT_FAILED  # the example's Φ5 = 1.5 is below 1.7
     summary = json.loads(out.read_text(encoding="utf-8"))
     by_method: dict[str, set[float]] = {}
-    for record in summary["results"]:
-        by_method.setdefault(record["method"], set()).add(
-            record["factors"]["phi5_inertia"]["value"])
+    for results in summary["results"]:
+        assert set(results["status"]) == {"ok"}
+        by_method[results["method"]] = set(results["table"]["values"]["phi5_inertia"])
     assert by_method == {"iso8686-3:2018": {1.5}, "iso8686-3:2026": {1.7}}
     printed = capsys.readouterr().out
     assert "iso8686-3:2018" in printed and "iso8686-3:2026" in printed
@@ -135,8 +148,8 @@ def test_a_user_range_edition_takes_phi5_from_the_input(edition_folder):
     text = text.replace("minimum = 1.0", "minimum = 1.4")
     registry = load_plugins(strict=False,
                             standards_dirs=[edition_folder(text, "certbody_2027.toml")])
-    records = engine.run(example_input(), registry, ["certbody:2027"]).results
-    assert {r.factors["phi5_inertia"].value for r in records} == {1.5}  # design.phi5_assumed
+    summary = engine.run(example_input(), registry, ["certbody:2027"])
+    assert phi5_inertia_values(summary, "certbody:2027") == {1.5}  # design.phi5_assumed
 
 
 # -- malformed or incomplete files: a clear error, never a fallback ---------------------
@@ -219,8 +232,8 @@ def test_a_broken_edition_never_falls_back_to_the_old_values(edition_folder, tmp
     assert not (tmp_path / "r.json").exists()
     # the old edition is untouched by the broken new one
     registry = load_plugins(strict=False)
-    records = engine.run(example_input(), registry, ["iso8686-3:2018"]).results
-    assert {r.factors["phi5_inertia"].value for r in records} == {1.5}
+    summary = engine.run(example_input(), registry, ["iso8686-3:2018"])
+    assert phi5_inertia_values(summary, "iso8686-3:2018") == {1.5}
 
 
 def test_strict_plugins_makes_a_broken_edition_fatal_on_the_command_line(edition_folder):
