@@ -54,7 +54,7 @@ from numpy.typing import NDArray
 from loadcheck import GRAVITY_M_S2
 from loadcheck.crane import CraneDefinition
 from loadcheck.errors import LimitError, UsageError
-from loadcheck.working_range import configurations_of
+from loadcheck.working_range import ResolvedConfiguration, configurations_of
 
 MAX_WORK_ENV = "LOADCHECK_MAX_WORK"
 MAX_MEMORY_ENV = "LOADCHECK_MAX_MEMORY"
@@ -97,8 +97,9 @@ OUT_OF_MEMORY = (
 
 
 def case_count(crane: CraneDefinition) -> int:
-    """The configuration × drive cases of one method."""
-    return len(crane.configurations) * len(crane.drives)
+    """The configuration × drive cases of one method: every configuration the engine runs
+    (the explicit ones and the working range's)."""
+    return len(configurations_of(crane)) * len(crane.drives)
 
 
 @dataclass(frozen=True)
@@ -129,9 +130,12 @@ class Limits:
     max_memory_bytes: float = DEFAULT_MAX_MEMORY_BYTES
 
 
-def fastest_frequencies_rad_s(crane: CraneDefinition) -> NDArray[np.float64]:
+def fastest_frequencies_rad_s(
+    crane: CraneDefinition, configurations: Sequence[ResolvedConfiguration] | None = None,
+) -> NDArray[np.float64]:
     """ω_fast per configuration: the larger of ω2 and the FEM 1.001 model's ω_r (rad/s)."""
-    configurations = configurations_of(crane)
+    if configurations is None:
+        configurations = configurations_of(crane)
     omega2 = np.array([c.omega2_rad_s for c in configurations])
     load = np.array([c.load_kg for c in configurations])
     radius = np.array([c.radius_m for c in configurations])
@@ -152,7 +156,8 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
     continuous = analysis.coast_time_search == "continuous"
     longest_cycle = 2 * max(d.acceleration_time_s for d in crane.drives) + max(t_b)
     window_s = max(analysis.duration_s, longest_cycle)
-    omega = fastest_frequencies_rad_s(crane)
+    configurations = configurations_of(crane)
+    omega = fastest_frequencies_rad_s(crane, configurations)
     periods = np.maximum(1.0, window_s * omega / (2 * math.pi))
     searched = np.full_like(omega, float(len(t_b)))
     weighted = searched * LISTED_WEIGHT
@@ -162,13 +167,12 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str]) -> Estimate:
         weighted += grid * REFINE_FACTOR
     per_configuration = weighted * (1.0 + np.log2(periods)) + RECORD_WORK
     methods = max(1, len(method_ids))
-    cases = case_count(crane)
+    cases = len(configurations) * len(crane.drives)
     one_method = float(per_configuration.sum()) * len(crane.drives)
     work = one_method * methods
     memory = (BASE_BYTES + cases * methods * RECORD_BYTES
               + float(searched.sum()) * len(crane.drives) * SEARCH_BYTES_PER_EVALUATION)
     worst = int(np.argmax(per_configuration))
-    configurations = configurations_of(crane)
     driver = (f"{cases:,} cases ({len(configurations):,} configurations × "
               f"{len(crane.drives)} drives)")
     if per_configuration[worst] > 10_000:

@@ -100,7 +100,12 @@ def test_a_method_that_does_not_apply_is_no_case_error(two_mass_data, write_json
     assert main(["run", str(path), "--method", "iso8686-1:2012",
                  "--method", "iso8686-3:2018"]) == 0
     out = capsys.readouterr().out
-    assert "1 cases not applicable" in out and "errored" not in out
+    assert "errored" not in out
+    lines = {line.split()[0]: line for line in out.splitlines() if line.startswith("  ")}
+    # the one case (one configuration × one drive) is not applicable, with the reason
+    assert "does not apply to 1 cases" in lines["iso8686-1:2012"]
+    assert "phi5_assumed = 2.4" in lines["iso8686-1:2012"]
+    assert "does not apply" not in lines["iso8686-3:2018"]
 
 
 def test_unknown_method_is_a_usage_error(two_mass_data, write_json, capsys):
@@ -349,17 +354,24 @@ def test_a_non_utf8_terminal_gets_replacement_characters(tmp_path, encoding):
 SLOW_PLUGIN = '''
 import time
 from loadcheck import hookimpl
-from loadcheck.descriptors import MethodDescriptor
+from loadcheck.descriptors import Column, MethodDescriptor
+
+PHI = Column(unit="1", description="never computed", source_document="S 1")
 
 
-def evaluate(case):
+def evaluate(cases):
     time.sleep(60)
+    return []
 
 
 @hookimpl
 def loadcheck_register_methods(register):
     register(MethodDescriptor(id="slow:1", standard="S", edition="1", title="hangs",
-                              clauses=(), evaluate=evaluate))
+                              clauses=(), evaluate=evaluate, source_document="S 1",
+                              factors={"phi": PHI},
+                              roles={"structure_inertia": "phi", "load_inertia": "phi",
+                                     "centrifugal": "phi"},
+                              governing=("phi",)))
 '''
 HANGING_REGISTRATION = '''
 import time
@@ -392,6 +404,7 @@ def test_a_hanging_method_stops_at_the_time_limit_writing_nothing(tmp_path):
     env = {"PYTHONPATH": os.pathsep.join([str(site), *sys.path])}
     run = _cli("run", str(EXAMPLE_JSON), "--json", str(out), "--time-limit", "3", env=env)
     assert run.returncode == cli.EXIT_TIME_LIMIT, run.stderr
+    assert b"plugin 'slow_plugin'" not in run.stderr  # registered: it hangs in evaluate
     assert b"time limit of 3 s" in run.stderr and not out.exists()
     assert list(tmp_path.glob(".s.json*")) == []
     env[cli.TIME_LIMIT_ENV] = "3"
@@ -433,6 +446,15 @@ def _issue_13_crane(example_data):
     return data
 
 
+def _cases_of(data: dict) -> int:
+    """Configuration × drive cases of an input: the explicit configurations and the
+    product radii × load fractions × rope lengths of its working range."""
+    span = data.get("working_range")
+    generated = (len(span["radii_m"]) * len(span["load_fractions"])
+                 * len(span["rope_lengths_m"])) if span else 0
+    return (len(data["configurations"]) + generated) * len(data["drives"])
+
+
 def test_unbounded_work_is_refused_up_front_saying_what_drives_it(example_data, write_json,
                                                                   capsys, monkeypatch):
     ran = []
@@ -441,7 +463,8 @@ def test_unbounded_work_is_refused_up_front_saying_what_drives_it(example_data, 
     assert main(["run", str(path), "--json", str(path.with_suffix(".out.json"))]) == 2
     err = capsys.readouterr().err
     assert ran == [] and not path.with_suffix(".out.json").exists()
-    assert "56 cases" in err and "continuous search over 3600 s" in err
+    assert f"{_cases_of(_issue_13_crane(example_data)):,} cases" in err
+    assert "continuous search over 3600 s" in err
     assert "--max-work" in err and "ω = 100 rad/s" in err
 
 
@@ -449,9 +472,10 @@ def test_validate_prints_the_estimate_and_the_refusal(example_data, write_json, 
     path = write_json(_issue_13_crane(example_data))
     assert main(["validate", str(path)]) == 2
     captured = capsys.readouterr()
-    assert "estimate: 56 cases" in captured.out and "--max-work" in captured.err
+    cases = _cases_of(_issue_13_crane(example_data))
+    assert f"estimate: {cases:,} cases" in captured.out and "--max-work" in captured.err
     assert main(["validate", str(path), "--max-work", "inf", "--max-memory", "inf"]) == 0
-    assert "estimate: 56 cases" in capsys.readouterr().out
+    assert f"estimate: {cases:,} cases" in capsys.readouterr().out
 
 
 def test_a_raised_limit_lets_the_estimate_through(example_data, write_json, capsys):
@@ -474,13 +498,22 @@ def test_200000_configurations_are_refused_up_front(example_data):
     base = crane.configurations[0]
     crane = crane.model_copy(update={"configurations": [
         base.model_copy(update={"name": f"c{i}"}) for i in range(200_000)]})
-    assert budget.case_count(crane) == 200_000
+    span = crane.working_range
+    assert span is not None  # the example's working range comes on top of the 200,000
+    generated = len(span.radii_m) * len(span.load_fractions) * len(span.rope_lengths_m)
+    cases = (200_000 + generated) * 1
+    assert budget.case_count(crane) == cases
     found = budget.estimate(crane, ["fem1001:1998", "iso8686-1:2012", "iso8686-3:2018",
                                     "stoelzner2020"])
+    assert found.cases == cases
     with pytest.raises(budget.LimitError) as error:
         budget.check(found, budget.limits_of(None, None))
-    assert "200,000 configurations × 1 drives" in str(error.value)
-    assert "GB of memory" in str(error.value)
+    message = str(error.value)
+    assert "GB of memory" in message  # which limit, with the estimate
+    # the size and what drives it: the cases, from the configurations and the one drive
+    driver = message[message.index("driven by"):]
+    assert f"{cases:,} cases" in driver and f"{200_000 + generated:,} configurations" in driver
+    assert "1 drive" in driver
 
 
 def test_names_with_escapes_never_reach_the_terminal(example_data, write_json, capsys):
