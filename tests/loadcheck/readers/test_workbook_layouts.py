@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -298,8 +299,14 @@ def test_a_row_inserted_in_the_template_cover_sheet(fill_template, example_data)
 
     with pytest.raises(InputError) as caught:
         read_workbook(fill_template(example_data, edit=insert))
-    ((location, message),) = [(p.location, p.message) for p in caught.value.problems]
-    assert location == "'Crane'!B5" and "inserted above row 5" in message
+    found = {p.location: p.message for p in caught.value.problems}
+    assert "inserted above row 5" in found["'Crane'!B5"]
+    # everything else refused lies below the inserted row of that sheet (the revision
+    # history table moved down with it), none on another sheet
+    for location in found:
+        sheet, cells = location.split("!")
+        first_row = int(re.match(r"[A-Z]+(\d+)", cells).group(1))
+        assert sheet == "'Crane'" and first_row >= 5, location
 
 
 def test_a_label_that_does_not_match_names_what_it_found(tmp_path):
