@@ -1,7 +1,8 @@
 """Calibration of `loadcheck.budget`: measured time and peak memory against the estimate.
 
-Runs ``loadcheck run`` in a fresh process on variants of the example crane (coast-time
-range, duration, ω2, number of configurations, selected method) and prints, per run,
+Runs ``loadcheck run`` in a fresh process on the example crane as shipped (its working
+range included) and on variants of it without the working range (coast-time range,
+duration, ω2, number of configurations, selected method) and prints, per run,
 the estimated work and memory, the wall time and the peak resident memory of the child
 (``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss`` of a fresh interpreter per run).
 Seconds per work unit and bytes per unit follow as ratios. Nothing is asserted.
@@ -40,7 +41,10 @@ print("BENCH", code, wall, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 
 
 def variant(configurations: int, drives: int, coast_max_s: float, duration_s: float,
             omega2: float | None, continuous: bool) -> dict:
+    """The example with exactly `configurations` × `drives` cases (its working range left
+    out, so that the size is the one asked for)."""
     data = copy.deepcopy(EXAMPLE)
+    data.pop("working_range", None)
     base = data["configurations"]
     data["configurations"] = []
     for i in range(configurations):
@@ -76,6 +80,14 @@ def measure(data: dict, method: str, folder: Path) -> tuple[int, float, int, str
     return int(code), float(wall), int(rss), line.strip()
 
 
+def shipped(coast_max_s: float, duration_s: float, continuous: bool) -> dict:
+    """The example as shipped: its explicit configurations and its working range."""
+    data = copy.deepcopy(EXAMPLE)
+    data["analysis"] = {"coast_times_s": [0.0, coast_max_s], "duration_s": duration_s,
+                        "coast_time_search": "continuous" if continuous else "discrete"}
+    return data
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     runs = [
@@ -96,7 +108,19 @@ def main() -> None:
         runs = runs[:4]
     if "--issue" in sys.argv:
         runs.append((8, 7, 3600.0, 3600.0, 100.0, True, "all"))
+    # the example as shipped (8 explicit + the working range's configurations × 7 drives)
+    examples = [(20.0, 60.0, False, "stoelzner2020"), (20.0, 60.0, False, "all")]
+    if not quick:
+        examples.append((20.0, 60.0, True, "stoelzner2020"))
     with tempfile.TemporaryDirectory() as tmp:
+        for t_b, duration, continuous, method in examples:
+            start = time.perf_counter()
+            code, wall, rss, estimate = measure(shipped(t_b, duration, continuous), method,
+                                                Path(tmp))
+            print(f"example (working range) t_B≤{t_b:g} {'cont' if continuous else 'disc'} "
+                  f"T={duration:g} {method}: exit {code}, {wall:.2f} s, "
+                  f"{rss / 1e6:.0f} MB peak | {estimate} "
+                  f"(bench {time.perf_counter() - start:.1f} s)", flush=True)
         for n_conf, n_drive, t_b, duration, omega2, continuous, method in runs:
             data = variant(n_conf, n_drive, t_b, duration, omega2, continuous)
             start = time.perf_counter()
