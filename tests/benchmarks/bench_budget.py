@@ -61,7 +61,9 @@ def variant(configurations: int, drives: int, coast_max_s: float, duration_s: fl
     return data
 
 
-def measure(data: dict, method: str, folder: Path) -> tuple[int, float, int, str]:
+def measure(data: dict, method: str, folder: Path,
+            limited: bool = False) -> tuple[int, float, int, str]:
+    """Estimate (``validate``, no limits) and run; `limited` runs with the default limits."""
     path = folder / "crane.json"
     path.write_text(json.dumps(data), encoding="utf-8")
     methods = [] if method == "all" else ["--method", method]
@@ -70,7 +72,7 @@ def measure(data: dict, method: str, folder: Path) -> tuple[int, float, int, str
                               capture_output=True, text=True, cwd=REPO)
     line = next((x for x in estimate.stdout.splitlines() if "estimate" in x), estimate.stdout)
     proc = subprocess.run([sys.executable, "-c", MEASURE, "run", str(path), *methods,
-                           "--max-work", "inf", "--max-memory", "inf",
+                           *([] if limited else ["--max-work", "inf", "--max-memory", "inf"]),
                            "--json", str(folder / "out.json")],
                           capture_output=True, text=True, cwd=REPO)
     bench = [x for x in proc.stderr.splitlines() if x.startswith("BENCH")]
@@ -124,7 +126,9 @@ def main() -> None:
         for n_conf, n_drive, t_b, duration, omega2, continuous, method in runs:
             data = variant(n_conf, n_drive, t_b, duration, omega2, continuous)
             start = time.perf_counter()
-            code, wall, rss, estimate = measure(data, method, Path(tmp))
+            # 200,000 configurations run with the default limits: refused up front
+            code, wall, rss, estimate = measure(data, method, Path(tmp),
+                                                limited=n_conf >= 200_000)
             print(f"{n_conf}×{n_drive} t_B≤{t_b:g} {'cont' if continuous else 'disc'} "
                   f"T={duration:g} ω2={omega2} {method}: exit {code}, {wall:.2f} s, "
                   f"{rss / 1e6:.0f} MB peak | {estimate} "
