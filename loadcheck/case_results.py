@@ -21,7 +21,7 @@ columns back into one `CaseResult` per case.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -391,6 +391,13 @@ def _nullable_rows(values: NDArray[np.float64], ok: NDArray[np.bool_]) -> list:
 def case_records(summary: LoadSummary, method_id: str) -> list[CaseResult]:
     """One `CaseResult` per case of a method, from the columns (every value with its unit,
     description, source and clause)."""
+    record = case_record_builder(summary, method_id)
+    return [record(i) for i in range(summary.case_count)]
+
+
+def case_record_builder(summary: LoadSummary, method_id: str) -> Callable[[int], CaseResult]:
+    """A function that builds the `CaseResult` of one case (by row index) of a method,
+    for readers that print a few cases of a large run (the lookups are prepared once)."""
     results = summary.method_results(method_id)
     crane = summary.crane
     rigid = summary.rigid_body
@@ -406,19 +413,18 @@ def case_records(summary: LoadSummary, method_id: str) -> list[CaseResult]:
             warnings_of.setdefault(i, []).append(warning.message)
     roles = results.roles
     item_factor = [roles["structure_inertia"]] * (len(rigid.items) - 1) + [roles["load_inertia"]]
-    out = []
-    for i, (ci, di) in enumerate(zip(summary.cases.configuration, summary.cases.drive,
-                                     strict=True)):
+
+    def record(i: int) -> CaseResult:
+        ci, di = summary.cases.configuration[i], summary.cases.drive[i]
         base = {"configuration": names[ci], "drive": drives[di], "method": method_id,
                 "status": results.status[i], "error": results.reason[i],
                 "clauses": list(results.clauses),
                 "warnings": warnings_of.get(i, [])}
         if results.status[i] != "ok":
-            out.append(CaseResult.model_construct(
+            return CaseResult.model_construct(
                 **base, factors={}, governing_factors=list(results.governing_factors),
                 forces=[], slewing_torque_rigid_nm=None, slewing_torque_design_nm=None,
-                quantities={}, tables=[], verdicts=[]))
-            continue
+                quantities={}, tables=[], verdicts=[])
         factors = {}
         quantities = {}
         for column in table.columns:
@@ -442,15 +448,16 @@ def case_records(summary: LoadSummary, method_id: str) -> list[CaseResult]:
                                         v.status[i], v.margin[i]))
             for v in results.verdicts if v.status[i] is not None
         ]
-        out.append(CaseResult.model_construct(
+        return CaseResult.model_construct(
             **base, factors=factors, governing_factors=list(results.governing_factors),
             forces=forces,
             slewing_torque_rigid_nm=_quantity(rigid_infos["slewing_torque_rigid_nm"],
                                               rigid.quantities.values[
                                                   "slewing_torque_rigid_nm"][i]),
             slewing_torque_design_nm=torque_design,
-            quantities=quantities, tables=tables.get(i, []), verdicts=verdicts))
-    return out
+            quantities=quantities, tables=tables.get(i, []), verdicts=verdicts)
+
+    return record
 
 
 def _subject_value(subject: str, factors: dict[str, Factor], torque_design: Quantity,
