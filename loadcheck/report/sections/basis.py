@@ -117,14 +117,20 @@ def _unchecked(view: ReportView) -> list[Flowable]:
     each value once, with the methods that use it."""
     found: dict[tuple[str, str | None, str], dict[str, Any]] = {}
     for method in view.methods:
-        for result in method.ok_results:
-            for key, value in result.factors.items():
-                if value.checked_against_licensed_text is False:
-                    entry = found.setdefault((value.source_document, value.clause, key), {
-                        "values": [], "methods": []})
-                    entry["values"].append(value.value)
-                    if method.id not in entry["methods"]:
-                        entry["methods"].append(method.id)
+        if not method.ok_indices:
+            continue
+        for column in method.columns.table.columns:
+            if column.kind != "factor" or column.checked_against_licensed_text is not False:
+                continue
+            values = [v for v in dict.fromkeys(method.columns.table.values[column.name])
+                      if v is not None]
+            if not values:
+                continue
+            entry = found.setdefault((column.source_document or "", column.clause,
+                                      column.name), {"values": [], "methods": []})
+            entry["values"].extend(values)
+            if method.id not in entry["methods"]:
+                entry["methods"].append(method.id)
     out: list[Flowable] = [*heading("Values not checked against the licensed standard text")]
     if not found:
         out.append(Paragraph("Every factor value taken from a standard is marked as checked "

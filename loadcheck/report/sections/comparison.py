@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from reportlab.lib.units import mm
 from reportlab.platypus import CondPageBreak, Flowable, Paragraph
 
@@ -61,18 +62,24 @@ def comparison_section(view: ReportView, options: ReportOptions,
 
 def _worst_by_configuration(view: ReportView,
                             method: MethodView) -> dict[str, CaseResult | None]:
-    out: dict[str, CaseResult | None] = {}
-    for configuration in view.configurations:
-        best: CaseResult | None = None
-        for drive in view.drives:
-            result = method.by_case.get((configuration.name, drive.name))
-            if result is None or result.status != "ok":
-                continue
-            value = governing_value(result)
-            if value is not None and (best is None or value > (governing_value(best) or 0)):
-                best = result
-        out[configuration.name] = best
-    return out
+    """Per configuration the record of its worst drive (built only when asked for)."""
+    return _LazyWorst(view, method)
+
+
+class _LazyWorst(dict):
+    def __init__(self, view: ReportView, method: MethodView) -> None:
+        super().__init__()
+        self.names = [c.name for c in view.configurations]
+        self.index = dict(zip(self.names, view.worst_by_configuration(method), strict=True))
+        self.method = method
+
+    def __getitem__(self, name: str) -> CaseResult | None:
+        i = self.index[name]
+        return self.method.record(i) if i is not None else None
+
+    def value(self, name: str) -> float | None:
+        i = self.index[name]
+        return self.method.columns.governing_value[i] if i is not None else None
 
 
 def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None]],
@@ -97,7 +104,7 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
                 spans.append(("SPAN", (column, 0), (column + 1, 0)))
             column += 2 if ratio else 1
         rows = []
-        for configuration in view.configurations:
+        for configuration in view.listed_configurations:
             label = f"{view.config_code[configuration.name]}  {configuration.name}"
             row: list[Any] = [cell(label, 50 * mm)]
             ref = worst[reference.id][configuration.name] if reference else None
@@ -126,8 +133,7 @@ def _factor_plot(view: ReportView,
     for group in view.groups:
         xs, ys = [], []
         for n, configuration in enumerate(view.configurations, 1):
-            result = worst[group.first.id][configuration.name]
-            value = governing_value(result) if result else None
+            value = worst[group.first.id].value(configuration.name)
             if value is not None:
                 xs.append(float(n))
                 ys.append(value)
@@ -155,14 +161,9 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
         method = group.first
         if reference.id in group.ids:
             continue
-        ratios = []
-        for key, result in method.by_case.items():
-            ref = reference.by_case.get(key)
-            if result.status != "ok" or ref is None or ref.status != "ok":
-                continue
-            value, ref_value = governing_value(result), governing_value(ref)
-            if value is not None and ref_value:
-                ratios.append(value / ref_value)
+        value, ref_value = method.governing, reference.governing
+        usable = ~np.isnan(value) & ~np.isnan(ref_value) & (ref_value != 0)
+        ratios = (value[usable] / ref_value[usable]).tolist()
         below = sum(1 for r in ratios if r < 1 - 1e-9)
         rows.append([cell(group.label, 40 * mm), str(len(ratios)),
                      f"{min(ratios):.3f}" if ratios else "–",
@@ -177,9 +178,10 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
 
 
 def _deflection_keys(method: MethodView) -> list[str]:
-    return list(dict.fromkeys(
-        key for r in method.ok_results for key, q in r.quantities.items()
-        if key.startswith(DEFLECTION_PREFIX) and q.unit == "m"))
+    table = method.columns.table
+    return [c.name for c in table.columns
+            if c.kind != "factor" and c.name.startswith(DEFLECTION_PREFIX) and c.unit == "m"
+            and any(table.values[c.name][i] is not None for i in method.ok_indices)]
 
 
 def _deflections(view: ReportView) -> list[Flowable]:
@@ -198,20 +200,19 @@ def _deflections(view: ReportView) -> list[Flowable]:
         "of each value is in its method's section."))
     table_values: dict[tuple[str, str], list[float | None]] = {}
     for method, key in columns:
-        values: list[float | None] = []
-        for configuration in view.configurations:
-            magnitudes = [abs(q.value) for d in view.drives
-                          if (r := method.by_case.get((configuration.name, d.name))) is not None
-                          and r.status == "ok" and (q := r.quantities.get(key)) is not None]
-            values.append(max(magnitudes) if magnitudes else None)
-        table_values[(method.id, key)] = values
+        magnitude = np.abs(method.value_column("quantity", key))
+        magnitude[np.asarray(method.columns.status, dtype=object) != "ok"] = np.nan
+        table_values[(method.id, key)] = [
+            float(magnitude[i]) if i is not None else None
+            for i in view.worst_by_configuration(method, magnitude)]
     for group in chunks(columns, METHODS_PER_TABLE):
         header = [[head("configuration")]
                   + [head(f"{view.group_of[m.id].label}: {symbol(k)}", True)
                      for m, k in group],
                   [""] + [head("m", True) for _ in group]]
         rows = []
-        for n, configuration in enumerate(view.configurations):
+        for configuration in view.listed_configurations:
+            n = configuration.index
             label = f"{view.config_code[configuration.name]}  {configuration.name}"
             rows.append([cell(label, 50 * mm)]
                         + [quantity(table_values[(m.id, k)][n], "m") for m, k in group])
@@ -246,13 +247,15 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
         method = group.first
         for k, name in enumerate(method.governing_names()):
             by_time: dict[float, float] = {}
-            for result in method.ok_results:
-                drive = view.drive_by_name.get(result.drive)
-                record = result.factors.get(name)
-                if drive is None or record is None or name not in result.governing_factors:
-                    continue
-                t_a = drive.acceleration_time_s
-                by_time[t_a] = max(by_time.get(t_a, abs(record.value)), abs(record.value))
+            magnitude = np.abs(method.factor_values(name))
+            drives = np.asarray(view.case_drive, dtype=int)
+            for d, drive in enumerate(view.drives):
+                values = magnitude[drives == d]
+                values = values[~np.isnan(values)]
+                if values.size:
+                    t_a = drive.acceleration_time_s
+                    largest = float(values.max())
+                    by_time[t_a] = max(by_time.get(t_a, largest), largest)
             if by_time:
                 label = f"{group.label}: {symbol(name)}"
                 labels.append(label)

@@ -63,8 +63,19 @@ def design_loads_section(view: ReportView, options: ReportOptions,
         "max |F_t,des|: the envelope over every drive setting, and where (D). T_rig, T_des: "
         f"rigid and design slewing torque; {limit_text}. Characteristic values: no partial "
         "safety factors."))
-    governing = [(c, _governing(view, methods, c.name)) for c in view.configurations]
-    if len(view.configurations) <= options.design_case_limit:
+    listed = view.configurations
+    if view.has_range:
+        governing_range = view.range_governing(with_worst=False)
+        listed = [*view.explicit, *governing_range]
+        out.append(note(
+            f"The working range's {len(view.generated)} generated configurations: listed "
+            f"are only the {len(governing_range)} that govern a drive setting under "
+            + ("the binding method" if binding is not None else "any method")
+            + (f", after the {len(view.explicit)} explicit configurations" if view.explicit
+               else "") + "; every generated case is in the JSON summary and, with "
+            "--appendix, in the appendix."))
+    governing = [(c, _governing(view, methods, c.name)) for c in listed]
+    if len(listed) <= options.design_case_limit:
         for configuration, pick in governing:
             out += _configuration_block(view, configuration.name, pick,
                                         show_method=binding is None)
@@ -75,17 +86,15 @@ def design_loads_section(view: ReportView, options: ReportOptions,
 
 def _governing(view: ReportView, methods: Sequence[MethodView],
                configuration: str) -> tuple[MethodView, CaseResult] | None:
-    best: tuple[MethodView, CaseResult] | None = None
+    best: tuple[MethodView, int] | None = None
     best_value = float("-inf")
+    cases = view.cases_of(view.configurations_by_name[configuration].index)
     for method in methods:
-        for drive in view.drives:
-            result = method.by_case.get((configuration, drive.name))
-            if result is None or result.status != "ok":
-                continue
-            value = governing_value(result)
-            if value is not None and value > best_value:
-                best, best_value = (method, result), value
-    return best
+        for i in cases:
+            value = method.columns.governing_value[i]
+            if method.columns.status[i] == "ok" and value is not None and value > best_value:
+                best, best_value = (method, i), value
+    return (best[0], best[0].record(best[1])) if best is not None else None
 
 
 def _torque_text(result: CaseResult) -> str:
@@ -175,7 +184,7 @@ def _envelope(view: ReportView, method: MethodView,
 def _compact(view: ReportView, governing: list, options: ReportOptions,
              show_method: bool) -> list[Flowable]:
     out: list[Flowable] = [note(
-        f"{len(view.configurations)} configurations are more than "
+        f"{len(governing)} configurations are more than "
         f"{options.design_case_limit}: one line per configuration, with the hoist load's "
         "forces; every mass item's forces are in the appendix (--appendix) and in the JSON "
         "summary.")]

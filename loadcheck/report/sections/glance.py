@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
@@ -34,7 +35,6 @@ from loadcheck.report.view import (
     MethodGroup,
     MethodView,
     ReportView,
-    failed_checks,
     governing_value,
 )
 from loadcheck.results import CaseResult
@@ -68,7 +68,7 @@ def _statement(view: ReportView) -> str:
              "informative. " if binding else "No method is binding (design.proof_method). ")
     holds, fails = [], []
     for method in (g.first for g in view.groups):
-        failing = [r for r in method.ok_results if (_margin(view, r) or 0.0) < -1e-9]
+        failing = int(np.sum(view.margins(method) < -1e-9))
         (fails if failing else holds).append((method, failing))
     if holds:
         text += "The assumed Φ5 covers every case of " + ", ".join(
@@ -79,8 +79,8 @@ def _statement(view: ReportView) -> str:
             worst = method.worst()
             assert worst is not None
             parts.append(
-                f"<b>{xml(view.group_of[method.id].label)}</b> ({len(failing)} of "
-                f"{len(method.results)} cases; "
+                f"<b>{xml(view.group_of[method.id].label)}</b> ({failing} of "
+                f"{method.count} cases; "
                 f"worst {xml(view.case_code(worst))} with {factor(governing_value(worst))}, "
                 f"margin {percent(_margin(view, worst))})")
         text += "<font color='#B00020'><b>It does not cover</b></font> " + "; ".join(parts) + "."
@@ -100,11 +100,11 @@ def _method_overview(view: ReportView) -> list[Flowable]:
     styles: dict[int, list[tuple[Any, ...]]] = {}
     for i, group in enumerate(view.groups):
         method = group.first
-        values = [v for r in method.ok_results if (v := governing_value(r)) is not None]
+        values = method.governing_values()
         worst = method.worst()
-        failing = sum(1 for r in method.ok_results if failed_checks(r))
+        failing = len(method.check_failing_indices())
         margin = _margin(view, worst) if worst else None
-        warnings = sum(len(r.warnings) for r in method.results)
+        warnings = int(method.warnings_per_case.sum())
         tag = " (binding)" if view.proof_method_id in group.ids else ""
         rows.append([
             Paragraph(xml(group.label + tag), CELL),
@@ -114,9 +114,9 @@ def _method_overview(view: ReportView) -> list[Flowable]:
             factor(max(values)) if values else "–",
             view.case_code(worst) if worst else "–",
             percent(margin),
-            f"{failing} of {len(method.results)}",
-            str(len(method.errored)),
-            str(len(method.not_applicable)),
+            f"{failing} of {method.count}",
+            str(len(method.error_indices)),
+            str(len(method.not_applicable_indices)),
             str(warnings),
         ])
         styles[i] = _margin_style(margin, 5) + ([("TEXTCOLOR", (6, 0), (6, 0), FAIL)]
@@ -146,9 +146,8 @@ def _not_applicable(view: ReportView) -> list[Flowable]:
     """The methods that did not apply to some cases, with the reasons (from the results)."""
     reasons: dict[tuple[str, str], list[str]] = {}
     for method in view.methods:
-        for result in method.not_applicable:
-            reasons.setdefault((method.id, result.error or "no reason given"), []).append(
-                view.case_code(result))
+        for reason, cases in method.reasons(method.not_applicable_indices).items():
+            reasons[(method.id, reason)] = view.codes_of(cases)
     if not reasons:
         return []
     return [*heading("Methods that did not apply", space=25 * mm), *bullets(
@@ -160,18 +159,19 @@ def failed_checks_table(view: ReportView) -> list[Flowable]:
     """Every failed check, grouped by method and check, with the cases."""
     groups: dict[tuple[str, str], list[str]] = {}
     for method in view.methods:
-        for result in method.ok_results:
-            for check in failed_checks(result):
-                groups.setdefault((method.id, check), []).append(view.case_code(result))
+        for verdict in method.columns.verdicts:
+            cases = [i for i, s in enumerate(verdict.status) if s == "fail"]
+            if cases:
+                groups.setdefault((method.id, verdict.check), []).extend(
+                    view.codes_of(cases, 8))
     errors: dict[str, list[str]] = {}
     for method in view.methods:
-        for result in method.errored:
-            errors.setdefault(method.id, []).append(view.case_code(result))
+        if method.error_indices:
+            errors[method.id] = view.codes_of(method.error_indices)
     not_applicable: dict[tuple[str, str], list[str]] = {}
     for method in view.methods:
-        for result in method.not_applicable:
-            not_applicable.setdefault((method.id, result.error or "no reason given"),
-                                      []).append(view.case_code(result))
+        for reason, cases in method.reasons(method.not_applicable_indices).items():
+            not_applicable[(method.id, reason)] = view.codes_of(cases, 6)
     applicability: list[Flowable] = []
     if not_applicable:
         applicability = [Paragraph("Methods that did not apply:", BODY), *bullets(
@@ -196,15 +196,16 @@ def failed_checks_table(view: ReportView) -> list[Flowable]:
             *applicability]
 
 
-def _case_cells(view: ReportView, method: MethodView, result: CaseResult | None,
+def _case_cells(view: ReportView, method: MethodView, index: int | None,
                 worst_drive: str | None = None) -> tuple[list[str], float | None]:
-    if result is None:
+    if index is None:
         return ["–", "–"], None
-    if result.status == "error":
+    status = method.columns.status[index]
+    if status == "error":
         return ["error", "–"], None
-    if result.status != "ok":
+    if status != "ok":
         return ["n/a", "–"], None
-    value = governing_value(result)
+    value = method.columns.governing_value[index]
     margin = view.margin(value)
     text = factor(value)
     if worst_drive is not None:
@@ -236,6 +237,7 @@ def _by_case(view: ReportView) -> list[Flowable]:
         f"beside the assumed Φ5 = {view.phi5_assumed:.3f}; configurations and drives are "
         "listed with their values in the inputs section. failed: checks that failed, over "
         "all methods; warnings: over all methods.")]
+    failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
     for group in chunks(view.groups, METHODS_PER_TABLE):
         header, spans = _method_header(group, "case", "governing", ["failed", "warnings"])
         rows: list[list[Any]] = []
@@ -245,16 +247,14 @@ def _by_case(view: ReportView) -> list[Flowable]:
             group_rows.append(len(rows))
             rows.append([cell(f"{view.config_code[configuration.name]}  {configuration.name}",
                               FRAME_WIDTH)] + [""] * (2 * len(group) + 2))
-            for drive in view.drives:
-                key = (configuration.name, drive.name)
-                row: list[Any] = [view.drive_code[drive.name]]
+            for index in view.cases_of(configuration.index):
+                row: list[Any] = [f"D{view.case_drive[index] + 1}"]
                 row_styles: list[tuple[Any, ...]] = []
                 for i, member in enumerate(group):
-                    method = member.first
-                    cells, margin = _case_cells(view, method, method.by_case.get(key))
+                    cells, margin = _case_cells(view, member.first, index)
                     row += cells
                     row_styles += _margin_style(margin, 2 + 2 * i)
-                failed, warnings = _case_counts(view, key)
+                failed, warnings = int(failed_all[index]), int(warnings_all[index])
                 row += [str(failed) if failed else "", str(warnings) if warnings else ""]
                 if failed:
                     row_styles.append(("TEXTCOLOR", (-2, 0), (-2, 0), FAIL))
@@ -268,44 +268,38 @@ def _by_case(view: ReportView) -> list[Flowable]:
     return out
 
 
-def _case_counts(view: ReportView, key: tuple[str, str]) -> tuple[int, int]:
-    failed = warnings = 0
-    for method in view.methods:
-        result = method.by_case.get(key)
-        if result is not None:
-            failed += len(failed_checks(result)) + (1 if result.status == "error" else 0)
-            warnings += len(result.warnings)
-    return failed, warnings
-
-
 def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowable]:
-    out: list[Flowable] = [*heading("Governing factor by configuration"), note(
-        "One line per configuration, with the largest governing factor over its drive "
-        "settings and the drive (D) where it occurs. The cases are listed one by one in the "
-        "appendix (--appendix) and in the JSON summary.")]
+    text = ("One line per configuration, with the largest governing factor over its drive "
+            "settings and the drive (D) where it occurs. The cases are listed one by one in "
+            "the appendix (--appendix) and in the JSON summary.")
+    if view.has_range:
+        text = (f"The working range's {len(view.generated)} generated configurations are "
+                "shown as heat maps in the working-range section; listed here are the "
+                f"{len(view.explicit)} explicit configurations and the range's governing "
+                "ones (per drive under the binding method, and each method's worst case). "
+                + text)
+    out: list[Flowable] = [*heading("Governing factor by configuration"), note(text)]
+    failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
     for group in chunks(view.groups, METHODS_PER_TABLE):
         header, spans = _method_header(group, "configuration", "largest", ["failed",
                                                                            "warnings"])
         rows: list[list[Any]] = []
         styles: dict[int, list[tuple[Any, ...]]] = {}
-        for n, configuration in enumerate(view.configurations):
+        for n, configuration in enumerate(view.listed_configurations):
             row: list[Any] = [Paragraph(
                 xml(f"{view.config_code[configuration.name]}  {configuration.name}"), CELL)]
             row_styles: list[tuple[Any, ...]] = []
-            failed = warnings = 0
+            cases = view.cases_of(configuration.index)
             for i, member in enumerate(group):
                 method = member.first
-                results = [method.by_case[(configuration.name, d.name)] for d in view.drives
-                           if (configuration.name, d.name) in method.by_case]
-                worst = _worst_of(results)
+                worst = _worst_of(method, cases)
                 cells, margin = _case_cells(
                     view, method, worst,
-                    view.drive_code.get(worst.drive) if worst is not None else None)
+                    f"D{view.case_drive[worst] + 1}" if worst is not None else None)
                 row += cells
                 row_styles += _margin_style(margin, 2 + 2 * i)
-            for drive in view.drives:
-                f, w = _case_counts(view, (configuration.name, drive.name))
-                failed, warnings = failed + f, warnings + w
+            failed = int(sum(failed_all[i] for i in cases))
+            warnings = int(sum(warnings_all[i] for i in cases))
             row += [str(failed) if failed else "", str(warnings) if warnings else ""]
             styles[n] = row_styles
             rows.append(row)
@@ -315,9 +309,10 @@ def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowabl
     return out
 
 
-def _worst_of(results: Sequence[CaseResult]) -> CaseResult | None:
-    """The result with the largest governing value; an errored one if all errored."""
-    ok = [r for r in results if r.status == "ok" and governing_value(r) is not None]
+def _worst_of(method: MethodView, cases: Sequence[int]) -> int | None:
+    """The case with the largest governing value; an errored one if none computed."""
+    values = method.columns.governing_value
+    ok = [i for i in cases if method.columns.status[i] == "ok" and values[i] is not None]
     if ok:
-        return max(ok, key=lambda r: governing_value(r) or 0.0)
-    return results[0] if results else None
+        return max(ok, key=lambda i: values[i] or 0.0)
+    return cases[0] if cases else None

@@ -20,6 +20,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
 from reportlab.lib.units import mm
 from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer, TableStyle
 from reportlab.platypus import Table as LayoutTable
@@ -68,7 +70,6 @@ from loadcheck.report.view import (
     MethodView,
     ReportView,
     governing_factor,
-    governing_value,
     value_of,
 )
 from loadcheck.results import CaseResult, Figure, Force, Series, Table
@@ -192,31 +193,40 @@ def _same(a: float | None, b: float | None) -> bool:
 def _variation(view: ReportView, method: MethodView, kind: str, key: str) -> str:
     """'nothing', 'configuration' or 'drive' when the value depends on that alone, else
     'case'."""
-    by_configuration: dict[str, list[float | None]] = {}
-    by_drive: dict[str, list[float | None]] = {}
-    for result in method.ok_results:
-        record = value_of(result, kind, key)
-        value = record.value if record is not None else None
-        by_configuration.setdefault(result.configuration, []).append(value)
-        by_drive.setdefault(result.drive, []).append(value)
-    flat = [v for group in by_configuration.values() for v in group]
-    if flat and all(_same(v, flat[0]) for v in flat):
+    ok = np.asarray(method.ok_indices, dtype=int)
+    if ok.size == 0:
         return "nothing"
-    for name, groups in (("configuration", by_configuration), ("drive", by_drive)):
-        if all(all(_same(v, group[0]) for v in group) for group in groups.values()):
+    values = method.value_column(kind, key)[ok]
+    if _all_same(values, np.zeros(ok.size, dtype=int)):
+        return "nothing"
+    for name, keys in (("configuration", view.case_configuration),
+                       ("drive", view.case_drive)):
+        if _all_same(values, np.asarray(keys, dtype=int)[ok]):
             return name
     return "case"
 
 
+def _all_same(values: NDArray[np.float64], groups: NDArray[np.int_]) -> bool:
+    """Whether every value equals the first of its group (to 1e-12; NaN, no value,
+    only with NaN), in run order."""
+    _, first = np.unique(groups, return_index=True)
+    reference = np.empty(int(groups.max()) + 1)
+    reference[groups[first]] = values[first]
+    expected = reference[groups]
+    both_none = np.isnan(values) & np.isnan(expected)
+    close = np.isclose(values, expected, rtol=1e-12, atol=0.0) | (values == expected)
+    return bool(np.all(both_none | close))
+
+
 def _about(view: ReportView, method: MethodView) -> list[Flowable]:
     info = method.info
-    values = [v for r in method.ok_results if (v := governing_value(r)) is not None]
+    values = method.governing_values()
     text = (f"<b>{xml(info.title)}</b> — {xml(info.standard)}, edition {xml(info.edition)}; "
             f"plugin {xml(view.plugin_label(info))}. Method id <b>{xml(info.id)}</b>"
             f"{' (binding)' if info.id == view.proof_method_id else ' (informative)'}. "
-            f"{len(method.results)} cases: {len(method.ok_results)} computed, "
-            f"{len(method.errored)} could not be computed, {len(method.not_applicable)} "
-            "not applicable. ")
+            f"{method.count} cases: {len(method.ok_indices)} computed, "
+            f"{len(method.error_indices)} could not be computed, "
+            f"{len(method.not_applicable_indices)} not applicable. ")
     if values:
         text += (f"Governing factors "
                  f"({xml(', '.join(symbol(n) for n in method.governing_names()))}) from "
@@ -253,7 +263,8 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
                      value, shown, Paragraph(xml(first.description), CELL_SMALL),
                      source_ref(source) + (" †" if checked is False else "")])
     force_clauses = dict.fromkeys(
-        (f.kind, f.factor_name, f.clause) for r in method.ok_results[:1] for f in r.forces)
+        (f.kind, f.factor_name, f.clause) for i in method.ok_indices[:1]
+        for f in method.record(i).forces)
     for kind, factor_name, clause in force_clauses:
         rows.append([Paragraph(xml(f"{kind} forces"), CELL), "kN", "below", "case",
                      Paragraph(xml(f"rigid-body {kind} force × {symbol(factor_name)}"),
@@ -284,7 +295,10 @@ def _by_drive(view: ReportView, method: MethodView,
     """Values that depend on the drive setting alone, once per drive."""
     if not columns:
         return []
-    results = {r.drive: r for r in reversed(method.ok_results)}
+    first_ok: dict[int, int] = {}
+    for i in method.ok_indices:
+        first_ok.setdefault(view.case_drive[i], i)
+    results = {view.drives[d].name: method.record(i) for d, i in first_ok.items()}
     if len(columns) <= 2:
         lines = []
         for column in columns:
@@ -465,32 +479,32 @@ def table_figure(table: Table) -> Figure | None:
 
 
 def _notes(view: ReportView, method: MethodView) -> list[Flowable]:
-    warnings: dict[str, list[str]] = {}
+    cases_of: dict[str, list[int]] = {}
     similar: dict[str, str] = {}
     variants: dict[str, set[str]] = {}
-    for result in method.results:
-        for warning in result.warnings:
-            # warnings that differ only in their numbers are listed once
-            pattern = _NUMBER.sub("#", warning)
-            first = similar.setdefault(pattern, warning)
-            variants.setdefault(first, set()).add(warning)
-            warnings.setdefault(first, []).append(view.case_code(result))
+    # in the order the cases first show them; those that differ only in their numbers once
+    ordered = sorted(enumerate(method.columns.warnings),
+                     key=lambda p: (min(p[1].cases, default=0), p[0]))
+    for _, warning in ordered:
+        pattern = _NUMBER.sub("#", warning.message)
+        first = similar.setdefault(pattern, warning.message)
+        variants.setdefault(first, set()).add(warning.message)
+        cases_of.setdefault(first, []).extend(warning.cases)
+    warnings = {text: view.codes_of(sorted(cases), 8) for text, cases in cases_of.items()}
     warnings = {(text if len(variants[text]) == 1 else
                  f"{text} (the numbers differ between the cases: {len(variants[text])} "
                  "variants; each case's text in the JSON summary)"): codes
                 for text, codes in warnings.items()}
-    errors: dict[str, list[str]] = {}
-    for result in method.errored:
-        errors.setdefault(result.error or "unknown error", []).append(view.case_code(result))
+    errors = {("unknown error" if reason == "no reason given" else reason):
+              view.codes_of(cases, 8)
+              for reason, cases in method.reasons(method.error_indices).items()}
     checks: dict[str, list[str]] = {}
-    for result in method.ok_results:
-        for verdict in result.verdicts:
-            if verdict.status == "fail":
-                checks.setdefault(verdict.check, []).append(view.case_code(result))
-    not_applicable: dict[str, list[str]] = {}
-    for result in method.not_applicable:
-        not_applicable.setdefault(result.error or "no reason given", []).append(
-            view.case_code(result))
+    for verdict in method.columns.verdicts:
+        failing = [i for i, status in enumerate(verdict.status) if status == "fail"]
+        if failing:
+            checks.setdefault(verdict.check, []).extend(view.codes_of(failing, 8))
+    not_applicable = {reason: view.codes_of(cases, 8) for reason, cases in
+                      method.reasons(method.not_applicable_indices).items()}
     out: list[Flowable] = []
     if not (warnings or errors or checks or not_applicable):
         return [Paragraph("None: no warning, no error, every check passed.", BODY)]

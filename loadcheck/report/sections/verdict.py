@@ -19,8 +19,7 @@ from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import bullets, case_list, head, note, section_heading
 from loadcheck.report.styles import BODY, CELL, FAIL, FRAME_WIDTH, LIGHT, PASS, RULE, TABLE_SIZE
 from loadcheck.report.tables import data_table
-from loadcheck.report.view import MethodView, ReportView, failed_checks, governing_value
-from loadcheck.results import CaseResult
+from loadcheck.report.view import MethodView, ReportView, governing_value
 
 
 def verdict_section(view: ReportView, section: SectionRef) -> list[Flowable]:
@@ -44,9 +43,9 @@ def verdict_section(view: ReportView, section: SectionRef) -> list[Flowable]:
 
 
 def _binding_verdict(view: ReportView, method: MethodView) -> list[Flowable]:
-    failing = [r for r in method.results if r.status == "error" or failed_checks(r)]
-    total = len(method.results)
-    holds = not failing and bool(method.ok_results)
+    failing = method.failing_indices()
+    total = method.count
+    holds = not failing and bool(method.ok_indices)
     colour = "#1B6E20" if holds else "#B00020"
     word = "holds" if holds else "does not hold"
     text = (f"Binding method <b>{xml(method.id)}</b> ({xml(method.info.title)}), "
@@ -56,21 +55,23 @@ def _binding_verdict(view: ReportView, method: MethodView) -> list[Flowable]:
         text += f"every check passes in all {total} cases."
     else:
         text += (f"{len(failing)} of {total} cases fail a check or could not be computed "
-                 f"({xml(case_list([view.case_code(r) for r in failing], 8))}).")
+                 f"({xml(case_list(view.codes_of(failing, 8), 8))}).")
     out: list[Flowable] = [Paragraph(text, BODY)]
     out += _required_factors(view, method)
     out.append(Spacer(1, 2 * mm))
     out += _checks(view, method)
     out.append(Spacer(1, 2 * mm))
-    if method.errored:
+    if method.error_indices:
         out.append(Paragraph(
-            f"<font color='#B00020'>The method failed on {len(method.errored)} cases</font>: "
-            + xml(case_list([view.case_code(r) for r in method.errored])), BODY))
-    if method.not_applicable:
+            f"<font color='#B00020'>The method failed on {len(method.error_indices)} "
+            "cases</font>: " + xml(case_list(view.codes_of(method.error_indices))), BODY))
+    if method.not_applicable_indices:
         out.append(Paragraph(
-            f"Did not apply to {len(method.not_applicable)} cases: " + "; ".join(
+            f"Did not apply to {len(method.not_applicable_indices)} cases: " + "; ".join(
                 f"{xml(reason)} ({xml(case_list(codes, 6))})"
-                for reason, codes in _reasons(view, method.not_applicable).items()), BODY))
+                for reason, codes in _reasons(view, method,
+                                              method.not_applicable_indices).items()),
+            BODY))
     return out
 
 
@@ -80,15 +81,10 @@ def _required_factors(view: ReportView, method: MethodView) -> list[Flowable]:
     rows: list[list[Any]] = []
     styles: dict[int, list[tuple[Any, ...]]] = {}
     for key in method.governing_names():
-        best: CaseResult | None = None
-        for result in method.ok_results:
-            record = result.factors.get(key)
-            if record is None or key not in result.governing_factors:
-                continue
-            if best is None or abs(record.value) > abs(best.factors[key].value):
-                best = result
-        if best is None:
+        index = method.largest_index(key)
+        if index is None:
             continue
+        best = method.record(index)
         value = best.factors[key].value
         margin = view.margin(abs(value))
         styles[len(rows)] = [("TEXTCOLOR", (4, 0), (4, 0),
@@ -109,14 +105,23 @@ def _required_factors(view: ReportView, method: MethodView) -> list[Flowable]:
 def _checks(view: ReportView, method: MethodView) -> list[Flowable]:
     """The records' verdicts grouped by check: passes, failures, smallest margin."""
     groups: dict[str, dict[str, Any]] = {}
-    for result in method.ok_results:
-        for verdict in result.verdicts:
-            entry = groups.setdefault(verdict.check, {"pass": 0, "fail": 0, "na": 0,
-                                                      "margin": None, "case": None})
-            entry[{"pass": "pass", "fail": "fail"}.get(verdict.status, "na")] += 1
-            if verdict.margin is not None and (entry["margin"] is None
-                                               or verdict.margin < entry["margin"]):
-                entry["margin"], entry["case"] = verdict.margin, view.case_code(result)
+    ok = method.ok_indices
+    for verdict in method.columns.verdicts:
+        status = [verdict.status[i] for i in ok]
+        present = [s for s in status if s is not None]
+        if not present:
+            continue
+        entry = groups.setdefault(verdict.check, {"pass": 0, "fail": 0, "na": 0,
+                                                  "margin": None, "case": None})
+        entry["pass"] += present.count("pass")
+        entry["fail"] += present.count("fail")
+        entry["na"] += len(present) - present.count("pass") - present.count("fail")
+        margins = [(verdict.margin[i], i) for i in ok
+                   if verdict.status[i] is not None and verdict.margin[i] is not None]
+        if margins:
+            smallest, at = min(margins, key=lambda m: m[0])
+            if entry["margin"] is None or smallest < entry["margin"]:
+                entry["margin"], entry["case"] = smallest, view.code_of(at)
     if not groups:
         return [note("The binding method's results carry no checks.")]
     header = [[head("check (from the results)"), head("pass", True), head("fail", True),
@@ -134,11 +139,10 @@ def _checks(view: ReportView, method: MethodView) -> list[Flowable]:
                       row_style=lambda i, _r: styles.get(i, []))
 
 
-def _reasons(view: ReportView, results: list[CaseResult]) -> dict[str, list[str]]:
-    reasons: dict[str, list[str]] = {}
-    for result in results:
-        reasons.setdefault(result.error or "no reason given", []).append(view.case_code(result))
-    return reasons
+def _reasons(view: ReportView, method: MethodView,
+             cases: list[int]) -> dict[str, list[str]]:
+    return {reason: view.codes_of(indices)
+            for reason, indices in method.reasons(cases).items()}
 
 
 def _informative(view: ReportView, binding: MethodView | None) -> list[Flowable]:
@@ -152,15 +156,16 @@ def _informative(view: ReportView, binding: MethodView | None) -> list[Flowable]
             continue
         method = group.first
         worst = method.worst()
-        failing = sum(1 for r in method.results if r.status == "error" or failed_checks(r))
+        failing = len(method.failing_indices())
         text = f"<b>{xml(group.label)}</b>: "
         if worst is not None:
             text += (f"largest governing factor {factor(governing_value(worst))} at "
                      f"{xml(view.case_code(worst))}; ")
-        text += f"{failing} of {len(method.results)} cases fail a check"
-        if method.not_applicable:
-            text += f"; did not apply to {len(method.not_applicable)} cases: " + "; ".join(
-                xml(reason) for reason in _reasons(view, method.not_applicable))
+        text += f"{failing} of {method.count} cases fail a check"
+        if method.not_applicable_indices:
+            text += (f"; did not apply to {len(method.not_applicable_indices)} cases: "
+                     + "; ".join(xml(reason) for reason in
+                                 method.reasons(method.not_applicable_indices)))
         lines.append(text + ".")
     if not lines:
         return []
