@@ -190,19 +190,19 @@ def _compact(view: ReportView, governing: list, options: ReportOptions,
         "summary.")]
     header = [[head("no."), head("configuration"), head("drive")]
               + ([head("method")] if show_method else [])
-              + [head("largest factor", True), head("hoist load F_t,des", True),
+              + [head("largest factor", True), head("hoist load F_t,des", True), "",
                  head("hoist load F_r", True), head("T_rig", True), head("T_des", True),
                  head("failed checks", True)],
               ["", "", ""] + ([""] if show_method else [])
-              + [head("–", True), head("kN", True), head("kN", True), head("kN·m", True),
-                 head("kN·m", True), ""]]
+              + [head("–", True), head("acc. kN", True), head("braking kN", True),
+                 head("kN", True), head("kN·m", True), head("kN·m", True), ""]]
     rows = []
     styles: dict[int, list[tuple[Any, ...]]] = {}
     for n, (configuration, pick) in enumerate(governing):
         code = view.config_code[configuration.name]
         if pick is None:
             rows.append([code, cell(configuration.name, 50 * mm), "–"]
-                        + (["–"] if show_method else []) + ["–"] * 6)
+                        + (["–"] if show_method else []) + ["–"] * 7)
             continue
         method, result = pick
         load = next((f for f in result.forces if f.kind == INERTIA
@@ -216,6 +216,7 @@ def _compact(view: ReportView, governing: list, options: ReportOptions,
                     + ([cell(method.id, 24 * mm)] if show_method else [])
                     + [factor(governing_value(result)),
                        quantity(load.design_n, "N") if load else "–",
+                       _braking(load) if load else "–",
                        quantity(load_r.design_n, "N") if load_r else "–",
                        quantity(result.slewing_torque_rigid_nm.value, "N·m")
                        if result.slewing_torque_rigid_nm else "–",
@@ -223,9 +224,13 @@ def _compact(view: ReportView, governing: list, options: ReportOptions,
                        if result.slewing_torque_design_nm else "–",
                        str(len(failed)) if failed else ""])
     fixed = [12 * mm, 50 * mm, 12 * mm] + ([24 * mm] if show_method else [])
-    rest = (FRAME_WIDTH - sum(fixed)) / 6
-    spans = [("SPAN", (c, 0), (c, 1)) for c in range(len(fixed))]
-    out += data_table(header, rows, [*fixed, *([rest] * 6)], numeric_from=len(fixed),
+    rest = (FRAME_WIDTH - sum(fixed)) / 7
+    first = len(fixed)
+    spans = [("SPAN", (c, 0), (c, 1)) for c in range(first)]
+    spans += [("SPAN", (first + 1, 0), (first + 2, 0))]
+    spans += [("SPAN", (c, 0), (c, 1)) for c in (first, first + 3, first + 4, first + 5,
+                                                 first + 6)]
+    out += data_table(header, rows, [*fixed, *([rest] * 7)], numeric_from=len(fixed),
                       extra_style=spans, row_style=lambda i, _r: styles.get(i, []))
     return out
 

@@ -266,9 +266,12 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
         (f.kind, f.factor_name, f.clause) for i in method.ok_indices[:1]
         for f in method.record(i).forces)
     for kind, factor_name, clause in force_clauses:
+        record = method.first_value("factor", factor_name)
+        source = (_source_text(record.source_document, clause) if record is not None
+                  and clause else clause or "–")
         rows.append([Paragraph(xml(f"{kind} forces"), CELL), "kN", "below", "case",
                      Paragraph(xml(f"rigid-body {kind} force × {symbol(factor_name)}"),
-                               CELL_SMALL), source_ref(clause or "–")])
+                               CELL_SMALL), source_ref(source)])
     widths = [38 * mm, 13 * mm, 21 * mm, 19 * mm]
     widths.append(FRAME_WIDTH - sum(widths) - 14 * mm)
     widths.append(14 * mm)

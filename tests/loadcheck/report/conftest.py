@@ -136,11 +136,12 @@ def registry(acme_plugin: AcmeSwayPlugin) -> PluginRegistry:
 def make_summary(two_mass_data: dict[str, Any], write_json, registry: PluginRegistry):
     """Run the installed methods and the fake one on the two-mass crane."""
 
-    def make(configurations: int = 3, **changes: Any) -> LoadSummary:
+    def make(configurations: int = 3, keep_tables: str = "governing",
+             **changes: Any) -> LoadSummary:
         data = crane_data(two_mass_data, configurations)
         data.update(changes)
         path: Path = write_json(data)
-        return engine.run(read_input(path, registry, {}), registry)
+        return engine.run(read_input(path, registry, {}), registry, keep_tables=keep_tables)
 
     return make
 

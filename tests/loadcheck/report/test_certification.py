@@ -25,6 +25,7 @@ from loadcheck.report.sections.comparison import comparison_section
 from loadcheck.report.sections.design_loads import design_loads_section
 from loadcheck.report.styles import LINE_STYLES
 from loadcheck.report.view import ReportView
+from loadcheck.results import LoadSummary
 
 DOI = "10.5220/0009816300590067"
 DEMO_PAGE_LIMIT = 16
@@ -92,8 +93,8 @@ def test_the_demo_is_concise(demo):
     assert text.count("Values not checked against the licensed standard text") == 1
     # a clause text is printed once in its method's list of sources (and once more in the
     # design basis when its value is unchecked), never once per case or per force
-    clauses = {f["clause"] for r in demo["summary"]["results"]
-               for f in r["factors"].values() if "not verified" in (f["clause"] or "")}
+    clauses = {c["clause"] for r in demo["summary"]["results"] for c in r["table"]["columns"]
+               if c["kind"] == "factor" and "not verified" in (c["clause"] or "")}
     assert clauses
     for clause in clauses:
         assert text.count(_flat(clause)) <= 2, clause
@@ -119,18 +120,17 @@ def test_design_load_cases_give_both_signs_and_the_torques(demo):
     assert "+F_t" in section and "braking: the opposite sign" in section
     # the governing case of the first configuration, its hoist-load forces as printed
     first = summary["crane"]["configurations"][0]["name"]
-    records = [r for r in summary["results"]
-               if r["method"] == binding and r["configuration"] == first and r["status"] == "ok"]
-    worst = max(records, key=lambda r: max(abs(r["factors"][k]["value"])
-                                           for k in r["governing_factors"]))
-    load = next(f for f in worst["forces"]
-                if f["kind"] == "inertia" and f["item"] == "hoist load")
-    accelerating = f"{load['design_n'] / 1e3:.3f}".replace("-", "\u2212")
-    braking = f"{-load['design_n'] / 1e3:.3f}".replace("-", "\u2212")
+    records = [r for r in LoadSummary.model_validate(summary).for_method(binding)
+               if r.configuration == first and r.status == "ok"]
+    worst = max(records, key=lambda r: r.governing_value)
+    load = next(f for f in worst.forces if f.kind == "inertia" and f.item == "hoist load")
+    accelerating = f"{load.design_n / 1e3:.3f}".replace("-", "\u2212")
+    braking = f"{-load.design_n / 1e3:.3f}".replace("-", "\u2212")
     block = section[section.index(f"C1 {first}"):section.index("C2 ")]
     assert f"{accelerating} {braking}" in block
-    torque = worst["slewing_torque_design_nm"]["value"] / 1e3
-    assert f"T_des = {torque:.1f} kN·m" in block
+    torque = worst.slewing_torque_design_nm.value / 1e3
+    # one block per configuration, or one line per configuration at load-chart scale
+    assert f"T_des = {torque:.1f} kN·m" in block or f" {torque:.1f} " in block
 
 
 def test_the_vibration_models_figures_after_the_paper(demo):
@@ -252,12 +252,17 @@ def test_a_binding_method_that_did_not_run(make_summary, registry, render, page_
 def test_methods_that_did_not_apply_are_named_with_the_reason(make_summary, registry, render,
                                                               flat_text):
     summary = make_summary()
-    fake = next(r for r in summary.results if r.method == "acme-sway:2031"
-                and r.status == "ok")
-    # the results layer's new status, as the engine will record it
-    changed = fake.model_copy(update={"status": "not_applicable",
-                                      "error": "needs a drive character", "factors": {},
-                                      "governing_factors": [], "forces": []})
+    fake = summary.method_results("acme-sway:2031")
+    case = fake.status.index("ok")
+    # a case the method does not apply to, as the engine records it: no values
+    status, reason = list(fake.status), list(fake.reason)
+    status[case], reason[case] = "not_applicable", "needs a drive character"
+    values = {name: [None if i == case else v for i, v in enumerate(column)]
+              for name, column in fake.table.values.items()}
+    governing = [None if i == case else v for i, v in enumerate(fake.governing_value)]
+    changed = fake.model_copy(update={
+        "status": status, "reason": reason, "governing_value": governing,
+        "table": fake.table.model_copy(update={"values": values})})
     results = [changed if r is fake else r for r in summary.results]
     summary = summary.model_copy(update={"results": results})
     text = flat_text(render(summary, registry))

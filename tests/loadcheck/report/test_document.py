@@ -10,7 +10,7 @@ import pytest
 from pypdf import PdfReader
 
 from loadcheck import engine, hookimpl
-from loadcheck.descriptors import MethodDescriptor
+from loadcheck.descriptors import Column, MethodDescriptor
 from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report.formatting import factor
@@ -163,8 +163,8 @@ def test_the_glance_lists_configurations_and_the_appendix_every_case(
 
 
 def test_all_case_tables_on_request(make_summary, registry, render, page_texts):
-    summary = make_summary(configurations=2)
-    worst_only = " ".join(page_texts(render(summary, registry)))
+    worst_only = " ".join(page_texts(render(make_summary(configurations=2), registry)))
+    summary = make_summary(configurations=2, keep_tables="all")
     every = " ".join(page_texts(render(summary, registry, ReportOptions(case_tables="all"))))
     assert "C1/D1: ACME sweep" not in worst_only
     assert "C1/D1: ACME sweep" in every and "C2/D1: ACME sweep" in every
@@ -230,10 +230,15 @@ class AlwaysFails:
 
     @hookimpl
     def loadcheck_register_methods(self, register):
-        register(MethodDescriptor(id="broken:1", standard="Broken", edition="1",
-                                  title="always fails", clauses=(), evaluate=self.evaluate))
+        register(MethodDescriptor(
+            id="broken:1", standard="Broken", edition="1", title="always fails", clauses=(),
+            evaluate=self.evaluate, source_document="Broken",
+            factors={"phi_broken": Column("1", "never computed", "Broken", None)},
+            roles={"structure_inertia": "phi_broken", "load_inertia": "phi_broken",
+                   "centrifugal": "phi_broken"},
+            governing=("phi_broken",)))
 
-    def evaluate(self, case):
+    def evaluate(self, cases):
         raise ZeroDivisionError("no result here")
 
 
