@@ -52,6 +52,7 @@ from loadcheck.report.sections.inputs import inputs_section
 from loadcheck.report.sections.method import PluginFigure, details_section, method_section
 from loadcheck.report.sections.title import TITLE_TEXT, contents_section, title_section
 from loadcheck.report.sections.verdict import approval_section, verdict_section
+from loadcheck.report.sections.working_range import working_range_section
 from loadcheck.report.styles import (
     FRAME_WIDTH,
     MARGIN_BOTTOM,
@@ -93,6 +94,7 @@ def build_report(
     loads = ref("loads", "Design load cases")
     basis = ref("basis", "Design basis")
     inputs = ref("inputs", "Inputs")
+    working_range = ref("range", "Working range") if view.has_range else None
     method_refs = [SectionRef(str(next(numbers)), view.anchor("m", n),
                               f"Method{'s' if len(g.methods) > 1 else ''} {g.label}")
                    for n, g in enumerate(view.groups, 1)]
@@ -100,7 +102,8 @@ def build_report(
     limitations = ref("limitations", "Limitations")
     references = ref("references", "References")
     symbols = ref("symbols", "Symbols and formulas")
-    contents = [verdict, approval, glance, loads, basis, inputs, *method_refs, comparison,
+    contents = [verdict, approval, glance, loads, basis, inputs,
+                *([working_range] if working_range else []), *method_refs, comparison,
                 limitations, references, symbols]
     appendix: list[SectionRef] = []
     if options.with_appendix:
@@ -119,6 +122,8 @@ def build_report(
     story += [CondPageBreak(120 * mm), *design_loads_section(view, options, loads)]
     story += [CondPageBreak(120 * mm), *basis_section(view, basis)]
     story += [CondPageBreak(90 * mm), *inputs_section(view, inputs)]
+    if working_range is not None:
+        story += [CondPageBreak(90 * mm), *working_range_section(view, working_range)]
     for n, (group, section) in enumerate(zip(view.groups, method_refs, strict=True), 1):
         group_figures = [f for m in group.methods for f in figures.get(m.id, ())]
         group_problems = [p for m in group.methods for p in figure_problems.get(m.id, ())]

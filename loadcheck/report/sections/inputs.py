@@ -32,7 +32,9 @@ from loadcheck.report.tables import auto_widths, data_table
 from loadcheck.report.view import ReportView
 
 DEFAULT = "default"
-LIST_BLOCKS = ("masses.items", "drives", "configurations")
+LIST_BLOCKS = ("masses.items", "drives", "configurations", "working_range.load_chart",
+               "working_range.structure", "working_range.radii_m",
+               "working_range.rope_lengths_m", "working_range.load_fractions")
 
 _CELL = re.compile(r"^(?P<sheet>'(?:[^']|'')*'|[^!']+)!\$?(?P<col>[A-Z]{1,3})\$?(?P<row>\d+)$")
 
@@ -129,6 +131,30 @@ def inputs_section(view: ReportView, section: SectionRef) -> list[Flowable]:
                  derived=[("derived √(g/l)", "rad/s",
                            lambda item: view.configurations_by_name[item["name"]]
                            .pendulum_frequency_rad_s)])
+    out += _working_range(view, data.get("working_range"))
+    return out
+
+
+def _working_range(view: ReportView, block: Mapping[str, Any] | None) -> list[Flowable]:
+    """The working range's lists: radii, fractions and rope lengths on one line each, the
+    load chart and the structure table as tables."""
+    if not block:
+        return []
+    locations = view.summary.provenance.input.locations
+    out: list[Flowable] = [*heading("Working range")]
+    for field, unit in (("radii_m", "m"), ("load_fractions", "1"), ("rope_lengths_m", "m")):
+        values = block.get(field) or []
+        paths = [f"working_range.{field}[{i}]" for i in range(len(values))]
+        source = row_source(locations, paths) if values else DEFAULT
+        shown = ", ".join(input_value(v) for v in values) or "–"
+        out.append(Paragraph(
+            f"<b>working_range.{field}</b> [{xml(unit)}]: {xml(shown)} "
+            f"<font color='#555555' size='7.5'>({xml(source)})</font>", CELL))
+    for field, title in (("load_chart", "Load chart"), ("structure", "Structure at the load "
+                                                                    "radius (k2, m2)")):
+        items = block.get(field) or []
+        if items:
+            out += _list(view, title, f"working_range.{field}", items, code=None)
     return out
 
 
