@@ -145,7 +145,11 @@ def _working_range(view: ReportView, block: Mapping[str, Any] | None) -> list[Fl
     for field, unit in (("radii_m", "m"), ("load_fractions", "1"), ("rope_lengths_m", "m")):
         values = block.get(field) or []
         paths = [f"working_range.{field}[{i}]" for i in range(len(values))]
-        source = row_source(locations, paths) if values else DEFAULT
+        found = [locations[p] for p in paths if p in locations]
+        if len(found) > 3 and len(found) == len(paths):
+            source = f"{found[0]} … {found[-1]}"
+        else:
+            source = row_source(locations, paths) if values else DEFAULT
         shown = ", ".join(input_value(v) for v in values) or "–"
         out.append(Paragraph(
             f"<b>working_range.{field}</b> [{xml(unit)}]: {xml(shown)} "
