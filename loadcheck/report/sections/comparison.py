@@ -130,6 +130,8 @@ def _factor_plot(view: ReportView,
                  worst: dict[str, dict[str, CaseResult | None]]) -> list[Flowable]:
     series = []
     styles = []
+    if view.has_range:
+        return _by_radius(view)
     for group in view.groups:
         xs, ys = [], []
         for n, configuration in enumerate(view.configurations, 1):
@@ -151,6 +153,39 @@ def _factor_plot(view: ReportView,
     return figure_block(figure, integer_x=True, styles=styles, points_only=True,
                         plot_height=44 * mm,
                         reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
+
+
+def _by_radius(view: ReportView) -> list[Flowable]:
+    """With a working range: each method's largest governing factor at each radius of the
+    range (over its load fractions, rope lengths and drives), and the explicit
+    configurations by number."""
+    out: list[Flowable] = []
+    radii = sorted({c.radius_m for c in view.generated})
+    series, styles = [], []
+    for group in view.groups:
+        method = group.first
+        largest: dict[float, float] = {}
+        for i in np.nonzero(~np.isnan(method.governing))[0].tolist():
+            configuration = view.configuration_of(i)
+            if configuration.generated:
+                r = configuration.radius_m
+                largest[r] = max(largest.get(r, -np.inf), float(method.governing[i]))
+        xs = [r for r in radii if r in largest]
+        if xs:
+            series.append(Series(label=group.label, x=xs, y=[largest[r] for r in xs]))
+            styles.append(line_style(group.style_index))
+    if series:
+        out += figure_block(Figure(
+            title="Largest governing factor over the working range by radius (after "
+                  "Stölzner et al. 2020, Figure 6)",
+            x_label="load radius r", x_unit="m", y_label="largest governing factor",
+            y_unit="1", series=series,
+            caption=f"Each method's largest governing factor over the "
+                    f"{len(view.generated)} generated configurations' load fractions, rope "
+                    "lengths and drive settings at each radius; the dashed line is the "
+                    "assumed Φ5."), styles=styles, plot_height=44 * mm,
+            reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
+    return out
 
 
 def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]:
@@ -221,8 +256,10 @@ def _deflections(view: ReportView) -> list[Flowable]:
                           extra_style=[("SPAN", (0, 0), (0, 1))])
     series = []
     styles = []
+    shown = {c.index for c in view.listed_configurations}
     for (method_id, key), values in table_values.items():
-        points = [(float(n), v) for n, v in enumerate(values, 1) if v is not None]
+        points = [(float(n), v) for n, v in enumerate(values, 1)
+                  if v is not None and n - 1 in shown]
         if points:
             group = view.group_of[method_id]
             series.append(Series(label=f"{group.label}: {symbol(key)}",
