@@ -4,6 +4,7 @@ report's column aggregates equal what the per-case records say."""
 
 from __future__ import annotations
 
+import itertools
 import json
 from datetime import UTC, datetime
 
@@ -100,7 +101,7 @@ def test_heat_maps_of_the_binding_methods_governing_factors(demo):
 
 def test_the_colour_scale_darkens_with_the_value():
     greys = [luma(scale_colour(t)) for t in np.linspace(0.0, 1.0, 201)]
-    assert all(b < a for a, b in zip(greys, greys[1:], strict=False))
+    assert all(b < a for a, b in itertools.pairwise(greys))
     assert greys[0] > 0.9 and greys[-1] < 0.15  # light to dark, readable in greyscale
     assert scale_colour(0.0) == pytest.approx(SCALE_STOPS[0])
     assert scale_colour(1.0) == pytest.approx(SCALE_STOPS[-1])
