@@ -108,8 +108,8 @@ def heatmap_drawing(heat: HeatMap, width: float, row_height: float = 5.2 * 2.835
         y = top - (r + 0.5) * row_height - 2.3
         d.add(String(left - 2.0, y, tick, fontName=fonts.REGULAR, fontSize=LABEL_FONT,
                      textAnchor="end"))
-    step = max(1, math.ceil(n_cols * (fonts.text_width("000.0", LABEL_FONT) + 3.0)
-                            / max(grid_width, 1.0)))
+    widest = max((fonts.text_width(t, LABEL_FONT) for t in heat.x_ticks), default=0.0)
+    step = max(1, math.ceil((widest + 4.0) / max(cell_w, 1e-9)))
     for c, tick in enumerate(heat.x_ticks):
         if c % step:
             continue
