@@ -77,9 +77,10 @@ def main() -> None:
         summary = engine.run(loaded, registry)
         target = folder / "demo.pdf"
         times, pages = timed(lambda: write_pdf(target, summary, registry), args.repeat)
-        print(f"demo: {len(summary.crane.configurations)} configurations × "
+        print(f"demo: {len(summary.configuration_names)} configurations (explicit and "
+              "generated) × "
               f"{len(summary.crane.drives)} drives × {len(summary.methods)} methods = "
-              f"{len(summary.results)} results; {pages} pages, "
+              f"{summary.case_count * len(summary.methods)} results; {pages} pages, "
               f"{target.stat().st_size / 1024:.0f} KiB")
         print(line("demo PDF (figures hook + layout + write)", times))
         appendix = ReportOptions(appendix=True)
@@ -100,7 +101,8 @@ def main() -> None:
         target = folder / "many.pdf"
         big_times, big_pages = timed(lambda: write_pdf(target, big, registry), 1)
         print(f"{args.configurations} configurations × {len(big.crane.drives)} drives × "
-              f"{len(big.methods)} methods = {len(big.results)} results: run {run_time:.2f} s")
+              f"{len(big.methods)} methods = {big.case_count * len(big.methods)} results: "
+              f"run {run_time:.2f} s")
         print(line(f"{args.configurations}-configuration PDF", big_times)
               + f"; {big_pages} pages, {target.stat().st_size / 1024 / 1024:.1f} MiB, "
               f"{big_times[0] / big_pages * 1000:.1f} ms per page")
