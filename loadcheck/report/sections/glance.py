@@ -121,7 +121,7 @@ def _method_overview(view: ReportView) -> list[Flowable]:
         ])
         styles[i] = _margin_style(margin, 5) + ([("TEXTCOLOR", (6, 0), (6, 0), FAIL)]
                                                if failing else [])
-    widths = [34 * mm, 28 * mm, 15 * mm, 15 * mm, 15 * mm, 17 * mm, 17 * mm, 12 * mm,
+    widths = [31 * mm, 26 * mm, 14 * mm, 14 * mm, 16 * mm, 17 * mm, 22 * mm, 12 * mm,
               10 * mm]
     widths.append(FRAME_WIDTH - sum(widths))
     table = data_table(header, rows, widths, numeric_from=2,
