@@ -48,7 +48,8 @@ def comparison_section(view: ReportView, options: ReportOptions,
     out.append(note(
         "Each method is drawn in one line style (colour, dash pattern, marker) in every "
         "figure; methods with identical numbers share one (a = b). Points over the "
-        "configurations are not joined: the configurations have no order."))
+        "configurations are not joined: the configurations have no order"
+        + ("; over the working range's radii they are." if view.has_range else ".")))
     worst = {m.id: _worst_by_configuration(view, m) for m in view.methods}
     out.append(note("The governing factor of every method per configuration, with the drive "
                     "where it occurs and the margin, is tabled in the summary at a glance."))
