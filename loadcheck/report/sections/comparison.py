@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from reportlab.lib.units import mm
 from reportlab.platypus import CondPageBreak, Flowable, Paragraph
 
@@ -47,7 +48,8 @@ def comparison_section(view: ReportView, options: ReportOptions,
     out.append(note(
         "Each method is drawn in one line style (colour, dash pattern, marker) in every "
         "figure; methods with identical numbers share one (a = b). Points over the "
-        "configurations are not joined: the configurations have no order."))
+        "configurations are not joined: the configurations have no order"
+        + ("; over the working range's radii they are." if view.has_range else ".")))
     worst = {m.id: _worst_by_configuration(view, m) for m in view.methods}
     out.append(note("The governing factor of every method per configuration, with the drive "
                     "where it occurs and the margin, is tabled in the summary at a glance."))
@@ -61,18 +63,24 @@ def comparison_section(view: ReportView, options: ReportOptions,
 
 def _worst_by_configuration(view: ReportView,
                             method: MethodView) -> dict[str, CaseResult | None]:
-    out: dict[str, CaseResult | None] = {}
-    for configuration in view.configurations:
-        best: CaseResult | None = None
-        for drive in view.drives:
-            result = method.by_case.get((configuration.name, drive.name))
-            if result is None or result.status != "ok":
-                continue
-            value = governing_value(result)
-            if value is not None and (best is None or value > (governing_value(best) or 0)):
-                best = result
-        out[configuration.name] = best
-    return out
+    """Per configuration the record of its worst drive (built only when asked for)."""
+    return _LazyWorst(view, method)
+
+
+class _LazyWorst(dict):
+    def __init__(self, view: ReportView, method: MethodView) -> None:
+        super().__init__()
+        self.names = [c.name for c in view.configurations]
+        self.index = dict(zip(self.names, view.worst_by_configuration(method), strict=True))
+        self.method = method
+
+    def __getitem__(self, name: str) -> CaseResult | None:
+        i = self.index[name]
+        return self.method.record(i) if i is not None else None
+
+    def value(self, name: str) -> float | None:
+        i = self.index[name]
+        return self.method.columns.governing_value[i] if i is not None else None
 
 
 def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None]],
@@ -97,7 +105,7 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
                 spans.append(("SPAN", (column, 0), (column + 1, 0)))
             column += 2 if ratio else 1
         rows = []
-        for configuration in view.configurations:
+        for configuration in view.listed_configurations:
             label = f"{view.config_code[configuration.name]}  {configuration.name}"
             row: list[Any] = [cell(label, 50 * mm)]
             ref = worst[reference.id][configuration.name] if reference else None
@@ -123,11 +131,12 @@ def _factor_plot(view: ReportView,
                  worst: dict[str, dict[str, CaseResult | None]]) -> list[Flowable]:
     series = []
     styles = []
+    if view.has_range:
+        return _by_radius(view)
     for group in view.groups:
         xs, ys = [], []
         for n, configuration in enumerate(view.configurations, 1):
-            result = worst[group.first.id][configuration.name]
-            value = governing_value(result) if result else None
+            value = worst[group.first.id].value(configuration.name)
             if value is not None:
                 xs.append(float(n))
                 ys.append(value)
@@ -147,6 +156,39 @@ def _factor_plot(view: ReportView,
                         reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
 
 
+def _by_radius(view: ReportView) -> list[Flowable]:
+    """With a working range: each method's largest governing factor at each radius of the
+    range (over its load fractions, rope lengths and drives), and the explicit
+    configurations by number."""
+    out: list[Flowable] = []
+    radii = sorted({c.radius_m for c in view.generated})
+    series, styles = [], []
+    for group in view.groups:
+        method = group.first
+        largest: dict[float, float] = {}
+        for i in np.nonzero(~np.isnan(method.governing))[0].tolist():
+            configuration = view.configuration_of(i)
+            if configuration.generated:
+                r = configuration.radius_m
+                largest[r] = max(largest.get(r, -np.inf), float(method.governing[i]))
+        xs = [r for r in radii if r in largest]
+        if xs:
+            series.append(Series(label=group.label, x=xs, y=[largest[r] for r in xs]))
+            styles.append(line_style(group.style_index))
+    if series:
+        out += figure_block(Figure(
+            title="Largest governing factor over the working range by radius (after "
+                  "Stölzner et al. 2020, Figure 6)",
+            x_label="load radius r", x_unit="m", y_label="largest governing factor",
+            y_unit="1", series=series,
+            caption=f"Each method's largest governing factor over the "
+                    f"{len(view.generated)} generated configurations' load fractions, rope "
+                    "lengths and drive settings at each radius; the dashed line is the "
+                    "assumed Φ5."), styles=styles, plot_height=44 * mm,
+            reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
+    return out
+
+
 def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]:
     header = [[head("method"), head("cases compared", True), head("smallest ratio", True),
                head("largest ratio", True), head("cases below the reference", True)]]
@@ -155,14 +197,9 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
         method = group.first
         if reference.id in group.ids:
             continue
-        ratios = []
-        for key, result in method.by_case.items():
-            ref = reference.by_case.get(key)
-            if result.status != "ok" or ref is None or ref.status != "ok":
-                continue
-            value, ref_value = governing_value(result), governing_value(ref)
-            if value is not None and ref_value:
-                ratios.append(value / ref_value)
+        value, ref_value = method.governing, reference.governing
+        usable = ~np.isnan(value) & ~np.isnan(ref_value) & (ref_value != 0)
+        ratios = (value[usable] / ref_value[usable]).tolist()
         below = sum(1 for r in ratios if r < 1 - 1e-9)
         rows.append([cell(group.label, 40 * mm), str(len(ratios)),
                      f"{min(ratios):.3f}" if ratios else "–",
@@ -177,9 +214,10 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
 
 
 def _deflection_keys(method: MethodView) -> list[str]:
-    return list(dict.fromkeys(
-        key for r in method.ok_results for key, q in r.quantities.items()
-        if key.startswith(DEFLECTION_PREFIX) and q.unit == "m"))
+    table = method.columns.table
+    return [c.name for c in table.columns
+            if c.kind != "factor" and c.name.startswith(DEFLECTION_PREFIX) and c.unit == "m"
+            and any(table.values[c.name][i] is not None for i in method.ok_indices)]
 
 
 def _deflections(view: ReportView) -> list[Flowable]:
@@ -198,20 +236,19 @@ def _deflections(view: ReportView) -> list[Flowable]:
         "of each value is in its method's section."))
     table_values: dict[tuple[str, str], list[float | None]] = {}
     for method, key in columns:
-        values: list[float | None] = []
-        for configuration in view.configurations:
-            magnitudes = [abs(q.value) for d in view.drives
-                          if (r := method.by_case.get((configuration.name, d.name))) is not None
-                          and r.status == "ok" and (q := r.quantities.get(key)) is not None]
-            values.append(max(magnitudes) if magnitudes else None)
-        table_values[(method.id, key)] = values
+        magnitude = np.abs(method.value_column("quantity", key))
+        magnitude[np.asarray(method.columns.status, dtype=object) != "ok"] = np.nan
+        table_values[(method.id, key)] = [
+            float(magnitude[i]) if i is not None else None
+            for i in view.worst_by_configuration(method, magnitude)]
     for group in chunks(columns, METHODS_PER_TABLE):
         header = [[head("configuration")]
                   + [head(f"{view.group_of[m.id].label}: {symbol(k)}", True)
                      for m, k in group],
                   [""] + [head("m", True) for _ in group]]
         rows = []
-        for n, configuration in enumerate(view.configurations):
+        for configuration in view.listed_configurations:
+            n = configuration.index
             label = f"{view.config_code[configuration.name]}  {configuration.name}"
             rows.append([cell(label, 50 * mm)]
                         + [quantity(table_values[(m.id, k)][n], "m") for m, k in group])
@@ -220,8 +257,10 @@ def _deflections(view: ReportView) -> list[Flowable]:
                           extra_style=[("SPAN", (0, 0), (0, 1))])
     series = []
     styles = []
+    shown = {c.index for c in view.listed_configurations}
     for (method_id, key), values in table_values.items():
-        points = [(float(n), v) for n, v in enumerate(values, 1) if v is not None]
+        points = [(float(n), v) for n, v in enumerate(values, 1)
+                  if v is not None and n - 1 in shown]
         if points:
             group = view.group_of[method_id]
             series.append(Series(label=f"{group.label}: {symbol(key)}",
@@ -246,13 +285,15 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
         method = group.first
         for k, name in enumerate(method.governing_names()):
             by_time: dict[float, float] = {}
-            for result in method.ok_results:
-                drive = view.drive_by_name.get(result.drive)
-                record = result.factors.get(name)
-                if drive is None or record is None or name not in result.governing_factors:
-                    continue
-                t_a = drive.acceleration_time_s
-                by_time[t_a] = max(by_time.get(t_a, abs(record.value)), abs(record.value))
+            magnitude = np.abs(method.factor_values(name))
+            drives = np.asarray(view.case_drive, dtype=int)
+            for d, drive in enumerate(view.drives):
+                values = magnitude[drives == d]
+                values = values[~np.isnan(values)]
+                if values.size:
+                    t_a = drive.acceleration_time_s
+                    largest = float(values.max())
+                    by_time[t_a] = max(by_time.get(t_a, largest), largest)
             if by_time:
                 label = f"{group.label}: {symbol(name)}"
                 labels.append(label)

@@ -63,8 +63,19 @@ def design_loads_section(view: ReportView, options: ReportOptions,
         "max |F_t,des|: the envelope over every drive setting, and where (D). T_rig, T_des: "
         f"rigid and design slewing torque; {limit_text}. Characteristic values: no partial "
         "safety factors."))
-    governing = [(c, _governing(view, methods, c.name)) for c in view.configurations]
-    if len(view.configurations) <= options.design_case_limit:
+    listed = view.configurations
+    if view.has_range:
+        governing_range = view.range_governing(with_worst=False)
+        listed = [*view.explicit, *governing_range]
+        out.append(note(
+            f"The working range's {len(view.generated)} generated configurations: listed "
+            f"are only the {len(governing_range)} that govern a drive setting under "
+            + ("the binding method" if binding is not None else "any method")
+            + (f", after the {len(view.explicit)} explicit configurations" if view.explicit
+               else "") + "; every generated case is in the JSON summary and, with "
+            "--appendix, in the appendix."))
+    governing = [(c, _governing(view, methods, c.name)) for c in listed]
+    if len(listed) <= options.design_case_limit:
         for configuration, pick in governing:
             out += _configuration_block(view, configuration.name, pick,
                                         show_method=binding is None)
@@ -75,17 +86,15 @@ def design_loads_section(view: ReportView, options: ReportOptions,
 
 def _governing(view: ReportView, methods: Sequence[MethodView],
                configuration: str) -> tuple[MethodView, CaseResult] | None:
-    best: tuple[MethodView, CaseResult] | None = None
+    best: tuple[MethodView, int] | None = None
     best_value = float("-inf")
+    cases = view.cases_of(view.configurations_by_name[configuration].index)
     for method in methods:
-        for drive in view.drives:
-            result = method.by_case.get((configuration, drive.name))
-            if result is None or result.status != "ok":
-                continue
-            value = governing_value(result)
-            if value is not None and value > best_value:
-                best, best_value = (method, result), value
-    return best
+        for i in cases:
+            value = method.columns.governing_value[i]
+            if method.columns.status[i] == "ok" and value is not None and value > best_value:
+                best, best_value = (method, i), value
+    return (best[0], best[0].record(best[1])) if best is not None else None
 
 
 def _torque_text(result: CaseResult) -> str:
@@ -175,25 +184,25 @@ def _envelope(view: ReportView, method: MethodView,
 def _compact(view: ReportView, governing: list, options: ReportOptions,
              show_method: bool) -> list[Flowable]:
     out: list[Flowable] = [note(
-        f"{len(view.configurations)} configurations are more than "
+        f"{len(governing)} configurations are more than "
         f"{options.design_case_limit}: one line per configuration, with the hoist load's "
         "forces; every mass item's forces are in the appendix (--appendix) and in the JSON "
         "summary.")]
     header = [[head("no."), head("configuration"), head("drive")]
               + ([head("method")] if show_method else [])
-              + [head("largest factor", True), head("hoist load F_t,des", True),
+              + [head("largest factor", True), head("hoist load F_t,des", True), "",
                  head("hoist load F_r", True), head("T_rig", True), head("T_des", True),
                  head("failed checks", True)],
               ["", "", ""] + ([""] if show_method else [])
-              + [head("–", True), head("kN", True), head("kN", True), head("kN·m", True),
-                 head("kN·m", True), ""]]
+              + [head("–", True), head("acc. kN", True), head("braking kN", True),
+                 head("kN", True), head("kN·m", True), head("kN·m", True), ""]]
     rows = []
     styles: dict[int, list[tuple[Any, ...]]] = {}
     for n, (configuration, pick) in enumerate(governing):
         code = view.config_code[configuration.name]
         if pick is None:
             rows.append([code, cell(configuration.name, 50 * mm), "–"]
-                        + (["–"] if show_method else []) + ["–"] * 6)
+                        + (["–"] if show_method else []) + ["–"] * 7)
             continue
         method, result = pick
         load = next((f for f in result.forces if f.kind == INERTIA
@@ -207,6 +216,7 @@ def _compact(view: ReportView, governing: list, options: ReportOptions,
                     + ([cell(method.id, 24 * mm)] if show_method else [])
                     + [factor(governing_value(result)),
                        quantity(load.design_n, "N") if load else "–",
+                       _braking(load) if load else "–",
                        quantity(load_r.design_n, "N") if load_r else "–",
                        quantity(result.slewing_torque_rigid_nm.value, "N·m")
                        if result.slewing_torque_rigid_nm else "–",
@@ -214,9 +224,13 @@ def _compact(view: ReportView, governing: list, options: ReportOptions,
                        if result.slewing_torque_design_nm else "–",
                        str(len(failed)) if failed else ""])
     fixed = [12 * mm, 50 * mm, 12 * mm] + ([24 * mm] if show_method else [])
-    rest = (FRAME_WIDTH - sum(fixed)) / 6
-    spans = [("SPAN", (c, 0), (c, 1)) for c in range(len(fixed))]
-    out += data_table(header, rows, [*fixed, *([rest] * 6)], numeric_from=len(fixed),
+    rest = (FRAME_WIDTH - sum(fixed)) / 7
+    first = len(fixed)
+    spans = [("SPAN", (c, 0), (c, 1)) for c in range(first)]
+    spans += [("SPAN", (first + 1, 0), (first + 2, 0))]
+    spans += [("SPAN", (c, 0), (c, 1)) for c in (first, first + 3, first + 4, first + 5,
+                                                 first + 6)]
+    out += data_table(header, rows, [*fixed, *([rest] * 7)], numeric_from=len(fixed),
                       extra_style=spans, row_style=lambda i, _r: styles.get(i, []))
     return out
 
