@@ -384,6 +384,12 @@ class LoadSummary(_Record):
                 return results
         raise KeyError(method_id)
 
+    def case_record(self, method_id: str, case: int) -> CaseResult:
+        """The record of one case (row index) of a method, built on demand."""
+        from loadcheck.case_results import case_record_builder
+
+        return case_record_builder(self, method_id)(case)
+
     def for_method(self, method_id: str) -> list[CaseResult]:
         """The records of one method, one per case, in run order."""
         from loadcheck.case_results import case_records

@@ -57,10 +57,12 @@ from loadcheck.dynamics.sweep import (
 )
 from loadcheck.dynamics.vibration_model import rope_stiffness
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
-from loadcheck.standards_data import Edition, load_editions
+from loadcheck.standards_data import Edition
 from loadcheck.working_range import ResolvedConfiguration, configurations_of
 
 KIND = "fem1001_two_mass"
+PLUGIN_NAME = "fem1001_1998"
+"""This plugin's entry-point name (reserved for loadcheck): its methods in a summary."""
 SWING = 0
 """Index of the swing z = y − x in the coordinates q = [z, x]."""
 
@@ -397,13 +399,14 @@ def _result(edition: Edition, case: Case, model: TwoMassModel,
 @hookimpl
 def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figure] | None:
     """The rope-force history of the case with the largest psi_load, at its worst t_B."""
-    method_ids = {e.data.method_id for e in load_editions().of_kind(KIND)}
-    if method_id not in method_ids:
+    info = next((m for m in summary.methods if m.id == method_id), None)
+    if info is None or info.plugin != PLUGIN_NAME:
         return None
-    records = [r for r in summary.for_method(method_id) if r.status == "ok"]
-    if not records:
+    psi = np.array([np.nan if v is None else v for v in
+                    summary.method_results(method_id).table.values["psi_load"]])
+    if np.all(np.isnan(psi)):
         return None
-    worst = max(records, key=lambda r: r.factors["psi_load"].value)
+    worst = summary.case_record(method_id, int(np.nanargmax(psi)))
     crane = summary.crane
     configuration = next(c for c in configurations_of(crane) if c.name == worst.configuration)
     drive = next(d for d in crane.drives if d.name == worst.drive)

@@ -237,10 +237,10 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
     """
     if method_id != METHOD_ID:
         return None
-    records = [r for r in summary.for_method(method_id) if r.status == "ok"]
-    if not records:
+    governing = summary.method_results(method_id).governing_case
+    if governing is None:
         return None
-    worst = max(records, key=lambda r: r.governing_value or float("-inf"))
+    worst = summary.case_record(method_id, governing)
     crane = summary.crane
     configuration = next(c for c in configurations_of(crane) if c.name == worst.configuration)
     drive = next(d for d in crane.drives if d.name == worst.drive)
