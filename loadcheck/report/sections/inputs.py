@@ -158,7 +158,37 @@ def _working_range(view: ReportView, block: Mapping[str, Any] | None) -> list[Fl
                                                                     "radius (k2, m2)")):
         items = block.get(field) or []
         if items:
-            out += _list(view, title, f"working_range.{field}", items, code=None)
+            out += _across(view, title, f"working_range.{field}", items)
+    return out
+
+
+ACROSS_COLUMNS = 13
+"""Table points per row block when a table of numbers is printed across the page."""
+
+
+def _across(view: ReportView, title: str, prefix: str,
+            items: Sequence[Mapping[str, Any]]) -> list[Flowable]:
+    """A table of numbers (a load chart, a structure table) printed across the page: a
+    row per field, a column per point, the cells it came from once below."""
+    locations = view.summary.provenance.input.locations
+    fields = list(items[0].keys())
+    out: list[Flowable] = [*heading(title)]
+    for start in range(0, len(items), ACROSS_COLUMNS):
+        block = items[start:start + ACROSS_COLUMNS]
+        rows = [[Paragraph(f"{xml(symbol(f))} [{xml(unit_of_field(f))}]", CELL),
+                 *(input_value(item[f]) for item in block)] for f in fields]
+        titles = ["field", *(str(i) for i in range(len(block)))]
+        texts = [[f"{symbol(f)} [{unit_of_field(f)}]", *(input_value(item[f]) for item in block)]
+                 for f in fields]
+        widths = auto_widths(titles, texts, [])
+        align = [("ALIGN", (1, 0), (-1, -1), "RIGHT")]
+        out += data_table([[head("point"), *(head(str(start + i + 1), True)
+                                              for i in range(len(block)))]],
+                          rows, widths, extra_style=align)
+    paths = [f"{prefix}[{i}].{f}" for i in range(len(items)) for f in fields]
+    found = [locations[p] for p in paths if p in locations]
+    source = f"{found[0]} … {found[-1]}" if found else DEFAULT
+    out.append(Paragraph(f"<font color='#555555' size='7.5'>from {xml(source)}</font>", CELL))
     return out
 
 
