@@ -14,6 +14,7 @@ import itertools
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -577,8 +578,11 @@ def test_the_comparison_with_the_vibration_model_is_left_to_the_report(example_s
 
 def test_result_stands_without_the_vibration_model(example_summary):
     """FEM 1.001 alone, with no vibration model registered, gives the same factors."""
-    alone = run(example_input(working_range=False), load_registry(fem, installed=False),
-                [METHOD])
+    loaded = example_input(working_range=False)
+    # the example's binding method is the vibration model, which is not registered here
+    crane = loaded.crane.model_copy(update={"design": loaded.crane.design.model_copy(
+        update={"proof_method": None})})
+    alone = run(replace(loaded, crane=crane), load_registry(fem, installed=False), [METHOD])
     assert "stoelzner2020" not in {m.id for m in alone.methods}
     together = {(r.configuration, r.drive): r for r in example_summary.for_method(METHOD)}
     records = alone.for_method(METHOD)

@@ -26,9 +26,14 @@ from loadcheck.report.sections.design_loads import design_loads_section
 from loadcheck.report.styles import LINE_STYLES
 from loadcheck.report.view import ReportView
 from loadcheck.results import LoadSummary
+from loadcheck.testing import example_crane_path
 
 DOI = "10.5220/0009816300590067"
 DEMO_PAGE_LIMIT = 16
+"""Issue 11: the demo of the example's 8 configurations × 7 drives in at most 16 pages."""
+WORKING_RANGE_PAGES = 2
+"""Issue 14 gave the example a working range: its section (heat maps, envelope) adds at
+most this many pages; everything else of the range is in the JSON and the appendix."""
 
 
 @pytest.fixture(scope="module")
@@ -85,8 +90,18 @@ def test_the_torque_limit_prints_in_kilonewton_metres(demo):
     assert "400000 kN·m" not in text
 
 
+def test_the_example_without_its_working_range_is_at_most_16_pages(tmp_path):
+    data = json.loads(example_crane_path().read_text(encoding="utf-8"))
+    del data["working_range"]
+    source = tmp_path / "crane.json"
+    source.write_text(json.dumps(data), encoding="utf-8")
+    pdf = tmp_path / "summary.pdf"
+    assert cli.main(["run", str(source), "--pdf", str(pdf), "--quiet"]) in (0, 1)
+    assert len(PdfReader(pdf).pages) <= DEMO_PAGE_LIMIT
+
+
 def test_the_demo_is_concise(demo):
-    assert len(demo["pages"]) <= DEMO_PAGE_LIMIT
+    assert len(demo["pages"]) <= DEMO_PAGE_LIMIT + WORKING_RANGE_PAGES
     # identical methods share one section, unverified values are listed once
     text = _flat(" ".join(demo["pages"]))
     assert "Methods iso8686-1:2012 = iso8686-3:2018" in text
@@ -244,9 +259,14 @@ def test_no_binding_method_is_said_on_page_one(make_summary, registry, render, p
 
 
 def test_a_binding_method_that_did_not_run(make_summary, registry, render, page_texts):
-    summary = make_summary(design={"phi5_assumed": 1.5, "proof_method": "nowhere:1"})
+    # an unregistered binding method is refused at validation; one left out by --method
+    # runs nothing, and the document says so
+    full = make_summary(design={"phi5_assumed": 1.5, "proof_method": "iso8686-1:2012"})
+    summary = full.model_copy(update={
+        "methods": [m for m in full.methods if m.id != "iso8686-1:2012"],
+        "results": [r for r in full.results if r.method != "iso8686-1:2012"]})
     first = _flat(page_texts(render(summary, registry))[0])
-    assert "No verdict" in first and "nowhere:1" in first
+    assert "No verdict" in first and "iso8686-1:2012" in first
 
 
 def test_methods_that_did_not_apply_are_named_with_the_reason(make_summary, registry, render,

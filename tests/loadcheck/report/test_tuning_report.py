@@ -23,6 +23,7 @@ TARGET = 2.4
 
 def _data() -> dict:
     data = json.loads(EXAMPLE_JSON.read_text(encoding="utf-8"))
+    del data["working_range"]  # two explicit configurations: the test is about the PDF
     data["configurations"] = [data["configurations"][i] for i in (0, 4)]
     data["drives"] = [data["drives"][i] for i in (4, 2)]  # one feasible, one not
     data["analysis"] = {"damping_ratio": 0.05, "coast_times_s": [0.0, 5.0, 10.0]}
