@@ -118,8 +118,9 @@ def _run(loaded: LoadedInput, registry: PluginRegistry, selected: list[Registere
         method = registered.descriptor
         own = crane.model_copy(deep=True)
         options = MappingProxyType(copy.deepcopy(dict(own.method_options.get(method.id, {}))))
+        own_configurations = [c.model_copy() for c in configurations]  # floats and text only
         cases = [Case(crane=own, configuration=c, drive=d, options=options)
-                 for c in configurations_of(own) for d in own.drives]
+                 for c in own_configurations for d in own.drives]
         gathered = MethodColumns(method, arrays, keep_tables)
         for start in range(0, len(cases), CHUNK_CASES):
             chunk = cases[start:start + CHUNK_CASES]

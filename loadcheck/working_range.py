@@ -92,9 +92,7 @@ def resolve(configuration: Configuration, index: int) -> ResolvedConfiguration:
     derived: tuple[str, ...] = ()
     if k2 is None or m2 is None:
         assert w1 is not None and w2 is not None  # the model requires one complete pair
-        parameters = identify(c.load_kg, c.rope_length_m, w1, w2)
-        k2 = float(parameters.structure_stiffness_n_per_m[0])
-        m2 = float(parameters.structure_mass_kg[0])
+        k2, m2 = identify_one(c.load_kg, c.rope_length_m, w1, w2)
         derived = ("structure_stiffness_n_per_m", "structure_mass_kg")
     elif w1 is None or w2 is None:
         omega1, omega2 = frequencies_of(c.load_kg, c.rope_length_m, k2, m2)
@@ -109,6 +107,23 @@ def resolve(configuration: Configuration, index: int) -> ResolvedConfiguration:
 
 
 # ---- eq. 4 forward, eqs. 5–6 backward ---------------------------------------------------
+
+
+def identify_one(load_kg: float, rope_length_m: float, omega1_rad_s: float,
+                 omega2_rad_s: float) -> tuple[float, float]:
+    """k2, m2 of one configuration (eqs. 5–6, as `identify` does for a batch, the same
+    operations on floats: a configuration at a time costs microseconds, not tens)."""
+    if not 0 < omega1_rad_s < math.sqrt(GRAVITY_M_S2 / rope_length_m) < omega2_rad_s:
+        parameters = identify(load_kg, rope_length_m, omega1_rad_s, omega2_rad_s)  # raises
+        return (float(parameters.structure_stiffness_n_per_m[0]),
+                float(parameters.structure_mass_kg[0]))
+    m1, w1, w2 = load_kg, omega1_rad_s, omega2_rad_s
+    k1 = m1 * GRAVITY_M_S2 / rope_length_m
+    # squares as products, as numpy computes them (libm's pow may differ in the last bit)
+    a1 = k1 - m1 * (w1 * w1)
+    a2 = k1 - m1 * (w2 * w2)
+    return (-k1 * (m1 * m1) * (w1 * w1) * (w2 * w2) / (a1 * a2),
+            -(k1 * k1) * m1 / (a1 * a2))
 
 def frequencies_of(load_kg: ArrayLike, rope_length_m: ArrayLike, stiffness_n_per_m: ArrayLike,
                    mass_kg: ArrayLike) -> tuple[FloatArray, FloatArray]:

@@ -286,3 +286,21 @@ def test_generation_is_the_same_as_validation_saw(range_data):
     assert crane.working_range is not None
     points = generate(crane.working_range)
     assert [p.name for p in points] == [c.name for c in configurations_of(crane)[1:]]
+
+
+def test_one_configuration_is_identified_exactly_as_the_batch():
+    """`identify_one` (one configuration, floats) gives the bits of `identify` (numpy)."""
+    from loadcheck.dynamics.vibration_model import identify
+    from loadcheck.working_range import identify_one
+
+    rng = np.random.default_rng(11)
+    for _ in range(2000):
+        rope = rng.uniform(0.7, 46.0)
+        pendulum = (9.81 / rope) ** 0.5
+        load, w1, w2 = (rng.uniform(500, 20000), pendulum * rng.uniform(0.3, 0.99),
+                        pendulum * rng.uniform(1.01, 4.0))
+        batch = identify(load, rope, w1, w2)
+        assert identify_one(load, rope, w1, w2) == (
+            float(batch.structure_stiffness_n_per_m[0]), float(batch.structure_mass_kg[0]))
+    with pytest.raises(ValueError, match="ω1 < √"):
+        identify_one(1000.0, 5.0, 2.0, 3.0)  # ω1 above √(g/l) = 1.4 rad/s
