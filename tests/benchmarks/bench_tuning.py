@@ -20,6 +20,7 @@ child).
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import subprocess
 import sys
@@ -35,9 +36,19 @@ EXAMPLE = Path(__file__).parents[2] / "templates" / "example-crane.json"
 TARGET_S = 20.0
 
 
-def grid_stage() -> None:
+def explicit_example(folder: Path) -> Path:
+    """The example's 8 explicit configurations × 7 drives (issue 15's benchmark); the
+    example's working range adds 180 configurations (`--with-working-range`)."""
+    data = json.loads(EXAMPLE.read_text(encoding="utf-8"))
+    data.pop("working_range", None)
+    path = folder / "example-explicit.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+def grid_stage(source: Path) -> None:
     registry = load_plugins()
-    loaded = read_input(EXAMPLE, registry, {})
+    loaded = read_input(source, registry, {})
     wall, cpu = time.perf_counter(), time.process_time()
     result = tuning.tune(loaded, registry, check=False, search_acceleration_time=False)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
@@ -50,17 +61,17 @@ def grid_stage() -> None:
           f"{cpu / cases * 1e3:.2f} ms CPU per case")
 
 
-def whole_command() -> None:
+def whole_command(source: Path) -> None:
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "tuning.json"
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         wall = time.perf_counter()
-        done = subprocess.run([sys.executable, "-m", "loadcheck.cli", "tune", str(EXAMPLE),
+        done = subprocess.run([sys.executable, "-m", "loadcheck.cli", "tune", str(source),
                                "--json", str(out), "--quiet"], capture_output=True, text=True)
         wall = time.perf_counter() - wall
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    print(f"2. loadcheck tune {EXAMPLE.name} (grid, acceleration-time search, check): "
+    print(f"2. loadcheck tune {source.name} (grid, acceleration-time search, check): "
           f"exit {done.returncode}, wall {wall:.1f} s, CPU {cpu:.1f} s, peak memory "
           f"{after.ru_maxrss / 1024:.0f} MB")
     for line in done.stdout.splitlines():
@@ -71,10 +82,14 @@ def whole_command() -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-cli", action="store_true", help="only the jerk-time grid")
+    parser.add_argument("--with-working-range", action="store_true",
+                        help="the example as shipped, its working range included")
     args = parser.parse_args()
-    grid_stage()
-    if not args.skip_cli:
-        whole_command()
+    with tempfile.TemporaryDirectory() as folder:
+        source = EXAMPLE if args.with_working_range else explicit_example(Path(folder))
+        grid_stage(source)
+        if not args.skip_cli:
+            whole_command(source)
 
 
 if __name__ == "__main__":
