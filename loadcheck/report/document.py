@@ -150,14 +150,23 @@ def build_report(
         footer_centre=f"input {prov.input.file_name} · SHA-256 {short_hash(prov.input.sha256)}",
         footer_right=f"loadcheck {prov.loadcheck_version}",
     )
-    document = _Document(output, view, furniture)
+    crane = view.crane.crane
+    document = ProofDocument(
+        output, title=f"{TITLE_TEXT}: {crane.manufacturer} {crane.model}",
+        author=crane.prepared_by or "",
+        subject=f"input {prov.input.file_name}, SHA-256 {prov.input.sha256}",
+        version=prov.loadcheck_version, created=view.created,
+        keywords=f"loadcheck run {prov.run_id}")
     document.build(story, canvasmaker=functools.partial(ReportCanvas, furniture=furniture))
     return document.page_count
 
 
-class _Document(BaseDocTemplate):
-    def __init__(self, output: BinaryIO, view: ReportView, furniture: PageFurniture):
-        crane = view.crane.crane
+class ProofDocument(BaseDocTemplate):
+    """The A4 document of every loadcheck PDF: one body frame, the page furniture, the
+    metadata, and the creation date given (reproducible bytes)."""
+
+    def __init__(self, output: BinaryIO, *, title: str, author: str, subject: str,
+                 version: str, created: datetime, keywords: str = ""):
         super().__init__(
             output,
             pagesize=PAGE_SIZE,
@@ -165,17 +174,16 @@ class _Document(BaseDocTemplate):
             rightMargin=MARGIN_SIDE,
             topMargin=MARGIN_TOP,
             bottomMargin=MARGIN_BOTTOM,
-            title=f"{TITLE_TEXT}: {crane.manufacturer} {crane.model}",
-            author=crane.prepared_by or "",
-            subject=f"input {view.summary.provenance.input.file_name}, SHA-256 "
-                    f"{view.summary.provenance.input.sha256}",
-            creator=f"loadcheck {view.summary.provenance.loadcheck_version}",
-            keywords=f"loadcheck run {view.summary.provenance.run_id}",
-            producer=f"loadcheck {view.summary.provenance.loadcheck_version} (reportlab)",
+            title=title,
+            author=author,
+            subject=subject,
+            creator=f"loadcheck {version}",
+            keywords=keywords,
+            producer=f"loadcheck {version} (reportlab)",
             invariant=1,
             pageCompression=1,
         )
-        self._created = view.created
+        self._created = created
         self.page_count = 0
         frame = Frame(MARGIN_SIDE, MARGIN_BOTTOM, FRAME_WIDTH,
                       PAGE_SIZE[1] - MARGIN_TOP - MARGIN_BOTTOM, id="body",

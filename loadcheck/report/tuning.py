@@ -9,19 +9,13 @@ bytes for the same input and version (the date from ``SOURCE_DATE_EPOCH`` or the
 from __future__ import annotations
 
 import io
-import time
-from datetime import datetime
 from functools import partial
 
 from reportlab.lib import colors
 from reportlab.lib.units import mm
-from reportlab.lib.utils import TimeStamp
 from reportlab.platypus import (
-    BaseDocTemplate,
     CondPageBreak,
     Flowable,
-    Frame,
-    PageTemplate,
     Paragraph,
     Spacer,
     Table,
@@ -30,6 +24,7 @@ from reportlab.platypus import (
 
 from loadcheck.report import fonts
 from loadcheck.report.charts import ReferenceLine, figure_block
+from loadcheck.report.document import ProofDocument
 from loadcheck.report.formatting import factor, number, short_hash, xml
 from loadcheck.report.pages import PageFurniture, ReportCanvas
 from loadcheck.report.styles import (
@@ -41,11 +36,7 @@ from loadcheck.report.styles import (
     FRAME_WIDTH,
     H1,
     LIGHT,
-    MARGIN_BOTTOM,
-    MARGIN_SIDE,
-    MARGIN_TOP,
     NOTE,
-    PAGE_SIZE,
     PASS,
     RULE,
     SUBTITLE,
@@ -82,7 +73,12 @@ def tuning_pdf_bytes(tuning: Tuning) -> tuple[bytes, int]:
         footer_right=f"loadcheck {_version()}",
     )
     buffer = io.BytesIO()
-    document = _Document(buffer, tuning)
+    crane = tuning.crane.crane
+    document = ProofDocument(
+        buffer, title=f"{TITLE_TEXT}: {crane.manufacturer} {crane.model}",
+        author=crane.prepared_by or "",
+        subject=f"input {tuning.file_name}, SHA-256 {tuning.sha256}",
+        version=_version(), created=tuning.created)
     document.build(story, canvasmaker=partial(ReportCanvas, furniture=furniture))
     return buffer.getvalue(), document.page_count
 
@@ -373,39 +369,3 @@ def _curve_table(tuning: Tuning, d: DriveTuning) -> list[Flowable]:
 # --------------------------------------------------------------------------- document
 
 
-class _Document(BaseDocTemplate):
-    def __init__(self, output: io.BytesIO, tuning: Tuning):
-        crane = tuning.crane.crane
-        super().__init__(
-            output, pagesize=PAGE_SIZE, leftMargin=MARGIN_SIDE, rightMargin=MARGIN_SIDE,
-            topMargin=MARGIN_TOP, bottomMargin=MARGIN_BOTTOM,
-            title=f"{TITLE_TEXT}: {crane.manufacturer} {crane.model}",
-            author=crane.prepared_by or "",
-            subject=f"input {tuning.file_name}, SHA-256 {tuning.sha256}",
-            creator=f"loadcheck {_version()}",
-            producer=f"loadcheck {_version()} (reportlab)",
-            invariant=1, pageCompression=1,
-        )
-        self._created = tuning.created
-        self.page_count = 0
-        frame = Frame(MARGIN_SIDE, MARGIN_BOTTOM, FRAME_WIDTH,
-                      PAGE_SIZE[1] - MARGIN_TOP - MARGIN_BOTTOM, id="body",
-                      leftPadding=0, rightPadding=0, topPadding=0, bottomPadding=0)
-        self.addPageTemplates([PageTemplate("page", [frame], onPage=self._on_page)])
-
-    def _on_page(self, canvas: ReportCanvas, _doc: BaseDocTemplate) -> None:
-        if self.page_count == 0:
-            _set_creation_date(canvas, self._created)
-        canvas.draw_page_furniture()
-        self.page_count = canvas.getPageNumber()
-
-
-def _set_creation_date(canvas: ReportCanvas, created: datetime) -> None:
-    """The PDF's CreationDate/ModDate: the tuning's date (invariant mode writes 2000)."""
-    stamp = TimeStamp(invariant=1)
-    epoch = int(created.timestamp())
-    stamp.t = epoch
-    stamp.lt = time.gmtime(epoch)
-    stamp.YMDhms = tuple(stamp.lt)[:6]
-    stamp.dhh = stamp.dmm = 0
-    canvas._doc._timeStamp = stamp

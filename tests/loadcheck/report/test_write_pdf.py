@@ -80,7 +80,7 @@ def test_a_failure_leaves_an_existing_report_untouched(make_summary, registry, t
         # fail while reportlab is already writing pages
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(report_document._Document, "build", broken_build)
+    monkeypatch.setattr(report_document.ProofDocument, "build", broken_build)
     with pytest.raises(OutputError, match="No space left on device"):
         write_pdf(target, summary, registry)
     assert target.read_bytes() == before
