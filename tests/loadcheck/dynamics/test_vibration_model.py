@@ -7,23 +7,11 @@ import pytest
 
 from loadcheck import GRAVITY_M_S2
 from loadcheck.dynamics import modal_system
-from loadcheck.dynamics.vibration_model import TwoMassParameters, identify, rope_stiffness
-
-
-def natural_frequencies(parameters: TwoMassParameters) -> tuple[np.ndarray, np.ndarray]:
-    """ω1, ω2: the roots of the characteristic equation (eq. 4), batched.
-
-    det(K − ω²M) = m1·m2·ω⁴ − (k1·m2 + m1·k2 + m1·k1)·ω² + k1·k2 = 0.
-    """
-    m1, m2 = parameters.load_mass_kg, parameters.structure_mass_kg
-    k1, k2 = parameters.rope_stiffness_n_per_m, parameters.structure_stiffness_n_per_m
-    a = m1 * m2
-    b = -(k1 * m2 + m1 * k2 + m1 * k1)
-    c = k1 * k2
-    root = np.sqrt(b**2 - 4 * a * c)
-    # the two roots without cancellation: q = −(b − √Δ)/2 (b < 0), ω² = q/a and c/q
-    big = (-b + root) / 2
-    return np.sqrt(c / big), np.sqrt(big / a)
+from loadcheck.dynamics.vibration_model import (
+    identify,
+    natural_frequencies,
+    rope_stiffness,
+)
 
 
 def test_identification_round_trip_gives_back_omega1_omega2(random_model):
