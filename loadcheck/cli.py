@@ -45,6 +45,7 @@ from loadcheck.output import STDOUT, Output, Terminated, check_targets, publish
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.progress import progress_bar
 from loadcheck.results import LoadSummary
+from loadcheck.working_range import configurations_of
 
 if TYPE_CHECKING:
     from loadcheck.report import ReportOptions
@@ -560,7 +561,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
     print(terminal_text(
         f"{args.input}: valid, read by {loaded.reader}: {crane.crane.manufacturer} "
         f"{crane.crane.model}, {len(crane.masses.items)} mass items, "
-        f"{len(crane.drives)} drives, {len(crane.configurations)} configurations"))
+        f"{len(crane.drives)} drives, {len(crane.configurations)} configurations"
+        + (f", {len(configurations_of(crane)) - len(crane.configurations)} more from the "
+           "working range" if crane.working_range is not None else "")))
     estimate = budget.estimate(crane, [r.descriptor.id for r in selected])
     print(estimate.describe())
     budget.check(estimate, limits)
