@@ -178,13 +178,7 @@ def run_summary(
     :raises AssertionError: when the method is not registered, with every plugin problem
         the plugin manager reported (a plugin that failed to import, a malformed data file).
     """
-    registry = load_registry(*plugins, installed=installed)
-    if method_id not in registry.methods:
-        problems = "".join(f"\n  - {e}" for e in registry.errors) or " none reported"
-        raise AssertionError(
-            f"method {method_id!r} is not registered; registered: "
-            f"{', '.join(sorted(registry.methods)) or 'none'}; plugin problems:{problems}"
-        )
+    registry = _registry_with(method_id, plugins, installed)
     return engine.run(_loaded(crane), registry, [method_id], created=TEST_RUN_TIME)
 
 
@@ -213,6 +207,15 @@ def method_descriptor(method_id: str, *plugins: Plugin, installed: bool = True
 
     :raises AssertionError: when the method is not registered (with the plugin problems).
     """
+    return _registry_with(method_id, plugins, installed).methods[method_id].descriptor
+
+
+def _registry_with(method_id: str, plugins: Sequence[Plugin], installed: bool
+                   ) -> PluginRegistry:
+    """The plugins loaded as `load_registry` does; fails unless `method_id` registered.
+
+    :raises AssertionError: naming the registered methods and every plugin problem.
+    """
     registry = load_registry(*plugins, installed=installed)
     if method_id not in registry.methods:
         problems = "".join(f"\n  - {e}" for e in registry.errors) or " none reported"
@@ -220,7 +223,7 @@ def method_descriptor(method_id: str, *plugins: Plugin, installed: bool = True
             f"method {method_id!r} is not registered; registered: "
             f"{', '.join(sorted(registry.methods)) or 'none'}; plugin problems:{problems}"
         )
-    return registry.methods[method_id].descriptor
+    return registry
 
 
 def _loaded(crane: CraneDefinition | LoadedInput | None) -> LoadedInput:
