@@ -131,6 +131,12 @@ class CaseArrays:
     def tangential_acceleration_m_s2(self) -> NDArray[np.float64]:
         return self.radius_m * self.acceleration_rad_s2
 
+    @property
+    def slewing_torque_rigid_nm(self) -> NDArray[np.float64]:
+        """ω̇·(Σ m_i·r_i² + J_drive + m1·r²)."""
+        return self.acceleration_rad_s2 * (self.structure_inertia_kg_m2
+                                           + self.load_inertia_kg_m2)
+
 
 def case_arrays(crane: CraneDefinition, configurations: Sequence[ResolvedConfiguration],
                 drives: Sequence[Drive], table: ColumnTable) -> CaseArrays:
@@ -176,8 +182,7 @@ def _info(name: str, column: Column | tuple[str, str], kind: str, source: str | 
 def rigid_body_table(crane: CraneDefinition, arrays: CaseArrays) -> RigidBody:
     """The rigid-body kinetics of every case, once for the run."""
     values = {
-        "slewing_torque_rigid_nm": arrays.acceleration_rad_s2
-        * (arrays.structure_inertia_kg_m2 + arrays.load_inertia_kg_m2),
+        "slewing_torque_rigid_nm": arrays.slewing_torque_rigid_nm,
         "tangential_acceleration_m_s2": arrays.tangential_acceleration_m_s2,
         "acceleration_time_s": arrays.speed_rad_s / arrays.acceleration_rad_s2,
         "structure_inertia_kg_m2": np.full(arrays.size, arrays.structure_inertia_kg_m2),
@@ -316,8 +321,7 @@ def method_results(
     verdicts = [factor_verdict(g, crane.design.phi5_assumed, factors[g]) for g in governing]
     limit = crane.design.drive_torque_limit_nm
     if limit is not None:
-        rigid_torque = wd * (arrays.structure_inertia_kg_m2 + arrays.load_inertia_kg_m2)
-        rigid_torque = np.where(ok, rigid_torque, np.nan)
+        rigid_torque = np.where(ok, arrays.slewing_torque_rigid_nm, np.nan)
         verdicts.append(torque_verdict("slewing_torque_rigid_nm", limit, rigid_torque))
         verdicts.append(torque_verdict("slewing_torque_design_nm", limit,
                                        core["slewing_torque_design_nm"]))
