@@ -29,7 +29,13 @@ from numpy.typing import NDArray
 
 from loadcheck import GRAVITY_M_S2
 from loadcheck.crane import CraneDefinition, Drive
-from loadcheck.descriptors import Column, MethodDescriptor, MethodResult, NotApplicable
+from loadcheck.descriptors import (
+    Column,
+    MethodDescriptor,
+    MethodResult,
+    NotApplicable,
+    ResultBatch,
+)
 from loadcheck.plausibility import case_warnings
 from loadcheck.results import (
     CaseResult,
@@ -211,6 +217,44 @@ Outcome = MethodResult | NotApplicable | str
 """What the engine hands in per case: the method's answer, or the error text."""
 
 
+@dataclass(frozen=True)
+class CheckedBatch:
+    """The usable rows of a `ResultBatch`: where their cases are in the chunk, and their
+    values (checked: declared, numeric, finite)."""
+
+    batch: ResultBatch
+    position: NDArray[np.intp]
+    """Chunk position of the case of each usable row."""
+    row: NDArray[np.intp]
+    """The batch's row of each."""
+    factors: dict[str, NDArray[np.float64]]
+    quantities: dict[str, NDArray[np.float64]]
+
+
+@dataclass
+class Answers:
+    """A method's answers for a chunk of cases (`loadcheck.engine.evaluate_cases`)."""
+
+    each: list[Outcome | None]
+    """Per case: its `MethodResult`, `NotApplicable` or error text; None where a row of
+    one of the `batches` answers it."""
+    batches: list[CheckedBatch]
+
+    def __len__(self) -> int:
+        return len(self.each)
+
+    def governing_values(self, names: Sequence[str]) -> NDArray[np.float64]:
+        """(cases, names): |factor| of each case, NaN where it has none."""
+        out = np.full((len(self.each), len(names)), np.nan)
+        for k, outcome in enumerate(self.each):
+            if isinstance(outcome, MethodResult):
+                out[k] = [abs(outcome.factors[n]) for n in names]
+        for b in self.batches:
+            for j, name in enumerate(names):
+                out[b.position, j] = np.abs(b.factors[name])
+        return out
+
+
 class MethodColumns:
     """A method's outcomes gathered chunk by chunk into columns (memory stays bounded:
     only the tables that can still be a governing case's are kept)."""
@@ -227,10 +271,14 @@ class MethodColumns:
         self.tables: dict[int, list[Table]] = {}
         self._best: dict[object, tuple[float, int]] = {}
 
-    def add(self, start: int, outcomes: Sequence[Outcome]) -> None:
-        """The outcomes of cases start, start + 1, …"""
-        candidates: dict[int, list[Table]] = {}
-        for i, outcome in enumerate(outcomes, start):
+    def add(self, start: int, answers: Answers | Sequence[Outcome]) -> None:
+        """The answers of cases start, start + 1, …"""
+        if not isinstance(answers, Answers):
+            answers = Answers(list(answers), [])
+        providers: dict[int, Callable[[], Sequence[Table]]] = {}
+        for i, outcome in enumerate(answers.each, start):
+            if outcome is None:
+                continue
             if isinstance(outcome, str):
                 self.status[i], self.reason[i] = "error", outcome
                 continue
@@ -244,21 +292,62 @@ class MethodColumns:
             for message in outcome.warnings:
                 self.warnings.setdefault(message, []).append(i)
             if outcome.tables:
-                candidates[i] = list(outcome.tables)
-        if self.keep_tables == "all":
-            self.tables.update(candidates)
+                providers[i] = (lambda t=outcome.tables: t)
+        for b in answers.batches:
+            cases = b.position + start
+            for name, values in b.factors.items():
+                self.factors[name][cases] = values
+            for name, values in b.quantities.items():
+                self.quantities[name][cases] = values
+            position_of_row = dict(zip(b.row.tolist(), cases.tolist(), strict=True))
+            for row, messages in b.batch.warnings.items():
+                i = position_of_row.get(row)
+                if i is not None:
+                    for message in messages:
+                        self.warnings.setdefault(message, []).append(i)
+            if b.batch.tables is not None:
+                build = b.batch.tables
+                for row, i in position_of_row.items():
+                    providers[i] = (lambda build=build, row=row: build(row))
+        if not providers:
             return
+        wanted = sorted(providers)
+        if self.keep_tables != "all":
+            wanted = self._new_best(wanted)
+        for i in wanted:
+            self.tables[i] = self._built(i, providers[i])
+        if self.keep_tables != "all":
+            best = {i for _, i in self._best.values()}
+            for i in [i for i in self.tables if i not in best]:
+                del self.tables[i]
+
+    def _new_best(self, candidates: list[int]) -> list[int]:
+        """Of the cases with tables (ascending), those that become the largest governing
+        value overall or of their drive (the first of equal values stays)."""
+        index = np.array(candidates, dtype=np.intp)
         governing = list(self.descriptor.governing)
-        for i, tables in candidates.items():
-            value = max((abs(self.factors[g][i]) for g in governing), default=0.0)
-            for key in ("all", int(self.arrays.drive[i])):
-                best = self._best.get(key)
-                if best is None or value > best[0]:
-                    self._best[key] = (value, i)
-                    self.tables[i] = tables
-        wanted = {i for _, i in self._best.values()}
-        for i in [i for i in self.tables if i not in wanted]:
-            del self.tables[i]
+        value = (np.max(np.abs(np.stack([self.factors[g][index] for g in governing])), axis=0)
+                 if governing else np.zeros(index.size))
+        value = np.where(np.isnan(value), -np.inf, value)
+        drive = self.arrays.drive[index]
+        chosen = []
+        for key, among in (("all", np.arange(index.size)),
+                           *((int(d), np.flatnonzero(drive == d)) for d in np.unique(drive))):
+            k = among[int(np.argmax(value[among]))]
+            best = self._best.get(key)
+            if best is None or value[k] > best[0]:
+                self._best[key] = (float(value[k]), int(index[k]))
+                chosen.append(int(index[k]))
+        return sorted(set(chosen))
+
+    def _built(self, i: int, provider: Callable[[], Sequence[Table]]) -> list[Table]:
+        try:
+            return list(provider())
+        except Exception as exc:  # a table is never worth the run; say it instead
+            self.warnings.setdefault(
+                f"{self.descriptor.id} could not build its tables for this case "
+                f"({type(exc).__name__}: {exc})", []).append(i)
+            return []
 
     def finish(self, crane: CraneDefinition) -> MethodResults:
         return method_results(self.descriptor, self, crane, self.arrays)
@@ -266,16 +355,11 @@ class MethodColumns:
 
 def method_results(
     descriptor: MethodDescriptor,
-    gathered: MethodColumns | Sequence[Outcome],
+    gathered: MethodColumns,
     crane: CraneDefinition,
     arrays: CaseArrays,
-    keep_tables: str = "governing",
 ) -> MethodResults:
-    """The columnar results of one method from its outcomes (in case order)."""
-    if not isinstance(gathered, MethodColumns):
-        columns = MethodColumns(descriptor, arrays, keep_tables)
-        columns.add(0, gathered)
-        gathered = columns
+    """The columnar results of one method from its gathered outcomes."""
     n = arrays.size
     status, reason = gathered.status, gathered.reason
     factors, quantities = gathered.factors, gathered.quantities
@@ -524,3 +608,48 @@ def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | 
             if not math.isfinite(value):
                 return f"{descriptor.id} gave {kind} {name} = {float(value)!r}, not a finite number"
     return None
+
+
+def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch
+                  ) -> tuple[str | None, dict[str, NDArray[np.float64]],
+                             dict[str, NDArray[np.float64]], dict[int, str]]:
+    """A `ResultBatch`'s columns as float arrays: (why the whole batch cannot be used,
+    factors, quantities, why single rows cannot: a value that is not finite)."""
+    n = len(batch.cases)
+    factors, quantities = dict(batch.factors), dict(batch.quantities)
+    if factors.keys() != descriptor.factors.keys():
+        missing = [name for name in descriptor.factors if name not in factors]
+        if missing:
+            return f"{descriptor.id} gave no value for the factors {missing}", {}, {}, {}
+        unknown = [name for name in factors if name not in descriptor.factors]
+        return (f"{descriptor.id} gave factors {unknown} it does not declare in its "
+                "MethodDescriptor"), {}, {}, {}
+    if not quantities.keys() <= descriptor.quantities.keys():
+        unknown = [name for name in quantities if name not in descriptor.quantities]
+        return (f"{descriptor.id} gave quantities {unknown} it does not declare in its "
+                "MethodDescriptor"), {}, {}, {}
+    bad = [k for k in batch.warnings
+           if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < n]
+    if bad or not all(isinstance(m, str) for ms in batch.warnings.values() for m in ms):
+        return (f"{descriptor.id} gave batch warnings that are not texts by row 0…{n - 1}"
+                f"{f' (rows {bad[:3]})' if bad else ''}"), {}, {}, {}
+    if batch.tables is not None and not callable(batch.tables):
+        return f"{descriptor.id} gave batch tables that are not a function of the row", {}, {}, {}
+    out: list[dict[str, NDArray[np.float64]]] = [{}, {}]
+    for kind, given, into in (("factor", factors, out[0]), ("quantity", quantities, out[1])):
+        for name, values in given.items():
+            column = np.asarray(values)
+            if column.dtype.kind not in "fiu" or column.shape != (n,):
+                return (f"{descriptor.id} gave {kind} {name} as {column.dtype} values of shape "
+                        f"{column.shape}, not one number for each of its {n} cases"), {}, {}, {}
+            into[name] = column.astype(float, copy=False)
+    rows: dict[int, str] = {}
+    for kind, columns in (("factor", out[0]), ("quantity", out[1])):
+        for name, column in columns.items():
+            finite = np.isfinite(column)
+            if finite.all():
+                continue
+            for k in np.flatnonzero(~finite).tolist():
+                rows.setdefault(k, f"{descriptor.id} gave {kind} {name} = {float(column[k])!r}, "
+                                   "not a finite number")
+    return None, out[0], out[1], rows

@@ -5,7 +5,8 @@ A method plugin needs these concepts and no others:
 1. `hookimpl` and the ``register`` callback of `loadcheck_register_methods`;
 2. `MethodDescriptor`: id, standard, edition, title, clauses, `evaluate`;
 3. `Case`: one configuration × drive of the crane, with the method's options;
-4. `MethodResult`: the method's factors and quantities for one case (plain floats);
+4. `MethodResult`: the method's factors and quantities for one case (plain floats), or
+   `ResultBatch`: the same for many cases as columns (for methods that compute with numpy);
 5. `NotApplicable`: the method does not apply to a case, and why;
 6. `Column`: unit, description, source and clause of one factor or quantity, given once;
 7. the factor `roles` (which factor acts on the structure's inertia forces, on the hoist
@@ -29,6 +30,8 @@ from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.results import Table
 
 if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
     from loadcheck.working_range import ResolvedConfiguration
 
 Role = Literal["structure_inertia", "load_inertia", "centrifugal"]
@@ -108,7 +111,44 @@ class NotApplicable:
     reason: str
 
 
-Outcome = MethodResult | NotApplicable
+@dataclass(frozen=True, eq=False)
+class ResultBatch:
+    """`MethodResult`s of many cases as columns: row k answers ``cases[k]``.
+
+    The fast form for a method that computes a whole batch with numpy: the core takes the
+    columns as they are, checks them at once, and builds a case's tables only if it
+    keeps them. It means exactly what one `MethodResult` per case would.
+    """
+
+    cases: Sequence[Case]
+    factors: Mapping[str, ArrayLike]
+    """Every factor the descriptor declares: one finite number per case."""
+    quantities: Mapping[str, ArrayLike] = field(default_factory=dict)
+    """Declared quantities, one finite number per case. A quantity that some cases lack
+    is left out of their batch: return those cases in a batch of their own."""
+    warnings: Mapping[int, Sequence[str]] = field(default_factory=dict)
+    """Warnings by row, for the rows that have any."""
+    tables: Callable[[int], Sequence[Table]] | None = None
+    """The tables of row k, called only for the cases whose tables the summary keeps
+    (the governing ones, or every case with ``--tables all``)."""
+
+    def results(self) -> list[MethodResult]:
+        """The same answers as one `MethodResult` per case (for tests and inspection)."""
+        import numpy as np
+
+        factors = {n: np.asarray(v, dtype=float).tolist() for n, v in self.factors.items()}
+        quantities = {n: np.asarray(v, dtype=float).tolist()
+                      for n, v in self.quantities.items()}
+        return [
+            MethodResult(case, factors={n: v[k] for n, v in factors.items()},
+                         quantities={n: v[k] for n, v in quantities.items()},
+                         tables=list(self.tables(k)) if self.tables is not None else (),
+                         warnings=list(self.warnings.get(k, ())))
+            for k, case in enumerate(self.cases)
+        ]
+
+
+Outcome = MethodResult | ResultBatch | NotApplicable
 EvaluateCases = Callable[[Sequence[Case]], Iterable[Outcome]]
 
 
@@ -118,9 +158,10 @@ class MethodDescriptor:
 
     `id` is stable: ``standard:edition`` (``iso8686-3:2018``) or author-year for a model
     from the literature (``stoelzner2020``). `evaluate` takes a batch of cases and
-    returns one `MethodResult` or `NotApplicable` per case, in any order (matched by
-    identity). If it raises, the core calls it again case by case and records the
-    cases that still raise as errors; the run goes on.
+    returns one `MethodResult` or `NotApplicable` per case, or `ResultBatch`es covering
+    several cases each, in any order (matched by identity). If it raises, the core calls
+    it again case by case and records the cases that still raise as errors; the run goes
+    on.
     """
 
     id: str

@@ -11,16 +11,28 @@ from collections.abc import Callable, Iterator, Sequence
 from datetime import UTC, datetime
 from types import MappingProxyType
 
+import numpy as np
+
 from loadcheck import __version__
 from loadcheck.case_results import (
+    Answers,
+    CheckedBatch,
     MethodColumns,
     Outcome,
+    batch_columns,
     case_arrays,
     configuration_table,
     finite_problem,
     rigid_body_table,
 )
-from loadcheck.descriptors import Case, LoadedInput, MethodDescriptor, MethodResult, NotApplicable
+from loadcheck.descriptors import (
+    Case,
+    LoadedInput,
+    MethodDescriptor,
+    MethodResult,
+    NotApplicable,
+    ResultBatch,
+)
 from loadcheck.errors import InputError, Problem, UsageError
 from loadcheck.plausibility import input_warnings
 from loadcheck.plugin_manager import PluginRegistry, RegisteredMethod
@@ -212,48 +224,102 @@ def _where(loaded: LoadedInput, path: str) -> str:
     return loaded.locations.get(path, path)
 
 
-def evaluate_cases(method: MethodDescriptor, cases: Sequence[Case]) -> list[Outcome]:
-    """The method's outcome for each case, in case order: a `MethodResult`, a
-    `NotApplicable`, or the text of the error that case gave.
+def evaluate_cases(method: MethodDescriptor, cases: Sequence[Case]) -> Answers:
+    """The method's answers for the cases, in case order: per case a `MethodResult`, a
+    `NotApplicable` or the text of the error that case gave, and the checked rows of the
+    method's `ResultBatch`es.
 
     The method evaluates the whole batch; if that raises, each case again on its own, so
     one bad case does not take the batch down. Results are matched to cases by identity.
     """
     if not cases:
-        return []
+        return Answers([], [])
     try:
         answers = list(method.evaluate(cases))
     except MemoryError:
         raise
     except (Exception, SystemExit) as exc:  # isolate the failing case below
         if len(cases) == 1:
-            return [_failure(method, exc)]
-        return [evaluate_cases(method, [case])[0] for case in cases]
+            return Answers([_failure(method, exc)], [])
+        each: list[Outcome | None] = []
+        batches: list[CheckedBatch] = []
+        for k, case in enumerate(cases):
+            alone = evaluate_cases(method, [case])
+            each.extend(alone.each)
+            batches.extend(_moved(b, k) for b in alone.batches)
+        return Answers(each, batches)
     return _matched(method, cases, answers)
 
 
+def _moved(checked: CheckedBatch, position: int) -> CheckedBatch:
+    return CheckedBatch(checked.batch, checked.position + position, checked.row,
+                        checked.factors, checked.quantities)
+
+
 def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[object]
-             ) -> list[Outcome]:
+             ) -> Answers:
     index = {id(case): k for k, case in enumerate(cases)}
     out: list[Outcome | None] = [None] * len(cases)
+    answered = np.zeros(len(cases), dtype=bool)
+    twice: set[int] = set()
     stray = []
+    batches: list[CheckedBatch] = []
     for answer in answers:
+        if isinstance(answer, ResultBatch):
+            positions = [index.get(id(case), -1) for case in answer.cases]
+            if any(k < 0 or cases[k] is not case
+                   for k, case in zip(positions, answer.cases, strict=True)):
+                stray.append(answer)
+                continue
+            position = np.array(positions, dtype=np.intp)
+            twice.update(position[answered[position]].tolist())
+            if np.unique(position).size < position.size:
+                values, counts = np.unique(position, return_counts=True)
+                twice.update(values[counts > 1].tolist())
+            answered[position] = True
+            problem, factors, quantities, bad_rows = batch_columns(method, answer)
+            if problem is not None:
+                for k in positions:
+                    out[k] = problem
+                continue
+            for row, message in bad_rows.items():
+                out[positions[row]] = message
+            keep = np.ones(position.size, dtype=bool)
+            keep[list(bad_rows)] = False
+            rows = np.flatnonzero(keep)
+            batches.append(CheckedBatch(
+                answer, position[rows], rows,
+                {n: v[rows] for n, v in factors.items()},
+                {n: v[rows] for n, v in quantities.items()}))
+            continue
         case = getattr(answer, "case", None)
         k = index.get(id(case))
         if not isinstance(answer, MethodResult | NotApplicable) or k is None \
                 or cases[k] is not case:
             stray.append(answer)
             continue
-        if out[k] is not None:
-            out[k] = f"{method.id} returned more than one result for this case"
+        if answered[k]:
+            twice.add(k)
             continue
+        answered[k] = True
         out[k] = _checked(method, answer)
+    if twice:
+        for k in twice:
+            out[k] = f"{method.id} returned more than one result for this case"
+        for i, b in enumerate(batches):
+            keep = ~np.isin(b.position, list(twice))
+            if not keep.all():
+                batches[i] = CheckedBatch(b.batch, b.position[keep], b.row[keep],
+                                          {n: v[keep] for n, v in b.factors.items()},
+                                          {n: v[keep] for n, v in b.quantities.items()})
     missing = f"{method.id} returned no result for this case"
     if stray:
-        missing += (f" (it returned {len(stray)} object(s) that are not a MethodResult or "
-                    "NotApplicable of a case it was given, e.g. "
+        missing += (f" (it returned {len(stray)} object(s) that are not a MethodResult, "
+                    "ResultBatch or NotApplicable of cases it was given, e.g. "
                     f"{type(stray[0]).__name__})")
-    return [missing if o is None else o for o in out]
+    for k in np.flatnonzero(~answered).tolist():
+        out[k] = missing
+    return Answers(out, batches)
 
 
 def _checked(method: MethodDescriptor, answer: MethodResult | NotApplicable) -> Outcome:

@@ -48,7 +48,16 @@ from typing import Any
 from loadcheck import engine
 from loadcheck.case_results import HOIST_LOAD
 from loadcheck.crane import CraneDefinition
-from loadcheck.descriptors import Column, LoadedInput, MethodDescriptor
+from loadcheck.descriptors import (
+    Case,
+    Column,
+    LoadedInput,
+    MethodDescriptor,
+    MethodResult,
+    NotApplicable,
+    Outcome,
+    ResultBatch,
+)
 from loadcheck.hookspecs import PROJECT_NAME
 from loadcheck.plugin_manager import PluginRegistry, load_plugins
 from loadcheck.readers.json_reader import read_json
@@ -199,6 +208,23 @@ def run_method(
     return run_summary(method_id, *plugins, crane=crane, installed=installed).for_method(
         method_id
     )
+
+
+def results_by_case(outcomes: Iterable[Outcome], cases: Sequence[Case]
+                    ) -> list[MethodResult | NotApplicable]:
+    """What a method's ``evaluate`` returned, as one `MethodResult` or `NotApplicable` per
+    case in the order of `cases` (`ResultBatch`es unrolled, matched by identity).
+
+    :raises AssertionError: when a case has no answer, or more than one.
+    """
+    found: dict[int, MethodResult | NotApplicable] = {}
+    for outcome in outcomes:
+        for answer in outcome.results() if isinstance(outcome, ResultBatch) else [outcome]:
+            assert id(answer.case) not in found, f"two answers for {answer.case}"
+            found[id(answer.case)] = answer
+    missing = [k for k, case in enumerate(cases) if id(case) not in found]
+    assert not missing, f"no answer for the cases at {missing}"
+    return [found[id(case)] for case in cases]
 
 
 def method_descriptor(method_id: str, *plugins: Plugin, installed: bool = True

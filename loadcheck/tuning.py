@@ -51,7 +51,7 @@ from numpy.typing import NDArray
 
 from loadcheck import __version__, engine
 from loadcheck.crane import MAX_TIME_S, Configuration, CraneDefinition, Drive
-from loadcheck.descriptors import Case, LoadedInput, MethodDescriptor, MethodResult, NotApplicable
+from loadcheck.descriptors import Case, LoadedInput, MethodDescriptor, NotApplicable
 from loadcheck.errors import InputError, Problem, UsageError
 from loadcheck.plugin_manager import PluginRegistry
 
@@ -366,13 +366,13 @@ class _Evaluator:
         for start in range(0, len(pairs), CHUNK_CASES):
             chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options)
                      for c, d in pairs[start:start + CHUNK_CASES]]
-            for k, outcome in enumerate(engine.evaluate_cases(self.method, chunk)):
-                if isinstance(outcome, MethodResult):
-                    values[start + k] = [abs(outcome.factors[n]) for n in names]
-                elif isinstance(outcome, NotApplicable):
+            answers = engine.evaluate_cases(self.method, chunk)
+            values[start:start + len(chunk)] = answers.governing_values(names)
+            for k, outcome in enumerate(answers.each):
+                if isinstance(outcome, NotApplicable):
                     failures[start + k] = f"{self.method.id} does not apply: {outcome.reason}"
-                else:
-                    failures[start + k] = str(outcome)
+                elif isinstance(outcome, str):
+                    failures[start + k] = outcome
             self.cases_evaluated += len(chunk)
             if progress is not None:
                 progress(len(chunk))

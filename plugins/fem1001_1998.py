@@ -47,7 +47,7 @@ from numpy.typing import NDArray
 
 from loadcheck import hookimpl
 from loadcheck.crane import CraneDefinition, Drive
-from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
+from loadcheck.descriptors import Case, Column, MethodDescriptor, ResultBatch
 from loadcheck.dynamics import modal_system, response, slewing_acceleration
 from loadcheck.dynamics.sweep import (
     PERIODS_AFTER_MOTION,
@@ -126,8 +126,8 @@ def loadcheck_register_methods(
         )
 
 
-def _evaluator(edition: Edition) -> Callable[[Sequence[Case]], list[MethodResult]]:
-    def evaluate(cases: Sequence[Case]) -> list[MethodResult]:
+def _evaluator(edition: Edition) -> Callable[[Sequence[Case]], list[ResultBatch]]:
+    def evaluate(cases: Sequence[Case]) -> list[ResultBatch]:
         return evaluate_cases(edition, cases)
 
     return evaluate
@@ -325,71 +325,82 @@ def quantity_columns(edition: Edition) -> dict[str, Column]:
     }
 
 
-def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[MethodResult]:
-    """FEM 1.001 factors of every case; the sweeps run as few solver batches."""
+def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[ResultBatch]:
+    """FEM 1.001 factors of every case as columns; the sweeps run as few solver batches."""
     models = [TwoMassModel.of(c.crane, c.configuration) for c in cases]
-    found = coast_time_sweeps(
+    sweeps = coast_time_sweeps(
         cases, np.stack([m.mass_matrix() for m in models]),
         np.stack([m.stiffness_matrix() for m in models]),
         np.stack([m.load_vector() for m in models]),
         np.array([m.omega_r_rad_s for m in models]), SWING)
-    return [_result(edition, case, model, sweep)
-            for case, model, sweep in zip(cases, models, found, strict=True)]
-
-
-def _result(edition: Edition, case: Case, model: TwoMassModel,
-            sweep: CoastTimeSweep) -> MethodResult:
     data = edition.data
-    drive = case.drive
-    t_a = drive.acceleration_time_s
-    a_m = model.radius_m * drive.acceleration_rad_s2
-    mu = model.mass_ratio
-    scale = model.rope_stiffness_n_m / (model.load_mass_kg * a_m)
-    coast, q, t_max, _ = sweep.worst()
-    psi = abs(float(q[SWING])) * scale
-    psi_by_coast = sweep.peak * scale
+    n = len(cases)
+
+    def each(value: Callable[[TwoMassModel, Case], float]) -> NDArray[np.float64]:
+        return np.array([value(m, c) for m, c in zip(models, cases, strict=True)], dtype=float)
+
+    m1 = each(lambda m, _c: m.load_mass_kg)
+    m2 = each(lambda m, _c: m.reduced_mass_kg)
+    k1 = each(lambda m, _c: m.rope_stiffness_n_m)
+    mu = each(lambda m, _c: m.mass_ratio)
+    omega_r = each(lambda m, _c: m.omega_r_rad_s)
+    period = each(lambda m, _c: m.period_r_s)
+    t_a = each(lambda _m, c: c.drive.acceleration_time_s)
+    a_m = each(lambda m, c: m.radius_m * c.drive.acceleration_rad_s2)
+    scale = k1 / (m1 * a_m)
+    worst = sweeps.worst()
+    psi = np.abs(worst.q[:, SWING]) * scale
     quantities = {
-        "reduced_mass_kg": model.reduced_mass_kg,
-        "rope_stiffness_n_per_m": model.rope_stiffness_n_m,
+        "reduced_mass_kg": m2,
+        "rope_stiffness_n_per_m": k1,
         "mass_ratio": mu,
-        "omega_a_rad_s": model.omega_a_rad_s,
-        "omega_b_rad_s": model.omega_b_rad_s,
-        "omega_r_rad_s": model.omega_r_rad_s,
-        "period_r_s": model.period_r_s,
-        "beta": t_a / model.period_r_s,
-        "driving_force_n": (model.load_mass_kg + model.reduced_mass_kg) * a_m,
-        "coast_time_s": coast,
-        "t_max_s": t_max,
-        "rope_force_max_n": psi * model.load_mass_kg * a_m,
-        "psi_load_speed_held": psi_load_speed_held(mu, model.omega_r_rad_s * t_a),
-        "simulated_duration_s": sweep.window_s,
+        "omega_a_rad_s": each(lambda m, _c: m.omega_a_rad_s),
+        "omega_b_rad_s": each(lambda m, _c: m.omega_b_rad_s),
+        "omega_r_rad_s": omega_r,
+        "period_r_s": period,
+        "beta": t_a / period,
+        "driving_force_n": (m1 + m2) * a_m,
+        "coast_time_s": worst.coast_time_s,
+        "t_max_s": worst.t_max_s,
+        "rope_force_max_n": psi * m1 * a_m,
+        "psi_load_speed_held": np.array([psi_load_speed_held(u, w * t) for u, w, t in
+                                         zip(mu.tolist(), omega_r.tolist(), t_a.tolist(),
+                                             strict=True)]),
+        "simulated_duration_s": sweeps.window_s,
     }
-    warnings = [CRITICISM]
+    factors = {
+        "psi_structure": np.full(n, float(data.factors["psi_structure"].value or 0.0)),
+        "psi_load": psi,
+        "psi_load_envelope": np.array([psi_load_envelope(u) for u in mu.tolist()]),
+        "phi5_centrifugal": np.full(n, float(data.factors["phi5_centrifugal"].value or 0.0)),
+    }
+    warnings = {i: [CRITICISM] for i in range(n)}
+    for i, message in sweeps.missed_worst("psi_load", scale).items():
+        warnings[i].append(message)
+
+    def tables(i: int) -> list[Table]:
+        return [_sweep_table(sweeps[i], float(scale[i]), float(psi[i]),
+                             float(worst.coast_time_s[i]), float(worst.t_max_s[i]))]
+
+    return [ResultBatch(cases=cases, factors=factors, quantities=quantities,
+                        warnings=warnings, tables=tables)]
+
+
+def _sweep_table(sweep: CoastTimeSweep, scale: float, psi: float, coast_time_s: float,
+                 t_max_s: float) -> Table:
+    """psi_load and t_max over the listed t_B of one case (and the continuous search's
+    worst t_B, where it beats them)."""
+    psi_by_coast = sweep.peak * scale
     rows = np.column_stack([sweep.coast_times_s, psi_by_coast, sweep.t_max_s]).tolist()
     if sweep.continuous is not None and psi > float(np.max(psi_by_coast)):
-        rows.append([coast, psi, t_max])
+        rows.append([coast_time_s, psi, t_max_s])
         rows.sort(key=lambda r: r[0])
-    missed = sweep.missed_worst("psi_load", scale)
-    if missed is not None:
-        warnings.append(missed)
-    tables = [Table.model_construct(
+    return Table.model_construct(
         title="FEM 1.001 hoist-load factor over the coast time t_B",
         columns=["coast time t_B", "psi_load", "t_max"],
         units=["s", "1", "s"],
         rows=rows,
         plot_columns=["psi_load"],
-    )]
-    return MethodResult(
-        case,
-        factors={
-            "psi_structure": float(data.factors["psi_structure"].value or 0.0),
-            "psi_load": psi,
-            "psi_load_envelope": psi_load_envelope(mu),
-            "phi5_centrifugal": float(data.factors["phi5_centrifugal"].value or 0.0),
-        },
-        quantities=quantities,
-        tables=tables,
-        warnings=warnings,
     )
 
 

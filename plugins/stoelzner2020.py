@@ -37,13 +37,12 @@ from numpy.typing import NDArray
 
 from loadcheck import hookimpl
 from loadcheck.crane import CraneDefinition, Drive
-from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
+from loadcheck.descriptors import Case, Column, MethodDescriptor, ResultBatch
 from loadcheck.dynamics import modal_system, response, slewing_acceleration
-from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, CoastTimeSweep
+from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, CoastTimeSweep, CoastTimeSweeps
 from loadcheck.dynamics.vibration_model import (
     LOAD,
     STRUCTURE,
-    TwoMassParameters,
     case_parameters,
     vibration_model_sweeps,
 )
@@ -157,44 +156,72 @@ def factor_pair(x1: float, x2: float, x1_static: float, x2_static: float
     return abs(ratio), (-1.0 if ratio < 0 else 1.0) * x1 / x1_static
 
 
-def evaluate_cases(cases: Sequence[Case]) -> list[MethodResult]:
-    """Factors of every case; all t_B sweeps of the batch run vectorised."""
-    parameters, found = vibration_model_sweeps(cases)
+def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
+    """Factors of every case as columns; all t_B sweeps of the batch run vectorised.
+
+    Cases with the continuous t_B search come in a batch of their own, since only they
+    have its two quantities.
+    """
+    parameters, sweeps = vibration_model_sweeps(cases)
     a_m = np.array([c.configuration.radius_m * c.drive.acceleration_rad_s2 for c in cases])
     x1_static, x2_static = parameters.quasi_static(a_m)
-    return [
-        _result(case, parameters, i, sweep, float(x1_static[i]), float(x2_static[i]))
-        for i, (case, sweep) in enumerate(zip(cases, found, strict=True))
-    ]
+    worst = sweeps.worst()
+    phi_s, phi_p = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE], x1_static, x2_static)
+    owner = np.repeat(np.arange(len(cases)), np.diff(sweeps.starts))
+    _, sweep_p = factors_at(sweeps.q_m[:, LOAD], sweeps.q_m[:, STRUCTURE],
+                            x1_static[owner], x2_static[owner])
+    factors = {"phi5_structure": phi_s, "phi5_load": phi_p,
+               "phi5_centrifugal": np.ones(len(cases))}
+    quantities = {
+        "coast_time_s": worst.coast_time_s,
+        "t_max_s": worst.t_max_s,
+        "rope_stiffness_n_per_m": parameters.rope_stiffness_n_per_m,
+        "pendulum_frequency_rad_s": np.array([c.configuration.pendulum_frequency_rad_s
+                                              for c in cases]),
+        "x1_static_m": x1_static,
+        "x1_at_t_max_m": worst.q[:, LOAD],
+        "x2_at_t_max_m": worst.q[:, STRUCTURE],
+        "phi5_load_max_over_sweep": np.maximum.reduceat(sweep_p, sweeps.starts[:-1]),
+        "simulated_duration_s": sweeps.window_s,
+    }
+    warnings = _warnings(cases, sweeps, np.abs(1.0 / x2_static))
+
+    def tables(i: int) -> list[Table]:
+        return [_sweep_table(sweeps[i], float(x1_static[i]), float(x2_static[i]))]
+
+    searched = sweeps.has_continuous
+    continuous = {"coast_time_continuous_s": np.full(len(cases), np.nan),
+                  "phi5_structure_continuous": np.full(len(cases), np.nan)}
+    c = sweeps.continuous_case
+    continuous["coast_time_continuous_s"][c] = sweeps.continuous_coast_time_s
+    continuous["phi5_structure_continuous"][c] = np.abs(
+        sweeps.continuous_q[:, STRUCTURE] / x2_static[c])
+    batches = []
+    for rows, extra in ((np.flatnonzero(~searched), {}),
+                        (np.flatnonzero(searched), continuous)):
+        if rows.size == 0:
+            continue
+        batches.append(ResultBatch(
+            cases=[cases[i] for i in rows.tolist()],
+            factors={n: v[rows] for n, v in factors.items()},
+            quantities={n: v[rows] for n, v in (*quantities.items(), *extra.items())},
+            warnings={k: warnings[i] for k, i in enumerate(rows.tolist()) if i in warnings},
+            tables=lambda k, rows=rows: tables(int(rows[k]))))
+    return batches
 
 
-def _result(case: Case, p: TwoMassParameters, i: int, sweep: CoastTimeSweep,
-            x1_static: float, x2_static: float) -> MethodResult:
-    coast, q, t_max, _ = sweep.worst()
-    x1, x2 = float(q[LOAD]), float(q[STRUCTURE])
-    phi_s, phi_p = factor_pair(x1, x2, x1_static, x2_static)
+def _sweep_table(sweep: CoastTimeSweep, x1_static: float, x2_static: float) -> Table:
+    """Φ5,s, Φ5,p and t_max over the listed t_B of one case (and the continuous search's
+    worst t_B, if it ran)."""
     sweep_s, sweep_p = factors_at(sweep.q_m[:, LOAD], sweep.q_m[:, STRUCTURE],
                                   x1_static, x2_static)
-    quantities = {
-        "coast_time_s": coast,
-        "t_max_s": t_max,
-        "rope_stiffness_n_per_m": float(p.rope_stiffness_n_per_m[i]),
-        "pendulum_frequency_rad_s": case.configuration.pendulum_frequency_rad_s,
-        "x1_static_m": x1_static,
-        "x1_at_t_max_m": x1,
-        "x2_at_t_max_m": x2,
-        "phi5_load_max_over_sweep": float(np.max(sweep_p)),
-        "simulated_duration_s": sweep.window_s,
-    }
     rows = np.column_stack([sweep.coast_times_s, sweep_s, sweep_p, sweep.t_max_s]).tolist()
     if sweep.continuous is not None:
         t_b, q_c, t_c = sweep.continuous
         c_s, c_p = factor_pair(float(q_c[LOAD]), float(q_c[STRUCTURE]), x1_static, x2_static)
-        quantities["coast_time_continuous_s"] = t_b
-        quantities["phi5_structure_continuous"] = c_s
         rows.append([t_b, c_s, c_p, t_c])
         rows.sort(key=lambda r: r[0])
-    table = Table.model_construct(
+    return Table.model_construct(
         title="Vibration model: dynamic factors over the coast time t_B"
         + (" (with the continuous search's worst t_B)" if sweep.continuous is not None else ""),
         columns=["coast time t_B", "phi5_structure", "phi5_load", "t_max"],
@@ -202,25 +229,19 @@ def _result(case: Case, p: TwoMassParameters, i: int, sweep: CoastTimeSweep,
         rows=rows,
         plot_columns=["phi5_structure", "phi5_load"],
     )
-    return MethodResult(
-        case,
-        factors={"phi5_structure": phi_s, "phi5_load": phi_p, "phi5_centrifugal": 1.0},
-        quantities=quantities,
-        tables=[table],
-        warnings=_warnings(case, sweep, abs(1.0 / x2_static)),
-    )
 
 
-def _warnings(case: Case, sweep: CoastTimeSweep, scale: float) -> list[str]:
-    analysis = case.crane.analysis
-    out = []
-    if sweep.window_extended:
-        out.append(
+def _warnings(cases: Sequence[Case], sweeps: CoastTimeSweeps, scale: NDArray[np.float64]
+              ) -> dict[int, list[str]]:
+    """By case: the lengthened window, and the listed t_B that miss the worst."""
+    out: dict[int, list[str]] = {}
+    for i in np.flatnonzero(sweeps.window_extended).tolist():
+        analysis = cases[i].crane.analysis
+        out.setdefault(i, []).append(
             f"analysis.duration_s = {analysis.duration_s:g} s does not hold the longest motion "
             f"and {PERIODS_AFTER_MOTION} periods 2π/ω1 after it; simulated a longer window")
-    missed = sweep.missed_worst("Φ5,s", scale)
-    if missed is not None:
-        out.append(missed)
+    for i, message in sweeps.missed_worst("Φ5,s", scale).items():
+        out.setdefault(i, []).append(message)
     return out
 
 

@@ -11,13 +11,16 @@ linear system M·q̈ + K·q = b·φ̈) this module
   the smallest and largest listed value (`worst_coast_time`);
 - searches a fixed window per case: ``analysis.duration_s``, or, if longer, the longest
   cycle and `PERIODS_AFTER_MOTION` damped periods of the slowest elastic mode after it;
-- and says when the listed coast times miss the worst one (`CoastTimeSweep.missed_worst`).
+- and says when the listed coast times miss the worst one (`CoastTimeSweeps.missed_worst`).
+
+The result is columnar (`CoastTimeSweeps`), so that a method computes its factors for
+the whole batch at once; ``sweeps[i]`` gives one case's `CoastTimeSweep`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -44,7 +47,7 @@ MISSED_WORST_TOLERANCE = 1e-6
 @dataclass(frozen=True)
 class CoastTimeSweep:
     """The t_B sweep of one case: the response at t_max for each listed t_B, and the
-    continuous search's worst t_B if it ran."""
+    continuous search's worst t_B if it ran (one row of `CoastTimeSweeps`)."""
 
     dof: int
     coast_times_s: FloatArray
@@ -62,32 +65,118 @@ class CoastTimeSweep:
         """|q_dof(t_max)| per listed t_B."""
         return np.abs(self.q_m[:, self.dof])
 
-    def worst(self) -> tuple[float, FloatArray, float, bool]:
-        """(t_B, q at t_max, t_max, found by the continuous search) of the largest peak."""
-        return self._worst
+
+@dataclass(frozen=True)
+class Worst:
+    """The worst t_B of every case of a `CoastTimeSweeps` (the largest |q_dof|)."""
+
+    coast_time_s: FloatArray
+    q: FloatArray
+    """(cases, n): every coordinate at t_max."""
+    t_max_s: FloatArray
+    continuous: NDArray[np.bool_]
+    """True where the continuous search found it (above every listed t_B)."""
+
+
+@dataclass(frozen=True)
+class CoastTimeSweeps:
+    """The t_B sweeps of a batch of cases, as columns: rows ``starts[i]:starts[i + 1]``
+    are case i's listed t_B. ``sweeps[i]`` is case i's `CoastTimeSweep`."""
+
+    dof: int
+    coast_times_s: FloatArray
+    """(rows,): the listed t_B of every case, one after another."""
+    q_m: FloatArray
+    """(rows, n): every coordinate at t_max, per row."""
+    t_max_s: FloatArray
+    starts: NDArray[np.intp]
+    """(cases + 1,): where each case's rows start."""
+    window_s: FloatArray
+    window_extended: NDArray[np.bool_]
+    continuous_case: NDArray[np.intp]
+    """The cases for which the continuous search ran, ascending."""
+    continuous_coast_time_s: FloatArray
+    continuous_q: FloatArray
+    continuous_t_max_s: FloatArray
+
+    def __len__(self) -> int:
+        return self.starts.size - 1
+
+    def __getitem__(self, i: int) -> CoastTimeSweep:
+        rows = slice(int(self.starts[i]), int(self.starts[i + 1]))
+        k = int(np.searchsorted(self.continuous_case, i))
+        found = k < self.continuous_case.size and self.continuous_case[k] == i
+        return CoastTimeSweep(
+            dof=self.dof, coast_times_s=self.coast_times_s[rows], q_m=self.q_m[rows],
+            t_max_s=self.t_max_s[rows], window_s=float(self.window_s[i]),
+            window_extended=bool(self.window_extended[i]),
+            continuous=(float(self.continuous_coast_time_s[k]), self.continuous_q[k],
+                        float(self.continuous_t_max_s[k])) if found else None)
+
+    def __iter__(self) -> Iterator[CoastTimeSweep]:
+        return (self[i] for i in range(len(self)))
 
     @cached_property
-    def _worst(self) -> tuple[float, FloatArray, float, bool]:
-        i = int(self.peak.argmax())
-        if self.continuous is not None and abs(self.continuous[1][self.dof]) > self.peak[i]:
-            t_b, q, t_max = self.continuous
-            return t_b, q, t_max, True
-        return float(self.coast_times_s[i]), self.q_m[i], float(self.t_max_s[i]), False
+    def peak(self) -> FloatArray:
+        """|q_dof(t_max)| per row."""
+        return np.abs(self.q_m[:, self.dof])
 
-    def missed_worst(self, factor: str, scale: float) -> str | None:
-        """The warning when the continuous search beats every listed t_B; `scale` turns
-        |q_dof| into the factor the method reports."""
-        if self.continuous is None:
-            return None
-        listed = float(np.max(self.peak)) * scale
-        t_b, q, _ = self.continuous
-        found = abs(float(q[self.dof])) * scale
-        if not found > listed * (1 + MISSED_WORST_TOLERANCE):
-            return None
-        return (f"the listed coast times miss the worst case: t_B = {t_b:.4g} s gives {factor} "
-                f"= {found:.4f}, {found / listed - 1:+.2%} above the listed values' "
-                f"{listed:.4f} (continuous coast-time search); the factors use t_B = "
-                f"{t_b:.4g} s")
+    @cached_property
+    def listed_worst_row(self) -> NDArray[np.intp]:
+        """(cases,): the row of each case's largest listed peak (the first of equals)."""
+        return segment_argmax(self.peak, self.starts)
+
+    @cached_property
+    def has_continuous(self) -> NDArray[np.bool_]:
+        """(cases,): True where the continuous search ran."""
+        out = np.zeros(len(self), dtype=bool)
+        out[self.continuous_case] = True
+        return out
+
+    def worst(self) -> Worst:
+        """Per case the t_B of the largest peak: a listed one, or the continuous search's
+        where it is larger."""
+        row = self.listed_worst_row
+        coast, q, t_max = self.coast_times_s[row], self.q_m[row], self.t_max_s[row]
+        found = np.zeros(len(self), dtype=bool)
+        c = self.continuous_case
+        if c.size:
+            better = np.abs(self.continuous_q[:, self.dof]) > self.peak[row[c]]
+            chosen = c[better]
+            found[chosen] = True
+            coast[chosen] = self.continuous_coast_time_s[better]
+            q[chosen] = self.continuous_q[better]
+            t_max[chosen] = self.continuous_t_max_s[better]
+        return Worst(coast_time_s=coast, q=q, t_max_s=t_max, continuous=found)
+
+    def missed_worst(self, factor: str, scale: FloatArray) -> dict[int, str]:
+        """The warning, by case, where the continuous search beats every listed t_B;
+        ``scale`` (cases,) turns |q_dof| into the factor the method reports."""
+        c = self.continuous_case
+        if c.size == 0:
+            return {}
+        listed = self.peak[self.listed_worst_row[c]] * scale[c]
+        found = np.abs(self.continuous_q[:, self.dof]) * scale[c]
+        out = {}
+        for k in np.flatnonzero(found > listed * (1 + MISSED_WORST_TOLERANCE)).tolist():
+            t_b = float(self.continuous_coast_time_s[k])
+            out[int(c[k])] = (
+                f"the listed coast times miss the worst case: t_B = {t_b:.4g} s gives "
+                f"{factor} = {found[k]:.4f}, {found[k] / listed[k] - 1:+.2%} above the listed "
+                f"values' {listed[k]:.4f} (continuous coast-time search); the factors use "
+                f"t_B = {t_b:.4g} s")
+        return out
+
+
+def segment_argmax(values: FloatArray, starts: NDArray[np.intp]) -> NDArray[np.intp]:
+    """Index of the largest value of each segment ``starts[i]:starts[i + 1]`` (every
+    segment non-empty; the first of equal values)."""
+    top = np.maximum.reduceat(values, starts[:-1])
+    owner = np.repeat(np.arange(starts.size - 1), np.diff(starts))
+    hits = np.flatnonzero(values == top[owner])
+    first = np.ones(hits.size, dtype=bool)
+    first[1:] = owner[hits[1:]] != owner[hits[:-1]]
+    return hits[first]
 
 
 def coast_time_sweeps(
@@ -97,8 +186,8 @@ def coast_time_sweeps(
     load: NDArray[np.float64],
     slowest_frequency_rad_s: NDArray[np.float64],
     dof: int,
-) -> list[CoastTimeSweep]:
-    """The sweep of every case; ``mass``, ``stiffness`` (n, d, d) and ``load`` (n, d) per case,
+) -> CoastTimeSweeps:
+    """The sweeps of every case; ``mass``, ``stiffness`` (n, d, d) and ``load`` (n, d) per case,
     ``slowest_frequency_rad_s`` (n,) of the slowest elastic mode (for the window)."""
     n = len(cases)
     drives = [c.drive for c in cases]
@@ -147,14 +236,17 @@ def coast_time_sweeps(
                 continuous[i] = (float(search.coast_time_s[k]), search.peak.q[k].copy(),
                                  float(search.peak.t_max[k]))
 
-    starts = np.concatenate([[0], np.cumsum([c.size for c in coast_lists])])
-    return [
-        CoastTimeSweep(
-            dof=dof, coast_times_s=coast_lists[i], q_m=q[starts[i]:starts[i + 1]],
-            t_max_s=t_max[starts[i]:starts[i + 1]], window_s=float(window[i]),
-            window_extended=bool(needed[i] > duration[i]), continuous=continuous.get(i))
-        for i in range(n)
-    ]
+    starts = np.concatenate([[0], np.cumsum([c.size for c in coast_lists])]).astype(np.intp)
+    ordered = sorted(continuous)
+    n_dof = mass.shape[-1]
+    return CoastTimeSweeps(
+        dof=dof, coast_times_s=coast_of_row, q_m=q, t_max_s=t_max, starts=starts,
+        window_s=window, window_extended=needed > duration,
+        continuous_case=np.array(ordered, dtype=np.intp),
+        continuous_coast_time_s=np.array([continuous[i][0] for i in ordered], dtype=float),
+        continuous_q=np.array([continuous[i][1] for i in ordered],
+                              dtype=float).reshape(-1, n_dof),
+        continuous_t_max_s=np.array([continuous[i][2] for i in ordered], dtype=float))
 
 
 def damped_period_s(frequency_rad_s: float, damping_ratio: float) -> float:

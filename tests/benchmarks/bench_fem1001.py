@@ -21,7 +21,7 @@ from loadcheck.plugins import fem1001_1998 as fem
 
 from loadcheck.descriptors import Case
 from loadcheck.standards_data import load_editions
-from loadcheck.testing import example_crane
+from loadcheck.testing import example_crane, results_by_case
 from loadcheck.working_range import configurations_of
 
 REPO = Path(__file__).resolve().parents[2]
@@ -76,6 +76,7 @@ def main() -> None:
     worst = 0.0
     checked = 0
     start = time.perf_counter()
+    results = results_by_case(results, cases)
     for case, result in zip(cases, results, strict=True):
         model = fem.TwoMassModel.of(crane, case.configuration)
         coasts = (crane.analysis.coast_times_s if args.all

@@ -168,7 +168,8 @@ def test_a_missing_duplicate_or_stray_result_is_a_case_error(two_mass_data):
     assert records[1].factors["phi"].value == pytest.approx(own_factor_of(summary, records[1]))
     assert records[2].error.startswith("sloppy:1 returned no result for this case")
     assert records[3].error.startswith("sloppy:1 returned no result for this case")
-    assert "not a MethodResult or NotApplicable of a case it was given" in records[3].error
+    assert "not a MethodResult, ResultBatch or NotApplicable of cases it was given" \
+        in records[3].error
     assert summary.failed
 
 

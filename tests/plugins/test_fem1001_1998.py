@@ -32,7 +32,7 @@ from loadcheck.engine import run
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.readers.json_reader import parse_json
 from loadcheck.standards_data import load_editions
-from loadcheck.testing import example_input, load_registry
+from loadcheck.testing import example_input, load_registry, results_by_case
 from loadcheck.working_range import configurations_of
 
 METHOD = "fem1001:1998"
@@ -187,6 +187,11 @@ def sweep_crane(coast_times_s: Sequence[float], damping_ratio: float = 0.0,
                      "damping_ratio": damping_ratio, "duration_s": duration_s},
         "design": {"phi5_assumed": 1.5},
     })
+
+
+def fem_results(edition, cases: list[Case]) -> list:
+    """The method's results for a batch of cases, one per case in their order."""
+    return results_by_case(fem.evaluate_cases(edition, cases), cases)
 
 
 def psi_load_sweep(model: fem.TwoMassModel, d: Drive, coast_times_s: Sequence[float],
@@ -491,9 +496,9 @@ def test_forces_and_torque_use_psi_structure_and_psi_load(example_summary, examp
 def test_batch_and_single_evaluation_agree(edition, example_crane):
     cases = [Case(example_crane, c, d) for c in configurations_of(example_crane)[:3]
              for d in example_crane.drives[:3]]
-    batch = fem.evaluate_cases(edition, cases)
+    batch = fem_results(edition, cases)
     for case, result in zip(cases, batch, strict=True):
-        (single,) = fem.evaluate_cases(edition, [case])
+        (single,) = fem_results(edition, [case])
         assert result.case is case and single.case is case
         assert single.factors["psi_load"] == pytest.approx(result.factors["psi_load"],
                                                            rel=1e-12)
@@ -505,7 +510,7 @@ def test_sweep_picks_the_worst_coast_time(edition, example_crane):
     model = fem.TwoMassModel.of(example_crane, case.configuration)
     coast = np.array(example_crane.analysis.coast_times_s)
     psi, _ = psi_load_sweep(model, case.drive, coast)
-    result = fem.evaluate_cases(edition, [case])[0]
+    (result,) = fem_results(edition, [case])
     assert result.factors["psi_load"] == pytest.approx(psi.max(), rel=1e-12)
     assert result.quantities["coast_time_s"] == coast[int(np.argmax(psi))]
     assert psi.max() > psi.min() * (1 + 1e-3)  # the sweep has a worst t_B to pick
@@ -517,7 +522,7 @@ def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
     example_data["analysis"]["coast_times_s"] = [0.0, 5.0]
     crane = CraneDefinition.model_validate(example_data)
     case = Case(crane, configurations_of(crane)[6], crane.drives[4])
-    result = fem.evaluate_cases(edition, [case])[0]
+    (result,) = fem_results(edition, [case])
     model = fem.TwoMassModel.of(crane, case.configuration)
     fine = np.linspace(0.0, 5.0, 5001)
     psi, _ = psi_load_sweep(model, case.drive, fine)
@@ -630,12 +635,12 @@ def test_search_window_is_the_duration_or_the_cycle_and_two_damped_periods(
     model = fem.TwoMassModel.of(crane, configurations_of(crane)[0])
     t_a = crane.drives[0].acceleration_time_s
     needed = 2 * t_a + 4.0 + 2 * 2 * math.pi / (model.omega_r_rad_s * math.sqrt(1 - zeta**2))
-    (short,) = fem.evaluate_cases(edition, [Case(crane, configurations_of(crane)[0],
+    (short,) = fem_results(edition, [Case(crane, configurations_of(crane)[0],
                                                  crane.drives[0])])
     assert short.quantities["simulated_duration_s"] == pytest.approx(needed, rel=1e-12)
     two_mass_data["analysis"]["duration_s"] = 2 * needed
     crane = CraneDefinition.model_validate(two_mass_data)
-    (long,) = fem.evaluate_cases(edition, [Case(crane, configurations_of(crane)[0],
+    (long,) = fem_results(edition, [Case(crane, configurations_of(crane)[0],
                                                 crane.drives[0])])
     assert long.quantities["simulated_duration_s"] == 2 * needed
     # nothing after the first swings past the motion exceeds them: the same peak

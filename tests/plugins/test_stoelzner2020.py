@@ -25,6 +25,7 @@ from loadcheck.testing import (
     example_input,
     method_descriptor,
     report_problems,
+    results_by_case,
     run_summary,
 )
 from loadcheck.working_range import configurations_of, resolve
@@ -35,9 +36,14 @@ TABLE1_T_A = [7.0, 5.0, 4.0, 10.0, 7.0, 12.0, 15.0]  # t_a = ω/ω̇ of the pape
 
 def evaluate(case: Case) -> MethodResult:
     """The method's result for one case, evaluated on its own."""
-    (result,) = vm.evaluate_cases([case])
+    (result,) = evaluate_all([case])
     assert result.case is case
     return result
+
+
+def evaluate_all(cases: list[Case]) -> list[MethodResult]:
+    """The method's results for a batch of cases, one per case in their order."""
+    return results_by_case(vm.evaluate_cases(cases), cases)
 
 
 # ----------------------------------------------------------------- reference integration
@@ -272,7 +278,7 @@ def test_forces_carry_the_two_factors(example_records):
 def test_batch_equals_one_case_at_a_time():
     crane = example_crane(working_range=False)
     cases = [Case(crane, c, d) for c in configurations_of(crane)[:3] for d in crane.drives]
-    together = vm.evaluate_cases(cases)
+    together = evaluate_all(cases)
     assert [r.case for r in together] == cases
     for case, batched in zip(cases[::5], together[::5], strict=True):
         alone = evaluate(case)
@@ -374,8 +380,8 @@ def test_continuous_search_finds_at_least_the_listed_worst():
     continuous = CraneDefinition.model_validate(data)
     cases = [Case(continuous, c, d) for c in configurations_of(continuous)[:2]
              for d in continuous.drives[:3]]
-    listed = vm.evaluate_cases([Case(crane, c.configuration, c.drive) for c in cases])
-    searched = vm.evaluate_cases(cases)
+    listed = evaluate_all([Case(crane, c.configuration, c.drive) for c in cases])
+    searched = evaluate_all(cases)
     gained = 0
     for a, b in zip(listed, searched, strict=True):
         assert b.factors["phi5_structure"] >= a.factors["phi5_structure"] * (1 - 1e-12)
