@@ -119,7 +119,7 @@ def _no_cyclic_collection() -> Iterator[None]:
 def _run(loaded: LoadedInput, registry: PluginRegistry, selected: list[RegisteredMethod],
          created: datetime | None, keep_tables: str, progress: Progress | None) -> LoadSummary:
     crane = loaded.crane
-    as_read = crane.model_copy(deep=True)
+    as_read = crane  # never handed to a method: each gets a deep copy of its own
     configurations = configurations_of(crane)
     table = configuration_table(configurations)
     arrays = case_arrays(crane, configurations, crane.drives, table)

@@ -1,0 +1,203 @@
+"""`ResultBatch`: a method's answers for many cases as columns.
+
+A batch means exactly what one `MethodResult` per case would: the same summary, the same
+errors for values that cannot be used, row by row, and the tables of a case built only
+when the summary keeps them.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from loadcheck import engine
+from loadcheck.crane import CraneDefinition
+from loadcheck.descriptors import Case, Column, MethodResult, ResultBatch
+from loadcheck.plugin_manager import load_plugins
+from loadcheck.results import Table
+from loadcheck.testing import results_by_case
+from loadcheck.working_range import configurations_of
+from tests.loadcheck.test_engine import (
+    Methods,
+    _loaded,
+    _run,
+    _two_drives,
+    make_method,
+    own_factor,
+)
+
+QUANTITY = {"sway_m": Column("m", "a test quantity", "test source", "§2")}
+
+
+def sway(case: Case) -> float:
+    """A quantity only this case gives."""
+    return case.configuration.load_kg / 1e4 + case.drive.speed_rad_s
+
+
+def table_of(case: Case) -> Table:
+    return Table(title=f"table of {case.configuration.name}, {case.drive.name}",
+                 columns=["x"], units=["1"], rows=[[own_factor(case)]])
+
+
+def per_case(cases):
+    return [MethodResult(c, factors={"phi": own_factor(c), "phi_c": 1.0},
+                         quantities={"sway_m": sway(c)}, tables=[table_of(c)],
+                         warnings=[f"warned {c.drive.name}"] if c.drive.name == "fast" else [])
+            for c in cases]
+
+
+def batched(cases, split: bool = True):
+    """The same answers as `per_case`, in two batches given in reversed case order."""
+    cases = list(cases)
+    halves = [cases[len(cases) // 2:], cases[:len(cases) // 2]] if split else [cases]
+    out = []
+    for part in halves:
+        if not part:
+            continue
+        out.append(ResultBatch(
+            cases=part,
+            factors={"phi": np.array([own_factor(c) for c in part]),
+                     "phi_c": np.ones(len(part))},
+            quantities={"sway_m": [sway(c) for c in part]},
+            warnings={k: [f"warned {c.drive.name}"] for k, c in enumerate(part)
+                      if c.drive.name == "fast"},
+            tables=lambda k, part=part: [table_of(part[k])]))
+    return out
+
+
+def _without_run_id(summary) -> dict:
+    data = json.loads(summary.model_dump_json())
+    for method in data["results"]:
+        method["method"] = "m"
+    for method in data["methods"]:
+        method["id"] = "m"
+    return data
+
+
+@pytest.mark.parametrize("keep_tables", ["governing", "all"])
+def test_a_batch_gives_the_same_summary_as_one_result_per_case(two_mass_data, keep_tables):
+    data = _two_drives(two_mass_data)
+    registry = load_plugins(extra_plugins=[("test_methods", Methods(
+        make_method("each:1", per_case, quantities=QUANTITY),
+        make_method("batch:1", batched, quantities=QUANTITY)))])
+    one = engine.run(_loaded(data), registry, ["each:1"], keep_tables=keep_tables)
+    many = engine.run(_loaded(data), registry, ["batch:1"], keep_tables=keep_tables)
+    assert [r.status for r in many.for_method("batch:1")] == ["ok"] * 4
+    results = many.method_results("batch:1")
+    governing = {results.governing_case, *results.governing_by_drive.values()}
+    assert len(results.tables) == (4 if keep_tables == "all" else len(governing))
+    assert _without_run_id(one) == _without_run_id(many)
+
+
+def test_tables_are_built_only_for_the_cases_the_summary_keeps(two_mass_data):
+    data = _two_drives(two_mass_data)
+    built = []
+
+    def evaluate(cases):
+        (batch,) = batched(cases, split=False)
+        return [ResultBatch(batch.cases, batch.factors, batch.quantities, batch.warnings,
+                            tables=lambda k: built.append(k) or batch.tables(k))]
+
+    results = _run(data, make_method("lazy:1", evaluate, quantities=QUANTITY)
+                   ).method_results("lazy:1")
+    governing = {results.governing_case, *results.governing_by_drive.values()}
+    assert sorted(built) == sorted(governing)  # each built once, and only those
+    assert sorted(t.case for t in results.tables) == sorted(governing)
+    assert len(governing) < 4  # the test would not tell otherwise
+
+
+def test_a_value_that_is_not_finite_fails_its_row_only(two_mass_data):
+    data = _two_drives(two_mass_data)
+
+    def evaluate(cases):
+        (batch,) = batched(cases, split=False)
+        phi = np.array(batch.factors["phi"], dtype=float)
+        phi[2] = math.inf
+        quantities = {"sway_m": np.array(batch.quantities["sway_m"], dtype=float)}
+        quantities["sway_m"][1] = math.nan
+        return [ResultBatch(batch.cases, {**batch.factors, "phi": phi}, quantities)]
+
+    records = _run(data, make_method("nan:1", evaluate, quantities=QUANTITY)).for_method("nan:1")
+    assert [r.status for r in records] == ["ok", "error", "error", "ok"]
+    assert records[1].error == "nan:1 gave quantity sway_m = nan, not a finite number"
+    assert records[2].error == "nan:1 gave factor phi = inf, not a finite number"
+    assert records[0].factors["phi"].value == pytest.approx(own_factor_of_record(records[0]))
+
+
+def own_factor_of_record(record) -> float:
+    load_t = float(record.configuration.split()[0])
+    acceleration = 0.004 if record.drive == "slow" else 0.006
+    return 1 + load_t + 100 * acceleration
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"factors": {"phi_c": [1.0]}}, "gave no value for the factors ['phi']"),
+    ({"factors": {"phi": [2.0], "phi_c": [1.0], "psi": [1.0]}}, "does not declare"),
+    ({"quantities": {"undeclared_m": [1.0]}}, "['undeclared_m'] it does not declare"),
+    ({"factors": {"phi": [2.0, 3.0], "phi_c": [1.0]}}, "not one number for each of its 1"),
+    ({"factors": {"phi": ["2.0"], "phi_c": [1.0]}}, "not one number for each"),
+    ({"factors": {"phi": [True], "phi_c": [1.0]}}, "not one number for each"),
+    ({"warnings": {1: ["out of range"]}}, "not texts by row 0…0"),
+    ({"warnings": {0: [3]}}, "not texts by row"),
+    ({"tables": "not a function"}, "not a function of the row"),
+])
+def test_a_batch_that_cannot_be_read_fails_each_of_its_cases(two_mass_data, change, message):
+    def evaluate(cases):
+        (case,) = cases
+        fields = {"factors": {"phi": [2.0], "phi_c": [1.0]}, **change}
+        return [ResultBatch([case], **fields)]
+
+    (record,) = _run(two_mass_data, make_method("bad:1", evaluate)).for_method("bad:1")
+    assert record.status == "error"
+    assert record.error.startswith("bad:1 ") and message in record.error
+
+
+def test_a_case_answered_twice_or_a_foreign_case_in_a_batch_is_an_error(two_mass_data):
+    data = _two_drives(two_mass_data)
+
+    def evaluate(cases):
+        first, second, third, fourth = cases
+        stranger = Case(fourth.crane, fourth.configuration, fourth.drive, fourth.options)
+        return [
+            *batched([first, second], split=False),
+            MethodResult(first, factors={"phi": 9.0, "phi_c": 1.0}),  # first again
+            *batched([third, stranger], split=False),  # one case it was not given
+        ]
+
+    records = _run(data, make_method("dup:1", evaluate, quantities=QUANTITY)
+                   ).for_method("dup:1")
+    assert [r.status for r in records] == ["error", "ok", "error", "error"]
+    assert records[0].error == "dup:1 returned more than one result for this case"
+    assert records[2].error.startswith("dup:1 returned no result for this case")
+    assert "e.g. ResultBatch" in records[3].error
+
+
+def test_a_table_that_cannot_be_built_is_a_warning_not_a_failed_run(two_mass_data):
+    def evaluate(cases):
+        (batch,) = batched(cases, split=False)
+
+        def broken(k):
+            raise RuntimeError("no table today")
+
+        return [ResultBatch(batch.cases, batch.factors, tables=broken)]
+
+    summary = _run(two_mass_data, make_method("notable:1", evaluate))
+    (record,) = summary.for_method("notable:1")
+    assert record.status == "ok" and record.tables == []
+    assert any("could not build its tables" in w and "no table today" in w
+               for w in record.warnings)
+
+
+def test_results_by_case_unrolls_batches_in_case_order(two_mass_data):
+    data = _two_drives(two_mass_data)
+    crane = CraneDefinition.model_validate(data)
+    cases = [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
+    unrolled = results_by_case(batched(cases), cases)
+    expected = per_case(cases)
+    assert [r.case for r in unrolled] == cases
+    for a, b in zip(unrolled, expected, strict=True):
+        assert a.factors == b.factors and a.quantities == b.quantities
+        assert list(a.tables) == list(b.tables) and list(a.warnings) == list(b.warnings)
