@@ -157,13 +157,14 @@ def main() -> None:
             times[n] = best
         evaluations = (large - small) * 5 * 11
         marginal = (times[large] - times[small]) / evaluations
-        data = crane(3, 2, seed=7)
+        data = crane(6, 5, seed=7)  # drawn as the CLI runs' cases; t_B 0, 10 and 20 s
         reference = []
         for c in data["configurations"]:
             for d in data["drives"]:
-                start = time.perf_counter()
-                integrated_phi5(c, d, 10.0)
-                reference.append(time.perf_counter() - start)
+                for coast in (0.0, 10.0, 20.0):
+                    start = time.perf_counter()
+                    integrated_phi5(c, d, coast)
+                    reference.append(time.perf_counter() - start)
         ivp = float(np.median(reference))
         print(f"   CLI {times[small]:.2f} s for {small} configurations, {times[large]:.2f} s for "
               f"{large}: {marginal * 1e6:.2f} µs per evaluation; solve_ivp {ivp * 1e3:.1f} ms per "
