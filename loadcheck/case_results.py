@@ -57,7 +57,7 @@ from loadcheck.results import (
 from loadcheck.verdicts import factor_verdict, nullable, torque_verdict, verdict_message
 from loadcheck.working_range import (
     ResolvedConfiguration,
-    envelope_over_rope_length,
+    envelope_cases,
     maximum_by,
 )
 
@@ -446,13 +446,7 @@ def method_results(
         governing_case=governing_case,
         governing_by_drive={drive_names[d]: w.index for d, w in maximum_by(
             arrays.drive.tolist(), governing_value.tolist()).items()},
-        envelope=[EnvelopePoint.model_construct(
-            drive=p.drive, load_fraction=p.load_fraction, radius_m=p.radius_m,
-            rope_length_m=p.rope_length_m, case=p.index, value=p.value)
-            for p in envelope_over_rope_length(
-                [drive_names[d] for d in arrays.drive.tolist()],
-                arrays.load_fraction.tolist(), arrays.radius_m.tolist(),
-                arrays.rope_length_m.tolist(), governing_value.tolist())],
+        envelope=_envelope(arrays, drive_names, governing_value),
         design_forces=DesignForces.model_construct(
             inertia_n=_nullable_rows(design_inertia, ok),
             centrifugal_n=_nullable_rows(design_centrifugal, ok)),
@@ -462,6 +456,18 @@ def method_results(
         tables=[CaseTables.model_construct(case=i, tables=t) for i, t in sorted(kept.items())],
         clauses=list(descriptor.clauses),
     )
+
+
+def _envelope(arrays: CaseArrays, drive_names: list[str], governing_value: NDArray[np.float64]
+              ) -> list[EnvelopePoint]:
+    """The envelope over rope length of the governing value (`envelope_over_rope_length`)."""
+    drives = [drive_names[d] for d in arrays.drive.tolist()]
+    fractions, radii = arrays.load_fraction.tolist(), arrays.radius_m.tolist()
+    ropes, values = arrays.rope_length_m.tolist(), governing_value.tolist()
+    return [EnvelopePoint.model_construct(
+        drive=drives[i], load_fraction=fractions[i], radius_m=radii[i],
+        rope_length_m=ropes[i], case=i, value=values[i])
+        for i in envelope_cases(drives, fractions, radii, ropes, values)]
 
 
 def _nullable_rows(values: NDArray[np.float64], ok: NDArray[np.bool_]) -> list:

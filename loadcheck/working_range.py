@@ -293,18 +293,6 @@ class Worst:
     value: float
 
 
-@dataclass(frozen=True)
-class EnvelopePoint:
-    """The largest value over rope length at one radius (for one drive and load fraction)."""
-
-    drive: str
-    load_fraction: float | None
-    radius_m: float
-    rope_length_m: float
-    index: int
-    value: float
-
-
 def maximum_by(keys: Sequence[Hashable], values: Sequence[float]) -> dict[Hashable, Worst]:
     """Per key (in order of first appearance) the case with the largest value.
 
@@ -333,24 +321,37 @@ def governing_per_drive(drives: Sequence[str], values: Sequence[float]) -> dict[
     return {str(k): v for k, v in maximum_by(drives, values).items()}
 
 
-def envelope_over_rope_length(
+def envelope_cases(
     drives: Sequence[str],
     load_fractions: Sequence[float | None],
     radii_m: Sequence[float],
     rope_lengths_m: Sequence[float],
     values: Sequence[float],
-) -> list[EnvelopePoint]:
-    """Per drive, load fraction and radius, the largest value over the rope lengths.
+) -> list[int]:
+    """Per drive, load fraction and radius, the case with the largest value over the rope
+    lengths: the envelope of a working range.
 
     Ordered by drive (first appearance), then load fraction, then radius (explicit
-    configurations, load fraction None, after the fractions).
+    configurations, load fraction None, after the fractions). Values that are not finite
+    are skipped; of equal values the first case wins (as `maximum_by`).
     """
-    keys = list(zip(drives, load_fractions, radii_m, strict=True))
-    drive_order = {d: n for n, d in enumerate(dict.fromkeys(drives))}
-    best = maximum_by(keys, values)
-    points = [EnvelopePoint(drive, fraction, float(radius), float(rope_lengths_m[w.index]),
-                            w.index, w.value)
-              for (drive, fraction, radius), w in best.items()]  # type: ignore[misc]
-    points.sort(key=lambda p: (drive_order[p.drive], p.load_fraction is None,
-                               p.load_fraction or 0.0, p.radius_m))
-    return points
+    n = len(values)
+    if not len(drives) == len(load_fractions) == len(radii_m) == len(rope_lengths_m) == n:
+        raise ValueError("the envelope needs one drive, load fraction, radius, rope length "
+                         "and value per case")
+    value = np.array([np.nan if v is None else v for v in values], dtype=float)
+    first_seen = {d: k for k, d in enumerate(dict.fromkeys(drives))}
+    drive = np.array([first_seen[d] for d in drives], dtype=np.intp)
+    explicit = np.array([f is None for f in load_fractions], dtype=bool)
+    fraction = np.array([0.0 if f is None else f for f in load_fractions], dtype=float)
+    radius = np.asarray(radii_m, dtype=float)
+    case = np.flatnonzero(np.isfinite(value))
+    # sorted by the key, then by value descending, then by case: each group's first wins
+    order = case[np.lexsort((case, -value[case], radius[case], fraction[case],
+                             explicit[case], drive[case]))]
+    keys = (drive[order], explicit[order], fraction[order], radius[order])
+    changed = np.zeros(order.size, dtype=bool)
+    changed[:1] = True
+    for key in keys:
+        changed[1:] |= key[1:] != key[:-1]
+    return order[changed].tolist()

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
 from loadcheck.working_range import (
     Worst,
-    envelope_over_rope_length,
+    envelope_cases,
     governing_per_drive,
     maximum_by,
     worst_case,
@@ -49,6 +50,24 @@ def test_governing_per_drive_is_the_maximum_of_each_drive():
         brute = max(r["value"] for r in records if r["drive"] == drive)
         assert worst.value == brute
         assert records[worst.index]["drive"] == drive
+
+
+@dataclass(frozen=True)
+class EnvelopePoint:
+    drive: str
+    load_fraction: float | None
+    radius_m: float
+    rope_length_m: float
+    index: int
+    value: float
+
+
+def envelope_over_rope_length(drives, load_fractions, radii_m, rope_lengths_m, values
+                              ) -> list[EnvelopePoint]:
+    """The envelope's points, read from the cases `envelope_cases` picks."""
+    return [EnvelopePoint(drives[i], load_fractions[i], radii_m[i], rope_lengths_m[i], i,
+                          values[i])
+            for i in envelope_cases(drives, load_fractions, radii_m, rope_lengths_m, values)]
 
 
 def test_envelope_over_rope_length_is_the_maximum_at_each_radius():
