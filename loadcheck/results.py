@@ -342,7 +342,8 @@ class MethodResults(_Record):
         default_factory=dict, description="Per drive, the row of its governing configuration.")
     envelope: list[EnvelopePoint] = Field(
         default_factory=list,
-        description="Per drive, load fraction and radius: the worst rope length.")
+        description="Per drive, load fraction and radius of the working range: the worst "
+                    "rope length (explicit configurations have no place in it).")
     design_forces: DesignForces
     verdicts: list[VerdictColumn]
     warnings: list[CaseWarning]

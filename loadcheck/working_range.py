@@ -331,9 +331,11 @@ def envelope_cases(
     """Per drive, load fraction and radius, the case with the largest value over the rope
     lengths: the envelope of a working range.
 
-    Ordered by drive (first appearance), then load fraction, then radius (explicit
-    configurations, load fraction None, after the fractions). Values that are not finite
-    are skipped; of equal values the first case wins (as `maximum_by`).
+    Only the working range's configurations (those with a load fraction) have a place in
+    it: explicit configurations at one radius may carry different loads, and their
+    maximum would not be one over rope length. Ordered by drive (first appearance), then
+    load fraction, then radius. Values that are not finite are skipped; of equal values
+    the first case wins (as `maximum_by`).
     """
     n = len(values)
     if not len(drives) == len(load_fractions) == len(radii_m) == len(rope_lengths_m) == n:
@@ -342,14 +344,12 @@ def envelope_cases(
     value = np.array([np.nan if v is None else v for v in values], dtype=float)
     first_seen = {d: k for k, d in enumerate(dict.fromkeys(drives))}
     drive = np.array([first_seen[d] for d in drives], dtype=np.intp)
-    explicit = np.array([f is None for f in load_fractions], dtype=bool)
-    fraction = np.array([0.0 if f is None else f for f in load_fractions], dtype=float)
+    fraction = np.array([np.nan if f is None else f for f in load_fractions], dtype=float)
     radius = np.asarray(radii_m, dtype=float)
-    case = np.flatnonzero(np.isfinite(value))
+    case = np.flatnonzero(np.isfinite(value) & np.isfinite(fraction))
     # sorted by the key, then by value descending, then by case: each group's first wins
-    order = case[np.lexsort((case, -value[case], radius[case], fraction[case],
-                             explicit[case], drive[case]))]
-    keys = (drive[order], explicit[order], fraction[order], radius[order])
+    order = case[np.lexsort((case, -value[case], radius[case], fraction[case], drive[case]))]
+    keys = (drive[order], fraction[order], radius[order])
     changed = np.zeros(order.size, dtype=bool)
     changed[:1] = True
     for key in keys:

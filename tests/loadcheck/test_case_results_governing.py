@@ -38,7 +38,8 @@ def test_envelope_holds_the_worst_rope_length_at_each_radius(summary):
     for i, (ci, di) in enumerate(zip(summary.cases.configuration, summary.cases.drive,
                                      strict=True)):
         key = (drives[di], table["load_fraction"][ci], table["radius_m"][ci])
-        groups.setdefault(key, []).append(i)
+        if key[1] is not None:  # the working range's configurations only
+            groups.setdefault(key, []).append(i)
     assert len(results.envelope) == len(groups)
     for point in results.envelope:
         rows = groups[(point.drive, point.load_fraction, point.radius_m)]
@@ -46,7 +47,8 @@ def test_envelope_holds_the_worst_rope_length_at_each_radius(summary):
         assert math.isclose(point.value, best, rel_tol=0, abs_tol=0)
         ci = summary.cases.configuration[point.case]
         assert table["rope_length_m"][ci] == point.rope_length_m
-    generated = [p for p in results.envelope if p.load_fraction is not None]
+    assert all(p.load_fraction is not None for p in results.envelope)
+    generated = results.envelope
     radii = set(summary.crane.working_range.radii_m)
     fractions = set(summary.crane.working_range.load_fractions)
     assert {p.radius_m for p in generated} == radii

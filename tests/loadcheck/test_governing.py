@@ -98,12 +98,14 @@ def test_failed_cases_are_no_result_and_ties_go_to_the_first():
     assert maximum_by(["a", "b"], [math.nan, 1.0]) == {"b": Worst(index=1, value=1.0)}
 
 
-def test_explicit_configurations_have_their_own_envelope_after_the_fractions():
+def test_explicit_configurations_are_not_in_the_envelope():
+    # two explicit configurations at 40 m with other loads: their maximum is no envelope
+    # over rope length, so only the working range's (load fraction 1) count
     envelope = envelope_over_rope_length(
         ["D1"] * 4, [None, 1.0, None, 1.0], [40.0, 40.0, 40.0, 40.0], [5.0, 5.0, 10.0, 10.0],
         [1.1, 1.3, 1.4, 1.2])
     assert [(p.load_fraction, p.value, p.rope_length_m) for p in envelope] == [
-        (1.0, 1.3, 5.0), (None, 1.4, 10.0)]
+        (1.0, 1.3, 5.0)]
 
 
 def test_sequences_of_different_lengths_are_refused():
