@@ -41,6 +41,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -48,17 +49,13 @@ from numpy.typing import NDArray
 from loadcheck import hookimpl
 from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
-from loadcheck.dynamics import modal_system, response, slewing_acceleration
-from loadcheck.dynamics.sweep import (
-    PERIODS_AFTER_MOTION,
-    CoastTimeSweep,
-    coast_time_sweeps,
-    damped_period_s,
-)
 from loadcheck.dynamics.vibration_model import rope_stiffness
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 from loadcheck.standards_data import Edition
 from loadcheck.working_range import ResolvedConfiguration, configurations_of
+
+if TYPE_CHECKING:
+    from loadcheck.dynamics.sweep import CoastTimeSweep
 
 KIND = "fem1001_two_mass"
 PLUGIN_NAME = "fem1001_1998"
@@ -327,6 +324,8 @@ def quantity_columns(edition: Edition) -> dict[str, Column]:
 
 def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[MethodResult]:
     """FEM 1.001 factors of every case; the sweeps run as few solver batches."""
+    from loadcheck.dynamics.sweep import coast_time_sweeps  # the solver, only when needed
+
     models = [TwoMassModel.of(c.crane, c.configuration) for c in cases]
     found = coast_time_sweeps(
         cases, np.stack([m.mass_matrix() for m in models]),
@@ -430,6 +429,9 @@ def rope_force_history(
     n_times: int = 1200,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Times and k1·|z(t)|/(m1·a_m) of one cycle, exact, up to the end of the window."""
+    from loadcheck.dynamics import modal_system, response, slewing_acceleration
+    from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, damped_period_s
+
     model = TwoMassModel.of(crane, configuration)
     zeta = crane.analysis.damping_ratio
     system = modal_system(model.mass_matrix()[None], model.stiffness_matrix()[None], zeta)

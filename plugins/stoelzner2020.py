@@ -31,6 +31,7 @@ The coast-time sweep is the one both dynamic methods share (`loadcheck.dynamics.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,8 +39,6 @@ from numpy.typing import NDArray
 from loadcheck import hookimpl
 from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Case, Column, MethodDescriptor, MethodResult
-from loadcheck.dynamics import modal_system, response, slewing_acceleration
-from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, CoastTimeSweep
 from loadcheck.dynamics.vibration_model import (
     LOAD,
     STRUCTURE,
@@ -49,6 +48,9 @@ from loadcheck.dynamics.vibration_model import (
 )
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 from loadcheck.working_range import ResolvedConfiguration, configurations_of
+
+if TYPE_CHECKING:
+    from loadcheck.dynamics.sweep import CoastTimeSweep
 
 METHOD_ID = "stoelzner2020"
 SOURCE = "Stölzner et al. (2020)"
@@ -212,6 +214,7 @@ def _result(case: Case, p: TwoMassParameters, i: int, sweep: CoastTimeSweep,
 
 
 def _warnings(case: Case, sweep: CoastTimeSweep, scale: float) -> list[str]:
+    from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION
     analysis = case.crane.analysis
     out = []
     if sweep.window_extended:
@@ -289,6 +292,7 @@ def time_history(
     n_times: int = FIGURE_POINTS,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Times, x1(t) and x2(t) of one slewing cycle, exact, over [0, window]."""
+    from loadcheck.dynamics import modal_system, response, slewing_acceleration
     p = case_parameters([configuration])
     system = modal_system(p.mass_matrix(), p.stiffness_matrix(), crane.analysis.damping_ratio)
     jerk = drive.jerk_time_s if drive.profile == "jerk_limited" else None

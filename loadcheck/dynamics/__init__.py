@@ -45,11 +45,32 @@ Speed: `tests/benchmarks/bench_dynamics.py`.
 
 from __future__ import annotations
 
-from loadcheck.dynamics.excitation import Excitation
-from loadcheck.dynamics.modal import ModalSystem, modal_system
-from loadcheck.dynamics.peaks import Peak, peak_abs
-from loadcheck.dynamics.profiles import PROFILES, acceleration_phase, slewing_acceleration
+from importlib import import_module
+from typing import TYPE_CHECKING
+
+# Eager: the function has its module's name, and importing the module later would bind
+# the name to the module instead of the function.
 from loadcheck.dynamics.response import response
+
+if TYPE_CHECKING:
+    from loadcheck.dynamics.excitation import Excitation
+    from loadcheck.dynamics.modal import ModalSystem, modal_system
+    from loadcheck.dynamics.peaks import Peak, peak_abs
+    from loadcheck.dynamics.profiles import PROFILES, acceleration_phase, slewing_acceleration
+
+_HOMES = {
+    "Excitation": "excitation",
+    "ModalSystem": "modal",
+    "modal_system": "modal",
+    "Peak": "peaks",
+    "peak_abs": "peaks",
+    "PROFILES": "profiles",
+    "acceleration_phase": "profiles",
+    "slewing_acceleration": "profiles",
+}
+"""Where each public name lives: imported on first use (PEP 562), so that importing one
+module of the package (the input model needs `vibration_model`) does not load the whole
+solver and its peak search."""
 
 __all__ = [
     "PROFILES",
@@ -62,3 +83,23 @@ __all__ = [
     "response",
     "slewing_acceleration",
 ]
+
+
+_MODULES = frozenset({"closed_form", "coast_time", "excitation", "modal", "peaks", "profiles",
+                      "response", "sweep", "vibration_model"})
+"""The submodules, which an eager ``__init__`` would have made attributes of the package."""
+
+
+def __getattr__(name: str) -> object:
+    if name in _MODULES:
+        return import_module(f"{__name__}.{name}")
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f"{__name__}.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

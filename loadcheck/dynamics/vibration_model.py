@@ -26,10 +26,10 @@ from numpy.typing import ArrayLike
 
 from loadcheck import GRAVITY_M_S2
 from loadcheck.dynamics.excitation import FloatArray
-from loadcheck.dynamics.sweep import CoastTimeSweep, coast_time_sweeps
 
 if TYPE_CHECKING:
     from loadcheck.descriptors import Case
+    from loadcheck.dynamics.sweep import CoastTimeSweep
     from loadcheck.working_range import ResolvedConfiguration
 
 LOAD = 0
@@ -151,6 +151,8 @@ def vibration_model_sweeps(cases: Sequence[Case]) -> tuple[TwoMassParameters,
                                                            list[CoastTimeSweep]]:
     """The coast-time sweep of x2 (the boom tip) for every case, and the model's
     parameters: the vibration model of eq. 3 over each case's slewing cycles."""
+    from loadcheck.dynamics.sweep import coast_time_sweeps  # the solver, only when needed
+
     configurations = [c.configuration for c in cases]
     p = case_parameters(configurations)
     radius = np.array([c.radius_m for c in configurations])
