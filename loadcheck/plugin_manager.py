@@ -236,14 +236,16 @@ def _candidates(
                   else entry_point_list)  # type: ignore[arg-type]
     candidates: list[_Candidate] = []
     seen: set[tuple[str, str | None, str]] = set()
+    names: dict[int, tuple[str, str]] = {}
     for ep in sorted(points, key=lambda e: e.name):
         dist = getattr(ep, "dist", None)
-        dist_name = dist.name if dist is not None else None
+        dist_name, dist_version = _name_and_version(dist, names) if dist is not None else (
+            None, None)
         key = (ep.name, _normalized(dist_name), ep.value)
         if key in seen:  # one distribution seen through two sys.path entries
             continue
         seen.add(key)
-        origin = PluginOrigin(ep.name, dist_name, dist.version if dist is not None else None)
+        origin = PluginOrigin(ep.name, dist_name, dist_version)
         if by_pluggy:
             def load(manager: pluggy.PluginManager, name: str = ep.name) -> object:
                 manager.load_setuptools_entrypoints(hookspecs.PROJECT_NAME, name=name)
@@ -256,6 +258,16 @@ def _candidates(
                 return _register(manager, ep.load(), ep.name)
         candidates.append(_Candidate(origin, load, ep.value))
     return candidates
+
+
+def _name_and_version(dist: Any, known: dict[int, tuple[str, str]]) -> tuple[str, str]:
+    """``dist.name`` and ``dist.version``, from one parse of the distribution's metadata
+    (each of those properties parses the whole METADATA file, long description included)
+    and once per distribution object: its entry points share it."""
+    if id(dist) not in known:
+        metadata = dist.metadata
+        known[id(dist)] = (metadata["Name"], metadata["Version"])
+    return known[id(dist)]
 
 
 def _register(manager: pluggy.PluginManager, plugin: object, name: str) -> object:
@@ -296,8 +308,9 @@ def _with_distinfo(
 ) -> PluginOrigin:
     """The origin with the distribution name and version pluggy read for the plugin."""
     for known, dist in manager.list_plugin_distinfo():
-        if known is plugin:
-            return PluginOrigin(origin.name, dist.project_name, dist.version)
+        if known is plugin:  # dist.project_name and dist.version, from one parse
+            metadata = dist.metadata
+            return PluginOrigin(origin.name, metadata["name"], metadata["version"])
     return origin
 
 
