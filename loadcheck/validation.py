@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Sequence
 from typing import Any
 
@@ -66,6 +65,8 @@ def describe_error(error: dict[str, Any], model: type[BaseModel] = CraneDefiniti
         parent = _model_at(loc[:-1], model)
         message = f"unknown field {name!r}"
         if parent is not None:
+            import difflib  # only for a misspelt field: not loaded by a run on good input
+
             close = difflib.get_close_matches(name, list(parent.model_fields), n=1)
             if close:
                 message += f" (did you mean {close[0]!r}?)"
