@@ -17,6 +17,7 @@ Exit codes (also in ``loadcheck --help`` and the README):
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import signal
@@ -29,23 +30,36 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, BinaryIO, TextIO
 
-from loadcheck import __version__, budget, engine, exports
-from loadcheck.crane import CraneDefinition
-from loadcheck.descriptors import LoadedInput
-from loadcheck.errors import (
-    LimitError,
-    LoadcheckError,
-    OutputError,
-    TimeLimitExceeded,
-    UsageError,
-    terminal_text,
-)
-from loadcheck.inputs import read_input
-from loadcheck.output import STDOUT, Output, Terminated, check_targets, publish
-from loadcheck.plugin_manager import PluginRegistry, load_plugins
-from loadcheck.progress import progress_bar
-from loadcheck.results import LoadSummary
-from loadcheck.working_range import configurations_of
+# The cyclic garbage collector is paused while the modules below load, and what they
+# built is then frozen (`gc.freeze`: left out of every later collection). Their pydantic
+# models, dataclasses and numpy are tens of thousands of objects that live as long as the
+# process and hold almost no garbage (a few hundred objects); passing over them again and
+# again, while loading, during the run and once more at exit, took about 40 ms of a 0.3 s
+# run (tests/benchmarks/bench_start.py).
+_COLLECTING = gc.isenabled()
+gc.disable()
+try:
+    from loadcheck import __version__, budget, engine, exports
+    from loadcheck.crane import CraneDefinition
+    from loadcheck.descriptors import LoadedInput
+    from loadcheck.errors import (
+        LimitError,
+        LoadcheckError,
+        OutputError,
+        TimeLimitExceeded,
+        UsageError,
+        terminal_text,
+    )
+    from loadcheck.inputs import read_input
+    from loadcheck.output import STDOUT, Output, Terminated, check_targets, publish
+    from loadcheck.plugin_manager import PluginRegistry, load_plugins
+    from loadcheck.progress import progress_bar
+    from loadcheck.results import LoadSummary
+    from loadcheck.working_range import configurations_of
+finally:
+    if _COLLECTING:
+        gc.freeze()
+        gc.enable()
 
 if TYPE_CHECKING:
     from loadcheck.report import ReportOptions
