@@ -13,8 +13,11 @@ its peak memory (max RSS of the child) read from the OS:
    difference in evaluations, against scipy's solve_ivp (DOP853, rtol 1e-10, restarted
    at every corner of the profile) on the same cases, measured in this run (target: the
    CLI at least 10,000× faster).
-3. `loadcheck run` on a small JSON input: process start to exit, and the import time of
-   that process (python -X importtime) (targets: 0.3 s and 0.15 s).
+3. `loadcheck run` on a small JSON input (the bundled example without its working range,
+   56 cases per method; and the bundled example itself, 1,316): process start to exit,
+   and the import time of that process (python -X importtime), with and without a
+   bytecode cache, the floor of the libraries alone and the largest imports
+   (`bench_start.py`; targets: 0.3 s and 0.15 s).
 4. 200,000 configurations × 1 drive: finishes within 2 minutes and 4 GB, or is refused.
 """
 
@@ -25,7 +28,6 @@ import itertools
 import json
 import math
 import os
-import re
 import resource
 import subprocess
 import sys
@@ -35,6 +37,9 @@ from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).parent))
+import bench_start
 
 G = 9.81
 LOADCHECK = [sys.executable, "-m", "loadcheck.cli"]
@@ -169,20 +174,9 @@ def main() -> None:
               f"{large}: {marginal * 1e6:.2f} µs per evaluation; solve_ivp {ivp * 1e3:.1f} ms per "
               f"evaluation (median of {len(reference)}); ratio {ivp / marginal:,.0f}×")
 
-        print("3. loadcheck run on a small JSON input (the bundled example, one method)")
-        example = Path(__file__).parents[2] / "templates" / "example-crane.json"
-        walls = []
-        for _ in range(5):
-            wall, _, code, _ = timed([*LOADCHECK, "run", str(example), "--method",
-                                      "iso8686-3:2018", "--quiet"])
-            walls.append(wall)
-        done = subprocess.run([sys.executable, "-X", "importtime", "-m", "loadcheck.cli",
-                               "run", str(example), "--method", "iso8686-3:2018", "--quiet"],
-                              capture_output=True, text=True, check=False)
-        total_us = sum(int(m.group(1)) for m in re.finditer(
-            r"import time:\s+\d+ \|\s+(\d+) \| (?=\S)", done.stderr))
-        print(f"   process start to exit: median {np.median(walls):.3f} s (min {min(walls):.3f}); "
-              f"imports {total_us / 1e6:.3f} s")
+        print("3. loadcheck run on a small JSON input: the bundled example without its working "
+              "range (56 cases per method) and as it is (1,316), tests/benchmarks/bench_start.py")
+        bench_start.report(folder, runs=3 if options.quick else 5, top=8, indent="   ")
 
         if not options.skip_large:
             print("4. 200,000 configurations × 1 drive")

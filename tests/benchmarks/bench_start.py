@@ -4,9 +4,10 @@
 
 Target: ``loadcheck run`` on a small JSON input takes at most 0.3 s from process start
 to exit, of which imports at most 0.15 s. Every figure is a whole ``loadcheck`` process
-timed from outside; the import time is that of ``python -X importtime`` (the sum of the
-top-level modules' cumulative times), which includes the class bodies executed at
-import (pydantic schema building, dataclasses).
+timed from outside. The import time is that of ``python -X importtime`` (the sum of the
+top-level modules' cumulative times): it includes the class bodies run at import
+(pydantic schema building, dataclasses) but not the plugin modules' own bodies, which
+pluggy imports through ``importlib`` (about 2 ms; what they import is counted).
 
 Inputs: the bundled example crane without its working range (8 configurations × 7
 drives, 56 cases per method: the small input), and the bundled example as it is (its
@@ -14,10 +15,12 @@ working range makes 1,316 cases per method).
 
 Python's bytecode cache changes the figures: a regular ``pip install`` compiles every
 module once, while an environment with ``PYTHONDONTWRITEBYTECODE=1`` and an editable
-install compiles loadcheck's own modules from source on every start. Both are measured:
+install compiles loadcheck's own modules from source at every start. Both are measured:
 "cached" uses a bytecode cache in a temporary folder (``PYTHONPYCACHEPREFIX``, warmed by
 one run first), "uncached" sets ``PYTHONDONTWRITEBYTECODE=1`` without a cache prefix.
-The floor is the import of numpy, pydantic (BaseModel) and pluggy alone.
+The floor is what the libraries a run cannot do without cost by themselves: numpy,
+pydantic (``import pydantic`` alone loads almost nothing, so also one ``BaseModel``
+subclass), pluggy and ``importlib.metadata`` (the entry points of the plugins).
 Medians and minima of several runs: the machine has two cores, other work disturbs it.
 """
 
@@ -38,6 +41,17 @@ from pathlib import Path
 ROOT = Path(__file__).parents[2]
 LOADCHECK = [sys.executable, "-m", "loadcheck.cli"]
 IMPORT_LINE = re.compile(r"import time:\s+(\d+) \|\s+(\d+) \| (\s*)(\S+)")
+FLOORS = {
+    "import numpy, pydantic, pluggy": "import numpy, pydantic, pluggy",
+    "... + one pydantic BaseModel": "import numpy, pluggy\nfrom pydantic import BaseModel\n"
+                                    "class M(BaseModel):\n    x: float = 1.0",
+    "... + importlib.metadata": "import numpy, pluggy, importlib.metadata\n"
+                                "from pydantic import BaseModel\n"
+                                "class M(BaseModel):\n    x: float = 1.0",
+}
+"""Import floors: the libraries a JSON run needs, without loadcheck."""
+NOT_NEEDED = ("openpyxl", "pint", "reportlab", "tqdm", "scipy", "loadcheck.report",
+              "loadcheck.readers.workbook", "loadcheck.tuning", "loadcheck.units")
 
 
 def small_input(folder: Path) -> Path:
@@ -49,7 +63,17 @@ def small_input(folder: Path) -> Path:
     return path
 
 
+def environments(folder: Path) -> dict[str, dict[str, str]]:
+    """``cached`` (bytecode cache in `folder`) and ``uncached`` process environments."""
+    base = dict(os.environ, SOURCE_DATE_EPOCH="0")
+    base.pop("PYTHONPYCACHEPREFIX", None)
+    cached = dict(base, PYTHONPYCACHEPREFIX=str(folder / "pycache"))
+    cached.pop("PYTHONDONTWRITEBYTECODE", None)
+    return {"cached": cached, "uncached": dict(base, PYTHONDONTWRITEBYTECODE="1")}
+
+
 def wall_times(args: list[str], env: dict[str, str], runs: int) -> list[float]:
+    """Seconds from process start to exit, `runs` times."""
     walls = []
     for _ in range(runs):
         start = time.perf_counter()
@@ -61,16 +85,15 @@ def wall_times(args: list[str], env: dict[str, str], runs: int) -> list[float]:
 
 
 def import_profile(args: list[str], env: dict[str, str]) -> tuple[float, dict[str, tuple]]:
-    """(top-level import seconds, module -> (self s, cumulative s, depth)) of one process."""
-    done = subprocess.run([sys.executable, "-X", "importtime", *args[1:]],
+    """(top-level import seconds, module -> (self s, cumulative s)) of one process."""
+    done = subprocess.run([args[0], "-X", "importtime", *args[1:]],
                           capture_output=True, text=True, env=env, check=False)
     total = 0.0
     modules: dict[str, tuple] = {}
     for match in IMPORT_LINE.finditer(done.stderr):
         own, cumulative = int(match.group(1)) / 1e6, int(match.group(2)) / 1e6
-        depth = len(match.group(3)) // 2
-        modules[match.group(4)] = (own, cumulative, depth)
-        if depth == 0:
+        modules[match.group(4)] = (own, cumulative)
+        if not match.group(3):
             total += cumulative
     return total, modules
 
@@ -79,72 +102,72 @@ def figure(values: list[float]) -> str:
     return f"median {statistics.median(values):.3f} s (min {min(values):.3f})"
 
 
+def report(folder: Path, runs: int, top: int, indent: str = "") -> None:
+    """Measure and print every figure of this benchmark."""
+    envs = environments(folder)
+    small = small_input(folder)
+    example = ROOT / "templates" / "example-crane.json"
+    one = ["--method", "iso8686-3:2018", "--quiet"]
+    commands = {
+        "small input (56 cases), iso8686-3:2018": [*LOADCHECK, "run", str(small), *one],
+        "small input (56 cases), every built-in method": [*LOADCHECK, "run", str(small),
+                                                          "--quiet"],
+        "bundled example (1,316 cases), iso8686-3:2018": [*LOADCHECK, "run", str(example),
+                                                          *one],
+    }
+    for args in commands.values():  # fills the bytecode cache and the file cache
+        subprocess.run(args, capture_output=True, env=envs["cached"], check=False)
+    print(f"{indent}loadcheck run, process start to exit ({runs} runs each)")
+    for name, args in commands.items():
+        for label, env in envs.items():
+            print(f"{indent}  {name}, {label} bytecode: {figure(wall_times(args, env, runs))}")
+    print(f"{indent}  python -c pass: "
+          f"{figure(wall_times([sys.executable, '-c', 'pass'], envs['cached'], runs))}")
+
+    print(f"{indent}imports (python -X importtime: sum of the top-level modules' cumulative "
+          f"times; {runs} runs each)")
+    target = commands["small input (56 cases), iso8686-3:2018"]
+    profiles: dict[str, list[dict[str, tuple]]] = {}
+    measured = [(f"loadcheck run, small input, {label} bytecode", target, env)
+                for label, env in envs.items()]
+    measured += [(f"floor: {name}", [sys.executable, "-c", code], envs["cached"])
+                 for name, code in FLOORS.items()]
+    for label, args, env in measured:
+        totals = []
+        profiles[label] = []
+        for _ in range(runs):
+            total, modules = import_profile(args, env)
+            totals.append(total)
+            profiles[label].append(modules)
+        print(f"{indent}  {label}: {figure(totals)}")
+
+    run = profiles["loadcheck run, small input, cached bytecode"]
+    print(f"{indent}largest imports of that run, cached bytecode (median ms: cumulative, own)")
+    cumulative: dict[str, list[float]] = defaultdict(list)
+    own: dict[str, list[float]] = defaultdict(list)
+    for modules in run:
+        for module, (self_s, cumulative_s) in modules.items():
+            cumulative[module].append(cumulative_s)
+            own[module].append(self_s)
+    for title, values in (("cumulative", cumulative), ("own time", own)):
+        ranked = sorted(values, key=lambda m: -statistics.median(values[m]))[:top]
+        print(f"{indent}  by {title}: " + ", ".join(
+            f"{m} {statistics.median(cumulative[m]) * 1e3:.1f}/"
+            f"{statistics.median(own[m]) * 1e3:.1f}" for m in ranked))
+    ours = [m for m in own if m.startswith("loadcheck")]
+    print(f"{indent}  loadcheck's own modules: "
+          f"{sum(statistics.median(own[m]) for m in ours) * 1e3:.1f} ms in {len(ours)}")
+    loaded = sorted(m for m in run[0] if m.startswith(NOT_NEEDED))
+    print(f"{indent}  workbook, PDF, tuning, unit or progress modules loaded: {loaded or 'none'}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--runs", type=int, default=9, help="processes per figure")
-    parser.add_argument("--top", type=int, default=15, help="largest imports to list")
+    parser.add_argument("--top", type=int, default=12, help="largest imports to list")
     options = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        base = dict(os.environ, SOURCE_DATE_EPOCH="0")
-        base.pop("PYTHONPYCACHEPREFIX", None)
-        cached = dict(base, PYTHONPYCACHEPREFIX=str(folder / "pycache"))
-        cached.pop("PYTHONDONTWRITEBYTECODE", None)
-        uncached = dict(base, PYTHONDONTWRITEBYTECODE="1")
-        small = small_input(folder)
-        example = ROOT / "templates" / "example-crane.json"
-        one = ["--method", "iso8686-3:2018"]
-        runs = {
-            "small input (56 cases), iso8686-3:2018": [*LOADCHECK, "run", str(small), *one,
-                                                        "--quiet"],
-            "small input (56 cases), every built-in method": [*LOADCHECK, "run", str(small),
-                                                              "--quiet"],
-            "bundled example (1,316 cases), iso8686-3:2018": [*LOADCHECK, "run", str(example),
-                                                              *one, "--quiet"],
-        }
-        floor = [sys.executable, "-c", "import numpy, pluggy; from pydantic import BaseModel"]
-        empty = [sys.executable, "-c", "pass"]
-        for args in runs.values():  # warm the bytecode cache and the file system
-            subprocess.run(args, capture_output=True, env=cached, check=False)
-        print(f"loadcheck run, process start to exit ({options.runs} runs each)")
-        for name, args in runs.items():
-            for label, env in (("cached", cached), ("uncached", uncached)):
-                print(f"  {name}, {label} bytecode: "
-                      f"{figure(wall_times(args, env, options.runs))}")
-        print(f"  python -c pass: {figure(wall_times(empty, cached, options.runs))}")
-        print(f"  numpy + pydantic.BaseModel + pluggy alone: "
-              f"{figure(wall_times(floor, cached, options.runs))}")
-
-        print(f"imports (python -X importtime, sum of top-level cumulative; {options.runs} runs)")
-        target = runs["small input (56 cases), iso8686-3:2018"]
-        profiles: dict[str, list[dict[str, tuple]]] = {}
-        for label, args, env in (("loadcheck run, cached", target, cached),
-                                 ("loadcheck run, uncached", target, uncached),
-                                 ("numpy + pydantic.BaseModel + pluggy", floor, cached)):
-            totals = []
-            profiles[label] = []
-            for _ in range(options.runs):
-                total, modules = import_profile(args, env)
-                totals.append(total)
-                profiles[label].append(modules)
-            print(f"  {label}: {figure(totals)}")
-
-        print("largest imports of the small JSON run, cached (median cumulative / self, ms)")
-        cumulative: dict[str, list[float]] = defaultdict(list)
-        own: dict[str, list[float]] = defaultdict(list)
-        for modules in profiles["loadcheck run, cached"]:
-            for module, (self_s, cumulative_s, _) in modules.items():
-                cumulative[module].append(cumulative_s)
-                own[module].append(self_s)
-        ranked = sorted(cumulative, key=lambda m: -statistics.median(cumulative[m]))
-        for module in ranked[:options.top]:
-            print(f"  {statistics.median(cumulative[module]) * 1e3:7.1f} "
-                  f"{statistics.median(own[module]) * 1e3:6.1f}  {module}")
-        heavy = ("openpyxl", "pint", "reportlab", "tqdm", "scipy", "loadcheck.report",
-                 "loadcheck.readers.workbook")
-        loaded = set(profiles["loadcheck run, cached"][0])
-        print("  workbook/PDF/progress modules imported:",
-              sorted(m for m in loaded if m.startswith(heavy)) or "none")
+        report(Path(tmp), options.runs, options.top)
 
 
 if __name__ == "__main__":
