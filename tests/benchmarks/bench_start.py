@@ -85,17 +85,49 @@ def wall_times(args: list[str], env: dict[str, str], runs: int) -> list[float]:
 
 
 def import_profile(args: list[str], env: dict[str, str]) -> tuple[float, dict[str, tuple]]:
-    """(top-level import seconds, module -> (self s, cumulative s)) of one process."""
+    """(top-level import seconds, module -> (own s, cumulative s, importers nearest first))
+    of one process."""
     done = subprocess.run([args[0], "-X", "importtime", *args[1:]],
                           capture_output=True, text=True, env=env, check=False)
-    total = 0.0
+    lines = [(int(m.group(1)) / 1e6, int(m.group(2)) / 1e6, len(m.group(3)) // 2,
+              m.group(4)) for m in IMPORT_LINE.finditer(done.stderr)]
+    total = sum(cumulative for _, cumulative, depth, _ in lines if depth == 0)
     modules: dict[str, tuple] = {}
-    for match in IMPORT_LINE.finditer(done.stderr):
-        own, cumulative = int(match.group(1)) / 1e6, int(match.group(2)) / 1e6
-        modules[match.group(4)] = (own, cumulative)
-        if not match.group(3):
-            total += cumulative
+    for i, (own, cumulative, depth, name) in enumerate(lines):
+        # importtime prints a module after everything it imported: the importer of line i
+        # is the next line one level up
+        importers = []
+        for _, _, up_depth, up_name in lines[i + 1:]:
+            if up_depth < depth:
+                importers.append(up_name)
+                depth = up_depth
+            if depth == 0:
+                break
+        modules[name] = (own, cumulative, importers)
     return total, modules
+
+
+GROUPS = {
+    "loadcheck": ("loadcheck",),
+    "numpy": ("numpy",),
+    "pydantic": ("pydantic", "pydantic_core", "annotated_types", "typing_extensions",
+                 "typing_inspection"),
+    "importlib.metadata (+ email, zipfile)": ("importlib.metadata", "email", "zipfile",
+                                              "csv", "_csv", "socket", "calendar"),
+    "pluggy": ("pluggy",),
+}
+"""Modules counted to each library in the breakdown."""
+
+
+def group_of(module: str, importers: list[str]) -> str:
+    """The library of `module`, else of its nearest importer that has one."""
+    for candidate in (module, *importers):
+        for name, prefixes in GROUPS.items():
+            if any(candidate == p or candidate.startswith(p + ".") for p in prefixes):
+                return name
+    if module in ("site", "encodings") or "site" in importers or "encodings" in importers:
+        return "interpreter start (site)"
+    return "standard library imported by loadcheck.cli"
 
 
 def figure(values: list[float]) -> str:
@@ -146,7 +178,7 @@ def report(folder: Path, runs: int, top: int, indent: str = "") -> None:
     cumulative: dict[str, list[float]] = defaultdict(list)
     own: dict[str, list[float]] = defaultdict(list)
     for modules in run:
-        for module, (self_s, cumulative_s) in modules.items():
+        for module, (self_s, cumulative_s, _) in modules.items():
             cumulative[module].append(cumulative_s)
             own[module].append(self_s)
     for title, values in (("cumulative", cumulative), ("own time", own)):
@@ -154,9 +186,13 @@ def report(folder: Path, runs: int, top: int, indent: str = "") -> None:
         print(f"{indent}  by {title}: " + ", ".join(
             f"{m} {statistics.median(cumulative[m]) * 1e3:.1f}/"
             f"{statistics.median(own[m]) * 1e3:.1f}" for m in ranked))
-    ours = [m for m in own if m.startswith("loadcheck")]
-    print(f"{indent}  loadcheck's own modules: "
-          f"{sum(statistics.median(own[m]) for m in ours) * 1e3:.1f} ms in {len(ours)}")
+    groups: dict[str, float] = defaultdict(float)
+    for module, values in own.items():
+        groups[group_of(module, run[0].get(module, (0, 0, []))[2])] += statistics.median(values)
+    print(f"{indent}  own times by library (a standard-library module counts to the "
+          f"library that first imported it): " + ", ".join(
+        f"{name} {seconds * 1e3:.1f}" for name, seconds in
+        sorted(groups.items(), key=lambda item: -item[1])) + " ms")
     loaded = sorted(m for m in run[0] if m.startswith(NOT_NEEDED))
     print(f"{indent}  workbook, PDF, tuning, unit or progress modules loaded: {loaded or 'none'}")
 
