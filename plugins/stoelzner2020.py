@@ -31,6 +31,7 @@ The coast-time sweep is the one both dynamic methods share (`loadcheck.dynamics.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,8 +39,6 @@ from numpy.typing import NDArray
 from loadcheck import hookimpl
 from loadcheck.crane import CraneDefinition, Drive
 from loadcheck.descriptors import Case, Column, MethodDescriptor, ResultBatch
-from loadcheck.dynamics import modal_system, response, slewing_acceleration
-from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION, CoastTimeSweep, CoastTimeSweeps
 from loadcheck.dynamics.vibration_model import (
     LOAD,
     STRUCTURE,
@@ -48,6 +47,9 @@ from loadcheck.dynamics.vibration_model import (
 )
 from loadcheck.results import Figure, LoadSummary, Marker, Series, Span, Table
 from loadcheck.working_range import ResolvedConfiguration, configurations_of
+
+if TYPE_CHECKING:
+    from loadcheck.dynamics.sweep import CoastTimeSweep, CoastTimeSweeps
 
 METHOD_ID = "stoelzner2020"
 SOURCE = "Stölzner et al. (2020)"
@@ -234,6 +236,8 @@ def _sweep_table(sweep: CoastTimeSweep, x1_static: float, x2_static: float) -> T
 def _warnings(cases: Sequence[Case], sweeps: CoastTimeSweeps, scale: NDArray[np.float64]
               ) -> dict[int, list[str]]:
     """By case: the lengthened window, and the listed t_B that miss the worst."""
+    from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION
+
     out: dict[int, list[str]] = {}
     for i in np.flatnonzero(sweeps.window_extended).tolist():
         analysis = cases[i].crane.analysis
@@ -310,6 +314,7 @@ def time_history(
     n_times: int = FIGURE_POINTS,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Times, x1(t) and x2(t) of one slewing cycle, exact, over [0, window]."""
+    from loadcheck.dynamics import modal_system, response, slewing_acceleration
     p = case_parameters([configuration])
     system = modal_system(p.mass_matrix(), p.stiffness_matrix(), crane.analysis.damping_ratio)
     jerk = drive.jerk_time_s if drive.profile == "jerk_limited" else None
