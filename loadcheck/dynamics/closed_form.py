@@ -71,7 +71,7 @@ class ModalSegments:
     ) -> list[FloatArray]:
         """η, η̇, … up to ``orders`` (≤ 3) of every mode: arrays (n_modes, ...)."""
         poly = self.poly[:, :, segment, case]  # (M, 4, ...)
-        lam = self.lam[:, case]
+        lam = np.take(self.lam, case, axis=1)
         growth = self.amplitude[:, segment, case] * np.exp(lam * tau)
         c0, c1, c2, c3 = poly[:, 0], poly[:, 1], poly[:, 2], poly[:, 3]
         out = [c0 + tau * (c1 + tau * (c2 + tau * c3)) + growth.real]

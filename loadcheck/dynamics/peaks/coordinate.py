@@ -83,7 +83,7 @@ class Coordinate:
     ) -> list[FloatArray]:
         """q, q̇, … up to ``orders`` (≤ 3) at scattered points (1-D arrays of equal size)."""
         pair = segment * self.n_cases + case
-        c0, c1, c2, c3 = self.flat_poly[:, pair]
+        c0, c1, c2, c3 = np.take(self.flat_poly, pair, axis=1)  # (take: ~4× a fancy index)
         polynomial = [
             lambda: c0 + tau * (c1 + tau * (c2 + tau * c3)),
             lambda: c1 + tau * (2 * c2 + tau * 3 * c3),
@@ -91,7 +91,8 @@ class Coordinate:
             lambda: 6 * c3,
         ]
         return [polynomial[m]() + part for m, part in enumerate(
-            _oscillation(self.flat_osc[:, pair], self.lam[:, case], tau, orders, self.undamped)
+            _oscillation(np.take(self.flat_osc, pair, axis=1), np.take(self.lam, case, axis=1),
+                         tau, orders, self.undamped)
         )]
 
 

@@ -128,7 +128,7 @@ class Grid:
                                            side="right")))
             chunk = order[start:max(stop, start + 1)]
             chunk = chunk[np.argsort(self.tables.group[chunk], kind="stable")]
-            self._chunk(chunk, np.ascontiguousarray(blocks[:, chunk].T), search)
+            self._chunk(chunk, np.ascontiguousarray(np.take(blocks, chunk, axis=1).T), search)
             start = max(stop, start + 1)
 
     def _chunk(self, chunk: IndexArray, blocks: IndexArray, search: Candidates) -> None:
@@ -170,7 +170,7 @@ class Grid:
         if degree == 0:
             left[cell, 2 * n_modes] = row.flat_poly[0, pair][pair_of_row]
         else:
-            poly = np.take(row.flat_poly, pair, axis=1)[:, pair_of_row]  # (4, rows)
+            poly = np.take(np.take(row.flat_poly, pair, axis=1), pair_of_row, axis=1)  # (4, rows)
             origin = block_of_row * (BLOCK * h[row_position])
             shifted = _taylor_shift(poly, origin)
             for p in range(degree + 1):
@@ -228,7 +228,7 @@ class Grid:
         at_end = j_left + 1 >= count[i_pair]
         right_point = np.where(at_end, left_point, left_point + 1)
         i_case, i_segment = case[i_pair], segment[i_pair]
-        lam = row.omega[:, i_case] if row.undamped else row.lam[:, i_case]
+        lam = np.take(row.omega if row.undamped else row.lam, i_case, axis=1)
         tau_a = j_left * pair_h[i_pair]
         tau_b = tau_a + pair_h[i_pair]
         if degree:
@@ -245,7 +245,7 @@ class Grid:
             f = np.take(amplitude, r, axis=1) * np.take(
                 tables.short.reshape(n_modes, -1), point % BLOCK * n_groups + row_group[r],
                 axis=1)
-            lam_w = lam[:, which]
+            lam_w = lam if isinstance(which, slice) else np.take(lam, which, axis=1)
             if row.undamped:
                 value, slope, bend = undamped_orders(f.real, f.imag, lam_w, 2)
             else:
