@@ -190,29 +190,38 @@ def coast_time_sweeps(
     """The sweeps of every case; ``mass``, ``stiffness`` (n, d, d) and ``load`` (n, d) per case,
     ``slowest_frequency_rad_s`` (n,) of the slowest elastic mode (for the window)."""
     n = len(cases)
-    drives = [c.drive for c in cases]
-    analyses = [c.crane.analysis for c in cases]
-    speed = np.array([d.speed_rad_s for d in drives])
-    accel = np.array([d.acceleration_rad_s2 for d in drives])
-    jerk = np.array([d.jerk_time_s or 0.0 for d in drives])
-    coast_lists = [np.asarray(a.coast_times_s, dtype=float) for a in analyses]
-    zeta = np.array([a.damping_ratio for a in analyses])
+    # the cases of a batch share a few drives and (as a rule) one analysis: their values
+    # once per distinct object, then spread to the cases
+    drive_of, drives = _distinct([c.drive for c in cases])
+    analysis_of, analyses = _distinct([c.crane.analysis for c in cases])
+    speed = np.array([d.speed_rad_s for d in drives])[drive_of]
+    accel = np.array([d.acceleration_rad_s2 for d in drives])[drive_of]
+    jerk = np.array([d.jerk_time_s or 0.0 for d in drives])[drive_of]
+    profiles = [d.profile for d in drives]
+    listed = [np.asarray(a.coast_times_s, dtype=float) for a in analyses]
+    zeta = np.array([a.damping_ratio for a in analyses])[analysis_of]
     period = 2 * np.pi / (slowest_frequency_rad_s * np.sqrt(1.0 - zeta**2))
-    longest = np.array([c.max() for c in coast_lists])
+    longest = np.array([c.max() for c in listed])[analysis_of]
+    shortest = np.array([c.min() for c in listed])[analysis_of]
+    sizes = np.array([c.size for c in listed], dtype=np.intp)[analysis_of]
     needed = 2 * speed / accel + longest + PERIODS_AFTER_MOTION * period
-    duration = np.array([a.duration_s for a in analyses])
+    duration = np.array([a.duration_s for a in analyses])[analysis_of]
     window = np.maximum(duration, needed)
+    searched = np.array([a.coast_time_search == "continuous" for a in analyses])[analysis_of]
 
-    case_of_row = np.repeat(np.arange(n), [c.size for c in coast_lists])
-    coast_of_row = np.concatenate(coast_lists)
+    case_of_row = np.repeat(np.arange(n), sizes)
+    if len(listed) == 1:
+        coast_of_row = np.tile(listed[0], n)
+    else:
+        coast_of_row = np.concatenate([listed[k] for k in analysis_of.tolist()])
     q = np.empty((case_of_row.size, mass.shape[-1]))
     t_max = np.empty(case_of_row.size)
     continuous: dict[int, tuple[float, FloatArray, float]] = {}
-    groups: dict[tuple[str, float], list[int]] = {}
-    for i, case in enumerate(cases):
-        groups.setdefault((case.drive.profile, float(zeta[i])), []).append(i)
-    for (profile, damping), members in groups.items():
-        member = np.array(members, dtype=np.intp)
+    profile_of = np.array([profiles.index(p) for p in profiles], dtype=np.intp)[drive_of]
+    keys = np.stack([profile_of.astype(float), zeta])
+    for key in np.unique(keys, axis=1).T:
+        member = np.flatnonzero((profile_of == int(key[0])) & (zeta == key[1]))
+        profile, damping = profiles[int(key[0])], float(key[1])
         systems = modal_system(mass[member], stiffness[member], damping)
         position = np.full(n, -1, dtype=np.intp)
         position[member] = np.arange(member.size)
@@ -223,20 +232,17 @@ def coast_time_sweeps(
         peak = peak_abs(systems.take(position[c]), load[c], excitation, dof, window[c])
         q[rows], t_max[rows] = peak.q, peak.t_max
 
-        wanted = np.array([i for i in members
-                           if analyses[i].coast_time_search == "continuous"
-                           and coast_lists[i].max() > coast_lists[i].min()], dtype=np.intp)
+        wanted = member[searched[member] & (longest[member] > shortest[member])]
         if wanted.size:
             jw = jerk[wanted] if profile == "jerk_limited" else None
             search = worst_coast_time(
                 systems.take(position[wanted]), load[wanted], profile, speed[wanted],
-                accel[wanted], jw, np.array([coast_lists[i].min() for i in wanted]),
-                np.array([coast_lists[i].max() for i in wanted]), dof, window[wanted])
+                accel[wanted], jw, shortest[wanted], longest[wanted], dof, window[wanted])
             for k, i in enumerate(wanted.tolist()):
                 continuous[i] = (float(search.coast_time_s[k]), search.peak.q[k].copy(),
                                  float(search.peak.t_max[k]))
 
-    starts = np.concatenate([[0], np.cumsum([c.size for c in coast_lists])]).astype(np.intp)
+    starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
     ordered = sorted(continuous)
     n_dof = mass.shape[-1]
     return CoastTimeSweeps(
@@ -247,6 +253,20 @@ def coast_time_sweeps(
         continuous_q=np.array([continuous[i][1] for i in ordered],
                               dtype=float).reshape(-1, n_dof),
         continuous_t_max_s=np.array([continuous[i][2] for i in ordered], dtype=float))
+
+
+def _distinct(objects: Sequence[object]) -> tuple[NDArray[np.intp], list]:
+    """(index of each object among the distinct ones, the distinct ones by identity)."""
+    seen: dict[int, int] = {}
+    distinct: list = []
+    index = []
+    for o in objects:
+        k = seen.get(id(o))
+        if k is None:
+            k = seen[id(o)] = len(distinct)
+            distinct.append(o)
+        index.append(k)
+    return np.array(index, dtype=np.intp), distinct
 
 
 def damped_period_s(frequency_rad_s: float, damping_ratio: float) -> float:
