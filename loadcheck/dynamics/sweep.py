@@ -170,10 +170,14 @@ class CoastTimeSweeps:
 
 def segment_argmax(values: FloatArray, starts: NDArray[np.intp]) -> NDArray[np.intp]:
     """Index of the largest value of each segment ``starts[i]:starts[i + 1]`` (every
-    segment non-empty; the first of equal values)."""
-    top = np.maximum.reduceat(values, starts[:-1])
+    segment non-empty; the first of equal values). A NaN counts as the largest, as in
+    `numpy.argmax`, so that it reaches the result (and there becomes a case error)."""
+    if np.any(np.diff(starts) <= 0):
+        raise ValueError("every case needs at least one listed coast time")
+    key = np.where(np.isnan(values), np.inf, values)
+    top = np.maximum.reduceat(key, starts[:-1])
     owner = np.repeat(np.arange(starts.size - 1), np.diff(starts))
-    hits = np.flatnonzero(values == top[owner])
+    hits = np.flatnonzero(key == top[owner])  # at least the maximum itself, per segment
     first = np.ones(hits.size, dtype=bool)
     first[1:] = owner[hits[1:]] != owner[hits[:-1]]
     return hits[first]
