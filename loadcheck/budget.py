@@ -72,9 +72,10 @@ per unit here."""
 
 SECONDS_PER_WORK = 5.0e-5
 """Measured wall time per work unit of one dynamic method (see the module docstring)."""
-RECORD_WORK = 150e-6 / SECONDS_PER_WORK
-"""One case × method end to end with the columnar results, about 150 µs of CPU (40,000
-configurations × 1 drive × the 4 built-in methods: 24 s; 10,000 × 4: 3.3 s)."""
+RECORD_WORK = 60e-6 / SECONDS_PER_WORK
+"""One case × method end to end with the columnar results, about 60 µs (2,000
+configurations × 5 drives × the 4 built-in methods, 11 listed t_B: 2.1 s, 52 µs each,
+tests/benchmarks/bench_results.py)."""
 RECORD_BYTES = 7_500
 """Peak memory per case × method of the columnar results with their JSON (40,000 ×
 4: 0.9 GB during the run, 1.27 GB with the 171 MB JSON, over a 110 MB interpreter)."""
