@@ -183,8 +183,8 @@ def modal_segments(system: ModalSystem, load: ArrayLike, excitation: Excitation)
         y0 = eta - c0[:, k]
         y1 = eta_dot - c1[:, k] if ramps else eta_dot
         target = amplitude[:, k + 1]
-        target.real = y0
-        target.imag = -(y1 + decay * y0) * inverse_omega_d
+        # one complex assignment (setting .real and .imag of the strided view is slower)
+        target[...] = y0 - 1j * ((y1 + decay * y0) * inverse_omega_d)
         if any_rigid:
             target[rigid] = 0.0
             poly[:, 0, k + 1] = np.where(rigid, eta, c0[:, k])
