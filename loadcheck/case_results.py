@@ -21,7 +21,7 @@ columns back into one `CaseResult` per case.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +35,8 @@ from loadcheck.descriptors import (
     MethodResult,
     NotApplicable,
     ResultBatch,
+    batch_column,
+    warning_rows,
 )
 from loadcheck.plausibility import case_warnings
 from loadcheck.results import (
@@ -229,6 +231,8 @@ class CheckedBatch:
     """The batch's row of each."""
     factors: dict[str, NDArray[np.float64]]
     quantities: dict[str, NDArray[np.float64]]
+    warnings: dict[int, tuple[str, ...]]
+    """The batch's warnings by its row (read once, checked to be texts)."""
 
 
 @dataclass
@@ -300,7 +304,7 @@ class MethodColumns:
             for name, values in b.quantities.items():
                 self.quantities[name][cases] = values
             position_of_row = dict(zip(b.row.tolist(), cases.tolist(), strict=True))
-            for row, messages in b.batch.warnings.items():
+            for row, messages in b.warnings.items():
                 i = position_of_row.get(row)
                 if i is not None:
                     for message in messages:
@@ -342,12 +346,17 @@ class MethodColumns:
 
     def _built(self, i: int, provider: Callable[[], Sequence[Table]]) -> list[Table]:
         try:
-            return list(provider())
-        except Exception as exc:  # a table is never worth the run; say it instead
-            self.warnings.setdefault(
-                f"{self.descriptor.id} could not build its tables for this case "
-                f"({type(exc).__name__}: {exc})", []).append(i)
-            return []
+            tables = list(provider())
+        except (Exception, SystemExit) as exc:  # a table is never worth the run; say so
+            problem = f"could not build its tables for this case ({type(exc).__name__}: {exc})"
+        else:
+            strays = [type(t).__name__ for t in tables if not isinstance(t, Table)]
+            if not strays:
+                return tables
+            problem = (f"gave tables for this case that are not Tables ({', '.join(strays[:3])}); "
+                       "they are left out")
+        self.warnings.setdefault(f"{self.descriptor.id} {problem}", []).append(i)
+        return []
 
     def finish(self, crane: CraneDefinition) -> MethodResults:
         return method_results(self.descriptor, self, crane, self.arrays)
@@ -595,6 +604,10 @@ def _forces(rigid: RigidBody, results: MethodResults, i: int, item_factor: list[
 def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | None:
     """Why a method's result cannot be used (missing, unknown or non-finite values)."""
     factors, quantities = result.factors, result.quantities
+    for name, given in (("factors", factors), ("quantities", quantities)):
+        if not isinstance(given, Mapping):
+            return (f"{descriptor.id} gave {name} that are not a mapping of name to number but "
+                    f"{type(given).__name__}")
     if factors.keys() != descriptor.factors.keys():
         missing = [n for n in descriptor.factors if n not in factors]
         if missing:
@@ -609,46 +622,50 @@ def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | 
         for name, value in values.items():
             if type(value) is float and value - value == 0.0:
                 continue  # the common case: a finite float
-            if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+            if isinstance(value, bool) or not isinstance(
+                    value, int | float | np.floating | np.integer):
                 return f"{descriptor.id} gave {kind} {name} = {value!r}, not a number"
             if not math.isfinite(value):
                 return f"{descriptor.id} gave {kind} {name} = {float(value)!r}, not a finite number"
     return None
 
 
-def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch
+def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch, n: int
                   ) -> tuple[str | None, dict[str, NDArray[np.float64]],
-                             dict[str, NDArray[np.float64]], dict[int, str]]:
-    """A `ResultBatch`'s columns as float arrays: (why the whole batch cannot be used,
-    factors, quantities, why single rows cannot: a value that is not finite)."""
-    n = len(batch.cases)
+                             dict[str, NDArray[np.float64]], dict[int, tuple[str, ...]],
+                             dict[int, str]]:
+    """A `ResultBatch` of ``n`` cases read as the core uses it: (why the whole batch cannot
+    be used, factors, quantities, warnings by row, why single rows cannot: a value that is
+    not finite)."""
+    def refuse(message: str) -> tuple[str, dict, dict, dict, dict]:
+        return f"{descriptor.id} {message}", {}, {}, {}, {}
+
+    for field_name in ("factors", "quantities"):
+        if not isinstance(getattr(batch, field_name), Mapping):
+            return refuse(f"gave batch {field_name} that are not a mapping of name to column "
+                          f"but {type(getattr(batch, field_name)).__name__}")
     factors, quantities = dict(batch.factors), dict(batch.quantities)
     if factors.keys() != descriptor.factors.keys():
         missing = [name for name in descriptor.factors if name not in factors]
         if missing:
-            return f"{descriptor.id} gave no value for the factors {missing}", {}, {}, {}
+            return refuse(f"gave no value for the factors {missing}")
         unknown = [name for name in factors if name not in descriptor.factors]
-        return (f"{descriptor.id} gave factors {unknown} it does not declare in its "
-                "MethodDescriptor"), {}, {}, {}
+        return refuse(f"gave factors {unknown} it does not declare in its MethodDescriptor")
     if not quantities.keys() <= descriptor.quantities.keys():
         unknown = [name for name in quantities if name not in descriptor.quantities]
-        return (f"{descriptor.id} gave quantities {unknown} it does not declare in its "
-                "MethodDescriptor"), {}, {}, {}
-    bad = [k for k in batch.warnings
-           if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < n]
-    if bad or not all(isinstance(m, str) for ms in batch.warnings.values() for m in ms):
-        return (f"{descriptor.id} gave batch warnings that are not texts by row 0…{n - 1}"
-                f"{f' (rows {bad[:3]})' if bad else ''}"), {}, {}, {}
+        return refuse(f"gave quantities {unknown} it does not declare in its MethodDescriptor")
+    warnings = warning_rows(batch.warnings, n)
+    if isinstance(warnings, str):
+        return refuse(f"gave {warnings}")
     if batch.tables is not None and not callable(batch.tables):
-        return f"{descriptor.id} gave batch tables that are not a function of the row", {}, {}, {}
+        return refuse("gave batch tables that are not a function of the row")
     out: list[dict[str, NDArray[np.float64]]] = [{}, {}]
     for kind, given, into in (("factor", factors, out[0]), ("quantity", quantities, out[1])):
         for name, values in given.items():
-            column = np.asarray(values)
-            if column.dtype.kind not in "fiu" or column.shape != (n,):
-                return (f"{descriptor.id} gave {kind} {name} as {column.dtype} values of shape "
-                        f"{column.shape}, not one number for each of its {n} cases"), {}, {}, {}
-            into[name] = column.astype(float, copy=False)
+            column = batch_column(values, n)
+            if isinstance(column, str):
+                return refuse(f"gave {kind} {name} {column}")
+            into[name] = column
     rows: dict[int, str] = {}
     for kind, columns in (("factor", out[0]), ("quantity", out[1])):
         for name, column in columns.items():
@@ -658,4 +675,4 @@ def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch
             for k in np.flatnonzero(~finite).tolist():
                 rows.setdefault(k, f"{descriptor.id} gave {kind} {name} = {float(column[k])!r}, "
                                    "not a finite number")
-    return None, out[0], out[1], rows
+    return None, out[0], out[1], warnings, rows

@@ -8,6 +8,7 @@ import gc
 import os
 import platform
 from collections.abc import Callable, Iterator, Sequence
+from dataclasses import replace
 from datetime import UTC, datetime
 from types import MappingProxyType
 
@@ -32,6 +33,7 @@ from loadcheck.descriptors import (
     MethodResult,
     NotApplicable,
     ResultBatch,
+    warning_texts,
 )
 from loadcheck.errors import InputError, Problem, UsageError
 from loadcheck.plausibility import input_warnings
@@ -235,7 +237,11 @@ def evaluate_cases(method: MethodDescriptor, cases: Sequence[Case]) -> Answers:
     if not cases:
         return Answers([], [])
     try:
-        answers = list(method.evaluate(cases))
+        answers = method.evaluate(cases)
+        if isinstance(answers, MethodResult | ResultBatch | NotApplicable):
+            return Answers([f"{method.id} returned one {type(answers).__name__} where a list "
+                            "of them belongs (return [answer])"] * len(cases), [])
+        answers = list(answers)
     except MemoryError:
         raise
     except (Exception, SystemExit) as exc:  # isolate the failing case below
@@ -252,8 +258,7 @@ def evaluate_cases(method: MethodDescriptor, cases: Sequence[Case]) -> Answers:
 
 
 def _moved(checked: CheckedBatch, position: int) -> CheckedBatch:
-    return CheckedBatch(checked.batch, checked.position + position, checked.row,
-                        checked.factors, checked.quantities)
+    return replace(checked, position=checked.position + position)
 
 
 def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[object]
@@ -266,9 +271,13 @@ def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[obje
     batches: list[CheckedBatch] = []
     for answer in answers:
         if isinstance(answer, ResultBatch):
-            positions = [index.get(id(case), -1) for case in answer.cases]
-            if any(k < 0 or cases[k] is not case
-                   for k, case in zip(positions, answer.cases, strict=True)):
+            try:
+                batch_cases = tuple(answer.cases)  # read once: it may be a generator
+            except (Exception, SystemExit):
+                batch_cases = None
+            positions = [index.get(id(case), -1) for case in batch_cases or ()]
+            if batch_cases is None or any(k < 0 or cases[k] is not case for k, case in
+                                          zip(positions, batch_cases, strict=True)):
                 stray.append(answer)
                 continue
             position = np.array(positions, dtype=np.intp)
@@ -277,7 +286,8 @@ def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[obje
                 values, counts = np.unique(position, return_counts=True)
                 twice.update(values[counts > 1].tolist())
             answered[position] = True
-            problem, factors, quantities, bad_rows = batch_columns(method, answer)
+            problem, factors, quantities, warnings, bad_rows = batch_columns(
+                method, answer, position.size)
             if problem is not None:
                 for k in positions:
                     out[k] = problem
@@ -290,7 +300,7 @@ def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[obje
             batches.append(CheckedBatch(
                 answer, position[rows], rows,
                 {n: v[rows] for n, v in factors.items()},
-                {n: v[rows] for n, v in quantities.items()}))
+                {n: v[rows] for n, v in quantities.items()}, warnings))
             continue
         case = getattr(answer, "case", None)
         k = index.get(id(case))
@@ -309,9 +319,9 @@ def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[obje
         for i, b in enumerate(batches):
             keep = ~np.isin(b.position, list(twice))
             if not keep.all():
-                batches[i] = CheckedBatch(b.batch, b.position[keep], b.row[keep],
-                                          {n: v[keep] for n, v in b.factors.items()},
-                                          {n: v[keep] for n, v in b.quantities.items()})
+                batches[i] = replace(b, position=b.position[keep], row=b.row[keep],
+                                     factors={n: v[keep] for n, v in b.factors.items()},
+                                     quantities={n: v[keep] for n, v in b.quantities.items()})
     missing = f"{method.id} returned no result for this case"
     if stray:
         missing += (f" (it returned {len(stray)} object(s) that are not a MethodResult, "
@@ -328,7 +338,12 @@ def _checked(method: MethodDescriptor, answer: MethodResult | NotApplicable) -> 
             return f"{method.id} said the method does not apply but gave no reason"
         return answer
     problem = finite_problem(method, answer)
-    return problem if problem is not None else answer
+    if problem is not None:
+        return problem
+    texts = warning_texts(answer.warnings)
+    if texts is None:
+        return f"{method.id} gave warnings that are not a list of texts: {answer.warnings!r}"[:300]
+    return answer if isinstance(answer.warnings, tuple) else replace(answer, warnings=texts)
 
 
 def _failure(method: MethodDescriptor, exc: BaseException) -> str:

@@ -140,8 +140,11 @@ def own_factor_of_record(record) -> float:
     ({"factors": {"phi": [2.0, 3.0], "phi_c": [1.0]}}, "not one number for each of its 1"),
     ({"factors": {"phi": ["2.0"], "phi_c": [1.0]}}, "not one number for each"),
     ({"factors": {"phi": [True], "phi_c": [1.0]}}, "not one number for each"),
-    ({"warnings": {1: ["out of range"]}}, "not texts by row 0…0"),
-    ({"warnings": {0: [3]}}, "not texts by row"),
+    ({"warnings": {1: ["out of range"]}}, "gave batch warnings keyed by 1, not by a row 0…0"),
+    ({"warnings": {0: [3]}}, "gave batch warnings for row 0 that are no list of texts"),
+    ({"warnings": {0: "one text"}}, "no list of texts"),
+    ({"warnings": [["a list"]]}, "no mapping of row to texts but list"),
+    ({"factors": None}, "gave batch factors that are not a mapping of name to column"),
     ({"tables": "not a function"}, "not a function of the row"),
 ])
 def test_a_batch_that_cannot_be_read_fails_each_of_its_cases(two_mass_data, change, message):
@@ -153,6 +156,59 @@ def test_a_batch_that_cannot_be_read_fails_each_of_its_cases(two_mass_data, chan
     (record,) = _run(two_mass_data, make_method("bad:1", evaluate)).for_method("bad:1")
     assert record.status == "error"
     assert record.error.startswith("bad:1 ") and message in record.error
+
+
+def test_numpy_integers_are_numbers_and_rows_in_both_forms(two_mass_data):
+    data = _two_drives(two_mass_data)
+
+    def evaluate(cases):
+        cases = list(cases)
+        first = MethodResult(cases[0], factors={"phi": np.int64(2), "phi_c": np.float32(1)})
+        rest = ResultBatch(cases[1:], {"phi": np.array([3, 4, 5], dtype=np.int64),
+                                       "phi_c": np.ones(3, dtype=np.float32)},
+                           warnings={np.int64(0): ["on the second case"]})
+        return [first, rest]
+
+    records = _run(data, make_method("int:1", evaluate)).for_method("int:1")
+    assert [r.status for r in records] == ["ok"] * 4
+    assert [r.factors["phi"].value for r in records] == [2.0, 3.0, 4.0, 5.0]
+    assert [("on the second case" in r.warnings) for r in records] == [False, True, False, False]
+
+
+@pytest.mark.parametrize(("fields", "message"), [
+    ({"factors": None}, "gave factors that are not a mapping of name to number but NoneType"),
+    ({"quantities": [1.0]}, "gave quantities that are not a mapping of name to number but list"),
+    ({"warnings": None}, "gave warnings that are not a list of texts: None"),
+    ({"warnings": "one text"}, "gave warnings that are not a list of texts: 'one text'"),
+])
+def test_a_result_of_the_wrong_shape_is_a_case_error(two_mass_data, fields, message):
+    def evaluate(cases):
+        return [MethodResult(c, **{"factors": {"phi": 2.0, "phi_c": 1.0}, **fields})
+                for c in cases]
+
+    (record,) = _run(two_mass_data, make_method("shape:1", evaluate)).for_method("shape:1")
+    assert record.status == "error" and record.error == f"shape:1 {message}"
+
+
+def test_one_batch_returned_where_a_list_belongs_is_a_clear_error(two_mass_data):
+    def evaluate(cases):
+        (batch,) = batched(cases, split=False)
+        return batch
+
+    (record,) = _run(two_mass_data, make_method("lone:1", evaluate, quantities=QUANTITY)
+                     ).for_method("lone:1")
+    assert record.error == ("lone:1 returned one ResultBatch where a list of them belongs "
+                            "(return [answer])")
+
+
+def test_tables_that_are_not_tables_are_left_out_with_a_warning(two_mass_data):
+    def evaluate(cases):
+        return [MethodResult(c, factors={"phi": 2.0, "phi_c": 1.0}, tables=["a text"])
+                for c in cases]
+
+    (record,) = _run(two_mass_data, make_method("notab:1", evaluate)).for_method("notab:1")
+    assert record.status == "ok" and record.tables == []
+    assert any("not Tables (str); they are left out" in w for w in record.warnings)
 
 
 def test_a_case_answered_twice_or_a_foreign_case_in_a_batch_is_an_error(two_mass_data):

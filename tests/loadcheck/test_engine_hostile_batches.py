@@ -1,9 +1,8 @@
-"""Review of `ResultBatch`: hostile or sloppy batches that the core does not yet handle.
+"""Hostile or sloppy `ResultBatch`es, from an independent review of the batch form.
 
-Each test states the contract (an unusable answer is an error of its cases naming the
-method, never a crash of the run, never a silent loss). They are marked xfail(strict)
-while the defect stands: when it is fixed the test passes, strict xfail then fails, and
-the marker is to be removed.
+The contract: an unusable answer is an error of its cases naming the method, never a
+crash of the run, never a silent loss. Each test's docstring names the defect the review
+found in the first version (and what now guards against it).
 """
 
 from __future__ import annotations
@@ -18,8 +17,6 @@ from loadcheck.testing import results_by_case
 from loadcheck.working_range import configurations_of
 from tests.loadcheck.test_engine import _run, _two_drives, make_method, own_factor
 
-bug = pytest.mark.xfail(strict=True, reason="review defect, see the test's docstring")
-
 
 def _factors(cases) -> dict:
     return {"phi": np.array([own_factor(c) for c in cases]), "phi_c": np.ones(len(cases))}
@@ -33,7 +30,6 @@ def _all_errors_naming_the_method(records) -> bool:
     return all(r.status == "error" and r.error.startswith("bad:1 ") for r in records)
 
 
-@bug
 def test_cases_given_as_a_generator_are_an_error_not_a_crashed_run(two_mass_data):
     """engine._matched walks `answer.cases` twice (positions, then the identity check
     with zip(strict=True)): a generator is used up by the first walk and the run dies
@@ -45,7 +41,6 @@ def test_cases_given_as_a_generator_are_an_error_not_a_crashed_run(two_mass_data
     assert _all_errors_naming_the_method(records) or all(r.status == "ok" for r in records)
 
 
-@bug
 @pytest.mark.parametrize("fields", [
     {"warnings": None},
     {"warnings": {0: None}},
@@ -68,7 +63,6 @@ class _NoArray:
         raise RuntimeError("cannot be an array")
 
 
-@bug
 @pytest.mark.parametrize("column", ["ragged", "no array"])
 def test_a_column_numpy_cannot_read_is_an_error_not_a_crashed_run(two_mass_data, column):
     """np.asarray on a ragged list raises ValueError (numpy >= 1.24), and an object whose
@@ -81,7 +75,6 @@ def test_a_column_numpy_cannot_read_is_an_error_not_a_crashed_run(two_mass_data,
     assert _all_errors_naming_the_method(_records(two_mass_data, evaluate))
 
 
-@bug
 def test_tables_that_raise_system_exit_do_not_end_the_run(two_mass_data):
     """evaluate's SystemExit is caught as a case error, but the batch's tables are called
     later in MethodColumns._built, which catches Exception only: SystemExit ends the run
@@ -96,7 +89,6 @@ def test_tables_that_raise_system_exit_do_not_end_the_run(two_mass_data):
     assert any("could not build its tables" in w for r in records for w in r.warnings)
 
 
-@bug
 def test_warnings_given_as_a_generator_are_not_lost(two_mass_data):
     """batch_columns checks every message with all(... for m in ms), which uses up a
     generator; MethodColumns.add then finds it empty and the warning is silently gone
@@ -109,7 +101,6 @@ def test_warnings_given_as_a_generator_are_not_lost(two_mass_data):
     assert records[0].status != "ok" or "check the rope" in records[0].warnings
 
 
-@bug
 def test_a_warning_given_as_one_text_is_not_split_into_letters(two_mass_data):
     """{row: "text"} passes the check that the messages are texts (a str iterates as
     one-letter strs) and the case gets one warning per letter (case_results.py,
@@ -122,7 +113,6 @@ def test_a_warning_given_as_one_text_is_not_split_into_letters(two_mass_data):
     assert record.status == "error" or record.warnings == ["careful"]
 
 
-@bug
 def test_masked_values_are_not_taken_as_numbers(two_mass_data):
     """np.asarray drops the mask of a numpy masked array: the masked (meaningless) value
     is reported as the case's factor, silently (case_results.py, `batch_columns`)."""
@@ -136,7 +126,6 @@ def test_masked_values_are_not_taken_as_numbers(two_mass_data):
     assert [r.status for r in records[:1] + records[2:]] == ["ok"] * (len(records) - 1)
 
 
-@bug
 @pytest.mark.parametrize("column", ["bool", "text", "2-D"])
 def test_results_by_case_refuses_what_the_engine_refuses(two_mass_data, column):
     """ResultBatch.results() converts with np.asarray(dtype=float): bools, numeric texts
@@ -150,7 +139,6 @@ def test_results_by_case_refuses_what_the_engine_refuses(two_mass_data, column):
         results_by_case([ResultBatch(cases, {"phi": phi, "phi_c": np.ones(n)})], cases)
 
 
-@bug
 def test_segment_argmax_gives_one_row_per_segment_even_with_nan():
     """A NaN in one segment makes np.maximum.reduceat's maximum NaN, no value equals it,
     and the segment gets no row: the result is shorter than the cases and every later
