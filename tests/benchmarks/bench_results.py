@@ -11,8 +11,10 @@ its peak memory (max RSS of the child) read from the OS:
 2. Marginal end-to-end cost of `stoelzner2020` per configuration × drive × t_B: two runs
    that differ only in the number of configurations, the time difference over the
    difference in evaluations, against scipy's solve_ivp (DOP853, rtol 1e-10, restarted
-   at every corner of the profile) on the same cases, measured in this run (target: the
-   CLI at least 10,000× faster).
+   at every corner of the profile) on cases drawn the same way, measured in this run, in
+   two forms: a plain-Python right-hand side with t_max from the events ẋ2 = 0 (the
+   reference of bench_dynamics.py, the stronger one) and a numpy right-hand side with
+   |x2| sampled densely (target: the CLI at least 10,000× faster).
 3. `loadcheck run` on a small JSON input (the bundled example without its working range,
    56 cases per method; and the bundled example itself, 1,316): process start to exit,
    and the import time of that process (python -X importtime), with and without a
@@ -39,7 +41,12 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).parent))
-import bench_start
+_ENVIRONMENT = dict(os.environ)
+import bench_start  # noqa: E402
+from bench_dynamics import integrated_factors  # noqa: E402  (the stronger solve_ivp reference)
+
+os.environ.clear()  # bench_dynamics pins BLAS threads for itself, not for the CLI runs here
+os.environ.update(_ENVIRONMENT)
 
 G = 9.81
 LOADCHECK = [sys.executable, "-m", "loadcheck.cli"]
@@ -163,17 +170,29 @@ def main() -> None:
         evaluations = (large - small) * 5 * 11
         marginal = (times[large] - times[small]) / evaluations
         data = crane(6, 5, seed=7)  # drawn as the CLI runs' cases; t_B 0, 10 and 20 s
-        reference = []
+        dense, events = [], []
         for c in data["configurations"]:
             for d in data["drives"]:
                 for coast in (0.0, 10.0, 20.0):
                     start = time.perf_counter()
                     integrated_phi5(c, d, coast)
-                    reference.append(time.perf_counter() - start)
-        ivp = float(np.median(reference))
+                    dense.append(time.perf_counter() - start)
+                    case = {k: np.array([v]) for k, v in (*c.items(), *d.items())
+                            if isinstance(v, float)}
+                    case["coast_time_s"] = np.array([coast])
+                    start = time.perf_counter()
+                    integrated_factors(case, 0, 60.0)
+                    events.append(time.perf_counter() - start)
         print(f"   CLI {times[small]:.2f} s for {small} configurations, {times[large]:.2f} s for "
-              f"{large}: {marginal * 1e6:.2f} µs per evaluation; solve_ivp {ivp * 1e3:.1f} ms per "
-              f"evaluation (median of {len(reference)}); ratio {ivp / marginal:,.0f}×")
+              f"{large}: {marginal * 1e6:.2f} µs per evaluation (median of {len(dense)} "
+              "cycles for solve_ivp):")
+        for label, runs in (
+                ("solve_ivp, plain-Python right-hand side, t_max by events (bench_dynamics; "
+                 "the stronger reference)", events),
+                ("solve_ivp, numpy right-hand side, |x2| sampled at 2,000 points per phase",
+                 dense)):
+            ivp = float(np.median(runs))
+            print(f"     {label}: {ivp * 1e3:.1f} ms; ratio {ivp / marginal:,.0f}×")
 
         print("3. loadcheck run on a small JSON input: the bundled example without its working "
               "range (56 cases per method) and as it is (1,316), tests/benchmarks/bench_start.py")
