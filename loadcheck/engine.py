@@ -13,6 +13,7 @@ from datetime import UTC, datetime
 from types import MappingProxyType
 
 import numpy as np
+from numpy.typing import NDArray
 
 from loadcheck import __version__
 from loadcheck.case_results import (
@@ -271,36 +272,19 @@ def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[obje
     batches: list[CheckedBatch] = []
     for answer in answers:
         if isinstance(answer, ResultBatch):
-            try:
-                batch_cases = tuple(answer.cases)  # read once: it may be a generator
-            except (Exception, SystemExit):
-                batch_cases = None
-            positions = [index.get(id(case), -1) for case in batch_cases or ()]
-            if batch_cases is None or any(k < 0 or cases[k] is not case for k, case in
-                                          zip(positions, batch_cases, strict=True)):
+            taken = _taken_batch(method, answer, cases, index)
+            if taken is None:
                 stray.append(answer)
                 continue
-            position = np.array(positions, dtype=np.intp)
+            position, checked, errors = taken
             twice.update(position[answered[position]].tolist())
-            if np.unique(position).size < position.size:
-                values, counts = np.unique(position, return_counts=True)
-                twice.update(values[counts > 1].tolist())
+            values, counts = np.unique(position, return_counts=True)
+            twice.update(values[counts > 1].tolist())
             answered[position] = True
-            problem, factors, quantities, warnings, bad_rows = batch_columns(
-                method, answer, position.size)
-            if problem is not None:
-                for k in positions:
-                    out[k] = problem
-                continue
-            for row, message in bad_rows.items():
-                out[positions[row]] = message
-            keep = np.ones(position.size, dtype=bool)
-            keep[list(bad_rows)] = False
-            rows = np.flatnonzero(keep)
-            batches.append(CheckedBatch(
-                answer, position[rows], rows,
-                {n: v[rows] for n, v in factors.items()},
-                {n: v[rows] for n, v in quantities.items()}, warnings))
+            for k, message in errors.items():
+                out[k] = message
+            if checked is not None:
+                batches.append(checked)
             continue
         case = getattr(answer, "case", None)
         k = index.get(id(case))
@@ -330,6 +314,32 @@ def _matched(method: MethodDescriptor, cases: Sequence[Case], answers: list[obje
     for k in np.flatnonzero(~answered).tolist():
         out[k] = missing
     return Answers(out, batches)
+
+
+def _taken_batch(method: MethodDescriptor, batch: ResultBatch, cases: Sequence[Case],
+                 index: dict[int, int]
+                 ) -> tuple[NDArray[np.intp], CheckedBatch | None, dict[int, str]] | None:
+    """The chunk positions of a batch's cases, its usable rows, and the errors of the
+    cases it cannot answer (by position); None if it holds a case the method was not
+    given."""
+    try:
+        batch_cases = tuple(batch.cases)  # read once: it may be a generator
+    except (Exception, SystemExit):
+        return None
+    positions = [index.get(id(case), -1) for case in batch_cases]
+    if any(k < 0 or cases[k] is not case
+           for k, case in zip(positions, batch_cases, strict=True)):
+        return None
+    position = np.array(positions, dtype=np.intp)
+    problem, factors, quantities, warnings, bad_rows = batch_columns(
+        method, batch, position.size)
+    if problem is not None:
+        return position, None, dict.fromkeys(positions, problem)
+    rows = np.setdiff1d(np.arange(position.size), np.array(sorted(bad_rows), dtype=np.intp))
+    checked = CheckedBatch(batch, position[rows], rows,
+                           {n: v[rows] for n, v in factors.items()},
+                           {n: v[rows] for n, v in quantities.items()}, warnings)
+    return position, checked, {positions[row]: m for row, m in bad_rows.items()}
 
 
 def _checked(method: MethodDescriptor, answer: MethodResult | NotApplicable) -> Outcome:
