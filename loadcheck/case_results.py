@@ -244,9 +244,6 @@ class Answers:
     one of the `batches` answers it."""
     batches: list[CheckedBatch]
 
-    def __len__(self) -> int:
-        return len(self.each)
-
     def governing_values(self, names: Sequence[str]) -> NDArray[np.float64]:
         """(cases, names): |factor| of each case, NaN where it has none."""
         out = np.full((len(self.each), len(names)), np.nan)
@@ -275,10 +272,8 @@ class MethodColumns:
         self.tables: dict[int, list[Table]] = {}
         self._best: dict[object, tuple[float, int]] = {}
 
-    def add(self, start: int, answers: Answers | Sequence[Outcome]) -> None:
+    def add(self, start: int, answers: Answers) -> None:
         """The answers of cases start, start + 1, …"""
-        if not isinstance(answers, Answers):
-            answers = Answers(list(answers), [])
         providers: dict[int, Callable[[], Sequence[Table]]] = {}
         for i, outcome in enumerate(answers.each, start):
             if outcome is None:
