@@ -224,7 +224,8 @@ class CheckedBatch:
     """The usable rows of a `ResultBatch`: where their cases are in the chunk, and their
     values (checked: declared, numeric, finite)."""
 
-    batch: ResultBatch
+    tables: Callable[[int], Sequence[Table]] | None
+    """The batch's table builder (`ResultBatch.tables`), by its row."""
     position: NDArray[np.intp]
     """Chunk position of the case of each usable row."""
     row: NDArray[np.intp]
@@ -304,8 +305,8 @@ class MethodColumns:
                 if i is not None:
                     for message in messages:
                         self.warnings.setdefault(message, []).append(i)
-            if b.batch.tables is not None:
-                build = b.batch.tables
+            if b.tables is not None:
+                build = b.tables
                 for row, i in position_of_row.items():
                     providers[i] = (lambda build=build, row=row: build(row))
         if not providers:
@@ -603,16 +604,9 @@ def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | 
         if not isinstance(given, Mapping):
             return (f"{descriptor.id} gave {name} that are not a mapping of name to number but "
                     f"{type(given).__name__}")
-    if factors.keys() != descriptor.factors.keys():
-        missing = [n for n in descriptor.factors if n not in factors]
-        if missing:
-            return f"{descriptor.id} gave no value for the factors {missing}"
-        unknown = [n for n in factors if n not in descriptor.factors]
-        return f"{descriptor.id} gave factors {unknown} it does not declare in its MethodDescriptor"
-    if not quantities.keys() <= descriptor.quantities.keys():
-        unknown = [n for n in quantities if n not in descriptor.quantities]
-        return (f"{descriptor.id} gave quantities {unknown} it does not declare in its "
-                "MethodDescriptor")
+    undeclared = undeclared_names(descriptor, factors, quantities)
+    if undeclared is not None:
+        return f"{descriptor.id} {undeclared}"
     for kind, values in (("factor", factors), ("quantity", quantities)):
         for name, value in values.items():
             if type(value) is float and value - value == 0.0:
@@ -621,8 +615,28 @@ def finite_problem(descriptor: MethodDescriptor, result: MethodResult) -> str | 
                     value, int | float | np.floating | np.integer):
                 return f"{descriptor.id} gave {kind} {name} = {value!r}, not a number"
             if not math.isfinite(value):
-                return f"{descriptor.id} gave {kind} {name} = {float(value)!r}, not a finite number"
+                return not_finite(descriptor, kind, name, value)
     return None
+
+
+def undeclared_names(descriptor: MethodDescriptor, factors: Mapping[str, object],
+                     quantities: Mapping[str, object]) -> str | None:
+    """What a result names that its descriptor does not declare (or misses), or None."""
+    if factors.keys() != descriptor.factors.keys():
+        missing = [n for n in descriptor.factors if n not in factors]
+        if missing:
+            return f"gave no value for the factors {missing}"
+        unknown = [n for n in factors if n not in descriptor.factors]
+        return f"gave factors {unknown} it does not declare in its MethodDescriptor"
+    if not quantities.keys() <= descriptor.quantities.keys():
+        unknown = [n for n in quantities if n not in descriptor.quantities]
+        return f"gave quantities {unknown} it does not declare in its MethodDescriptor"
+    return None
+
+
+def not_finite(descriptor: MethodDescriptor, kind: str, name: str, value: float) -> str:
+    """The case error of a factor or quantity that is not a finite number."""
+    return f"{descriptor.id} gave {kind} {name} = {float(value)!r}, not a finite number"
 
 
 def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch, n: int
@@ -640,15 +654,9 @@ def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch, n: int
             return refuse(f"gave batch {field_name} that are not a mapping of name to column "
                           f"but {type(getattr(batch, field_name)).__name__}")
     factors, quantities = dict(batch.factors), dict(batch.quantities)
-    if factors.keys() != descriptor.factors.keys():
-        missing = [name for name in descriptor.factors if name not in factors]
-        if missing:
-            return refuse(f"gave no value for the factors {missing}")
-        unknown = [name for name in factors if name not in descriptor.factors]
-        return refuse(f"gave factors {unknown} it does not declare in its MethodDescriptor")
-    if not quantities.keys() <= descriptor.quantities.keys():
-        unknown = [name for name in quantities if name not in descriptor.quantities]
-        return refuse(f"gave quantities {unknown} it does not declare in its MethodDescriptor")
+    undeclared = undeclared_names(descriptor, factors, quantities)
+    if undeclared is not None:
+        return refuse(undeclared)
     warnings = warning_rows(batch.warnings, n)
     if isinstance(warnings, str):
         return refuse(f"gave {warnings}")
@@ -668,6 +676,5 @@ def batch_columns(descriptor: MethodDescriptor, batch: ResultBatch, n: int
             if finite.all():
                 continue
             for k in np.flatnonzero(~finite).tolist():
-                rows.setdefault(k, f"{descriptor.id} gave {kind} {name} = {float(column[k])!r}, "
-                                   "not a finite number")
+                rows.setdefault(k, not_finite(descriptor, kind, name, column[k]))
     return None, out[0], out[1], warnings, rows

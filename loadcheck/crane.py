@@ -320,7 +320,7 @@ class Configuration(_Block):
     @property
     def pendulum_frequency_rad_s(self) -> float:
         """√(g/l), the rigid-suspension pendulum frequency."""
-        return math.sqrt(GRAVITY_M_S2 / self.rope_length_m)
+        return pendulum_frequency_rad_s(self.rope_length_m)
 
     @field_validator("omega1_rad_s", "omega2_rad_s")
     @classmethod
@@ -330,7 +330,7 @@ class Configuration(_Block):
         length = info.data.get("rope_length_m")
         if value is None or length is None or not value > 0:
             return value
-        limit = math.sqrt(GRAVITY_M_S2 / length)
+        limit = pendulum_frequency_rad_s(length)
         below = info.field_name == "omega1_rad_s"
         if (value < limit) if below else (value > limit):
             return value
@@ -401,6 +401,11 @@ def implied_frequencies(load_kg: float, rope_length_m: float, stiffness_n_per_m:
     return (omega1, omega2) if problem is None else problem
 
 
+def pendulum_frequency_rad_s(rope_length_m: float) -> float:
+    """√(g/l), the frequency of the load on a rigid suspension (Stölzner et al. 2020 §3)."""
+    return math.sqrt(GRAVITY_M_S2 / rope_length_m)
+
+
 def frequency_problem(load_kg: float, rope_length_m: float, stiffness_n_per_m: float,
                       mass_kg: float, omega1_rad_s: float, omega2_rad_s: float) -> str | None:
     """What is wrong with the ω1, ω2 that k2, m2 imply (eq. 4), as a sentence, or None.
@@ -410,7 +415,7 @@ def frequency_problem(load_kg: float, rope_length_m: float, stiffness_n_per_m: f
     rounding breaks it, together with the frequency limit that catches unit errors.
     """
     omega1, omega2 = omega1_rad_s, omega2_rad_s
-    pendulum = math.sqrt(GRAVITY_M_S2 / rope_length_m)
+    pendulum = pendulum_frequency_rad_s(rope_length_m)
     if 0 < omega1 < pendulum < omega2 <= MAX_FREQUENCY_RAD_S:  # also False for NaN
         return None
     stated = (f"k2 = {stiffness_n_per_m:.6g} N/m and m2 = {mass_kg:.6g} kg with m1 = "

@@ -336,7 +336,7 @@ def _taken_batch(method: MethodDescriptor, batch: ResultBatch, cases: Sequence[C
     if problem is not None:
         return position, None, dict.fromkeys(positions, problem)
     rows = np.setdiff1d(np.arange(position.size), np.array(sorted(bad_rows), dtype=np.intp))
-    checked = CheckedBatch(batch, position[rows], rows,
+    checked = CheckedBatch(batch.tables, position[rows], rows,
                            {n: v[rows] for n, v in factors.items()},
                            {n: v[rows] for n, v in quantities.items()}, warnings)
     return position, checked, {positions[row]: m for row, m in bad_rows.items()}
@@ -353,7 +353,8 @@ def _checked(method: MethodDescriptor, answer: MethodResult | NotApplicable) -> 
     texts = warning_texts(answer.warnings)
     if texts is None:
         return f"{method.id} gave warnings that are not a list of texts: {answer.warnings!r}"[:300]
-    return answer if isinstance(answer.warnings, tuple) else replace(answer, warnings=texts)
+    # a list or tuple can be read again; a generator, read by the check, is replaced
+    return answer if isinstance(answer.warnings, list | tuple) else replace(answer, warnings=texts)
 
 
 def _failure(method: MethodDescriptor, exc: BaseException) -> str:

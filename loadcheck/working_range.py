@@ -32,7 +32,13 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict
 
 from loadcheck import GRAVITY_M_S2
-from loadcheck.crane import Configuration, CraneDefinition, WorkingRange, frequency_problem
+from loadcheck.crane import (
+    Configuration,
+    CraneDefinition,
+    WorkingRange,
+    frequency_problem,
+    pendulum_frequency_rad_s,
+)
 from loadcheck.dynamics.vibration_model import (
     TwoMassParameters,
     identify,
@@ -73,7 +79,7 @@ class ResolvedConfiguration(BaseModel):
     @property
     def pendulum_frequency_rad_s(self) -> float:
         """√(g/l), the rigid-suspension pendulum frequency."""
-        return math.sqrt(GRAVITY_M_S2 / self.rope_length_m)
+        return pendulum_frequency_rad_s(self.rope_length_m)
 
 
 def configurations_of(crane: CraneDefinition) -> list[ResolvedConfiguration]:
@@ -113,7 +119,7 @@ def identify_one(load_kg: float, rope_length_m: float, omega1_rad_s: float,
                  omega2_rad_s: float) -> tuple[float, float]:
     """k2, m2 of one configuration (eqs. 5–6, as `identify` does for a batch, the same
     operations on floats: a configuration at a time costs microseconds, not tens)."""
-    if not 0 < omega1_rad_s < math.sqrt(GRAVITY_M_S2 / rope_length_m) < omega2_rad_s:
+    if not 0 < omega1_rad_s < pendulum_frequency_rad_s(rope_length_m) < omega2_rad_s:
         parameters = identify(load_kg, rope_length_m, omega1_rad_s, omega2_rad_s)  # raises
         return (float(parameters.structure_stiffness_n_per_m[0]),
                 float(parameters.structure_mass_kg[0]))

@@ -6,7 +6,6 @@ quantities, verdicts …); no method is known by name.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -15,9 +14,8 @@ from typing import overload
 import numpy as np
 from numpy.typing import NDArray
 
-from loadcheck import GRAVITY_M_S2
 from loadcheck.case_results import case_record_builder
-from loadcheck.crane import Drive
+from loadcheck.crane import Drive, pendulum_frequency_rad_s
 from loadcheck.results import (
     CaseResult,
     Factor,
@@ -49,7 +47,7 @@ class ConfigurationRow:
     @property
     def pendulum_frequency_rad_s(self) -> float:
         """√(g/l), the rigid-suspension pendulum frequency."""
-        return math.sqrt(GRAVITY_M_S2 / self.rope_length_m)
+        return pendulum_frequency_rad_s(self.rope_length_m)
 
 
 class CaseRecords(Sequence[CaseResult]):
