@@ -421,9 +421,10 @@ def method_results(
                                             "torque"),
         "suspension_point_deflection_m": (
             "m", f"{s_name}·x2,m, quasi-static deflection of the load suspension point with "
-            "this method's factor on the structure (signed as x2,m; x2,m its own "
-            f"{OWN_STATIC_DEFLECTION} where it gives one; the boom tip only where r is the jib "
-            "length)"),
+            "this method's factor on the structure (signed as x2,m; "
+            + ("the method's own x2,m where it gives one; " if OWN_STATIC_DEFLECTION in
+               quantities else "")
+            + "the boom tip only where r is the jib length)"),
         "load_swing_angle_rad": ("rad", f"|{p_name}|·r·a_max/g, the hoist load's swing angle "
                                         "the factor implies (small-angle pendulum)"),
     }

@@ -210,9 +210,12 @@ def _run(loaded: LoadedInput, registry: PluginRegistry, selected: list[Registere
                                     drive=arrays.drive.tolist()),
         rigid_body=rigid_body_table(crane, arrays),
         results=results,
+        # the coast-time warning names the methods that searched a coast time on some case
         warnings=input_warnings(crane, configurations,
-                                searching=[r.descriptor.id for r in selected
-                                           if r.descriptor.honours("coast_times")]),
+                                searching=[r.descriptor.id for r, m in
+                                           zip(selected, results, strict=True)
+                                           if r.descriptor.honours("coast_times")
+                                           and any(s != "not_applicable" for s in m.status)]),
         frequency_sensitivity=sensitivity,
     )
 

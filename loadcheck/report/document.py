@@ -118,8 +118,7 @@ def _build_report(
     inputs = ref("inputs", "Inputs")
     working_range = ref("range", "Working range") if view.has_range else None
     # a method that applied to no case has no section: the summary at a glance says why
-    applied = [(n, g) for n, g in enumerate(view.groups, 1)
-               if any(m.ok_indices or m.error_indices for m in g.methods)]
+    applied = [(n, g) for n, g in enumerate(view.groups, 1) if g in view.applied_groups]
     method_refs = [SectionRef(str(next(numbers)), view.anchor("m", n),
                               f"Method{'s' if len(g.methods) > 1 else ''} {g.label}")
                    for n, g in applied]
@@ -157,7 +156,7 @@ def _build_report(
     story += [CondPageBreak(60 * mm), *warnings_section(view, warnings, figure_problems)]
     story += [CondPageBreak(120 * mm), *design_loads_section(view, options, loads)]
     story += [CondPageBreak(120 * mm), *basis_section(view, basis)]
-    story += [CondPageBreak(70 * mm), *inputs_section(view, inputs)]
+    story += [CondPageBreak(50 * mm), *inputs_section(view, inputs)]
     if working_range is not None:
         story += [CondPageBreak(90 * mm), *referenced(
             lambda: working_range_section(view, working_range))]
@@ -218,7 +217,7 @@ def appendix_groups(view: ReportView, options: ReportOptions) -> list[tuple[int,
     """The method groups (with their section numbers) whose every configuration the
     appendix details: the binding method's, or every group with ``appendix='all'`` or
     when no method binds."""
-    numbered = list(enumerate(view.groups, 1))
+    numbered = [(n, g) for n, g in enumerate(view.groups, 1) if g in view.applied_groups]
     binding = view.binding
     if options.appendix_of_every_method or binding is None:
         return numbered

@@ -328,6 +328,12 @@ class ReportView:
                         for info in summary.methods]
         self.groups = _group_identical(self.methods)
         self.group_of = {m.id: g for g in self.groups for m in g.methods}
+        self.applied = [m for m in self.methods if m.ok_indices or m.error_indices]
+        """The methods that applied to some case: the per-case tables, figures and sections
+        show these; one that applied to none is listed, with why, in the summary at a glance
+        and the design basis only."""
+        self.applied_groups = [g for g in self.groups
+                               if any(m.ok_indices or m.error_indices for m in g.methods)]
         self.figures = 0
         """Figures numbered so far (the report numbers them in document order)."""
 

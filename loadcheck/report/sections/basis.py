@@ -131,7 +131,7 @@ def _code(code: Any) -> list[Flowable]:
 def _honoured(view: ReportView) -> str:
     """Which method honours which analysis settings (`MethodDescriptor.analysis`)."""
     parts = []
-    for method in view.methods:
+    for method in view.applied:
         used = method.info.analysis
         parts.append(f"{method.id} uses " + (", ".join(used) if used else
                                              "none of them (no coast time)"))

@@ -52,7 +52,7 @@ def comparison_section(view: ReportView, options: ReportOptions,
         "figure; methods with identical numbers share one (a = b). Points over the "
         "configurations are not joined: the configurations have no order"
         + ("; over the working range's radii they are." if view.has_range else ".")))
-    worst = {m.id: _worst_by_configuration(view, m) for m in view.methods}
+    worst = {m.id: _worst_by_configuration(view, m) for m in view.applied}
     out.append(note("The governing factor of every method per configuration, with the drive "
                     "where it occurs and the margin, is tabled in the summary at a glance."))
     out += _factor_plot(view, worst)
@@ -92,7 +92,7 @@ def _factor_table(view: ReportView, worst: dict[str, dict[str, CaseResult | None
         "The largest governing factor over the drive settings of each configuration, with "
         "the drive (D) where it occurs" + ("; ratio: to the reference method's value in the "
                                            "same configuration." if reference else "."))]
-    for chunk in chunks(view.groups, METHODS_PER_TABLE):
+    for chunk in chunks(view.applied_groups, METHODS_PER_TABLE):
         group = [g.first for g in chunk]
         labels = {g.first.id: g.label for g in chunk}
         with_ratio = [reference is not None and reference.id not in view.group_of[m.id].ids
@@ -136,7 +136,7 @@ def _factor_plot(view: ReportView,
     styles = []
     if view.has_range:
         return _by_radius(view)
-    for group in view.groups:
+    for group in view.applied_groups:
         xs, ys = [], []
         for n, configuration in enumerate(view.configurations, 1):
             value = worst[group.first.id].value(configuration.name)
@@ -166,7 +166,7 @@ def _by_radius(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = []
     radii = sorted({c.radius_m for c in view.generated})
     series, styles = [], []
-    for group in view.groups:
+    for group in view.applied_groups:
         method = group.first
         largest: dict[float, float] = {}
         for i in np.nonzero(~np.isnan(method.governing))[0].tolist():
@@ -196,7 +196,7 @@ def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]
     header = [[head("method"), head("cases compared", True), head("smallest ratio", True),
                head("largest ratio", True), head("cases below the reference", True)]]
     rows = []
-    for group in view.groups:
+    for group in view.applied_groups:
         method = group.first
         if reference.id in group.ids:
             continue
@@ -233,7 +233,7 @@ def _reduction_error(view: ReportView) -> list[Flowable]:
     """Per configuration given by its structure modes: the N-mode Φ5,s, the two-mass Φ5,s
     on the same input and their difference, at the drive with the largest difference."""
     out: list[Flowable] = []
-    for method in view.methods:
+    for method in view.applied:
         difference = method.value_column("quantity", REDUCTION_KEY)
         if np.all(np.isnan(difference)):
             continue
@@ -266,7 +266,7 @@ def _reduction_error(view: ReportView) -> list[Flowable]:
 def _deflections(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = [*heading("Suspension-point deflection with each method's factor",
                                     space=70 * mm)]
-    columns = [(g.first, key) for g in view.groups for key in _deflection_keys(g.first)]
+    columns = [(g.first, key) for g in view.applied_groups for key in _deflection_keys(g.first)]
     if not columns:
         out.append(Paragraph(
             "No method of this run reports a quasi-static suspension-point deflection (a "
@@ -335,7 +335,7 @@ def _against_acceleration_time(view: ReportView) -> list[Flowable]:
     styles = []
     table: dict[float, dict[str, float]] = {}
     labels: list[str] = []
-    for group in view.groups:
+    for group in view.applied_groups:
         method = group.first
         for k, name in enumerate(method.governing_names()):
             by_time: dict[float, float] = {}

@@ -49,7 +49,7 @@ def design_loads_section(view: ReportView, options: ReportOptions,
                          section: SectionRef) -> list[Flowable]:
     out = section_heading(section)
     binding = view.binding
-    methods = [binding] if binding is not None else [g.first for g in view.groups]
+    methods = [binding] if binding is not None else [g.first for g in view.applied_groups]
     if binding is not None:
         out.append(Paragraph(
             f"From the binding method <b>{xml(binding.id)}</b>: its governing loads, then per "

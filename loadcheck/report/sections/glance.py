@@ -67,7 +67,7 @@ def _statement(view: ReportView) -> str:
     text += (f"Binding method: <b>{xml(binding)}</b> (the verdict on page 1); the others are "
              "informative. " if binding else "No method is binding (design.proof_method). ")
     holds, fails = [], []
-    for method in (g.first for g in view.groups):
+    for method in (g.first for g in view.applied_groups):
         failing = int(np.sum(view.margins(method) < -1e-9))
         (fails if failing else holds).append((method, failing))
     if holds:
@@ -147,7 +147,9 @@ def _not_applicable(view: ReportView) -> list[Flowable]:
     reasons: dict[tuple[str, str], list[str]] = {}
     for method in view.methods:
         for reason, cases in method.reasons(method.not_applicable_indices).items():
-            reasons[(method.id, reason)] = view.codes_of(cases)
+            reasons[(method.id, reason)] = (
+                [f"every case ({len(cases)})"] if len(cases) == view.case_count
+                else view.codes_of(cases))
     if not reasons:
         return []
     return [*heading("Methods that did not apply", space=25 * mm), *bullets(
@@ -238,7 +240,7 @@ def _by_case(view: ReportView) -> list[Flowable]:
         "listed with their values in the inputs section. failed: checks that failed, over "
         "all methods; warnings: over all methods.")]
     failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
-    for group in chunks(view.groups, METHODS_PER_TABLE):
+    for group in chunks(view.applied_groups, METHODS_PER_TABLE):
         header, spans = _method_header(group, "case", "governing", ["failed", "warnings"])
         rows: list[list[Any]] = []
         group_rows: list[int] = []
@@ -280,7 +282,7 @@ def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowabl
                 + text)
     out: list[Flowable] = [*heading("Governing factor by configuration"), note(text)]
     failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
-    for group in chunks(view.groups, METHODS_PER_TABLE):
+    for group in chunks(view.applied_groups, METHODS_PER_TABLE):
         header, spans = _method_header(group, "configuration", "largest", ["failed",
                                                                            "warnings"])
         rows: list[list[Any]] = []

@@ -28,13 +28,14 @@ def configuration_key(view: ReportView, method_number: int, configuration_number
 def index_section(view: ReportView, section: SectionRef,
                   groups: Sequence[tuple[int, MethodGroup]] | None = None) -> list[Flowable]:
     """The index over the detailed method groups (numbered as their sections; every
-    group unless given)."""
+    group that applied to some case unless given)."""
     out = section_heading(section)
     out.append(note(
         "Page of each configuration's details (factors, quantities, forces and torques for "
         "every drive setting) in each method's appendix section; the page numbers are "
         "links."))
-    numbered = list(groups) if groups is not None else list(enumerate(view.groups, 1))
+    numbered = (list(groups) if groups is not None else
+                [(n, g) for n, g in enumerate(view.groups, 1) if g in view.applied_groups])
     for group in chunks(numbered, METHODS_PER_TABLE):
         header: list[list[Any]] = [
             [head("no."), head("configuration"), head("load", True), head("radius", True),

@@ -334,7 +334,7 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
                                                           ("ALIGN", (5, 0), (5, -1), "RIGHT")]),
            note("Sources and clauses: " + "; ".join(
                f"<b>[{n}]</b> {xml(text)}" for text, n in sources.items()) + "."),
-           note(LEGEND_NOTE if method.id == view.groups[0].first.id else
+           note(LEGEND_NOTE if method.id == view.applied_groups[0].first.id else
                 "* governing factor; varies by, grey names and † as in the first method's "
                 "section.")]
     out += _by_drive(view, method, [c for c in columns if c.varies == "drive"])

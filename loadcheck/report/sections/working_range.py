@@ -28,7 +28,7 @@ def range_method(view: ReportView) -> MethodView | None:
     """The binding method, else (none binding) the first method of the run."""
     if view.binding is not None:
         return view.binding
-    return view.groups[0].first if view.groups else None
+    return view.applied_groups[0].first if view.applied_groups else None
 
 
 def heat_factors(method: MethodView) -> list[str]:

@@ -118,7 +118,7 @@ def test_index_page_numbers_point_at_the_configuration_details(make_summary, reg
     summary = make_summary(configurations=4)
     pdf = render(summary, registry, ReportOptions(appendix=True))
     pages = page_texts(pdf)
-    groups = ReportView(summary, summary.provenance.created).groups
+    groups = ReportView(summary, summary.provenance.created).applied_groups
     index_page = next(i for i, p in enumerate(pages) if "Page of each configuration" in p)
     # each row: the configuration, then one page number per method group (each drawn from
     # a form, so each comes out on its own line)

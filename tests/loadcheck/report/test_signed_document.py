@@ -368,7 +368,7 @@ def test_appendix_all_details_every_method(example_data, tmp_path):
     registry = load_plugins()
     summary = engine.run(read_input(path, registry, {}), registry)
     view = ReportView(summary, created_time(summary, None))
-    for appendix, expected in (("all", [g.label for g in view.groups]),
+    for appendix, expected in (("all", [g.label for g in view.applied_groups]),
                                (True, [data["design"]["proof_method"]])):
         out = io.BytesIO()
         build_report(summary, out, options=ReportOptions(appendix=appendix))
