@@ -40,10 +40,16 @@ def csv_bytes(summary: LoadSummary, method_id: str) -> bytes:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow([csv_text(name) for name in summary.columns(method_id)[0]])
-    for row in summary.rows(method_id):
-        writer.writerow(["" if v is None else repr(v) if isinstance(v, float)
-                         else csv_text(v) if isinstance(v, str) else v for v in row])
+    writer.writerows(zip(*(_csv_cells(column) for column in summary.column_values(method_id)),
+                         strict=True))
     return buffer.getvalue().encode("utf-8")
+
+
+def _csv_cells(values: list[object]) -> list[object]:
+    """One column's CSV fields: a float as the shortest text that reads back to it, text
+    kept as text (`csv_text`), empty for None."""
+    return ["" if v is None else repr(v) if isinstance(v, float)
+            else csv_text(v) if isinstance(v, str) else v for v in values]
 
 
 def unique_names(stems: Sequence[str], limit: int, suffix: str = "") -> list[str]:

@@ -575,26 +575,34 @@ class LoadSummary(_Record):
                 units.append(column.unit)
         return [*names, REASON_COLUMN], [*units, ""]
 
-    def rows(self, method_id: str) -> Iterator[list[object]]:
-        """A method's rows in the order of `columns`: str for text, float for numbers,
-        None where empty (the rigid-body values of a case that did not run)."""
+    def column_values(self, method_id: str) -> list[list[object]]:
+        """A method's table column by column in the order of `columns`: str for text,
+        float for numbers, None where empty (the rigid-body values of a case that did not
+        run). The values `rows` gives, without building a row per case."""
         results = self.method_results(method_id)
-        configurations = self.configurations
         rigid = self.rigid_body.quantities
+        configuration, drive = self.cases.configuration, self.cases.drive
         drives = [d.name for d in self.crane.drives]
-        config_columns = [configurations.values[c.name] for c in configurations.columns]
-        method_columns = [results.table.values[c.name] for c in results.table.columns]
-        rigid_columns = [rigid.values[c.name] for c in rigid.columns]
-        for i, (ci, di) in enumerate(zip(self.cases.configuration, self.cases.drive,
-                                         strict=True)):
-            ok = results.status[i] == "ok"
-            yield [
-                self.configuration_names[ci], drives[di], results.status[i],
-                *(column[ci] for column in config_columns),
-                *(column[i] for column in method_columns),
-                *((column[i] if ok else None) for column in rigid_columns),
-                results.reason[i],
-            ]
+        names = self.configuration_names
+        out: list[list[object]] = [[names[c] for c in configuration],
+                                   [drives[d] for d in drive], list(results.status)]
+        for column in self.configurations.columns:
+            values = self.configurations.values[column.name]
+            out.append([values[c] for c in configuration])
+        out += [list(results.table.values[c.name]) for c in results.table.columns]
+        ok = [s == "ok" for s in results.status]
+        every = all(ok)
+        for column in rigid.columns:
+            values = rigid.values[column.name]
+            out.append(list(values) if every else
+                       [v if k else None for v, k in zip(values, ok, strict=True)])
+        out.append(list(results.reason))
+        return out
+
+    def rows(self, method_id: str) -> Iterator[list[object]]:
+        """A method's rows in the order of `columns` (`column_values` row by row)."""
+        for row in zip(*self.column_values(method_id), strict=True):
+            yield list(row)
 
     def table(self, method_id: str) -> dict[str, np.ndarray[Any, Any]]:
         """A method's cases as columns, one numpy array per CSV column in the CSV's order:
@@ -602,12 +610,8 @@ class LoadSummary(_Record):
         ("" where empty). The numbers are those the CSV holds, bit for bit."""
         names, _ = self.columns(method_id)
         text = {*CASE_COLUMNS, REASON_COLUMN}
-        columns: list[list[object]] = [[] for _ in names]
-        for row in self.rows(method_id):
-            for column, value in zip(columns, row, strict=True):
-                column.append(value)
         out: dict[str, np.ndarray[Any, Any]] = {}
-        for name, values in zip(names, columns, strict=True):
+        for name, values in zip(names, self.column_values(method_id), strict=True):
             if name in text:
                 out[name] = np.array(["" if v is None else str(v) for v in values],
                                      dtype=object)
