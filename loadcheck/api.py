@@ -77,7 +77,8 @@ def run(crane: LoadedInput | CraneDefinition, methods: Sequence[str] | None = No
     selected = engine.select_methods(registry, methods)
     limits = budget.limits_of(None, None)
     budget.check(budget.estimate(loaded.crane, [r.descriptor.id for r in selected],
-                                 keep_tables=tables), limits)
+                                 keep_tables=tables,
+                                 searching=engine.searching_methods(selected)), limits)
     with budget.enforced(limits):  # the memory limit checked per chunk, as on the CLI
         return engine.run(loaded, registry, methods, keep_tables=tables)
 

@@ -1,43 +1,46 @@
 """How much a run will cost, estimated before anything is computed, and the limits.
 
-The work of one case (configuration × drive) of a dynamic method is the number of exact
-peak evaluations its coast-time sweep needs, each weighted by the depth of the peak
-search over the time window:
+A run (`estimate`) costs, per case (configuration × drive) and method that searches
+coast times (`loadcheck.engine.searching_methods`; every method when not told, an upper
+bound), the exact peak evaluations of its t_B searches times the cost of one, and its
+ring torque; every other method a record per case:
 
-    work = coast times searched × (1 + log2(window × ω_fast / 2π)) + RECORD_WORK
+    seconds = evaluations × EVALUATION_S × (oscillations / 30)^0.35 + RING_TORQUE_S × (…)
 
-- coast times searched: the listed t_B, weighted `LISTED_WEIGHT` (they are evaluated
-  for all cases in one vectorised batch), plus for ``coast_time_search = 'continuous'``
-  the grid of the continuous search (`GRID_PER_PERIOD` points per period of the fastest
-  mode over the t_B range, at most `GRID_MAX`) and its refinement (`REFINE_FACTOR`),
-  searched case by case;
-- `RECORD_WORK`: building and writing the case's result record;
-- window × ω_fast / 2π: the oscillations followed. The window is the longer of
-  ``analysis.duration_s`` and the slewing cycle (2·t_a + t_B,max); ω_fast is the larger
-  of ω2 (vibration model, Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM
-  1.001 two-mass model, m2 = (Σ m_i r_i² + J_drive)/r². The peak search bounds whole
-  stretches of the window at once and divides only where the maximum can lie, so its
-  cost grows with the logarithm of the oscillations, not with their number (measured:
-  ten times the window cost 1.3 times the time).
+- evaluations: ``coast_time_search = 'continuous'``: `RUN_SEARCHES` × (the search's grid,
+  `GRID_PER_PERIOD` points per period of the fastest mode over the t_B range, at most
+  `GRID_MAX`, + its refinement, `RUN_ITERATIONS` per maximum of the range); listed t_B:
+  the vectorised batch (`LISTED_WORK`);
+- oscillations: window × ω_fast / 2π, the window the longer of ``analysis.duration_s``
+  and the slewing cycle (2·t_a + t_B,max); ω_fast the larger of ω2 (vibration model,
+  Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM 1.001 two-mass model,
+  m2 = (Σ m_i r_i² + J_drive)/r². The peak search bounds whole stretches of the window
+  at once, so an evaluation costs less than in proportion to the oscillations;
+- the binding method runs again on the configurations given by ω1, ω2
+  (`SENSITIVITY_RUNS`); every case and method costs `RECORD_WORK`, mass items and
+  exports their share.
 
-Every selected method is counted as one such sweep per case: an upper bound (the
-rigid-body methods cost far less). The memory of a run is the interpreter
-(`BASE_BYTES`), one result record per case and method (`RECORD_BYTES`), and the sweep's
-working arrays (`SEARCH_BYTES_PER_EVALUATION` per coast time searched, all cases of a
-method at once).
+Work units are `SECONDS_PER_WORK` each (the limits are in them). The memory of a run is
+the interpreter (`BASE_BYTES`), one result record per case and method (`RECORD_BYTES`),
+and the cases in flight: the engine hands a method `run_chunk_cases` cases at once,
+fewer than `CHUNK_CASES` where the continuous search's grid would hold more than
+`RUN_ROWS_IN_FLIGHT` rows, each row `ROW_BYTES` (more over long windows), or the
+ring-torque search's `RING_CASE_BYTES` a case, whichever is more.
+
+Measured for the run estimate (numpy path, CPU time, this 2-core machine shared with
+other work): ``tests/benchmarks/bench_whole_run.py`` (10,080 cases of the example's
+working range, continuous t_B, every built-in method) and the single-case points in the
+constants' notes. The tune estimate (`estimate_tune`) keeps its own model below.
 
 Calibration: ``tests/benchmarks/bench_budget.py`` runs ``loadcheck run`` in a fresh
 process on variants of the example crane and prints wall time and peak RSS beside the
-estimate. On this shared 2-core machine issue 13's input (56 cases, continuous t_B over
-0–3600 s, duration 3600 s, ω2 = 100 rad/s, all four methods) took 20.6 min and 1.35 GB
-peak, against an estimate of 2.26e7 units (19 min at `SECONDS_PER_WORK`) and 1 GB; one
-case and dynamic method alone took 2–7 s, but the one with the 46 m rope and the slowest
-drive took 57 s (FEM 1.001) and more than 90 s (vibration model): the refinement of
-many brackets is not predictable from the inputs. The estimate is therefore an average;
-``--time-limit`` bounds the rest. 1,000 configurations × 1 drive took 125 kB of peak
-memory per record over the interpreter's 65 MB (`RECORD_BYTES`). The defaults allow
-about two minutes and 4 GB; raise them with ``--max-work`` / ``--max-memory`` or
-``LOADCHECK_MAX_WORK`` / ``LOADCHECK_MAX_MEMORY`` ('inf' switches a limit off).
+estimate. Issue 13's input (56 cases, continuous t_B over 0–3600 s, duration 3600 s,
+ω2 = 100 rad/s, all four methods of then) took 20.6 min and 1.35 GB peak on this machine;
+the estimate gives 15 min and 1.6 GB. The refinement of many brackets is not predictable
+from the inputs, so the estimate is an average; ``--time-limit`` bounds the rest. The
+defaults allow about two minutes and 4 GB; raise them with ``--max-work`` /
+``--max-memory`` or ``LOADCHECK_MAX_WORK`` / ``LOADCHECK_MAX_MEMORY`` ('inf' switches a
+limit off).
 """
 
 from __future__ import annotations
@@ -217,31 +220,170 @@ def _per_configuration(crane: CraneDefinition, configurations: Sequence[Resolved
     return _PerConfiguration(work, searched, len(t_b), periods, omega, window_s)
 
 
+RUN_SEARCHES = 2
+"""Continuous t_B searches per case of a method that searches coast times: the vibration
+model searches the structure's peak and the hoist load's own peak (FEM 1.001 one: counted
+as two, an upper bound)."""
+RUN_ITERATIONS = 5.0
+"""Evaluations of the continuous search's refinement per maximum of the t_B range (one per
+period of the fastest mode) while its grid follows the periods: 10,080 cases of the
+example's working range took 348 evaluations a case for 2 × 126 grid points and about
+9.5 maxima each."""
+RUN_ITERATIONS_COARSE = 0.16
+"""The same where the range holds more periods than `GRID_MAX` grid points can follow
+(the grid is then coarser than the maxima, and few brackets are found): ω2 = 100 rad/s,
+one case, t_B over 0–360 s: 4,856 evaluations a search for 4,001 grid points and 5,730
+periods; over 0–3600 s: 12,900 for 57,300."""
+EVALUATION_S = 7.2e-6
+"""CPU seconds per exact evaluation of the t_B search on the numpy path at
+`EVALUATION_OSCILLATIONS` oscillations in the window: 10,080 cases of the example's
+working range, continuous t_B over 0–20 s, a 60 s window (about 30 oscillations): the
+vibration model 34 s for its 3.5 million evaluations, of which 9 s its ring torque
+(`RING_TORQUE_S`); FEM 1.001 7 s for 1.3 million (5.3 µs, counted as the vibration
+model's: an upper bound)."""
+EVALUATION_OSCILLATIONS = 30.0
+EVALUATION_GROWTH = 0.35
+"""An evaluation costs (oscillations / `EVALUATION_OSCILLATIONS`)^0.35 times more over a
+longer window (measured, ω2 = 100 rad/s: 72 µs at 5,952 oscillations, 114 µs at 57,519;
+the peak search bounds whole stretches of the window at once)."""
+RING_TORQUE_S = 1.2e-3
+"""CPU seconds per case of the vibration model for its ring torque (searched over time at
+the worst t_B) at `EVALUATION_OSCILLATIONS`; it grows as an evaluation does (measured:
+0.9 ms a case on the 10,080 cases, 1.9 ms on 200 explicit configurations × 1 drive with
+11 listed t_B and their frequency sensitivity)."""
+SENSITIVITY_RUNS = 4
+"""The binding method runs again on every configuration given by ω1, ω2 with each moved
+down and up (`loadcheck.plausibility.FREQUENCY_MOVES`)."""
+RUN_ROWS_IN_FLIGHT = 131_072
+"""Case × t_B rows of the continuous search's first (grid) batch at once at most: the
+engine hands out fewer cases than `CHUNK_CASES` when the grid would exceed it
+(`run_chunk_cases`), which bounds the search's working memory. Measured on the 10,080
+cases (127 grid points a case): 4,096 cases at once, 1.36 GB peak; 1,024, 0.84 GB and
+7 % more CPU time."""
+ROW_BYTES = 2_000
+"""Peak memory per row in flight of the search's grid batch at few oscillations."""
+ROW_OSCILLATION_BYTES = 16.0
+ROW_OSCILLATION_CAP_BYTES = 1.0e9
+"""… and per row and oscillation of the window, bounded (the search works through long
+windows in pieces): one case, 4,001 grid points, 5,952 oscillations: 0.5 GB; 57,519:
+1.1 GB."""
+RING_CASE_BYTES = 450_000
+"""Peak memory per case in flight of the ring-torque search (200 explicit configurations ×
+1 drive, 800 cases of the frequency sensitivity in one chunk: 0.6 GB)."""
+
+
+def _frequency_given_share(configurations: Sequence[ResolvedConfiguration]) -> float:
+    """The share of configurations given by ω1, ω2 (as
+    `loadcheck.plausibility.frequency_given`, which this layer cannot import)."""
+    if not configurations:
+        return 0.0
+    given = sum(1 for c in configurations if c.source == "configurations"
+                and "structure_mass_kg" in c.derived and "omega1_rad_s" not in c.derived)
+    return given / len(configurations)
+
+
+@dataclass(frozen=True)
+class _RunCost:
+    """Per configuration, one searching method and one drive: CPU seconds, grid rows of
+    the first batch, oscillations of the window."""
+
+    seconds: NDArray[np.float64]
+    grid: NDArray[np.float64]
+    evaluations: NDArray[np.float64]
+    oscillations: NDArray[np.float64]
+    omega: NDArray[np.float64]
+    window_s: float
+    listed: int
+
+
+def _run_cost(crane: CraneDefinition, configurations: Sequence[ResolvedConfiguration]
+              ) -> _RunCost:
+    analysis = crane.analysis
+    t_b = list(analysis.coast_times_s)
+    span = max(t_b) - min(t_b)
+    longest_cycle = 2 * max(d.acceleration_time_s for d in crane.drives) + max(t_b)
+    window_s = max(analysis.duration_s, longest_cycle)
+    omega = fastest_frequencies_rad_s(crane, configurations)
+    oscillations = np.maximum(1.0, window_s * omega / (2 * math.pi))
+    per_evaluation = EVALUATION_S * np.maximum(
+        1.0, oscillations / EVALUATION_OSCILLATIONS) ** EVALUATION_GROWTH
+    ring = RING_TORQUE_S * per_evaluation / EVALUATION_S
+    if analysis.coast_time_search == "continuous":
+        grid = np.clip(np.ceil(GRID_PER_PERIOD * span * omega / (2 * math.pi)), 1,
+                       GRID_MAX) + 1
+        maxima = np.maximum(1.0, span * omega / (2 * math.pi))
+        coarse = GRID_PER_PERIOD * maxima > GRID_MAX
+        evaluations = RUN_SEARCHES * (grid + maxima * np.where(
+            coarse, RUN_ITERATIONS_COARSE, RUN_ITERATIONS))
+        seconds = evaluations * per_evaluation + ring
+    else:
+        grid = np.full_like(omega, float(len(t_b)))
+        evaluations = RUN_SEARCHES * grid
+        seconds = (len(t_b) * (LISTED_WORK + LISTED_WORK_PER_PERIOD * oscillations)
+                   * SECONDS_PER_WORK + ring)
+    return _RunCost(seconds, grid, evaluations, oscillations, omega, window_s, len(t_b))
+
+
+def run_chunk_cases(crane: CraneDefinition,
+                    configurations: Sequence[ResolvedConfiguration] | None = None) -> int:
+    """Cases the engine hands a method at once: `CHUNK_CASES`, fewer where the continuous
+    t_B search's grid would put more than `RUN_ROWS_IN_FLIGHT` rows in flight (its working
+    memory; listed t_B are counted the same way)."""
+    if configurations is None:
+        configurations = configurations_of(crane)
+    if not configurations or not crane.drives:
+        return CHUNK_CASES
+    rows = float(np.mean(_run_cost(crane, configurations).grid))
+    return int(max(64, min(CHUNK_CASES, RUN_ROWS_IN_FLIGHT // max(1.0, rows))))
+
+
 def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
-             exports: Sequence[str] = (), keep_tables: str = "governing") -> Estimate:
+             exports: Sequence[str] = (), keep_tables: str = "governing",
+             searching: Sequence[str] | None = None) -> Estimate:
     """The work and memory of running `method_ids` on every case of `crane`, with the
-    `exports` asked for (``csv``, ``xlsx``) and the per-case tables kept."""
+    `exports` asked for (``csv``, ``xlsx``) and the per-case tables kept.
+
+    `searching`: the methods among them that search coast times (the dynamic ones,
+    `MethodDescriptor.honours("coast_times")`); None counts every method as one (an upper
+    bound). The others cost a record per case. The binding method (``design.proof_method``)
+    runs again on its configurations given by ω1, ω2 (`SENSITIVITY_RUNS`).
+    """
     analysis = crane.analysis
     continuous = analysis.coast_time_search == "continuous"
     configurations = configurations_of(crane)
-    cost = _per_configuration(crane, configurations, continuous)
+    cost = _run_cost(crane, configurations)
     drives = len(crane.drives)
     methods = max(1, len(method_ids))
+    dynamic = list(method_ids) if searching is None else [m for m in method_ids
+                                                          if m in set(searching)]
     cases = len(configurations) * drives
     items = len(crane.masses.items)
     record_items = cases * methods * items  # a force and a design force per item and case
-    work = float(cost.work.sum()) * drives * methods + record_items * ITEM_WORK
+    runs = float(len(dynamic))
+    proof = crane.design.proof_method
+    moved = 0.0  # the sensitivity's cases
+    if proof in dynamic and analysis.frequency_uncertainty > 0:
+        moved = SENSITIVITY_RUNS * _frequency_given_share(configurations)
+        runs += moved
+    seconds = float(cost.seconds.sum()) * drives * runs
+    work = (seconds / SECONDS_PER_WORK + cases * methods * RECORD_WORK
+            + record_items * ITEM_WORK)
     cells = cases * methods * COLUMNS_PER_METHOD
     work += sum(cells * EXPORT_WORK_PER_CELL[kind] for kind in exports)
-    in_flight = min(cases, CHUNK_CASES)  # the engine hands out chunks of cases
-    share = in_flight / max(1, cases)
+    in_flight = min(cases, run_chunk_cases(crane, configurations))
+    rows = in_flight * float(np.mean(cost.grid)) if len(configurations) else 0.0
+    oscillations = float(np.max(cost.oscillations)) if len(configurations) else 0.0
+    search = (rows * ROW_BYTES
+              + min(rows * oscillations * ROW_OSCILLATION_BYTES, ROW_OSCILLATION_CAP_BYTES))
+    ring_cases = min(max(cases, moved * cases), run_chunk_cases(crane, configurations))
+    in_flight_bytes = max(search, ring_cases * RING_CASE_BYTES) if dynamic else 0.0
     tables = cases if keep_tables == "all" else min(cases, 2 * (1 + drives))
     memory = (BASE_BYTES + cases * methods * RECORD_BYTES + record_items * ITEM_BYTES
-              + float(cost.searched.sum()) * drives * share * SEARCH_BYTES_PER_EVALUATION
+              + in_flight_bytes
               + in_flight * cost.listed * LISTED_BYTES
               + tables * methods * cost.listed * TABLE_ROW_BYTES
               + sum(cells * EXPORT_BYTES_PER_CELL[kind] for kind in exports))
-    worst = int(np.argmax(cost.work))
+    worst = int(np.argmax(cost.seconds)) if len(configurations) else 0
     driver = (f"{cases:,} cases ({len(configurations):,} configurations × "
               f"{drives} drives)")
     if items > 50:
@@ -250,11 +392,11 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
         driver += f"; {cost.listed:,} listed coast times"
     if exports:
         driver += f"; {cells:,} exported cells ({', '.join(exports)})"
-    if cost.work[worst] > 10_000:
+    if len(configurations) and cost.seconds[worst] > 0.5:
         t_b = analysis.coast_times_s
-        search = f" (continuous search over {max(t_b) - min(t_b):g} s)" if continuous else ""
-        driver += (f"; per case up to {cost.searched[worst] + cost.listed:,.0f} coast times "
-                   f"searched{search} × {cost.periods[worst]:,.0f} oscillations (window "
+        over = f" (continuous search over {max(t_b) - min(t_b):g} s)" if continuous else ""
+        driver += (f"; per case up to {cost.evaluations[worst]:,.0f} coast times "
+                   f"searched{over} × {cost.oscillations[worst]:,.0f} oscillations (window "
                    f"{cost.window_s:g} s, ω = {cost.omega[worst]:.3g} rad/s, configuration "
                    f"{configurations[worst].name!r})")
     return Estimate(cases, methods, work, memory, driver)

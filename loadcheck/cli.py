@@ -559,7 +559,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     loaded = read_and_notice(args.input, registry, reader_options(args))
     exports_asked = [kind for kind in ("csv", "xlsx") if getattr(args, kind) is not None]
     budget.check(budget.estimate(loaded.crane, [r.descriptor.id for r in selected],
-                                 exports=exports_asked, keep_tables=args.tables), limits)
+                                 exports=exports_asked, keep_tables=args.tables,
+                                 searching=engine.searching_methods(selected)), limits)
     with budget.enforced(limits):
         summary = with_run_id(run_engine(args, loaded, registry))
     write_outputs(args, summary, registry)
@@ -577,7 +578,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     check_output_paths([], [args.json, args.pdf])
     selected = engine.select_methods(registry, args.method)
     budget.check(budget.estimate(loaded.crane, [r.descriptor.id for r in selected],
-                                 keep_tables=args.tables), limits)
+                                 keep_tables=args.tables,
+                                 searching=engine.searching_methods(selected)), limits)
     with budget.enforced(limits):
         summary = with_run_id(run_engine(args, loaded, registry))
     write_outputs(args, summary, registry)
@@ -693,7 +695,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
         f"{len(crane.drives)} drives, {len(crane.configurations)} configurations"
         + (f", {len(configurations_of(crane)) - len(crane.configurations)} more from the "
            "working range" if crane.working_range is not None else "")))
-    estimate = budget.estimate(crane, [r.descriptor.id for r in selected])
+    estimate = budget.estimate(crane, [r.descriptor.id for r in selected],
+                               searching=engine.searching_methods(selected))
     print(estimate.describe())
     budget.check(estimate, limits)
     return EXIT_OK

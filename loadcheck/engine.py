@@ -76,6 +76,12 @@ def select_methods(
     return [registry.methods[m] for m in dict.fromkeys(method_ids)]
 
 
+def searching_methods(selected: Sequence[RegisteredMethod]) -> list[str]:
+    """The ids of the selected methods that search coast times (the dynamic ones): what
+    `budget.estimate` counts as a t_B search per case."""
+    return [r.descriptor.id for r in selected if r.descriptor.honours("coast_times")]
+
+
 def run_time() -> datetime:
     """Now, or ``SOURCE_DATE_EPOCH`` when set (reproducible outputs)."""
     epoch = os.environ.get("SOURCE_DATE_EPOCH")
@@ -85,8 +91,9 @@ def run_time() -> datetime:
 
 
 CHUNK_CASES = 4096
-"""Cases handed to a method at once: large enough for vectorised solvers, small enough
-that memory stays bounded and progress moves."""
+"""Cases handed to a method at once at most: large enough for vectorised solvers, small
+enough that memory stays bounded and progress moves; fewer where the continuous t_B
+search's grid would hold too many rows at once (`budget.run_chunk_cases`)."""
 
 Progress = Callable[[int, int], None]
 """Called with (cases done, cases in all) over every method of the run."""
@@ -231,14 +238,18 @@ def _answers(method: MethodDescriptor, crane: CraneDefinition,
              configurations: Sequence[ResolvedConfiguration]
              ) -> Iterator[tuple[int, int, Answers]]:
     """The method's answers for every configuration × drive, chunk by chunk: (first case,
-    cases, answers). The method gets a deep copy of the crane of its own."""
+    cases, answers). The method gets a deep copy of the crane of its own. Chunks are of
+    `budget.run_chunk_cases` cases: a method's answer for a case may differ in its last
+    bits with the chunk it came in (the numpy path batches its arithmetic), never by more
+    than the search's tolerances."""
     own = crane.model_copy(deep=True)
     options = MappingProxyType(copy.deepcopy(dict(own.method_options.get(method.id, {}))))
     own_configurations = [c.model_copy() for c in configurations]  # floats and text only
     cases = [Case(crane=own, configuration=c, drive=d, options=options)
              for c in own_configurations for d in own.drives]
-    for start in range(0, len(cases), CHUNK_CASES):
-        chunk = cases[start:start + CHUNK_CASES]
+    size = budget.run_chunk_cases(own, own_configurations)
+    for start in range(0, len(cases), size):
+        chunk = cases[start:start + size]
         yield start, len(chunk), evaluate_cases(method, chunk)
 
 

@@ -68,11 +68,13 @@ def working_range_input(folder: Path, radii: int, fractions: int, ropes: int) ->
 def estimate(source: Path, exports: tuple[str, ...]) -> str:
     from loadcheck.budget import estimate as budget_estimate
     from loadcheck.crane import CraneDefinition
+    from loadcheck.engine import searching_methods, select_methods
     from loadcheck.plugin_manager import load_plugins
 
     crane = CraneDefinition.model_validate_json(source.read_text(encoding="utf-8"))
-    methods = sorted(load_plugins().methods)
-    return budget_estimate(crane, methods, exports=exports).describe()
+    selected = select_methods(load_plugins())
+    return budget_estimate(crane, [r.descriptor.id for r in selected], exports=exports,
+                           searching=searching_methods(selected)).describe()
 
 
 def run_cli(source: Path, out: Path, solver: str, csv: Path | None) -> dict:

@@ -1,7 +1,85 @@
 """The budget's picture of the engine stays the engine's."""
 
+import numpy as np
+
 from loadcheck import budget, engine
+from loadcheck.configurations import configurations_of
+from loadcheck.crane import CraneDefinition
 
 
 def test_the_budget_counts_the_chunks_the_engine_hands_out():
     assert budget.CHUNK_CASES == engine.CHUNK_CASES
+
+
+def _continuous_example(example_data, radii):
+    """The example with a working range of `radii` radii only and continuous t_B."""
+    import json as _json
+
+    data = _json.loads(_json.dumps(example_data))
+    data["configurations"] = []
+    data["working_range"]["radii_m"] = [5.0 + 70.0 * k / (radii - 1) for k in range(radii)]
+    data["analysis"].pop("coast_time_search", None)
+    return CraneDefinition.model_validate(data)
+
+
+def test_a_continuous_search_gets_chunks_that_bound_its_grid(example_data):
+    """The engine's chunks keep the continuous search's grid rows in flight within
+    `RUN_ROWS_IN_FLIGHT`; a few listed t_B keep the full chunk."""
+    crane = _continuous_example(example_data, 80)
+    chunk = budget.run_chunk_cases(crane)
+    grid = budget._run_cost(crane, configurations_of(crane)).grid
+    assert 64 <= chunk < budget.CHUNK_CASES
+    assert chunk * float(np.mean(grid)) <= budget.RUN_ROWS_IN_FLIGHT
+    assert (chunk + 1) * float(np.mean(grid)) > budget.RUN_ROWS_IN_FLIGHT
+    listed = CraneDefinition.model_validate(example_data)  # 11 listed t_B, discrete
+    assert listed.analysis.coast_time_search == "discrete"
+    assert budget.run_chunk_cases(listed) == budget.CHUNK_CASES
+
+
+def test_the_engine_hands_out_the_budgets_chunks(example_data, monkeypatch):
+    """Every case is evaluated once, in chunks of `budget.run_chunk_cases` cases."""
+    import json as _json
+
+    from loadcheck.readers.json_reader import parse_json
+    from loadcheck.testing import load_registry
+
+    data = _json.loads(_json.dumps(example_data))
+    data["drives"] = data["drives"][:1]
+    monkeypatch.setattr(budget, "run_chunk_cases", lambda crane, configurations=None: 50)
+    seen: list[int] = []
+    original = engine.evaluate_cases
+
+    def counting(method, cases):
+        if method.id == "iso8686-3:2018":
+            seen.append(len(cases))
+        return original(method, cases)
+
+    monkeypatch.setattr(engine, "evaluate_cases", counting)
+    loaded = parse_json(_json.dumps(data).encode(), "crane.json")
+    summary = engine.run(loaded, load_registry(), ["iso8686-3:2018"])
+    cases = len(summary.cases.configuration)
+    assert cases > 100
+    assert seen == [50] * (cases // 50) + ([cases % 50] if cases % 50 else [])
+    assert all(s == "ok" for s in summary.results[0].status)
+
+
+def test_methods_that_search_no_coast_times_cost_a_record_only(example_data):
+    crane = _continuous_example(example_data, 15)
+    ids = ["iso8686-3:2018", "stoelzner2020"]
+    every = budget.estimate(crane, ids)  # not told: both counted as searching
+    told = budget.estimate(crane, ids, searching=["stoelzner2020"])
+    alone = budget.estimate(crane, ["stoelzner2020"], searching=["stoelzner2020"])
+    none = budget.estimate(crane, ids, searching=[])
+    assert every.work > told.work > alone.work > none.work
+    # the rigid method adds its records only, far less than a search
+    assert told.work - alone.work < 0.05 * (alone.work - none.work)
+
+
+def test_the_searching_methods_are_those_honouring_coast_times():
+    from loadcheck.testing import load_registry
+
+    registry = load_registry()
+    selected = engine.select_methods(registry, None)
+    found = engine.searching_methods(selected)
+    assert "stoelzner2020" in found and "fem1001:1998" in found
+    assert "iso8686-3:2018" not in found and "iso8686-1:2012" not in found
