@@ -10,11 +10,13 @@ its peak memory (max RSS of the child) read from the OS:
    drive × method (targets: 10 s, 1 GB, 1.5 KB).
 2. Marginal end-to-end cost of `stoelzner2020` per configuration × drive × t_B: two runs
    that differ only in the number of configurations, the time difference over the
-   difference in evaluations, against scipy's solve_ivp (DOP853, rtol 1e-10, restarted
-   at every corner of the profile) on cases drawn the same way, measured in this run, in
-   two forms: a plain-Python right-hand side with t_max from the events ẋ2 = 0 (the
-   reference of bench_dynamics.py, the stronger one) and a numpy right-hand side with
-   |x2| sampled densely (target: the CLI at least 10,000× faster).
+   difference in the peak evaluations they report (``methods[].peak_search``; the
+   default continuous t_B search evaluates far more than the 11 listed), against
+   scipy's solve_ivp (DOP853, rtol 1e-10, restarted at every corner of the profile) on
+   cases drawn the same way, measured in this run, in two forms: a plain-Python
+   right-hand side with t_max from the events ẋ2 = 0 (the reference of bench_dynamics.py,
+   the stronger one) and a numpy right-hand side with |x2| sampled densely (target: the
+   CLI at least 10,000× faster).
 3. `loadcheck run` on a small JSON input (the bundled example without its working range,
    56 cases per method; and the bundled example itself, 1,316): process start to exit,
    and the import time of that process (python -X importtime), with and without a
@@ -157,7 +159,7 @@ def main() -> None:
 
         print("2. marginal cost of stoelzner2020 per configuration × drive × t_B, CLI vs solve_ivp")
         small, large = (50, 450) if options.quick else (100, 1100)
-        times = {}
+        times, searched = {}, {}
         for n in (small, large):
             p = write(folder, f"m{n}.json", crane(n, 5, seed=7))
             best = math.inf
@@ -167,7 +169,9 @@ def main() -> None:
                                             str(folder / f"m{n}.out.json"), "--quiet"])
                 best = min(best, wall)
             times[n] = best
-        evaluations = (large - small) * 5 * 11
+            (info,) = json.loads((folder / f"m{n}.out.json").read_text())["methods"]
+            searched[n] = sum(info["peak_search"].values())  # every case × t_B evaluated
+        evaluations = searched[large] - searched[small]
         marginal = (times[large] - times[small]) / evaluations
         data = crane(6, 5, seed=7)  # drawn as the CLI runs' cases; t_B 0, 10 and 20 s
         dense, events = [], []
