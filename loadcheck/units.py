@@ -39,6 +39,8 @@ __all__ = [
     "ANGULAR_SPEED",
     "LENGTH",
     "MASS",
+    "MODAL_PARTICIPATION",
+    "MODE_SHAPE",
     "MOMENT_OF_INERTIA",
     "NATURAL_FREQUENCY",
     "QUANTITY_KINDS",
@@ -82,10 +84,16 @@ MOMENT_OF_INERTIA = QuantityKind("moment of inertia", "kg*m**2", "kg·m²", ("kg
 TORQUE = QuantityKind("torque", "N*m", "N·m", ("N·m", "kN·m"))
 RATIO = QuantityKind("ratio", "dimensionless", "-", ("-", "%"))
 STIFFNESS = QuantityKind("stiffness", "N/m", "N/m", ("N/m", "kN/m", "N/mm", "kN/mm"))
+MODE_SHAPE = QuantityKind("mass-normalised mode shape", "kg**-0.5", "1/√kg", ("1/√kg", "1/√t"))
+"""φ_i(s) of a mode normalised to φᵀ·M·φ = 1: a translation per √(mass), whatever the
+length unit (an FE model in t, mm gives 1/√t)."""
+MODAL_PARTICIPATION = QuantityKind("modal participation", "kg**0.5*m", "√kg·m",
+                                   ("√kg·m", "√t·mm"))
+"""Γ_i = φ_iᵀ·M·e of a mass-normalised mode: √(mass)·length."""
 
 QUANTITY_KINDS: tuple[QuantityKind, ...] = (
     MASS, LENGTH, TIME, ANGULAR_SPEED, ANGULAR_ACCELERATION, NATURAL_FREQUENCY,
-    MOMENT_OF_INERTIA, TORQUE, RATIO, STIFFNESS,
+    MOMENT_OF_INERTIA, TORQUE, RATIO, STIFFNESS, MODE_SHAPE, MODAL_PARTICIPATION,
 )
 
 VOCABULARY: dict[str, dict[str, str]] = {
@@ -115,6 +123,12 @@ VOCABULARY: dict[str, dict[str, str]] = {
         "MN·m": "MN*m", "MNm": "MN*m",
     },
     STIFFNESS.name: {"N/m": "N/m", "kN/m": "kN/m", "N/mm": "N/mm", "kN/mm": "kN/mm"},
+    MODE_SHAPE.name: {"1/√kg": "kg**-0.5", "1/√t": "metric_ton**-0.5"},
+    MODAL_PARTICIPATION.name: {
+        "√kg·m": "kg**0.5*m", "m·√kg": "kg**0.5*m",
+        "√t·mm": "metric_ton**0.5*mm", "mm·√t": "metric_ton**0.5*mm",
+        "√t·m": "metric_ton**0.5*m", "m·√t": "metric_ton**0.5*m",
+    },
 }
 """Per quantity: every spelling accepted (in its canonical form, see `_canonical`) → the
 pint expression it stands for."""

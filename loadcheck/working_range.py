@@ -84,7 +84,7 @@ def structure_modes_problems(modes: Sequence[StructureMode]
     for i in range(1, len(modes)):
         if not modes[i].omega_rad_s > modes[i - 1].omega_rad_s:
             problems.append(((i, "omega_rad_s"), (
-                f"{modes[i].omega_rad_s:g} rad/s is not above mode {i - 1}'s "
+                f"{modes[i].omega_rad_s:g} rad/s is not above the mode before it, "
                 f"{modes[i - 1].omega_rad_s:g} rad/s: list the modes by strictly ascending "
                 "frequency (merge or drop a repeated mode)")))
     if modes and all(m.phi_s == 0 for m in modes):

@@ -25,6 +25,8 @@ from loadcheck.units import (
     ANGULAR_SPEED,
     LENGTH,
     MASS,
+    MODAL_PARTICIPATION,
+    MODE_SHAPE,
     MOMENT_OF_INERTIA,
     NATURAL_FREQUENCY,
     RATIO,
@@ -58,9 +60,12 @@ FIELD_QUANTITIES: dict[str, QuantityKind] = {
     "radii_m": LENGTH,
     "rope_lengths_m": LENGTH,
     "load_fractions": RATIO,
+    "omega_rad_s": NATURAL_FREQUENCY,
+    "phi_s": MODE_SHAPE,
+    "gamma": MODAL_PARTICIPATION,
 }
-"""The physical quantity of every number field, by field name (ω1, ω2 are natural
-frequencies, so a value in Hz is a cycle frequency: ω = 2π·f)."""
+"""The physical quantity of every number field, by field name (ω1, ω2 and a structure
+mode's ω are natural frequencies, so a value in Hz is a cycle frequency: ω = 2π·f)."""
 
 Loc = tuple[str | int, ...]
 """A location in the input model: a JSON path as a tuple of keys and indices."""
@@ -105,10 +110,13 @@ class UnknownFieldError(KeyError):
 
 
 def _unwrap_optional(annotation: Any) -> Any:
+    """``X | None`` → ``X``; ``Annotated[X, …]`` → ``X`` (an optional list with bounds)."""
     if typing.get_origin(annotation) in (typing.Union, types.UnionType):
         args = [a for a in typing.get_args(annotation) if a is not type(None)]
         if len(args) == 1:
-            return args[0]
+            annotation = args[0]
+    if typing.get_origin(annotation) is typing.Annotated:
+        return typing.get_args(annotation)[0]
     return annotation
 
 

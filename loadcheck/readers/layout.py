@@ -139,10 +139,18 @@ class TableSpec(_Spec):
     """A list field as rows of a table."""
 
     field: str = Field(description="Dotted path of the list: 'masses.items', 'drives'.")
-    shape: Literal["rows", "values", "options"] = Field(
+    shape: Literal["rows", "values", "options", "grouped"] = Field(
         "rows",
         description="'rows': one object per row; 'values': a list of numbers in one "
-        "column; 'options': method options as method / option / value rows.",
+        "column; 'options': method options as method / option / value rows; 'grouped': "
+        "a list inside the rows of another table (the structure modes of each "
+        "configuration), each row naming its row there in the column 'key' and its "
+        "place in the list in the column 'number' (1, 2, …).",
+    )
+    key: str | None = Field(
+        None, description="For shape 'grouped': the field of the other table's rows that "
+        "a row names its row by ('name' of a configuration, 'radius_m' of a structure "
+        "row); the table has a column with this field."
     )
     sheet: SheetName
     table: TableName | None = Field(
@@ -276,6 +284,8 @@ class Layout:
 
 
 OPTION_COLUMNS = ("method", "option", "value")
+NUMBER_COLUMN = "number"
+"""The column of a 'grouped' table that gives a row's place in its list (1, 2, …)."""
 
 
 def _check(spec: LayoutSpec) -> list[Problem]:
@@ -340,6 +350,8 @@ def _check(spec: LayoutSpec) -> list[Problem]:
             continue
         claim(table.field, where)
         problems.extend(_check_table_rules(table, where))
+        if table.key is not None and table.shape != "grouped":
+            problems.append(Problem(f"{where}.key", "'key' is for shape 'grouped'"))
         names = [c.field for c in table.columns]
         for name in {n for n in names if names.count(n) > 1}:
             problems.append(Problem(f"{where}.columns", f"field {name!r} has two columns"))
@@ -393,6 +405,15 @@ def _check(spec: LayoutSpec) -> list[Problem]:
                                         "column, with field 'value'"))
             else:
                 check_unit(table.columns[0].unit, path, f"{where}.columns[0].unit")
+        elif table.shape == "grouped":
+            grouped_problems = _check_grouped(table, path, where, spec.tables[:i])
+            problems.extend(grouped_problems)
+            if not grouped_problems:
+                for j, column in enumerate(table.columns):
+                    if column.field != NUMBER_COLUMN:
+                        owner = path[:-1] if column.field == table.key else path
+                        check_unit(column.unit, (*owner, column.field),
+                                   f"{where}.columns[{j}].unit")
         else:
             if path != ("method_options",):
                 problems.append(Problem(f"{where}.shape",
@@ -404,6 +425,46 @@ def _check(spec: LayoutSpec) -> list[Problem]:
         if ".".join(unit) not in seen:
             problems.append(Problem("(top level)", f"the required field {'.'.join(unit)!r} "
                                     "is mapped to no cell or table"))
+    return problems
+
+
+def _check_grouped(table: TableSpec, path: tuple[str, ...], where: str,
+                   before: Sequence[TableSpec]) -> list[Problem]:
+    """A 'grouped' table: a list of rows inside the rows of a table read before it, a
+    key column naming the row, a number column, and a column for every required field."""
+    problems: list[Problem] = []
+    model, parent_model = row_model(path), row_model(path[:-1]) if len(path) > 1 else None
+    if model is None or parent_model is None:
+        return [Problem(f"{where}.field", f"{table.field!r} is not a list inside the rows "
+                        "of another list; shape 'grouped' is for such a field "
+                        "(configurations.structure_modes, working_range.structure.modes)")]
+    parent = ".".join(path[:-1])
+    if table.direction != "down":
+        problems.append(Problem(f"{where}.direction", "a 'grouped' table is read down"))
+    if not any(t.field == parent and t.shape == "rows" for t in before):
+        problems.append(Problem(f"{where}.field", f"the rows of {parent!r} must be mapped "
+                                "as a table (shape 'rows') before this one"))
+    if table.key is None or table.key not in parent_model.model_fields:
+        problems.append(Problem(f"{where}.key", f"give 'key': the field of a row of "
+                                f"{parent!r} that names it (fields: "
+                                f"{', '.join(parent_model.model_fields)})"))
+    names = [c.field for c in table.columns]
+    for required in (table.key, NUMBER_COLUMN):
+        if required is not None and required not in names:
+            problems.append(Problem(f"{where}.columns", f"no column with field {required!r}"))
+    for j, column in enumerate(table.columns):
+        if column.field in (table.key, NUMBER_COLUMN):
+            if column.optional:
+                problems.append(Problem(f"{where}.columns[{j}]", f"the column "
+                                        f"{column.field!r} cannot be optional"))
+        elif column.field not in model.model_fields:
+            problems.append(Problem(f"{where}.columns[{j}].field", f"a row of "
+                                    f"{table.field!r} has no field {column.field!r} (fields: "
+                                    f"{', '.join(model.model_fields)})"))
+    for name, info in model.model_fields.items():
+        if info.is_required() and name not in names:
+            problems.append(Problem(f"{where}.columns",
+                                    f"no column for the required field {name!r}"))
     return problems
 
 

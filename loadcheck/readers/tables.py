@@ -30,7 +30,9 @@ from loadcheck.readers.grid import (
     quote_sheet,
     range_location,
 )
+from loadcheck.readers.grouped import GroupedTableReader
 from loadcheck.readers.layout import (
+    NUMBER_COLUMN,
     ColumnSpec,
     TableSpec,
     describe_headers,
@@ -78,12 +80,17 @@ def normalise_marker(text: str) -> str:
     return normalise_header(text).rstrip(":").strip()
 
 
-class TableReader:
+class TableReader(GroupedTableReader):
     """The table half of the workbook extractor (see the module docstring)."""
 
     def read_table(self, spec: TableSpec) -> None:
         path = split_path(spec.field)
-        self._ensure_parent(path)
+        if spec.shape == "grouped":
+            if spec.optional and not any(ws.title.casefold() == spec.sheet.casefold()
+                                         for ws in self.workbook.worksheets):
+                return  # a workbook from before the sheet was added: nothing to read
+        else:
+            self._ensure_parent(path)
         ws = self._sheet_for(path, spec.sheet)
         if ws is None:
             return
@@ -108,6 +115,8 @@ class TableReader:
                 self._check_totals(grid, path, columns, marker, len(lines))
         elif spec.shape == "values":
             self._values(grid, path, columns[0], lines, bounds)
+        elif spec.shape == "grouped":
+            self._grouped(grid, spec, path, columns, lines)
         else:
             self._options(grid, path, columns, lines)
         if bounds.table is not None:
@@ -220,6 +229,12 @@ class TableReader:
             return field_spec((*path, column.field))
         if spec.shape == "values":
             return field_spec(path)
+        if spec.shape == "grouped":
+            if column.field == spec.key:
+                return field_spec((*path[:-1], column.field))
+            if column.field == NUMBER_COLUMN:
+                return None
+            return field_spec((*path, column.field))
         return None
 
     def _data_lines(self, grid: Grid, spec: TableSpec, columns: list[Column],

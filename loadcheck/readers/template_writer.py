@@ -44,7 +44,14 @@ from loadcheck.crane import Analysis, CraneDefinition
 from loadcheck.errors import InputError, Problem
 from loadcheck.output import write_bytes_atomic
 from loadcheck.readers.fields import FieldSpec, field_spec
-from loadcheck.readers.layout import CellSpec, ColumnSpec, Layout, TableSpec, builtin_layout
+from loadcheck.readers.layout import (
+    NUMBER_COLUMN,
+    CellSpec,
+    ColumnSpec,
+    Layout,
+    TableSpec,
+    builtin_layout,
+)
 from loadcheck.spreadsheet_text import keep_text
 from loadcheck.units import RATIO, conversion
 
@@ -221,6 +228,11 @@ def _table_rows(spec: TableSpec, crane_data: dict[str, Any] | None) -> list[dict
         return list(value or [])
     if spec.shape == "values":
         return [{"value": v} for v in (value or [])]
+    if spec.shape == "grouped":
+        parents = _nested(crane_data, path[:-1]) if crane_data is not None else None
+        return [{**entry, spec.key or "": parent.get(spec.key), NUMBER_COLUMN: k + 1}
+                for parent in (parents or []) for k, entry in
+                enumerate(parent.get(path[-1]) or [])]
     return [{"method": method, "option": option, "value": option_value}
             for method, options in (value or {}).items()
             for option, option_value in options.items()]
@@ -232,6 +244,12 @@ def _column_field(spec: TableSpec, column: ColumnSpec) -> FieldSpec | None:
         return field_spec((*path, column.field))
     if spec.shape == "values":
         return field_spec(path)
+    if spec.shape == "grouped":
+        if column.field == spec.key:
+            return field_spec((*path[:-1], column.field))
+        if column.field == NUMBER_COLUMN:
+            return None
+        return field_spec((*path, column.field))
     return None
 
 
@@ -259,6 +277,12 @@ def _write_table(sheets: _Sheets, spec: TableSpec, crane_data: dict[str, Any] | 
             ws.cell(row=header_row + 1 + i, column=index).fill = INPUT_FILL
         note = column.note or (fs.description if fs is not None else "")
         validation = _validation(fs, unit, note, column.headers[0])
+        if spec.shape == "grouped" and column.field == NUMBER_COLUMN:
+            validation = DataValidation(
+                type="whole", operator="greaterThanOrEqual", formula1="1", allow_blank=True,
+                showErrorMessage=True, errorTitle="Not a mode number",
+                error="Enter a whole number 1, 2, …", showInputMessage=bool(note),
+                promptTitle=column.headers[0][:32], prompt=note[:255] or None)
         ws.add_data_validation(validation)
         letter = get_column_letter(index)
         validation.add(f"{letter}{header_row + 1}:{letter}{header_row + VALIDATION_ROWS}")

@@ -71,14 +71,21 @@ def fill_workbook(wb: Any, data: dict[str, Any]) -> None:
          per(c.get("structure_mass_kg"), KG_PER_T)]
         for c in data.get("configurations", [])
     ])
+    _write_table(wb["Modes"], "Modes", 7, 2, [
+        [c["name"], k + 1, m["omega_rad_s"] / RAD_S_PER_HZ, m["phi_s"], m["gamma"]]
+        for c in data.get("configurations", [])
+        for k, m in enumerate(c.get("structure_modes", []))])
     working_range = data.get("working_range")
     if working_range is not None:
         ws = wb["Working range"]
         _write_table(ws, "LoadChart", 6, 2, [[p["radius_m"], p["load_kg"] / KG_PER_T]
                                              for p in working_range["load_chart"]])
         _write_table(ws, "Structure", 6, 5, [
-            [p["radius_m"], p["stiffness_n_per_m"] / N_PER_M_PER_KN_PER_M,
-             p["mass_kg"] / KG_PER_T] for p in working_range["structure"]])
+            [p["radius_m"], per(p.get("stiffness_n_per_m"), N_PER_M_PER_KN_PER_M),
+             per(p.get("mass_kg"), KG_PER_T)] for p in working_range["structure"]])
+        _write_table(wb["Modes"], "RangeModes", 7, 9, [
+            [p["radius_m"], k + 1, m["omega_rad_s"] / RAD_S_PER_HZ, m["phi_s"], m["gamma"]]
+            for p in working_range["structure"] for k, m in enumerate(p.get("modes", []))])
         _write_table(ws, "Radii", 6, 9, [[r] for r in working_range["radii_m"]])
         _write_table(ws, "LoadFractions", 6, 11,
                      [[f] for f in working_range.get("load_fractions", [])])

@@ -192,3 +192,87 @@ def test_unknown_layout_keys_are_compared_with_the_layout_format():
     (unknown,) = [p for p in info.value.problems if p.location == "method_id"]
     assert "allowed: format, format_version" in unknown.message
     assert "method_options" not in unknown.message
+
+
+# -- the structure's modes in a manufacturer's workbook (shape 'grouped') ------------
+
+ACME_MODES = '''
+[[tables]]
+field = "configurations.structure_modes"
+shape = "grouped"
+key = "name"
+sheet = "Eigenformen"
+header_cell = "A1"
+
+[[tables.columns]]
+field = "name"
+header = "Lastfall"
+
+[[tables.columns]]
+field = "number"
+header = "Nr."
+
+[[tables.columns]]
+field = "omega_rad_s"
+header = "f"
+
+[[tables.columns]]
+field = "phi_s"
+header = "phi"
+
+[[tables.columns]]
+field = "gamma"
+header = "Gamma"
+'''
+
+
+def _acme_with_modes(wb):
+    """The FE program's modes of '2 t / 60 m' (model in t, mm), f1 and f2 cleared."""
+    wb["Lastfälle"]["F4"] = wb["Lastfälle"]["G4"] = None
+    ws = wb.create_sheet("Eigenformen")
+    for r, values in enumerate([("Lastfall", "Nr.", "f [Hz]", "phi [1/√t]", "Gamma [√t·mm]"),
+                                ("2 t / 60 m", 2, 0.9, -0.12, -60000.0),
+                                ("2 t / 60 m", 1, 0.2, 0.25, 110000.0)], start=1):
+        for c, value in enumerate(values, start=1):
+            ws.cell(row=r, column=c, value=value)
+
+
+def test_a_manufacturer_mode_table_is_read_through_its_layout(tmp_path):
+    layout = tmp_path / "acme-modes.toml"
+    layout.write_text(ACME + ACME_MODES, encoding="utf-8")
+    path = acme_workbook(tmp_path / "acme.xlsx", extra=_acme_with_modes)
+    loaded = read_workbook(path, {"layout": layout})
+    first, second = loaded.crane.configurations
+    assert first.structure_modes is None and first.omega1_rad_s is not None
+    modes = second.structure_modes
+    # by hand: f·2π; 1/√t = 1/√1000 per √kg; √t·mm = √1000/1000 √kg·m
+    assert [m.omega_rad_s for m in modes] == pytest.approx([0.2 * 2 * math.pi,
+                                                            0.9 * 2 * math.pi], rel=1e-15)
+    assert [m.phi_s for m in modes] == pytest.approx([0.25 / math.sqrt(1000),
+                                                      -0.12 / math.sqrt(1000)], rel=1e-15)
+    assert [m.gamma for m in modes] == pytest.approx(
+        [110000 * math.sqrt(1000) / 1000, -60000 * math.sqrt(1000) / 1000], rel=1e-15)
+    assert loaded.locations["configurations[1].structure_modes[0].gamma"] == "'Eigenformen'!E3"
+
+
+@pytest.mark.parametrize(("change", "location", "words"), [
+    (lambda t: t.replace('key = "name"\n', ""), "tables[3].key", "give 'key'"),
+    (lambda t: t.replace('key = "name"', 'key = "nom"'), "tables[3].key", "give 'key'"),
+    (lambda t: t.replace('field = "number"\nheader = "Nr."', 'field = "gamma"\nheader = "Nr."'),
+     "tables[3].columns", "no column with field 'number'"),
+    (lambda t: t.replace('field = "configurations.structure_modes"', 'field = "drives"'),
+     "tables[3].field", "not a list inside the rows"),
+    (lambda t: t.replace('shape = "grouped"\nkey = "name"', 'key = "name"'),
+     "tables[3].key", "'key' is for shape 'grouped'"),
+])
+def test_a_wrong_grouped_table_in_a_layout(change, location, words):
+    found = _layout_problems(change(ACME + ACME_MODES))
+    assert any(loc == location and words in message for loc, message in found), found
+
+
+def test_a_grouped_table_must_follow_the_table_it_groups_into():
+    first_table = ACME.index("[[tables]]")
+    text = ACME[:first_table] + ACME_MODES + "\n" + ACME[first_table:]
+    found = _layout_problems(text)
+    assert ("tables[0].field", "the rows of 'configurations' must be mapped as a table "
+            "(shape 'rows') before this one") in found

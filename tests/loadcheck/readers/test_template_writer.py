@@ -76,12 +76,16 @@ def test_zip_entries_and_document_properties_carry_fixed_dates():
 def test_template_structure():
     wb = openpyxl.load_workbook(TEMPLATE)
     assert wb.sheetnames == ["Instructions", "Crane", "Masses", "Drives", "Configurations",
-                             "Analysis", "Design", "Working range"]
+                             "Modes", "Analysis", "Design", "Working range"]
     assert wb["Instructions"]["C3"].value == "1"
     tables = {name for ws in wb.worksheets for name in ws.tables}
     assert tables == {"MassItems", "Drives", "Configurations", "CoastTimes", "MethodOptions",
                       "LoadChart", "Structure", "Radii", "LoadFractions", "RopeLengths",
-                      "RevisionHistory"}
+                      "RevisionHistory", "Modes", "RangeModes"}
+    assert [c.value for c in wb["Modes"][7][1:6]] == [
+        "Configuration", "Mode", "Frequency [Hz]", "φs [1/√kg]", "Γ [√kg·m]"]
+    assert [c.value for c in wb["Modes"][7][8:13]] == [
+        "Radius [m]", "Mode", "Frequency [Hz]", "φs [1/√kg]", "Γ [√kg·m]"]
     assert [c.value for c in wb["Masses"][6][1:5]] == ["Name", "Mass [t]", "Radius [m]",
                                                        "At load radius"]
     assert wb["Masses"]["B3"].value == "Hook block [t]"
@@ -141,26 +145,25 @@ def test_the_layout_maps_every_field_of_the_crane_definition():
         path = tuple(table.field.split("."))
         if table.shape == "rows":
             mapped |= {(*path, column.field) for column in table.columns}
+        elif table.shape == "grouped":  # the key and number columns name the row, no field
+            mapped |= {(*path, column.field) for column in table.columns
+                       if column.field not in (table.key, "number")}
         else:
             mapped.add(path)
-    expected = {p for p in leaf_paths() if p != ("schema_version",)} - JSON_ONLY
+    expected = {p for p in leaf_paths() if p != ("schema_version",)}
     assert expected - mapped == set(), "fields the template has no place for"
     assert mapped - expected == set(), "the layout maps fields the model does not have"
 
 
-JSON_ONLY = {("configurations", "structure_modes"), ("working_range", "structure", "modes")}
-"""Fields only the JSON form gives so far: the structure's own modes (issue 22) need a
-Modes sheet whose rows name their configuration, a table shape the layout lacks."""
-
-
-@pytest.mark.xfail(reason="the workbook's Modes sheet (issue 22, point 1) is not built: "
-                          "structure modes are JSON only", strict=True)
 def test_the_layout_maps_the_structure_modes():
-    layout = builtin_layout()
-    mapped = {tuple(c.field.split(".")) for c in layout.spec.cells}
-    for table in layout.spec.tables:
-        mapped.add(tuple(table.field.split(".")))
-    assert JSON_ONLY <= mapped
+    """Issue 22 point 1: the structure modes of configurations and of working-range
+    structure rows have a place in the workbook (the sheet Modes)."""
+    tables = {t.field: t for t in builtin_layout().spec.tables}
+    for field, key in (("configurations.structure_modes", "name"),
+                       ("working_range.structure.modes", "radius_m")):
+        assert tables[field].shape == "grouped" and tables[field].key == key
+        assert {c.field for c in tables[field].columns} == {
+            key, "number", "omega_rad_s", "phi_s", "gamma"}
 
 
 def test_the_blank_template_lists_what_is_still_to_fill_in():
