@@ -47,6 +47,7 @@ from loadcheck.plausibility import (
     utilisation_spread,
 )
 from loadcheck.plugin_manager import PluginRegistry, RegisteredMethod
+from loadcheck.reduction_check import add_reduction_warnings
 from loadcheck.results import (
     SUMMARY_SCHEMA_VERSION,
     Cases,
@@ -168,6 +169,7 @@ def _run(loaded: LoadedInput, registry: PluginRegistry, selected: list[Registere
                                                       results[-1])
         searched.append({path: n - before.get(path, 0) for path, n in
                          sorted(evaluations_by_path().items()) if n > before.get(path, 0)})
+    add_reduction_warnings(results)  # stoelzner2020 against stoelzner2020-nmode (issue 22)
     return LoadSummary.model_construct(
         summary_schema_version=SUMMARY_SCHEMA_VERSION,
         provenance=Provenance(
