@@ -11,7 +11,13 @@
 2. The same through the plugin (`stoelzner2020-nmode`: two sweeps, x2 and the load's own
    peak, with the two-mass comparison) per case × 11 t_B.
 3. ``--range``: a 10,000-case working range (configuration × drive) with 8 modes through
-   the plugin, discrete t_B search over 11 values (target ≤ 30 s).
+   the plugin over 11 values of t_B (target ≤ 30 s).
+4. ``--truncate``: what entering the high modes quasi-statically could gain at most: the
+   8-mode cases with only their lowest 6, 4, 3 modes kept dynamic (the others dropped, no
+   static share added), time per case and the largest change of Φ5,s against all 8.
+
+``--search discrete|continuous`` sets ``analysis.coast_time_search`` of the plugin cases
+(default: the model's default, continuous: the listed t_B and the worst between them).
 
 CPU time best-of-n of this process on one thread (BLAS threads pinned to 1 below).
 """
@@ -73,7 +79,12 @@ def sweep_time(count: int, n: int, repeat: int, seed: int = 1) -> float:
     return best_time(run, repeat) / (n * len(COAST_TIMES_S))
 
 
-def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2):
+SEARCH: str | None = None
+"""``analysis.coast_time_search`` of the plugin cases (None: the model's default)."""
+
+
+def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2,
+                 keep: int | None = None):
     """Cases of a crane whose configurations give `count` structure modes."""
     from loadcheck.configurations import configurations_of
     from loadcheck.descriptors import Case
@@ -95,9 +106,10 @@ def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2
              "radius_m": float(radius[i]), "rope_length_m": float(rng.uniform(0.7, 46.0)),
              "structure_modes": [{"omega_rad_s": float(w), "phi_s": float(p),
                                   "gamma": float(g)} for w, p, g in zip(
-                 modes.omega_rad_s[i], modes.phi_s[i], modes.gamma[i], strict=True)]}
+                 modes.omega_rad_s[i], modes.phi_s[i], modes.gamma[i], strict=True)][:keep]}
             for i in range(n_configurations)],
-        "analysis": {"coast_times_s": COAST_TIMES_S},
+        "analysis": {"coast_times_s": COAST_TIMES_S,
+                     **({"coast_time_search": SEARCH} if SEARCH else {})},
         "design": {"phi5_assumed": 1.5},
     }
     crane = validate_crane(data, "bench.json")
@@ -133,23 +145,34 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer cases and repeats")
     parser.add_argument("--range", action="store_true", help="the 10,000-case range")
+    parser.add_argument("--truncate", action="store_true",
+                        help="the most entering high modes quasi-statically could gain")
+    parser.add_argument("--search", choices=["discrete", "continuous"],
+                        help="analysis.coast_time_search of the plugin cases")
+    parser.add_argument("--only", choices=["sweep", "plugin"], help="run one part only")
     args = parser.parse_args()
+    global SEARCH
+    SEARCH = args.search
     n, repeat = (100, 1) if args.quick else (400, 3)
-    print("1. coast-time sweep of x2, cost per evaluation (case × t_B)")
-    base = None
-    for count in (1, 2, 4, 8):
-        t = sweep_time(count, n, repeat)
-        base = base or t
-        label = "two-mass (N = 1)" if count == 1 else f"N = {count}"
-        print(f"   {label:17s} {t * 1e6:8.1f} µs   {t / base:5.2f} × two-mass")
-    print("2. through the plugins, per case (× 11 t_B)")
-    configurations, drives = (20, 5) if args.quick else (60, 7)
-    two = two_mass_plugin_time(configurations, drives, repeat)
-    print(f"   stoelzner2020 (two-mass)        {two * 1e3:7.2f} ms")
-    for count in (1, 2, 4, 8):
-        t = plugin_time(count, configurations, drives, repeat)
-        print(f"   stoelzner2020-nmode N = {count:<2d}      {t * 1e3:7.2f} ms   "
-              f"{t / two:5.2f} × stoelzner2020")
+    configurations, drives = (12, 4) if args.quick else (60, 7)
+    if args.only in (None, "sweep"):
+        print("1. coast-time sweep of x2, cost per evaluation (case × t_B)")
+        base = None
+        for count in (1, 2, 4, 8):
+            t = sweep_time(count, n, repeat)
+            base = base or t
+            label = "two-mass (N = 1)" if count == 1 else f"N = {count}"
+            print(f"   {label:17s} {t * 1e6:8.1f} µs   {t / base:5.2f} × two-mass")
+    if args.only in (None, "plugin"):
+        print(f"2. through the plugins, per case (× 11 t_B, search {SEARCH or 'default'})")
+        two = two_mass_plugin_time(configurations, drives, repeat)
+        print(f"   stoelzner2020 (two-mass)        {two * 1e3:7.2f} ms")
+        for count in (1, 2, 4, 8):
+            t = plugin_time(count, configurations, drives, repeat)
+            print(f"   stoelzner2020-nmode N = {count:<2d}      {t * 1e3:7.2f} ms   "
+                  f"{t / two:5.2f} × stoelzner2020")
+    if args.truncate:
+        truncate(configurations, drives, repeat)
     if args.range:
         cases = plugin_cases(8, 2000, 5)
         from loadcheck.plugins import stoelzner2020_nmode as nm
@@ -158,6 +181,60 @@ def main() -> None:
         nm.evaluate_cases(cases)
         print(f"3. {len(cases)} cases with 8 modes through stoelzner2020-nmode: "
               f"{time.process_time() - start:.1f} s")
+
+
+def truncate(n_configurations: int, n_drives: int, repeat: int) -> None:
+    """What entering the modes above the lowest `keep` quasi-statically would give: the
+    cases solved with the lowest modes only (time per case: the gain), and Φ5,s against
+    all 8 modes, (a) truncated (the modes dropped, Φ5,s on the truncated statics) and
+    (b) quasi-static entry: x2(t_max) of the low modes plus the dropped modes' static
+    share there, x2,i = (φ_i(s)²·k1·x1 − φ_i(s)·Γ_i·φ̈)/ω_i², over x2,m of all modes."""
+    from loadcheck.plugins import stoelzner2020_nmode as nm
+
+    def run(keep: int | None) -> tuple[list, dict[str, np.ndarray], float]:
+        cases = plugin_cases(8, n_configurations, n_drives, keep=keep)
+        t = best_time(lambda: nm.evaluate_cases(cases), repeat) / len(cases)
+        batches = nm.evaluate_cases(cases)
+        order = {id(c): i for i, c in enumerate(cases)}
+        out: dict[str, np.ndarray] = {}
+        for name in ("x2_at_t_max_m", "x1_at_t_max_m", "t_max_s", "coast_time_s"):
+            out[name] = np.empty(len(cases))
+        out["phi5_structure"] = np.empty(len(cases))
+        for batch in batches:
+            rows = [order[id(c)] for c in batch.cases]
+            out["phi5_structure"][rows] = batch.factors["phi5_structure"]
+            for name in ("x2_at_t_max_m", "x1_at_t_max_m", "t_max_s", "coast_time_s"):
+                out[name][rows] = batch.quantities[name]
+        return cases, out, t
+
+    full_cases, full, base = run(None)
+    configurations = [c.configuration for c in full_cases]
+    m1 = np.array([c.load_kg for c in configurations])
+    k1 = rope_stiffness(m1, [c.rope_length_m for c in configurations])
+    r = np.array([c.radius_m for c in configurations])
+    omega = np.array([[m.omega_rad_s for m in c.structure_modes] for c in configurations])
+    phi = np.array([[m.phi_s for m in c.structure_modes] for c in configurations])
+    gamma = np.array([[m.gamma for m in c.structure_modes] for c in configurations])
+    a_max = r * np.array([c.drive.largest_acceleration_rad_s2 for c in full_cases])
+    _, x2_m, _ = NModeModel(m1, k1, r, StructureModes(omega, phi, gamma)).quasi_static(a_max)
+    check = np.max(np.abs(np.abs(full["x2_at_t_max_m"] / x2_m) / full["phi5_structure"] - 1))
+    print(f"4. 8-mode cases, modes above the lowest kept entered quasi-statically "
+          f"(search {SEARCH or 'default'}; {len(full_cases)} cases; all 8 modes: "
+          f"{base * 1e3:.2f} ms per case, |x2(t_max)/x2,m| = Φ5,s to {check:.1e})")
+    for keep in (6, 4, 3, 2):
+        cases, low, t = run(keep)
+        accel = nm._angular_acceleration(cases, low["coast_time_s"], low["t_max_s"])
+        drop = slice(keep, None)
+        static = np.sum((phi[:, drop] ** 2 * (k1 * low["x1_at_t_max_m"])[:, None]
+                         - phi[:, drop] * gamma[:, drop] * accel[:, None])
+                        / omega[:, drop] ** 2, axis=1)
+        quasi = np.abs((low["x2_at_t_max_m"] + static) / x2_m)
+        truncated = np.max(np.abs(low["phi5_structure"] / full["phi5_structure"] - 1))
+        entered = np.max(np.abs(quasi / full["phi5_structure"] - 1))
+        top = np.median(omega[:, keep - 1])
+        print(f"   lowest {keep} dynamic (median top ω {top:5.1f} rad/s): {t * 1e3:8.2f} ms, "
+              f"{base / t:5.2f} × faster; max |ΔΦ5,s| truncated {truncated:.3%}, "
+              f"quasi-static entry {entered:.3%}")
 
 
 if __name__ == "__main__":
