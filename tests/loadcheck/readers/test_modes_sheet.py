@@ -214,3 +214,34 @@ def test_a_workbook_and_a_json_with_the_same_modes_give_identical_results(modes_
     # and the modes really reached the methods: reading them back from the sheet
     wb = openpyxl.load_workbook(io.BytesIO(raw))
     assert wb["Modes"]["C10"].value == 3 and wb["Modes"]["J11"].value == 1
+
+
+def test_a_structure_row_is_named_by_its_radius_in_the_unit_of_the_header(modes_data,
+                                                                          fill_template):
+    def in_mm(wb):
+        ws = wb["Modes"]
+        ws["I7"] = "Radius [mm]"
+        for r in range(8, 12):
+            ws.cell(row=r, column=9).value = ws.cell(row=r, column=9).value * 1000
+
+    structure = read_workbook(fill_template(modes_data, edit=in_mm)).crane.working_range \
+        .structure
+    assert [len(p.modes) for p in structure] == [3, 1]
+
+
+def test_a_radius_of_no_structure_row_is_refused(modes_data, fill_template):
+    def elsewhere(wb):
+        wb["Modes"]["I11"] = 45
+
+    found = _problems(fill_template(modes_data, edit=elsewhere))
+    assert "the structure row 45 m" in found["'Modes'!I11"]
+    assert "20 m, 50 m" in found["'Modes'!I11"]
+
+
+def test_structure_rows_with_and_without_modes_are_refused_at_the_row(modes_data,
+                                                                      fill_template):
+    modes_data["working_range"]["structure"][1] = {"radius_m": 50.0,
+                                                   "stiffness_n_per_m": 8e4, "mass_kg": 2e4}
+    found = _problems(fill_template(modes_data))
+    (where,) = [k for k in found if k.startswith("'Working range'!")]
+    assert "mixes" in found[where] and "8" in where
