@@ -110,7 +110,8 @@ class GroupedTableReader:
             shown = ", ".join(_shown_key(k) for k in known if k is not None) or "none"
             self.problem(ws.title, r, c, cell_location(ws.title, r, c), (
                 f"{_rows_text(rows)} of table {spec.table or spec.header_cell} "
-                f"{'names' if len(rows) == 1 else 'name'} the {what} {_shown_key(key)}, "
+                f"{'names' if len(rows) == 1 else 'name'} the {what} "
+                f"{'at ' if isinstance(key, float) else ''}{_shown_key(key)}, "
                 f"which is not on sheet {parent_spec.sheet!r} ({what}s there: {shown}): "
                 f"correct the {key_column.spec.headers[0]}, or add the {what}; nothing of "
                 f"{'this row' if len(rows) == 1 else 'these rows'} was read"))

@@ -234,7 +234,7 @@ def test_a_radius_of_no_structure_row_is_refused(modes_data, fill_template):
         wb["Modes"]["I11"] = 45
 
     found = _problems(fill_template(modes_data, edit=elsewhere))
-    assert "the structure row 45 m" in found["'Modes'!I11"]
+    assert "the structure row at 45 m" in found["'Modes'!I11"]
     assert "20 m, 50 m" in found["'Modes'!I11"]
 
 
