@@ -51,6 +51,7 @@ from loadcheck.results import (
     MethodResults,
     RigidBody,
     Table,
+    VerdictColumn,
 )
 from loadcheck.verdicts import (
     drive_torque_validity,
@@ -454,11 +455,11 @@ def method_results(
     # a checked factor of 1 cannot fail (Φ5 assumed ≥ 1): not a result, no verdict
     verdicts = [factor_verdict(name, assumed, values, counted_above=1.0)
                 for name, values in checked.items()]
-    capacity = assumed * arrays.acceleration_basis_rad_s2 * arrays.total_inertia_kg_m2
-    verdicts.append(torque_verdict(core["slewing_torque_design_nm"], capacity, assumed))
+    verdicts.append(_torque_check(quantities, core, crane, arrays, assumed))
     limit = crane.design.drive_torque_limit_nm
     if limit is not None:
-        verdicts.append(drive_torque_validity(limit, core["slewing_torque_design_nm"]))
+        verdicts.append(drive_torque_validity(limit, quantities.get(
+            DRIVE_TORQUE, core["slewing_torque_design_nm"])))
 
     for message, concerned in case_warnings(
             list(dict.fromkeys([*governing, s_name, p_name])), factors, p_name,
@@ -511,8 +512,31 @@ def method_results(
 
 
 RING_TORQUE = "slewing_ring_torque_nm"
-"""A method's own slewing-ring torque, if it has one (the vibration model): then its torque
-check and the drive torque use it; the rigid methods keep Φ × T_rig."""
+"""A method's own slewing-ring torque, if it has one (the vibration model): then the torque
+check is on it, against Φ5 assumed × the rigid-body torque without J_drive on the static
+basis; the rigid methods keep the design slewing torque against Φ5 assumed × T_rig."""
+DRIVE_TORQUE = "drive_torque_nm"
+"""A method's own drive torque, if it has one (the vibration model: the largest |T_ring +
+J_drive·φ̈| over time and t_B): then the validity check is on it; the rigid methods' drive
+torque is their design slewing torque."""
+RING_TIMING = ("coast_time_ring_torque_s", "t_ring_torque_s")
+"""The t_B and time of a method's own slewing-ring torque peak."""
+
+
+def _torque_check(quantities: Mapping[str, NDArray[np.float64]],
+                  core: Mapping[str, NDArray[np.float64]], crane: CraneDefinition,
+                  arrays: CaseArrays, assumed: float) -> VerdictColumn:
+    """The torque's strength check: a method's own slewing-ring torque against Φ5 assumed
+    × a_basis·(Σ m_i·r_i² + m1·r²) (the ring does not carry J_drive), else the design
+    slewing torque against Φ5 assumed × a_basis·(Σ m_i·r_i² + J_drive + m1·r²)."""
+    a_basis = arrays.acceleration_basis_rad_s2
+    ring = quantities.get(RING_TORQUE)
+    if ring is None:
+        return torque_verdict(core["slewing_torque_design_nm"],
+                              assumed * a_basis * arrays.total_inertia_kg_m2, assumed)
+    without_drive = arrays.total_inertia_kg_m2 - crane.masses.drive_inertia_kg_m2
+    return torque_verdict(ring, assumed * a_basis * without_drive, assumed,
+                          subject=RING_TORQUE)
 CHECKED = "_checked"
 """Suffix of the column of a checked factor on the static basis: ``<factor>_checked``."""
 TORQUE_QUANTITY = "slewing torque"
@@ -558,7 +582,9 @@ def load_effect_records(descriptor: MethodDescriptor, arrays: CaseArrays,
         effect = largest_magnitude(quantity, unit, np.where(ok, values, np.nan))
         if effect is None:
             continue
-        coast_name, time_name = LOAD_TIMING if part == "load" else STRUCTURE_TIMING
+        coast_name, time_name = (LOAD_TIMING if part == "load" else
+                                 RING_TIMING if column == RING_TORQUE
+                                 and RING_TIMING[1] in quantities else STRUCTURE_TIMING)
         if part == "load" and time_name not in quantities:
             coast_name, time_name = STRUCTURE_TIMING
         out.append(LoadEffect.model_construct(

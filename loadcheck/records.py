@@ -108,10 +108,10 @@ def _utilisation(verdict: VerdictColumn, i: int) -> float | None:
 
 def _subject_value(subject: str, factors: dict[str, Factor], quantities: dict[str, Quantity],
                    torque_design: Quantity, rigid: RigidBody, i: int) -> float:
+    if subject in quantities:  # a method's own (e.g. its drive torque from the history)
+        return quantities[subject].value
     if subject in ("slewing_torque_design_nm", "drive_torque_nm"):
         return torque_design.value
-    if subject in quantities:
-        return quantities[subject].value
     if subject == "slewing_torque_rigid_nm":
         return float(rigid.quantities.values[subject][i])
     return factors[subject].value

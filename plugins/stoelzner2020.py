@@ -34,7 +34,7 @@ both dynamic methods share (`loadcheck.dynamics.sweep`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -62,6 +62,7 @@ from loadcheck import (
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, TwoMassParameters, rope_stiffness
 
 if TYPE_CHECKING:
+    from loadcheck.dynamics.combination import CombinationSweep
     from loadcheck.dynamics.sweep import CoastTimeSweep, CoastTimeSweeps
 
 METHOD_ID = "stoelzner2020"
@@ -80,6 +81,7 @@ CLAUSES = {
     "load": "§3, eq. 10 (Φ5,p)",
     "load_peak": "§3, eq. 3: the hoist load's own peak max|x1(t)|/|x1,m| (loadcheck)",
     "ring": "§3, eq. 3: the slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2 (loadcheck)",
+    "drive": "§3, eq. 3: the drive torque (J_s − m2·r² + J_drive)·φ̈ − r·k2·x2 (loadcheck)",
     "cycle": "§4.1, Figure 4 (acceleration, coast t_B, deceleration; 60 s simulated)",
     "centrifugal": "§3, last paragraph (Φ5 = 1 on centrifugal forces, as in ISO 8686-3)",
 }
@@ -152,8 +154,18 @@ QUANTITIES = {
     "slewing_ring_torque_nm": _column(
         "N·m", "T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2, the slewing-ring torque of the structure "
         "the model stands for (J_s = Σ m_i·r_i², without J_drive; signs as eq. 3): its "
-        "largest magnitude over time at the structure's worst t_B, signed", "ring"),
+        "largest magnitude over time and coast time, signed (its t_B and time: "
+        "coast_time_ring_torque_s, t_ring_torque_s)", "ring"),
+    "coast_time_ring_torque_s": _column("s", "coast time t_B of the largest slewing-ring "
+                                             "torque", "ring"),
     "t_ring_torque_s": _column("s", "time of the largest slewing-ring torque", "ring"),
+    "drive_torque_nm": _column(
+        "N·m", "the drive torque T_ring + J_drive·φ̈ the motion needs: its largest magnitude "
+        "over time and coast time, signed (its t_B and time: coast_time_drive_torque_s, "
+        "t_drive_torque_s); checked against drive_torque_limit_nm as validity", "drive"),
+    "coast_time_drive_torque_s": _column("s", "coast time t_B of the largest drive torque",
+                                         "drive"),
+    "t_drive_torque_s": _column("s", "time of the largest drive torque", "drive"),
     "t_load_peak_s": _column("s", "time of the hoist load's own peak |x1|", "load_peak"),
     "x1_at_t_max_m": _column("m", "x1(t_max), the load's swing at the worst instant", "load"),
     "x2_at_t_max_m": _column("m", "x2(t_max), the largest boom-tip deflection", "structure"),
@@ -237,10 +249,8 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
         "t_load_peak_s": load_worst.t_max_s,
         "simulated_duration_s": sweeps.window_s,
     }
-    ring, t_ring, ring_warnings = ring_torques(cases, parameters, worst.coast_time_s,
-                                              sweeps.window_s)
-    quantities["slewing_ring_torque_nm"] = ring
-    quantities["t_ring_torque_s"] = t_ring
+    torques, ring_warnings = ring_torques(cases, parameters, sweeps.window_s)
+    quantities.update(torques)
     warnings = _warnings(cases, sweeps, np.abs(1.0 / x2_static))
     for i, message in ring_warnings.items():
         warnings.setdefault(i, []).append(message)
@@ -281,44 +291,40 @@ def ring_inertia(case: Case) -> float:
 
 
 def ring_torques(cases: Sequence[Case], parameters: TwoMassParameters,
-                 coast_time_s: NDArray[np.float64], window_s: NDArray[np.float64]
-                 ) -> tuple[NDArray[np.float64], NDArray[np.float64], dict[int, str]]:
-    """The largest slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 of every case at
-    its coast time, its time, and the warnings where m2·r² > J_s (the identified mass
-    exceeds what the mass table can turn: modes and mass table disagree)."""
-    from loadcheck.dynamics import modal_system, slewing_acceleration
-    from loadcheck.dynamics.combination import largest_combination
+                 window_s: NDArray[np.float64]
+                 ) -> tuple[dict[str, NDArray[np.float64]], dict[int, str]]:
+    """The slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 and the drive torque
+    T_ring + J_drive·φ̈ of every case, each its largest magnitude over time and coast time
+    (signed) with its t_B and time (`loadcheck.dynamics.combination`), and the warnings
+    where m2·r² > J_s (the identified mass exceeds what the mass table can turn: the
+    frequencies and the mass table disagree)."""
+    from loadcheck.dynamics.combination import combination_sweeps
 
-    n = len(cases)
     radius = np.array([c.configuration.radius_m for c in cases])
     j_s = np.array([ring_inertia(c) for c in cases])
+    j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
     m2, k2 = parameters.structure_mass_kg, parameters.structure_stiffness_n_per_m
-    value, when = np.empty(n), np.empty(n)
-    groups: dict[tuple[str, float], list[int]] = {}
-    for i, c in enumerate(cases):
-        groups.setdefault((c.drive.profile, c.crane.analysis.damping_ratio), []).append(i)
-    mass, stiffness = parameters.mass_matrix(), parameters.stiffness_matrix()
-    load = parameters.load_vector(radius)
-    for (profile, zeta), rows in groups.items():
-        idx = np.array(rows, dtype=np.intp)
-        chosen = [cases[i] for i in rows]
-        system = modal_system(mass[idx], stiffness[idx], zeta)
-        jerk = (np.array([c.drive.jerk_time_s for c in chosen])
-                if profile == "jerk_limited" else None)
-        excitation = slewing_acceleration(
-            profile, np.array([c.drive.speed_rad_s for c in chosen]),
-            np.array([c.drive.acceleration_rad_s2 for c in chosen]), coast_time_s[idx], jerk)
-        weights = np.zeros((idx.size, 2))
-        weights[:, STRUCTURE] = -radius[idx] * k2[idx]
-        value[idx], when[idx] = largest_combination(
-            system, load[idx], excitation, weights, j_s[idx] - m2[idx] * radius[idx]**2,
-            window_s[idx])
+    weights = np.zeros((len(cases), 2))
+    weights[:, STRUCTURE] = -radius * k2
+    direct = j_s - m2 * radius**2
+    found = combination_sweeps(
+        [c.drive for c in cases], [c.crane.analysis for c in cases], parameters.mass_matrix(),
+        parameters.stiffness_matrix(), parameters.load_vector(radius), weights,
+        {"ring": direct, "drive": direct + j_drive}, window_s)
     warnings = {
         i: (f"m2·r² = {m2[i] * radius[i]**2:.4g} kg·m² exceeds J_s = Σ m_i·r_i² = "
             f"{j_s[i]:.4g} kg·m²: the natural frequencies and the mass table disagree, the "
             "slewing-ring torque from the model is doubtful")
         for i in np.flatnonzero(m2 * radius**2 > j_s).tolist()}
-    return value, when, warnings
+    return torque_quantities(found), warnings
+
+
+def torque_quantities(found: Mapping[str, CombinationSweep]) -> dict[str, NDArray[np.float64]]:
+    """The quantities of the ring and drive torque sweeps (`TORQUE_QUANTITIES`)."""
+    ring, drive = found["ring"], found["drive"]
+    return {"slewing_ring_torque_nm": ring.value, "coast_time_ring_torque_s": ring.coast_time_s,
+            "t_ring_torque_s": ring.t_max, "drive_torque_nm": drive.value,
+            "coast_time_drive_torque_s": drive.coast_time_s, "t_drive_torque_s": drive.t_max}
 
 
 def largest_accelerations(cases: Sequence[Case]) -> NDArray[np.float64]:

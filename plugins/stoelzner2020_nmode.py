@@ -34,8 +34,12 @@ x2,m = −r·a_max·Σ (m1·φ_i(s)² + p_i)/ω_i² (eq. 8 for one mode with p =
 amplification only, as stoelzner2020's.
 
 Slewing-ring torque (J_s = Σ m_i·r_i² of the mass table, without J_drive):
-T_ring = (J_s − r²·Σ p_i²·m_i)·φ̈ − r·Σ p_i·m_i·ω_i²·x2,i − r·(1 − Σ p_i)·k1·x1, reported
-at t_max; its quasi-static limit is T_rig − J_drive·φ̈.
+T_ring = (J_s − r²·Σ p_i²·m_i)·φ̈ − r·Σ p_i·m_i·ω_i²·x2,i − r·(1 − Σ p_i)·k1·x1 (written
+with Γ_i, so that a mode with φ_i(s) = 0 still loads the ring): its largest magnitude over
+time and coast time with its own t_B and time (checked by the core against Φ5 assumed ×
+the rigid-body torque without J_drive), and at t_max; its quasi-static limit is T_rig −
+J_drive·φ̈. The drive torque T_ring + J_drive·φ̈, its largest magnitude over time and t_B,
+is the core's validity check against the drive's limit.
 
 Completeness by the seismic rule on the turned inertia: Σ Γ_i² below 90 % of J_s is
 warned ("add modes"), above 100 % too (modes and mass table disagree); Σ p_i is reported
@@ -162,6 +166,20 @@ QUANTITIES: dict[str, Column] = {
                              "structure"),
     "ring_torque_at_t_max_nm": _column("N·m", "slewing-ring torque on the turned parts at "
                                               "t_max (without J_drive·φ̈)", "ring"),
+    "slewing_ring_torque_nm": _column(
+        "N·m", "T_ring, the slewing-ring torque on the turned parts (without J_drive·φ̈): its "
+        "largest magnitude over time and coast time, signed (its t_B and time: "
+        "coast_time_ring_torque_s, t_ring_torque_s)", "ring"),
+    "coast_time_ring_torque_s": _column("s", "coast time t_B of the largest slewing-ring "
+                                             "torque", "ring"),
+    "t_ring_torque_s": _column("s", "time of the largest slewing-ring torque", "ring"),
+    "drive_torque_nm": _column(
+        "N·m", "the drive torque T_ring + J_drive·φ̈ the motion needs: its largest magnitude "
+        "over time and coast time, signed (its t_B and time: coast_time_drive_torque_s, "
+        "t_drive_torque_s); checked against drive_torque_limit_nm as validity", "ring"),
+    "coast_time_drive_torque_s": _column("s", "coast time t_B of the largest drive torque",
+                                         "ring"),
+    "t_drive_torque_s": _column("s", "time of the largest drive torque", "ring"),
     "simulated_duration_s": _column("s", "window searched for t_max (analysis.duration_s or "
                                          "longer)", "cycle"),
     "structure_modes_count": _column("1", "N, the structure modes given", "model"),
@@ -300,6 +318,8 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
     j_s = np.array([turned_inertia_kg_m2(c.crane, c.configuration.radius_m) for c in cases])
     accel_at_t_max = _angular_acceleration(cases, worst.coast_time_s, worst.t_max_s)
     ring = model.ring_torque(worst.q, accel_at_t_max, j_s)
+    torques = _ring_and_drive_torques(cases, model, mass, stiffness, load, j_s,
+                                      sweeps.window_s)
     x2 = worst.q[:, STRUCTURE:STRUCTURE + 1]
     shares = model.mode_displacements(worst.q) / np.where(x2 != 0, x2, np.inf)
     captured = completeness(structure.captured_inertia_kg_m2(), j_s)
@@ -319,6 +339,7 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
         "ring_torque_at_t_max_nm": ring, "simulated_duration_s": sweeps.window_s,
         "structure_modes_count": np.full(n, float(structure.n_modes)),
         "participation_sum": p_sum,
+        **torques,
     }
     for k in range(coupled.shape[1]):
         quantities[f"coupled_frequency_{k + 1}_rad_s"] = coupled[:, k]
@@ -374,6 +395,27 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
             warnings={k: warnings[i] for k, i in enumerate(rows.tolist()) if i in warnings},
             tables=lambda k, rows=rows: tables(int(rows[k]))))
     return batches
+
+
+def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
+                            mass: NDArray[np.float64], stiffness: NDArray[np.float64],
+                            load: NDArray[np.float64], j_s: NDArray[np.float64],
+                            window_s: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
+    """The slewing-ring torque T_ring = (J_s − Σ Γ_i²)·φ̈ − Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·
+    k1·x1 (every mode, those with φ_i(s) = 0 too) and the drive torque T_ring + J_drive·φ̈,
+    each its largest magnitude over time and coast time with its t_B and time
+    (`loadcheck.dynamics.combination`)."""
+    from loadcheck.dynamics.combination import combination_sweeps
+
+    on_state, direct = model.torque_coefficients(j_s)
+    j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
+    found = combination_sweeps([c.drive for c in cases], [c.crane.analysis for c in cases],
+                               mass, stiffness, load, on_state,
+                               {"ring": direct, "drive": direct + j_drive}, window_s)
+    ring, drive = found["ring"], found["drive"]
+    return {"slewing_ring_torque_nm": ring.value, "coast_time_ring_torque_s": ring.coast_time_s,
+            "t_ring_torque_s": ring.t_max, "drive_torque_nm": drive.value,
+            "coast_time_drive_torque_s": drive.coast_time_s, "t_drive_torque_s": drive.t_max}
 
 
 def _two_mass_reduction(cases: Sequence[Case], phi_s: NDArray[np.float64],

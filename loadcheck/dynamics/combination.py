@@ -1,106 +1,307 @@
-"""The largest |w·q(t) + c·s(t)| over a window: a linear combination of the response and
-the excitation, such as the slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2.
+"""The largest |w·q(t) + c·s(t)| over time and coast time: a linear combination of the
+response and the excitation, such as the slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ −
+r·k2·x2 or the drive torque T_ring + J_drive·φ̈.
 
-`peak_abs` searches one coordinate exactly; a combination with the excitation itself
-(which jumps at the knots of a rectangular profile) is searched here by sampling: every
-knot from both sides (the left and right limits of s), and a grid of `SAMPLES_PER_PERIOD`
-points per period of the fastest mode, the best grid point refined by a parabola through
-its neighbours. Between knots the combination is smooth: the refined crest is exact to
-about 1e-6 relative; the grid may pick a crest up to 1 − cos(π/SAMPLES_PER_PERIOD)
-(1.2e-3 for 64) lower than the highest where two crests are that close, so the value is
-the maximum to that tolerance (a test against an integration bounds it).
+Over time (`largest_combination`): on each segment of the excitation the combination is
+a closed form P(τ) + Σ Re(G_i·e^{λ_i τ}) (P of degree ≤ 3: the response's polynomial
+part plus c·s, which is linear there), searched exactly by the peak search
+(`loadcheck.dynamics.peaks`, exact to rounding, the earliest of crests within its
+`TIE_TOLERANCE`). s jumps at the knots of a rectangular profile, and the search takes a
+segment's end value from the next segment's start; so every segment is searched as a
+case of its own, both one-sided limits at a knot being the ends of two such cases.
+
+Over the coast time (`combination_sweep`): every listed t_B exactly; with the continuous
+search also the range between the smallest and largest listed value. There f(t_B) =
+max_t |T(t; t_B)| is the upper envelope of branches smooth in t_B (a crest, or a knot's
+one-sided limit), whose kinks are never maxima. It is sampled with `GRID_PER_PERIOD`
+points per period of the fastest mode, so that a smooth maximum between two points lies
+at most 1 − cos(π/GRID_PER_PERIOD) (1.9 % for 16) above them; every grid maximum within
+`REFINE_WITHIN` of the best is refined by golden-section search on its two neighbours'
+interval to `COAST_TIME_TOLERANCE_S`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike
 
+from loadcheck.dynamics import solver
+from loadcheck.dynamics.closed_form import modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
-from loadcheck.dynamics.modal import ModalSystem
-from loadcheck.dynamics.response import response
+from loadcheck.dynamics.modal import ModalSystem, modal_system
+from loadcheck.dynamics.peaks.coordinate import Coordinate
+from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
+from loadcheck.dynamics.profiles import slewing_acceleration
+from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
 
-SAMPLES_PER_PERIOD = 64
-"""Grid points per period of the fastest mode."""
+GRID_PER_PERIOD = 16
+"""Coast-time grid points per period of the fastest mode (continuous search)."""
+GRID_MAX = 4000
+"""Coast-time grid points at most per case."""
+REFINE_WITHIN = 0.05
+"""Grid maxima within this fraction of the best are refined (more than the 1.9 % a smooth
+maximum can lie above its grid neighbours)."""
+COAST_TIME_TOLERANCE_S = 1e-8
+"""Golden-section brackets are narrowed to this width (absolute, seconds); at a smooth
+maximum the value is then off by about ½·f·(ω·1e-8)², far below rounding."""
+GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 
-CHUNK_POINTS = 2_000_000
-"""Case × time points evaluated at once (memory bound)."""
 
+@dataclass(frozen=True)
+class CombinationPeak:
+    """The largest |w·q + c·s| per case: its signed value and its time."""
 
-def excitation_at(excitation: Excitation, times: FloatArray, left: bool = False) -> FloatArray:
-    """s(t) per case at times (n_cases, n_times); ``left``: the limit from below."""
-    knots = excitation.t_knots
-    out = np.zeros(times.shape)
-    for i in range(times.shape[0]):
-        side = "left" if left else "right"
-        k = np.searchsorted(knots[i], times[i], side=side) - 1
-        inside = k >= 0
-        kk = np.where(inside, k, 0)
-        value = excitation.values[i, kk] + excitation.slopes[i, kk] * (times[i] - knots[i, kk])
-        out[i] = np.where(inside, value, 0.0)
-    return out
+    value: FloatArray
+    t_max: FloatArray
 
 
 def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excitation,
                         weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike
-                        ) -> tuple[FloatArray, FloatArray]:
-    """(the signed value of the largest |w·q(t) + c·s(t)|, its time) per case over
-    [0, t_end]; ``weights`` (n_cases, n_dof), ``excitation_weight`` (n_cases,)."""
-    n = excitation.n_cases
-    w = np.broadcast_to(np.asarray(weights, dtype=float), (n, system.n_dof))
+                        ) -> CombinationPeak:
+    """The largest |w·q(t) + c·s(t)| per case over [0, t_end], from rest, and its time;
+    ``weights`` (n_cases, n_dof) or (n_dof,), ``excitation_weight`` (n_cases,) or scalar."""
+    n = max(system.n_cases, excitation.n_cases)
+    table = modal_segments(system, load, excitation)
+    if excitation.n_cases != n:
+        excitation = excitation.take(np.zeros(n, dtype=np.intp))
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (n, table.n_dof))
     c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
-    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n, system.n_dof))
-    window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
+    window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,)).copy()
+    if np.any(~np.isfinite(window)) or np.any(window <= 0):
+        raise ValueError("the end of the window t_end must be positive and finite")
+    if np.any(excitation.t_knots < 0):
+        raise ValueError("excitation knots must not be negative (the window starts at 0)")
+    whole = Coordinate.of_combination(table, w, excitation.values, excitation.slopes, c,
+                                      window)
+    row, case, _segment, end = whole.segments_apart(window)
+    if system.n_cases == 1:
+        source = np.zeros(n, dtype=np.intp)
+    else:  # cases of one decomposed system share the search's phasor tables
+        source = np.arange(n) if system.source is None else system.source
+    source = np.asarray(source, dtype=np.intp)[case]
+    found, tau = _search(row, end, source)
+    pick = np.arange(case.size)
+    rest = found < 0
+    tau = np.where(rest, 0.0, tau)
+    value = np.where(rest, 0.0, row.at(pick, np.zeros_like(pick), tau, 0)[0])
+    times = row.t_start[0] + tau
+    return CombinationPeak(*_earliest_largest(case, np.abs(value), value, times, n))
+
+
+def _search(row: Coordinate, window: FloatArray, source: np.ndarray
+            ) -> tuple[np.ndarray, FloatArray]:
+    """(segment, τ) of each one-segment case's earliest top crest, by the path the solver
+    chooses for that many cases (`loadcheck.dynamics.solver`), as `peak_abs` does."""
+    path = solver.choose(row.n_cases)
+    if path == "compiled":
+        from loadcheck.dynamics.peaks.compiled import earliest_top_crest
+
+        segment, tau = earliest_top_crest(row, window)
+    else:
+        from loadcheck.dynamics.peaks.search import _numpy_search  # the reference path
+
+        segment, tau = _numpy_search(row, window, np.asarray(source, dtype=np.intp))
+    solver.record(path, row.n_cases)
+    return segment, tau
+
+
+def _earliest_largest(case: np.ndarray, magnitude: FloatArray, value: FloatArray,
+                      times: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
+    """Per case the earliest of the candidates within `TIE_TOLERANCE` of the largest
+    magnitude: (its signed value, its time)."""
+    top = np.zeros(n)
+    np.maximum.at(top, case, magnitude)
+    qualifies = magnitude >= top[case] * (1 - TIE_TOLERANCE)
+    order = np.lexsort((times, ~qualifies, case))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = case[order][1:] != case[order][:-1]
+    chosen = order[first]
+    out_value, out_time = np.zeros(n), np.zeros(n)
+    out_value[case[chosen]] = value[chosen]
+    out_time[case[chosen]] = times[chosen]
+    return out_value, out_time
+
+
+@dataclass(frozen=True)
+class CombinationSweep:
+    """The largest |w·q + c·s| over time and coast time per case: signed value, its t_B
+    and its time."""
+
+    value: FloatArray
+    coast_time_s: FloatArray
+    t_max: FloatArray
+
+
+@dataclass(frozen=True)
+class SlewingCycles:
+    """The slewing cycles of a batch of cases with one profile (arrays (n,)), from which
+    any coast time's excitation is built."""
+
+    profile: str
+    speed_rad_s: FloatArray
+    acceleration_rad_s2: FloatArray
+    jerk_time_s: FloatArray | None
+
+    def excitation(self, case: np.ndarray, coast_time_s: FloatArray) -> Excitation:
+        jerk = None if self.jerk_time_s is None else self.jerk_time_s[case]
+        return slewing_acceleration(self.profile, self.speed_rad_s[case],
+                                    self.acceleration_rad_s2[case], coast_time_s, jerk)
+
+
+def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycles,
+                      weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike,
+                      listed_coast_times_s: Sequence[ArrayLike],
+                      continuous: ArrayLike) -> CombinationSweep:
+    """The largest |w·q(t) + c·φ̈(t)| over [0, t_end] and over the coast times, per case:
+    every listed t_B of the case, and where ``continuous`` is True also the range between
+    its smallest and largest listed t_B (module docstring). ``system`` one per case (or
+    one for all); ``load`` (n, n_dof); arrays (n,)."""
+    n = cycles.speed_rad_s.size
     if system.n_cases == 1 and n > 1:
         system = system.take(np.zeros(n, dtype=np.intp))
-    omega = np.max(system.natural_frequencies_rad_s, axis=1)
-    step = 2 * np.pi / np.where(omega > 0, omega, 1.0) / SAMPLES_PER_PERIOD
-    count = int(np.max(np.ceil(window / step))) + 1
-    best = np.zeros(n)
-    when = np.zeros(n)
-    per_chunk = max(1, CHUNK_POINTS // count)
-    for start in range(0, n, per_chunk):
-        rows = np.arange(start, min(n, start + per_chunk))
-        best[rows], when[rows] = _largest(system.take(rows), b[rows], excitation.take(rows),
-                                          w[rows], c[rows], window[rows], step[rows], count)
-    return best, when
+    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n, system.n_dof))
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (n, system.n_dof))
+    c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
+    window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
+    searched = np.broadcast_to(np.asarray(continuous, dtype=bool), (n,))
+
+    def evaluate(case: np.ndarray, coast: FloatArray) -> CombinationPeak:
+        return largest_combination(system.take(case), b[case], cycles.excitation(case, coast),
+                                   w[case], c[case], window[case])
+
+    listed = [np.atleast_1d(np.asarray(t, dtype=float)) for t in listed_coast_times_s]
+    case = np.repeat(np.arange(n), [t.size for t in listed])
+    coast = np.concatenate(listed)
+    found = evaluate(case, coast)
+    rows_case, rows_coast = [case], [coast]
+    rows_value, rows_time = [found.value], [found.t_max]
+
+    low = np.array([t.min() for t in listed])
+    high = np.array([t.max() for t in listed])
+    wanted = np.flatnonzero(searched & (high > low))
+    if wanted.size:
+        omega = np.max(system.natural_frequencies_rad_s[wanted], axis=1)
+        step = 2 * np.pi / omega / GRID_PER_PERIOD
+        counts = np.clip(np.ceil((high[wanted] - low[wanted]) / step), 1, GRID_MAX)
+        counts = counts.astype(np.intp) + 1
+        g_case = np.repeat(wanted, counts)
+        g_coast = np.concatenate([np.linspace(lo, hi, k) for lo, hi, k in
+                                  zip(low[wanted], high[wanted], counts, strict=True)])
+        grid = evaluate(g_case, g_coast)
+        magnitude = np.abs(grid.value)
+        rows_case.append(g_case)
+        rows_coast.append(g_coast)
+        rows_value.append(grid.value)
+        rows_time.append(grid.t_max)
+        best = np.zeros(n)
+        np.maximum.at(best, g_case, magnitude)
+        # interior grid maxima (≥ both neighbours of the same case) near the best
+        same_left = np.r_[False, g_case[1:] == g_case[:-1]]
+        same_right = np.r_[g_case[:-1] == g_case[1:], False]
+        left = np.r_[-np.inf, magnitude[:-1]]
+        right = np.r_[magnitude[1:], -np.inf]
+        peak = (same_left & same_right & (magnitude >= left) & (magnitude >= right)
+                & (magnitude >= best[g_case] * (1 - REFINE_WITHIN)))
+        k = np.flatnonzero(peak)
+        if k.size:
+            r_case, r_coast, r_value, r_time = _golden(evaluate, g_case[k], g_coast[k - 1],
+                                                       g_coast[k + 1])
+            rows_case.append(r_case)
+            rows_coast.append(r_coast)
+            rows_value.append(r_value)
+            rows_time.append(r_time)
+    all_case = np.concatenate(rows_case)
+    all_value = np.concatenate(rows_value)
+    all_coast = np.concatenate(rows_coast)
+    all_time = np.concatenate(rows_time)
+    # the shortest t_B of the values within the tie tolerance of the largest
+    top = np.zeros(n)
+    np.maximum.at(top, all_case, np.abs(all_value))
+    qualifies = np.abs(all_value) >= top[all_case] * (1 - TIE_TOLERANCE)
+    order = np.lexsort((all_coast, ~qualifies, all_case))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = all_case[order][1:] != all_case[order][:-1]
+    chosen = order[first]
+    value, coast_out, time_out = np.zeros(n), np.zeros(n), np.zeros(n)
+    value[all_case[chosen]] = all_value[chosen]
+    coast_out[all_case[chosen]] = all_coast[chosen]
+    time_out[all_case[chosen]] = all_time[chosen]
+    return CombinationSweep(value=value, coast_time_s=coast_out, t_max=time_out)
 
 
-def _largest(system: ModalSystem, b: FloatArray, excitation: Excitation, w: FloatArray,
-             c: FloatArray, window: FloatArray, step: FloatArray, count: int
-             ) -> tuple[FloatArray, FloatArray]:
-    """`largest_combination` of a chunk: each case on its own grid j·h (its step h, up to
-    its window), padded with its window's end, so that a case's result does not depend on
-    the others."""
-    grid = np.minimum(np.arange(count)[None, :] * step[:, None], window[:, None])
-    h = step
-    knots = np.clip(excitation.t_knots, 0.0, window[:, None])
+def _golden(evaluate, case: np.ndarray, low: FloatArray, high: FloatArray
+            ) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray]:
+    """Golden-section search for the largest |value| of each bracket [low, high]; every
+    point evaluated is returned (cases, t_B, signed values, times), the best among them."""
+    a, b = low.copy(), high.copy()
+    x1 = b - GOLDEN * (b - a)
+    x2 = a + GOLDEN * (b - a)
+    p1, p2 = evaluate(case, x1), evaluate(case, x2)
+    f1, f2 = np.abs(p1.value), np.abs(p2.value)
+    cases, coasts, values, times = [case, case], [x1, x2], [p1.value, p2.value], [p1.t_max,
+                                                                                 p2.t_max]
+    active = np.arange(case.size)
+    while active.size:
+        keep_left = f1[active] >= f2[active]
+        i_left, i_right = active[keep_left], active[~keep_left]
+        # the maximum lies in [a, x2] (f1 ≥ f2) or in [x1, b]
+        b[i_left] = x2[i_left]
+        x2[i_left], f2[i_left] = x1[i_left], f1[i_left]
+        x1[i_left] = b[i_left] - GOLDEN * (b[i_left] - a[i_left])
+        a[i_right] = x1[i_right]
+        x1[i_right], f1[i_right] = x2[i_right], f2[i_right]
+        x2[i_right] = a[i_right] + GOLDEN * (b[i_right] - a[i_right])
+        new = np.where(keep_left, x1[active], x2[active])
+        p = evaluate(case[active], new)
+        fresh = np.abs(p.value)
+        f1[i_left] = fresh[keep_left]
+        f2[i_right] = fresh[~keep_left]
+        cases.append(case[active])
+        coasts.append(new)
+        values.append(p.value)
+        times.append(p.t_max)
+        active = active[(b[active] - a[active]) > COAST_TIME_TOLERANCE_S]
+    return (np.concatenate(cases), np.concatenate(coasts), np.concatenate(values),
+            np.concatenate(times))
 
-    def combination(times: FloatArray, left: bool = False) -> FloatArray:
-        q, _ = response(system, b, excitation, times)
-        return np.einsum("cd,cdt->ct", w, q) + c[:, None] * excitation_at(excitation, times,
-                                                                            left)
 
-    values = combination(grid)
-    k = np.argmax(np.abs(values), axis=1)
-    r = np.arange(k.size)
-    top, at = values[r, k], grid[r, k]
-    # a parabola through the best grid point and its neighbours (inside the grid)
-    inner = (k > 0) & (k < count - 1)
-    if inner.any():
-        y0, y1, y2 = (values[r, np.clip(k + d, 0, count - 1)] for d in (-1, 0, 1))
-        denominator = y0 - 2 * y1 + y2
-        shift = np.where(inner & (denominator != 0),
-                         0.5 * (y0 - y2) / np.where(denominator != 0, denominator, 1.0), 0)
-        refined_t = at + np.clip(shift, -1.0, 1.0) * h
-        refined = combination(refined_t[:, None])[:, 0]
-        better = np.abs(refined) > np.abs(top)
-        top, at = np.where(better, refined, top), np.where(better, refined_t, at)
-    for left in (False, True):
-        at_knots = combination(knots, left)
-        j = np.argmax(np.abs(at_knots), axis=1)
-        candidate = at_knots[r, j]
-        better = np.abs(candidate) > np.abs(top)
-        top = np.where(better, candidate, top)
-        at = np.where(better, knots[r, j], at)
-    return top, at
+def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepSettings],
+                       mass: FloatArray, stiffness: FloatArray, load: FloatArray,
+                       weights: FloatArray, excitation_weights: Mapping[str, FloatArray],
+                       t_end: FloatArray) -> dict[str, CombinationSweep]:
+    """`combination_sweep` of every case of a batch, for each named excitation weight
+    (e.g. the ring torque's J_s − m2·r² and the drive torque's J_s − m2·r² + J_drive),
+    with the same ``weights`` (n, n_dof) on the coordinates: the cases grouped by (drive
+    profile, damping ratio), one modal decomposition per group; each case's listed t_B
+    (``analysis.coast_times_s``) and, with ``coast_time_search = 'continuous'``, the
+    range between them. ``mass``, ``stiffness`` (n, d, d), ``load`` (n, d), ``t_end`` (n,)."""
+    n = len(drives)
+    out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
+           for name in excitation_weights}
+    groups: dict[tuple[str, float], list[int]] = {}
+    for i, (drive, analysis) in enumerate(zip(drives, analyses, strict=True)):
+        groups.setdefault((drive.profile, float(analysis.damping_ratio)), []).append(i)
+    window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
+    for (profile, zeta), rows in groups.items():
+        idx = np.array(rows, dtype=np.intp)
+        chosen = [drives[i] for i in rows]
+        cycles = SlewingCycles(
+            profile, np.array([d.speed_rad_s for d in chosen], dtype=float),
+            np.array([d.acceleration_rad_s2 for d in chosen], dtype=float),
+            np.array([d.jerk_time_s for d in chosen], dtype=float)
+            if profile == "jerk_limited" else None)
+        system = modal_system(mass[idx], stiffness[idx], zeta)
+        listed = [analyses[i].coast_times_s for i in rows]
+        searched = np.array([analyses[i].coast_time_search == "continuous" for i in rows])
+        for name, weight in excitation_weights.items():
+            found = combination_sweep(system, load[idx], cycles, weights[idx],
+                                      np.asarray(weight, dtype=float)[idx], window[idx],
+                                      listed, searched)
+            for target, part in ((out[name].value, found.value),
+                                 (out[name].coast_time_s, found.coast_time_s),
+                                 (out[name].t_max, found.t_max)):
+                target[idx] = part
+    return out

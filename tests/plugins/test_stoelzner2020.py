@@ -605,7 +605,7 @@ def test_ring_torque_history_against_integration():
         configuration, drive = configurations_of(crane)[c], crane.drives[d]
         case = Case(crane, configuration, drive)
         result = evaluate(case)
-        coast, window = result.quantities["coast_time_s"], result.quantities[
+        coast, window = result.quantities["coast_time_ring_torque_s"], result.quantities[
             "simulated_duration_s"]
         m1, length, r = (configuration.load_kg, configuration.rope_length_m,
                          configuration.radius_m)
@@ -636,4 +636,4 @@ def test_ring_torque_history_against_integration():
             best = max(best, *(abs((j_s - m2 * r**2) * value - r * k2 * x2) for x2 in x2s))
             state = sol.y[:, -1]
         assert abs(result.quantities["slewing_ring_torque_nm"]) == pytest.approx(best,
-                                                                                rel=2e-5)
+                                                                                rel=1e-8)

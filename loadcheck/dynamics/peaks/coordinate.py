@@ -57,6 +57,51 @@ class Coordinate:
             degree=degree,
         )
 
+    @classmethod
+    def of_combination(cls, table: ModalSegments, weights: FloatArray,
+                       excitation_values: FloatArray, excitation_slopes: FloatArray,
+                       excitation_weight: FloatArray, window: FloatArray) -> Coordinate:
+        """The coefficients of w·q(t) + c·s(t): ``weights`` w (n, n_dof) on the
+        coordinates, ``excitation_weight`` c (n,) on the excitation s, given by its values
+        and slopes at its knots (n, K) as `Excitation` stores them (the knots are the
+        table's). On each segment c·s is a polynomial of degree ≤ 1, added to P.
+
+        s may jump at a knot (a rectangular profile): the combination is then not
+        continuous there, which the search assumes (it takes a segment's end value from
+        the next one's start); search such a combination segment by segment
+        (`loadcheck.dynamics.combination`)."""
+        w = np.asarray(weights, dtype=float)  # (n, n_dof)
+        weight = np.einsum("dmn,nd->mn", table.modes, w)  # Σ_d w_d·Φ_d,i, (M, n)
+        n_modes, _, n_segments, n = table.poly.shape
+        poly = np.zeros((4, n_segments - 1, n))
+        for p in range(table.degree + 1):
+            for i in range(n_modes):
+                poly[p] += table.poly[i, p, 1:] * weight[i]
+        c = np.asarray(excitation_weight, dtype=float)
+        poly[0] += (excitation_values * c[:, None]).T
+        poly[1] += (excitation_slopes * c[:, None]).T
+        degree = max((p for p in range(1, 4) if np.any(poly[p] != 0)), default=0)
+        t_start = np.ascontiguousarray(table.t_start[:, 1:].T)
+        return cls(t_start=t_start, length=segment_lengths(t_start, window), poly=poly,
+                   osc=table.amplitude[:, 1:] * weight[:, None, :], lam=table.lam,
+                   undamped=table.undamped, degree=degree)
+
+    def segments_apart(self, window: FloatArray) -> tuple[Coordinate, IndexArray,
+                                                          IndexArray, FloatArray]:
+        """Every segment that starts inside the window as a case of its own: (the
+        one-segment coordinate, the case and the segment each came from, its window end).
+        Each is then searched with its own ends (both one-sided limits at a knot)."""
+        inside = self.t_start <= window[None, :]
+        segment, case = np.nonzero(inside)
+        end = self.t_start[segment, case] + self.length[segment, case]
+        t_start = self.t_start[segment, case][None, :]
+        return (Coordinate(
+            t_start=t_start, length=(end - t_start[0])[None, :],
+            poly=self.poly[:, segment, case][:, None, :],
+            osc=self.osc[:, segment, case][:, None, :],
+            lam=np.ascontiguousarray(self.lam[:, case]), undamped=self.undamped,
+            degree=self.degree), case, segment, end)
+
     @property
     def n_cases(self) -> int:
         return int(self.t_start.shape[1])

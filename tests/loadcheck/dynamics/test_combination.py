@@ -1,0 +1,188 @@
+"""The largest |w·q(t) + c·s(t)| over time and coast time (`loadcheck.dynamics.combination`),
+e.g. the slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2.
+
+Checked against brute force: the exact response (`response`) sampled densely over t, with
+both one-sided limits at every knot, and over a dense grid of coast times; and against an
+independent integration (scipy solve_ivp) of eq. 3 with the torque evaluated on it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from loadcheck.dynamics import modal_system, response, slewing_acceleration
+from loadcheck.dynamics.combination import (
+    SlewingCycles,
+    combination_sweep,
+    largest_combination,
+)
+from loadcheck.dynamics.vibration_model import STRUCTURE, identify
+
+from .signals import values_at
+
+RADIUS_M = 50.0
+WINDOW_S = 60.0
+
+
+def two_mass(zeta: float = 0.0):
+    p = identify([8000.0], [10.0], [0.6], [1.9])
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    weights = np.zeros(2)
+    weights[STRUCTURE] = -RADIUS_M * p.structure_stiffness_n_per_m[0]
+    return p, system, p.load_vector([RADIUS_M]), weights
+
+
+def dense_largest(system, load, excitation, weights, c, window, points=400_001):
+    """max |w·q + c·s| sampled densely, plus both limits at every knot (exact values)."""
+    times = np.linspace(0.0, window, points)
+    knots = excitation.t_knots[0]
+    knots = knots[knots <= window]
+    every = np.concatenate([times, knots])
+    q, _ = response(system, load, excitation, every[None, :])
+    s = values_at(excitation, every)[0]
+    combined = weights @ q[0] + c * s
+    # left limits: s just before each knot (the response is continuous)
+    before = values_at(excitation, np.nextafter(knots, -np.inf))[0]
+    left = weights @ q[0][:, times.size:] + c * before
+    values = np.concatenate([combined, left])
+    at = np.concatenate([every, knots])
+    i = int(np.argmax(np.abs(values)))
+    return values[i], at[i]
+
+
+@pytest.mark.parametrize(("profile", "jerk", "coast", "zeta", "direct"), [
+    ("rectangular", None, 3.0, 0.0, 4e6),
+    ("rectangular", None, 0.0, 0.0, 4e6),
+    ("rectangular", None, 5.0, 0.02, 4e6),
+    ("rectangular", None, 3.0, 0.0, 4e7),  # the φ̈ term governs: a knot's left limit
+    ("jerk_limited", 1.5, 3.0, 0.0, 4e6),
+    ("jerk_limited", 1.0, 7.0, 0.03, 4e7),
+])
+def test_largest_combination_against_dense_sampling(profile, jerk, coast, zeta, direct):
+    p, system, load, weights = two_mass(zeta)
+    c = direct - p.structure_mass_kg[0] * RADIUS_M**2
+    excitation = slewing_acceleration(profile, 0.01, 0.002, coast, jerk)
+    found = largest_combination(system, load, excitation, weights, c, WINDOW_S)
+    value, at = dense_largest(system, load, excitation, weights, c, WINDOW_S)
+    # the search is exact: never below the dense maximum, above it by the sampling's miss
+    assert abs(found.value[0]) >= abs(value) * (1 - 1e-12)
+    assert abs(found.value[0]) == pytest.approx(abs(value), rel=1e-7)
+    assert np.sign(found.value[0]) == np.sign(value)
+    assert found.t_max[0] == pytest.approx(at, abs=2e-3)
+
+
+def test_left_limit_at_a_knot_is_found():
+    """With a large direct term and no coast the largest |T| is just before the end of
+    braking (s = −ω̇ there, 0 after, where the search takes a segment's end value from the
+    next one's start): the left limit's value, at the knot t = 2·t_a."""
+    _p, system, load, weights = two_mass()
+    c = 1e9
+    excitation = slewing_acceleration("rectangular", 0.01, 0.002, 0.0)
+    found = largest_combination(system, load, excitation, weights, c, WINDOW_S)
+    end_of_braking = 10.0
+    q, _ = response(system, load, excitation, [[end_of_braking]])
+    left = weights @ q[0][:, 0] + c * -0.002
+    assert found.value[0] == pytest.approx(left, rel=1e-12)
+    assert found.t_max[0] == pytest.approx(end_of_braking, abs=1e-12)
+    value, _ = dense_largest(system, load, excitation, weights, c, WINDOW_S)
+    assert abs(found.value[0]) >= abs(value) * (1 - 1e-12)
+
+
+def test_history_against_integration():
+    """T(t) = w·q(t) + c·φ̈(t) of the exact response against solve_ivp of eq. 3
+    integrated piece by piece, and its largest magnitude against the largest over the
+    integration's dense output and the knots."""
+    p, system, load, weights = two_mass(0.0)
+    m1, k1 = p.load_mass_kg[0], p.rope_stiffness_n_per_m[0]
+    m2, k2 = p.structure_mass_kg[0], p.structure_stiffness_n_per_m[0]
+    c = 4e6 - m2 * RADIUS_M**2
+    excitation = slewing_acceleration("jerk_limited", 0.01, 0.002, 4.0, 1.2)
+    knots = [*excitation.t_knots[0].tolist(), WINDOW_S]
+    state = np.zeros(4)
+    best = 0.0
+    for k in range(len(knots) - 1):
+        start, stop = knots[k], knots[k + 1]
+        if stop <= start:
+            continue
+        value, slope = excitation.values[0, k], excitation.slopes[0, k]
+
+        def rhs(t, y, start=start, value=value, slope=slope):
+            x1, x2, v1, v2 = y
+            base = RADIUS_M * (value + slope * (t - start))
+            a2 = (k1 * x1 - k2 * x2 - m2 * base) / m2
+            a1 = (-k1 * x1 - m1 * base) / m1 - a2
+            return [v1, v2, a1, a2]
+
+        solution = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-12,
+                             atol=1e-14, dense_output=True)
+        t = np.linspace(start, stop, 4001)
+        y = solution.sol(t)
+        torque = c * (value + slope * (t - start)) + weights[STRUCTURE] * y[1]
+        exact_q, _ = response(system, load, excitation, t[None, :])
+        exact = weights @ exact_q[0] + c * values_at(excitation, t)[0]
+        scale = np.max(np.abs(torque))
+        np.testing.assert_allclose(exact[1:-1], torque[1:-1], atol=1e-8 * scale)
+        best = max(best, float(np.max(np.abs(torque))))
+        state = solution.y[:, -1]
+    found = largest_combination(system, load, excitation, weights, c, WINDOW_S)
+    assert abs(found.value[0]) >= best * (1 - 1e-9)
+    assert abs(found.value[0]) == pytest.approx(best, rel=1e-6)
+
+
+@pytest.mark.parametrize(("profile", "jerk", "zeta"), [("rectangular", None, 0.0),
+                                                       ("jerk_limited", 1.5, 0.02)])
+def test_sweep_against_brute_force_over_time_and_coast_time(profile, jerk, zeta):
+    """The continuous sweep's value is at least every listed and gridded t_B's and within
+    the brute force's resolution of the largest over a dense t_B grid."""
+    p, system, load, weights = two_mass(zeta)
+    c = 4e6 - p.structure_mass_kg[0] * RADIUS_M**2
+    cycles = SlewingCycles(profile, np.array([0.01]), np.array([0.002]),
+                           None if jerk is None else np.array([jerk]))
+    listed = [np.array([0.0, 2.0, 4.0, 6.0])]
+    found = combination_sweep(system, load, cycles, weights, np.array([c]),
+                              np.array([WINDOW_S]), listed, np.array([True]))
+    discrete = combination_sweep(system, load, cycles, weights, np.array([c]),
+                                 np.array([WINDOW_S]), listed, np.array([False]))
+    brute_coast = np.linspace(0.0, 6.0, 1201)  # 5 ms apart, far inside a period
+    brute = largest_combination(system.take(np.zeros(brute_coast.size, dtype=np.intp)),
+                                np.repeat(load, brute_coast.size, axis=0),
+                                slewing_acceleration(profile, 0.01, 0.002, brute_coast, jerk),
+                                weights, c, WINDOW_S)
+    k = int(np.argmax(np.abs(brute.value)))
+    assert abs(found.value[0]) >= abs(brute.value[k]) * (1 - 1e-9)
+    assert abs(found.value[0]) == pytest.approx(abs(brute.value[k]), rel=1e-4)
+    assert found.coast_time_s[0] == pytest.approx(brute_coast[k], abs=0.02)
+    assert abs(found.value[0]) >= abs(discrete.value[0]) * (1 - 1e-12)
+    # the discrete sweep is the largest over the listed t_B, at one of them
+    assert discrete.coast_time_s[0] in listed[0]
+    at_listed = largest_combination(system.take(np.zeros(4, dtype=np.intp)),
+                                    np.repeat(load, 4, axis=0),
+                                    slewing_acceleration(profile, 0.01, 0.002, listed[0], jerk),
+                                    weights, c, WINDOW_S)
+    assert abs(discrete.value[0]) == pytest.approx(np.max(np.abs(at_listed.value)), rel=1e-12)
+    # the time reported gives back the value
+    excitation = slewing_acceleration(profile, 0.01, 0.002, found.coast_time_s, jerk)
+    q, _ = response(system, load, excitation, found.t_max[:, None])
+    s = values_at(excitation, found.t_max[:, None])[0, 0]
+    s_left = values_at(excitation, np.nextafter(found.t_max, -np.inf)[:, None])[0, 0]
+    again = [weights @ q[0][:, 0] + c * s, weights @ q[0][:, 0] + c * s_left]
+    assert min(abs(a - found.value[0]) for a in again) <= 1e-9 * abs(found.value[0])
+
+
+def test_batch_does_not_change_a_case():
+    """A case gives the same value alone and within a batch of other cases."""
+    p, system, load, weights = two_mass()
+    c = 4e6 - p.structure_mass_kg[0] * RADIUS_M**2
+    coast = np.array([0.0, 1.3, 3.0, 8.5])
+    batch = largest_combination(system.take(np.zeros(4, dtype=np.intp)),
+                                np.repeat(load, 4, axis=0),
+                                slewing_acceleration("rectangular", 0.01, 0.002, coast),
+                                weights, c, WINDOW_S)
+    for i, t_b in enumerate(coast):
+        alone = largest_combination(system, load,
+                                    slewing_acceleration("rectangular", 0.01, 0.002, t_b),
+                                    weights, c, WINDOW_S)
+        assert alone.value[0] == pytest.approx(batch.value[i], rel=1e-12)
+        assert alone.t_max[0] == pytest.approx(batch.t_max[i], abs=1e-9)
