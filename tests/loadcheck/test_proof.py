@@ -149,6 +149,49 @@ def test_drive_torque_limit_is_a_validity_flag_not_strength(two_mass_data):
     assert all(v.kind == "strength" for v in results.verdicts if v is not flag)
 
 
+def _torque_method(ring_nm: float, drive_nm: float) -> MethodDescriptor:
+    """A hand method that gives its own slewing-ring torque and drive torque."""
+    base = _method(1.5, 1.8)
+
+    def evaluate(cases):
+        return [MethodResult(c, factors={"phi_s": 1.5, "phi_p": 1.8, "phi_c": 1.0},
+                             quantities={"slewing_ring_torque_nm": ring_nm,
+                                         "drive_torque_nm": drive_nm})
+                for c in cases]
+
+    torque = Column("N·m", "a test torque", source_document="test source", clause="§1")
+    return MethodDescriptor(
+        id="hand:1", standard="H", edition="1", title="hand check", clauses=("§1",),
+        evaluate=evaluate, source_document="test source", factors=base.factors,
+        roles=base.roles, checked=base.checked,
+        quantities={"slewing_ring_torque_nm": torque, "drive_torque_nm": torque})
+
+
+def test_own_ring_torque_is_checked_without_the_drive_and_own_drive_torque_is_validity(
+        two_mass_data):
+    """A method's own T_ring against Φ5 assumed × a_basis·(J_s + m1·r²), J_s without
+    J_drive: 0.004·(11.05e6 − 50 000 + 3.2e6) = 56.8 kN·m × 1.5; its own drive torque
+    (not the design slewing torque of 89.34 kN·m) against the drive's limit."""
+    two_mass_data["design"].update(phi5_assumed=1.5, drive_torque_limit_nm=60000.0)
+    registry = load_plugins(extra_plugins=[("hand", _Plugin(_torque_method(-70000.0,
+                                                                           59000.0)))])
+    summary = engine.run(parse_json(json.dumps(two_mass_data).encode(), "x.json"), registry,
+                         ["hand:1"])
+    results = summary.method_results("hand:1")
+    (ring,) = [v for v in results.verdicts if v.subject == "slewing_ring_torque_nm"]
+    capacity = 1.5 * 0.004 * (J_STRUCTURE - 50000.0 + J_LOAD)
+    assert ring.utilisation[0] == pytest.approx(70000.0 / capacity, rel=1e-12)
+    assert ring.status == ["pass"] and ring.kind == "strength"
+    assert not [v for v in results.verdicts if v.subject == "slewing_torque_design_nm"]
+    (flag,) = [v for v in results.verdicts if v.kind == "validity"]
+    assert flag.utilisation[0] == pytest.approx(59000.0 / 60000.0) and flag.status == ["pass"]
+    from loadcheck import case_record
+
+    messages = [v.message for v in case_record(summary, "hand:1", 0).verdicts]
+    assert any("drive torque is 59.0 kN·m" in m for m in messages)
+    assert any("slewing-ring torque is 70.0 kN·m" in m for m in messages)
+
+
 # ------------------------------------------------------------------- load effects
 
 

@@ -597,16 +597,22 @@ def test_ring_torque_quasi_static_limit_is_the_rigid_torque_without_the_drive():
         assert ring == pytest.approx(t_rig - crane.masses.drive_inertia_kg_m2 * a, rel=1e-12)
 
 
-def test_ring_torque_history_against_integration():
-    """The largest |T_ring| of the plugin against the integration of eq. 3: T_ring between
-    the knots of a rectangular φ̈ peaks where ẋ2 = 0 or at a knot (from either side)."""
+@pytest.mark.parametrize(("name", "coast_name", "with_drive"), [
+    ("slewing_ring_torque_nm", "coast_time_ring_torque_s", False),
+    ("drive_torque_nm", "coast_time_drive_torque_s", True),
+])
+def test_ring_and_drive_torque_against_integration(name, coast_name, with_drive):
+    """The largest |T_ring| and |T_ring + J_drive·φ̈| of the plugin, at their own t_B,
+    against the integration of eq. 3: between the knots of a rectangular φ̈ the torque
+    peaks where ẋ2 = 0 or at a knot (from either side); and each is the largest over the
+    listed t_B (the example searches them alone)."""
     crane = example_crane(working_range=False)
+    assert crane.analysis.coast_time_search == "discrete"
     for c, d in [(0, 4), (5, 1), (7, 6)]:
         configuration, drive = configurations_of(crane)[c], crane.drives[d]
         case = Case(crane, configuration, drive)
         result = evaluate(case)
-        coast, window = result.quantities["coast_time_ring_torque_s"], result.quantities[
-            "simulated_duration_s"]
+        window = result.quantities["simulated_duration_s"]
         m1, length, r = (configuration.load_kg, configuration.rope_length_m,
                          configuration.radius_m)
         w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
@@ -614,26 +620,32 @@ def test_ring_torque_history_against_integration():
         denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
         m2 = -(k1**2) * m1 / denominator
         k2 = -k1 * m1**2 * w1**2 * w2**2 / denominator
-        j_s = vm.ring_inertia(case)
-        state = np.zeros(4)
-        best = 0.0
-        pieces = phi_ddot_pieces(drive, coast)
-        pieces.append((pieces[-1][1], window, 0.0, 0.0))
-        for start, stop, value, _slope in pieces:
-            if stop <= start:
-                continue
+        direct = vm.ring_inertia(case) - m2 * r**2
+        if with_drive:
+            direct += crane.masses.drive_inertia_kg_m2
+        by_coast = {}
+        for coast in crane.analysis.coast_times_s:
+            state = np.zeros(4)
+            best = 0.0
+            pieces = phi_ddot_pieces(drive, coast)
+            pieces.append((pieces[-1][1], window, 0.0, 0.0))
+            for start, stop, value, _slope in pieces:
+                if stop <= start:
+                    continue
 
-            def rhs(t, y, value=value, r=r, k1=k1, k2=k2, m1=m1, m2=m2):
-                x1, x2, v1, v2 = y
-                base = r * value
-                a2 = (k1 * x1 - k2 * x2 - m2 * base) / m2
-                a1 = (-k1 * x1 - m1 * base) / m1 - a2
-                return [v1, v2, a1, a2]
+                def rhs(t, y, value=value, r=r, k1=k1, k2=k2, m1=m1, m2=m2):
+                    x1, x2, v1, v2 = y
+                    base = r * value
+                    a2 = (k1 * x1 - k2 * x2 - m2 * base) / m2
+                    a1 = (-k1 * x1 - m1 * base) / m1 - a2
+                    return [v1, v2, a1, a2]
 
-            sol = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-11,
-                            atol=1e-15, events=lambda t, y: y[3])
-            x2s = [*sol.y_events[0][:, 1].tolist(), sol.y[1, 0], sol.y[1, -1]]
-            best = max(best, *(abs((j_s - m2 * r**2) * value - r * k2 * x2) for x2 in x2s))
-            state = sol.y[:, -1]
-        assert abs(result.quantities["slewing_ring_torque_nm"]) == pytest.approx(best,
-                                                                                rel=1e-8)
+                sol = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-11,
+                                atol=1e-15, events=lambda t, y: y[3])
+                x2s = [*sol.y_events[0][:, 1].tolist(), sol.y[1, 0], sol.y[1, -1]]
+                best = max(best, *(abs(direct * value - r * k2 * x2) for x2 in x2s))
+                state = sol.y[:, -1]
+            by_coast[coast] = best
+        found = abs(result.quantities[name])
+        assert found == pytest.approx(by_coast[result.quantities[coast_name]], rel=1e-8)
+        assert found == pytest.approx(max(by_coast.values()), rel=1e-8)

@@ -168,3 +168,92 @@ def test_registered_and_report_ready():
     values = summary.method_results(nm.METHOD_ID).table.values
     np.testing.assert_allclose(np.abs(values["suspension_point_deflection_m"]),
                                np.abs(values["x2_at_t_max_m"]), rtol=1e-12)
+
+
+# ----------------------------------------------------------------- ring and drive torque
+
+
+def _integrated_torques(modes: list[dict], m1: float, length: float, r: float, j_s: float,
+                        j_drive: float, coast_time_s: float, window_s: float
+                        ) -> tuple[float, float]:
+    """The largest |T_ring| and |T_ring + J_drive·φ̈| of one cycle, integrated (solve_ivp)
+    in the structure's own modal coordinates η_i and the load's swing x1:
+
+        η̈_i + ω_i²·η_i = −Γ_i·φ̈ + φ_i(s)·k1·x1,   m1·(r·φ̈ + Σ φ_i(s)·η̈_i + ẍ1) = −k1·x1,
+
+    with the torque from the turned parts' angular momentum, T_ring = J_s·φ̈ + Σ Γ_i·η̈_i −
+    r·k1·x1 (not from the method's coefficients); sampled densely on each piece of φ̈,
+    both ends of every piece included."""
+    from scipy.integrate import solve_ivp
+
+    from loadcheck.constants import GRAVITY_M_S2
+    from loadcheck.dynamics import slewing_acceleration
+
+    omega = np.array([m["omega_rad_s"] for m in modes])
+    phi = np.array([m["phi_s"] for m in modes])
+    gamma = np.array([m["gamma"] for m in modes])
+    k1 = m1 * GRAVITY_M_S2 / length
+    n = omega.size
+    e = slewing_acceleration("rectangular", SPEED, ACCELERATION, coast_time_s)
+    knots = [*e.t_knots[0].tolist(), window_s]
+
+    def accelerations(y, a):
+        eta, x1 = y[:n], y[n]
+        eta_dd = ((-gamma * a)[:, None] + np.outer(phi * k1, x1)
+                  - (omega**2)[:, None] * eta.reshape(n, -1))
+        x1_dd = -k1 * x1 / m1 - r * a - phi @ eta_dd
+        return eta_dd, x1_dd
+
+    state = np.zeros(2 * n + 2)
+    ring = drive = 0.0
+    for k in range(len(knots) - 1):
+        start, stop, a = knots[k], knots[k + 1], float(e.values[0, k])
+        if stop <= start:
+            continue
+
+        def rhs(_t, y, a=a):
+            eta_dd, x1_dd = accelerations(y, a)
+            return [*y[n + 1:], *eta_dd[:, 0], float(x1_dd[0])]
+
+        solution = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-10,
+                             atol=1e-13, dense_output=True)
+        y = solution.sol(np.linspace(start, stop, 20001))
+        eta_dd, _ = accelerations(y, a)
+        torque = j_s * a + gamma @ eta_dd - r * k1 * y[n]
+        ring = max(ring, float(np.max(np.abs(torque))))
+        drive = max(drive, float(np.max(np.abs(torque + j_drive * a))))
+        state = solution.y[:, -1]
+    return ring, drive
+
+
+def test_ring_and_drive_torque_against_an_integration_with_a_mode_that_does_not_move_s():
+    """Structure modes of the detailed crane plus one with φ(s) = 0 (it still loads the
+    ring through Γ): the method's largest |T_ring| and |T_ring + J_drive·φ̈| at their own
+    t_B against the integration of the modal equations, and each the largest over the
+    listed t_B."""
+    crane = DetailedCrane()
+    modes = crane.structure_modes(3)
+    modes.insert(2, {"omega_rad_s": 5.0, "phi_s": 0.0, "gamma": 900.0})
+    data = crane_data(crane, modes)
+    data["masses"]["drive_inertia_kg_m2"] = 2.0e6
+    case, = cases_of(data)
+    result, = evaluate(nm, data)
+    q = result.quantities
+    j_s = nm.turned_inertia_kg_m2(case.crane, crane.radius_m)
+    window = q["simulated_duration_s"]
+    per_coast = {t_b: _integrated_torques(modes, crane.load_kg, crane.rope_length_m,
+                                          crane.radius_m, j_s, 2.0e6, t_b, window)
+                 for t_b in COAST_TIMES_S}
+    ring, _drive = per_coast[q["coast_time_ring_torque_s"]]
+    assert abs(q["slewing_ring_torque_nm"]) == pytest.approx(ring, rel=1e-6)
+    assert abs(q["slewing_ring_torque_nm"]) == pytest.approx(
+        max(v[0] for v in per_coast.values()), rel=1e-6)
+    assert abs(q["drive_torque_nm"]) == pytest.approx(
+        per_coast[q["coast_time_drive_torque_s"]][1], rel=1e-6)
+    assert abs(q["drive_torque_nm"]) == pytest.approx(
+        max(v[1] for v in per_coast.values()), rel=1e-6)
+    # the mode with φ(s) = 0 matters: without its Γ the torque differs
+    without = _integrated_torques([m for m in modes if m["phi_s"] != 0], crane.load_kg,
+                                  crane.rope_length_m, crane.radius_m, j_s, 2.0e6,
+                                  q["coast_time_ring_torque_s"], window)
+    assert abs(without[0] - ring) > 1e-3 * ring
