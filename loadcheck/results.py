@@ -14,7 +14,7 @@ from datetime import datetime
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, computed_field, model_validator
 
 from loadcheck.crane import CraneDefinition
 
@@ -542,6 +542,32 @@ class LoadSummary(_Record):
                for i in governing):
             return "invalid"
         return "holds"
+
+    @computed_field(description=(  # type: ignore[prop-decorator]
+        "True when the document can serve as a proof of strength: a binding method "
+        "(design.proof_method) ran, none of its normative factor values is unverified "
+        "against the licensed text, and no governing case of it carries a validity flag "
+        "(the drive cannot impose the motion). Derived; ignored when a summary is read."))
+    @property
+    def valid_as_proof(self) -> bool:
+        binding = self.binding_results
+        if binding is None:
+            return False
+        table = binding.table
+        if any(c.kind == "factor" and c.checked_against_licensed_text is False
+               and any(v is not None for v in table.values[c.name]) for c in table.columns):
+            return False
+        governing = {e.case for e in binding.load_effects}
+        return not any(v.status[i] == "fail" for v in binding.verdicts
+                       if v.kind == "validity" for i in governing)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _derived_not_read(cls, data: Any) -> Any:
+        """`valid_as_proof` is derived from the rest: a summary read back drops it."""
+        if isinstance(data, dict) and "valid_as_proof" in data:
+            data = {k: v for k, v in data.items() if k != "valid_as_proof"}
+        return data
 
     @property
     def failed(self) -> bool:

@@ -334,3 +334,42 @@ def test_an_item_needs_a_radius_or_the_load_radius(two_mass_data, write_json, ca
     assert main(["validate", str(write_json(two_mass_data))]) == 2
     err = capsys.readouterr().err
     assert "masses.items[2].radius_m" in err and "masses.items[3].radius_m" in err
+
+
+# ------------------------------------------------------------------- valid as proof
+
+
+@pytest.mark.parametrize(("design", "unverified", "expected"), [
+    ({"phi5_assumed": 2.0, "proof_method": "hand:1",
+      "static_acceleration_basis": "stated_mean"}, False, True),
+    ({"phi5_assumed": 2.0, "proof_method": "hand:1",
+      "static_acceleration_basis": "stated_mean"}, True, False),
+    ({"phi5_assumed": 2.0, "proof_method": "hand:1",
+      "static_acceleration_basis": "stated_mean", "drive_torque_limit_nm": 60000.0},
+     False, False),
+    ({"phi5_assumed": 2.0}, False, False),
+])
+def test_valid_as_proof(two_mass_data, design, unverified, expected):
+    """True only with a binding method whose normative values are all verified and whose
+    governing cases are valid; in the JSON, derived (dropped when a summary is read)."""
+    from loadcheck.cli import summary_json
+    from loadcheck.results import LoadSummary
+
+    two_mass_data["design"] = design
+    method = _method(1.5, 1.8)
+    if unverified:
+        value = Column("1", "a value from a standard", source_document="test standard",
+                       clause="§2", checked_against_licensed_text=False)
+        method = MethodDescriptor(
+            id=method.id, standard=method.standard, edition=method.edition,
+            title=method.title, clauses=method.clauses, evaluate=method.evaluate,
+            source_document=method.source_document,
+            factors={**method.factors, "phi_c": value}, roles=method.roles,
+            checked=method.checked)
+    registry = load_plugins(extra_plugins=[("hand", _Plugin(method))])
+    summary = engine.run(parse_json(json.dumps(two_mass_data).encode(), "x.json"), registry,
+                         ["hand:1"])
+    assert summary.valid_as_proof is expected
+    text = summary_json(summary)
+    assert json.loads(text)["valid_as_proof"] is expected
+    assert LoadSummary.model_validate_json(text).valid_as_proof is expected
