@@ -195,6 +195,12 @@ class Drive(InputBlock):
     acceleration_rad_s2: float = Field(
         gt=0, description="Mean angular acceleration ω̇ over the acceleration phase, rad/s²."
     )
+    deceleration_rad_s2: float | None = Field(
+        None, gt=0,
+        description="Mean angular deceleration over the braking phase, rad/s² (the braking "
+                    "time is t_d = ω/deceleration); absent: the acceleration, braking "
+                    "mirrors accelerating (the paper's cycle).",
+    )
     profile: DriveProfile = Field(
         "rectangular",
         description=(
@@ -217,20 +223,41 @@ class Drive(InputBlock):
 
     plausible_values = field_validator("speed_rad_s", "acceleration_rad_s2")(plausible)
 
+    @field_validator("deceleration_rad_s2")
+    @classmethod
+    def _plausible_deceleration(cls, value: float | None) -> float | None:
+        """The bounds of an acceleration (a deceleration is one, braking)."""
+        return check_plausible(value, "acceleration_rad_s2")
+
     @property
     def acceleration_time_s(self) -> float:
-        """t_a = ω/ω̇, the same for deceleration."""
+        """t_a = ω/ω̇."""
         return self.speed_rad_s / self.acceleration_rad_s2
 
     @property
+    def braking_rad_s2(self) -> float:
+        """The mean deceleration ω̇_d: ``deceleration_rad_s2``, else the acceleration."""
+        return self.deceleration_rad_s2 or self.acceleration_rad_s2
+
+    @property
+    def deceleration_time_s(self) -> float:
+        """t_d = ω/ω̇_d (t_a when braking mirrors accelerating)."""
+        return self.speed_rad_s / self.braking_rad_s2
+
+    @property
     def largest_acceleration_rad_s2(self) -> float:
-        """a_max, the largest angular acceleration of the profile: ω̇ for 'rectangular',
-        the plateau ω/(t_a − t_j) for 'jerk_limited' — the largest value of the profile's
-        acceleration phase in `dynamics.profiles` (tested equal), written out here so that
+        """a_max, the largest angular acceleration (in magnitude) of the profile over the
+        cycle: ω̇ for 'rectangular', the plateau ω/(t_a − t_j) for 'jerk_limited', the
+        larger of the accelerating and braking phases' — the largest value of the
+        profile's phases in `dynamics.profiles` (tested equal), written out here so that
         a rigid-body run does not load the solver."""
+        return max(self._plateau(self.acceleration_time_s, self.acceleration_rad_s2),
+                   self._plateau(self.deceleration_time_s, self.braking_rad_s2))
+
+    def _plateau(self, phase_time_s: float, mean_rad_s2: float) -> float:
         if self.profile == "jerk_limited" and self.jerk_time_s is not None:
-            return self.speed_rad_s / (self.acceleration_time_s - self.jerk_time_s)
-        return self.acceleration_rad_s2
+            return self.speed_rad_s / (phase_time_s - self.jerk_time_s)
+        return mean_rad_s2
 
     @model_validator(mode="after")
     def _jerk_time_fits(self) -> Drive:
@@ -245,6 +272,12 @@ class Drive(InputBlock):
                 f"jerk_time_s is only used with profile 'jerk_limited' (profile is "
                 f"{self.profile!r}); remove it or change the profile"
             )
+        if self.deceleration_time_s > MAX_TIME_S:
+            raise ValueError(
+                f"the braking time t_d = ω/deceleration = {self.deceleration_time_s:.4g} s "
+                f"exceeds {MAX_TIME_S:g} s; check the units of speed_rad_s and "
+                "deceleration_rad_s2"
+            )
         if self.profile == "jerk_limited":
             if self.jerk_time_s is None:
                 raise ValueError("profile 'jerk_limited' needs jerk_time_s")
@@ -253,6 +286,13 @@ class Drive(InputBlock):
                 raise ValueError(
                     f"jerk_time_s = {self.jerk_time_s:g} s is too long: two ramps must fit in "
                     f"the acceleration time t_a = ω/ω̇ = {t_a:.4g} s (limit {t_a / 2:.4g} s)"
+                )
+            t_d = self.deceleration_time_s
+            if 2 * self.jerk_time_s > t_d:
+                raise ValueError(
+                    f"jerk_time_s = {self.jerk_time_s:g} s is too long: two ramps must fit in "
+                    f"the braking time t_d = ω/deceleration = {t_d:.4g} s (limit "
+                    f"{t_d / 2:.4g} s)"
                 )
         return self
 

@@ -393,6 +393,8 @@ def jerk_time_grid(drive: Drive) -> list[float]:
     in floating point, holds two ramps of it.
     """
     t_a = drive.speed_rad_s / drive.acceleration_rad_s2
+    if getattr(drive, "deceleration_rad_s2", None):  # the ramps must fit in braking too
+        t_a = min(t_a, drive.speed_rad_s / drive.deceleration_rad_s2)
     grid = []
     k = 0
     while True:

@@ -512,7 +512,8 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
         series=[Series(label=f"t_B = {coast:g} s", x=times.tolist(), y=ratio.tolist())],
         markers=[Marker(label="t_max", x=worst.quantities["t_max_full_cycle_s"].value)],
         spans=[Span(label="acceleration", x_start=0.0, x_end=t_a),
-               Span(label="deceleration", x_start=t_a + coast, x_end=2 * t_a + coast)],
+               Span(label="deceleration", x_start=t_a + coast,
+                    x_end=t_a + coast + drive.deceleration_time_s)],
         caption=(f"Full-cycle ratio {worst.quantities['psi_load_full_cycle'].value:.3f} "
                  "(loadcheck's evaluation, informative): the largest rope force of the FEM "
                  "1.001 two-mass model over the paper's cycle and the coast-time sweep, "
@@ -542,7 +543,8 @@ def rope_force_history(
     jerk = None if drive.jerk_time_s is None else np.array([drive.jerk_time_s])
     excitation = slewing_acceleration(drive.profile, np.array([drive.speed_rad_s]),
                                       np.array([drive.acceleration_rad_s2]),
-                                      np.array([coast_time_s]), jerk)
+                                      np.array([coast_time_s]), jerk,
+                                      deceleration_rad_s2=np.array([drive.braking_rad_s2]))
     t_end = max(crane.analysis.duration_s, float(excitation.end_time_s[0])
                 + PERIODS_AFTER_MOTION * damped_period_s(model.omega_r_rad_s, zeta))
     times = np.linspace(0.0, t_end, n_times)

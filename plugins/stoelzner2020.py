@@ -364,7 +364,7 @@ def _peaks_at(case: Case, parameters: TwoMassParameters, i: int, coast_times_s: 
     jerk = drive.jerk_time_s if drive.profile == "jerk_limited" else None
     excitation = slewing_acceleration(drive.profile, drive.speed_rad_s,
                                       drive.acceleration_rad_s2, np.asarray(coast_times_s),
-                                      jerk)
+                                      jerk, deceleration_rad_s2=drive.braking_rad_s2)
     structure = peak_abs(system, load, excitation, STRUCTURE, window_s)
     swing = peak_abs(system, load, excitation, LOAD, window_s)
     return structure.q, structure.t_max, np.abs(swing.value)
@@ -466,7 +466,8 @@ def loadcheck_report_figures(method_id: str, summary: LoadSummary) -> list[Figur
                 for span in (
                     Span(label="acceleration", x_start=0.0, x_end=t_a),
                     Span(label="coast", x_start=t_a, x_end=t_a + coast),
-                    Span(label="deceleration", x_start=t_a + coast, x_end=2 * t_a + coast),
+                    Span(label="deceleration", x_start=t_a + coast,
+                         x_end=t_a + coast + drive.deceleration_time_s),
                 )
                 if span.x_end > span.x_start
             ],
@@ -495,7 +496,8 @@ def time_history(
     system = modal_system(p.mass_matrix(), p.stiffness_matrix(), crane.analysis.damping_ratio)
     jerk = drive.jerk_time_s if drive.profile == "jerk_limited" else None
     excitation = slewing_acceleration(drive.profile, drive.speed_rad_s,
-                                      drive.acceleration_rad_s2, coast_time_s, jerk)
+                                      drive.acceleration_rad_s2, coast_time_s, jerk,
+                                      deceleration_rad_s2=drive.braking_rad_s2)
     times = np.linspace(0.0, window_s, n_times)
     q, _ = response(system, p.load_vector(configuration.radius_m), excitation, times)
     return times, q[0, LOAD], q[0, STRUCTURE]

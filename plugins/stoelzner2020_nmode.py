@@ -464,7 +464,9 @@ def _angular_acceleration(cases: Sequence[Case], coast_time_s: NDArray[np.float6
                 else None)
         e = slewing_acceleration(profile, np.array([d.speed_rad_s for d in drives]),
                                  np.array([d.acceleration_rad_s2 for d in drives]),
-                                 coast_time_s[rows], jerk)
+                                 coast_time_s[rows], jerk,
+                                 deceleration_rad_s2=np.array([d.braking_rad_s2
+                                                               for d in drives]))
         t = times_s[rows]
         k = np.sum(e.t_knots <= t[:, None], axis=1) - 1
         inside = k >= 0

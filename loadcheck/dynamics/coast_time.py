@@ -1,7 +1,8 @@
 """The worst coast time t_B anywhere in a range, not only at listed values.
 
-For a slewing cycle φ̈(t) = a(t) − a(t − D), D = t_a + t_B, the response is
-q(t; t_B) = u(t) − u(t − D) with u the response to the acceleration phase a alone, so
+For a slewing cycle φ̈(t) = a(t) − d(t − D), D = t_a + t_B (d the braking phase, = a
+unless the drive brakes at another rate), the response is q(t; t_B) = u_a(t) − u(t − D)
+with u the response to the braking phase d alone, so
 
     ∂q/∂t_B (t) = u̇(t − D).
 
@@ -68,6 +69,7 @@ def worst_coast_time(
     dof: int,
     t_end: ArrayLike,
     tolerance_s: float = COAST_TIME_TOLERANCE_S,
+    deceleration_rad_s2: ArrayLike | None = None,
 ) -> CoastTimeSearch:
     """t_B in [min, max] with the largest max_t |q_dof(t)| over [0, t_end], per case.
 
@@ -86,6 +88,9 @@ def worst_coast_time(
     jerk = None if jerk_time_s is None else np.broadcast_to(
         np.asarray(jerk_time_s, dtype=float), (n_cases,)
     )
+    # the braking phase's mean deceleration (None: the acceleration, d = a)
+    braking = acceleration if deceleration_rad_s2 is None else np.broadcast_to(
+        np.asarray(deceleration_rad_s2, dtype=float), (n_cases,))
     if np.any(low < 0) or np.any(high < low):
         raise ValueError("the coast-time range must satisfy 0 ≤ min ≤ max")
     if system.n_cases == 1 and n_cases > 1:
@@ -95,12 +100,14 @@ def worst_coast_time(
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
         """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
         j = None if jerk is None else jerk[case]
-        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j)
+        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j,
+                                          deceleration_rad_s2=braking[case])
         rows = system.take(case)
         peak = peak_abs(rows, b[case], excitation, dof, window[case])
-        braking = speed[case] / acceleration[case] + coast
-        phase = acceleration_phase(profile, speed[case], acceleration[case], j)
-        _, u_dot = response(rows, b[case], phase, (peak.t_max - braking)[:, None])
+        start_of_braking = speed[case] / acceleration[case] + coast
+        # ∂q/∂t_B = u̇_d(t − D), u_d the response to the braking phase d alone
+        phase = acceleration_phase(profile, speed[case], braking[case], j)
+        _, u_dot = response(rows, b[case], phase, (peak.t_max - start_of_braking)[:, None])
         slope = np.sign(peak.value) * u_dot[:, dof, 0]
         return peak, np.abs(peak.value), slope
 

@@ -144,11 +144,16 @@ class SlewingCycles:
     speed_rad_s: FloatArray
     acceleration_rad_s2: FloatArray
     jerk_time_s: FloatArray | None
+    deceleration_rad_s2: FloatArray | None = None
+    """The braking phase's mean deceleration (None: the acceleration)."""
 
     def excitation(self, case: np.ndarray, coast_time_s: FloatArray) -> Excitation:
         jerk = None if self.jerk_time_s is None else self.jerk_time_s[case]
+        braking = (None if self.deceleration_rad_s2 is None
+                   else self.deceleration_rad_s2[case])
         return slewing_acceleration(self.profile, self.speed_rad_s[case],
-                                    self.acceleration_rad_s2[case], coast_time_s, jerk)
+                                    self.acceleration_rad_s2[case], coast_time_s, jerk,
+                                    deceleration_rad_s2=braking)
 
 
 def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycles,
@@ -292,7 +297,9 @@ def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepS
             profile, np.array([d.speed_rad_s for d in chosen], dtype=float),
             np.array([d.acceleration_rad_s2 for d in chosen], dtype=float),
             np.array([d.jerk_time_s for d in chosen], dtype=float)
-            if profile == "jerk_limited" else None)
+            if profile == "jerk_limited" else None,
+            np.array([getattr(d, "deceleration_rad_s2", None) or d.acceleration_rad_s2
+                      for d in chosen], dtype=float))
         system = modal_system(mass[idx], stiffness[idx], zeta)
         listed = [analyses[i].coast_times_s for i in rows]
         searched = np.array([analyses[i].coast_time_search == "continuous" for i in rows])

@@ -2,8 +2,9 @@
 
 A profile is defined once, by its acceleration phase a(t) on [0, t_a] (zero afterwards,
 with ∫a dt = ω); the cycle of Stölzner et al. (2020) Figure 4 — acceleration, coast t_B,
-deceleration, rest — is then φ̈(t) = a(t) − a(t − t_a − t_B). A new profile is one
-builder added to `PROFILES`.
+deceleration, rest — is then φ̈(t) = a(t) − d(t − t_a − t_B), d the same profile's phase
+at the drive's deceleration (d = a when braking mirrors accelerating, the paper's case).
+A new profile is one builder added to `PROFILES`.
 """
 
 from __future__ import annotations
@@ -55,11 +56,17 @@ def largest_acceleration(
     speed_rad_s: ArrayLike,
     acceleration_rad_s2: ArrayLike,
     jerk_time_s: ArrayLike | None = None,
+    deceleration_rad_s2: ArrayLike | None = None,
 ) -> FloatArray:
-    """a_max, the largest angular acceleration of the profile's acceleration phase: ω̇ for
-    ``rectangular``, the plateau ω/(t_a − t_j) for ``jerk_limited`` (t_a = ω/ω̇)."""
+    """a_max, the largest angular acceleration (in magnitude) of the profile's phases: ω̇
+    for ``rectangular``, the plateau ω/(t_a − t_j) for ``jerk_limited`` (t_a = ω/ω̇); with
+    a ``deceleration_rad_s2`` the larger of the accelerating and the braking phase's."""
     phase = acceleration_phase(profile, speed_rad_s, acceleration_rad_s2, jerk_time_s)
-    return np.max(np.abs(phase.values), axis=1)
+    out = np.max(np.abs(phase.values), axis=1)
+    if deceleration_rad_s2 is not None:
+        stop = acceleration_phase(profile, speed_rad_s, deceleration_rad_s2, jerk_time_s)
+        out = np.maximum(out, np.max(np.abs(stop.values), axis=1))
+    return out
 
 
 PROFILES: dict[str, AccelerationPhase] = {
@@ -98,19 +105,25 @@ def slewing_acceleration(
     acceleration_rad_s2: ArrayLike,
     coast_time_s: ArrayLike,
     jerk_time_s: ArrayLike | None = None,
+    deceleration_rad_s2: ArrayLike | None = None,
 ) -> Excitation:
     """Angular acceleration φ̈(t) of one slewing cycle (paper Figure 4), batched.
 
-    Acceleration for t_a = ω/ω̇, coast for t_B, deceleration for t_a, then rest:
-    φ̈(t) = a(t) − a(t − t_a − t_B) with a(t) the profile's acceleration phase.
-    ``rectangular``: ±ω̇ constant. ``jerk_limited``: ramps over ``jerk_time_s`` at each
-    end of each phase, plateau raised so that the mean over t_a stays ω/t_a. All
-    arrays broadcast to one batch.
+    Acceleration for t_a = ω/ω̇, coast for t_B, deceleration for t_d = ω/ω̇_d, then
+    rest: φ̈(t) = a(t) − d(t − t_a − t_B) with a(t) the profile's acceleration phase at
+    ω̇ and d(t) the same profile's phase at the mean deceleration ω̇_d
+    (``deceleration_rad_s2``; None: ω̇, the paper's symmetric cycle, d = a).
+    ``rectangular``: +ω̇, then −ω̇_d, constant. ``jerk_limited``: ramps over
+    ``jerk_time_s`` at each end of each phase, plateau raised so that the mean over the
+    phase stays ω/t_a (ω/t_d). All arrays broadcast to one batch.
     """
-    speed, acceleration, coast = np.broadcast_arrays(
+    braking_given = deceleration_rad_s2 is not None
+    speed, acceleration, coast, braking = np.broadcast_arrays(
         np.asarray(speed_rad_s, dtype=float),
         np.asarray(acceleration_rad_s2, dtype=float),
         np.asarray(coast_time_s, dtype=float),
+        np.asarray(deceleration_rad_s2 if braking_given else acceleration_rad_s2,
+                   dtype=float),
     )
     jerk = None
     if jerk_time_s is not None:
@@ -118,10 +131,11 @@ def slewing_acceleration(
     if np.any(coast < 0):
         raise ValueError("coast time t_B must not be negative")
     phase = acceleration_phase(profile, speed, acceleration, jerk)
+    stop = acceleration_phase(profile, speed, braking, jerk) if braking_given else phase
     start_of_braking = np.atleast_1d(speed / acceleration + coast).reshape(-1, 1)
-    # a(t) then −a(t − t_a − t_B): the braking phase starts once a has returned to zero
+    # a(t) then −d(t − t_a − t_B): the braking phase starts once a has returned to zero
     return Excitation(
-        np.concatenate([phase.t_knots, phase.t_knots + start_of_braking], axis=1),
-        np.concatenate([phase.values, -phase.values], axis=1),
-        np.concatenate([phase.slopes, -phase.slopes], axis=1),
+        np.concatenate([phase.t_knots, stop.t_knots + start_of_braking], axis=1),
+        np.concatenate([phase.values, -stop.values], axis=1),
+        np.concatenate([phase.slopes, -stop.slopes], axis=1),
     )

@@ -219,6 +219,8 @@ def coast_time_sweeps(
     analysis_of, analyses = _distinct(analyses)
     speed = np.array([d.speed_rad_s for d in drives])[drive_of]
     accel = np.array([d.acceleration_rad_s2 for d in drives])[drive_of]
+    braking = np.array([getattr(d, "deceleration_rad_s2", None) or d.acceleration_rad_s2
+                        for d in drives])[drive_of]  # the mean deceleration, else ω̇
     jerk = np.array([d.jerk_time_s or 0.0 for d in drives])[drive_of]
     profiles = [d.profile for d in drives]
     listed = [np.asarray(a.coast_times_s, dtype=float) for a in analyses]
@@ -227,7 +229,7 @@ def coast_time_sweeps(
     longest = np.array([c.max() for c in listed])[analysis_of]
     shortest = np.array([c.min() for c in listed])[analysis_of]
     sizes = np.array([c.size for c in listed], dtype=np.intp)[analysis_of]
-    needed = 2 * speed / accel + longest + PERIODS_AFTER_MOTION * period
+    needed = speed / accel + speed / braking + longest + PERIODS_AFTER_MOTION * period
     duration = np.array([a.duration_s for a in analyses])[analysis_of]
     window = np.maximum(duration, needed)
     searched = np.array([a.coast_time_search == "continuous" for a in analyses])[analysis_of]
@@ -251,7 +253,8 @@ def coast_time_sweeps(
         rows = np.nonzero(position[case_of_row] >= 0)[0]
         c = case_of_row[rows]
         j = jerk[c] if profile == "jerk_limited" else None
-        excitation = slewing_acceleration(profile, speed[c], accel[c], coast_of_row[rows], j)
+        excitation = slewing_acceleration(profile, speed[c], accel[c], coast_of_row[rows], j,
+                                          deceleration_rad_s2=braking[c])
         peak = peak_abs(systems.take(position[c]), load[c], excitation, dof, window[c])
         q[rows], t_max[rows] = peak.q, peak.t_max
 
@@ -260,7 +263,8 @@ def coast_time_sweeps(
             jw = jerk[wanted] if profile == "jerk_limited" else None
             search = worst_coast_time(
                 systems.take(position[wanted]), load[wanted], profile, speed[wanted],
-                accel[wanted], jw, shortest[wanted], longest[wanted], dof, window[wanted])
+                accel[wanted], jw, shortest[wanted], longest[wanted], dof, window[wanted],
+                deceleration_rad_s2=braking[wanted])
             for k, i in enumerate(wanted.tolist()):
                 continuous[i] = (float(search.coast_time_s[k]), search.peak.q[k].copy(),
                                  float(search.peak.t_max[k]))
