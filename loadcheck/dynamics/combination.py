@@ -15,9 +15,10 @@ search also the range between the smallest and largest listed value. There f(t_B
 max_t |T(t; t_B)| is the upper envelope of branches smooth in t_B (a crest, or a knot's
 one-sided limit), whose kinks are never maxima. It is sampled with `GRID_PER_PERIOD`
 points per period of the fastest mode, so that a smooth maximum between two points lies
-at most 1 − cos(π/GRID_PER_PERIOD) (1.9 % for 16) above them; every grid maximum within
-`REFINE_WITHIN` of the best is refined by golden-section search on its two neighbours'
-interval to `COAST_TIME_TOLERANCE_S`.
+at most 1 − cos(π/GRID_PER_PERIOD) (7.6 % for 8) above them; every grid maximum within
+`REFINE_WITHIN` of the best is refined on its two neighbours'
+interval by successive parabolic interpolation (golden-section steps where the parabola
+fails), to `COAST_TIME_TOLERANCE_S` or `VALUE_TOLERANCE`.
 """
 
 from __future__ import annotations
@@ -37,16 +38,21 @@ from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import slewing_acceleration
 from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
 
-GRID_PER_PERIOD = 16
+GRID_PER_PERIOD = 8
 """Coast-time grid points per period of the fastest mode (continuous search)."""
 GRID_MAX = 4000
 """Coast-time grid points at most per case."""
-REFINE_WITHIN = 0.05
-"""Grid maxima within this fraction of the best are refined (more than the 1.9 % a smooth
+REFINE_WITHIN = 0.10
+"""Grid maxima within this fraction of the best are refined (more than the 7.6 % a smooth
 maximum can lie above its grid neighbours)."""
 COAST_TIME_TOLERANCE_S = 1e-8
-"""Golden-section brackets are narrowed to this width (absolute, seconds); at a smooth
-maximum the value is then off by about ½·f·(ω·1e-8)², far below rounding."""
+"""A bracket of t_B narrower than this (absolute, seconds) is settled; at a smooth maximum
+the value is then off by about ½·f·(ω·1e-8)², far below rounding."""
+VALUE_TOLERANCE = 1e-12
+"""… or once the parabola through its three points promises less than this fraction more
+(it converges superlinearly at a smooth maximum)."""
+REFINE_ITERATIONS = 60
+"""Interpolation steps at most per bracket."""
 GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 
 
@@ -211,9 +217,32 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
         peak = (same_left & same_right & (magnitude >= left) & (magnitude >= right)
                 & (magnitude >= best[g_case] * (1 - REFINE_WITHIN)))
         k = np.flatnonzero(peak)
-        if k.size:
-            r_case, r_coast, r_value, r_time = _golden(evaluate, g_case[k], g_coast[k - 1],
-                                                       g_coast[k + 1])
+        lo, mid, hi = [g_coast[k - 1]], [g_coast[k]], [g_coast[k + 1]]
+        f_lo, f_mid, f_hi = [magnitude[k - 1]], [magnitude[k]], [magnitude[k + 1]]
+        b_case = [g_case[k]]
+        # a grid maximum at an end of the range: halve towards the end until a point
+        # rises above both (a bracket) or the end itself is the maximum
+        first, last = ~same_left, ~same_right
+        edge = np.flatnonzero((first | last) & ~(first & last)
+                              & (magnitude >= best[g_case] * (1 - REFINE_WITHIN)))
+        inward = np.where(first[edge], edge + 1, edge - 1)
+        edge = edge[magnitude[edge] >= magnitude[inward]]
+        inward = np.where(first[edge], edge + 1, edge - 1)
+        found_edge = _edge_brackets(evaluate, g_case[edge], g_coast[edge], magnitude[edge],
+                                    g_coast[inward], magnitude[inward])
+        e_case, e_coast, e_value, e_time, brackets = found_edge
+        rows_case.append(e_case)
+        rows_coast.append(e_coast)
+        rows_value.append(e_value)
+        rows_time.append(e_time)
+        for part, extra in zip((b_case, lo, mid, hi, f_lo, f_mid, f_hi), brackets,
+                               strict=True):
+            part.append(extra)
+        b_case, lo, mid, hi, f_lo, f_mid, f_hi = (np.concatenate(x) for x in (
+            b_case, lo, mid, hi, f_lo, f_mid, f_hi))
+        if b_case.size:
+            r_case, r_coast, r_value, r_time = _refine(evaluate, b_case, lo, mid, hi, f_lo,
+                                                       f_mid, f_hi)
             rows_case.append(r_case)
             rows_coast.append(r_coast)
             rows_value.append(r_value)
@@ -237,38 +266,108 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
     return CombinationSweep(value=value, coast_time_s=coast_out, t_max=time_out)
 
 
-def _golden(evaluate, case: np.ndarray, low: FloatArray, high: FloatArray
-            ) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray]:
-    """Golden-section search for the largest |value| of each bracket [low, high]; every
-    point evaluated is returned (cases, t_B, signed values, times), the best among them."""
-    a, b = low.copy(), high.copy()
-    x1 = b - GOLDEN * (b - a)
-    x2 = a + GOLDEN * (b - a)
-    p1, p2 = evaluate(case, x1), evaluate(case, x2)
-    f1, f2 = np.abs(p1.value), np.abs(p2.value)
-    cases, coasts, values, times = [case, case], [x1, x2], [p1.value, p2.value], [p1.t_max,
-                                                                                 p2.t_max]
+EDGE_HALVINGS = 10
+"""Halvings at most towards an end of the coast-time range whose grid value is a maximum
+(then the maximum lies within 2⁻¹⁰ of a grid step of the end, the end a candidate)."""
+
+
+def _edge_brackets(evaluate, case: np.ndarray, end: FloatArray, f_end: FloatArray,
+                   inner: FloatArray, f_inner: FloatArray):
+    """For grid maxima at an end of the range (|value| at the end ≥ at its neighbour
+    ``inner``): the midpoint, halved towards the end while it lies below the end, until it
+    rises above both (a bracket end < m < inner, either order). Returns the points
+    evaluated (cases, t_B, signed values, times) and the brackets (case, low, middle,
+    high, |value| at each)."""
+    cases, coasts, values, times = [np.zeros(0, dtype=np.intp)], [np.zeros(0)], [
+        np.zeros(0)], [np.zeros(0)]
+    brackets: list[list[np.ndarray]] = [[] for _ in range(7)]
+    other, f_other = inner.copy(), f_inner.copy()
     active = np.arange(case.size)
-    while active.size:
-        keep_left = f1[active] >= f2[active]
-        i_left, i_right = active[keep_left], active[~keep_left]
-        # the maximum lies in [a, x2] (f1 ≥ f2) or in [x1, b]
-        b[i_left] = x2[i_left]
-        x2[i_left], f2[i_left] = x1[i_left], f1[i_left]
-        x1[i_left] = b[i_left] - GOLDEN * (b[i_left] - a[i_left])
-        a[i_right] = x1[i_right]
-        x1[i_right], f1[i_right] = x2[i_right], f2[i_right]
-        x2[i_right] = a[i_right] + GOLDEN * (b[i_right] - a[i_right])
-        new = np.where(keep_left, x1[active], x2[active])
-        p = evaluate(case[active], new)
-        fresh = np.abs(p.value)
-        f1[i_left] = fresh[keep_left]
-        f2[i_right] = fresh[~keep_left]
+    for _ in range(EDGE_HALVINGS):
+        if active.size == 0:
+            break
+        middle = 0.5 * (end[active] + other[active])
+        found = evaluate(case[active], middle)
+        f = np.abs(found.value)
         cases.append(case[active])
-        coasts.append(new)
-        values.append(p.value)
-        times.append(p.t_max)
-        active = active[(b[active] - a[active]) > COAST_TIME_TOLERANCE_S]
+        coasts.append(middle)
+        values.append(found.value)
+        times.append(found.t_max)
+        rises = f >= f_end[active]
+        k = active[rises]
+        low_end = end[k] < other[k]
+        for target, value in zip(brackets, (
+                case[k], np.where(low_end, end[k], other[k]), middle[rises],
+                np.where(low_end, other[k], end[k]),
+                np.where(low_end, f_end[k], f_other[k]), f[rises],
+                np.where(low_end, f_other[k], f_end[k])), strict=True):
+            target.append(value)
+        other[active[~rises]], f_other[active[~rises]] = middle[~rises], f[~rises]
+        active = active[~rises]
+    bracket = [np.concatenate(b) if b else np.zeros(0) for b in brackets]
+    bracket[0] = bracket[0].astype(np.intp)
+    return (np.concatenate(cases), np.concatenate(coasts), np.concatenate(values),
+            np.concatenate(times), bracket)
+
+
+def _refine(evaluate, case: np.ndarray, low: FloatArray, middle: FloatArray,
+            high: FloatArray, f_low: FloatArray, f_middle: FloatArray, f_high: FloatArray
+            ) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray]:
+    """The largest |value| in each bracket low < middle < high (|value| at middle at least
+    at both ends) by successive parabolic interpolation, a golden-section step where the
+    parabola's vertex is unusable; a bracket is settled once it is narrower than
+    `COAST_TIME_TOLERANCE_S` or the parabola promises less than `VALUE_TOLERANCE` of the
+    value. Every point evaluated is returned (cases, t_B, signed values, times)."""
+    a, m, b = low.copy(), middle.copy(), high.copy()
+    fa, fm, fb = f_low.copy(), f_middle.copy(), f_high.copy()
+    cases, coasts, values, times = [], [], [], []
+    active = np.arange(case.size)
+    for _ in range(REFINE_ITERATIONS):
+        if active.size == 0:
+            break
+        xa, xm, xb = a[active], m[active], b[active]
+        ya, ym, yb = fa[active], fm[active], fb[active]
+        left, right = xm - xa, xb - xm
+        p = left**2 * (ym - yb) - right**2 * (ym - ya)
+        q = left * (ym - yb) + right * (ym - ya)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            vertex = xm - 0.5 * p / q
+            # the parabola's value at its vertex over the middle's
+            gain = np.where(q > 0, (0.5 * p / q) ** 2 * q / (left * right * (xb - xa)), 0.0)
+        usable = (q > 0) & (vertex > xa) & (vertex < xb) & np.isfinite(vertex)
+        golden = np.where(right > left, xm + (1 - GOLDEN) * right, xm - (1 - GOLDEN) * left)
+        trial = np.where(usable & (np.abs(vertex - xm) > 0.25 * COAST_TIME_TOLERANCE_S),
+                         vertex, golden)
+        done = ((xb - xa) <= COAST_TIME_TOLERANCE_S) | (
+            usable & (gain <= VALUE_TOLERANCE * np.maximum(ym, 1e-300)))
+        go = ~done
+        active, trial = active[go], trial[go]
+        if active.size == 0:
+            break
+        found = evaluate(case[active], trial)
+        f = np.abs(found.value)
+        cases.append(case[active])
+        coasts.append(trial)
+        values.append(found.value)
+        times.append(found.t_max)
+        xm = m[active]
+        better = f >= fm[active]
+        below = trial < xm
+        # better: the trial becomes the middle, the old middle an end; else an end
+        new_a = np.where(better, np.where(below, a[active], xm), np.where(below, trial,
+                                                                            a[active]))
+        new_fa = np.where(better, np.where(below, fa[active], fm[active]),
+                          np.where(below, f, fa[active]))
+        new_b = np.where(better, np.where(below, xm, b[active]), np.where(below, b[active],
+                                                                            trial))
+        new_fb = np.where(better, np.where(below, fm[active], fb[active]),
+                          np.where(below, fb[active], f))
+        m[active] = np.where(better, trial, xm)
+        fm[active] = np.where(better, f, fm[active])
+        a[active], fa[active], b[active], fb[active] = new_a, new_fa, new_b, new_fb
+    if not cases:
+        empty = np.zeros(0)
+        return np.zeros(0, dtype=np.intp), empty, empty, empty
     return (np.concatenate(cases), np.concatenate(coasts), np.concatenate(values),
             np.concatenate(times))
 
