@@ -85,18 +85,22 @@ def test_the_warnings_of_the_governing_cases_are_in_the_verdict(demo):
 
 # ---- 5. approval and revision ---------------------------------------------------------
 
+def _approval_block(first_page: str) -> str:
+    first = _flat(first_page)
+    approval = first[first.index("2 Approval"):]
+    return approval[:approval.index("Revision history")] if "Revision history" in \
+        approval else approval
+
+
 def test_the_approval_block_prints_names_but_no_date_and_has_a_signature_field_per_role(demo):
     crane = demo["summary"].crane.crane
-    assert crane.approved_date, "the example gives approval dates (to be ignored)"
-    first = _flat(demo["pages"][0])
-    approval = first[first.index("2 Approval"):]
-    approval = approval[:approval.index("Revision history")] if "Revision history" in \
-        approval else approval
+    assert not (crane.prepared_date or crane.checked_date or crane.approved_date), (
+        "the example gives no approval dates (the document is dated when it is signed)")
+    approval = _approval_block(demo["pages"][0])
     for role, name in (("prepared", crane.prepared_by), ("checked", crane.checked_by),
                        ("approved", crane.approved_by)):
         assert f"{role} {name}" in approval
-    for date in (crane.prepared_date, crane.checked_date, crane.approved_date):
-        assert date not in approval
+    assert not re.search(r"\d{4}-\d{2}-\d{2}", approval)
     fields = demo["reader"].get_fields()
     assert {name: f.get("/FT") for name, f in fields.items()} == {
         "prepared": "/Sig", "checked": "/Sig", "approved": "/Sig"}
@@ -105,6 +109,28 @@ def test_the_approval_block_prints_names_but_no_date_and_has_a_signature_field_p
     assert len(widgets) == 3
     assert all(w["/V"] if "/V" in w else True for w in widgets)  # no value: unsigned
     assert not any("/V" in w for w in widgets)
+
+
+def test_approval_dates_given_in_the_input_are_not_printed(tmp_path):
+    """Dates on a fixture (the example's crane with dates, no working range, one method):
+    the approval block names the roles, prints none of the dates, and the run warns."""
+    data = json.loads((Path(__file__).resolve().parents[3] / "templates" /
+                       "example-crane.json").read_text(encoding="utf-8"))
+    data.pop("working_range", None)
+    dates = {"prepared_date": "2026-11-30", "checked_date": "2026-12-02",
+             "approved_date": "2026-12-04"}
+    data["crane"].update(dates)
+    path = tmp_path / "dated.json"
+    path.write_text(json.dumps(data, ensure_ascii=False), encoding="utf-8")
+    registry = load_plugins()
+    summary = engine.run(read_input(path, registry, {}), registry, ["iso8686-3:2018"])
+    assert any("date for prepared, checked, approved" in w for w in summary.warnings)
+    out = io.BytesIO()
+    build_report(summary, out)
+    approval = _approval_block(PdfReader(io.BytesIO(out.getvalue())).pages[0].extract_text())
+    assert "approved loadcheck example approver" in approval
+    for date in dates.values():
+        assert date not in approval
 
 
 def test_every_page_header_gives_document_number_revision_and_input_hash(demo):
