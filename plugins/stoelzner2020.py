@@ -25,6 +25,13 @@ the paper's eqs. 7–10 at a_m = r·ω̇.
   its own t_B and time (role ``load_inertia``): it sets the hoist load's factored force
   and its check. The load's swing peaks at other instants than the boom tip's.
 
+- The slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 (J_s = Σ m_i·r_i² without
+  J_drive; the structure the model stands for, signs as eq. 3) and the drive torque
+  T_ring + J_drive·φ̈: each its largest magnitude over time and coast time, with its own
+  t_B and time (`loadcheck.dynamics.combination`). The core checks the ring torque
+  against Φ5 assumed × the rigid-body torque without J_drive on the static basis, and
+  the drive torque against the drive's limit (validity).
+
 With ``analysis.coast_time_search = 'continuous'`` both worst t_B (of |x2| and of |x1|)
 are also searched between the smallest and largest listed value
 (`loadcheck.dynamics.coast_time`). Φ5 = 1 on the centrifugal forces (paper §3, last
