@@ -118,8 +118,8 @@ def _check_words(check: str) -> str:
     if check.startswith("design slewing torque"):
         return "design slewing torque against Φ5 × the rigid-body torque on the static basis"
     if check.startswith("slewing-ring torque"):
-        return ("slewing-ring torque from the model against Φ5 × the rigid-body torque "
-                "without the drive's inertia, on the static basis")
+        # one line, as the design torque's: the static basis is stated under the table
+        return "slewing-ring torque against Φ5 × rigid-body torque without J_drive"
     return check
 
 
