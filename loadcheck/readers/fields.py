@@ -45,6 +45,7 @@ FIELD_QUANTITIES: dict[str, QuantityKind] = {
     "drive_inertia_kg_m2": MOMENT_OF_INERTIA,
     "speed_rad_s": ANGULAR_SPEED,
     "acceleration_rad_s2": ANGULAR_ACCELERATION,
+    "deceleration_rad_s2": ANGULAR_ACCELERATION,
     "jerk_time_s": TIME,
     "omega1_rad_s": NATURAL_FREQUENCY,
     "omega2_rad_s": NATURAL_FREQUENCY,

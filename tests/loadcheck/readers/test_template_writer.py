@@ -172,7 +172,7 @@ def test_the_blank_template_lists_what_is_still_to_fill_in():
     with pytest.raises(InputError) as caught:
         read_workbook(TEMPLATE)
     assert [p.location for p in caught.value.problems] == [
-        "'Crane'!C4", "'Crane'!C5", "'Crane'!C6", "'Masses'!B6:E7", "'Drives'!B4:G5",
+        "'Crane'!C4", "'Crane'!C5", "'Crane'!C6", "'Masses'!B6:E7", "'Drives'!B4:H5",
         "'Configurations'!B4:I5", "'Design'!C4"]
 
 
@@ -224,3 +224,16 @@ def test_the_example_json_is_unchanged_by_the_round_trip():
     data = json.loads(EXAMPLE_JSON.read_text(encoding="utf-8"))
     assert read_workbook(EXAMPLE_XLSX).crane.model_dump(mode="json") == \
         CraneDefinition.model_validate(data).model_dump(mode="json")
+
+
+def test_a_drives_deceleration_reads_back_from_its_column(tmp_path):
+    """The optional Deceleration column of the drive table: given on one drive, it reads
+    back as given; left empty on the others, they brake at their acceleration."""
+    data = json.loads(EXAMPLE_JSON.read_text(encoding="utf-8"))
+    data["drives"][0]["deceleration_rad_s2"] = 0.0021
+    crane = CraneDefinition.model_validate(data)
+    path = tmp_path / "crane.xlsx"
+    path.write_bytes(template_bytes(crane))
+    drives = read_workbook(path).crane.drives
+    assert drives[0].deceleration_rad_s2 == 0.0021
+    assert all(d.deceleration_rad_s2 in (None, d.acceleration_rad_s2) for d in drives[1:])

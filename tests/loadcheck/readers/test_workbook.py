@@ -247,7 +247,7 @@ def test_validate_lists_every_problem_and_exits_2(capsys):
     assert main(["validate", str(TEMPLATE)]) == 2
     err = capsys.readouterr().err
     for where in ["'Crane'!C4", "'Crane'!C5", "'Crane'!C6", "'Masses'!B6:E7",
-                  "'Drives'!B4:G5", "'Configurations'!B4:I5", "'Design'!C4"]:
+                  "'Drives'!B4:H5", "'Configurations'!B4:I5", "'Design'!C4"]:
         assert where in err
     assert "Traceback" not in err
 

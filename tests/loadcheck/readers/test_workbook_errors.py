@@ -68,7 +68,7 @@ def test_missing_column(bad):
         wb["Drives"]["D4"] = "Accel [rad/s²]"
 
     location, message = only(bad(rename))
-    assert location == "'Drives'!B4:G4"
+    assert location == "'Drives'!B4:H4"
     assert "no column 'Acceleration'" in message and "'Accel [rad/s²]'" in message
 
 
@@ -206,7 +206,7 @@ def test_a_row_level_check_names_the_row(bad):
         wb["Drives"]["F5"] = 5.0  # t_a = 7 s, two ramps of 5 s do not fit
 
     location, message = only(bad(jerk))
-    assert location == "'Drives'!B5:G5"
+    assert location == "'Drives'!B5:H5"
     assert "jerk_time_s = 5 s is too long" in message
 
 
