@@ -111,6 +111,19 @@ class MethodView:
         for warning in columns.warnings:
             np.add.at(warnings, np.asarray(warning.cases, dtype=int), 1)
         self.warnings_per_case = warnings
+        utilisation = np.full(self.count, np.nan)
+        strength_fails = np.zeros(self.count, dtype=bool)
+        for verdict in columns.verdicts:
+            if verdict.kind != "strength":
+                continue
+            strength_fails |= np.array(verdict.status, dtype=object) == "fail"
+            if len(verdict.utilisation) == self.count:
+                utilisation = np.fmax(utilisation, _floats(verdict.utilisation))
+        self.utilisation = utilisation
+        """Per case: the largest utilisation η = demand / capacity of the method's strength
+        checks (NaN where no check counts, e.g. one that cannot fail)."""
+        self.strength_failing = strength_fails
+        """Per case: whether a strength check failed (validity flags not counted)."""
 
     @property
     def id(self) -> str:
@@ -178,6 +191,17 @@ class MethodView:
         if values is None:
             return np.full(self.count, np.nan)
         return _floats(values)
+
+    def largest_utilisation(self, indices: Iterable[int] | None = None
+                            ) -> tuple[float, int] | None:
+        """The largest utilisation η over `indices` (every case unless given) and its
+        case (the first such); None when no strength check counts there."""
+        chosen = np.arange(self.count) if indices is None else np.fromiter(indices, int)
+        values = self.utilisation[chosen] if chosen.size else np.array([])
+        if not values.size or np.all(np.isnan(values)):
+            return None
+        k = int(np.nanargmax(values))
+        return float(values[k]), int(chosen[k])
 
     def largest_index(self, key: str) -> int | None:
         """The case with the largest magnitude of a column (first such)."""
@@ -402,12 +426,6 @@ class ReportView:
                 best[c], best_value[c] = i, values[i]
         return best
 
-    def margins(self, method: MethodView) -> NDArray[np.float64]:
-        """Per case: assumed Φ5 / governing value − 1 (NaN where there is none)."""
-        values = method.governing
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(values > 0, self.phi5_assumed / values - 1, np.nan)
-
     def cases_of(self, configuration: int) -> list[int]:
         """The case rows of one configuration (every drive)."""
         n = len(self.drives)
@@ -449,12 +467,6 @@ class ReportView:
     @property
     def case_count(self) -> int:
         return len(self.case_configuration)
-
-    def margin(self, required: float | None) -> float | None:
-        """assumed Φ5 / required − 1, as the engine's verdicts define it."""
-        if required is None or required <= 0:
-            return None
-        return self.phi5_assumed / required - 1
 
     def case_code(self, result: CaseResult) -> str:
         """'C3/D5' for a result."""

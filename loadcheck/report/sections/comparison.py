@@ -54,7 +54,7 @@ def comparison_section(view: ReportView, options: ReportOptions,
         + ("; over the working range's radii they are." if view.has_range else ".")))
     worst = {m.id: _worst_by_configuration(view, m) for m in view.applied}
     out.append(note("The governing factor of every method per configuration, with the drive "
-                    "where it occurs and the margin, is tabled in the summary at a glance."))
+                    "where it occurs and the utilisation η, is tabled in the summary at a glance."))
     out += _factor_plot(view, worst)
     if reference_method is not None:
         out += _ratio_statistics(view, reference_method)

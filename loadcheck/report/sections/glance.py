@@ -2,9 +2,9 @@
 
 Per method: the range of its governing factors, its worst case and how many cases fail.
 Then one line per configuration (its worst drive) with every method's governing factor
-beside the assumed Φ5, the margin (assumed / governing − 1, negative = fail), the count
-of failed checks and of warnings; every configuration × drive in the appendix
-(`by_case_tables`).
+beside the assumed Φ5, the utilisation η = demand / capacity of the method's strength
+checks (above 1 = fail), the count of failed checks and of warnings; every configuration ×
+drive in the appendix (`by_case_tables`).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck.report import fonts
-from loadcheck.report.formatting import factor, percent, symbol, xml
+from loadcheck.report.formatting import factor, symbol, xml
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import (
@@ -35,9 +35,7 @@ from loadcheck.report.view import (
     MethodGroup,
     MethodView,
     ReportView,
-    governing_value,
 )
-from loadcheck.results import CaseResult
 
 METHODS_PER_TABLE = 4
 
@@ -60,15 +58,16 @@ def by_case_tables(view: ReportView) -> list[Flowable]:
 def _statement(view: ReportView) -> str:
     """The verdict in two sentences."""
     text = (f"The design assumes <b>Φ5 = {view.phi5_assumed:.3f}</b> on the slewing inertia "
-            f"forces (design.phi5_assumed). {len(view.configurations)} configurations × "
+            f"forces (the static calculation's). {len(view.configurations)} configurations × "
             f"{len(view.drives)} drive settings = {view.case_count} cases, computed by "
             f"{len(view.methods)} method{'s' if len(view.methods) != 1 else ''}. ")
     binding = view.proof_method_id
     text += (f"Binding method: <b>{xml(binding)}</b> (the verdict on page 1); the others are "
-             "informative. " if binding else "No method is binding (design.proof_method). ")
+             "informative. " if binding else "No method is binding (the input's design data name "
+             "none). ")
     holds, fails = [], []
     for method in (g.first for g in view.applied_groups):
-        failing = int(np.sum(view.margins(method) < -1e-9))
+        failing = int(np.sum(method.strength_failing))
         (fails if failing else holds).append((method, failing))
     if holds:
         text += "The assumed Φ5 covers every case of " + ", ".join(
@@ -76,24 +75,19 @@ def _statement(view: ReportView) -> str:
     if fails:
         parts = []
         for method, failing in fails:
-            worst = method.worst()
-            assert worst is not None
+            largest = method.largest_utilisation()
+            assert largest is not None
             parts.append(
                 f"<b>{xml(view.group_of[method.id].label)}</b> ({failing} of "
-                f"{method.count} cases; "
-                f"worst {xml(view.case_code(worst))} with {factor(governing_value(worst))}, "
-                f"margin {percent(_margin(view, worst))})")
+                f"{method.count} cases; largest utilisation η = {factor(largest[0])} at "
+                f"{xml(view.code_of(largest[1]))})")
         text += "<font color='#B00020'><b>It does not cover</b></font> " + "; ".join(parts) + "."
     return text
 
 
-def _margin(view: ReportView, result: CaseResult) -> float | None:
-    return view.margin(governing_value(result))
-
-
 def _method_overview(view: ReportView) -> list[Flowable]:
     header = [[head("method"), head("governing factors"), head("smallest", True),
-               head("largest", True), head("worst case"), head("margin at worst", True),
+               head("largest", True), head("η max", True), head("at case"),
                head("cases failing", True), head("errors", True), head("n/a", True),
                head("warnings", True)]]
     rows: list[list[Any]] = []
@@ -101,9 +95,9 @@ def _method_overview(view: ReportView) -> list[Flowable]:
     for i, group in enumerate(view.groups):
         method = group.first
         values = method.governing_values()
-        worst = method.worst()
-        failing = len(method.check_failing_indices())
-        margin = _margin(view, worst) if worst else None
+        failing = int(method.strength_failing.sum())
+        largest = method.largest_utilisation()
+        eta = largest[0] if largest else None
         warnings = int(method.warnings_per_case.sum())
         tag = " (binding)" if view.proof_method_id in group.ids else ""
         rows.append([
@@ -112,14 +106,14 @@ def _method_overview(view: ReportView) -> list[Flowable]:
                       CELL),
             factor(min(values)) if values else "–",
             factor(max(values)) if values else "–",
-            view.case_code(worst) if worst else "–",
-            percent(margin),
+            factor(eta),
+            view.code_of(largest[1]) if largest else "–",
             f"{failing} of {method.count}",
             str(len(method.error_indices)),
             str(len(method.not_applicable_indices)),
             str(warnings),
         ])
-        styles[i] = _margin_style(margin, 5) + ([("TEXTCOLOR", (6, 0), (6, 0), FAIL)]
+        styles[i] = _eta_style(eta, 4) + ([("TEXTCOLOR", (6, 0), (6, 0), FAIL)]
                                                if failing else [])
     widths = [31 * mm, 26 * mm, 14 * mm, 14 * mm, 16 * mm, 17 * mm, 22 * mm, 12 * mm,
               10 * mm]
@@ -128,15 +122,18 @@ def _method_overview(view: ReportView) -> list[Flowable]:
                        row_style=lambda i, _row: styles.get(i, []))
     return [*heading("Methods"), *table, note(
         "governing factors: those the assumed Φ5 is checked against (the largest counts). "
-        "margin = assumed Φ5 / governing factor − 1, negative: the assumption does not "
-        "hold. A case fails when any check of the method fails. n/a: cases the method does "
+        "η = demand / capacity, the largest over the method's strength checks and its cases "
+        "(checked factor / assumed Φ5; design slewing torque / (assumed Φ5 × rigid-body "
+        "torque on the static basis)); above 1 the assumption does not hold; – where no "
+        "check counts (one that cannot fail). A case fails when any strength check of the "
+        "method fails (validity flags are counted on page 1). n/a: cases the method does "
         "not apply to. a = b: methods with identical numbers in every case.")]
 
 
-def _margin_style(margin: float | None, column: int) -> list[tuple[Any, ...]]:
-    if margin is None:
+def _eta_style(eta: float | None, column: int) -> list[tuple[Any, ...]]:
+    if eta is None:
         return []
-    if margin < -1e-9:
+    if eta > 1 + 1e-9:
         return [("TEXTCOLOR", (column, 0), (column, 0), FAIL),
                 ("FONT", (column, 0), (column, 0), fonts.BOLD, 7.5)]
     return [("TEXTCOLOR", (column, 0), (column, 0), PASS)]
@@ -198,8 +195,10 @@ def failed_checks_table(view: ReportView) -> list[Flowable]:
             *applicability]
 
 
-def _case_cells(view: ReportView, method: MethodView, index: int | None,
-                worst_drive: str | None = None) -> tuple[list[str], float | None]:
+def _case_cells(method: MethodView, index: int | None, worst_drive: str | None = None,
+                eta: float | None = None) -> tuple[list[str], float | None]:
+    """A method's governing factor in a case and the utilisation η (the case's own unless
+    `eta` is given, e.g. a configuration's largest over its drives)."""
     if index is None:
         return ["–", "–"], None
     status = method.columns.status[index]
@@ -208,11 +207,13 @@ def _case_cells(view: ReportView, method: MethodView, index: int | None,
     if status != "ok":
         return ["n/a", "–"], None
     value = method.columns.governing_value[index]
-    margin = view.margin(value)
+    if eta is None:
+        own = float(method.utilisation[index])
+        eta = None if np.isnan(own) else own
     text = factor(value)
     if worst_drive is not None:
         text += f"  {worst_drive}"
-    return [text, percent(margin)], margin
+    return [text, factor(eta)], eta
 
 
 def _method_header(methods: Sequence[MethodGroup], first: str, value_label: str,
@@ -223,7 +224,7 @@ def _method_header(methods: Sequence[MethodGroup], first: str, value_label: str,
     for i, method in enumerate(methods):
         column = 1 + 2 * i
         top += [head(method.label, centre=True), ""]
-        second += [head(value_label, True), head("margin", True)]
+        second += [head(value_label, True), head("η", True)]
         spans.append(("SPAN", (column, 0), (column + 1, 0)))
     top += [head(t, True) for t in tail]
     second += [""] * len(tail)
@@ -236,7 +237,9 @@ def _method_header(methods: Sequence[MethodGroup], first: str, value_label: str,
 def _by_case(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = [*heading("Governing factor by case", space=50 * mm), note(
         f"Each method's governing factor for every configuration (C) × drive setting (D) "
-        f"beside the assumed Φ5 = {view.phi5_assumed:.3f}; configurations and drives are "
+        f"with the assumed Φ5 = {view.phi5_assumed:.3f}, and the case's utilisation η = "
+        "demand / capacity (the largest of the method's strength checks; above 1 fails); "
+        "configurations and drives are "
         "listed with their values in the inputs section. failed: checks that failed, over "
         "all methods; warnings: over all methods.")]
     failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
@@ -253,9 +256,9 @@ def _by_case(view: ReportView) -> list[Flowable]:
                 row: list[Any] = [f"D{view.case_drive[index] + 1}"]
                 row_styles: list[tuple[Any, ...]] = []
                 for i, member in enumerate(group):
-                    cells, margin = _case_cells(view, member.first, index)
+                    cells, eta = _case_cells(member.first, index)
                     row += cells
-                    row_styles += _margin_style(margin, 2 + 2 * i)
+                    row_styles += _eta_style(eta, 2 + 2 * i)
                 failed, warnings = int(failed_all[index]), int(warnings_all[index])
                 row += [str(failed) if failed else "", str(warnings) if warnings else ""]
                 if failed:
@@ -272,8 +275,10 @@ def _by_case(view: ReportView) -> list[Flowable]:
 
 def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowable]:
     text = ("One line per configuration, with the largest governing factor over its drive "
-            "settings and the drive (D) where it occurs. The cases are listed one by one in "
-            "the appendix (--appendix) and in the JSON summary.")
+            "settings and the drive (D) where it occurs, and the utilisation η: the largest "
+            "over the configuration's drive settings of demand / capacity of the method's "
+            "strength checks (above 1 fails). The cases are listed one by one in the "
+            "appendix (when printed) and in the JSON summary.")
     if view.has_range:
         text = (f"The working range's {len(view.generated)} generated configurations are "
                 "shown as heat maps in the working-range section; listed here are the "
@@ -295,11 +300,13 @@ def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowabl
             for i, member in enumerate(group):
                 method = member.first
                 worst = _worst_of(method, cases)
-                cells, margin = _case_cells(
-                    view, method, worst,
-                    f"D{view.case_drive[worst] + 1}" if worst is not None else None)
+                largest = method.largest_utilisation(cases)
+                cells, eta = _case_cells(
+                    method, worst,
+                    f"D{view.case_drive[worst] + 1}" if worst is not None else None,
+                    largest[0] if largest else None)
                 row += cells
-                row_styles += _margin_style(margin, 2 + 2 * i)
+                row_styles += _eta_style(eta, 2 + 2 * i)
             failed = int(sum(failed_all[i] for i in cases))
             warnings = int(sum(warnings_all[i] for i in cases))
             row += [str(failed) if failed else "", str(warnings) if warnings else ""]

@@ -31,7 +31,6 @@ from loadcheck.report.charts import Plot, figure_block, figure_drawing, figure_t
 from loadcheck.report.formatting import (
     column_texts,
     factor,
-    percent,
     quantity,
     symbol,
     unit_label,
@@ -401,8 +400,8 @@ def _governing_case(
         out.append(Paragraph(
             f"<b>{xml(view.case_code(worst))}</b>: configuration {xml(worst.configuration)}, "
             f"drive {xml(worst.drive)}. Largest governing factor <b>{xml(symbol(name))} = "
-            f"{factor(record.value)}</b>, "
-            f"margin of the assumed Φ5 {percent(view.margin(abs(record.value)))}.", BODY))
+            f"{factor(record.value)}</b>{_utilisation_text(method, method.worst_index())}.",
+            BODY))
     out += _legend(view, method, columns, worst)
     if not full:
         if worst is not None and (worst.tables or figures):
@@ -413,6 +412,15 @@ def _governing_case(
         return out
     out += governing_extras(view, method, figures, problems)
     return out
+
+
+def _utilisation_text(method: MethodView, index: int | None) -> str:
+    """', utilisation η = … in this case' (demand / capacity of its strength checks)."""
+    if index is None or np.isnan(method.utilisation[index]):
+        return ""
+    return (f"; utilisation in this case <b>η = {factor(float(method.utilisation[index]))}"
+            "</b> (demand / capacity, the largest of the method's strength checks, as in "
+            "the verdict)")
 
 
 def governing_extras(view: ReportView, method: MethodView, figures: Sequence[PluginFigure],
@@ -636,7 +644,7 @@ def _configuration(
                     value = _value(result, value_column)
                     row.append(texts[n - 1][i])
                     if value_column.governing and value is not None and \
-                            (view.margin(value) or 0) < -1e-9:
+                            value > view.phi5_assumed + 1e-9:
                         styles.setdefault(i, []).append(("TEXTCOLOR", (n, 0), (n, 0), FAIL))
             rows.append(row)
         widths = spread([12 * mm], len(group), maximum=21 * mm)

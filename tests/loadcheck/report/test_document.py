@@ -59,9 +59,14 @@ def test_the_glance_page_says_where_the_assumption_fails(make_summary, registry,
                 key=lambda r: governing_value(r) or 0)
     value = governing_value(worst)
     assert value is not None and value > summary.crane.design.phi5_assumed
-    assert f"worst C3/D2 with {factor(value)}" in glance.replace("\n", " ")
-    margin = summary.crane.design.phi5_assumed / value - 1
-    assert f"{margin * 100:+.1f} %".replace("-", "\u2212") in glance
+    # the largest utilisation η of the method's strength checks, from the verdicts
+    results = summary.method_results(FAKE_ID)
+    eta, case = max((u, i) for v in results.verdicts if v.kind == "strength"
+                    for i, u in enumerate(v.utilisation) if u is not None)
+    assert eta > 1
+    flat = glance.replace("\n", " ")
+    assert f"largest utilisation η = {factor(eta)} at C" in flat
+    assert "margin" not in flat
 
 
 def test_third_party_method_gets_a_full_section(make_summary, registry, render, flat_text,

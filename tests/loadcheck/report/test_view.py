@@ -35,7 +35,12 @@ def test_worst_case_margin_and_numbering(make_summary):
     values = [governing_value(r) for r in method.ok_results]
     assert governing_value(worst) == max(values)
     assert view.case_code(worst) == "C3/D2"  # the heaviest load on the faster drive
-    assert view.margin(2.0) == view.phi5_assumed / 2.0 - 1
+    # η per case: the largest utilisation of the method's strength checks
+    strength = [v for v in method.columns.verdicts if v.kind == "strength" and v.utilisation]
+    for i in method.ok_indices:
+        given = [v.utilisation[i] for v in strength if v.utilisation[i] is not None]
+        if given:
+            assert method.utilisation[i] == max(given)
     assert len(method.errored) == 1
     assert method.governing_names() == ["phi_sway", "phi_sway_load"]
 
