@@ -503,6 +503,16 @@ class Design(InputBlock):
             "informative. None: no method is binding, the document is a comparison."
         ),
     )
+    proof_method_accepted_by: str | None = Field(
+        None,
+        min_length=1,
+        max_length=200,
+        description=(
+            "Who accepted a binding method that is no standard's for this crane, e.g. "
+            "'TÜV Süd, letter 2026-11-30, ref. 4711' (ISO 8686-3's recognised theoretical "
+            "analysis); printed on page 1. None: not yet accepted."
+        ),
+    )
     static_acceleration_basis: StaticAccelerationBasis | None = Field(
         None,
         description=(

@@ -32,7 +32,7 @@ from reportlab.platypus import (
 )
 
 from loadcheck.report import fonts
-from loadcheck.report.formatting import SYMBOLS, short_hash
+from loadcheck.report.formatting import SYMBOLS, column_symbols, short_hash
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.pages import PageFurniture, ReportCanvas
 from loadcheck.report.sections import SectionRef
@@ -81,8 +81,9 @@ def build_report(
         ``loadcheck_report_figures`` hook (see `loadcheck.report.collect_figures`).
     :param figure_problems: per method id, figures that could not be had, as sentences.
     """
-    given = {c.name: c.symbol for m in summary.results for c in m.table.columns
-             if c.symbol and c.kind in ("factor", "quantity")}
+    given = column_symbols([c for m in summary.results for c in m.table.columns
+                            if c.kind in ("factor", "quantity")]
+                           + list(summary.rigid_body.quantities.columns))
     token = SYMBOLS.set(MappingProxyType(given))
     try:
         return _build_report(summary, output, figures, figure_problems, options)

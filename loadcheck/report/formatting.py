@@ -10,6 +10,7 @@ by rule (`symbol`: ``psi_hoist`` → ψ_hoist, ``t_peak_s`` → t_peak).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from contextvars import ContextVar
 from types import MappingProxyType
@@ -32,6 +33,7 @@ FIELD_UNITS: tuple[tuple[str, str], ...] = (
     ("_m_s2", "m/s²"),
     ("_n_per_m", "N/m"),
     ("_nm", "N·m"),
+    ("_rad", "rad"),
     ("_kg", "kg"),
     ("_m", "m"),
     ("_s", "s"),
@@ -69,6 +71,87 @@ SYMBOLS: ContextVar[Mapping[str, str]] = ContextVar("SYMBOLS", default=MappingPr
 set while one report is written."""
 
 
+CORE_SYMBOLS: Mapping[str, str] = MappingProxyType({
+    "slewing_torque_rigid_nm": "T_rig",
+    "slewing_torque_design_nm": "T_des",
+    "tangential_acceleration_m_s2": "a_t",
+    "slewing_acceleration_max_rad_s2": "a_max",
+    "slewing_acceleration_basis_rad_s2": "a_basis",
+    "acceleration_time_s": "t_a",
+    "structure_inertia_kg_m2": "J_s + J_drive",
+    "load_inertia_kg_m2": "m1·r²",
+    "x2_static_m": "x2,m",
+    "suspension_point_deflection_m": "x2,des",
+    "load_swing_angle_rad": "θ_load",
+})
+"""The symbols of the columns the core gives every method (`loadcheck.descriptors.
+CORE_NAMES`), as the symbols section defines them."""
+
+_DESCRIBED = re.compile(r"^([^\s=]{1,12}?(?:\([^\s()]{1,8}\))?)(?: = (?![\d.]+\b)|, )")
+
+
+def described_symbol(description: str) -> str | None:
+    """The symbol a column's description opens with ('k1 = m1·g/l' → k1; 'a_max, the
+    largest …' → a_max), None when it opens with words."""
+    match = _DESCRIBED.match(description)
+    if match is None:
+        return None
+    found = match.group(1)
+    return found if any(not c.isalpha() or c.isupper() or c in "_" for c in found) or \
+        len(found) <= 2 or found.lower() in GREEK.values() else None
+
+
+def column_symbols(columns) -> dict[str, str]:
+    """Per column name, its printed symbol: the column's own `symbol`, the core's
+    (`CORE_SYMBOLS`), or the one its description opens with; columns without one are
+    left to `symbol`'s rule."""
+    out: dict[str, str] = {}
+    for column in columns:
+        given = (getattr(column, "symbol", None) or CORE_SYMBOLS.get(column.name)
+                 or described_symbol(getattr(column, "description", "") or ""))
+        if given:
+            out.setdefault(column.name, given)
+    return out
+
+
+INPUT_WORDS: Mapping[str, str] = MappingProxyType({
+    "design.phi5_assumed": "assumed Φ5",
+    "design.drive_torque_limit_nm": "drive torque limit",
+    "design.proof_method": "binding method",
+    "design.static_acceleration_basis": "stated basis",
+    "analysis.duration_s": "time window of the analysis",
+    "analysis.coast_times_s": "listed coast times",
+    "analysis.coast_time_search": "coast-time search",
+    "analysis.damping_ratio": "damping ratio ζ",
+    "analysis.frequency_uncertainty": "frequency uncertainty",
+    "masses.hook_block_mass_kg": "hook block's mass",
+    "masses.drive_inertia_kg_m2": "drive inertia J_drive",
+})
+"""Input fields named in the core's and the methods' texts, as the document words them
+(the Inputs section lists every field by its name, with its cell, for tracing)."""
+
+_INPUT_PATH = re.compile(
+    r"(?<![\w.\['-])(design|analysis|masses|crane|working_range)"
+    r"\.(?!(?:xlsx|xlsm|json|csv|pdf)\b)([a-z][a-z0-9_]*)(?![\w'(])")
+_METHOD_OPTION = re.compile(r"method_options\['([^']+)'\]\.([a-z][a-z0-9_]*)")
+
+
+def plain_words(text: str) -> str:
+    """A text with input field paths written as engineering words ('analysis.duration_s'
+    → 'time window of the analysis', "method_options['m'].phi5" → "m's method option
+    Φ5"); a field not known by name reads as its words."""
+    def field(match: re.Match[str]) -> str:
+        path = f"{match.group(1)}.{match.group(2)}"
+        known = INPUT_WORDS.get(path)
+        if known is not None:
+            return known
+        return f"{match.group(1).replace('_', ' ')} input's {symbol(match.group(2))}"
+
+    text = _METHOD_OPTION.sub(lambda m: f"{m.group(1)}'s method option {symbol(m.group(2))}",
+                              text)
+    return _INPUT_PATH.sub(field, text)
+
+
 def symbol(key: str) -> str:
     """The printed symbol of a result key: the one its column gives (`SYMBOLS`), else by
     rule (the report knows no key by name):
@@ -76,9 +159,13 @@ def symbol(key: str) -> str:
     letter, a one-letter or Greek base keeps up to two subscripts (``phi5_hoist`` → Φ5,hoist,
     ``psi_rope`` → ψ_rope, ``t_max_s`` → t_max), anything else reads as words
     (``mass_ratio`` → mass ratio)."""
-    given = SYMBOLS.get().get(key)
+    symbols = SYMBOLS.get()
+    given = symbols.get(key) or CORE_SYMBOLS.get(key)
     if given:
         return given
+    for end in range(key.rfind("_"), 0, -1):  # a derived value: its base's symbol
+        if key[end] == "_" and symbols.get(key[:end]) and not _is_unit(key[end:]):
+            return symbols[key[:end]] + "," + key[end + 1:].replace("_", " ")
     if " " in key:
         return key  # already a label ('coast time t_B')
     text = key
@@ -100,9 +187,15 @@ def symbol(key: str) -> str:
         return " ".join(tokens)
     if not rest:
         return base
+    if rest == ["static"]:  # x1_static → x1,m (the quasi-static value, eqs. 7–8)
+        return base + ",m"
     if len(rest) > 2:
         return base + " " + " ".join(rest)
     return base + ("," if digits else "_") + ",".join(rest)
+
+
+def _is_unit(ending: str) -> bool:
+    return any(ending == e for e, _unit in FIELD_UNITS)
 
 
 def unit_of_field(name: str) -> str:

@@ -113,14 +113,15 @@ def _plugins(view: ReportView) -> list[Flowable]:
 def _code(code: Any) -> list[Flowable]:
     """Whether code besides loadcheck's own was loaded, with what identifies it."""
     asked = {"installed": "every installed plugin",
-             "builtin": "loadcheck's built-in plugins only (--plugins builtin)"}.get(
-        code.selection, f"the plugins {code.selection} (--plugins)")
+             "builtin": "loadcheck's built-in plugins only"}.get(
+        code.selection, f"the plugins {code.selection} (a selection by name)")
     verdict = ("<b>Third-party code was loaded</b>" if code.third_party
                else "No third-party plugin code was loaded")
     out: list[Flowable] = [Paragraph(f"{verdict}; plugins asked for: {xml(asked)}.", BODY)]
     items = [f"distribution {xml(d.name)} {xml(d.version or '?')}"
              + (f": SHA-256 of its {d.files} files {xml(d.files_sha256)}" if d.files_sha256
-                else ": files not hashed (loadcheck's own; hashed with --plugins builtin)")
+                else ": files not hashed (loadcheck's own; hashed when the run loads the built-in "
+                  "plugins only)")
              for d in code.distributions]
     items += [f"plugin file {xml(f.path)}: SHA-256 {xml(f.sha256)}" for f in code.plugin_files]
     items += [f"start-up hook {xml(h)}" for h in code.startup_hooks]

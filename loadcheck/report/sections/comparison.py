@@ -5,8 +5,10 @@
 - for configurations given by their structure modes, the two-mass model's reduction error
   (a method's quantity ``two_mass_difference``: the two-mass model's factor on the
   structure over the method's, minus 1);
-- the quasi-static suspension-point deflection by method: the quantities whose key starts
-  with ``suspension_point_deflection`` (unit m; the core's structure factor × x2,m);
+- the suspension-point deflection by method over the load radius (Figure 6's analogue:
+  dynamic against quasi-static), per listed configuration and per drive setting (Figure
+  9's): the quantities whose key starts with ``suspension_point_deflection`` (unit m; the
+  core's structure factor × x2,m);
 - the governing factors against the acceleration time t_a = ω/ω̇ of the drive setting.
 """
 
@@ -41,21 +43,23 @@ def comparison_section(view: ReportView, options: ReportOptions,
     if reference_method is not None:
         out.append(Paragraph(
             f"Ratios are taken to the governing factor of <b>{xml(reference)}</b> (the "
-            "reference method of this report; choose another with --reference-method).",
+            "reference method of this report; another can be chosen when the report is "
+            "written).",
             BODY))
     else:
         out.append(Paragraph(
             "No reference method: the run used none of the default reference methods and "
-            "none was chosen (--reference-method), so no ratios are given.", BODY))
+            "none was chosen, so no ratios are given.", BODY))
     out.append(note(
         "Each method is drawn in one line style (colour, dash pattern, marker) in every "
-        "figure; methods with identical numbers share one (a = b). Points over the "
-        "configurations are not joined: the configurations have no order"
-        + ("; over the working range's radii they are." if view.has_range else ".")))
+        "figure; methods with identical numbers share one (a = b). Points are markers, "
+        "never joined: the configurations have no order, and between radii, drive "
+        "settings and acceleration times the values are not linear."))
     worst = {m.id: _worst_by_configuration(view, m) for m in view.applied}
     out.append(note("The governing factor of every method per configuration, with the drive "
                     "where it occurs and the utilisation η, is tabled in the summary at a glance."))
-    out += _factor_plot(view, worst)
+    if not view.has_range:  # with a range: Figure 6's analogue below, by radius
+        out += _factor_plot(view, worst)
     if reference_method is not None:
         out += _ratio_statistics(view, reference_method)
     out += _reduction_error(view)
@@ -134,8 +138,6 @@ def _factor_plot(view: ReportView,
                  worst: dict[str, dict[str, CaseResult | None]]) -> list[Flowable]:
     series = []
     styles = []
-    if view.has_range:
-        return _by_radius(view)
     for group in view.applied_groups:
         xs, ys = [], []
         for n, configuration in enumerate(view.configurations, 1):
@@ -149,7 +151,7 @@ def _factor_plot(view: ReportView,
     if not series:
         return []
     figure = Figure(
-        title="Governing factor by configuration (after Stölzner et al. 2020, Figure 6)",
+        title="Governing factor by configuration",
         x_label="configuration no. (C)", x_unit="1", y_label="largest governing factor",
         y_unit="1", series=series,
         caption="Each method's largest governing factor over the drive settings of a "
@@ -157,39 +159,6 @@ def _factor_plot(view: ReportView,
     return figure_block(figure, number=view.next_figure(), integer_x=True, styles=styles,
                         points_only=True, plot_height=44 * mm,
                         reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
-
-
-def _by_radius(view: ReportView) -> list[Flowable]:
-    """With a working range: each method's largest governing factor at each radius of the
-    range (over its load fractions, rope lengths and drives), and the explicit
-    configurations by number."""
-    out: list[Flowable] = []
-    radii = sorted({c.radius_m for c in view.generated})
-    series, styles = [], []
-    for group in view.applied_groups:
-        method = group.first
-        largest: dict[float, float] = {}
-        for i in np.nonzero(~np.isnan(method.governing))[0].tolist():
-            configuration = view.configuration_of(i)
-            if configuration.generated:
-                r = configuration.radius_m
-                largest[r] = max(largest.get(r, -np.inf), float(method.governing[i]))
-        xs = [r for r in radii if r in largest]
-        if xs:
-            series.append(Series(label=group.label, x=xs, y=[largest[r] for r in xs]))
-            styles.append(line_style(group.style_index))
-    if series:
-        out += figure_block(number=view.next_figure(), figure=Figure(
-            title="Largest governing factor over the working range by radius (after "
-                  "Stölzner et al. 2020, Figure 6)",
-            x_label="load radius r", x_unit="m", y_label="largest governing factor",
-            y_unit="1", series=series,
-            caption=f"Each method's largest governing factor over the "
-                    f"{len(view.generated)} generated configurations' load fractions, rope "
-                    "lengths and drive settings at each radius; the dashed line is the "
-                    "assumed Φ5."), styles=styles, plot_height=44 * mm,
-            reference_lines=[ReferenceLine("assumed Φ5", view.phi5_assumed)])
-    return out
 
 
 def _ratio_statistics(view: ReportView, reference: MethodView) -> list[Flowable]:
@@ -274,11 +243,11 @@ def _deflections(view: ReportView) -> list[Flowable]:
             f"'{DEFLECTION_PREFIX}…' in m); it needs the structure's stiffness, which the "
             "rigid-body methods do not know.", BODY))
         return out
+    out += _deflection_by_radius(view, columns)
     out.append(note(
-        "The largest magnitude over the drive settings of each configuration (after "
-        "Stölzner et al. 2020, Figure 6: the deflection over the load positions), as each "
-        "method reports it (its structure factor × x2,m); the description of each value is "
-        "in its method's section."))
+        "The largest magnitude over the drive settings of each listed configuration, as "
+        "each method reports it (its structure factor × x2,m); the description of each "
+        "value is in its method's section."))
     table_values: dict[tuple[str, str], list[float | None]] = {}
     for method, key in columns:
         magnitude = np.abs(method.value_column("quantity", key))
@@ -328,6 +297,62 @@ def _deflections(view: ReportView) -> list[Flowable]:
                     "itself. The drive settings are discrete: markers, not joined."),
             integer_x=True, styles=styles, points_only=True, plot_height=44 * mm)
     return out
+
+
+def _ok_magnitude(method: MethodView, key: str) -> np.ndarray:
+    """|value| of a quantity per case, NaN where the case was not computed."""
+    magnitude = np.abs(method.value_column("quantity", key))
+    magnitude[np.asarray(method.columns.status, dtype=object) != "ok"] = np.nan
+    return magnitude
+
+
+def _deflection_by_radius(view: ReportView,
+                          columns: Sequence[tuple[MethodView, str]]) -> list[Flowable]:
+    """After Stölzner et al. (2020), Figure 6: per load radius, the largest lateral
+    suspension-point deflection of each method over every configuration at that radius
+    (loads, rope lengths) and every drive setting: the dynamic peak where the method's
+    structure factor comes from the time history, factor × x2,m where it is fixed (ISO
+    8686-3's quasi-static Φ5·x2,m)."""
+    series, styles = [], []
+    radius_of = np.array([view.configurations[c].radius_m for c in view.case_configuration])
+    radii = sorted(set(radius_of.tolist()))
+    for method, key in columns:
+        magnitude = _ok_magnitude(method, key)
+        points = [(r, float(np.nanmax(magnitude[radius_of == r]))) for r in radii
+                  if np.any(np.isfinite(magnitude[radius_of == r]))]
+        if points:
+            group = view.group_of[method.id]
+            series.append(Series(label=f"{group.label}{_deflection_kind(method)}",
+                                 x=[p[0] for p in points], y=[p[1] for p in points]))
+            styles.append(line_style(group.style_index))
+    if not series:
+        return []
+    return figure_block(number=view.next_figure(), figure=Figure(
+        title="Largest lateral suspension-point deflection over the load radius, dynamic "
+              "against quasi-static (after Stölzner et al. 2020, Figure 6)",
+        x_label="load radius r", x_unit="m", y_label="largest |deflection|", y_unit="m",
+        series=series,
+        caption=f"At each of the {len(radii)} load radii of the run, the largest magnitude "
+                "over every configuration there (loads, rope lengths) and every drive "
+                "setting. dynamic: the peak |x2(t_max)| of the time history (the method's "
+                "Φ5,s × x2,m); quasi-static: the method's fixed factor × x2,m (ISO 8686-3: "
+                "Φ5·x2,m). The suspension point is the boom tip where r is the jib length. "
+                "Markers only: the deflection is not linear between the radii."),
+        styles=styles, points_only=True, plot_height=44 * mm)
+
+
+def _deflection_kind(method: MethodView) -> str:
+    """' (dynamic)' when the method's structure factor varies over its computed cases
+    (it comes from the time history), ' (quasi-static)' when it is one fixed value."""
+    key = method.columns.roles.get("structure_inertia")
+    if key is None:
+        return ""
+    values = method.value_column("factor", key)[method.ok_indices]
+    values = values[np.isfinite(values)]
+    if values.size < 2:
+        return ""
+    fixed = float(np.ptp(values)) <= 1e-12 * max(1.0, float(np.max(np.abs(values))))
+    return " (quasi-static)" if fixed else " (dynamic)"
 
 
 def _against_acceleration_time(view: ReportView) -> list[Flowable]:

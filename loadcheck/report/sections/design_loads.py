@@ -66,16 +66,17 @@ def design_loads_section(view: ReportView, options: ReportOptions,
     out += _sign_sketch()
     limit = view.crane.design.drive_torque_limit_nm
     limit_text = (f"the drive's torque limit is {input_value(limit / 1e3)} kN·m "
-                  "(design.drive_torque_limit_nm)" if limit is not None
-                  else "no drive torque limit is given (design.drive_torque_limit_nm)")
+                  "(from the design data)" if limit is not None
+                  else "the design data give no drive torque limit")
     out.append(note(
         "F_t: tangential force, + in the slewing direction of the jib side while "
         "accelerating, the opposite sign while braking (r < 0: the opposite sign). F_r: "
         "radial (centrifugal) force at full speed, + away from the axis towards the jib head. "
-        "rig: rigid body; des: design (factor × rigid-body force, as the results give it). "
-        "max |F_t,des|: the envelope over every drive setting, and where (D). T_rig, T_des: "
-        f"rigid and design slewing torque; {limit_text}. Characteristic values: no partial "
-        "safety factors."))
+        "rig: rigid body; des: with the dynamic factor (factor × rigid-body force, as the "
+        "results give it). "
+        "max |F_t,des|: the envelope over every drive setting, and where (D). T_rig, T_des "
+        f"[kN·m]: rigid-body slewing torque and with the dynamic factors; {limit_text}. "
+        "Characteristic values: no partial safety factors."))
     listed = view.configurations
     if view.has_range:
         governing_range = view.range_governing(with_worst=False)
@@ -85,8 +86,8 @@ def design_loads_section(view: ReportView, options: ReportOptions,
             f"are only the {len(governing_range)} that govern a drive setting under "
             + ("the binding method" if binding is not None else "any method")
             + (f", after the {len(view.explicit)} explicit configurations" if view.explicit
-               else "") + "; every generated case is in the JSON summary and, with "
-            "--appendix, in the appendix."))
+               else "") + "; every generated case is in the JSON summary and in the "
+            "appendix (when printed)."))
     governing = [(c, _governing(view, methods, c.name)) for c in listed]
     if len(listed) <= options.design_case_limit:
         for configuration, pick in governing:
@@ -270,8 +271,8 @@ def _compact(view: ReportView, governing: list, options: ReportOptions,
     out: list[Flowable] = [note(
         f"{len(governing)} configurations are more than "
         f"{options.design_case_limit}: one line per configuration, with the hoist load's "
-        "forces; every mass item's forces are in the appendix (--appendix) and in the JSON "
-        "summary.")]
+        "forces; every mass item's forces are in the appendix (when printed) and in the "
+        "JSON summary.")]
     header = [[head("no."), head("configuration"), head("drive")]
               + ([head("method")] if show_method else [])
               + [head("largest factor", True), head("hoist load F_t,des", True), "",

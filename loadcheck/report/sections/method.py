@@ -288,6 +288,25 @@ def _about(view: ReportView, method: MethodView) -> list[Flowable]:
     return [Paragraph(text, BODY)]
 
 
+KEY_WIDTH = 38 * mm - 8
+"""Room for the grey JSON key under a value's symbol in the table of values."""
+
+
+def _wrapped_key(key: str, width: float) -> str:
+    """A JSON key as table text, broken only after an underscore where it is wider than
+    `width` (never inside a word: 'tangential_acceleration_m_s2', not '…_m_s / 2')."""
+    size = CELL_SMALL.fontSize
+    lines: list[str] = []
+    line = ""
+    for token in (t + "_" for t in key.split("_")):
+        if line and fonts.text_width(line + token.rstrip("_"), size) > width:
+            lines.append(line)
+            line = ""
+        line += token
+    lines.append(line[:-1])
+    return "<br/>".join(xml(text) for text in lines)
+
+
 def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn],
             worst: CaseResult | None) -> list[Flowable]:
     """Every value: symbol, unit, its value in the governing case, whether it varies,
@@ -311,8 +330,9 @@ def _legend(view: ReportView, method: MethodView, columns: Sequence[ValueColumn]
         shown = "–" if column.varies == "nothing" else column.varies
         checked = getattr(first, "checked_against_licensed_text", None)
         source = _source_text(first.source_document, first.clause)
-        rows.append([Paragraph(xml(column.label()) + f"<br/><font color='#555555'>"
-                               f"{xml(column.key)}</font>", CELL_SMALL), unit_label(first.unit),
+        rows.append([Paragraph(xml(column.label()) + "<br/><font color='#555555'>"
+                               + _wrapped_key(column.key, KEY_WIDTH) + "</font>", CELL_SMALL),
+                     unit_label(first.unit),
                      value, shown,
                      Paragraph(xml(readable(first.description, method)), CELL_SMALL),
                      source_ref(source) + (" †" if checked is False else "")])
@@ -418,9 +438,8 @@ def _utilisation_text(method: MethodView, index: int | None) -> str:
     """', utilisation η = … in this case' (demand / capacity of its strength checks)."""
     if index is None or np.isnan(method.utilisation[index]):
         return ""
-    return (f"; utilisation in this case <b>η = {factor(float(method.utilisation[index]))}"
-            "</b> (demand / capacity, the largest of the method's strength checks, as in "
-            "the verdict)")
+    return (f"; <b>η = {factor(float(method.utilisation[index]))}</b> in this case "
+            "(utilisation, as in the verdict)")
 
 
 def governing_extras(view: ReportView, method: MethodView, figures: Sequence[PluginFigure],

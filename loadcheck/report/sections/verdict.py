@@ -43,8 +43,8 @@ def verdict_section(view: ReportView, section: SectionRef) -> list[Flowable]:
     elif binding is None:
         out.append(Paragraph(
             f"<font color='#B00020'><b>No verdict</b></font>: the binding method "
-            f"<b>{xml(name)}</b> (design.proof_method) did not run in this analysis. Every "
-            "result in this document is informative.", BODY))
+            f"<b>{xml(name)}</b> (named by the input's design data) did not run in this "
+            "analysis. Every result in this document is informative.", BODY))
     else:
         out += _binding_verdict(view, binding)
         out += [*why_paragraph(view, binding, search_limits(view)),

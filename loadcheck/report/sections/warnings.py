@@ -19,7 +19,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck.plausibility import SENSITIVITY_LIMIT
-from loadcheck.report.formatting import symbol, xml
+from loadcheck.report.formatting import plain_words, symbol, xml
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import head, heading, section_heading
 from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
@@ -55,6 +55,7 @@ class WarningGroup:
 def readable(text: str, method: MethodView | None) -> str:
     """A warning's text with the method's column names written as their symbols
     (``phi9_sway`` → Φ9,sway), so that the document reads in engineering symbols."""
+    text = plain_words(text)
     for name, words in PLAIN_NAMES.items():
         text = re.sub(rf"(?<![\w.\['])(?:design\.)?{name}(?![\w'])", words, text)
     if method is None:

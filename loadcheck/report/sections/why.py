@@ -104,8 +104,10 @@ def admissibility(view: ReportView, method: MethodView) -> list[Flowable]:
     which it is admissible for the proof."""
     if method.info.data_file is not None:
         return []
-    return [Paragraph(
-        f"<b>Basis of the binding method.</b> {xml(method.id)} is no standard's method: it "
-        "is admissible as a recognised theoretical analysis in the sense of ISO 8686-3 [3] "
-        "once the certification body accepts it for this crane (with the approval below).",
-        BODY)]
+    accepted = view.crane.design.proof_method_accepted_by
+    text = (f"<b>Basis of the binding method.</b> {xml(method.id)} is no standard's method; "
+            "admissible as a recognised theoretical analysis (ISO 8686-3 [3]) once the "
+            "certification body accepts it for this crane: ")
+    text += (f"<b>accepted by {xml(accepted)}</b> (as the input states it)." if accepted
+             else "the input names no acceptance.")
+    return [Paragraph(text, BODY)]
