@@ -88,7 +88,15 @@ SYMBOLS = (
     ("x1,m, x2,m", "m", "quasi-static values of x1, x2 under a_m"),
     ("t_max", "s", "time of the largest |x2(t)| over the motion"),
     ("Φ5", "–", "dynamic factor on the slewing inertia forces (ISO 8686); Φ5,s on the "
-                "structure's, Φ5,p on the hoist load's (vibration model)"),
+                "structure's, Φ5,p on the hoist load's at the structure's worst instant, "
+                "Φ5,p,peak the hoist load's own peak (vibration model); …,checked: relative "
+                "to the static basis"),
+    ("a_max, a_basis", "rad/s²", "largest angular acceleration of the drive's profile; that "
+                                 "of the static calculation's rigid-body loads"),
+    ("x2,des", "m", "suspension-point deflection with the method's structure factor, "
+                    "factor × x2,m (for the vibration model the dynamic peak)"),
+    ("θ_load", "rad", "the hoist load's swing angle the factor implies"),
+    ("η", "–", "utilisation, demand / capacity of a check; above 1 it fails"),
     ("ψ", "–", "dynamic factor of the FEM 1.001 two-mass model"),
     ("μ", "–", "mass ratio m1/m2 of the FEM 1.001 model"),
     ("F_t, F_r", "N (kN)", "tangential (inertia) and radial (centrifugal) force of a mass "
@@ -96,6 +104,7 @@ SYMBOLS = (
                            "dynamic factor (characteristic load, γp not applied)"),
     ("T_rig, T_des", "N·m (kN·m)", "rigid-body slewing torque; slewing torque with the "
                                    "dynamic factors (characteristic, γp not applied)"),
+    ("T_ring", "N·m (kN·m)", "slewing-ring torque from the model"),
     ("J_drive", "kg·m²", "rotating drive parts reduced to the slewing axis"),
 )
 

@@ -289,7 +289,7 @@ def _deflections(view: ReportView) -> list[Flowable]:
                   "al. "
                   "2020, Figure 9)",
             x_label="drive setting no. (D)", x_unit="1",
-            y_label="largest |factor × x2,m|", y_unit="m", series=series,
+            y_label="largest |x2,des|", y_unit="m", series=series,
             caption="Per drive setting, the largest over every configuration of each "
                     "method's structure factor × the quasi-static deflection x2,m: the "
                     "rigid-body methods' Φ5·x2,m (quasi-static with their factor); where the "
@@ -330,7 +330,7 @@ def _deflection_by_radius(view: ReportView,
     return figure_block(number=view.next_figure(), figure=Figure(
         title="Largest lateral suspension-point deflection over the load radius, dynamic "
               "against quasi-static (after Stölzner et al. 2020, Figure 6)",
-        x_label="load radius r", x_unit="m", y_label="largest |deflection|", y_unit="m",
+        x_label="load radius r", x_unit="m", y_label="largest |x2,des|", y_unit="m",
         series=series,
         caption=f"At each of the {len(radii)} load radii of the run, the largest magnitude "
                 "over every configuration there (loads, rope lengths) and every drive "

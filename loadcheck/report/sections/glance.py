@@ -275,10 +275,9 @@ def _by_case(view: ReportView) -> list[Flowable]:
 
 def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowable]:
     text = ("One line per configuration, with the largest governing factor over its drive "
-            "settings and the drive (D) where it occurs, and the utilisation η: the largest "
-            "over the configuration's drive settings of demand / capacity of the method's "
-            "strength checks (above 1 fails). The cases are listed one by one in the "
-            "appendix (when printed) and in the JSON summary.")
+            "settings, the drive (D) where it occurs, and η, the largest utilisation over "
+            "them. The cases are listed one by one in the appendix (when printed) and in the "
+            "JSON summary.")
     if view.has_range:
         text = (f"The working range's {len(view.generated)} generated configurations are "
                 "shown as heat maps in the working-range section; listed here are the "
@@ -312,10 +311,20 @@ def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowabl
             row += [str(failed) if failed else "", str(warnings) if warnings else ""]
             styles[n] = row_styles
             rows.append(row)
-        widths = spread([40 * mm], 2 * len(group) + 2, maximum=24 * mm)
+        widths = _pair_widths(40 * mm, len(group))
         out += data_table(header, rows, widths, numeric_from=1, extra_style=spans,
                           row_style=lambda i, _r, s=styles: s.get(i, []))
     return out
+
+
+def _pair_widths(first: float, methods: int) -> list[float]:
+    """The first column, a (value, η) pair per method and the failed and warnings counts,
+    each count as wide as its header word (never 'warning/s')."""
+    tail = [fonts.text_width("failed", 7.5, True) + 8, fonts.text_width("warnings", 7.5, True)
+            + 8]
+    pair = max(0.0, FRAME_WIDTH - first - sum(tail)) / max(methods, 1)
+    pair = min(pair, 44 * mm)
+    return [first, *([pair * 0.6, pair * 0.4] * methods), *tail]
 
 
 def _worst_of(method: MethodView, cases: Sequence[int]) -> int | None:
