@@ -235,7 +235,7 @@ def _reduction_error(view: ReportView) -> list[Flowable]:
 def _deflections(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = [*heading("Suspension-point deflection with each method's factor",
                                     space=70 * mm)]
-    columns = [(g.first, key) for g in view.applied_groups for key in _deflection_keys(g.first)]
+    columns = deflection_columns(view)
     if not columns:
         out.append(Paragraph(
             "No method of this run reports a quasi-static suspension-point deflection (a "
@@ -313,20 +313,12 @@ def _deflection_by_radius(view: ReportView,
     (loads, rope lengths) and every drive setting: the dynamic peak where the method's
     structure factor comes from the time history, factor × x2,m where it is fixed (ISO
     8686-3's quasi-static Φ5·x2,m)."""
-    series, styles = [], []
-    radius_of = np.array([view.configurations[c].radius_m for c in view.case_configuration])
-    radii = sorted(set(radius_of.tolist()))
-    for method, key in columns:
-        magnitude = _ok_magnitude(method, key)
-        points = [(r, float(np.nanmax(magnitude[radius_of == r]))) for r in radii
-                  if np.any(np.isfinite(magnitude[radius_of == r]))]
-        if points:
-            group = view.group_of[method.id]
-            series.append(Series(label=f"{group.label}{_deflection_kind(method)}",
-                                 x=[p[0] for p in points], y=[p[1] for p in points]))
-            styles.append(line_style(group.style_index))
-    if not series:
+    radii = sorted({c.radius_m for c in view.configurations})
+    pairs = deflection_by_radius(view, columns)
+    if not pairs:
         return []
+    series = [s for s, _ in pairs]
+    styles = [line_style(view.group_of[m.id].style_index) for _, m in pairs]
     return figure_block(number=view.next_figure(), figure=Figure(
         title="Largest lateral suspension-point deflection over the load radius, dynamic "
               "against quasi-static (after Stölzner et al. 2020, Figure 6)",
@@ -339,6 +331,30 @@ def _deflection_by_radius(view: ReportView,
                 "Φ5·x2,m). The suspension point is the boom tip where r is the jib length. "
                 "Markers only: the deflection is not linear between the radii."),
         styles=styles, points_only=True, plot_height=44 * mm)
+
+
+def deflection_by_radius(view: ReportView, columns: Sequence[tuple[MethodView, str]]
+                         ) -> list[tuple[Series, MethodView]]:
+    """Per method with a deflection column: the largest |value| at each load radius of the
+    run over its configurations and drives (computed cases only), as a series labelled
+    with the method and whether its deflection is dynamic or quasi-static."""
+    out = []
+    radius_of = np.array([view.configurations[c].radius_m for c in view.case_configuration])
+    radii = sorted(set(radius_of.tolist()))
+    for method, key in columns:
+        magnitude = _ok_magnitude(method, key)
+        points = [(r, float(np.nanmax(magnitude[radius_of == r]))) for r in radii
+                  if np.any(np.isfinite(magnitude[radius_of == r]))]
+        if points:
+            label = f"{view.group_of[method.id].label}{_deflection_kind(method)}"
+            out.append((Series(label=label, x=[p[0] for p in points],
+                               y=[p[1] for p in points]), method))
+    return out
+
+
+def deflection_columns(view: ReportView) -> list[tuple[MethodView, str]]:
+    """(method, key) of every applied method's suspension-point deflection columns."""
+    return [(g.first, key) for g in view.applied_groups for key in _deflection_keys(g.first)]
 
 
 def _deflection_kind(method: MethodView) -> str:

@@ -61,7 +61,7 @@ def test_the_glance_page_says_where_the_assumption_fails(make_summary, registry,
     assert value is not None and value > summary.crane.design.phi5_assumed
     # the largest utilisation η of the method's strength checks, from the verdicts
     results = summary.method_results(FAKE_ID)
-    eta, case = max((u, i) for v in results.verdicts if v.kind == "strength"
+    eta, _case = max((u, i) for v in results.verdicts if v.kind == "strength"
                     for i, u in enumerate(v.utilisation) if u is not None)
     assert eta > 1
     flat = glance.replace("\n", " ")

@@ -98,3 +98,51 @@ def test_result_keys_print_as_symbols_by_rule():
     assert symbol("mass_ratio") == "mass ratio"
     assert symbol("x1_at_t_max_m") == "x1 at t max"
     assert "_" not in symbol("suspension_point_deflection_m")
+
+
+def test_a_column_prints_the_symbol_its_description_opens_with():
+    from loadcheck.report.formatting import described_symbol
+    assert described_symbol("k1 = m1·g/l (eq. 1)") == "k1"
+    assert described_symbol("Φ5,s = |x2(t_max)/x2,m| on the structure") == "Φ5,s"
+    assert described_symbol("a_max, the largest angular acceleration") == "a_max"
+    assert described_symbol("x1(t_max), the load's swing at the worst instant") == "x1(t_max)"
+    # a value, not a definition; words, not a symbol
+    assert described_symbol("Φ5 = 1 on the centrifugal forces") is None
+    assert described_symbol("factor on the centrifugal forces, fixed") is None
+    assert described_symbol("ψ on the hoist load's inertia force") is None
+    assert described_symbol("max |k1·z| = ψ_load·m1·r·a_max") is None
+
+
+def test_one_symbol_per_quantity_derived_values_keep_their_base_symbol():
+    from types import MappingProxyType
+
+    from loadcheck.descriptors import CORE_NAMES
+    from loadcheck.report.formatting import CORE_SYMBOLS, SYMBOLS, symbol
+    assert set(CORE_SYMBOLS) <= CORE_NAMES  # the report names only the core's columns
+    token = SYMBOLS.set(MappingProxyType({"phi5_structure": "Φ5,s",
+                                          "phi5_load_peak": "Φ5,p,peak"}))
+    try:
+        assert symbol("phi5_structure") == "Φ5,s"
+        assert symbol("phi5_structure_checked") == "Φ5,s,checked"
+        assert symbol("phi5_load_peak_checked") == "Φ5,p,peak,checked"
+        assert symbol("phi5_structure_two_mass") == "Φ5,s,two mass"
+    finally:
+        SYMBOLS.reset(token)
+    assert symbol("x1_static_m") == "x1,m"  # the quasi-static value of eqs. 7–8
+    assert symbol("x2_static_m") == "x2,m"
+    assert symbol("suspension_point_deflection_m") == "x2,des"
+    assert symbol("load_swing_angle_rad") == "θ_load"  # the unit ending goes, too
+
+
+def test_input_paths_read_as_engineering_words():
+    from loadcheck.report.formatting import plain_words
+    assert plain_words("analysis.duration_s = 60 s does not hold") == \
+        "time window of the analysis = 60 s does not hold"
+    assert plain_words("(design.static_acceleration_basis; ω̇ as stated)") == \
+        "(stated basis; ω̇ as stated)"
+    assert plain_words("the choice method_options['iso8686-1:2012'].phi5 if higher") == \
+        "the choice iso8686-1:2012's method option Φ5 if higher"
+    # file names are not input paths; an unknown field reads as its words
+    assert plain_words("read example-crane.xlsx and crane.json") == \
+        "read example-crane.xlsx and crane.json"
+    assert "_" not in plain_words("see masses.counterweight_mass_kg")

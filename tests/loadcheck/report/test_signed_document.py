@@ -508,3 +508,94 @@ def test_the_limitations_name_the_loads_and_what_is_not_covered(demo):
                   "counterweight", "fatigue", "emergency stop"):
         assert words in limitations, words
     assert "design load" not in text.lower()
+
+
+# ---- the document's own words (issues 20 point 5, 21 points 3, 6, 8) ---------------------
+
+def test_figure_6_analogue_plots_the_largest_deflection_over_the_radius(demo):
+    from loadcheck.report.sections.comparison import deflection_by_radius, deflection_columns
+
+    text = _text(demo)
+    assert re.search(r"Figure \d+\. Largest lateral suspension-point deflection over the load "
+                     r"radius, dynamic against quasi-static \(after Stölzner et al\. 2020, "
+                     r"Figure 6\)", text)
+    summary = demo["summary"]
+    view = ReportView(summary, created_time(summary, None))
+    series = {m.id: s for s, m in deflection_by_radius(view, deflection_columns(view))}
+    radius = [summary.configurations.values["radius_m"][c] for c in summary.cases.configuration]
+    rigid = summary.rigid_body.quantities.values["x2_static_m"]
+    for method in ("stoelzner2020", "iso8686-3:2018"):
+        results = summary.method_results(method)
+        values = results.table.values["suspension_point_deflection_m"]
+        brute: dict[float, float] = {}
+        for i, v in enumerate(values):
+            if results.status[i] == "ok" and v is not None:
+                brute[radius[i]] = max(brute.get(radius[i], 0.0), abs(v))
+        assert series[method].x == sorted(brute)
+        assert series[method].y == pytest.approx([brute[r] for r in sorted(brute)], rel=1e-12)
+    # ISO 8686-3 is quasi-static: Φ5 = 1.5 on x2,m, checked against the rigid-body x2,m
+    iso = {}
+    for i, x2m in enumerate(rigid):
+        iso[radius[i]] = max(iso.get(radius[i], 0.0), 1.5 * abs(x2m))
+    assert series["iso8686-3:2018"].y == pytest.approx([iso[r] for r in sorted(iso)], rel=1e-9)
+    assert series["iso8686-3:2018"].label.endswith("(quasi-static)")
+    assert series["stoelzner2020"].label.endswith("(dynamic)")
+    # the paper's finding (Figure 6): the dynamic deflection exceeds ISO 8686-3's at every
+    # load position
+    assert all(d > q for d, q in zip(series["stoelzner2020"].y, series["iso8686-3:2018"].y,
+                                     strict=True))
+
+
+def _outside_inputs(demo) -> str:
+    """The document's text without the Inputs section and the working range's list of
+    inputs (which name every field by its key, with its cell, for tracing)."""
+    lines, keep = [], True
+    for page in demo["pages"]:
+        for line in page.splitlines():
+            if re.fullmatch(r"\d+ Inputs", line.strip()):
+                keep = False
+            elif re.fullmatch(r"\d+ Working range", line.strip()):
+                keep = True
+            if keep and not line.startswith("working_range."):
+                lines.append(line)
+    return _flat(" ".join(lines))
+
+
+def test_the_text_names_no_input_path_and_no_command_line_flag(demo):
+    text = _outside_inputs(demo)
+    assert not re.findall(r"\b(?:design|analysis|masses|crane)\.[a-z_]+\b(?!\.)",
+                          text.replace("example-crane.xlsx", "")), "input paths in the text"
+    assert not re.findall(r"method_options\[", text)
+    assert not re.findall(r"(?<![\w-])--[a-z]", text), "command-line flags in the text"
+    assert "margin" not in text  # utilisation η everywhere (issue 20 point 5)
+
+
+def test_one_symbol_per_quantity_in_the_method_tables_and_the_text(demo):
+    text = _text(demo)
+    # the vibration model's factors by the paper's symbols, everywhere
+    assert "Φ5,structure" not in text and "Φ5,load" not in text
+    assert "Φ5,s" in text and "Φ5,p,peak" in text
+    for word in ("x2,static", "load swing angle rad", "suspension point deflection"):
+        assert word not in text, word
+    # keys stay beside their symbol for tracing, broken only at an underscore
+    assert "tangential_acceleration_m_s2" in text.replace("_ ", "_")
+    assert "_m_s 2" not in text and "_m_s / 2" not in text
+
+
+def test_the_basis_of_a_non_standard_binding_method_names_who_accepted_it(
+        tmp_path, example_data, demo):
+    assert "the input names no acceptance" in _text(demo)
+    data = copy.deepcopy(example_data)
+    data.pop("working_range", None)
+    data["configurations"] = data["configurations"][:1]
+    data["drives"] = data["drives"][:1]
+    data["design"]["proof_method_accepted_by"] = "Certification Body X, letter 2026-11-30"
+    path = tmp_path / "accepted.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    registry = load_plugins()
+    summary = engine.run(read_input(path, registry, {}), registry,
+                         method_ids=["stoelzner2020"])
+    out = io.BytesIO()
+    build_report(summary, out)
+    page_one = _flat(PdfReader(io.BytesIO(out.getvalue())).pages[0].extract_text())
+    assert "accepted by Certification Body X, letter 2026-11-30" in page_one
