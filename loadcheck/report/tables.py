@@ -31,7 +31,7 @@ CELL_PADDING = 5.0
 
 T = TypeVar("T")
 
-_PIECES = re.compile(r"\S*?_|\S+|\s+")
+_PIECES = re.compile(r"\S*?[_,]|\S+|\s+")
 
 
 class HeaderText(str):
@@ -49,8 +49,9 @@ class HeaderText(str):
 
 
 def wrap_lines(text: str, width: float, size: float = SMALL_SIZE, bold: bool = True) -> list[str]:
-    """`text` broken into lines that fit `width`, at spaces or after underscores (so that
-    ``acceleration_rad_s2`` breaks as ``acceleration_`` / ``rad_s2``, never mid-word)."""
+    """`text` broken into lines that fit `width`, at spaces or after underscores and commas
+    (so that ``acceleration_rad_s2`` breaks as ``acceleration_`` / ``rad_s2`` and Φ5,s,checked
+    as Φ5,s, / checked, never mid-word)."""
     lines: list[str] = []
     current = ""
     for piece in _PIECES.findall(text):
