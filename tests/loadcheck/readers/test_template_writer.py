@@ -148,9 +148,12 @@ def test_the_layout_maps_every_field_of_the_crane_definition():
     assert mapped - expected == set(), "the layout maps fields the model does not have"
 
 
-JSON_ONLY = {("configurations", "structure_modes"), ("working_range", "structure", "modes")}
+JSON_ONLY = {("configurations", "structure_modes"), ("working_range", "structure", "modes"),
+             ("design", "proof_method_accepted_by")}
 """Fields only the JSON form gives so far: the structure's own modes (issue 22) need a
-Modes sheet whose rows name their configuration, a table shape the layout lacks."""
+Modes sheet whose rows name their configuration, a table shape the layout lacks; who
+accepted a non-standard binding method (issue 21 point 3) has no cell in the Design sheet
+yet."""
 
 
 @pytest.mark.xfail(reason="the workbook's Modes sheet (issue 22, point 1) is not built: "
