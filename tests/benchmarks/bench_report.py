@@ -1,6 +1,6 @@
-"""How long the PDF report takes and how long it is: the demo's (target < 2 s, at most 16
-pages) and a 1,000-configuration one (concise by default; `--appendix` also measures the
-appendix with every case).
+"""How long the PDF report takes and how long it is: the demo's (target < 2 s, a body of at
+most 24 pages) and a 1,000-configuration one (concise by default; `--appendix` also
+measures the appendix with every case).
 
     python tests/benchmarks/bench_report.py [--configurations 1000] [--repeat 5] [--appendix]
 

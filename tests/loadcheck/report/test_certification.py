@@ -190,7 +190,8 @@ def test_every_comparison_figure_separates_the_methods_in_greyscale(make_summary
     summary = make_summary()
     view = ReportView(summary, summary.provenance.created)
     drawings = _plots(comparison_section(view, ReportOptions(), _section()))
-    assert len(drawings) == 3
+    # by configuration, deflection by radius (Figure 6's analogue), by drive, by t_a
+    assert len(drawings) == 4
     for drawing in drawings:
         styles = _series_styles(drawing)
         assert len(styles) >= 2
@@ -198,8 +199,8 @@ def test_every_comparison_figure_separates_the_methods_in_greyscale(make_summary
             # a black-and-white print keeps dash pattern and marker shape
             assert a != b, styles
     # one method, one style: the figure by configuration and by t_a agree on it
-    by_configuration, _deflection, by_time = (_series_styles(d) for d in drawings)
-    assert by_configuration[0][1] == by_time[0][1]
+    by_configuration, by_radius, _by_drive, by_time = (_series_styles(d) for d in drawings)
+    assert by_configuration[0][1] == by_time[0][1] == by_radius[0][1]
 
 
 def _section():
