@@ -133,10 +133,15 @@ def _honoured(view: ReportView) -> str:
     """Which method honours which analysis settings (`MethodDescriptor.analysis`)."""
     parts = []
     for method in view.applied:
-        used = method.info.analysis
+        used = [SETTING_WORDS.get(name, name.replace("_", " ")) for name in method.info.analysis]
         parts.append(f"{method.id} uses " + (", ".join(used) if used else
                                              "none of them (no coast time)"))
     return "; ".join(parts)
+
+
+SETTING_WORDS = {"coast_time_search": "the coast-time search", "coast_times": "the coast times",
+                 "damping_ratio": "the damping ratio", "duration": "the time window"}
+"""The analysis settings a method honours (`MethodInfo.analysis`), as words."""
 
 
 def _assumptions(view: ReportView) -> list[Flowable]:

@@ -29,6 +29,7 @@ from loadcheck.report.sections.common import (
     note,
     section_heading,
 )
+from loadcheck.report.sections.warnings import readable
 from loadcheck.report.styles import BODY, CELL, FAIL, FRAME_WIDTH, PASS, WARN
 from loadcheck.report.tables import chunks, data_table, spread
 from loadcheck.report.view import (
@@ -150,7 +151,7 @@ def _not_applicable(view: ReportView) -> list[Flowable]:
     if not reasons:
         return []
     return [*heading("Methods that did not apply", space=25 * mm), *bullets(
-        f"<b>{xml(m)}</b>: {xml(reason)} — {xml(case_list(codes))}"
+        f"<b>{xml(m)}</b>: {xml(readable(reason, None))} — {xml(case_list(codes))}"
         for (m, reason), codes in reasons.items())]
 
 
@@ -174,7 +175,7 @@ def failed_checks_table(view: ReportView) -> list[Flowable]:
     applicability: list[Flowable] = []
     if not_applicable:
         applicability = [Paragraph("Methods that did not apply:", BODY), *bullets(
-            f"<b>{xml(m)}</b>: {xml(reason)} — {xml(case_list(codes))}"
+            f"<b>{xml(m)}</b>: {xml(readable(reason, None))} — {xml(case_list(codes))}"
             for (m, reason), codes in not_applicable.items())]
     if not groups and not errors:
         return [*heading("Failed checks"),

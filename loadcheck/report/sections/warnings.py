@@ -29,7 +29,8 @@ from loadcheck.report.view import MethodView, ReportView
 LISTED_CASES = 10
 """Case names printed with one warning group; the rest are counted."""
 
-PLAIN_NAMES = {"phi5_assumed": "assumed Φ5", "drive_torque_limit_nm": "drive torque limit"}
+PLAIN_NAMES = {"phi5_assumed": "assumed Φ5", "drive_torque_limit_nm": "drive torque limit",
+               "structure_modes": "structure modes"}
 """Input names in the core's check texts, as words."""
 
 _NUMBER = re.compile(r"[−-]?\d+(?:\.\d+)?")
