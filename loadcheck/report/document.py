@@ -14,7 +14,8 @@ from __future__ import annotations
 import functools
 import os
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from datetime import datetime
 from types import MappingProxyType
 from typing import BinaryIO
@@ -81,12 +82,20 @@ def build_report(
         ``loadcheck_report_figures`` hook (see `loadcheck.report.collect_figures`).
     :param figure_problems: per method id, figures that could not be had, as sentences.
     """
+    with document_symbols(summary):
+        return _build_report(summary, output, figures, figure_problems, options)
+
+
+@contextmanager
+def document_symbols(summary: LoadSummary) -> Iterator[None]:
+    """While it lasts, `symbol` prints every result key as the document does (each
+    column's own symbol, the core's, or the one its description opens with)."""
     given = column_symbols([c for m in summary.results for c in m.table.columns
                             if c.kind in ("factor", "quantity")]
                            + list(summary.rigid_body.quantities.columns))
     token = SYMBOLS.set(MappingProxyType(given))
     try:
-        return _build_report(summary, output, figures, figure_problems, options)
+        yield
     finally:
         SYMBOLS.reset(token)
 

@@ -82,7 +82,7 @@ def test_third_party_method_gets_a_full_section(make_summary, registry, render, 
     assert "t_max = 1.000 s" in text
     assert "acceleration" in text and "deceleration" in text
     # every value with its clause, the error, the warning, the unchecked factor
-    unwrapped = text.replace(" _", "_")  # a long key wraps at its underscores
+    unwrapped = text.replace(" _", "_").replace("_ ", "_")  # keys wrap at underscores
     for label in ("sway_stiffness_n_per_m", "suspension_point_deflection_m", "ACME eq. 7"):
         assert label in unwrapped
     assert "sway model undefined for this case" in text
@@ -108,7 +108,7 @@ def test_comparison_divides_by_the_chosen_reference(make_summary, registry, rend
     assert f"{ratio:.3f}" in text
     # the suspension-point deflection the core gives the fake method is compared
     assert "Largest suspension-point deflection per drive setting" in text
-    assert f"{FAKE_ID}: suspension point deflection" in text
+    assert f"{FAKE_ID}: x2,des" in text  # the core's symbol for it
 
 
 def test_without_a_reference_the_comparison_says_so(make_summary, registry, render, page_texts):

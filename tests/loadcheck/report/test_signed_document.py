@@ -22,6 +22,7 @@ from loadcheck import cli, engine
 from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report import build_report
+from loadcheck.report.document import document_symbols
 from loadcheck.report.sections.warnings import LISTED_CASES, method_groups
 from loadcheck.report.view import ReportView, created_time
 from loadcheck.results import LoadSummary
@@ -55,7 +56,8 @@ def test_every_warning_of_the_console_and_the_json_is_in_the_pdf(demo):
     for warning in summary.warnings:
         assert _flat(warning) in text
     view = ReportView(summary, created_time(summary, None))
-    groups = [g for m in view.methods for g in method_groups(m)]
+    with document_symbols(summary):  # the texts with the symbols the document prints
+        groups = [g for m in view.methods for g in method_groups(m)]
     assert len(groups) >= 5
     for group in groups:
         assert _flat(group.text)[:80] in text, group.text

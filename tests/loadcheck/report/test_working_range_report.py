@@ -14,6 +14,7 @@ from pypdf import PdfReader
 
 from loadcheck import cli
 from loadcheck.records import case_records
+from loadcheck.report.document import document_symbols
 from loadcheck.report.formatting import symbol
 from loadcheck.report.heatmap import SCALE_STOPS, luma, scale_colour
 from loadcheck.report.view import ReportView
@@ -85,9 +86,10 @@ def test_heat_maps_of_the_binding_methods_governing_factors(demo):
     section = _section(text, "Working range", "Method")
     fractions = sorted({f for f in summary.configurations.values["load_fraction"]
                         if f is not None})
-    for key in binding.governing_factors:
-        for fraction in fractions:
-            assert f"{symbol(key)}, load fraction {fraction:g}" in section, (key, fraction)
+    with document_symbols(summary):  # each key by the symbol the document prints
+        for key in binding.governing_factors:
+            for fraction in fractions:
+                assert f"{symbol(key)}, load fraction {fraction:g}" in section, (key, fraction)
     # the governing drive's largest cell is printed in its map
     worst = binding.governing_case
     drive = summary.cases.drive[worst]
