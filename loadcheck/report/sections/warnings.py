@@ -19,7 +19,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck.plausibility import SENSITIVITY_LIMIT
-from loadcheck.report.formatting import symbol, xml
+from loadcheck.report.formatting import plain_words, symbol, xml
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import head, heading, section_heading
 from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
@@ -29,7 +29,8 @@ from loadcheck.report.view import MethodView, ReportView
 LISTED_CASES = 10
 """Case names printed with one warning group; the rest are counted."""
 
-PLAIN_NAMES = {"phi5_assumed": "assumed Φ5", "drive_torque_limit_nm": "drive torque limit"}
+PLAIN_NAMES = {"phi5_assumed": "assumed Φ5", "drive_torque_limit_nm": "drive torque limit",
+               "structure_modes": "structure modes"}
 """Input names in the core's check texts, as words."""
 
 _NUMBER = re.compile(r"[−-]?\d+(?:\.\d+)?")
@@ -55,6 +56,7 @@ class WarningGroup:
 def readable(text: str, method: MethodView | None) -> str:
     """A warning's text with the method's column names written as their symbols
     (``phi9_sway`` → Φ9,sway), so that the document reads in engineering symbols."""
+    text = plain_words(text)
     for name, words in PLAIN_NAMES.items():
         text = re.sub(rf"(?<![\w.\['])(?:design\.)?{name}(?![\w'])", words, text)
     if method is None:

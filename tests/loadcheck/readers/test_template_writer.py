@@ -237,3 +237,12 @@ def test_a_drives_deceleration_reads_back_from_its_column(tmp_path):
     drives = read_workbook(path).crane.drives
     assert drives[0].deceleration_rad_s2 == 0.0021
     assert all(d.deceleration_rad_s2 in (None, d.acceleration_rad_s2) for d in drives[1:])
+
+
+def test_who_accepted_the_binding_method_reads_back_from_its_cell(tmp_path):
+    data = json.loads(EXAMPLE_JSON.read_text(encoding="utf-8"))
+    data["design"]["proof_method_accepted_by"] = "TÜV, letter 2026-11-30, ref. 4711"
+    path = tmp_path / "crane.xlsx"
+    path.write_bytes(template_bytes(CraneDefinition.model_validate(data)))
+    design = read_workbook(path).crane.design
+    assert design.proof_method_accepted_by == "TÜV, letter 2026-11-30, ref. 4711"

@@ -291,7 +291,8 @@ def test_a_workbook_saved_by_libreoffice_before_the_hook_block_and_basis_is_refu
         registry):
     """The example workbook with two cells made formulas, saved by LibreOffice Calc 7.4,
     predates the hook block ('Masses'!C3) and the static acceleration basis
-    ('Design'!C6, where it has the method options' title): refused with both places
+    ('Design'!C6, where it has the method options' title) and who accepted the binding
+    method ('Design'!C7, where it has the options' header): refused with every place
     named, nothing read silently. (Re-saving the fixture needs LibreOffice, which this
     machine lacks; its formula results are read as before up to these two cells.)"""
     from loadcheck.errors import InputError
@@ -305,5 +306,6 @@ def test_a_workbook_saved_by_libreoffice_before_the_hook_block_and_basis_is_refu
     with pytest.raises(InputError) as caught:
         read_input(path, registry)
     found = {p.location: p.message for p in caught.value.problems}
-    assert set(found) == {"'Masses'!B3", "'Design'!B6"}
+    assert set(found) == {"'Masses'!B3", "'Design'!B6", "'Design'!B7"}
     assert "Static acceleration basis" in found["'Design'!B6"]
+    assert "Binding method accepted by" in found["'Design'!B7"]

@@ -59,9 +59,14 @@ def test_the_glance_page_says_where_the_assumption_fails(make_summary, registry,
                 key=lambda r: governing_value(r) or 0)
     value = governing_value(worst)
     assert value is not None and value > summary.crane.design.phi5_assumed
-    assert f"worst C3/D2 with {factor(value)}" in glance.replace("\n", " ")
-    margin = summary.crane.design.phi5_assumed / value - 1
-    assert f"{margin * 100:+.1f} %".replace("-", "\u2212") in glance
+    # the largest utilisation η of the method's strength checks, from the verdicts
+    results = summary.method_results(FAKE_ID)
+    eta, _case = max((u, i) for v in results.verdicts if v.kind == "strength"
+                    for i, u in enumerate(v.utilisation) if u is not None)
+    assert eta > 1
+    flat = glance.replace("\n", " ")
+    assert f"largest utilisation η = {factor(eta)} at C" in flat
+    assert "margin" not in flat
 
 
 def test_third_party_method_gets_a_full_section(make_summary, registry, render, flat_text,
@@ -77,7 +82,7 @@ def test_third_party_method_gets_a_full_section(make_summary, registry, render, 
     assert "t_max = 1.000 s" in text
     assert "acceleration" in text and "deceleration" in text
     # every value with its clause, the error, the warning, the unchecked factor
-    unwrapped = text.replace(" _", "_")  # a long key wraps at its underscores
+    unwrapped = text.replace(" _", "_").replace("_ ", "_")  # keys wrap at underscores
     for label in ("sway_stiffness_n_per_m", "suspension_point_deflection_m", "ACME eq. 7"):
         assert label in unwrapped
     assert "sway model undefined for this case" in text
@@ -103,7 +108,7 @@ def test_comparison_divides_by_the_chosen_reference(make_summary, registry, rend
     assert f"{ratio:.3f}" in text
     # the suspension-point deflection the core gives the fake method is compared
     assert "Largest suspension-point deflection per drive setting" in text
-    assert f"{FAKE_ID}: suspension point deflection" in text
+    assert f"{FAKE_ID}: x2,des" in text  # the core's symbol for it
 
 
 def test_without_a_reference_the_comparison_says_so(make_summary, registry, render, page_texts):
