@@ -159,19 +159,14 @@ QUANTITIES = {
     "coast_time_load_peak_s": _column("s", "coast time t_B of the hoist load's own peak",
                                       "load_peak"),
     "slewing_ring_torque_nm": _column(
-        "N·m", "T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2, the slewing-ring torque of the structure "
-        "the model stands for (J_s = Σ m_i·r_i², without J_drive; signs as eq. 3): its "
-        "largest magnitude over time and coast time, signed (its t_B and time: "
-        "coast_time_ring_torque_s, t_ring_torque_s)", "ring"),
-    "coast_time_ring_torque_s": _column("s", "coast time t_B of the largest slewing-ring "
-                                             "torque", "ring"),
-    "t_ring_torque_s": _column("s", "time of the largest slewing-ring torque", "ring"),
+        "N·m", "T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 (J_s = Σ m_i·r_i², no J_drive; signs "
+        "as eq. 3), largest over time and t_B, signed", "ring"),
+    "coast_time_ring_torque_s": _column("s", "t_B of the largest T_ring", "ring"),
+    "t_ring_torque_s": _column("s", "time of the largest T_ring", "ring"),
     "drive_torque_nm": _column(
-        "N·m", "the drive torque T_ring + J_drive·φ̈ the motion needs: its largest magnitude "
-        "over time and coast time, signed (its t_B and time: coast_time_drive_torque_s, "
-        "t_drive_torque_s); checked against drive_torque_limit_nm as validity", "drive"),
-    "coast_time_drive_torque_s": _column("s", "coast time t_B of the largest drive torque",
-                                         "drive"),
+        "N·m", "T_ring + J_drive·φ̈, the drive torque the motion needs, largest over time "
+        "and t_B, signed; checked against the drive torque limit (validity)", "drive"),
+    "coast_time_drive_torque_s": _column("s", "t_B of the largest drive torque", "drive"),
     "t_drive_torque_s": _column("s", "time of the largest drive torque", "drive"),
     "t_load_peak_s": _column("s", "time of the hoist load's own peak |x1|", "load_peak"),
     "x1_at_t_max_m": _column("m", "x1(t_max), the load's swing at the worst instant", "load"),

@@ -167,16 +167,14 @@ QUANTITIES: dict[str, Column] = {
     "ring_torque_at_t_max_nm": _column("N·m", "slewing-ring torque on the turned parts at "
                                               "t_max (without J_drive·φ̈)", "ring"),
     "slewing_ring_torque_nm": _column(
-        "N·m", "T_ring, the slewing-ring torque on the turned parts (without J_drive·φ̈): its "
-        "largest magnitude over time and coast time, signed (its t_B and time: "
-        "coast_time_ring_torque_s, t_ring_torque_s)", "ring"),
+        "N·m", "T_ring, the slewing-ring torque on the turned parts (no J_drive·φ̈), "
+        "largest over time and t_B, signed", "ring"),
     "coast_time_ring_torque_s": _column("s", "coast time t_B of the largest slewing-ring "
                                              "torque", "ring"),
     "t_ring_torque_s": _column("s", "time of the largest slewing-ring torque", "ring"),
     "drive_torque_nm": _column(
-        "N·m", "the drive torque T_ring + J_drive·φ̈ the motion needs: its largest magnitude "
-        "over time and coast time, signed (its t_B and time: coast_time_drive_torque_s, "
-        "t_drive_torque_s); checked against drive_torque_limit_nm as validity", "ring"),
+        "N·m", "T_ring + J_drive·φ̈, the drive torque the motion needs, largest over time "
+        "and t_B, signed; checked against the drive torque limit (validity)", "ring"),
     "coast_time_drive_torque_s": _column("s", "coast time t_B of the largest drive torque",
                                          "ring"),
     "t_drive_torque_s": _column("s", "time of the largest drive torque", "ring"),

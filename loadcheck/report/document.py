@@ -168,7 +168,7 @@ def _build_report(
     story += [CondPageBreak(120 * mm), *basis_section(view, basis)]
     story += [CondPageBreak(50 * mm), *inputs_section(view, inputs)]
     if working_range is not None:
-        story += [CondPageBreak(90 * mm), *referenced(
+        story += [CondPageBreak(70 * mm), *referenced(
             lambda: working_range_section(view, working_range))]
     for (n, group), section in zip(applied, method_refs, strict=True):
         group_figures = [f for m in group.methods for f in figures.get(m.id, ())]

@@ -641,8 +641,15 @@ def _configuration(
                     facts.append(f"{column.label()} = {quantity(record.value, record.unit)} "
                                  f"{unit_label(record.unit) if record.unit != '1' else ''}"
                                  .rstrip())
+    per_case, constant, twins = _varying_here(
+        [c for c in columns if c.varies == "case"], results)
+    for column, value in constant:
+        facts.append(f"{column.label()} = {quantity(value, column.unit)} "
+                     f"{unit_label(column.unit) if column.unit != '1' else ''}".rstrip())
+    if twins:
+        facts.append("equal in every drive setting here: " + ", ".join(
+            f"{column.label()} = {twin.label()}" for column, twin in twins))
     out.append(Paragraph(xml("; ".join(facts)), NOTE))
-    per_case = [c for c in columns if c.varies == "case"]
     for group in chunks(per_case, APPENDIX_VALUES_PER_TABLE):
         if not group:
             break
@@ -688,6 +695,33 @@ def _configuration(
                     out += table_flowables(table.model_copy(update={
                         "title": f"{view.case_code(result)}: {table.title}"}))
     return out
+
+
+def _varying_here(columns: list[ValueColumn], results: list[CaseResult | None]
+                  ) -> tuple[list[ValueColumn], list[tuple[ValueColumn, float]],
+                             list[tuple[ValueColumn, ValueColumn]]]:
+    """Of one configuration's per-case columns: those that vary over its drive settings
+    and are no copy of an earlier one (the table's columns), those with one value in every
+    drive setting here (printed with the configuration's facts), and those equal to an
+    earlier column in every drive setting (named beside it, e.g. the ring torque's coast
+    time where it is the structure's): nothing is left out, only not repeated."""
+    shown: list[ValueColumn] = []
+    constant: list[tuple[ValueColumn, float]] = []
+    twins: list[tuple[ValueColumn, ValueColumn]] = []
+    values = {id(c): [_value(r, c) for r in results] for c in columns}
+    complete = all(r is not None and r.status == "ok" for r in results)
+    for column in columns:
+        own = values[id(column)]
+        if complete and own and own[0] is not None and all(_same(v, own[0]) for v in own):
+            constant.append((column, own[0]))
+            continue
+        twin = next((c for c in shown if c.unit == column.unit and all(
+            _same(a, b) for a, b in zip(own, values[id(c)], strict=True))), None)
+        if twin is not None and not column.governing:
+            twins.append((column, twin))
+            continue
+        shown.append(column)
+    return shown, constant, twins
 
 
 def _value(result: CaseResult | None, column: ValueColumn) -> float | None:
