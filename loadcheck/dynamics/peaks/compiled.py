@@ -82,10 +82,20 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
         bool(row.undamped), int(row.degree),
     )
     if n >= PARALLEL_FROM_CASES and (threads := _threads()) > 1:
-        kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau)
+        kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau, _TALLY)
     else:
-        kernel.search_batch(*arrays, segment, tau)
+        kernel.search_batch(*arrays, segment, tau, _TALLY)
     return segment.astype(np.intp), tau
+
+
+_TALLY = np.zeros(2, dtype=np.int64)
+
+
+def grid_points() -> tuple[int, int]:
+    """Grid points on the grids of this process's compiled searches so far, and of those
+    the points evaluated (the blocks' corners and the insides of blocks whose bound can
+    reach the best value): what the block bounds save."""
+    return int(_TALLY[0]), int(_TALLY[1])
 
 
 def _threads() -> int:

@@ -23,7 +23,9 @@ import numba
 import numpy as np
 
 from loadcheck.dynamics.peaks.tuning import (
+    ARC_SLACK,
     BLOCK,
+    BOUND_BLOCK,
     BOUND_SLACK,
     FLAT_TOLERANCE,
     HERMITE_STEPS,
@@ -44,6 +46,9 @@ EPS = float(np.finfo(float).eps)
 TWO_PI = 2 * math.pi
 
 jit = numba.njit(cache=True, fastmath=False, nogil=True)
+inline = numba.njit(cache=True, fastmath=False, nogil=True, inline="always")
+"""For the helpers called per grid point or block: no call boundary (numba counts the
+references of every array handed across one)."""
 
 # --- the running best value and the crests of one case ---------------------------------
 # state: float array [best, best_tau]; best_segment in an int array [best_segment, n_crests]
@@ -287,16 +292,62 @@ def _ensure(buffer, rows):
     return bigger
 
 
+@inline
+def _mode_range(wide, undamped, growth, amplitude, start, stop):
+    """(lowest, highest) of Re F over a block from F at its ends, F = G·e^{λτ} with phase
+    advancing by ω·w ≤ π: Re F is ±|F| where the phase passes 0 or π, else it is at an end
+    (scaled by the envelope's growth e^{ζωw} over the block where damped)."""
+    if undamped:
+        r = amplitude
+    else:
+        r = math.sqrt(start.real * start.real + start.imag * start.imag)
+    if wide:
+        return -r, r
+    slack = ARC_SLACK * r
+    if start.imag <= slack and stop.imag >= -slack:  # the phase passes 0
+        high = r
+    elif undamped:
+        high = max(start.real, stop.real)
+    else:
+        high = max(start.real, stop.real * growth)
+        if high < 0:
+            high = max(start.real / growth, stop.real)
+    if start.imag >= -slack and stop.imag <= slack:  # … passes π
+        low = -r
+    elif undamped:
+        low = min(start.real, stop.real)
+    else:
+        low = min(start.real, stop.real * growth)
+        if low > 0:
+            low = min(start.real / growth, stop.real)
+    return low, high
+
+
 @jit
-def _grid_values(selected, poly, osc, lam, undamped, degree, h, counts, values, base, phasor):
-    """q, q̇, q̈ at τ_j = j·h of the selected segments, by multiplication: e^{λ b h} within
-    a block of `BLOCK` points, e^{λ a B h} from block to block (the numpy path's tables)."""
-    n_modes = lam.shape[0]
-    block = phasor[n_modes:2 * n_modes]
-    leap = phasor[2 * n_modes:]
-    for i in range(n_modes):
-        block[i] = np.exp(lam[i] * (h * BLOCK))
-    offset = 0
+def _grid(selected, poly, osc, lam, undamped, degree, h, counts, values, corners, phasor,
+          block_work, amplitudes, floor, at_corners):
+    """q, q̇, q̈ on the grids τ_j = j·h of the selected segments, block by block
+    (w = `BOUND_BLOCK`·h); the largest |q| evaluated.
+
+    ``at_corners``: at the corners τ = k·w only, with the phasors there and per block
+    [k·w, (k + 1)·w] a rigorous bound on |q| (in the corner's last column). Else at the
+    points inside the blocks whose bound exceeds ``floor`` (per segment), from the corner's
+    phasors; the last column becomes 1 for those blocks, 0 for the others. Phasors by
+    multiplication: e^{λh} from point to point, e^{λw} from corner to corner and
+    G·e^{λ a B h} afresh every B = `BLOCK` points (rounding (a + b)·ε, a, b < 100 as a
+    rule). ``phasor`` (6M,): now, at the last corner, e^{λw}, e^{λ a B h}, e^{λBh}, e^{λh}
+    (the last three set by `_block_constants`); ``block_work`` (2M,): e^{ζωw} and whether
+    ω·w may exceed π (then the plain bound). Returns the largest |q| evaluated, the first
+    (segment, j) where it is, and the number of points evaluated."""
+    n = lam.shape[0]
+    width = BOUND_BLOCK * h
+    corners_per_leap = BLOCK // BOUND_BLOCK
+    top = -1.0
+    top_segment = -1
+    top_j = 0
+    evaluated = 0
+    point = 0
+    block = 0
     for s in range(selected.shape[0]):
         if not selected[s]:
             continue
@@ -304,72 +355,152 @@ def _grid_values(selected, poly, osc, lam, undamped, degree, h, counts, values, 
         c1 = poly[s, 1]
         c2 = poly[s, 2]
         c3 = poly[s, 3]
-        for i in range(n_modes):
-            leap[i] = 1.0
-        for j in range(counts[s]):
-            if j % BLOCK == 0:  # G·e^{λ a B h}: error (a + b)·ε, a, b < 100 as a rule
-                for i in range(n_modes):
-                    phasor[i] = osc[s, i] * leap[i]
-                    leap[i] = leap[i] * block[i]
-            tau = j * h
-            q = c0
-            slope = 0.0
-            bend = 0.0
-            if degree:
-                q = c0 + tau * (c1 + tau * (c2 + tau * c3))
-                slope = c1 + tau * (2 * c2 + tau * 3 * c3)
-                bend = 2 * c2 + tau * 6 * c3
-            if undamped:
-                for i in range(n_modes):
-                    f = phasor[i]
-                    omega = lam[i].imag
-                    q += f.real
-                    slope -= omega * f.imag
-                    bend -= omega * omega * f.real
-                    phasor[i] = f * base[i]
+        count = counts[s]
+        n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        for i in range(n):
+            phasor[3 * n + i] = 1.0
+        p_start = 0.0
+        bend_start = 0.0
+        for k in range(n_blocks + 1 if at_corners else n_blocks):
+            first = k * BOUND_BLOCK
+            if at_corners:
+                for i in range(n):
+                    phasor[n + i] = phasor[i]
+                    if k % corners_per_leap == 0:
+                        phasor[i] = osc[s, i] * phasor[3 * n + i]
+                        phasor[3 * n + i] = phasor[3 * n + i] * phasor[4 * n + i]
+                    else:
+                        phasor[i] = phasor[i] * phasor[2 * n + i]
+                stop = first + 1 if k < n_blocks else first
             else:
-                for i in range(n_modes):
-                    f = phasor[i]
-                    q += f.real
-                    f1 = f * lam[i]
-                    slope += f1.real
-                    bend += (f1 * lam[i]).real
-                    phasor[i] = f * base[i]
-            values[offset + j, 0] = q
-            values[offset + j, 1] = slope
-            values[offset + j, 2] = bend
-        offset += counts[s]
+                b = block + k
+                if not corners[b, 2 * n] > floor[s]:
+                    corners[b, 2 * n] = 0.0
+                    continue
+                corners[b, 2 * n] = 1.0
+                for i in range(n):
+                    phasor[i] = complex(corners[b, i], corners[b, n + i])
+                first += 1
+                stop = min(k * BOUND_BLOCK + BOUND_BLOCK, count)
+                evaluated += max(stop - first, 0)
+            for j in range(first, stop):
+                if not at_corners:
+                    for i in range(n):
+                        phasor[i] = phasor[i] * phasor[5 * n + i]
+                tau = j * h
+                q = c0
+                slope = 0.0
+                bend = 0.0
+                if degree:
+                    q = c0 + tau * (c1 + tau * (c2 + tau * c3))
+                    slope = c1 + tau * (2 * c2 + tau * 3 * c3)
+                    bend = 2 * c2 + tau * 6 * c3
+                if undamped:
+                    for i in range(n):
+                        f = phasor[i]
+                        omega = lam[i].imag
+                        q += f.real
+                        slope -= omega * f.imag
+                        bend -= omega * omega * f.real
+                else:
+                    for i in range(n):
+                        f = phasor[i]
+                        q += f.real
+                        f1 = f * lam[i]
+                        slope += f1.real
+                        bend += (f1 * lam[i]).real
+                values[point + j, 0] = q
+                values[point + j, 1] = slope
+                values[point + j, 2] = bend
+                if abs(q) > top:
+                    top = abs(q)
+                    top_segment = s
+                    top_j = j
+            if not at_corners:
+                continue
+            evaluated += 1 if k < n_blocks else 0
+            if k < n_blocks:
+                for i in range(n):
+                    corners[block + k, i] = phasor[i].real
+                    corners[block + k, n + i] = phasor[i].imag
+            tau = k * width
+            p_end = c0
+            bend_end = 0.0
+            if degree:
+                p_end = c0 + tau * (c1 + tau * (c2 + tau * c3))
+                bend_end = 2 * c2 + tau * 6 * c3
+            if k >= 1:  # the block between the last corner and this one
+                gain = max(abs(bend_start), abs(bend_end)) * width * width / 8
+                high = max(p_start, p_end) + gain
+                low = min(p_start, p_end) - gain
+                for i in range(n):
+                    low_i, high_i = _mode_range(block_work[n + i] != 0, undamped,
+                                                block_work[i], amplitudes[s, i],
+                                                phasor[n + i], phasor[i])
+                    low += low_i
+                    high += high_i
+                corners[block + k - 1, 2 * n] = max(high, -low)
+            p_start = p_end
+            bend_start = bend_end
+        point += count
+        block += n_blocks
+    return top, top_segment, top_j, evaluated
+
+
+@jit
+def _block_constants(lam, h, phasor, block_work):
+    """e^{λw}, e^{λBh}, e^{λh} (w = `BOUND_BLOCK`·h, B = `BLOCK`) into ``phasor``, e^{ζωw}
+    and the wide-arc flags into ``block_work``, for `_grid` (once per case)."""
+    n = lam.shape[0]
+    width = BOUND_BLOCK * h
+    for i in range(n):
+        phasor[5 * n + i] = np.exp(lam[i] * h)
+        phasor[2 * n + i] = np.exp(lam[i] * width)
+        phasor[4 * n + i] = np.exp(lam[i] * (h * BLOCK))
+        block_work[i] = math.exp(-lam[i].real * width)  # e^{ζωw}: the envelope's growth
+        block_work[n + i] = 0.0 if lam[i].imag * width <= math.pi * (1 - ARC_SLACK) else 1.0
 
 
 @jit
 def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, bound,
-           curvature, third, end_values, state, index, work, base, phasor, buffers):
-    """Grid, screen, subdivide and refine the selected segments (one pass of `peak_abs`)."""
-    crests, values, ambiguous, fresh, brackets, flats, found, samples = buffers
+           curvature, third, end_values, amplitudes, state, index, work, phasor, buffers):
+    """Grid, screen, subdivide and refine the selected segments (one pass of `peak_abs`).
+
+    The grid is evaluated block by block (`BOUND_BLOCK` intervals): first at the blocks'
+    corners, with a rigorous bound on |q| over each block; the points inside only for the
+    blocks whose bound can reach the best value so far. A block left out holds no value
+    within `TIE_TOLERANCE` of the maximum, so the answer is that of the whole grid."""
+    crests, values, ambiguous, fresh, brackets, flats, found, samples, corners = buffers
     n_segments = selected.shape[0]
+    n_modes = lam.shape[0]
     total = 0
+    n_blocks = 0
     for s in range(n_segments):
         if selected[s]:
             total += counts[s]
+            n_blocks += (counts[s] + BOUND_BLOCK - 1) // BOUND_BLOCK
     if total == 0:
         return buffers
     values = _ensure(values, total)
-    _grid_values(selected, poly, osc, lam, undamped, degree, h, counts, values, base, phasor)
-    # the best grid value raises the best (the first of equal ones, as numpy's argmax)
-    top = -1.0
-    top_segment = -1
-    top_j = 0
-    offset = 0
+    corners = _ensure(corners, n_blocks)
+    block_work = work[4 + n_segments:]
+    floor = work[4:4 + n_segments]
+    top, top_segment, top_j, at_corners = _grid(
+        selected, poly, osc, lam, undamped, degree, h, counts, values, corners, phasor,
+        block_work, amplitudes, floor, True)
+    reachable = max(state[0], top) * KEEP
     for s in range(n_segments):
-        if not selected[s]:
-            continue
-        for j in range(counts[s]):
-            magnitude = abs(values[offset + j, 0])
-            if magnitude > top:
-                top = magnitude
-                top_segment = s
-                top_j = j
-        offset += counts[s]
+        floor[s] = reachable - ROUNDING * bound[s]
+    top_inside, segment_inside, j_inside, inside_points = _grid(
+        selected, poly, osc, lam, undamped, degree, h, counts, values, corners, phasor,
+        block_work, amplitudes, floor, False)
+    index[2] += total
+    index[3] += at_corners + inside_points
+    # the best grid value raises the best (the first of equal ones, as numpy's argmax)
+    if top_inside > top or (top_inside == top and segment_inside >= 0 and (
+            segment_inside < top_segment
+            or (segment_inside == top_segment and j_inside < top_j))):
+        top, top_segment, top_j = top_inside, segment_inside, j_inside
     if top_segment >= 0:
         _offer(state, index, top_segment, top_j * h, top)
 
@@ -380,66 +511,73 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
     n_brackets = 0
     n_flats = 0
     offset = 0
+    block = 0
     for s in range(n_segments):
         if not selected[s]:
             continue
         count = counts[s]
         threshold = limit - (curvature[s] * h**2 / 8 + ROUNDING * bound[s])
         end_hot = abs(end_values[s]) > threshold
-        for j in range(count):
-            last = j + 1 >= count
-            hot = abs(values[offset + j, 0]) > threshold
-            if last:
-                hot = hot or end_hot
-            else:
-                hot = hot or abs(values[offset + j + 1, 0]) > threshold
-            if not hot:
-                continue
-            tau_a = j * h
-            q_a = values[offset + j, 0]
-            slope_a = values[offset + j, 1]
-            bend_a = values[offset + j, 2]
-            if last:
-                tau_b = t_length[s]
-                _at(poly, osc, lam, s, tau_b, 2, undamped, work)
-                q_b = end_values[s]
-                slope_b = work[1]
-                bend_b = work[2]
-            else:
-                tau_b = tau_a + h
-                q_b = values[offset + j + 1, 0]
-                slope_b = values[offset + j + 1, 1]
-                bend_b = values[offset + j + 1, 2]
-            kind, reach = _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b,
-                                  curvature[s], third[s], limit, best)
-            if kind == 1:
-                ambiguous = _ensure(ambiguous, n_ambiguous + 1)
-                ambiguous[n_ambiguous, 0] = s
-                ambiguous[n_ambiguous, 1] = tau_a
-                ambiguous[n_ambiguous, 2] = tau_b
-                n_ambiguous += 1
-            elif kind == 2:
-                brackets = _ensure(brackets, n_brackets + 1)
-                b = brackets[n_brackets]
-                b[0] = s
-                b[1] = tau_a
-                b[2] = tau_b
-                b[3] = slope_a
-                b[4] = slope_b
-                b[5] = bend_a
-                b[6] = bend_b
-                b[7] = reach
-                n_brackets += 1
-            elif kind == 3:
-                flats = _ensure(flats, n_flats + 2)
-                flats[n_flats, 0] = s
-                flats[n_flats, 1] = tau_a
-                flats[n_flats, 2] = q_a
-                flats[n_flats + 1, 0] = s
-                flats[n_flats + 1, 1] = tau_b
-                flats[n_flats + 1, 2] = q_b
-                n_flats += 2
+        n_blocks_s = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        for k_block in range(n_blocks_s):
+            if not corners[block + k_block, 2 * n_modes]:
+                continue  # a block that cannot reach the best value
+            start = k_block * BOUND_BLOCK
+            for j in range(start, min(start + BOUND_BLOCK, count)):
+                last = j + 1 >= count
+                hot = abs(values[offset + j, 0]) > threshold
+                if last:
+                    hot = hot or end_hot
+                else:
+                    hot = hot or abs(values[offset + j + 1, 0]) > threshold
+                if not hot:
+                    continue
+                tau_a = j * h
+                q_a = values[offset + j, 0]
+                slope_a = values[offset + j, 1]
+                bend_a = values[offset + j, 2]
+                if last:
+                    tau_b = t_length[s]
+                    _at(poly, osc, lam, s, tau_b, 2, undamped, work)
+                    q_b = end_values[s]
+                    slope_b = work[1]
+                    bend_b = work[2]
+                else:
+                    tau_b = tau_a + h
+                    q_b = values[offset + j + 1, 0]
+                    slope_b = values[offset + j + 1, 1]
+                    bend_b = values[offset + j + 1, 2]
+                kind, reach = _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b,
+                                      curvature[s], third[s], limit, best)
+                if kind == 1:
+                    ambiguous = _ensure(ambiguous, n_ambiguous + 1)
+                    ambiguous[n_ambiguous, 0] = s
+                    ambiguous[n_ambiguous, 1] = tau_a
+                    ambiguous[n_ambiguous, 2] = tau_b
+                    n_ambiguous += 1
+                elif kind == 2:
+                    brackets = _ensure(brackets, n_brackets + 1)
+                    b = brackets[n_brackets]
+                    b[0] = s
+                    b[1] = tau_a
+                    b[2] = tau_b
+                    b[3] = slope_a
+                    b[4] = slope_b
+                    b[5] = bend_a
+                    b[6] = bend_b
+                    b[7] = reach
+                    n_brackets += 1
+                elif kind == 3:
+                    flats = _ensure(flats, n_flats + 2)
+                    flats[n_flats, 0] = s
+                    flats[n_flats, 1] = tau_a
+                    flats[n_flats, 2] = q_a
+                    flats[n_flats + 1, 0] = s
+                    flats[n_flats + 1, 1] = tau_b
+                    flats[n_flats + 1, 2] = q_b
+                    n_flats += 2
         offset += count
+        block += n_blocks_s
     for k in range(n_flats):
         crests = _crest(state, index, crests, int(flats[k, 0]), flats[k, 1], abs(flats[k, 2]))
 
@@ -522,7 +660,7 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
         n_found += 1
     for k in range(n_found):
         crests = _crest(state, index, crests, int(found[k, 0]), found[k, 1], found[k, 2])
-    return crests, values, ambiguous, fresh, brackets, flats, found, samples
+    return crests, values, ambiguous, fresh, brackets, flats, found, samples, corners
 
 
 @jit
@@ -566,7 +704,7 @@ def _single_mode(s, poly, osc, lam, t_length, state, index, crests):
 
 @numba.njit(cache=True, nogil=True, inline="always")  # no call boundary per case
 def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, segment_work,
-                 flags, counts, state, index, work, speed, base, phasor, buffers):
+                 flags, counts, state, index, work, moduli, phasor, buffers):
     """(segment, τ) of the earliest crest within `TIE_TOLERANCE` of the maximum of |q|."""
     n_segments = t_start.shape[0]
     n_modes = lam.shape[0]
@@ -580,7 +718,7 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
     selected = flags[2]
     state[0] = 0.0  # best, its τ
     state[1] = 0.0
-    index[0] = -1  # best segment, number of crests
+    index[0] = -1  # best segment, number of crests (index[2:]: the tally, kept)
     index[1] = 0
     crests = buffers[0]
 
@@ -616,7 +754,7 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
     # bounds on |q|, |q̈|, |q⃛| per segment; single-mode segments solved outright
     slack = 1 + BOUND_SLACK
     for i in range(n_modes):
-        speed[i] = abs(lam[i])
+        moduli[0, i] = abs(lam[i])
     for s in range(n_segments):
         length = t_length[s]
         magnitude = abs(poly[s, 0])
@@ -627,7 +765,8 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
         for i in range(n_modes):
             g = osc[s, i]
             amplitude = math.sqrt(g.real * g.real + g.imag * g.imag)
-            omega = speed[i]
+            moduli[1 + s, i] = amplitude
+            omega = moduli[0, i]
             second = amplitude * (omega * omega)
             amplitude_sum += amplitude
             curve += second
@@ -664,8 +803,7 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
         fastest = max(fastest, abs(lam[i]))
     by_period = TWO_PI / fastest if fastest > 0 else math.inf
     step = min(by_period / POINTS_PER_PERIOD, window / POINTS_PER_WINDOW)
-    for i in range(n_modes):
-        base[i] = np.exp(lam[i] * step)
+    _block_constants(lam, step, phasor, work[4 + n_segments:])
     first = 0
     score = -math.inf
     for s in range(n_segments):
@@ -676,18 +814,18 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
             score = bound[s]
             first = s
     buffers = (crests, buffers[1], buffers[2], buffers[3], buffers[4], buffers[5],
-               buffers[6], buffers[7])
+               buffers[6], buffers[7], buffers[8])
     if gridded[first] and bound[first] > state[0] * KEEP:
         selected[first] = True
         buffers = _phase(selected, t_length, poly, osc, lam, undamped, degree, step, counts,
-                         bound, curvature, third, end_values, state, index, work, base,
+                         bound, curvature, third, end_values, moduli[1:], state, index, work,
                          phasor, buffers)
     limit = state[0] * KEEP
     for s in range(n_segments):
         selected[s] = gridded[s] and s != first and bound[s] > limit
     buffers = _phase(selected, t_length, poly, osc, lam, undamped, degree, step, counts,
-                     bound, curvature, third, end_values, state, index, work, base, phasor,
-                     buffers)
+                     bound, curvature, third, end_values, moduli[1:], state, index, work,
+                     phasor, buffers)
     crests = buffers[0]
 
     # the earliest crest within TIE_TOLERANCE of the maximum (`earliest_top_crest`)
@@ -710,44 +848,52 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
 
 @jit
 def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, stop,
-           out_segment, out_tau):
-    """Cases first … stop − 1 with one set of scratch space."""
+           out_segment, out_tau, tally):
+    """Cases first … stop − 1 with one set of scratch space; ``tally`` (2,) adds the grid
+    points of the cases' grids and the points evaluated (corners and blocks' insides)."""
     n_segments = t_start.shape[1]
     n_modes = lam.shape[1]
     segment_work = np.empty((5, n_segments))
     flags = np.zeros((3, n_segments), dtype=np.bool_)
     counts = np.zeros(n_segments, dtype=np.int64)
     state = np.zeros(2)
-    index = np.zeros(2, dtype=np.int64)
-    work = np.empty(4)
-    speed = np.empty(n_modes)
-    base = np.empty(n_modes, dtype=np.complex128)
-    phasor = np.empty(3 * n_modes, dtype=np.complex128)
+    index = np.zeros(4, dtype=np.int64)
+    work = np.empty(4 + n_segments + 2 * n_modes)
+    moduli = np.empty((n_segments + 1, n_modes))  # |λ_i|; |G_si| of segment s in row 1 + s
+    phasor = np.empty(6 * n_modes, dtype=np.complex128)
     buffers = (np.empty((32, 3)), np.empty((256, 3)), np.empty((32, 3)),
                np.empty((32, 3)), np.empty((32, 8)), np.empty((8, 3)),
-               np.empty((32, 3)), np.empty((64, 4)))
+               np.empty((32, 3)), np.empty((64, 4)), np.empty((64, 2 * n_modes + 1)))
     for c in range(first, stop):
         segment, tau, buffers = _search_case(
             t_start[c], t_length[c], poly[c], osc[c], lam[c], window[c], undamped, degree,
-            segment_work, flags, counts, state, index, work, speed, base, phasor, buffers)
+            segment_work, flags, counts, state, index, work, moduli, phasor, buffers)
         out_segment[c] = segment
         out_tau[c] = tau
+    tally[0] += index[2]
+    tally[1] += index[3]
 
 
 @jit
 def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree,
-                 out_segment, out_tau):
+                 out_segment, out_tau, tally):
     """Every case of a batch, one after the other: arrays cases first, (n, S),
-    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,)."""
+    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``tally`` (2,) int64 adds the
+    grid points and the points evaluated."""
     _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, 0,
-           t_start.shape[0], out_segment, out_tau)
+           t_start.shape[0], out_segment, out_tau, tally)
 
 
 @numba.njit(cache=True, parallel=True, nogil=True)
 def search_batch_parallel(t_start, t_length, poly, osc, lam, window, undamped, degree,
-                          chunks, out_segment, out_tau):
+                          chunks, out_segment, out_tau, tally):
     """`search_batch` in ``chunks`` chunks over the threads (compiled on first use only)."""
     n = t_start.shape[0]
+    tallies = np.zeros((chunks, 2), dtype=np.int64)
     for chunk in numba.prange(chunks):
         _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree,
-               chunk * n // chunks, (chunk + 1) * n // chunks, out_segment, out_tau)
+               chunk * n // chunks, (chunk + 1) * n // chunks, out_segment, out_tau,
+               tallies[chunk])
+    for chunk in range(chunks):
+        tally[0] += tallies[chunk, 0]
+        tally[1] += tallies[chunk, 1]

@@ -32,6 +32,15 @@ POINTS_PER_WINDOW = 16
 BLOCK = 16
 """B: grid points per row of the matrix product (the length of the short table)."""
 
+BOUND_BLOCK = 4
+"""Grid intervals per block bound of the compiled path: a rigorous bound on |q| over each
+run of this many intervals, from the phasors at its two ends (`kernel`), and the points
+inside are evaluated only where that bound can reach the best value."""
+
+ARC_SLACK = 1e-6
+"""Relative margin on the imaginary parts when a block bound asks whether a mode's phase
+passes 0 or π inside the block: rounding of the phasors can only widen the bound."""
+
 CHUNK_POINTS = 200_000
 """Grid points evaluated at once (cases × points), to bound memory."""
 

@@ -125,3 +125,28 @@ def test_rest_and_short_windows_agree(monkeypatch):
     assert_same(reference, compiled)
     assert_same(*both(monkeypatch, system, p.load_vector(get("radius_m")), s, LOAD,
                       rng.uniform(0.01, 2.0, 200)))
+
+
+@pytest.mark.parametrize("n_modes", [2, 3, 5])
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.0, 0.03])
+def test_the_pendulum_on_n_structure_modes_agrees(n_modes, profile, zeta, monkeypatch):
+    """`structure_modes.NModeModel` (the stoelzner2020-nmode method's systems): the load's
+    swing, the suspension point and every other mode's coordinate."""
+    from loadcheck.dynamics.structure_modes import NModeModel, StructureModes
+    from loadcheck.dynamics.vibration_model import rope_stiffness
+
+    rng = np.random.default_rng(4000 + 10 * n_modes + len(profile) + int(100 * zeta))
+    n = N_CASES // 3
+    _, get, s = excitations(rng, n, profile)
+    omega = np.sort(rng.uniform(0.6, 12.0, (n, n_modes)), axis=1)
+    phi = rng.uniform(0.002, 0.012, (n, n_modes)) * rng.choice([-1.0, 1.0], (n, n_modes))
+    share = rng.dirichlet(np.ones(n_modes), n)  # p_i, Σ p_i = 1
+    radius = get("radius_m")
+    model = NModeModel(get("load_kg"), rope_stiffness(get("load_kg"), get("rope_length_m")),
+                       radius, StructureModes(omega, phi, share * radius[:, None] / phi))
+    mass, stiffness, load = model.matrices()
+    system = modal_system(mass, stiffness, zeta)
+    window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n), 60.0)
+    for dof in range(n_modes + 1):
+        assert_same(*both(monkeypatch, system, load, s, dof, window))
