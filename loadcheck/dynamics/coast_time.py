@@ -14,8 +14,15 @@ Where the maximiser jumps from one peak to another, f' can only jump upwards (f 
 upper envelope of smooth branches), so every interior local maximum of f lies where f'
 passes through zero from + to −. The search samples f and f' on a grid of t_B finer
 than the fastest period, brackets every such sign change and refines it with the
-Illinois variant of regula falsi on f' = 0; each evaluation of f is an exact
-`peak_abs`. The ends of the range are candidates too.
+Illinois variant of regula falsi on f' = 0 (the secant on the exact slope: Newton's
+step would need f'', which the envelope theorem does not give); each evaluation of f is
+an exact `peak_abs`. The ends of the range are candidates too.
+
+It stops where the answer is known: the grid is first `COARSE_PER_PERIOD` per period,
+and an interval of it gets its midpoint (the `GRID_PER_PERIOD` grid) only where f could
+come within `PROMISING` of the best value found (extrapolated along the slope at either
+end); a bracket is refined only where the tangents at its ends could reach that far; a
+refinement ends at `COAST_TIME_TOLERANCE_S` on t_B (bracket width or step).
 """
 
 from __future__ import annotations
@@ -33,7 +40,16 @@ from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
 from loadcheck.dynamics.response import response
 
 GRID_PER_PERIOD = 16
-"""Coast-time grid points per period of the fastest mode."""
+"""Coast-time grid points per period of the fastest mode where f could be near its top."""
+
+COARSE_PER_PERIOD = 8
+"""… and everywhere (every other point of the fine grid)."""
+
+PROMISING = 1e-2
+"""A t_B interval is searched further only if a straight line along f's slope at one of
+its ends, over the interval's width, comes within this fraction of the best value found
+(for f concave there an upper bound; 1 % keeps a wide margin for the curvature): the
+global maximum lies 1e-9 or less below the best, local maxima further below cannot win."""
 
 GRID_MAX = 4000
 """Grid points at most per case (ranges longer than that get a coarser grid)."""
@@ -50,10 +66,12 @@ flat (an error δ in t_B changes it by about ½·ω²·f·δ²), but the simulta
 
 @dataclass(frozen=True)
 class CoastTimeSearch:
-    """Worst coast time per case and the peak there (a `Peak` of the batch)."""
+    """Worst coast time per case and the peak there (a `Peak` of the batch); the
+    evaluations of f it took (`peak_abs` cases, the final one included)."""
 
     coast_time_s: FloatArray
     peak: Peak
+    evaluations: int = 0
 
 
 def worst_coast_time(
@@ -104,22 +122,50 @@ def worst_coast_time(
         slope = np.sign(peak.value) * u_dot[:, dof, 0]
         return peak, np.abs(peak.value), slope
 
+    evaluations = 0
+
+    def counted(case: np.ndarray, coast: np.ndarray) -> tuple[FloatArray, FloatArray]:
+        nonlocal evaluations
+        evaluations += case.size
+        _, value, slope = evaluate(case, coast)
+        return value, slope
+
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     span = high - low
-    n_grid = np.clip(np.ceil(span / (period / GRID_PER_PERIOD)), 1, GRID_MAX).astype(int) + 1
-    case = np.repeat(np.arange(n_cases), n_grid)
-    offsets = np.concatenate([np.linspace(0.0, 1.0, n) for n in n_grid])
+    n_intervals = np.clip(np.ceil(span / (period / COARSE_PER_PERIOD)), 1,
+                          GRID_MAX // 2).astype(int)
+    case = np.repeat(np.arange(n_cases), n_intervals + 1)
+    offsets = np.concatenate([np.linspace(0.0, 1.0, n + 1) for n in n_intervals])
     coast = low[case] + span[case] * offsets
-    _, value, slope = evaluate(case, coast)
-
+    value, slope = counted(case, coast)
     _argmax_per_case(case, value, n_cases)  # every case has a coast time
 
-    starts = np.cumsum(n_grid) - n_grid
-    same_case = np.ones(case.size - 1, dtype=bool)
-    same_case[starts[1:] - 1] = False
-    rising = (slope[:-1] > 0) & (slope[1:] < 0) & same_case
-    index = np.nonzero(rising)[0]
+    # the midpoints of the intervals where f could come near the best value
+    left = _interval_starts(case)
+    width = coast[left + 1] - coast[left]
+    reach = np.maximum(value[left] + np.abs(slope[left]) * width,
+                       value[left + 1] + np.abs(slope[left + 1]) * width)
+    best = _best_per_case(case, value, n_cases)
+    near = left[(reach >= best[case[left]] * (1 - PROMISING)) & (width > 0)]
+    if near.size:
+        middle = 0.5 * (coast[near] + coast[near + 1])
+        v, g = counted(case[near], middle)
+        order = np.lexsort((np.concatenate([coast, middle]),
+                            np.concatenate([case, case[near]])))
+        case = np.concatenate([case, case[near]])[order]
+        coast = np.concatenate([coast, middle])[order]
+        value = np.concatenate([value, v])[order]
+        slope = np.concatenate([slope, g])[order]
+        best = _best_per_case(case, value, n_cases)
+
+    # brackets of f' from + to − whose tangents could reach near the best value
+    left = _interval_starts(case)
+    left = left[(slope[left] > 0) & (slope[left + 1] < 0)]
+    g_a, g_b = slope[left], slope[left + 1]
+    rise = (value[left + 1] - value[left] - g_b * (coast[left + 1] - coast[left])) / (g_a - g_b)
+    top = value[left] + g_a * np.maximum(rise, 0.0)  # where the tangents at the ends meet
+    index = left[top >= best[case[left]] * (1 - PROMISING)]
     if index.size:
         bracket_case = case[index]
         lo, hi = coast[index].copy(), coast[index + 1].copy()
@@ -128,34 +174,53 @@ def worst_coast_time(
         x = lo.copy()
         value_x = np.zeros(index.size)
         active = np.arange(index.size)
-        for _ in range(ITERATIONS):
+        for iteration in range(ITERATIONS):
             if active.size == 0:
                 break
             a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
             trial = (a * gb - bb * ga) / (gb - ga)
             trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
-            _, v, g = evaluate(bracket_case[active], trial)
+            v, g = counted(bracket_case[active], trial)
+            moved = np.abs(trial - x[active])
             x[active], value_x[active] = trial, v
-            left = g > 0
+            left_side = g > 0
             # Illinois: halve the stale end's slope when the same end is kept twice
-            keep_side = np.where(left, 1, -1)
+            keep_side = np.where(left_side, 1, -1)
             stale = side[active] == keep_side
-            lo[active] = np.where(left, trial, a)
-            g_lo[active] = np.where(left, g, np.where(stale, ga / 2, ga))
-            hi[active] = np.where(left, bb, trial)
-            g_hi[active] = np.where(left, np.where(stale, gb / 2, gb), g)
+            lo[active] = np.where(left_side, trial, a)
+            g_lo[active] = np.where(left_side, g, np.where(stale, ga / 2, ga))
+            hi[active] = np.where(left_side, bb, trial)
+            g_hi[active] = np.where(left_side, np.where(stale, gb / 2, gb), g)
             side[active] = keep_side
-            width = hi[active] - lo[active]
-            done = (width <= np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))) | (g == 0)
+            settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))
+            done = (hi[active] - lo[active] <= settled) | (g == 0)
+            if iteration:  # a step below the tolerance: superlinear, so converged
+                done |= moved <= settled
             active = active[~done]
-        best_coast = _earliest_top(np.concatenate([case, bracket_case]),
-                                   np.concatenate([coast, x]),
-                                   np.concatenate([value, value_x]), n_cases)
+        # a refined maximum stands for its bracket: the bracket's ends (on its slopes,
+        # within the tie tolerance of it where f is flat) are no candidates of their own
+        candidate = np.ones(case.size, dtype=bool)
+        candidate[index] = candidate[index + 1] = False
+        best_coast = _earliest_top(np.concatenate([case[candidate], bracket_case]),
+                                   np.concatenate([coast[candidate], x]),
+                                   np.concatenate([value[candidate], value_x]), n_cases)
     else:
         best_coast = _earliest_top(case, coast, value, n_cases)
 
     final, _, _ = evaluate(np.arange(n_cases), best_coast)
-    return CoastTimeSearch(coast_time_s=best_coast, peak=final)
+    return CoastTimeSearch(coast_time_s=best_coast, peak=final,
+                           evaluations=evaluations + n_cases)
+
+
+def _interval_starts(case: np.ndarray) -> np.ndarray:
+    """Rows i with row i + 1 of the same case (rows grouped by case, t_B ascending)."""
+    return np.flatnonzero(case[:-1] == case[1:])
+
+
+def _best_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> FloatArray:
+    best = np.full(n_cases, -np.inf)
+    np.maximum.at(best, case, value)
+    return best
 
 
 def _earliest_top(case: np.ndarray, coast: FloatArray, value: FloatArray,

@@ -7,7 +7,9 @@ import pytest
 
 from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
 from loadcheck.dynamics.coast_time import worst_coast_time
-from loadcheck.dynamics.vibration_model import STRUCTURE, identify
+from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
+
+from .coast_time_reference import grid_search
 
 
 def _brute_force(system, load, profile, speed, acceleration, jerk, low, high, t_end):
@@ -110,3 +112,37 @@ def test_of_equal_maxima_over_t_b_the_shortest_is_taken():
     assert t_b + period <= 20.0 and peak(t_b + period) == pytest.approx(top, rel=1e-9)
     if t_b >= period:
         assert peak(t_b - period) < top * (1 - 1e-9)
+
+
+@pytest.mark.parametrize(("profile", "zeta", "dof"), [
+    ("rectangular", 0.0, STRUCTURE), ("jerk_limited", 0.0, STRUCTURE),
+    ("rectangular", 0.05, STRUCTURE), ("rectangular", 0.0, LOAD), ("jerk_limited", 0.03, LOAD),
+])
+def test_the_search_that_stops_early_gives_the_factors_of_the_whole_grid(profile, zeta, dof,
+                                                                       random_model):
+    """Against the search before it stopped early (`coast_time_reference`: the whole
+    16-per-period grid, every bracket refined): the same peaks to 1e-10, or a higher one
+    where that grid missed a local maximum (which the full grid's own values confirm:
+    the higher value is an exact `peak_abs` at the t_B found)."""
+    rng = np.random.default_rng(11 + len(profile) + int(100 * zeta) + dof)
+    cases = [random_model(rng) for _ in range(60)]
+    get = lambda k: np.array([c[k] for c in cases])  # noqa: E731
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+    load = p.load_vector(get("radius_m"))
+    speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
+    arguments = (system, load, profile, speed, acceleration, jerk, 0.0, 20.0, dof, 60.0)
+    whole = grid_search(*arguments)
+    found = worst_coast_time(*arguments)
+    ours, theirs = np.abs(found.peak.value), np.abs(whole.peak.value)
+    assert np.all(ours >= theirs * (1 - 1e-10))
+    same = ours <= theirs * (1 + 1e-10)
+    assert np.count_nonzero(~same) <= 3
+    np.testing.assert_allclose(found.peak.q[same], whole.peak.q[same], rtol=1e-10,
+                               atol=1e-10 * np.abs(whole.peak.q).max())
+    s = slewing_acceleration(profile, speed, acceleration, found.coast_time_s, jerk)
+    direct = peak_abs(system, load, s, dof, 60.0)
+    np.testing.assert_allclose(np.abs(direct.value), ours, rtol=1e-14)
+    assert found.evaluations < 0.7 * whole.evaluations

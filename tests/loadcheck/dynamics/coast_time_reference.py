@@ -1,0 +1,129 @@
+"""The continuous coast-time search as it was before it stopped early (issue 23): the
+whole 16-per-period grid of t_B, every bracket refined to 1e-9 s or 1e-12 relative width.
+The reference the current search is tested against (`test_coast_time`)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from loadcheck.dynamics.coast_time import (
+    COAST_TIME_TOLERANCE_S,
+    GRID_MAX,
+    GRID_PER_PERIOD,
+    ITERATIONS,
+    CoastTimeSearch,
+    _argmax_per_case,
+    _earliest_top,
+)
+from loadcheck.dynamics.excitation import FloatArray
+from loadcheck.dynamics.modal import ModalSystem
+from loadcheck.dynamics.peaks import Peak, peak_abs
+from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
+from loadcheck.dynamics.response import response
+
+
+def grid_search(
+    system: ModalSystem,
+    load: ArrayLike,
+    profile: str,
+    speed_rad_s: ArrayLike,
+    acceleration_rad_s2: ArrayLike,
+    jerk_time_s: ArrayLike | None,
+    coast_time_min_s: ArrayLike,
+    coast_time_max_s: ArrayLike,
+    dof: int,
+    t_end: ArrayLike,
+    tolerance_s: float = COAST_TIME_TOLERANCE_S,
+) -> CoastTimeSearch:
+    """t_B in [min, max] with the largest max_t |q_dof(t)| over [0, t_end], per case.
+
+    Arrays have shape (n_cases,) or broadcast to it; ``system`` has one system per case
+    (or one for all). ``t_end`` is fixed per case, the same for every t_B. A bracket of
+    t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
+    is wider (0: the relative width alone).
+    """
+    speed, acceleration, low, high, window = (
+        np.atleast_1d(np.asarray(a, dtype=float))
+        for a in np.broadcast_arrays(
+            speed_rad_s, acceleration_rad_s2, coast_time_min_s, coast_time_max_s, t_end
+        )
+    )
+    n_cases = speed.size
+    jerk = None if jerk_time_s is None else np.broadcast_to(
+        np.asarray(jerk_time_s, dtype=float), (n_cases,)
+    )
+    if np.any(low < 0) or np.any(high < low):
+        raise ValueError("the coast-time range must satisfy 0 ≤ min ≤ max")
+    if system.n_cases == 1 and n_cases > 1:
+        system = system.take(np.zeros(n_cases, dtype=np.intp))
+    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
+
+    evaluations = 0
+
+    def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
+        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
+        nonlocal evaluations
+        evaluations += case.size
+        j = None if jerk is None else jerk[case]
+        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j)
+        rows = system.take(case)
+        peak = peak_abs(rows, b[case], excitation, dof, window[case])
+        braking = speed[case] / acceleration[case] + coast
+        phase = acceleration_phase(profile, speed[case], acceleration[case], j)
+        _, u_dot = response(rows, b[case], phase, (peak.t_max - braking)[:, None])
+        slope = np.sign(peak.value) * u_dot[:, dof, 0]
+        return peak, np.abs(peak.value), slope
+
+    omega = np.max(system.natural_frequencies_rad_s, axis=1)
+    period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+    span = high - low
+    n_grid = np.clip(np.ceil(span / (period / GRID_PER_PERIOD)), 1, GRID_MAX).astype(int) + 1
+    case = np.repeat(np.arange(n_cases), n_grid)
+    offsets = np.concatenate([np.linspace(0.0, 1.0, n) for n in n_grid])
+    coast = low[case] + span[case] * offsets
+    _, value, slope = evaluate(case, coast)
+
+    _argmax_per_case(case, value, n_cases)  # every case has a coast time
+
+    starts = np.cumsum(n_grid) - n_grid
+    same_case = np.ones(case.size - 1, dtype=bool)
+    same_case[starts[1:] - 1] = False
+    rising = (slope[:-1] > 0) & (slope[1:] < 0) & same_case
+    index = np.nonzero(rising)[0]
+    if index.size:
+        bracket_case = case[index]
+        lo, hi = coast[index].copy(), coast[index + 1].copy()
+        g_lo, g_hi = slope[index].copy(), slope[index + 1].copy()
+        side = np.zeros(index.size, dtype=int)
+        x = lo.copy()
+        value_x = np.zeros(index.size)
+        active = np.arange(index.size)
+        for _ in range(ITERATIONS):
+            if active.size == 0:
+                break
+            a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
+            trial = (a * gb - bb * ga) / (gb - ga)
+            trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
+            _, v, g = evaluate(bracket_case[active], trial)
+            x[active], value_x[active] = trial, v
+            left = g > 0
+            # Illinois: halve the stale end's slope when the same end is kept twice
+            keep_side = np.where(left, 1, -1)
+            stale = side[active] == keep_side
+            lo[active] = np.where(left, trial, a)
+            g_lo[active] = np.where(left, g, np.where(stale, ga / 2, ga))
+            hi[active] = np.where(left, bb, trial)
+            g_hi[active] = np.where(left, np.where(stale, gb / 2, gb), g)
+            side[active] = keep_side
+            width = hi[active] - lo[active]
+            done = (width <= np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))) | (g == 0)
+            active = active[~done]
+        best_coast = _earliest_top(np.concatenate([case, bracket_case]),
+                                   np.concatenate([coast, x]),
+                                   np.concatenate([value, value_x]), n_cases)
+    else:
+        best_coast = _earliest_top(case, coast, value, n_cases)
+
+    final, _, _ = evaluate(np.arange(n_cases), best_coast)
+    return CoastTimeSearch(coast_time_s=best_coast, peak=final, evaluations=evaluations)
