@@ -1,0 +1,58 @@
+"""Benchmark of the continuous coast-time search (issue 23): evaluations and CPU time per
+case, the search that stops early against the whole 16-per-period grid it replaced
+(`tests/loadcheck/dynamics/coast_time_reference.py`), on the same random vibration-model
+cases (t_B in [0, 20] s, 60 s window), on the path ``LOADCHECK_SOLVER`` chooses.
+
+    python tests/benchmarks/bench_coast_time.py [--cases N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from loadcheck.dynamics import modal_system  # noqa: E402
+from loadcheck.dynamics.coast_time import worst_coast_time  # noqa: E402
+from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify  # noqa: E402
+from tests.loadcheck.dynamics.coast_time_reference import grid_search  # noqa: E402
+from tests.loadcheck.dynamics.conftest import random_vibration_model  # noqa: E402
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=100)
+    n = parser.parse_args().cases
+    print(f"{'cases':<28}{'evaluations/case':>22}{'ms/case (CPU)':>20}{'largest diff':>14}")
+    for profile, zeta, dof in (("rectangular", 0.0, STRUCTURE), ("jerk_limited", 0.0, STRUCTURE),
+                               ("rectangular", 0.05, STRUCTURE), ("rectangular", 0.0, LOAD),
+                               ("jerk_limited", 0.03, LOAD)):
+        rng = np.random.default_rng(11 + len(profile) + int(100 * zeta) + dof)
+        cases = [random_vibration_model(rng) for _ in range(n)]
+        get = lambda k, cases=cases: np.array([c[k] for c in cases])  # noqa: E731
+        p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                     get("omega2_rad_s"))
+        system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+        jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+        arguments = (system, p.load_vector(get("radius_m")), profile, get("speed_rad_s"),
+                     get("acceleration_rad_s2"), jerk, 0.0, 20.0, dof, 60.0)
+        start = time.process_time()
+        whole = grid_search(*arguments)
+        before = time.process_time() - start
+        start = time.process_time()
+        found = worst_coast_time(*arguments)
+        after = time.process_time() - start
+        diff = np.max(np.abs(np.abs(found.peak.value) / np.abs(whole.peak.value) - 1))
+        name = f"{profile} ζ={zeta} {'x2' if dof == STRUCTURE else 'x1'}"
+        print(f"{name:<28}{whole.evaluations / n:>10.1f} → {found.evaluations / n:>7.1f}"
+              f"{before / n * 1e3:>10.2f} → {after / n * 1e3:>6.2f}{diff:>14.1e}")
+
+
+if __name__ == "__main__":
+    main()
