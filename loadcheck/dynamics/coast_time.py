@@ -27,6 +27,7 @@ refinement ends at `COAST_TIME_TOLERANCE_S` on t_B (bracket width or step).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,34 +95,9 @@ def worst_coast_time(
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
     is wider (0: the relative width alone).
     """
-    speed, acceleration, low, high, window = (
-        np.atleast_1d(np.asarray(a, dtype=float))
-        for a in np.broadcast_arrays(
-            speed_rad_s, acceleration_rad_s2, coast_time_min_s, coast_time_max_s, t_end
-        )
-    )
-    n_cases = speed.size
-    jerk = None if jerk_time_s is None else np.broadcast_to(
-        np.asarray(jerk_time_s, dtype=float), (n_cases,)
-    )
-    if np.any(low < 0) or np.any(high < low):
-        raise ValueError("the coast-time range must satisfy 0 ≤ min ≤ max")
-    if system.n_cases == 1 and n_cases > 1:
-        system = system.take(np.zeros(n_cases, dtype=np.intp))
-    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
-
-    def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
-        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
-        j = None if jerk is None else jerk[case]
-        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j)
-        rows = system.take(case)
-        peak = peak_abs(rows, b[case], excitation, dof, window[case])
-        braking = speed[case] / acceleration[case] + coast
-        phase = acceleration_phase(profile, speed[case], acceleration[case], j)
-        _, u_dot = response(rows, b[case], phase, (peak.t_max - braking)[:, None])
-        slope = np.sign(peak.value) * u_dot[:, dof, 0]
-        return peak, np.abs(peak.value), slope
-
+    n_cases, low, high, periods, evaluate = coast_time_problem(
+        system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
+        coast_time_min_s, coast_time_max_s, dof, t_end)
     evaluations = 0
 
     def counted(case: np.ndarray, coast: np.ndarray) -> tuple[FloatArray, FloatArray]:
@@ -130,10 +106,8 @@ def worst_coast_time(
         _, value, slope = evaluate(case, coast)
         return value, slope
 
-    omega = np.max(system.natural_frequencies_rad_s, axis=1)
-    period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     span = high - low
-    n_intervals = np.clip(np.ceil(span / (period / COARSE_PER_PERIOD)), 1,
+    n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1,
                           GRID_MAX // 2).astype(int)
     case = np.repeat(np.arange(n_cases), n_intervals + 1)
     offsets = np.concatenate([np.linspace(0.0, 1.0, n + 1) for n in n_intervals])
@@ -210,6 +184,57 @@ def worst_coast_time(
     final, _, _ = evaluate(np.arange(n_cases), best_coast)
     return CoastTimeSearch(coast_time_s=best_coast, peak=final,
                            evaluations=evaluations + n_cases)
+
+
+Evaluate = Callable[[np.ndarray, np.ndarray], tuple[Peak, FloatArray, FloatArray]]
+
+
+def coast_time_problem(
+    system: ModalSystem,
+    load: ArrayLike,
+    profile: str,
+    speed_rad_s: ArrayLike,
+    acceleration_rad_s2: ArrayLike,
+    jerk_time_s: ArrayLike | None,
+    coast_time_min_s: ArrayLike,
+    coast_time_max_s: ArrayLike,
+    dof: int,
+    t_end: ArrayLike,
+) -> tuple[int, FloatArray, FloatArray, FloatArray, Evaluate]:
+    """The arguments of `worst_coast_time` checked and broadcast: (n_cases, t_B min, t_B
+    max, the fastest mode's period per case, and f: rows (case, t_B) → the `Peak`, |q| and
+    its slope over t_B by the envelope theorem)."""
+    speed, acceleration, low, high, window = (
+        np.atleast_1d(np.asarray(a, dtype=float))
+        for a in np.broadcast_arrays(
+            speed_rad_s, acceleration_rad_s2, coast_time_min_s, coast_time_max_s, t_end
+        )
+    )
+    n_cases = speed.size
+    jerk = None if jerk_time_s is None else np.broadcast_to(
+        np.asarray(jerk_time_s, dtype=float), (n_cases,)
+    )
+    if np.any(low < 0) or np.any(high < low):
+        raise ValueError("the coast-time range must satisfy 0 ≤ min ≤ max")
+    if system.n_cases == 1 and n_cases > 1:
+        system = system.take(np.zeros(n_cases, dtype=np.intp))
+    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
+
+    def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
+        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
+        j = None if jerk is None else jerk[case]
+        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j)
+        rows = system.take(case)
+        peak = peak_abs(rows, b[case], excitation, dof, window[case])
+        braking = speed[case] / acceleration[case] + coast
+        phase = acceleration_phase(profile, speed[case], acceleration[case], j)
+        _, u_dot = response(rows, b[case], phase, (peak.t_max - braking)[:, None])
+        slope = np.sign(peak.value) * u_dot[:, dof, 0]
+        return peak, np.abs(peak.value), slope
+
+    omega = np.max(system.natural_frequencies_rad_s, axis=1)
+    periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+    return n_cases, low, high, periods, evaluate
 
 
 def _interval_starts(case: np.ndarray) -> np.ndarray:

@@ -15,12 +15,11 @@ from loadcheck.dynamics.coast_time import (
     CoastTimeSearch,
     _argmax_per_case,
     _earliest_top,
+    coast_time_problem,
 )
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem
-from loadcheck.dynamics.peaks import Peak, peak_abs
-from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
-from loadcheck.dynamics.response import response
+from loadcheck.dynamics.peaks import Peak
 
 
 def grid_search(
@@ -43,40 +42,16 @@ def grid_search(
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
     is wider (0: the relative width alone).
     """
-    speed, acceleration, low, high, window = (
-        np.atleast_1d(np.asarray(a, dtype=float))
-        for a in np.broadcast_arrays(
-            speed_rad_s, acceleration_rad_s2, coast_time_min_s, coast_time_max_s, t_end
-        )
-    )
-    n_cases = speed.size
-    jerk = None if jerk_time_s is None else np.broadcast_to(
-        np.asarray(jerk_time_s, dtype=float), (n_cases,)
-    )
-    if np.any(low < 0) or np.any(high < low):
-        raise ValueError("the coast-time range must satisfy 0 ≤ min ≤ max")
-    if system.n_cases == 1 and n_cases > 1:
-        system = system.take(np.zeros(n_cases, dtype=np.intp))
-    b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
-
+    n_cases, low, high, period, problem = coast_time_problem(
+        system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
+        coast_time_min_s, coast_time_max_s, dof, t_end)
     evaluations = 0
 
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
-        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
         nonlocal evaluations
         evaluations += case.size
-        j = None if jerk is None else jerk[case]
-        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j)
-        rows = system.take(case)
-        peak = peak_abs(rows, b[case], excitation, dof, window[case])
-        braking = speed[case] / acceleration[case] + coast
-        phase = acceleration_phase(profile, speed[case], acceleration[case], j)
-        _, u_dot = response(rows, b[case], phase, (peak.t_max - braking)[:, None])
-        slope = np.sign(peak.value) * u_dot[:, dof, 0]
-        return peak, np.abs(peak.value), slope
+        return problem(case, coast)
 
-    omega = np.max(system.natural_frequencies_rad_s, axis=1)
-    period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     span = high - low
     n_grid = np.clip(np.ceil(span / (period / GRID_PER_PERIOD)), 1, GRID_MAX).astype(int) + 1
     case = np.repeat(np.arange(n_cases), n_grid)
