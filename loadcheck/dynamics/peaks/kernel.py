@@ -64,29 +64,35 @@ def _offer(state, index, segment, tau, magnitude):
 
 
 @jit
+def _room(state, index, crests):
+    """``crests`` with room for one more: those that can no longer qualify dropped, or
+    a bigger buffer (called only when it is full)."""
+    n = index[1]
+    floor = state[0] * (1 - TIE_TOLERANCE)
+    kept = 0
+    for k in range(n):
+        if crests[k, 2] >= floor:
+            crests[kept, 0] = crests[k, 0]
+            crests[kept, 1] = crests[k, 1]
+            crests[kept, 2] = crests[k, 2]
+            kept += 1
+    index[1] = kept
+    if kept < crests.shape[0]:
+        return crests
+    bigger = np.empty((2 * kept, 3))
+    bigger[:kept] = crests[:kept]
+    return bigger
+
+
+@jit
 def _crest(state, index, crests, segment, tau, magnitude):
+    """Offer a crest and keep it (``crests`` has room: `_room`)."""
     _offer(state, index, segment, tau, magnitude)
     n = index[1]
-    if n == crests.shape[0]:
-        # keep only those that can still qualify; grow if they all can
-        floor = state[0] * (1 - TIE_TOLERANCE)
-        kept = 0
-        for k in range(n):
-            if crests[k, 2] >= floor:
-                crests[kept, 0] = crests[k, 0]
-                crests[kept, 1] = crests[k, 1]
-                crests[kept, 2] = crests[k, 2]
-                kept += 1
-        n = kept
-        if n == crests.shape[0]:
-            bigger = np.empty((2 * n, 3))
-            bigger[:n] = crests[:n]
-            crests = bigger
     crests[n, 0] = segment
     crests[n, 1] = tau
     crests[n, 2] = magnitude
     index[1] = n + 1
-    return crests
 
 
 # --- the coordinate at a point ---------------------------------------------------------
@@ -204,17 +210,6 @@ def _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b, m2, m3, li
     if reach - higher_end <= FLAT_TOLERANCE * best:
         return 3, reach
     return 1, reach
-
-
-@jit
-def _push(buffer, n, row):
-    """Append ``row`` to a growing 2-D buffer holding n rows; the buffer (maybe new)."""
-    if n == buffer.shape[0]:
-        bigger = np.empty((2 * n + 8, buffer.shape[1]))
-        bigger[:n] = buffer[:n]
-        buffer = bigger
-    buffer[n, :] = row
-    return buffer
 
 
 # --- refinement (`refine`) --------------------------------------------------------------
@@ -481,8 +476,10 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
             n_blocks += (counts[s] + BOUND_BLOCK - 1) // BOUND_BLOCK
     if total == 0:
         return buffers
-    values = _ensure(values, total)
-    corners = _ensure(corners, n_blocks)
+    if total > values.shape[0]:
+        values = _ensure(values, total)
+    if n_blocks > corners.shape[0]:
+        corners = _ensure(corners, n_blocks)
     block_work = work[4 + n_segments:]
     floor = work[4:4 + n_segments]
     top, top_segment, top_j, at_corners = _grid(
@@ -550,25 +547,27 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
                 kind, reach = _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b,
                                       curvature[s], third[s], limit, best)
                 if kind == 1:
-                    ambiguous = _ensure(ambiguous, n_ambiguous + 1)
+                    if n_ambiguous + 1 > ambiguous.shape[0]:
+                        ambiguous = _ensure(ambiguous, n_ambiguous + 1)
                     ambiguous[n_ambiguous, 0] = s
                     ambiguous[n_ambiguous, 1] = tau_a
                     ambiguous[n_ambiguous, 2] = tau_b
                     n_ambiguous += 1
                 elif kind == 2:
-                    brackets = _ensure(brackets, n_brackets + 1)
-                    b = brackets[n_brackets]
-                    b[0] = s
-                    b[1] = tau_a
-                    b[2] = tau_b
-                    b[3] = slope_a
-                    b[4] = slope_b
-                    b[5] = bend_a
-                    b[6] = bend_b
-                    b[7] = reach
+                    if n_brackets + 1 > brackets.shape[0]:
+                        brackets = _ensure(brackets, n_brackets + 1)
+                    brackets[n_brackets, 0] = s
+                    brackets[n_brackets, 1] = tau_a
+                    brackets[n_brackets, 2] = tau_b
+                    brackets[n_brackets, 3] = slope_a
+                    brackets[n_brackets, 4] = slope_b
+                    brackets[n_brackets, 5] = bend_a
+                    brackets[n_brackets, 6] = bend_b
+                    brackets[n_brackets, 7] = reach
                     n_brackets += 1
                 elif kind == 3:
-                    flats = _ensure(flats, n_flats + 2)
+                    if n_flats + 2 > flats.shape[0]:
+                        flats = _ensure(flats, n_flats + 2)
                     flats[n_flats, 0] = s
                     flats[n_flats, 1] = tau_a
                     flats[n_flats, 2] = q_a
@@ -579,14 +578,17 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
         offset += count
         block += n_blocks_s
     for k in range(n_flats):
-        crests = _crest(state, index, crests, int(flats[k, 0]), flats[k, 1], abs(flats[k, 2]))
+        if index[1] == crests.shape[0]:
+            crests = _room(state, index, crests)
+        _crest(state, index, crests, int(flats[k, 0]), flats[k, 1], abs(flats[k, 2]))
 
     # 2–3. subdivide ambiguous intervals, round by round (`refine.subdivide`)
     points = SUBDIVISIONS + 1
     for _ in range(MAX_ROUNDS):
         if n_ambiguous == 0:
             break
-        samples = _ensure(samples, n_ambiguous * points)
+        if n_ambiguous * points > samples.shape[0]:
+            samples = _ensure(samples, n_ambiguous * points)
         for k in range(n_ambiguous):
             s = int(ambiguous[k, 0])
             start = ambiguous[k, 1]
@@ -594,11 +596,11 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
             for p in range(points):
                 tau = start + (stop - start) * (p / SUBDIVISIONS)
                 _at(poly, osc, lam, s, tau, 2, undamped, work)
-                row = samples[k * points + p]
-                row[0] = tau
-                row[1] = work[0]
-                row[2] = work[1]
-                row[3] = work[2]
+                row = k * points + p
+                samples[row, 0] = tau
+                samples[row, 1] = work[0]
+                samples[row, 2] = work[1]
+                samples[row, 3] = work[2]
                 _offer(state, index, s, tau, abs(work[0]))
         limit = state[0] * KEEP
         best = state[0]
@@ -612,13 +614,15 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
                 kind, reach = _screen(a[0], b[0], a[1], b[1], a[2], b[2], a[3], b[3],
                                       curvature[s], third[s], limit, best)
                 if kind == 1:
-                    fresh = _ensure(fresh, n_fresh + 1)
+                    if n_fresh + 1 > fresh.shape[0]:
+                        fresh = _ensure(fresh, n_fresh + 1)
                     fresh[n_fresh, 0] = s
                     fresh[n_fresh, 1] = a[0]
                     fresh[n_fresh, 2] = b[0]
                     n_fresh += 1
                 elif kind == 2:
-                    brackets = _ensure(brackets, n_brackets + 1)
+                    if n_brackets + 1 > brackets.shape[0]:
+                        brackets = _ensure(brackets, n_brackets + 1)
                     r = brackets[n_brackets]
                     r[0] = s
                     r[1] = a[0]
@@ -630,7 +634,8 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
                     r[7] = reach
                     n_brackets += 1
                 elif kind == 3:
-                    flats = _ensure(flats, n_flats + 2)
+                    if n_flats + 2 > flats.shape[0]:
+                        flats = _ensure(flats, n_flats + 2)
                     flats[n_flats, 0] = s
                     flats[n_flats, 1] = a[0]
                     flats[n_flats, 2] = a[1]
@@ -639,14 +644,16 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
                     flats[n_flats + 1, 2] = b[1]
                     n_flats += 2
         for k in range(n_flats):
-            crests = _crest(state, index, crests, int(flats[k, 0]), flats[k, 1],
-                            abs(flats[k, 2]))
+            if index[1] == crests.shape[0]:
+                crests = _room(state, index, crests)
+            _crest(state, index, crests, int(flats[k, 0]), flats[k, 1], abs(flats[k, 2]))
         ambiguous, fresh = fresh, ambiguous
         n_ambiguous = n_fresh
 
     # the crest of every bracket that can still reach the best value
     limit = state[0] * KEEP
-    found = _ensure(found, n_brackets)
+    if n_brackets > found.shape[0]:
+        found = _ensure(found, n_brackets)
     n_found = 0
     for k in range(n_brackets):
         if not brackets[k, 7] > limit:
@@ -659,7 +666,9 @@ def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, boun
         found[n_found, 2] = abs(value)
         n_found += 1
     for k in range(n_found):
-        crests = _crest(state, index, crests, int(found[k, 0]), found[k, 1], found[k, 2])
+        if index[1] == crests.shape[0]:
+            crests = _room(state, index, crests)
+        _crest(state, index, crests, int(found[k, 0]), found[k, 1], found[k, 2])
     return crests, values, ambiguous, fresh, brackets, flats, found, samples, corners
 
 
@@ -698,7 +707,9 @@ def _single_mode(s, poly, osc, lam, t_length, state, index, crests):
                 other = 0.0
             tau = min(tau, other / safe_omega)
         if oscillates and tau <= length:
-            crests = _crest(state, index, crests, s, tau, height)
+            if index[1] == crests.shape[0]:
+                crests = _room(state, index, crests)
+            _crest(state, index, crests, s, tau, height)
     return crests
 
 
@@ -749,7 +760,9 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
     if last >= 0:
         _at(poly, osc, lam, last, window - t_start[last], 0, undamped, work)
         end_values[last] = work[0]
-        crests = _crest(state, index, crests, last, window - t_start[last], abs(work[0]))
+        if index[1] == crests.shape[0]:
+            crests = _room(state, index, crests)
+        _crest(state, index, crests, last, window - t_start[last], abs(work[0]))
 
     # bounds on |q|, |q̈|, |q⃛| per segment; single-mode segments solved outright
     slack = 1 + BOUND_SLACK
