@@ -44,7 +44,11 @@ the global maximum to `TIE_TOLERANCE` (exactly it unless two crests are that clo
 Two paths compute these steps with the same constants and give the same answer (1e-12,
 the same t_max; tests/loadcheck/dynamics/test_compiled.py): the numpy path over the whole
 batch at once (the reference, and the fallback), and `kernel`, compiled with numba, case
-by case (`compiled` loads it on first use, with its cache folder).
+by case (`compiled` loads it on first use, with its cache folder). The compiled path
+evaluates a grid block by block (`BOUND_BLOCK` intervals): at the blocks' corners first,
+with a rigorous bound on |q| over each block from the phasors there (per mode Re F lies
+between its ends' values unless the phase passes 0 or π inside), and inside a block only
+where that bound can reach the best value (about 33 of 85 grid points in random cases).
 `loadcheck.dynamics.solver` chooses: ``LOADCHECK_SOLVER``, else the compiled one once a
 process has asked for enough evaluations to pay for numba's start, and always for tuning.
 Both work on a `Coordinate` (the searched quantity's coefficients per segment), so a

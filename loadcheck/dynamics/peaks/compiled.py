@@ -3,7 +3,8 @@
 numba caches the machine code beside the source (``__pycache__``) where the installation
 is writable, else in ``$XDG_CACHE_HOME/loadcheck/numba`` (``~/.cache/loadcheck/numba``),
 set here as ``NUMBA_CACHE_DIR`` before numba is imported (an explicit ``NUMBA_CACHE_DIR``
-is kept). The first run on a machine compiles (about 10 s) and says so.
+is kept). The first run on a machine compiles (30–80 s measured, minutes on a busy
+machine) and says so.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from loadcheck.dynamics import solver
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.peaks.coordinate import Coordinate, IndexArray
 
-COMPILING = "compiling the solver, first run only (about 10 s)"
+COMPILING = "compiling the solver, first run only (about a minute)"
 
 
 def cache_folder() -> Path:

@@ -7,7 +7,11 @@ order of pruning (knots and the window's end, single-mode segments, the most pro
 segment of the case, then the rest), so that the same crests are found and the same t_max
 is reported. What differs is how the grid values are computed: one complex exponential per
 mode and `BLOCK` grid points, the points between by repeated multiplication (the numpy
-path's phasor tables, without the matrix product), so values differ by rounding only.
+path's phasor tables, without the matrix product), so values differ by rounding only; and
+which are computed: a block of `BOUND_BLOCK` intervals whose rigorous bound on |q| stays
+below the best value so far times `KEEP` is left out (`_grid`), which changes nothing:
+every value in it is below the tie floor, so it could neither raise the best nor be a
+crest within `TIE_TOLERANCE` of it.
 
 It works on any `Coordinate` (any number of modes, any polynomial part): a peak of another
 coordinate, or of a combination of coordinates plus the excitation, needs only its
