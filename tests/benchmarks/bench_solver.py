@@ -5,7 +5,9 @@
 1. µs per evaluation of the search alone (`peak_abs`'s search step on the same
    `Coordinate`s), numpy path and compiled (one thread: CPU; the parallel kernel on
    2 threads: wall, its first call compiles it), rectangular, jerk-limited
-   and damped random vibration-model cases over the 60 s window; CPU-time best of n.
+   and damped random vibration-model cases over the 60 s window; CPU-time best of n;
+   the compiled path's grid points per evaluation and those its block bounds left to
+   evaluate.
 2. What starting the compiled path costs a process: importing numba and loading the
    cached machine code (warm cache), and the first compile (an empty cache folder),
    each in a fresh process; from these and (1) the break-even number of evaluations,
@@ -65,7 +67,8 @@ def per_evaluation(n: int, repeats: int) -> dict[str, float]:
     source = np.zeros(n, dtype=np.intp)
     compiled.earliest_top_crest(cases(rng, 16, "rectangular", 0.0), np.full(16, 60.0))
     print(f"1. µs per evaluation, {n} cases, CPU best of {repeats} (2 threads: wall)")
-    print(f"{'cases':<22}{'numpy':>9}{'compiled 1':>12}{'compiled 2':>12}{'ratio 1':>9}")
+    print(f"{'cases':<22}{'numpy':>9}{'compiled 1':>12}{'compiled 2':>12}{'ratio 1':>9}"
+          f"{'grid points':>13}{'evaluated':>11}")
     numpy_mean = []
     parallel_from = compiled.PARALLEL_FROM_CASES
     for name, profile, zeta in (("rectangular", "rectangular", 0.0),
@@ -74,7 +77,10 @@ def per_evaluation(n: int, repeats: int) -> dict[str, float]:
         row = cases(rng, n, profile, zeta)
         reference = best_cpu(lambda row=row: _numpy_search(row, window, source), repeats)
         numba.set_num_threads(1)
+        before = compiled.grid_points()
         one = best_cpu(lambda row=row: compiled.earliest_top_crest(row, window), repeats)
+        after = compiled.grid_points()
+        points, evaluated = ((b - a) / (n * repeats) for a, b in zip(before, after, strict=True))
         numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
         compiled.PARALLEL_FROM_CASES = 0  # the parallel kernel on this batch
         wall = np.inf
@@ -85,7 +91,7 @@ def per_evaluation(n: int, repeats: int) -> dict[str, float]:
         compiled.PARALLEL_FROM_CASES = parallel_from
         us = 1e6 / n
         print(f"{name:<22}{reference * us:>9.2f}{one * us:>12.2f}{wall * us:>12.2f}"
-              f"{reference / one:>9.2f}")
+              f"{reference / one:>9.2f}{points:>13.1f}{evaluated:>11.1f}")
         numpy_mean.append((reference - one) / n)
     return {"saved_s_per_evaluation": float(np.mean(numpy_mean))}
 
