@@ -47,6 +47,9 @@ from loadcheck.dynamics.peaks.tuning import (
 )
 
 EPS = float(np.finfo(float).eps)
+CORNER_SQUARINGS = BOUND_BLOCK.bit_length() - 1  # e^{λw} = (e^{λh})^(2^this), w = BOUND_BLOCK·h
+LEAP_SQUARINGS = (BLOCK // BOUND_BLOCK).bit_length() - 1
+assert 1 << CORNER_SQUARINGS == BOUND_BLOCK and BOUND_BLOCK << LEAP_SQUARINGS == BLOCK
 TWO_PI = 2 * math.pi
 
 jit = numba.njit(cache=True, fastmath=False, nogil=True)
@@ -453,10 +456,19 @@ def _block_constants(lam, h, phasor, block_work):
     n = lam.shape[0]
     width = BOUND_BLOCK * h
     for i in range(n):
-        phasor[5 * n + i] = np.exp(lam[i] * h)
-        phasor[2 * n + i] = np.exp(lam[i] * width)
-        phasor[4 * n + i] = np.exp(lam[i] * (h * BLOCK))
-        block_work[i] = math.exp(-lam[i].real * width)  # e^{ζωw}: the envelope's growth
+        # powers by squaring (rounding 4ε and 16ε, far inside `ROUNDING`)
+        point = np.exp(lam[i] * h)
+        phasor[5 * n + i] = point
+        corner = point
+        for _ in range(CORNER_SQUARINGS):
+            corner = corner * corner
+        phasor[2 * n + i] = corner
+        leap = corner
+        for _ in range(LEAP_SQUARINGS):
+            leap = leap * leap
+        phasor[4 * n + i] = leap
+        # e^{ζωw}: the envelope's growth over a block
+        block_work[i] = math.exp(-lam[i].real * width) if lam[i].real != 0 else 1.0
         block_work[n + i] = 0.0 if lam[i].imag * width <= math.pi * (1 - ARC_SLACK) else 1.0
 
 

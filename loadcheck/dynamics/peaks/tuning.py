@@ -30,12 +30,14 @@ POINTS_PER_WINDOW = 16
 """Grid points at least over the window (the step is at most t_end / this)."""
 
 BLOCK = 16
-"""B: grid points per row of the matrix product (the length of the short table)."""
+"""B: grid points per row of the matrix product (the length of the short table); a power
+of 2 (the compiled path takes e^{λBh} as e^{λh} squared)."""
 
 BOUND_BLOCK = 4
-"""Grid intervals per block bound of the compiled path: a rigorous bound on |q| over each
-run of this many intervals, from the phasors at its two ends (`kernel`), and the points
-inside are evaluated only where that bound can reach the best value."""
+"""Grid intervals (a power of 2 dividing `BLOCK`) per block bound of the compiled path: a
+rigorous bound on |q| over each run of this many intervals, from the phasors at its two
+ends (`kernel`), and the points inside are evaluated only where that bound can reach the
+best value."""
 
 ARC_SLACK = 1e-6
 """Relative margin on the imaginary parts when a block bound asks whether a mode's phase
