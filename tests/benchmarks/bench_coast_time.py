@@ -3,7 +3,10 @@ case, the search that stops early against the whole 16-per-period grid it replac
 (`tests/loadcheck/dynamics/coast_time_reference.py`), on the same random vibration-model
 cases (t_B in [0, 20] s, 60 s window), on the path ``LOADCHECK_SOLVER`` chooses.
 
-    python tests/benchmarks/bench_coast_time.py [--cases N]
+    python tests/benchmarks/bench_coast_time.py [--cases N] [--only whole|early]
+
+``--only``: one of the two searches alone, nothing printed (a whole process to time from
+outside, e.g. with /usr/bin/time).
 """
 
 from __future__ import annotations
@@ -28,8 +31,11 @@ from tests.loadcheck.dynamics.conftest import random_vibration_model  # noqa: E4
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=100)
-    n = parser.parse_args().cases
-    print(f"{'cases':<28}{'evaluations/case':>22}{'ms/case (CPU)':>20}{'largest diff':>14}")
+    parser.add_argument("--only", choices=("whole", "early"))
+    args = parser.parse_args()
+    n = args.cases
+    if args.only is None:
+        print(f"{'cases':<28}{'evaluations/case':>22}{'ms/case (CPU)':>20}{'largest diff':>14}")
     for profile, zeta, dof in (("rectangular", 0.0, STRUCTURE), ("jerk_limited", 0.0, STRUCTURE),
                                ("rectangular", 0.05, STRUCTURE), ("rectangular", 0.0, LOAD),
                                ("jerk_limited", 0.03, LOAD)):
@@ -42,6 +48,9 @@ def main() -> None:
         jerk = get("jerk_time_s") if profile == "jerk_limited" else None
         arguments = (system, p.load_vector(get("radius_m")), profile, get("speed_rad_s"),
                      get("acceleration_rad_s2"), jerk, 0.0, 20.0, dof, 60.0)
+        if args.only:
+            (grid_search if args.only == "whole" else worst_coast_time)(*arguments)
+            continue
         start = time.process_time()
         whole = grid_search(*arguments)
         before = time.process_time() - start
