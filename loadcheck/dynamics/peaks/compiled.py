@@ -3,7 +3,8 @@
 numba caches the machine code beside the source (``__pycache__``) where the installation
 is writable, else in ``$XDG_CACHE_HOME/loadcheck/numba`` (``~/.cache/loadcheck/numba``),
 set here as ``NUMBA_CACHE_DIR`` before numba is imported (an explicit ``NUMBA_CACHE_DIR``
-is kept). The first run on a machine compiles (about 10 s) and says so.
+is kept). The first run on a machine compiles (30–80 s measured, minutes on a busy
+machine) and says so.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from loadcheck.dynamics import solver
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.peaks.coordinate import Coordinate, IndexArray
 
-COMPILING = "compiling the solver, first run only (about 10 s)"
+COMPILING = "compiling the solver, first run only (about a minute)"
 
 
 def cache_folder() -> Path:
@@ -82,10 +83,20 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
         bool(row.undamped), int(row.degree),
     )
     if n >= PARALLEL_FROM_CASES and (threads := _threads()) > 1:
-        kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau)
+        kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau, _TALLY)
     else:
-        kernel.search_batch(*arrays, segment, tau)
+        kernel.search_batch(*arrays, segment, tau, _TALLY)
     return segment.astype(np.intp), tau
+
+
+_TALLY = np.zeros(2, dtype=np.int64)
+
+
+def grid_points() -> tuple[int, int]:
+    """Grid points on the grids of this process's compiled searches so far, and of those
+    the points evaluated (the blocks' corners and the insides of blocks whose bound can
+    reach the best value): what the block bounds save."""
+    return int(_TALLY[0]), int(_TALLY[1])
 
 
 def _threads() -> int:
