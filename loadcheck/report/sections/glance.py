@@ -171,19 +171,22 @@ def failed_checks_table(view: ReportView) -> list[Flowable]:
     not_applicable: dict[tuple[str, str], list[str]] = {}
     for method in view.methods:
         for reason, cases in method.reasons(method.not_applicable_indices).items():
-            not_applicable[(method.id, reason)] = view.codes_of(cases, 6)
+            not_applicable[(method.id, reason)] = (
+                [f"every case ({len(cases)})"] if len(cases) == view.case_count
+                else view.codes_of(cases, 6))
     applicability: list[Flowable] = []
     if not_applicable:
         applicability = [Paragraph("Methods that did not apply:", BODY), *bullets(
-            f"<b>{xml(m)}</b>: {xml(readable(reason, None))} — {xml(case_list(codes))}"
+            f"<b>{xml(m)}</b>: {xml(readable(reason, None))} — {xml(case_list(codes, 6))}"
             for (m, reason), codes in not_applicable.items())]
     if not groups and not errors:
         return [*heading("Failed checks"),
                 Paragraph("No check failed and no method failed on any case.", BODY),
                 *applicability]
     header = [[head("method"), head("check"), head("cases", True), head("which")]]
-    rows = [[Paragraph(xml(m), CELL), Paragraph(xml(c), CELL), str(len(codes)),
-             Paragraph(xml(case_list(codes, 8)), CELL)] for (m, c), codes in groups.items()]
+    rows = [[Paragraph(xml(m), CELL), Paragraph(xml(readable(c, view.method(m))), CELL),
+             str(len(codes)), Paragraph(xml(case_list(codes, 8)), CELL)]
+            for (m, c), codes in groups.items()]
     rows += [[Paragraph(xml(m), CELL), Paragraph("<b>method failed (error)</b>", CELL),
               str(len(codes)), Paragraph(xml(case_list(codes)), CELL)]
              for m, codes in errors.items()]
