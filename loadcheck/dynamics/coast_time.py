@@ -99,7 +99,7 @@ def worst_coast_time(
     """
     n_cases, low, high, periods, evaluate = coast_time_problem(
         system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
-        coast_time_min_s, coast_time_max_s, dof, t_end)
+        coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
     evaluations = 0
 
     def counted(case: np.ndarray, coast: np.ndarray) -> tuple[FloatArray, FloatArray]:
@@ -202,10 +202,12 @@ def coast_time_problem(
     coast_time_max_s: ArrayLike,
     dof: int,
     t_end: ArrayLike,
+    deceleration_rad_s2: ArrayLike | None = None,
 ) -> tuple[int, FloatArray, FloatArray, FloatArray, Evaluate]:
     """The arguments of `worst_coast_time` checked and broadcast: (n_cases, t_B min, t_B
     max, the fastest mode's period per case, and f: rows (case, t_B) → the `Peak`, |q| and
-    its slope over t_B by the envelope theorem)."""
+    its slope over t_B by the envelope theorem). ``deceleration_rad_s2`` the braking
+    phase's mean rate (None: the acceleration)."""
     speed, acceleration, low, high, window = (
         np.atleast_1d(np.asarray(a, dtype=float))
         for a in np.broadcast_arrays(
