@@ -95,6 +95,10 @@ coast-time search holds its whole t_B grid of a batch at once; on the bundled ex
 and 17 s."""
 PROBLEMS_SHOWN = 10
 """Cases the method failed on that the printed summary and the PDF list (the JSON: all)."""
+DECISION_MARGIN = 1e-12
+"""A case judged only against the target is told a limit this much (relative) above it,
+so that a value the method stops at counts as over the target after the rounding of the
+basis ratio; a case between the two is computed exactly."""
 CHECK_TOLERANCE = 1e-9
 """The check passes when the rerun's factors are at most the target × (1 + this)."""
 
@@ -461,17 +465,31 @@ class _Evaluator:
         self.cases_evaluated = 0
 
     def __call__(self, pairs: Sequence[tuple[Configuration, Drive]],
-                 progress: Callable[[int], None] | None = None) -> _Evaluated:
+                 progress: Callable[[int], None] | None = None,
+                 decide_above: float | None = None) -> _Evaluated:
+        """The governing factors of the cases (against the static basis). With
+        ``decide_above`` (a factor against the static basis, or inf) only whether they stay
+        within it matters: each case gets the `Case.checked_factor_limit` that says so to
+        the method (`DECISION_MARGIN` above it), and a case over it may come back with
+        any value above ``decide_above``; the values within it are exact. None: exact
+        results with every quantity."""
         names = self.method.checked
         values = np.full((len(pairs), len(names)), np.nan)
         failures: dict[int, str] = {}
         for start in range(0, len(pairs), CHUNK_CASES):
             budget.check_memory()  # the memory limit of --max-memory, chunk by chunk
-            chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options)
-                     for c, d in pairs[start:start + CHUNK_CASES]]
+            ratios = np.array([self.basis_ratio(c, d)
+                               for c, d in pairs[start:start + CHUNK_CASES]])
+            limits = [None] * len(ratios) if decide_above is None else (
+                [math.inf] * len(ratios) if math.isinf(decide_above)
+                else (decide_above * (1 + DECISION_MARGIN) / ratios).tolist())
+            chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options,
+                          checked_factor_limit=limit)
+                     for (c, d), limit in zip(pairs[start:start + CHUNK_CASES], limits,
+                                              strict=True)]
             answers = engine.evaluate_cases(self.method, chunk)
-            values[start:start + len(chunk)] = answers.governing_values(names) * np.array(
-                [[self.basis_ratio(c, d)] for c, d in pairs[start:start + CHUNK_CASES]])
+            values[start:start + len(chunk)] = (answers.governing_values(names)
+                                                * ratios[:, None])
             for k, outcome in enumerate(answers.each):
                 if isinstance(outcome, NotApplicable):
                     failures[start + k] = f"{self.method.id} does not apply: {outcome.reason}"
@@ -524,6 +542,7 @@ def tune(
     search_acceleration_time: bool = True,
     acceleration_search: str = "exhaustive",
     prove_minimality: bool = True,
+    decision_exits: bool = True,
     progress: Progress | None = None,
 ) -> Tuning:
     """Tune every drive of the input (module docstring); check the answer with `run`.
@@ -546,7 +565,8 @@ def tune(
         return _tune(loaded, registry, method_id, target, created=created, check=check,
                      search_acceleration_time=search_acceleration_time,
                      acceleration_search=acceleration_search,
-                     prove_minimality=prove_minimality, progress=progress)
+                     prove_minimality=prove_minimality, decision_exits=decision_exits,
+                     progress=progress)
 
 
 def _tune(
@@ -560,6 +580,7 @@ def _tune(
     search_acceleration_time: bool,
     acceleration_search: str,
     prove_minimality: bool,
+    decision_exits: bool,
     progress: Progress | None,
 ) -> Tuning:
     crane = loaded.crane
@@ -586,7 +607,7 @@ def _tune(
         if progress is not None:
             progress(done, total)
 
-    evaluated = evaluate(pairs, step)
+    evaluated = evaluate(pairs, step, decide_above=math.inf)  # exact: the curve's values
     n_conf, n_var = len(configurations), len(variants)
     values = evaluated.values.reshape(n_conf, n_var, -1)
     failed = np.zeros((n_conf, n_var), dtype=bool)
@@ -610,9 +631,11 @@ def _tune(
     offsets: list[float] = []  # t_a needed − own so far: where the next search starts
     tunings = [t if t.feasible or t.governing_factor is None or not search_acceleration_time
                else _search_acceleration_time(t, configurations, evaluate, screen, method,
-                                              target) if acceleration_search == "exhaustive"
+                                              target, decision_exits)
+               if acceleration_search == "exhaustive"
                else _search_acceleration_time_fast(t, configurations, evaluate, screen,
-                                                   method, target, prove_minimality, offsets)
+                                                   method, target, prove_minimality, offsets,
+                                                   decision_exits)
                for t in tunings]
     searched = coast_times_searched(method, crane.analysis.coast_times_s, "continuous")
     notes = [
@@ -807,7 +830,7 @@ def _reported_factor(configurations: Sequence[Configuration], evaluate: _Evaluat
     """The largest factor of a feasible variant (× `scale`) over every configuration and
     its configuration (ties: the first), evaluated as one batch of its own: the value
     reported does not depend on which other cases a search batched it with."""
-    got = evaluate([(c, variant) for c in configurations])
+    got = evaluate([(c, variant) for c in configurations], decide_above=math.inf)
     per_configuration = (got.values * scale).max(axis=1)
     best = int(np.argmax(per_configuration))
     return float(per_configuration[best]), configurations[best].name
@@ -815,7 +838,7 @@ def _reported_factor(configurations: Sequence[Configuration], evaluate: _Evaluat
 
 def _search_acceleration_time(
     tuning: DriveTuning, configurations: Sequence[Configuration], evaluate: _Evaluator,
-    screen: _Evaluator, method: MethodDescriptor, target: float,
+    screen: _Evaluator, method: MethodDescriptor, target: float, decision_exits: bool = True,
 ) -> DriveTuning:
     """The shortest grid t_a ≥ the drive's own for which some t_j is feasible.
 
@@ -824,6 +847,9 @@ def _search_acceleration_time(
     configuration (each candidate dropped at the first configuration over the target),
     then evaluated in full, one t_a after the other, until one has a feasible t_j.
     Configurations are tried in the order of how many candidates they ruled out so far.
+    With `decision_exits` the method is told the target (`Case.checked_factor_limit`):
+    it may stop a case once a factor exceeds it; without, every case is computed exactly
+    (the reference of the tests).
     """
     drive = tuning.drive
     kills = np.array([float(-k) for k in range(len(configurations))]) * 1e-9
@@ -841,7 +867,8 @@ def _search_acceleration_time(
             rows = np.nonzero(alive)[0]
             if rows.size == 0:
                 return
-            got = evaluator([(configurations[c], candidates[r][2]) for r in rows])
+            got = evaluator([(configurations[c], candidates[r][2]) for r in rows],
+                            decide_above=target if decision_exits else None)
             scaled = got.values * scales[rows, None]
             if factors is not None:
                 over = np.any(np.nan_to_num(scaled[:, factors], nan=-np.inf) > target, axis=1)
@@ -936,8 +963,9 @@ class _AccelerationSearch:
 
     def __init__(self, tuning: DriveTuning, configurations: Sequence[Configuration],
                  evaluate: _Evaluator, screen: _Evaluator, method: MethodDescriptor,
-                 target: float):
+                 target: float, decision_exits: bool = True):
         self.drive = tuning.drive
+        self.decide_above = target if decision_exits else None
         self.configurations = configurations
         self.evaluate, self.screen = evaluate, screen
         self.target = target
@@ -988,7 +1016,8 @@ class _AccelerationSearch:
 
         def one_round(rows: NDArray[np.intp], confs: Sequence[int]) -> None:
             got = evaluator([(self.configurations[c], variants[r])
-                             for r, c in zip(rows, confs, strict=True)])
+                             for r, c in zip(rows, confs, strict=True)],
+                            decide_above=self.decide_above)
             scaled = got.values * scales[rows, None]
             confs_a = np.asarray(confs, dtype=np.intp)
             if not full:
@@ -1095,7 +1124,7 @@ class _AccelerationSearch:
 def _search_acceleration_time_fast(
     tuning: DriveTuning, configurations: Sequence[Configuration], evaluate: _Evaluator,
     screen: _Evaluator, method: MethodDescriptor, target: float, prove: bool,
-    offsets: list[float],
+    offsets: list[float], decision_exits: bool = True,
 ) -> DriveTuning:
     """The shortest grid t_a ≥ the drive's own for which some t_j is feasible, by
     galloping (1, 2, 4, … grid steps, from the t_a that the drives searched before
@@ -1111,7 +1140,8 @@ def _search_acceleration_time_fast(
     exhaustive search's (feasibility is *not* always monotone in t_a: a random crane of
     the tests has a feasible t_a below an infeasible one). Without, the shorter t_a not
     judged rest on the assumption (`AccelerationTimeSearch`)."""
-    search = _AccelerationSearch(tuning, configurations, evaluate, screen, method, target)
+    search = _AccelerationSearch(tuning, configurations, evaluate, screen, method, target,
+                                 decision_exits)
     t_as = acceleration_time_grid(tuning.drive)
     if not t_as:
         return _replace_drive(tuning, searched_up_to_s=None, acceleration_search=

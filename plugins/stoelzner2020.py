@@ -210,8 +210,13 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
     """Factors of every case as columns; all t_B sweeps of the batch run vectorised.
 
     Cases with the continuous t_B search come in a batch of their own, since only they
-    have its two quantities.
+    have its two quantities. Cases with a `Case.checked_factor_limit` (``loadcheck tune``)
+    get their factors alone (`_checked_factors`).
     """
+    limited = [c for c in cases if c.checked_factor_limit is not None]
+    if limited:
+        full = [c for c in cases if c.checked_factor_limit is None]
+        return [_checked_factors(limited), *(evaluate_cases(full) if full else [])]
     parameters = case_parameters([c.configuration for c in cases])
     sweeps = _sweeps(cases, parameters, STRUCTURE)
     load_sweeps = _sweeps(cases, parameters, LOAD)
@@ -272,6 +277,24 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
     return batches
 
 
+def _checked_factors(cases: Sequence[Case]) -> ResultBatch:
+    """The factors alone (no quantity, table or warning) of cases with a
+    `Case.checked_factor_limit`: a case's sweep stops searching once its |x2| exceeds
+    the limit × |x2,m| (its Φ5,s is then a lower bound above the limit, and Φ5,p,peak is
+    taken at the listed t_B only); below, both checked factors are the exact search's."""
+    parameters = case_parameters([c.configuration for c in cases])
+    limit = np.array([c.checked_factor_limit for c in cases], dtype=float)
+    a_peak = np.array([c.configuration.radius_m for c in cases]) * largest_accelerations(cases)
+    x1_static, x2_static = parameters.quasi_static(a_peak)
+    worst = _sweeps(cases, parameters, STRUCTURE, limit * np.abs(x2_static)).worst()
+    phi_s, phi_p = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE], x1_static, x2_static)
+    decided = np.where(phi_s > limit, -np.inf, limit * np.abs(x1_static))
+    load_worst = _sweeps(cases, parameters, LOAD, decided).worst()
+    return ResultBatch(cases=list(cases), factors={
+        "phi5_structure": phi_s, "phi5_load_peak": np.abs(load_worst.q[:, LOAD] / x1_static),
+        "phi5_load": phi_p, "phi5_centrifugal": np.ones(len(cases))})
+
+
 def ring_inertia(case: Case) -> float:
     """J_s = Σ m_i·r_i² of the slewing structure, without J_drive (items at the load radius
     at r)."""
@@ -326,10 +349,11 @@ def largest_accelerations(cases: Sequence[Case]) -> NDArray[np.float64]:
     return np.array([c.drive.largest_acceleration_rad_s2 for c in cases])
 
 
-def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int
-            ) -> CoastTimeSweeps:
+def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int,
+            decided_above: NDArray[np.float64] | None = None) -> CoastTimeSweeps:
     """The coast-time sweep of eq. 3 for every case, searching the largest |q_dof|
-    (x2 for the structure's factor, x1 for the hoist load's own peak)."""
+    (x2 for the structure's factor, x1 for the hoist load's own peak); ``decided_above``
+    as `coast_time_sweeps`'s."""
     from loadcheck.dynamics.sweep import coast_time_sweeps  # the solver, only when needed
 
     configurations = [c.configuration for c in cases]
@@ -337,7 +361,7 @@ def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int
     omega1 = np.array([c.omega1_rad_s for c in configurations])
     return coast_time_sweeps([c.drive for c in cases], [c.crane.analysis for c in cases],
                              parameters.mass_matrix(), parameters.stiffness_matrix(),
-                             parameters.load_vector(radius), omega1, dof)
+                             parameters.load_vector(radius), omega1, dof, decided_above)
 
 
 def _peaks_at(case: Case, parameters: TwoMassParameters, i: int, coast_times_s: list[float],

@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 
 from loadcheck.dynamics.coast_time import worst_coast_time
 from loadcheck.dynamics.excitation import FloatArray
-from loadcheck.dynamics.modal import modal_system
+from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks import peak_abs
 from loadcheck.dynamics.profiles import slewing_acceleration
 
@@ -54,6 +54,11 @@ class SweepSettings(Protocol):
 
 PERIODS_AFTER_MOTION = 2
 """The window holds the longest cycle and this many damped periods of the slowest mode."""
+
+PROBES_PER_PERIOD = 4
+"""Probe t_B per period of the fastest mode where a case is decided above a value
+(`coast_time_sweeps`'s ``decided_above``): a quarter of the continuous search's grid."""
+PROBES_MAX = 1000
 
 MISSED_WORST_TOLERANCE = 1e-6
 """The continuous search 'finds more' only when it exceeds the listed maximum by this."""
@@ -206,10 +211,18 @@ def coast_time_sweeps(
     load: NDArray[np.float64],
     slowest_frequency_rad_s: NDArray[np.float64],
     dof: int,
+    decided_above: NDArray[np.float64] | None = None,
 ) -> CoastTimeSweeps:
     """The sweeps of every case: its drive setting and analysis settings, ``mass``,
     ``stiffness`` (n, d, d) and ``load`` (n, d) per case, ``slowest_frequency_rad_s`` (n,) of
-    the slowest elastic mode (for the window)."""
+    the slowest elastic mode (for the window).
+
+    ``decided_above`` (n,), for a decision only (``loadcheck tune``): a case whose |q_dof|
+    exceeds it at some t_B needs no larger one. Its continuous search is skipped when a
+    listed t_B exceeds it, or a probe of `PROBES_PER_PERIOD` t_B per period of the fastest
+    mode does (`_probe`; the probe's largest is then the case's continuous result, a
+    lower bound of the search's, above ``decided_above``); every other case is searched
+    exactly as without it. NaN or +inf: never decided (the exact search)."""
     n = len(drives)
     if len(analyses) != n:
         raise ValueError(f"{n} drives but {len(analyses)} analysis settings")
@@ -256,6 +269,22 @@ def coast_time_sweeps(
         q[rows], t_max[rows] = peak.q, peak.t_max
 
         wanted = member[searched[member] & (longest[member] > shortest[member])]
+        if decided_above is not None and wanted.size:
+            listed_top = np.full(n, -np.inf)
+            np.maximum.at(listed_top, c, np.abs(peak.q[:, dof]))
+            limit = decided_above[wanted]
+            wanted = wanted[~(listed_top[wanted] > limit)]  # decided by a listed t_B
+            probing = wanted[np.isfinite(decided_above[wanted])]
+            if probing.size:
+                found = _probe(systems.take(position[probing]), load[probing], profile,
+                               speed[probing], accel[probing],
+                               jerk[probing] if profile == "jerk_limited" else None,
+                               shortest[probing], longest[probing], dof, window[probing])
+                over = np.abs(found[1][:, dof]) > decided_above[probing]
+                for k in np.flatnonzero(over).tolist():
+                    continuous[int(probing[k])] = (float(found[0][k]), found[1][k].copy(),
+                                                   float(found[2][k]))
+                wanted = np.setdiff1d(wanted, probing[over])
         if wanted.size:
             jw = jerk[wanted] if profile == "jerk_limited" else None
             search = worst_coast_time(
@@ -276,6 +305,30 @@ def coast_time_sweeps(
         continuous_q=np.array([continuous[i][1] for i in ordered],
                               dtype=float).reshape(-1, n_dof),
         continuous_t_max_s=np.array([continuous[i][2] for i in ordered], dtype=float))
+
+
+def _probe(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
+           acceleration: FloatArray, jerk: FloatArray | None, low: FloatArray,
+           high: FloatArray, dof: int, window: FloatArray
+           ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Per case the largest |q_dof| over `PROBES_PER_PERIOD` evenly spaced t_B per period
+    of the fastest mode between ``low`` and ``high`` (at most `PROBES_MAX`): (its t_B, q
+    at t_max, t_max). Each value is an exact peak: a lower bound of the continuous
+    search's maximum."""
+    omega = np.max(systems.natural_frequencies_rad_s, axis=1)
+    period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+    span = high - low
+    n_probe = np.clip(np.ceil(span / (period / PROBES_PER_PERIOD)), 1, PROBES_MAX
+                      ).astype(int) + 1
+    case = np.repeat(np.arange(low.size), n_probe)
+    coast = low[case] + span[case] * np.concatenate([np.linspace(0.0, 1.0, k)
+                                                     for k in n_probe])
+    excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
+                                      None if jerk is None else jerk[case])
+    peak = peak_abs(systems.take(case), load[case], excitation, dof, window[case])
+    best = segment_argmax(np.abs(peak.q[:, dof]),
+                          np.concatenate([[0], np.cumsum(n_probe)]).astype(np.intp))
+    return coast[best], peak.q[best], peak.t_max[best]
 
 
 def _distinct(objects: Sequence[object]) -> tuple[NDArray[np.intp], list]:

@@ -1,0 +1,100 @@
+"""Decisions instead of values (`Case.checked_factor_limit`, the sweep's ``decided_above``):
+what ``loadcheck tune`` asks when it only needs to know whether a case stays within the
+target. Within the limit the checked factors are the exact search's, to the bit; over it,
+a factor above the limit comes back."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from loadcheck import engine
+from loadcheck.configurations import configurations_of
+from loadcheck.crane import CraneDefinition
+from loadcheck.descriptors import Case
+from loadcheck.plugin_manager import load_plugins
+
+METHOD = "stoelzner2020"
+
+
+@pytest.fixture(scope="module")
+def method():
+    return load_plugins().methods[METHOD].descriptor
+
+
+def _cases(example_data, seed: int, damping: float) -> list[Case]:
+    """The example's explicit configurations × random jerk-limited and rectangular drives,
+    the coast times searched continuously from 0 to 12 s."""
+    rng = np.random.default_rng(seed)
+    data = dict(example_data)
+    data.pop("working_range", None)
+    data["analysis"] = {"damping_ratio": damping, "coast_times_s": [0.0, 4.0, 8.0, 12.0],
+                        "coast_time_search": "continuous"}
+    drives = []
+    for k in range(3):
+        speed = float(rng.uniform(0.01, 0.04))
+        t_a = float(rng.uniform(2.0, 8.0))
+        drive = {"name": f"drive {k}", "speed_rad_s": speed, "acceleration_rad_s2": speed / t_a}
+        if k:
+            drive.update(profile="jerk_limited", jerk_time_s=round(float(
+                rng.uniform(0.05, t_a / 2 - 0.01)), 2))
+        drives.append(drive)
+    data["drives"] = drives
+    crane = CraneDefinition.model_validate(data)
+    return [Case(crane=crane, configuration=c, drive=d)
+            for c in configurations_of(crane) for d in crane.drives]
+
+
+def _limited(cases: list[Case], limits) -> list[Case]:
+    return [Case(crane=c.crane, configuration=c.configuration, drive=c.drive,
+                 checked_factor_limit=float(limit)) for c, limit in zip(cases, limits,
+                                                                         strict=True)]
+
+
+@pytest.mark.parametrize("seed, damping", [(0, 0.0), (1, 0.03), (2, 0.0)])
+def test_within_the_limit_exact_over_it_above(example_data, method, seed, damping):
+    """Limits just below, at and above each case's exact largest checked factor (and far
+    from it): every case within its limit gets the exact factors; every other case a
+    checked factor above its limit."""
+    cases = _cases(example_data, seed, damping)
+    exact = engine.evaluate_cases(method, cases).governing_values(method.checked)
+    largest = exact.max(axis=1)
+    assert np.all(np.isfinite(largest))
+    rng = np.random.default_rng(seed + 100)
+    for relative in (0.999, 1.0, 1.001, 0.9, 1.1, None):
+        if relative is None:
+            limits = largest * rng.uniform(0.95, 1.05, size=largest.size)
+        else:
+            limits = largest * relative
+        answers = engine.evaluate_cases(method, _limited(cases, limits))
+        got = answers.governing_values(method.checked)
+        within = largest <= limits
+        assert np.array_equal(got[within], exact[within])
+        assert np.all(got[~within].max(axis=1) > limits[~within])
+        # a decision never reports more than the case's exact factor
+        assert np.all(got[~within] <= exact[~within] * (1 + 1e-12))
+        if relative == 0.9:
+            assert (~within).all()
+
+
+def test_an_infinite_limit_is_the_exact_search_without_the_quantities(example_data, method):
+    cases = _cases(example_data, 3, 0.0)
+    exact = engine.evaluate_cases(method, cases)
+    limited = engine.evaluate_cases(method, _limited(cases, [math.inf] * len(cases)))
+    assert np.array_equal(limited.governing_values(method.checked),
+                          exact.governing_values(method.checked))
+    # the tuner needs no quantity: none is computed (the slewing-ring torque costs a search)
+    assert all(not b.quantities for b in limited.batches)
+    assert any(b.quantities for b in exact.batches)
+
+
+def test_mixed_batches_answer_each_case_as_asked(example_data, method):
+    """Cases with and without a limit in one batch: each gets what it asked for."""
+    cases = _cases(example_data, 4, 0.03)
+    exact = engine.evaluate_cases(method, cases).governing_values(method.checked)
+    mixed = [c if k % 2 else _limited([c], [0.5])[0] for k, c in enumerate(cases)]
+    got = engine.evaluate_cases(method, mixed).governing_values(method.checked)
+    assert np.array_equal(got[1::2], exact[1::2])
+    assert np.all(got[0::2].max(axis=1) > 0.5)
