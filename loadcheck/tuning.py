@@ -46,6 +46,7 @@ through `loadcheck.engine.run`, the path of ``loadcheck run``.
 
 from __future__ import annotations
 
+import bisect
 import copy
 import json
 import math
@@ -997,8 +998,10 @@ class _AccelerationSearch:
         for t_j in grid:
             if t_j in killer:
                 out.append(killer[t_j])
-            elif known:  # the nearest t_j judged before
-                out.append(killer[min(known, key=lambda k: (abs(k - t_j), k))])
+            elif known:  # the nearest t_j judged before (ties: the shorter)
+                k = bisect.bisect_left(known, t_j)
+                near = [known[i] for i in (k - 1, k) if 0 <= i < len(known)]
+                out.append(killer[min(near, key=lambda x: (abs(x - t_j), x))])
             else:
                 out.append(order[0])
         return out
@@ -1099,6 +1102,26 @@ class _AccelerationSearch:
         self.settle(point, np.arange(len(point.jerk_times_s)))
         return point
 
+    def screened_out_all(self, t_as: Sequence[float]) -> list[bool]:
+        """`screened_out` of several acceleration times at once: every candidate of all
+        of them screened together (a few large batches instead of many small ones)."""
+        if not self.screened or not t_as:
+            return [False] * len(t_as)
+        grid: list[float] = []
+        variants: list[Drive] = []
+        owner: list[int] = []
+        for k, t_a in enumerate(t_as):
+            g, v, _ = self.candidates(t_a)
+            grid += g
+            variants += v
+            owner += [k] * len(g)
+        alive = np.ones(len(grid), dtype=bool)
+        self._rule_out(self.screen, grid, variants, np.ones(len(grid)), alive, False,
+                       np.full(len(grid), -np.inf), np.zeros(len(grid), dtype=np.intp))
+        survivors = np.zeros(len(t_as), dtype=bool)
+        survivors[np.asarray(owner, dtype=np.intp)[alive]] = True
+        return [not bool(x) for x in survivors]
+
     def screened_out(self, t_a: float) -> bool:
         """Whether the screen alone (structure factor, listed coast times: a lower bound
         of the factor the full search finds) puts every t_j at t_a over the target;
@@ -1186,8 +1209,9 @@ def _search_acceleration_time_fast(
                if k not in search.judged]
     proven = 0
     if prove:  # every skipped shorter t_a, from the shortest: screened, else judged
-        for k in skipped:
-            if search.screened_out(t_as[k]):
+        out = search.screened_out_all([t_as[k] for k in skipped])  # all at once
+        for k, ruled_out in zip(skipped, out, strict=True):
+            if ruled_out:
                 proven += 1
             elif search.any_feasible(k, t_as):  # feasibility is not monotone here
                 hi = k

@@ -280,18 +280,23 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
 def _checked_factors(cases: Sequence[Case]) -> ResultBatch:
     """The factors alone (no quantity, table or warning) of cases with a
     `Case.checked_factor_limit`: a case's sweep stops searching once its |x2| exceeds
-    the limit × |x2,m| (its Φ5,s is then a lower bound above the limit, and Φ5,p,peak is
-    taken at the listed t_B only); below, both checked factors are the exact search's."""
+    the limit × |x2,m| (its Φ5,s is then a lower bound above the limit, and its Φ5,p,peak
+    is not searched: 0, a lower bound); below, both checked factors are the exact search's."""
     parameters = case_parameters([c.configuration for c in cases])
     limit = np.array([c.checked_factor_limit for c in cases], dtype=float)
     a_peak = np.array([c.configuration.radius_m for c in cases]) * largest_accelerations(cases)
     x1_static, x2_static = parameters.quasi_static(a_peak)
     worst = _sweeps(cases, parameters, STRUCTURE, limit * np.abs(x2_static)).worst()
     phi_s, phi_p = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE], x1_static, x2_static)
-    decided = np.where(phi_s > limit, -np.inf, limit * np.abs(x1_static))
-    load_worst = _sweeps(cases, parameters, LOAD, decided).worst()
+    load_peak = np.zeros(len(cases))
+    rest = np.flatnonzero(~(phi_s > limit))  # the hoist load's own peak where still open
+    if rest.size:
+        some = [cases[i] for i in rest.tolist()]
+        load_worst = _sweeps(some, case_parameters([c.configuration for c in some]), LOAD,
+                             limit[rest] * np.abs(x1_static[rest])).worst()
+        load_peak[rest] = np.abs(load_worst.q[:, LOAD] / x1_static[rest])
     return ResultBatch(cases=list(cases), factors={
-        "phi5_structure": phi_s, "phi5_load_peak": np.abs(load_worst.q[:, LOAD] / x1_static),
+        "phi5_structure": phi_s, "phi5_load_peak": load_peak,
         "phi5_load": phi_p, "phi5_centrifugal": np.ones(len(cases))})
 
 

@@ -358,12 +358,16 @@ def _answers(result: tuning.Tuning) -> list:
 @pytest.mark.parametrize("seed", [0, 1, 2, 3, 14])  # 14: feasibility not monotone in t_a
 def test_the_fast_search_gives_the_answers_of_the_exhaustive_one(example_data, registry,
                                                                  seed):
-    """Galloping and bisection over t_a, decision exits and the killer configuration
-    first give exactly the exhaustive search's answers (same commit) on random cranes."""
+    """Galloping and bisection over t_a, decision exits (the method told the target) and
+    the killer configuration first give exactly the answers of the exhaustive search that
+    computes every case exactly (same commit) on random cranes."""
     loaded = _loaded(_random_crane(example_data, seed))
     fast = tuning.tune(loaded, registry, check=False, acceleration_search="bisection")
-    reference = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive")
+    reference = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive",
+                            decision_exits=False)  # every case computed exactly
     assert _answers(fast) == _answers(reference)
+    exits = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive")
+    assert _answers(exits) == _answers(reference)
     searched = [d for d in fast.drives if d.acceleration_search is not None]
     for d in searched:
         info = d.acceleration_search
