@@ -17,9 +17,11 @@ With ``--search bisection|bisection-assumed|exhaustive`` only `tuning.tune` (gri
 acceleration-time search, no check) runs in this process with that acceleration-time
 search, its CPU time printed and (``--json PATH``) its answer written
 ('bisection-assumed': the skipped shorter t_a not checked, minimality on the monotonicity
-assumption); ``--compare A.json B.json`` says whether two such answers decide and report
-the same (exactly: every factor to the bit). Before/after on one commit: the same command
-with ``--search exhaustive`` and ``--search bisection``.
+assumption; ``--no-exits``: every case computed exactly, the reference);
+``--side-by-side`` runs the reference and both searches with decision exits in this process
+and compares their answers; ``--compare A.json B.json`` says whether two such answers
+decide and report the same (exactly: every factor to the bit). Before/after on one
+commit: the same command with ``--search exhaustive --no-exits`` and ``--search bisection``.
 
 With ``--solvers`` the whole command runs once per peak search (``LOADCHECK_SOLVER``; the
 compiled one with the cache as it is: run it once before for a warm cache) and the
@@ -112,21 +114,25 @@ def decisions(answer: dict) -> list:
     return out
 
 
-def search_stage(source: Path, search: str, json_path: str | None) -> None:
+def search_stage(source: Path, search: str, json_path: str | None, exits: bool = True
+                 ) -> dict:
     registry = load_plugins()
     loaded = read_input(source, registry, {})
     wall, cpu = time.perf_counter(), time.process_time()
     result = tuning.tune(loaded, registry, check=False,
                          acceleration_search=search.removesuffix("-assumed"),
-                         prove_minimality=not search.endswith("-assumed"))
+                         prove_minimality=not search.endswith("-assumed"),
+                         decision_exits=exits)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    print(f"tune without the check, acceleration-time search {search}: wall {wall:.1f} s, "
-          f"CPU {cpu:.1f} s")
+    print(f"tune without the check, acceleration-time search {search}, decision exits "
+          f"{'on' if exits else 'off'}: wall {wall:.1f} s, CPU {cpu:.1f} s")
     for d in result.drives:
         if d.acceleration_search is not None:
             print(f"   {d.drive.name}: {d.acceleration_search.text()}")
+    answer = json.loads(json.dumps(result.to_json(), default=str))
     if json_path:
-        Path(json_path).write_text(json.dumps(result.to_json(), default=str), encoding="utf-8")
+        Path(json_path).write_text(json.dumps(answer), encoding="utf-8")
+    return answer
 
 
 def reported(answer: dict) -> list:
@@ -144,6 +150,12 @@ def main() -> None:
     parser.add_argument("--search", choices=["bisection", "bisection-assumed", "exhaustive"],
                         help="only tune (no check) with this acceleration-time search")
     parser.add_argument("--json", help="with --search: write the answer here")
+    parser.add_argument("--no-exits", action="store_true",
+                        help="with --search: every case computed exactly (no decision "
+                             "exits: the reference)")
+    parser.add_argument("--side-by-side", action="store_true",
+                        help="in this process: the reference (exhaustive, every case exact), "
+                             "then exhaustive and bisection with decision exits; same answers?")
     parser.add_argument("--compare", nargs=2, metavar="JSON",
                         help="two answers of --search: the same?")
     args = parser.parse_args()
@@ -156,7 +168,14 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         source = EXAMPLE if args.with_working_range else explicit_example(Path(folder))
         if args.search:
-            search_stage(source, args.search, args.json)
+            search_stage(source, args.search, args.json, exits=not args.no_exits)
+            return
+        if args.side_by_side:
+            reference = reported(search_stage(source, "exhaustive", None, exits=False))
+            for search in ("exhaustive", "bisection"):
+                same = reported(search_stage(source, search, None)) == reference
+                print(f"   answers {'identical to' if same else 'DIFFERENT from'} the "
+                      "reference's")
             return
         if args.solvers:
             answers = [decisions(whole_command(source, s)) for s in args.solvers.split(",")]
