@@ -92,10 +92,18 @@ EXPORT_BYTES_PER_CELL = {"csv": 40, "xlsx": 60}
 (openpyxl's writer, about 50 µs a cell); a few tens of bytes each in memory."""
 TUNE_CHUNK_CASES = 512
 """As `loadcheck.tuning.CHUNK_CASES`."""
-TUNE_BATCH_FACTOR = 0.1
-"""The tuning's batched continuous search against `estimate`'s case by case (measured:
-one configuration × one drive of the example, 71 jerk times and 730 candidates of the
-first acceleration-time chunk: 6 s against 76 s counted case by case)."""
+TUNE_BATCH_FACTOR = 0.056
+"""The tuning's jerk-time grid (batched, exact, factors only) against `estimate`'s case by
+case continuous search (measured, CPU, compiled search, warm cache: the example's 8
+configurations × 606 jerk times, 4,848 cases, 14.5 s, 3.0 ms a case against 56 ms
+counted; its working range's 188 configurations × one drive's 71 jerk times, 13,348
+cases, 41.0 s, 3.1 ms against 55 ms)."""
+TUNE_SEARCH_SPAN = 2.5
+"""The acceleration-time search is counted up to this multiple of each drive's t_a (the
+example's seven drives need 1.7 to 3.2 times theirs at Φ5 = 1.5)."""
+TUNE_CANDIDATE_FACTOR = 0.05
+"""One candidate (t_a, t_j) of the acceleration-time search against one configuration's
+case by case continuous search (measured on the example, see `estimate_tune`)."""
 TUNE_SEARCH_MEMORY_FACTOR = 2.0
 """The tuning holds about twice the sweep memory of a run per case in flight (the audit's
 one case with t_a = 200 s, 2,001 jerk times: 1.3 GB peak, 0.62 GB counted as a run's)."""
@@ -260,42 +268,38 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
     return Estimate(cases, methods, work, memory, driver)
 
 
-def estimate_tune(crane: CraneDefinition, jerk_times: int, screened: int, full: int
-                  ) -> Estimate:
+def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> Estimate:
     """The work and memory of ``loadcheck tune`` with one method.
 
-    `jerk_times`: the (drive, t_j) variants of the grid, each evaluated on every
-    configuration under the continuous coast-time search; `screened`: the (t_a, t_j)
-    candidates of the acceleration-time search screened with the listed coast times, and
-    `full`: those evaluated in full — both of the first chunk of acceleration times per
-    drive (the search, needed only for a drive with no feasible t_j, goes up from the
-    drive's t_a and stops at the first with a feasible t_j; counting every candidate up
-    to 5·t_a would refuse tunings of two minutes as hours). A search that goes further is
-    not in the estimate: ``--time-limit`` bounds its time, and the memory limit is
-    checked after every chunk as in a run. The check run with
-    the recommended settings adds one case per configuration and drive. The tuning hands
-    all variants to the method in batches, which costs `TUNE_BATCH_FACTOR` of the
-    case-by-case continuous search `estimate` counts.
+    `jerk_times`: the (drive, t_j) variants of the grid, each evaluated exactly on every
+    configuration under the continuous coast-time search (`TUNE_BATCH_FACTOR` of the case
+    by case search `estimate` counts); `candidates`: the (t_a, t_j) candidates of the
+    acceleration-time search up to `TUNE_SEARCH_SPAN` × each drive's t_a (the search,
+    needed only for a drive with no feasible t_j, ends at the first t_a with a feasible
+    t_j, which the estimate cannot know), each at `TUNE_CANDIDATE_FACTOR` of one
+    configuration's search (most are decided over the target at their first
+    configuration, at a listed or probed t_B). A search that goes further is not in the
+    estimate: ``--time-limit`` bounds its time, and the memory limit is checked after
+    every chunk as in a run. The check run with the recommended settings adds one case
+    per configuration and drive.
     """
     configurations = configurations_of(crane)
     continuous_cost = _per_configuration(crane, configurations, True)
     continuous = float(continuous_cost.work.sum())
-    discrete = float(_per_configuration(crane, configurations, False).work.max())
-    checked = jerk_times + full + len(crane.drives)
-    cases = len(configurations) * checked + screened
+    checked = jerk_times + len(crane.drives)
+    cases = len(configurations) * checked + candidates
     items = len(crane.masses.items)
-    # the screen drops a candidate at the first configuration over the target: counted
-    # as one configuration (the costliest) per candidate; --time-limit bounds the rest
-    work = (continuous * TUNE_BATCH_FACTOR * checked + discrete * screened
+    work = (continuous * TUNE_BATCH_FACTOR * checked
+            + continuous / len(configurations) * TUNE_CANDIDATE_FACTOR * candidates
             + len(configurations) * len(crane.drives) * items * ITEM_WORK)
     in_flight = min(cases, TUNE_CHUNK_CASES)
     share = in_flight / max(1, len(configurations) * checked)
-    memory = (BASE_BYTES + len(configurations) * (jerk_times + full) * TUNE_RESULT_BYTES
+    memory = (BASE_BYTES + len(configurations) * jerk_times * TUNE_RESULT_BYTES
               + float(continuous_cost.searched.sum()) * checked * share
               * SEARCH_BYTES_PER_EVALUATION * TUNE_SEARCH_MEMORY_FACTOR
               + in_flight * len(crane.analysis.coast_times_s) * LISTED_BYTES)
     driver = (f"{len(configurations):,} configurations × {jerk_times:,} jerk times under "
-              f"the continuous t_B search, and up to {screened:,} candidates of the "
+              f"the continuous t_B search, and up to {candidates:,} candidates of the "
               "acceleration-time search")
     return Estimate(cases, 1, work, memory, driver)
 

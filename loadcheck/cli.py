@@ -670,14 +670,13 @@ def tune_estimate(crane: CraneDefinition) -> budget.Estimate:
     from loadcheck import tuning
 
     jerk_times = sum(len(tuning.jerk_time_grid(d)) for d in crane.drives)
-    screened = full = 0
+    candidates = 0
     for drive in crane.drives:
-        sizes = [len(tuning.jerk_time_grid(tuning.drive_variant(
-            drive, 0.0, drive.speed_rad_s / t_a))) for t_a in tuning.acceleration_time_grid(drive)]
-        first = sum(sizes[:tuning.ACCELERATION_CHUNK])  # the first chunk of t_a
-        screened += first
-        full += first
-    return budget.estimate_tune(crane, jerk_times, screened, full)
+        span = budget.TUNE_SEARCH_SPAN * drive.acceleration_time_s
+        candidates += sum(len(tuning.jerk_time_grid(tuning.drive_variant(
+            drive, 0.0, drive.speed_rad_s / t_a)))
+            for t_a in tuning.acceleration_time_grid(drive) if t_a <= span)
+    return budget.estimate_tune(crane, jerk_times, candidates)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

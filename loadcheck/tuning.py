@@ -38,8 +38,14 @@ forces exceeds the target there (that factor can only grow when coast times are 
 it is the one the coast-time sweep maximises; every factor of a rigid-body method is
 independent of t_B), then evaluated in full, again dropped at the first configuration
 over the target; each starts with the configuration that killed the same (else the
-nearest) t_j last. The factor reported at the t_a needed is evaluated over every
-configuration in a batch of its own, so it does not depend on the search's batches.
+nearest) t_j last. In the full evaluation the method is told the target
+(`loadcheck.descriptors.Case.checked_factor_limit`, ``decision_exits``): it may stop a
+case at the first listed or probed t_B over it instead of searching on (a decision, not
+a value); a case within the target is computed exactly, so the answers are those of the
+search that computes every case exactly (tested). The jerk-time grid's curve is computed
+exactly, without the quantities the tuning does not use (the slewing-ring torque). The
+factor reported at the t_a needed is evaluated over every configuration in a batch of its
+own, so it does not depend on the search's batches.
 `tune` checks its own answer by running the method with the recommended settings
 through `loadcheck.engine.run`, the path of ``loadcheck run``.
 """
@@ -1102,26 +1108,6 @@ class _AccelerationSearch:
         self.settle(point, np.arange(len(point.jerk_times_s)))
         return point
 
-    def screened_out_all(self, t_as: Sequence[float]) -> list[bool]:
-        """`screened_out` of several acceleration times at once: every candidate of all
-        of them screened together (a few large batches instead of many small ones)."""
-        if not self.screened or not t_as:
-            return [False] * len(t_as)
-        grid: list[float] = []
-        variants: list[Drive] = []
-        owner: list[int] = []
-        for k, t_a in enumerate(t_as):
-            g, v, _ = self.candidates(t_a)
-            grid += g
-            variants += v
-            owner += [k] * len(g)
-        alive = np.ones(len(grid), dtype=bool)
-        self._rule_out(self.screen, grid, variants, np.ones(len(grid)), alive, False,
-                       np.full(len(grid), -np.inf), np.zeros(len(grid), dtype=np.intp))
-        survivors = np.zeros(len(t_as), dtype=bool)
-        survivors[np.asarray(owner, dtype=np.intp)[alive]] = True
-        return [not bool(x) for x in survivors]
-
     def screened_out(self, t_a: float) -> bool:
         """Whether the screen alone (structure factor, listed coast times: a lower bound
         of the factor the full search finds) puts every t_j at t_a over the target;
@@ -1209,9 +1195,8 @@ def _search_acceleration_time_fast(
                if k not in search.judged]
     proven = 0
     if prove:  # every skipped shorter t_a, from the shortest: screened, else judged
-        out = search.screened_out_all([t_as[k] for k in skipped])  # all at once
-        for k, ruled_out in zip(skipped, out, strict=True):
-            if ruled_out:
+        for k in skipped:
+            if search.screened_out(t_as[k]):
                 proven += 1
             elif search.any_feasible(k, t_as):  # feasibility is not monotone here
                 hi = k
