@@ -101,9 +101,12 @@ cases, 41.0 s, 3.1 ms against 55 ms)."""
 TUNE_SEARCH_SPAN = 2.5
 """The acceleration-time search is counted up to this multiple of each drive's t_a (the
 example's seven drives need 1.7 to 3.2 times theirs at Φ5 = 1.5)."""
-TUNE_CANDIDATE_FACTOR = 0.05
+TUNE_CANDIDATE_FACTOR = 0.016
 """One candidate (t_a, t_j) of the acceleration-time search against one configuration's
-case by case continuous search (measured on the example, see `estimate_tune`)."""
+case by case continuous search. Measured (CPU, compiled, warm cache, decision exits): the
+example's 8 configurations × 7 drives, all seven searched, 84,337 candidates shorter than
+the answers: 146 s for the search (exhaustive; 135 s galloping and bisection), against
+160,741 candidates counted up to `TUNE_SEARCH_SPAN` × t_a."""
 TUNE_SEARCH_MEMORY_FACTOR = 2.0
 """The tuning holds about twice the sweep memory of a run per case in flight (the audit's
 one case with t_a = 200 s, 2,001 jerk times: 1.3 GB peak, 0.62 GB counted as a run's)."""

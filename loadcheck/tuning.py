@@ -124,9 +124,10 @@ SEARCH_NOTE = {
         "t_a judged is judged exactly (a t_j is dropped at the first configuration whose "
         "factor exceeds the target), and the grid t_a just below the answer is judged "
         "infeasible. Shorter t_a not judged are screened (structure factor at the listed "
-        "coast times, a lower bound of the full search's) and judged where the screen "
-        "cannot decide (feasibility is not always monotone in t_a); any not so checked "
-        "rest on the assumption that it is."),
+        "coast times, a lower bound of the full search's; with decision exits, the "
+        "default, none: they are judged) and judged where the screen cannot decide "
+        "(feasibility is not always monotone in t_a); any not so checked rest on the "
+        "assumption that it is."),
     "exhaustive": "The acceleration time needed is searched over every grid t_a in turn.",
 }
 """How the acceleration-time search went, for the notes (per `tune`'s search)."""
@@ -559,10 +560,15 @@ def tune(
     ``acceleration_search``: 'exhaustive' (every grid t_a in turn: the reference and the
     default) or 'bisection' (galloping and bisection over t_a); with it
     ``prove_minimality`` checks the shorter t_a that bisection skipped, so that the answer
-    is the exhaustive one (on the example 1.4× the exhaustive CPU time: the default stays
-    exhaustive), and ``prove_minimality=False`` rests minimality on the monotonicity
-    assumption (0.47× the CPU time; not always right: feasibility is not always monotone
-    in t_a, see `AccelerationTimeSearch`).
+    is the exhaustive one, and ``prove_minimality=False`` rests minimality on the
+    monotonicity assumption (not always right: feasibility is not always monotone in t_a,
+    see `AccelerationTimeSearch`). ``decision_exits`` (the default) tells the method the
+    target in the acceleration-time search (`Case.checked_factor_limit`): a case over it
+    may stop at the first listed or probed t_B over it, a case within it is exact, so the
+    answers are those without (tested); with exits the bisection judges the t_a it checks
+    without the listed-t_B screen. On the example (CPU, compiled): exhaustive without exits
+    more than 345 s, with exits 160 s, bisection with exits 150 s (9.7 M evaluations
+    against 17.7 M); the default stays exhaustive, the simplest of equal speed.
     """
     if acceleration_search not in ("bisection", "exhaustive"):
         raise UsageError(f"acceleration_search {acceleration_search!r}: give 'bisection' "
@@ -981,7 +987,7 @@ class _AccelerationSearch:
             self.kills[c] = (len(configurations) - k) * 1e-6
         structure = method.roles["structure_inertia"]
         self.screened = [method.checked.index(structure)] if structure in method.checked \
-            else []
+            and not decision_exits else []  # with exits the full evaluation decides as cheaply
         self.killer: dict[float, int] = {}
         """Per t_j the configuration that killed it last (full evaluation)."""
         self.screen_killer: dict[float, int] = {}
