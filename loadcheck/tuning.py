@@ -567,8 +567,9 @@ def tune(
     may stop at the first listed or probed t_B over it, a case within it is exact, so the
     answers are those without (tested); with exits the bisection judges the t_a it checks
     without the listed-t_B screen. On the example (CPU, compiled): exhaustive without exits
-    more than 345 s, with exits 160 s, bisection with exits 150 s (9.7 M evaluations
-    against 17.7 M); the default stays exhaustive, the simplest of equal speed.
+    430 s (19.3 M evaluations; the commit before the exits), with exits 160 s (17.7 M),
+    bisection with exits 150 s (9.7 M), identical answers; the default stays exhaustive,
+    the simplest of equal speed on a machine this loaded.
     """
     if acceleration_search not in ("bisection", "exhaustive"):
         raise UsageError(f"acceleration_search {acceleration_search!r}: give 'bisection' "
