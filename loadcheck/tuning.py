@@ -38,14 +38,21 @@ forces exceeds the target there (that factor can only grow when coast times are 
 it is the one the coast-time sweep maximises; every factor of a rigid-body method is
 independent of t_B), then evaluated in full, again dropped at the first configuration
 over the target; each starts with the configuration that killed the same (else the
-nearest) t_j last. The factor reported at the t_a needed is evaluated over every
-configuration in a batch of its own, so it does not depend on the search's batches.
+nearest) t_j last. In the full evaluation the method is told the target
+(`loadcheck.descriptors.Case.checked_factor_limit`, ``decision_exits``): it may stop a
+case at the first listed or probed t_B over it instead of searching on (a decision, not
+a value); a case within the target is computed exactly, so the answers are those of the
+search that computes every case exactly (tested). The jerk-time grid's curve is computed
+exactly, without the quantities the tuning does not use (the slewing-ring torque). The
+factor reported at the t_a needed is evaluated over every configuration in a batch of its
+own, so it does not depend on the search's batches.
 `tune` checks its own answer by running the method with the recommended settings
 through `loadcheck.engine.run`, the path of ``loadcheck run``.
 """
 
 from __future__ import annotations
 
+import bisect
 import copy
 import json
 import math
@@ -95,6 +102,10 @@ coast-time search holds its whole t_B grid of a batch at once; on the bundled ex
 and 17 s."""
 PROBLEMS_SHOWN = 10
 """Cases the method failed on that the printed summary and the PDF list (the JSON: all)."""
+DECISION_MARGIN = 1e-12
+"""A case judged only against the target is told a limit this much (relative) above it,
+so that a value the method stops at counts as over the target after the rounding of the
+basis ratio; a case between the two is computed exactly."""
 CHECK_TOLERANCE = 1e-9
 """The check passes when the rerun's factors are at most the target × (1 + this)."""
 
@@ -113,9 +124,10 @@ SEARCH_NOTE = {
         "t_a judged is judged exactly (a t_j is dropped at the first configuration whose "
         "factor exceeds the target), and the grid t_a just below the answer is judged "
         "infeasible. Shorter t_a not judged are screened (structure factor at the listed "
-        "coast times, a lower bound of the full search's) and judged where the screen "
-        "cannot decide (feasibility is not always monotone in t_a); any not so checked "
-        "rest on the assumption that it is."),
+        "coast times, a lower bound of the full search's; with decision exits, the "
+        "default, none: they are judged) and judged where the screen cannot decide "
+        "(feasibility is not always monotone in t_a); any not so checked rest on the "
+        "assumption that it is."),
     "exhaustive": "The acceleration time needed is searched over every grid t_a in turn.",
 }
 """How the acceleration-time search went, for the notes (per `tune`'s search)."""
@@ -463,17 +475,31 @@ class _Evaluator:
         self.cases_evaluated = 0
 
     def __call__(self, pairs: Sequence[tuple[Configuration, Drive]],
-                 progress: Callable[[int], None] | None = None) -> _Evaluated:
+                 progress: Callable[[int], None] | None = None,
+                 decide_above: float | None = None) -> _Evaluated:
+        """The governing factors of the cases (against the static basis). With
+        ``decide_above`` (a factor against the static basis, or inf) only whether they stay
+        within it matters: each case gets the `Case.checked_factor_limit` that says so to
+        the method (`DECISION_MARGIN` above it), and a case over it may come back with
+        any value above ``decide_above``; the values within it are exact. None: exact
+        results with every quantity."""
         names = self.method.checked
         values = np.full((len(pairs), len(names)), np.nan)
         failures: dict[int, str] = {}
         for start in range(0, len(pairs), CHUNK_CASES):
             budget.check_memory()  # the memory limit of --max-memory, chunk by chunk
-            chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options)
-                     for c, d in pairs[start:start + CHUNK_CASES]]
+            ratios = np.array([self.basis_ratio(c, d)
+                               for c, d in pairs[start:start + CHUNK_CASES]])
+            limits = [None] * len(ratios) if decide_above is None else (
+                [math.inf] * len(ratios) if math.isinf(decide_above)
+                else (decide_above * (1 + DECISION_MARGIN) / ratios).tolist())
+            chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options,
+                          checked_factor_limit=limit)
+                     for (c, d), limit in zip(pairs[start:start + CHUNK_CASES], limits,
+                                              strict=True)]
             answers = engine.evaluate_cases(self.method, chunk)
-            values[start:start + len(chunk)] = answers.governing_values(names) * np.array(
-                [[self.basis_ratio(c, d)] for c, d in pairs[start:start + CHUNK_CASES]])
+            values[start:start + len(chunk)] = (answers.governing_values(names)
+                                                * ratios[:, None])
             for k, outcome in enumerate(answers.each):
                 if isinstance(outcome, NotApplicable):
                     failures[start + k] = f"{self.method.id} does not apply: {outcome.reason}"
@@ -526,6 +552,7 @@ def tune(
     search_acceleration_time: bool = True,
     acceleration_search: str = "exhaustive",
     prove_minimality: bool = True,
+    decision_exits: bool = True,
     progress: Progress | None = None,
 ) -> Tuning:
     """Tune every drive of the input (module docstring); check the answer with `run`.
@@ -535,10 +562,16 @@ def tune(
     ``acceleration_search``: 'exhaustive' (every grid t_a in turn: the reference and the
     default) or 'bisection' (galloping and bisection over t_a); with it
     ``prove_minimality`` checks the shorter t_a that bisection skipped, so that the answer
-    is the exhaustive one (on the example 1.4× the exhaustive CPU time: the default stays
-    exhaustive), and ``prove_minimality=False`` rests minimality on the monotonicity
-    assumption (0.47× the CPU time; not always right: feasibility is not always monotone
-    in t_a, see `AccelerationTimeSearch`).
+    is the exhaustive one, and ``prove_minimality=False`` rests minimality on the
+    monotonicity assumption (not always right: feasibility is not always monotone in t_a,
+    see `AccelerationTimeSearch`). ``decision_exits`` (the default) tells the method the
+    target in the acceleration-time search (`Case.checked_factor_limit`): a case over it
+    may stop at the first listed or probed t_B over it, a case within it is exact, so the
+    answers are those without (tested); with exits the bisection judges the t_a it checks
+    without the listed-t_B screen. On the example (CPU, compiled): exhaustive without exits
+    430 s (19.3 M evaluations; the commit before the exits), with exits 160 s (17.7 M),
+    bisection with exits 150 s (9.7 M), identical answers; the default stays exhaustive,
+    the simplest of equal speed on a machine this loaded.
     """
     if acceleration_search not in ("bisection", "exhaustive"):
         raise UsageError(f"acceleration_search {acceleration_search!r}: give 'bisection' "
@@ -548,7 +581,8 @@ def tune(
         return _tune(loaded, registry, method_id, target, created=created, check=check,
                      search_acceleration_time=search_acceleration_time,
                      acceleration_search=acceleration_search,
-                     prove_minimality=prove_minimality, progress=progress)
+                     prove_minimality=prove_minimality, decision_exits=decision_exits,
+                     progress=progress)
 
 
 def _tune(
@@ -562,6 +596,7 @@ def _tune(
     search_acceleration_time: bool,
     acceleration_search: str,
     prove_minimality: bool,
+    decision_exits: bool,
     progress: Progress | None,
 ) -> Tuning:
     crane = loaded.crane
@@ -588,7 +623,7 @@ def _tune(
         if progress is not None:
             progress(done, total)
 
-    evaluated = evaluate(pairs, step)
+    evaluated = evaluate(pairs, step, decide_above=math.inf)  # exact: the curve's values
     n_conf, n_var = len(configurations), len(variants)
     values = evaluated.values.reshape(n_conf, n_var, -1)
     failed = np.zeros((n_conf, n_var), dtype=bool)
@@ -612,9 +647,11 @@ def _tune(
     offsets: list[float] = []  # t_a needed − own so far: where the next search starts
     tunings = [t if t.feasible or t.governing_factor is None or not search_acceleration_time
                else _search_acceleration_time(t, configurations, evaluate, screen, method,
-                                              target) if acceleration_search == "exhaustive"
+                                              target, decision_exits)
+               if acceleration_search == "exhaustive"
                else _search_acceleration_time_fast(t, configurations, evaluate, screen,
-                                                   method, target, prove_minimality, offsets)
+                                                   method, target, prove_minimality, offsets,
+                                                   decision_exits)
                for t in tunings]
     searched = coast_times_searched(method, crane.analysis.coast_times_s, "continuous")
     notes = [
@@ -809,7 +846,7 @@ def _reported_factor(configurations: Sequence[Configuration], evaluate: _Evaluat
     """The largest factor of a feasible variant (× `scale`) over every configuration and
     its configuration (ties: the first), evaluated as one batch of its own: the value
     reported does not depend on which other cases a search batched it with."""
-    got = evaluate([(c, variant) for c in configurations])
+    got = evaluate([(c, variant) for c in configurations], decide_above=math.inf)
     per_configuration = (got.values * scale).max(axis=1)
     best = int(np.argmax(per_configuration))
     return float(per_configuration[best]), configurations[best].name
@@ -817,7 +854,7 @@ def _reported_factor(configurations: Sequence[Configuration], evaluate: _Evaluat
 
 def _search_acceleration_time(
     tuning: DriveTuning, configurations: Sequence[Configuration], evaluate: _Evaluator,
-    screen: _Evaluator, method: MethodDescriptor, target: float,
+    screen: _Evaluator, method: MethodDescriptor, target: float, decision_exits: bool = True,
 ) -> DriveTuning:
     """The shortest grid t_a ≥ the drive's own for which some t_j is feasible.
 
@@ -826,6 +863,9 @@ def _search_acceleration_time(
     configuration (each candidate dropped at the first configuration over the target),
     then evaluated in full, one t_a after the other, until one has a feasible t_j.
     Configurations are tried in the order of how many candidates they ruled out so far.
+    With `decision_exits` the method is told the target (`Case.checked_factor_limit`):
+    it may stop a case once a factor exceeds it; without, every case is computed exactly
+    (the reference of the tests).
     """
     drive = tuning.drive
     kills = np.array([float(-k) for k in range(len(configurations))]) * 1e-9
@@ -843,7 +883,8 @@ def _search_acceleration_time(
             rows = np.nonzero(alive)[0]
             if rows.size == 0:
                 return
-            got = evaluator([(configurations[c], candidates[r][2]) for r in rows])
+            got = evaluator([(configurations[c], candidates[r][2]) for r in rows],
+                            decide_above=target if decision_exits else None)
             scaled = got.values * scales[rows, None]
             if factors is not None:
                 over = np.any(np.nan_to_num(scaled[:, factors], nan=-np.inf) > target, axis=1)
@@ -938,8 +979,9 @@ class _AccelerationSearch:
 
     def __init__(self, tuning: DriveTuning, configurations: Sequence[Configuration],
                  evaluate: _Evaluator, screen: _Evaluator, method: MethodDescriptor,
-                 target: float):
+                 target: float, decision_exits: bool = True):
         self.drive = tuning.drive
+        self.decide_above = target if decision_exits else None
         self.configurations = configurations
         self.evaluate, self.screen = evaluate, screen
         self.target = target
@@ -948,7 +990,7 @@ class _AccelerationSearch:
             self.kills[c] = (len(configurations) - k) * 1e-6
         structure = method.roles["structure_inertia"]
         self.screened = [method.checked.index(structure)] if structure in method.checked \
-            else []
+            and not decision_exits else []  # with exits the full evaluation decides as cheaply
         self.killer: dict[float, int] = {}
         """Per t_j the configuration that killed it last (full evaluation)."""
         self.screen_killer: dict[float, int] = {}
@@ -971,8 +1013,10 @@ class _AccelerationSearch:
         for t_j in grid:
             if t_j in killer:
                 out.append(killer[t_j])
-            elif known:  # the nearest t_j judged before
-                out.append(killer[min(known, key=lambda k: (abs(k - t_j), k))])
+            elif known:  # the nearest t_j judged before (ties: the shorter)
+                k = bisect.bisect_left(known, t_j)
+                near = [known[i] for i in (k - 1, k) if 0 <= i < len(known)]
+                out.append(killer[min(near, key=lambda x: (abs(x - t_j), x))])
             else:
                 out.append(order[0])
         return out
@@ -990,7 +1034,8 @@ class _AccelerationSearch:
 
         def one_round(rows: NDArray[np.intp], confs: Sequence[int]) -> None:
             got = evaluator([(self.configurations[c], variants[r])
-                             for r, c in zip(rows, confs, strict=True)])
+                             for r, c in zip(rows, confs, strict=True)],
+                            decide_above=self.decide_above)
             scaled = got.values * scales[rows, None]
             confs_a = np.asarray(confs, dtype=np.intp)
             if not full:
@@ -1097,7 +1142,7 @@ class _AccelerationSearch:
 def _search_acceleration_time_fast(
     tuning: DriveTuning, configurations: Sequence[Configuration], evaluate: _Evaluator,
     screen: _Evaluator, method: MethodDescriptor, target: float, prove: bool,
-    offsets: list[float],
+    offsets: list[float], decision_exits: bool = True,
 ) -> DriveTuning:
     """The shortest grid t_a ≥ the drive's own for which some t_j is feasible, by
     galloping (1, 2, 4, … grid steps, from the t_a that the drives searched before
@@ -1113,7 +1158,8 @@ def _search_acceleration_time_fast(
     exhaustive search's (feasibility is *not* always monotone in t_a: a random crane of
     the tests has a feasible t_a below an infeasible one). Without, the shorter t_a not
     judged rest on the assumption (`AccelerationTimeSearch`)."""
-    search = _AccelerationSearch(tuning, configurations, evaluate, screen, method, target)
+    search = _AccelerationSearch(tuning, configurations, evaluate, screen, method, target,
+                                 decision_exits)
     t_as = acceleration_time_grid(tuning.drive)
     if not t_as:
         return _replace_drive(tuning, searched_up_to_s=None, acceleration_search=
