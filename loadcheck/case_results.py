@@ -557,28 +557,34 @@ def load_effect_records(descriptor: MethodDescriptor, arrays: CaseArrays,
     them (`STRUCTURE_TIMING`, `LOAD_TIMING`; the torque and moments take the structure's)."""
     items = [*arrays.item_names, HOIST_LOAD]
     jib, counter = root_moments(design_inertia, arrays.lever_arm_m)
-    columns: list[tuple[str, str, str, NDArray[np.float64], str]] = []
+    roles = descriptor.roles
+    factors_of = {"structure": [roles["structure_inertia"]], "load": [roles["load_inertia"]],
+                  "centrifugal": [roles["centrifugal"]], "own": [],
+                  "torque": list(dict.fromkeys([roles["structure_inertia"],
+                                                roles["load_inertia"]]))}
+    # (quantity, column, unit, values, part for the timing, factors the load is made with)
+    columns: list[tuple[str, str, str, NDArray[np.float64], str, str]] = []
     for k, item in enumerate(items):
         part = "load" if k == len(items) - 1 else "structure"
         columns.append((f"{item}, tangential", f"design_forces.inertia_n[{k}]", "N",
-                        design_inertia[:, k], part))
+                        design_inertia[:, k], part, part))
         columns.append((f"{item}, radial", f"design_forces.centrifugal_n[{k}]", "N",
-                        design_centrifugal[:, k], part))
+                        design_centrifugal[:, k], part, "centrifugal"))
     ring = quantities.get(RING_TORQUE)
     columns += [
         (TORQUE_QUANTITY, "slewing_torque_design_nm", "N·m", core["slewing_torque_design_nm"],
-         "structure"),
-        *([("slewing-ring torque", RING_TORQUE, "N·m", ring, "structure")]
+         "structure", "torque"),
+        *([("slewing-ring torque", RING_TORQUE, "N·m", ring, "structure", "own")]
           if ring is not None else []),
         ("jib-root lateral moment", "design_forces.inertia_n × radius, r > 0", "N·m", jib,
-         "structure"),
+         "structure", "structure"),
         ("counter-jib-root lateral moment", "design_forces.inertia_n × radius, r < 0", "N·m",
-         counter, "structure"),
+         counter, "structure", "structure"),
         ("suspension-point deflection", "suspension_point_deflection_m", "m",
-         core["suspension_point_deflection_m"], "structure"),
+         core["suspension_point_deflection_m"], "structure", "structure"),
     ]
     out = []
-    for quantity, column, unit, values, part in columns:
+    for quantity, column, unit, values, part, made_with in columns:
         effect = largest_magnitude(quantity, unit, np.where(ok, values, np.nan))
         if effect is None:
             continue
@@ -591,7 +597,8 @@ def load_effect_records(descriptor: MethodDescriptor, arrays: CaseArrays,
             quantity=quantity, column=column, unit=unit, value=effect.value, case=effect.case,
             tied_cases=list(effect.tied_cases), tie_count=effect.tie_count,
             coast_time_s=_at(quantities, coast_name, effect.case),
-            time_s=_at(quantities, time_name, effect.case)))
+            time_s=_at(quantities, time_name, effect.case),
+            factors=list(factors_of[made_with])))
     return out
 
 

@@ -5,7 +5,9 @@ the findings, read from a `LoadSummary` (computed values only, nothing estimated
   η = demand / capacity over the cases, with its case;
 - `findings`: every informative method whose governing factored load of some quantity
   (`MethodResults.load_effects`) exceeds the binding method's governing load of the same
-  quantity, with the largest ratio and the case;
+  quantity, with the largest ratio and the case; computed values only: a load made with a
+  factor the standard prescribes (a column with `checked_against_licensed_text` set, e.g.
+  FEM 1.001's ψ = 2 on the structure, ISO 8686's Φ5) is no finding;
 - `validity_flags`: the cases the drive cannot drive as the model assumes.
 """
 
@@ -69,7 +71,11 @@ def findings(summary: LoadSummary) -> list[Finding]:
         if results.method == binding.method:
             continue
         worst: Finding | None = None
+        prescribed = {c.name for c in results.table.columns
+                      if c.kind == "factor" and c.checked_against_licensed_text is not None}
         for effect in results.load_effects:
+            if prescribed.intersection(effect.factors):
+                continue  # the standard's value, not a finding of the method
             ref = reference.get(effect.quantity)
             if ref is None or ref.value == 0:
                 continue

@@ -167,7 +167,9 @@ def utilisation_spread(nominal: float, moved: Sequence[float]) -> tuple[float, f
 def sensitivity_warning(uncertainty: float, spread: float, nominal: float, low: float,
                         high: float, left_out: Sequence[str]) -> str:
     """The warning for one configuration whose governing utilisation spreads too much."""
-    text = (f"the governing utilisation {nominal:.3f} spreads by {spread:.1%} (from "
+    shown = f"{spread:.1%}" if round(spread * 1000) != round(SENSITIVITY_LIMIT * 1000) \
+        else f"{spread:.3%}"  # never '10.0 %, more than 10 %'
+    text = (f"the governing utilisation {nominal:.3f} spreads by {shown} (from "
             f"{low:.3f} to {high:.3f}) when ω1 and ω2 are each moved by ± {uncertainty:.0%} "
             f"(the frequency uncertainty), more than {SENSITIVITY_LIMIT:.0%}: the result "
             "rests on the modal analysis's frequencies more precisely than it gives them; "

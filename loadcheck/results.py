@@ -444,6 +444,11 @@ class LoadEffect(_Record):
     coast_time_s: float | None = Field(None, description="t_B of the governing case for "
                                                          "this quantity, if the method has one.")
     time_s: float | None = Field(None, description="Time of the peak in that cycle, if known.")
+    factors: list[str] = Field(default_factory=list, description="The method's factor "
+                               "columns the load is computed with (none: the method's own "
+                               "computed quantity, e.g. the slewing-ring torque).")
+
+
 class FrequencySensitivity(_Record):
     """How one method's governing utilisation of a configuration given by ω1, ω2 moves
     when ω1 and ω2 are each moved by ± the frequency uncertainty (eqs. 5–6 again)."""
@@ -473,7 +478,9 @@ class MethodResults(_Record):
     reason: list[str | None] = Field(description="Why a case errored or does not apply.")
     governing_value: list[Number] = Field(
         description="Largest magnitude of the governing factors per case.")
-    governing_case: int | None = Field(description="Row with the largest governing value.")
+    governing_case: int | None = Field(description=(
+        "The governing case by load effect: the row of the largest design slewing torque "
+        "(the largest factor's row is that of the largest governing_value)."))
     governing_by_drive: dict[str, int] = Field(
         default_factory=dict, description="Per drive, the row of its governing configuration.")
     envelope: list[EnvelopePoint] = Field(

@@ -172,8 +172,16 @@ class MethodView:
         return values.tolist()
 
     def worst_index(self) -> int | None:
-        """The case with the largest governing value (the first such in run order)."""
+        """The governing case by load effect: the case of the largest design slewing
+        torque (`MethodResults.governing_case`), not necessarily the largest factor's."""
         return self.columns.governing_case
+
+    def largest_factor_index(self) -> int | None:
+        """The case of the largest governing factor (the first such in run order)."""
+        values = self.governing
+        if values.size == 0 or np.all(np.isnan(values)):
+            return None
+        return int(np.nanargmax(values))
 
     def worst(self) -> CaseResult | None:
         i = self.worst_index()

@@ -234,7 +234,7 @@ def _reduction_error(view: ReportView) -> list[Flowable]:
 
 def _deflections(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = [*heading("Suspension-point deflection with each method's factor",
-                                    space=70 * mm)]
+                                    space=55 * mm)]
     columns = deflection_columns(view)
     if not columns:
         out.append(Paragraph(

@@ -70,8 +70,10 @@ def _statement(view: ReportView) -> str:
     for method in (g.first for g in view.applied_groups):
         failing = int(np.sum(method.strength_failing))
         (fails if failing else holds).append((method, failing))
+    comparison = binding is None  # nothing is judged: the words say so
     if holds:
-        text += "The assumed Φ5 covers every case of " + ", ".join(
+        text += ("Within the assumed Φ5 in every case: " if comparison else
+                 "The assumed Φ5 covers every case of ") + ", ".join(
             f"<b>{xml(view.group_of[m.id].label)}</b>" for m, _ in holds) + ". "
     if fails:
         parts = []
@@ -82,7 +84,8 @@ def _statement(view: ReportView) -> str:
                 f"<b>{xml(view.group_of[method.id].label)}</b> ({failing} of "
                 f"{method.count} cases; largest utilisation η = {factor(largest[0])} at "
                 f"{xml(view.code_of(largest[1]))})")
-        text += "<font color='#B00020'><b>It does not cover</b></font> " + "; ".join(parts) + "."
+        text += ("Above it in some cases (no verdict: no method binds): " if comparison else
+                 "<font color='#B00020'><b>It does not cover</b></font> ") + "; ".join(parts) + "."
     return text
 
 

@@ -79,7 +79,9 @@ def title_section(view: ReportView) -> list[Flowable]:
         Paragraph(
             "Characteristic slewing loads by every method of the run, dynamic factor applied, "
             "partial safety factors γp not (load combinations A1, B1 of ISO 8686-1, "
-            "EN 13001-2); the verdict on the assumed Φ5.", NOTE),
+            "EN 13001-2); " + ("the verdict on the assumed Φ5." if view.binding is not None
+                               else "compared with the assumed Φ5, no verdict (no method "
+                               "binds)."), NOTE),
     ]
 
 

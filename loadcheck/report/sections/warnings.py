@@ -102,10 +102,12 @@ def run_groups(view: ReportView,
 
 
 def governing_cases(method: MethodView) -> list[int]:
-    """The binding method's governing cases: the largest case of each governing factor
-    and the largest governing value overall."""
+    """The binding method's governing cases: the largest case of each governing factor,
+    the governing case by load (the largest design slewing torque) and every case that
+    governs a load quantity."""
     cases = [method.largest_index(key) for key in method.governing_names()]
     cases.append(method.worst_index())
+    cases += [e.case for e in method.columns.load_effects]
     return sorted({c for c in cases if c is not None})
 
 
@@ -117,10 +119,15 @@ def governing_warnings(view: ReportView) -> list[Flowable]:
         return []
     governing = set(governing_cases(method))
     lines = []
-    for group in method_groups(method):
-        hit = sorted(governing.intersection(group.cases))
+    # each warning in its own words and numbers, with the governing cases it concerns
+    texts: dict[str, list[int]] = {}
+    for warning in method.columns.warnings:
+        hit = governing.intersection(warning.cases)
         if hit:
-            lines.append(f"{xml(group.shown_text)} ({', '.join(view.code_of(i) for i in hit)})")
+            texts.setdefault(readable(warning.message, method), []).extend(hit)
+    for text, hit in texts.items():
+        lines.append(f"{xml(_headline(text))} "
+                     f"({', '.join(view.code_of(i) for i in sorted(set(hit)))})")
     lines += [xml(_headline(g.text)) for g in run_groups(view)]
     if not lines:
         return []

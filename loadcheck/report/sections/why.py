@@ -40,7 +40,7 @@ def search_limits(view: ReportView) -> str:
 def why_paragraph(view: ReportView, method: MethodView, then: str = "") -> list[Flowable]:
     """Why the binding method's governing factor is as large as it is, from the run
     (`then`: a sentence to close the paragraph with, e.g. the search limits)."""
-    index = method.worst_index()
+    index = method.largest_factor_index()
     if index is None:
         return []
     record = method.record(index)
@@ -48,6 +48,15 @@ def why_paragraph(view: ReportView, method: MethodView, then: str = "") -> list[
     if pair is None:
         return []
     key, value = pair
+    column = next((c for c in method.columns.table.columns if c.name == key), None)
+    if column is not None and column.checked_against_licensed_text is not None:
+        # a value the standard prescribes: nothing in the crane's dynamics made it
+        return [Paragraph(
+            f"<b>Why these factors.</b> The binding method's governing factor "
+            f"{xml(symbol(key))} = {factor(value.value)} is a value its standard prescribes "
+            "(see the values not checked against the licensed text), not computed from "
+            "this crane's dynamics: no drive profile, damping or rope length moves it."
+            + (" " + xml(then) if then else ""), BODY)]
     drive = view.drive_by_name[record.drive]
     configuration = view.configurations_by_name[record.configuration]
     analysis = view.crane.analysis

@@ -54,7 +54,7 @@ def test_the_glance_page_says_where_the_assumption_fails(make_summary, registry,
     summary = make_summary()
     pages = page_texts(render(summary, registry))
     glance = next(p for p in pages
-                  if re.search(r"\b\d Summary at a glance", p) and "does not" in p)
+                  if re.search(r"\b\d Summary at a glance", p) and "Above it" in p)
     worst = max((r for r in case_records(summary, FAKE_ID) if r.status == "ok"),
                 key=lambda r: governing_value(r) or 0)
     value = governing_value(worst)
@@ -67,6 +67,8 @@ def test_the_glance_page_says_where_the_assumption_fails(make_summary, registry,
     flat = glance.replace("\n", " ")
     assert f"largest utilisation η = {factor(eta)} at C" in flat
     assert "margin" not in flat
+    # a comparison (no method binds) judges nothing: no "does not cover"
+    assert "does not cover" not in flat and "no verdict" in flat
 
 
 def test_third_party_method_gets_a_full_section(make_summary, registry, render, flat_text,

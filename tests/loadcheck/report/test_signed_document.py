@@ -507,7 +507,7 @@ def test_the_coast_time_table_is_plotted_as_markers(demo, monkeypatch):
 def test_the_verdict_says_why_the_factors_are_so_large_and_what_would_lower_them(demo):
     summary: LoadSummary = demo["summary"]
     view = ReportView(summary, created_time(summary, None))
-    worst = view.binding.worst()
+    worst = view.binding.record(view.binding.largest_factor_index())
     drive = view.drive_by_name[worst.drive]
     configuration = view.configurations_by_name[worst.configuration]
     times = sorted(summary.crane.analysis.coast_times_s)
