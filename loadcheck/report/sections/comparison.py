@@ -60,10 +60,10 @@ def comparison_section(view: ReportView, options: ReportOptions,
                     "where it occurs and the utilisation η, is tabled in the summary at a glance."))
     if not view.has_range:  # with a range: Figure 6's analogue below, by radius
         out += _factor_plot(view, worst)
-    if reference_method is not None:
-        out += _ratio_statistics(view, reference_method)
     out += _reduction_error(view)
     out += _deflections(view)
+    if reference_method is not None:
+        out += _ratio_statistics(view, reference_method)
     out += _against_acceleration_time(view)
     return out
 
@@ -234,7 +234,7 @@ def _reduction_error(view: ReportView) -> list[Flowable]:
 
 def _deflections(view: ReportView) -> list[Flowable]:
     out: list[Flowable] = [*heading("Suspension-point deflection with each method's factor",
-                                    space=55 * mm)]
+                                    space=70 * mm)]
     columns = deflection_columns(view)
     if not columns:
         out.append(Paragraph(
