@@ -48,9 +48,12 @@ def torque_verdict(demand_nm: NDArray[np.float64], capacity_nm: NDArray[np.float
     """|torque| ≤ Φ5 assumed × the rigid-body torque on the static basis.
 
     ``capacity_nm`` is Φ5 assumed × T_rig(a_basis) per case (without J_drive for the
-    slewing-ring torque ``slewing_ring_torque_nm``); the column's limit is Φ5."""
+    slewing-ring torque ``slewing_ring_torque_nm``); the column's limit is Φ5. A case
+    whose torque is at most T_rig(a_basis) has no verdict: the assumed Φ5 is at least 1,
+    so it cannot fail and is not a result (as `factor_verdict`'s ``counted_above``)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         demand = np.abs(demand_nm) / capacity_nm * assumed
+    demand = np.where(demand <= 1.0 + TOLERANCE, np.nan, demand)
     what = "slewing-ring torque" if subject == RING_TORQUE else "design slewing torque"
     return _column(f"{what} ≤ phi5_assumed × rigid-body torque on the static basis",
                    subject, assumed, demand, "strength")

@@ -59,10 +59,13 @@ def test_drive_torque_limit_is_validity():
 
 
 def test_design_torque_against_the_rigid_torque_on_the_basis():
-    """Demand 200 kN·m against Φ5 = 1.5 × 100 kN·m: η = 4/3, a 4.2-fold excess stays 4.2."""
-    verdict = torque_verdict(np.array([200e3, -420e3, 100e3]), np.array([150e3] * 3), 1.5)
-    assert verdict.kind == "strength" and verdict.status == ["fail", "fail", "pass"]
-    assert verdict.utilisation == pytest.approx([4 / 3, 2.8, 2 / 3])
+    """Demand 200 kN·m against Φ5 = 1.5 × 100 kN·m: η = 4/3, a 4.2-fold excess stays 4.2;
+    120 kN·m passes at η = 0.8; a torque at most T_rig itself (100 kN·m) cannot fail
+    (Φ5 assumed ≥ 1) and is no result."""
+    verdict = torque_verdict(np.array([200e3, -420e3, 120e3, 100e3]),
+                             np.array([150e3] * 4), 1.5)
+    assert verdict.kind == "strength" and verdict.status == ["fail", "fail", "pass", None]
+    assert verdict.utilisation == pytest.approx([4 / 3, 2.8, 0.8, None])
     assert "above Φ5 = 1.500" in _one(verdict, 0, 200e3)[2]
 
 
