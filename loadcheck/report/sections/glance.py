@@ -71,6 +71,12 @@ def _statement(view: ReportView) -> str:
         failing = int(np.sum(method.strength_failing))
         (fails if failing else holds).append((method, failing))
     comparison = binding is None  # nothing is judged: the words say so
+    # a method none of whose checks can fail (factors of 1) covers nothing: it is no result
+    unchecked = [m for m, _ in holds if m.largest_utilisation() is None]
+    holds = [(m, n) for m, n in holds if m.largest_utilisation() is not None]
+    if unchecked:
+        text += "No check that can fail (factors of 1, not counted): " + ", ".join(
+            f"<b>{xml(view.group_of[m.id].label)}</b>" for m in unchecked) + ". "
     if holds:
         text += ("Within the assumed Φ5 in every case: " if comparison else
                  "The assumed Φ5 covers every case of ") + ", ".join(
