@@ -17,9 +17,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from loadcheck.readers.cells import CellValueError, is_empty, read_number
+from loadcheck.readers.columns import Column
 from loadcheck.readers.grid import (
     Grid,
     cell_location,
@@ -29,9 +30,6 @@ from loadcheck.readers.grid import (
 )
 from loadcheck.readers.layout import NUMBER_COLUMN, TableSpec
 from loadcheck.validation import json_path
-
-if TYPE_CHECKING:
-    from loadcheck.readers.tables import Column
 
 REPLACED_BY_THE_LIST: dict[tuple[str, ...], dict[str, str]] = {
     ("configurations", "structure_modes"): {

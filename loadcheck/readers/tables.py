@@ -21,6 +21,7 @@ from openpyxl.utils.cell import (
 from openpyxl.worksheet.worksheet import Worksheet
 
 from loadcheck.readers.cells import CellValueError, is_empty, read_option_value, read_text
+from loadcheck.readers.columns import Column
 from loadcheck.readers.fields import DERIVED_FIELDS, FieldSpec, Loc, field_spec, optional_block
 from loadcheck.readers.grid import (
     Grid,
@@ -40,7 +41,7 @@ from loadcheck.readers.layout import (
     split_path,
     value_aliases,
 )
-from loadcheck.units import UnitConversion, split_unit
+from loadcheck.units import split_unit
 from loadcheck.validation import json_path
 
 TOTALS_REL_TOL = 5e-3
@@ -49,16 +50,6 @@ TOTALS_ABS_TOL_M = 0.05
 """… and its centre of gravity by 5 cm (or 0.5 % of the largest radius)."""
 
 _Line = tuple[int, dict[int, tuple[Any, str]]]
-
-
-@dataclass(frozen=True)
-class Column:
-    """One mapped column of a table: its layout entry, position, unit and field."""
-
-    spec: ColumnSpec
-    index: int
-    unit: UnitConversion | None
-    fs: FieldSpec | None
 
 
 @dataclass(frozen=True)
