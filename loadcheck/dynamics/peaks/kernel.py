@@ -13,6 +13,16 @@ below the best value so far times `KEEP` is left out (`_grid`), which changes no
 every value in it is below the tie floor, so it could neither raise the best nor be a
 crest within `TIE_TOLERANCE` of it.
 
+Allocation-free: each chunk of cases allocates two flat workspaces once, ``f`` (float64)
+and ``iw`` (int64), laid out by `_layout` and addressed by index arithmetic (no views, no
+tuples of buffers). numba counts the references of every array handed to a function
+(measured: 12–30 ns per array and call, which no inlining removes), so arrays cross a call
+only a few times per case, and everything called per point or interval takes plain numbers
+(the systems of one or two modes, the common case, evaluate q from scalars: `_modes2`).
+The lists a case builds (crests, intervals, brackets) and its grid have fixed capacities;
+a case that overflows one is searched again from the start with that capacity doubled
+(`_chunk`), so the answer is always the full search's.
+
 It works on any `Coordinate` (any number of modes, any polynomial part): a peak of another
 coordinate, or of a combination of coordinates plus the excitation, needs only its
 `Coordinate`. Imported only by `loadcheck.dynamics.peaks.compiled`, which sets the cache
@@ -51,124 +61,132 @@ CORNER_SQUARINGS = BOUND_BLOCK.bit_length() - 1  # e^{λw} = (e^{λh})^(2^this),
 LEAP_SQUARINGS = (BLOCK // BOUND_BLOCK).bit_length() - 1
 assert 1 << CORNER_SQUARINGS == BOUND_BLOCK and BOUND_BLOCK << LEAP_SQUARINGS == BLOCK
 TWO_PI = 2 * math.pi
+POINTS = SUBDIVISIONS + 1  # samples per subdivided interval
 
 jit = numba.njit(cache=True, fastmath=False, nogil=True)
 inline = numba.njit(cache=True, fastmath=False, nogil=True, inline="always")
-"""For the helpers called per grid point or block: no call boundary (numba counts the
-references of every array handed across one)."""
 
-# --- the running best value and the crests of one case ---------------------------------
-# state: float array [best, best_tau]; best_segment in an int array [best_segment, n_crests]
-# crests: (capacity, 3) float array of (segment, τ, |q|)
-
-
-@jit
-def _offer(state, index, segment, tau, magnitude):
-    if magnitude > state[0]:
-        state[0] = magnitude
-        state[1] = tau
-        index[0] = segment
-
-
-@jit
-def _room(state, index, crests):
-    """``crests`` with room for one more: those that can no longer qualify dropped, or
-    a bigger buffer (called only when it is full)."""
-    n = index[1]
-    floor = state[0] * (1 - TIE_TOLERANCE)
-    kept = 0
-    for k in range(n):
-        if crests[k, 2] >= floor:
-            crests[kept, 0] = crests[k, 0]
-            crests[kept, 1] = crests[k, 1]
-            crests[kept, 2] = crests[k, 2]
-            kept += 1
-    index[1] = kept
-    if kept < crests.shape[0]:
-        return crests
-    bigger = np.empty((2 * kept, 3))
-    bigger[:kept] = crests[:kept]
-    return bigger
+# --- the workspaces ---------------------------------------------------------------------
+# f (float64): the case's state, then one row per segment, one per mode, then the lists.
+BEST, BEST_TAU, RESULT_TAU = 0, 1, 2  # the best |q| so far, its τ; the answer's τ
+SEGMENTS = 3  # the first segment row
+# columns of a segment row (width `_segment_width`): its start t_s, length L, P's
+# coefficients, q at its start and end, bounds on |q|, |q̈|, |q⃛|, the floor of its block
+# bounds; then Re, Im of G_i per mode, then |G_i| per mode
+T_START, LENGTH, C0, C1, C2, C3, Q_START, Q_END, BOUND, CURVATURE, THIRD, FLOOR = range(12)
+OSC = 12
+# columns of a mode row: |λ|, Re λ, Im λ, e^{ζωw}, whether ω·w may exceed π, then complex
+# numbers as (Re, Im): the phasor now, at the last corner, e^{λw}, G·e^{λaBh}'s factor
+# e^{λaBh} now, e^{λBh}, e^{λh}
+MODULUS, LAM, GROWTH, WIDE, NOW, LAST, CORNER_STEP, LEAP_NOW, LEAP, POINT = (
+    0, 1, 3, 4, 5, 7, 9, 11, 13, 15)
+MODE_WIDTH = 17
+# the lists, rows of: grid values (q, q̇, q̈); block corners (Re, Im of the phasor per mode,
+# then the block's bound, later 1 where its inside is evaluated); crests (segment, τ, |q|);
+# intervals (segment, τ_a, τ_b), twice (this round's and the next); samples (τ, q, q̇, q̈),
+# `POINTS` per interval; brackets (segment, τ_a, τ_b, q̇_a, q̇_b, q̈_a, q̈_b, reach)
+# iw (int64): where each list starts in f and how many rows it holds; the case's
+# counters; per segment its grid points and flags.
+(AT_VALUES, AT_CORNERS, AT_CRESTS, AT_INTERVALS, AT_FRESH, AT_SAMPLES, AT_BRACKETS,
+ MODES) = range(8)
+(HOLDS_POINTS, HOLDS_BLOCKS, HOLDS_CRESTS, HOLDS_INTERVALS, HOLDS_BRACKETS) = range(8, 13)
+(BEST_SEGMENT, N_CRESTS, N_BRACKETS, TALLY_POINTS, TALLY_EVALUATED, NEEDED_POINTS,
+ NEEDED_BLOCKS, RESULT_SEGMENT) = range(13, 21)
+COUNTS = 21  # then per segment: grid points, analytic, gridded, selected (4 rows of S)
+# what a case ran out of (`_search_case` returns it; 0: done)
+DONE, FULL_POINTS, FULL_CRESTS, FULL_INTERVALS, FULL_BRACKETS = range(5)
 
 
 @jit
-def _crest(state, index, crests, segment, tau, magnitude):
-    """Offer a crest and keep it (``crests`` has room: `_room`)."""
-    _offer(state, index, segment, tau, magnitude)
-    n = index[1]
-    crests[n, 0] = segment
-    crests[n, 1] = tau
-    crests[n, 2] = magnitude
-    index[1] = n + 1
-
-
-# --- the coordinate at a point ---------------------------------------------------------
+def _segment_width(n_modes):
+    return OSC + 3 * n_modes
 
 
 @jit
-def _at(poly, osc, lam, segment, tau, orders, undamped, out):
-    """q, q̇, … up to ``orders`` at τ on ``segment`` into out[0..orders] (`Coordinate.at`)."""
-    c0 = poly[segment, 0]
-    c1 = poly[segment, 1]
-    c2 = poly[segment, 2]
-    c3 = poly[segment, 3]
-    out[0] = c0 + tau * (c1 + tau * (c2 + tau * c3))
-    if orders >= 1:
-        out[1] = c1 + tau * (2 * c2 + tau * 3 * c3)
-    if orders >= 2:
-        out[2] = 2 * c2 + tau * 6 * c3
-    if orders >= 3:
-        out[3] = 6 * c3
-    n_modes = lam.shape[0]
+def _layout(iw, n_segments, n_modes, points, blocks, crests, intervals, brackets):
+    """Place the lists in f for these capacities; the size f needs."""
+    place = SEGMENTS + n_segments * _segment_width(n_modes)
+    iw[MODES] = place
+    place += n_modes * MODE_WIDTH
+    iw[AT_VALUES] = place
+    place += 3 * points
+    iw[AT_CORNERS] = place
+    place += (2 * n_modes + 1) * blocks
+    iw[AT_CRESTS] = place
+    place += 3 * crests
+    iw[AT_INTERVALS] = place
+    place += 3 * intervals
+    iw[AT_FRESH] = place
+    place += 3 * intervals
+    iw[AT_SAMPLES] = place
+    place += 4 * POINTS * intervals
+    iw[AT_BRACKETS] = place
+    place += 8 * brackets
+    iw[HOLDS_POINTS] = points
+    iw[HOLDS_BLOCKS] = blocks
+    iw[HOLDS_CRESTS] = crests
+    iw[HOLDS_INTERVALS] = intervals
+    iw[HOLDS_BRACKETS] = brackets
+    return place
+
+
+# --- plain numbers only (called per point: no arrays, no reference counting) ------------
+
+
+@jit
+def _polynomial(c0, c1, c2, c3, tau):
+    """P, P′, P″, P‴ at τ."""
+    return (c0 + tau * (c1 + tau * (c2 + tau * c3)), c1 + tau * (2 * c2 + tau * 3 * c3),
+            2 * c2 + tau * 6 * c3, 6 * c3)
+
+
+@jit
+def _modes2(g0, g1, lam0, lam1, tau, orders, undamped):
+    """Σ_i Re(λ_i^m·G_i·e^{λ_i τ}), m = 0 … 3 (up to ``orders``), of two modes from plain
+    numbers; `Coordinate.at`'s sums (the same operations in the same order as `_modes`)."""
     if undamped:
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        s3 = 0.0
-        for i in range(n_modes):
-            g = osc[segment, i]
-            omega = lam[i].imag
-            phase = omega * tau
-            cosine = math.cos(phase)
-            sine = math.sin(phase)
-            real = g.real * cosine - g.imag * sine
-            imag = g.real * sine + g.imag * cosine
-            weighted = omega * imag
-            s0 += real
-            s1 += weighted
-            s2 += omega * omega * real
-            s3 += omega * omega * weighted
-        out[0] += s0
-        if orders >= 1:
-            out[1] += -s1
-        if orders >= 2:
-            out[2] += -s2
-        if orders >= 3:
-            out[3] += s3
-    else:
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        s3 = 0.0
-        for i in range(n_modes):
-            z = osc[segment, i] * np.exp(lam[i] * tau)
-            s0 += z.real
-            if orders >= 1:
-                z = z * lam[i]
-                s1 += z.real
-            if orders >= 2:
-                z = z * lam[i]
-                s2 += z.real
-            if orders >= 3:
-                z = z * lam[i]
-                s3 += z.real
-        out[0] += s0
-        if orders >= 1:
-            out[1] += s1
-        if orders >= 2:
-            out[2] += s2
-        if orders >= 3:
-            out[3] += s3
+        omega0 = lam0.imag
+        omega1 = lam1.imag
+        cosine0 = math.cos(omega0 * tau)
+        sine0 = math.sin(omega0 * tau)
+        cosine1 = math.cos(omega1 * tau)
+        sine1 = math.sin(omega1 * tau)
+        real0 = g0.real * cosine0 - g0.imag * sine0
+        imag0 = g0.real * sine0 + g0.imag * cosine0
+        real1 = g1.real * cosine1 - g1.imag * sine1
+        imag1 = g1.real * sine1 + g1.imag * cosine1
+        weighted0 = omega0 * imag0
+        weighted1 = omega1 * imag1
+        return (real0 + real1, -(weighted0 + weighted1),
+                -(omega0 * omega0 * real0 + omega1 * omega1 * real1),
+                omega0 * omega0 * weighted0 + omega1 * omega1 * weighted1)
+    z0 = g0 * np.exp(lam0 * tau)
+    z1 = g1 * np.exp(lam1 * tau)
+    s0 = z0.real + z1.real
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    if orders >= 1:
+        z0 = z0 * lam0
+        z1 = z1 * lam1
+        s1 = z0.real + z1.real
+    if orders >= 2:
+        z0 = z0 * lam0
+        z1 = z1 * lam1
+        s2 = z0.real + z1.real
+    if orders >= 3:
+        z0 = z0 * lam0
+        z1 = z1 * lam1
+        s3 = z0.real + z1.real
+    return s0, s1, s2, s3
+
+
+@jit
+def _better(best, best_tau, best_segment, segment, tau, magnitude):
+    """The best value raised by a true value |q| at (segment, τ) (the first of equal ones)."""
+    if magnitude > best:
+        return magnitude, tau, segment
+    return best, best_tau, best_segment
 
 
 # --- screening (`screen`) ----------------------------------------------------------------
@@ -242,58 +260,6 @@ def _hermite_root(f_a, f_b, g_a, g_b):
     return theta
 
 
-@jit
-def _refine(poly, osc, lam, undamped, segment, low, high, f_low, f_high, g_low, g_high, work):
-    """The crest (τ, q) in a single-root bracket: safeguarded Halley on q̇ = 0."""
-    width = high - low
-    x = low + width * _hermite_root(f_low, f_high, g_low * width, g_high * width)
-    value = 0.0
-    for _ in range(NEWTON_ITERATIONS):
-        _at(poly, osc, lam, segment, x, 3, undamped, work)
-        q = work[0]
-        f = work[1]
-        slope = work[2]
-        bend = work[3]
-        if _sign(f) == _sign(f_low):
-            low = x
-            f_low = f
-        else:
-            high = x
-        denominator = 2 * slope * slope - f * bend
-        step = 2 * f * slope / denominator if denominator != 0 else math.inf
-        if not (math.isfinite(step) and abs(step) < width):
-            step = f / slope if slope != 0 else math.inf
-        trial = x - step
-        inside = trial >= low and trial <= high
-        tolerance = max(NEWTON_STEP_ULPS * EPS * abs(x), NEWTON_STEP_TOLERANCE * width)
-        done = (abs(step) <= tolerance and inside) or f == 0 or (high - low <= tolerance)
-        exact = 0.0 if f == 0 else (-step if inside else 0.0)
-        value = q + exact * (f + exact * (slope / 2 + exact * bend / 6))
-        if inside:
-            x = trial
-        elif not done:
-            x = 0.5 * (low + high)
-        if done:
-            break
-    return x, value
-
-
-# --- one case ------------------------------------------------------------------------
-# Buffers that grow, handed down and back (numba has no cheap growable container):
-# crests (·, 3): segment, τ, |q|; values (·, 3): q, q̇, q̈ at the grid points;
-# ambiguous, fresh (·, 3): segment, τ_a, τ_b; brackets (·, 8): segment, τ_a, τ_b, q̇_a,
-# q̇_b, q̈_a, q̈_b, reach; flats, found (·, 3): segment, τ, q; samples (·, 4): τ, q, q̇, q̈.
-
-
-@jit
-def _ensure(buffer, rows):
-    if rows <= buffer.shape[0]:
-        return buffer
-    bigger = np.empty((max(rows, 2 * buffer.shape[0]), buffer.shape[1]))
-    bigger[:buffer.shape[0]] = buffer
-    return bigger
-
-
 @inline
 def _mode_range(wide, undamped, growth, amplitude, start, stop):
     """(lowest, highest) of Re F over a block from F at its ends, F = G·e^{λτ} with phase
@@ -325,385 +291,155 @@ def _mode_range(wide, undamped, growth, amplitude, start, stop):
     return low, high
 
 
-@jit
-def _grid(selected, poly, osc, lam, undamped, degree, h, counts, values, corners, phasor,
-          block_work, amplitudes, floor, at_corners):
-    """q, q̇, q̈ on the grids τ_j = j·h of the selected segments, block by block
-    (w = `BOUND_BLOCK`·h); the largest |q| evaluated.
-
-    ``at_corners``: at the corners τ = k·w only, with the phasors there and per block
-    [k·w, (k + 1)·w] a rigorous bound on |q| (in the corner's last column). Else at the
-    points inside the blocks whose bound exceeds ``floor`` (per segment), from the corner's
-    phasors; the last column becomes 1 for those blocks, 0 for the others. Phasors by
-    multiplication: e^{λh} from point to point, e^{λw} from corner to corner and
-    G·e^{λ a B h} afresh every B = `BLOCK` points (rounding (a + b)·ε, a, b < 100 as a
-    rule). ``phasor`` (6M,): now, at the last corner, e^{λw}, e^{λ a B h}, e^{λBh}, e^{λh}
-    (the last three set by `_block_constants`); ``block_work`` (2M,): e^{ζωw} and whether
-    ω·w may exceed π (then the plain bound). Returns the largest |q| evaluated, the first
-    (segment, j) where it is, and the number of points evaluated."""
-    n = lam.shape[0]
-    width = BOUND_BLOCK * h
-    corners_per_leap = BLOCK // BOUND_BLOCK
-    top = -1.0
-    top_segment = -1
-    top_j = 0
-    evaluated = 0
-    point = 0
-    block = 0
-    for s in range(selected.shape[0]):
-        if not selected[s]:
-            continue
-        c0 = poly[s, 0]
-        c1 = poly[s, 1]
-        c2 = poly[s, 2]
-        c3 = poly[s, 3]
-        count = counts[s]
-        n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
-        for i in range(n):
-            phasor[3 * n + i] = 1.0
-        p_start = 0.0
-        bend_start = 0.0
-        for k in range(n_blocks + 1 if at_corners else n_blocks):
-            first = k * BOUND_BLOCK
-            if at_corners:
-                for i in range(n):
-                    phasor[n + i] = phasor[i]
-                    if k % corners_per_leap == 0:
-                        phasor[i] = osc[s, i] * phasor[3 * n + i]
-                        phasor[3 * n + i] = phasor[3 * n + i] * phasor[4 * n + i]
-                    else:
-                        phasor[i] = phasor[i] * phasor[2 * n + i]
-                stop = first + 1 if k < n_blocks else first
-            else:
-                b = block + k
-                if not corners[b, 2 * n] > floor[s]:
-                    corners[b, 2 * n] = 0.0
-                    continue
-                corners[b, 2 * n] = 1.0
-                for i in range(n):
-                    phasor[i] = complex(corners[b, i], corners[b, n + i])
-                first += 1
-                stop = min(k * BOUND_BLOCK + BOUND_BLOCK, count)
-                evaluated += max(stop - first, 0)
-            for j in range(first, stop):
-                if not at_corners:
-                    for i in range(n):
-                        phasor[i] = phasor[i] * phasor[5 * n + i]
-                tau = j * h
-                q = c0
-                slope = 0.0
-                bend = 0.0
-                if degree:
-                    q = c0 + tau * (c1 + tau * (c2 + tau * c3))
-                    slope = c1 + tau * (2 * c2 + tau * 3 * c3)
-                    bend = 2 * c2 + tau * 6 * c3
-                if undamped:
-                    for i in range(n):
-                        f = phasor[i]
-                        omega = lam[i].imag
-                        q += f.real
-                        slope -= omega * f.imag
-                        bend -= omega * omega * f.real
-                else:
-                    for i in range(n):
-                        f = phasor[i]
-                        q += f.real
-                        f1 = f * lam[i]
-                        slope += f1.real
-                        bend += (f1 * lam[i]).real
-                values[point + j, 0] = q
-                values[point + j, 1] = slope
-                values[point + j, 2] = bend
-                if abs(q) > top:
-                    top = abs(q)
-                    top_segment = s
-                    top_j = j
-            if not at_corners:
-                continue
-            evaluated += 1 if k < n_blocks else 0
-            if k < n_blocks:
-                for i in range(n):
-                    corners[block + k, i] = phasor[i].real
-                    corners[block + k, n + i] = phasor[i].imag
-            tau = k * width
-            p_end = c0
-            bend_end = 0.0
-            if degree:
-                p_end = c0 + tau * (c1 + tau * (c2 + tau * c3))
-                bend_end = 2 * c2 + tau * 6 * c3
-            if k >= 1:  # the block between the last corner and this one
-                gain = max(abs(bend_start), abs(bend_end)) * width * width / 8
-                high = max(p_start, p_end) + gain
-                low = min(p_start, p_end) - gain
-                for i in range(n):
-                    low_i, high_i = _mode_range(block_work[n + i] != 0, undamped,
-                                                block_work[i], amplitudes[s, i],
-                                                phasor[n + i], phasor[i])
-                    low += low_i
-                    high += high_i
-                corners[block + k - 1, 2 * n] = max(high, -low)
-            p_start = p_end
-            bend_start = bend_end
-        point += count
-        block += n_blocks
-    return top, top_segment, top_j, evaluated
+# --- the workspace's helpers (arrays: called a few times per case) ----------------------
 
 
 @jit
-def _block_constants(lam, h, phasor, block_work):
-    """e^{λw}, e^{λBh}, e^{λh} (w = `BOUND_BLOCK`·h, B = `BLOCK`) into ``phasor``, e^{ζωw}
-    and the wide-arc flags into ``block_work``, for `_grid` (once per case)."""
-    n = lam.shape[0]
-    width = BOUND_BLOCK * h
-    for i in range(n):
-        # powers by squaring (rounding 4ε and 16ε, far inside `ROUNDING`)
-        point = np.exp(lam[i] * h)
-        phasor[5 * n + i] = point
-        corner = point
-        for _ in range(CORNER_SQUARINGS):
-            corner = corner * corner
-        phasor[2 * n + i] = corner
-        leap = corner
-        for _ in range(LEAP_SQUARINGS):
-            leap = leap * leap
-        phasor[4 * n + i] = leap
-        # e^{ζωw}: the envelope's growth over a block
-        block_work[i] = math.exp(-lam[i].real * width) if lam[i].real != 0 else 1.0
-        block_work[n + i] = 0.0 if lam[i].imag * width <= math.pi * (1 - ARC_SLACK) else 1.0
+def _modes(f, row, n_modes, modes, tau, orders, undamped):
+    """`_modes2` for any number of modes: G_i in segment row ``row``, λ_i in the mode rows
+    from ``modes``."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    for i in range(n_modes):
+        g = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1])
+        at = modes + i * MODE_WIDTH
+        lam = complex(f[at + LAM], f[at + LAM + 1])
+        if undamped:
+            omega = lam.imag
+            phase = omega * tau
+            cosine = math.cos(phase)
+            sine = math.sin(phase)
+            real = g.real * cosine - g.imag * sine
+            imag = g.real * sine + g.imag * cosine
+            weighted = omega * imag
+            s0 += real
+            s1 += weighted
+            s2 += omega * omega * real
+            s3 += omega * omega * weighted
+        else:
+            z = g * np.exp(lam * tau)
+            s0 += z.real
+            if orders >= 1:
+                z = z * lam
+                s1 += z.real
+            if orders >= 2:
+                z = z * lam
+                s2 += z.real
+            if orders >= 3:
+                z = z * lam
+                s3 += z.real
+    if undamped:
+        return s0, -s1, -s2, s3
+    return s0, s1, s2, s3
 
 
 @jit
-def _phase(selected, t_length, poly, osc, lam, undamped, degree, h, counts, bound,
-           curvature, third, end_values, amplitudes, state, index, work, phasor, buffers):
-    """Grid, screen, subdivide and refine the selected segments (one pass of `peak_abs`).
+def _two(f, row, n_modes, modes):
+    """G and λ of the two modes of a system of two (else zeros, unused) for `_modes2`."""
+    if n_modes != 2:
+        return 0j, 0j, 0j, 0j
+    return (complex(f[row + OSC], f[row + OSC + 1]), complex(f[row + OSC + 2], f[row + OSC + 3]),
+            complex(f[modes + LAM], f[modes + LAM + 1]),
+            complex(f[modes + MODE_WIDTH + LAM], f[modes + MODE_WIDTH + LAM + 1]))
 
-    The grid is evaluated block by block (`BOUND_BLOCK` intervals): first at the blocks'
-    corners, with a rigorous bound on |q| over each block; the points inside only for the
-    blocks whose bound can reach the best value so far. A block left out holds no value
-    within `TIE_TOLERANCE` of the maximum, so the answer is that of the whole grid."""
-    crests, values, ambiguous, fresh, brackets, flats, found, samples, corners = buffers
-    n_segments = selected.shape[0]
-    n_modes = lam.shape[0]
-    total = 0
-    n_blocks = 0
+
+@jit
+def _add_crest(f, iw, segment, tau, magnitude):
+    """Offer a crest (a local maximum of |q|, or the window's end) and keep it; False if
+    the crests are full even without those that can no longer qualify."""
+    n = iw[N_CRESTS]
+    at = iw[AT_CRESTS]
+    if n == iw[HOLDS_CRESTS]:
+        floor = f[BEST] * (1 - TIE_TOLERANCE)
+        kept = 0
+        for k in range(n):
+            if f[at + 3 * k + 2] >= floor:
+                f[at + 3 * kept] = f[at + 3 * k]
+                f[at + 3 * kept + 1] = f[at + 3 * k + 1]
+                f[at + 3 * kept + 2] = f[at + 3 * k + 2]
+                kept += 1
+        n = kept
+        iw[N_CRESTS] = n
+        if n == iw[HOLDS_CRESTS]:
+            return False
+    if magnitude > f[BEST]:
+        f[BEST] = magnitude
+        f[BEST_TAU] = tau
+        iw[BEST_SEGMENT] = segment
+    f[at + 3 * n] = segment
+    f[at + 3 * n + 1] = tau
+    f[at + 3 * n + 2] = magnitude
+    iw[N_CRESTS] = n + 1
+    return True
+
+
+# --- step 0 ------------------------------------------------------------------------------
+
+
+@jit
+def _knot_values(f, iw, n_segments, n_modes, window, undamped):
+    """q at the start and at the end of every segment (`bounds.knot_and_end_values`): the
+    largest start inside the window raises the best value, the window's end is a crest.
+    False if the crests are full."""
+    width = _segment_width(n_modes)
+    modes = iw[MODES]
+    last = -1
+    top = 0
+    top_value = -1.0
     for s in range(n_segments):
-        if selected[s]:
-            total += counts[s]
-            n_blocks += (counts[s] + BOUND_BLOCK - 1) // BOUND_BLOCK
-    if total == 0:
-        return buffers
-    if total > values.shape[0]:
-        values = _ensure(values, total)
-    if n_blocks > corners.shape[0]:
-        corners = _ensure(corners, n_blocks)
-    block_work = work[4 + n_segments:]
-    floor = work[4:4 + n_segments]
-    top, top_segment, top_j, at_corners = _grid(
-        selected, poly, osc, lam, undamped, degree, h, counts, values, corners, phasor,
-        block_work, amplitudes, floor, True)
-    reachable = max(state[0], top) * KEEP
-    for s in range(n_segments):
-        floor[s] = reachable - ROUNDING * bound[s]
-    top_inside, segment_inside, j_inside, inside_points = _grid(
-        selected, poly, osc, lam, undamped, degree, h, counts, values, corners, phasor,
-        block_work, amplitudes, floor, False)
-    index[2] += total
-    index[3] += at_corners + inside_points
-    # the best grid value raises the best (the first of equal ones, as numpy's argmax)
-    if top_inside > top or (top_inside == top and segment_inside >= 0 and (
-            segment_inside < top_segment
-            or (segment_inside == top_segment and j_inside < top_j))):
-        top, top_segment, top_j = top_inside, segment_inside, j_inside
-    if top_segment >= 0:
-        _offer(state, index, top_segment, top_j * h, top)
-
-    # intervals [j·h, (j+1)·h ∧ L] with an end that could reach the best value
-    limit = state[0] * KEEP
-    best = state[0]
-    n_ambiguous = 0
-    n_brackets = 0
-    n_flats = 0
-    offset = 0
-    block = 0
-    for s in range(n_segments):
-        if not selected[s]:
-            continue
-        count = counts[s]
-        threshold = limit - (curvature[s] * h**2 / 8 + ROUNDING * bound[s])
-        end_hot = abs(end_values[s]) > threshold
-        n_blocks_s = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
-        for k_block in range(n_blocks_s):
-            if not corners[block + k_block, 2 * n_modes]:
-                continue  # a block that cannot reach the best value
-            start = k_block * BOUND_BLOCK
-            for j in range(start, min(start + BOUND_BLOCK, count)):
-                last = j + 1 >= count
-                hot = abs(values[offset + j, 0]) > threshold
-                if last:
-                    hot = hot or end_hot
-                else:
-                    hot = hot or abs(values[offset + j + 1, 0]) > threshold
-                if not hot:
-                    continue
-                tau_a = j * h
-                q_a = values[offset + j, 0]
-                slope_a = values[offset + j, 1]
-                bend_a = values[offset + j, 2]
-                if last:
-                    tau_b = t_length[s]
-                    _at(poly, osc, lam, s, tau_b, 2, undamped, work)
-                    q_b = end_values[s]
-                    slope_b = work[1]
-                    bend_b = work[2]
-                else:
-                    tau_b = tau_a + h
-                    q_b = values[offset + j + 1, 0]
-                    slope_b = values[offset + j + 1, 1]
-                    bend_b = values[offset + j + 1, 2]
-                kind, reach = _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b,
-                                      curvature[s], third[s], limit, best)
-                if kind == 1:
-                    if n_ambiguous + 1 > ambiguous.shape[0]:
-                        ambiguous = _ensure(ambiguous, n_ambiguous + 1)
-                    ambiguous[n_ambiguous, 0] = s
-                    ambiguous[n_ambiguous, 1] = tau_a
-                    ambiguous[n_ambiguous, 2] = tau_b
-                    n_ambiguous += 1
-                elif kind == 2:
-                    if n_brackets + 1 > brackets.shape[0]:
-                        brackets = _ensure(brackets, n_brackets + 1)
-                    brackets[n_brackets, 0] = s
-                    brackets[n_brackets, 1] = tau_a
-                    brackets[n_brackets, 2] = tau_b
-                    brackets[n_brackets, 3] = slope_a
-                    brackets[n_brackets, 4] = slope_b
-                    brackets[n_brackets, 5] = bend_a
-                    brackets[n_brackets, 6] = bend_b
-                    brackets[n_brackets, 7] = reach
-                    n_brackets += 1
-                elif kind == 3:
-                    if n_flats + 2 > flats.shape[0]:
-                        flats = _ensure(flats, n_flats + 2)
-                    flats[n_flats, 0] = s
-                    flats[n_flats, 1] = tau_a
-                    flats[n_flats, 2] = q_a
-                    flats[n_flats + 1, 0] = s
-                    flats[n_flats + 1, 1] = tau_b
-                    flats[n_flats + 1, 2] = q_b
-                    n_flats += 2
-        offset += count
-        block += n_blocks_s
-    for k in range(n_flats):
-        if index[1] == crests.shape[0]:
-            crests = _room(state, index, crests)
-        _crest(state, index, crests, int(flats[k, 0]), flats[k, 1], abs(flats[k, 2]))
-
-    # 2–3. subdivide ambiguous intervals, round by round (`refine.subdivide`)
-    points = SUBDIVISIONS + 1
-    for _ in range(MAX_ROUNDS):
-        if n_ambiguous == 0:
-            break
-        if n_ambiguous * points > samples.shape[0]:
-            samples = _ensure(samples, n_ambiguous * points)
-        for k in range(n_ambiguous):
-            s = int(ambiguous[k, 0])
-            start = ambiguous[k, 1]
-            stop = ambiguous[k, 2]
-            for p in range(points):
-                tau = start + (stop - start) * (p / SUBDIVISIONS)
-                _at(poly, osc, lam, s, tau, 2, undamped, work)
-                row = k * points + p
-                samples[row, 0] = tau
-                samples[row, 1] = work[0]
-                samples[row, 2] = work[1]
-                samples[row, 3] = work[2]
-                _offer(state, index, s, tau, abs(work[0]))
-        limit = state[0] * KEEP
-        best = state[0]
-        n_fresh = 0
-        n_flats = 0
-        for k in range(n_ambiguous):
-            s = int(ambiguous[k, 0])
-            for p in range(SUBDIVISIONS):
-                a = samples[k * points + p]
-                b = samples[k * points + p + 1]
-                kind, reach = _screen(a[0], b[0], a[1], b[1], a[2], b[2], a[3], b[3],
-                                      curvature[s], third[s], limit, best)
-                if kind == 1:
-                    if n_fresh + 1 > fresh.shape[0]:
-                        fresh = _ensure(fresh, n_fresh + 1)
-                    fresh[n_fresh, 0] = s
-                    fresh[n_fresh, 1] = a[0]
-                    fresh[n_fresh, 2] = b[0]
-                    n_fresh += 1
-                elif kind == 2:
-                    if n_brackets + 1 > brackets.shape[0]:
-                        brackets = _ensure(brackets, n_brackets + 1)
-                    r = brackets[n_brackets]
-                    r[0] = s
-                    r[1] = a[0]
-                    r[2] = b[0]
-                    r[3] = a[2]
-                    r[4] = b[2]
-                    r[5] = a[3]
-                    r[6] = b[3]
-                    r[7] = reach
-                    n_brackets += 1
-                elif kind == 3:
-                    if n_flats + 2 > flats.shape[0]:
-                        flats = _ensure(flats, n_flats + 2)
-                    flats[n_flats, 0] = s
-                    flats[n_flats, 1] = a[0]
-                    flats[n_flats, 2] = a[1]
-                    flats[n_flats + 1, 0] = s
-                    flats[n_flats + 1, 1] = b[0]
-                    flats[n_flats + 1, 2] = b[1]
-                    n_flats += 2
-        for k in range(n_flats):
-            if index[1] == crests.shape[0]:
-                crests = _room(state, index, crests)
-            _crest(state, index, crests, int(flats[k, 0]), flats[k, 1], abs(flats[k, 2]))
-        ambiguous, fresh = fresh, ambiguous
-        n_ambiguous = n_fresh
-
-    # the crest of every bracket that can still reach the best value
-    limit = state[0] * KEEP
-    if n_brackets > found.shape[0]:
-        found = _ensure(found, n_brackets)
-    n_found = 0
-    for k in range(n_brackets):
-        if not brackets[k, 7] > limit:
-            continue
-        s = int(brackets[k, 0])
-        x, value = _refine(poly, osc, lam, undamped, s, brackets[k, 1], brackets[k, 2],
-                           brackets[k, 3], brackets[k, 4], brackets[k, 5], brackets[k, 6], work)
-        found[n_found, 0] = s
-        found[n_found, 1] = x
-        found[n_found, 2] = abs(value)
-        n_found += 1
-    for k in range(n_found):
-        if index[1] == crests.shape[0]:
-            crests = _room(state, index, crests)
-        _crest(state, index, crests, int(found[k, 0]), found[k, 1], found[k, 2])
-    return crests, values, ambiguous, fresh, brackets, flats, found, samples, corners
+        row = SEGMENTS + s * width
+        value = f[row + C0]
+        total = 0.0
+        for i in range(n_modes):
+            total += f[row + OSC + 2 * i]
+        value += total
+        f[row + Q_START] = value
+        f[row + Q_END] = 0.0
+        if f[row + T_START] <= window:
+            last += 1
+            magnitude = abs(value)
+        else:
+            magnitude = 0.0
+        if magnitude > top_value:
+            top_value = magnitude
+            top = s
+    for s in range(n_segments - 1):
+        f[SEGMENTS + s * width + Q_END] = f[SEGMENTS + (s + 1) * width + Q_START]
+    if top_value > f[BEST]:
+        f[BEST] = top_value
+        f[BEST_TAU] = 0.0
+        iw[BEST_SEGMENT] = top
+    if last >= 0:
+        row = SEGMENTS + last * width
+        tau = window - f[row + T_START]
+        q = _polynomial(f[row + C0], f[row + C1], f[row + C2], f[row + C3], tau)[0]
+        q += _modes(f, row, n_modes, modes, tau, 0, undamped)[0]
+        f[row + Q_END] = q
+        return _add_crest(f, iw, last, tau, abs(q))
+    return True
 
 
 @jit
-def _single_mode(s, poly, osc, lam, t_length, state, index, crests):
-    """Crests of |c0 + a·cos(ωτ + φ)| on segment s (`single_mode.solve_single_mode`)."""
-    n_modes = lam.shape[0]
-    c0 = poly[s, 0]
+def _single_mode(f, iw, s, n_modes):
+    """Crests of |c0 + a·cos(ωτ + φ)| on segment s (`single_mode.solve_single_mode`);
+    False if the crests are full."""
+    row = SEGMENTS + s * _segment_width(n_modes)
+    modes = iw[MODES]
+    c0 = f[row + C0]
     mode = 0
     largest = -1.0
     for i in range(n_modes):
-        if abs(osc[s, i]) > largest:
-            largest = abs(osc[s, i])
+        size = abs(complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]))
+        if size > largest:
+            largest = size
             mode = i
-    g = osc[s, mode]
+    g = complex(f[row + OSC + 2 * mode], f[row + OSC + 2 * mode + 1])
     amplitude = abs(g)
     phase = math.atan2(g.imag, g.real)
-    omega = lam[mode].imag
-    length = t_length[s]
+    omega = f[modes + mode * MODE_WIDTH + LAM + 1]
+    length = f[row + LENGTH]
     oscillates = amplitude > 0 and omega > 0
     safe_omega = omega if oscillates else 1.0
     for kind in range(2):
@@ -722,185 +458,823 @@ def _single_mode(s, poly, osc, lam, t_length, state, index, crests):
             if other > TWO_PI * (1 - PHASE_WRAP):
                 other = 0.0
             tau = min(tau, other / safe_omega)
-        if oscillates and tau <= length:
-            if index[1] == crests.shape[0]:
-                crests = _room(state, index, crests)
-            _crest(state, index, crests, s, tau, height)
-    return crests
+        if oscillates and tau <= length and not _add_crest(f, iw, s, tau, height):
+            return False
+    return True
 
 
-@numba.njit(cache=True, nogil=True, inline="always")  # no call boundary per case
-def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, segment_work,
-                 flags, counts, state, index, work, moduli, phasor, buffers):
-    """(segment, τ) of the earliest crest within `TIE_TOLERANCE` of the maximum of |q|."""
-    n_segments = t_start.shape[0]
-    n_modes = lam.shape[0]
-    start_values = segment_work[0]
-    end_values = segment_work[1]
-    bound = segment_work[2]
-    curvature = segment_work[3]
-    third = segment_work[4]
-    analytic = flags[0]
-    gridded = flags[1]
-    selected = flags[2]
-    state[0] = 0.0  # best, its τ
-    state[1] = 0.0
-    index[0] = -1  # best segment, number of crests (index[2:]: the tally, kept)
-    index[1] = 0
-    crests = buffers[0]
+# --- step 1: the grid ---------------------------------------------------------------------
+
+
+@jit
+def _block_constants(f, iw, n_modes, h):
+    """e^{λh}, e^{λw} and e^{λBh} (w = `BOUND_BLOCK`·h, B = `BLOCK`), e^{ζωw} and whether
+    ω·w may exceed π, per mode for `_grid` (once per case)."""
+    modes = iw[MODES]
+    width = BOUND_BLOCK * h
+    for i in range(n_modes):
+        m = modes + i * MODE_WIDTH
+        lam = complex(f[m + LAM], f[m + LAM + 1])
+        # powers by squaring (rounding 4ε and 16ε, far inside `ROUNDING`)
+        point = np.exp(lam * h)
+        f[m + POINT] = point.real
+        f[m + POINT + 1] = point.imag
+        corner = point
+        for _ in range(CORNER_SQUARINGS):
+            corner = corner * corner
+        f[m + CORNER_STEP] = corner.real
+        f[m + CORNER_STEP + 1] = corner.imag
+        leap = corner
+        for _ in range(LEAP_SQUARINGS):
+            leap = leap * leap
+        f[m + LEAP] = leap.real
+        f[m + LEAP + 1] = leap.imag
+        # e^{ζωw}: the envelope's growth over a block
+        f[m + GROWTH] = math.exp(-lam.real * width) if lam.real != 0 else 1.0
+        f[m + WIDE] = 0.0 if lam.imag * width <= math.pi * (1 - ARC_SLACK) else 1.0
+
+
+@jit
+def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
+    """q, q̇, q̈ on the grids τ_j = j·h of the selected segments, block by block
+    (w = `BOUND_BLOCK`·h); the largest |q| evaluated.
+
+    ``at_corners``: at the corners τ = k·w only, keeping the phasors there and per block
+    [k·w, (k + 1)·w] a rigorous bound on |q| (in the corner row's last column). Else at
+    the points inside the blocks whose bound exceeds their segment's floor, from the
+    corners' phasors; the last column becomes 1 for those blocks, 0 for the others.
+    Phasors by multiplication: e^{λh} from point to point, e^{λw} from corner to corner
+    and G·e^{λ a B h} afresh every B = `BLOCK` points (rounding (a + b)·ε, a, b < 100 as
+    a rule). Returns the largest |q| evaluated, the first (segment, j) where it is, and
+    the number of points evaluated."""
+    n = n_modes
+    width = _segment_width(n)
+    modes = iw[MODES]
+    values = iw[AT_VALUES]
+    corners = iw[AT_CORNERS]
+    corner_width = 2 * n + 1
+    block_width = BOUND_BLOCK * h
+    corners_per_leap = BLOCK // BOUND_BLOCK
+    selected = COUNTS + 3 * n_segments
+    top = -1.0
+    top_segment = -1
+    top_j = 0
+    evaluated = 0
+    point = 0
+    block = 0
+    for s in range(n_segments):
+        if not iw[selected + s]:
+            continue
+        row = SEGMENTS + s * width
+        c0 = f[row + C0]
+        c1 = f[row + C1]
+        c2 = f[row + C2]
+        c3 = f[row + C3]
+        floor = f[row + FLOOR]
+        count = iw[COUNTS + s]
+        n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        if at_corners:
+            for i in range(n):
+                f[modes + i * MODE_WIDTH + LEAP_NOW] = 1.0
+                f[modes + i * MODE_WIDTH + LEAP_NOW + 1] = 0.0
+        p_start = 0.0
+        bend_start = 0.0
+        for k in range(n_blocks + 1 if at_corners else n_blocks):
+            first = k * BOUND_BLOCK
+            if at_corners:
+                for i in range(n):
+                    m = modes + i * MODE_WIDTH
+                    f[m + LAST] = f[m + NOW]
+                    f[m + LAST + 1] = f[m + NOW + 1]
+                    if k % corners_per_leap == 0:
+                        leap_now = complex(f[m + LEAP_NOW], f[m + LEAP_NOW + 1])
+                        now = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]) * leap_now
+                        leap_now = leap_now * complex(f[m + LEAP], f[m + LEAP + 1])
+                        f[m + LEAP_NOW] = leap_now.real
+                        f[m + LEAP_NOW + 1] = leap_now.imag
+                    else:
+                        now = (complex(f[m + NOW], f[m + NOW + 1])
+                               * complex(f[m + CORNER_STEP], f[m + CORNER_STEP + 1]))
+                    f[m + NOW] = now.real
+                    f[m + NOW + 1] = now.imag
+                stop = first + 1 if k < n_blocks else first
+            else:
+                b = corners + (block + k) * corner_width
+                if not f[b + 2 * n] > floor:
+                    f[b + 2 * n] = 0.0
+                    continue
+                f[b + 2 * n] = 1.0
+                for i in range(n):
+                    f[modes + i * MODE_WIDTH + NOW] = f[b + i]
+                    f[modes + i * MODE_WIDTH + NOW + 1] = f[b + n + i]
+                first += 1
+                stop = min(k * BOUND_BLOCK + BOUND_BLOCK, count)
+                evaluated += max(stop - first, 0)
+            for j in range(first, stop):
+                tau = j * h
+                q = c0
+                slope = 0.0
+                bend = 0.0
+                if degree:
+                    q = c0 + tau * (c1 + tau * (c2 + tau * c3))
+                    slope = c1 + tau * (2 * c2 + tau * 3 * c3)
+                    bend = 2 * c2 + tau * 6 * c3
+                for i in range(n):
+                    m = modes + i * MODE_WIDTH
+                    now = complex(f[m + NOW], f[m + NOW + 1])
+                    if not at_corners:
+                        now = now * complex(f[m + POINT], f[m + POINT + 1])
+                        f[m + NOW] = now.real
+                        f[m + NOW + 1] = now.imag
+                    q += now.real
+                    if undamped:
+                        omega = f[m + LAM + 1]
+                        slope -= omega * now.imag
+                        bend -= omega * omega * now.real
+                    else:
+                        lam = complex(f[m + LAM], f[m + LAM + 1])
+                        f1 = now * lam
+                        slope += f1.real
+                        bend += (f1 * lam).real
+                v = values + 3 * (point + j)
+                f[v] = q
+                f[v + 1] = slope
+                f[v + 2] = bend
+                if abs(q) > top:
+                    top = abs(q)
+                    top_segment = s
+                    top_j = j
+            if not at_corners:
+                continue
+            if k < n_blocks:
+                evaluated += 1
+                b = corners + (block + k) * corner_width
+                for i in range(n):
+                    f[b + i] = f[modes + i * MODE_WIDTH + NOW]
+                    f[b + n + i] = f[modes + i * MODE_WIDTH + NOW + 1]
+            tau = k * block_width
+            p_end = c0
+            bend_end = 0.0
+            if degree:
+                p_end = c0 + tau * (c1 + tau * (c2 + tau * c3))
+                bend_end = 2 * c2 + tau * 6 * c3
+            if k >= 1:  # the block between the last corner and this one
+                gain = max(abs(bend_start), abs(bend_end)) * block_width * block_width / 8
+                high = max(p_start, p_end) + gain
+                low = min(p_start, p_end) - gain
+                for i in range(n):
+                    m = modes + i * MODE_WIDTH
+                    low_i, high_i = _mode_range(
+                        f[m + WIDE] != 0, undamped, f[m + GROWTH], f[row + OSC + 2 * n + i],
+                        complex(f[m + LAST], f[m + LAST + 1]),
+                        complex(f[m + NOW], f[m + NOW + 1]))
+                    low += low_i
+                    high += high_i
+                f[corners + (block + k - 1) * corner_width + 2 * n] = max(high, -low)
+            p_start = p_end
+            bend_start = bend_end
+        point += count
+        block += n_blocks
+    return top, top_segment, top_j, evaluated
+
+
+@jit
+def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
+    """`_grid` for two modes, with the phasors in local variables (the same operations in
+    the same order, so the same values)."""
+    width = _segment_width(2)
+    m0 = iw[MODES]
+    m1 = m0 + MODE_WIDTH
+    values = iw[AT_VALUES]
+    corners = iw[AT_CORNERS]
+    corner_width = 5
+    block_width = BOUND_BLOCK * h
+    corners_per_leap = BLOCK // BOUND_BLOCK
+    selected = COUNTS + 3 * n_segments
+    lam0 = complex(f[m0 + LAM], f[m0 + LAM + 1])
+    lam1 = complex(f[m1 + LAM], f[m1 + LAM + 1])
+    omega0 = lam0.imag
+    omega1 = lam1.imag
+    point0 = complex(f[m0 + POINT], f[m0 + POINT + 1])
+    point1 = complex(f[m1 + POINT], f[m1 + POINT + 1])
+    corner0 = complex(f[m0 + CORNER_STEP], f[m0 + CORNER_STEP + 1])
+    corner1 = complex(f[m1 + CORNER_STEP], f[m1 + CORNER_STEP + 1])
+    leap0 = complex(f[m0 + LEAP], f[m0 + LEAP + 1])
+    leap1 = complex(f[m1 + LEAP], f[m1 + LEAP + 1])
+    wide0 = f[m0 + WIDE] != 0
+    wide1 = f[m1 + WIDE] != 0
+    growth0 = f[m0 + GROWTH]
+    growth1 = f[m1 + GROWTH]
+    top = -1.0
+    top_segment = -1
+    top_j = 0
+    evaluated = 0
+    point = 0
+    block = 0
+    for s in range(n_segments):
+        if not iw[selected + s]:
+            continue
+        row = SEGMENTS + s * width
+        c0 = f[row + C0]
+        c1 = f[row + C1]
+        c2 = f[row + C2]
+        c3 = f[row + C3]
+        g0 = complex(f[row + OSC], f[row + OSC + 1])
+        g1 = complex(f[row + OSC + 2], f[row + OSC + 3])
+        amplitude0 = f[row + OSC + 4]
+        amplitude1 = f[row + OSC + 5]
+        floor = f[row + FLOOR]
+        count = iw[COUNTS + s]
+        n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        leap_now0 = 1.0 + 0j
+        leap_now1 = 1.0 + 0j
+        now0 = 0j
+        now1 = 0j
+        p_start = 0.0
+        bend_start = 0.0
+        for k in range(n_blocks + 1 if at_corners else n_blocks):
+            first = k * BOUND_BLOCK
+            if at_corners:
+                last0 = now0
+                last1 = now1
+                if k % corners_per_leap == 0:
+                    now0 = g0 * leap_now0
+                    leap_now0 = leap_now0 * leap0
+                    now1 = g1 * leap_now1
+                    leap_now1 = leap_now1 * leap1
+                else:
+                    now0 = now0 * corner0
+                    now1 = now1 * corner1
+                stop = first + 1 if k < n_blocks else first
+            else:
+                b = corners + (block + k) * corner_width
+                if not f[b + 4] > floor:
+                    f[b + 4] = 0.0
+                    continue
+                f[b + 4] = 1.0
+                now0 = complex(f[b], f[b + 2])
+                now1 = complex(f[b + 1], f[b + 3])
+                first += 1
+                stop = min(k * BOUND_BLOCK + BOUND_BLOCK, count)
+                evaluated += max(stop - first, 0)
+            for j in range(first, stop):
+                if not at_corners:
+                    now0 = now0 * point0
+                    now1 = now1 * point1
+                tau = j * h
+                q = c0
+                slope = 0.0
+                bend = 0.0
+                if degree:
+                    q = c0 + tau * (c1 + tau * (c2 + tau * c3))
+                    slope = c1 + tau * (2 * c2 + tau * 3 * c3)
+                    bend = 2 * c2 + tau * 6 * c3
+                if undamped:
+                    q += now0.real
+                    slope -= omega0 * now0.imag
+                    bend -= omega0 * omega0 * now0.real
+                    q += now1.real
+                    slope -= omega1 * now1.imag
+                    bend -= omega1 * omega1 * now1.real
+                else:
+                    q += now0.real
+                    z = now0 * lam0
+                    slope += z.real
+                    bend += (z * lam0).real
+                    q += now1.real
+                    z = now1 * lam1
+                    slope += z.real
+                    bend += (z * lam1).real
+                v = values + 3 * (point + j)
+                f[v] = q
+                f[v + 1] = slope
+                f[v + 2] = bend
+                if abs(q) > top:
+                    top = abs(q)
+                    top_segment = s
+                    top_j = j
+            if not at_corners:
+                continue
+            if k < n_blocks:
+                evaluated += 1
+                b = corners + (block + k) * corner_width
+                f[b] = now0.real
+                f[b + 1] = now1.real
+                f[b + 2] = now0.imag
+                f[b + 3] = now1.imag
+            tau = k * block_width
+            p_end = c0
+            bend_end = 0.0
+            if degree:
+                p_end = c0 + tau * (c1 + tau * (c2 + tau * c3))
+                bend_end = 2 * c2 + tau * 6 * c3
+            if k >= 1:  # the block between the last corner and this one
+                gain = max(abs(bend_start), abs(bend_end)) * block_width * block_width / 8
+                high = max(p_start, p_end) + gain
+                low = min(p_start, p_end) - gain
+                low_i, high_i = _mode_range(wide0, undamped, growth0, amplitude0, last0, now0)
+                low += low_i
+                high += high_i
+                low_i, high_i = _mode_range(wide1, undamped, growth1, amplitude1, last1, now1)
+                low += low_i
+                high += high_i
+                f[corners + (block + k - 1) * corner_width + 4] = max(high, -low)
+            p_start = p_end
+            bend_start = bend_end
+        point += count
+        block += n_blocks
+    return top, top_segment, top_j, evaluated
+
+
+# --- steps 1–3 for the selected segments ---------------------------------------------------
+
+
+@jit
+def _refine(f, row, n_modes, modes, undamped, low, high, f_low, f_high, g_low, g_high):
+    """The crest (τ, q) in a single-root bracket of the segment in ``row``: safeguarded
+    Halley on q̇ = 0 (`refine.refine_roots`)."""
+    two = n_modes == 2
+    g0, g1, lam0, lam1 = _two(f, row, n_modes, modes)
+    c0 = f[row + C0]
+    c1 = f[row + C1]
+    c2 = f[row + C2]
+    c3 = f[row + C3]
+    width = high - low
+    x = low + width * _hermite_root(f_low, f_high, g_low * width, g_high * width)
+    value = 0.0
+    for _ in range(NEWTON_ITERATIONS):
+        q, f1, slope, bend = _polynomial(c0, c1, c2, c3, x)
+        if two:
+            s0, s1, s2, s3 = _modes2(g0, g1, lam0, lam1, x, 3, undamped)
+        else:
+            s0, s1, s2, s3 = _modes(f, row, n_modes, modes, x, 3, undamped)
+        q += s0
+        f1 += s1
+        slope += s2
+        bend += s3
+        if _sign(f1) == _sign(f_low):
+            low = x
+            f_low = f1
+        else:
+            high = x
+        denominator = 2 * slope * slope - f1 * bend
+        step = 2 * f1 * slope / denominator if denominator != 0 else math.inf
+        if not (math.isfinite(step) and abs(step) < width):
+            step = f1 / slope if slope != 0 else math.inf
+        trial = x - step
+        inside = trial >= low and trial <= high
+        tolerance = max(NEWTON_STEP_ULPS * EPS * abs(x), NEWTON_STEP_TOLERANCE * width)
+        done = (abs(step) <= tolerance and inside) or f1 == 0 or (high - low <= tolerance)
+        exact = 0.0 if f1 == 0 else (-step if inside else 0.0)
+        value = q + exact * (f1 + exact * (slope / 2 + exact * bend / 6))
+        if inside:
+            x = trial
+        elif not done:
+            x = 0.5 * (low + high)
+        if done:
+            break
+    return x, value
+
+
+@jit
+def _subdivide(f, iw, n_segments, n_modes, n_intervals, undamped):
+    """One round of `refine.subdivide`: the ambiguous intervals sampled at `POINTS` points
+    (true values: they raise the best), their parts screened again. The number of new
+    ambiguous intervals (now the current ones), or minus what ran out."""
+    width = _segment_width(n_modes)
+    modes = iw[MODES]
+    two = n_modes == 2
+    intervals = iw[AT_INTERVALS]
+    samples = iw[AT_SAMPLES]
+    best = f[BEST]
+    best_tau = f[BEST_TAU]
+    best_segment = iw[BEST_SEGMENT]
+    for k in range(n_intervals):
+        s = int(f[intervals + 3 * k])
+        start = f[intervals + 3 * k + 1]
+        stop = f[intervals + 3 * k + 2]
+        row = SEGMENTS + s * width
+        g0, g1, lam0, lam1 = _two(f, row, n_modes, modes)
+        for p in range(POINTS):
+            tau = start + (stop - start) * (p / SUBDIVISIONS)
+            q, slope, bend, _ = _polynomial(f[row + C0], f[row + C1], f[row + C2],
+                                            f[row + C3], tau)
+            if two:
+                s0, s1, s2, _ = _modes2(g0, g1, lam0, lam1, tau, 2, undamped)
+            else:
+                s0, s1, s2, _ = _modes(f, row, n_modes, modes, tau, 2, undamped)
+            q += s0
+            slope += s1
+            bend += s2
+            a = samples + 4 * (k * POINTS + p)
+            f[a] = tau
+            f[a + 1] = q
+            f[a + 2] = slope
+            f[a + 3] = bend
+            best, best_tau, best_segment = _better(best, best_tau, best_segment, s, tau, abs(q))
+    f[BEST] = best
+    f[BEST_TAU] = best_tau
+    iw[BEST_SEGMENT] = best_segment
+    limit = best * KEEP
+    fresh = iw[AT_FRESH]
+    brackets = iw[AT_BRACKETS]
+    n_brackets = iw[N_BRACKETS]
+    n_fresh = 0
+    for k in range(n_intervals):
+        s = int(f[intervals + 3 * k])
+        row = SEGMENTS + s * width
+        m2 = f[row + CURVATURE]
+        m3 = f[row + THIRD]
+        for p in range(SUBDIVISIONS):
+            a = samples + 4 * (k * POINTS + p)
+            b = a + 4
+            kind, reach = _screen(f[a], f[b], f[a + 1], f[b + 1], f[a + 2], f[b + 2],
+                                  f[a + 3], f[b + 3], m2, m3, limit, best)
+            if kind == 1:
+                if n_fresh == iw[HOLDS_INTERVALS]:
+                    return -FULL_INTERVALS
+                r = fresh + 3 * n_fresh
+                f[r] = s
+                f[r + 1] = f[a]
+                f[r + 2] = f[b]
+                n_fresh += 1
+            elif kind == 2:
+                if n_brackets == iw[HOLDS_BRACKETS]:
+                    return -FULL_BRACKETS
+                r = brackets + 8 * n_brackets
+                f[r] = s
+                f[r + 1] = f[a]
+                f[r + 2] = f[b]
+                f[r + 3] = f[a + 2]
+                f[r + 4] = f[b + 2]
+                f[r + 5] = f[a + 3]
+                f[r + 6] = f[b + 3]
+                f[r + 7] = reach
+                n_brackets += 1
+            elif kind == 3:
+                if not (_add_crest(f, iw, s, f[a], abs(f[a + 1]))
+                        and _add_crest(f, iw, s, f[b], abs(f[b + 1]))):
+                    return -FULL_CRESTS
+    iw[N_BRACKETS] = n_brackets
+    iw[AT_INTERVALS] = fresh
+    iw[AT_FRESH] = intervals
+    return n_fresh
+
+
+@jit
+def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
+    """Grid, screen, subdivide and refine the selected segments (one pass of `peak_abs`);
+    `DONE` or what ran out.
+
+    The grid is evaluated block by block (`BOUND_BLOCK` intervals): first at the blocks'
+    corners, with a rigorous bound on |q| over each block; the points inside only for the
+    blocks whose bound can reach the best value so far. A block left out holds no value
+    within `TIE_TOLERANCE` of the maximum, so the answer is that of the whole grid."""
+    width = _segment_width(n_modes)
+    modes = iw[MODES]
+    two = n_modes == 2
+    selected = COUNTS + 3 * n_segments
+    total = 0
+    n_blocks = 0
+    for s in range(n_segments):
+        if iw[selected + s]:
+            total += iw[COUNTS + s]
+            n_blocks += (iw[COUNTS + s] + BOUND_BLOCK - 1) // BOUND_BLOCK
+    if total == 0:
+        return DONE
+    if total > iw[HOLDS_POINTS] or n_blocks > iw[HOLDS_BLOCKS]:
+        iw[NEEDED_POINTS] = total
+        iw[NEEDED_BLOCKS] = n_blocks
+        return FULL_POINTS
+    if two:
+        top, top_segment, top_j, at_corners = _grid2(f, iw, n_segments, h, undamped, degree,
+                                                     True)
+    else:
+        top, top_segment, top_j, at_corners = _grid(f, iw, n_segments, n_modes, h, undamped,
+                                                    degree, True)
+    reachable = max(f[BEST], top) * KEEP
+    for s in range(n_segments):
+        row = SEGMENTS + s * width
+        f[row + FLOOR] = reachable - ROUNDING * f[row + BOUND]
+    if two:
+        top_inside, segment_inside, j_inside, inside_points = _grid2(
+            f, iw, n_segments, h, undamped, degree, False)
+    else:
+        top_inside, segment_inside, j_inside, inside_points = _grid(
+            f, iw, n_segments, n_modes, h, undamped, degree, False)
+    iw[TALLY_POINTS] += total
+    iw[TALLY_EVALUATED] += at_corners + inside_points
+    # the best grid value raises the best (the first of equal ones, as numpy's argmax)
+    if top_inside > top or (top_inside == top and segment_inside >= 0 and (
+            segment_inside < top_segment
+            or (segment_inside == top_segment and j_inside < top_j))):
+        top, top_segment, top_j = top_inside, segment_inside, j_inside
+    if top_segment >= 0 and top > f[BEST]:
+        f[BEST] = top
+        f[BEST_TAU] = top_j * h
+        iw[BEST_SEGMENT] = top_segment
+
+    # intervals [j·h, (j+1)·h ∧ L] with an end that could reach the best value
+    limit = f[BEST] * KEEP
+    best = f[BEST]
+    values = iw[AT_VALUES]
+    corners = iw[AT_CORNERS]
+    corner_width = 2 * n_modes + 1
+    intervals = iw[AT_INTERVALS]
+    brackets = iw[AT_BRACKETS]
+    n_intervals = 0
+    n_brackets = 0
+    offset = 0
+    block = 0
+    for s in range(n_segments):
+        if not iw[selected + s]:
+            continue
+        row = SEGMENTS + s * width
+        count = iw[COUNTS + s]
+        m2 = f[row + CURVATURE]
+        m3 = f[row + THIRD]
+        threshold = limit - (m2 * h**2 / 8 + ROUNDING * f[row + BOUND])
+        end_hot = abs(f[row + Q_END]) > threshold
+        n_blocks_s = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        for k_block in range(n_blocks_s):
+            if not f[corners + (block + k_block) * corner_width + 2 * n_modes]:
+                continue  # a block that cannot reach the best value
+            start = k_block * BOUND_BLOCK
+            for j in range(start, min(start + BOUND_BLOCK, count)):
+                v = values + 3 * (offset + j)
+                last = j + 1 >= count
+                hot = abs(f[v]) > threshold
+                if last:
+                    hot = hot or end_hot
+                else:
+                    hot = hot or abs(f[v + 3]) > threshold
+                if not hot:
+                    continue
+                tau_a = j * h
+                q_a = f[v]
+                slope_a = f[v + 1]
+                bend_a = f[v + 2]
+                if last:
+                    tau_b = f[row + LENGTH]
+                    _, slope_b, bend_b, _ = _polynomial(f[row + C0], f[row + C1], f[row + C2],
+                                                        f[row + C3], tau_b)
+                    if two:
+                        g0, g1, lam0, lam1 = _two(f, row, n_modes, modes)
+                        _, s1, s2, _ = _modes2(g0, g1, lam0, lam1, tau_b, 2, undamped)
+                    else:
+                        _, s1, s2, _ = _modes(f, row, n_modes, modes, tau_b, 2, undamped)
+                    slope_b += s1
+                    bend_b += s2
+                    q_b = f[row + Q_END]
+                else:
+                    tau_b = tau_a + h
+                    q_b = f[v + 3]
+                    slope_b = f[v + 4]
+                    bend_b = f[v + 5]
+                kind, reach = _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b,
+                                      m2, m3, limit, best)
+                if kind == 1:
+                    if n_intervals == iw[HOLDS_INTERVALS]:
+                        return FULL_INTERVALS
+                    r = intervals + 3 * n_intervals
+                    f[r] = s
+                    f[r + 1] = tau_a
+                    f[r + 2] = tau_b
+                    n_intervals += 1
+                elif kind == 2:
+                    if n_brackets == iw[HOLDS_BRACKETS]:
+                        return FULL_BRACKETS
+                    r = brackets + 8 * n_brackets
+                    f[r] = s
+                    f[r + 1] = tau_a
+                    f[r + 2] = tau_b
+                    f[r + 3] = slope_a
+                    f[r + 4] = slope_b
+                    f[r + 5] = bend_a
+                    f[r + 6] = bend_b
+                    f[r + 7] = reach
+                    n_brackets += 1
+                elif kind == 3:  # flat: its ends (true values) are its crests
+                    if not (_add_crest(f, iw, s, tau_a, abs(q_a))
+                            and _add_crest(f, iw, s, tau_b, abs(q_b))):
+                        return FULL_CRESTS
+        offset += count
+        block += n_blocks_s
+    iw[N_BRACKETS] = n_brackets
+
+    # 2–3. subdivide ambiguous intervals, round by round (`refine.subdivide`)
+    for _ in range(MAX_ROUNDS):
+        if n_intervals == 0:
+            break
+        n_intervals = _subdivide(f, iw, n_segments, n_modes, n_intervals, undamped)
+        if n_intervals < 0:
+            return -n_intervals
+
+    # the crest of every bracket that can still reach the best value
+    limit = f[BEST] * KEEP
+    brackets = iw[AT_BRACKETS]
+    for k in range(iw[N_BRACKETS]):
+        r = brackets + 8 * k
+        if not f[r + 7] > limit:
+            continue
+        s = int(f[r])
+        x, value = _refine(f, SEGMENTS + s * width, n_modes, modes, undamped, f[r + 1],
+                           f[r + 2], f[r + 3], f[r + 4], f[r + 5], f[r + 6])
+        if not _add_crest(f, iw, s, x, abs(value)):
+            return FULL_CRESTS
+    iw[N_BRACKETS] = 0
+    return DONE
+
+
+# --- one case ----------------------------------------------------------------------------
+
+
+@jit
+def _search_case(f, iw, n_segments, n_modes, window, undamped, degree):
+    """The earliest crest within `TIE_TOLERANCE` of the maximum of |q| (into
+    ``iw[RESULT_SEGMENT]``, ``f[RESULT_TAU]``) for the case in f; `DONE`, or what ran
+    out (the search is then incomplete: `_chunk` repeats it with more room)."""
+    width = _segment_width(n_modes)
+    modes = iw[MODES]
+    analytic = COUNTS + n_segments
+    gridded = COUNTS + 2 * n_segments
+    selected = COUNTS + 3 * n_segments
+    f[BEST] = 0.0  # nothing seen yet: best 0 (|q| ≥ 0) at the rest (segment −1)
+    f[BEST_TAU] = 0.0
+    iw[BEST_SEGMENT] = -1
+    iw[N_CRESTS] = 0
+    iw[N_BRACKETS] = 0
 
     # 0. knot values and the window's end
-    last = -1
-    top = 0
-    top_value = -1.0
-    for s in range(n_segments):
-        value = poly[s, 0]
-        total = 0.0
-        for i in range(n_modes):
-            total += osc[s, i].real
-        value += total
-        start_values[s] = value
-        end_values[s] = 0.0
-        if t_start[s] <= window:
-            last += 1
-            magnitude = abs(value)
-        else:
-            magnitude = 0.0
-        if magnitude > top_value:
-            top_value = magnitude
-            top = s
-    for s in range(n_segments - 1):
-        end_values[s] = start_values[s + 1]
-    if top_value > state[0]:
-        _offer(state, index, top, 0.0, top_value)
-    if last >= 0:
-        _at(poly, osc, lam, last, window - t_start[last], 0, undamped, work)
-        end_values[last] = work[0]
-        if index[1] == crests.shape[0]:
-            crests = _room(state, index, crests)
-        _crest(state, index, crests, last, window - t_start[last], abs(work[0]))
+    if not _knot_values(f, iw, n_segments, n_modes, window, undamped):
+        return FULL_CRESTS
 
     # bounds on |q|, |q̈|, |q⃛| per segment; single-mode segments solved outright
     slack = 1 + BOUND_SLACK
     for i in range(n_modes):
-        moduli[0, i] = abs(lam[i])
+        m = modes + i * MODE_WIDTH
+        f[m + MODULUS] = abs(complex(f[m + LAM], f[m + LAM + 1]))
+    any_analytic = False
     for s in range(n_segments):
-        length = t_length[s]
-        magnitude = abs(poly[s, 0])
+        row = SEGMENTS + s * width
+        length = f[row + LENGTH]
+        magnitude = abs(f[row + C0])
         curve = 0.0
         cube = 0.0
         nonzero = 0
         amplitude_sum = 0.0
         for i in range(n_modes):
-            g = osc[s, i]
-            amplitude = math.sqrt(g.real * g.real + g.imag * g.imag)
-            moduli[1 + s, i] = amplitude
-            omega = moduli[0, i]
+            re = f[row + OSC + 2 * i]
+            im = f[row + OSC + 2 * i + 1]
+            amplitude = math.sqrt(re * re + im * im)
+            f[row + OSC + 2 * n_modes + i] = amplitude
+            omega = f[modes + i * MODE_WIDTH + MODULUS]
             second = amplitude * (omega * omega)
             amplitude_sum += amplitude
             curve += second
             cube += second * omega
-            if osc[s, i] != 0:
+            if re != 0 or im != 0:
                 nonzero += 1
         magnitude += amplitude_sum
         constant = True
         if degree:
-            a1 = abs(poly[s, 1])
-            a2 = abs(poly[s, 2])
-            a3 = abs(poly[s, 3])
-            magnitude += length * (a1 + length * (a2 + length * a3))
-            curve += max(abs(2 * poly[s, 2]), abs(2 * poly[s, 2] + 6 * poly[s, 3] * length))
-            cube += 6 * a3
-            constant = poly[s, 1] == 0 and poly[s, 2] == 0 and poly[s, 3] == 0
-        bound[s] = magnitude * slack
-        curvature[s] = curve * slack
-        third[s] = cube * slack
-        analytic[s] = undamped and nonzero <= 1 and constant and length > 0
-    for s in range(n_segments):
-        if analytic[s]:
-            crests = _single_mode(s, poly, osc, lam, t_length, state, index, crests)
-    for s in range(n_segments):
-        if analytic[s]:
-            _offer(state, index, s, 0.0, abs(start_values[s]))
-    for s in range(n_segments):
-        if analytic[s]:
-            _offer(state, index, s, t_length[s], abs(end_values[s]))
+            c1 = f[row + C1]
+            c2 = f[row + C2]
+            c3 = f[row + C3]
+            magnitude += length * (abs(c1) + length * (abs(c2) + length * abs(c3)))
+            curve += max(abs(2 * c2), abs(2 * c2 + 6 * c3 * length))
+            cube += 6 * abs(c3)
+            constant = c1 == 0 and c2 == 0 and c3 == 0
+        f[row + BOUND] = magnitude * slack
+        f[row + CURVATURE] = curve * slack
+        f[row + THIRD] = cube * slack
+        solved = undamped and nonzero <= 1 and constant and length > 0
+        iw[analytic + s] = solved
+        any_analytic = any_analytic or solved
+    if any_analytic:
+        for s in range(n_segments):
+            if iw[analytic + s] and not _single_mode(f, iw, s, n_modes):
+                return FULL_CRESTS
+        for s in range(n_segments):  # the ends as values (`solve_single_mode`)
+            if iw[analytic + s] and abs(f[SEGMENTS + s * width + Q_START]) > f[BEST]:
+                f[BEST] = abs(f[SEGMENTS + s * width + Q_START])
+                f[BEST_TAU] = 0.0
+                iw[BEST_SEGMENT] = s
+        for s in range(n_segments):
+            row = SEGMENTS + s * width
+            if iw[analytic + s] and abs(f[row + Q_END]) > f[BEST]:
+                f[BEST] = abs(f[row + Q_END])
+                f[BEST_TAU] = f[row + LENGTH]
+                iw[BEST_SEGMENT] = s
 
     # 1. the grid step; the most promising segment first, then the rest
     fastest = 0.0
     for i in range(n_modes):
-        fastest = max(fastest, abs(lam[i]))
+        fastest = max(fastest, f[modes + i * MODE_WIDTH + MODULUS])
     by_period = TWO_PI / fastest if fastest > 0 else math.inf
     step = min(by_period / POINTS_PER_PERIOD, window / POINTS_PER_WINDOW)
-    _block_constants(lam, step, phasor, work[4 + n_segments:])
+    _block_constants(f, iw, n_modes, step)
     first = 0
     score = -math.inf
     for s in range(n_segments):
-        counts[s] = math.ceil(t_length[s] / step)
-        gridded[s] = counts[s] > 0 and not analytic[s]
-        selected[s] = False
-        if gridded[s] and bound[s] > score:
-            score = bound[s]
+        row = SEGMENTS + s * width
+        count = math.ceil(f[row + LENGTH] / step)
+        iw[COUNTS + s] = count
+        iw[gridded + s] = count > 0 and iw[analytic + s] == 0
+        iw[selected + s] = False
+        if iw[gridded + s] and f[row + BOUND] > score:
+            score = f[row + BOUND]
             first = s
-    buffers = (crests, buffers[1], buffers[2], buffers[3], buffers[4], buffers[5],
-               buffers[6], buffers[7], buffers[8])
-    if gridded[first] and bound[first] > state[0] * KEEP:
-        selected[first] = True
-        buffers = _phase(selected, t_length, poly, osc, lam, undamped, degree, step, counts,
-                         bound, curvature, third, end_values, moduli[1:], state, index, work,
-                         phasor, buffers)
-    limit = state[0] * KEEP
+    if iw[gridded + first] and f[SEGMENTS + first * width + BOUND] > f[BEST] * KEEP:
+        iw[selected + first] = True
+        status = _phase(f, iw, n_segments, n_modes, step, undamped, degree)
+        if status != DONE:
+            return status
+    limit = f[BEST] * KEEP
     for s in range(n_segments):
-        selected[s] = gridded[s] and s != first and bound[s] > limit
-    buffers = _phase(selected, t_length, poly, osc, lam, undamped, degree, step, counts,
-                     bound, curvature, third, end_values, moduli[1:], state, index, work,
-                     phasor, buffers)
-    crests = buffers[0]
+        iw[selected + s] = (iw[gridded + s] != 0 and s != first
+                            and f[SEGMENTS + s * width + BOUND] > limit)
+    status = _phase(f, iw, n_segments, n_modes, step, undamped, degree)
+    if status != DONE:
+        return status
 
     # the earliest crest within TIE_TOLERANCE of the maximum (`earliest_top_crest`)
-    segment = index[0]
-    tau = state[1]
-    top_value = state[0]
+    segment = iw[BEST_SEGMENT]
+    tau = f[BEST_TAU]
+    top_value = f[BEST]
     if top_value > 0:
         earliest = math.inf
         floor = top_value * (1 - TIE_TOLERANCE)
-        for k in range(index[1]):
-            if crests[k, 2] >= floor:
-                s = int(crests[k, 0])
-                time = t_start[s] + crests[k, 1]
+        crests = iw[AT_CRESTS]
+        for k in range(iw[N_CRESTS]):
+            c = crests + 3 * k
+            if f[c + 2] >= floor:
+                s = int(f[c])
+                time = f[SEGMENTS + s * width + T_START] + f[c + 1]
                 if time < earliest:
                     earliest = time
                     segment = s
-                    tau = crests[k, 1]
-    return segment, tau, buffers
+                    tau = f[c + 1]
+    iw[RESULT_SEGMENT] = segment
+    f[RESULT_TAU] = tau
+    return DONE
 
 
 @jit
 def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, stop,
            out_segment, out_tau, tally):
-    """Cases first … stop − 1 with one set of scratch space; ``tally`` (2,) adds the grid
+    """Cases first … stop − 1 with one pair of workspaces; ``tally`` (2,) adds the grid
     points of the cases' grids and the points evaluated (corners and blocks' insides)."""
     n_segments = t_start.shape[1]
     n_modes = lam.shape[1]
-    segment_work = np.empty((5, n_segments))
-    flags = np.zeros((3, n_segments), dtype=np.bool_)
-    counts = np.zeros(n_segments, dtype=np.int64)
-    state = np.zeros(2)
-    index = np.zeros(4, dtype=np.int64)
-    work = np.empty(4 + n_segments + 2 * n_modes)
-    moduli = np.empty((n_segments + 1, n_modes))  # |λ_i|; |G_si| of segment s in row 1 + s
-    phasor = np.empty(6 * n_modes, dtype=np.complex128)
-    buffers = (np.empty((32, 3)), np.empty((256, 3)), np.empty((32, 3)),
-               np.empty((32, 3)), np.empty((32, 8)), np.empty((8, 3)),
-               np.empty((32, 3)), np.empty((64, 4)), np.empty((64, 2 * n_modes + 1)))
+    width = _segment_width(n_modes)
+    iw = np.zeros(COUNTS + 4 * n_segments, dtype=np.int64)
+    points = 512
+    blocks = 160
+    crests = 32
+    intervals = 32
+    brackets = 32
+    f = np.empty(_layout(iw, n_segments, n_modes, points, blocks, crests, intervals,
+                         brackets))
     for c in range(first, stop):
-        segment, tau, buffers = _search_case(
-            t_start[c], t_length[c], poly[c], osc[c], lam[c], window[c], undamped, degree,
-            segment_work, flags, counts, state, index, work, moduli, phasor, buffers)
-        out_segment[c] = segment
-        out_tau[c] = tau
-    tally[0] += index[2]
-    tally[1] += index[3]
+        tallied_points = iw[TALLY_POINTS]
+        tallied_evaluated = iw[TALLY_EVALUATED]
+        while True:
+            for s in range(n_segments):  # the case into f
+                row = SEGMENTS + s * width
+                f[row + T_START] = t_start[c, s]
+                f[row + LENGTH] = t_length[c, s]
+                f[row + C0] = poly[c, s, 0]
+                f[row + C1] = poly[c, s, 1]
+                f[row + C2] = poly[c, s, 2]
+                f[row + C3] = poly[c, s, 3]
+                for i in range(n_modes):
+                    f[row + OSC + 2 * i] = osc[c, s, i].real
+                    f[row + OSC + 2 * i + 1] = osc[c, s, i].imag
+            for i in range(n_modes):
+                f[iw[MODES] + i * MODE_WIDTH + LAM] = lam[c, i].real
+                f[iw[MODES] + i * MODE_WIDTH + LAM + 1] = lam[c, i].imag
+            status = _search_case(f, iw, n_segments, n_modes, window[c], undamped, degree)
+            if status == DONE:
+                break
+            # more room, and the case again from the start (outside the hot loops)
+            iw[TALLY_POINTS] = tallied_points
+            iw[TALLY_EVALUATED] = tallied_evaluated
+            if status == FULL_POINTS:
+                points = max(2 * points, iw[NEEDED_POINTS])
+                blocks = max(2 * blocks, iw[NEEDED_BLOCKS])
+            elif status == FULL_CRESTS:
+                crests *= 2
+            elif status == FULL_INTERVALS:
+                intervals *= 2
+            else:
+                brackets *= 2
+            f = np.empty(_layout(iw, n_segments, n_modes, points, blocks, crests,
+                                 intervals, brackets))
+        out_segment[c] = iw[RESULT_SEGMENT]
+        out_tau[c] = f[RESULT_TAU]
+    tally[0] += iw[TALLY_POINTS]
+    tally[1] += iw[TALLY_EVALUATED]
 
 
 @jit
