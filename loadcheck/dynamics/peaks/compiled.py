@@ -89,7 +89,7 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
     return segment.astype(np.intp), tau
 
 
-_TALLY = np.zeros(2, dtype=np.int64)
+_TALLY = np.zeros(3, dtype=np.int64)
 
 
 def grid_points() -> tuple[int, int]:
@@ -97,6 +97,12 @@ def grid_points() -> tuple[int, int]:
     the points evaluated (the blocks' corners and the insides of blocks whose bound can
     reach the best value): what the block bounds save."""
     return int(_TALLY[0]), int(_TALLY[1])
+
+
+def searched_again() -> int:
+    """How often a compiled search of this process ran out of room in its workspace and
+    searched the case again from the start with more (`kernel._chunk`)."""
+    return int(_TALLY[2])
 
 
 def _threads() -> int:

@@ -261,14 +261,11 @@ def _hermite_root(f_a, f_b, g_a, g_b):
 
 
 @inline
-def _mode_range(wide, undamped, growth, amplitude, start, stop):
+def _mode_range(wide, undamped, growth, r, start, stop):
     """(lowest, highest) of Re F over a block from F at its ends, F = G·e^{λτ} with phase
-    advancing by ω·w ≤ π: Re F is ±|F| where the phase passes 0 or π, else it is at an end
-    (scaled by the envelope's growth e^{ζωw} over the block where damped)."""
-    if undamped:
-        r = amplitude
-    else:
-        r = math.sqrt(start.real * start.real + start.imag * start.imag)
+    advancing by ω·w ≤ π, and r = |F| at its start (its largest): Re F is ±r where the
+    phase passes 0 or π, else it is at an end (scaled by the envelope's growth e^{ζωw}
+    over the block where damped)."""
     if wide:
         return -r, r
     slack = ARC_SLACK * r
@@ -624,10 +621,13 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
                 low = min(p_start, p_end) - gain
                 for i in range(n):
                     m = modes + i * MODE_WIDTH
-                    low_i, high_i = _mode_range(
-                        f[m + WIDE] != 0, undamped, f[m + GROWTH], f[row + OSC + 2 * n + i],
-                        complex(f[m + LAST], f[m + LAST + 1]),
-                        complex(f[m + NOW], f[m + NOW + 1]))
+                    start = complex(f[m + LAST], f[m + LAST + 1])
+                    if undamped:
+                        r = f[row + OSC + 2 * n + i]  # |G|
+                    else:
+                        r = math.sqrt(start.real * start.real + start.imag * start.imag)
+                    low_i, high_i = _mode_range(f[m + WIDE] != 0, undamped, f[m + GROWTH], r,
+                                                start, complex(f[m + NOW], f[m + NOW + 1]))
                     low += low_i
                     high += high_i
                 f[corners + (block + k - 1) * corner_width + 2 * n] = max(high, -low)
@@ -641,7 +641,9 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
 @jit
 def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
     """`_grid` for two modes, with the phasors in local variables (the same operations in
-    the same order, so the same values)."""
+    the same order, so the same values); where damped, |F| at a block's start by the
+    envelope's decay e^{−ζωw} from block to block (no square root per block: rounding
+    k·ε after k blocks, far inside `ROUNDING`)."""
     width = _segment_width(2)
     m0 = iw[MODES]
     m1 = m0 + MODE_WIDTH
@@ -665,6 +667,8 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
     wide1 = f[m1 + WIDE] != 0
     growth0 = f[m0 + GROWTH]
     growth1 = f[m1 + GROWTH]
+    decay0 = 1.0 / growth0
+    decay1 = 1.0 / growth1
     top = -1.0
     top_segment = -1
     top_j = 0
@@ -686,6 +690,8 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
         floor = f[row + FLOOR]
         count = iw[COUNTS + s]
         n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        radius0 = amplitude0  # |F| at the start of the block
+        radius1 = amplitude1
         leap_now0 = 1.0 + 0j
         leap_now1 = 1.0 + 0j
         now0 = 0j
@@ -772,12 +778,15 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
                 gain = max(abs(bend_start), abs(bend_end)) * block_width * block_width / 8
                 high = max(p_start, p_end) + gain
                 low = min(p_start, p_end) - gain
-                low_i, high_i = _mode_range(wide0, undamped, growth0, amplitude0, last0, now0)
+                low_i, high_i = _mode_range(wide0, undamped, growth0, radius0, last0, now0)
                 low += low_i
                 high += high_i
-                low_i, high_i = _mode_range(wide1, undamped, growth1, amplitude1, last1, now1)
+                low_i, high_i = _mode_range(wide1, undamped, growth1, radius1, last1, now1)
                 low += low_i
                 high += high_i
+                if not undamped:
+                    radius0 *= decay0
+                    radius1 *= decay1
                 f[corners + (block + k - 1) * corner_width + 4] = max(high, -low)
             p_start = p_end
             bend_start = bend_end
@@ -1223,8 +1232,9 @@ def _search_case(f, iw, n_segments, n_modes, window, undamped, degree):
 @jit
 def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, stop,
            out_segment, out_tau, tally):
-    """Cases first … stop − 1 with one pair of workspaces; ``tally`` (2,) adds the grid
-    points of the cases' grids and the points evaluated (corners and blocks' insides)."""
+    """Cases first … stop − 1 with one pair of workspaces; ``tally`` (3,) adds the grid
+    points of the cases' grids, the points evaluated (corners and blocks' insides) and the
+    number of times a case was searched again with more room."""
     n_segments = t_start.shape[1]
     n_modes = lam.shape[1]
     width = _segment_width(n_modes)
@@ -1236,6 +1246,7 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
     brackets = 32
     f = np.empty(_layout(iw, n_segments, n_modes, points, blocks, crests, intervals,
                          brackets))
+    again = 0
     for c in range(first, stop):
         tallied_points = iw[TALLY_POINTS]
         tallied_evaluated = iw[TALLY_EVALUATED]
@@ -1258,6 +1269,7 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
             if status == DONE:
                 break
             # more room, and the case again from the start (outside the hot loops)
+            again += 1
             iw[TALLY_POINTS] = tallied_points
             iw[TALLY_EVALUATED] = tallied_evaluated
             if status == FULL_POINTS:
@@ -1275,14 +1287,15 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
         out_tau[c] = f[RESULT_TAU]
     tally[0] += iw[TALLY_POINTS]
     tally[1] += iw[TALLY_EVALUATED]
+    tally[2] += again
 
 
 @jit
 def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree,
                  out_segment, out_tau, tally):
     """Every case of a batch, one after the other: arrays cases first, (n, S),
-    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``tally`` (2,) int64 adds the
-    grid points and the points evaluated."""
+    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``tally`` (3,) int64 adds the
+    grid points, the points evaluated and the cases searched again (`_chunk`)."""
     _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, 0,
            t_start.shape[0], out_segment, out_tau, tally)
 
@@ -1292,7 +1305,7 @@ def search_batch_parallel(t_start, t_length, poly, osc, lam, window, undamped, d
                           chunks, out_segment, out_tau, tally):
     """`search_batch` in ``chunks`` chunks over the threads (compiled on first use only)."""
     n = t_start.shape[0]
-    tallies = np.zeros((chunks, 2), dtype=np.int64)
+    tallies = np.zeros((chunks, 3), dtype=np.int64)
     for chunk in numba.prange(chunks):
         _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree,
                chunk * n // chunks, (chunk + 1) * n // chunks, out_segment, out_tau,
@@ -1300,3 +1313,4 @@ def search_batch_parallel(t_start, t_length, poly, osc, lam, window, undamped, d
     for chunk in range(chunks):
         tally[0] += tallies[chunk, 0]
         tally[1] += tallies[chunk, 1]
+        tally[2] += tallies[chunk, 2]

@@ -150,3 +150,71 @@ def test_the_pendulum_on_n_structure_modes_agrees(n_modes, profile, zeta, monkey
     window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n), 60.0)
     for dof in range(n_modes + 1):
         assert_same(*both(monkeypatch, system, load, s, dof, window))
+
+
+def test_a_single_mode_system_agrees(monkeypatch):
+    """One degree of freedom (one mode: the compiled search's general path, not its
+    two-mode one), undamped and damped, both profiles."""
+    rng = np.random.default_rng(77)
+    n = N_CASES // 3
+    for profile in ("rectangular", "jerk_limited"):
+        _, get, s = excitations(rng, n, profile)
+        mass = rng.uniform(500.0, 20000.0, (n, 1, 1))
+        stiffness = mass * rng.uniform(0.3, 20.0, (n, 1, 1))
+        load = mass[:, :, 0] * get("radius_m")[:, None]
+        for zeta in (0.0, 0.1):
+            system = modal_system(mass, stiffness, zeta)
+            assert_same(*both(monkeypatch, system, load, s, 0, rng.uniform(5.0, 60.0, n)))
+
+
+def searches(row, window):
+    """(t_max, |q(t_max)|) of the numpy path and of the compiled search on a `Coordinate`."""
+    from loadcheck.dynamics.peaks import compiled
+    from loadcheck.dynamics.peaks.search import _numpy_search
+
+    n = row.n_cases
+    case = np.arange(n)
+    out = []
+    for segment, tau in (_numpy_search(row, window, np.zeros(n, dtype=np.intp)),
+                         compiled.earliest_top_crest(row, window)):
+        assert np.all(segment >= 0)
+        value = row.at(case, segment, tau, 0)[0]
+        out.append((row.t_start[segment, case] + tau, np.abs(value)))
+    return out
+
+
+def periodic(rng, n, omega, harmonic, n_segments=1):
+    """Undamped two-mode coordinates q = P + Re(G1·e^{iωτ}) + Re(G2·e^{ikωτ}) on segments of
+    random lengths: periodic within each segment, so its equal crests repeat (ties)."""
+    from loadcheck.dynamics.peaks.coordinate import Coordinate, segment_lengths
+
+    t_start = np.cumsum(np.concatenate([np.zeros((1, n)),
+                                        rng.uniform(1.0, 8.0, (n_segments - 1, n))]), axis=0)
+    window = np.full(n, 60.0)
+    poly = np.zeros((4, n_segments, n))
+    poly[0] = rng.uniform(-1.0, 1.0, (n_segments, n))
+    osc = (rng.uniform(0.5, 2.0, (2, n_segments, n))
+           * np.exp(1j * rng.uniform(0, 2 * np.pi, (2, n_segments, n))))
+    lam = 1j * np.stack([omega, harmonic * omega])
+    row = Coordinate(t_start=t_start, length=segment_lengths(t_start, window), poly=poly,
+                     osc=osc, lam=lam, undamped=True, degree=0)
+    return row, window
+
+
+def test_cases_that_outgrow_the_workspace_agree():
+    """Cases with more crests within `TIE_TOLERANCE` of the maximum than the compiled
+    search has room for (a periodic q: every period repeats the top crest, the earliest
+    counts) and grids longer than its workspace (fast modes over a long window): it
+    searches them again with more room, and reports what the numpy path reports."""
+    from loadcheck.dynamics.peaks import compiled
+
+    rng = np.random.default_rng(2323)
+    # ~60 periods of equal crests in 60 s; then 4,000–20,000 grid points per case
+    for omega, n_segments in ((rng.uniform(5.0, 7.0, 200), 1),
+                              (rng.uniform(30.0, 150.0, 200), 3)):
+        row, window = periodic(rng, omega.size, omega, 2.0, n_segments)
+        before = compiled.searched_again()
+        (t_ref, v_ref), (t_comp, v_comp) = searches(row, window)
+        assert compiled.searched_again() > before  # the room of a batch grows as needed
+        np.testing.assert_allclose(v_comp, v_ref, rtol=1e-12)
+        np.testing.assert_allclose(t_comp, t_ref, rtol=0, atol=1e-11)
