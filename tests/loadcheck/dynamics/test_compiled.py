@@ -31,14 +31,18 @@ def both(monkeypatch, *arguments):
     return reference, compiled
 
 
-def assert_same(reference, compiled):
+def assert_same(reference, compiled, rate_scale=None):
+    """``rate_scale``: what q̇ is measured against where the default, the largest |q̇| at
+    t_max, is only rounding (one coordinate: q̇ = 0 at every crest)."""
     scale = np.max(np.abs(reference.value))
     np.testing.assert_allclose(compiled.value, reference.value, rtol=1e-12, atol=1e-14 * scale)
     np.testing.assert_allclose(compiled.t_max, reference.t_max, rtol=0, atol=1e-11)
     np.testing.assert_allclose(compiled.q, reference.q, rtol=1e-12,
                                atol=1e-14 * np.max(np.abs(reference.q)))
+    if rate_scale is None:
+        rate_scale = np.max(np.abs(reference.q_dot))
     np.testing.assert_allclose(compiled.q_dot, reference.q_dot, rtol=1e-9,
-                               atol=1e-12 * np.max(np.abs(reference.q_dot)))
+                               atol=1e-12 * rate_scale)
 
 
 def excitations(rng, n, profile):
@@ -162,9 +166,13 @@ def test_a_single_mode_system_agrees(monkeypatch):
         mass = rng.uniform(500.0, 20000.0, (n, 1, 1))
         stiffness = mass * rng.uniform(0.3, 20.0, (n, 1, 1))
         load = mass[:, :, 0] * get("radius_m")[:, None]
+        omega = np.sqrt(stiffness / mass)[:, 0, 0]
         for zeta in (0.0, 0.1):
             system = modal_system(mass, stiffness, zeta)
-            assert_same(*both(monkeypatch, system, load, s, 0, rng.uniform(5.0, 60.0, n)))
+            reference, compiled = both(monkeypatch, system, load, s, 0,
+                                       rng.uniform(5.0, 60.0, n))
+            assert_same(reference, compiled,
+                        rate_scale=np.max(omega * np.abs(reference.value)))
 
 
 def searches(row, window):
