@@ -268,23 +268,20 @@ def _mode_range(wide, undamped, growth, r, start, stop):
     over the block where damped)."""
     if wide:
         return -r, r
+    # without branches on the phase (they mispredict: it passes 0 or π at random)
     slack = ARC_SLACK * r
-    if start.imag <= slack and stop.imag >= -slack:  # the phase passes 0
-        high = r
-    elif undamped:
+    passes_zero = (start.imag <= slack) & (stop.imag >= -slack)
+    passes_pi = (start.imag >= -slack) & (stop.imag <= slack)
+    if undamped:
         high = max(start.real, stop.real)
-    else:
-        high = max(start.real, stop.real * growth)
-        if high < 0:
-            high = max(start.real / growth, stop.real)
-    if start.imag >= -slack and stop.imag <= slack:  # … passes π
-        low = -r
-    elif undamped:
         low = min(start.real, stop.real)
     else:
+        high = max(start.real, stop.real * growth)
+        high = max(start.real / growth, stop.real) if high < 0 else high
         low = min(start.real, stop.real * growth)
-        if low > 0:
-            low = min(start.real / growth, stop.real)
+        low = min(start.real / growth, stop.real) if low > 0 else low
+    high = r if passes_zero else high
+    low = -r if passes_pi else low
     return low, high
 
 
