@@ -5,9 +5,9 @@
 1. µs per evaluation of the search alone (`peak_abs`'s search step on the same
    `Coordinate`s), numpy path and compiled (one thread: CPU; the parallel kernel on
    2 threads: wall, its first call compiles it), rectangular, jerk-limited
-   and damped random vibration-model cases over the 60 s window; CPU-time best of n;
-   the compiled path's grid points per evaluation and those its block bounds left to
-   evaluate.
+   and damped random vibration-model cases over the 60 s window; CPU-time best of n,
+   in several rounds, each line with the machine's load; the compiled path's grid points
+   per evaluation and those its block bounds left to evaluate.
 2. What starting the compiled path costs a process: importing numba and loading the
    cached machine code (warm cache), and the first compile (an empty cache folder),
    each in a fresh process; from these and (1) the break-even number of evaluations,
@@ -59,40 +59,55 @@ def best_cpu(call, repeats: int) -> float:
     return best
 
 
-def per_evaluation(n: int, repeats: int) -> dict[str, float]:
+def load() -> str:
+    """The machine's load average (1 min), to print beside every figure."""
+    return f"load {os.getloadavg()[0]:.1f}"
+
+
+def per_evaluation(n: int, repeats: int, rounds: int) -> dict[str, float]:
     import numba
 
     rng = np.random.default_rng(23)
     window = np.full(n, 60.0)
     source = np.zeros(n, dtype=np.intp)
     compiled.earliest_top_crest(cases(rng, 16, "rectangular", 0.0), np.full(16, 60.0))
-    print(f"1. µs per evaluation, {n} cases, CPU best of {repeats} (2 threads: wall)")
-    print(f"{'cases':<22}{'numpy':>9}{'compiled 1':>12}{'compiled 2':>12}{'ratio 1':>9}"
-          f"{'grid points':>13}{'evaluated':>11}")
+    profiles = [(name, cases(rng, n, profile, zeta)) for name, profile, zeta in (
+        ("rectangular", "rectangular", 0.0), ("jerk-limited", "jerk_limited", 0.0),
+        ("damped ζ = 0.05", "rectangular", 0.05))]
+    print(f"1. µs per evaluation, {n} cases per profile, CPU best of {repeats}, {rounds} "
+          "rounds (compiled 2: the parallel kernel on 2 threads, wall)")
+    print(f"{'round':<7}{'cases':<18}{'numpy':>8}{'compiled 1':>12}{'compiled 2':>12}"
+          f"{'ratio 1':>9}{'grid points':>13}{'evaluated':>11}   load")
     numpy_mean = []
+    ratios: dict[str, list[float]] = {name: [] for name, _ in profiles}
     parallel_from = compiled.PARALLEL_FROM_CASES
-    for name, profile, zeta in (("rectangular", "rectangular", 0.0),
-                                ("jerk-limited", "jerk_limited", 0.0),
-                                ("damped ζ = 0.05", "rectangular", 0.05)):
-        row = cases(rng, n, profile, zeta)
-        reference = best_cpu(lambda row=row: _numpy_search(row, window, source), repeats)
-        numba.set_num_threads(1)
-        before = compiled.grid_points()
-        one = best_cpu(lambda row=row: compiled.earliest_top_crest(row, window), repeats)
-        after = compiled.grid_points()
-        points, evaluated = ((b - a) / (n * repeats) for a, b in zip(before, after, strict=True))
-        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-        compiled.PARALLEL_FROM_CASES = 0  # the parallel kernel on this batch
-        wall = np.inf
-        for _ in range(repeats):
-            start = time.perf_counter()
-            compiled.earliest_top_crest(row, window)
-            wall = min(wall, time.perf_counter() - start)
-        compiled.PARALLEL_FROM_CASES = parallel_from
-        us = 1e6 / n
-        print(f"{name:<22}{reference * us:>9.2f}{one * us:>12.2f}{wall * us:>12.2f}"
-              f"{reference / one:>9.2f}{points:>13.1f}{evaluated:>11.1f}")
-        numpy_mean.append((reference - one) / n)
+    again = compiled.searched_again()
+    for r in range(rounds):
+        for name, row in profiles:
+            reference = best_cpu(lambda row=row: _numpy_search(row, window, source), repeats)
+            numba.set_num_threads(1)
+            before = compiled.grid_points()
+            one = best_cpu(lambda row=row: compiled.earliest_top_crest(row, window), repeats)
+            after = compiled.grid_points()
+            points, evaluated = ((b - a) / (n * repeats)
+                                 for a, b in zip(before, after, strict=True))
+            numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+            compiled.PARALLEL_FROM_CASES = 0  # the parallel kernel on this batch
+            wall = np.inf
+            for _ in range(repeats):
+                start = time.perf_counter()
+                compiled.earliest_top_crest(row, window)
+                wall = min(wall, time.perf_counter() - start)
+            compiled.PARALLEL_FROM_CASES = parallel_from
+            us = 1e6 / n
+            ratios[name].append(reference / one)
+            print(f"{r + 1:<7}{name:<18}{reference * us:>8.2f}{one * us:>12.2f}"
+                  f"{wall * us:>12.2f}{reference / one:>9.2f}{points:>13.1f}"
+                  f"{evaluated:>11.1f}   {load()}")
+            numpy_mean.append((reference - one) / n)
+    print("   ratio numpy / compiled (1 thread), lowest and median of the rounds: " + "; ".join(
+        f"{name} {min(v):.2f}, {float(np.median(v)):.2f}" for name, v in ratios.items()))
+    print(f"   cases searched again with more room: {compiled.searched_again() - again}")
     return {"saved_s_per_evaluation": float(np.mean(numpy_mean))}
 
 
@@ -117,15 +132,17 @@ def start_cost(cache: str | None) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
     n, repeats = (2000, 3) if args.quick else (8000, 5)
-    saved = per_evaluation(n, repeats)["saved_s_per_evaluation"]
+    saved = per_evaluation(n, repeats, args.rounds)["saved_s_per_evaluation"]
     warm = sorted(start_cost(None) for _ in range(3))[1]
     with tempfile.TemporaryDirectory() as empty:
         first = start_cost(empty)
     print("2. starting the compiled path in a fresh process")
-    print(f"   numba imported and the cached code loaded (warm cache, median of 3): {warm:.2f} s")
-    print(f"   first compile (empty cache folder): {first:.1f} s")
+    print(f"   numba imported and the cached code loaded (warm cache, median of 3): "
+          f"{warm:.2f} s ({load()})")
+    print(f"   first compile (empty cache folder): {first:.1f} s ({load()})")
     print(f"   break-even: {warm / saved:,.0f} evaluations "
           f"(warm start / numpy − compiled per evaluation)")
 
