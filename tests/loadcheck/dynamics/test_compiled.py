@@ -192,8 +192,9 @@ def searches(row, window):
 
 
 def periodic(rng, n, omega, harmonic, n_segments=1):
-    """Undamped two-mode coordinates q = P + Re(G1·e^{iωτ}) + Re(G2·e^{ikωτ}) on segments of
-    random lengths: periodic within each segment, so its equal crests repeat (ties)."""
+    """Undamped two-mode coordinates q = P + Re(G1·e^{iωτ}) + Re(G2·e^{ikωτ}), k =
+    ``harmonic``, on segments of random lengths: periodic within each segment, so its
+    equal crests repeat (ties)."""
     from loadcheck.dynamics.peaks.coordinate import Coordinate, segment_lengths
 
     t_start = np.cumsum(np.concatenate([np.zeros((1, n)),
@@ -217,10 +218,12 @@ def test_cases_that_outgrow_the_workspace_agree():
     from loadcheck.dynamics.peaks import compiled
 
     rng = np.random.default_rng(2323)
-    # ~60 periods of equal crests in 60 s; then 4,000–20,000 grid points per case
-    for omega, n_segments in ((rng.uniform(5.0, 7.0, 200), 1),
-                              (rng.uniform(30.0, 150.0, 200), 3)):
-        row, window = periodic(rng, omega.size, omega, 2.0, n_segments)
+    # 48–57 equal crests in 60 s on a grid that fits (two modes of one frequency: ~400
+    # points); ~60 crests on ~1,000 points; then 4,000–20,000 grid points per case
+    for omega, harmonic, n_segments in ((rng.uniform(5.0, 6.0, 200), 1.0, 1),
+                                        (rng.uniform(5.0, 7.0, 200), 2.0, 1),
+                                        (rng.uniform(30.0, 150.0, 200), 2.0, 3)):
+        row, window = periodic(rng, omega.size, omega, harmonic, n_segments)
         before = compiled.searched_again()
         (t_ref, v_ref), (t_comp, v_comp) = searches(row, window)
         assert compiled.searched_again() > before  # the room of a batch grows as needed
