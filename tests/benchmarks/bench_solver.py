@@ -5,9 +5,11 @@
 1. µs per evaluation of the search alone (`peak_abs`'s search step on the same
    `Coordinate`s), numpy path and compiled (one thread: CPU; the parallel kernel on
    2 threads: wall, its first call compiles it), rectangular, jerk-limited
-   and damped random vibration-model cases over the 60 s window; CPU-time best of n,
-   in several rounds, each line with the machine's load; the compiled path's grid points
-   per evaluation and those its block bounds left to evaluate.
+   and damped random vibration-model cases over the 60 s window; CPU time, the numpy
+   path on batches of `BATCH` cases, the compiled search on slices of `SLICE` of them,
+   the best of n per call with the calls taking turns, in several rounds, each line with
+   the machine's load; the compiled path's grid points per evaluation and those its block
+   bounds left to evaluate.
 2. What starting the compiled path costs a process: importing numba and loading the
    cached machine code (warm cache), and the first compile (an empty cache folder),
    each in a fresh process; from these and (1) the break-even number of evaluations,
@@ -50,32 +52,58 @@ def cases(rng: np.random.Generator, n: int, profile: str, zeta: float) -> Coordi
     return Coordinate.of(table, STRUCTURE, np.full(n, 60.0))
 
 
-def best_cpu(call, repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        start = time.process_time()
-        call()
-        best = min(best, time.process_time() - start)
-    return best
-
-
 def load() -> str:
     """The machine's load average (1 min), to print beside every figure."""
     return f"load {os.getloadavg()[0]:.1f}"
+
+
+BATCH = 8000
+"""Cases per timed call of the numpy path: its cost per evaluation falls with the batch
+(its per-call work is shared; with 1,000 cases it is ~40 % higher than with 8,000)."""
+
+SLICE = 1000
+"""Cases per timed call of the compiled search (the same cases, in slices): its cost per
+evaluation does not depend on the batch, but a call of a few ms fits in a time slice of
+the scheduler, so that on a busy machine the best of a few repeats is one that other
+processes did not interrupt (a longer call resumes on caches they have emptied)."""
+
+
+def subset(row: Coordinate, part: slice) -> Coordinate:
+    return Coordinate(t_start=row.t_start[:, part], length=row.length[:, part],
+                      poly=row.poly[:, :, part], osc=row.osc[:, :, part],
+                      lam=row.lam[:, part], undamped=row.undamped, degree=row.degree)
+
+
+def interleaved_best(calls, repeats: int) -> list[float]:
+    """CPU seconds of each call, the best of ``repeats``, the calls taking turns (so that
+    a busy spell of the machine hits all of them alike)."""
+    best = [np.inf] * len(calls)
+    for _ in range(repeats):
+        for k, call in enumerate(calls):
+            start = time.process_time()
+            call()
+            best[k] = min(best[k], time.process_time() - start)
+    return best
 
 
 def per_evaluation(n: int, repeats: int, rounds: int) -> dict[str, float]:
     import numba
 
     rng = np.random.default_rng(23)
-    window = np.full(n, 60.0)
-    source = np.zeros(n, dtype=np.intp)
+    window = np.full(BATCH, 60.0)
+    source = np.zeros(BATCH, dtype=np.intp)
     compiled.earliest_top_crest(cases(rng, 16, "rectangular", 0.0), np.full(16, 60.0))
-    profiles = [(name, cases(rng, n, profile, zeta)) for name, profile, zeta in (
-        ("rectangular", "rectangular", 0.0), ("jerk-limited", "jerk_limited", 0.0),
-        ("damped ζ = 0.05", "rectangular", 0.05))]
-    print(f"1. µs per evaluation, {n} cases per profile, CPU best of {repeats}, {rounds} "
-          "rounds (compiled 2: the parallel kernel on 2 threads, wall)")
+    n_batches = max(n // BATCH, 1)
+    profiles = [(name, [cases(rng, BATCH, profile, zeta) for _ in range(n_batches)])
+                for name, profile, zeta in (
+                    ("rectangular", "rectangular", 0.0), ("jerk-limited", "jerk_limited", 0.0),
+                    ("damped ζ = 0.05", "rectangular", 0.05))]
+    n = n_batches * BATCH
+    parts = [slice(start, start + SLICE) for start in range(0, BATCH, SLICE)]
+    print(f"1. µs per evaluation, {n} cases per profile, CPU: the numpy path on batches of "
+          f"{BATCH}, the compiled search on slices of {SLICE} of them, the best of {repeats} "
+          f"per call, the calls taking turns; {rounds} rounds (compiled 2: the parallel "
+          "kernel on 2 threads on the whole batch, wall, best of the repeats)")
     print(f"{'round':<7}{'cases':<18}{'numpy':>8}{'compiled 1':>12}{'compiled 2':>12}"
           f"{'ratio 1':>9}{'grid points':>13}{'evaluated':>11}   load")
     numpy_mean = []
@@ -83,21 +111,30 @@ def per_evaluation(n: int, repeats: int, rounds: int) -> dict[str, float]:
     parallel_from = compiled.PARALLEL_FROM_CASES
     again = compiled.searched_again()
     for r in range(rounds):
-        for name, row in profiles:
-            reference = best_cpu(lambda row=row: _numpy_search(row, window, source), repeats)
+        for name, batches in profiles:
+            reference = one = wall = 0.0
             numba.set_num_threads(1)
             before = compiled.grid_points()
-            one = best_cpu(lambda row=row: compiled.earliest_top_crest(row, window), repeats)
+            for row in batches:
+                slices = [(subset(row, part), window[part]) for part in parts]
+                times = interleaved_best(
+                    [lambda row=row: _numpy_search(row, window, source)]
+                    + [lambda piece=piece, w=w: compiled.earliest_top_crest(piece, w)
+                       for piece, w in slices], repeats)
+                reference += times[0]
+                one += sum(times[1:])
             after = compiled.grid_points()
             points, evaluated = ((b - a) / (n * repeats)
                                  for a, b in zip(before, after, strict=True))
             numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-            compiled.PARALLEL_FROM_CASES = 0  # the parallel kernel on this batch
-            wall = np.inf
-            for _ in range(repeats):
-                start = time.perf_counter()
-                compiled.earliest_top_crest(row, window)
-                wall = min(wall, time.perf_counter() - start)
+            compiled.PARALLEL_FROM_CASES = 0  # the parallel kernel on these batches
+            for row in batches:
+                best = np.inf
+                for _ in range(repeats):
+                    start = time.perf_counter()
+                    compiled.earliest_top_crest(row, window)
+                    best = min(best, time.perf_counter() - start)
+                wall += best
             compiled.PARALLEL_FROM_CASES = parallel_from
             us = 1e6 / n
             ratios[name].append(reference / one)

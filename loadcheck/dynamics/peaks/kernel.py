@@ -261,11 +261,11 @@ def _hermite_root(f_a, f_b, g_a, g_b):
 
 
 @inline
-def _mode_range(wide, undamped, growth, r, start, stop):
+def _mode_range(wide, undamped, growth, decay, r, start, stop):
     """(lowest, highest) of Re F over a block from F at its ends, F = G·e^{λτ} with phase
     advancing by ω·w ≤ π, and r = |F| at its start (its largest): Re F is ±r where the
     phase passes 0 or π, else it is at an end (scaled by the envelope's growth e^{ζωw}
-    over the block where damped)."""
+    over the block, or its decay 1/e^{ζωw}, where damped)."""
     if wide:
         return -r, r
     # without branches on the phase (they mispredict: it passes 0 or π at random)
@@ -277,9 +277,9 @@ def _mode_range(wide, undamped, growth, r, start, stop):
         low = min(start.real, stop.real)
     else:
         high = max(start.real, stop.real * growth)
-        high = max(start.real / growth, stop.real) if high < 0 else high
+        high = max(start.real * decay, stop.real) if high < 0 else high
         low = min(start.real, stop.real * growth)
-        low = min(start.real / growth, stop.real) if low > 0 else low
+        low = min(start.real * decay, stop.real) if low > 0 else low
     high = r if passes_zero else high
     low = -r if passes_pi else low
     return low, high
@@ -623,8 +623,9 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
                         r = f[row + OSC + 2 * n + i]  # |G|
                     else:
                         r = math.sqrt(start.real * start.real + start.imag * start.imag)
-                    low_i, high_i = _mode_range(f[m + WIDE] != 0, undamped, f[m + GROWTH], r,
-                                                start, complex(f[m + NOW], f[m + NOW + 1]))
+                    low_i, high_i = _mode_range(
+                        f[m + WIDE] != 0, undamped, f[m + GROWTH], 1.0 / f[m + GROWTH], r,
+                        start, complex(f[m + NOW], f[m + NOW + 1]))
                     low += low_i
                     high += high_i
                 f[corners + (block + k - 1) * corner_width + 2 * n] = max(high, -low)
@@ -775,10 +776,12 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
                 gain = max(abs(bend_start), abs(bend_end)) * block_width * block_width / 8
                 high = max(p_start, p_end) + gain
                 low = min(p_start, p_end) - gain
-                low_i, high_i = _mode_range(wide0, undamped, growth0, radius0, last0, now0)
+                low_i, high_i = _mode_range(wide0, undamped, growth0, decay0, radius0, last0,
+                                            now0)
                 low += low_i
                 high += high_i
-                low_i, high_i = _mode_range(wide1, undamped, growth1, radius1, last1, now1)
+                low_i, high_i = _mode_range(wide1, undamped, growth1, decay1, radius1, last1,
+                                            now1)
                 low += low_i
                 high += high_i
                 if not undamped:
