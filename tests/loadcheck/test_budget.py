@@ -31,8 +31,9 @@ def test_a_continuous_search_gets_chunks_that_bound_its_grid(example_data):
     assert 64 <= chunk < budget.CHUNK_CASES
     assert chunk * float(np.mean(grid)) <= budget.RUN_ROWS_IN_FLIGHT
     assert (chunk + 1) * float(np.mean(grid)) > budget.RUN_ROWS_IN_FLIGHT
-    listed = CraneDefinition.model_validate(example_data)  # 11 listed t_B, discrete
-    assert listed.analysis.coast_time_search == "discrete"
+    discrete = {**example_data, "analysis": {**example_data["analysis"],
+                                             "coast_time_search": "discrete"}}
+    listed = CraneDefinition.model_validate(discrete)  # the 11 listed t_B alone
     assert budget.run_chunk_cases(listed) == budget.CHUNK_CASES
 
 

@@ -606,8 +606,9 @@ def test_ring_and_drive_torque_against_integration(name, coast_name, with_drive)
     against the integration of eq. 3: between the knots of a rectangular φ̈ the torque
     peaks where ẋ2 = 0 or at a knot (from either side); and each is the largest over the
     listed t_B (the example searches them alone)."""
-    crane = example_crane(working_range=False)
-    assert crane.analysis.coast_time_search == "discrete"
+    crane = example_crane(working_range=False)  # its listed t_B only, as the integration
+    crane = crane.model_copy(update={"analysis": crane.analysis.model_copy(
+        update={"coast_time_search": "discrete"})})
     for c, d in [(0, 4), (5, 1), (7, 6)]:
         configuration, drive = configurations_of(crane)[c], crane.drives[d]
         case = Case(crane, configuration, drive)

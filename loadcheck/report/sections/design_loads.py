@@ -9,8 +9,11 @@ of the largest load of a quantity; factors are the means. Then the simultaneous 
 of each governing case: both factors of that one instant, signs kept, no floor at 1 (what
 a load combination takes).
 
-Then per configuration the governing drive setting under the binding method (the case of
-its largest design slewing torque; without a binding method, the envelope of all methods), and
+Then, under a binding method, each governing case in full (the quantities it governs, then
+the table below), and the other configurations listed one line each at their governing
+drive setting. Without a binding method (or with more governing cases than the report's
+design-case limit): per configuration the governing drive setting (the case of its largest
+design slewing torque; without a binding method, the envelope of all methods). The table,
 for every mass item and the hoist load: the rigid-body tangential force, the design
 tangential force while accelerating (+) and while braking (the opposite sign), the
 largest design tangential force over every drive setting (the envelope), and the radial
@@ -52,9 +55,9 @@ def design_loads_section(view: ReportView, options: ReportOptions,
     methods = [binding] if binding is not None else [g.first for g in view.applied_groups]
     if binding is not None:
         out.append(Paragraph(
-            f"From the binding method <b>{xml(binding.id)}</b>: its governing loads, then per "
-            "configuration its governing drive setting (largest design slewing torque).",
-            BODY))
+            f"From the binding method <b>{xml(binding.id)}</b>: its governing loads, then "
+            "every mass item's forces in each governing case, then the other configurations "
+            "at their governing drive setting (largest design slewing torque).", BODY))
     else:
         out.append(Paragraph(
             "<b>No method is binding</b>: each method's governing loads, then per "
@@ -89,12 +92,57 @@ def design_loads_section(view: ReportView, options: ReportOptions,
                else "") + "; every generated case is in the JSON summary and in the "
             "appendix (when printed)."))
     governing = [(c, _governing(view, methods, c.name)) for c in listed]
+    cases = _governing_cases(binding) if binding is not None else []
+    if cases and len(cases) <= options.design_case_limit:
+        # the governing cases in full, every other listed configuration in one line
+        for i, quantities in cases:
+            out += _case_block(view, binding, i, quantities)
+        shown = {view.case_configuration[i] for i, _ in cases}
+        rest = [(c, pick) for c, pick in governing if c.index not in shown]
+        if rest:
+            out += _compact(view, rest, show_method=False, lead=(
+                "The other configurations listed, one line each, at their governing drive "
+                "setting (largest design slewing torque); every mass item's forces are in "
+                "the appendix (when printed) and in the JSON summary."))
+        return out
     if len(listed) <= options.design_case_limit:
         for configuration, pick in governing:
             out += _configuration_block(view, configuration.name, pick,
                                         show_method=binding is None)
     else:
-        out += _compact(view, governing, options, show_method=binding is None)
+        out += _compact(view, governing, show_method=binding is None, lead=(
+            f"{len(governing)} configurations are more than {options.design_case_limit}: "
+            "one line per configuration, with the hoist load's forces; every mass item's "
+            "forces are in the appendix (when printed) and in the JSON summary."))
+    return out
+
+
+def _governing_cases(method: MethodView) -> list[tuple[int, list[str]]]:
+    """The method's governing cases (of its load effects), each with the quantities whose
+    largest load it produces, in case order."""
+    by_case: dict[int, list[str]] = {}
+    for effect in method.columns.load_effects:
+        by_case.setdefault(effect.case, []).append(effect.quantity)
+    return sorted(by_case.items())
+
+
+def _case_block(view: ReportView, method: MethodView, index: int,
+                quantities: list[str]) -> list[Flowable]:
+    """One governing case in full: the quantities it governs, its factors and torques,
+    then every mass item's forces (`_force_table`)."""
+    result = method.record(index)
+    configuration = view.configuration_of(index)
+    out: list[Flowable] = [CondPageBreak(38 * mm), Spacer(1, 1.5 * mm)]
+    factors = ", ".join(f"{xml(symbol(k))} = {factor(result.factors[k].value)}"
+                        for k in result.governing_factors if k in result.factors)
+    text = (f"<b>{view.code_of(index)} {xml(configuration.name)}</b> — governs "
+            f"{xml(', '.join(quantities))}; {factors}; {_torque_text(result)}.")
+    failed = failed_checks(result)
+    if failed:
+        text += (f" <font color='#B00020'>{len(failed)} check{'s' if len(failed) > 1 else ''} "
+                 "fail.</font>")
+    out.append(Paragraph(text, BODY))
+    out += _force_table(view, method, result)
     return out
 
 
@@ -115,8 +163,8 @@ def _governing_loads(view: ReportView, method: MethodView) -> list[Flowable]:
         shown = quantity(e.value, unit) if unit != "m" else f"{e.value:.4g}"
         label = {"N": "kN", "N·m": "kN·m", "m": "m"}.get(unit, unit)
         tied = ("–" if e.tie_count == 1 else
-                f"{e.tie_count} cases: " + ", ".join(view.code_of(i) for i in e.tied_cases[:4])
-                + (" …" if e.tie_count > 4 else ""))
+                f"{e.tie_count} cases: " + ", ".join(view.code_of(i) for i in e.tied_cases[:2])
+                + (" …" if e.tie_count > 2 else ""))  # one line; all of them in the JSON
         rows.append([cell(f"{e.quantity} [{label}]", 62 * mm), shown,
                      view.code_of(e.case),
                      "–" if e.coast_time_s is None else f"{e.coast_time_s:.3g}",
@@ -266,13 +314,11 @@ def _envelope(view: ReportView, method: MethodView,
     return out
 
 
-def _compact(view: ReportView, governing: list, options: ReportOptions,
-             show_method: bool) -> list[Flowable]:
-    out: list[Flowable] = [note(
-        f"{len(governing)} configurations are more than "
-        f"{options.design_case_limit}: one line per configuration, with the hoist load's "
-        "forces; every mass item's forces are in the appendix (when printed) and in the "
-        "JSON summary.")]
+def _compact(view: ReportView, governing: list, show_method: bool,
+             lead: str) -> list[Flowable]:
+    """One line per configuration at its governing drive setting (``governing``: pairs of
+    the configuration and its pick), after the note ``lead``."""
+    out: list[Flowable] = [note(lead, keep=True)]
     header = [[head("no."), head("configuration"), head("drive")]
               + ([head("method")] if show_method else [])
               + [head("largest factor", True), head("hoist load F_t,des", True), "",

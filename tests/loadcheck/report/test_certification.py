@@ -162,8 +162,9 @@ def test_the_vibration_models_figures_after_the_paper(demo):
     assert "x2(t) for every t_B" in text  # Figure 5
     assert "quasi-static (rigid body)" in text
     assert "cf. Stölzner et al. 2020, Figure 8" in text
-    # the example lists t_B every 2 s, coarser than a quarter of 2π/ω1: said, with the cure
-    assert 'coast time search "continuous"' in text
+    # the example searches every t_B between its listed ones, and the figure says so
+    assert "with the continuous searches' worst t_B" in text
+    assert 'coast time search "continuous"' not in text  # no cure to advise
 
 
 def _plots(flowables) -> list:
