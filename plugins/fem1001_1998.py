@@ -407,8 +407,6 @@ def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[ResultBatch]
         "phi5_centrifugal": np.full(n, float(data.factors["phi5_centrifugal"].value or 0.0)),
     }
     warnings = {i: [CRITICISM] for i in range(n)}
-    for i, message in sweeps.missed_worst("psi_load_full_cycle", scale).items():
-        warnings[i].append(message)
 
     def tables(i: int) -> list[Table]:
         return [_sweep_table(sweeps[i], float(scale[i]), float(full_cycle[i]),

@@ -261,8 +261,6 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
     warnings = _warnings(cases, sweeps, np.abs(1.0 / x2_static))
     for i, message in ring_warnings.items():
         warnings.setdefault(i, []).append(message)
-    for i, message in load_sweeps.missed_worst("Φ5,p,peak", np.abs(1.0 / x1_static)).items():
-        warnings.setdefault(i, []).append(message)
 
     def tables(i: int) -> list[Table]:
         return [_sweep_table(cases[i], parameters, i, sweeps[i], load_sweeps[i],
@@ -433,7 +431,8 @@ def _sweep_table(case: Case, parameters: TwoMassParameters, i: int, sweep: Coast
 
 def _warnings(cases: Sequence[Case], sweeps: CoastTimeSweeps, scale: NDArray[np.float64]
               ) -> dict[int, list[str]]:
-    """By case: the lengthened window, and the listed t_B that miss the worst."""
+    """By case: the lengthened window, and the reduction notes of a crane given by its
+    structure modes."""
     from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION
 
     out: dict[int, list[str]] = {}
@@ -442,8 +441,6 @@ def _warnings(cases: Sequence[Case], sweeps: CoastTimeSweeps, scale: NDArray[np.
         out.setdefault(i, []).append(
             f"analysis.duration_s = {analysis.duration_s:g} s does not hold the longest motion "
             f"and {PERIODS_AFTER_MOTION} periods 2π/ω1 after it; simulated a longer window")
-    for i, message in sweeps.missed_worst("Φ5,s", scale).items():
-        out.setdefault(i, []).append(message)
     for i, case in enumerate(cases):  # a crane given by its structure modes (issue 22)
         c = case.configuration
         if c.structure_modes and c.coupled_modes:

@@ -354,8 +354,6 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
             f"analysis.duration_s = {cases[i].crane.analysis.duration_s:g} s does not hold "
             "the longest motion and two periods of the slowest coupled mode after it; "
             "simulated a longer window")
-    for i, message in sweeps.missed_worst("Φ5,s", np.abs(1.0 / x2_static)).items():
-        warnings.setdefault(i, []).append(message)
 
     def tables(i: int) -> list[Table]:
         return [_mode_table(structure, shares, r, i)]

@@ -10,8 +10,7 @@ linear system M·q̈ + K·q = b·φ̈) this module
 - with ``analysis.coast_time_search = 'continuous'`` also searches the worst t_B between
   the smallest and largest listed value (`worst_coast_time`);
 - searches a fixed window per case: ``analysis.duration_s``, or, if longer, the longest
-  cycle and `PERIODS_AFTER_MOTION` damped periods of the slowest elastic mode after it;
-- and says when the listed coast times miss the worst one (`CoastTimeSweeps.missed_worst`).
+  cycle and `PERIODS_AFTER_MOTION` damped periods of the slowest elastic mode after it.
 
 The result is columnar (`CoastTimeSweeps`), so that a method computes its factors for
 the whole batch at once; ``sweeps[i]`` gives one case's `CoastTimeSweep`.
@@ -59,10 +58,6 @@ PROBES_PER_PERIOD = 4
 """Probe t_B per period of the fastest mode where a case is decided above a value
 (`coast_time_sweeps`'s ``decided_above``): a quarter of the continuous search's grid."""
 PROBES_MAX = 1000
-
-MISSED_WORST_TOLERANCE = 1e-6
-"""The continuous search 'finds more' only when it exceeds the listed maximum by this."""
-
 
 @dataclass(frozen=True)
 class CoastTimeSweep:
@@ -169,23 +164,6 @@ class CoastTimeSweeps:
             t_max[chosen] = self.continuous_t_max_s[better]
         return Worst(coast_time_s=coast, q=q, t_max_s=t_max, continuous=found)
 
-    def missed_worst(self, factor: str, scale: FloatArray) -> dict[int, str]:
-        """The warning, by case, where the continuous search beats every listed t_B;
-        ``scale`` (cases,) turns |q_dof| into the factor the method reports."""
-        c = self.continuous_case
-        if c.size == 0:
-            return {}
-        listed = self.peak[self.listed_worst_row[c]] * scale[c]
-        found = np.abs(self.continuous_q[:, self.dof]) * scale[c]
-        out = {}
-        for k in np.flatnonzero(found > listed * (1 + MISSED_WORST_TOLERANCE)).tolist():
-            t_b = float(self.continuous_coast_time_s[k])
-            out[int(c[k])] = (
-                f"the listed coast times miss the worst case: t_B = {t_b:.4g} s gives "
-                f"{factor} = {found[k]:.4f}, {found[k] / listed[k] - 1:+.2%} above the listed "
-                f"values' {listed[k]:.4f} (continuous coast-time search); the factors use "
-                f"t_B = {t_b:.4g} s")
-        return out
 
 
 def segment_argmax(values: FloatArray, starts: NDArray[np.intp]) -> NDArray[np.intp]:

@@ -595,11 +595,13 @@ def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
     assert found == pytest.approx(psi.max(), rel=1e-6)
     t_b = result.quantities["coast_time_full_cycle_s"]
     assert found == pytest.approx(reference_psi_load(model, case.drive, t_b), rel=RTOL)
-    # the worst t_B joins the listed ones in the table, and the warning says so
+    # the worst t_B joins the listed ones in the table (a finding, not a warning: the
+    # factor already is the worst)
     rows = result.tables[0].rows
     assert [row[0] for row in rows] == sorted([0.0, 5.0, t_b])
     assert max(row[1] for row in rows) == found
-    assert any("listed coast times miss the worst case" in w for w in result.warnings)
+    assert max(row[1] for row in rows if row[0] != t_b) < found
+    assert not any("miss the worst" in w for w in result.warnings)
 
 
 def test_crane_without_inertia_is_an_error_of_the_case(two_mass_data):

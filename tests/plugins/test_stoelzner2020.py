@@ -428,8 +428,9 @@ def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
 
 
 def test_continuous_search_finds_at_least_the_listed_worst():
-    crane = example_crane(working_range=False)
-    data = crane.model_dump(mode="json", exclude_none=True)
+    data = example_crane(working_range=False).model_dump(mode="json", exclude_none=True)
+    data["analysis"]["coast_time_search"] = "discrete"
+    crane = CraneDefinition.model_validate(data)
     data["analysis"]["coast_time_search"] = "continuous"
     continuous = CraneDefinition.model_validate(data)
     cases = [Case(continuous, c, d) for c in configurations_of(continuous)[:2]
@@ -446,13 +447,12 @@ def test_continuous_search_finds_at_least_the_listed_worst():
         assert max(row[3] for row in b.tables[0].rows) == b.factors["phi5_load_peak"]
         if b.factors["phi5_structure"] > a.factors["phi5_structure"] * (1 + 1e-6):
             gained += 1
-            assert any("listed coast times miss the worst case" in w for w in b.warnings)
-            # the governing t_B is the search's, between the listed ones
+            # the governing t_B is the search's, between the listed ones (a finding, not
+            # a warning: the factors use it)
             assert b.quantities["coast_time_s"] == b.quantities["coast_time_continuous_s"]
             assert b.quantities["coast_time_s"] not in crane.analysis.coast_times_s
             assert b.factors["phi5_structure"] == b.quantities["phi5_structure_continuous"]
-        else:
-            assert not any("miss the worst case" in w for w in b.warnings)
+        assert not any("miss the worst" in w for w in b.warnings)
     assert "continuous search" in vm.QUANTITIES["coast_time_s"].description
     assert gained > 0
 

@@ -119,14 +119,15 @@ def governing_warnings(view: ReportView) -> list[Flowable]:
         return []
     governing = set(governing_cases(method))
     lines = []
-    # each warning in its own words and numbers, with the governing cases it concerns
+    # each warning's statement in its own words (and numbers, where the statement holds
+    # them), with the governing cases it concerns: one statement once, with all of them
     texts: dict[str, list[int]] = {}
     for warning in method.columns.warnings:
         hit = governing.intersection(warning.cases)
         if hit:
-            texts.setdefault(readable(warning.message, method), []).extend(hit)
+            texts.setdefault(_headline(readable(warning.message, method)), []).extend(hit)
     for text, hit in texts.items():
-        lines.append(f"{xml(_headline(text))} "
+        lines.append(f"{xml(text)} "
                      f"({', '.join(view.code_of(i) for i in sorted(set(hit)))})")
     lines += [xml(_headline(g.text)) for g in run_groups(view)]
     if not lines:

@@ -64,20 +64,3 @@ def test_a_batch_of_cases_with_different_listed_coast_times_keeps_each_case_its_
         assert worst.coast_time_s[i] == expected[0]
         assert worst.q[i, STRUCTURE] == expected[1]
         assert (one.continuous is not None) == (case.crane is long)
-
-
-def test_missed_worst_speaks_only_where_the_continuous_search_beats_every_listed_t_b():
-    crane = _crane_with([0.0, 20.0], search="continuous")
-    cases = [Case(crane, c, d) for c in configurations_of(crane)[:3] for d in crane.drives]
-    _, sweeps = vibration_model_sweeps(cases)
-    scale = np.ones(len(cases))
-    messages = sweeps.missed_worst("|x|", scale)
-    for i in range(len(cases)):
-        one = sweeps[i]
-        listed = float(np.max(np.abs(one.q_m[:, STRUCTURE])))
-        found = abs(float(one.continuous[1][STRUCTURE]))
-        beats = found > listed * (1 + 1e-6)
-        assert (i in messages) == beats
-        if beats:
-            assert f"{found:.4f}" in messages[i] and f"{listed:.4f}" in messages[i]
-    assert messages, "two listed t_B 20 s apart should miss the worst somewhere"

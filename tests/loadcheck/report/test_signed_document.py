@@ -23,9 +23,14 @@ from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report import build_report
 from loadcheck.report.document import document_symbols
-from loadcheck.report.sections.warnings import LISTED_CASES, method_groups
+from loadcheck.report.sections.warnings import (
+    LISTED_CASES,
+    governing_cases,
+    governing_warnings,
+    method_groups,
+)
 from loadcheck.report.view import ReportView, created_time
-from loadcheck.results import LoadSummary
+from loadcheck.results import CaseWarning, LoadSummary
 
 
 def _flat(text: str) -> str:
@@ -627,3 +632,26 @@ def test_the_basis_of_a_non_standard_binding_method_names_who_accepted_it(
     build_report(summary, out)
     page_one = _flat(PdfReader(io.BytesIO(out.getvalue())).pages[0].extract_text())
     assert "accepted by Certification Body X, letter 2026-11-30" in page_one
+
+
+def test_the_verdict_gives_each_warning_statement_once_with_its_governing_cases(demo):
+    """A statement that several governing cases share (its numbers after the colon
+    differ) is printed once on page 1, with every governing case it concerns."""
+    summary: LoadSummary = demo["summary"]
+    binding = summary.crane.design.proof_method
+    view = ReportView(summary, created_time(summary, None))
+    method = next(m for m in view.methods if m.id == binding)
+    first, second = governing_cases(method)[:2]
+    statement = "the brake pads of the drive are worn beyond their limit"
+    extra = [CaseWarning(message=f"{statement}: {k} mm left", cases=[case])
+             for k, case in ((1.5, first), (0.5, second))]
+    results = [r.model_copy(update={"warnings": [*r.warnings, *extra]})
+               if r.method == binding else r for r in summary.results]
+    changed = ReportView(summary.model_copy(update={"results": results}),
+                         created_time(summary, None))
+    with document_symbols(summary):
+        paragraph = _flat(" ".join(p.text for p in governing_warnings(changed)))
+    assert paragraph.count(statement) == 1
+    codes = ", ".join(view.code_of(i) for i in sorted((first, second)))
+    assert f"{statement} ({codes})" in paragraph
+    assert "mm left" not in paragraph  # the numbers are in the Warnings section
