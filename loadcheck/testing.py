@@ -88,25 +88,36 @@ def example_crane_path() -> Path:
     return Path(str(resources.files("loadcheck.templates").joinpath(EXAMPLE_CRANE_FILE)))
 
 
-def example_input(working_range: bool = True) -> LoadedInput:
+def example_input(working_range: bool = True,
+                  coast_time_search: str | None = None) -> LoadedInput:
     """The bundled example crane as the JSON reader gives it (with its provenance).
 
     :param working_range: keep the example's ``working_range`` (its 8 explicit
         configurations, then the 180 it generates: 1,316 cases per method). False gives
         the same crane without the ``working_range`` block, validated again: only the 8
         explicit configurations × 7 drives, 56 cases, for fast tests of a method's
-        physics and verdicts per configuration. Its provenance then names the file
-        ``... (without working_range)`` and hashes the crane, not the file.
+        physics and verdicts per configuration.
+    :param coast_time_search: None keeps the example's (``continuous``: every t_B between
+        the listed ones); ``discrete`` searches the paper's 11 listed t_B alone, for tests
+        that reproduce the paper's values.
+    Either change is named in the provenance (``... (without working_range)``,
+    ``... (discrete t_B)``), which then hashes the crane, not the file.
     """
     loaded = read_json(example_crane_path())
-    if working_range:
+    if working_range and coast_time_search is None:
         return loaded
     data = loaded.crane.model_dump(mode="json", exclude_none=True)
-    data.pop("working_range", None)
+    changes = []
+    if not working_range:
+        data.pop("working_range", None)
+        changes.append("without working_range")
+    if coast_time_search is not None:
+        data["analysis"]["coast_time_search"] = coast_time_search
+        changes.append(f"{coast_time_search} t_B")
     crane = CraneDefinition.model_validate(data)
     return LoadedInput(
         crane=crane,
-        file_name=f"{loaded.file_name} (without working_range)",
+        file_name=f"{loaded.file_name} ({', '.join(changes)})",
         sha256=hashlib.sha256(crane.model_dump_json().encode("utf-8")).hexdigest(),
         reader=loaded.reader,
         locations={k: v for k, v in loaded.locations.items()
@@ -115,10 +126,11 @@ def example_input(working_range: bool = True) -> LoadedInput:
     )
 
 
-def example_crane(working_range: bool = True) -> CraneDefinition:
-    """The bundled example crane as a `CraneDefinition` (`working_range` as in
-    `example_input`: False leaves out the generated configurations)."""
-    return example_input(working_range).crane
+def example_crane(working_range: bool = True,
+                  coast_time_search: str | None = None) -> CraneDefinition:
+    """The bundled example crane as a `CraneDefinition` (`working_range` and
+    `coast_time_search` as in `example_input`)."""
+    return example_input(working_range, coast_time_search).crane
 
 
 def with_drive_fields(crane: CraneDefinition, **fields: Any) -> CraneDefinition:

@@ -164,6 +164,8 @@ def edition():
 
 @pytest.fixture
 def example_crane(example_data) -> CraneDefinition:
+    """The example at its 11 listed t_B (the paper's, as the guideline's tests here)."""
+    example_data["analysis"]["coast_time_search"] = "discrete"
     return CraneDefinition.model_validate(example_data)
 
 
@@ -471,9 +473,9 @@ def test_force_excited_factor_depends_on_mass_ratio_only_through_omega_r():
 
 @pytest.fixture(scope="module")
 def example_summary():
-    example = Path(__file__).resolve().parents[2] / "templates" / "example-crane.json"
-    loaded = parse_json(example.read_bytes(), "example-crane.json")
-    return run(loaded, load_plugins(), [METHOD, "stoelzner2020"])
+    """The whole example (its working range too) at its 11 listed t_B."""
+    return run(example_input(coast_time_search="discrete"), load_plugins(),
+               [METHOD, "stoelzner2020"])
 
 
 def test_registered_with_its_data():
@@ -650,7 +652,7 @@ def test_the_comparison_with_the_vibration_model_is_left_to_the_report(example_s
 
 def test_result_stands_without_the_vibration_model(example_summary):
     """FEM 1.001 alone, with no vibration model registered, gives the same factors."""
-    loaded = example_input(working_range=False)
+    loaded = example_input(working_range=False, coast_time_search="discrete")
     # the example's binding method is the vibration model, which is not registered here
     crane = loaded.crane.model_copy(update={"design": loaded.crane.design.model_copy(
         update={"proof_method": None})})

@@ -219,8 +219,10 @@ def test_example_cases_agree_with_integration():
 
 @pytest.fixture(scope="module")
 def example_summary():
-    """The example's explicit configurations (8 × 7 cases, the paper's findings)."""
-    return run_summary(vm.METHOD_ID, crane=example_input(working_range=False))
+    """The example's explicit configurations (8 × 7 cases) at the paper's 11 listed t_B
+    (the paper's findings)."""
+    return run_summary(vm.METHOD_ID, crane=example_input(working_range=False,
+                                                         coast_time_search="discrete"))
 
 
 @pytest.fixture(scope="module")
@@ -428,11 +430,8 @@ def test_load_factor_above_structure_factor_holds_only_in_part(example_records):
 
 
 def test_continuous_search_finds_at_least_the_listed_worst():
-    data = example_crane(working_range=False).model_dump(mode="json", exclude_none=True)
-    data["analysis"]["coast_time_search"] = "discrete"
-    crane = CraneDefinition.model_validate(data)
-    data["analysis"]["coast_time_search"] = "continuous"
-    continuous = CraneDefinition.model_validate(data)
+    crane = example_crane(working_range=False, coast_time_search="discrete")
+    continuous = example_crane(working_range=False, coast_time_search="continuous")
     cases = [Case(continuous, c, d) for c in configurations_of(continuous)[:2]
              for d in continuous.drives[:3]]
     listed = evaluate_all([Case(crane, c.configuration, c.drive) for c in cases])
@@ -473,8 +472,9 @@ def test_damping_lowers_the_factors_in_most_cases(example_records):
     number of periods 2π/ω1: there the undamped residual vibration of the first mode after
     the acceleration (∝ |sin(ω1·t_a/2)|) nearly cancels (below a fifth of its largest),
     and damping spoils that cancellation (on the example 2.5 t at 75 m, rope 0.7 m, at
-    t_a = 2.947 periods: Φ5,s 2.236 → 2.400, confirmed by integrating eq. 3)."""
-    crane = example_crane(working_range=False)
+    t_a = 2.947 periods: Φ5,s 2.236 → 2.400, confirmed by integrating eq. 3); at the
+    paper's 11 listed t_B, as `example_records`."""
+    crane = example_crane(working_range=False, coast_time_search="discrete")
     data = crane.model_dump(mode="json", exclude_none=True)
     data["analysis"]["damping_ratio"] = 0.05
     damped = CraneDefinition.model_validate(data)
@@ -537,7 +537,8 @@ def test_report_figure_5_is_x2_for_every_coast_time_with_the_quasi_static_lines(
     """After Stölzner et al. (2020), Figure 5: x2(t) of the case of the largest
     suspension-point deflection for every listed
     t_B, and ±x2,m; the worst t_B is the one whose curve reaches furthest."""
-    summary = run_summary(vm.METHOD_ID, crane=example_input(working_range=False))
+    summary = run_summary(vm.METHOD_ID, crane=example_input(working_range=False,
+                                                            coast_time_search="discrete"))
     figure, _figure8 = vm.loadcheck_report_figures(vm.METHOD_ID, summary)
     worst = max(case_records(summary, vm.METHOD_ID),
                 key=lambda r: abs(r.quantities["suspension_point_deflection_m"].value))
@@ -606,9 +607,7 @@ def test_ring_and_drive_torque_against_integration(name, coast_name, with_drive)
     against the integration of eq. 3: between the knots of a rectangular φ̈ the torque
     peaks where ẋ2 = 0 or at a knot (from either side); and each is the largest over the
     listed t_B (the example searches them alone)."""
-    crane = example_crane(working_range=False)  # its listed t_B only, as the integration
-    crane = crane.model_copy(update={"analysis": crane.analysis.model_copy(
-        update={"coast_time_search": "discrete"})})
+    crane = example_crane(working_range=False, coast_time_search="discrete")  # as integrated
     for c, d in [(0, 4), (5, 1), (7, 6)]:
         configuration, drive = configurations_of(crane)[c], crane.drives[d]
         case = Case(crane, configuration, drive)

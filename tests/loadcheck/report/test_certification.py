@@ -141,20 +141,29 @@ def test_design_load_cases_give_both_signs_and_the_torques(demo):
     section = text[start:text.index("6 Design basis", start)]
     assert f"From the binding method {binding}" in section
     assert "+F_t" in section and "braking: the opposite sign" in section
-    # the governing drive setting of the first configuration (largest design slewing
-    # torque, as the section says), its hoist-load forces as printed
-    first = summary["crane"]["configurations"][0]["name"]
-    records = [r for r in case_records(LoadSummary.model_validate(summary), binding)
-               if r.configuration == first and r.status == "ok"]
-    worst = max(records, key=lambda r: r.slewing_torque_design_nm.value)
-    load = next(f for f in worst.forces if f.kind == "inertia" and f.item == "hoist load")
-    accelerating = f"{load.design_n / 1e3:.3f}".replace("-", "\u2212")
-    braking = f"{-load.design_n / 1e3:.3f}".replace("-", "\u2212")
-    block = section[section.index(f"C1 {first}"):section.index("C2 ")]
-    assert f"{accelerating} {braking}" in block
-    torque = worst.slewing_torque_design_nm.value / 1e3
-    # one block per configuration, or one line per configuration at load-chart scale
-    assert f"T_des = {torque:.1f} kN·m" in block or f" {torque:.1f} " in block
+    # every governing case in full, in case order: the quantities it governs, its
+    # hoist-load forces accelerating and braking, its design torque
+    loaded = LoadSummary.model_validate(summary)
+    effects = loaded.method_results(binding).load_effects
+    cases = sorted({e.case for e in effects})
+    records = {(r.configuration, r.drive): r for r in case_records(loaded, binding)}
+    codes = [f"C{loaded.cases.configuration[i] + 1}/D{loaded.cases.drive[i] + 1}"
+             for i in cases]
+    starts = [section.index(f"{code} {loaded.configuration_names[loaded.cases.configuration[i]]}"
+                            " — governs") for code, i in zip(codes, cases, strict=True)]
+    assert starts == sorted(starts)
+    for n, i in enumerate(cases):
+        block = section[starts[n]:starts[n + 1] if n + 1 < len(starts) else None]
+        record = records[(loaded.configuration_names[loaded.cases.configuration[i]],
+                          summary["crane"]["drives"][loaded.cases.drive[i]]["name"])]
+        governs = ", ".join(e.quantity for e in effects if e.case == i)
+        assert block.startswith(f"{codes[n]} ") and f" — governs {governs};" in block
+        load = next(f for f in record.forces if f.kind == "inertia" and f.item == "hoist load")
+        accelerating = f"{load.design_n / 1e3:.3f}".replace("-", "\u2212")
+        braking = f"{-load.design_n / 1e3:.3f}".replace("-", "\u2212")
+        assert f"{accelerating} {braking}" in block
+        torque = record.slewing_torque_design_nm.value / 1e3
+        assert f"T_des = {torque:.1f} kN·m" in block
 
 
 def test_the_vibration_models_figures_after_the_paper(demo):

@@ -23,6 +23,7 @@ from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report import build_report
 from loadcheck.report.document import document_symbols
+from loadcheck.report.formatting import number
 from loadcheck.report.sections.warnings import (
     LISTED_CASES,
     governing_cases,
@@ -57,7 +58,6 @@ def _text(demo) -> str:
 def test_every_warning_of_the_console_and_the_json_is_in_the_pdf(demo):
     text = _text(demo)
     summary: LoadSummary = demo["summary"]
-    assert summary.warnings, "the demo has warnings on its input"
     for warning in summary.warnings:
         assert _flat(warning) in text
     view = ReportView(summary, created_time(summary, None))
@@ -68,6 +68,18 @@ def test_every_warning_of_the_console_and_the_json_is_in_the_pdf(demo):
         assert _flat(group.text)[:80] in text, group.text
     for notice in summary.provenance.input.notices:
         assert _flat(notice) in text
+
+
+def test_the_inputs_warnings_are_in_the_pdf(make_summary, registry, render, flat_text):
+    """A warning on the input (here: listed coast times far apart, searched alone) is on
+    the page, in its own words, in the Warnings section and in the verdict."""
+    summary = make_summary(analysis={"coast_times_s": [0.0, 20.0],
+                                     "coast_time_search": "discrete"})
+    assert summary.warnings, "two listed t_B 20 s apart, searched alone, are warned of"
+    text = flat_text(render(summary, registry))
+    for warning in summary.warnings:
+        assert text.count(_flat(warning)) >= 1
+        assert _flat(warning.partition(": ")[0]) in text[:text.index("2 Approval")]
 
 
 def test_warning_groups_give_the_count_and_at_most_ten_cases(demo):
@@ -526,7 +538,7 @@ def test_the_verdict_says_why_the_factors_are_so_large_and_what_would_lower_them
     key = max(worst.governing_factors, key=lambda k: abs(worst.factors[k].value))
     load_peak = key == summary.method_results(view.binding.id).roles["load_inertia"]
     coast = worst.quantities["coast_time_load_peak_s" if load_peak else "coast_time_s"].value
-    assert re.search(rf"t_B = {coast:g}(\.0+)? s", why) and f"({times[0]:g}–{times[-1]:g} s)" in why
+    assert f"t_B = {number(coast)} s" in why and f"({times[0]:g}–{times[-1]:g} s)" in why
     assert f"l = {configuration.rope_length_m:g} m" in why
     assert "damping ratio" in why and "jerk-limited" in why and "loadcheck tune" in why
     assert f"Searched: t_B from {times[0]:g} to {times[-1]:g} s" in why

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import re
 from datetime import UTC, datetime
 
 import numpy as np
@@ -56,9 +57,8 @@ def test_a_generated_configurations_governing_case_is_in_the_pdf(demo):
     assert generated, "the example's range should govern some drive"
     loads = _section(text, "Load cases: characteristic loads with Φ", "Design basis")
     for i in generated:
-        name = summary.configuration_names[summary.cases.configuration[i]]
-        code = f"C{summary.cases.configuration[i] + 1}"
-        assert f"{code} {name}" in loads, name
+        c = summary.cases.configuration[i]
+        assert _listed(loads, c, summary.configuration_names[c]), c
     # the run's governing case, wherever it lies, is named on page 1 with its code
     worst = binding.governing_case
     code = f"C{summary.cases.configuration[worst] + 1}/D{summary.cases.drive[worst] + 1}"
@@ -70,14 +70,22 @@ def test_design_load_cases_leave_out_the_ranges_other_configurations(demo):
     explicit = len(summary.crane.configurations)
     binding = summary.method_results(summary.crane.design.proof_method)
     governing = {summary.cases.configuration[i] for i in binding.governing_by_drive.values()}
+    # … and those holding a governing case of a load quantity (printed in full)
+    governing |= {summary.cases.configuration[e.case] for e in binding.load_effects}
     loads = _section(text, "Load cases: characteristic loads with Φ", "Design basis")
     left_out = [c for c in range(explicit, len(summary.configuration_names))
                 if c not in governing]
     assert left_out
     for c in left_out[:20]:
-        assert f"C{c + 1} {summary.configuration_names[c]}" not in loads
-    for c in range(explicit):  # the explicit configurations stay
-        assert f"C{c + 1} {summary.configuration_names[c]}" in loads
+        assert not _listed(loads, c, summary.configuration_names[c]), c
+    for c in [*range(explicit), *governing]:  # the explicit and governing ones stay
+        assert _listed(loads, c, summary.configuration_names[c]), c
+
+
+def _listed(section: str, configuration: int, name: str) -> bool:
+    """Whether the section names a configuration by its code (alone, in a line of the
+    compact table, or as a governing case 'C3/D5') and its name."""
+    return re.search(rf"\bC{configuration + 1}(/D\d+)? {re.escape(name)}", section) is not None
 
 
 def test_heat_maps_of_the_binding_methods_governing_factors(demo):
