@@ -23,14 +23,13 @@ from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import (
     bullets,
     case_list,
-    cell,
     head,
     heading,
     note,
     section_heading,
 )
 from loadcheck.report.sections.warnings import readable
-from loadcheck.report.styles import BODY, CELL, FAIL, FRAME_WIDTH, PASS, WARN
+from loadcheck.report.styles import BODY, CELL, FAIL, FRAME_WIDTH, PASS, RULE, WARN
 from loadcheck.report.tables import chunks, data_table, spread
 from loadcheck.report.view import (
     MethodGroup,
@@ -252,22 +251,20 @@ def _by_case(view: ReportView) -> list[Flowable]:
         f"Each method's governing factor for every configuration (C) × drive setting (D) "
         f"with the assumed Φ5 = {view.phi5_assumed:.3f}, and the case's utilisation η = "
         "demand / capacity (the largest of the method's strength checks; above 1 fails); "
-        "configurations and drives are "
-        "listed with their values in the inputs section. failed: checks that failed, over "
-        "all methods; warnings: over all methods.")]
+        "a line separates the configurations, named in the index of configurations above; "
+        "drives are listed with their values in the inputs section. failed: checks that "
+        "failed, over all methods; warnings: over all methods.")]
     failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
     for group in chunks(view.applied_groups, METHODS_PER_TABLE):
         header, spans = _method_header(group, "case", "governing", ["failed", "warnings"])
         rows: list[list[Any]] = []
-        group_rows: list[int] = []
         styles: dict[int, list[tuple[Any, ...]]] = {}
         for configuration in view.configurations:
-            group_rows.append(len(rows))
-            rows.append([cell(f"{view.config_code[configuration.name]}  {configuration.name}",
-                              FRAME_WIDTH)] + [""] * (2 * len(group) + 2))
+            first = len(rows)
             for index in view.cases_of(configuration.index):
-                row: list[Any] = [f"D{view.case_drive[index] + 1}"]
-                row_styles: list[tuple[Any, ...]] = []
+                row: list[Any] = [view.code_of(index)]
+                row_styles: list[tuple[Any, ...]] = (
+                    [("LINEABOVE", (0, 0), (-1, 0), 0.8, RULE)] if len(rows) == first else [])
                 for i, member in enumerate(group):
                     cells, eta = _case_cells(member.first, index)
                     row += cells
@@ -281,8 +278,8 @@ def _by_case(view: ReportView) -> list[Flowable]:
                 styles[len(rows)] = row_styles
                 rows.append(row)
         widths = spread([14 * mm], 2 * len(group) + 2, maximum=21 * mm)
-        out += data_table(header, rows, widths, numeric_from=1, group_rows=group_rows,
-                          extra_style=spans, row_style=lambda i, _r, s=styles: s.get(i, []))
+        out += data_table(header, rows, widths, numeric_from=1, extra_style=spans,
+                          row_style=lambda i, _r, s=styles: s.get(i, []))
     return out
 
 
