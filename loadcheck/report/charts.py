@@ -382,9 +382,9 @@ def figure_block(
 class FigureBlock(Plot):
     """A figure's title, drawing and caption, never split; where the page has a little less
     room than the figure needs, the drawing is scaled down to fit (to `SMALLEST` of its
-    size at most), else the block goes to the next page."""
+    size at most: a vector drawing stays legible), else the block goes to the next page."""
 
-    SMALLEST = 0.85
+    SMALLEST = 0.75
 
     def __init__(self, title: Paragraph, drawing: Drawing, caption: Paragraph | None):
         super().__init__(drawing)

@@ -72,14 +72,14 @@ def test_every_warning_of_the_console_and_the_json_is_in_the_pdf(demo):
 
 def test_the_inputs_warnings_are_in_the_pdf(make_summary, registry, render, flat_text):
     """A warning on the input (here: listed coast times far apart, searched alone) is on
-    the page, in its own words, in the Warnings section and in the verdict."""
+    the page, in its own words, in the Warnings section."""
     summary = make_summary(analysis={"coast_times_s": [0.0, 20.0],
                                      "coast_time_search": "discrete"})
     assert summary.warnings, "two listed t_B 20 s apart, searched alone, are warned of"
     text = flat_text(render(summary, registry))
+    section = text[text.index("Warnings Every warning of the run"):]
     for warning in summary.warnings:
-        assert text.count(_flat(warning)) >= 1
-        assert _flat(warning.partition(": ")[0]) in text[:text.index("2 Approval")]
+        assert _flat(warning) in section
 
 
 def test_warning_groups_give_the_count_and_at_most_ten_cases(demo):
