@@ -164,6 +164,8 @@ def edition():
 
 @pytest.fixture
 def example_crane(example_data) -> CraneDefinition:
+    """The example at its 11 listed t_B (the paper's, as the guideline's tests here)."""
+    example_data["analysis"]["coast_time_search"] = "discrete"
     return CraneDefinition.model_validate(example_data)
 
 
@@ -471,9 +473,9 @@ def test_force_excited_factor_depends_on_mass_ratio_only_through_omega_r():
 
 @pytest.fixture(scope="module")
 def example_summary():
-    example = Path(__file__).resolve().parents[2] / "templates" / "example-crane.json"
-    loaded = parse_json(example.read_bytes(), "example-crane.json")
-    return run(loaded, load_plugins(), [METHOD, "stoelzner2020"])
+    """The whole example (its working range too) at its 11 listed t_B."""
+    return run(example_input(coast_time_search="discrete"), load_plugins(),
+               [METHOD, "stoelzner2020"])
 
 
 def test_registered_with_its_data():
@@ -595,11 +597,13 @@ def test_continuous_coast_time_search_finds_the_maximum_between_grid_points(
     assert found == pytest.approx(psi.max(), rel=1e-6)
     t_b = result.quantities["coast_time_full_cycle_s"]
     assert found == pytest.approx(reference_psi_load(model, case.drive, t_b), rel=RTOL)
-    # the worst t_B joins the listed ones in the table, and the warning says so
+    # the worst t_B joins the listed ones in the table (a finding, not a warning: the
+    # factor already is the worst)
     rows = result.tables[0].rows
     assert [row[0] for row in rows] == sorted([0.0, 5.0, t_b])
     assert max(row[1] for row in rows) == found
-    assert any("listed coast times miss the worst case" in w for w in result.warnings)
+    assert max(row[1] for row in rows if row[0] != t_b) < found
+    assert not any("miss the worst" in w for w in result.warnings)
 
 
 def test_crane_without_inertia_is_an_error_of_the_case(two_mass_data):
@@ -648,7 +652,7 @@ def test_the_comparison_with_the_vibration_model_is_left_to_the_report(example_s
 
 def test_result_stands_without_the_vibration_model(example_summary):
     """FEM 1.001 alone, with no vibration model registered, gives the same factors."""
-    loaded = example_input(working_range=False)
+    loaded = example_input(working_range=False, coast_time_search="discrete")
     # the example's binding method is the vibration model, which is not registered here
     crane = loaded.crane.model_copy(update={"design": loaded.crane.design.model_copy(
         update={"proof_method": None})})

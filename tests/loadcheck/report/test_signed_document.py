@@ -23,9 +23,15 @@ from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
 from loadcheck.report import build_report
 from loadcheck.report.document import document_symbols
-from loadcheck.report.sections.warnings import LISTED_CASES, method_groups
+from loadcheck.report.formatting import number
+from loadcheck.report.sections.warnings import (
+    LISTED_CASES,
+    governing_cases,
+    governing_warnings,
+    method_groups,
+)
 from loadcheck.report.view import ReportView, created_time
-from loadcheck.results import LoadSummary
+from loadcheck.results import CaseWarning, LoadSummary
 
 
 def _flat(text: str) -> str:
@@ -52,7 +58,6 @@ def _text(demo) -> str:
 def test_every_warning_of_the_console_and_the_json_is_in_the_pdf(demo):
     text = _text(demo)
     summary: LoadSummary = demo["summary"]
-    assert summary.warnings, "the demo has warnings on its input"
     for warning in summary.warnings:
         assert _flat(warning) in text
     view = ReportView(summary, created_time(summary, None))
@@ -63,6 +68,18 @@ def test_every_warning_of_the_console_and_the_json_is_in_the_pdf(demo):
         assert _flat(group.text)[:80] in text, group.text
     for notice in summary.provenance.input.notices:
         assert _flat(notice) in text
+
+
+def test_the_inputs_warnings_are_in_the_pdf(make_summary, registry, render, flat_text):
+    """A warning on the input (here: listed coast times far apart, searched alone) is on
+    the page, in its own words, in the Warnings section."""
+    summary = make_summary(analysis={"coast_times_s": [0.0, 20.0],
+                                     "coast_time_search": "discrete"})
+    assert summary.warnings, "two listed t_B 20 s apart, searched alone, are warned of"
+    text = flat_text(render(summary, registry))
+    section = text[text.index("Warnings Every warning of the run"):]
+    for warning in summary.warnings:
+        assert _flat(warning) in section
 
 
 def test_warning_groups_give_the_count_and_at_most_ten_cases(demo):
@@ -521,7 +538,7 @@ def test_the_verdict_says_why_the_factors_are_so_large_and_what_would_lower_them
     key = max(worst.governing_factors, key=lambda k: abs(worst.factors[k].value))
     load_peak = key == summary.method_results(view.binding.id).roles["load_inertia"]
     coast = worst.quantities["coast_time_load_peak_s" if load_peak else "coast_time_s"].value
-    assert re.search(rf"t_B = {coast:g}(\.0+)? s", why) and f"({times[0]:g}–{times[-1]:g} s)" in why
+    assert f"t_B = {number(coast)} s" in why and f"({times[0]:g}–{times[-1]:g} s)" in why
     assert f"l = {configuration.rope_length_m:g} m" in why
     assert "damping ratio" in why and "jerk-limited" in why and "loadcheck tune" in why
     assert f"Searched: t_B from {times[0]:g} to {times[-1]:g} s" in why
@@ -627,3 +644,26 @@ def test_the_basis_of_a_non_standard_binding_method_names_who_accepted_it(
     build_report(summary, out)
     page_one = _flat(PdfReader(io.BytesIO(out.getvalue())).pages[0].extract_text())
     assert "accepted by Certification Body X, letter 2026-11-30" in page_one
+
+
+def test_the_verdict_gives_each_warning_statement_once_with_its_governing_cases(demo):
+    """A statement that several governing cases share (its numbers after the colon
+    differ) is printed once on page 1, with every governing case it concerns."""
+    summary: LoadSummary = demo["summary"]
+    binding = summary.crane.design.proof_method
+    view = ReportView(summary, created_time(summary, None))
+    method = next(m for m in view.methods if m.id == binding)
+    first, second = governing_cases(method)[:2]
+    statement = "the brake pads of the drive are worn beyond their limit"
+    extra = [CaseWarning(message=f"{statement}: {k} mm left", cases=[case])
+             for k, case in ((1.5, first), (0.5, second))]
+    results = [r.model_copy(update={"warnings": [*r.warnings, *extra]})
+               if r.method == binding else r for r in summary.results]
+    changed = ReportView(summary.model_copy(update={"results": results}),
+                         created_time(summary, None))
+    with document_symbols(summary):
+        paragraph = _flat(" ".join(p.text for p in governing_warnings(changed)))
+    assert paragraph.count(statement) == 1
+    codes = ", ".join(view.code_of(i) for i in sorted((first, second)))
+    assert f"{statement} ({codes})" in paragraph
+    assert "mm left" not in paragraph  # the numbers are in the Warnings section
