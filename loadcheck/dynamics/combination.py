@@ -6,9 +6,10 @@ Over time (`largest_combination`): on each segment of the excitation the combina
 a closed form P(τ) + Σ Re(G_i·e^{λ_i τ}) (P of degree ≤ 3: the response's polynomial
 part plus c·s, which is linear there), searched exactly by the peak search
 (`loadcheck.dynamics.peaks`, exact to rounding, the earliest of crests within its
-`TIE_TOLERANCE`). s jumps at the knots of a rectangular profile, and the search takes a
-segment's end value from the next segment's start; so every segment is searched as a
-case of its own, both one-sided limits at a knot being the ends of two such cases.
+`TIE_TOLERANCE`). s jumps at the knots of a rectangular profile: the search then closes
+each segment on its own form (`Coordinate.jumps`), both one-sided limits at every knot
+being candidates, in one search per case; at a knot the larger limit counts, and the
+value reported is that side's (its sign too).
 
 Over the coast time (`combination_sweep`): every listed t_B exactly; with the continuous
 search also the range between the smallest and largest listed value. There f(t_B) =
@@ -80,27 +81,26 @@ def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excita
         raise ValueError("the end of the window t_end must be positive and finite")
     if np.any(excitation.t_knots < 0):
         raise ValueError("excitation knots must not be negative (the window starts at 0)")
-    whole = Coordinate.of_combination(table, w, excitation.values, excitation.slopes, c,
-                                      window)
-    row, case, _segment, end = whole.segments_apart(window)
+    row = Coordinate.of_combination(table, w, excitation.values, excitation.slopes, c,
+                                    window)
     if system.n_cases == 1:
         source = np.zeros(n, dtype=np.intp)
     else:  # cases of one decomposed system share the search's phasor tables
         source = np.arange(n) if system.source is None else system.source
-    source = np.asarray(source, dtype=np.intp)[case]
-    found, tau = _search(row, end, source)
-    pick = np.arange(case.size)
-    rest = found < 0
+    segment, tau = _search(row, window, np.asarray(source, dtype=np.intp))
+    case = np.arange(n)
+    rest = segment < 0  # nothing but rest in the window: 0 throughout
+    held = np.maximum(segment, 0)
     tau = np.where(rest, 0.0, tau)
-    value = np.where(rest, 0.0, row.at(pick, np.zeros_like(pick), tau, 0)[0])
-    times = row.t_start[0] + tau
-    return CombinationPeak(*_earliest_largest(case, np.abs(value), value, times, n))
+    value = np.where(rest, 0.0, row.at(case, held, tau, 0)[0])
+    times = np.where(rest, 0.0, row.crest_time(case, held, tau, window))
+    return CombinationPeak(value, times)
 
 
 def _search(row: Coordinate, window: FloatArray, source: np.ndarray
             ) -> tuple[np.ndarray, FloatArray]:
-    """(segment, τ) of each one-segment case's earliest top crest, by the path the solver
-    chooses for that many cases (`loadcheck.dynamics.solver`), as `peak_abs` does."""
+    """(segment, τ) of each case's earliest top crest, by the path the solver chooses for
+    that many cases (`loadcheck.dynamics.solver`), as `peak_abs` does."""
     path = solver.choose(row.n_cases)
     if path == "compiled":
         from loadcheck.dynamics.peaks.compiled import earliest_top_crest
@@ -112,23 +112,6 @@ def _search(row: Coordinate, window: FloatArray, source: np.ndarray
         segment, tau = _numpy_search(row, window, np.asarray(source, dtype=np.intp))
     solver.record(path, row.n_cases)
     return segment, tau
-
-
-def _earliest_largest(case: np.ndarray, magnitude: FloatArray, value: FloatArray,
-                      times: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
-    """Per case the earliest of the candidates within `TIE_TOLERANCE` of the largest
-    magnitude: (its signed value, its time)."""
-    top = np.zeros(n)
-    np.maximum.at(top, case, magnitude)
-    qualifies = magnitude >= top[case] * (1 - TIE_TOLERANCE)
-    order = np.lexsort((times, ~qualifies, case))
-    first = np.ones(order.size, dtype=bool)
-    first[1:] = case[order][1:] != case[order][:-1]
-    chosen = order[first]
-    out_value, out_time = np.zeros(n), np.zeros(n)
-    out_value[case[chosen]] = value[chosen]
-    out_time[case[chosen]] = times[chosen]
-    return out_value, out_time
 
 
 @dataclass(frozen=True)

@@ -65,12 +65,16 @@ class Candidates:
         """What a candidate of these cases must be able to reach to be kept."""
         return self.best[case] * KEEP
 
-    def earliest_top_crest(self, row: Coordinate) -> tuple[IndexArray, FloatArray]:
+    def earliest_top_crest(self, row: Coordinate, window: FloatArray
+                           ) -> tuple[IndexArray, FloatArray]:
         """(segment, τ) per case of the earliest crest within `TIE_TOLERANCE` of the maximum.
 
         The maximum is the best value of all true values seen; should no recorded crest
         come within the tolerance of it (it cannot, up to rounding), the best point itself
-        is taken. Where q = 0 throughout, the segment is −1 (the rest, t_max = 0).
+        is taken. Where q = 0 throughout, the segment is −1 (the rest, t_max = 0). With
+        ``row.jumps`` the two one-sided limits at a knot share one time
+        (`Coordinate.crest_time`): of crests at the earliest time the largest |q| is
+        taken, and of equal ones the later segment (the right limit).
         """
         segment, tau = self.best_segment.copy(), self.best_tau.copy()
         if not self.crests:
@@ -80,6 +84,13 @@ class Candidates:
         np.maximum.at(top, case, value)
         qualifies = (value >= top[case] * (1 - TIE_TOLERANCE)) & (top[case] > 0)
         case, seg, t = case[qualifies], seg[qualifies], t[qualifies]
+        if row.jumps:
+            time = row.crest_time(case, seg, t, window)
+            first = np.lexsort((-seg, -value[qualifies], time, case))
+            chosen = first[np.r_[True, case[first][1:] != case[first][:-1]]]
+            segment[case[chosen]] = seg[chosen]
+            tau[case[chosen]] = t[chosen]
+            return segment, tau
         time = row.t_start[seg, case] + t
         earliest = np.full(segment.size, np.inf)
         np.minimum.at(earliest, case, time)

@@ -80,7 +80,7 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
         np.ascontiguousarray(np.moveaxis(row.poly, 0, -1).transpose(1, 0, 2)),
         np.ascontiguousarray(np.moveaxis(row.osc, 0, -1).transpose(1, 0, 2)),
         np.ascontiguousarray(row.lam.T), np.ascontiguousarray(window, dtype=float),
-        bool(row.undamped), int(row.degree),
+        bool(row.undamped), int(row.degree), bool(row.jumps),
     )
     if n >= PARALLEL_FROM_CASES and (threads := _threads()) > 1:
         kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau, _TALLY)

@@ -24,6 +24,12 @@ class Coordinate:
     ``length`` (inside the window): (S, n); ``poly`` (4, S, n); ``osc`` (M, S, n) complex;
     ``lam`` (M, n); ``degree`` the highest power of τ in use. A pair (segment, case) is
     addressed flat as s·n + c, in ``flat_poly`` (4, S·n) and ``flat_osc`` (M, S·n).
+
+    ``jumps``: q may jump at the knots (a combination with a rectangular profile's φ̈).
+    Off, q is continuous and a segment's end value is the next segment's start. On, each
+    segment is closed on its own form: its end value is its own left limit, and both
+    one-sided limits at every knot inside the window are candidates for t_max
+    (`loadcheck.dynamics.peaks.bounds.knot_and_end_values`).
     """
 
     t_start: FloatArray
@@ -33,6 +39,7 @@ class Coordinate:
     lam: ComplexArray
     undamped: bool
     degree: int
+    jumps: bool = False
 
     @classmethod
     def of(cls, table: ModalSegments, dof: int, window: FloatArray) -> Coordinate:
@@ -66,10 +73,9 @@ class Coordinate:
         and slopes at its knots (n, K) as `Excitation` stores them (the knots are the
         table's). On each segment c·s is a polynomial of degree ≤ 1, added to P.
 
-        s may jump at a knot (a rectangular profile): the combination is then not
-        continuous there, which the search assumes (it takes a segment's end value from
-        the next one's start); search such a combination segment by segment
-        (`loadcheck.dynamics.combination`)."""
+        s may jump at a knot (a rectangular profile): where c ≠ 0 and s is discontinuous
+        at a knot (beyond `JUMP_ROUNDING` of its largest value), ``jumps`` is set and the
+        search takes both one-sided limits there."""
         w = np.asarray(weights, dtype=float)  # (n, n_dof)
         weight = np.einsum("dmn,nd->mn", table.modes, w)  # Σ_d w_d·Φ_d,i, (M, n)
         n_modes, _, n_segments, n = table.poly.shape
@@ -82,25 +88,25 @@ class Coordinate:
         poly[1] += (excitation_slopes * c[:, None]).T
         degree = max((p for p in range(1, 4) if np.any(poly[p] != 0)), default=0)
         t_start = np.ascontiguousarray(table.t_start[:, 1:].T)
+        jumps = bool(np.any((c != 0) & excitation_jumps(t_start.T, excitation_values,
+                                                          excitation_slopes)))
         return cls(t_start=t_start, length=segment_lengths(t_start, window), poly=poly,
                    osc=table.amplitude[:, 1:] * weight[:, None, :], lam=table.lam,
-                   undamped=table.undamped, degree=degree)
+                   undamped=table.undamped, degree=degree, jumps=jumps)
 
-    def segments_apart(self, window: FloatArray) -> tuple[Coordinate, IndexArray,
-                                                          IndexArray, FloatArray]:
-        """Every segment that starts inside the window as a case of its own: (the
-        one-segment coordinate, the case and the segment each came from, its window end).
-        Each is then searched with its own ends (both one-sided limits at a knot)."""
-        inside = self.t_start <= window[None, :]
-        segment, case = np.nonzero(inside)
-        end = self.t_start[segment, case] + self.length[segment, case]
-        t_start = self.t_start[segment, case][None, :]
-        return (Coordinate(
-            t_start=t_start, length=(end - t_start[0])[None, :],
-            poly=self.poly[:, segment, case][:, None, :],
-            osc=self.osc[:, segment, case][:, None, :],
-            lam=np.ascontiguousarray(self.lam[:, case]), undamped=self.undamped,
-            degree=self.degree), case, segment, end)
+    def crest_time(self, case: IndexArray, segment: IndexArray, tau: FloatArray,
+                   window: FloatArray) -> FloatArray:
+        """t = t_s + τ of points (case, segment, τ) found by the search. With ``jumps`` a
+        segment's end (τ = its length) is given the end's own time, min(next knot, t_end),
+        so that both one-sided limits at a knot share one time exactly."""
+        time = self.t_start[segment, case] + tau
+        if not self.jumps:
+            return time
+        at_end = tau == self.length[segment, case]
+        following = np.minimum(segment + 1, self.t_start.shape[0] - 1)
+        stop = np.where(segment + 1 < self.t_start.shape[0],
+                        np.minimum(self.t_start[following, case], window[case]), window[case])
+        return np.where(at_end, stop, time)
 
     @property
     def n_cases(self) -> int:
@@ -139,6 +145,22 @@ class Coordinate:
             _oscillation(np.take(self.flat_osc, pair, axis=1), np.take(self.lam, case, axis=1),
                          tau, orders, self.undamped)
         )]
+
+
+JUMP_ROUNDING = 1e-12
+"""A knot where s changes by at most this fraction of the case's largest |s| (the rounding
+of a ramp's end value) counts as continuous."""
+
+
+def excitation_jumps(t_knots: FloatArray, values: FloatArray, slopes: FloatArray
+                     ) -> NDArray[np.bool_]:
+    """Per case (n,) whether s jumps at a knot after the first (s(t_k) against the
+    previous segment's line at t_k, from knots, values, slopes (n, K))."""
+    if values.shape[1] < 2:
+        return np.zeros(values.shape[0], dtype=bool)
+    reached = values[:, :-1] + slopes[:, :-1] * np.diff(t_knots, axis=1)
+    scale = np.max(np.abs(values), axis=1, initial=0.0)
+    return np.any(np.abs(values[:, 1:] - reached) > JUMP_ROUNDING * scale[:, None], axis=1)
 
 
 def segment_lengths(t_start: FloatArray, window: FloatArray) -> FloatArray:

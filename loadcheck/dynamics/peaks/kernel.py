@@ -729,9 +729,50 @@ def _single_mode(s, poly, osc, lam, t_length, state, index, crests):
     return crests
 
 
+@jit
+def _one_sided_limits(t_start, t_length, poly, osc, lam, window, undamped, start_values,
+                      end_values, state, index, work, crests):
+    """End values (own left limits) and knot candidates of a coordinate that may jump at
+    its knots (`bounds._one_sided_limits`): at each knot inside the window the larger of
+    the left limit and the right limit (the start of the last segment starting there; the
+    right on equality), and the left limit at the window's end inside a segment."""
+    n_segments = t_start.shape[0]
+    left_value = 0.0  # the rest's 0 before the first knot
+    left_segment = -1
+    left_tau = 0.0
+    last = -1
+    for s in range(n_segments):
+        if t_start[s] <= window:
+            last = s
+        if t_length[s] > 0:
+            _at(poly, osc, lam, s, t_length[s], 0, undamped, work)
+            end_values[s] = work[0]
+        else:
+            end_values[s] = start_values[s]
+    for s in range(n_segments):
+        holds = t_start[s] <= window and (s + 1 == n_segments or t_start[s + 1] != t_start[s])
+        if holds:
+            right = abs(start_values[s])
+            if index[1] == crests.shape[0]:
+                crests = _room(state, index, crests)
+            if left_value > right:
+                _crest(state, index, crests, left_segment, left_tau, left_value)
+            else:
+                _crest(state, index, crests, s, 0.0, right)
+        if t_length[s] > 0:
+            left_value = abs(end_values[s])
+            left_segment = s
+            left_tau = t_length[s]
+    if last >= 0 and t_length[last] > 0:
+        if index[1] == crests.shape[0]:
+            crests = _room(state, index, crests)
+        _crest(state, index, crests, left_segment, left_tau, left_value)
+    return crests
+
+
 @numba.njit(cache=True, nogil=True, inline="always")  # no call boundary per case
-def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, segment_work,
-                 flags, counts, state, index, work, moduli, phasor, buffers):
+def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
+                 segment_work, flags, counts, state, index, work, moduli, phasor, buffers):
     """(segment, τ) of the earliest crest within `TIE_TOLERANCE` of the maximum of |q|."""
     n_segments = t_start.shape[0]
     n_modes = lam.shape[0]
@@ -769,16 +810,20 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
         if magnitude > top_value:
             top_value = magnitude
             top = s
-    for s in range(n_segments - 1):
-        end_values[s] = start_values[s + 1]
-    if top_value > state[0]:
-        _offer(state, index, top, 0.0, top_value)
-    if last >= 0:
-        _at(poly, osc, lam, last, window - t_start[last], 0, undamped, work)
-        end_values[last] = work[0]
-        if index[1] == crests.shape[0]:
-            crests = _room(state, index, crests)
-        _crest(state, index, crests, last, window - t_start[last], abs(work[0]))
+    if jumps:  # each segment closed on its own form, both limits at a knot
+        crests = _one_sided_limits(t_start, t_length, poly, osc, lam, window, undamped,
+                                   start_values, end_values, state, index, work, crests)
+    else:
+        for s in range(n_segments - 1):
+            end_values[s] = start_values[s + 1]
+        if top_value > state[0]:
+            _offer(state, index, top, 0.0, top_value)
+        if last >= 0:
+            _at(poly, osc, lam, last, window - t_start[last], 0, undamped, work)
+            end_values[last] = work[0]
+            if index[1] == crests.shape[0]:
+                crests = _room(state, index, crests)
+            _crest(state, index, crests, last, window - t_start[last], abs(work[0]))
 
     # bounds on |q|, |q̈|, |q⃛| per segment; single-mode segments solved outright
     slack = 1 + BOUND_SLACK
@@ -863,20 +908,29 @@ def _search_case(t_start, t_length, poly, osc, lam, window, undamped, degree, se
     top_value = state[0]
     if top_value > 0:
         earliest = math.inf
+        chosen = -1.0
         floor = top_value * (1 - TIE_TOLERANCE)
         for k in range(index[1]):
             if crests[k, 2] >= floor:
                 s = int(crests[k, 0])
                 time = t_start[s] + crests[k, 1]
-                if time < earliest:
+                if jumps:  # a knot's two limits share its time; the larger, the right
+                    if crests[k, 1] == t_length[s]:
+                        time = min(t_start[s + 1], window) if s + 1 < n_segments else window
+                    later = time == earliest and (crests[k, 2] > chosen or (
+                        crests[k, 2] == chosen and s > segment))
+                else:
+                    later = False
+                if time < earliest or later:
                     earliest = time
+                    chosen = crests[k, 2]
                     segment = s
                     tau = crests[k, 1]
     return segment, tau, buffers
 
 
 @jit
-def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, stop,
+def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, first, stop,
            out_segment, out_tau, tally):
     """Cases first … stop − 1 with one set of scratch space; ``tally`` (2,) adds the grid
     points of the cases' grids and the points evaluated (corners and blocks' insides)."""
@@ -896,7 +950,7 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
     for c in range(first, stop):
         segment, tau, buffers = _search_case(
             t_start[c], t_length[c], poly[c], osc[c], lam[c], window[c], undamped, degree,
-            segment_work, flags, counts, state, index, work, moduli, phasor, buffers)
+            jumps, segment_work, flags, counts, state, index, work, moduli, phasor, buffers)
         out_segment[c] = segment
         out_tau[c] = tau
     tally[0] += index[2]
@@ -904,23 +958,23 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
 
 
 @jit
-def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree,
+def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
                  out_segment, out_tau, tally):
     """Every case of a batch, one after the other: arrays cases first, (n, S),
-    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``tally`` (2,) int64 adds the
-    grid points and the points evaluated."""
-    _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, 0,
+    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``jumps`` as `Coordinate.jumps`;
+    ``tally`` (2,) int64 adds the grid points and the points evaluated."""
+    _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, 0,
            t_start.shape[0], out_segment, out_tau, tally)
 
 
 @numba.njit(cache=True, parallel=True, nogil=True)
 def search_batch_parallel(t_start, t_length, poly, osc, lam, window, undamped, degree,
-                          chunks, out_segment, out_tau, tally):
+                          jumps, chunks, out_segment, out_tau, tally):
     """`search_batch` in ``chunks`` chunks over the threads (compiled on first use only)."""
     n = t_start.shape[0]
     tallies = np.zeros((chunks, 2), dtype=np.int64)
     for chunk in numba.prange(chunks):
-        _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree,
+        _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
                chunk * n // chunks, (chunk + 1) * n // chunks, out_segment, out_tau,
                tallies[chunk])
     for chunk in range(chunks):

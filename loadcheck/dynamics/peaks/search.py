@@ -107,5 +107,5 @@ def _numpy_search(
         refine_roots(row, concat(search.brackets, 9), search)
         search.ambiguous, search.brackets = [], []
 
-    return search.earliest_top_crest(row)
+    return search.earliest_top_crest(row, window)
 

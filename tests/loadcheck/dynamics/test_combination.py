@@ -186,3 +186,62 @@ def test_batch_does_not_change_a_case():
                                     weights, c, WINDOW_S)
         assert alone.value[0] == pytest.approx(batch.value[i], rel=1e-12)
         assert alone.t_max[0] == pytest.approx(batch.t_max[i], abs=1e-9)
+
+
+# --- one search per case for a combination that jumps at its knots ---------------------
+
+
+def test_equal_limits_at_a_knot_give_the_right_one():
+    """T = c·s alone, s rising to +a just before t = 1 s and jumping to −a there: the two
+    limits at the knot are equal in magnitude and the largest |T|; the right limit (the
+    excitation's own value at the knot, which is right-continuous) is reported."""
+    from loadcheck.dynamics import Excitation
+
+    _p, system, load, _weights = two_mass()
+    a, c = 0.002, 1e6
+    s = Excitation(np.array([[0.0, 1.0, 2.0]]), np.array([[0.0, -a, 0.0]]),
+                   np.array([[a, a, 0.0]]))
+    found = largest_combination(system, load, s, np.zeros(2), c, WINDOW_S)
+    assert found.t_max[0] == 1.0
+    assert found.value[0] == pytest.approx(-c * a, rel=1e-15)
+    # mirrored (−a rising to 0, then +a falling): the larger limit, the left one, wins
+    s = Excitation(np.array([[0.0, 1.0, 2.0]]), np.array([[0.0, 0.5 * a, 0.0]]),
+                   np.array([[a, -0.5 * a, 0.0]]))
+    found = largest_combination(system, load, s, np.zeros(2), c, WINDOW_S)
+    assert found.t_max[0] == 1.0
+    assert found.value[0] == pytest.approx(c * a, rel=1e-15)
+
+
+def test_a_window_ending_at_a_knot_takes_both_limits():
+    """The window ends exactly where braking starts (t_a + t_B): there s jumps from 0 to
+    −ω̇_d (twice ω̇), and with a direct term far above the structure's the right limit
+    governs."""
+    _p, system, load, weights = two_mass()
+    c = 1e10
+    excitation = slewing_acceleration("rectangular", 0.01, 0.002, 3.0,
+                                      deceleration_rad_s2=0.004)
+    start_of_braking = 8.0
+    found = largest_combination(system, load, excitation, weights, c, start_of_braking)
+    q, _ = response(system, load, excitation, [[start_of_braking]])
+    right = weights @ q[0][:, 0] + c * -0.004
+    assert found.t_max[0] == start_of_braking
+    assert found.value[0] == pytest.approx(right, rel=1e-12)
+    value, _ = dense_largest(system, load, excitation, weights, c, start_of_braking)
+    assert abs(found.value[0]) >= abs(value) * (1 - 1e-12)
+
+
+def test_each_row_is_one_search(monkeypatch):
+    """The solver path is chosen by the number of rows (not rows × segments), and every
+    row is searched once."""
+    from loadcheck.dynamics import solver
+
+    asked = []
+    choose = solver.choose
+    monkeypatch.setattr(solver, "choose", lambda n: asked.append(n) or choose(n))
+    monkeypatch.delenv(solver.SOLVER_ENV, raising=False)
+    _p, system, load, weights = two_mass()
+    coast = np.linspace(0.0, 9.0, 7)
+    largest_combination(system.take(np.zeros(7, dtype=np.intp)), np.repeat(load, 7, axis=0),
+                        slewing_acceleration("rectangular", 0.01, 0.002, coast), weights,
+                        1e6, WINDOW_S)
+    assert asked == [7]

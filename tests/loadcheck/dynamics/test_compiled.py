@@ -150,3 +150,115 @@ def test_the_pendulum_on_n_structure_modes_agrees(n_modes, profile, zeta, monkey
     window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n), 60.0)
     for dof in range(n_modes + 1):
         assert_same(*both(monkeypatch, system, load, s, dof, window))
+
+
+# --- a coordinate that jumps at its knots (the ring and drive torques) ------------------
+
+
+def both_combinations(monkeypatch, *arguments):
+    """`largest_combination` on the numpy path and on the compiled search."""
+    from loadcheck.dynamics import solver
+    from loadcheck.dynamics.combination import largest_combination
+
+    used = solver.evaluations_by_path()
+    monkeypatch.setenv(SOLVER_ENV, "numpy")
+    reference = largest_combination(*arguments)
+    monkeypatch.setenv(SOLVER_ENV, "compiled")
+    compiled = largest_combination(*arguments)
+    after = solver.evaluations_by_path()
+    n = reference.value.size
+    assert after.get("numpy", 0) - used.get("numpy", 0) == n
+    assert after.get("compiled", 0) - used.get("compiled", 0) == n
+    return reference, compiled
+
+
+def assert_same_combination(reference, compiled):
+    scale = np.max(np.abs(reference.value))
+    np.testing.assert_allclose(compiled.value, reference.value, rtol=1e-12,
+                               atol=1e-14 * scale)
+    np.testing.assert_allclose(compiled.t_max, reference.t_max, rtol=0, atol=1e-11)
+
+
+def jumping_excitation(rng, n, n_knots=6):
+    """Random steps and ramps: knots (some repeated), values and slopes drawn freely, so
+    s jumps at almost every knot; the last slope 0."""
+    from loadcheck.dynamics import Excitation
+
+    gaps = rng.uniform(0.0, 6.0, (n, n_knots))
+    gaps[rng.random((n, n_knots)) < 0.15] = 0.0  # repeated knots
+    knots = np.cumsum(gaps, axis=1)
+    values = rng.uniform(-0.004, 0.004, (n, n_knots))
+    slopes = rng.uniform(-0.002, 0.002, (n, n_knots)) * (rng.random((n, n_knots)) < 0.5)
+    slopes[:, -1] = 0.0
+    return Excitation(knots, values, slopes)
+
+
+def combination_weights(rng, p, radius, n):
+    """Weights of T = c·s − r·k2·x2 + (a random share of x1), c from 0 to 100× the
+    structure term's scale, either sign."""
+    weights = np.zeros((n, 2))
+    weights[:, STRUCTURE] = -radius * p.structure_stiffness_n_per_m
+    weights[:, LOAD] = weights[:, STRUCTURE] * rng.uniform(-0.5, 0.5, n)
+    scale = np.abs(weights[:, STRUCTURE]) * 0.05 / 0.003
+    c = scale * rng.uniform(-100.0, 100.0, n) * (rng.random(n) < 0.9)
+    return weights, c
+
+
+@pytest.mark.parametrize("excitation", ["rectangular", "random steps and ramps"])
+@pytest.mark.parametrize("zeta", [0.0, 0.03, 0.3])
+def test_jumped_combinations_agree_with_the_numpy_path(excitation, zeta, monkeypatch):
+    """T = w·q + c·s with s jumping at its knots: windows ending inside a segment, at a
+    knot exactly, and long after the motion; t_B = 0 (a knot repeated) in some cases."""
+    rng = np.random.default_rng(6100 + len(excitation) + int(100 * zeta))
+    n = N_CASES
+    _, get, s = excitations(rng, n, "rectangular")
+    if excitation == "rectangular":
+        coast = np.where(rng.random(n) < 0.2, 0.0, get("coast_time_s"))
+        s = slewing_acceleration("rectangular", get("speed_rad_s"),
+                                 get("acceleration_rad_s2"), coast)
+    else:
+        s = jumping_excitation(rng, n)
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    weights, c = combination_weights(rng, p, get("radius_m"), n)
+    knot = s.t_knots[np.arange(n), rng.integers(1, s.n_knots, n)]
+    window = np.select([rng.random(n) < 0.2, rng.random(n) < 0.25],
+                       [rng.uniform(0.5, 30.0, n), np.maximum(knot, 0.1)], 60.0)
+    reference, compiled = both_combinations(
+        monkeypatch, system, p.load_vector(get("radius_m")), s, weights, c, window)
+    assert_same_combination(reference, compiled)
+
+
+@pytest.mark.parametrize("n_dof", [3, 4])
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_jumped_combinations_of_more_degrees_of_freedom_agree(n_dof, zeta, monkeypatch):
+    rng = np.random.default_rng(6300 + 10 * n_dof + int(100 * zeta))
+    n = N_CASES // 2
+    s = jumping_excitation(rng, n)
+    mass, stiffness, load = chain(rng, n, n_dof)
+    system = modal_system(mass, stiffness, zeta)
+    weights = rng.uniform(-1e5, 1e5, (n, n_dof))
+    c = rng.uniform(-1e8, 1e8, n)
+    assert_same_combination(*both_combinations(monkeypatch, system, load, s, weights, c,
+                                               rng.uniform(5.0, 60.0, n)))
+
+
+def test_jumped_combinations_with_a_rigid_body_mode_agree(monkeypatch):
+    """The FEM 1.001 model (polynomial terms up to τ³) with a jumping excitation term."""
+    rng = np.random.default_rng(6401)
+    n = N_CASES // 2
+    _, get, s = excitations(rng, n, "rectangular")
+    m1, m2 = get("load_kg"), rng.uniform(2e4, 4e5, n)
+    k1 = m1 * 9.81 / get("rope_length_m")
+    mass = np.zeros((n, 2, 2))
+    mass[:, 0, 0], mass[:, 1, 1] = m1, m2
+    stiffness = np.zeros((n, 2, 2))
+    stiffness[:, 0, 0] = stiffness[:, 1, 1] = k1
+    stiffness[:, 0, 1] = stiffness[:, 1, 0] = -k1
+    system = modal_system(mass, stiffness)
+    load = np.stack([np.zeros(n), (m1 + m2) * get("radius_m")], axis=1)
+    weights = np.stack([k1, -k1], axis=1) * rng.uniform(-1.0, 1.0, (n, 1))
+    c = rng.uniform(-1e7, 1e7, n)
+    assert_same_combination(*both_combinations(monkeypatch, system, load, s, weights, c,
+                                               rng.uniform(5.0, 60.0, n)))

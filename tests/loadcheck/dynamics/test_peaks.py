@@ -250,3 +250,172 @@ def test_a_flat_stretch_near_critical_damping_is_settled_quickly():
         sampled = np.max(np.abs(q[0, 1]))
         assert sampled <= abs(peak.value[0]) * (1 + 1e-9)
         assert abs(peak.value[0]) <= sampled * (1 + 1e-6)  # dense samples come close
+
+
+# --- a coordinate that jumps at its knots (`Coordinate.jumps`) ------------------------
+
+
+def _jumping_excitation(rng, n, n_knots=6):
+    """Random steps and ramps: s jumps at almost every knot, some knots repeated."""
+    from loadcheck.dynamics import Excitation
+
+    gaps = rng.uniform(0.0, 6.0, (n, n_knots))
+    gaps[rng.random((n, n_knots)) < 0.15] = 0.0
+    knots = np.cumsum(gaps, axis=1)
+    values = rng.uniform(-0.004, 0.004, (n, n_knots))
+    slopes = rng.uniform(-0.002, 0.002, (n, n_knots)) * (rng.random((n, n_knots)) < 0.5)
+    slopes[:, -1] = 0.0
+    return Excitation(knots, values, slopes)
+
+
+def _combination(system, load, s, weights, c, times, left=False):
+    """w·q(t) + c·s(t) of one case at ``times``; ``left``: s's left limits there."""
+    from .signals import values_at
+
+    q, _ = response(system, load, s, times[None, :])
+    at = np.nextafter(times, -np.inf) if left else times
+    return weights @ q[0] + c * values_at(s, at[None, :])[0]
+
+
+def _sampled_combination(system, load, s, weights, c, t_end, n_coarse=60001, n_fine=4001):
+    """Dense sampling with both one-sided limits at every knot in the window, then a
+    second dense sampling around the best sample: (refined max |T|, coarse max |T|)."""
+    knots = s.t_knots[0][s.t_knots[0] <= t_end]
+
+    def largest(times):
+        both = np.concatenate([_combination(system, load, s, weights, c, times),
+                               _combination(system, load, s, weights, c, knots, left=True)])
+        at = np.concatenate([times, knots])
+        j = int(np.argmax(np.abs(both)))
+        return abs(both[j]), at[j]
+
+    t = np.union1d(np.linspace(0.0, t_end, n_coarse), knots)
+    coarse, at = largest(t)
+    j = int(np.searchsorted(t, at))
+    fine, _ = largest(np.union1d(np.linspace(t[max(j - 1, 0)], t[min(j + 1, t.size - 1)],
+                                             n_fine), knots))
+    return max(fine, coarse), coarse
+
+
+@pytest.mark.parametrize(("excitation", "zeta"), [
+    ("rectangular", 0.0), ("rectangular", 0.05), ("jerk_limited", 0.0),
+    ("jerk_limited", 0.2), ("steps and ramps", 0.0), ("steps and ramps", 0.03)])
+def test_a_jumping_combination_is_the_global_maximum(excitation, zeta, random_model):
+    """|w·q + c·s| of the vibration model against dense sampling with both limits at
+    every knot; the value reported is one of the two limits at t_max, the larger one
+    where t_max is a knot (the right one on equality)."""
+    from loadcheck.dynamics.combination import largest_combination
+
+    from .signals import values_at
+
+    rng = np.random.default_rng(8100 + int(100 * zeta) + len(excitation))
+    n = 12
+    profile = "rectangular" if excitation == "steps and ramps" else excitation
+    p, load, s = _batch(rng, random_model, n, profile)
+    if excitation == "steps and ramps":
+        s = _jumping_excitation(rng, n)
+    elif profile == "rectangular":  # some with t_B = 0: a knot repeated
+        s = slewing_acceleration("rectangular", 0.02, 0.003, np.r_[0.0, 0.0,
+                                 rng.uniform(0.0, 20.0, n - 2)])
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    weights = np.zeros((n, 2))
+    weights[:, STRUCTURE] = -30.0 * p.structure_stiffness_n_per_m
+    weights[:, LOAD] = weights[:, STRUCTURE] * rng.uniform(-0.5, 0.5, n)
+    c = np.abs(weights[:, STRUCTURE]) * rng.uniform(-500.0, 500.0, n)
+    window = np.where(rng.random(n) < 0.3, rng.uniform(2.0, 30.0, n), 60.0)
+    found = largest_combination(system, load, s, weights, c, window)
+    for k in range(n):
+        one, s_k = system.take([k]), s.take([k])
+        refined, coarse = _sampled_combination(one, load[k], s_k, weights[k], c[k], window[k])
+        ours = abs(found.value[k])
+        assert ours >= coarse * (1 - 1e-12)  # never below a sample (nor a knot's limit)
+        assert ours == pytest.approx(refined, rel=1e-9)
+        at = np.array([found.t_max[k]])
+        right = _combination(one, load[k], s_k, weights[k], c[k], at)[0]
+        left = _combination(one, load[k], s_k, weights[k], c[k], at, left=True)[0]
+        assert min(abs(found.value[k] - right), abs(found.value[k] - left)) <= 1e-9 * ours
+        if values_at(s_k, at)[0, 0] != values_at(s_k, np.nextafter(at, -np.inf))[0, 0]:
+            larger = right if abs(right) >= abs(left) else left  # a jump at t_max
+            assert found.value[k] == pytest.approx(larger, rel=1e-9)
+
+
+@pytest.mark.parametrize("n_dof", [3, 4])
+def test_a_jumping_combination_of_more_modes_is_the_global_maximum(n_dof):
+    """Spring-mass chains (every mode elastic), damped, random steps and ramps."""
+    from loadcheck.dynamics.combination import largest_combination
+
+    rng = np.random.default_rng(8300 + n_dof)
+    n = 8
+    masses = rng.uniform(500.0, 20000.0, (n, n_dof))
+    springs = rng.uniform(2e3, 4e5, (n, n_dof))
+    mass = np.zeros((n, n_dof, n_dof))
+    stiffness = np.zeros((n, n_dof, n_dof))
+    for i in range(n_dof):
+        mass[:, i, i] = masses[:, i]
+        stiffness[:, i, i] += springs[:, i]
+        if i + 1 < n_dof:
+            stiffness[:, i, i] += springs[:, i + 1]
+            stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]
+    load = masses * rng.uniform(-40.0, 40.0, (n, n_dof))
+    system = modal_system(mass, stiffness, 0.02)
+    s = _jumping_excitation(rng, n)
+    weights = rng.uniform(-1e3, 1e3, (n, n_dof))
+    c = rng.uniform(-1e6, 1e6, n)
+    found = largest_combination(system, load, s, weights, c, 40.0)
+    for k in range(n):
+        refined, coarse = _sampled_combination(system.take([k]), load[k], s.take([k]),
+                                               weights[k], c[k], 40.0)
+        assert abs(found.value[k]) >= coarse * (1 - 1e-12)
+        assert abs(found.value[k]) == pytest.approx(refined, rel=1e-9)
+
+
+def test_jumps_is_set_only_where_the_combination_can_jump():
+    """On for a rectangular profile's φ̈ with c ≠ 0; off for c = 0, for the jerk-limited
+    profile (φ̈ continuous) and for a coordinate of the response (`peak_abs`)."""
+    from loadcheck.dynamics.closed_form import modal_segments
+    from loadcheck.dynamics.peaks.coordinate import Coordinate
+
+    p = identify([8000.0], [10.0], [0.6], [1.9])
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix())
+    load = p.load_vector([50.0])
+    weights = np.array([[0.0, -1e5]])
+    window = np.array([60.0])
+    for profile, jerk, c, jumps in (("rectangular", None, 1e6, True),
+                                    ("rectangular", None, 0.0, False),
+                                    ("jerk_limited", 1.2, 1e6, False)):
+        s = slewing_acceleration(profile, 0.01, 0.002, 3.0, jerk)
+        table = modal_segments(system, load, s)
+        row = Coordinate.of_combination(table, weights, s.values, s.slopes, np.array([c]),
+                                        window)
+        assert row.jumps is jumps
+        assert Coordinate.of(table, STRUCTURE, window).jumps is False
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_a_continuous_coordinate_searched_as_jumping_gives_the_same_peak(zeta, random_model):
+    """Both modes are exact: a continuous coordinate (jerk-limited φ̈) searched with
+    ``jumps`` on (every knot a candidate) has the same maximum as with it off."""
+    import dataclasses
+
+    from loadcheck.dynamics.closed_form import modal_segments
+    from loadcheck.dynamics.peaks.coordinate import Coordinate
+    from loadcheck.dynamics.peaks.search import _numpy_search
+
+    rng = np.random.default_rng(8500 + int(100 * zeta))
+    n = 300
+    p, load, s = _batch(rng, random_model, n, "jerk_limited")
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    table = modal_segments(system, load, s)
+    window = np.where(rng.random(n) < 0.3, rng.uniform(2.0, 30.0, n), 60.0)
+    weights = np.zeros((n, 2))
+    weights[:, STRUCTURE] = -30.0 * p.structure_stiffness_n_per_m
+    c = np.abs(weights[:, STRUCTURE]) * rng.uniform(-500.0, 500.0, n)
+    row = Coordinate.of_combination(table, weights, s.values, s.slopes, c, window)
+    assert not row.jumps
+    source = np.zeros(n, dtype=np.intp) if system.n_cases == 1 else np.arange(n)
+    case = np.arange(n)
+    values = []
+    for coordinate in (row, dataclasses.replace(row, jumps=True)):
+        segment, tau = _numpy_search(coordinate, window, source)
+        values.append(coordinate.at(case, segment, tau, 0)[0])
+    np.testing.assert_allclose(np.abs(values[1]), np.abs(values[0]), rtol=1e-9)
