@@ -30,11 +30,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from loadcheck.dynamics import solver
 from loadcheck.dynamics.closed_form import modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks.coordinate import Coordinate
+from loadcheck.dynamics.peaks.search import search_coordinate
 from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import slewing_acceleration
 from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
@@ -87,7 +87,7 @@ def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excita
         source = np.zeros(n, dtype=np.intp)
     else:  # cases of one decomposed system share the search's phasor tables
         source = np.arange(n) if system.source is None else system.source
-    segment, tau = _search(row, window, np.asarray(source, dtype=np.intp))
+    segment, tau, _path = search_coordinate(row, window, np.asarray(source, dtype=np.intp))
     case = np.arange(n)
     rest = segment < 0  # nothing but rest in the window: 0 throughout
     held = np.maximum(segment, 0)
@@ -95,23 +95,6 @@ def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excita
     value = np.where(rest, 0.0, row.at(case, held, tau, 0)[0])
     times = np.where(rest, 0.0, row.crest_time(case, held, tau, window))
     return CombinationPeak(value, times)
-
-
-def _search(row: Coordinate, window: FloatArray, source: np.ndarray
-            ) -> tuple[np.ndarray, FloatArray]:
-    """(segment, τ) of each case's earliest top crest, by the path the solver chooses for
-    that many cases (`loadcheck.dynamics.solver`), as `peak_abs` does."""
-    path = solver.choose(row.n_cases)
-    if path == "compiled":
-        from loadcheck.dynamics.peaks.compiled import earliest_top_crest
-
-        segment, tau = earliest_top_crest(row, window)
-    else:
-        from loadcheck.dynamics.peaks.search import _numpy_search  # the reference path
-
-        segment, tau = _numpy_search(row, window, np.asarray(source, dtype=np.intp))
-    solver.record(path, row.n_cases)
-    return segment, tau
 
 
 @dataclass(frozen=True)

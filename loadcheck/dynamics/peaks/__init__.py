@@ -11,7 +11,11 @@ polynomial of degree ≤ 3, G_i the modal amplitudes seen by coordinate k, `clos
    rigorously. Undamped segments with one oscillating mode and a constant P are solved
    outright (`single_mode`): |q| = |c0 + a·cos(ωτ + φ)| peaks at |c0| + a where
    cos(ωτ + φ) = sign(c0), or at the opposite crest or an end (the FEM 1.001 rope force:
-   no search at all).
+   no search at all). A coordinate that may jump at its knots (`Coordinate.jumps`: a
+   combination with a rectangular profile's φ̈) closes each segment on its own form: its
+   end value is its left limit there, and at every knot inside the window the larger of
+   the two one-sided limits is a crest (both at the knot's time; the right limit on
+   equality), so one search per case covers both sides of every jump.
 1. Every other segment gets a grid (`grid`) τ_j = j·h (j·h < L) and its end τ = L, with
    a step h of 1/`POINTS_PER_PERIOD` of the fastest mode's period: first the segment
    with the largest bound of each case, refined to its crests (steps 2–3), then the

@@ -57,19 +57,29 @@ def peak_abs(
         raise ValueError("the end of the window t_end must be positive and finite")
     source = np.zeros(n_cases, dtype=np.intp) if system.n_cases == 1 else system.source
     row = Coordinate.of(table, dof, window)
-    path = solver.choose(n_cases)
+    segment, tau, path = search_coordinate(row, window, source)
+    case = np.arange(n_cases)
+    rest = segment < 0  # nothing but rest in the window: q = 0 throughout
+    t_max = np.where(rest, 0.0, row.t_start[np.maximum(segment, 0), case] + tau)
+    q, q_dot = table.evaluate(case, segment + 1, np.where(rest, 0.0, tau), orders=1)
+    return Peak(t_max=t_max, q=q, q_dot=q_dot, value=q[:, dof], solver=path)
+
+
+def search_coordinate(row: Coordinate, window: FloatArray, source: IndexArray
+                      ) -> tuple[IndexArray, FloatArray, str]:
+    """(segment, τ) of each case's earliest top crest of any `Coordinate`, and the path
+    that searched it: the one `loadcheck.dynamics.solver` chooses for that many cases.
+    ``source`` (n,): cases with equal entries (one decomposed system) share phasor tables.
+    """
+    path = solver.choose(row.n_cases)
     if path == "compiled":
         from loadcheck.dynamics.peaks.compiled import earliest_top_crest
 
         segment, tau = earliest_top_crest(row, window)
     else:
         segment, tau = _numpy_search(row, window, source)
-    solver.record(path, n_cases)
-    case = np.arange(n_cases)
-    rest = segment < 0  # nothing but rest in the window: q = 0 throughout
-    t_max = np.where(rest, 0.0, row.t_start[np.maximum(segment, 0), case] + tau)
-    q, q_dot = table.evaluate(case, segment + 1, np.where(rest, 0.0, tau), orders=1)
-    return Peak(t_max=t_max, q=q, q_dot=q_dot, value=q[:, dof], solver=path)
+    solver.record(path, row.n_cases)
+    return segment, tau, path
 
 
 def _numpy_search(
