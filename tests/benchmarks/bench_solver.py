@@ -100,7 +100,7 @@ START = ("import time; t = time.perf_counter(); import numpy as np; "
          "from loadcheck.dynamics.peaks import compiled; from loadcheck.dynamics.peaks."
          "coordinate import Coordinate; t0 = time.perf_counter(); k = compiled._kernel(); "
          "k.search_batch(np.zeros((1, 1)), np.ones((1, 1)), np.zeros((1, 1, 4)), "
-         "np.zeros((1, 1, 2), complex), np.array([[1j, 2j]]), np.ones(1), True, 0, "
+         "np.zeros((1, 1, 2), complex), np.array([[1j, 2j]]), np.ones(1), True, 0, False, "
          "np.zeros(1, np.int64), np.zeros(1), np.zeros(2, np.int64)); "
          "print(time.perf_counter() - t0)")
 
