@@ -100,6 +100,7 @@ def _cases_first(row: Coordinate, window: FloatArray, part: slice) -> tuple:
         np.ascontiguousarray(np.moveaxis(row.osc[:, :, part], 0, -1).transpose(1, 0, 2)),
         np.ascontiguousarray(row.lam[:, part].T),
         np.ascontiguousarray(window[part], dtype=float), bool(row.undamped), int(row.degree),
+        bool(row.jumps),
     )
 
 

@@ -373,10 +373,10 @@ def _add_crest(f, iw, segment, tau, magnitude):
 
 
 @jit
-def _knot_values(f, iw, n_segments, n_modes, window, undamped):
+def _knot_values(f, iw, n_segments, n_modes, window, undamped, jumps):
     """q at the start and at the end of every segment (`bounds.knot_and_end_values`): the
-    largest start inside the window raises the best value, the window's end is a crest.
-    False if the crests are full."""
+    largest start inside the window raises the best value, the window's end is a crest;
+    with ``jumps`` see `_one_sided_limits`. False if the crests are full."""
     width = _segment_width(n_modes)
     modes = iw[MODES]
     last = -1
@@ -399,6 +399,8 @@ def _knot_values(f, iw, n_segments, n_modes, window, undamped):
         if magnitude > top_value:
             top_value = magnitude
             top = s
+    if jumps:  # each segment closed on its own form, both limits at a knot
+        return _one_sided_limits(f, iw, n_segments, n_modes, window, undamped)
     for s in range(n_segments - 1):
         f[SEGMENTS + s * width + Q_END] = f[SEGMENTS + (s + 1) * width + Q_START]
     if top_value > f[BEST]:
@@ -412,6 +414,50 @@ def _knot_values(f, iw, n_segments, n_modes, window, undamped):
         q += _modes(f, row, n_modes, modes, tau, 0, undamped)[0]
         f[row + Q_END] = q
         return _add_crest(f, iw, last, tau, abs(q))
+    return True
+
+
+@jit
+def _one_sided_limits(f, iw, n_segments, n_modes, window, undamped):
+    """End values (own left limits) and knot candidates of a coordinate that may jump at
+    its knots (`bounds._one_sided_limits`): at each knot inside the window the larger of
+    the left limit and the right limit (the start of the last segment starting there; the
+    right on equality), and the left limit at the window's end inside a segment. False if
+    the crests are full."""
+    width = _segment_width(n_modes)
+    modes = iw[MODES]
+    last = -1
+    for s in range(n_segments):
+        row = SEGMENTS + s * width
+        if f[row + T_START] <= window:
+            last = s
+        length = f[row + LENGTH]
+        if length > 0:
+            q = _polynomial(f[row + C0], f[row + C1], f[row + C2], f[row + C3], length)[0]
+            q += _modes(f, row, n_modes, modes, length, 0, undamped)[0]
+            f[row + Q_END] = q
+        else:
+            f[row + Q_END] = f[row + Q_START]
+    left_value = 0.0  # the rest's 0 before the first knot
+    left_segment = -1
+    left_tau = 0.0
+    for s in range(n_segments):
+        row = SEGMENTS + s * width
+        holds = f[row + T_START] <= window and (
+            s + 1 == n_segments or f[row + width + T_START] != f[row + T_START])
+        if holds:
+            right = abs(f[row + Q_START])
+            if left_value > right:
+                if not _add_crest(f, iw, left_segment, left_tau, left_value):
+                    return False
+            elif not _add_crest(f, iw, s, 0.0, right):
+                return False
+        if f[row + LENGTH] > 0:
+            left_value = abs(f[row + Q_END])
+            left_segment = s
+            left_tau = f[row + LENGTH]
+    if last >= 0 and f[SEGMENTS + last * width + LENGTH] > 0:
+        return _add_crest(f, iw, left_segment, left_tau, left_value)
     return True
 
 
@@ -1099,7 +1145,7 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
 
 
 @jit
-def _search_case(f, iw, n_segments, n_modes, window, undamped, degree):
+def _search_case(f, iw, n_segments, n_modes, window, undamped, degree, jumps):
     """The earliest crest within `TIE_TOLERANCE` of the maximum of |q| (into
     ``iw[RESULT_SEGMENT]``, ``f[RESULT_TAU]``) for the case in f; `DONE`, or what ran
     out (the search is then incomplete: `_chunk` repeats it with more room)."""
@@ -1115,7 +1161,7 @@ def _search_case(f, iw, n_segments, n_modes, window, undamped, degree):
     iw[N_BRACKETS] = 0
 
     # 0. knot values and the window's end
-    if not _knot_values(f, iw, n_segments, n_modes, window, undamped):
+    if not _knot_values(f, iw, n_segments, n_modes, window, undamped, jumps):
         return FULL_CRESTS
 
     # bounds on |q|, |q̈|, |q⃛| per segment; single-mode segments solved outright
@@ -1213,15 +1259,25 @@ def _search_case(f, iw, n_segments, n_modes, window, undamped, degree):
     top_value = f[BEST]
     if top_value > 0:
         earliest = math.inf
+        chosen = -1.0
         floor = top_value * (1 - TIE_TOLERANCE)
         crests = iw[AT_CRESTS]
         for k in range(iw[N_CRESTS]):
             c = crests + 3 * k
             if f[c + 2] >= floor:
                 s = int(f[c])
-                time = f[SEGMENTS + s * width + T_START] + f[c + 1]
-                if time < earliest:
+                row = SEGMENTS + s * width
+                time = f[row + T_START] + f[c + 1]
+                later = False
+                if jumps:  # a knot's two limits share its time; the larger, the right
+                    if f[c + 1] == f[row + LENGTH]:
+                        time = (min(f[row + width + T_START], window) if s + 1 < n_segments
+                                else window)
+                    later = time == earliest and (f[c + 2] > chosen or (
+                        f[c + 2] == chosen and s > segment))
+                if time < earliest or later:
                     earliest = time
+                    chosen = f[c + 2]
                     segment = s
                     tau = f[c + 1]
     iw[RESULT_SEGMENT] = segment
@@ -1230,7 +1286,7 @@ def _search_case(f, iw, n_segments, n_modes, window, undamped, degree):
 
 
 @jit
-def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, stop,
+def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, first, stop,
            out_segment, out_tau, tally):
     """Cases first … stop − 1 with one pair of workspaces; ``tally`` (3,) adds the grid
     points of the cases' grids, the points evaluated (corners and blocks' insides) and the
@@ -1265,7 +1321,8 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
             for i in range(n_modes):
                 f[iw[MODES] + i * MODE_WIDTH + LAM] = lam[c, i].real
                 f[iw[MODES] + i * MODE_WIDTH + LAM + 1] = lam[c, i].imag
-            status = _search_case(f, iw, n_segments, n_modes, window[c], undamped, degree)
+            status = _search_case(f, iw, n_segments, n_modes, window[c], undamped, degree,
+                                  jumps)
             if status == DONE:
                 break
             # more room, and the case again from the start (outside the hot loops)
@@ -1291,23 +1348,24 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, first, s
 
 
 @jit
-def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree,
+def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
                  out_segment, out_tau, tally):
     """Every case of a batch, one after the other: arrays cases first, (n, S),
-    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``tally`` (3,) int64 adds the
-    grid points, the points evaluated and the cases searched again (`_chunk`)."""
-    _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, 0,
+    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``jumps`` as `Coordinate.jumps`;
+    ``tally`` (3,) int64 adds the grid points, the points evaluated and the cases searched
+    again (`_chunk`)."""
+    _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, 0,
            t_start.shape[0], out_segment, out_tau, tally)
 
 
 @numba.njit(cache=True, parallel=True, nogil=True)
 def search_batch_parallel(t_start, t_length, poly, osc, lam, window, undamped, degree,
-                          chunks, out_segment, out_tau, tally):
+                          jumps, chunks, out_segment, out_tau, tally):
     """`search_batch` in ``chunks`` chunks over the threads (compiled on first use only)."""
     n = t_start.shape[0]
     tallies = np.zeros((chunks, 3), dtype=np.int64)
     for chunk in numba.prange(chunks):
-        _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree,
+        _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
                chunk * n // chunks, (chunk + 1) * n // chunks, out_segment, out_tau,
                tallies[chunk])
     for chunk in range(chunks):
