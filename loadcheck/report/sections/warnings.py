@@ -56,16 +56,20 @@ class WarningGroup:
 def readable(text: str, method: MethodView | None) -> str:
     """A warning's text with the method's column names written as their symbols
     (``phi9_sway`` → Φ9,sway), so that the document reads in engineering symbols."""
+    if method is not None and text in method.readable_texts:
+        return method.readable_texts[text]  # a method's warnings repeat over its cases
+    original = text
     text = plain_words(text)
     for name, words in PLAIN_NAMES.items():
         text = re.sub(rf"(?<![\w.\['])(?:design\.)?{name}(?![\w'])", words, text)
     if method is None:
         return text
     for column in sorted(method.columns.table.columns, key=lambda c: -len(c.name)):
-        if "_" not in column.name:
+        if "_" not in column.name or column.name not in text:
             continue
         shown = getattr(column, "symbol", None) or symbol(column.name)
         text = re.sub(rf"(?<![\w.\[']){re.escape(column.name)}(?![\w'])", shown, text)
+    method.readable_texts[original] = text
     return text
 
 
