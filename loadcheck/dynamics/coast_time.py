@@ -1,4 +1,6 @@
-"""The worst coast time t_B anywhere in a range, not only at listed values.
+"""The worst coast time t_B anywhere in a range, not only at listed values: one search
+for every quantity that is a largest magnitude over a fixed time window (the structure's
+x2, the hoist load's x1, the slewing-ring and drive torques of `combination`).
 
 For a slewing cycle φ̈(t) = a(t) − d(t − D), D = t_a + t_B (d the braking phase, = a
 unless the drive brakes at another rate), the response is q(t; t_B) = u_a(t) − u(t − D)
@@ -11,19 +13,27 @@ where its maximiser t* is unique its slope is (envelope theorem)
 
     f'(t_B) = sign(q_k(t*))·u̇_k(t* − D).
 
-Where the maximiser jumps from one peak to another, f' can only jump upwards (f is the
-upper envelope of smooth branches), so every interior local maximum of f lies where f'
-passes through zero from + to −. The search samples f and f' on a grid of t_B finer
-than the fastest period, brackets every such sign change and refines it with the
-Illinois variant of regula falsi on f' = 0 (the secant on the exact slope: Newton's
-step would need f'', which the envelope theorem does not give); each evaluation of f is
-an exact `peak_abs`. The ends of the range are candidates too.
+(A combination with the excitation has maxima at φ̈'s moving knots too; its slope is
+derived in `combination`.) Where the maximiser jumps from one branch to another, f' can
+only jump upwards (f is the upper envelope of branches smooth in t_B), so every interior
+local maximum of f lies where f' passes through zero from + to −. Where the maximiser
+does not depend on t_B (before the braking starts) f is flat, f' = 0, and a branch that
+does can rise above it between two samples: a + next to a 0, or a 0 next to a −, brackets
+a maximum too.
+
+The search (`largest_over_coast_time`) takes any evaluation (case, t_B) → (f, f', what the
+caller keeps). It samples f and f' on a grid of t_B finer than the fastest period,
+brackets every such sign change and refines it with the Illinois variant of regula falsi
+on f' = 0 (the secant on the exact slope: Newton's step would need f'', which the
+envelope theorem does not give; a bisection where an end's slope is 0); each evaluation
+is exact. The ends of the range are candidates too.
 
 It stops where the answer is known: the grid is first `COARSE_PER_PERIOD` per period,
 and an interval of it gets its midpoint (the `GRID_PER_PERIOD` grid) only where f could
 come within `PROMISING` of the best value found (extrapolated along the slope at either
 end); a bracket is refined only where the tangents at its ends could reach that far; a
-refinement ends at `COAST_TIME_TOLERANCE_S` on t_B (bracket width or step).
+refinement ends at the caller's absolute tolerance on t_B (bracket width or step;
+`COAST_TIME_TOLERANCE_S` here).
 """
 
 from __future__ import annotations
@@ -34,18 +44,20 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 from loadcheck.dynamics.peaks import Peak, peak_abs
 from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
-from loadcheck.dynamics.response import response
 
 GRID_PER_PERIOD = 16
 """Coast-time grid points per period of the fastest mode where f could be near its top."""
 
-COARSE_PER_PERIOD = 8
-"""… and everywhere (every other point of the fine grid)."""
+COARSE_PER_PERIOD = 4
+"""… and everywhere (every fourth point of the fine grid): a crest inside an interval
+lies within a quarter period of both its ends, where a smooth branch is concave and the
+tangents at the ends bound it."""
 
 PROMISING = 1e-2
 """A t_B interval is searched further only if a straight line along f's slope at one of
@@ -69,11 +81,28 @@ flat (an error δ in t_B changes it by about ½·ω²·f·δ²), but the simulta
 @dataclass(frozen=True)
 class CoastTimeSearch:
     """Worst coast time per case and the peak there (a `Peak` of the batch); the
-    evaluations of f it took (`peak_abs` cases, the final one included)."""
+    evaluations of f it took (`peak_abs` cases)."""
 
     coast_time_s: FloatArray
     peak: Peak
     evaluations: int = 0
+
+
+Evaluation = Callable[[np.ndarray, FloatArray],
+                      tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]]
+"""Rows (case, t_B) → (f ≥ 0, its slope f' over t_B, the arrays the caller keeps: one row
+per input row, first axis)."""
+
+
+@dataclass(frozen=True)
+class CoastTimeTop:
+    """Per case the worst t_B found, f there and the caller's kept arrays there; the
+    evaluations it took (rows handed to the evaluation)."""
+
+    coast_time_s: FloatArray
+    value: FloatArray
+    kept: tuple[np.ndarray, ...]
+    evaluations: int
 
 
 def worst_coast_time(
@@ -97,95 +126,247 @@ def worst_coast_time(
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
     is wider (0: the relative width alone).
     """
-    n_cases, low, high, periods, evaluate = coast_time_problem(
+    _n_cases, low, high, periods, problem = coast_time_problem(
         system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
         coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    paths: list[str] = []
+
+    def evaluate(case: np.ndarray, coast: FloatArray
+                 ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
+        peak, value, slope = problem(case, coast)
+        paths.append(peak.solver)
+        return value, slope, (peak.t_max, peak.q, peak.q_dot, peak.value)
+
+    top = largest_over_coast_time(evaluate, low, high, periods, tolerance_s)
+    t_max, q, q_dot, value = top.kept
+    return CoastTimeSearch(coast_time_s=top.coast_time_s,
+                           peak=Peak(t_max, q, q_dot, value, solver=paths[0]),
+                           evaluations=top.evaluations)
+
+
+def largest_over_coast_time(
+    evaluate: Evaluation,
+    low: FloatArray,
+    high: FloatArray,
+    periods: FloatArray,
+    tolerance_s: float = COAST_TIME_TOLERANCE_S,
+    listed: tuple[np.ndarray, FloatArray] | None = None,
+) -> CoastTimeTop:
+    """Per case the t_B in [``low``, ``high``] with the largest f (module docstring), f
+    and f' from ``evaluate``; ``periods`` the fastest mode's period per case (inf: none);
+    ``listed`` (case, t_B) rows evaluated with the first grid, candidates like it. A
+    bracket is settled at ``tolerance_s`` (absolute) or 1e-12 relative width, whichever is
+    wider. Of values within `TIE_TOLERANCE` of the largest the shortest t_B is taken (of a
+    crest's points the best: `_earliest_top_near`)."""
+    n_cases = low.size
     evaluations = 0
 
-    def counted(case: np.ndarray, coast: np.ndarray) -> tuple[FloatArray, FloatArray]:
+    def counted(case: np.ndarray, coast: FloatArray
+                ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
         nonlocal evaluations
         evaluations += case.size
-        _, value, slope = evaluate(case, coast)
-        return value, slope
+        return evaluate(case, coast)
 
     span = high - low
     n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1,
-                          GRID_MAX // 2).astype(int)
+                          GRID_MAX // 4).astype(int)
     case = np.repeat(np.arange(n_cases), n_intervals + 1)
     offsets = np.concatenate([np.linspace(0.0, 1.0, n + 1) for n in n_intervals])
     coast = low[case] + span[case] * offsets
-    value, slope = counted(case, coast)
-    _argmax_per_case(case, value, n_cases)  # every case has a coast time
+    if listed is not None:
+        case = np.concatenate([case, listed[0]])
+        coast = np.concatenate([coast, listed[1]])
+        order = np.lexsort((coast, case))
+        case, coast = case[order], coast[order]
+        unique = np.r_[True, (case[1:] != case[:-1]) | (coast[1:] != coast[:-1])]
+        case, coast = case[unique], coast[unique]
+    points = _Points(case, coast, *counted(case, coast), n_cases)
+    _argmax_per_case(case, points.value, n_cases)  # every case has a coast time
+    finest = (span / n_intervals) / (GRID_PER_PERIOD // COARSE_PER_PERIOD) * (1 + 1e-9)
 
-    # the midpoints of the intervals where f could come near the best value
-    left = _interval_starts(case)
-    width = coast[left + 1] - coast[left]
-    reach = np.maximum(value[left] + np.abs(slope[left]) * width,
-                       value[left + 1] + np.abs(slope[left + 1]) * width)
-    best = _best_per_case(case, value, n_cases)
-    near = left[(reach >= best[case[left]] * (1 - PROMISING)) & (width > 0)]
-    if near.size:
-        middle = 0.5 * (coast[near] + coast[near + 1])
-        v, g = counted(case[near], middle)
-        order = np.lexsort((np.concatenate([coast, middle]),
-                            np.concatenate([case, case[near]])))
-        case = np.concatenate([case, case[near]])[order]
-        coast = np.concatenate([coast, middle])[order]
-        value = np.concatenate([value, v])[order]
-        slope = np.concatenate([slope, g])[order]
-        best = _best_per_case(case, value, n_cases)
+    # the midpoints of the intervals where f could come near the best value, halving
+    # down to the finest grid
+    for _level in range(LEVELS):
+        left = _interval_starts(points.case)
+        width = points.coast[left + 1] - points.coast[left]
+        near = left[(_bound(points, left) >= points.near_best(left))
+                    & (width > finest[points.case[left]])]
+        if near.size == 0:
+            break
+        middle = 0.5 * (points.coast[near] + points.coast[near + 1])
+        points.insert(points.case[near], middle, *counted(points.case[near], middle))
 
-    # brackets of f' from + to − whose tangents could reach near the best value
-    left = _interval_starts(case)
-    left = left[(slope[left] > 0) & (slope[left + 1] < 0)]
-    g_a, g_b = slope[left], slope[left + 1]
-    rise = (value[left + 1] - value[left] - g_b * (coast[left + 1] - coast[left])) / (g_a - g_b)
-    top = value[left] + g_a * np.maximum(rise, 0.0)  # where the tangents at the ends meet
-    index = left[top >= best[case[left]] * (1 - PROMISING)]
-    if index.size:
-        bracket_case = case[index]
-        lo, hi = coast[index].copy(), coast[index + 1].copy()
-        g_lo, g_hi = slope[index].copy(), slope[index + 1].copy()
-        side = np.zeros(index.size, dtype=int)
-        x = lo.copy()
-        value_x = np.zeros(index.size)
-        active = np.arange(index.size)
-        for iteration in range(ITERATIONS):
-            if active.size == 0:
-                break
-            a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
+    # brackets of f' from + to − (or + to 0, 0 to −: a branch rising above a flat one)
+    # whose tangents could reach near the best value, refined; intervals where f is no
+    # single smooth branch (a kink: the maximiser moved to another branch) halved
+    for _round in range(KINK_ROUNDS):
+        left = _interval_starts(points.case)
+        c = points.case[left]
+        g_a, g_b = points.slope[left], points.slope[left + 1]
+        v_a, v_b = points.value[left], points.value[left + 1]
+        width = points.coast[left + 1] - points.coast[left]
+        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(points.coast[left])))
+        open_ = (width > settled) & ~points.root[left] & ~points.root[left + 1]
+        sign_change = ((g_a > 0) & (g_b <= 0)) | ((g_a >= 0) & (g_b < 0))
+        both = (g_a > 0) & (g_b < 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rise = np.where(both, (v_b - v_a - g_b * width) / np.where(both, g_a - g_b, 1.0),
+                            0.0)
+        # where the tangents at the ends meet; where one end is flat, the other's tangent
+        # across the interval
+        top = np.where(both, v_a + g_a * np.clip(rise, 0.0, width),
+                       np.maximum(v_a + g_a * width, v_b - g_b * width))
+        bracket = left[open_ & sign_change & (top >= points.near_best(left))]
+        # a smooth branch changes by the trapezoid of its slopes (to (ω·width)²/12 of
+        # it within a quarter period of a crest); f off that by far holds a kink
+        trapezoid = 0.5 * (g_a + g_b) * width
+        phase = 2 * np.pi * width / periods[c]
+        off = np.abs(v_b - v_a - trapezoid) > (
+            (KINK + phase**2 / 6) * 0.5 * (np.abs(g_a) + np.abs(g_b)) * width
+            + 1e-12 * np.maximum(v_a, v_b))
+        kinked = left[(width > np.maximum(settled, KINK_WIDTH * finest[c])) & off
+                      & ~np.isin(left, bracket) & (_reach(points, left)
+                                                   >= points.near_best(left))]
+        if bracket.size == 0 and kinked.size == 0:
+            break
+        if bracket.size:
+            at = points.case[bracket]
+            x, value_x, slope_x, kept_x = _illinois(
+                counted, at, points.coast[bracket], points.coast[bracket + 1],
+                points.slope[bracket], points.slope[bracket + 1], points.value[bracket],
+                points.value[bracket + 1], tolerance_s)
+        if kinked.size:
+            middle = 0.5 * (points.coast[kinked] + points.coast[kinked + 1])
+            points.insert(points.case[kinked], middle,
+                          *counted(points.case[kinked], middle))
+        if bracket.size:
+            points.insert(at, x, value_x, slope_x, kept_x, root=True)
+
+    row = _earliest_top_near(points.case, points.coast, points.value, periods, n_cases)
+    return CoastTimeTop(coast_time_s=points.coast[row], value=points.value[row],
+                        kept=tuple(k[row] for k in points.kept), evaluations=evaluations)
+
+
+LEVELS = 2
+"""Halvings of the `COARSE_PER_PERIOD` grid where f could come near the best value (4 →
+8 → 16 = `GRID_PER_PERIOD` per period)."""
+
+KINK = 0.25
+"""An interval whose change of f is off the trapezoid of its end slopes by more than this
+fraction, plus (ω·width)²/6, of the trapezoid of their magnitudes holds a kink (one smooth
+branch within a quarter period of a crest is off by at most (ω·width)²/12: 1.3 % on the
+finest grid, 21 % on the coarse one)."""
+
+KINK_WIDTH = 1 / 64
+"""… and is halved, while wider than this fraction of the finest grid step."""
+
+KINK_ROUNDS = 8
+"""Rounds at most of halving kinked intervals and refining the brackets they open."""
+
+
+class _Points:
+    """The evaluated points of a search, grouped by case, t_B ascending: f, f', the
+    caller's kept arrays, and which are refined maxima (the roots of f')."""
+
+    def __init__(self, case: np.ndarray, coast: FloatArray, value: FloatArray,
+                 slope: FloatArray, kept: tuple[np.ndarray, ...], n_cases: int) -> None:
+        self.case, self.coast, self.value, self.slope, self.kept = (
+            case, coast, value, slope, kept)
+        self.root = np.zeros(case.size, dtype=bool)
+        self.n_cases = n_cases
+        self.best = _best_per_case(case, value, n_cases)
+
+    def near_best(self, rows: np.ndarray) -> FloatArray:
+        """The value a point must be able to reach to be searched further."""
+        return self.best[self.case[rows]] * (1 - PROMISING)
+
+    def insert(self, case: np.ndarray, coast: FloatArray, value: FloatArray,
+               slope: FloatArray, kept: tuple[np.ndarray, ...], root: bool = False) -> None:
+        order = np.lexsort((np.concatenate([self.coast, coast]),
+                            np.concatenate([self.case, case])))
+        self.case = np.concatenate([self.case, case])[order]
+        self.coast = np.concatenate([self.coast, coast])[order]
+        self.value = np.concatenate([self.value, value])[order]
+        self.slope = np.concatenate([self.slope, slope])[order]
+        self.kept = tuple(np.concatenate([a, b])[order]
+                          for a, b in zip(self.kept, kept, strict=True))
+        self.root = np.concatenate([self.root, np.full(case.size, root)])[order]
+        self.best = _best_per_case(self.case, self.value, self.n_cases)
+
+
+def _bound(points: _Points, left: np.ndarray) -> FloatArray:
+    """The most f can reach in each interval on one smooth branch concave there (a crest
+    inside lies within a quarter period of both ends): where the tangents at the ends
+    meet if f' goes from + to −, else the larger end value."""
+    g_a, g_b = points.slope[left], points.slope[left + 1]
+    v_a, v_b = points.value[left], points.value[left + 1]
+    width = points.coast[left + 1] - points.coast[left]
+    both = (g_a > 0) & (g_b < 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rise = np.where(both, (v_b - v_a - g_b * width) / np.where(both, g_a - g_b, 1.0),
+                        0.0)
+    return np.where(both, v_a + g_a * np.clip(rise, 0.0, width), np.maximum(v_a, v_b))
+
+
+def _reach(points: _Points, left: np.ndarray) -> FloatArray:
+    """The most f could reach in each interval along the slope at either end (for f
+    concave there an upper bound: a crest inside lies within a quarter period of both)."""
+    width = points.coast[left + 1] - points.coast[left]
+    return np.maximum(points.value[left] + np.abs(points.slope[left]) * width,
+                      points.value[left + 1] + np.abs(points.slope[left + 1]) * width)
+
+
+def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatArray,
+              g_lo: FloatArray, g_hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray,
+              tolerance_s: float
+              ) -> tuple[FloatArray, FloatArray, FloatArray, tuple[np.ndarray, ...]]:
+    """The zero of f' in each bracket lo < hi (f' ≥ 0 at lo, ≤ 0 at hi, not both 0) by the
+    Illinois variant of regula falsi, a bisection where an end's slope is 0; a bracket is
+    settled at ``tolerance_s`` (or 1e-12 relative width) on its width or on a step. Returns
+    the last point of each (t_B, f, f', the kept rows)."""
+    lo, hi, g_lo, g_hi, f_lo, f_hi = (a.copy() for a in (lo, hi, g_lo, g_hi, f_lo, f_hi))
+    side = np.zeros(case.size, dtype=int)
+    x = lo.copy()
+    value_x = np.zeros(case.size)
+    slope_x = np.zeros(case.size)
+    kept_x: tuple[np.ndarray, ...] | None = None
+    active = np.arange(case.size)
+    for iteration in range(ITERATIONS):
+        if active.size == 0:
+            break
+        a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
             trial = (a * gb - bb * ga) / (gb - ga)
-            trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
-            v, g = counted(bracket_case[active], trial)
-            moved = np.abs(trial - x[active])
-            x[active], value_x[active] = trial, v
-            left_side = g > 0
-            # Illinois: halve the stale end's slope when the same end is kept twice
-            keep_side = np.where(left_side, 1, -1)
-            stale = side[active] == keep_side
-            lo[active] = np.where(left_side, trial, a)
-            g_lo[active] = np.where(left_side, g, np.where(stale, ga / 2, ga))
-            hi[active] = np.where(left_side, bb, trial)
-            g_hi[active] = np.where(left_side, np.where(stale, gb / 2, gb), g)
-            side[active] = keep_side
-            settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))
-            done = (hi[active] - lo[active] <= settled) | (g == 0)
-            if iteration:  # a step below the tolerance: superlinear, so converged
-                done |= moved <= settled
-            active = active[~done]
-        # a refined maximum stands for its bracket: the bracket's ends (on its slopes,
-        # within the tie tolerance of it where f is flat) are no candidates of their own
-        candidate = np.ones(case.size, dtype=bool)
-        candidate[index] = candidate[index + 1] = False
-        best_coast = _earliest_top(np.concatenate([case[candidate], bracket_case]),
-                                   np.concatenate([coast[candidate], x]),
-                                   np.concatenate([value[candidate], value_x]), n_cases)
-    else:
-        best_coast = _earliest_top(case, coast, value, n_cases)
-
-    final, _, _ = evaluate(np.arange(n_cases), best_coast)
-    return CoastTimeSearch(coast_time_s=best_coast, peak=final,
-                           evaluations=evaluations + n_cases)
+        trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
+        v, g, k = evaluate(case[active], trial)
+        if kept_x is None:
+            kept_x = tuple(np.zeros((case.size, *part.shape[1:]), dtype=part.dtype)
+                           for part in k)
+        for target, part in zip(kept_x, k, strict=True):
+            target[active] = part
+        moved = np.abs(trial - x[active])
+        x[active], value_x[active], slope_x[active] = trial, v, g
+        # a flat point (f' = 0: the maximiser does not move with t_B) replaces the flat
+        # end; between two sloped ends the lower one
+        flat = g == 0
+        to_left = (g > 0) | (flat & ((ga == 0) | ((gb != 0) & (f_lo[active] <= f_hi[active]))))
+        # Illinois: halve the stale end's slope when the same end is kept twice
+        keep_side = np.where(to_left, 1, -1)
+        stale = (side[active] == keep_side) & ~flat
+        lo[active] = np.where(to_left, trial, a)
+        g_lo[active] = np.where(to_left, g, np.where(stale, ga / 2, ga))
+        f_lo[active] = np.where(to_left, v, f_lo[active])
+        hi[active] = np.where(to_left, bb, trial)
+        g_hi[active] = np.where(to_left, np.where(stale, gb / 2, gb), g)
+        f_hi[active] = np.where(to_left, f_hi[active], v)
+        side[active] = np.where(flat, 0, keep_side)
+        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))
+        done = hi[active] - lo[active] <= settled
+        if iteration:  # a secant step below the tolerance: superlinear, so converged
+            done |= (moved <= settled) & ~flat & (ga != 0) & (gb != 0)
+        active = active[~done]
+    assert kept_x is not None
+    return x, value_x, slope_x, kept_x
 
 
 Evaluate = Callable[[np.ndarray, np.ndarray], tuple[Peak, FloatArray, FloatArray]]
@@ -227,23 +408,33 @@ def coast_time_problem(
         system = system.take(np.zeros(n_cases, dtype=np.intp))
     b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
 
+    # u_d, the response to the braking phase alone, once per case
+    braking_response = modal_segments(
+        system, b, acceleration_phase(profile, speed, braking, jerk))
+
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
         """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
         j = None if jerk is None else jerk[case]
         excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j,
                                           deceleration_rad_s2=braking[case])
-        rows = system.take(case)
-        peak = peak_abs(rows, b[case], excitation, dof, window[case])
+        peak = peak_abs(system.take(case), b[case], excitation, dof, window[case])
         start_of_braking = speed[case] / acceleration[case] + coast
-        # ∂q/∂t_B = u̇_d(t − D), u_d the response to the braking phase d alone
-        phase = acceleration_phase(profile, speed[case], braking[case], j)
-        _, u_dot = response(rows, b[case], phase, (peak.t_max - start_of_braking)[:, None])
-        slope = np.sign(peak.value) * u_dot[:, dof, 0]
+        # ∂q/∂t_B = u̇_d(t − D) (0 before the braking starts)
+        u_dot = rate_at(braking_response, case, peak.t_max - start_of_braking)
+        slope = np.sign(peak.value) * u_dot[:, dof]
         return peak, np.abs(peak.value), slope
 
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     return n_cases, low, high, periods, evaluate
+
+
+def rate_at(table: ModalSegments, case: np.ndarray, t: FloatArray) -> FloatArray:
+    """q̇ (rows, n_dof) of the response ``table`` of each row's case at its time t (0
+    before the first knot: at rest)."""
+    segment = np.sum(t[:, None] >= table.t_start[case, 1:], axis=1)
+    tau = np.maximum(t - table.t_start[case, segment], 0.0)
+    return table.evaluate(case, segment, np.where(segment > 0, tau, 0.0), orders=1)[1]
 
 
 def _interval_starts(case: np.ndarray) -> np.ndarray:
@@ -259,17 +450,41 @@ def _best_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> FloatAr
 
 def _earliest_top(case: np.ndarray, coast: FloatArray, value: FloatArray,
                   n_cases: int) -> FloatArray:
-    """Per case the shortest t_B whose peak is within `TIE_TOLERANCE` of the largest found:
-    equal maxima recur over t_B (undamped free vibration after the cycle, exactly for one
-    mode), and rounding must not choose among them."""
+    """Per case the shortest t_B whose peak is within `TIE_TOLERANCE` of the largest found
+    (`earliest_top_rows`)."""
+    return coast[earliest_top_rows(case, coast, value, n_cases)]
+
+
+def earliest_top_rows(case: np.ndarray, coast: FloatArray, value: FloatArray,
+                       n_cases: int) -> np.ndarray:
+    """Per case the row of the shortest t_B whose value is within `TIE_TOLERANCE` of the
+    largest found: equal maxima recur over t_B (undamped free vibration after the cycle,
+    exactly for one mode), and rounding must not choose among them."""
     top = np.full(n_cases, -np.inf)
     np.maximum.at(top, case, value)
-    qualifies = value >= top[case] * (1 - TIE_TOLERANCE)
-    case, coast = case[qualifies], coast[qualifies]
-    order = np.lexsort((coast, case))
+    rows = np.flatnonzero(value >= top[case] * (1 - TIE_TOLERANCE))
+    order = rows[np.lexsort((coast[rows], case[rows]))]
     first = np.ones(order.size, dtype=bool)
     first[1:] = case[order][1:] != case[order][:-1]
-    return coast[order[first]]
+    return order[first]
+
+
+def _earliest_top_near(case: np.ndarray, coast: FloatArray, value: FloatArray,
+                       periods: FloatArray, n_cases: int) -> np.ndarray:
+    """Per case the row of the largest value within a quarter period after the shortest
+    t_B whose value is within `TIE_TOLERANCE` of the largest (`earliest_top_rows`): the
+    earliest of equal crests, and of that crest's points the best (its refined maximum,
+    not a point on its flank within the tolerance of it)."""
+    first = earliest_top_rows(case, coast, value, n_cases)
+    start = np.full(n_cases, np.inf)
+    start[case[first]] = coast[first]
+    reach = np.minimum(periods / 4, np.inf)
+    inside = (coast >= start[case]) & (coast <= start[case] + reach[case])
+    rows = np.flatnonzero(inside)
+    order = rows[np.lexsort((coast[rows], -value[rows], case[rows]))]
+    pick = np.ones(order.size, dtype=bool)
+    pick[1:] = case[order][1:] != case[order][:-1]
+    return order[pick]
 
 
 def _argmax_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> np.ndarray:

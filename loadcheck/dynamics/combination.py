@@ -11,14 +11,34 @@ segment's end value from the next segment's start; so every segment is searched 
 case of its own, both one-sided limits at a knot being the ends of two such cases.
 
 Over the coast time (`combination_sweep`): every listed t_B exactly; with the continuous
-search also the range between the smallest and largest listed value. There f(t_B) =
-max_t |T(t; t_B)| is the upper envelope of branches smooth in t_B (a crest, or a knot's
-one-sided limit), whose kinks are never maxima. It is sampled with `GRID_PER_PERIOD`
-points per period of the fastest mode, so that a smooth maximum between two points lies
-at most 1 − cos(π/GRID_PER_PERIOD) (7.6 % for 8) above them; every grid maximum within
-`REFINE_WITHIN` of the best is refined on its two neighbours'
-interval by successive parabolic interpolation (golden-section steps where the parabola
-fails), to `COAST_TIME_TOLERANCE_S` or `VALUE_TOLERANCE`.
+search also the range between the smallest and largest listed value, by the one t_B
+search of `loadcheck.dynamics.coast_time` (`largest_over_coast_time`) on the slope of
+f(t_B) = max over the fixed window [0, t_end] of |T(t; t_B)| by the envelope theorem.
+
+The slope. With φ̈(t; t_B) = a(t) − d(t − D), D = t_a + t_B, the response is q = u_a(t) −
+u_d(t − D) (u_a the response to the acceleration phase alone, u_d to the braking phase
+alone, both from rest) and T(t) = w·q(t) + c·φ̈(t). f is the upper envelope of branches
+smooth in t_B: crests of T inside a segment and one-sided limits at the segment ends. At
+the maximiser t*:
+
+- t* < D (the acceleration phase or the coast, the fixed knot t_a included): T there does
+  not depend on t_B, f' = 0;
+- t* ≥ D (the coast's end D⁻, D⁺, the braking phase's knots D + s_k, crests after D), not
+  the window's end: the branch moves with the braking, t* = D + s at fixed s, and
+  dT/dt_B = w·u̇_a(t*) + c·ȧ(t*) = w·u̇_a(t*) (a = 0 after t_a). At a smooth crest Ṫ(t*)
+  = 0, so this equals the partial derivative at fixed t, w·u̇_d(t* − D) + c·ḋ(t* − D),
+  which follows from it by subtracting Ṫ; at a moving knot it is the one-sided limit's
+  derivative. u̇_a(t*) is the response to the acceleration phase alone, computed directly;
+- t* = t_end (fixed): ∂T/∂t_B = w·u̇_d(t_end − D) + c·ḋ(t_end − D), ḋ the braking
+  phase's slope there (0 for rectangular profiles and after the braking phase);
+
+f' = sign(T(t*))·(that). The place of t* is classified from the reported time within
+`KNOT_TOLERANCE`·(1 + t) seconds (rounding of a knot's time: the limit at D comes back as
+the segment's start plus its length); a wrong class where two branches meet changes a
+slope at a kink only, never a value (every value is an exact evaluation). Where the
+maximiser jumps between branches f has an upward kink, so interior maxima are where f'
+goes from + to − (`loadcheck.dynamics.coast_time`). Tested against central finite
+differences (`test_combination`).
 """
 
 from __future__ import annotations
@@ -30,30 +50,22 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from loadcheck.dynamics import solver
-from loadcheck.dynamics.closed_form import modal_segments
+from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
+from loadcheck.dynamics.coast_time import earliest_top_rows, largest_over_coast_time, rate_at
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks.coordinate import Coordinate
 from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
-from loadcheck.dynamics.profiles import slewing_acceleration
+from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
 from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
 
-GRID_PER_PERIOD = 8
-"""Coast-time grid points per period of the fastest mode (continuous search)."""
-GRID_MAX = 4000
-"""Coast-time grid points at most per case."""
-REFINE_WITHIN = 0.10
-"""Grid maxima within this fraction of the best are refined (more than the 7.6 % a smooth
-maximum can lie above its grid neighbours)."""
 COAST_TIME_TOLERANCE_S = 1e-8
 """A bracket of t_B narrower than this (absolute, seconds) is settled; at a smooth maximum
-the value is then off by about ½·f·(ω·1e-8)², far below rounding."""
-VALUE_TOLERANCE = 1e-12
-"""… or once the parabola through its three points promises less than this fraction more
-(it converges superlinearly at a smooth maximum)."""
-REFINE_ITERATIONS = 60
-"""Interpolation steps at most per bracket."""
-GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
+the value is then off by about ½·f·(ω·1e-8)², far below rounding (only the value is kept,
+no simultaneous coordinate)."""
+KNOT_TOLERANCE = 1e-12
+"""t* within this·(1 + t) seconds of the start of braking D or of the window's end t_end
+counts as there (module docstring: the slope's three places)."""
 
 
 @dataclass(frozen=True)
@@ -161,6 +173,21 @@ class SlewingCycles:
                                     self.acceleration_rad_s2[case], coast_time_s, jerk,
                                     deceleration_rad_s2=braking)
 
+    def phases(self, case: np.ndarray) -> tuple[Excitation, Excitation]:
+        """The acceleration phase a and the braking phase d (both positive, from 0)."""
+        jerk = None if self.jerk_time_s is None else self.jerk_time_s[case]
+        speed = self.speed_rad_s[case]
+        accelerating = acceleration_phase(self.profile, speed,
+                                          self.acceleration_rad_s2[case], jerk)
+        if self.deceleration_rad_s2 is None:
+            return accelerating, accelerating
+        return accelerating, acceleration_phase(self.profile, speed,
+                                                self.deceleration_rad_s2[case], jerk)
+
+    def start_of_braking(self, case: np.ndarray, coast_time_s: FloatArray) -> FloatArray:
+        """D = t_a + t_B."""
+        return self.speed_rad_s[case] / self.acceleration_rad_s2[case] + coast_time_s
+
 
 def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycles,
                       weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike,
@@ -178,198 +205,83 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
     c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
     searched = np.broadcast_to(np.asarray(continuous, dtype=bool), (n,))
-
-    def evaluate(case: np.ndarray, coast: FloatArray) -> CombinationPeak:
-        return largest_combination(system.take(case), b[case], cycles.excitation(case, coast),
-                                   w[case], c[case], window[case])
-
     listed = [np.atleast_1d(np.asarray(t, dtype=float)) for t in listed_coast_times_s]
-    case = np.repeat(np.arange(n), [t.size for t in listed])
-    coast = np.concatenate(listed)
-    found = evaluate(case, coast)
-    rows_case, rows_coast = [case], [coast]
-    rows_value, rows_time = [found.value], [found.t_max]
-
     low = np.array([t.min() for t in listed])
     high = np.array([t.max() for t in listed])
+    value, coast_out, time_out = np.zeros(n), np.zeros(n), np.zeros(n)
+
+    discrete = np.flatnonzero(~(searched & (high > low)))
+    if discrete.size:
+        case = np.repeat(discrete, [listed[i].size for i in discrete])
+        coast = np.concatenate([listed[i] for i in discrete])
+        found = largest_combination(system.take(case), b[case], cycles.excitation(case, coast),
+                                    w[case], c[case], window[case])
+        row = earliest_top_rows(case, coast, np.abs(found.value), n)
+        chosen = case[row]
+        value[chosen], coast_out[chosen], time_out[chosen] = (
+            found.value[row], coast[row], found.t_max[row])
+
     wanted = np.flatnonzero(searched & (high > low))
     if wanted.size:
+        # u_a and u_d, the responses to the acceleration and the braking phase alone
+        accelerating, braking = cycles.phases(wanted)
+        rows = system.take(wanted)
+        phase_responses = (modal_segments(rows, b[wanted], accelerating),
+                           modal_segments(rows, b[wanted], braking))
+
+        def evaluate(local: np.ndarray, coast: FloatArray
+                     ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
+            case = wanted[local]
+            found = largest_combination(system.take(case), b[case],
+                                        cycles.excitation(case, coast), w[case], c[case],
+                                        window[case])
+            slope = combination_slope(found, local, cycles.start_of_braking(case, coast),
+                                      window[case], w[case], c[case], braking,
+                                      phase_responses)
+            return np.abs(found.value), slope, (found.value, found.t_max)
+
         omega = np.max(system.natural_frequencies_rad_s[wanted], axis=1)
-        step = 2 * np.pi / omega / GRID_PER_PERIOD
-        counts = np.clip(np.ceil((high[wanted] - low[wanted]) / step), 1, GRID_MAX)
-        counts = counts.astype(np.intp) + 1
-        g_case = np.repeat(wanted, counts)
-        g_coast = np.concatenate([np.linspace(lo, hi, k) for lo, hi, k in
-                                  zip(low[wanted], high[wanted], counts, strict=True)])
-        grid = evaluate(g_case, g_coast)
-        magnitude = np.abs(grid.value)
-        rows_case.append(g_case)
-        rows_coast.append(g_coast)
-        rows_value.append(grid.value)
-        rows_time.append(grid.t_max)
-        best = np.zeros(n)
-        np.maximum.at(best, g_case, magnitude)
-        # interior grid maxima (≥ both neighbours of the same case) near the best
-        same_left = np.r_[False, g_case[1:] == g_case[:-1]]
-        same_right = np.r_[g_case[:-1] == g_case[1:], False]
-        left = np.r_[-np.inf, magnitude[:-1]]
-        right = np.r_[magnitude[1:], -np.inf]
-        peak = (same_left & same_right & (magnitude >= left) & (magnitude >= right)
-                & (magnitude >= best[g_case] * (1 - REFINE_WITHIN)))
-        k = np.flatnonzero(peak)
-        lo, mid, hi = [g_coast[k - 1]], [g_coast[k]], [g_coast[k + 1]]
-        f_lo, f_mid, f_hi = [magnitude[k - 1]], [magnitude[k]], [magnitude[k + 1]]
-        b_case = [g_case[k]]
-        # a grid maximum at an end of the range: halve towards the end until a point
-        # rises above both (a bracket) or the end itself is the maximum
-        first, last = ~same_left, ~same_right
-        edge = np.flatnonzero((first | last) & ~(first & last)
-                              & (magnitude >= best[g_case] * (1 - REFINE_WITHIN)))
-        inward = np.where(first[edge], edge + 1, edge - 1)
-        edge = edge[magnitude[edge] >= magnitude[inward]]
-        inward = np.where(first[edge], edge + 1, edge - 1)
-        found_edge = _edge_brackets(evaluate, g_case[edge], g_coast[edge], magnitude[edge],
-                                    g_coast[inward], magnitude[inward])
-        e_case, e_coast, e_value, e_time, brackets = found_edge
-        rows_case.append(e_case)
-        rows_coast.append(e_coast)
-        rows_value.append(e_value)
-        rows_time.append(e_time)
-        for part, extra in zip((b_case, lo, mid, hi, f_lo, f_mid, f_hi), brackets,
-                               strict=True):
-            part.append(extra)
-        b_case, lo, mid, hi, f_lo, f_mid, f_hi = (np.concatenate(x) for x in (
-            b_case, lo, mid, hi, f_lo, f_mid, f_hi))
-        if b_case.size:
-            r_case, r_coast, r_value, r_time = _refine(evaluate, b_case, lo, mid, hi, f_lo,
-                                                       f_mid, f_hi)
-            rows_case.append(r_case)
-            rows_coast.append(r_coast)
-            rows_value.append(r_value)
-            rows_time.append(r_time)
-    all_case = np.concatenate(rows_case)
-    all_value = np.concatenate(rows_value)
-    all_coast = np.concatenate(rows_coast)
-    all_time = np.concatenate(rows_time)
-    # the shortest t_B of the values within the tie tolerance of the largest
-    top = np.zeros(n)
-    np.maximum.at(top, all_case, np.abs(all_value))
-    qualifies = np.abs(all_value) >= top[all_case] * (1 - TIE_TOLERANCE)
-    order = np.lexsort((all_coast, ~qualifies, all_case))
-    first = np.ones(order.size, dtype=bool)
-    first[1:] = all_case[order][1:] != all_case[order][:-1]
-    chosen = order[first]
-    value, coast_out, time_out = np.zeros(n), np.zeros(n), np.zeros(n)
-    value[all_case[chosen]] = all_value[chosen]
-    coast_out[all_case[chosen]] = all_coast[chosen]
-    time_out[all_case[chosen]] = all_time[chosen]
+        periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+        local_listed = np.repeat(np.arange(wanted.size), [listed[i].size for i in wanted])
+        top = largest_over_coast_time(
+            evaluate, low[wanted], high[wanted], periods, COAST_TIME_TOLERANCE_S,
+            listed=(local_listed, np.concatenate([listed[i] for i in wanted])))
+        value[wanted], time_out[wanted] = top.kept
+        coast_out[wanted] = top.coast_time_s
     return CombinationSweep(value=value, coast_time_s=coast_out, t_max=time_out)
 
 
-EDGE_HALVINGS = 10
-"""Halvings at most towards an end of the coast-time range whose grid value is a maximum
-(then the maximum lies within 2⁻¹⁰ of a grid step of the end, the end a candidate)."""
+def combination_slope(found: CombinationPeak, case: np.ndarray, start_of_braking: FloatArray,
+                      t_end: FloatArray, weights: FloatArray, excitation_weight: FloatArray,
+                      braking: Excitation,
+                      phase_responses: tuple[ModalSegments, ModalSegments]) -> FloatArray:
+    """The slope over t_B of f = max_t |T(t; t_B)| at the maximiser ``found`` (rows; the
+    module docstring): 0 before the braking starts, w·u̇_a(t*) from it on,
+    w·u̇_d(t_end − D) + c·ḋ(t_end − D) at the window's end. ``case`` each row's case in
+    ``braking`` (the braking phase d) and ``phase_responses`` (u_a, u_d of each case)."""
+    t = found.t_max
+    at_end = t >= t_end - KNOT_TOLERANCE * (1 + t_end)
+    moving = ~at_end & (t >= start_of_braking - KNOT_TOLERANCE * (1 + start_of_braking))
+    slope = np.zeros(t.size)
+    accelerating_response, braking_response = phase_responses
+    rows = np.flatnonzero(moving)
+    if rows.size:
+        u_dot = rate_at(accelerating_response, case[rows], t[rows])
+        slope[rows] = np.einsum("ij,ij->i", weights[rows], u_dot)
+    rows = np.flatnonzero(at_end)
+    if rows.size:
+        tau = t_end[rows] - start_of_braking[rows]
+        u_dot = rate_at(braking_response, case[rows], tau)
+        slope[rows] = (np.einsum("ij,ij->i", weights[rows], u_dot)
+                       + excitation_weight[rows] * _slope_at(braking.take(case[rows]), tau))
+    return np.sign(found.value) * slope
 
 
-def _edge_brackets(evaluate, case: np.ndarray, end: FloatArray, f_end: FloatArray,
-                   inner: FloatArray, f_inner: FloatArray):
-    """For grid maxima at an end of the range (|value| at the end ≥ at its neighbour
-    ``inner``): the midpoint, halved towards the end while it lies below the end, until it
-    rises above both (a bracket end < m < inner, either order). Returns the points
-    evaluated (cases, t_B, signed values, times) and the brackets (case, low, middle,
-    high, |value| at each)."""
-    cases, coasts, values, times = [np.zeros(0, dtype=np.intp)], [np.zeros(0)], [
-        np.zeros(0)], [np.zeros(0)]
-    brackets: list[list[np.ndarray]] = [[] for _ in range(7)]
-    other, f_other = inner.copy(), f_inner.copy()
-    active = np.arange(case.size)
-    for _ in range(EDGE_HALVINGS):
-        if active.size == 0:
-            break
-        middle = 0.5 * (end[active] + other[active])
-        found = evaluate(case[active], middle)
-        f = np.abs(found.value)
-        cases.append(case[active])
-        coasts.append(middle)
-        values.append(found.value)
-        times.append(found.t_max)
-        rises = f >= f_end[active]
-        k = active[rises]
-        low_end = end[k] < other[k]
-        for target, value in zip(brackets, (
-                case[k], np.where(low_end, end[k], other[k]), middle[rises],
-                np.where(low_end, other[k], end[k]),
-                np.where(low_end, f_end[k], f_other[k]), f[rises],
-                np.where(low_end, f_other[k], f_end[k])), strict=True):
-            target.append(value)
-        other[active[~rises]], f_other[active[~rises]] = middle[~rises], f[~rises]
-        active = active[~rises]
-    bracket = [np.concatenate(b) if b else np.zeros(0) for b in brackets]
-    bracket[0] = bracket[0].astype(np.intp)
-    return (np.concatenate(cases), np.concatenate(coasts), np.concatenate(values),
-            np.concatenate(times), bracket)
-
-
-def _refine(evaluate, case: np.ndarray, low: FloatArray, middle: FloatArray,
-            high: FloatArray, f_low: FloatArray, f_middle: FloatArray, f_high: FloatArray
-            ) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray]:
-    """The largest |value| in each bracket low < middle < high (|value| at middle at least
-    at both ends) by successive parabolic interpolation, a golden-section step where the
-    parabola's vertex is unusable; a bracket is settled once it is narrower than
-    `COAST_TIME_TOLERANCE_S` or the parabola promises less than `VALUE_TOLERANCE` of the
-    value. Every point evaluated is returned (cases, t_B, signed values, times)."""
-    a, m, b = low.copy(), middle.copy(), high.copy()
-    fa, fm, fb = f_low.copy(), f_middle.copy(), f_high.copy()
-    cases, coasts, values, times = [], [], [], []
-    active = np.arange(case.size)
-    for _ in range(REFINE_ITERATIONS):
-        if active.size == 0:
-            break
-        xa, xm, xb = a[active], m[active], b[active]
-        ya, ym, yb = fa[active], fm[active], fb[active]
-        left, right = xm - xa, xb - xm
-        p = left**2 * (ym - yb) - right**2 * (ym - ya)
-        q = left * (ym - yb) + right * (ym - ya)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            vertex = xm - 0.5 * p / q
-            # the parabola's value at its vertex over the middle's
-            gain = np.where(q > 0, (0.5 * p / q) ** 2 * q / (left * right * (xb - xa)), 0.0)
-        usable = (q > 0) & (vertex > xa) & (vertex < xb) & np.isfinite(vertex)
-        golden = np.where(right > left, xm + (1 - GOLDEN) * right, xm - (1 - GOLDEN) * left)
-        trial = np.where(usable & (np.abs(vertex - xm) > 0.25 * COAST_TIME_TOLERANCE_S),
-                         vertex, golden)
-        done = ((xb - xa) <= COAST_TIME_TOLERANCE_S) | (
-            usable & (gain <= VALUE_TOLERANCE * np.maximum(ym, 1e-300)))
-        go = ~done
-        active, trial = active[go], trial[go]
-        if active.size == 0:
-            break
-        found = evaluate(case[active], trial)
-        f = np.abs(found.value)
-        cases.append(case[active])
-        coasts.append(trial)
-        values.append(found.value)
-        times.append(found.t_max)
-        xm = m[active]
-        better = f >= fm[active]
-        below = trial < xm
-        # better: the trial becomes the middle, the old middle an end; else an end
-        new_a = np.where(better, np.where(below, a[active], xm), np.where(below, trial,
-                                                                            a[active]))
-        new_fa = np.where(better, np.where(below, fa[active], fm[active]),
-                          np.where(below, f, fa[active]))
-        new_b = np.where(better, np.where(below, xm, b[active]), np.where(below, b[active],
-                                                                            trial))
-        new_fb = np.where(better, np.where(below, fm[active], fb[active]),
-                          np.where(below, fb[active], f))
-        m[active] = np.where(better, trial, xm)
-        fm[active] = np.where(better, f, fm[active])
-        a[active], fa[active], b[active], fb[active] = new_a, new_fa, new_b, new_fb
-    if not cases:
-        empty = np.zeros(0)
-        return np.zeros(0, dtype=np.intp), empty, empty, empty
-    return (np.concatenate(cases), np.concatenate(coasts), np.concatenate(values),
-            np.concatenate(times))
+def _slope_at(phase: Excitation, tau: FloatArray) -> FloatArray:
+    """ṡ(τ) of each case's phase (0 before its first knot; right-continuous)."""
+    k = np.sum(phase.t_knots <= tau[:, None], axis=1) - 1
+    inside = k >= 0
+    return np.where(inside, phase.slopes[np.arange(tau.size), np.maximum(k, 0)], 0.0)
 
 
 def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepSettings],
