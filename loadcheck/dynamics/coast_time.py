@@ -59,11 +59,13 @@ COARSE_PER_PERIOD = 4
 lies within a quarter period of both its ends, where a smooth branch is concave and the
 tangents at the ends bound it."""
 
-PROMISING = 1e-2
-"""A t_B interval is searched further only if a straight line along f's slope at one of
-its ends, over the interval's width, comes within this fraction of the best value found
-(for f concave there an upper bound; 1 % keeps a wide margin for the curvature): the
-global maximum lies 1e-9 or less below the best, local maxima further below cannot win."""
+PROMISING = 1e-3
+"""An interval or bracket of t_B is searched further only if f could come within this
+fraction of the best value found there: on one smooth branch (concave within a quarter
+period of its crest) the tangents at its ends bound it, where f' goes from + to −, and
+otherwise its larger end value does; 0.1 % is the margin for branches that are not quite
+concave (several modes, damping). Kinked intervals are judged by `_reach`, the tangent at
+either end extrapolated across them."""
 
 GRID_MAX = 4000
 """Grid points at most per case (ranges longer than that get a coarser grid)."""
@@ -320,53 +322,92 @@ def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatA
               g_lo: FloatArray, g_hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray,
               tolerance_s: float
               ) -> tuple[FloatArray, FloatArray, FloatArray, tuple[np.ndarray, ...]]:
-    """The zero of f' in each bracket lo < hi (f' ≥ 0 at lo, ≤ 0 at hi, not both 0) by the
-    Illinois variant of regula falsi, a bisection where an end's slope is 0; a bracket is
-    settled at ``tolerance_s`` (or 1e-12 relative width) on its width or on a step. Returns
-    the last point of each (t_B, f, f', the kept rows)."""
-    lo, hi, g_lo, g_hi, f_lo, f_hi = (a.copy() for a in (lo, hi, g_lo, g_hi, f_lo, f_hi))
-    side = np.zeros(case.size, dtype=int)
+    """The zero of f' in each bracket lo < hi (f' ≥ 0 at lo, ≤ 0 at hi, not both 0): the
+    maximum of the cubic through f and f' at both ends (Hermite) while that is well
+    conditioned and the last step did not keep the same end again, else the Illinois
+    variant of regula falsi on f', a bisection where an end's slope is 0. A bracket is
+    settled at ``tolerance_s`` (or 1e-12 relative width) on its width, or once the next
+    step from a sloped bracket would move less (both steps converge superlinearly).
+    Returns the last point of each (t_B, f, f', the kept rows)."""
+    state = _Bracket(lo.copy(), hi.copy(), g_lo.copy(), g_hi.copy(), g_lo.copy(),
+                     g_hi.copy(), f_lo.copy(), f_hi.copy(), np.zeros(case.size, dtype=int))
     x = lo.copy()
     value_x = np.zeros(case.size)
     slope_x = np.zeros(case.size)
     kept_x: tuple[np.ndarray, ...] | None = None
     active = np.arange(case.size)
-    for iteration in range(ITERATIONS):
+    trial = state.next_trial(active)
+    for _ in range(ITERATIONS):
         if active.size == 0:
             break
-        a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            trial = (a * gb - bb * ga) / (gb - ga)
-        trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
         v, g, k = evaluate(case[active], trial)
         if kept_x is None:
             kept_x = tuple(np.zeros((case.size, *part.shape[1:]), dtype=part.dtype)
                            for part in k)
         for target, part in zip(kept_x, k, strict=True):
             target[active] = part
-        moved = np.abs(trial - x[active])
         x[active], value_x[active], slope_x[active] = trial, v, g
+        state.update(active, trial, v, g)
+        trial = state.next_trial(active)
+        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(x[active])))
+        done = (state.hi[active] - state.lo[active] <= settled) | (
+            (np.abs(trial - x[active]) <= settled) & (state.g_lo[active] != 0)
+            & (state.g_hi[active] != 0))
+        active, trial = active[~done], trial[~done]
+    assert kept_x is not None
+    return x, value_x, slope_x, kept_x
+
+
+@dataclass
+class _Bracket:
+    """Brackets of f' = 0 being refined: ends, f' there (Illinois-halved and true), f there,
+    and which end the last step replaced (1 low, −1 high, 0 none or a flat point)."""
+
+    lo: FloatArray
+    hi: FloatArray
+    g_lo: FloatArray
+    g_hi: FloatArray
+    true_lo: FloatArray
+    true_hi: FloatArray
+    f_lo: FloatArray
+    f_hi: FloatArray
+    side: np.ndarray
+    repeated: np.ndarray | None = None
+
+    def next_trial(self, active: np.ndarray) -> FloatArray:
+        a, b, ga, gb = self.lo[active], self.hi[active], self.g_lo[active], self.g_hi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            secant = (a * gb - b * ga) / (gb - ga)
+        secant = np.where((secant > a) & (secant < b), secant, 0.5 * (a + b))
+        cubic = _hermite_top(a, b, self.f_lo[active], self.f_hi[active],
+                             self.true_lo[active], self.true_hi[active])
+        repeated = (np.zeros(active.size, dtype=bool) if self.repeated is None
+                    else self.repeated[active])
+        return np.where(np.isfinite(cubic) & ~repeated, cubic, secant)
+
+    def update(self, active: np.ndarray, trial: FloatArray, v: FloatArray,
+               g: FloatArray) -> None:
+        ga, gb = self.g_lo[active], self.g_hi[active]
         # a flat point (f' = 0: the maximiser does not move with t_B) replaces the flat
         # end; between two sloped ends the lower one
         flat = g == 0
-        to_left = (g > 0) | (flat & ((ga == 0) | ((gb != 0) & (f_lo[active] <= f_hi[active]))))
+        to_left = (g > 0) | (flat & ((ga == 0) | ((gb != 0)
+                                                 & (self.f_lo[active] <= self.f_hi[active]))))
         # Illinois: halve the stale end's slope when the same end is kept twice
         keep_side = np.where(to_left, 1, -1)
-        stale = (side[active] == keep_side) & ~flat
-        lo[active] = np.where(to_left, trial, a)
-        g_lo[active] = np.where(to_left, g, np.where(stale, ga / 2, ga))
-        f_lo[active] = np.where(to_left, v, f_lo[active])
-        hi[active] = np.where(to_left, bb, trial)
-        g_hi[active] = np.where(to_left, np.where(stale, gb / 2, gb), g)
-        f_hi[active] = np.where(to_left, f_hi[active], v)
-        side[active] = np.where(flat, 0, keep_side)
-        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))
-        done = hi[active] - lo[active] <= settled
-        if iteration:  # a secant step below the tolerance: superlinear, so converged
-            done |= (moved <= settled) & ~flat & (ga != 0) & (gb != 0)
-        active = active[~done]
-    assert kept_x is not None
-    return x, value_x, slope_x, kept_x
+        stale = (self.side[active] == keep_side) & ~flat
+        if self.repeated is None:
+            self.repeated = np.zeros(self.lo.size, dtype=bool)
+        self.repeated[active] = stale
+        self.lo[active] = np.where(to_left, trial, self.lo[active])
+        self.hi[active] = np.where(to_left, self.hi[active], trial)
+        self.g_lo[active] = np.where(to_left, g, np.where(stale, ga / 2, ga))
+        self.g_hi[active] = np.where(to_left, np.where(stale, gb / 2, gb), g)
+        self.true_lo[active] = np.where(to_left, g, self.true_lo[active])
+        self.true_hi[active] = np.where(to_left, self.true_hi[active], g)
+        self.f_lo[active] = np.where(to_left, v, self.f_lo[active])
+        self.f_hi[active] = np.where(to_left, self.f_hi[active], v)
+        self.side[active] = np.where(flat, 0, keep_side)
 
 
 Evaluate = Callable[[np.ndarray, np.ndarray], tuple[Peak, FloatArray, FloatArray]]
@@ -427,6 +468,25 @@ def coast_time_problem(
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     return n_cases, low, high, periods, evaluate
+
+
+def _hermite_top(a: FloatArray, b: FloatArray, f_a: FloatArray, f_b: FloatArray,
+                 g_a: FloatArray, g_b: FloatArray) -> FloatArray:
+    """The maximum in (a, b) of the cubic with f and f' given at both ends (nan where it
+    has none inside, an end's slope is 0, or rounding of f would decide it: the slopes'
+    change over the bracket under 1e-8 of f)."""
+    h = b - a
+    delta = f_b - f_a
+    # p'(s)·… = 3C·s² + 2B·s + g_a·h on s = (t − a)/h; its root where p'' < 0
+    c3 = 3 * ((g_a + g_b) * h - 2 * delta)
+    b2 = 2 * (3 * delta - (2 * g_a + g_b) * h)
+    c0 = g_a * h
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = b2**2 - 4 * c3 * c0
+        s = 2 * c0 / (np.sqrt(disc) - b2)
+    usable = ((disc >= 0) & (s > 0) & (s < 1) & (g_a != 0) & (g_b != 0)
+              & (np.abs(g_a - g_b) * h > 1e-8 * np.maximum(f_a, f_b)))
+    return np.where(usable, a + s * h, np.nan)
 
 
 def rate_at(table: ModalSegments, case: np.ndarray, t: FloatArray) -> FloatArray:

@@ -59,10 +59,10 @@ from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
 from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
 
-COAST_TIME_TOLERANCE_S = 1e-8
+COAST_TIME_TOLERANCE_S = 1e-6
 """A bracket of t_B narrower than this (absolute, seconds) is settled; at a smooth maximum
-the value is then off by about ½·f·(ω·1e-8)², far below rounding (only the value is kept,
-no simultaneous coordinate)."""
+the value is then off by about ½·(ω·1e-6)² of it, 5e-11 at ω = 10 rad/s (only the value
+is kept, no simultaneous coordinate, unlike `coast_time.COAST_TIME_TOLERANCE_S`)."""
 KNOT_TOLERANCE = 1e-12
 """t* within this·(1 + t) seconds of the start of braking D or of the window's end t_end
 counts as there (module docstring: the slope's three places)."""
