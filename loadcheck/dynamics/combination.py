@@ -43,7 +43,7 @@ differences (`test_combination`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -184,6 +184,14 @@ class SlewingCycles:
         return accelerating, acceleration_phase(self.profile, speed,
                                                 self.deceleration_rad_s2[case], jerk)
 
+    def take(self, case: np.ndarray) -> SlewingCycles:
+        """The cycles of the cases at ``case``."""
+        jerk, braking = self.jerk_time_s, self.deceleration_rad_s2
+        return SlewingCycles(self.profile, self.speed_rad_s[case],
+                             self.acceleration_rad_s2[case],
+                             None if jerk is None else jerk[case],
+                             None if braking is None else braking[case])
+
     def start_of_braking(self, case: np.ndarray, coast_time_s: FloatArray) -> FloatArray:
         """D = t_a + t_B."""
         return self.speed_rad_s[case] / self.acceleration_rad_s2[case] + coast_time_s
@@ -223,22 +231,13 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
 
     wanted = np.flatnonzero(searched & (high > low))
     if wanted.size:
-        # u_a and u_d, the responses to the acceleration and the braking phase alone
-        accelerating, braking = cycles.phases(wanted)
-        rows = system.take(wanted)
-        phase_responses = (modal_segments(rows, b[wanted], accelerating),
-                           modal_segments(rows, b[wanted], braking))
+        problem = combination_problem(system.take(wanted), b[wanted], cycles.take(wanted),
+                                      w[wanted], c[wanted], window[wanted])
 
         def evaluate(local: np.ndarray, coast: FloatArray
                      ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
-            case = wanted[local]
-            found = largest_combination(system.take(case), b[case],
-                                        cycles.excitation(case, coast), w[case], c[case],
-                                        window[case])
-            slope = combination_slope(found, local, cycles.start_of_braking(case, coast),
-                                      window[case], w[case], c[case], braking,
-                                      phase_responses)
-            return np.abs(found.value), slope, (found.value, found.t_max)
+            found, magnitude, slope = problem(local, coast)
+            return magnitude, slope, (found.value, found.t_max)
 
         omega = np.max(system.natural_frequencies_rad_s[wanted], axis=1)
         periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
@@ -249,6 +248,33 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
         value[wanted], time_out[wanted] = top.kept
         coast_out[wanted] = top.coast_time_s
     return CombinationSweep(value=value, coast_time_s=coast_out, t_max=time_out)
+
+
+def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCycles,
+                        weights: FloatArray, excitation_weight: FloatArray,
+                        t_end: FloatArray
+                        ) -> Callable[[np.ndarray, FloatArray],
+                                      tuple[CombinationPeak, FloatArray, FloatArray]]:
+    """f for rows (case, t_B) of a batch (one system per case, arrays (n,) or (n, n_dof)):
+    the largest |w·q + c·φ̈| over [0, t_end] (`CombinationPeak`), its magnitude and its
+    slope over t_B by the envelope theorem (module docstring)."""
+    # u_a and u_d, the responses to the acceleration and the braking phase alone
+    every = np.arange(cycles.speed_rad_s.size)
+    accelerating, braking = cycles.phases(every)
+    phase_responses = (modal_segments(system, load, accelerating),
+                       modal_segments(system, load, braking))
+
+    def evaluate(case: np.ndarray, coast: FloatArray
+                 ) -> tuple[CombinationPeak, FloatArray, FloatArray]:
+        found = largest_combination(system.take(case), load[case],
+                                    cycles.excitation(case, coast), weights[case],
+                                    excitation_weight[case], t_end[case])
+        slope = combination_slope(found, case, cycles.start_of_braking(case, coast),
+                                  t_end[case], weights[case], excitation_weight[case],
+                                  braking, phase_responses)
+        return found, np.abs(found.value), slope
+
+    return evaluate
 
 
 def combination_slope(found: CombinationPeak, case: np.ndarray, start_of_braking: FloatArray,

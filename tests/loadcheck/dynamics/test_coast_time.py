@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
-from loadcheck.dynamics.coast_time import worst_coast_time
+from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
 from .coast_time_reference import grid_search
@@ -146,3 +146,43 @@ def test_the_search_that_stops_early_gives_the_factors_of_the_whole_grid(profile
     direct = peak_abs(system, load, s, dof, 60.0)
     np.testing.assert_allclose(np.abs(direct.value), ours, rtol=1e-14)
     assert found.evaluations < 0.7 * whole.evaluations
+
+
+# --- The slope of f(t_B) = max_t |q_k(t; t_B)| that the one t_B search runs on ----------
+
+@pytest.mark.parametrize(("profile", "zeta", "deceleration", "dof"), [
+    ("rectangular", 0.0, None, STRUCTURE), ("jerk_limited", 0.0, None, STRUCTURE),
+    ("rectangular", 0.05, None, STRUCTURE), ("rectangular", 0.0, 0.0045, STRUCTURE),
+    ("jerk_limited", 0.03, 0.0017, LOAD),
+])
+def test_the_slope_over_t_b_is_the_finite_difference(profile, zeta, deceleration, dof,
+                                                    random_model):
+    """f' = sign(q_k(t*))·u̇_k(t* − D) (envelope theorem) against the central difference
+    of f at random t_B away from kinks (t* on one branch over ±h, both one-sided
+    differences alike), with braking at the acceleration's rate and at another."""
+    rng = np.random.default_rng(7 + len(profile) + int(100 * zeta) + dof)
+    cases = [random_model(rng) for _ in range(40)]
+    get = lambda k: np.array([c[k] for c in cases])  # noqa: E731
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+    braking = None if deceleration is None else np.full(40, deceleration)
+    *_, problem = coast_time_problem(system, p.load_vector(get("radius_m")), profile,
+                                     get("speed_rad_s"), get("acceleration_rad_s2"), jerk,
+                                     0.0, 20.0, dof, 60.0, braking)
+    h = 1e-5
+    case = np.arange(40)
+    coast = rng.uniform(h, 20.0, 40)
+    peak, f, slope = problem(case, coast)
+    up, f_up, _ = problem(case, coast + h)
+    down, f_down, _ = problem(case, coast - h)
+    central = (f_up - f_down) / (2 * h)
+    omega = np.max(system.natural_frequencies_rad_s, axis=1)
+    one_branch = ((np.abs(up.t_max - peak.t_max) <= 1.5 * h)
+                  & (np.abs(down.t_max - peak.t_max) <= 1.5 * h)
+                  & (np.abs((f_up - f) - (f - f_down)) <= 1e-3 * omega * f * h))
+    assert np.count_nonzero(one_branch) >= 30
+    k = one_branch
+    np.testing.assert_array_less(np.abs(slope[k] - central[k]),
+                                 1e-6 * omega[k] * f[k] + 1e-4 * np.abs(central[k]))

@@ -15,6 +15,7 @@ from scipy.integrate import solve_ivp
 from loadcheck.dynamics import modal_system, response, slewing_acceleration
 from loadcheck.dynamics.combination import (
     SlewingCycles,
+    combination_problem,
     combination_sweep,
     largest_combination,
 )
@@ -186,3 +187,114 @@ def test_batch_does_not_change_a_case():
                                     weights, c, WINDOW_S)
         assert alone.value[0] == pytest.approx(batch.value[i], rel=1e-12)
         assert alone.t_max[0] == pytest.approx(batch.t_max[i], abs=1e-9)
+
+
+# --- The slope of f(t_B) = max_t |T(t; t_B)| and the one t_B search (issues 20, 23) ------
+# f' by the envelope theorem (`combination_problem`) against central finite differences,
+# and `combination_sweep`'s continuous search against brute force over t_B.
+
+SLOPE_SETTINGS = [  # profile, jerk time, damping ratio, deceleration (None: = acceleration)
+    ("rectangular", None, 0.0, None),
+    ("jerk_limited", 1.5, 0.0, None),
+    ("rectangular", None, 0.04, None),
+    ("rectangular", None, 0.0, 0.0035),  # braking faster than accelerating
+    ("jerk_limited", 1.0, 0.02, 0.0013),  # … slower, damped
+]
+SPEED, ACCELERATION = 0.01, 0.002  # t_a = 5 s
+
+
+def _torque_problem(profile, jerk, zeta, deceleration, direct, window, n):
+    p, system, load, weights = two_mass(zeta)
+    c = direct - p.structure_mass_kg[0] * RADIUS_M**2
+    cycles = SlewingCycles(profile, np.full(n, SPEED), np.full(n, ACCELERATION),
+                           None if jerk is None else np.full(n, jerk),
+                           None if deceleration is None else np.full(n, deceleration))
+    problem = combination_problem(system.take(np.zeros(n, dtype=np.intp)),
+                                  np.repeat(load, n, axis=0), cycles,
+                                  np.tile(weights, (n, 1)), np.full(n, c), np.full(n, window))
+    omega = float(np.max(system.natural_frequencies_rad_s))
+    return problem, cycles, omega
+
+
+def test_the_slope_over_t_b_is_the_finite_difference():
+    """At random t_B away from kinks (the maximiser on one branch over ±h, both one-sided
+    differences alike), f' equals the central difference of f, in all three places of
+    the maximiser: before the braking starts (f' = 0), from it on (crests and φ̈'s moving
+    knots) and at the window's end (a window that ends during or just after braking)."""
+    rng = np.random.default_rng(2023)
+    h = 1e-5
+    places = {"before": 0, "moving": 0, "end": 0}
+    for profile, jerk, zeta, deceleration in SLOPE_SETTINGS:
+        braking_time = SPEED / (deceleration or ACCELERATION)
+        for direct, window, longest in (
+                (4e6, WINDOW_S, 8.0), (4e7, WINDOW_S, 8.0),
+                # windows that end during braking: the maximiser at the end (the braking
+                # from D to the end growing with t_B) for a part of the t_B
+                (1e6, 5.0 + 3.0 + 0.5 * braking_time, 3.0),
+                (4e7, 5.0 + 3.0 + 0.5 * braking_time, 3.0)):
+            n = 40
+            coast = rng.uniform(h, longest, n)
+            problem, cycles, omega = _torque_problem(profile, jerk, zeta, deceleration,
+                                                     direct, window, n)
+            case = np.arange(n)
+            found, f, slope = problem(case, coast)
+            up, f_up, _ = problem(case, coast + h)
+            down, f_down, _ = problem(case, coast - h)
+            central = (f_up - f_down) / (2 * h)
+            right, left = (f_up - f) / h, (f - f_down) / h
+            start = cycles.start_of_braking(case, coast)
+            place = np.where(found.t_max >= window - 1e-9, "end",
+                             np.where(found.t_max >= start - 1e-9, "moving", "before"))
+            one_branch = ((np.abs(up.t_max - found.t_max) <= 1.5 * h)
+                          & (np.abs(down.t_max - found.t_max) <= 1.5 * h)
+                          & (np.abs(right - left) <= 1e-3 * omega * f))
+            scale = omega * f
+            for k in np.flatnonzero(one_branch):
+                assert abs(slope[k] - central[k]) <= 1e-6 * scale[k] + 1e-4 * abs(central[k]), (
+                    profile, place[k], coast[k], slope[k], central[k])
+                if place[k] == "before":
+                    assert slope[k] == 0.0
+                places[str(place[k])] += 1
+    assert all(count >= 5 for count in places.values()), places
+
+
+def _brute_force_sweep(problem, low, high, points=1601, fine=201):
+    """max over t_B of f on a dense grid, then a fine grid around each of its five highest
+    local maxima (and the ends)."""
+    coast = np.linspace(low, high, points)
+    _, f, _ = problem(np.zeros(points, dtype=np.intp), coast)
+    interior = np.flatnonzero((f[1:-1] >= f[:-2]) & (f[1:-1] >= f[2:])) + 1
+    best = interior[np.argsort(f[interior])[::-1][:5]]
+    top = f.max()
+    step = coast[1] - coast[0]
+    for k in best:
+        around = np.linspace(max(coast[k] - step, low), min(coast[k] + step, high), fine)
+        _, g, _ = problem(np.zeros(fine, dtype=np.intp), around)
+        top = max(top, g.max())
+    return top
+
+
+@pytest.mark.parametrize(("profile", "jerk", "zeta", "deceleration"), SLOPE_SETTINGS)
+@pytest.mark.parametrize("direct", [4e6, 4e7])
+def test_the_continuous_sweep_against_brute_force_over_t_b(profile, jerk, zeta,
+                                                           deceleration, direct):
+    """`combination_sweep` (the one t_B search on the envelope theorem's slope) never
+    below a dense t_B grid refined around its highest maxima, and its value a true value:
+    the largest |T| over time at the t_B it reports."""
+    p, system, load, weights = two_mass(zeta)
+    c = direct - p.structure_mass_kg[0] * RADIUS_M**2
+    cycles = SlewingCycles(profile, np.array([SPEED]), np.array([ACCELERATION]),
+                           None if jerk is None else np.array([jerk]),
+                           None if deceleration is None else np.array([deceleration]))
+    listed = [np.array([0.0, 2.0, 4.0, 6.0, 8.0])]
+    found = combination_sweep(system, load, cycles, weights, np.array([c]),
+                              np.array([WINDOW_S]), listed, np.array([True]))
+    problem, _, _ = _torque_problem(profile, jerk, zeta, deceleration, direct, WINDOW_S, 1)
+    brute = _brute_force_sweep(problem, 0.0, 8.0)
+    ours = abs(found.value[0])
+    assert ours >= brute * (1 - 1e-9)
+    assert ours <= brute * (1 + 1e-5)  # the brute force resolves the top to ~1e-6
+    assert 0.0 <= found.coast_time_s[0] <= 8.0
+    again, _, _ = problem(np.zeros(1, dtype=np.intp), found.coast_time_s)
+    assert again.value[0] == pytest.approx(found.value[0], rel=1e-12)
+    assert again.t_max[0] == pytest.approx(found.t_max[0], abs=1e-9)
