@@ -22,18 +22,31 @@ does can rise above it between two samples: a + next to a 0, or a 0 next to a �
 a maximum too.
 
 The search (`largest_over_coast_time`) takes any evaluation (case, t_B) → (f, f', what the
-caller keeps). It samples f and f' on a grid of t_B finer than the fastest period,
-brackets every such sign change and refines it with the Illinois variant of regula falsi
-on f' = 0 (the secant on the exact slope: Newton's step would need f'', which the
-envelope theorem does not give; a bisection where an end's slope is 0); each evaluation
-is exact. The ends of the range are candidates too.
+caller keeps); each evaluation is exact, so every value reported is a true value at the
+t_B reported. It stops where the answer is known:
 
-It stops where the answer is known: the grid is first `COARSE_PER_PERIOD` per period,
-and an interval of it gets its midpoint (the `GRID_PER_PERIOD` grid) only where f could
-come within `PROMISING` of the best value found (extrapolated along the slope at either
-end); a bracket is refined only where the tangents at its ends could reach that far; a
-refinement ends at the caller's absolute tolerance on t_B (bracket width or step;
-`COAST_TIME_TOLERANCE_S` here).
+1. f and f' on a grid of `COARSE_PER_PERIOD` (4) points per period of the fastest mode
+   (and the caller's listed t_B). A crest inside an interval then lies within a quarter
+   period of both ends, where one smooth branch is concave: where f' goes from + to −
+   the tangents at the ends bound it, elsewhere the larger end value does (`_bound`).
+2. An interval is halved, twice at most (to `GRID_PER_PERIOD` = 16 per period), where
+   that bound comes within `PROMISING` of the best value found.
+3. Rounds: every bracket of f' from + to − (+ to 0, 0 to −) whose bound comes that close
+   is refined: the maximum of the cubic through f and f' at its ends (Hermite), Illinois
+   regula falsi on f' where the cubic keeps one end twice (Newton's step would need f'',
+   which the envelope theorem does not give), bisection where an end is flat; it ends at
+   the caller's absolute tolerance on t_B (`COAST_TIME_TOLERANCE_S` here), once the
+   bracket is that narrow or the next step would move less. An interval whose change of
+   f is far off the trapezoid of its end slopes (`KINK`) holds a kink, a second branch
+   that can carry a maximum of its own (two crests within one bracket: the refinement
+   finds one), and is halved while the tangent at either end could reach near the best.
+   The rounds end when no bracket or kinked interval is left (`KINK_ROUNDS` at most).
+4. Of values within `TIE_TOLERANCE` of the largest, the shortest t_B's crest (the best
+   point within a quarter period after it: its refined maximum).
+
+The bounds hold for smooth branches; a branch that rises above the others and falls
+back within one interval of the final grid, unseen at its ends, is missed, as on any
+grid (16 per period near the top).
 """
 
 from __future__ import annotations
@@ -244,7 +257,8 @@ def largest_over_coast_time(
         if bracket.size:
             points.insert(at, x, value_x, slope_x, kept_x, root=True)
 
-    row = _earliest_top_near(points.case, points.coast, points.value, periods, n_cases)
+    row = _earliest_top_near(points.case, points.coast, points.value, points.root,
+                             periods, n_cases)
     return CoastTimeTop(coast_time_s=points.coast[row], value=points.value[row],
                         kept=tuple(k[row] for k in points.kept), evaluations=evaluations)
 
@@ -530,21 +544,25 @@ def earliest_top_rows(case: np.ndarray, coast: FloatArray, value: FloatArray,
 
 
 def _earliest_top_near(case: np.ndarray, coast: FloatArray, value: FloatArray,
-                       periods: FloatArray, n_cases: int) -> np.ndarray:
-    """Per case the row of the largest value within a quarter period after the shortest
-    t_B whose value is within `TIE_TOLERANCE` of the largest (`earliest_top_rows`): the
-    earliest of equal crests, and of that crest's points the best (its refined maximum,
-    not a point on its flank within the tolerance of it)."""
+                       root: np.ndarray, periods: FloatArray, n_cases: int) -> np.ndarray:
+    """Per case the row of the shortest t_B whose value is within `TIE_TOLERANCE` of the
+    largest (`earliest_top_rows`), or, if a refined maximum (``root``) within a quarter
+    period after it qualifies too, of the best such: the earliest of equal crests, and of
+    that crest the refined maximum, not a point on its flank within the tolerance of it
+    (nor one that rounding favours where f is flat)."""
     first = earliest_top_rows(case, coast, value, n_cases)
     start = np.full(n_cases, np.inf)
     start[case[first]] = coast[first]
-    reach = np.minimum(periods / 4, np.inf)
-    inside = (coast >= start[case]) & (coast <= start[case] + reach[case])
-    rows = np.flatnonzero(inside)
+    top = _best_per_case(case, value, n_cases)
+    rows = np.flatnonzero(root & (value >= top[case] * (1 - TIE_TOLERANCE))
+                          & (coast >= start[case]) & (coast <= start[case] + periods[case] / 4))
     order = rows[np.lexsort((coast[rows], -value[rows], case[rows]))]
     pick = np.ones(order.size, dtype=bool)
     pick[1:] = case[order][1:] != case[order][:-1]
-    return order[pick]
+    out = np.full(n_cases, -1, dtype=np.intp)
+    out[case[first]] = first
+    out[case[order[pick]]] = order[pick]
+    return out
 
 
 def _argmax_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> np.ndarray:
