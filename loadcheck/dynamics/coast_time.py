@@ -223,15 +223,7 @@ def largest_over_coast_time(
         settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(points.coast[left])))
         open_ = (width > settled) & ~points.root[left] & ~points.root[left + 1]
         sign_change = ((g_a > 0) & (g_b <= 0)) | ((g_a >= 0) & (g_b < 0))
-        both = (g_a > 0) & (g_b < 0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            rise = np.where(both, (v_b - v_a - g_b * width) / np.where(both, g_a - g_b, 1.0),
-                            0.0)
-        # where the tangents at the ends meet; where one end is flat, the other's tangent
-        # across the interval
-        top = np.where(both, v_a + g_a * np.clip(rise, 0.0, width),
-                       np.maximum(v_a + g_a * width, v_b - g_b * width))
-        bracket = left[open_ & sign_change & (top >= points.near_best(left))]
+        bracket = left[open_ & sign_change & (_bound(points, left) >= points.near_best(left))]
         # a smooth branch changes by the trapezoid of its slopes (to (ω·width)²/12 of
         # it within a quarter period of a crest); f off that by far holds a kink
         trapezoid = 0.5 * (g_a + g_b) * width
@@ -312,8 +304,9 @@ class _Points:
 
 def _bound(points: _Points, left: np.ndarray) -> FloatArray:
     """The most f can reach in each interval on one smooth branch concave there (a crest
-    inside lies within a quarter period of both ends): where the tangents at the ends
-    meet if f' goes from + to −, else the larger end value."""
+    inside lies within a quarter period of both ends): where f' goes from + to −, where
+    the tangents at the ends meet; from + to 0 or 0 to − (a branch rising above a flat
+    one), the sloped end's tangent across the interval; else the larger end value."""
     g_a, g_b = points.slope[left], points.slope[left + 1]
     v_a, v_b = points.value[left], points.value[left + 1]
     width = points.coast[left + 1] - points.coast[left]
@@ -321,7 +314,10 @@ def _bound(points: _Points, left: np.ndarray) -> FloatArray:
     with np.errstate(divide="ignore", invalid="ignore"):
         rise = np.where(both, (v_b - v_a - g_b * width) / np.where(both, g_a - g_b, 1.0),
                         0.0)
-    return np.where(both, v_a + g_a * np.clip(rise, 0.0, width), np.maximum(v_a, v_b))
+    one = ((g_a > 0) & (g_b == 0)) | ((g_a == 0) & (g_b < 0))
+    return np.where(both, v_a + g_a * np.clip(rise, 0.0, width),
+                    np.where(one, np.maximum(v_a + g_a * width, v_b - g_b * width),
+                             np.maximum(v_a, v_b)))
 
 
 def _reach(points: _Points, left: np.ndarray) -> FloatArray:
