@@ -1,4 +1,6 @@
-"""The worst coast time t_B anywhere in a range, not only at listed values.
+"""The worst coast time t_B anywhere in a range, not only at listed values: one search
+for every quantity that is a largest magnitude over a fixed time window (the structure's
+x2, the hoist load's x1, the slewing-ring and drive torques of `combination`).
 
 For a slewing cycle φ̈(t) = a(t) − d(t − D), D = t_a + t_B (d the braking phase, = a
 unless the drive brakes at another rate), the response is q(t; t_B) = u_a(t) − u(t − D)
@@ -11,19 +13,40 @@ where its maximiser t* is unique its slope is (envelope theorem)
 
     f'(t_B) = sign(q_k(t*))·u̇_k(t* − D).
 
-Where the maximiser jumps from one peak to another, f' can only jump upwards (f is the
-upper envelope of smooth branches), so every interior local maximum of f lies where f'
-passes through zero from + to −. The search samples f and f' on a grid of t_B finer
-than the fastest period, brackets every such sign change and refines it with the
-Illinois variant of regula falsi on f' = 0 (the secant on the exact slope: Newton's
-step would need f'', which the envelope theorem does not give); each evaluation of f is
-an exact `peak_abs`. The ends of the range are candidates too.
+(A combination with the excitation has maxima at φ̈'s moving knots too; its slope is
+derived in `combination`.) Where the maximiser jumps from one branch to another, f' can
+only jump upwards (f is the upper envelope of branches smooth in t_B), so every interior
+local maximum of f lies where f' passes through zero from + to −. Where the maximiser
+does not depend on t_B (before the braking starts) f is flat, f' = 0, and a branch that
+does can rise above it between two samples: a + next to a 0, or a 0 next to a −, brackets
+a maximum too.
 
-It stops where the answer is known: the grid is first `COARSE_PER_PERIOD` per period,
-and an interval of it gets its midpoint (the `GRID_PER_PERIOD` grid) only where f could
-come within `PROMISING` of the best value found (extrapolated along the slope at either
-end); a bracket is refined only where the tangents at its ends could reach that far; a
-refinement ends at `COAST_TIME_TOLERANCE_S` on t_B (bracket width or step).
+The search (`largest_over_coast_time`) takes any evaluation (case, t_B) → (f, f', what the
+caller keeps); each evaluation is exact, so every value reported is a true value at the
+t_B reported. It stops where the answer is known:
+
+1. f and f' on a grid of `COARSE_PER_PERIOD` (4) points per period of the fastest mode
+   (and the caller's listed t_B). A crest inside an interval then lies within a quarter
+   period of both ends, where one smooth branch is concave: where f' goes from + to −
+   the tangents at the ends bound it, elsewhere the larger end value does (`_bound`).
+2. An interval is halved, twice at most (to `GRID_PER_PERIOD` = 16 per period), where
+   that bound comes within `PROMISING` of the best value found.
+3. Rounds: every bracket of f' from + to − (+ to 0, 0 to −) whose bound comes that close
+   is refined: the maximum of the cubic through f and f' at its ends (Hermite), Illinois
+   regula falsi on f' where the cubic keeps one end twice (Newton's step would need f'',
+   which the envelope theorem does not give), bisection where an end is flat; it ends at
+   the caller's absolute tolerance on t_B (`COAST_TIME_TOLERANCE_S` here), once the
+   bracket is that narrow or the next step would move less. An interval whose change of
+   f is far off the trapezoid of its end slopes (`KINK`) holds a kink, a second branch
+   that can carry a maximum of its own (two crests within one bracket: the refinement
+   finds one), and is halved while the tangent at either end could reach near the best.
+   The rounds end when no bracket or kinked interval is left (`KINK_ROUNDS` at most).
+4. Of values within `TIE_TOLERANCE` of the largest, the shortest t_B's crest (the best
+   point within a quarter period after it: its refined maximum).
+
+The bounds hold for smooth branches; a branch that rises above the others and falls
+back within one interval of the final grid, unseen at its ends, is missed, as on any
+grid (16 per period near the top).
 """
 
 from __future__ import annotations
@@ -34,24 +57,28 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 from loadcheck.dynamics.peaks import Peak, peak_abs
 from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
-from loadcheck.dynamics.response import response
 
 GRID_PER_PERIOD = 16
 """Coast-time grid points per period of the fastest mode where f could be near its top."""
 
-COARSE_PER_PERIOD = 8
-"""… and everywhere (every other point of the fine grid)."""
+COARSE_PER_PERIOD = 4
+"""… and everywhere (every fourth point of the fine grid): a crest inside an interval
+lies within a quarter period of both its ends, where a smooth branch is concave and the
+tangents at the ends bound it."""
 
-PROMISING = 1e-2
-"""A t_B interval is searched further only if a straight line along f's slope at one of
-its ends, over the interval's width, comes within this fraction of the best value found
-(for f concave there an upper bound; 1 % keeps a wide margin for the curvature): the
-global maximum lies 1e-9 or less below the best, local maxima further below cannot win."""
+PROMISING = 1e-3
+"""An interval or bracket of t_B is searched further only if f could come within this
+fraction of the best value found there: on one smooth branch (concave within a quarter
+period of its crest) the tangents at its ends bound it, where f' goes from + to −, and
+otherwise its larger end value does; 0.1 % is the margin for branches that are not quite
+concave (several modes, damping). Kinked intervals are judged by `_reach`, the tangent at
+either end extrapolated across them."""
 
 GRID_MAX = 4000
 """Grid points at most per case (ranges longer than that get a coarser grid)."""
@@ -69,11 +96,28 @@ flat (an error δ in t_B changes it by about ½·ω²·f·δ²), but the simulta
 @dataclass(frozen=True)
 class CoastTimeSearch:
     """Worst coast time per case and the peak there (a `Peak` of the batch); the
-    evaluations of f it took (`peak_abs` cases, the final one included)."""
+    evaluations of f it took (`peak_abs` cases)."""
 
     coast_time_s: FloatArray
     peak: Peak
     evaluations: int = 0
+
+
+Evaluation = Callable[[np.ndarray, FloatArray],
+                      tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]]
+"""Rows (case, t_B) → (f ≥ 0, its slope f' over t_B, the arrays the caller keeps: one row
+per input row, first axis)."""
+
+
+@dataclass(frozen=True)
+class CoastTimeTop:
+    """Per case the worst t_B found, f there and the caller's kept arrays there; the
+    evaluations it took (rows handed to the evaluation)."""
+
+    coast_time_s: FloatArray
+    value: FloatArray
+    kept: tuple[np.ndarray, ...]
+    evaluations: int
 
 
 def worst_coast_time(
@@ -97,95 +141,283 @@ def worst_coast_time(
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
     is wider (0: the relative width alone).
     """
-    n_cases, low, high, periods, evaluate = coast_time_problem(
+    _n_cases, low, high, periods, problem = coast_time_problem(
         system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
         coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    paths: list[str] = []
+
+    def evaluate(case: np.ndarray, coast: FloatArray
+                 ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
+        peak, value, slope = problem(case, coast)
+        paths.append(peak.solver)
+        return value, slope, (peak.t_max, peak.q, peak.q_dot, peak.value)
+
+    top = largest_over_coast_time(evaluate, low, high, periods, tolerance_s)
+    t_max, q, q_dot, value = top.kept
+    return CoastTimeSearch(coast_time_s=top.coast_time_s,
+                           peak=Peak(t_max, q, q_dot, value, solver=paths[0]),
+                           evaluations=top.evaluations)
+
+
+def largest_over_coast_time(
+    evaluate: Evaluation,
+    low: FloatArray,
+    high: FloatArray,
+    periods: FloatArray,
+    tolerance_s: float = COAST_TIME_TOLERANCE_S,
+    listed: tuple[np.ndarray, FloatArray] | None = None,
+) -> CoastTimeTop:
+    """Per case the t_B in [``low``, ``high``] with the largest f (module docstring), f
+    and f' from ``evaluate``; ``periods`` the fastest mode's period per case (inf: none);
+    ``listed`` (case, t_B) rows evaluated with the first grid, candidates like it. A
+    bracket is settled at ``tolerance_s`` (absolute) or 1e-12 relative width, whichever is
+    wider. Of values within `TIE_TOLERANCE` of the largest the shortest t_B is taken (of a
+    crest's points the best: `_earliest_top_near`)."""
+    n_cases = low.size
     evaluations = 0
 
-    def counted(case: np.ndarray, coast: np.ndarray) -> tuple[FloatArray, FloatArray]:
+    def counted(case: np.ndarray, coast: FloatArray
+                ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
         nonlocal evaluations
         evaluations += case.size
-        _, value, slope = evaluate(case, coast)
-        return value, slope
+        return evaluate(case, coast)
 
     span = high - low
     n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1,
-                          GRID_MAX // 2).astype(int)
+                          GRID_MAX // 4).astype(int)
     case = np.repeat(np.arange(n_cases), n_intervals + 1)
     offsets = np.concatenate([np.linspace(0.0, 1.0, n + 1) for n in n_intervals])
     coast = low[case] + span[case] * offsets
-    value, slope = counted(case, coast)
-    _argmax_per_case(case, value, n_cases)  # every case has a coast time
+    if listed is not None:
+        case = np.concatenate([case, listed[0]])
+        coast = np.concatenate([coast, listed[1]])
+        order = np.lexsort((coast, case))
+        case, coast = case[order], coast[order]
+        unique = np.r_[True, (case[1:] != case[:-1]) | (coast[1:] != coast[:-1])]
+        case, coast = case[unique], coast[unique]
+    points = _Points(case, coast, *counted(case, coast), n_cases)
+    _argmax_per_case(case, points.value, n_cases)  # every case has a coast time
+    finest = (span / n_intervals) / (GRID_PER_PERIOD // COARSE_PER_PERIOD) * (1 + 1e-9)
 
-    # the midpoints of the intervals where f could come near the best value
-    left = _interval_starts(case)
-    width = coast[left + 1] - coast[left]
-    reach = np.maximum(value[left] + np.abs(slope[left]) * width,
-                       value[left + 1] + np.abs(slope[left + 1]) * width)
-    best = _best_per_case(case, value, n_cases)
-    near = left[(reach >= best[case[left]] * (1 - PROMISING)) & (width > 0)]
-    if near.size:
-        middle = 0.5 * (coast[near] + coast[near + 1])
-        v, g = counted(case[near], middle)
-        order = np.lexsort((np.concatenate([coast, middle]),
-                            np.concatenate([case, case[near]])))
-        case = np.concatenate([case, case[near]])[order]
-        coast = np.concatenate([coast, middle])[order]
-        value = np.concatenate([value, v])[order]
-        slope = np.concatenate([slope, g])[order]
-        best = _best_per_case(case, value, n_cases)
+    # the midpoints of the intervals where f could come near the best value, halving
+    # down to the finest grid
+    for _level in range(LEVELS):
+        left = _interval_starts(points.case)
+        width = points.coast[left + 1] - points.coast[left]
+        near = left[(_bound(points, left) >= points.near_best(left))
+                    & (width > finest[points.case[left]])]
+        if near.size == 0:
+            break
+        middle = 0.5 * (points.coast[near] + points.coast[near + 1])
+        points.insert(points.case[near], middle, *counted(points.case[near], middle))
 
-    # brackets of f' from + to − whose tangents could reach near the best value
-    left = _interval_starts(case)
-    left = left[(slope[left] > 0) & (slope[left + 1] < 0)]
-    g_a, g_b = slope[left], slope[left + 1]
-    rise = (value[left + 1] - value[left] - g_b * (coast[left + 1] - coast[left])) / (g_a - g_b)
-    top = value[left] + g_a * np.maximum(rise, 0.0)  # where the tangents at the ends meet
-    index = left[top >= best[case[left]] * (1 - PROMISING)]
-    if index.size:
-        bracket_case = case[index]
-        lo, hi = coast[index].copy(), coast[index + 1].copy()
-        g_lo, g_hi = slope[index].copy(), slope[index + 1].copy()
-        side = np.zeros(index.size, dtype=int)
-        x = lo.copy()
-        value_x = np.zeros(index.size)
-        active = np.arange(index.size)
-        for iteration in range(ITERATIONS):
-            if active.size == 0:
-                break
-            a, bb, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
-            trial = (a * gb - bb * ga) / (gb - ga)
-            trial = np.where((trial > a) & (trial < bb), trial, 0.5 * (a + bb))
-            v, g = counted(bracket_case[active], trial)
-            moved = np.abs(trial - x[active])
-            x[active], value_x[active] = trial, v
-            left_side = g > 0
-            # Illinois: halve the stale end's slope when the same end is kept twice
-            keep_side = np.where(left_side, 1, -1)
-            stale = side[active] == keep_side
-            lo[active] = np.where(left_side, trial, a)
-            g_lo[active] = np.where(left_side, g, np.where(stale, ga / 2, ga))
-            hi[active] = np.where(left_side, bb, trial)
-            g_hi[active] = np.where(left_side, np.where(stale, gb / 2, gb), g)
-            side[active] = keep_side
-            settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(trial)))
-            done = (hi[active] - lo[active] <= settled) | (g == 0)
-            if iteration:  # a step below the tolerance: superlinear, so converged
-                done |= moved <= settled
-            active = active[~done]
-        # a refined maximum stands for its bracket: the bracket's ends (on its slopes,
-        # within the tie tolerance of it where f is flat) are no candidates of their own
-        candidate = np.ones(case.size, dtype=bool)
-        candidate[index] = candidate[index + 1] = False
-        best_coast = _earliest_top(np.concatenate([case[candidate], bracket_case]),
-                                   np.concatenate([coast[candidate], x]),
-                                   np.concatenate([value[candidate], value_x]), n_cases)
-    else:
-        best_coast = _earliest_top(case, coast, value, n_cases)
+    # brackets of f' from + to − (or + to 0, 0 to −: a branch rising above a flat one)
+    # whose tangents could reach near the best value, refined; intervals where f is no
+    # single smooth branch (a kink: the maximiser moved to another branch) halved
+    for _round in range(KINK_ROUNDS):
+        left = _interval_starts(points.case)
+        c = points.case[left]
+        g_a, g_b = points.slope[left], points.slope[left + 1]
+        v_a, v_b = points.value[left], points.value[left + 1]
+        width = points.coast[left + 1] - points.coast[left]
+        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(points.coast[left])))
+        open_ = (width > settled) & ~points.root[left] & ~points.root[left + 1]
+        sign_change = ((g_a > 0) & (g_b <= 0)) | ((g_a >= 0) & (g_b < 0))
+        bracket = left[open_ & sign_change & (_bound(points, left) >= points.near_best(left))]
+        # a smooth branch changes by the trapezoid of its slopes (to (ω·width)²/12 of
+        # it within a quarter period of a crest); f off that by far holds a kink
+        trapezoid = 0.5 * (g_a + g_b) * width
+        phase = 2 * np.pi * width / periods[c]
+        off = np.abs(v_b - v_a - trapezoid) > (
+            (KINK + phase**2 / 6) * 0.5 * (np.abs(g_a) + np.abs(g_b)) * width
+            + 1e-12 * np.maximum(v_a, v_b))
+        kinked = left[(width > np.maximum(settled, KINK_WIDTH * finest[c])) & off
+                      & ~np.isin(left, bracket) & (_reach(points, left)
+                                                   >= points.near_best(left))]
+        if bracket.size == 0 and kinked.size == 0:
+            break
+        if bracket.size:
+            at = points.case[bracket]
+            x, value_x, slope_x, kept_x = _illinois(
+                counted, at, points.coast[bracket], points.coast[bracket + 1],
+                points.slope[bracket], points.slope[bracket + 1], points.value[bracket],
+                points.value[bracket + 1], tolerance_s)
+        if kinked.size:
+            middle = 0.5 * (points.coast[kinked] + points.coast[kinked + 1])
+            points.insert(points.case[kinked], middle,
+                          *counted(points.case[kinked], middle))
+        if bracket.size:
+            points.insert(at, x, value_x, slope_x, kept_x, root=True)
 
-    final, _, _ = evaluate(np.arange(n_cases), best_coast)
-    return CoastTimeSearch(coast_time_s=best_coast, peak=final,
-                           evaluations=evaluations + n_cases)
+    row = _earliest_top_near(points.case, points.coast, points.value, points.root,
+                             periods, n_cases)
+    return CoastTimeTop(coast_time_s=points.coast[row], value=points.value[row],
+                        kept=tuple(k[row] for k in points.kept), evaluations=evaluations)
+
+
+LEVELS = 2
+"""Halvings of the `COARSE_PER_PERIOD` grid where f could come near the best value (4 →
+8 → 16 = `GRID_PER_PERIOD` per period)."""
+
+KINK = 0.25
+"""An interval whose change of f is off the trapezoid of its end slopes by more than this
+fraction, plus (ω·width)²/6, of the trapezoid of their magnitudes holds a kink (one smooth
+branch within a quarter period of a crest is off by at most (ω·width)²/12: 1.3 % on the
+finest grid, 21 % on the coarse one)."""
+
+KINK_WIDTH = 1 / 64
+"""… and is halved, while wider than this fraction of the finest grid step."""
+
+KINK_ROUNDS = 8
+"""Rounds at most of halving kinked intervals and refining the brackets they open."""
+
+
+class _Points:
+    """The evaluated points of a search, grouped by case, t_B ascending: f, f', the
+    caller's kept arrays, and which are refined maxima (the roots of f')."""
+
+    def __init__(self, case: np.ndarray, coast: FloatArray, value: FloatArray,
+                 slope: FloatArray, kept: tuple[np.ndarray, ...], n_cases: int) -> None:
+        self.case, self.coast, self.value, self.slope, self.kept = (
+            case, coast, value, slope, kept)
+        self.root = np.zeros(case.size, dtype=bool)
+        self.n_cases = n_cases
+        self.best = _best_per_case(case, value, n_cases)
+
+    def near_best(self, rows: np.ndarray) -> FloatArray:
+        """The value a point must be able to reach to be searched further."""
+        return self.best[self.case[rows]] * (1 - PROMISING)
+
+    def insert(self, case: np.ndarray, coast: FloatArray, value: FloatArray,
+               slope: FloatArray, kept: tuple[np.ndarray, ...], root: bool = False) -> None:
+        order = np.lexsort((np.concatenate([self.coast, coast]),
+                            np.concatenate([self.case, case])))
+        self.case = np.concatenate([self.case, case])[order]
+        self.coast = np.concatenate([self.coast, coast])[order]
+        self.value = np.concatenate([self.value, value])[order]
+        self.slope = np.concatenate([self.slope, slope])[order]
+        self.kept = tuple(np.concatenate([a, b])[order]
+                          for a, b in zip(self.kept, kept, strict=True))
+        self.root = np.concatenate([self.root, np.full(case.size, root)])[order]
+        self.best = _best_per_case(self.case, self.value, self.n_cases)
+
+
+def _bound(points: _Points, left: np.ndarray) -> FloatArray:
+    """The most f can reach in each interval on one smooth branch concave there (a crest
+    inside lies within a quarter period of both ends): where f' goes from + to −, where
+    the tangents at the ends meet; from + to 0 or 0 to − (a branch rising above a flat
+    one), the sloped end's tangent across the interval; else the larger end value."""
+    g_a, g_b = points.slope[left], points.slope[left + 1]
+    v_a, v_b = points.value[left], points.value[left + 1]
+    width = points.coast[left + 1] - points.coast[left]
+    both = (g_a > 0) & (g_b < 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rise = np.where(both, (v_b - v_a - g_b * width) / np.where(both, g_a - g_b, 1.0),
+                        0.0)
+    one = ((g_a > 0) & (g_b == 0)) | ((g_a == 0) & (g_b < 0))
+    return np.where(both, v_a + g_a * np.clip(rise, 0.0, width),
+                    np.where(one, np.maximum(v_a + g_a * width, v_b - g_b * width),
+                             np.maximum(v_a, v_b)))
+
+
+def _reach(points: _Points, left: np.ndarray) -> FloatArray:
+    """The most f could reach in each interval along the slope at either end (for f
+    concave there an upper bound: a crest inside lies within a quarter period of both)."""
+    width = points.coast[left + 1] - points.coast[left]
+    return np.maximum(points.value[left] + np.abs(points.slope[left]) * width,
+                      points.value[left + 1] + np.abs(points.slope[left + 1]) * width)
+
+
+def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatArray,
+              g_lo: FloatArray, g_hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray,
+              tolerance_s: float
+              ) -> tuple[FloatArray, FloatArray, FloatArray, tuple[np.ndarray, ...]]:
+    """The zero of f' in each bracket lo < hi (f' ≥ 0 at lo, ≤ 0 at hi, not both 0): the
+    maximum of the cubic through f and f' at both ends (Hermite) while that is well
+    conditioned and the last step did not keep the same end again, else the Illinois
+    variant of regula falsi on f', a bisection where an end's slope is 0. A bracket is
+    settled at ``tolerance_s`` (or 1e-12 relative width) on its width, or once the next
+    step from a sloped bracket would move less (both steps converge superlinearly).
+    Returns the last point of each (t_B, f, f', the kept rows)."""
+    state = _Bracket(lo.copy(), hi.copy(), g_lo.copy(), g_hi.copy(), g_lo.copy(),
+                     g_hi.copy(), f_lo.copy(), f_hi.copy(), np.zeros(case.size, dtype=int))
+    x = lo.copy()
+    value_x = np.zeros(case.size)
+    slope_x = np.zeros(case.size)
+    kept_x: tuple[np.ndarray, ...] | None = None
+    active = np.arange(case.size)
+    trial = state.next_trial(active)
+    for _ in range(ITERATIONS):
+        if active.size == 0:
+            break
+        v, g, k = evaluate(case[active], trial)
+        if kept_x is None:
+            kept_x = tuple(np.zeros((case.size, *part.shape[1:]), dtype=part.dtype)
+                           for part in k)
+        for target, part in zip(kept_x, k, strict=True):
+            target[active] = part
+        x[active], value_x[active], slope_x[active] = trial, v, g
+        state.update(active, trial, v, g)
+        trial = state.next_trial(active)
+        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(x[active])))
+        done = (state.hi[active] - state.lo[active] <= settled) | (
+            (np.abs(trial - x[active]) <= settled) & (state.g_lo[active] != 0)
+            & (state.g_hi[active] != 0))
+        active, trial = active[~done], trial[~done]
+    assert kept_x is not None
+    return x, value_x, slope_x, kept_x
+
+
+@dataclass
+class _Bracket:
+    """Brackets of f' = 0 being refined: ends, f' there (Illinois-halved and true), f there,
+    and which end the last step replaced (1 low, −1 high, 0 none or a flat point)."""
+
+    lo: FloatArray
+    hi: FloatArray
+    g_lo: FloatArray
+    g_hi: FloatArray
+    true_lo: FloatArray
+    true_hi: FloatArray
+    f_lo: FloatArray
+    f_hi: FloatArray
+    side: np.ndarray
+    repeated: np.ndarray | None = None
+
+    def next_trial(self, active: np.ndarray) -> FloatArray:
+        a, b, ga, gb = self.lo[active], self.hi[active], self.g_lo[active], self.g_hi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            secant = (a * gb - b * ga) / (gb - ga)
+        secant = np.where((secant > a) & (secant < b), secant, 0.5 * (a + b))
+        cubic = _hermite_top(a, b, self.f_lo[active], self.f_hi[active],
+                             self.true_lo[active], self.true_hi[active])
+        repeated = (np.zeros(active.size, dtype=bool) if self.repeated is None
+                    else self.repeated[active])
+        return np.where(np.isfinite(cubic) & ~repeated, cubic, secant)
+
+    def update(self, active: np.ndarray, trial: FloatArray, v: FloatArray,
+               g: FloatArray) -> None:
+        ga, gb = self.g_lo[active], self.g_hi[active]
+        # a flat point (f' = 0: the maximiser does not move with t_B) replaces the flat
+        # end; between two sloped ends the lower one
+        flat = g == 0
+        to_left = (g > 0) | (flat & ((ga == 0) | ((gb != 0)
+                                                 & (self.f_lo[active] <= self.f_hi[active]))))
+        # Illinois: halve the stale end's slope when the same end is kept twice
+        keep_side = np.where(to_left, 1, -1)
+        stale = (self.side[active] == keep_side) & ~flat
+        if self.repeated is None:
+            self.repeated = np.zeros(self.lo.size, dtype=bool)
+        self.repeated[active] = stale
+        self.lo[active] = np.where(to_left, trial, self.lo[active])
+        self.hi[active] = np.where(to_left, self.hi[active], trial)
+        self.g_lo[active] = np.where(to_left, g, np.where(stale, ga / 2, ga))
+        self.g_hi[active] = np.where(to_left, np.where(stale, gb / 2, gb), g)
+        self.true_lo[active] = np.where(to_left, g, self.true_lo[active])
+        self.true_hi[active] = np.where(to_left, self.true_hi[active], g)
+        self.f_lo[active] = np.where(to_left, v, self.f_lo[active])
+        self.f_hi[active] = np.where(to_left, self.f_hi[active], v)
+        self.side[active] = np.where(flat, 0, keep_side)
 
 
 Evaluate = Callable[[np.ndarray, np.ndarray], tuple[Peak, FloatArray, FloatArray]]
@@ -227,23 +459,52 @@ def coast_time_problem(
         system = system.take(np.zeros(n_cases, dtype=np.intp))
     b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
 
+    # u_d, the response to the braking phase alone, once per case
+    braking_response = modal_segments(
+        system, b, acceleration_phase(profile, speed, braking, jerk))
+
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
         """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
         j = None if jerk is None else jerk[case]
         excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j,
                                           deceleration_rad_s2=braking[case])
-        rows = system.take(case)
-        peak = peak_abs(rows, b[case], excitation, dof, window[case])
+        peak = peak_abs(system.take(case), b[case], excitation, dof, window[case])
         start_of_braking = speed[case] / acceleration[case] + coast
-        # ∂q/∂t_B = u̇_d(t − D), u_d the response to the braking phase d alone
-        phase = acceleration_phase(profile, speed[case], braking[case], j)
-        _, u_dot = response(rows, b[case], phase, (peak.t_max - start_of_braking)[:, None])
-        slope = np.sign(peak.value) * u_dot[:, dof, 0]
+        # ∂q/∂t_B = u̇_d(t − D) (0 before the braking starts)
+        u_dot = rate_at(braking_response, case, peak.t_max - start_of_braking)
+        slope = np.sign(peak.value) * u_dot[:, dof]
         return peak, np.abs(peak.value), slope
 
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     return n_cases, low, high, periods, evaluate
+
+
+def _hermite_top(a: FloatArray, b: FloatArray, f_a: FloatArray, f_b: FloatArray,
+                 g_a: FloatArray, g_b: FloatArray) -> FloatArray:
+    """The maximum in (a, b) of the cubic with f and f' given at both ends (nan where it
+    has none inside, an end's slope is 0, or rounding of f would decide it: the slopes'
+    change over the bracket under 1e-8 of f)."""
+    h = b - a
+    delta = f_b - f_a
+    # p'(s)·… = 3C·s² + 2B·s + g_a·h on s = (t − a)/h; its root where p'' < 0
+    c3 = 3 * ((g_a + g_b) * h - 2 * delta)
+    b2 = 2 * (3 * delta - (2 * g_a + g_b) * h)
+    c0 = g_a * h
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = b2**2 - 4 * c3 * c0
+        s = 2 * c0 / (np.sqrt(disc) - b2)
+    usable = ((disc >= 0) & (s > 0) & (s < 1) & (g_a != 0) & (g_b != 0)
+              & (np.abs(g_a - g_b) * h > 1e-8 * np.maximum(f_a, f_b)))
+    return np.where(usable, a + s * h, np.nan)
+
+
+def rate_at(table: ModalSegments, case: np.ndarray, t: FloatArray) -> FloatArray:
+    """q̇ (rows, n_dof) of the response ``table`` of each row's case at its time t (0
+    before the first knot: at rest)."""
+    segment = np.sum(t[:, None] >= table.t_start[case, 1:], axis=1)
+    tau = np.maximum(t - table.t_start[case, segment], 0.0)
+    return table.evaluate(case, segment, np.where(segment > 0, tau, 0.0), orders=1)[1]
 
 
 def _interval_starts(case: np.ndarray) -> np.ndarray:
@@ -259,17 +520,45 @@ def _best_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> FloatAr
 
 def _earliest_top(case: np.ndarray, coast: FloatArray, value: FloatArray,
                   n_cases: int) -> FloatArray:
-    """Per case the shortest t_B whose peak is within `TIE_TOLERANCE` of the largest found:
-    equal maxima recur over t_B (undamped free vibration after the cycle, exactly for one
-    mode), and rounding must not choose among them."""
+    """Per case the shortest t_B whose peak is within `TIE_TOLERANCE` of the largest found
+    (`earliest_top_rows`)."""
+    return coast[earliest_top_rows(case, coast, value, n_cases)]
+
+
+def earliest_top_rows(case: np.ndarray, coast: FloatArray, value: FloatArray,
+                       n_cases: int) -> np.ndarray:
+    """Per case the row of the shortest t_B whose value is within `TIE_TOLERANCE` of the
+    largest found: equal maxima recur over t_B (undamped free vibration after the cycle,
+    exactly for one mode), and rounding must not choose among them."""
     top = np.full(n_cases, -np.inf)
     np.maximum.at(top, case, value)
-    qualifies = value >= top[case] * (1 - TIE_TOLERANCE)
-    case, coast = case[qualifies], coast[qualifies]
-    order = np.lexsort((coast, case))
+    rows = np.flatnonzero(value >= top[case] * (1 - TIE_TOLERANCE))
+    order = rows[np.lexsort((coast[rows], case[rows]))]
     first = np.ones(order.size, dtype=bool)
     first[1:] = case[order][1:] != case[order][:-1]
-    return coast[order[first]]
+    return order[first]
+
+
+def _earliest_top_near(case: np.ndarray, coast: FloatArray, value: FloatArray,
+                       root: np.ndarray, periods: FloatArray, n_cases: int) -> np.ndarray:
+    """Per case the row of the shortest t_B whose value is within `TIE_TOLERANCE` of the
+    largest (`earliest_top_rows`), or, if a refined maximum (``root``) within a quarter
+    period after it qualifies too, of the best such: the earliest of equal crests, and of
+    that crest the refined maximum, not a point on its flank within the tolerance of it
+    (nor one that rounding favours where f is flat)."""
+    first = earliest_top_rows(case, coast, value, n_cases)
+    start = np.full(n_cases, np.inf)
+    start[case[first]] = coast[first]
+    top = _best_per_case(case, value, n_cases)
+    rows = np.flatnonzero(root & (value >= top[case] * (1 - TIE_TOLERANCE))
+                          & (coast >= start[case]) & (coast <= start[case] + periods[case] / 4))
+    order = rows[np.lexsort((coast[rows], -value[rows], case[rows]))]
+    pick = np.ones(order.size, dtype=bool)
+    pick[1:] = case[order][1:] != case[order][:-1]
+    out = np.full(n_cases, -1, dtype=np.intp)
+    out[case[first]] = first
+    out[case[order[pick]]] = order[pick]
+    return out
 
 
 def _argmax_per_case(case: np.ndarray, value: FloatArray, n_cases: int) -> np.ndarray:
