@@ -72,6 +72,7 @@ from loadcheck.descriptors import (
     Case,
     LoadedInput,
     MethodDescriptor,
+    MethodResult,
     NotApplicable,
     coast_time_search_of,
     coast_times_searched,
@@ -116,7 +117,18 @@ BASIS_NOTE = (
     "at the slower ω̇' = ω/t_a counts as f·ω̇'/ω̇."
 )
 
+ACCELERATION_SEARCHES = ("in order", "exhaustive", "bisection")
+"""`tune`'s acceleration-time searches; the first is the default."""
+
 SEARCH_NOTE = {
+    "in order": (
+        "The acceleration time needed is searched over every grid t_a in order (minimality "
+        "proven: every shorter grid t_a is judged infeasible). A t_j is dropped at the first "
+        "evaluation over the target: first one evaluation at the configuration and coast "
+        "time t_B that dropped the same (else the nearest) t_j at a shorter t_a, an exact "
+        "peak at one t_B, a lower bound of the largest over t_B that the continuous search "
+        "finds (as its decision probes; it rests on that search finding the largest peak), "
+        "then configuration by configuration in full."),
     "bisection": (
         "The acceleration time needed is searched by galloping (1, 2, 4, … grid steps, "
         "from the drive's own t_a, or where the drives searched before predict it) to a "
@@ -462,6 +474,9 @@ class _Evaluated:
     values: NDArray[np.float64]
     """(cases, governing factors); NaN where the case failed."""
     failures: dict[int, str]
+    coast_times_s: list[tuple[float, ...]] = field(default_factory=list)
+    """Per case the worst t_B the method reports (its quantities ``coast_time…_s`` within
+    the searched range, e.g. of each factor): where a neighbouring case is tried first."""
 
 
 class _Evaluator:
@@ -473,42 +488,80 @@ class _Evaluator:
         self.options = MappingProxyType(copy.deepcopy(dict(crane.method_options.get(method.id,
                                                                                      {}))))
         self.cases_evaluated = 0
+        self._at_coast_time: dict[tuple[float, ...] | None, CraneDefinition] = {}
+        listed = crane.analysis.coast_times_s
+        self.coast_time_range_s = (float(min(listed)), float(max(listed)))
+
+    def at_coast_time(self, coast_times_s: tuple[float, ...] | None) -> CraneDefinition:
+        """The crane with these listed coast times t_B (None: its own), searched at them
+        alone (``coast_time_search = 'discrete'``): a case's factors there are the exact
+        peaks at those t_B, each a lower bound of a factor that is the largest over t_B."""
+        crane = self._at_coast_time.get(coast_times_s)
+        if crane is None:
+            update: dict[str, Any] = {"coast_time_search": "discrete"}
+            if coast_times_s:
+                update["coast_times_s"] = list(coast_times_s)
+            crane = self.crane.model_copy(update={
+                "analysis": self.crane.analysis.model_copy(update=update)})
+            self._at_coast_time[coast_times_s] = crane
+        return crane
 
     def __call__(self, pairs: Sequence[tuple[Configuration, Drive]],
                  progress: Callable[[int], None] | None = None,
-                 decide_above: float | None = None) -> _Evaluated:
+                 decide_above: float | None = None,
+                 coast_times_s: Sequence[tuple[float, ...] | None] | None = None
+                 ) -> _Evaluated:
         """The governing factors of the cases (against the static basis). With
         ``decide_above`` (a factor against the static basis, or inf) only whether they stay
         within it matters: each case gets the `Case.checked_factor_limit` that says so to
         the method (`DECISION_MARGIN` above it), and a case over it may come back with
         any value above ``decide_above``; the values within it are exact. None: exact
-        results with every quantity."""
+        results with every quantity. ``coast_times_s``: per case the t_B to evaluate it
+        at (`at_coast_time`; None: the listed ones) instead of the crane's search."""
         names = self.method.checked
         values = np.full((len(pairs), len(names)), np.nan)
+        coast: dict[str, NDArray[np.float64]] = {}
         failures: dict[int, str] = {}
         for start in range(0, len(pairs), CHUNK_CASES):
             budget.check_memory()  # the memory limit of --max-memory, chunk by chunk
-            ratios = np.array([self.basis_ratio(c, d)
-                               for c, d in pairs[start:start + CHUNK_CASES]])
+            part = pairs[start:start + CHUNK_CASES]
+            ratios = np.array([self.basis_ratio(c, d) for c, d in part])
             limits = [None] * len(ratios) if decide_above is None else (
                 [math.inf] * len(ratios) if math.isinf(decide_above)
                 else (decide_above * (1 + DECISION_MARGIN) / ratios).tolist())
-            chunk = [Case(crane=self.crane, configuration=c, drive=d, options=self.options,
+            cranes = [self.crane] * len(part) if coast_times_s is None else [
+                self.at_coast_time(t) for t in coast_times_s[start:start + CHUNK_CASES]]
+            chunk = [Case(crane=crane, configuration=c, drive=d, options=self.options,
                           checked_factor_limit=limit)
-                     for (c, d), limit in zip(pairs[start:start + CHUNK_CASES], limits,
-                                              strict=True)]
+                     for (c, d), limit, crane in zip(part, limits, cranes, strict=True)]
             answers = engine.evaluate_cases(self.method, chunk)
             values[start:start + len(chunk)] = (answers.governing_values(names)
                                                 * ratios[:, None])
+            for b in answers.batches:
+                for name, column in b.quantities.items():
+                    if name.startswith("coast_time") and name.endswith("_s"):
+                        coast.setdefault(name, np.full(len(pairs), np.nan))[
+                            start + b.position] = column
             for k, outcome in enumerate(answers.each):
                 if isinstance(outcome, NotApplicable):
                     failures[start + k] = f"{self.method.id} does not apply: {outcome.reason}"
                 elif isinstance(outcome, str):
                     failures[start + k] = outcome
+            for k, outcome in enumerate(answers.each):
+                if isinstance(outcome, MethodResult):
+                    for name, v in outcome.quantities.items():
+                        if name.startswith("coast_time") and name.endswith("_s"):
+                            coast.setdefault(name, np.full(len(pairs), np.nan))[
+                                start + k] = v
             self.cases_evaluated += len(chunk)
             if progress is not None:
                 progress(len(chunk))
-        return _Evaluated(values, failures)
+        low, high = self.coast_time_range_s
+        columns = np.array(list(coast.values())).reshape(len(coast), len(pairs))
+        inside = np.isfinite(columns) & (columns >= low) & (columns <= high)
+        times = [tuple(sorted(set(columns[inside[:, k], k].tolist())))
+                 for k in range(len(pairs))]
+        return _Evaluated(values, failures, times)
 
     def basis_ratio(self, configuration: Configuration, drive: Drive) -> float:
         """a_max of the variant over the acceleration of the static calculation's
@@ -550,7 +603,7 @@ def tune(
     created: datetime | None = None,
     check: bool = True,
     search_acceleration_time: bool = True,
-    acceleration_search: str = "exhaustive",
+    acceleration_search: str = "in order",
     prove_minimality: bool = True,
     decision_exits: bool = True,
     progress: Progress | None = None,
@@ -573,9 +626,9 @@ def tune(
     bisection with exits 150 s (9.7 M), identical answers; the default stays exhaustive,
     the simplest of equal speed on a machine this loaded.
     """
-    if acceleration_search not in ("bisection", "exhaustive"):
-        raise UsageError(f"acceleration_search {acceleration_search!r}: give 'bisection' "
-                         "or 'exhaustive'")
+    if acceleration_search not in ACCELERATION_SEARCHES:
+        raise UsageError(f"acceleration_search {acceleration_search!r}: give one of "
+                         + ", ".join(repr(a) for a in ACCELERATION_SEARCHES))
     notice = getattr(progress, "notice", None)  # a first compile, on the progress line
     with compiled_preferred(), compile_notice(notice):  # long: the compiled search pays
         return _tune(loaded, registry, method_id, target, created=created, check=check,
@@ -636,23 +689,36 @@ def _tune(
             _failure_text(configurations[c], variant, t_j, reason))
 
     tunings = []
+    killers = []
     offset = 0
     for i, (drive, grid) in enumerate(zip(crane.drives, grids, strict=True)):
         block = values[:, offset:offset + len(grid)]
         block_failed = failed[:, offset:offset + len(grid)]
+        killers.append(_curve_killers(method, block, [
+            evaluated.coast_times_s[c * n_var + offset + k]
+            for c in range(n_conf) for k in range(len(grid))], grid, drive.acceleration_time_s))
         offset += len(grid)
         tunings.append(_drive_tuning(drive, grid, block, block_failed, configurations,
                                      method, target, tuple(failure_texts.get(i, ()))))
-    screen = _Evaluator(method, _with_search(crane, "discrete"))
-    offsets: list[float] = []  # t_a needed − own so far: where the next search starts
-    tunings = [t if t.feasible or t.governing_factor is None or not search_acceleration_time
-               else _search_acceleration_time(t, configurations, evaluate, screen, method,
-                                              target, decision_exits)
-               if acceleration_search == "exhaustive"
-               else _search_acceleration_time_fast(t, configurations, evaluate, screen,
-                                                   method, target, prove_minimality, offsets,
-                                                   decision_exits)
-               for t in tunings]
+    wanted = [i for i, t in enumerate(tunings) if search_acceleration_time
+              and not t.feasible and t.governing_factor is not None]
+    if acceleration_search == "in order" and wanted:
+        found = _OrderedSearch([tunings[i] for i in wanted], configurations, evaluate,
+                               method, target, [killers[i] for i in wanted]).run()
+        for i, t in zip(wanted, found, strict=True):
+            tunings[i] = t
+    elif wanted:
+        screen = _Evaluator(method, _with_search(crane, "discrete"))
+        offsets: list[float] = []  # t_a needed − own so far: where the next search starts
+        for i in wanted:
+            tunings[i] = (
+                _search_acceleration_time(tunings[i], configurations, evaluate, screen,
+                                          method, target, decision_exits)
+                if acceleration_search == "exhaustive"
+                else _search_acceleration_time_fast(tunings[i], configurations, evaluate,
+                                                    screen, method, target,
+                                                    prove_minimality, offsets,
+                                                    decision_exits))
     searched = coast_times_searched(method, crane.analysis.coast_times_s, "continuous")
     notes = [
         f"Jerk times t_j: every multiple of {JERK_STEP_S:g} s up to t_a/2 (t_j = 0: the "
@@ -1236,6 +1302,282 @@ def _search_acceleration_time_fast(
         feasible_jerk_times_s=tuple((grid[a], grid[b]) for a, b in runs),
         governing_factor=factor, governing_configuration=governing)
     return _replace_drive(tuning, needed=needed, problems=problems, acceleration_search=info)
+
+
+# --------------------------------------------------------------------------- t_a search, in order
+
+ORDERED_FIRST_BLOCK = 16
+"""Grid acceleration times per drive whose candidates the in-order search screens at once
+at first (twice as many each time after): the screen costs one evaluation per candidate,
+so a block that reaches past the answer wastes little."""
+
+
+@dataclass
+class _Point:
+    """The candidates (t_j) of one drive at one grid acceleration time, as judged so far."""
+
+    drive: int
+    t_a: float
+    jerk_times_s: list[float]
+    variants: list[Drive]
+    feasible: NDArray[np.bool_]
+    settled: NDArray[np.bool_]
+    first: NDArray[np.intp]
+    """Per candidate the configuration its full evaluation starts with."""
+
+
+class _OrderedSearch:
+    """The shortest grid t_a ≥ each drive's own with a feasible t_j, every grid t_a judged
+    in order (the exhaustive search's answers; module docstring), for all drives at once.
+
+    A block of acceleration times per drive is screened first, every candidate (t_a, t_j)
+    by one evaluation at the (configuration, t_B) that dropped the same t_j last (else the
+    nearest t_j; at the drive's own t_a: its governing configuration on the curve and
+    its worst t_B), and the survivors once more at a neighbour's: the exact peak at one
+    coast time is a lower bound of the largest over t_B that the full evaluation finds,
+    so a candidate over the target there is infeasible (on the structure factor, the one
+    the coast-time search maximises; every factor of a method that honours no t_B). The
+    survivors are then judged in full, t_a by t_a in order (all drives in one batch),
+    each dropped at the first configuration over the target (decision exits), until a
+    t_a has a feasible t_j."""
+
+    def __init__(self, tunings: Sequence[DriveTuning], configurations: Sequence[Configuration],
+                 evaluate: _Evaluator, method: MethodDescriptor, target: float,
+                 killers: Sequence[dict[float, _Killer]]):
+        self.tunings = list(tunings)
+        self.configurations = configurations
+        self.evaluate = evaluate
+        self.target = target
+        self.kill_columns = screened_columns(method)
+        self.killers = [dict(k) for k in killers]
+        """Per drive, per t_j: the (configuration, t_B) that dropped it last (t_B: the
+        worst ones the method reported; None: the listed coast times)."""
+        self.kills = np.zeros(len(configurations))
+        self.problems: list[list[str]] = [[] for _ in tunings]
+        self.screened = 0
+        """Candidates screened by a single evaluation (for the benchmark)."""
+        self.screened_out = 0
+
+    # ---- guesses
+
+    def _killer(self, drive: int, t_j: float) -> _Killer:
+        known = self.killers[drive]
+        if t_j in known:
+            return known[t_j]
+        if not known:
+            return int(np.argmax(self.kills)), None, self.tunings[drive].acceleration_time_s
+        keys = sorted(known)
+        k = bisect.bisect_left(keys, t_j)
+        near = [keys[i] for i in (k - 1, k) if 0 <= i < len(keys)]
+        return known[min(near, key=lambda x: (abs(x - t_j), x))]
+
+    def _record(self, drive: int, t_j: float, configuration: int,
+                coast_times_s: tuple[float, ...] | None, t_a: float) -> None:
+        self.killers[drive][t_j] = (configuration, coast_times_s or None, t_a)
+
+    def _coast_times(self, guess: _Killer, t_a: float) -> tuple[float, ...] | None:
+        """The killer's t_B, and each shifted by its t_a − this one (the same start of
+        braking t_a + t_B: where the worst t_B moves to), within the searched range."""
+        _, times, t_a_before = guess
+        if times is None:
+            return None
+        low, high = self.evaluate.coast_time_range_s
+        shifted = {min(max(t + t_a_before - t_a, low), high) for t in times}
+        return tuple(sorted(shifted | set(times)))
+
+    # ---- the screen: one evaluation per candidate
+
+    def _screen(self, rows: list[tuple[_Point, int]],
+                guesses: list[_Killer]) -> NDArray[np.bool_]:
+        """Which of the candidates are over the target at their guessed (configuration,
+        t_B); those are settled infeasible, and their guess recorded as their killer."""
+        if not rows or not self.kill_columns:
+            return np.zeros(len(rows), dtype=bool)
+        got = self.evaluate([(self.configurations[c], p.variants[k])
+                             for (p, k), (c, _, _) in zip(rows, guesses, strict=True)],
+                            decide_above=self.target,
+                            coast_times_s=[self._coast_times(g, p.t_a)
+                                           for (p, _), g in zip(rows, guesses, strict=True)])
+        values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
+        over = np.any(values > self.target, axis=1)
+        self.screened += len(rows)
+        self.screened_out += int(np.count_nonzero(over))
+        for i in np.flatnonzero(over).tolist():
+            (p, k), (c, t, _) = rows[i], guesses[i]
+            p.settled[k] = True
+            self.kills[c] += 1
+            self._record(p.drive, p.jerk_times_s[k], c, got.coast_times_s[i] or t, p.t_a)
+        return over
+
+    def _screen_block(self, points: list[_Point]) -> None:
+        """Screen every candidate of the new points: at the killer of its t_j, then the
+        survivors at a dropped neighbour's killer (the t_j beside it, the same t_j at the
+        t_a before) where that differs."""
+        rows = [(p, k) for p in points for k in range(len(p.jerk_times_s))]
+        guesses = [self._killer(p.drive, p.jerk_times_s[k]) for p, k in rows]
+        over = self._screen(rows, guesses)
+        first_guess = {(id(p), k): g for (p, k), g in zip(rows, guesses, strict=True)}
+        killed_by = {(id(p), k): self.killers[p.drive][p.jerk_times_s[k]]
+                     for (p, k), o in zip(rows, over, strict=True) if o}
+        before = {(p.drive, p.t_a): q for p, q in zip(points[1:], points[:-1], strict=False)
+                  if p.drive == q.drive}
+        again, second = [], []
+        for (p, k), o in zip(rows, over, strict=True):
+            if o:
+                continue
+            p.first[k] = first_guess[(id(p), k)][0]
+            q = before.get((p.drive, p.t_a))
+            options = [(id(p), k - 1), (id(p), k + 1)]
+            if q is not None and p.jerk_times_s[k] in q.jerk_times_s:
+                options.append((id(q), q.jerk_times_s.index(p.jerk_times_s[k])))
+            for key in options:
+                guess = killed_by.get(key)
+                if guess is not None and guess[:2] != first_guess[(id(p), k)][:2]:
+                    again.append((p, k))
+                    second.append(guess)
+                    break
+        self._screen(again, second)
+
+    # ---- the full evaluation
+
+    def _judge(self, rows: list[tuple[_Point, int]]) -> None:
+        """Settle the candidates: each configuration in full with decision exits, dropped
+        at the first over the target (its own first configuration, then by kills)."""
+        if not rows:
+            return
+        n_conf = len(self.configurations)
+        alive = np.ones(len(rows), dtype=bool)
+        done = np.zeros((len(rows), n_conf), dtype=bool)
+
+        def one_round(index: NDArray[np.intp], confs: NDArray[np.intp]) -> None:
+            got = self.evaluate([(self.configurations[c], rows[i][0].variants[rows[i][1]])
+                                 for i, c in zip(index.tolist(), confs.tolist(), strict=True)],
+                                decide_above=self.target)
+            for j, reason in got.failures.items():
+                p, k = rows[int(index[j])]
+                self.problems[p.drive].append(_failure_text(
+                    self.configurations[int(confs[j])], p.variants[k], p.jerk_times_s[k],
+                    reason))
+            value = got.values.max(axis=1)
+            over = np.isnan(value) | (value > self.target)
+            done[index, confs] = True
+            alive[index[over]] = False
+            for j in np.flatnonzero(over).tolist():
+                p, k = rows[int(index[j])]
+                c = int(confs[j])
+                self.kills[c] += 1
+                self._record(p.drive, p.jerk_times_s[k], c, got.coast_times_s[j], p.t_a)
+
+        one_round(np.arange(len(rows)), np.array([p.first[k] for p, k in rows], dtype=np.intp))
+        for c in np.argsort(-self.kills, kind="stable"):
+            index = np.flatnonzero(alive & ~done[:, c])
+            if index.size:
+                one_round(index, np.full(index.size, c, dtype=np.intp))
+        for (p, k), a in zip(rows, alive, strict=True):
+            p.feasible[k] = bool(a)
+            p.settled[k] = True
+
+    # ---- the search
+
+    def _point(self, drive: int, t_a: float) -> _Point:
+        base = self.tunings[drive].drive
+        acceleration = base.speed_rad_s / t_a
+        grid = jerk_time_grid(drive_variant(base, 0.0, acceleration))
+        return _Point(drive, t_a, grid, [drive_variant(base, t_j, acceleration) for t_j in grid],
+                      np.zeros(len(grid), dtype=bool), np.zeros(len(grid), dtype=bool),
+                      np.zeros(len(grid), dtype=np.intp))
+
+    def run(self) -> list[DriveTuning]:
+        n = len(self.tunings)
+        grids = [acceleration_time_grid(t.drive) for t in self.tunings]
+        points: list[list[_Point]] = [[] for _ in range(n)]
+        block = [ORDERED_FIRST_BLOCK] * n
+        current = [0] * n  # per drive the first grid t_a not yet settled
+        answer: list[int | None] = [None] * n
+        active = [d for d in range(n) if grids[d]]
+        while active:
+            new: list[_Point] = []
+            for d in active:
+                if current[d] == len(points[d]):  # every point so far infeasible: the next
+                    start = len(points[d])
+                    for t_a in grids[d][start:start + block[d]]:
+                        points[d].append(self._point(d, t_a))
+                    new += points[d][start:]
+                    block[d] *= 2
+            self._screen_block(new)
+            rows: list[tuple[_Point, int]] = []
+            for d in active:
+                p = points[d][current[d]]
+                rows += [(p, int(k)) for k in np.flatnonzero(~p.settled)]
+            self._judge(rows)
+            still = []
+            for d in active:
+                p = points[d][current[d]]
+                if p.feasible.any():
+                    answer[d] = current[d]
+                    continue
+                current[d] += 1
+                if current[d] < len(grids[d]):
+                    still.append(d)
+            active = still
+        return [self._result(d, grids[d], points[d], answer[d]) for d in range(n)]
+
+    def _result(self, d: int, t_as: list[float], points: list[_Point], hi: int | None
+                ) -> DriveTuning:
+        tuning = self.tunings[d]
+        problems = tuning.problems + tuple(self.problems[d])
+        if hi is None:
+            return _replace_drive(tuning, searched_up_to_s=t_as[-1] if t_as else None,
+                                  problems=problems, acceleration_search=AccelerationTimeSearch(
+                                      "in order", len(t_as), len(t_as), 0, 0))
+        point = points[hi]
+        grid = point.jerk_times_s
+        runs = feasible_intervals(grid, [bool(f) for f in point.feasible])
+        pick = recommended_index(runs)
+        assert pick is not None
+        factor, governing = _reported_factor(self.configurations, self.evaluate,
+                                             point.variants[pick], 1.0)
+        needed = AccelerationTimeNeeded(
+            acceleration_time_s=point.t_a,
+            acceleration_rad_s2=point.variants[pick].acceleration_rad_s2,
+            jerk_time_s=grid[pick],
+            feasible_jerk_times_s=tuple((grid[a], grid[b]) for a, b in runs),
+            governing_factor=factor, governing_configuration=governing)
+        return _replace_drive(tuning, needed=needed, problems=problems,
+                              acceleration_search=AccelerationTimeSearch(
+                                  "in order", hi + 1, hi, 0, 0))
+
+
+_Killer = tuple[int, tuple[float, ...] | None, float]
+"""A configuration, the coast times t_B at which it was over the target (None: the
+listed ones) and the acceleration time t_a of the candidate it dropped."""
+
+
+def screened_columns(method: MethodDescriptor) -> list[int]:
+    """The checked factors a single evaluation at some t_B bounds from below: those on the
+    inertia forces (roles structure_inertia, load_inertia), each the largest over t_B of
+    its own peak (every built-in method's), or every one of a method that honours no t_B."""
+    if coast_time_search_of(method, "continuous") == "none":
+        return list(range(len(method.checked)))
+    names = {method.roles.get(r) for r in ("structure_inertia", "load_inertia")}
+    return [k for k, name in enumerate(method.checked) if name in names]
+
+
+def _curve_killers(method: MethodDescriptor, values: NDArray[np.float64],
+                   coast: Sequence[tuple[float, ...]], grid: Sequence[float], t_a: float
+                   ) -> dict[float, _Killer]:
+    """Per t_j of the curve the configuration with the largest screened factor and its
+    worst t_B: where the in-order search looks first at the next t_a. ``values``
+    (configurations, t_j, factors), ``coast`` the worst t_B by case (configuration-major)."""
+    columns = screened_columns(method)
+    out: dict[float, _Killer] = {}
+    if not columns:
+        return out
+    for k, t_j in enumerate(grid):
+        per_conf = np.nan_to_num(values[:, k, columns], nan=-np.inf).max(axis=1)
+        c = int(np.argmax(per_conf))
+        out[t_j] = (c, coast[c * len(grid) + k] if coast else None, t_a)
+    return out
 
 
 # --------------------------------------------------------------------------- check

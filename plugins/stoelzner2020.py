@@ -230,7 +230,7 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
     limited = [c for c in cases if c.checked_factor_limit is not None]
     if limited:
         full = [c for c in cases if c.checked_factor_limit is None]
-        return [_checked_factors(limited), *(evaluate_cases(full) if full else [])]
+        return [*_checked_factors(limited), *(evaluate_cases(full) if full else [])]
     parameters = case_parameters([c.configuration for c in cases])
     sweeps = _sweeps(cases, parameters, STRUCTURE)
     load_sweeps = _sweeps(cases, parameters, LOAD)
@@ -289,27 +289,53 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
     return batches
 
 
-def _checked_factors(cases: Sequence[Case]) -> ResultBatch:
-    """The factors alone (no quantity, table or warning) of cases with a
-    `Case.checked_factor_limit`: a case's sweep stops searching once its |x2| exceeds
-    the limit × |x2,m| (its Φ5,s is then a lower bound above the limit, and its Φ5,p,peak
-    is not searched: 0, a lower bound); below, both checked factors are the exact search's."""
+def _checked_factors(cases: Sequence[Case]) -> list[ResultBatch]:
+    """The factors alone (no table or warning; of the quantities only the t_B of Φ5,s and
+    Φ5,p,peak, coast_time_s and coast_time_load_peak_s, where the tuner looks first in a
+    neighbouring case) of cases with a `Case.checked_factor_limit`. A case is decided
+    first on both peaks at the listed t_B and the sweep's probes (lower bounds): over the
+    limit there, its factors are those values (each a lower bound, one above the limit).
+    Else Φ5,s is searched, stopping once |x2| exceeds the limit × |x2,m|, and Φ5,p,peak
+    where Φ5,s stayed within (else the stage's value, a lower bound); within the limit
+    both checked factors are the exact search's."""
     parameters = case_parameters([c.configuration for c in cases])
     limit = np.array([c.checked_factor_limit for c in cases], dtype=float)
     a_peak = np.array([c.configuration.radius_m for c in cases]) * largest_accelerations(cases)
     x1_static, x2_static = parameters.quasi_static(a_peak)
-    worst = _sweeps(cases, parameters, STRUCTURE, limit * np.abs(x2_static)).worst()
-    phi_s, phi_p = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE], x1_static, x2_static)
-    load_peak = np.zeros(len(cases))
-    rest = np.flatnonzero(~(phi_s > limit))  # the hoist load's own peak where still open
-    if rest.size:
-        some = [cases[i] for i in rest.tolist()]
-        load_worst = _sweeps(some, case_parameters([c.configuration for c in some]), LOAD,
-                             limit[rest] * np.abs(x1_static[rest])).worst()
-        load_peak[rest] = np.abs(load_worst.q[:, LOAD] / x1_static[rest])
-    return ResultBatch(cases=list(cases), factors={
-        "phi5_structure": phi_s, "phi5_load_peak": load_peak,
-        "phi5_load": phi_p, "phi5_centrifugal": np.ones(len(cases))})
+    n = len(cases)
+    phi_s, phi_p, load_peak = np.zeros(n), np.zeros(n), np.zeros(n)
+    coast, load_coast = np.zeros(n), np.zeros(n)
+    first = np.flatnonzero(np.isfinite(limit))
+    if first.size:  # both peaks at the listed t_B and the probes only (lower bounds): a
+        some = [cases[i] for i in first.tolist()]  # case over the limit needs no search
+        part = case_parameters([c.configuration for c in some])
+        worst = _sweeps(some, part, STRUCTURE, limit[first] * np.abs(x2_static[first]),
+                        False).worst()
+        load_worst = _sweeps(some, part, LOAD, limit[first] * np.abs(x1_static[first]),
+                             False).worst()
+        phi_s[first], phi_p[first] = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE],
+                                                x1_static[first], x2_static[first])
+        load_peak[first] = np.abs(load_worst.q[:, LOAD] / x1_static[first])
+        coast[first], load_coast[first] = worst.coast_time_s, load_worst.coast_time_s
+    open_ = np.flatnonzero(~(phi_s > limit) & ~(load_peak > limit))
+    if open_.size:  # the searches, structure first, the hoist load's where still open
+        some = [cases[i] for i in open_.tolist()]
+        part = case_parameters([c.configuration for c in some])
+        found = _sweeps(some, part, STRUCTURE, limit[open_] * np.abs(x2_static[open_])).worst()
+        phi_s[open_], phi_p[open_] = factors_at(found.q[:, LOAD], found.q[:, STRUCTURE],
+                                                x1_static[open_], x2_static[open_])
+        coast[open_] = found.coast_time_s
+        rest = open_[~(phi_s[open_] > limit[open_])]
+        if rest.size:
+            some = [cases[i] for i in rest.tolist()]
+            load = _sweeps(some, case_parameters([c.configuration for c in some]), LOAD,
+                           limit[rest] * np.abs(x1_static[rest])).worst()
+            load_peak[rest] = np.abs(load.q[:, LOAD] / x1_static[rest])
+            load_coast[rest] = load.coast_time_s
+    return [ResultBatch(cases=list(cases), factors={
+        "phi5_structure": phi_s, "phi5_load_peak": load_peak, "phi5_load": phi_p,
+        "phi5_centrifugal": np.ones(len(cases))}, quantities={
+        "coast_time_s": coast, "coast_time_load_peak_s": load_coast})]
 
 
 def ring_inertia(case: Case) -> float:
@@ -363,10 +389,11 @@ def largest_accelerations(cases: Sequence[Case]) -> NDArray[np.float64]:
 
 
 def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int,
-            decided_above: NDArray[np.float64] | None = None) -> CoastTimeSweeps:
+            decided_above: NDArray[np.float64] | None = None,
+            search_undecided: bool = True) -> CoastTimeSweeps:
     """The coast-time sweep of eq. 3 for every case, searching the largest |q_dof|
     (x2 for the structure's factor, x1 for the hoist load's own peak); ``decided_above``
-    as `coast_time_sweeps`'s."""
+    and ``search_undecided`` as `coast_time_sweeps`'s."""
     from loadcheck.dynamics.sweep import coast_time_sweeps  # the solver, only when needed
 
     configurations = [c.configuration for c in cases]
@@ -374,7 +401,8 @@ def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int,
     omega1 = np.array([c.omega1_rad_s for c in configurations])
     return coast_time_sweeps([c.drive for c in cases], [c.crane.analysis for c in cases],
                              parameters.mass_matrix(), parameters.stiffness_matrix(),
-                             parameters.load_vector(radius), omega1, dof, decided_above)
+                             parameters.load_vector(radius), omega1, dof, decided_above,
+                             search_undecided)
 
 
 def _peaks_at(case: Case, parameters: TwoMassParameters, i: int, coast_times_s: list[float],

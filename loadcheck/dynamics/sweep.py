@@ -212,6 +212,7 @@ def coast_time_sweeps(
     slowest_frequency_rad_s: NDArray[np.float64],
     dof: int,
     decided_above: NDArray[np.float64] | None = None,
+    search_undecided: bool = True,
 ) -> CoastTimeSweeps:
     """The sweeps of every case: its drive setting and analysis settings, ``mass``,
     ``stiffness`` (n, d, d) and ``load`` (n, d) per case, ``slowest_frequency_rad_s`` (n,) of
@@ -222,7 +223,10 @@ def coast_time_sweeps(
     listed t_B exceeds it, or a probe of `PROBES_PER_PERIOD` t_B per period of the fastest
     mode does (`_probe`; the probe's largest is then the case's continuous result, a
     lower bound of the search's, above ``decided_above``); every other case is searched
-    exactly as without it. NaN or +inf: never decided (the exact search)."""
+    exactly as without it. NaN or +inf: never decided (the exact search).
+    ``search_undecided=False`` (with ``decided_above``): no continuous search at all, the
+    listed t_B and the probe only (every value a lower bound of the search's; a cheap
+    first stage of a decision that several coordinates can make)."""
     n = len(drives)
     if len(analyses) != n:
         raise ValueError(f"{n} drives but {len(analyses)} analysis settings")
@@ -288,6 +292,8 @@ def coast_time_sweeps(
                     continuous[int(probing[k])] = (float(found[0][k]), found[1][k].copy(),
                                                    float(found[2][k]))
                 wanted = np.setdiff1d(wanted, probing[over])
+            if not search_undecided:
+                wanted = wanted[:0]
         if wanted.size:
             jw = jerk[wanted] if profile == "jerk_limited" else None
             search = worst_coast_time(

@@ -85,9 +85,17 @@ def test_an_infinite_limit_is_the_exact_search_without_the_quantities(example_da
     limited = engine.evaluate_cases(method, _limited(cases, [math.inf] * len(cases)))
     assert np.array_equal(limited.governing_values(method.checked),
                           exact.governing_values(method.checked))
-    # the tuner needs no quantity: none is computed (the slewing-ring torque costs a search)
-    assert all(not b.quantities for b in limited.batches)
-    assert any(b.quantities for b in exact.batches)
+    # the tuner needs no quantity but the worst t_B of each (where it looks first in a
+    # neighbouring case): no other is computed (the slewing-ring torque costs a search)
+    worst_t_b = {"coast_time_s", "coast_time_load_peak_s"}
+    assert all(set(b.quantities) == worst_t_b for b in limited.batches)
+    assert any("slewing_ring_torque_nm" in b.quantities for b in exact.batches)
+    for name in worst_t_b:  # the same with or without the limit
+        got, want = (np.full(len(cases), np.nan) for _ in range(2))
+        for answers, out in ((limited, got), (exact, want)):
+            for b in answers.batches:
+                out[b.position] = b.quantities[name]
+        assert np.array_equal(got, want)
 
 
 def test_mixed_batches_answer_each_case_as_asked(example_data, method):
