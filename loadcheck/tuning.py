@@ -27,7 +27,18 @@ f·ω̇'/ω̇, the load on the structure relative to the one the static calculat
 
 All (drive, t_j) variants go to the method's ``evaluate`` as one batch of cases (in
 chunks of `CHUNK_CASES`): the tuning curve is exact at every t_j. The acceleration-time
-search gallops (1, 2, 4, … grid steps) to a bracket, then bisects; the shorter t_a it
+search (the default, ``acceleration_search='in order'``, `_OrderedSearch`) judges every
+grid t_a in order, so its answer is the exhaustive search's and its minimality proven,
+for all drives in one batch: blocks of t_a are screened first, each candidate (t_a, t_j)
+by one evaluation at the configuration and coast times t_B that dropped the same (else
+the nearest) t_j last, those t_B also shifted by the change of t_a (the same start of
+braking). An exact peak at one t_B is a lower bound of the largest over t_B, which the
+continuous search finds (its decision probes rest on the same), so a candidate over the
+target there is infeasible; the factors screened are those on the inertia forces (roles
+structure_inertia and load_inertia, each the largest over t_B of its own peak, as in
+every built-in method), every factor of a method that honours no t_B. The survivors are
+judged in full, t_a by t_a, with decision exits (below). The other searches: ``'bisection'``
+gallops (1, 2, 4, … grid steps) to a bracket, then bisects; the shorter t_a it
 skipped are then screened (below) and judged where the screen cannot decide, so the answer
 is the exhaustive search's (feasibility is not always monotone in t_a); with
 ``prove_minimality=False`` they rest on the assumption that it is (the output says, per
@@ -181,7 +192,8 @@ class AccelerationTimeSearch:
     """How the shortest acceleration time was searched, and what its minimality rests on."""
 
     strategy: str
-    """'galloping and bisection' or 'exhaustive' (every grid t_a in turn)."""
+    """'in order' (every grid t_a in order, screened in batches), 'exhaustive' (every
+    grid t_a in turn) or 'galloping and bisection'."""
     judged: int
     """Grid acceleration times judged in full (every t_j, every configuration)."""
     shorter_judged: int
@@ -200,14 +212,14 @@ class AccelerationTimeSearch:
     def short_text(self) -> str:
         """E.g. 'minimality assumed (of 86 shorter t_a: 10 judged, 0 screened out)'."""
         shorter = self.shorter_judged + self.shorter_screened_out + self.shorter_assumed
-        if self.strategy == "exhaustive":
+        if self.strategy in ("exhaustive", "in order"):
             return f"minimality proven (all {shorter} shorter t_a judged)"
         return (f"minimality {self.minimality} (of {shorter} shorter t_a: "
                 f"{self.shorter_judged} judged, {self.shorter_screened_out} screened out)")
 
     def text(self) -> str:
         shorter = self.shorter_judged + self.shorter_screened_out + self.shorter_assumed
-        if self.strategy == "exhaustive":
+        if self.strategy in ("exhaustive", "in order"):
             return f"every grid t_a judged in turn ({self.judged}); minimality proven"
         head = (f"{self.strategy}: {self.judged} grid t_a judged in full; of the {shorter} "
                 f"shorter ones {self.shorter_judged} judged, {self.shorter_screened_out} "
@@ -612,8 +624,11 @@ def tune(
 
     ``search_acceleration_time=False`` skips the search for the acceleration time a
     drive without a feasible t_j needs (the jerk-time grid alone).
-    ``acceleration_search``: 'exhaustive' (every grid t_a in turn: the reference and the
-    default) or 'bisection' (galloping and bisection over t_a); with it
+    ``acceleration_search``: 'in order' (the default: every grid t_a in order, the
+    candidates screened in batches by one evaluation at a neighbour's killer, the
+    survivors judged in full; `_OrderedSearch`), 'exhaustive' (every grid t_a in turn,
+    candidates judged configuration by configuration: the reference) or 'bisection'
+    (galloping and bisection over t_a); with it
     ``prove_minimality`` checks the shorter t_a that bisection skipped, so that the answer
     is the exhaustive one, and ``prove_minimality=False`` rests minimality on the
     monotonicity assumption (not always right: feasibility is not always monotone in t_a,
@@ -621,10 +636,8 @@ def tune(
     target in the acceleration-time search (`Case.checked_factor_limit`): a case over it
     may stop at the first listed or probed t_B over it, a case within it is exact, so the
     answers are those without (tested); with exits the bisection judges the t_a it checks
-    without the listed-t_B screen. On the example (CPU, compiled): exhaustive without exits
-    430 s (19.3 M evaluations; the commit before the exits), with exits 160 s (17.7 M),
-    bisection with exits 150 s (9.7 M), identical answers; the default stays exhaustive,
-    the simplest of equal speed on a machine this loaded.
+    without the listed-t_B screen. Identical answers on the example and random cranes
+    (tests; figures in tests/benchmarks/bench_tuning.py).
     """
     if acceleration_search not in ACCELERATION_SEARCHES:
         raise UsageError(f"acceleration_search {acceleration_search!r}: give one of "

@@ -13,12 +13,14 @@ continuously between 0 and 20 s, every jerk time t_j on the 0.05 s grid up to t_
    the search for the acceleration time of every drive that has no feasible t_j (all
    seven at the example's Φ5 = 1.5), and the check through ``loadcheck run``.
 
-With ``--search bisection|bisection-assumed|exhaustive`` only `tuning.tune` (grid and
+With ``--search in-order|bisection|bisection-assumed|exhaustive`` only `tuning.tune` (grid and
 acceleration-time search, no check) runs in this process with that acceleration-time
 search, its CPU time printed and (``--json PATH``) its answer written
 ('bisection-assumed': the skipped shorter t_a not checked, minimality on the monotonicity
 assumption; ``--no-exits``: every case computed exactly, the reference);
-``--side-by-side`` runs the reference and both searches with decision exits in this process
+``--pair`` runs the exhaustive search and the in-order one (the default) in this
+process and compares their answers; ``--side-by-side`` runs the reference and the three
+searches with decision exits in this process
 and compares their answers; ``--compare A.json B.json`` says whether two such answers
 decide and report the same (exactly: every factor to the bit). Before/after on one
 commit: the same command with ``--search exhaustive --no-exits`` and ``--search bisection``.
@@ -120,7 +122,8 @@ def search_stage(source: Path, search: str, json_path: str | None, exits: bool =
     loaded = read_input(source, registry, {})
     wall, cpu = time.perf_counter(), time.process_time()
     result = tuning.tune(loaded, registry, check=False,
-                         acceleration_search=search.removesuffix("-assumed"),
+                         acceleration_search=search.removesuffix("-assumed").replace(
+                             "in-order", "in order"),
                          prove_minimality=not search.endswith("-assumed"),
                          decision_exits=exits)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
@@ -129,6 +132,7 @@ def search_stage(source: Path, search: str, json_path: str | None, exits: bool =
     for d in result.drives:
         if d.acceleration_search is not None:
             print(f"   {d.drive.name}: {d.acceleration_search.text()}")
+    print("   " + next(n for n in result.notes if n.startswith("Peak search")))
     answer = json.loads(json.dumps(result.to_json(), default=str))
     if json_path:
         Path(json_path).write_text(json.dumps(answer), encoding="utf-8")
@@ -147,7 +151,8 @@ def main() -> None:
     parser.add_argument("--with-working-range", action="store_true",
                         help="the example as shipped, its working range included")
     parser.add_argument("--solvers", help="e.g. numpy,compiled: the command with each")
-    parser.add_argument("--search", choices=["bisection", "bisection-assumed", "exhaustive"],
+    parser.add_argument("--search", choices=["in-order", "bisection", "bisection-assumed",
+                                             "exhaustive"],
                         help="only tune (no check) with this acceleration-time search")
     parser.add_argument("--json", help="with --search: write the answer here")
     parser.add_argument("--no-exits", action="store_true",
@@ -156,6 +161,9 @@ def main() -> None:
     parser.add_argument("--side-by-side", action="store_true",
                         help="in this process: the reference (exhaustive, every case exact), "
                              "then exhaustive and bisection with decision exits; same answers?")
+    parser.add_argument("--pair", action="store_true",
+                        help="in this process: the exhaustive search (decision exits), then "
+                             "the in-order one (the default); same answers? CPU ratio")
     parser.add_argument("--compare", nargs=2, metavar="JSON",
                         help="two answers of --search: the same?")
     args = parser.parse_args()
@@ -170,9 +178,21 @@ def main() -> None:
         if args.search:
             search_stage(source, args.search, args.json, exits=not args.no_exits)
             return
+        if args.pair:
+            times = []
+            answers = []
+            for search in ("exhaustive", "in-order"):
+                cpu = time.process_time()
+                answers.append(reported(search_stage(source, search, None)))
+                times.append(time.process_time() - cpu)
+            same = answers[0] == answers[1]
+            print(f"   answers {'identical' if same else 'DIFFERENT'}; CPU in order / "
+                  f"exhaustive = {times[1] / times[0]:.3f} ({times[1]:.1f} s / "
+                  f"{times[0]:.1f} s); load {os.getloadavg()[0]:.1f}")
+            return
         if args.side_by_side:
             reference = reported(search_stage(source, "exhaustive", None, exits=False))
-            for search in ("exhaustive", "bisection"):
+            for search in ("in-order", "exhaustive", "bisection"):
                 same = reported(search_stage(source, search, None)) == reference
                 print(f"   answers {'identical to' if same else 'DIFFERENT from'} the "
                       "reference's")

@@ -368,6 +368,14 @@ def test_the_fast_search_gives_the_answers_of_the_exhaustive_one(example_data, r
     assert _answers(fast) == _answers(reference)
     exits = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive")
     assert _answers(exits) == _answers(reference)
+    in_order = tuning.tune(loaded, registry, check=False)  # the default
+    assert _answers(in_order) == _answers(reference)
+    assert any(d.needed is not None for d in reference.drives)  # the search had work
+    for d, ref in zip(in_order.drives, reference.drives, strict=True):
+        if d.acceleration_search is not None:
+            assert d.acceleration_search.strategy == "in order"
+            assert d.acceleration_search.minimality == "proven"
+            assert d.acceleration_search.shorter_judged == ref.acceleration_search.shorter_judged
     searched = [d for d in fast.drives if d.acceleration_search is not None]
     for d in searched:
         info = d.acceleration_search

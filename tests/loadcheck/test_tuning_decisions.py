@@ -106,3 +106,36 @@ def test_mixed_batches_answer_each_case_as_asked(example_data, method):
     got = engine.evaluate_cases(method, mixed).governing_values(method.checked)
     assert np.array_equal(got[1::2], exact[1::2])
     assert np.all(got[0::2].max(axis=1) > 0.5)
+
+
+@pytest.mark.parametrize("seed, damping", [(5, 0.0), (6, 0.03)])
+def test_one_coast_time_bounds_the_searched_factors_from_below(example_data, method, seed,
+                                                              damping):
+    """What the tuner's screen rests on: at any one t_B of the searched range, the factors
+    on the inertia forces (Φ5,s and Φ5,p,peak, each the largest over t_B of its own peak)
+    are at most the continuous search's, and at the search's own worst t_B equal to it."""
+    from loadcheck import tuning
+
+    cases = _cases(example_data, seed, damping)
+    exact = engine.evaluate_cases(method, cases)
+    worst = {name: np.full(len(cases), np.nan) for name in ("coast_time_s",
+                                                             "coast_time_load_peak_s")}
+    for b in exact.batches:
+        for name, out in worst.items():
+            out[b.position] = b.quantities[name]
+    evaluate = tuning._Evaluator(method, cases[0].crane)  # factors on the static basis
+    pairs = [(c.configuration, c.drive) for c in cases]
+    full = evaluate(pairs).values
+    ratio = np.array([evaluate.basis_ratio(c, d) for c, d in pairs])
+    np.testing.assert_array_equal(full, exact.governing_values(method.checked) * ratio[:, None])
+    rng = np.random.default_rng(seed)
+    low, high = evaluate.coast_time_range_s
+    columns = tuning.screened_columns(method)
+    assert [method.checked[k] for k in columns] == ["phi5_structure", "phi5_load_peak"]
+    for times in ([(float(t),) for t in rng.uniform(low, high, size=len(cases))],
+                  [tuple(sorted({float(a), float(b)})) for a, b in
+                   zip(worst["coast_time_s"], worst["coast_time_load_peak_s"], strict=True)]):
+        got = evaluate(pairs, decide_above=math.inf, coast_times_s=times).values
+        assert np.all(got[:, columns] <= full[:, columns] * (1 + 1e-12))
+    # at both worst t_B the search's own factors come back (to rounding)
+    np.testing.assert_allclose(got[:, columns], full[:, columns], rtol=1e-9)
