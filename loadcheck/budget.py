@@ -104,11 +104,13 @@ cases, 41.0 s, 3.1 ms against 55 ms)."""
 TUNE_SEARCH_SPAN = 2.5
 """The acceleration-time search is counted up to this multiple of each drive's t_a (the
 example's seven drives need 1.7 to 3.2 times theirs at Φ5 = 1.5)."""
-TUNE_CANDIDATE_FACTOR = 0.016
+TUNE_CANDIDATE_FACTOR = 0.0062
 """One candidate (t_a, t_j) of the acceleration-time search against one configuration's
-case by case continuous search. Measured (CPU, compiled, warm cache, decision exits): the
-example's 8 configurations × 7 drives, all seven searched, 84,337 candidates shorter than
-the answers: 146 s for the search (exhaustive; 135 s galloping and bisection), against
+case by case continuous search. Measured (CPU, compiled, warm cache, decision exits, the
+default in-order search: a screen of one evaluation per candidate, the survivors judged
+in full): the example's 8 configurations × 7 drives, all seven searched, 84,337
+candidates shorter than the answers: 69.5 s for the whole tune without its check, about
+57 s of it the search (the exhaustive search of the same commit: about 146 s), against
 160,741 candidates counted up to `TUNE_SEARCH_SPAN` × t_a."""
 TUNE_SEARCH_MEMORY_FACTOR = 2.0
 """The tuning holds about twice the sweep memory of a run per case in flight (the audit's
@@ -422,8 +424,9 @@ def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> E
     acceleration-time search up to `TUNE_SEARCH_SPAN` × each drive's t_a (the search,
     needed only for a drive with no feasible t_j, ends at the first t_a with a feasible
     t_j, which the estimate cannot know), each at `TUNE_CANDIDATE_FACTOR` of one
-    configuration's search (most are decided over the target at their first
-    configuration, at a listed or probed t_B). A search that goes further is not in the
+    configuration's search (most are decided over the target by one evaluation at a
+    neighbour's configuration and t_B, the rest at their first configuration in full). A
+    search that goes further is not in the
     estimate: ``--time-limit`` bounds its time, and the memory limit is checked after
     every chunk as in a run. The check run with the recommended settings adds one case
     per configuration and drive.
