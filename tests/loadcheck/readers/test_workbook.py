@@ -78,6 +78,9 @@ def test_round_trip_template_filled_by_openpyxl_equals_the_json(
     example_data["method_options"] = {"iso8686-1:2012": {"phi5": 1.6}}
     example_data["drives"][1].update(profile="jerk_limited", jerk_time_s=1.5)
     example_data["analysis"]["coast_times_s"] = [0.0, 5.0, 10.0]
+    # the listed t_B alone: inputs equal to rounding (units converted) then give results
+    # equal to rounding; a continuous search settles t_B to its tolerance only
+    example_data["analysis"]["coast_time_search"] = "discrete"
     workbook = fill_template(example_data)
     from_xlsx = read_input(workbook, registry)
     from_json = read_input(write_json(example_data), registry)
