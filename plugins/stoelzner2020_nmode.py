@@ -58,6 +58,8 @@ to take the modes from an FE program: docs/modal-input.md.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -75,14 +77,21 @@ from loadcheck import (
 )
 from loadcheck.dynamics.structure_modes import (
     LOAD,
+    QUASI_STATIC_TOLERANCE,
     REDUCTION_DIFFERENCE,
     STRUCTURE,
     NModeModel,
+    QuasiStaticSplit,
     StructureModes,
     completeness,
     completeness_warning,
+    cycle_variation,
     first_mode_share,
+    quasi_static_split,
 )
+
+if TYPE_CHECKING:
+    from loadcheck.dynamics.sweep import CoastTimeSweeps, Worst
 from loadcheck.dynamics.vibration_model import TwoMassParameters, rope_stiffness
 
 METHOD_ID = "stoelzner2020-nmode"
@@ -105,6 +114,9 @@ CLAUSES = {
     "ring": "T_ring = (J_s − r²Σp_i²m_i)·φ̈ − r·Σp_i·m_i·ω_i²·x2,i − r·(1 − Σp_i)·k1·x1",
     "reduction": "Stölzner et al. (2020) §3 (ω1, ω2 of the coupled crane; eqs. 3–6) on the "
                  "same input",
+    "quasi_static_modes": "coupled modes far above the excitation by their static response "
+                          "(mode-acceleration method) while a bound on their dynamics stays "
+                          "below 1e-4 of every reported quantity",
     "completeness": "Σ Γ_i² against J_s = Σ m_i·r_i² (the 90 % rule of EN 1998, on the "
                     "turned inertia)",
 }
@@ -207,6 +219,29 @@ REDUCTION_QUANTITIES = {
                                               "(the lowest above √(g/l))", "reduction"),
 }
 QUANTITIES.update(REDUCTION_QUANTITIES)
+QUASI_STATIC_QUANTITIES = {
+    "quasi_static_modes_structure": _column(
+        "1", "coupled modes (the highest) the search of x2 took by their static response "
+        "only (mode-acceleration method; 0: none)", "quasi_static_modes"),
+    "quasi_static_modes_load_peak": _column(
+        "1", "coupled modes the search of the load's own peak took by their static "
+        "response only", "quasi_static_modes"),
+    "quasi_static_modes_ring_torque": _column(
+        "1", "coupled modes the search of the ring and drive torque took by their static "
+        "response only", "quasi_static_modes"),
+    "quasi_static_bound_phi5_structure": _column(
+        "1", "the most the dynamics of those modes could add to Φ5,s (a bound; ≤ 1e-4 where "
+        "any is frozen)", "quasi_static_modes"),
+    "quasi_static_bound_phi5_load": _column(
+        "1", "the same bound on x1/x1,m at the instant of Φ5,s (Φ5,p at that instant)",
+        "quasi_static_modes"),
+    "quasi_static_bound_phi5_load_peak": _column(
+        "1", "the same bound on the load's own peak factor", "quasi_static_modes"),
+    "quasi_static_bound_ring_torque": _column(
+        "1", "the same bound on the ring and drive torque, as a fraction of T_rig = "
+        "(J_s + m1·r²)·a_max", "quasi_static_modes"),
+}
+QUANTITIES.update(QUASI_STATIC_QUANTITIES)
 for _k in range(1, MAX_MODES + 2):
     QUANTITIES[f"coupled_frequency_{_k}_rad_s"] = _column(
         "rad/s", f"natural frequency {_k} of the coupled crane (structure modes and pendulum), "
@@ -289,7 +324,6 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch | NotApplicable]:
 
 def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[ResultBatch]:
     from loadcheck.dynamics import modal_system
-    from loadcheck.dynamics.sweep import coast_time_sweeps
 
     n = len(cases)
     configurations = [c.configuration for c in cases]
@@ -302,22 +336,27 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
     mass, stiffness, load = model.matrices()
     coupled = modal_system(mass, stiffness).natural_frequencies_rad_s
     slowest = coupled[:, 0]
-    drives, analyses = [c.drive for c in cases], [c.crane.analysis for c in cases]
-    sweeps = coast_time_sweeps(drives, analyses, mass, stiffness, load, slowest, STRUCTURE)
-    load_sweeps = coast_time_sweeps(drives, analyses, mass, stiffness, load, slowest, LOAD)
 
-    a_m = r * np.array([c.drive.largest_acceleration_rad_s2 for c in cases])  # a_max
-    x1_static, x2_static, _ = model.quasi_static(a_m)
-    worst = sweeps.worst()
+    a_max = np.array([c.drive.largest_acceleration_rad_s2 for c in cases])
+    x1_static, x2_static, _ = model.quasi_static(r * a_max)
+    j_s = np.array([turned_inertia_kg_m2(c.crane, c.configuration.radius_m) for c in cases])
+    splits = _quasi_static_splits(cases, model, mass, stiffness, load, j_s, x1_static,
+                                  x2_static, a_max)
+    window, extended = _window(cases, slowest)
+    sweeps = _sweep(cases, mass, stiffness, load, slowest, STRUCTURE, splits["structure"],
+                    window, extended, "Φ5,s", np.abs(1.0 / x2_static))
+    load_sweeps = _sweep(cases, mass, stiffness, load, slowest, LOAD, splits["load"], window,
+                         extended, "the load's own peak", np.abs(1.0 / x1_static))
+
+    worst = sweeps.worst
     phi_s, phi_p = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE], x1_static, x2_static)
-    load_worst = load_sweeps.worst()
+    load_worst = load_sweeps.worst
     phi_load_peak = np.abs(load_worst.q[:, LOAD] / x1_static)
 
-    j_s = np.array([turned_inertia_kg_m2(c.crane, c.configuration.radius_m) for c in cases])
     accel_at_t_max = _angular_acceleration(cases, worst.coast_time_s, worst.t_max_s)
     ring = model.ring_torque(worst.q, accel_at_t_max, j_s)
-    torques = _ring_and_drive_torques(cases, model, mass, stiffness, load, j_s,
-                                      sweeps.window_s)
+    torques = _ring_and_drive_torques(cases, model, mass, stiffness, load, j_s, window,
+                                      splits["ring"])
     x2 = worst.q[:, STRUCTURE:STRUCTURE + 1]
     shares = model.mode_displacements(worst.q) / np.where(x2 != 0, x2, np.inf)
     captured = completeness(structure.captured_inertia_kg_m2(), j_s)
@@ -334,10 +373,11 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
                                               for c in configurations]),
         "x1_static_m": x1_static, "x2_static_method_m": x2_static,
         "x1_at_t_max_m": worst.q[:, LOAD], "x2_at_t_max_m": worst.q[:, STRUCTURE],
-        "ring_torque_at_t_max_nm": ring, "simulated_duration_s": sweeps.window_s,
+        "ring_torque_at_t_max_nm": ring, "simulated_duration_s": window,
         "structure_modes_count": np.full(n, float(structure.n_modes)),
         "participation_sum": p_sum,
         **torques,
+        **_quasi_static_quantities(splits),
     }
     for k in range(coupled.shape[1]):
         quantities[f"coupled_frequency_{k + 1}_rad_s"] = coupled[:, k]
@@ -349,12 +389,14 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
         text = completeness_warning(float(captured[i]), structure.n_modes)
         if text is not None:
             warnings.setdefault(i, []).append(text)
-    for i in np.flatnonzero(sweeps.window_extended).tolist():
+    for i in np.flatnonzero(extended).tolist():
         warnings.setdefault(i, []).append(
             f"analysis.duration_s = {cases[i].crane.analysis.duration_s:g} s does not hold "
             "the longest motion and two periods of the slowest coupled mode after it; "
             "simulated a longer window")
-    for i, message in sweeps.missed_worst("Φ5,s", np.abs(1.0 / x2_static)).items():
+    for i, message in sweeps.missed.items():
+        warnings.setdefault(i, []).append(message)
+    for i, message in _quasi_static_warnings(splits).items():
         warnings.setdefault(i, []).append(message)
 
     def tables(i: int) -> list[Table]:
@@ -362,10 +404,10 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
 
     extra = {"coast_time_continuous_s": np.full(n, np.nan),
              "phi5_structure_continuous": np.full(n, np.nan)}
-    c = sweeps.continuous_case
-    extra["coast_time_continuous_s"][c] = sweeps.continuous_coast_time_s
+    c = np.flatnonzero(sweeps.searched)
+    extra["coast_time_continuous_s"][c] = sweeps.continuous_coast_time_s[c]
     extra["phi5_structure_continuous"][c] = np.abs(
-        sweeps.continuous_q[:, STRUCTURE] / x2_static[c])
+        sweeps.continuous_q[c, STRUCTURE] / x2_static[c])
     quantities["turned_inertia_captured"] = captured
     reduction = _two_mass_reduction(cases, phi_s, structure)
     quantities.update(reduction)
@@ -378,7 +420,7 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
                 f"(the structure's first mode carries "
                 f"{reduction['first_mode_share'][i]:.0%} of Σ Γ_i²)")
     batches = []
-    searched = sweeps.has_continuous
+    searched = sweeps.searched
     for rows_searched in (False, True):
         rows = np.flatnonzero(searched == rows_searched)
         if rows.size == 0:
@@ -393,27 +435,6 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
             warnings={k: warnings[i] for k, i in enumerate(rows.tolist()) if i in warnings},
             tables=lambda k, rows=rows: tables(int(rows[k]))))
     return batches
-
-
-def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
-                            mass: NDArray[np.float64], stiffness: NDArray[np.float64],
-                            load: NDArray[np.float64], j_s: NDArray[np.float64],
-                            window_s: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
-    """The slewing-ring torque T_ring = (J_s − Σ Γ_i²)·φ̈ − Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·
-    k1·x1 (every mode, those with φ_i(s) = 0 too) and the drive torque T_ring + J_drive·φ̈,
-    each its largest magnitude over time and coast time with its t_B and time
-    (`loadcheck.dynamics.combination`)."""
-    from loadcheck.dynamics.combination import combination_sweeps
-
-    on_state, direct = model.torque_coefficients(j_s)
-    j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
-    found = combination_sweeps([c.drive for c in cases], [c.crane.analysis for c in cases],
-                               mass, stiffness, load, on_state,
-                               {"ring": direct, "drive": direct + j_drive}, window_s)
-    ring, drive = found["ring"], found["drive"]
-    return {"slewing_ring_torque_nm": ring.value, "coast_time_ring_torque_s": ring.coast_time_s,
-            "t_ring_torque_s": ring.t_max, "drive_torque_nm": drive.value,
-            "coast_time_drive_torque_s": drive.coast_time_s, "t_drive_torque_s": drive.t_max}
 
 
 def _two_mass_reduction(cases: Sequence[Case], phi_s: NDArray[np.float64],
@@ -447,32 +468,335 @@ def _two_mass_reduction(cases: Sequence[Case], phi_s: NDArray[np.float64],
     return out
 
 
-def _angular_acceleration(cases: Sequence[Case], coast_time_s: NDArray[np.float64],
-                          times_s: NDArray[np.float64]) -> NDArray[np.float64]:
-    """φ̈ at the given time of each case's slewing cycle (its worst t_B): one excitation
-    batch per profile, evaluated where each time falls (right-continuous)."""
-    from loadcheck.dynamics import slewing_acceleration
+# ------------------------------------------------- high coupled modes, quasi-statically
 
-    out = np.zeros(len(cases))
+SPLIT_OUTPUTS = ("structure", "load", "ring")
+"""The searches that may each enter their own high coupled modes quasi-statically: x2
+(Φ5,s, and Φ5,p at its t_max), x1 (the load's own peak), the ring and drive torque."""
+QUASI_STATIC_SEARCHES = frozenset({"ring"})
+"""The searches that do. Only the torques': they are searched by the combination search
+(`loadcheck.dynamics.combination`) in any case, and fewer, slower modes coarsen its grid.
+x2 and x1 with frozen modes have a direct term in φ̈ and would need that search too,
+which costs more than the coast-time sweep's search on all N + 1 modes (measured:
+tests/benchmarks/bench_nmode.py --frozen-x)."""
+
+
+def _quasi_static_splits(cases: Sequence[Case], model: NModeModel, mass: NDArray[np.float64],
+                         stiffness: NDArray[np.float64], load: NDArray[np.float64],
+                         j_s: NDArray[np.float64], x1_static: NDArray[np.float64],
+                         x2_static: NDArray[np.float64], a_max: NDArray[np.float64]
+                         ) -> dict[str, QuasiStaticSplit]:
+    """Per search, the coupled modes that enter quasi-statically (`quasi_static_split`):
+    outputs x2, x1 and T_ring, with references |x2,m|, |x1,m| and T_rig = (J_s + m1·r²)·
+    a_max (the ring torque's quasi-static limit without J_drive); each search chosen by
+    its own output's tolerance, with every output's bound."""
+    n, d = load.shape
+    outputs = np.zeros((n, 3, d))
+    outputs[:, 0, STRUCTURE] = 1.0
+    outputs[:, 1, LOAD] = 1.0
+    outputs[:, 2] = model.torque_coefficients(j_s)[0]
+    rigid = (j_s + model.load_mass_kg * model.radius_m**2) * a_max
+    references = np.stack([np.abs(x2_static), np.abs(x1_static), rigid], axis=1)
+    zeta = np.array([c.crane.analysis.damping_ratio for c in cases])
+    variation = _cycle_variations(cases)
+    return {name: quasi_static_split(mass, stiffness, load, outputs, references, zeta,
+                                     variation,
+                                     QUASI_STATIC_TOLERANCE if name in QUASI_STATIC_SEARCHES
+                                     else -1.0, deciding=np.arange(3) == k)
+            for k, name in enumerate(SPLIT_OUTPUTS)}
+
+
+def _quasi_static_quantities(splits: dict[str, QuasiStaticSplit]
+                             ) -> dict[str, NDArray[np.float64]]:
+    """The coupled modes each search entered quasi-statically and the bound on what their
+    dynamics could add, relative to the quasi-static value (`QUASI_STATIC_QUANTITIES`)."""
+    structure, load, ring = splits["structure"], splits["load"], splits["ring"]
+
+    def relative(split: QuasiStaticSplit, output: int) -> NDArray[np.float64]:
+        return split.bound[:, output] / split.references[:, output]
+
+    return {
+        "quasi_static_modes_structure": (structure.n_dof - structure.kept).astype(float),
+        "quasi_static_modes_load_peak": (load.n_dof - load.kept).astype(float),
+        "quasi_static_modes_ring_torque": (ring.n_dof - ring.kept).astype(float),
+        "quasi_static_bound_phi5_structure": relative(structure, 0),
+        "quasi_static_bound_phi5_load": relative(structure, 1),
+        "quasi_static_bound_phi5_load_peak": relative(load, 1),
+        "quasi_static_bound_ring_torque": relative(ring, 2),
+    }
+
+
+def _quasi_static_warnings(splits: dict[str, QuasiStaticSplit]) -> dict[int, str]:
+    """Per case that entered any coupled mode quasi-statically: which, where, and the
+    bound (never silent)."""
+    quantity = {"structure": ("Φ5,s", 0, "of x2,m"), "load": ("the load's own peak", 1,
+                                                              "of x1,m"),
+                "ring": ("the ring and drive torque", 2, "of T_rig")}
+    out: dict[int, list[str]] = {}
+    for name, split in splits.items():
+        label, output, unit = quantity[name]
+        for i in np.flatnonzero(split.frozen()).tolist():
+            k = int(split.kept[i])
+            bound = float(split.bound[i, output] / split.references[i, output])
+            out.setdefault(i, []).append(
+                f"{label}: coupled modes {k + 1}–{split.n_dof} (from "
+                f"{split.frequency_rad_s[i, k]:.3g} rad/s) by their static response only, "
+                f"their dynamics adding at most {bound:.1e} {unit}")
+    return {i: ("high coupled modes entered quasi-statically (mode-acceleration method, "
+                f"tolerance {QUASI_STATIC_TOLERANCE:.0e}): " + "; ".join(parts))
+            for i, parts in out.items()}
+
+
+def _cycle_variations(cases: Sequence[Case]
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """(V, J, V') of each case's slewing cycle, every t_B (`cycle_variation`)."""
+    n = len(cases)
+    out = [np.zeros(n), np.zeros(n), np.zeros(n)]
     profiles = [c.drive.profile for c in cases]
     for profile in dict.fromkeys(profiles):
         rows = np.array([i for i, p in enumerate(profiles) if p == profile])
         drives = [cases[i].drive for i in rows.tolist()]
         jerk = (np.array([d.jerk_time_s for d in drives]) if profile == "jerk_limited"
                 else None)
-        e = slewing_acceleration(profile, np.array([d.speed_rad_s for d in drives]),
-                                 np.array([d.acceleration_rad_s2 for d in drives]),
-                                 coast_time_s[rows], jerk,
-                                 deceleration_rad_s2=np.array([d.braking_rad_s2
-                                                               for d in drives]))
-        t = times_s[rows]
-        k = np.sum(e.t_knots <= t[:, None], axis=1) - 1
-        inside = k >= 0
-        kk = np.maximum(k, 0)
-        pick = np.arange(rows.size)
-        value = e.values[pick, kk] + e.slopes[pick, kk] * (t - e.t_knots[pick, kk])
-        out[rows] = np.where(inside, value, 0.0)
+        found = cycle_variation(profile, np.array([d.speed_rad_s for d in drives]),
+                                np.array([d.acceleration_rad_s2 for d in drives]), jerk,
+                                np.array([d.braking_rad_s2 for d in drives]))
+        for target, part in zip(out, found, strict=True):
+            target[rows] = part
+    return out[0], out[1], out[2]
+
+
+def _window(cases: Sequence[Case], slowest_rad_s: NDArray[np.float64]
+            ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """The window searched (the coast-time sweep's rule, `loadcheck.dynamics.sweep`):
+    analysis.duration_s, or the longest cycle and `PERIODS_AFTER_MOTION` damped periods
+    of the slowest coupled mode after it; and where it was lengthened."""
+    from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION
+
+    analyses = [c.crane.analysis for c in cases]
+    speed = np.array([c.drive.speed_rad_s for c in cases])
+    accel = np.array([c.drive.acceleration_rad_s2 for c in cases])
+    braking = np.array([c.drive.braking_rad_s2 for c in cases])
+    zeta = np.array([a.damping_ratio for a in analyses])
+    longest = np.array([max(a.coast_times_s) for a in analyses])
+    period = 2 * np.pi / (slowest_rad_s * np.sqrt(1.0 - zeta**2))
+    needed = speed / accel + speed / braking + longest + PERIODS_AFTER_MOTION * period
+    duration = np.array([a.duration_s for a in analyses])
+    return np.maximum(duration, needed), needed > duration
+
+
+@dataclass(frozen=True)
+class _Sweep:
+    """One search's result per case over time and t_B: the worst (`Worst`: t_B, q at
+    t_max, t_max), where the continuous search ran and what it found, and the
+    missed-worst warnings."""
+
+    worst: Worst
+    searched: NDArray[np.bool_]
+    continuous_coast_time_s: NDArray[np.float64]
+    continuous_q: NDArray[np.float64]
+    missed: dict[int, str]
+
+
+def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[np.float64],
+           load: NDArray[np.float64], slowest: NDArray[np.float64], dof: int,
+           split: QuasiStaticSplit, window: NDArray[np.float64],
+           extended: NDArray[np.bool_], factor: str, scale: NDArray[np.float64]) -> _Sweep:
+    """The largest |q_dof| over time and t_B: the coast-time sweep on the whole N + 1
+    system where no mode is frozen, else on the kept modes with the frozen ones' static
+    share (`_frozen_sweeps`), so that q_dof has a direct term in φ̈."""
+    from loadcheck.dynamics.sweep import Worst, coast_time_sweeps
+
+    n, d = load.shape
+    coast, q, t_max = np.zeros(n), np.zeros((n, d)), np.zeros(n)
+    continuous_found = np.zeros(n, dtype=bool)
+    searched = np.zeros(n, dtype=bool)
+    c_coast, c_q = np.full(n, np.nan), np.full((n, d), np.nan)
+    missed: dict[int, str] = {}
+    frozen = split.frozen()
+    parts = [(np.flatnonzero(~frozen), None)]
+    parts += [(np.flatnonzero(frozen & (split.kept == k)), k)
+              for k in np.unique(split.kept[frozen]).tolist()]
+    for rows, kept in parts:
+        if rows.size == 0:
+            continue
+        chosen = [cases[i] for i in rows.tolist()]
+        if kept is None:
+            found = coast_time_sweeps([c.drive for c in chosen],
+                                      [c.crane.analysis for c in chosen], mass[rows],
+                                      stiffness[rows], load[rows], slowest[rows], dof)
+        else:
+            found = _frozen_sweeps(chosen, split, rows, dof, window[rows], extended[rows])
+        w = found.worst()
+        coast[rows], q[rows], t_max[rows] = w.coast_time_s, w.q, w.t_max_s
+        continuous_found[rows] = w.continuous
+        searched[rows] = found.has_continuous
+        c = found.continuous_case
+        c_coast[rows[c]] = found.continuous_coast_time_s
+        c_q[rows[c]] = found.continuous_q
+        for k, message in found.missed_worst(factor, scale[rows]).items():
+            missed[int(rows[k])] = message
+    return _Sweep(Worst(coast, q, t_max, continuous_found), searched, c_coast, c_q, missed)
+
+
+def _frozen_sweeps(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],
+                   dof: int, window: NDArray[np.float64], extended: NDArray[np.bool_]
+                   ) -> CoastTimeSweeps:
+    """The sweep of q_dof for cases (rows of the split, equally many kept modes) whose
+    high coupled modes enter quasi-statically: q_dof = w·ξ + c·φ̈ on the kept modes ξ
+    (`QuasiStaticSplit.output`), its largest magnitude over time and t_B by
+    `combination_sweeps` (both one-sided limits at φ̈'s jumps count), once over the
+    listed t_B only and once with the continuous search, q at each t_max rebuilt
+    (`_state_at`). As a `CoastTimeSweeps` of one listed row per case (the listed worst)."""
+    from loadcheck.dynamics.combination import combination_sweeps
+    from loadcheck.dynamics.sweep import CoastTimeSweeps
+
+    mass, stiffness, load = split.reduced(rows)
+    weights = np.zeros((rows.size, split.n_dof))
+    weights[:, dof] = 1.0
+    on_modes, direct = split.output(rows, weights)
+    drives = [c.drive for c in cases]
+    analyses = [c.crane.analysis for c in cases]
+    listed_only = _discrete(analyses)
+    found = combination_sweeps(drives, analyses, mass, stiffness, load, on_modes,
+                               {"q": direct}, window)["q"]
+    listed = combination_sweeps(drives, listed_only, mass, stiffness, load, on_modes,
+                                {"q": direct}, window)["q"]
+    q_found = _state_at(cases, split, rows, found.coast_time_s, found.t_max, found.value,
+                        on_modes, direct)
+    q_listed = _state_at(cases, split, rows, listed.coast_time_s, listed.t_max,
+                         listed.value, on_modes, direct)
+    spread = np.array([max(a.coast_times_s) > min(a.coast_times_s) for a in analyses])
+    searched = np.flatnonzero(np.array([a.coast_time_search == "continuous"
+                                        for a in analyses]) & spread)
+    return CoastTimeSweeps(
+        dof=dof, coast_times_s=listed.coast_time_s, q_m=q_listed, t_max_s=listed.t_max,
+        starts=np.arange(rows.size + 1, dtype=np.intp), window_s=window,
+        window_extended=extended, continuous_case=searched.astype(np.intp),
+        continuous_coast_time_s=found.coast_time_s[searched],
+        continuous_q=q_found[searched], continuous_t_max_s=found.t_max[searched])
+
+
+def _discrete(analyses: Sequence) -> list:
+    """The analysis settings with the listed coast times only (one copy per distinct)."""
+    copies: dict[int, object] = {}
+    out = []
+    for a in analyses:
+        if id(a) not in copies:
+            copies[id(a)] = a.model_copy(update={"coast_time_search": "discrete"})
+        out.append(copies[id(a)])
     return out
+
+
+def _state_at(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],
+              coast_time_s: NDArray[np.float64], times_s: NDArray[np.float64],
+              value: NDArray[np.float64], on_modes: NDArray[np.float64],
+              direct: NDArray[np.float64]) -> NDArray[np.float64]:
+    """q (rows, N + 1) at each case's (t_B, t) of a search on the kept modes, the frozen
+    modes at their static response (`QuasiStaticSplit.state`). At a jump of φ̈ the
+    one-sided limit is the one whose output w·ξ + c·φ̈ is the search's ``value``."""
+    from loadcheck.dynamics import modal_system, response
+
+    mass, stiffness, load = split.reduced(rows)
+    out = np.zeros((rows.size, split.n_dof))
+    zeta = np.array([c.crane.analysis.damping_ratio for c in cases])
+    for part, excitation in _cycles(cases, coast_time_s):
+        for z in np.unique(zeta[part]).tolist():
+            g = part[zeta[part] == z]
+            where = np.flatnonzero(np.isin(part, g))
+            system = modal_system(mass[g], stiffness[g], z)
+            e = excitation.take(where)
+            xi = response(system, load[g], e, times_s[g][:, None])[0][:, :, 0]
+            right, left = _one_sided(e, times_s[g])
+            y = np.einsum("nk,nk->n", on_modes[g], xi)
+            use_left = np.abs(y + direct[g] * left - value[g]) < np.abs(
+                y + direct[g] * right - value[g])
+            out[g] = split.state(rows[g], xi, np.where(use_left, left, right))
+    return out
+
+
+def _cycles(cases: Sequence[Case], coast_time_s: NDArray[np.float64]):
+    """(rows, φ̈ excitation of those rows at their t_B), one per drive profile."""
+    from loadcheck.dynamics import slewing_acceleration
+
+    profiles = [c.drive.profile for c in cases]
+    for profile in dict.fromkeys(profiles):
+        rows = np.array([i for i, p in enumerate(profiles) if p == profile], dtype=np.intp)
+        drives = [cases[i].drive for i in rows.tolist()]
+        jerk = (np.array([d.jerk_time_s for d in drives]) if profile == "jerk_limited"
+                else None)
+        yield rows, slewing_acceleration(
+            profile, np.array([d.speed_rad_s for d in drives]),
+            np.array([d.acceleration_rad_s2 for d in drives]), coast_time_s[rows], jerk,
+            deceleration_rad_s2=np.array([d.braking_rad_s2 for d in drives]))
+
+
+def _one_sided(excitation, times_s: NDArray[np.float64]
+               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(φ̈(t+), φ̈(t−)) of each case at its time (0 before the first knot)."""
+    t = times_s[:, None]
+    pick = np.arange(times_s.size)
+    out = []
+    for k in (np.sum(excitation.t_knots <= t, axis=1) - 1,
+              np.sum(excitation.t_knots < t, axis=1) - 1):
+        kk = np.maximum(k, 0)
+        value = (excitation.values[pick, kk] + excitation.slopes[pick, kk]
+                 * (times_s - excitation.t_knots[pick, kk]))
+        out.append(np.where(k >= 0, value, 0.0))
+    return out[0], out[1]
+
+
+def _angular_acceleration(cases: Sequence[Case], coast_time_s: NDArray[np.float64],
+                          times_s: NDArray[np.float64]) -> NDArray[np.float64]:
+    """φ̈ at the given time of each case's slewing cycle (its worst t_B), right-continuous."""
+    out = np.zeros(len(cases))
+    for rows, excitation in _cycles(cases, coast_time_s):
+        out[rows] = _one_sided(excitation, times_s[rows])[0]
+    return out
+
+
+def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
+                            mass: NDArray[np.float64], stiffness: NDArray[np.float64],
+                            load: NDArray[np.float64], j_s: NDArray[np.float64],
+                            window_s: NDArray[np.float64], split: QuasiStaticSplit
+                            ) -> dict[str, NDArray[np.float64]]:
+    """The slewing-ring torque T_ring = (J_s − Σ Γ_i²)·φ̈ − Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·
+    k1·x1 (every mode, those with φ_i(s) = 0 too) and the drive torque T_ring + J_drive·φ̈,
+    each its largest magnitude over time and coast time with its t_B and time
+    (`loadcheck.dynamics.combination`); on the kept coupled modes with the frozen ones'
+    static share where the split froze any."""
+    from loadcheck.dynamics.combination import combination_sweeps
+
+    n = len(cases)
+    on_state, direct = model.torque_coefficients(j_s)
+    j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
+    names = ("value", "coast_time_s", "t_max")
+    out = {name: {part: np.zeros(n) for part in names} for name in ("ring", "drive")}
+    frozen = split.frozen()
+    parts = [(np.flatnonzero(~frozen), None)]
+    parts += [(np.flatnonzero(frozen & (split.kept == k)), k)
+              for k in np.unique(split.kept[frozen]).tolist()]
+    for rows, kept in parts:
+        if rows.size == 0:
+            continue
+        chosen = [cases[i] for i in rows.tolist()]
+        if kept is None:
+            m, k, b, w, c = mass[rows], stiffness[rows], load[rows], on_state[rows], direct[rows]
+        else:
+            m, k, b = split.reduced(rows)
+            w, c = split.output(rows, on_state[rows], direct[rows])
+        found = combination_sweeps([x.drive for x in chosen],
+                                   [x.crane.analysis for x in chosen], m, k, b, w,
+                                   {"ring": c, "drive": c + j_drive[rows]}, window_s[rows])
+        for name in ("ring", "drive"):
+            for part in names:
+                out[name][part][rows] = getattr(found[name], part)
+    ring, drive = out["ring"], out["drive"]
+    return {"slewing_ring_torque_nm": ring["value"],
+            "coast_time_ring_torque_s": ring["coast_time_s"],
+            "t_ring_torque_s": ring["t_max"], "drive_torque_nm": drive["value"],
+            "coast_time_drive_torque_s": drive["coast_time_s"],
+            "t_drive_torque_s": drive["t_max"]}
 
 
 def _mode_table(structure: StructureModes, shares: NDArray[np.float64],

@@ -405,3 +405,188 @@ def reduction_notes(first_share: float, omega1_mode: int, omega2_mode: int, n_mo
                    f"{first_share:.0%} of Σ Γ_i² (under {REDUCTION_SHARE:.0%}); the N-mode "
                    "model stoelzner2020-nmode couples the load to every mode given")
     return out
+
+
+# ---- quasi-static entry of the high coupled modes (mode-acceleration method) -----------
+
+QUASI_STATIC_TOLERANCE = 1e-4
+"""A coupled mode enters quasi-statically only while what the dynamics of all such modes
+could add stays below this fraction of every reported quantity's quasi-static value:
+Φ5,s and the load's own peak move by at most 1e-4 (they are printed to 4 decimals), the
+ring torque by 1e-4 of T_rig. That is 100 times below the 1e-2 a crane's modal frequencies
+are known to (``analysis.frequency_uncertainty``, 2 %), and as close as 6 structure
+modes reproduce a detailed crane's history (1e-4)."""
+KEPT_DYNAMIC_AT_LEAST = 2
+"""The lowest coupled modes always solved dynamically: the pendulum's and the first
+structure mode's pair, the paper's two-mass model (so one structure mode is eq. 3)."""
+
+
+def cycle_variation(profile: str, speed_rad_s: ArrayLike, acceleration_rad_s2: ArrayLike,
+                    jerk_time_s: ArrayLike | None = None,
+                    deceleration_rad_s2: ArrayLike | None = None
+                    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(V, J, V') of a slewing cycle φ̈(t) = a(t) − d(t − t_a − t_B), each (n,), for every
+    coast time t_B at once: V the total variation of φ̈ (its jumps and ramps), J the sum
+    of its jumps' magnitudes, V' the total variation of φ⃛ on the ramps (its slope
+    changes, the first from rest). Each is at most the acceleration phase's plus the
+    braking phase's value, whatever t_B (triangle inequality); that sum is returned.
+    Rectangular: V = J = 2·(ω̇ + ω̇_d), V' = 0; jerk-limited: J = 0, V' = 4·(A + A_d)/t_j."""
+    from loadcheck.dynamics.profiles import acceleration_phase
+
+    phases = [acceleration_phase(profile, speed_rad_s, acceleration_rad_s2, jerk_time_s)]
+    if deceleration_rad_s2 is not None:
+        phases.append(acceleration_phase(profile, speed_rad_s, deceleration_rad_s2,
+                                         jerk_time_s))
+    else:
+        phases.append(phases[0])
+    total_v = total_j = total_v1 = 0.0
+    for e in phases:
+        t, v, s = e.t_knots, e.values, e.slopes
+        length = np.diff(t, axis=1)
+        before = np.zeros_like(v)  # s just before each knot (0 before the first)
+        before[:, 1:] = v[:, :-1] + s[:, :-1] * length
+        jumps = np.abs(v - before)
+        ramps = np.sum(np.abs(s[:, :-1]) * length, axis=1)
+        slope_before = np.zeros_like(s)
+        slope_before[:, 1:] = s[:, :-1]
+        total_j = total_j + np.sum(jumps, axis=1)
+        total_v = total_v + np.sum(jumps, axis=1) + ramps
+        total_v1 = total_v1 + np.sum(np.abs(s - slope_before), axis=1)
+    return total_v, total_j, total_v1
+
+
+def frozen_mode_bound(omega_rad_s: ArrayLike, damping_ratio: ArrayLike, variation: ArrayLike,
+                      jumps: ArrayLike, slope_variation: ArrayLike) -> FloatArray:
+    """β_k ≥ sup_t |ξ_k(t) − g_k·φ̈(t)/Ω_k²| / |g_k|: what the dynamics of a coupled mode
+    ξ̈ + 2ζΩ·ξ̇ + Ω²·ξ = g·φ̈ (from rest) can add to its quasi-static response g·φ̈/Ω², over
+    the whole cycle and every t_B; arrays broadcast ((n, d) Ω, (n, 1) the rest).
+
+    With S(u) the step response and R(u) = 1/Ω² − S(u) = e^{−ζΩu}·(cos Ω_d·u + ζ/√(1−ζ²)·
+    sin Ω_d·u)/Ω², the error is −g·∫R(t−τ)·dφ̈(τ) (by parts), so |·| ≤ |g|·R̄·V with R̄ =
+    sup|R| = 1/(Ω²·√(1−ζ²)): under a jump Δφ̈ the dynamic part is at most its static
+    response, summed over the jumps. Once more by parts on the ramps, with P(u) = ∫₀ᵘR =
+    (h(u) + 2ζΩ·S(u))/Ω² (h the impulse response): |·| ≤ |g|·(P̄·V' + R̄·J), P̄ =
+    (1/√(1−ζ²) + 2ζ·(1 + 1/√(1−ζ²)))/Ω³ — for a jerk-limited profile smaller by about
+    1/(Ω·t_j). The smaller of the two."""
+    omega = np.asarray(omega_rad_s, dtype=float)
+    zeta = np.asarray(damping_ratio, dtype=float)
+    root = 1.0 / np.sqrt(1.0 - zeta**2)
+    r_bar = root / omega**2
+    p_bar = (root + 2.0 * zeta * (1.0 + root)) / omega**3
+    first = r_bar * np.asarray(variation, dtype=float)
+    second = p_bar * np.asarray(slope_variation, dtype=float) + r_bar * np.asarray(
+        jumps, dtype=float)
+    return np.minimum(first, second)
+
+
+@dataclass(frozen=True)
+class QuasiStaticSplit:
+    """The coupled modes of a batch of n systems M·q̈ + K·q = b·φ̈ (d degrees of freedom),
+    the lowest ``kept`` of each solved dynamically, the others quasi-statically.
+
+    q = Φ·ξ, ξ̈_k + 2ζΩ_k·ξ̇_k + Ω_k²·ξ_k = g_k·φ̈; a frozen mode is ξ_k = g_k·φ̈/Ω_k².
+    An output y = w·q + c·φ̈ is then Σ_kept (w·Φ)_k·ξ_k + (c + Σ_frozen (w·Φ)_k·g_k/Ω_k²)·φ̈,
+    off by at most Σ_frozen |(w·Φ)_k·g_k|·β_k (`frozen_mode_bound`): ``bound`` (n, outputs).
+    """
+
+    frequency_rad_s: FloatArray
+    """Ω (n, d), ascending."""
+    modes: FloatArray
+    """Φ (n, d, d)."""
+    modal_load: FloatArray
+    """g = Φ⁻¹·M⁻¹·b (n, d)."""
+    kept: NDArray[np.intp]
+    """(n,): the coupled modes solved dynamically (the lowest; d where none is frozen)."""
+    bound: FloatArray
+    """(n, outputs): the bound on each output's error from the frozen modes' dynamics."""
+    references: FloatArray
+    """(n, outputs): the quasi-static magnitudes the tolerance is relative to."""
+
+    @property
+    def n_dof(self) -> int:
+        return int(self.frequency_rad_s.shape[1])
+
+    def frozen(self) -> NDArray[np.bool_]:
+        """(n,): True where some mode enters quasi-statically."""
+        return self.kept < self.n_dof
+
+    def reduced(self, rows: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """M = I, K = diag(Ω²), b = g of the kept modes of ``rows`` (all with equal kept)."""
+        rows = np.asarray(rows, dtype=np.intp)
+        k = int(self.kept[rows[0]])
+        if np.any(self.kept[rows] != k):
+            raise ValueError("the rows must keep equally many modes")
+        omega2 = self.frequency_rad_s[rows, :k] ** 2
+        mass = np.broadcast_to(np.eye(k), (rows.size, k, k)).copy()
+        stiffness = np.zeros_like(mass)
+        index = np.arange(k)
+        stiffness[:, index, index] = omega2
+        return mass, stiffness, self.modal_load[rows, :k].copy()
+
+    def output(self, rows: ArrayLike, weights: ArrayLike, direct: ArrayLike = 0.0
+               ) -> tuple[FloatArray, FloatArray]:
+        """(w on the kept ξ (rows, kept), c + the frozen modes' static share (rows,)) of
+        the output w·q + c·φ̈; ``weights`` (rows, d) or (d,)."""
+        rows = np.asarray(rows, dtype=np.intp)
+        k = int(self.kept[rows[0]])
+        w = np.broadcast_to(np.asarray(weights, dtype=float), (rows.size, self.n_dof))
+        on_modes = np.einsum("nj,njk->nk", w, self.modes[rows])
+        static = on_modes[:, k:] * self.modal_load[rows, k:] / self.frequency_rad_s[rows,
+                                                                                  k:] ** 2
+        c = np.broadcast_to(np.asarray(direct, dtype=float), (rows.size,))
+        return on_modes[:, :k].copy(), c + np.sum(static, axis=1)
+
+    def state(self, rows: ArrayLike, xi: ArrayLike, acceleration_rad_s2: ArrayLike
+              ) -> FloatArray:
+        """q = Φ_kept·ξ + Φ_frozen·g/Ω²·φ̈ (rows, d) from the kept ξ (rows, kept) and φ̈."""
+        rows = np.asarray(rows, dtype=np.intp)
+        k = int(self.kept[rows[0]])
+        phi = self.modes[rows]
+        frozen = (self.modal_load[rows, k:] / self.frequency_rad_s[rows, k:] ** 2
+                  * np.asarray(acceleration_rad_s2, dtype=float).reshape(-1, 1))
+        return (np.einsum("njk,nk->nj", phi[:, :, :k], np.asarray(xi, dtype=float))
+                + np.einsum("njk,nk->nj", phi[:, :, k:], frozen))
+
+
+def quasi_static_split(mass: ArrayLike, stiffness: ArrayLike, load: ArrayLike,
+                       outputs: ArrayLike, references: ArrayLike, damping_ratio: ArrayLike,
+                       variation: tuple[ArrayLike, ArrayLike, ArrayLike],
+                       tolerance: float = QUASI_STATIC_TOLERANCE,
+                       kept_at_least: int = KEPT_DYNAMIC_AT_LEAST,
+                       deciding: ArrayLike | None = None) -> QuasiStaticSplit:
+    """Which coupled modes of each system may enter quasi-statically: the highest ones, as
+    many as keep Σ_frozen |(w_o·Φ)_k·g_k|·β_k ≤ ``tolerance``·``references``[o] for every
+    output o (``outputs`` (n, o, d) the weights w_o on q, ``references`` (n, o) their
+    quasi-static magnitudes); never the lowest ``kept_at_least``. ``variation`` = (V, J, V')
+    of each case's cycle (`cycle_variation`), ``damping_ratio`` ζ (n,) on every coupled
+    mode. ``deciding`` (o,) bool: the outputs whose tolerance chooses the frozen modes
+    (default all); ``bound`` is given for every output. The decomposition is
+    `loadcheck.dynamics.modal_system`'s."""
+    from loadcheck.dynamics.modal import modal_system
+
+    system = modal_system(mass, stiffness)
+    n, d = system.omega_squared.shape
+    if np.any(system.rigid):
+        raise ValueError("a rigid-body mode cannot enter quasi-statically")
+    omega = system.natural_frequencies_rad_s
+    g = system.participation(load)
+    w = np.broadcast_to(np.asarray(outputs, dtype=float), (n, *np.shape(outputs)[-2:]))
+    on_modes = np.einsum("noj,njk->nok", w, system.modes)  # (n, o, d)
+    v, j, v1 = (np.broadcast_to(np.asarray(x, dtype=float), (n,))[:, None] for x in variation)
+    zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n,))[:, None]
+    beta = frozen_mode_bound(omega, zeta, v, j, v1)  # (n, d)
+    per_mode = np.abs(on_modes * g[:, None, :]) * beta[:, None, :]  # (n, o, d)
+    from_top = np.cumsum(per_mode[:, :, ::-1], axis=2)[:, :, ::-1]  # Σ_{j ≥ k}
+    ref = np.broadcast_to(np.asarray(references, dtype=float), from_top.shape[:2])
+    chooses = (np.ones(from_top.shape[1], dtype=bool) if deciding is None
+               else np.asarray(deciding, dtype=bool))
+    allowed = np.all((from_top <= tolerance * ref[:, :, None])[:, chooses], axis=1)  # (n, d)
+    allowed[:, :min(kept_at_least, d)] = False
+    # the frozen set is a top range: the first k from which every higher mode is allowed
+    suffix_ok = np.cumprod(allowed[:, ::-1], axis=1)[:, ::-1].astype(bool)
+    kept = np.where(np.any(suffix_ok, axis=1), np.argmax(suffix_ok, axis=1), d)
+    kept = kept.astype(np.intp)
+    with_top = np.concatenate([from_top, np.zeros((n, from_top.shape[1], 1))], axis=2)
+    bound = np.take_along_axis(with_top, kept[:, None, None].repeat(with_top.shape[1], 1),
+                               axis=2)[:, :, 0]
+    return QuasiStaticSplit(omega, system.modes, g, kept, bound, np.array(ref))

@@ -83,6 +83,10 @@ SEARCH: str | None = None
 """``analysis.coast_time_search`` of the plugin cases (None: the model's default)."""
 
 
+PROFILE = "rectangular"
+"""The drives' motion profile (``--profile``); jerk-limited: jerk time a quarter of t_a."""
+
+
 def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2,
                  keep: int | None = None):
     """Cases of a crane whose configurations give `count` structure modes."""
@@ -97,7 +101,9 @@ def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2
         "schema_version": "1",
         "crane": {"manufacturer": "Bench", "model": "N modes", "type": "top_slewing"},
         "masses": {"items": [{"name": "jib", "mass_kg": 1e4, "radius_m": 35.0}]},
-        "drives": [{"name": f"D{k}", "speed_rad_s": float(s), "acceleration_rad_s2": float(a)}
+        "drives": [{"name": f"D{k}", "speed_rad_s": float(s), "acceleration_rad_s2": float(a),
+                    **({"profile": "jerk_limited", "jerk_time_s": 0.25 * float(s / a)}
+                       if PROFILE == "jerk_limited" else {})}
                    for k, (s, a) in enumerate(zip(rng.uniform(0.01, 0.045, n_drives),
                                                   rng.uniform(0.0012, 0.004, n_drives),
                                                   strict=True))],
