@@ -6,6 +6,8 @@ momentum), never exceeded and not vacuous; the cycle's variations in closed form
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -102,13 +104,15 @@ def _full_integration(m1, length, radius, omega, phi, gamma, j_s, zeta, excitati
     edges = np.unique(np.r_[0.0, knots[knots > 0], times[-1]])
     state = np.zeros(2 * (n + 1))
     out = np.zeros((2 * (n + 1), times.size))
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
+    for a, b in itertools.pairwise(edges):
         inside = (times >= a) & (times < b) if b < times[-1] else (times >= a)
-        sol = solve_ivp(rhs, (a, b), state, t_eval=times[inside], rtol=1e-11, atol=1e-14,
+        wanted = times[inside]
+        if wanted.size == 0 or wanted[-1] < b:
+            wanted = np.r_[wanted, b]
+        sol = solve_ivp(rhs, (a, b), state, t_eval=wanted, rtol=1e-11, atol=1e-14,
                         method="DOP853", first_step=1e-4)
-        out[:, inside] = sol.y
-        state = solve_ivp(rhs, (a, b), state, rtol=1e-11, atol=1e-14, method="DOP853",
-                          first_step=1e-4).y[:, -1]
+        out[:, inside] = sol.y[:, :np.count_nonzero(inside)]
+        state = sol.y[:, -1]
     u, v = out[:n + 1], out[n + 1:]
     phi_dd = np.array([accel(t) for t in times])
     acc = m_inv @ (force[:, None] * phi_dd - damping @ v - stiffness @ u)
@@ -188,7 +192,7 @@ def test_the_lowest_pair_is_never_frozen_one_mode_is_the_paper() -> None:
 
 def test_tolerance_chooses_the_frozen_modes_by_the_deciding_output_only() -> None:
     rng = np.random.default_rng(7)
-    m1, length, radius, omega, phi, gamma, j_s = _crane(rng, 6)
+    m1, length, radius, omega, phi, gamma, _ = _crane(rng, 6)
     k1 = m1 * GRAVITY_M_S2 / length
     model = NModeModel(np.array([m1]), np.array([k1]), np.array([radius]),
                        StructureModes(omega[None], phi[None], gamma[None]))
