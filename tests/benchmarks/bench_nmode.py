@@ -16,6 +16,14 @@
    8-mode cases with only their lowest 6, 4, 3 modes kept dynamic (the others dropped, no
    static share added), time per case and the largest change of Φ5,s against all 8.
 
+5. ``--before-after``: through the plugin per case for 2, 4, 8 modes with every coupled
+   mode dynamic (before) and with the high coupled modes of the torque searches by their
+   static response where the bound allows (after, the default), beside stoelzner2020, the
+   coupled modes frozen, and the 10,000-case × 8-mode estimate.
+6. ``--torque-evaluation``: cost per evaluation (case × listed t_B) of the ring torque's
+   peak over time (`largest_combination`) on all coupled modes and on the kept ones.
+
+``--profile rectangular|jerk_limited`` sets the drives' profile (jerk time t_a/4).
 ``--search discrete|continuous`` sets ``analysis.coast_time_search`` of the plugin cases
 (default: the model's default, continuous: the listed t_B and the worst between them).
 
@@ -155,10 +163,18 @@ def main() -> None:
                         help="the most entering high modes quasi-statically could gain")
     parser.add_argument("--search", choices=["discrete", "continuous"],
                         help="analysis.coast_time_search of the plugin cases")
-    parser.add_argument("--only", choices=["sweep", "plugin"], help="run one part only")
+    parser.add_argument("--only", choices=["sweep", "plugin", "none"],
+                        help="run one of parts 1-2 only (none: neither)")
+    parser.add_argument("--before-after", action="store_true",
+                        help="per case with and without the quasi-static high modes")
+    parser.add_argument("--torque-evaluation", action="store_true",
+                        help="per evaluation of the torque peak, all modes and kept ones")
+    parser.add_argument("--profile", choices=["rectangular", "jerk_limited"],
+                        default="rectangular")
     args = parser.parse_args()
-    global SEARCH
+    global SEARCH, PROFILE
     SEARCH = args.search
+    PROFILE = args.profile
     n, repeat = (100, 1) if args.quick else (400, 3)
     configurations, drives = (12, 4) if args.quick else (60, 7)
     if args.only in (None, "sweep"):
@@ -179,6 +195,10 @@ def main() -> None:
                   f"{t / two:5.2f} × stoelzner2020")
     if args.truncate:
         truncate(configurations, drives, repeat)
+    if args.before_after:
+        before_after(configurations, drives, repeat)
+    if args.torque_evaluation:
+        torque_evaluation(n, repeat)
     if args.range:
         cases = plugin_cases(8, 2000, 5)
         from loadcheck.plugins import stoelzner2020_nmode as nm
@@ -187,6 +207,79 @@ def main() -> None:
         nm.evaluate_cases(cases)
         print(f"3. {len(cases)} cases with 8 modes through stoelzner2020-nmode: "
               f"{time.process_time() - start:.1f} s")
+
+
+def before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
+    """Per case through the plugin, every coupled mode dynamic against the default."""
+    from loadcheck.plugins import stoelzner2020_nmode as nm
+
+    print(f"5. per case, profile {PROFILE}, search {SEARCH or 'default'}, "
+          f"{n_configurations * n_drives} cases, best of {repeat}")
+    two = two_mass_plugin_time(n_configurations, n_drives, repeat)
+    print(f"   stoelzner2020 (two-mass)   {two * 1e3:8.2f} ms")
+    default = nm.QUASI_STATIC_TOLERANCE
+    for count in (2, 4, 8):
+        cases = plugin_cases(count, n_configurations, n_drives)
+        nm.QUASI_STATIC_TOLERANCE = -1.0
+        before = best_time(lambda cases=cases: nm.evaluate_cases(cases), repeat) / len(cases)
+        nm.QUASI_STATIC_TOLERANCE = default
+        after = best_time(lambda cases=cases: nm.evaluate_cases(cases), repeat) / len(cases)
+        frozen = np.concatenate([np.asarray(b.quantities["quasi_static_modes_ring_torque"])
+                                 for b in nm.evaluate_cases(cases)])
+        print(f"   N = {count}: before {before * 1e3:8.2f} ms ({before / two:5.2f} × two-mass), "
+              f"after {after * 1e3:8.2f} ms ({after / two:5.2f} ×), {before / after:4.2f} × "
+              f"faster; torque search froze {np.mean(frozen):.2f} of {count + 1} coupled "
+              f"modes on average ({np.mean(frozen > 0):.0%} of cases)")
+        if count == 8:
+            print(f"   10,000 cases × 8 modes: before {before * 1e4:7.0f} s, after "
+                  f"{after * 1e4:7.0f} s (target 30 s)")
+
+
+def torque_evaluation(n: int, repeat: int) -> None:
+    """The ring torque's peak over one cycle per listed t_B on all coupled modes, and on
+    the kept ones with the frozen ones' static share (the cases keeping the median count)."""
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.combination import SlewingCycles, combination_sweep
+    from loadcheck.dynamics.structure_modes import cycle_variation, quasi_static_split
+
+    print(f"6. ring torque peak per evaluation (case × listed t_B), profile {PROFILE}")
+    base = None
+    for count in (1, 2, 4, 8):
+        rng = np.random.default_rng(3)
+        m1 = rng.uniform(1e3, 1.2e4, n)
+        length = rng.uniform(0.7, 46.0, n)
+        radius = rng.uniform(10.0, 75.0, n)
+        modes = random_modes(rng, n, count, radius)
+        model = NModeModel(m1, rope_stiffness(m1, length), radius, modes)
+        mass, stiffness, load = model.matrices()
+        j_s = 1.1 * modes.captured_inertia_kg_m2()
+        on_state, direct = model.torque_coefficients(j_s)
+        speed, accel = rng.uniform(0.01, 0.045, n), rng.uniform(0.0012, 0.004, n)
+        jerk = 0.25 * speed / accel if PROFILE == "jerk_limited" else None
+        rigid = ((j_s + m1 * radius**2) * accel)[:, None]
+        split = quasi_static_split(mass, stiffness, load, on_state[:, None, :], rigid, 0.0,
+                                   cycle_variation(PROFILE, speed, accel, jerk))
+        runs = {"all modes": (np.arange(n), mass, stiffness, load, on_state, direct)}
+        kept = int(np.median(split.kept))
+        if kept < count + 1:
+            rows = np.flatnonzero(split.kept == kept)
+            m, k, b = split.reduced(rows)
+            w, c = split.output(rows, on_state[rows], direct[rows])
+            runs[f"kept {kept} of {count + 1} ({rows.size} cases)"] = (rows, m, k, b, w, c)
+        line = []
+        for label, (rows, m, k, b, w, c) in runs.items():
+            system = modal_system(m, k)
+            cycles = SlewingCycles(PROFILE, speed[rows], accel[rows],
+                                   None if jerk is None else jerk[rows])
+            listed = [COAST_TIMES_S] * rows.size
+
+            def run(system=system, b=b, cycles=cycles, w=w, c=c, listed=listed) -> None:
+                combination_sweep(system, b, cycles, w, c, 80.0, listed, False)
+
+            t = best_time(run, repeat) / (rows.size * len(COAST_TIMES_S))
+            base = base or t
+            line.append(f"{label} {t * 1e6:7.1f} µs ({t / base:4.2f} × two-mass)")
+        print(f"   N = {count}: " + "; ".join(line))
 
 
 def truncate(n_configurations: int, n_drives: int, repeat: int) -> None:
