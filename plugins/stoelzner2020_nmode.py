@@ -53,6 +53,15 @@ proof-logic contract: the own peak on the hoist load, Φ5,p as the simultaneous 
 The core's ``suspension_point_deflection_m`` is Φ5,s times this model's x2,m
 (``x2_static_method_m``), i.e. |x2(t_max)|, not the configuration's two-mass x2,m. How
 to take the modes from an FE program: docs/modal-input.md.
+
+High coupled modes by their static response (`loadcheck.dynamics.structure_modes.
+quasi_static_split`, mode-acceleration method): in the searches of `QUASI_STATIC_SEARCHES`
+(the ring and drive torque) the highest coupled modes enter by their static share only
+while a rigorous bound on what their dynamics could add stays below
+`QUASI_STATIC_TOLERANCE` (1e-4) of T_rig; the two lowest never. The results say how many
+each search froze and the bound (``quasi_static_*``), and warn where any is frozen. On a
+rectangular profile a step excites every mode and nothing passes; on a jerk-limited one
+a few modes do (docs/modal-input.md, with the figures).
 """
 
 from __future__ import annotations

@@ -39,6 +39,12 @@ eliminated through x2 = Σ x2,i, so that x2 is a coordinate the peak search can 
 M·q̈ + K·q = b·φ̈, M and K not symmetric (as eq. 3), solved by `loadcheck.dynamics`.
 Everything is batched over configurations with the same number of modes N; arrays, never
 a `Case`.
+
+High coupled modes by their static response (`quasi_static_split`): in the coupled modes
+ξ (q = Φ·ξ) a frozen mode is ξ_k = g_k·φ̈/Ω_k², off by at most |g_k|·β_k
+(`frozen_mode_bound`, from the variations of φ̈ and φ⃛ over the cycle, `cycle_variation`);
+the highest modes are frozen while that bound, weighted into each output, stays below a
+tolerance of the output's quasi-static value. Derivation and figures: docs/modal-input.md.
 """
 
 from __future__ import annotations

@@ -92,3 +92,32 @@ def test_default_freezes_only_the_torque_searches_within_1e_4() -> None:
         assert q["quasi_static_modes_structure"] == 0
         assert q["quasi_static_modes_load_peak"] == 0
         assert q["quasi_static_bound_ring_torque"] <= nm.QUASI_STATIC_TOLERANCE
+
+
+def test_window_is_the_coast_time_sweeps() -> None:
+    """The searches on kept modes use the window the coast-time sweep would (its rule)."""
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.structure_modes import STRUCTURE, NModeModel, StructureModes
+    from loadcheck.dynamics.sweep import coast_time_sweeps
+    from loadcheck.dynamics.vibration_model import rope_stiffness
+
+    data = crane_data("jerk_limited", "discrete")
+    data["analysis"]["duration_s"] = 10.0  # too short: lengthened
+    data["drives"][0]["deceleration_rad_s2"] = 0.002
+    crane = validate_crane(data, "crane.json")
+    cases = [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
+    given = [c.configuration.structure_modes for c in cases]
+    m1 = np.array([c.configuration.load_kg for c in cases])
+    length = np.array([c.configuration.rope_length_m for c in cases])
+    model = NModeModel(m1, rope_stiffness(m1, length),
+                       np.array([c.configuration.radius_m for c in cases]),
+                       StructureModes([[m.omega_rad_s for m in g] for g in given],
+                                      [[m.phi_s for m in g] for g in given],
+                                      [[m.gamma for m in g] for g in given]))
+    mass, stiffness, load = model.matrices()
+    slowest = modal_system(mass, stiffness).natural_frequencies_rad_s[:, 0]
+    window, extended = nm._window(cases, slowest)
+    sweeps = coast_time_sweeps([c.drive for c in cases], [c.crane.analysis for c in cases],
+                               mass, stiffness, load, slowest, STRUCTURE)
+    np.testing.assert_allclose(window, sweeps.window_s, rtol=1e-15)
+    assert np.all(extended == sweeps.window_extended) and np.all(extended)
