@@ -617,13 +617,7 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
     continuous_found = np.zeros(n, dtype=bool)
     searched = np.zeros(n, dtype=bool)
     c_coast, c_q = np.full(n, np.nan), np.full((n, d), np.nan)
-    frozen = split.frozen()
-    parts = [(np.flatnonzero(~frozen), None)]
-    parts += [(np.flatnonzero(frozen & (split.kept == k)), k)
-              for k in np.unique(split.kept[frozen]).tolist()]
-    for rows, kept in parts:
-        if rows.size == 0:
-            continue
+    for rows, kept in split.groups():
         chosen = [cases[i] for i in rows.tolist()]
         if kept is None:
             found = coast_time_sweeps([c.drive for c in chosen],
@@ -774,13 +768,7 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
     j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
     names = ("value", "coast_time_s", "t_max")
     out = {name: {part: np.zeros(n) for part in names} for name in ("ring", "drive")}
-    frozen = split.frozen()
-    parts = [(np.flatnonzero(~frozen), None)]
-    parts += [(np.flatnonzero(frozen & (split.kept == k)), k)
-              for k in np.unique(split.kept[frozen]).tolist()]
-    for rows, kept in parts:
-        if rows.size == 0:
-            continue
+    for rows, kept in split.groups():
         chosen = [cases[i] for i in rows.tolist()]
         if kept is None:
             m, k, b, w, c = mass[rows], stiffness[rows], load[rows], on_state[rows], direct[rows]

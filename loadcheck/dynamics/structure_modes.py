@@ -516,6 +516,15 @@ class QuasiStaticSplit:
         """(n,): True where some mode enters quasi-statically."""
         return self.kept < self.n_dof
 
+    def groups(self) -> list[tuple[NDArray[np.intp], int | None]]:
+        """The cases in groups to solve together: (rows, None) where no mode is frozen
+        (the whole system), then (rows, kept) per number of kept modes; no empty group."""
+        frozen = self.frozen()
+        out: list[tuple[NDArray[np.intp], int | None]] = [(np.flatnonzero(~frozen), None)]
+        out += [(np.flatnonzero(frozen & (self.kept == k)), k)
+                for k in np.unique(self.kept[frozen]).tolist()]
+        return [(rows, kept) for rows, kept in out if rows.size]
+
     def reduced(self, rows: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """M = I, K = diag(Ω²), b = g of the kept modes of ``rows`` (all with equal kept)."""
         rows = np.asarray(rows, dtype=np.intp)
