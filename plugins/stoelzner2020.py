@@ -178,6 +178,9 @@ QUANTITIES = {
         "value", "cycle"),
     "phi5_structure_continuous": _column("1", "Φ5,s at the continuous search's worst t_B",
                                          "structure"),
+    "phi5_structure_listed": _column(
+        "1", "Φ5,s at the worst listed t_B alone (the discrete search's; below Φ5,s where "
+        "the continuous search found a worse t_B between the listed ones)", "structure"),
 }
 
 
@@ -268,11 +271,14 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch]:
 
     searched = sweeps.has_continuous
     continuous = {"coast_time_continuous_s": np.full(len(cases), np.nan),
-                  "phi5_structure_continuous": np.full(len(cases), np.nan)}
+                  "phi5_structure_continuous": np.full(len(cases), np.nan),
+                  "phi5_structure_listed": np.full(len(cases), np.nan)}
     c = sweeps.continuous_case
     continuous["coast_time_continuous_s"][c] = sweeps.continuous_coast_time_s
     continuous["phi5_structure_continuous"][c] = np.abs(
         sweeps.continuous_q[:, STRUCTURE] / x2_static[c])
+    continuous["phi5_structure_listed"][c] = np.abs(
+        sweeps.peak[sweeps.listed_worst_row[c]] / x2_static[c])
     batches = []
     for rows, extra in ((np.flatnonzero(~searched), {}),
                         (np.flatnonzero(searched), continuous)):

@@ -26,9 +26,10 @@ class ReportOptions:
         configuration's values and design forces for every drive setting — of the binding
         method (True or 'binding'; of every method when none binds), or of every method
         ('all').
-    :param design_case_limit: up to this many configurations, the design load cases list
-        every mass item's forces per configuration; above it, one line per configuration
-        (the item forces are then in the appendix and the JSON).
+    :param design_case_limit: up to this many governing cases (with a binding method) or
+        configurations (without), the design load cases list every mass item's forces per
+        case or configuration; above it, one line per configuration (the item forces are
+        then in the appendix and the JSON).
     """
 
     reference_method: str | None = None

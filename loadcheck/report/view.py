@@ -124,7 +124,7 @@ class MethodView:
         checks (NaN where no check counts, e.g. one that cannot fail)."""
         self.strength_failing = strength_fails
         """Per case: whether a strength check failed (validity flags not counted)."""
-        self.readable_texts: dict[str, str] = {}
+        self.readable_texts: dict[tuple[str, int], str] = {}
         """Warning texts as the document prints them (`sections.warnings.readable`), once
         per text: a method's warnings repeat over its cases."""
 

@@ -440,6 +440,9 @@ def test_continuous_search_finds_at_least_the_listed_worst():
     for a, b in zip(listed, searched, strict=True):
         assert b.factors["phi5_structure"] >= a.factors["phi5_structure"] * (1 - 1e-12)
         assert "phi5_structure_continuous" in b.quantities
+        # the listed t_B's own worst stays in the results: the discrete search's Φ5,s
+        assert b.quantities["phi5_structure_listed"] == pytest.approx(
+            a.factors["phi5_structure"], rel=1e-12)
         assert b.factors["phi5_load_peak"] >= a.factors["phi5_load_peak"] * (1 - 1e-12)
         # the two searches' t_B added (the structure's and the hoist load's)
         assert len(b.tables[0].rows) == len(a.tables[0].rows) + 2

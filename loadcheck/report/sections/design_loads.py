@@ -34,7 +34,7 @@ from reportlab.platypus import CondPageBreak, Flowable, Paragraph, Spacer
 
 from loadcheck.report import fonts
 from loadcheck.report.charts import Plot
-from loadcheck.report.formatting import MINUS, factor, quantity, symbol, xml
+from loadcheck.report.formatting import MINUS, factor, number, quantity, symbol, xml
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import cell, head, note, section_heading
@@ -42,7 +42,7 @@ from loadcheck.report.sections.inputs import input_value
 from loadcheck.report.styles import BODY, FAIL, FRAME_WIDTH, GREY
 from loadcheck.report.tables import data_table
 from loadcheck.report.view import MethodView, ReportView, failed_checks, governing_value
-from loadcheck.results import CaseResult, Force
+from loadcheck.results import CaseResult, Force, LoadEffect
 
 INERTIA = "inertia"
 CENTRIFUGAL = "centrifugal"
@@ -97,8 +97,11 @@ def design_loads_section(view: ReportView, options: ReportOptions,
         # the governing cases in full, every other listed configuration in one line
         for i, quantities in cases:
             out += _case_block(view, binding, i, quantities)
-        shown = {view.case_configuration[i] for i, _ in cases}
-        rest = [(c, pick) for c, pick in governing if c.index not in shown]
+        # a configuration's line stays unless its governing drive's case is printed above
+        shown = {(view.configuration_of(i).name, view.drives[view.case_drive[i]].name)
+                 for i, _ in cases}
+        rest = [(c, pick) for c, pick in governing
+                if pick is None or (pick[1].configuration, pick[1].drive) not in shown]
         if rest:
             out += _compact(view, rest, show_method=False, lead=(
                 "The other configurations listed, one line each, at their governing drive "
@@ -117,30 +120,45 @@ def design_loads_section(view: ReportView, options: ReportOptions,
     return out
 
 
-def _governing_cases(method: MethodView) -> list[tuple[int, list[str]]]:
-    """The method's governing cases (of its load effects), each with the quantities whose
-    largest load it produces, in case order."""
-    by_case: dict[int, list[str]] = {}
+def _governing_cases(method: MethodView) -> list[tuple[int, list[LoadEffect]]]:
+    """The method's governing cases (of its load effects), each with the load effects
+    whose largest load it produces, in case order."""
+    by_case: dict[int, list[LoadEffect]] = {}
     for effect in method.columns.load_effects:
-        by_case.setdefault(effect.case, []).append(effect.quantity)
+        by_case.setdefault(effect.case, []).append(effect)
     return sorted(by_case.items())
 
 
+def _governed(effect: LoadEffect) -> str:
+    """'slewing-ring torque −736.2 kN·m (t_B 19.94 s, t 28.92 s; 1 of 6 tied)'."""
+    unit = {"N": "kN", "N·m": "kN·m"}.get(effect.unit, effect.unit)
+    value = (quantity(effect.value, effect.unit) if effect.unit in ("N", "N·m")
+             else number(effect.value))
+    when = [f"t_B {number(effect.coast_time_s)} s"] if effect.coast_time_s is not None else []
+    when += [f"t {number(effect.time_s)} s"] if effect.time_s is not None else []
+    tied = [f"1 of {effect.tie_count} tied"] if effect.tie_count > 1 else []
+    details = "; ".join(filter(None, [", ".join(when), *tied]))
+    return f"{effect.quantity} {value} {unit}" + (f" ({details})" if details else "")
+
+
 def _case_block(view: ReportView, method: MethodView, index: int,
-                quantities: list[str]) -> list[Flowable]:
-    """One governing case in full: the quantities it governs, its factors and torques,
-    then every mass item's forces (`_force_table`)."""
+                effects: list[LoadEffect]) -> list[Flowable]:
+    """One governing case in full: each quantity it governs with its value and when, its
+    factors and torques, then every mass item's forces (`_force_table`)."""
     result = method.record(index)
     configuration = view.configuration_of(index)
     out: list[Flowable] = [CondPageBreak(38 * mm), Spacer(1, 1.5 * mm)]
     factors = ", ".join(f"{xml(symbol(k))} = {factor(result.factors[k].value)}"
                         for k in result.governing_factors if k in result.factors)
     text = (f"<b>{view.code_of(index)} {xml(configuration.name)}</b> — governs "
-            f"{xml(', '.join(quantities))}; {factors}; {_torque_text(result)}.")
-    failed = failed_checks(result)
-    if failed:
-        text += (f" <font color='#B00020'>{len(failed)} check{'s' if len(failed) > 1 else ''} "
-                 "fail.</font>")
+            f"{xml('; '.join(_governed(e) for e in effects))}. {factors}; "
+            f"{_torque_text(result)}.")
+    strength = [v.check for v in result.verdicts if v.status == "fail" and v.kind == "strength"]
+    if strength:
+        text += (f" <font color='#B00020'>{len(strength)} strength "
+                 f"check{'s' if len(strength) > 1 else ''} fail.</font>")
+    if any(v.status == "fail" and v.kind == "validity" for v in result.verdicts):
+        text += " The drive cannot impose this motion (drive torque above its limit)."
     out.append(Paragraph(text, BODY))
     out += _force_table(view, method, result)
     return out
@@ -160,15 +178,14 @@ def _governing_loads(view: ReportView, method: MethodView) -> list[Flowable]:
     rows = []
     for e in effects:
         unit = e.unit
-        shown = quantity(e.value, unit) if unit != "m" else f"{e.value:.4g}"
+        shown = quantity(e.value, unit) if unit != "m" else number(e.value)
         label = {"N": "kN", "N·m": "kN·m", "m": "m"}.get(unit, unit)
         tied = ("–" if e.tie_count == 1 else
                 f"{e.tie_count} cases: " + ", ".join(view.code_of(i) for i in e.tied_cases[:2])
                 + (" …" if e.tie_count > 2 else ""))  # one line; all of them in the JSON
         rows.append([cell(f"{e.quantity} [{label}]", 62 * mm), shown,
                      view.code_of(e.case),
-                     "–" if e.coast_time_s is None else f"{e.coast_time_s:.3g}",
-                     "–" if e.time_s is None else f"{e.time_s:.3g}", cell(tied, 50 * mm)])
+                     number(e.coast_time_s), number(e.time_s), cell(tied, 50 * mm)])
     out += data_table(header, rows, [62 * mm, 20 * mm, 16 * mm, 14 * mm, 14 * mm, 50 * mm],
                       numeric_from=None, extra_style=[("ALIGN", (1, 0), (1, -1), "RIGHT"),
                                                       ("ALIGN", (3, 0), (4, -1), "RIGHT")])

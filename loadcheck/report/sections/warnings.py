@@ -19,7 +19,7 @@ from reportlab.lib.units import mm
 from reportlab.platypus import Flowable, Paragraph
 
 from loadcheck.plausibility import SENSITIVITY_LIMIT
-from loadcheck.report.formatting import plain_words, symbol, xml
+from loadcheck.report.formatting import SYMBOLS, plain_words, symbol, xml
 from loadcheck.report.sections import SectionRef
 from loadcheck.report.sections.common import head, heading, section_heading
 from loadcheck.report.styles import BODY, CELL, CELL_SMALL, FRAME_WIDTH
@@ -56,9 +56,9 @@ class WarningGroup:
 def readable(text: str, method: MethodView | None) -> str:
     """A warning's text with the method's column names written as their symbols
     (``phi9_sway`` → Φ9,sway), so that the document reads in engineering symbols."""
-    if method is not None and text in method.readable_texts:
-        return method.readable_texts[text]  # a method's warnings repeat over its cases
-    original = text
+    key = (text, id(SYMBOLS.get()))  # the symbols in force while the report is written
+    if method is not None and key in method.readable_texts:
+        return method.readable_texts[key]  # a method's warnings repeat over its cases
     text = plain_words(text)
     for name, words in PLAIN_NAMES.items():
         text = re.sub(rf"(?<![\w.\['])(?:design\.)?{name}(?![\w'])", words, text)
@@ -69,7 +69,7 @@ def readable(text: str, method: MethodView | None) -> str:
             continue
         shown = getattr(column, "symbol", None) or symbol(column.name)
         text = re.sub(rf"(?<![\w.\[']){re.escape(column.name)}(?![\w'])", shown, text)
-    method.readable_texts[original] = text
+    method.readable_texts[key] = text
     return text
 
 

@@ -21,6 +21,7 @@ from loadcheck.plugin_manager import load_plugins
 from loadcheck.records import case_records
 from loadcheck.report import check_options, unprintable_text
 from loadcheck.report.charts import Plot
+from loadcheck.report.formatting import quantity
 from loadcheck.report.options import ReportOptions
 from loadcheck.report.sections.comparison import comparison_section
 from loadcheck.report.sections.design_loads import design_loads_section
@@ -156,8 +157,18 @@ def test_design_load_cases_give_both_signs_and_the_torques(demo):
         block = section[starts[n]:starts[n + 1] if n + 1 < len(starts) else None]
         record = records[(loaded.configuration_names[loaded.cases.configuration[i]],
                           summary["crane"]["drives"][loaded.cases.drive[i]]["name"])]
-        governs = ", ".join(e.quantity for e in effects if e.case == i)
-        assert block.startswith(f"{codes[n]} ") and f" — governs {governs};" in block
+        # each quantity it governs, with its value as the governing-loads table has it
+        head = block[:block.index("item r [m]")]
+        for e in effects:
+            if e.case == i:
+                assert e.quantity in head, e.quantity
+                if e.unit in ("N", "N·m"):
+                    assert quantity(e.value, e.unit) in head, e.quantity
+        # strength and validity apart: a failed drive-torque check is no strength failure
+        strength = sum(v.status == "fail" and v.kind == "strength" for v in record.verdicts)
+        assert (f"{strength} strength check" in head) == (strength > 0)
+        invalid = any(v.status == "fail" and v.kind == "validity" for v in record.verdicts)
+        assert ("The drive cannot impose this motion" in head) == invalid
         load = next(f for f in record.forces if f.kind == "inertia" and f.item == "hoist load")
         accelerating = f"{load.design_n / 1e3:.3f}".replace("-", "\u2212")
         braking = f"{-load.design_n / 1e3:.3f}".replace("-", "\u2212")
