@@ -26,6 +26,22 @@ class ReferencePeak:
     value: float  # q_dof(t_max), signed
 
 
+def chain(rng, n_cases, n_dof):
+    """Random spring-mass chains of n_dof masses, fixed at one end (all modes elastic)."""
+    masses = rng.uniform(500.0, 20000.0, (n_cases, n_dof))
+    springs = rng.uniform(2e3, 4e5, (n_cases, n_dof))
+    mass = np.zeros((n_cases, n_dof, n_dof))
+    stiffness = np.zeros((n_cases, n_dof, n_dof))
+    for i in range(n_dof):
+        mass[:, i, i] = masses[:, i]
+        stiffness[:, i, i] += springs[:, i]
+        if i + 1 < n_dof:
+            stiffness[:, i, i] += springs[:, i + 1]
+            stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]
+    load = masses * rng.uniform(-40.0, 40.0, (n_cases, n_dof))
+    return mass, stiffness, load
+
+
 def damping_matrix(mass: np.ndarray, stiffness: np.ndarray, zeta: float) -> np.ndarray:
     """C = M·Φ·diag(2ζω)·Φ⁻¹, the modal damping the solver promises (rigid modes undamped)."""
     w2, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))

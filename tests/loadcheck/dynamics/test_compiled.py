@@ -16,7 +16,7 @@ from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
-from .conftest import random_vibration_model
+from .conftest import chain, random_vibration_model
 
 N_CASES = 1500
 
@@ -66,22 +66,6 @@ def test_the_vibration_model_agrees_with_the_numpy_path(profile, zeta, dof, monk
     # windows of every length: some end inside the cycle, most long after it
     window = np.where(rng.random(N_CASES) < 0.2, rng.uniform(0.5, 30.0, N_CASES), 60.0)
     assert_same(*both(monkeypatch, system, p.load_vector(get("radius_m")), s, dof, window))
-
-
-def chain(rng, n_cases, n_dof):
-    """Random spring-mass chains of n_dof masses, fixed at one end (all modes elastic)."""
-    masses = rng.uniform(500.0, 20000.0, (n_cases, n_dof))
-    springs = rng.uniform(2e3, 4e5, (n_cases, n_dof))
-    mass = np.zeros((n_cases, n_dof, n_dof))
-    stiffness = np.zeros((n_cases, n_dof, n_dof))
-    for i in range(n_dof):
-        mass[:, i, i] = masses[:, i]
-        stiffness[:, i, i] += springs[:, i]
-        if i + 1 < n_dof:
-            stiffness[:, i, i] += springs[:, i + 1]
-            stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]
-    load = masses * rng.uniform(-40.0, 40.0, (n_cases, n_dof))
-    return mass, stiffness, load
 
 
 @pytest.mark.parametrize("n_dof", [3, 4])

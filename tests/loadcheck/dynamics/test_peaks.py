@@ -15,6 +15,7 @@ from loadcheck.dynamics import (
 from loadcheck.dynamics.peaks import grid
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
+from .conftest import chain
 from .signals import concatenate, shifted
 
 
@@ -346,17 +347,7 @@ def test_a_jumping_combination_of_more_modes_is_the_global_maximum(n_dof):
 
     rng = np.random.default_rng(8300 + n_dof)
     n = 8
-    masses = rng.uniform(500.0, 20000.0, (n, n_dof))
-    springs = rng.uniform(2e3, 4e5, (n, n_dof))
-    mass = np.zeros((n, n_dof, n_dof))
-    stiffness = np.zeros((n, n_dof, n_dof))
-    for i in range(n_dof):
-        mass[:, i, i] = masses[:, i]
-        stiffness[:, i, i] += springs[:, i]
-        if i + 1 < n_dof:
-            stiffness[:, i, i] += springs[:, i + 1]
-            stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]
-    load = masses * rng.uniform(-40.0, 40.0, (n, n_dof))
+    mass, stiffness, load = chain(rng, n, n_dof)
     system = modal_system(mass, stiffness, 0.02)
     s = _jumping_excitation(rng, n)
     weights = rng.uniform(-1e3, 1e3, (n, n_dof))
