@@ -384,15 +384,16 @@ class ReportView:
         return bool(self.generated)
 
     def range_governing(self, with_worst: bool = True) -> list[ConfigurationRow]:
-        """The generated configurations that govern: per drive under the binding method
-        (under every method when none binds), and (`with_worst`) every method's worst
-        case."""
+        """The generated configurations that govern under the binding method (under every
+        method when none binds): each load effect's governing case and each drive's, and
+        (`with_worst`) every method's worst case."""
         binding = self.binding
         chosen: set[int] = set()
         for method in self.methods:
             if binding is None or method is binding:
-                chosen.update(self.case_configuration[i]
-                              for i in method.columns.governing_by_drive.values())
+                cases = [*method.columns.governing_by_drive.values(),
+                         *(effect.case for effect in method.columns.load_effects)]
+                chosen.update(self.case_configuration[i] for i in cases)
             worst = method.worst_index()
             if worst is not None and with_worst:
                 chosen.add(self.case_configuration[worst])

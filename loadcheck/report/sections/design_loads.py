@@ -86,7 +86,7 @@ def design_loads_section(view: ReportView, options: ReportOptions,
         listed = [*view.explicit, *governing_range]
         out.append(note(
             f"The working range's {len(view.generated)} generated configurations: listed "
-            f"are only the {len(governing_range)} that govern a drive setting under "
+            f"are only the {len(governing_range)} that govern a load or a drive setting under "
             + ("the binding method" if binding is not None else "any method")
             + (f", after the {len(view.explicit)} explicit configurations" if view.explicit
                else "") + "; every generated case is in the JSON summary and in the "

@@ -292,7 +292,8 @@ def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowabl
         text = (f"The working range's {len(view.generated)} generated configurations are "
                 "shown as heat maps in the working-range section; listed here are the "
                 f"{len(view.explicit)} explicit configurations and the range's governing "
-                "ones (per drive under the binding method, and each method's worst case). "
+                "ones (those of each load and of each drive under the binding method, and "
+                "each method's worst case). "
                 + text)
     out: list[Flowable] = [*heading("Governing factor by configuration"), note(text)]
     failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()

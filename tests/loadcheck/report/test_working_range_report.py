@@ -82,6 +82,18 @@ def test_design_load_cases_leave_out_the_ranges_other_configurations(demo):
         assert _listed(loads, c, summary.configuration_names[c]), c
 
 
+def test_the_index_lists_every_configuration_that_governs_a_load(demo):
+    summary, text = demo["summary"], demo["text"]
+    explicit = len(summary.crane.configurations)
+    binding = summary.method_results(summary.crane.design.proof_method)
+    by_load = {summary.cases.configuration[e.case] for e in binding.load_effects}
+    generated = sorted(c for c in by_load if c >= explicit)
+    assert generated, "the example's range should hold a load's governing case"
+    index = _section(text, "Governing factor by configuration", "Load cases: characteristic")
+    for c in generated:
+        assert _listed(index, c, summary.configuration_names[c]), c
+
+
 def _listed(section: str, configuration: int, name: str) -> bool:
     """Whether the section names a configuration by its code (alone, in a line of the
     compact table, or as a governing case 'C3/D5') and its name."""
