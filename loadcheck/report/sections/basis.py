@@ -3,6 +3,7 @@ factor values that nobody checked against the licensed text of their standard.""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -144,6 +145,16 @@ SETTING_WORDS = {"coast_time_search": "the coast-time search", "coast_times": "t
 """The analysis settings a method honours (`MethodInfo.analysis`), as words."""
 
 
+def _coast_times(listed: Sequence[float], search: str) -> str:
+    """The coast times searched, in words: the listed ones alone, or the worst t_B anywhere
+    between the smallest and the largest listed one (the continuous search)."""
+    values = ", ".join(f"{t:g}" for t in listed)
+    if search == "continuous" and len(listed) > 1:
+        return (f"Coast times t_B: the worst anywhere from {min(listed):g} to "
+                f"{max(listed):g} s (continuous search from the listed {values} s)")
+    return f"Coast times t_B: the listed {values} s only ({search} search)"
+
+
 def _assumptions(view: ReportView) -> list[Flowable]:
     analysis = view.crane.analysis
     design = view.crane.design
@@ -160,8 +171,7 @@ def _assumptions(view: ReportView) -> list[Flowable]:
         "Slewing motion: acceleration for t_a = ω/ω̇, coasting at constant speed for t_B, "
         "deceleration for t_a, the same mean rate (paper Figure 4). Mean tangential "
         "acceleration at the load radius a_m = r·ω̇.",
-        f"Coast times t_B: {', '.join(f'{t:g}' for t in analysis.coast_times_s)} s "
-        f"({analysis.coast_time_search} search); simulated duration "
+        _coast_times(analysis.coast_times_s, analysis.coast_time_search) + "; simulated duration "
         f"{number(analysis.duration_s)} s; " + _honoured(view) + ".",
         f"Design assumption checked: Φ5 = {design.phi5_assumed:.3f} on the slewing inertia "
         "forces" + (f"; drive torque limit {design.drive_torque_limit_nm / 1e3:g} "

@@ -205,7 +205,7 @@ def _simultaneous_sets(view: ReportView, method: MethodView,
     rigid = view.summary.rigid_body
     header = [[head("case"), head(symbol(s_name), True), head(symbol(p_name), True),
                head("structure ΣF_t [kN]", True), head("hoist load F_t [kN]", True),
-               head("torque [kN·m]", True)]]
+               head("slewing torque [kN·m]", True)]]
     rows = []
     inertia = rigid.quantities.values["structure_inertia_kg_m2"]
     load_inertia = rigid.quantities.values["load_inertia_kg_m2"]
@@ -225,7 +225,11 @@ def _simultaneous_sets(view: ReportView, method: MethodView,
     out: list[Flowable] = [Paragraph(
         "<b>Simultaneous load sets</b> of the governing cases: the factors of one instant "
         f"({xml(symbol(s_name))} on the structure, {xml(symbol(p_name))} on the hoist load, "
-        "signs kept, no floor at 1), as a load combination takes them.", BODY)]
+        "signs kept, no floor at 1), as a load combination takes them. Slewing torque: "
+        f"the set's torque about the slewing axis, a_max·({xml(symbol(s_name))}·J_s + "
+        f"{xml(symbol(p_name))}·m1·r²), with a_max the drive's largest angular acceleration, "
+        "J_s = Σ m_i·r_i² + J_drive the slewing part's inertia without the hoist load, and "
+        "m1·r² the hoist load's.", BODY)]
     out += data_table(header, rows, [20 * mm, 22 * mm, 22 * mm, 34 * mm, 34 * mm, 30 * mm],
                       numeric_from=1)
     return out

@@ -77,7 +77,8 @@ def test_the_inputs_warnings_are_in_the_pdf(make_summary, registry, render, flat
                                      "coast_time_search": "discrete"})
     assert summary.warnings, "two listed t_B 20 s apart, searched alone, are warned of"
     text = flat_text(render(summary, registry))
-    section = text[text.index("Warnings Every warning of the run"):]
+    start = text.index("Warnings Every warning of the run")
+    section = text[start:text.index("Load cases: characteristic loads", start)]
     for warning in summary.warnings:
         assert _flat(warning) in section
 

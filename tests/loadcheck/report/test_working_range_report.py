@@ -94,6 +94,27 @@ def test_the_index_lists_every_configuration_that_governs_a_load(demo):
         assert _listed(index, c, summary.configuration_names[c]), c
 
 
+def test_each_compact_line_is_its_configurations_largest_design_torque(demo):
+    """The load-case section's one-line entries: per configuration the drive of the largest
+    |T_des| under the binding method, with that case's T_des."""
+    summary, text = demo["summary"], demo["text"]
+    binding = summary.method_results(summary.crane.design.proof_method)
+    torque = binding.table.values["slewing_torque_design_nm"]
+    loads = _section(text, "Load cases: characteristic loads with Φ", "Design basis")
+    lines = loads[loads.index("The other configurations listed, one line each"):]
+    names = "|".join(re.escape(n) for n in summary.configuration_names)
+    found = re.findall(rf"\bC(\d+) (?:{names}) D(\d+)((?: [−\d.]+){{6}})", lines)
+    assert len(found) >= 3, "the demo should list several configurations in one line"
+    for configuration, drive, numbers in found:
+        c = int(configuration) - 1
+        cases = [i for i, k in enumerate(summary.cases.configuration) if k == c
+                 and torque[i] is not None]
+        best = max(cases, key=lambda i: abs(torque[i]))
+        assert summary.cases.drive[best] + 1 == int(drive), configuration
+        t_des = float(numbers.split()[-1].replace("\u2212", "-"))
+        assert t_des == pytest.approx(torque[best] / 1e3, abs=0.051), configuration
+
+
 def _listed(section: str, configuration: int, name: str) -> bool:
     """Whether the section names a configuration by its code (alone, in a line of the
     compact table, or as a governing case 'C3/D5') and its name."""
