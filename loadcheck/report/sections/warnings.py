@@ -130,15 +130,32 @@ def governing_warnings(view: ReportView) -> list[Flowable]:
         hit = governing.intersection(warning.cases)
         if hit:
             texts.setdefault(_headline(readable(warning.message, method)), []).extend(hit)
-    for text, hit in texts.items():
-        lines.append(f"{xml(text)} "
-                     f"({', '.join(view.code_of(i) for i in sorted(set(hit)))})")
+    forms: dict[str, list[tuple[str, list[int]]]] = {}
+    for text, hit in texts.items():  # statements that differ only in their numbers: once
+        forms.setdefault(_NUMBER.sub("#", text), []).append((text, sorted(set(hit))))
+    for variants in forms.values():
+        lines.append(_statement(view, variants))
     lines += [xml(_headline(g.text)) for g in run_groups(view)]
     if not lines:
         return []
     return [Paragraph("<font color='#8A5A00'><b>Warnings on the governing cases and the "
                       "run</b></font> (in full in the Warnings section): " + "; ".join(lines)
                       + ".", CELL)]
+
+
+def _statement(view: ReportView, variants: list[tuple[str, list[int]]]) -> str:
+    """One statement with its cases; further texts of its form (the same words, other
+    numbers) by their cases and the numbers that differ, in the order the text has them:
+    'the utilisation 3.709 spreads by 12.8% … (C1/D7; C6/D5 with 4.632, 12.7)'."""
+    text, cases = variants[0]
+    codes = ", ".join(view.code_of(i) for i in cases)
+    first = _NUMBER.findall(text)
+    numbers = [_NUMBER.findall(t) for t, _ in variants[1:]]
+    differ = [k for k in range(len(first)) if any(n[k] != first[k] for n in numbers)]
+    for (_, hit), values in zip(variants[1:], numbers, strict=True):
+        codes += (f"; {', '.join(view.code_of(i) for i in hit)} with "
+                  f"{', '.join(values[k] for k in differ)}")
+    return f"{xml(text)} ({codes})"
 
 
 def _headline(text: str) -> str:
