@@ -295,7 +295,9 @@ def _by_configuration(view: ReportView, _options: ReportOptions) -> list[Flowabl
                 "ones (those of each load and of each drive under the binding method, and "
                 "each method's worst case). "
                 + text)
-    out: list[Flowable] = [*heading("Governing factor by configuration"), note(text)]
+    # the heading, its note and the table's header with its first rows on one page
+    out: list[Flowable] = [*heading("Governing factor by configuration", space=60 * mm),
+                           note(text)]
     failed_all, warnings_all = view.failed_per_case(), view.warnings_per_case()
     for group in chunks(view.applied_groups, METHODS_PER_TABLE):
         header, spans = _method_header(group, "configuration", "largest", ["failed",
