@@ -34,6 +34,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, Validation
 from loadcheck.errors import InputError, Problem
 from loadcheck.readers.fields import (
     DERIVED_FIELDS,
+    FieldSpec,
     UnknownFieldError,
     field_spec,
     is_number_list,
@@ -576,6 +577,24 @@ def normalise_header(text: str) -> str:
 
 def split_path(dotted: str) -> tuple[str, ...]:
     return tuple(dotted.split("."))
+
+
+def column_field(spec: TableSpec, column: ColumnSpec) -> FieldSpec | None:
+    """The crane field a table's column reads and writes: a row's field ('rows' and
+    'grouped' tables), the list itself ('values'), the group key's field; None for a
+    grouped table's number column (a row's place in its list, no field of its own)."""
+    path = split_path(spec.field)
+    if spec.shape == "rows":
+        return field_spec((*path, column.field))
+    if spec.shape == "values":
+        return field_spec(path)
+    if spec.shape == "grouped":
+        if column.field == spec.key:
+            return field_spec((*path[:-1], column.field))
+        if column.field == NUMBER_COLUMN:
+            return None
+        return field_spec((*path, column.field))
+    return None
 
 
 def describe_headers(headers: Sequence[str]) -> str:

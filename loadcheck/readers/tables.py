@@ -22,7 +22,7 @@ from openpyxl.worksheet.worksheet import Worksheet
 
 from loadcheck.readers.cells import CellValueError, is_empty, read_option_value, read_text
 from loadcheck.readers.columns import Column
-from loadcheck.readers.fields import DERIVED_FIELDS, FieldSpec, Loc, field_spec, optional_block
+from loadcheck.readers.fields import DERIVED_FIELDS, Loc, field_spec, optional_block
 from loadcheck.readers.grid import (
     Grid,
     cell_location,
@@ -33,9 +33,8 @@ from loadcheck.readers.grid import (
 )
 from loadcheck.readers.grouped import GroupedTableReader
 from loadcheck.readers.layout import (
-    NUMBER_COLUMN,
-    ColumnSpec,
     TableSpec,
+    column_field,
     describe_headers,
     normalise_header,
     split_path,
@@ -170,7 +169,7 @@ class TableReader(GroupedTableReader):
         found: list[Column] = []
         ok = True
         for column_spec in spec.columns:
-            fs = self._column_field(path, spec, column_spec)
+            fs = column_field(spec, column_spec)
             if column_spec.column is not None:
                 index: int | None = column_index_from_string(column_spec.column)
             else:
@@ -212,21 +211,6 @@ class TableReader(GroupedTableReader):
                 ok = ok and unit_ok
             found.append(Column(column_spec, index, unit, fs))
         return found if ok else None
-
-    @staticmethod
-    def _column_field(path: tuple[str, ...], spec: TableSpec,
-                      column: ColumnSpec) -> FieldSpec | None:
-        if spec.shape == "rows":
-            return field_spec((*path, column.field))
-        if spec.shape == "values":
-            return field_spec(path)
-        if spec.shape == "grouped":
-            if column.field == spec.key:
-                return field_spec((*path[:-1], column.field))
-            if column.field == NUMBER_COLUMN:
-                return None
-            return field_spec((*path, column.field))
-        return None
 
     def _data_lines(self, grid: Grid, spec: TableSpec, columns: list[Column],
                     bounds: _Bounds) -> tuple[list[_Line], _Line | None]:

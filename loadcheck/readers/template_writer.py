@@ -47,10 +47,10 @@ from loadcheck.readers.fields import FieldSpec, field_spec
 from loadcheck.readers.layout import (
     NUMBER_COLUMN,
     CellSpec,
-    ColumnSpec,
     Layout,
     TableSpec,
     builtin_layout,
+    column_field,
 )
 from loadcheck.spreadsheet_text import keep_text
 from loadcheck.units import RATIO, conversion
@@ -238,21 +238,6 @@ def _table_rows(spec: TableSpec, crane_data: dict[str, Any] | None) -> list[dict
             for option, option_value in options.items()]
 
 
-def _column_field(spec: TableSpec, column: ColumnSpec) -> FieldSpec | None:
-    path = tuple(spec.field.split("."))
-    if spec.shape == "rows":
-        return field_spec((*path, column.field))
-    if spec.shape == "values":
-        return field_spec(path)
-    if spec.shape == "grouped":
-        if column.field == spec.key:
-            return field_spec((*path[:-1], column.field))
-        if column.field == NUMBER_COLUMN:
-            return None
-        return field_spec((*path, column.field))
-    return None
-
-
 def _write_table(sheets: _Sheets, spec: TableSpec, crane_data: dict[str, Any] | None) -> None:
     ws = sheets[spec.sheet]
     header_row, first_column = _index(spec.header_cell)
@@ -261,7 +246,7 @@ def _write_table(sheets: _Sheets, spec: TableSpec, crane_data: dict[str, Any] | 
         ws.cell(row=header_row - 1, column=first_column, value=spec.title).font = BOLD
     for offset, column in enumerate(spec.columns):
         index = first_column + offset
-        fs = _column_field(spec, column)
+        fs = column_field(spec, column)
         values = [row.get(column.field) for row in rows]
         unit = column.unit
         if fs is not None and fs.quantity is not None:
