@@ -141,9 +141,10 @@ class Case:
     drive: Drive
     options: Mapping[str, Any] = field(default_factory=dict)
     checked_factor_limit: float | None = None
-    """Set by ``loadcheck tune`` only, which needs to know whether the checked factors stay
-    within this value. A method may then leave out quantities, tables and warnings, and
-    stop searching the case once one checked factor exceeds the limit (it then reports
+    """Set by ``loadcheck tune``, which needs to know whether the checked factors stay
+    within this value, and as +inf by the frequency-sensitivity reruns, which need the
+    checked factors alone. A method may then leave out quantities, tables and warnings,
+    and stop searching the case once one checked factor exceeds the limit (it then reports
     one above it; the others may be lower bounds). Every checked factor of a case whose
     factors are within the limit is the exact one. None (every run): all of it, exact."""
 

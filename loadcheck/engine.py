@@ -240,17 +240,20 @@ def _verification(registry: PluginRegistry,
 
 
 def _answers(method: MethodDescriptor, crane: CraneDefinition,
-             configurations: Sequence[ResolvedConfiguration]
+             configurations: Sequence[ResolvedConfiguration],
+             checked_factor_limit: float | None = None
              ) -> Iterator[tuple[int, int, Answers]]:
     """The method's answers for every configuration × drive, chunk by chunk: (first case,
     cases, answers). The method gets a deep copy of the crane of its own. Chunks are of
     `budget.run_chunk_cases` cases: a method's answer for a case may differ in its last
     bits with the chunk it came in (the numpy path batches its arithmetic), never by more
-    than the search's tolerances."""
+    than the search's tolerances. ``checked_factor_limit`` as `Case.checked_factor_limit`
+    on every case (+inf: the checked factors alone, exact)."""
     own = crane.model_copy(deep=True)
     options = MappingProxyType(copy.deepcopy(dict(own.method_options.get(method.id, {}))))
     own_configurations = [c.model_copy() for c in configurations]  # floats and text only
-    cases = [Case(crane=own, configuration=c, drive=d, options=options)
+    cases = [Case(crane=own, configuration=c, drive=d, options=options,
+                  checked_factor_limit=checked_factor_limit)
              for c in own_configurations for d in own.drives]
     size = budget.run_chunk_cases(own, own_configurations)
     for start in range(0, len(cases), size):
@@ -285,7 +288,9 @@ def _frequency_sensitivity(method: MethodDescriptor, crane: CraneDefinition,
     if shifted:
         arrays = case_arrays(crane, shifted, crane.drives, configuration_table(shifted))
         gathered = MethodColumns(method, arrays, "governing")
-        for start, _count, answers in _answers(method, crane, shifted):
+        # the utilisation rests on the checked factors alone: no limit (+inf) asks for
+        # them exact and lets the method leave out the rest (the torque sweeps, tables)
+        for start, _count, answers in _answers(method, crane, shifted, math.inf):
             gathered.add(start, answers)
         values = [v / phi5 for v in largest_per_configuration(
             gathered.finish(crane).governing_value, drives)]

@@ -186,8 +186,7 @@ def largest_over_coast_time(
     n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1,
                           GRID_MAX // 4).astype(int)
     case = np.repeat(np.arange(n_cases), n_intervals + 1)
-    offsets = np.concatenate([np.linspace(0.0, 1.0, n + 1) for n in n_intervals])
-    coast = low[case] + span[case] * offsets
+    coast = low[case] + span[case] * _unit_grids(n_intervals)
     if listed is not None:
         case = np.concatenate([case, listed[0]])
         coast = np.concatenate([coast, listed[1]])
@@ -209,7 +208,7 @@ def largest_over_coast_time(
         if near.size == 0:
             break
         middle = 0.5 * (points.coast[near] + points.coast[near + 1])
-        points.insert(points.case[near], middle, *counted(points.case[near], middle))
+        points.insert(near, points.case[near], middle, *counted(points.case[near], middle))
 
     # brackets of f' from + to − (or + to 0, 0 to −: a branch rising above a flat one)
     # whose tangents could reach near the best value, refined; intervals where f is no
@@ -244,10 +243,20 @@ def largest_over_coast_time(
                 points.value[bracket + 1], tolerance_s)
         if kinked.size:
             middle = 0.5 * (points.coast[kinked] + points.coast[kinked + 1])
-            points.insert(points.case[kinked], middle,
-                          *counted(points.case[kinked], middle))
-        if bracket.size:
-            points.insert(at, x, value_x, slope_x, kept_x, root=True)
+            value_k, slope_k, kept_k = counted(points.case[kinked], middle)
+            if bracket.size:  # one insertion of both (their intervals differ)
+                points.insert(np.concatenate([kinked, bracket]),
+                              np.concatenate([points.case[kinked], at]),
+                              np.concatenate([middle, x]), np.concatenate([value_k, value_x]),
+                              np.concatenate([slope_k, slope_x]),
+                              tuple(np.concatenate([a, b])
+                                    for a, b in zip(kept_k, kept_x, strict=True)),
+                              root=np.r_[np.zeros(kinked.size, dtype=bool),
+                                         np.ones(bracket.size, dtype=bool)])
+            else:
+                points.insert(kinked, points.case[kinked], middle, value_k, slope_k, kept_k)
+        elif bracket.size:
+            points.insert(bracket, at, x, value_x, slope_x, kept_x, root=True)
 
     row = _earliest_top_near(points.case, points.coast, points.value, points.root,
                              periods, n_cases)
@@ -288,18 +297,34 @@ class _Points:
         """The value a point must be able to reach to be searched further."""
         return self.best[self.case[rows]] * (1 - PROMISING)
 
-    def insert(self, case: np.ndarray, coast: FloatArray, value: FloatArray,
-               slope: FloatArray, kept: tuple[np.ndarray, ...], root: bool = False) -> None:
-        order = np.lexsort((np.concatenate([self.coast, coast]),
-                            np.concatenate([self.case, case])))
-        self.case = np.concatenate([self.case, case])[order]
-        self.coast = np.concatenate([self.coast, coast])[order]
-        self.value = np.concatenate([self.value, value])[order]
-        self.slope = np.concatenate([self.slope, slope])[order]
-        self.kept = tuple(np.concatenate([a, b])[order]
+    def insert(self, after: np.ndarray, case: np.ndarray, coast: FloatArray,
+               value: FloatArray, slope: FloatArray, kept: tuple[np.ndarray, ...],
+               root: bool | np.ndarray = False) -> None:
+        """New points, each inside the interval that starts at row ``after`` (rows of
+        the points before this insertion, one new point per interval at most): the
+        order stays (case, t_B) ascending, a new point after old ones of equal t_B."""
+        position = after + 1
+        # a new t_B equal to the interval's right end (rounding) goes after it, as a
+        # stable sort on (case, t_B) would put it
+        while True:
+            inside = position < self.case.size
+            level = np.zeros(position.size, dtype=bool)
+            level[inside] = ((self.case[position[inside]] == case[inside])
+                             & (self.coast[position[inside]] <= coast[inside]))
+            if not np.any(level):
+                break
+            position = position + level
+        order = np.argsort(position, kind="stable")
+        position = position[order]
+        self.case = np.insert(self.case, position, case[order])
+        self.coast = np.insert(self.coast, position, coast[order])
+        self.value = np.insert(self.value, position, value[order])
+        self.slope = np.insert(self.slope, position, slope[order])
+        self.kept = tuple(np.insert(a, position, b[order], axis=0)
                           for a, b in zip(self.kept, kept, strict=True))
-        self.root = np.concatenate([self.root, np.full(case.size, root)])[order]
-        self.best = _best_per_case(self.case, self.value, self.n_cases)
+        self.root = np.insert(self.root, position,
+                              np.broadcast_to(np.asarray(root, dtype=bool), case.shape)[order])
+        np.maximum.at(self.best, case, value)
 
 
 def _bound(points: _Points, left: np.ndarray) -> FloatArray:
@@ -558,6 +583,17 @@ def _earliest_top_near(case: np.ndarray, coast: FloatArray, value: FloatArray,
     out = np.full(n_cases, -1, dtype=np.intp)
     out[case[first]] = first
     out[case[order[pick]]] = order[pick]
+    return out
+
+
+def _unit_grids(n_intervals: np.ndarray) -> FloatArray:
+    """Per case n + 1 points evenly spaced over [0, 1] (as `numpy.linspace`), one case
+    after another."""
+    n = np.repeat(n_intervals, n_intervals + 1)
+    start = np.repeat(np.cumsum(n_intervals + 1) - (n_intervals + 1), n_intervals + 1)
+    step = np.arange(n.size) - start
+    out = step * (1.0 / n)  # numpy.linspace's arithmetic: k·(1/n), the end exactly 1
+    out[step == n] = 1.0
     return out
 
 
