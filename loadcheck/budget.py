@@ -2,23 +2,25 @@
 
 A run (`estimate`) costs, per case (configuration × drive) and method that searches
 coast times (`loadcheck.engine.searching_methods`; every method when not told, an upper
-bound), the exact peak evaluations of its t_B searches times the cost of one, and its
-ring torque; every other method a record per case:
+bound), the exact peak evaluations of its t_B searches times the cost of one; every
+other method a record per case:
 
-    seconds = evaluations × EVALUATION_S × (oscillations / 30)^0.35 + RING_TORQUE_S × (…)
+    seconds = searches × evaluations × EVALUATION_S × (oscillations / 30)^0.35
 
-- evaluations: ``coast_time_search = 'continuous'``: `RUN_SEARCHES` × (the search's grid,
-  `GRID_PER_PERIOD` points per period of the fastest mode over the t_B range, at most
-  `GRID_MAX`, + its refinement, `RUN_ITERATIONS` per maximum of the range); listed t_B:
-  the vectorised batch (`LISTED_WORK`);
+- searches: per case of each method, `RUN_SEARCHES` (the vibration model's x2, x1 and
+  two torques, FEM 1.001's swing);
+- evaluations of one search: ``coast_time_search = 'continuous'``: its first grid,
+  `COARSE_PER_PERIOD` points per period of the fastest mode over the t_B range (at most
+  `GRID_MAX` / 4 intervals), the listed t_B, and what follows, `RUN_ITERATIONS` per period
+  of the range; listed t_B alone: the vectorised batch (`LISTED_WORK`);
 - oscillations: window × ω_fast / 2π, the window the longer of ``analysis.duration_s``
   and the slewing cycle (2·t_a + t_B,max); ω_fast the larger of ω2 (vibration model,
   Stölzner et al. 2020 §3) and ω_r = √(g/l + k1/m2) of the FEM 1.001 two-mass model,
   m2 = (Σ m_i r_i² + J_drive)/r². The peak search bounds whole stretches of the window
   at once, so an evaluation costs less than in proportion to the oscillations;
 - the binding method runs again on the configurations given by ω1, ω2
-  (`SENSITIVITY_RUNS`); every case and method costs `RECORD_WORK`, mass items and
-  exports their share.
+  (`SENSITIVITY_RUNS`, its checked factors alone: `SENSITIVITY_SEARCHES`); every case
+  and method costs `RECORD_WORK`, mass items and exports their share.
 
 Work units are `SECONDS_PER_WORK` each (the limits are in them). The memory of a run is
 the interpreter (`BASE_BYTES`), one result record per case and method (`RECORD_BYTES`),
@@ -167,6 +169,8 @@ class Estimate:
     memory_bytes: float
     driver: str
     """Which input makes the cost, in a sentence."""
+    evaluations: float = 0.0
+    """Exact peak evaluations of the t_B searches over all cases (0: not estimated)."""
 
     @property
     def seconds(self) -> float:
@@ -233,37 +237,47 @@ def _per_configuration(crane: CraneDefinition, configurations: Sequence[Resolved
     return _PerConfiguration(work, searched, len(t_b), periods, omega, window_s)
 
 
-RUN_SEARCHES = 2
-"""Continuous t_B searches per case of a method that searches coast times: the vibration
-model searches the structure's peak and the hoist load's own peak (FEM 1.001 one: counted
-as two, an upper bound)."""
-RUN_ITERATIONS = 5.0
-"""Evaluations of the continuous search's refinement per maximum of the t_B range (one per
-period of the fastest mode) while its grid follows the periods: 10,080 cases of the
-example's working range took 348 evaluations a case for 2 × 126 grid points and about
-9.5 maxima each."""
+RUN_SEARCHES = {"stoelzner2020": 4, "stoelzner2020-nmode": 4, "fem1001:1998": 1}
+"""t_B searches per case of the built-in methods that search coast times: the vibration
+model searches the structure's peak x2, the hoist load's own peak x1, the slewing-ring and
+the drive torque (`loadcheck.dynamics.combination`); FEM 1.001 its swing. Another
+searching method counts as `RUN_SEARCHES_OTHER`."""
+RUN_SEARCHES_OTHER = 4
+"""… a method the table does not name (as many as the vibration model: an upper bound)."""
+SENSITIVITY_SEARCHES = {"stoelzner2020": 2}
+"""Searches per case of the frequency-sensitivity reruns, which ask for the checked
+factors alone (`loadcheck.descriptors.Case.checked_factor_limit` = +inf): the vibration
+model's x2 and x1, no torque; a method not named searches as in the run."""
+APPLIES_WITH_STRUCTURE_MODES = frozenset({"stoelzner2020-nmode"})
+"""Methods that search only configurations given by their structure modes (the others do
+not apply there and cost a record)."""
+COARSE_PER_PERIOD = 4
+"""The continuous search's first grid: points per period of the fastest mode over the t_B
+range (as `loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`), at most `GRID_MAX` / 4
+intervals."""
+RUN_ITERATIONS = 3.0
+"""Evaluations of the continuous search beyond its first grid (halving near the top,
+refinement of the brackets, kinked intervals) per period of the fastest mode over the t_B
+range: 10,080 cases of the example's working range (7.8 periods a range on average) took
+3,137,046 evaluations for 5 searches a case (the vibration model's 4, FEM 1.001's 1), its
+first grids and 3 listed sweeps: 3.03 per period (bench_whole_run.py)."""
 RUN_ITERATIONS_COARSE = 0.16
 """The same where the range holds more periods than `GRID_MAX` grid points can follow
 (the grid is then coarser than the maxima, and few brackets are found): ω2 = 100 rad/s,
 one case, t_B over 0–360 s: 4,856 evaluations a search for 4,001 grid points and 5,730
-periods; over 0–3600 s: 12,900 for 57,300."""
-EVALUATION_S = 7.2e-6
-"""CPU seconds per exact evaluation of the t_B search on the numpy path at
-`EVALUATION_OSCILLATIONS` oscillations in the window: 10,080 cases of the example's
-working range, continuous t_B over 0–20 s, a 60 s window (about 30 oscillations): the
-vibration model 34 s for its 3.5 million evaluations, of which 9 s its ring torque
-(`RING_TORQUE_S`); FEM 1.001 7 s for 1.3 million (5.3 µs, counted as the vibration
-model's: an upper bound)."""
+periods; over 0–3600 s: 12,900 for 57,300 (measured with a 16-per-period grid; an upper
+bound of the search that starts at 4 per period)."""
+EVALUATION_S = 6.6e-6
+"""CPU seconds per exact evaluation of the t_B search on the numpy path, its driver
+included, at `EVALUATION_OSCILLATIONS` oscillations in the window: 10,080 cases of the
+example's working range, continuous t_B over 0–20 s, a 60 s window (about 30
+oscillations): 6.5 µs for the x2, x1 and swing searches, 6.8 µs for the torques (the
+compiled path: 4.2 µs), measured at a load of 3.5 on 2 cores."""
 EVALUATION_OSCILLATIONS = 30.0
 EVALUATION_GROWTH = 0.35
 """An evaluation costs (oscillations / `EVALUATION_OSCILLATIONS`)^0.35 times more over a
 longer window (measured, ω2 = 100 rad/s: 72 µs at 5,952 oscillations, 114 µs at 57,519;
 the peak search bounds whole stretches of the window at once)."""
-RING_TORQUE_S = 1.2e-3
-"""CPU seconds per case of the vibration model for its ring torque (searched over time at
-the worst t_B) at `EVALUATION_OSCILLATIONS`; it grows as an evaluation does (measured:
-0.9 ms a case on the 10,080 cases, 1.9 ms on 200 explicit configurations × 1 drive with
-11 listed t_B and their frequency sensitivity)."""
 SENSITIVITY_RUNS = 4
 """The binding method runs again on every configuration given by ω1, ω2 with each moved
 down and up (`loadcheck.plausibility.FREQUENCY_MOVES`)."""
@@ -297,8 +311,9 @@ def _frequency_given_share(configurations: Sequence[ResolvedConfiguration]) -> f
 
 @dataclass(frozen=True)
 class _RunCost:
-    """Per configuration, one searching method and one drive: CPU seconds, grid rows of
-    the first batch, oscillations of the window."""
+    """Per configuration, one t_B search of one drive: CPU seconds, its evaluations, the
+    rows it may hold in flight (a grid of `GRID_PER_PERIOD` per period over the range at
+    most, or the listed t_B), oscillations of the window."""
 
     seconds: NDArray[np.float64]
     grid: NDArray[np.float64]
@@ -320,21 +335,30 @@ def _run_cost(crane: CraneDefinition, configurations: Sequence[ResolvedConfigura
     oscillations = np.maximum(1.0, window_s * omega / (2 * math.pi))
     per_evaluation = EVALUATION_S * np.maximum(
         1.0, oscillations / EVALUATION_OSCILLATIONS) ** EVALUATION_GROWTH
-    ring = RING_TORQUE_S * per_evaluation / EVALUATION_S
     if analysis.coast_time_search == "continuous":
-        grid = np.clip(np.ceil(GRID_PER_PERIOD * span * omega / (2 * math.pi)), 1,
-                       GRID_MAX) + 1
-        maxima = np.maximum(1.0, span * omega / (2 * math.pi))
-        coarse = GRID_PER_PERIOD * maxima > GRID_MAX
-        evaluations = RUN_SEARCHES * (grid + maxima * np.where(
-            coarse, RUN_ITERATIONS_COARSE, RUN_ITERATIONS))
-        seconds = evaluations * per_evaluation + ring
+        periods = span * omega / (2 * math.pi)
+        # rows in flight: the points the search may hold, its grid halved to
+        # GRID_PER_PERIOD everywhere at most (it halves only near the top)
+        grid = np.clip(np.ceil(GRID_PER_PERIOD * periods), 1, GRID_MAX) + 1
+        first = np.clip(np.ceil(COARSE_PER_PERIOD * periods), 1, GRID_MAX // 4) + 1
+        maxima = np.maximum(1.0, periods)
+        coarse = COARSE_PER_PERIOD * maxima > GRID_MAX // 4
+        evaluations = first + len(t_b) + maxima * np.where(
+            coarse, RUN_ITERATIONS_COARSE, RUN_ITERATIONS)
+        seconds = evaluations * per_evaluation
     else:
         grid = np.full_like(omega, float(len(t_b)))
-        evaluations = RUN_SEARCHES * grid
-        seconds = (len(t_b) * (LISTED_WORK + LISTED_WORK_PER_PERIOD * oscillations)
-                   * SECONDS_PER_WORK + ring)
+        evaluations = grid.copy()
+        seconds = np.asarray(len(t_b) * (LISTED_WORK + LISTED_WORK_PER_PERIOD * oscillations)
+                             * SECONDS_PER_WORK, dtype=float)
     return _RunCost(seconds, grid, evaluations, oscillations, omega, window_s, len(t_b))
+
+
+def _searches(method_id: str, table: dict[str, int] | None = None) -> int:
+    """t_B searches per case of a searching method (`RUN_SEARCHES`)."""
+    if table is not None and method_id in table:
+        return table[method_id]
+    return RUN_SEARCHES.get(method_id, RUN_SEARCHES_OTHER)
 
 
 def run_chunk_cases(crane: CraneDefinition,
@@ -372,13 +396,17 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
     cases = len(configurations) * drives
     items = len(crane.masses.items)
     record_items = cases * methods * items  # a force and a design force per item and case
-    runs = float(len(dynamic))
+    with_modes = (sum(1 for c in configurations if c.structure_modes) / len(configurations)
+                  if configurations else 0.0)
+    searches = sum(_searches(m) * (with_modes if m in APPLIES_WITH_STRUCTURE_MODES else 1.0)
+                   for m in dynamic)
     proof = crane.design.proof_method
     moved = 0.0  # the sensitivity's cases
     if proof in dynamic and analysis.frequency_uncertainty > 0:
         moved = SENSITIVITY_RUNS * _frequency_given_share(configurations)
-        runs += moved
-    seconds = float(cost.seconds.sum()) * drives * runs
+        searches += moved * _searches(proof, SENSITIVITY_SEARCHES)
+    seconds = float(cost.seconds.sum()) * drives * searches
+    evaluations = float(cost.evaluations.sum()) * drives * searches
     work = (seconds / SECONDS_PER_WORK + cases * methods * RECORD_WORK
             + record_items * ITEM_WORK)
     cells = cases * methods * COLUMNS_PER_METHOD
@@ -412,7 +440,7 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
                    f"searched{over} × {cost.oscillations[worst]:,.0f} oscillations (window "
                    f"{cost.window_s:g} s, ω = {cost.omega[worst]:.3g} rad/s, configuration "
                    f"{configurations[worst].name!r})")
-    return Estimate(cases, methods, work, memory, driver)
+    return Estimate(cases, methods, work, memory, driver, evaluations)
 
 
 def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> Estimate:

@@ -84,3 +84,49 @@ def test_the_searching_methods_are_those_honouring_coast_times():
     found = engine.searching_methods(selected)
     assert "stoelzner2020" in found and "fem1001:1998" in found
     assert "iso8686-3:2018" not in found and "iso8686-1:2012" not in found
+
+
+def test_the_estimated_evaluations_are_those_the_searches_count(example_data, monkeypatch):
+    """The estimate's t_B evaluations (grid, listed t_B and refinement of each search:
+    the vibration model's four, FEM 1.001's one) against those the run's methods count in
+    their provenance, on a continuous working range: within 20 %."""
+    import json as _json
+
+    from loadcheck.readers.json_reader import parse_json
+    from loadcheck.testing import load_registry
+
+    monkeypatch.setenv("LOADCHECK_SOLVER", "numpy")
+    crane = _continuous_example(example_data, 2)
+    registry = load_registry()
+    selected = engine.select_methods(registry)
+    estimated = budget.estimate(crane, [r.descriptor.id for r in selected],
+                                searching=engine.searching_methods(selected)).evaluations
+    loaded = parse_json(_json.dumps(crane.model_dump(mode="json")).encode(), "crane.json")
+    summary = engine.run(loaded, registry)
+    counted = sum(n for m in summary.methods for n in m.peak_search.values())
+    assert counted > 10_000
+    assert 0.8 < counted / estimated < 1.25
+
+
+def test_a_run_estimated_above_the_threshold_takes_the_compiled_search(example_data,
+                                                                       monkeypatch):
+    """The engine's choice of the solver by the run's estimated evaluations: the bundled
+    example (the demo) stays below `engine.RUN_COMPILED_FROM_EVALUATIONS`, a large
+    working range is above it and prefers the compiled search for every search."""
+    from loadcheck.dynamics import solver
+    from loadcheck.testing import load_registry
+
+    monkeypatch.delenv("LOADCHECK_SOLVER", raising=False)
+    selected = engine.select_methods(load_registry())
+    example = CraneDefinition.model_validate(example_data)
+    large = _continuous_example(example_data, 60)
+    ids = [r.descriptor.id for r in selected]
+    searching = engine.searching_methods(selected)
+    assert (budget.estimate(example, ids, searching=searching).evaluations
+            < engine.RUN_COMPILED_FROM_EVALUATIONS
+            <= budget.estimate(large, ids, searching=searching).evaluations)
+    with engine._solver_for(example, selected):
+        assert solver.choose(1000) == "numpy"
+    with engine._solver_for(large, selected):
+        assert solver.choose(1000) == "compiled"
+    assert solver.choose(1000) == "numpy"

@@ -117,3 +117,44 @@ def test_approval_dates_in_the_input_are_ignored_with_a_warning(
     assert any("date for approved" in w and "ignored" in w for w in summary.warnings)
     plain = _run(registry, write_json, two_mass_data, "plain.json")
     assert not any("ignored" in w for w in plain.warnings)
+
+
+def test_the_reruns_ask_for_the_checked_factors_alone_and_get_the_full_runs_values(
+        registry, write_json, two_mass_data, monkeypatch):
+    """The moved frequencies are rerun with no limit on the checked factors (+inf): the
+    method leaves out its torque sweeps there, and the utilisation equals that of full
+    runs of the moved inputs to 1e-10."""
+    from loadcheck.plugins import stoelzner2020
+
+    limits: list[float | None] = []
+    torque_cases: list[int] = []
+    original_torques, original_evaluate = stoelzner2020.ring_torques, engine.evaluate_cases
+
+    def torques(cases, *args):
+        torque_cases.append(len(cases))
+        return original_torques(cases, *args)
+
+    def evaluate(method, cases):
+        if method.id == METHOD:
+            limits.extend(c.checked_factor_limit for c in cases)
+        return original_evaluate(method, cases)
+
+    monkeypatch.setattr(stoelzner2020, "ring_torques", torques)
+    monkeypatch.setattr(engine, "evaluate_cases", evaluate)
+    summary = _run(registry, write_json, two_mass_data)
+    drives = len(two_mass_data["drives"])
+    # the run's own cases without a limit, then the four moves' with +inf, no torques
+    assert limits == [None] * drives + [math.inf] * (4 * drives)
+    assert sum(torque_cases) == drives
+    monkeypatch.undo()
+    [record] = [r for r in summary.frequency_sensitivity if r.method == METHOD]
+    moved = []
+    for field in ("omega1_rad_s", "omega2_rad_s"):
+        for sign in (-1, 1):
+            data = copy.deepcopy(two_mass_data)
+            data["configurations"][0][field] *= 1 + sign * 0.02
+            moved.append(_governing(_run(registry, write_json, data, f"{field}{sign}.json")))
+    assert record.utilisation_low == pytest.approx(min([*moved, record.utilisation]),
+                                                   rel=1e-10)
+    assert record.utilisation_high == pytest.approx(max([*moved, record.utilisation]),
+                                                    rel=1e-10)

@@ -186,3 +186,42 @@ def test_the_slope_over_t_b_is_the_finite_difference(profile, zeta, deceleration
     k = one_branch
     np.testing.assert_array_less(np.abs(slope[k] - central[k]),
                                  1e-6 * omega[k] * f[k] + 1e-4 * np.abs(central[k]))
+
+
+def test_points_inserted_at_their_interval_are_ordered_as_a_stable_sort_orders_them():
+    """New points go after the row of their interval's start, one per interval at most;
+    the result is the (case, t_B) order a stable sort of old then new points gives, a
+    new t_B equal to an old one after it (rounding at an interval's right end)."""
+    from loadcheck.dynamics.coast_time import _interval_starts, _Points
+
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        n_cases = int(rng.integers(1, 6))
+        sizes = rng.integers(2, 9, size=n_cases)
+        case = np.repeat(np.arange(n_cases), sizes)
+        coast = np.concatenate([np.sort(rng.choice(np.arange(40.0), k, replace=False))
+                                for k in sizes])
+        value = rng.random(case.size)
+        kept = (rng.random((case.size, 2)),)
+        points = _Points(case, coast, value, -value, kept, n_cases)
+        left = _interval_starts(case)
+        after = np.sort(rng.choice(left, size=int(rng.integers(1, left.size + 1)),
+                                   replace=False))
+        where = rng.random(after.size)
+        # inside, or exactly at either end of the interval
+        new_coast = np.where(where < 0.2, coast[after], np.where(
+            where > 0.8, coast[after + 1], 0.5 * (coast[after] + coast[after + 1])))
+        new_value, new_kept = rng.random(after.size), (rng.random((after.size, 2)),)
+        roots = rng.random(after.size) < 0.5
+        points.insert(after, case[after], new_coast, new_value, -new_value, new_kept,
+                      root=roots)
+        order = np.lexsort((np.r_[coast, new_coast], np.r_[case, case[after]]))
+        assert np.array_equal(points.case, np.r_[case, case[after]][order])
+        assert np.array_equal(points.coast, np.r_[coast, new_coast][order])
+        assert np.array_equal(points.value, np.r_[value, new_value][order])
+        assert np.array_equal(points.slope, -np.r_[value, new_value][order])
+        assert np.array_equal(points.kept[0], np.r_[kept[0], new_kept[0]][order])
+        assert np.array_equal(points.root, np.r_[np.zeros(case.size, bool), roots][order])
+        best = np.full(n_cases, -np.inf)
+        np.maximum.at(best, points.case, points.value)
+        assert np.array_equal(points.best, best)
