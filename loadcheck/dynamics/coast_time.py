@@ -58,9 +58,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
-from loadcheck.dynamics.excitation import FloatArray
+from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 from loadcheck.dynamics.peaks import Peak, peak_abs
+from loadcheck.dynamics.peaks.search import peak_of_table
 from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
 
@@ -484,16 +485,23 @@ def coast_time_problem(
         system = system.take(np.zeros(n_cases, dtype=np.intp))
     b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
 
-    # u_d, the response to the braking phase alone, once per case
-    braking_response = modal_segments(
-        system, b, acceleration_phase(profile, speed, braking, jerk))
+    # u_a and u_d, the responses to the acceleration and the braking phase alone, once
+    # per case: each row's table by superposition (`CycleTables`)
+    cycles = cycle_tables(system, b, profile, speed, acceleration, braking, jerk)
+    braking_response = cycles.u_d
+    source = np.arange(n_cases) if system.source is None else system.source
 
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
         """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
-        j = None if jerk is None else jerk[case]
-        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j,
-                                          deceleration_rad_s2=braking[case])
-        peak = peak_abs(system.take(case), b[case], excitation, dof, window[case])
+        if cycles.usable:
+            excitation = cycles.excitation(case, coast)
+            peak = peak_of_table(cycles.table(case, excitation), source[case], dof,
+                                 window[case])
+        else:
+            j = None if jerk is None else jerk[case]
+            excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
+                                              j, deceleration_rad_s2=braking[case])
+            peak = peak_abs(system.take(case), b[case], excitation, dof, window[case])
         start_of_braking = speed[case] / acceleration[case] + coast
         # ∂q/∂t_B = u̇_d(t − D) (0 before the braking starts)
         u_dot = rate_at(braking_response, case, peak.t_max - start_of_braking)
@@ -503,6 +511,80 @@ def coast_time_problem(
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     return n_cases, low, high, periods, evaluate
+
+
+@dataclass(frozen=True)
+class CycleTables:
+    """The slewing cycles of a batch of cases (one profile) with the responses to their
+    two phases, from which the closed-form table of any row (case, t_B) follows by
+    superposition, q(t) = u_a(t) − u_d(t − D), D = t_a + t_B, without carrying the state
+    through every knot again (`closed_form.modal_segments`, the reference it equals to
+    rounding).
+
+    The acceleration phase a has returned to 0 at its last knot t_a, so from there u_a
+    is free vibration: on the row's segment that starts at D + t_j (knot j of the braking
+    phase d) the modal amplitude is A_a·e^{λ(D + t_j − t_a)} − A_d,j (A_a of u_a's last
+    segment, A_d,j of u_d's segment j) and the polynomial is −P_d,j; before D the row's
+    segments are u_a's. Only for cycles without rigid-body modes (`usable`)."""
+
+    accelerating: Excitation
+    braking: Excitation
+    speed_rad_s: FloatArray
+    acceleration_rad_s2: FloatArray
+    u_a: ModalSegments
+    u_d: ModalSegments
+
+    @property
+    def usable(self) -> bool:
+        """No rigid-body mode, and a that ends at rest (the superposition's premise)."""
+        a = self.accelerating
+        return (self.u_a.degree < 3 and self.u_d.degree < 3
+                and bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0)))
+
+    def excitation(self, case: np.ndarray, coast: FloatArray) -> Excitation:
+        """φ̈ of rows (case, t_B), as `slewing_acceleration` builds it."""
+        a, d = self.accelerating, self.braking
+        start = (self.speed_rad_s[case] / self.acceleration_rad_s2[case] + coast)[:, None]
+        return Excitation(np.concatenate([a.t_knots[case], d.t_knots[case] + start], axis=1),
+                          np.concatenate([a.values[case], -d.values[case]], axis=1),
+                          np.concatenate([a.slopes[case], -d.slopes[case]], axis=1))
+
+    def table(self, case: np.ndarray, excitation: Excitation) -> ModalSegments:
+        """The closed-form table of rows (case, their φ̈ from `excitation`)."""
+        u_a, u_d = self.u_a, self.u_d
+        k_a = self.accelerating.n_knots
+        n_modes = u_a.poly.shape[0]
+        n_segments = excitation.n_knots + 1
+        t_start = np.empty((case.size, n_segments))
+        t_start[:, 0] = excitation.t_knots[:, 0]
+        t_start[:, 1:] = excitation.t_knots
+        degree = max(u_a.degree, u_d.degree)
+        poly = np.zeros((n_modes, 4, n_segments, case.size))
+        poly[:, :degree + 1, :k_a + 1] = u_a.poly[:, :degree + 1, :, case]
+        poly[:, :degree + 1, k_a + 1:] = -u_d.poly[:, :degree + 1, 1:, case]
+        amplitude = np.empty((n_modes, n_segments, case.size), dtype=complex)
+        amplitude[:, :k_a + 1] = u_a.amplitude[:, :, case]
+        lam = u_a.lam[:, case]
+        free = u_a.amplitude[:, k_a, case]  # u_a after t_a: free vibration
+        elapsed = (excitation.t_knots[:, k_a:] - excitation.t_knots[:, k_a - 1:k_a]).T
+        amplitude[:, k_a + 1:] = (free[:, None, :] * np.exp(lam[:, None, :] * elapsed)
+                                  - u_d.amplitude[:, 1:, case])
+        return ModalSegments(t_start=t_start, poly=poly, amplitude=amplitude, lam=lam,
+                             decay=u_a.decay[:, case], omega_d=u_a.omega_d[:, case],
+                             modes=u_a.modes[:, :, case], undamped=u_a.undamped,
+                             degree=degree)
+
+
+def cycle_tables(system: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
+                 acceleration: FloatArray, braking: FloatArray,
+                 jerk: FloatArray | None) -> CycleTables:
+    """`CycleTables` of a batch (one system per case, arrays (n,), ``load`` (n, n_dof));
+    ``braking`` the braking phase's mean deceleration."""
+    accelerating = acceleration_phase(profile, speed, acceleration, jerk)
+    stopping = acceleration_phase(profile, speed, braking, jerk)
+    return CycleTables(accelerating, stopping, speed, acceleration,
+                       modal_segments(system, load, accelerating),
+                       modal_segments(system, load, stopping))
 
 
 def _hermite_top(a: FloatArray, b: FloatArray, f_a: FloatArray, f_b: FloatArray,

@@ -51,7 +51,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
-from loadcheck.dynamics.coast_time import earliest_top_rows, largest_over_coast_time, rate_at
+from loadcheck.dynamics.coast_time import (
+    CycleTables,
+    earliest_top_rows,
+    largest_over_coast_time,
+    rate_at,
+)
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks.coordinate import Coordinate
@@ -85,6 +90,20 @@ def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excita
     table = modal_segments(system, load, excitation)
     if excitation.n_cases != n:
         excitation = excitation.take(np.zeros(n, dtype=np.intp))
+    if system.n_cases == 1:
+        source = np.zeros(n, dtype=np.intp)
+    else:  # cases of one decomposed system share the search's phasor tables
+        source = np.arange(n) if system.source is None else system.source
+    return combination_peak(table, excitation, np.asarray(source, dtype=np.intp), weights,
+                            excitation_weight, t_end)
+
+
+def combination_peak(table: ModalSegments, excitation: Excitation, source: np.ndarray,
+                     weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike
+                     ) -> CombinationPeak:
+    """`largest_combination` of a closed-form table and its excitation (one row each);
+    ``source`` as `search_coordinate`'s."""
+    n = table.n_cases
     w = np.broadcast_to(np.asarray(weights, dtype=float), (n, table.n_dof))
     c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,)).copy()
@@ -94,11 +113,7 @@ def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excita
         raise ValueError("excitation knots must not be negative (the window starts at 0)")
     row = Coordinate.of_combination(table, w, excitation.values, excitation.slopes, c,
                                     window)
-    if system.n_cases == 1:
-        source = np.zeros(n, dtype=np.intp)
-    else:  # cases of one decomposed system share the search's phasor tables
-        source = np.arange(n) if system.source is None else system.source
-    segment, tau, _path = search_coordinate(row, window, np.asarray(source, dtype=np.intp))
+    segment, tau, _path = search_coordinate(row, window, source)
     case = np.arange(n)
     rest = segment < 0  # nothing but rest in the window: 0 throughout
     held = np.maximum(segment, 0)
@@ -228,12 +243,20 @@ def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCy
     accelerating, braking = cycles.phases(every)
     phase_responses = (modal_segments(system, load, accelerating),
                        modal_segments(system, load, braking))
+    rows = CycleTables(accelerating, braking, cycles.speed_rad_s, cycles.acceleration_rad_s2,
+                       *phase_responses)
+    source = every if system.source is None else system.source
 
     def evaluate(case: np.ndarray, coast: FloatArray
                  ) -> tuple[CombinationPeak, FloatArray, FloatArray]:
-        found = largest_combination(system.take(case), load[case],
-                                    cycles.excitation(case, coast), weights[case],
-                                    excitation_weight[case], t_end[case])
+        if rows.usable:  # each row's table by superposition
+            excitation = rows.excitation(case, coast)
+            found = combination_peak(rows.table(case, excitation), excitation, source[case],
+                                     weights[case], excitation_weight[case], t_end[case])
+        else:
+            found = largest_combination(system.take(case), load[case],
+                                        cycles.excitation(case, coast), weights[case],
+                                        excitation_weight[case], t_end[case])
         slope = combination_slope(found, case, cycles.start_of_braking(case, coast),
                                   t_end[case], weights[case], excitation_weight[case],
                                   braking, phase_responses)

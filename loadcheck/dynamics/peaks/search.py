@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from loadcheck.dynamics import solver
-from loadcheck.dynamics.closed_form import modal_segments
+from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 from loadcheck.dynamics.peaks.bounds import knot_and_end_values, segment_bounds
@@ -46,6 +46,16 @@ def peak_abs(
     other the earliest is reported. Knots must not be negative.
     """
     table = modal_segments(system, load, excitation)
+    source = (np.zeros(table.n_cases, dtype=np.intp) if system.n_cases == 1
+              else system.source)
+    return peak_of_table(table, source, dof, t_end)
+
+
+def peak_of_table(table: ModalSegments, source: IndexArray | None, dof: int,
+                  t_end: ArrayLike) -> Peak:
+    """`peak_abs` of a closed-form table (`modal_segments`, or a t_B sweep's rows built
+    by superposition, `loadcheck.dynamics.coast_time.CycleTables`); ``source`` as
+    `search_coordinate`'s (None: every case its own)."""
     n_cases = table.n_cases
     n_dof = table.n_dof
     if not 0 <= dof < n_dof:
@@ -55,7 +65,6 @@ def peak_abs(
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n_cases,)).copy()
     if np.any(~np.isfinite(window)) or np.any(window <= 0):
         raise ValueError("the end of the window t_end must be positive and finite")
-    source = np.zeros(n_cases, dtype=np.intp) if system.n_cases == 1 else system.source
     row = Coordinate.of(table, dof, window)
     segment, tau, path = search_coordinate(row, window, source)
     case = np.arange(n_cases)

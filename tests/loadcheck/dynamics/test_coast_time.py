@@ -225,3 +225,54 @@ def test_points_inserted_at_their_interval_are_ordered_as_a_stable_sort_orders_t
         best = np.full(n_cases, -np.inf)
         np.maximum.at(best, points.case, points.value)
         assert np.array_equal(points.best, best)
+
+
+@pytest.mark.parametrize(("profile", "zeta", "braking_ratio"),
+                         [("rectangular", 0.0, 1.0), ("jerk_limited", 0.0, 1.0),
+                          ("rectangular", 0.05, 1.3), ("jerk_limited", 0.03, 0.8)])
+def test_the_rows_tables_by_superposition_are_the_closed_form_carried_through_the_knots(
+        profile, zeta, braking_ratio):
+    """`CycleTables` builds a row's table from u_a and u_d; `modal_segments` carries the
+    state through every knot of the row's φ̈: the same excitation bit for bit, the same
+    coefficients and the same q, q̇ at random times to rounding (1e-12 of their scale),
+    t_B = 0 included (the braking starts at the acceleration's last knot)."""
+    from loadcheck.dynamics.closed_form import modal_segments
+    from loadcheck.dynamics.coast_time import cycle_tables
+
+    from .conftest import random_vibration_model
+
+    rng = np.random.default_rng(23 + len(profile) + int(100 * zeta))
+    cases = [random_vibration_model(rng) for _ in range(40)]
+    get = lambda k: np.array([c[k] for c in cases])  # noqa: E731
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    load = p.load_vector(get("radius_m"))
+    speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
+    braking = acceleration * braking_ratio
+    jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+    cycles = cycle_tables(system, load, profile, speed, acceleration, braking, jerk)
+    assert cycles.usable
+    case = np.repeat(np.arange(len(cases)), 3)
+    coast = np.concatenate([[0.0], rng.uniform(0.0, 20.0, case.size - 1)])
+    excitation = cycles.excitation(case, coast)
+    reference = slewing_acceleration(profile, speed[case], acceleration[case], coast,
+                                     None if jerk is None else jerk[case],
+                                     deceleration_rad_s2=braking[case])
+    for name in ("t_knots", "values", "slopes"):
+        assert np.array_equal(getattr(excitation, name), getattr(reference, name))
+    built = cycles.table(case, excitation)
+    carried = modal_segments(system.take(case), load[case], reference)
+    assert built.degree == carried.degree and built.undamped == carried.undamped
+    assert np.array_equal(built.t_start, carried.t_start)
+    scale = np.max(np.abs(carried.amplitude), axis=(0, 1))
+    assert np.all(np.abs(built.amplitude - carried.amplitude) <= 1e-12 * scale)
+    assert np.all(np.abs(built.poly - carried.poly) <= 1e-12 * scale)
+    times = rng.uniform(0.0, 60.0, case.size)
+    segment = np.sum(times[:, None] >= carried.t_start[:, 1:], axis=1)
+    tau = np.maximum(times - carried.t_start[np.arange(case.size), segment], 0.0)
+    rows = np.arange(case.size)
+    for got, want in zip(built.evaluate(rows, segment, tau, orders=2),
+                         carried.evaluate(rows, segment, tau, orders=2), strict=True):
+        size = np.max(np.abs(want), axis=0)
+        assert np.all(np.abs(got - want) <= 1e-12 * size)
