@@ -198,7 +198,8 @@ def fastest_frequencies_rad_s(
     load = np.array([c.load_kg for c in configurations])
     radius = np.array([c.radius_m for c in configurations])
     length = np.array([c.rope_length_m for c in configurations])
-    inertia = np.array([crane.structure_inertia_at(r) for r in radius.tolist()])
+    radii, at = np.unique(radius, return_inverse=True)  # a working range repeats its radii
+    inertia = np.array([crane.structure_inertia_at(r) for r in radii.tolist()])[at]
     if np.all(inertia <= 0):
         return omega2
     m2 = np.where(inertia > 0, inertia, np.inf) / radius**2

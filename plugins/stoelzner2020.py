@@ -361,7 +361,13 @@ def ring_torques(cases: Sequence[Case], parameters: TwoMassParameters,
     from loadcheck.dynamics.combination import combination_sweeps
 
     radius = np.array([c.configuration.radius_m for c in cases])
-    j_s = np.array([ring_inertia(c) for c in cases])
+    j_s = np.empty(len(cases))
+    known: dict[tuple[int, float], float] = {}  # the cases repeat a crane's radii
+    for k, c in enumerate(cases):
+        key = (id(c.crane), c.configuration.radius_m)
+        if key not in known:
+            known[key] = ring_inertia(c)
+        j_s[k] = known[key]
     j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
     m2, k2 = parameters.structure_mass_kg, parameters.structure_stiffness_n_per_m
     weights = np.zeros((len(cases), 2))

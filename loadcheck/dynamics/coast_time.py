@@ -44,6 +44,10 @@ t_B reported. It stops where the answer is known:
 4. Of values within `TIE_TOLERANCE` of the largest, the shortest t_B's crest (the best
    point within a quarter period after it: its refined maximum).
 
+An evaluation's closed-form table of a row (case, t_B) is built from the responses to
+the two phases, u_a and u_d, computed once per case (`CycleTables`, by the superposition
+above), not carried through every knot of its φ̈ again.
+
 The bounds hold for smooth branches; a branch that rises above the others and falls
 back within one interval of the final grid, unseen at its ends, is missed, as on any
 grid (16 per period near the top).
@@ -53,11 +57,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
+from loadcheck.dynamics.closed_form import ComplexArray, ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 from loadcheck.dynamics.peaks import Peak, peak_abs
@@ -534,6 +539,11 @@ class CycleTables:
     u_a: ModalSegments
     u_d: ModalSegments
 
+    @cached_property
+    def braking_rotation(self) -> ComplexArray:
+        """e^{λ·t_j} per mode, knot t_j of the braking phase and case, (M, K_d, n)."""
+        return np.exp(self.u_a.lam[:, None, :] * self.braking.t_knots.T[None])
+
     @property
     def usable(self) -> bool:
         """No rigid-body mode, and a that ends at rest (the superposition's premise)."""
@@ -565,9 +575,11 @@ class CycleTables:
         amplitude = np.empty((n_modes, n_segments, case.size), dtype=complex)
         amplitude[:, :k_a + 1] = u_a.amplitude[:, :, case]
         lam = u_a.lam[:, case]
-        free = u_a.amplitude[:, k_a, case]  # u_a after t_a: free vibration
-        elapsed = (excitation.t_knots[:, k_a:] - excitation.t_knots[:, k_a - 1:k_a]).T
-        amplitude[:, k_a + 1:] = (free[:, None, :] * np.exp(lam[:, None, :] * elapsed)
+        # u_a after t_a: free vibration, at D: A_a·e^{λ(D − t_a)}, at D + t_j: that
+        # times e^{λ·t_j} (per case, `braking_rotation`)
+        coast = excitation.t_knots[:, k_a] - excitation.t_knots[:, k_a - 1]
+        at_braking = u_a.amplitude[:, k_a, case] * np.exp(lam * coast)
+        amplitude[:, k_a + 1:] = (at_braking[:, None, :] * self.braking_rotation[:, :, case]
                                   - u_d.amplitude[:, 1:, case])
         return ModalSegments(t_start=t_start, poly=poly, amplitude=amplitude, lam=lam,
                              decay=u_a.decay[:, case], omega_d=u_a.omega_d[:, case],

@@ -14,8 +14,9 @@ time of the child, peak resident memory of the child (``ru_maxrss`` of a fresh
 interpreter per run), the budget's estimate (`loadcheck.budget.estimate`) beside it, and
 the evaluations of each method's peak search (``methods[].peak_search``).
 
-``--profile`` runs the same input once more in this process under cProfile (numpy path)
-and prints where the time goes: the peak search against the rest (per case).
+``--profile`` runs the same input once more in this process under cProfile (the path
+``--profile-solver`` names, numpy unless told; compiled: after a warm-up call, so numba's
+start is not in it) and prints where the time goes: the peak search against the rest.
 Nothing is asserted; not collected by pytest.
 """
 
@@ -92,10 +93,14 @@ def run_cli(source: Path, out: Path, solver: str, csv: Path | None) -> dict:
     return {"code": int(code), "wall": float(wall), "cpu": float(cpu), "rss": int(rss)}
 
 
-def profile(source: Path, out: Path, top: int) -> None:
+def profile(source: Path, out: Path, top: int, solver: str = "numpy") -> None:
     from loadcheck.cli import main as cli_main
 
-    os.environ["LOADCHECK_SOLVER"] = "numpy"
+    os.environ["LOADCHECK_SOLVER"] = solver
+    if solver == "compiled":
+        from loadcheck.dynamics.peaks.compiled import _kernel
+
+        _kernel()  # numba's import and cache load, outside the profile
     profiler = cProfile.Profile()
     start = time.perf_counter()
     profiler.runcall(cli_main, ["run", str(source), "--json", str(out), "--quiet",
@@ -115,6 +120,7 @@ def main() -> None:
     parser.add_argument("--csv", action="store_true", help="also write the CSVs")
     parser.add_argument("--keep", type=Path, help="write the outputs here and keep them")
     parser.add_argument("--profile", action="store_true")
+    parser.add_argument("--profile-solver", choices=("numpy", "compiled"), default="numpy")
     parser.add_argument("--top", type=int, default=30)
     args = parser.parse_args()
 
@@ -139,7 +145,7 @@ def main() -> None:
               f"peak RSS {got['rss'] / 1e6:.0f} MB, JSON {out.stat().st_size / 1e6:.1f} MB; "
               f"peak-search evaluations {searched}")
     if args.profile:
-        profile(source, folder / "summary-profile.json", args.top)
+        profile(source, folder / "summary-profile.json", args.top, args.profile_solver)
     if not args.keep:
         print(f"(outputs in {folder})")
 
