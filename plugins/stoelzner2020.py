@@ -418,24 +418,28 @@ def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int,
 def _peaks_at(case: Case, parameters: TwoMassParameters, i: int, coast_times_s: list[float],
               window_s: float) -> tuple[NDArray[np.float64], NDArray[np.float64],
                                         NDArray[np.float64]]:
-    """(q at the largest |x2|, its time, the largest |x1|) of one case at the given t_B."""
-    from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
+    """(q at the largest |x2|, its time, the largest |x1|) of one case at the given t_B,
+    evaluated as the continuous search evaluates them (`coast_time_problem`)."""
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.coast_time import coast_time_problem
 
     one = TwoMassParameters(*(np.asarray(v)[i:i + 1] for v in (
         parameters.load_mass_kg, parameters.rope_stiffness_n_per_m,
         parameters.structure_mass_kg, parameters.structure_stiffness_n_per_m)))
     system = modal_system(one.mass_matrix(), one.stiffness_matrix(),
                           case.crane.analysis.damping_ratio)
-    n = len(coast_times_s)
-    system = system.take(np.zeros(n, dtype=np.intp))
-    load = np.repeat(one.load_vector([case.configuration.radius_m]), n, axis=0)
     drive = case.drive
     jerk = drive.jerk_time_s if drive.profile == "jerk_limited" else None
-    excitation = slewing_acceleration(drive.profile, drive.speed_rad_s,
-                                      drive.acceleration_rad_s2, np.asarray(coast_times_s),
-                                      jerk, deceleration_rad_s2=drive.braking_rad_s2)
-    structure = peak_abs(system, load, excitation, STRUCTURE, window_s)
-    swing = peak_abs(system, load, excitation, LOAD, window_s)
+    coast = np.asarray(coast_times_s, dtype=float)
+    rows = np.zeros(coast.size, dtype=np.intp)
+    peaks = []
+    for dof in (STRUCTURE, LOAD):
+        *_, evaluate = coast_time_problem(
+            system, one.load_vector([case.configuration.radius_m]), drive.profile,
+            drive.speed_rad_s, drive.acceleration_rad_s2, jerk, coast.min(), coast.max(), dof,
+            window_s, deceleration_rad_s2=drive.braking_rad_s2)
+        peaks.append(evaluate(rows, coast)[0])
+    structure, swing = peaks
     return structure.q, structure.t_max, np.abs(swing.value)
 
 
