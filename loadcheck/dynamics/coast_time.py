@@ -44,6 +44,10 @@ t_B reported. It stops where the answer is known:
 4. Of values within `TIE_TOLERANCE` of the largest, the shortest t_B's crest (the best
    point within a quarter period after it: its refined maximum).
 
+An evaluation's closed-form table of a row (case, t_B) is built from the responses to
+the two phases, u_a and u_d, computed once per case (`CycleTables`, by the superposition
+above), not carried through every knot of its φ̈ again.
+
 The bounds hold for smooth branches; a branch that rises above the others and falls
 back within one interval of the final grid, unseen at its ends, is missed, as on any
 grid (16 per period near the top).
@@ -53,14 +57,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
-from loadcheck.dynamics.excitation import FloatArray
+from loadcheck.dynamics.closed_form import ComplexArray, ModalSegments, modal_segments
+from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
 from loadcheck.dynamics.peaks import Peak, peak_abs
+from loadcheck.dynamics.peaks.search import peak_of_table
 from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.profiles import acceleration_phase, slewing_acceleration
 
@@ -186,8 +192,7 @@ def largest_over_coast_time(
     n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1,
                           GRID_MAX // 4).astype(int)
     case = np.repeat(np.arange(n_cases), n_intervals + 1)
-    offsets = np.concatenate([np.linspace(0.0, 1.0, n + 1) for n in n_intervals])
-    coast = low[case] + span[case] * offsets
+    coast = low[case] + span[case] * _unit_grids(n_intervals)
     if listed is not None:
         case = np.concatenate([case, listed[0]])
         coast = np.concatenate([coast, listed[1]])
@@ -209,7 +214,7 @@ def largest_over_coast_time(
         if near.size == 0:
             break
         middle = 0.5 * (points.coast[near] + points.coast[near + 1])
-        points.insert(points.case[near], middle, *counted(points.case[near], middle))
+        points.insert(near, points.case[near], middle, *counted(points.case[near], middle))
 
     # brackets of f' from + to − (or + to 0, 0 to −: a branch rising above a flat one)
     # whose tangents could reach near the best value, refined; intervals where f is no
@@ -244,10 +249,20 @@ def largest_over_coast_time(
                 points.value[bracket + 1], tolerance_s)
         if kinked.size:
             middle = 0.5 * (points.coast[kinked] + points.coast[kinked + 1])
-            points.insert(points.case[kinked], middle,
-                          *counted(points.case[kinked], middle))
-        if bracket.size:
-            points.insert(at, x, value_x, slope_x, kept_x, root=True)
+            value_k, slope_k, kept_k = counted(points.case[kinked], middle)
+            if bracket.size:  # one insertion of both (their intervals differ)
+                points.insert(np.concatenate([kinked, bracket]),
+                              np.concatenate([points.case[kinked], at]),
+                              np.concatenate([middle, x]), np.concatenate([value_k, value_x]),
+                              np.concatenate([slope_k, slope_x]),
+                              tuple(np.concatenate([a, b])
+                                    for a, b in zip(kept_k, kept_x, strict=True)),
+                              root=np.r_[np.zeros(kinked.size, dtype=bool),
+                                         np.ones(bracket.size, dtype=bool)])
+            else:
+                points.insert(kinked, points.case[kinked], middle, value_k, slope_k, kept_k)
+        elif bracket.size:
+            points.insert(bracket, at, x, value_x, slope_x, kept_x, root=True)
 
     row = _earliest_top_near(points.case, points.coast, points.value, points.root,
                              periods, n_cases)
@@ -288,18 +303,34 @@ class _Points:
         """The value a point must be able to reach to be searched further."""
         return self.best[self.case[rows]] * (1 - PROMISING)
 
-    def insert(self, case: np.ndarray, coast: FloatArray, value: FloatArray,
-               slope: FloatArray, kept: tuple[np.ndarray, ...], root: bool = False) -> None:
-        order = np.lexsort((np.concatenate([self.coast, coast]),
-                            np.concatenate([self.case, case])))
-        self.case = np.concatenate([self.case, case])[order]
-        self.coast = np.concatenate([self.coast, coast])[order]
-        self.value = np.concatenate([self.value, value])[order]
-        self.slope = np.concatenate([self.slope, slope])[order]
-        self.kept = tuple(np.concatenate([a, b])[order]
+    def insert(self, after: np.ndarray, case: np.ndarray, coast: FloatArray,
+               value: FloatArray, slope: FloatArray, kept: tuple[np.ndarray, ...],
+               root: bool | np.ndarray = False) -> None:
+        """New points, each inside the interval that starts at row ``after`` (rows of
+        the points before this insertion, one new point per interval at most): the
+        order stays (case, t_B) ascending, a new point after old ones of equal t_B."""
+        position = after + 1
+        # a new t_B equal to the interval's right end (rounding) goes after it, as a
+        # stable sort on (case, t_B) would put it
+        while True:
+            inside = position < self.case.size
+            level = np.zeros(position.size, dtype=bool)
+            level[inside] = ((self.case[position[inside]] == case[inside])
+                             & (self.coast[position[inside]] <= coast[inside]))
+            if not np.any(level):
+                break
+            position = position + level
+        order = np.argsort(position, kind="stable")
+        position = position[order]
+        self.case = np.insert(self.case, position, case[order])
+        self.coast = np.insert(self.coast, position, coast[order])
+        self.value = np.insert(self.value, position, value[order])
+        self.slope = np.insert(self.slope, position, slope[order])
+        self.kept = tuple(np.insert(a, position, b[order], axis=0)
                           for a, b in zip(self.kept, kept, strict=True))
-        self.root = np.concatenate([self.root, np.full(case.size, root)])[order]
-        self.best = _best_per_case(self.case, self.value, self.n_cases)
+        self.root = np.insert(self.root, position,
+                              np.broadcast_to(np.asarray(root, dtype=bool), case.shape)[order])
+        np.maximum.at(self.best, case, value)
 
 
 def _bound(points: _Points, left: np.ndarray) -> FloatArray:
@@ -459,16 +490,23 @@ def coast_time_problem(
         system = system.take(np.zeros(n_cases, dtype=np.intp))
     b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n_cases, system.n_dof))
 
-    # u_d, the response to the braking phase alone, once per case
-    braking_response = modal_segments(
-        system, b, acceleration_phase(profile, speed, braking, jerk))
+    # u_a and u_d, the responses to the acceleration and the braking phase alone, once
+    # per case: each row's table by superposition (`CycleTables`)
+    cycles = cycle_tables(system, b, profile, speed, acceleration, braking, jerk)
+    braking_response = cycles.u_d
+    source = np.arange(n_cases) if system.source is None else system.source
 
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
         """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
-        j = None if jerk is None else jerk[case]
-        excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast, j,
-                                          deceleration_rad_s2=braking[case])
-        peak = peak_abs(system.take(case), b[case], excitation, dof, window[case])
+        if cycles.usable:
+            excitation = cycles.excitation(case, coast)
+            peak = peak_of_table(cycles.table(case, excitation), source[case], dof,
+                                 window[case])
+        else:
+            j = None if jerk is None else jerk[case]
+            excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
+                                              j, deceleration_rad_s2=braking[case])
+            peak = peak_abs(system.take(case), b[case], excitation, dof, window[case])
         start_of_braking = speed[case] / acceleration[case] + coast
         # ∂q/∂t_B = u̇_d(t − D) (0 before the braking starts)
         u_dot = rate_at(braking_response, case, peak.t_max - start_of_braking)
@@ -478,6 +516,87 @@ def coast_time_problem(
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     return n_cases, low, high, periods, evaluate
+
+
+@dataclass(frozen=True)
+class CycleTables:
+    """The slewing cycles of a batch of cases (one profile) with the responses to their
+    two phases, from which the closed-form table of any row (case, t_B) follows by
+    superposition, q(t) = u_a(t) − u_d(t − D), D = t_a + t_B, without carrying the state
+    through every knot again (`closed_form.modal_segments`, the reference it equals to
+    rounding).
+
+    The acceleration phase a has returned to 0 at its last knot t_a, so from there u_a
+    is free vibration: on the row's segment that starts at D + t_j (knot j of the braking
+    phase d) the modal amplitude is A_a·e^{λ(D + t_j − t_a)} − A_d,j (A_a of u_a's last
+    segment, A_d,j of u_d's segment j) and the polynomial is −P_d,j; before D the row's
+    segments are u_a's. Only for cycles without rigid-body modes (`usable`)."""
+
+    accelerating: Excitation
+    braking: Excitation
+    speed_rad_s: FloatArray
+    acceleration_rad_s2: FloatArray
+    u_a: ModalSegments
+    u_d: ModalSegments
+
+    @cached_property
+    def braking_rotation(self) -> ComplexArray:
+        """e^{λ·t_j} per mode, knot t_j of the braking phase and case, (M, K_d, n)."""
+        return np.exp(self.u_a.lam[:, None, :] * self.braking.t_knots.T[None])
+
+    @property
+    def usable(self) -> bool:
+        """No rigid-body mode, and a that ends at rest (the superposition's premise)."""
+        a = self.accelerating
+        return (self.u_a.degree < 3 and self.u_d.degree < 3
+                and bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0)))
+
+    def excitation(self, case: np.ndarray, coast: FloatArray) -> Excitation:
+        """φ̈ of rows (case, t_B), as `slewing_acceleration` builds it."""
+        a, d = self.accelerating, self.braking
+        start = (self.speed_rad_s[case] / self.acceleration_rad_s2[case] + coast)[:, None]
+        return Excitation(np.concatenate([a.t_knots[case], d.t_knots[case] + start], axis=1),
+                          np.concatenate([a.values[case], -d.values[case]], axis=1),
+                          np.concatenate([a.slopes[case], -d.slopes[case]], axis=1))
+
+    def table(self, case: np.ndarray, excitation: Excitation) -> ModalSegments:
+        """The closed-form table of rows (case, their φ̈ from `excitation`)."""
+        u_a, u_d = self.u_a, self.u_d
+        k_a = self.accelerating.n_knots
+        n_modes = u_a.poly.shape[0]
+        n_segments = excitation.n_knots + 1
+        t_start = np.empty((case.size, n_segments))
+        t_start[:, 0] = excitation.t_knots[:, 0]
+        t_start[:, 1:] = excitation.t_knots
+        degree = max(u_a.degree, u_d.degree)
+        poly = np.zeros((n_modes, 4, n_segments, case.size))
+        poly[:, :degree + 1, :k_a + 1] = u_a.poly[:, :degree + 1, :, case]
+        poly[:, :degree + 1, k_a + 1:] = -u_d.poly[:, :degree + 1, 1:, case]
+        amplitude = np.empty((n_modes, n_segments, case.size), dtype=complex)
+        amplitude[:, :k_a + 1] = u_a.amplitude[:, :, case]
+        lam = u_a.lam[:, case]
+        # u_a after t_a: free vibration, at D: A_a·e^{λ(D − t_a)}, at D + t_j: that
+        # times e^{λ·t_j} (per case, `braking_rotation`)
+        coast = excitation.t_knots[:, k_a] - excitation.t_knots[:, k_a - 1]
+        at_braking = u_a.amplitude[:, k_a, case] * np.exp(lam * coast)
+        amplitude[:, k_a + 1:] = (at_braking[:, None, :] * self.braking_rotation[:, :, case]
+                                  - u_d.amplitude[:, 1:, case])
+        return ModalSegments(t_start=t_start, poly=poly, amplitude=amplitude, lam=lam,
+                             decay=u_a.decay[:, case], omega_d=u_a.omega_d[:, case],
+                             modes=u_a.modes[:, :, case], undamped=u_a.undamped,
+                             degree=degree)
+
+
+def cycle_tables(system: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
+                 acceleration: FloatArray, braking: FloatArray,
+                 jerk: FloatArray | None) -> CycleTables:
+    """`CycleTables` of a batch (one system per case, arrays (n,), ``load`` (n, n_dof));
+    ``braking`` the braking phase's mean deceleration."""
+    accelerating = acceleration_phase(profile, speed, acceleration, jerk)
+    stopping = acceleration_phase(profile, speed, braking, jerk)
+    return CycleTables(accelerating, stopping, speed, acceleration,
+                       modal_segments(system, load, accelerating),
+                       modal_segments(system, load, stopping))
 
 
 def _hermite_top(a: FloatArray, b: FloatArray, f_a: FloatArray, f_b: FloatArray,
@@ -558,6 +677,17 @@ def _earliest_top_near(case: np.ndarray, coast: FloatArray, value: FloatArray,
     out = np.full(n_cases, -1, dtype=np.intp)
     out[case[first]] = first
     out[case[order[pick]]] = order[pick]
+    return out
+
+
+def _unit_grids(n_intervals: np.ndarray) -> FloatArray:
+    """Per case n + 1 points evenly spaced over [0, 1] (as `numpy.linspace`), one case
+    after another."""
+    n = np.repeat(n_intervals, n_intervals + 1)
+    start = np.repeat(np.cumsum(n_intervals + 1) - (n_intervals + 1), n_intervals + 1)
+    step = np.arange(n.size) - start
+    out = step * (1.0 / n)  # numpy.linspace's arithmetic: k·(1/n), the end exactly 1
+    out[step == n] = 1.0
     return out
 
 
