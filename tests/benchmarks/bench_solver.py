@@ -1,6 +1,6 @@
 """Benchmark of the compiled peak search against the numpy path (issue 23).
 
-    python tests/benchmarks/bench_solver.py [--quick]
+    python tests/benchmarks/bench_solver.py [--quick] [--rounds N] [--search-only]
 
 1. µs per evaluation of the search alone (`peak_abs`'s search step on the same
    `Coordinate`s), numpy path and compiled (one thread: CPU; the parallel kernel on
@@ -170,9 +170,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--search-only", action="store_true",
+                        help="(1) only, without the start costs in fresh processes")
     args = parser.parse_args()
     n, repeats = (2000, 3) if args.quick else (8000, 5)
     saved = per_evaluation(n, repeats, args.rounds)["saved_s_per_evaluation"]
+    if args.search_only:
+        return
     warm = sorted(start_cost(None) for _ in range(3))[1]
     with tempfile.TemporaryDirectory() as empty:
         first = start_cost(empty)

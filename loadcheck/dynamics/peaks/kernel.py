@@ -62,6 +62,7 @@ LEAP_SQUARINGS = (BLOCK // BOUND_BLOCK).bit_length() - 1
 assert 1 << CORNER_SQUARINGS == BOUND_BLOCK and BOUND_BLOCK << LEAP_SQUARINGS == BLOCK
 TWO_PI = 2 * math.pi
 POINTS = SUBDIVISIONS + 1  # samples per subdivided interval
+UNREACHABLE = 2.0**1000  # a scale that takes any bound past any value (`_mode_range`)
 
 jit = numba.njit(cache=True, fastmath=False, nogil=True)
 inline = numba.njit(cache=True, fastmath=False, nogil=True, inline="always")
@@ -81,8 +82,10 @@ OSC = 12
 MODULUS, LAM, GROWTH, WIDE, NOW, LAST, CORNER_STEP, LEAP_NOW, LEAP, POINT = (
     0, 1, 3, 4, 5, 7, 9, 11, 13, 15)
 MODE_WIDTH = 17
-# the lists, rows of: grid values (q, q̇, q̈); block corners (Re, Im of the phasor per mode,
-# then the block's bound, later 1 where its inside is evaluated); crests (segment, τ, |q|);
+# the lists, rows of: grid values (q, q̇, q̈; of two modes q and the phasors Re F_0, Im F_0,
+# Re F_1, Im F_1, from which q̇, q̈ follow where needed: `_rates2`); block corners (Re, Im
+# of the phasor per mode, then the block's bound, later 1 where its inside is evaluated);
+# crests (segment, τ, |q|);
 # intervals (segment, τ_a, τ_b), twice (this round's and the next); samples (τ, q, q̇, q̈),
 # `POINTS` per interval; brackets (segment, τ_a, τ_b, q̇_a, q̇_b, q̈_a, q̈_b, reach)
 # iw (int64): where each list starts in f and how many rows it holds; the case's
@@ -103,13 +106,19 @@ def _segment_width(n_modes):
 
 
 @jit
+def _value_width(n_modes):
+    """Columns of a grid value's row: q, q̇, q̈; of two modes q and the two phasors."""
+    return 5 if n_modes == 2 else 3
+
+
+@jit
 def _layout(iw, n_segments, n_modes, points, blocks, crests, intervals, brackets):
     """Place the lists in f for these capacities; the size f needs."""
     place = SEGMENTS + n_segments * _segment_width(n_modes)
     iw[MODES] = place
     place += n_modes * MODE_WIDTH
     iw[AT_VALUES] = place
-    place += 3 * points
+    place += _value_width(n_modes) * points
     iw[AT_CORNERS] = place
     place += (2 * n_modes + 1) * blocks
     iw[AT_CRESTS] = place
@@ -265,24 +274,56 @@ def _mode_range(wide, undamped, growth, decay, r, start, stop):
     """(lowest, highest) of Re F over a block from F at its ends, F = G·e^{λτ} with phase
     advancing by ω·w ≤ π, and r = |F| at its start (its largest): Re F is ±r where the
     phase passes 0 or π, else it is at an end (scaled by the envelope's growth e^{ζωw}
-    over the block, or its decay 1/e^{ζωw}, where damped)."""
+    over the block, or its decay 1/e^{ζωw}, where damped).
+
+    By min and max alone, without a branch or a select on the data (those mispredict: the
+    phase passes 0 or π at random; measured, they took most of the corners' time). Where
+    damped, max(Re F_a, Re F_b·e^{ζωw}) if that is ≥ 0, else max(Re F_a·e^{−ζωw}, Re F_b),
+    is the largest of the four (the first pair exceeds the second exactly where it is
+    ≥ 0, also after rounding: the products round monotonically); the lowest likewise."""
     if wide:
         return -r, r
-    # without branches on the phase (they mispredict: it passes 0 or π at random)
     slack = ARC_SLACK * r
-    passes_zero = (start.imag <= slack) & (stop.imag >= -slack)
-    passes_pi = (start.imag >= -slack) & (stop.imag <= slack)
     if undamped:
         high = max(start.real, stop.real)
         low = min(start.real, stop.real)
     else:
-        high = max(start.real, stop.real * growth)
-        high = max(start.real * decay, stop.real) if high < 0 else high
-        low = min(start.real, stop.real * growth)
-        low = min(start.real * decay, stop.real) if low > 0 else low
-    high = r if passes_zero else high
-    low = -r if passes_pi else low
+        high = max(max(start.real, stop.real * growth), max(start.real * decay, stop.real))
+        low = min(min(start.real, stop.real * growth), min(start.real * decay, stop.real))
+    # the phase passes 0 where Im F_a ≤ slack and Im F_b ≥ −slack: `zero` ≥ 0 (x − y ≥ 0
+    # exactly where x ≥ y); then r raises `high`, else r − |zero|·2^1000 (far below) does
+    # not: where |zero| is below r·2^−1000 the bound is r, looser, still a bound
+    zero = min(min(slack - start.imag, stop.imag + slack), 0.0)
+    high = max(high, r + zero * UNREACHABLE)
+    pi = min(min(start.imag + slack, slack - stop.imag), 0.0)  # likewise at π
+    low = min(low, -r - pi * UNREACHABLE)
     return low, high
+
+
+@inline
+def _rates2(tau, c1, c2, c3, degree, undamped, f0, f1, lam0, lam1):
+    """q̇, q̈ of two modes at a grid point τ from its phasors F_i = G_i·e^{λ_i τ} (`_grid`'s
+    operations in its order, so `_grid`'s values)."""
+    slope = 0.0
+    bend = 0.0
+    if degree:
+        slope = c1 + tau * (2 * c2 + tau * 3 * c3)
+        bend = 2 * c2 + tau * 6 * c3
+    if undamped:
+        omega0 = lam0.imag
+        omega1 = lam1.imag
+        slope -= omega0 * f0.imag
+        bend -= omega0 * omega0 * f0.real
+        slope -= omega1 * f1.imag
+        bend -= omega1 * omega1 * f1.real
+    else:
+        z = f0 * lam0
+        slope += z.real
+        bend += (z * lam0).real
+        z = f1 * lam1
+        slope += z.real
+        bend += (z * lam1).real
+    return slope, bend
 
 
 # --- the workspace's helpers (arrays: called a few times per case) ----------------------
@@ -687,7 +728,9 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
     """`_grid` for two modes, with the phasors in local variables (the same operations in
     the same order, so the same values); where damped, |F| at a block's start by the
     envelope's decay e^{−ζωw} from block to block (no square root per block: rounding
-    k·ε after k blocks, far inside `ROUNDING`)."""
+    k·ε after k blocks, far inside `ROUNDING`). Each point keeps q and its phasors F_i;
+    q̇ and q̈ are computed from them only at the ends of the intervals screened
+    (`_rates2`, about one point in ten), by the operations `_grid` uses."""
     width = _segment_width(2)
     m0 = iw[MODES]
     m1 = m0 + MODE_WIDTH
@@ -697,10 +740,6 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
     block_width = BOUND_BLOCK * h
     corners_per_leap = BLOCK // BOUND_BLOCK
     selected = COUNTS + 3 * n_segments
-    lam0 = complex(f[m0 + LAM], f[m0 + LAM + 1])
-    lam1 = complex(f[m1 + LAM], f[m1 + LAM + 1])
-    omega0 = lam0.imag
-    omega1 = lam1.imag
     point0 = complex(f[m0 + POINT], f[m0 + POINT + 1])
     point1 = complex(f[m1 + POINT], f[m1 + POINT + 1])
     corner0 = complex(f[m0 + CORNER_STEP], f[m0 + CORNER_STEP + 1])
@@ -771,34 +810,18 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
                 if not at_corners:
                     now0 = now0 * point0
                     now1 = now1 * point1
-                tau = j * h
                 q = c0
-                slope = 0.0
-                bend = 0.0
                 if degree:
+                    tau = j * h
                     q = c0 + tau * (c1 + tau * (c2 + tau * c3))
-                    slope = c1 + tau * (2 * c2 + tau * 3 * c3)
-                    bend = 2 * c2 + tau * 6 * c3
-                if undamped:
-                    q += now0.real
-                    slope -= omega0 * now0.imag
-                    bend -= omega0 * omega0 * now0.real
-                    q += now1.real
-                    slope -= omega1 * now1.imag
-                    bend -= omega1 * omega1 * now1.real
-                else:
-                    q += now0.real
-                    z = now0 * lam0
-                    slope += z.real
-                    bend += (z * lam0).real
-                    q += now1.real
-                    z = now1 * lam1
-                    slope += z.real
-                    bend += (z * lam1).real
-                v = values + 3 * (point + j)
+                q += now0.real
+                q += now1.real
+                v = values + 5 * (point + j)  # q̇, q̈ only where screened (`_rates2`)
                 f[v] = q
-                f[v + 1] = slope
-                f[v + 2] = bend
+                f[v + 1] = now0.real
+                f[v + 2] = now0.imag
+                f[v + 3] = now1.real
+                f[v + 4] = now1.imag
                 if abs(q) > top:
                     top = abs(q)
                     top_segment = s
@@ -1033,10 +1056,15 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
     limit = f[BEST] * KEEP
     best = f[BEST]
     values = iw[AT_VALUES]
+    value_width = _value_width(n_modes)
     corners = iw[AT_CORNERS]
     corner_width = 2 * n_modes + 1
     intervals = iw[AT_INTERVALS]
     brackets = iw[AT_BRACKETS]
+    lam0 = complex(f[modes + LAM], f[modes + LAM + 1])
+    lam1 = lam0
+    if two:
+        lam1 = complex(f[modes + MODE_WIDTH + LAM], f[modes + MODE_WIDTH + LAM + 1])
     n_intervals = 0
     n_brackets = 0
     offset = 0
@@ -1045,36 +1073,50 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
         if not iw[selected + s]:
             continue
         row = SEGMENTS + s * width
+        c1 = f[row + C1]
+        c2 = f[row + C2]
+        c3 = f[row + C3]
         count = iw[COUNTS + s]
         m2 = f[row + CURVATURE]
         m3 = f[row + THIRD]
         threshold = limit - (m2 * h**2 / 8 + ROUNDING * f[row + BOUND])
         end_hot = abs(f[row + Q_END]) > threshold
         n_blocks_s = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        rated = -1  # the grid point whose q̇, q̈ are in slope_b, bend_b (two modes)
+        slope_b = 0.0
+        bend_b = 0.0
         for k_block in range(n_blocks_s):
             if not f[corners + (block + k_block) * corner_width + 2 * n_modes]:
                 continue  # a block that cannot reach the best value
             start = k_block * BOUND_BLOCK
             for j in range(start, min(start + BOUND_BLOCK, count)):
-                v = values + 3 * (offset + j)
+                v = values + value_width * (offset + j)
                 last = j + 1 >= count
                 hot = abs(f[v]) > threshold
                 if last:
                     hot = hot or end_hot
                 else:
-                    hot = hot or abs(f[v + 3]) > threshold
+                    hot = hot or abs(f[v + value_width]) > threshold
                 if not hot:
                     continue
                 tau_a = j * h
                 q_a = f[v]
-                slope_a = f[v + 1]
-                bend_a = f[v + 2]
+                if not two:
+                    slope_a = f[v + 1]
+                    bend_a = f[v + 2]
+                elif rated == j:
+                    slope_a = slope_b
+                    bend_a = bend_b
+                else:
+                    slope_a, bend_a = _rates2(tau_a, c1, c2, c3, degree, undamped,
+                                              complex(f[v + 1], f[v + 2]),
+                                              complex(f[v + 3], f[v + 4]), lam0, lam1)
                 if last:
                     tau_b = f[row + LENGTH]
                     _, slope_b, bend_b, _ = _polynomial(f[row + C0], f[row + C1], f[row + C2],
                                                         f[row + C3], tau_b)
                     if two:
-                        g0, g1, lam0, lam1 = _two(f, row, n_modes, modes)
+                        g0, g1, _, _ = _two(f, row, n_modes, modes)
                         _, s1, s2, _ = _modes2(g0, g1, lam0, lam1, tau_b, 2, undamped)
                     else:
                         _, s1, s2, _ = _modes(f, row, n_modes, modes, tau_b, 2, undamped)
@@ -1083,9 +1125,16 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
                     q_b = f[row + Q_END]
                 else:
                     tau_b = tau_a + h
-                    q_b = f[v + 3]
-                    slope_b = f[v + 4]
-                    bend_b = f[v + 5]
+                    w = v + value_width
+                    q_b = f[w]
+                    if two:
+                        slope_b, bend_b = _rates2((j + 1) * h, c1, c2, c3, degree, undamped,
+                                                  complex(f[w + 1], f[w + 2]),
+                                                  complex(f[w + 3], f[w + 4]), lam0, lam1)
+                        rated = j + 1
+                    else:
+                        slope_b = f[w + 1]
+                        bend_b = f[w + 2]
                 kind, reach = _screen(tau_a, tau_b, q_a, q_b, slope_a, slope_b, bend_a, bend_b,
                                       m2, m3, limit, best)
                 if kind == 1:
