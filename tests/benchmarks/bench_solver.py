@@ -69,9 +69,12 @@ processes did not interrupt (a longer call resumes on caches they have emptied).
 
 
 def subset(row: Coordinate, part: slice) -> Coordinate:
-    return Coordinate(t_start=row.t_start[:, part], length=row.length[:, part],
-                      poly=row.poly[:, :, part], osc=row.osc[:, :, part],
-                      lam=row.lam[:, part], undamped=row.undamped, degree=row.degree)
+    """Cases ``part`` as a `Coordinate` of their own, its arrays in C order as
+    `Coordinate.of` makes them (a view would be copied by every search call)."""
+    c = np.ascontiguousarray
+    return Coordinate(t_start=c(row.t_start[:, part]), length=c(row.length[:, part]),
+                      poly=c(row.poly[:, :, part]), osc=c(row.osc[:, :, part]),
+                      lam=c(row.lam[:, part]), undamped=row.undamped, degree=row.degree)
 
 
 def interleaved_best(calls, repeats: int) -> list[float]:
@@ -151,9 +154,9 @@ def per_evaluation(n: int, repeats: int, rounds: int) -> dict[str, float]:
 START = ("import time; t = time.perf_counter(); import numpy as np; "
          "from loadcheck.dynamics.peaks import compiled; from loadcheck.dynamics.peaks."
          "coordinate import Coordinate; t0 = time.perf_counter(); k = compiled._kernel(); "
-         "k.search_batch(np.zeros((1, 1)), np.ones((1, 1)), np.zeros((1, 1, 4)), "
-         "np.zeros((1, 1, 2), complex), np.array([[1j, 2j]]), np.ones(1), True, 0, False, "
-         "np.zeros(1, np.int64), np.zeros(1), np.zeros(3, np.int64)); "
+         "k.search_batch(np.zeros((1, 1)), np.ones((1, 1)), np.zeros((4, 1, 1)), "
+         "np.zeros((2, 1, 1), complex), np.array([[1j], [2j]]), np.ones(1), True, 0, False, "
+         "0, 1, np.zeros(1, np.int64), np.zeros(1), np.zeros(3, np.int64)); "
          "print(time.perf_counter() - t0)")
 
 

@@ -75,31 +75,26 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
     n = row.n_cases
     segment = np.empty(n, dtype=np.int64)
     tau = np.empty(n)
+    arrays = _arrays(row, window)
     if n >= PARALLEL_FROM_CASES and (threads := _threads()) > 1:
-        kernel.search_batch_parallel(*_cases_first(row, window, slice(None)), 8 * threads,
-                                     segment, tau, _TALLY)
+        kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau, _TALLY)
     else:
-        for start in range(0, n, SERIAL_BATCH):
-            part = slice(start, start + SERIAL_BATCH)
-            kernel.search_batch(*_cases_first(row, window, part), segment[part], tau[part],
-                                _TALLY)
+        kernel.search_batch(*arrays, 0, n, segment, tau, _TALLY)
     return segment.astype(np.intp), tau
 
 
-SERIAL_BATCH = 1024
-"""Cases handed to the serial kernel at once: their arrays, turned cases first, stay in
-the core's cache (with 8,000 cases at once the search took 20–60 % longer per case,
-measured on the development machine)."""
-
-
-def _cases_first(row: Coordinate, window: FloatArray, part: slice) -> tuple:
-    """The kernel's arguments for cases ``part``: arrays cases first, contiguous."""
+def _arrays(row: Coordinate, window: FloatArray) -> tuple:
+    """The kernel's arguments: the `Coordinate`'s arrays as they are (C order: copied
+    only where a view is not), the window, the flags. The kernel reads case c's values
+    across the rows (t_start[s, c], …): no transposed copies (they cost 5–6 % of the
+    search, measured)."""
     return (
-        np.ascontiguousarray(row.t_start[:, part].T), np.ascontiguousarray(row.length[:, part].T),
-        np.ascontiguousarray(np.moveaxis(row.poly[:, :, part], 0, -1).transpose(1, 0, 2)),
-        np.ascontiguousarray(np.moveaxis(row.osc[:, :, part], 0, -1).transpose(1, 0, 2)),
-        np.ascontiguousarray(row.lam[:, part].T),
-        np.ascontiguousarray(window[part], dtype=float), bool(row.undamped), int(row.degree),
+        np.ascontiguousarray(row.t_start, dtype=float),
+        np.ascontiguousarray(row.length, dtype=float),
+        np.ascontiguousarray(row.poly, dtype=float),
+        np.ascontiguousarray(row.osc, dtype=complex),
+        np.ascontiguousarray(row.lam, dtype=complex),
+        np.ascontiguousarray(window, dtype=float), bool(row.undamped), int(row.degree),
         bool(row.jumps),
     )
 

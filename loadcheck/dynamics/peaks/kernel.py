@@ -62,6 +62,7 @@ LEAP_SQUARINGS = (BLOCK // BOUND_BLOCK).bit_length() - 1
 assert 1 << CORNER_SQUARINGS == BOUND_BLOCK and BOUND_BLOCK << LEAP_SQUARINGS == BLOCK
 TWO_PI = 2 * math.pi
 POINTS = SUBDIVISIONS + 1  # samples per subdivided interval
+SERIES_REACH = 1e-2  # |λδ| up to which `_small_step` sums e^{λδ}'s series
 UNREACHABLE = 2.0**1000  # a scale that takes any bound past any value (`_mode_range`)
 
 jit = numba.njit(cache=True, fastmath=False, nogil=True)
@@ -188,6 +189,53 @@ def _modes2(g0, g1, lam0, lam1, tau, orders, undamped):
         z1 = z1 * lam1
         s3 = z0.real + z1.real
     return s0, s1, s2, s3
+
+
+@inline
+def _phasors2(g0, g1, lam0, lam1, tau, undamped):
+    """F_i = G_i·e^{λ_i τ} of two modes (`_modes2`'s first step, its operations)."""
+    if undamped:
+        return (g0 * complex(math.cos(lam0.imag * tau), math.sin(lam0.imag * tau)),
+                g1 * complex(math.cos(lam1.imag * tau), math.sin(lam1.imag * tau)))
+    return g0 * np.exp(lam0 * tau), g1 * np.exp(lam1 * tau)
+
+
+@inline
+def _sums2(z0, z1, lam0, lam1, undamped):
+    """Σ_i Re(λ_i^m·F_i), m = 0 … 3, of two modes from their phasors (`_modes2`'s sums,
+    its operations in its order)."""
+    if undamped:
+        omega0 = lam0.imag
+        omega1 = lam1.imag
+        weighted0 = omega0 * z0.imag
+        weighted1 = omega1 * z1.imag
+        return (z0.real + z1.real, -(weighted0 + weighted1),
+                -(omega0 * omega0 * z0.real + omega1 * omega1 * z1.real),
+                omega0 * omega0 * weighted0 + omega1 * omega1 * weighted1)
+    s0 = z0.real + z1.real
+    z0 = z0 * lam0
+    z1 = z1 * lam1
+    s1 = z0.real + z1.real
+    z0 = z0 * lam0
+    z1 = z1 * lam1
+    s2 = z0.real + z1.real
+    z0 = z0 * lam0
+    z1 = z1 * lam1
+    return s0, s1, s2, z0.real + z1.real
+
+
+@inline
+def _small_step(lam, delta):
+    """e^{λδ} for |λδ| ≤ `SERIES_REACH` by its power series (truncation below 3e-18
+    relative): e^{Re λ·δ}·(cos, sin)(Im λ·δ), without calling exp, cos or sin."""
+    a = lam.real * delta
+    theta = lam.imag * delta
+    t2 = theta * theta
+    cosine = 1 - t2 * 0.5 * (1 - t2 * (1 / 12) * (1 - t2 * (1 / 30) * (1 - t2 * (1 / 56))))
+    sine = theta * (1 - t2 * (1 / 6) * (1 - t2 * (1 / 20) * (1 - t2 * (1 / 42))))
+    grow = 1 + a * (1 + a * 0.5 * (1 + a * (1 / 3) * (1 + a * 0.25 * (
+        1 + a * 0.2 * (1 + a * (1 / 6) * (1 + a * (1 / 7)))))))
+    return complex(grow * cosine, grow * sine)
 
 
 @jit
@@ -873,6 +921,10 @@ def _refine(f, row, n_modes, modes, undamped, low, high, f_low, f_high, g_low, g
     Halley on q̇ = 0 (`refine.refine_roots`)."""
     two = n_modes == 2
     g0, g1, lam0, lam1 = _two(f, row, n_modes, modes)
+    reach = max(f[modes + MODULUS], f[modes + MODE_WIDTH + MODULUS]) if two else 0.0
+    z0 = 0j
+    z1 = 0j
+    at = math.nan  # where z0, z1 hold F_i
     c0 = f[row + C0]
     c1 = f[row + C1]
     c2 = f[row + C2]
@@ -883,7 +935,16 @@ def _refine(f, row, n_modes, modes, undamped, low, high, f_low, f_high, g_low, g
     for _ in range(NEWTON_ITERATIONS):
         q, f1, slope, bend = _polynomial(c0, c1, c2, c3, x)
         if two:
-            s0, s1, s2, s3 = _modes2(g0, g1, lam0, lam1, x, 3, undamped)
+            # the phasors carried from the last point by a short series where the step is
+            # small (the iteration's second and later steps, as a rule), else afresh
+            delta = x - at
+            if abs(delta) * reach <= SERIES_REACH:
+                z0 = z0 * _small_step(lam0, delta)
+                z1 = z1 * _small_step(lam1, delta)
+            else:
+                z0, z1 = _phasors2(g0, g1, lam0, lam1, x, undamped)
+            at = x
+            s0, s1, s2, s3 = _sums2(z0, z1, lam0, lam1, undamped)
         else:
             s0, s1, s2, s3 = _modes(f, row, n_modes, modes, x, 3, undamped)
         q += s0
@@ -1340,8 +1401,8 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, f
     """Cases first … stop − 1 with one pair of workspaces; ``tally`` (3,) adds the grid
     points of the cases' grids, the points evaluated (corners and blocks' insides) and the
     number of times a case was searched again with more room."""
-    n_segments = t_start.shape[1]
-    n_modes = lam.shape[1]
+    n_segments = t_start.shape[0]
+    n_modes = lam.shape[0]
     width = _segment_width(n_modes)
     iw = np.zeros(COUNTS + 4 * n_segments, dtype=np.int64)
     points = 512
@@ -1358,18 +1419,23 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, f
         while True:
             for s in range(n_segments):  # the case into f
                 row = SEGMENTS + s * width
-                f[row + T_START] = t_start[c, s]
-                f[row + LENGTH] = t_length[c, s]
-                f[row + C0] = poly[c, s, 0]
-                f[row + C1] = poly[c, s, 1]
-                f[row + C2] = poly[c, s, 2]
-                f[row + C3] = poly[c, s, 3]
+                f[row + T_START] = t_start[s, c]
+                f[row + LENGTH] = t_length[s, c]
+                f[row + C0] = poly[0, s, c]
+                if degree:  # else τ's powers are 0 in every case (`Coordinate.degree`)
+                    f[row + C1] = poly[1, s, c]
+                    f[row + C2] = poly[2, s, c]
+                    f[row + C3] = poly[3, s, c]
+                else:
+                    f[row + C1] = 0.0
+                    f[row + C2] = 0.0
+                    f[row + C3] = 0.0
                 for i in range(n_modes):
-                    f[row + OSC + 2 * i] = osc[c, s, i].real
-                    f[row + OSC + 2 * i + 1] = osc[c, s, i].imag
+                    f[row + OSC + 2 * i] = osc[i, s, c].real
+                    f[row + OSC + 2 * i + 1] = osc[i, s, c].imag
             for i in range(n_modes):
-                f[iw[MODES] + i * MODE_WIDTH + LAM] = lam[c, i].real
-                f[iw[MODES] + i * MODE_WIDTH + LAM + 1] = lam[c, i].imag
+                f[iw[MODES] + i * MODE_WIDTH + LAM] = lam[i, c].real
+                f[iw[MODES] + i * MODE_WIDTH + LAM + 1] = lam[i, c].imag
             status = _search_case(f, iw, n_segments, n_modes, window[c], undamped, degree,
                                   jumps)
             if status == DONE:
@@ -1397,21 +1463,22 @@ def _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, f
 
 
 @jit
-def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
-                 out_segment, out_tau, tally):
-    """Every case of a batch, one after the other: arrays cases first, (n, S),
-    (n, S, 4), (n, S, M) complex, (n, M) complex, (n,); ``jumps`` as `Coordinate.jumps`;
-    ``tally`` (3,) int64 adds the grid points, the points evaluated and the cases searched
-    again (`_chunk`)."""
-    _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, 0,
-           t_start.shape[0], out_segment, out_tau, tally)
+def search_batch(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, first,
+                 stop, out_segment, out_tau, tally):
+    """Cases ``first`` … ``stop`` − 1 of a batch, one after the other, the arrays as
+    `Coordinate` holds them (C order, no copies): (S, n), (S, n), (4, S, n), (M, S, n)
+    complex, (M, n) complex, (n,); ``jumps`` as `Coordinate.jumps`; ``tally`` (3,) int64
+    adds the grid points, the points evaluated and the cases searched again (`_chunk`)."""
+    _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps, first, stop,
+           out_segment, out_tau, tally)
 
 
 @numba.njit(cache=True, parallel=True, nogil=True)
 def search_batch_parallel(t_start, t_length, poly, osc, lam, window, undamped, degree,
                           jumps, chunks, out_segment, out_tau, tally):
-    """`search_batch` in ``chunks`` chunks over the threads (compiled on first use only)."""
-    n = t_start.shape[0]
+    """`search_batch` on all cases in ``chunks`` chunks over the threads (compiled on
+    first use only)."""
+    n = t_start.shape[1]
     tallies = np.zeros((chunks, 3), dtype=np.int64)
     for chunk in numba.prange(chunks):
         _chunk(t_start, t_length, poly, osc, lam, window, undamped, degree, jumps,
