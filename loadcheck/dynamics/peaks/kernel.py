@@ -778,7 +778,8 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
     envelope's decay e^{−ζωw} from block to block (no square root per block: rounding
     k·ε after k blocks, far inside `ROUNDING`). Each point keeps q and its phasors F_i;
     q̇ and q̈ are computed from them only at the ends of the intervals screened
-    (`_rates2`, about one point in ten), by the operations `_grid` uses."""
+    (`_rates2`, about one point in ten), by the operations `_grid` uses. Where damped,
+    the corners stop where the decaying envelope from there on cannot reach the floor."""
     width = _segment_width(2)
     m0 = iw[MODES]
     m1 = m0 + MODE_WIDTH
@@ -829,6 +830,8 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
         now1 = 0j
         p_start = 0.0
         bend_start = 0.0
+        length = f[row + LENGTH]
+        polynomial = abs(c0) + length * (abs(c1) + length * (abs(c2) + length * abs(c3)))
         for k in range(n_blocks + 1 if at_corners else n_blocks):
             first = k * BOUND_BLOCK
             if at_corners:
@@ -907,6 +910,15 @@ def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
                 f[corners + (block + k - 1) * corner_width + 4] = max(high, -low)
             p_start = p_end
             bend_start = bend_end
+            if not undamped and k < n_blocks:
+                # damped: |F_i| only decays, so |q| ≤ max |P| + Σ |F_i(τ_k)| from this
+                # corner on; where that is below the floor the blocks left are (they would
+                # be left out: their insides and their corners stay unevaluated)
+                rest = (polynomial + radius0 + radius1) * (1 + BOUND_SLACK + 4 * EPS * k)
+                if rest < max(f[BEST], top) * KEEP - ROUNDING * f[row + BOUND]:
+                    for left in range(block + k, block + n_blocks):
+                        f[corners + left * corner_width + 4] = -math.inf
+                    break
         point += count
         block += n_blocks
     return top, top_segment, top_j, evaluated
