@@ -68,6 +68,23 @@ def test_the_vibration_model_agrees_with_the_numpy_path(profile, zeta, dof, monk
     assert_same(*both(monkeypatch, system, p.load_vector(get("radius_m")), s, dof, window))
 
 
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.005, 0.05, 0.15])
+def test_decaying_free_vibration_over_long_windows_agrees(profile, zeta, monkeypatch):
+    """Damped cases over windows of 20–300 s: the free vibration's envelope falls below the
+    largest value long before the window ends (where the compiled search stops gridding a
+    segment), in some cases only just; both coordinates."""
+    rng = np.random.default_rng(8100 + int(1000 * zeta) + len(profile))
+    _, get, s = excitations(rng, N_CASES, profile)
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    window = rng.uniform(20.0, 300.0, N_CASES)
+    for dof in (LOAD, STRUCTURE):
+        assert_same(*both(monkeypatch, system, p.load_vector(get("radius_m")), s, dof,
+                          window))
+
+
 @pytest.mark.parametrize("n_dof", [3, 4])
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
@@ -82,9 +99,11 @@ def test_systems_of_more_degrees_of_freedom_agree(n_dof, profile, zeta, monkeypa
 
 
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
-def test_a_rigid_body_mode_agrees(profile, monkeypatch):
-    """The FEM 1.001 model: m2 driven, the rope to m1, no spring to ground (ω = 0)."""
-    rng = np.random.default_rng(31 + len(profile))
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_a_rigid_body_mode_agrees(profile, zeta, monkeypatch):
+    """The FEM 1.001 model: m2 driven, the rope to m1, no spring to ground (ω = 0), undamped
+    and damped (the rigid-body mode's envelope does not decay)."""
+    rng = np.random.default_rng(31 + len(profile) + int(100 * zeta))
     n = N_CASES // 3
     _, get, s = excitations(rng, n, profile)
     m1, m2 = get("load_kg"), rng.uniform(2e4, 4e5, n)
@@ -94,7 +113,7 @@ def test_a_rigid_body_mode_agrees(profile, monkeypatch):
     stiffness = np.zeros((n, 2, 2))
     stiffness[:, 0, 0] = stiffness[:, 1, 1] = k1
     stiffness[:, 0, 1] = stiffness[:, 1, 0] = -k1
-    system = modal_system(mass, stiffness)
+    system = modal_system(mass, stiffness, zeta)
     load = np.stack([np.zeros(n), (m1 + m2) * get("radius_m")], axis=1)
     for dof in (0, 1):
         assert_same(*both(monkeypatch, system, load, s, dof, rng.uniform(5.0, 60.0, n)))
