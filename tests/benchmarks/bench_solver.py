@@ -4,8 +4,9 @@
 
 1. µs per evaluation of the search alone (`peak_abs`'s search step on the same
    `Coordinate`s), numpy path and compiled (one thread: CPU; the parallel kernel on
-   2 threads: wall, its first call compiles it), rectangular, jerk-limited
-   and damped random vibration-model cases over the 60 s window; CPU time, the numpy
+   2 threads against the serial one on the whole batch: wall, its first call compiles
+   it), rectangular, jerk-limited and damped random vibration-model cases over the 60 s
+   window; CPU time, the numpy
    path on batches of `BATCH` cases, the compiled search on slices of `SLICE` of them,
    the best of n per call with the calls taking turns, in several rounds, each line with
    the machine's load; the compiled path's grid points per evaluation and those its block
@@ -105,17 +106,19 @@ def per_evaluation(n: int, repeats: int, rounds: int) -> dict[str, float]:
     parts = [slice(start, start + SLICE) for start in range(0, BATCH, SLICE)]
     print(f"1. µs per evaluation, {n} cases per profile, CPU: the numpy path on batches of "
           f"{BATCH}, the compiled search on slices of {SLICE} of them, the best of {repeats} "
-          f"per call, the calls taking turns; {rounds} rounds (compiled 2: the parallel "
-          "kernel on 2 threads on the whole batch, wall, best of the repeats)")
-    print(f"{'round':<7}{'cases':<18}{'numpy':>8}{'compiled 1':>12}{'compiled 2':>12}"
-          f"{'ratio 1':>9}{'grid points':>13}{'evaluated':>11}   load")
+          f"per call, the calls taking turns; {rounds} rounds; wall 1, wall 2: the whole "
+          "batch at once, wall time, the serial kernel and the parallel one on 2 threads "
+          "taking turns, best of the repeats (the machine's other work competes for the "
+          "threads: see the load)")
+    print(f"{'round':<7}{'cases':<18}{'numpy':>8}{'compiled':>12}{'wall 1':>8}{'wall 2':>8}"
+          f"{'ratio':>9}{'grid points':>13}{'evaluated':>11}   load")
     numpy_mean = []
     ratios: dict[str, list[float]] = {name: [] for name, _ in profiles}
     parallel_from = compiled.PARALLEL_FROM_CASES
     again = compiled.searched_again()
     for r in range(rounds):
         for name, batches in profiles:
-            reference = one = wall = 0.0
+            reference = one = wall = serial_wall = 0.0
             numba.set_num_threads(1)
             before = compiled.grid_points()
             for row in batches:
@@ -129,21 +132,24 @@ def per_evaluation(n: int, repeats: int, rounds: int) -> dict[str, float]:
             after = compiled.grid_points()
             points, evaluated = ((b - a) / (n * repeats)
                                  for a, b in zip(before, after, strict=True))
-            numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-            compiled.PARALLEL_FROM_CASES = 0  # the parallel kernel on these batches
-            for row in batches:
-                best = np.inf
+            threads = min(2, numba.config.NUMBA_NUM_THREADS)
+            for row in batches:  # the whole batch, wall: serial and parallel taking turns
+                best = [np.inf, np.inf]
                 for _ in range(repeats):
-                    start = time.perf_counter()
-                    compiled.earliest_top_crest(row, window)
-                    best = min(best, time.perf_counter() - start)
-                wall += best
+                    for k, (from_cases, n_threads) in enumerate(((n + 1, 1), (0, threads))):
+                        compiled.PARALLEL_FROM_CASES = from_cases
+                        numba.set_num_threads(n_threads)
+                        start = time.perf_counter()
+                        compiled.earliest_top_crest(row, window)
+                        best[k] = min(best[k], time.perf_counter() - start)
+                serial_wall += best[0]
+                wall += best[1]
             compiled.PARALLEL_FROM_CASES = parallel_from
             us = 1e6 / n
             ratios[name].append(reference / one)
             print(f"{r + 1:<7}{name:<18}{reference * us:>8.2f}{one * us:>12.2f}"
-                  f"{wall * us:>12.2f}{reference / one:>9.2f}{points:>13.1f}"
-                  f"{evaluated:>11.1f}   {load()}")
+                  f"{serial_wall * us:>8.2f}{wall * us:>8.2f}{reference / one:>9.2f}"
+                  f"{points:>13.1f}{evaluated:>11.1f}   {load()}")
             numpy_mean.append((reference - one) / n)
     print("   ratio numpy / compiled (1 thread), lowest and median of the rounds: " + "; ".join(
         f"{name} {min(v):.2f}, {float(np.median(v)):.2f}" for name, v in ratios.items()))
