@@ -115,7 +115,7 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
         kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau, _TALLY)
     else:
         kernel.search_batch(*arrays, 0, n, segment, tau, _TALLY)
-    return segment.astype(np.intp), tau
+    return segment.astype(np.intp, copy=False), tau
 
 
 def _arrays(row: Coordinate, window: FloatArray) -> tuple:
