@@ -100,7 +100,10 @@ def _cached(kernel: ModuleType) -> bool:
 PARALLEL_FROM_CASES = 50_000
 """Batches from this size are split over the threads (`search_batch_parallel`). Measured
 on the 2 shared cores of the development machine, threads did not pay below it (numba's
-OpenMP start per call, and cores busy with other work); smaller batches run on one."""
+OpenMP start per call, and cores busy with other work); smaller batches run on one. On
+whole batches of 8,000 (`tests/benchmarks/bench_solver.py`), 2 threads took 0.85–0.97 µs
+per evaluation (wall) at load 3, about half the serial CPU time, but 1.3–1.5× the serial
+wall time at load 6.7: they pay where the second core is free."""
 
 
 def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray, FloatArray]:
