@@ -9,7 +9,9 @@ machine) and says so.
 
 from __future__ import annotations
 
+import importlib.abc
 import os
+import sys
 from functools import cache
 from pathlib import Path
 from types import ModuleType
@@ -50,7 +52,40 @@ def _kernel() -> ModuleType:
 
     if not _cached(kernel):
         solver.notify_compiling(COMPILING)
+    _prepare_numba()
     return kernel
+
+
+def _prepare_numba() -> None:
+    """Load numba's compiler registries now, without importing scipy.linalg for them.
+
+    numba loads them at the first call of any compiled function, cached or not, and its
+    array functions then import scipy.linalg only to learn whether BLAS is there for
+    ``np.dot`` (0.15–0.65 s measured, the largest part of the first call's cost where
+    scipy is installed; loadcheck needs scipy only for its tests). The search calls no
+    BLAS, so scipy is kept out while they load: numba then takes ``np.dot`` of vectors as
+    without scipy (its own loop) in functions compiled later in this process; linear
+    algebra (``np.linalg``) still imports scipy when it is compiled. Where scipy.linalg
+    is imported already, nothing is saved and nothing changes."""
+    if "scipy.linalg" in sys.modules:
+        return
+    blocker = _NoScipyLinalg()
+    sys.meta_path.insert(0, blocker)
+    try:
+        from numba.core.registry import cpu_target
+
+        cpu_target.target_context.refresh()
+    finally:
+        sys.meta_path.remove(blocker)
+
+
+class _NoScipyLinalg(importlib.abc.MetaPathFinder):
+    """An import finder that refuses scipy.linalg (`_prepare_numba`)."""
+
+    def find_spec(self, fullname: str, path: object = None, target: object = None) -> None:
+        if fullname == "scipy.linalg" or fullname.startswith("scipy.linalg."):
+            raise ImportError(f"{fullname} is not imported while numba loads (loadcheck)")
+        return None
 
 
 def _cached(kernel: ModuleType) -> bool:
@@ -65,7 +100,10 @@ def _cached(kernel: ModuleType) -> bool:
 PARALLEL_FROM_CASES = 50_000
 """Batches from this size are split over the threads (`search_batch_parallel`). Measured
 on the 2 shared cores of the development machine, threads did not pay below it (numba's
-OpenMP start per call, and cores busy with other work); smaller batches run on one."""
+OpenMP start per call, and cores busy with other work); smaller batches run on one. On
+whole batches of 8,000 (`tests/benchmarks/bench_solver.py`), 2 threads took 0.85–0.97 µs
+per evaluation (wall) at load 3, about half the serial CPU time, but 1.3–1.5× the serial
+wall time at load 6.7: they pay where the second core is free."""
 
 
 def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray, FloatArray]:
@@ -75,31 +113,26 @@ def earliest_top_crest(row: Coordinate, window: FloatArray) -> tuple[IndexArray,
     n = row.n_cases
     segment = np.empty(n, dtype=np.int64)
     tau = np.empty(n)
+    arrays = _arrays(row, window)
     if n >= PARALLEL_FROM_CASES and (threads := _threads()) > 1:
-        kernel.search_batch_parallel(*_cases_first(row, window, slice(None)), 8 * threads,
-                                     segment, tau, _TALLY)
+        kernel.search_batch_parallel(*arrays, 8 * threads, segment, tau, _TALLY)
     else:
-        for start in range(0, n, SERIAL_BATCH):
-            part = slice(start, start + SERIAL_BATCH)
-            kernel.search_batch(*_cases_first(row, window, part), segment[part], tau[part],
-                                _TALLY)
-    return segment.astype(np.intp), tau
+        kernel.search_batch(*arrays, 0, n, segment, tau, _TALLY)
+    return segment.astype(np.intp, copy=False), tau
 
 
-SERIAL_BATCH = 1024
-"""Cases handed to the serial kernel at once: their arrays, turned cases first, stay in
-the core's cache (with 8,000 cases at once the search took 20–60 % longer per case,
-measured on the development machine)."""
-
-
-def _cases_first(row: Coordinate, window: FloatArray, part: slice) -> tuple:
-    """The kernel's arguments for cases ``part``: arrays cases first, contiguous."""
+def _arrays(row: Coordinate, window: FloatArray) -> tuple:
+    """The kernel's arguments: the `Coordinate`'s arrays as they are (C order: copied
+    only where a view is not), the window, the flags. The kernel reads case c's values
+    across the rows (t_start[s, c], …): no transposed copies (they cost 5–6 % of the
+    search, measured)."""
     return (
-        np.ascontiguousarray(row.t_start[:, part].T), np.ascontiguousarray(row.length[:, part].T),
-        np.ascontiguousarray(np.moveaxis(row.poly[:, :, part], 0, -1).transpose(1, 0, 2)),
-        np.ascontiguousarray(np.moveaxis(row.osc[:, :, part], 0, -1).transpose(1, 0, 2)),
-        np.ascontiguousarray(row.lam[:, part].T),
-        np.ascontiguousarray(window[part], dtype=float), bool(row.undamped), int(row.degree),
+        np.ascontiguousarray(row.t_start, dtype=float),
+        np.ascontiguousarray(row.length, dtype=float),
+        np.ascontiguousarray(row.poly, dtype=float),
+        np.ascontiguousarray(row.osc, dtype=complex),
+        np.ascontiguousarray(row.lam, dtype=complex),
+        np.ascontiguousarray(window, dtype=float), bool(row.undamped), int(row.degree),
         bool(row.jumps),
     )
 
