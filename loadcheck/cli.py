@@ -222,6 +222,14 @@ def build_parser() -> argparse.ArgumentParser:
     tune.add_argument("--target", type=float, metavar="PHI", help="the largest factor "
                       "allowed, 1 to 3 (default: design.phi5_assumed)")
     tune.add_argument("--quiet", action="store_true", help="no progress display on stderr")
+    tune.add_argument("--acceleration-search", choices=TUNE_SEARCHES, default="in-order",
+                      help="how the shortest acceleration time t_a is searched for a drive "
+                           "with no feasible t_j: 'in-order' (default: every grid t_a judged, "
+                           "minimality proven), 'bisection' (galloping and bisection, the "
+                           "shorter t_a then screened and judged: also proven) or 'monotone' "
+                           "(galloping and bisection alone: minimality rests on the "
+                           "assumption that feasibility is monotone in t_a, said in the "
+                           "output)")
     tune.add_argument("--dry-run", action="store_true",
                       help="print the estimate of the tuning's work and memory, tune nothing")
     _add_layout_option(tune)
@@ -628,6 +636,12 @@ def reader_options(args: argparse.Namespace) -> dict[str, object]:
     return options
 
 
+TUNE_SEARCHES = {"in-order": ("in order", True), "bisection": ("bisection", True),
+                 "monotone": ("bisection", False)}
+"""``tune --acceleration-search``: `loadcheck.tuning.tune`'s acceleration_search and
+prove_minimality."""
+
+
 def cmd_tune(args: argparse.Namespace) -> int:
     """``loadcheck tune``: the computation is `loadcheck.tuning`."""
     from loadcheck import tuning
@@ -649,7 +663,9 @@ def cmd_tune(args: argparse.Namespace) -> int:
         return EXIT_OK
     budget.check(estimate, limits)
     with progress_bar(quiet=args.quiet) as progress, budget.enforced(limits):
-        result = tuning.tune(loaded, registry, args.method, args.target, progress=progress)
+        search, prove = TUNE_SEARCHES[args.acceleration_search]
+        result = tuning.tune(loaded, registry, args.method, args.target, progress=progress,
+                             acceleration_search=search, prove_minimality=prove)
     outputs = []
     if args.json:
         outputs.append(Output(args.json, lambda handle: handle.write(result.to_json_bytes()),

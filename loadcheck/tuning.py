@@ -26,37 +26,39 @@ calculation): a factor f at the slower mean acceleration ω̇' = ω/t_a counts a
 f·ω̇'/ω̇, the load on the structure relative to the one the static calculation used.
 
 All (drive, t_j) variants go to the method's ``evaluate`` as one batch of cases (in
-chunks of `CHUNK_CASES`): the tuning curve is exact at every t_j. The acceleration-time
-search (the default, ``acceleration_search='in order'``, `_OrderedSearch`) judges every
-grid t_a in order, so its answer is the exhaustive search's and its minimality proven,
-for all drives in one batch: blocks of t_a are screened first, each candidate (t_a, t_j)
-by one evaluation at the configuration and coast times t_B that dropped the same (else
-the nearest) t_j last, those t_B also shifted by the change of t_a (the same start of
-braking). An exact peak at one t_B is a lower bound of the largest over t_B, which the
-continuous search finds (its decision probes rest on the same), so a candidate over the
-target there is infeasible; the factors screened are those on the inertia forces (roles
-structure_inertia and load_inertia, each the largest over t_B of its own peak, as in
-every built-in method), every factor of a method that honours no t_B. The survivors are
-judged in full, t_a by t_a, with decision exits (below). The other searches: ``'bisection'``
-gallops (1, 2, 4, … grid steps) to a bracket, then bisects; the shorter t_a it
-skipped are then screened (below) and judged where the screen cannot decide, so the answer
-is the exhaustive search's (feasibility is not always monotone in t_a); with
-``prove_minimality=False`` they rest on the assumption that it is (the output says, per
-drive; ``acceleration_search='exhaustive'`` judges every grid t_a in turn, the reference). A t_a
-is judged with decision exits: each candidate t_j is screened first with the listed coast
-times only, dropped as soon as one configuration's factor on the structure's inertia
-forces exceeds the target there (that factor can only grow when coast times are added:
-it is the one the coast-time sweep maximises; every factor of a rigid-body method is
-independent of t_B), then evaluated in full, again dropped at the first configuration
-over the target; each starts with the configuration that killed the same (else the
-nearest) t_j last. In the full evaluation the method is told the target
-(`loadcheck.descriptors.Case.checked_factor_limit`, ``decision_exits``): it may stop a
-case at the first listed or probed t_B over it instead of searching on (a decision, not
-a value); a case within the target is computed exactly, so the answers are those of the
-search that computes every case exactly (tested). The jerk-time grid's curve is computed
-exactly, without the quantities the tuning does not use (the slewing-ring torque). The
-factor reported at the t_a needed is evaluated over every configuration in a batch of its
-own, so it does not depend on the search's batches.
+chunks of `CHUNK_CASES`): the tuning curve is exact at every t_j (without the quantities
+the tuning does not use, the slewing-ring torque).
+
+The acceleration-time search (`_OrderedSearch`, all drives in one batch) rests on one
+fact: an exact peak at one coast time t_B is a lower bound of the largest over t_B, which
+the continuous search finds (its decision probes rest on the same), so a candidate (t_a,
+t_j) over the target at one evaluation is infeasible. The factors so screened are those on
+the inertia forces (roles structure_inertia and load_inertia, each the largest over t_B of
+its own peak, as in every built-in method), every factor of a method that honours no t_B.
+A candidate is screened first by one evaluation at the (configuration, t_B) that dropped
+the same (else the nearest) t_j last, those t_B also shifted by the change of t_a (the
+same start of braking); a survivor then at every configuration at once, each at the t_B
+over the target there last (at the drive's own t_a: the curve's worst t_B); only the
+survivors of both are judged in full, configuration by configuration, dropped at the first
+over the target. In the full evaluation the method is told the target
+(`loadcheck.descriptors.Case.checked_factor_limit`, decision exits): it may stop a case
+at the first listed or probed t_B over it instead of searching on (a decision, not a
+value); a case within the target is computed exactly, so the answers are those of the
+search that computes every case exactly (tested).
+
+Searches (``acceleration_search``): ``'in order'`` (the default) judges every grid t_a in
+order, so its answer is the exhaustive search's and its minimality proven. ``'bisection'``
+gallops (1, 2, 4, … grid steps from a start guessed from the curve) to a bracket, then
+bisects, judging at each t_a visited only as many t_j as it takes to find a feasible one;
+the grid t_a just below its answer is always judged infeasible. Its answer rests on
+feasibility being monotone in t_a (a longer t_a never makes a feasible drive
+infeasible), not always right; with ``prove_minimality`` (the default) the shorter t_a it
+skipped are then screened and judged, and the answer is the exhaustive search's; without,
+the output says per drive that minimality rests on that assumption (``loadcheck tune
+--acceleration-search monotone``). ``'exhaustive'`` judges every grid t_a in turn,
+configuration by configuration: the reference of the tests. The factor reported at the t_a
+needed is evaluated over every configuration in a batch of its own, so it does not depend
+on the search's batches.
 `tune` checks its own answer by running the method with the recommended settings
 through `loadcheck.engine.run`, the path of ``loadcheck run``.
 """
@@ -101,9 +103,6 @@ ACCELERATION_SEARCH_LIMIT = 5.0
 """The search goes up to this multiple of the drive's own t_a (and at most MAX_TIME_S)."""
 ACCELERATION_CHUNK = 10
 """Acceleration times screened at once (one batch of the method)."""
-GROUP_CASES = 32
-"""Jerk times judged at once where the galloping and bisection search over t_a stops at
-the first feasible (or, in the screens, the first surviving) one."""
 TARGET_MIN, TARGET_MAX = 1.0, 3.0
 """Targets accepted: a dynamic factor; above 3 no drive needs tuning, below 1 none can."""
 DEFAULT_METHOD = "stoelzner2020"
@@ -135,22 +134,21 @@ SEARCH_NOTE = {
     "in order": (
         "The acceleration time needed is searched over every grid t_a in order (minimality "
         "proven: every shorter grid t_a is judged infeasible). A t_j is dropped at the first "
-        "evaluation over the target: first one evaluation at the configuration and coast "
-        "time t_B that dropped the same (else the nearest) t_j at a shorter t_a, an exact "
-        "peak at one t_B, a lower bound of the largest over t_B that the continuous search "
-        "finds (as its decision probes; it rests on that search finding the largest peak), "
-        "then configuration by configuration in full."),
+        "evaluation over the target: one at the configuration and coast time t_B that "
+        "dropped the same (else the nearest) t_j at a shorter t_a, then one at every "
+        "configuration at the t_B over the target there last (exact peaks at one t_B, lower "
+        "bounds of the largest over t_B that the continuous search finds, as its decision "
+        "probes; it rests on that search finding the largest peak), then configuration by "
+        "configuration in full."),
     "bisection": (
-        "The acceleration time needed is searched by galloping (1, 2, 4, … grid steps, "
-        "from the drive's own t_a, or where the drives searched before predict it) to a "
-        "bracket, then bisection; each "
-        "t_a judged is judged exactly (a t_j is dropped at the first configuration whose "
-        "factor exceeds the target), and the grid t_a just below the answer is judged "
-        "infeasible. Shorter t_a not judged are screened (structure factor at the listed "
-        "coast times, a lower bound of the full search's; with decision exits, the "
-        "default, none: they are judged) and judged where the screen cannot decide "
-        "(feasibility is not always monotone in t_a); any not so checked rest on the "
-        "assumption that it is."),
+        "The acceleration time needed is searched by galloping (1, 2, 4, … grid steps "
+        "from the t_a at which the curve's smallest largest-factor would reach the target) "
+        "to a bracket, then bisection; at each t_a visited t_j are judged exactly (screens "
+        "as in the search in order, then in full) until one is feasible, and the grid t_a "
+        "just below the answer is judged infeasible. Shorter t_a not visited are, with the "
+        "proof (the default), screened and judged (feasibility is not always monotone in "
+        "t_a); without it (--acceleration-search monotone) they are taken as infeasible on "
+        "the assumption that feasibility is monotone in t_a."),
     "exhaustive": "The acceleration time needed is searched over every grid t_a in turn.",
 }
 """How the acceleration-time search went, for the notes (per `tune`'s search)."""
@@ -203,6 +201,9 @@ class AccelerationTimeSearch:
     coast times, a lower bound of the full search's, over the target at every t_j)."""
     shorter_assumed: int
     """… neither: infeasible by the assumption that feasibility is monotone in t_a."""
+    visited: tuple[tuple[float, bool], ...] = ()
+    """The t_a galloping and bisection judged, in turn, and whether each had a feasible
+    t_j (empty for the searches in order)."""
 
     @property
     def minimality(self) -> str:
@@ -214,8 +215,12 @@ class AccelerationTimeSearch:
         shorter = self.shorter_judged + self.shorter_screened_out + self.shorter_assumed
         if self.strategy in ("exhaustive", "in order"):
             return f"minimality proven (all {shorter} shorter t_a judged)"
-        return (f"minimality {self.minimality} (of {shorter} shorter t_a: "
-                f"{self.shorter_judged} judged, {self.shorter_screened_out} screened out)")
+        head = (f"minimality {self.minimality} (of {shorter} shorter t_a: "
+                f"{self.shorter_judged} judged, {self.shorter_screened_out} screened out")
+        if self.shorter_assumed == 0:
+            return head + ")"
+        return head + (f", {self.shorter_assumed} assumed infeasible: the ASSUMPTION that "
+                       "feasibility is monotone in t_a)")
 
     def text(self) -> str:
         shorter = self.shorter_judged + self.shorter_screened_out + self.shorter_assumed
@@ -394,6 +399,10 @@ def _drive_json(d: DriveTuning) -> dict[str, Any]:
             "shorter_judged": d.acceleration_search.shorter_judged,
             "shorter_screened_out": d.acceleration_search.shorter_screened_out,
             "shorter_assumed_infeasible": d.acceleration_search.shorter_assumed,
+            "assumption": None if d.acceleration_search.shorter_assumed == 0 else
+            "feasibility monotone in t_a (a longer t_a never makes a feasible drive "
+            "infeasible): the shorter t_a not judged are taken as infeasible",
+            "visited": [list(v) for v in d.acceleration_search.visited],
             "text": d.acceleration_search.text(),
         },
         "tuning_curve": {
@@ -501,6 +510,9 @@ class _Evaluator:
                                                                                      {}))))
         self.cases_evaluated = 0
         self._at_coast_time: dict[tuple[float, ...] | None, CraneDefinition] = {}
+        self._ratios: dict[tuple[int, int | None], tuple[Drive, float]] = {}
+        self._per_configuration = (crane.design.static_acceleration_basis
+                                   == "drive_torque_limit")
         listed = crane.analysis.coast_times_s
         self.coast_time_range_s = (float(min(listed)), float(max(listed)))
 
@@ -537,7 +549,7 @@ class _Evaluator:
         for start in range(0, len(pairs), CHUNK_CASES):
             budget.check_memory()  # the memory limit of --max-memory, chunk by chunk
             part = pairs[start:start + CHUNK_CASES]
-            ratios = np.array([self.basis_ratio(c, d) for c, d in part])
+            ratios = np.array([self._ratio(c, d) for c, d in part])
             limits = [None] * len(ratios) if decide_above is None else (
                 [math.inf] * len(ratios) if math.isinf(decide_above)
                 else (decide_above * (1 + DECISION_MARGIN) / ratios).tolist())
@@ -574,6 +586,16 @@ class _Evaluator:
         times = [tuple(sorted(set(columns[inside[:, k], k].tolist())))
                  for k in range(len(pairs))]
         return _Evaluated(values, failures, times)
+
+    def _ratio(self, configuration: Configuration, drive: Drive) -> float:
+        """`basis_ratio`, once per drive variant (and configuration, where the basis
+        depends on it)."""
+        key = (id(drive), id(configuration) if self._per_configuration else None)
+        found = self._ratios.get(key)
+        if found is None or found[0] is not drive:
+            found = (drive, self.basis_ratio(configuration, drive))
+            self._ratios[key] = found
+        return found[1]
 
     def basis_ratio(self, configuration: Configuration, drive: Drive) -> float:
         """a_max of the variant over the acceleration of the static calculation's
@@ -625,18 +647,18 @@ def tune(
     ``search_acceleration_time=False`` skips the search for the acceleration time a
     drive without a feasible t_j needs (the jerk-time grid alone).
     ``acceleration_search``: 'in order' (the default: every grid t_a in order, the
-    candidates screened in batches by one evaluation at a neighbour's killer, the
-    survivors judged in full; `_OrderedSearch`), 'exhaustive' (every grid t_a in turn,
-    candidates judged configuration by configuration: the reference) or 'bisection'
-    (galloping and bisection over t_a); with it
+    candidates screened by one evaluation at a neighbour's killer, then at every
+    configuration, the survivors judged in full; `_OrderedSearch.run`), 'exhaustive' (every
+    grid t_a in turn, candidates judged configuration by configuration: the reference) or
+    'bisection' (galloping and bisection over t_a, `_OrderedSearch.run_bisection`); with it
     ``prove_minimality`` checks the shorter t_a that bisection skipped, so that the answer
     is the exhaustive one, and ``prove_minimality=False`` rests minimality on the
     monotonicity assumption (not always right: feasibility is not always monotone in t_a,
-    see `AccelerationTimeSearch`). ``decision_exits`` (the default) tells the method the
-    target in the acceleration-time search (`Case.checked_factor_limit`): a case over it
-    may stop at the first listed or probed t_B over it, a case within it is exact, so the
-    answers are those without (tested); with exits the bisection judges the t_a it checks
-    without the listed-t_B screen. Identical answers on the example and random cranes
+    see `AccelerationTimeSearch`; the output says so). ``decision_exits`` (the default;
+    the searches in order and by bisection always use them) tells the method the target
+    in the exhaustive search (`Case.checked_factor_limit`): a case over it may stop at the
+    first listed or probed t_B over it, a case within it is exact, so the answers are those
+    without (tested). Identical answers on the example and random cranes
     (tests; figures in tests/benchmarks/bench_tuning.py).
     """
     if acceleration_search not in ACCELERATION_SEARCHES:
@@ -702,36 +724,34 @@ def _tune(
             _failure_text(configurations[c], variant, t_j, reason))
 
     tunings = []
-    killers = []
+    killers: list[dict[float, _Killer]] = []
+    worst: list[list[dict[float, _Killer]]] = []
     offset = 0
     for i, (drive, grid) in enumerate(zip(crane.drives, grids, strict=True)):
         block = values[:, offset:offset + len(grid)]
         block_failed = failed[:, offset:offset + len(grid)]
-        killers.append(_curve_killers(method, block, [
-            evaluated.coast_times_s[c * n_var + offset + k]
-            for c in range(n_conf) for k in range(len(grid))], grid, drive.acceleration_time_s))
+        coast = [evaluated.coast_times_s[c * n_var + offset + k]
+                 for c in range(n_conf) for k in range(len(grid))]
+        killers.append(_curve_killers(method, block, coast, grid, drive.acceleration_time_s))
+        worst.append(_curve_worst(block, coast, grid, drive.acceleration_time_s))
         offset += len(grid)
         tunings.append(_drive_tuning(drive, grid, block, block_failed, configurations,
                                      method, target, tuple(failure_texts.get(i, ()))))
     wanted = [i for i, t in enumerate(tunings) if search_acceleration_time
               and not t.feasible and t.governing_factor is not None]
-    if acceleration_search == "in order" and wanted:
-        found = _OrderedSearch([tunings[i] for i in wanted], configurations, evaluate,
-                               method, target, [killers[i] for i in wanted]).run()
+    if acceleration_search in ("in order", "bisection") and wanted:
+        search = _OrderedSearch([tunings[i] for i in wanted], configurations, evaluate,
+                                method, target, [killers[i] for i in wanted],
+                                [worst[i] for i in wanted])
+        found = search.run() if acceleration_search == "in order" \
+            else search.run_bisection(prove_minimality)
         for i, t in zip(wanted, found, strict=True):
             tunings[i] = t
     elif wanted:
         screen = _Evaluator(method, _with_search(crane, "discrete"))
-        offsets: list[float] = []  # t_a needed − own so far: where the next search starts
         for i in wanted:
-            tunings[i] = (
-                _search_acceleration_time(tunings[i], configurations, evaluate, screen,
-                                          method, target, decision_exits)
-                if acceleration_search == "exhaustive"
-                else _search_acceleration_time_fast(tunings[i], configurations, evaluate,
-                                                    screen, method, target,
-                                                    prove_minimality, offsets,
-                                                    decision_exits))
+            tunings[i] = _search_acceleration_time(tunings[i], configurations, evaluate,
+                                                   screen, method, target, decision_exits)
     searched = coast_times_searched(method, crane.analysis.coast_times_s, "continuous")
     notes = [
         f"Jerk times t_j: every multiple of {JERK_STEP_S:g} s up to t_a/2 (t_j = 0: the "
@@ -1030,295 +1050,14 @@ def _replace_drive(tuning: DriveTuning, **changes: Any) -> DriveTuning:
 
 
 
-# --------------------------------------------------------------------------- t_a search, fast
-
-
-@dataclass
-class _Judged:
-    """The candidates (t_j) at one acceleration time, judged against the target."""
-
-    t_a: float
-    jerk_times_s: list[float]
-    variants: list[Drive]
-    scales: NDArray[np.float64]
-    """ω̇'/ω̇: the factors against the stated ω̇."""
-    feasible: NDArray[np.bool_]
-    settled: NDArray[np.bool_]
-    largest: NDArray[np.float64]
-    """Largest scaled factor over every configuration (only for the feasible ones)."""
-    where: NDArray[np.intp]
-
-
-class _AccelerationSearch:
-    """Judges acceleration times of one drive with decision exits: a candidate (t_a, t_j)
-    is dropped at the first configuration whose factor (against the stated ω̇) exceeds
-    the target; each candidate is first evaluated with the configuration that killed the
-    same t_j at the acceleration time judged last (else its neighbour's), the others in
-    the order of how many candidates they killed so far."""
-
-    def __init__(self, tuning: DriveTuning, configurations: Sequence[Configuration],
-                 evaluate: _Evaluator, screen: _Evaluator, method: MethodDescriptor,
-                 target: float, decision_exits: bool = True):
-        self.drive = tuning.drive
-        self.decide_above = target if decision_exits else None
-        self.configurations = configurations
-        self.evaluate, self.screen = evaluate, screen
-        self.target = target
-        self.kills = np.array([float(-k) for k in range(len(configurations))]) * 1e-9
-        for k, c in enumerate(_screen_order(tuning, configurations)):
-            self.kills[c] = (len(configurations) - k) * 1e-6
-        structure = method.roles["structure_inertia"]
-        self.screened = [method.checked.index(structure)] if structure in method.checked \
-            and not decision_exits else []  # with exits the full evaluation decides as cheaply
-        self.killer: dict[float, int] = {}
-        """Per t_j the configuration that killed it last (full evaluation)."""
-        self.screen_killer: dict[float, int] = {}
-        self.problems: list[str] = []
-        self.judged: dict[int, _Judged] = {}
-        self.likely_t_j = tuning.governing_jerk_time_s or 0.0
-
-    def candidates(self, t_a: float) -> tuple[list[float], list[Drive], NDArray[np.float64]]:
-        acceleration = self.drive.speed_rad_s / t_a
-        slower = drive_variant(self.drive, 0.0, acceleration)
-        grid = jerk_time_grid(slower)
-        variants = [drive_variant(self.drive, t_j, acceleration) for t_j in grid]
-        scales = np.ones(len(grid))  # the evaluator gives loads on the static basis
-        return grid, variants, scales
-
-    def _first_guess(self, grid: Sequence[float], killer: dict[float, int]) -> list[int]:
-        order = [int(c) for c in np.argsort(-self.kills, kind="stable")]
-        known = sorted(killer)
-        out = []
-        for t_j in grid:
-            if t_j in killer:
-                out.append(killer[t_j])
-            elif known:  # the nearest t_j judged before (ties: the shorter)
-                k = bisect.bisect_left(known, t_j)
-                near = [known[i] for i in (k - 1, k) if 0 <= i < len(known)]
-                out.append(killer[min(near, key=lambda x: (abs(x - t_j), x))])
-            else:
-                out.append(order[0])
-        return out
-
-    def _rule_out(self, evaluator: _Evaluator, grid: list[float], variants: list[Drive],
-                  scales: NDArray[np.float64], alive: NDArray[np.bool_],
-                  full: bool, largest: NDArray[np.float64], where: NDArray[np.intp],
-                  stop_when_one_survives: bool = False) -> None:
-        """Drop the candidates over the target (a screen, `full` False: the structure
-        factor with the listed coast times; a failed case is left to the full stage)."""
-        killer = self.killer if full else self.screen_killer
-        n_conf = len(self.configurations)
-        done = np.zeros((len(grid), n_conf), dtype=bool)
-        guess = self._first_guess(grid, killer)
-
-        def one_round(rows: NDArray[np.intp], confs: Sequence[int]) -> None:
-            got = evaluator([(self.configurations[c], variants[r])
-                             for r, c in zip(rows, confs, strict=True)],
-                            decide_above=self.decide_above)
-            scaled = got.values * scales[rows, None]
-            confs_a = np.asarray(confs, dtype=np.intp)
-            if not full:
-                over = np.any(np.nan_to_num(scaled[:, self.screened], nan=-np.inf)
-                              > self.target, axis=1)
-            else:
-                self.problems.extend(
-                    _failure_text(self.configurations[confs[k]], variants[rows[k]],
-                                  grid[rows[k]], reason) for k, reason in got.failures.items())
-                value = scaled.max(axis=1)
-                over = np.isnan(value) | (value > self.target)
-                better = ~over & ((value > largest[rows]) | ((value == largest[rows])
-                                                              & (confs_a < where[rows])))
-                largest[rows[better]], where[rows[better]] = value[better], confs_a[better]
-            done[rows, confs_a] = True
-            alive[rows[over]] = False
-            for r, c in zip(rows[over], confs_a[over], strict=True):
-                self.kills[c] += 1
-                killer[grid[r]] = int(c)
-
-        rows = np.nonzero(alive)[0]
-        if rows.size:
-            one_round(rows, [guess[r] for r in rows])
-        for c in np.argsort(-self.kills, kind="stable"):
-            if stop_when_one_survives and np.any(alive & done.all(axis=1)):
-                return
-            rows = np.nonzero(alive & ~done[:, c])[0]
-            if rows.size == 0:
-                continue
-            one_round(rows, [int(c)] * rows.size)
-
-    def point(self, index: int, t_as: Sequence[float]) -> _Judged:
-        """The candidates at t_as[index], none settled yet (or as far as settled)."""
-        if index not in self.judged:
-            grid, variants, scales = self.candidates(t_as[index])
-            self.judged[index] = _Judged(
-                t_as[index], grid, variants, scales, np.zeros(len(grid), dtype=bool),
-                np.zeros(len(grid), dtype=bool), np.full(len(grid), -np.inf),
-                np.full(len(grid), len(self.configurations), dtype=np.intp))
-        return self.judged[index]
-
-    def settle(self, point: _Judged, rows: NDArray[np.intp]) -> None:
-        """Judge the candidates `rows` of `point` (screen, then full evaluation)."""
-        rows = rows[~point.settled[rows]]
-        if rows.size == 0:
-            return
-        alive = np.zeros(len(point.jerk_times_s), dtype=bool)
-        alive[rows] = True
-        if self.screened:
-            self._rule_out(self.screen, point.jerk_times_s, point.variants, point.scales,
-                           alive, False, point.largest, point.where)
-        self._rule_out(self.evaluate, point.jerk_times_s, point.variants, point.scales,
-                       alive, True, point.largest, point.where)
-        point.feasible[rows] = alive[rows]
-        point.settled[rows] = True
-
-    def likely_first(self, point: _Judged) -> NDArray[np.intp]:
-        """The candidates by distance to the t_j found feasible last (else the t_j of the
-        smallest largest-factor at the drive's own t_a): the likely feasible first."""
-        grid = np.asarray(point.jerk_times_s)
-        return np.argsort(np.abs(grid - self.likely_t_j), kind="stable")
-
-    def any_feasible(self, index: int, t_as: Sequence[float]) -> bool:
-        """Whether some t_j at t_as[index] is feasible: settled in groups, likely first,
-        stopping at the first group with a feasible one."""
-        point = self.point(index, t_as)
-        order = self.likely_first(point)
-        for start in range(0, order.size, GROUP_CASES):
-            self.settle(point, order[start:start + GROUP_CASES])
-            if point.feasible.any():
-                best = int(np.nonzero(point.feasible)[0][0])
-                self.likely_t_j = point.jerk_times_s[best]
-                return True
-        return False
-
-    def judge(self, index: int, t_as: Sequence[float]) -> _Judged:
-        """Every t_j at t_as[index] settled."""
-        point = self.point(index, t_as)
-        self.settle(point, np.arange(len(point.jerk_times_s)))
-        return point
-
-    def screened_out(self, t_a: float) -> bool:
-        """Whether the screen alone (structure factor, listed coast times: a lower bound
-        of the factor the full search finds) puts every t_j at t_a over the target;
-        in groups, likely survivors first, stopping at the first survivor."""
-        if not self.screened:
-            return False
-        grid, variants, scales = self.candidates(t_a)
-        point = _Judged(t_a, grid, variants, scales, np.ones(0, dtype=bool),
-                        np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0, dtype=np.intp))
-        order = self.likely_first(point)
-        dummy = np.full(len(grid), -np.inf)
-        where = np.zeros(len(grid), dtype=np.intp)
-        for start in range(0, order.size, GROUP_CASES):
-            alive = np.zeros(len(grid), dtype=bool)
-            alive[order[start:start + GROUP_CASES]] = True
-            self._rule_out(self.screen, grid, variants, scales, alive, False, dummy, where,
-                           stop_when_one_survives=True)
-            if alive.any():
-                return False
-        return True
-
-
-def _search_acceleration_time_fast(
-    tuning: DriveTuning, configurations: Sequence[Configuration], evaluate: _Evaluator,
-    screen: _Evaluator, method: MethodDescriptor, target: float, prove: bool,
-    offsets: list[float], decision_exits: bool = True,
-) -> DriveTuning:
-    """The shortest grid t_a ≥ the drive's own for which some t_j is feasible, by
-    galloping (1, 2, 4, … grid steps, from the t_a that the drives searched before
-    predict, own + the median of their t_a needed − own, `offsets`: up while infeasible,
-    down while feasible; a heuristic for the start only)
-    to a bracket, then bisection; exact at every t_a judged (`_AccelerationSearch`).
-
-    Minimality rests on feasibility being monotone in t_a (a longer t_a never makes a
-    feasible drive infeasible); the grid t_a just below the answer is always judged
-    infeasible. With `prove` (the default of `tune`), every shorter t_a not judged is, from
-    the shortest, screened and, where the screen cannot put every t_j over the target,
-    judged (stopping at the first feasible one): the answer is then exactly the
-    exhaustive search's (feasibility is *not* always monotone in t_a: a random crane of
-    the tests has a feasible t_a below an infeasible one). Without, the shorter t_a not
-    judged rest on the assumption (`AccelerationTimeSearch`)."""
-    search = _AccelerationSearch(tuning, configurations, evaluate, screen, method, target,
-                                 decision_exits)
-    t_as = acceleration_time_grid(tuning.drive)
-    if not t_as:
-        return _replace_drive(tuning, searched_up_to_s=None, acceleration_search=
-                              AccelerationTimeSearch("galloping and bisection", 0, 0, 0, 0))
-
-    def feasible(i: int) -> bool:
-        return search.any_feasible(i, t_as)
-
-    own = tuning.drive.acceleration_time_s
-    start = 0
-    if offsets:  # t_a needed − own of the drives searched before: where to start
-        guess = own + sorted(offsets)[len(offsets) // 2]
-        start = min(range(len(t_as)), key=lambda k: abs(t_as[k] - guess))
-    lo, hi, step, i = -1, None, 1, start
-    if start > 0 and feasible(start):  # gallop down to an infeasible t_a (or the first)
-        hi = start
-        while hi > 0:
-            i = max(hi - step, 0)
-            step *= 2
-            if not feasible(i):
-                lo = i
-                break
-            hi = i
-    else:
-        while True:
-            if feasible(i):
-                hi = i
-                break
-            lo = i
-            if i == len(t_as) - 1:
-                break
-            i = min(i + step, len(t_as) - 1)
-            step *= 2
-    if hi is not None:
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if feasible(mid):
-                hi = mid
-            else:
-                lo = mid
-    skipped = [k for k in range(hi if hi is not None else len(t_as))
-               if k not in search.judged]
-    proven = 0
-    if prove:  # every skipped shorter t_a, from the shortest: screened, else judged
-        for k in skipped:
-            if search.screened_out(t_as[k]):
-                proven += 1
-            elif search.any_feasible(k, t_as):  # feasibility is not monotone here
-                hi = k
-                break
-        skipped = [k for k in range(hi if hi is not None else len(t_as))
-                   if k not in search.judged]
-    shorter = range(hi if hi is not None else len(t_as))
-    info = AccelerationTimeSearch(
-        "galloping and bisection", judged=len(search.judged),
-        shorter_judged=len(shorter) - len(skipped), shorter_screened_out=proven,
-        shorter_assumed=len(skipped) - proven)
-    problems = tuning.problems + tuple(search.problems)
-    if hi is None:
-        return _replace_drive(tuning, searched_up_to_s=t_as[-1], problems=problems,
-                              acceleration_search=info)
-    offsets.append(t_as[hi] - own)
-    judged = search.judge(hi, t_as)
-    grid = judged.jerk_times_s
-    runs = feasible_intervals(grid, [bool(f) for f in judged.feasible])
-    pick = recommended_index(runs)
-    assert pick is not None
-    factor, governing = _reported_factor(configurations, evaluate, judged.variants[pick],
-                                         float(judged.scales[pick]))
-    needed = AccelerationTimeNeeded(
-        acceleration_time_s=judged.t_a,
-        acceleration_rad_s2=judged.variants[pick].acceleration_rad_s2,
-        jerk_time_s=grid[pick],
-        feasible_jerk_times_s=tuple((grid[a], grid[b]) for a, b in runs),
-        governing_factor=factor, governing_configuration=governing)
-    return _replace_drive(tuning, needed=needed, problems=problems, acceleration_search=info)
-
-
 # --------------------------------------------------------------------------- t_a search, in order
 
+BISECTION_GROUP = 4
+"""Candidates per acceleration time that galloping and bisection judges at once, stopping
+at the first group with a feasible one."""
+SCREEN_FIRST = 2
+"""Configurations (those that dropped the most candidates so far) at which the candidates
+left by the block screen are screened first, before the others."""
 ORDERED_FIRST_BLOCK = 16
 """Grid acceleration times per drive whose candidates the in-order search screens at once
 at first (twice as many each time after): the screen costs one evaluation per candidate,
@@ -1337,6 +1076,8 @@ class _Point:
     settled: NDArray[np.bool_]
     first: NDArray[np.intp]
     """Per candidate the configuration its full evaluation starts with."""
+    judged: bool = False
+    """Whether some candidate was judged in full (else all dropped by the screens)."""
 
 
 class _OrderedSearch:
@@ -1348,21 +1089,29 @@ class _OrderedSearch:
     nearest t_j; at the drive's own t_a: its governing configuration on the curve and
     its worst t_B), and the survivors once more at a neighbour's: the exact peak at one
     coast time is a lower bound of the largest over t_B that the full evaluation finds,
-    so a candidate over the target there is infeasible (on the structure factor, the one
-    the coast-time search maximises; every factor of a method that honours no t_B). The
-    survivors are then judged in full, t_a by t_a in order (all drives in one batch),
-    each dropped at the first configuration over the target (decision exits), until a
+    so a candidate over the target there is infeasible (on the factors of the inertia
+    forces, `screened_columns`). The survivors of the t_a judged next (all drives in one
+    batch) are screened at every configuration (`_screen_configurations`), then judged in
+    full, each dropped at the first configuration over the target (decision exits), until
+    a t_a has a feasible t_j. `run_bisection`: galloping and bisection with the same
+    screens and judgement.
     t_a has a feasible t_j."""
 
     def __init__(self, tunings: Sequence[DriveTuning], configurations: Sequence[Configuration],
                  evaluate: _Evaluator, method: MethodDescriptor, target: float,
-                 killers: Sequence[dict[float, _Killer]]):
+                 killers: Sequence[dict[float, _Killer]],
+                 worst: Sequence[Sequence[dict[float, _Killer]]]):
         self.tunings = list(tunings)
         self.configurations = configurations
         self.evaluate = evaluate
         self.target = target
         self.kill_columns = screened_columns(method)
         self.killers = [dict(k) for k in killers]
+        self.worst: list[list[dict[float, _Killer]]] = [
+            [dict(w) for w in per_drive] for per_drive in worst]
+        """Per drive, per configuration, per t_j: the t_B over the target there last (at
+        the drive's own t_a: the curve's worst t_B), where that configuration is
+        screened first."""
         """Per drive, per t_j: the (configuration, t_B) that dropped it last (t_B: the
         worst ones the method reported; None: the listed coast times)."""
         self.kills = np.zeros(len(configurations))
@@ -1379,14 +1128,13 @@ class _OrderedSearch:
             return known[t_j]
         if not known:
             return int(np.argmax(self.kills)), None, self.tunings[drive].acceleration_time_s
-        keys = sorted(known)
-        k = bisect.bisect_left(keys, t_j)
-        near = [keys[i] for i in (k - 1, k) if 0 <= i < len(keys)]
-        return known[min(near, key=lambda x: (abs(x - t_j), x))]
+        return _nearest(known, t_j)
 
     def _record(self, drive: int, t_j: float, configuration: int,
                 coast_times_s: tuple[float, ...] | None, t_a: float) -> None:
         self.killers[drive][t_j] = (configuration, coast_times_s or None, t_a)
+        if coast_times_s:
+            self.worst[drive][configuration][t_j] = (configuration, coast_times_s, t_a)
 
     def _coast_times(self, guess: _Killer, t_a: float) -> tuple[float, ...] | None:
         """The killer's t_B, and each shifted by its t_a − this one (the same start of
@@ -1453,7 +1201,7 @@ class _OrderedSearch:
 
     # ---- the full evaluation
 
-    def _judge(self, rows: list[tuple[_Point, int]]) -> None:
+    def _judge(self, rows: list[tuple[_Point, int]], screen: bool = True) -> None:
         """Settle the candidates: each configuration in full with decision exits, dropped
         at the first over the target (its own first configuration, then by kills)."""
         if not rows:
@@ -1481,7 +1229,10 @@ class _OrderedSearch:
                 self.kills[c] += 1
                 self._record(p.drive, p.jerk_times_s[k], c, got.coast_times_s[j], p.t_a)
 
-        one_round(np.arange(len(rows)), np.array([p.first[k] for p, k in rows], dtype=np.intp))
+        if screen:
+            self._screen_configurations(rows, alive)
+        one_round(np.flatnonzero(alive),
+                  np.array([p.first[k] for p, k in rows], dtype=np.intp)[alive])
         for c in np.argsort(-self.kills, kind="stable"):
             index = np.flatnonzero(alive & ~done[:, c])
             if index.size:
@@ -1489,6 +1240,50 @@ class _OrderedSearch:
         for (p, k), a in zip(rows, alive, strict=True):
             p.feasible[k] = bool(a)
             p.settled[k] = True
+            p.judged = True
+
+    def _screen_configurations(self, rows: list[tuple[_Point, int]],
+                               alive: NDArray[np.bool_]) -> None:
+        """Drop the candidates over the target at some configuration, each evaluated at the
+        t_B over the target there last for the nearest t_j (`worst`, shifted as
+        `_coast_times`; the listed t_B where none is known): exact peaks at those t_B,
+        lower bounds of the factors searched over t_B. First at the `SCREEN_FIRST`
+        configurations that dropped the most, then the rest, each stage one batch, before
+        any is searched in full (a search within the target costs about 30 times as
+        much)."""
+        if not self.kill_columns:
+            return
+        order = np.argsort(-self.kills, kind="stable").tolist()
+        for confs in (order[:SCREEN_FIRST], order[SCREEN_FIRST:]):
+            self._screen_at(rows, alive, confs)
+
+    def _screen_at(self, rows: list[tuple[_Point, int]], alive: NDArray[np.bool_],
+                   confs: Sequence[int]) -> None:
+        """`_screen_configurations` at these configurations, of the candidates alive."""
+        pairs = [(i, c) for i in np.flatnonzero(alive).tolist() for c in confs]
+        if not pairs:
+            return
+        times = []
+        for i, c in pairs:
+            p, k = rows[i]
+            known = self.worst[p.drive][c]
+            times.append(self._coast_times(_nearest(known, p.jerk_times_s[k]), p.t_a)
+                         if known else None)
+        got = self.evaluate([(self.configurations[c], rows[i][0].variants[rows[i][1]])
+                             for i, c in pairs], decide_above=self.target,
+                            coast_times_s=times)
+        values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
+        over = np.any(values > self.target, axis=1)
+        self.screened += len(pairs)
+        for j in np.flatnonzero(over).tolist():
+            i, c = pairs[j]
+            if not alive[i]:
+                continue
+            alive[i] = False
+            p, k = rows[i]
+            p.first[k] = c
+            self.kills[c] += 1
+            self._record(p.drive, p.jerk_times_s[k], c, got.coast_times_s[j] or None, p.t_a)
 
     # ---- the search
 
@@ -1535,14 +1330,119 @@ class _OrderedSearch:
             active = still
         return [self._result(d, grids[d], points[d], answer[d]) for d in range(n)]
 
-    def _result(self, d: int, t_as: list[float], points: list[_Point], hi: int | None
-                ) -> DriveTuning:
+    # ---- galloping and bisection
+
+    def run_bisection(self, prove: bool) -> list[DriveTuning]:
+        """The shortest grid t_a with a feasible t_j by galloping (1, 2, 4, … grid steps
+        from a start guessed from the curve, `_start`) to a bracket, then bisection, all
+        drives in one batch per step; each t_a it visits is judged exactly (screen, then
+        in full). The grid t_a just below the answer is always judged infeasible. The
+        answer rests on feasibility being monotone in t_a (a longer t_a never turns a
+        feasible drive infeasible). With ``prove`` every shorter t_a not visited is then
+        screened and its survivors judged (all drives, all those t_a in one batch): the
+        answer is the smallest feasible one, the exhaustive search's."""
+        n = len(self.tunings)
+        grids = [acceleration_time_grid(t.drive) for t in self.tunings]
+        points: list[dict[int, _Point]] = [{} for _ in range(n)]
+        steps = {d: _bracket(self._start(d, grids[d]), len(grids[d]))
+                 for d in range(n) if grids[d]}
+        wanted = {d: next(s) for d, s in steps.items()}
+        bracket: dict[int, tuple[int, int | None]] = {}
+        trail: list[list[tuple[float, bool]]] = [[] for _ in range(n)]
+        likely = [t.governing_jerk_time_s or 0.0 for t in self.tunings]
+        """Per drive the t_j judged first: the one found feasible last (at first the t_j
+        of the curve's smallest largest-factor)."""
+        while wanted:
+            new = []
+            for d, k in wanted.items():
+                if k not in points[d]:
+                    points[d][k] = self._point(d, grids[d][k])
+                    new.append(points[d][k])
+            self._screen_block(new)
+            self._any_feasible([points[d][k] for d, k in wanted.items()], likely)
+            following = {}
+            for d, k in wanted.items():
+                feasible = bool(points[d][k].feasible.any())
+                trail[d].append((grids[d][k], feasible))
+                try:
+                    following[d] = steps[d].send(feasible)
+                except StopIteration as done:
+                    bracket[d] = done.value
+            wanted = following
+        answers: list[int | None] = [None] * n
+        for d, (_, hi) in bracket.items():
+            answers[d] = hi
+        visited = [len(p) for p in points]
+
+        if prove:
+            new = [self._point(d, grids[d][k]) for d in range(n)
+                   for k in range(len(grids[d]) if answers[d] is None else answers[d])
+                   if k not in points[d]]
+            for p in new:
+                points[p.drive][grids[p.drive].index(p.t_a)] = p
+            self._screen_block(new)
+            self._judge([(p, int(k)) for p in new for k in np.flatnonzero(~p.settled)])
+            for d in range(n):
+                answers[d] = next((k for k in sorted(points[d])
+                                   if points[d][k].feasible.any()), None)
+        # the answer's every t_j, for its feasible intervals
+        self._judge([(p, int(k)) for d, hi in enumerate(answers) if hi is not None
+                     for p in (points[d][hi],) for k in np.flatnonzero(~p.settled)])
+        out = []
+        for d in range(n):
+            hi = answers[d]
+            shorter = [points[d].get(k) for k in range(len(grids[d]) if hi is None else hi)]
+            judged = sum(1 for p in shorter if p is not None and p.judged)
+            screened = sum(1 for p in shorter if p is not None and not p.judged)
+            info = AccelerationTimeSearch(
+                "galloping and bisection", judged=visited[d], shorter_judged=judged,
+                shorter_screened_out=screened,
+                shorter_assumed=len(shorter) - judged - screened, visited=tuple(trail[d]))
+            out.append(self._result(d, grids[d], points[d], hi, info))
+        return out
+
+    def _any_feasible(self, points: list[_Point], likely: list[float]) -> None:
+        """Judge the points' candidates far enough to know whether each point has a feasible
+        t_j: in groups of `BISECTION_GROUP` per point, nearest the drive's ``likely`` t_j
+        first, all points in one batch, a point leaving once one is feasible (and
+        ``likely`` moving to it)."""
+        order = {id(p): np.argsort(np.abs(np.asarray(p.jerk_times_s) - likely[p.drive]),
+                                   kind="stable") for p in points}
+        rows = [(p, int(k)) for p in points for k in np.flatnonzero(~p.settled)]
+        alive = np.ones(len(rows), dtype=bool)
+        self._screen_configurations(rows, alive)  # every candidate at once: cheap
+        for (p, k), a in zip(rows, alive, strict=True):
+            if not a:
+                p.settled[k] = True
+        open_ = [p for p in points if not p.feasible.any() and not p.settled.all()]
+        while open_:
+            rows = []
+            for p in open_:
+                left = [int(k) for k in order[id(p)] if not p.settled[k]]
+                rows += [(p, k) for k in left[:BISECTION_GROUP]]
+            self._judge(rows, screen=False)
+            for p in open_:
+                if p.feasible.any():
+                    likely[p.drive] = p.jerk_times_s[int(np.flatnonzero(p.feasible)[0])]
+            open_ = [p for p in open_ if not p.feasible.any() and not p.settled.all()]
+
+    def _start(self, drive: int, t_as: list[float]) -> int:
+        """Where the bisection starts (a guess; the answer does not depend on it): the t_a
+        at which the smallest largest-factor of the curve, f·t_a/t_a' with the dynamic
+        part unchanged, would reach the target."""
+        tuning = self.tunings[drive]
+        guess = tuning.acceleration_time_s * (tuning.governing_factor or 1.0) / self.target
+        return min(range(len(t_as)), key=lambda k: abs(t_as[k] - guess))
+
+
+    def _result(self, d: int, t_as: list[float], points: Sequence[_Point] | dict[int, _Point],
+                hi: int | None, info: AccelerationTimeSearch | None = None) -> DriveTuning:
         tuning = self.tunings[d]
         problems = tuning.problems + tuple(self.problems[d])
         if hi is None:
             return _replace_drive(tuning, searched_up_to_s=t_as[-1] if t_as else None,
-                                  problems=problems, acceleration_search=AccelerationTimeSearch(
-                                      "in order", len(t_as), len(t_as), 0, 0))
+                                  problems=problems, acceleration_search=info or
+                                  AccelerationTimeSearch("in order", len(t_as), len(t_as), 0, 0))
         point = points[hi]
         grid = point.jerk_times_s
         runs = feasible_intervals(grid, [bool(f) for f in point.feasible])
@@ -1557,8 +1457,51 @@ class _OrderedSearch:
             feasible_jerk_times_s=tuple((grid[a], grid[b]) for a, b in runs),
             governing_factor=factor, governing_configuration=governing)
         return _replace_drive(tuning, needed=needed, problems=problems,
-                              acceleration_search=AccelerationTimeSearch(
+                              acceleration_search=info or AccelerationTimeSearch(
                                   "in order", hi + 1, hi, 0, 0))
+
+
+def _nearest(known: dict[float, _Killer], t_j: float) -> _Killer:
+    """The entry of ``t_j``, else of the nearest jerk time known (ties: the shorter)."""
+    if t_j in known:
+        return known[t_j]
+    keys = sorted(known)
+    k = bisect.bisect_left(keys, t_j)
+    near = [keys[i] for i in (k - 1, k) if 0 <= i < len(keys)]
+    return known[min(near, key=lambda x: (abs(x - t_j), x))]
+
+
+def _bracket(start: int, size: int):  # type: ignore[no-untyped-def]
+    """The grid indices galloping and bisection visit from ``start`` (a generator: each
+    yield an index, sent whether it is feasible); returns (largest infeasible index
+    visited or −1, smallest feasible one or None), adjacent when the latter exists."""
+    lo, hi, step, i = -1, None, 1, start
+    if (yield start):  # gallop down to an infeasible t_a (or the first)
+        hi = start
+        while hi > 0:
+            i = max(hi - step, 0)
+            step *= 2
+            if not (yield i):
+                lo = i
+                break
+            hi = i
+    else:
+        lo = start
+        while i < size - 1:
+            i = min(i + step, size - 1)
+            step *= 2
+            if (yield i):
+                hi = i
+                break
+            lo = i
+    if hi is not None:
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if (yield mid):
+                hi = mid
+            else:
+                lo = mid
+    return lo, hi
 
 
 _Killer = tuple[int, tuple[float, ...] | None, float]
@@ -1574,6 +1517,14 @@ def screened_columns(method: MethodDescriptor) -> list[int]:
         return list(range(len(method.checked)))
     names = {method.roles.get(r) for r in ("structure_inertia", "load_inertia")}
     return [k for k, name in enumerate(method.checked) if name in names]
+
+
+def _curve_worst(values: NDArray[np.float64], coast: Sequence[tuple[float, ...]],
+                 grid: Sequence[float], t_a: float) -> list[dict[float, _Killer]]:
+    """Per configuration, per t_j of the curve: its worst t_B (configuration-major
+    ``coast`` as `_curve_killers`'s), where the search screens that configuration first."""
+    return [{t_j: (c, coast[c * len(grid) + k], t_a) for k, t_j in enumerate(grid)
+             if coast[c * len(grid) + k]} for c in range(values.shape[0])]
 
 
 def _curve_killers(method: MethodDescriptor, values: NDArray[np.float64],

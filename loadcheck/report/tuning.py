@@ -162,6 +162,10 @@ def _settings(tuning: Tuning) -> list[Flowable]:
                             f"{n.acceleration_rad_s2:.6g}, {settings_text(n.jerk_time_s)} "
                             f"(largest factor {factor(n.governing_factor)}*, "
                             f"{n.governing_configuration})")
+                if d.acceleration_search is not None \
+                        and d.acceleration_search.minimality == "assumed":
+                    settings += ("; shortest only on the ASSUMPTION that feasibility is "
+                                 "monotone in t_a (notes)")
             elif d.searched_up_to_s is not None:
                 settings = f"none: no t_a up to {d.searched_up_to_s:g} s reaches the target"
             else:

@@ -401,3 +401,76 @@ def test_without_the_proof_minimality_is_stated_as_an_assumption(example_data, r
     for a, r in zip(assumed.drives, reference.drives, strict=True):
         if a.needed != r.needed:
             assert a.needed.acceleration_time_s > r.needed.acceleration_time_s
+
+
+def _monotone_where_visited(info: tuning.AccelerationTimeSearch, answer_s: float | None
+                            ) -> bool:
+    """Whether every t_a the bisection judged agrees with feasibility switching once, at
+    the exhaustive search's answer (infeasible below, feasible from it on)."""
+    return all(feasible == (answer_s is not None and t_a >= answer_s - 1e-9)
+               for t_a, feasible in info.visited)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_bisection_on_the_monotonicity_assumption_gives_the_exhaustive_answer(
+        example_data, registry, seed):
+    """Where feasibility is monotone in t_a at every t_a galloping and bisection judged,
+    its answer is the exhaustive search's (every case computed exactly), and the output
+    says that minimality rests on the assumption: the JSON, the summary and the notes."""
+    loaded = _loaded(_random_crane(example_data, seed))
+    assumed = tuning.tune(loaded, registry, check=False, acceleration_search="bisection",
+                          prove_minimality=False)
+    reference = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive",
+                            decision_exits=False)
+    searched = 0
+    for a, r in zip(assumed.drives, reference.drives, strict=True):
+        if a.acceleration_search is None:
+            assert r.acceleration_search is None
+            continue
+        searched += 1
+        info = a.acceleration_search
+        assert info.strategy == "galloping and bisection" and info.visited
+        answer = None if r.needed is None else r.needed.acceleration_time_s
+        assert _monotone_where_visited(info, answer)  # these cranes are monotone there
+    assert searched
+    assert _answers(assumed) == _answers(reference)
+    text = "\n".join(tuning.summary_lines(assumed))
+    notes = " ".join(assumed.notes)
+    for d in assumed.to_json()["drives"]:
+        found = d["acceleration_time_search"]
+        if found is not None and found["minimality"] == "assumed":
+            assert "monotone" in found["assumption"] and "monotone" in found["text"]
+            assert "ASSUMPTION that feasibility is monotone in t_a" in text
+            assert "assumption" in notes
+
+
+def test_the_bisection_brackets_the_switch_between_neighbouring_grid_values():
+    """Galloping and bisection over a feasibility that switches once end with the largest
+    infeasible and the smallest feasible index adjacent, from any start."""
+    for size in (1, 2, 5, 17, 90):
+        for switch in range(size + 1):  # feasible from index `switch` on (size: never)
+            for start in range(size):
+                steps = tuning._bracket(start, size)
+                index = next(steps)
+                while True:
+                    try:
+                        index = steps.send(index >= switch)
+                    except StopIteration as done:
+                        lo, hi = done.value
+                        break
+                assert hi == (switch if switch < size else None)
+                if hi is not None:
+                    assert lo == hi - 1
+
+
+def test_tune_names_the_monotonicity_assumption_on_the_command_line(example_data, write_json,
+                                                                   tmp_path, capsys):
+    path = write_json(_crane_data(example_data, [0], [2]))
+    out = tmp_path / "tuning.json"
+    assert main(["tune", str(path), "--json", str(out), "--target", "2",
+                 "--acceleration-search", "monotone", "--quiet"]) == 1
+    printed = capsys.readouterr().out
+    assert "ASSUMPTION that feasibility is monotone in t_a" in printed
+    (drive,) = json.loads(out.read_text(encoding="utf-8"))["drives"]
+    assert drive["acceleration_time_search"]["strategy"] == "galloping and bisection"
+    assert drive["acceleration_time_search"]["minimality"] == "assumed"

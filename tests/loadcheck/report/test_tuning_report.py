@@ -82,3 +82,22 @@ def test_tune_writes_the_pdf(tmp_path, write_json, capsys):
     pages, text = _text(out.read_bytes())
     assert pages >= 2 and "Settings to enter" in text
     assert not list(tmp_path.glob(".tuning.pdf.*"))  # no temporary file left behind
+
+
+def test_the_pdf_names_the_monotonicity_assumption_where_the_answer_rests_on_it():
+    """With the bisection alone (``--acceleration-search monotone``) the settings to enter
+    and the notes say that the shortest t_a rests on monotone feasibility."""
+    loaded = LoadedInput(crane=CraneDefinition.model_validate(_data()),
+                         file_name="crane.json", sha256="ab" * 32, reader="json")
+    assumed = tuning.tune(loaded, load_plugins(), target=TARGET, check=False,
+                          acceleration_search="bisection", prove_minimality=False,
+                          created=datetime(2026, 1, 2, 3, 4, tzinfo=UTC))
+    (searched,) = [d for d in assumed.drives if d.acceleration_search is not None]
+    _, text = _text(tuning_pdf_bytes(assumed)[0])
+    flat = " ".join(text.split())
+    if searched.acceleration_search.minimality == "assumed":
+        assert "shortest only on the ASSUMPTION that feasibility is monotone in t_a" in flat
+        assert "ASSUMPTION that feasibility is monotone in t_a" in " ".join(assumed.notes)
+    else:  # every shorter t_a was judged: nothing rests on the assumption
+        assert "ASSUMPTION" not in flat
+    assert "galloping" in flat
