@@ -95,23 +95,22 @@ EXPORT_BYTES_PER_CELL = {"csv": 40, "xlsx": 60}
 (openpyxl's writer, about 50 µs a cell); a few tens of bytes each in memory."""
 TUNE_CHUNK_CASES = 512
 """As `loadcheck.tuning.CHUNK_CASES`."""
-TUNE_BATCH_FACTOR = 0.056
+TUNE_BATCH_FACTOR = 0.019
 """The tuning's jerk-time grid (batched, exact, factors only) against `estimate`'s case by
-case continuous search (measured, CPU, compiled search, warm cache: the example's 8
-configurations × 606 jerk times, 4,848 cases, 14.5 s, 3.0 ms a case against 56 ms
-counted; its working range's 188 configurations × one drive's 71 jerk times, 13,348
-cases, 41.0 s, 3.1 ms against 55 ms)."""
+case continuous search (measured, CPU, compiled search, warm cache, at a load of 4 to 7 on
+2 cores: the example's 8 configurations × 606 jerk times, 4,848 cases, 4.7 to 5.0 s, 1.0 ms
+a case against 56 ms counted)."""
 TUNE_SEARCH_SPAN = 2.5
 """The acceleration-time search is counted up to this multiple of each drive's t_a (the
 example's seven drives need 1.7 to 3.2 times theirs at Φ5 = 1.5)."""
-TUNE_CANDIDATE_FACTOR = 0.0062
+TUNE_CANDIDATE_FACTOR = 0.0018
 """One candidate (t_a, t_j) of the acceleration-time search against one configuration's
-case by case continuous search. Measured (CPU, compiled, warm cache, decision exits, the
-default in-order search: a screen of one evaluation per candidate, the survivors judged
-in full): the example's 8 configurations × 7 drives, all seven searched, 84,337
-candidates shorter than the answers: 69.5 s for the whole tune without its check, about
-57 s of it the search (the exhaustive search of the same commit: about 146 s), against
-160,741 candidates counted up to `TUNE_SEARCH_SPAN` × t_a."""
+case by case continuous search. Measured (CPU, compiled, warm cache, the default in-order
+search: a screen of one evaluation per candidate, the survivors screened at every
+configuration, the few left judged in full; load 5 to 7 on 2 cores): the example's 8
+configurations × 7 drives, all seven searched, 114,369 candidates screened: 21.0 to 21.4 s
+for the whole tune without its check, about 16 s of it the search, against 160,741
+candidates counted up to `TUNE_SEARCH_SPAN` × t_a."""
 TUNE_SEARCH_MEMORY_FACTOR = 2.0
 """The tuning holds about twice the sweep memory of a run per case in flight (the audit's
 one case with t_a = 200 s, 2,001 jerk times: 1.3 GB peak, 0.62 GB counted as a run's)."""

@@ -229,7 +229,8 @@ def build_parser() -> argparse.ArgumentParser:
                            "shorter t_a then screened and judged: also proven) or 'monotone' "
                            "(galloping and bisection alone: minimality rests on the "
                            "assumption that feasibility is monotone in t_a, said in the "
-                           "output)")
+                           "output); 'exhaustive': every grid t_a in turn, configuration "
+                           "by configuration (the reference, slow)")
     tune.add_argument("--dry-run", action="store_true",
                       help="print the estimate of the tuning's work and memory, tune nothing")
     _add_layout_option(tune)
@@ -637,7 +638,7 @@ def reader_options(args: argparse.Namespace) -> dict[str, object]:
 
 
 TUNE_SEARCHES = {"in-order": ("in order", True), "bisection": ("bisection", True),
-                 "monotone": ("bisection", False)}
+                 "monotone": ("bisection", False), "exhaustive": ("exhaustive", True)}
 """``tune --acceleration-search``: `loadcheck.tuning.tune`'s acceleration_search and
 prove_minimality."""
 

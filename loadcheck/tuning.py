@@ -48,7 +48,7 @@ search that computes every case exactly (tested).
 
 Searches (``acceleration_search``): ``'in order'`` (the default) judges every grid t_a in
 order, so its answer is the exhaustive search's and its minimality proven. ``'bisection'``
-gallops (1, 2, 4, … grid steps from a start guessed from the curve) to a bracket, then
+gallops (1, 2, 4, … grid steps up from the drive's own t_a) to a bracket, then
 bisects, judging at each t_a visited only as many t_j as it takes to find a feasible one;
 the grid t_a just below its answer is always judged infeasible. Its answer rests on
 feasibility being monotone in t_a (a longer t_a never makes a feasible drive
@@ -142,9 +142,9 @@ SEARCH_NOTE = {
         "configuration in full."),
     "bisection": (
         "The acceleration time needed is searched by galloping (1, 2, 4, … grid steps "
-        "from the t_a at which the curve's smallest largest-factor would reach the target) "
-        "to a bracket, then bisection; at each t_a visited t_j are judged exactly (screens "
-        "as in the search in order, then in full) until one is feasible, and the grid t_a "
+        "up from the drive's own t_a) to a bracket, then bisection; at each t_a visited "
+        "t_j are judged exactly (screens as in the search in order, then in full) until "
+        "one is feasible, and the grid t_a "
         "just below the answer is judged infeasible. Shorter t_a not visited are, with the "
         "proof (the default), screened and judged (feasibility is not always monotone in "
         "t_a); without it (--acceleration-search monotone) they are taken as infeasible on "
@@ -1201,7 +1201,7 @@ class _OrderedSearch:
 
     # ---- the full evaluation
 
-    def _judge(self, rows: list[tuple[_Point, int]], screen: bool = True) -> None:
+    def _judge(self, rows: list[tuple[_Point, int]]) -> None:
         """Settle the candidates: each configuration in full with decision exits, dropped
         at the first over the target (its own first configuration, then by kills)."""
         if not rows:
@@ -1229,8 +1229,7 @@ class _OrderedSearch:
                 self.kills[c] += 1
                 self._record(p.drive, p.jerk_times_s[k], c, got.coast_times_s[j], p.t_a)
 
-        if screen:
-            self._screen_configurations(rows, alive)
+        self._screen_configurations(rows, alive)
         one_round(np.flatnonzero(alive),
                   np.array([p.first[k] for p, k in rows], dtype=np.intp)[alive])
         for c in np.argsort(-self.kills, kind="stable"):
@@ -1248,14 +1247,17 @@ class _OrderedSearch:
         t_B over the target there last for the nearest t_j (`worst`, shifted as
         `_coast_times`; the listed t_B where none is known): exact peaks at those t_B,
         lower bounds of the factors searched over t_B. First at the `SCREEN_FIRST`
-        configurations that dropped the most, then the rest, each stage one batch, before
-        any is searched in full (a search within the target costs about 30 times as
-        much)."""
+        configurations that dropped the most, then at twice as many of the next each time
+        (a working range's many configurations: the survivors of the first few are
+        few), each stage one batch, before any is searched in full (a search within the
+        target costs about 30 times as much)."""
         if not self.kill_columns:
             return
         order = np.argsort(-self.kills, kind="stable").tolist()
-        for confs in (order[:SCREEN_FIRST], order[SCREEN_FIRST:]):
-            self._screen_at(rows, alive, confs)
+        start, size = 0, SCREEN_FIRST
+        while start < len(order):
+            self._screen_at(rows, alive, order[start:start + size])
+            start, size = start + size, 2 * size
 
     def _screen_at(self, rows: list[tuple[_Point, int]], alive: NDArray[np.bool_],
                    confs: Sequence[int]) -> None:
@@ -1334,7 +1336,8 @@ class _OrderedSearch:
 
     def run_bisection(self, prove: bool) -> list[DriveTuning]:
         """The shortest grid t_a with a feasible t_j by galloping (1, 2, 4, … grid steps
-        from a start guessed from the curve, `_start`) to a bracket, then bisection, all
+        up from the drive's own t_a: the t_a visited below the answer are cheap, most
+        candidates dropped by the screens) to a bracket, then bisection, all
         drives in one batch per step; each t_a it visits is judged exactly (screen, then
         in full). The grid t_a just below the answer is always judged infeasible. The
         answer rests on feasibility being monotone in t_a (a longer t_a never turns a
@@ -1344,8 +1347,7 @@ class _OrderedSearch:
         n = len(self.tunings)
         grids = [acceleration_time_grid(t.drive) for t in self.tunings]
         points: list[dict[int, _Point]] = [{} for _ in range(n)]
-        steps = {d: _bracket(self._start(d, grids[d]), len(grids[d]))
-                 for d in range(n) if grids[d]}
+        steps = {d: _bracket(0, len(grids[d])) for d in range(n) if grids[d]}
         wanted = {d: next(s) for d, s in steps.items()}
         bracket: dict[int, tuple[int, int | None]] = {}
         trail: list[list[tuple[float, bool]]] = [[] for _ in range(n)]
@@ -1408,32 +1410,17 @@ class _OrderedSearch:
         ``likely`` moving to it)."""
         order = {id(p): np.argsort(np.abs(np.asarray(p.jerk_times_s) - likely[p.drive]),
                                    kind="stable") for p in points}
-        rows = [(p, int(k)) for p in points for k in np.flatnonzero(~p.settled)]
-        alive = np.ones(len(rows), dtype=bool)
-        self._screen_configurations(rows, alive)  # every candidate at once: cheap
-        for (p, k), a in zip(rows, alive, strict=True):
-            if not a:
-                p.settled[k] = True
         open_ = [p for p in points if not p.feasible.any() and not p.settled.all()]
         while open_:
             rows = []
             for p in open_:
                 left = [int(k) for k in order[id(p)] if not p.settled[k]]
                 rows += [(p, k) for k in left[:BISECTION_GROUP]]
-            self._judge(rows, screen=False)
+            self._judge(rows)
             for p in open_:
                 if p.feasible.any():
                     likely[p.drive] = p.jerk_times_s[int(np.flatnonzero(p.feasible)[0])]
             open_ = [p for p in open_ if not p.feasible.any() and not p.settled.all()]
-
-    def _start(self, drive: int, t_as: list[float]) -> int:
-        """Where the bisection starts (a guess; the answer does not depend on it): the t_a
-        at which the smallest largest-factor of the curve, f·t_a/t_a' with the dynamic
-        part unchanged, would reach the target."""
-        tuning = self.tunings[drive]
-        guess = tuning.acceleration_time_s * (tuning.governing_factor or 1.0) / self.target
-        return min(range(len(t_as)), key=lambda k: abs(t_as[k] - guess))
-
 
     def _result(self, d: int, t_as: list[float], points: Sequence[_Point] | dict[int, _Point],
                 hi: int | None, info: AccelerationTimeSearch | None = None) -> DriveTuning:

@@ -18,8 +18,10 @@ acceleration-time search, no check) runs in this process with that acceleration-
 search, its CPU time printed and (``--json PATH``) its answer written
 ('bisection-assumed': the skipped shorter t_a not checked, minimality on the monotonicity
 assumption; ``--no-exits``: every case computed exactly, the reference);
-``--pair`` runs the exhaustive search and the in-order one (the default) in this
-process and compares their answers; ``--side-by-side`` runs the reference and the three
+``--pair`` runs the exhaustive search, the in-order one (the default) and the bisection on
+the monotonicity assumption in this process and compares their answers;
+``--breakdown SEARCH`` counts the time and evaluations by kind (curve, screens, full
+judgements); ``--side-by-side`` runs the reference and the three
 searches with decision exits in this process
 and compares their answers; ``--compare A.json B.json`` says whether two such answers
 decide and report the same (exactly: every factor to the bit). Before/after on one
@@ -139,6 +141,46 @@ def search_stage(source: Path, search: str, json_path: str | None, exits: bool =
     return answer
 
 
+def breakdown_stage(source: Path, search: str) -> None:
+    """`tuning.tune` without the check, its evaluator calls counted by kind: the curve
+    (exact, every t_j), the screens (at given coast times), the full judgements (decision
+    exits) and the factors reported at the t_a needed; CPU and peak evaluations each."""
+    from loadcheck.dynamics.solver import evaluations_by_path
+
+    registry = load_plugins()
+    loaded = read_input(source, registry, {})
+    kinds: dict[str, list[float]] = {}
+    original = tuning._Evaluator.__call__
+
+    def counted(self, pairs, progress=None, decide_above=None, coast_times_s=None):
+        exact = decide_above is not None and decide_above == float("inf")
+        kind = ("curve" if exact and progress else "reported" if exact
+                else "screen" if coast_times_s is not None else "judged in full")
+        cpu, before = time.process_time(), sum(evaluations_by_path().values())
+        got = original(self, pairs, progress, decide_above, coast_times_s)
+        row = kinds.setdefault(kind, [0, 0, 0.0, 0])
+        row[0] += 1
+        row[1] += len(pairs)
+        row[2] += time.process_time() - cpu
+        row[3] += sum(evaluations_by_path().values()) - before
+        return got
+
+    tuning._Evaluator.__call__ = counted
+    try:
+        cpu = time.process_time()
+        tuning.tune(loaded, registry, check=False, acceleration_search=search.removesuffix(
+            "-assumed").replace("in-order", "in order"),
+            prove_minimality=not search.endswith("-assumed"))
+        cpu = time.process_time() - cpu
+    finally:
+        tuning._Evaluator.__call__ = original
+    print(f"tune without the check, {search}: CPU {cpu:.1f} s, load "
+          f"{os.getloadavg()[0]:.1f}")
+    for kind, (calls, cases, seconds, evaluations) in kinds.items():
+        print(f"   {kind}: {calls} calls, {cases:,} cases, CPU {seconds:.1f} s, "
+              f"{evaluations:,.0f} peak evaluations")
+
+
 def reported(answer: dict) -> list:
     """Everything a tuning decides and reports per drive, factors to the bit."""
     return [{k: v for k, v in d.items() if k != "acceleration_time_search"}
@@ -155,6 +197,10 @@ def main() -> None:
                                              "exhaustive"],
                         help="only tune (no check) with this acceleration-time search")
     parser.add_argument("--json", help="with --search: write the answer here")
+    parser.add_argument("--breakdown", choices=["in-order", "bisection", "bisection-assumed",
+                                                "exhaustive"],
+                        help="tune (no check) with this search, the time and evaluations "
+                             "by kind (curve, screens, full judgements)")
     parser.add_argument("--no-exits", action="store_true",
                         help="with --search: every case computed exactly (no decision "
                              "exits: the reference)")
@@ -163,7 +209,8 @@ def main() -> None:
                              "then exhaustive and bisection with decision exits; same answers?")
     parser.add_argument("--pair", action="store_true",
                         help="in this process: the exhaustive search (decision exits), then "
-                             "the in-order one (the default); same answers? CPU ratio")
+                             "the in-order one (the default) and the bisection on the "
+                             "monotonicity assumption; same answers? CPU ratios")
     parser.add_argument("--compare", nargs=2, metavar="JSON",
                         help="two answers of --search: the same?")
     args = parser.parse_args()
@@ -175,20 +222,25 @@ def main() -> None:
         sys.exit(0 if same else 1)
     with tempfile.TemporaryDirectory() as folder:
         source = EXAMPLE if args.with_working_range else explicit_example(Path(folder))
+        if args.breakdown:
+            breakdown_stage(source, args.breakdown)
+            return
         if args.search:
             search_stage(source, args.search, args.json, exits=not args.no_exits)
             return
         if args.pair:
             times = []
             answers = []
-            for search in ("exhaustive", "in-order"):
+            for search in ("exhaustive", "in-order", "bisection-assumed"):
                 cpu = time.process_time()
                 answers.append(reported(search_stage(source, search, None)))
                 times.append(time.process_time() - cpu)
-            same = answers[0] == answers[1]
-            print(f"   answers {'identical' if same else 'DIFFERENT'}; CPU in order / "
-                  f"exhaustive = {times[1] / times[0]:.3f} ({times[1]:.1f} s / "
-                  f"{times[0]:.1f} s); load {os.getloadavg()[0]:.1f}")
+            for name, answer, took in zip(("in order", "bisection (monotone)"),
+                                          answers[1:], times[1:], strict=True):
+                same = answer == answers[0]
+                print(f"   {name}: answers {'identical' if same else 'DIFFERENT'}; CPU / "
+                      f"exhaustive = {took / times[0]:.3f} ({took:.1f} s / "
+                      f"{times[0]:.1f} s); load {os.getloadavg()[0]:.1f}")
             return
         if args.side_by_side:
             reference = reported(search_stage(source, "exhaustive", None, exits=False))
