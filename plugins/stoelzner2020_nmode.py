@@ -91,12 +91,16 @@ from loadcheck.dynamics.structure_modes import (
     STRUCTURE,
     NModeModel,
     QuasiStaticSplit,
+    ScreenedSearch,
     StructureModes,
+    coast_time_lipschitz,
     completeness,
     completeness_warning,
+    cycle_phase_variation,
     cycle_variation,
     first_mode_share,
     quasi_static_split,
+    screened_search,
 )
 
 if TYPE_CHECKING:
@@ -610,7 +614,7 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
     """The largest |q_dof| over time and t_B: the coast-time sweep on the whole N + 1
     system where no mode is frozen, else on the kept modes with the frozen ones' static
     share (`_frozen_sweeps`), so that q_dof has a direct term in φ̈."""
-    from loadcheck.dynamics.sweep import Worst, coast_time_sweeps
+    from loadcheck.dynamics.sweep import Worst
 
     n, d = load.shape
     coast, q, t_max = np.zeros(n), np.zeros((n, d)), np.zeros(n)
@@ -620,9 +624,8 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
     for rows, kept in split.groups():
         chosen = [cases[i] for i in rows.tolist()]
         if kept is None:
-            found = coast_time_sweeps([c.drive for c in chosen],
-                                      [c.crane.analysis for c in chosen], mass[rows],
-                                      stiffness[rows], load[rows], slowest[rows], dof)
+            found = _screened_sweeps(chosen, mass[rows], stiffness[rows], load[rows],
+                                     slowest[rows], dof)
         else:
             found = _frozen_sweeps(chosen, split, rows, dof, window[rows], extended[rows])
         w = found.worst()
@@ -633,6 +636,92 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
         c_coast[rows[c]] = found.continuous_coast_time_s
         c_q[rows[c]] = found.continuous_q
     return _Sweep(Worst(coast, q, t_max, continuous_found), searched, c_coast, c_q)
+
+
+SCREENED = True
+"""The continuous t_B search of x2 and x1 runs only where the Lipschitz screen leaves it
+anything to find (`screened_worst_coast_time`; False: on the whole range, the reference)."""
+
+
+def _screened_sweeps(cases: Sequence[Case], mass: NDArray[np.float64],
+                     stiffness: NDArray[np.float64], load: NDArray[np.float64],
+                     slowest: NDArray[np.float64], dof: int) -> CoastTimeSweeps:
+    """The coast-time sweep of q_dof on all coupled modes: the listed t_B by
+    `coast_time_sweeps`, the continuous search by `screened_worst_coast_time` (the same
+    search on the parts of the range a rigorous bound leaves open)."""
+    from dataclasses import replace
+
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.sweep import coast_time_sweeps
+
+    drives = [c.drive for c in cases]
+    analyses = [c.crane.analysis for c in cases]
+    if not SCREENED:
+        return coast_time_sweeps(drives, analyses, mass, stiffness, load, slowest, dof)
+    listed = coast_time_sweeps(drives, _discrete(analyses), mass, stiffness, load, slowest,
+                               dof)
+    low = np.array([min(a.coast_times_s) for a in analyses])
+    high = np.array([max(a.coast_times_s) for a in analyses])
+    wanted = np.array([a.coast_time_search == "continuous" for a in analyses]) & (high > low)
+    n, d = load.shape
+    coast, q, t_max = np.full(n, np.nan), np.full((n, d), np.nan), np.full(n, np.nan)
+    profiles = np.array([c.drive.profile for c in cases])
+    zeta = np.array([a.damping_ratio for a in analyses])
+    owner = np.repeat(np.arange(n), np.diff(listed.starts))
+    for profile in dict.fromkeys(profiles[wanted].tolist()):
+        for z in np.unique(zeta[wanted & (profiles == profile)]).tolist():
+            group = np.flatnonzero(wanted & (profiles == profile) & (zeta == z))
+            position = np.full(n, -1, dtype=np.intp)
+            position[group] = np.arange(group.size)
+            rows = np.flatnonzero(position[owner] >= 0)
+            chosen = [drives[i] for i in group.tolist()]
+            jerk = (np.array([x.jerk_time_s for x in chosen]) if profile == "jerk_limited"
+                    else None)
+            found = _screened_coordinate(
+                modal_system(mass[group], stiffness[group], z), load[group], profile,
+                np.array([x.speed_rad_s for x in chosen]),
+                np.array([x.acceleration_rad_s2 for x in chosen]), jerk, low[group],
+                high[group], dof, listed.window_s[group],
+                np.array([x.braking_rad_s2 for x in chosen]), position[owner[rows]],
+                listed.coast_times_s[rows], np.abs(listed.q_m[rows, dof]))
+            coast[group], (q[group], t_max[group]) = found.coast_time_s, found.kept
+    searched = np.flatnonzero(wanted)
+    return replace(listed, continuous_case=searched.astype(np.intp),
+                   continuous_coast_time_s=coast[searched], continuous_q=q[searched],
+                   continuous_t_max_s=t_max[searched])
+
+
+def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
+                         speed: NDArray[np.float64], accel: NDArray[np.float64],
+                         jerk: NDArray[np.float64] | None, low: NDArray[np.float64],
+                         high: NDArray[np.float64], dof: int, window: NDArray[np.float64],
+                         braking: NDArray[np.float64], listed_case: NDArray[np.intp],
+                         listed_coast: NDArray[np.float64], listed_value: NDArray[np.float64]
+                         ) -> ScreenedSearch:
+    """`worst_coast_time` of q_dof behind the Lipschitz screen (`screened_search`); kept:
+    (q at t_max, t_max)."""
+    from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
+
+    _n, low, high, periods, problem = coast_time_problem(
+        system, load, profile, speed, accel, jerk, low, high, dof, window, braking)
+    weights = np.zeros(load.shape)
+    weights[:, dof] = 1.0
+    lipschitz = coast_time_lipschitz(system, load, weights, cycle_phase_variation(
+        profile, speed, accel, jerk, braking))
+
+    def evaluate(case: NDArray[np.intp], coast: NDArray[np.float64]):
+        peak, value, _slope = problem(case, coast)
+        return value, (peak.q, peak.t_max)
+
+    def search_runs(owner: NDArray[np.intp], a: NDArray[np.float64], b: NDArray[np.float64]):
+        found = worst_coast_time(system.take(owner), load[owner], profile, speed[owner],
+                                 accel[owner], None if jerk is None else jerk[owner], a, b,
+                                 dof, window[owner], deceleration_rad_s2=braking[owner])
+        return (found.coast_time_s, np.abs(found.peak.value),
+                (found.peak.q, found.peak.t_max))
+
+    return screened_search(evaluate, search_runs, low, high, periods, lipschitz, listed_case,
+                           listed_coast, listed_value)
 
 
 def _frozen_sweeps(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],
@@ -761,8 +850,6 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
     each its largest magnitude over time and coast time with its t_B and time
     (`loadcheck.dynamics.combination`); on the kept coupled modes with the frozen ones'
     static share where the split froze any."""
-    from loadcheck.dynamics.combination import combination_sweeps
-
     n = len(cases)
     on_state, direct = model.torque_coefficients(j_s)
     j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
@@ -775,9 +862,10 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
         else:
             m, k, b = split.reduced(rows)
             w, c = split.output(rows, on_state[rows], direct[rows])
-        found = combination_sweeps([x.drive for x in chosen],
-                                   [x.crane.analysis for x in chosen], m, k, b, w,
-                                   {"ring": c, "drive": c + j_drive[rows]}, window_s[rows])
+        found = _screened_combinations([x.drive for x in chosen],
+                                       [x.crane.analysis for x in chosen], m, k, b, w,
+                                       {"ring": c, "drive": c + j_drive[rows]},
+                                       window_s[rows])
         for name in ("ring", "drive"):
             for part in names:
                 out[name][part][rows] = getattr(found[name], part)
@@ -787,6 +875,94 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
             "t_ring_torque_s": ring["t_max"], "drive_torque_nm": drive["value"],
             "coast_time_drive_torque_s": drive["coast_time_s"],
             "t_drive_torque_s": drive["t_max"]}
+
+
+def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[np.float64],
+                           stiffness: NDArray[np.float64], load: NDArray[np.float64],
+                           weights: NDArray[np.float64],
+                           excitation_weights: dict[str, NDArray[np.float64]],
+                           window: NDArray[np.float64]) -> dict:
+    """`combination_sweeps` (the largest |w·q + c·φ̈| over time and t_B, per named c) with
+    the continuous t_B search behind the Lipschitz screen (`screened_search`): the listed
+    t_B evaluated exactly, the search on the runs of t_B the screen leaves open."""
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.coast_time import earliest_top_rows
+    from loadcheck.dynamics.combination import (
+        CombinationSweep,
+        SlewingCycles,
+        combination_problem,
+        combination_sweep,
+        combination_sweeps,
+    )
+
+    if not SCREENED:
+        return combination_sweeps(drives, analyses, mass, stiffness, load, weights,
+                                  excitation_weights, window)
+    n = len(drives)
+    out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
+           for name in excitation_weights}
+    groups: dict[tuple[str, float], list[int]] = {}
+    for i, (drive, analysis) in enumerate(zip(drives, analyses, strict=True)):
+        groups.setdefault((drive.profile, float(analysis.damping_ratio)), []).append(i)
+    for (profile, zeta), members in groups.items():
+        idx = np.array(members, dtype=np.intp)
+        chosen = [drives[i] for i in members]
+        speed = np.array([d.speed_rad_s for d in chosen])
+        accel = np.array([d.acceleration_rad_s2 for d in chosen])
+        jerk = (np.array([d.jerk_time_s for d in chosen]) if profile == "jerk_limited"
+                else None)
+        braking = np.array([d.braking_rad_s2 for d in chosen])
+        cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+        system = modal_system(mass[idx], stiffness[idx], zeta)
+        b, w, t_end = load[idx], weights[idx], window[idx]
+        listed = [np.asarray(analyses[i].coast_times_s, dtype=float) for i in members]
+        low = np.array([t.min() for t in listed])
+        high = np.array([t.max() for t in listed])
+        wanted = np.array([analyses[i].coast_time_search == "continuous"
+                           for i in members]) & (high > low)
+        listed_case = np.repeat(np.arange(idx.size), [t.size for t in listed])
+        listed_coast = np.concatenate(listed)
+        omega = np.max(system.natural_frequencies_rad_s, axis=1)
+        periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+        lipschitz = coast_time_lipschitz(system, b, w, cycle_phase_variation(
+            profile, speed, accel, jerk, braking))
+        for name, weight in excitation_weights.items():
+            c = np.asarray(weight, dtype=float)[idx]
+            problem = combination_problem(system, b, cycles, w, c, t_end)
+            at_listed, magnitude, _slope = problem(listed_case, listed_coast)
+            row = earliest_top_rows(listed_case, listed_coast, magnitude, idx.size)
+            value = at_listed.value[row].copy()
+            coast = listed_coast[row].copy()
+            t_max = at_listed.t_max[row].copy()
+            if np.any(wanted):
+                sub = np.flatnonzero(wanted)
+                position = np.full(idx.size, -1, dtype=np.intp)
+                position[sub] = np.arange(sub.size)
+                on = position[listed_case] >= 0
+
+                def evaluate(case, t_b, sub=sub, problem=problem):
+                    found, size, _ = problem(sub[case], t_b)
+                    return size, (found.value, found.t_max)
+
+                def search_runs(owner, a, b_, sub=sub, c=c, system=system, b=b,
+                                cycles=cycles, w=w, t_end=t_end):
+                    k = sub[owner]
+                    found = combination_sweep(system.take(k), b[k], cycles.take(k), w[k],
+                                              c[k], t_end[k],
+                                              [np.array([x, y]) for x, y in zip(a, b_,
+                                                                                 strict=True)],
+                                              True)
+                    return found.coast_time_s, np.abs(found.value), (found.value, found.t_max)
+
+                top = screened_search(evaluate, search_runs, low[sub], high[sub],
+                                      periods[sub], lipschitz[sub],
+                                      position[listed_case[on]], listed_coast[on],
+                                      magnitude[on])
+                coast[sub] = top.coast_time_s
+                value[sub], t_max[sub] = top.kept
+            out[name].value[idx], out[name].coast_time_s[idx] = value, coast
+            out[name].t_max[idx] = t_max
+    return out
 
 
 def _mode_table(structure: StructureModes, shares: NDArray[np.float64],

@@ -49,6 +49,7 @@ tolerance of the output's quasi-static value. Derivation and figures: docs/modal
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -605,3 +606,202 @@ def quasi_static_split(mass: ArrayLike, stiffness: ArrayLike, load: ArrayLike,
     bound = np.take_along_axis(with_top, kept[:, None, None].repeat(with_top.shape[1], 1),
                                axis=2)[:, :, 0]
     return QuasiStaticSplit(omega, system.modes, g, kept, bound, np.array(ref))
+
+
+# ------------------------------------------- the continuous t_B search, screened first
+
+SCREEN_STOP_STEPS = 2.0
+"""The screen halves an interval of t_B while it is wider than this many steps of the
+continuous search's coarse grid (a quarter period of the fastest coupled mode,
+`loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`)."""
+
+
+SCREEN_SLOPE_MAX = 0.15
+"""A case is screened (its intervals halved) only where f can change by at most this
+fraction of its best listed value over a coarse step (L·T/4, T the fastest mode's
+period); steeper, the bound closes little and the halving costs more than it saves
+(measured: tests/benchmarks/bench_nmode.py). Its intervals are still closed where the
+bound allows, at the listed t_B's spacing."""
+
+
+def phase_variation(profile: str, speed_rad_s: ArrayLike, rate_rad_s2: ArrayLike,
+                    jerk_time_s: ArrayLike | None = None) -> FloatArray:
+    """(n,) the total variation of one phase of the profile (its jumps and ramps, from
+    rest): 2·ω̇ for a rectangular phase, twice its plateau for a jerk-limited one."""
+    from loadcheck.dynamics.profiles import acceleration_phase
+
+    e = acceleration_phase(profile, speed_rad_s, rate_rad_s2, jerk_time_s)
+    t, v, s = e.t_knots, e.values, e.slopes
+    length = np.diff(t, axis=1)
+    before = np.zeros_like(v)  # the phase just before each knot (0 before the first)
+    before[:, 1:] = v[:, :-1] + s[:, :-1] * length
+    return np.sum(np.abs(v - before), axis=1) + np.sum(np.abs(s[:, :-1]) * length, axis=1)
+
+
+def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
+                         variation: ArrayLike) -> FloatArray:
+    """(n,) L with |f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| for f(t_B) = max_t |w·q(t; t_B) +
+    c·φ̈(t; t_B)| over a fixed window [0, t_end] that holds the cycle and settles after it
+    (the coast-time sweep's window), c any (the direct term does not enter L).
+
+    With φ̈ = a(t) − d(t − D), D = t_a + t_B: T = A(t) − B(t − D), A = w·u_a + c·a, B =
+    w·u_d + c·d (u_a, u_d the responses to each phase alone). Moving D by δ moves every
+    point of T after D by δ (B rides along) and changes it by A(t + δ) − A(t), where a = 0
+    and A is smooth: at most L_A·δ, L_A = sup|w·u̇_a|; the points before D do not change
+    (and those in [D, D + δ) are A's, within L_A·δ of A(D)); at the window's end B has
+    settled (d = 0), smooth, at most L_B·δ, L_B = sup|w·u̇_d|. Mode by mode, ξ̈ + 2ζω·ξ̇ +
+    ω²·ξ = g·s(t) from rest gives ξ̇ = g·∫ e^{−ζωu}·sin(ω_d·u)/ω_d ds(t − u), so |ξ̇| ≤
+    |g|·V/ω_d (V the phase's total variation, ω_d = ω·√(1 − ζ²)): L = Σ_j |(w·Φ)_j·g_j|·
+    V/ω_d,j with ``variation`` V = max(V_a, V_d) (n,). Infinite where a rigid mode enters
+    (no bound: nothing is screened out)."""
+    omega = system.natural_frequencies_rad_s
+    g = system.participation(load)
+    damped = omega * np.sqrt(1.0 - system.damping_ratio**2)
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (omega.shape[0], system.n_dof))
+    weight = np.abs(np.einsum("nj,njk->nk", w, system.modes) * g)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        per_mode = np.where(weight > 0, weight / damped, 0.0)
+    per_mode[(damped <= 0) & (weight > 0)] = np.inf
+    return np.sum(per_mode, axis=1) * np.asarray(variation, dtype=float)
+
+
+def cycle_phase_variation(profile: str, speed_rad_s: ArrayLike, acceleration_rad_s2: ArrayLike,
+                          jerk_time_s: ArrayLike | None, deceleration_rad_s2: ArrayLike
+                          ) -> FloatArray:
+    """max(V_a, V_d): the larger total variation of the cycle's two phases (n,)."""
+    return np.maximum(phase_variation(profile, speed_rad_s, acceleration_rad_s2, jerk_time_s),
+                      phase_variation(profile, speed_rad_s, deceleration_rad_s2, jerk_time_s))
+
+
+Evaluation = Callable[[NDArray[np.intp], FloatArray], tuple[FloatArray, tuple]]
+"""Rows (case, t_B) → (f ≥ 0 there, the caller's kept arrays: one row per input row)."""
+RunSearch = Callable[[NDArray[np.intp], FloatArray, FloatArray],
+                     tuple[FloatArray, FloatArray, tuple]]
+"""Runs (case, t_B low, t_B high) → (worst t_B, f there, kept arrays), one row per run."""
+
+
+@dataclass(frozen=True)
+class ScreenedSearch:
+    """Per case the worst t_B of a screened continuous search (`screened_search`), f and
+    the caller's kept arrays there; the screen's evaluations and the share of each case's
+    range it handed to the search."""
+
+    coast_time_s: FloatArray
+    value: FloatArray
+    kept: tuple
+    evaluations: int
+    searched_fraction: FloatArray
+
+
+def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArray,
+                    high: FloatArray, periods: FloatArray, lipschitz: FloatArray,
+                    listed_case: ArrayLike, listed_coast_time_s: ArrayLike,
+                    listed_value: ArrayLike) -> ScreenedSearch:
+    """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
+    parts of [low, high] where f can come within `PROMISING` of the best value, by a
+    rigorous bound: every part left out provably stays below (1 − PROMISING) times a
+    value found, where the search itself refines nothing either. Exact, not an
+    approximation.
+
+    f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
+    (f(a) + f(b) + L·(b − a))/2. From the listed t_B (``listed_*``: case, t_B, f there,
+    already exact) and both ends, the intervals whose bound reaches (1 − PROMISING)·best
+    are halved (one exact evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse
+    steps of the search (``periods``/4, the fastest mode's); those still open are merged
+    into runs and searched, each as a case of its own. A case's worst t_B is that of its
+    best run (of runs within `TIE_TOLERANCE` of it, the shortest t_B), or a screen point's
+    where one is larger (only by the search's own resolution). Every value is an exact
+    peak at the t_B reported."""
+    from loadcheck.dynamics.coast_time import PROMISING
+    from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
+
+    n = low.size
+    lc = np.asarray(listed_case, dtype=np.intp)
+    lt = np.asarray(listed_coast_time_s, dtype=float)
+    lv = np.asarray(listed_value, dtype=float)
+    inside = (lt >= low[lc]) & (lt <= high[lc])
+    case, coast, value = lc[inside], lt[inside], lv[inside]
+    ends_case = np.concatenate([np.arange(n), np.arange(n)])
+    ends = np.concatenate([low, high])
+    known = set(zip(case.tolist(), coast.tolist(), strict=True))
+    missing = np.array([(c, t) not in known for c, t in zip(ends_case.tolist(), ends.tolist(),
+                                                            strict=True)], dtype=bool)
+    evaluations = 0
+    new_case, new_coast = ends_case[missing], ends[missing]
+    stop = SCREEN_STOP_STEPS * periods / 4
+    listed_best = np.full(n, -np.inf)
+    np.maximum.at(listed_best, case, value)
+    halved = ~(lipschitz * periods / 4 > SCREEN_SLOPE_MAX * listed_best)
+    while True:
+        if new_case.size:
+            v, _kept = evaluate(new_case, new_coast)
+            evaluations += new_case.size
+            case = np.concatenate([case, new_case])
+            coast = np.concatenate([coast, new_coast])
+            value = np.concatenate([value, v])
+        order = np.lexsort((coast, case))
+        case, coast, value = case[order], coast[order], value[order]
+        best = np.full(n, -np.inf)
+        np.maximum.at(best, case, value)
+        left = np.flatnonzero(case[:-1] == case[1:])
+        c = case[left]
+        width = coast[left + 1] - coast[left]
+        reach = 0.5 * (value[left] + value[left + 1] + lipschitz[c] * width)
+        open_ = ~(reach < best[c] * (1 - PROMISING))  # NaN or inf: open
+        split = open_ & (width > stop[c]) & halved[c]
+        if not np.any(split):
+            break
+        new_case = c[split]
+        new_coast = 0.5 * (coast[left[split]] + coast[left[split] + 1])
+
+    # the open intervals, merged into runs per case
+    opened = left[open_ & (width > 0)]
+    start = np.r_[True, (opened[1:] != opened[:-1] + 1)
+                  | (case[opened[1:]] != case[opened[:-1]])] if opened.size else opened
+    end = np.r_[start[1:], True] if opened.size else opened
+    owner = case[opened[start]] if opened.size else np.zeros(0, dtype=np.intp)
+    run_low = coast[opened[start]] if opened.size else np.zeros(0)
+    run_high = coast[opened[end] + 1] if opened.size else np.zeros(0)
+    searched = np.zeros(n)
+    np.add.at(searched, owner, run_high - run_low)
+    span = high - low
+    fraction = np.where(span > 0, searched / np.where(span > 0, span, 1.0), 0.0)
+
+    out_coast = np.full(n, np.nan)
+    out_value = np.full(n, -np.inf)
+    out_kept: tuple | None = None
+    if owner.size:
+        found_coast, found_value, found_kept = search_runs(owner, run_low, run_high)
+        top = np.full(n, -np.inf)
+        np.maximum.at(top, owner, found_value)
+        tied = np.flatnonzero(found_value >= top[owner] * (1 - TIE_TOLERANCE))
+        tied = tied[np.lexsort((found_coast[tied], owner[tied]))]
+        first = tied[np.r_[True, owner[tied][1:] != owner[tied][:-1]]]
+        k = owner[first]
+        out_coast[k], out_value[k] = found_coast[first], found_value[first]
+        out_kept = tuple(_rows_of(part, n, k, first) for part in found_kept)
+    # a screen point above every run (the search's resolution only): evaluated again
+    order = np.lexsort((coast, -value, case))
+    best_row = order[np.r_[True, case[order][1:] != case[order][:-1]]]
+    above = best_row[value[best_row] > out_value[case[best_row]] * (1 + TIE_TOLERANCE)]
+    if above.size:
+        k = case[above]
+        v, kept = evaluate(k, coast[above])
+        evaluations += above.size
+        out_coast[k], out_value[k] = coast[above], v
+        if out_kept is None:
+            out_kept = tuple(_rows_of(part, n, k, np.arange(k.size)) for part in kept)
+        else:
+            for target, part in zip(out_kept, kept, strict=True):
+                target[k] = part
+    assert out_kept is not None  # every case with a range has a run (f is continuous)
+    return ScreenedSearch(out_coast, out_value, out_kept, evaluations, fraction)
+
+
+def _rows_of(part: np.ndarray, n: int, cases: NDArray[np.intp], rows: NDArray[np.intp]
+             ) -> np.ndarray:
+    """An (n, …) array holding ``part[rows]`` at ``cases`` (NaN, or 0, elsewhere)."""
+    out = np.full((n, *part.shape[1:]), np.nan) if part.dtype.kind == "f" else np.zeros(
+        (n, *part.shape[1:]), dtype=part.dtype)
+    out[cases] = part[rows]
+    return out

@@ -102,6 +102,14 @@ def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2
     from loadcheck.descriptors import Case
     from loadcheck.validation import validate_crane
 
+    data = crane_data(count, n_configurations, n_drives, seed, keep)
+    crane = validate_crane(data, "bench.json")
+    return [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
+
+
+def crane_data(count: int, n_configurations: int, n_drives: int, seed: int = 2,
+               keep: int | None = None) -> dict:
+    """The JSON crane definition of `plugin_cases` (``--write-range`` writes it)."""
     rng = np.random.default_rng(seed)
     radius = rng.uniform(10.0, 75.0, n_configurations)
     modes = random_modes(rng, n_configurations, count, radius)
@@ -126,8 +134,7 @@ def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2
                      **({"coast_time_search": SEARCH} if SEARCH else {})},
         "design": {"phi5_assumed": 1.5},
     }
-    crane = validate_crane(data, "bench.json")
-    return [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
+    return data
 
 
 def plugin_time(count: int, n_configurations: int, n_drives: int, repeat: int) -> float:
@@ -171,7 +178,19 @@ def main() -> None:
                         help="per evaluation of the torque peak, all modes and kept ones")
     parser.add_argument("--profile", choices=["rectangular", "jerk_limited"],
                         default="rectangular")
+    parser.add_argument("--range-configurations", type=int, default=2000,
+                        help="configurations of --range (× 5 drives; 2000: 10,000 cases)")
+    parser.add_argument("--range-profile", metavar="FILE",
+                        help="with --range: write cProfile statistics of the run to FILE")
+    parser.add_argument("--write-range", metavar="FILE",
+                        help="write the --range crane (JSON) to FILE for a whole CLI run")
     args = parser.parse_args()
+    if args.write_range:
+        import json
+
+        with open(args.write_range, "w", encoding="utf-8") as out:
+            json.dump(crane_data(8, args.range_configurations, 5), out)
+        return
     global SEARCH, PROFILE
     SEARCH = args.search
     PROFILE = args.profile
@@ -200,13 +219,39 @@ def main() -> None:
     if args.torque_evaluation:
         torque_evaluation(n, repeat)
     if args.range:
-        cases = plugin_cases(8, 2000, 5)
-        from loadcheck.plugins import stoelzner2020_nmode as nm
+        working_range(args.range_configurations, args.range_profile)
 
-        start = time.process_time()
-        nm.evaluate_cases(cases)
-        print(f"3. {len(cases)} cases with 8 modes through stoelzner2020-nmode: "
-              f"{time.process_time() - start:.1f} s")
+
+def working_range(n_configurations: int, profile_to: str | None) -> None:
+    """One run of `n_configurations` × 5 drives with 8 modes through the plugin: wall and
+    CPU time, peak RSS of the process, and which solver path computed the evaluations
+    (`loadcheck.dynamics.solver`; ``LOADCHECK_SOLVER`` forces one)."""
+    import resource
+
+    from loadcheck.plugins import stoelzner2020_nmode as nm
+
+    from loadcheck.dynamics import solver
+
+    cases = plugin_cases(8, n_configurations, 5)
+    before = solver.evaluations_by_path()
+    profiler = None
+    if profile_to:
+        import cProfile
+
+        profiler = cProfile.Profile()
+        profiler.enable()
+    wall, cpu = time.perf_counter(), time.process_time()
+    nm.evaluate_cases(cases)
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    if profiler is not None:
+        profiler.disable()
+        profiler.dump_stats(profile_to)
+    used = {k: v - before.get(k, 0) for k, v in solver.evaluations_by_path().items()}
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    load = os.getloadavg()[0]
+    print(f"3. {len(cases)} cases with 8 modes through stoelzner2020-nmode (profile "
+          f"{PROFILE}, search {SEARCH or 'default'}): wall {wall:.1f} s, CPU {cpu:.1f} s, "
+          f"peak RSS {rss:.0f} MiB, evaluations by path {used}, load {load:.1f}")
 
 
 def before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
