@@ -1,0 +1,130 @@
+"""The Lipschitz screen of the continuous t_B search (`structure_modes.screened_search`):
+its bound on how fast f(t_B) = max_t |w·q + c·φ̈| moves with t_B holds on random systems,
+and the screened search finds what the search over the whole range finds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from loadcheck.dynamics import modal_system
+from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
+from loadcheck.dynamics.combination import SlewingCycles, combination_problem, combination_sweep
+from loadcheck.dynamics.structure_modes import (
+    coast_time_lipschitz,
+    cycle_phase_variation,
+    phase_variation,
+    screened_search,
+)
+
+from .conftest import chain
+
+CASES = 6
+LOW, HIGH = 0.0, 12.0
+
+
+def _setting(seed: int, profile: str, zeta: float, n_dof: int = 3):
+    rng = np.random.default_rng(seed)
+    mass, stiffness, load = chain(rng, CASES, n_dof)
+    system = modal_system(mass, stiffness, zeta)
+    speed = rng.uniform(0.01, 0.04, CASES)
+    accel = rng.uniform(0.002, 0.01, CASES)
+    braking = accel * rng.uniform(0.7, 1.4, CASES)
+    jerk = 0.25 * speed / accel if profile == "jerk_limited" else None
+    slowest = system.natural_frequencies_rad_s[:, 0]
+    window = speed / accel + speed / braking + HIGH + 2 * 2 * np.pi / slowest + 1.0
+    return rng, system, load, speed, accel, braking, jerk, window
+
+
+def test_phase_variation_of_a_rectangular_phase():
+    assert phase_variation("rectangular", [0.02], [0.004])[0] == pytest.approx(0.008)
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_f_moves_no_faster_than_the_bound(profile, zeta):
+    """|f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| on a dense t_B grid, for a coordinate and for a
+    combination with a direct term in φ̈ (the ring torque's form)."""
+    rng, system, load, speed, accel, braking, jerk, window = _setting(3, profile, zeta)
+    coast = np.linspace(LOW, HIGH, 1201)
+    case = np.repeat(np.arange(CASES), coast.size)
+    t_b = np.tile(coast, CASES)
+    variation = cycle_phase_variation(profile, speed, accel, jerk, braking)
+    weights = rng.normal(size=(CASES, 3))
+    direct = rng.normal(size=CASES) * 1e3
+    cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+    combination = combination_problem(system, load, cycles, weights, direct, window)
+    _, _, _, _, coordinate = coast_time_problem(system, load, profile, speed, accel, jerk,
+                                                LOW, HIGH, 1, window, braking)
+    one_hot = np.zeros((CASES, 3))
+    one_hot[:, 1] = 1.0
+    for f, w in ((coordinate(case, t_b)[1], one_hot), (combination(case, t_b)[1], weights)):
+        bound = coast_time_lipschitz(system, load, w, variation)
+        steps = np.abs(np.diff(f.reshape(CASES, -1), axis=1)) / np.diff(coast)
+        worst = np.max(steps, axis=1)
+        assert np.all(worst <= bound * (1 + 1e-9))
+        assert np.max(worst / bound) > 0.2  # and not vacuous: near the steepest slope
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+def test_screened_search_finds_what_the_whole_range_gives(profile):
+    """The worst t_B of x2 and of a combination, screened and over the whole range: the
+    same value (1e-9) at the same t_B (the searches' tolerance), never below it."""
+    rng, system, load, speed, accel, braking, jerk, window = _setting(5, profile, 0.0, 4)
+    listed = np.linspace(LOW, HIGH, 7)
+    listed_case = np.repeat(np.arange(CASES), listed.size)
+    listed_coast = np.tile(listed, CASES)
+    low, high = np.full(CASES, LOW), np.full(CASES, HIGH)
+    variation = cycle_phase_variation(profile, speed, accel, jerk, braking)
+    omega = system.natural_frequencies_rad_s[:, -1]
+    periods = 2 * np.pi / omega
+
+    # x2
+    _, _, _, _, problem = coast_time_problem(system, load, profile, speed, accel, jerk, low,
+                                             high, 1, window, braking)
+    whole = worst_coast_time(system, load, profile, speed, accel, jerk, low, high, 1, window,
+                             deceleration_rad_s2=braking)
+    one_hot = np.zeros((CASES, 4))
+    one_hot[:, 1] = 1.0
+
+    def evaluate(case, t_b):
+        peak, value, _ = problem(case, t_b)
+        return value, (peak.t_max,)
+
+    def runs(owner, a, b):
+        found = worst_coast_time(system.take(owner), load[owner], profile, speed[owner],
+                                 accel[owner], None if jerk is None else jerk[owner], a, b, 1,
+                                 window[owner], deceleration_rad_s2=braking[owner])
+        return found.coast_time_s, np.abs(found.peak.value), (found.peak.t_max,)
+
+    screened = screened_search(evaluate, runs, low, high, periods,
+                               coast_time_lipschitz(system, load, one_hot, variation),
+                               listed_case, listed_coast, evaluate(listed_case, listed_coast)[0])
+    assert np.any(screened.searched_fraction < 0.5)  # the screen left parts out
+    np.testing.assert_allclose(screened.value, np.abs(whole.peak.value), rtol=1e-9)
+    np.testing.assert_allclose(screened.coast_time_s, whole.coast_time_s, atol=1e-6)
+
+    # a combination w·q + c·φ̈
+    weights = rng.normal(size=(CASES, 4))
+    direct = rng.normal(size=CASES) * 1e3
+    cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+    combination = combination_problem(system, load, cycles, weights, direct, window)
+    reference = combination_sweep(system, load, cycles, weights, direct, window,
+                                  [listed] * CASES, True)
+
+    def evaluate_c(case, t_b):
+        found, value, _ = combination(case, t_b)
+        return value, (found.value,)
+
+    def runs_c(owner, a, b):
+        found = combination_sweep(system.take(owner), load[owner], cycles.take(owner),
+                                  weights[owner], direct[owner], window[owner],
+                                  [np.array([x, y]) for x, y in zip(a, b, strict=True)], True)
+        return found.coast_time_s, np.abs(found.value), (found.value,)
+
+    screened = screened_search(evaluate_c, runs_c, low, high, periods,
+                               coast_time_lipschitz(system, load, weights, variation),
+                               listed_case, listed_coast,
+                               evaluate_c(listed_case, listed_coast)[0])
+    np.testing.assert_allclose(screened.kept[0], reference.value, rtol=1e-9)
+    np.testing.assert_allclose(screened.coast_time_s, reference.coast_time_s, atol=1e-4)
