@@ -216,6 +216,9 @@ QUANTITIES: dict[str, Column] = {
         "value", "cycle"),
     "phi5_structure_continuous": _column("1", "Φ5,s at the continuous search's worst t_B",
                                          "structure"),
+    "phi5_structure_listed": _column(
+        "1", "Φ5,s at the worst listed t_B alone (the discrete search's; below Φ5,s where "
+        "the continuous search found a worse t_B between the listed ones)", "structure"),
 }
 REDUCTION_QUANTITIES = {
     "phi5_structure_two_mass": _column(
@@ -414,11 +417,13 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
         return [_mode_table(structure, shares, r, i)]
 
     extra = {"coast_time_continuous_s": np.full(n, np.nan),
-             "phi5_structure_continuous": np.full(n, np.nan)}
+             "phi5_structure_continuous": np.full(n, np.nan),
+             "phi5_structure_listed": np.full(n, np.nan)}
     c = np.flatnonzero(sweeps.searched)
     extra["coast_time_continuous_s"][c] = sweeps.continuous_coast_time_s[c]
     extra["phi5_structure_continuous"][c] = np.abs(
         sweeps.continuous_q[c, STRUCTURE] / x2_static[c])
+    extra["phi5_structure_listed"][c] = np.abs(sweeps.listed_q[c, STRUCTURE] / x2_static[c])
     quantities["turned_inertia_captured"] = captured
     reduction = _two_mass_reduction(cases, phi_s, structure)
     quantities.update(reduction)
@@ -605,6 +610,8 @@ class _Sweep:
     searched: NDArray[np.bool_]
     continuous_coast_time_s: NDArray[np.float64]
     continuous_q: NDArray[np.float64]
+    listed_q: NDArray[np.float64]
+    """(cases, N + 1): q at t_max of the worst listed t_B alone."""
 
 
 def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[np.float64],
@@ -621,6 +628,7 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
     continuous_found = np.zeros(n, dtype=bool)
     searched = np.zeros(n, dtype=bool)
     c_coast, c_q = np.full(n, np.nan), np.full((n, d), np.nan)
+    listed_q = np.zeros((n, d))
     for rows, kept in split.groups():
         chosen = [cases[i] for i in rows.tolist()]
         if kept is None:
@@ -630,12 +638,13 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
             found = _frozen_sweeps(chosen, split, rows, dof, window[rows], extended[rows])
         w = found.worst()
         coast[rows], q[rows], t_max[rows] = w.coast_time_s, w.q, w.t_max_s
+        listed_q[rows] = found.q_m[found.listed_worst_row]
         continuous_found[rows] = w.continuous
         searched[rows] = found.has_continuous
         c = found.continuous_case
         c_coast[rows[c]] = found.continuous_coast_time_s
         c_q[rows[c]] = found.continuous_q
-    return _Sweep(Worst(coast, q, t_max, continuous_found), searched, c_coast, c_q)
+    return _Sweep(Worst(coast, q, t_max, continuous_found), searched, c_coast, c_q, listed_q)
 
 
 SCREENED = True
