@@ -871,10 +871,13 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
         else:
             m, k, b = split.reduced(rows)
             w, c = split.output(rows, on_state[rows], direct[rows])
+        # without J_drive the drive torque is the ring torque: searched once
+        weights = ({"ring": c} if not np.any(j_drive[rows]) else
+                   {"ring": c, "drive": c + j_drive[rows]})
         found = _screened_combinations([x.drive for x in chosen],
                                        [x.crane.analysis for x in chosen], m, k, b, w,
-                                       {"ring": c, "drive": c + j_drive[rows]},
-                                       window_s[rows])
+                                       weights, window_s[rows])
+        found.setdefault("drive", found["ring"])
         for name in ("ring", "drive"):
             for part in names:
                 out[name][part][rows] = getattr(found[name], part)

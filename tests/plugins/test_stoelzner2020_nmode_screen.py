@@ -37,3 +37,16 @@ def test_the_listed_coast_times_own_phi5_structure_is_kept() -> None:
         assert b.quantities["phi5_structure_listed"] == pytest.approx(
             a.factors["phi5_structure"], rel=1e-12)
         assert b.factors["phi5_structure"] >= b.quantities["phi5_structure_listed"]
+
+
+def test_without_drive_inertia_the_drive_torque_is_the_ring_torque() -> None:
+    data = crane_data("rectangular", "continuous")
+    with_inertia = evaluate(data)
+    data["masses"]["drive_inertia_kg_m2"] = 0.0
+    for a, b in zip(with_inertia, evaluate(data), strict=True):
+        assert b.quantities["drive_torque_nm"] == b.quantities["slewing_ring_torque_nm"]
+        assert b.quantities["t_drive_torque_s"] == b.quantities["t_ring_torque_s"]
+        # the ring torque does not depend on J_drive
+        assert b.quantities["slewing_ring_torque_nm"] == pytest.approx(
+            a.quantities["slewing_ring_torque_nm"], rel=1e-12)
+        assert abs(a.quantities["drive_torque_nm"]) > abs(a.quantities["slewing_ring_torque_nm"])
