@@ -62,6 +62,15 @@ while a rigorous bound on what their dynamics could add stays below
 each search froze and the bound (``quasi_static_*``), and warn where any is frozen. On a
 rectangular profile a step excites every mode and nothing passes; on a jerk-limited one
 a few modes do (docs/modal-input.md, with the figures).
+
+The continuous t_B searches (x2, x1, the ring and the drive torque) run behind a
+rigorous screen (`loadcheck.dynamics.structure_modes.screened_search`): f(t_B) =
+max_t |…| moves by at most L per second of t_B (L from the modes' velocities under one
+phase of the cycle, `coast_time_lipschitz`), so the parts of [min, max] where f provably
+stays below (1 − `PROMISING`) of a value found are left out, and the search runs on the
+rest. Its grid follows the fastest coupled mode (4 t_B per period), so this is where
+8 modes cost most; the answers are those of the search over the whole range (tested).
+Without J_drive the drive torque is the ring torque and is searched once.
 """
 
 from __future__ import annotations

@@ -11,7 +11,10 @@
 2. The same through the plugin (`stoelzner2020-nmode`: two sweeps, x2 and the load's own
    peak, with the two-mass comparison) per case × 11 t_B.
 3. ``--range``: a 10,000-case working range (configuration × drive) with 8 modes through
-   the plugin over 11 values of t_B (target ≤ 30 s).
+   the plugin over 11 values of t_B (target ≤ 30 s): wall and CPU time, peak RSS, the
+   solver path of the evaluations (``LOADCHECK_SOLVER`` forces one), ``--range-profile
+   FILE`` cProfile statistics; ``--range-configurations`` (× 5 drives) another size.
+   ``--write-range FILE`` writes that crane as JSON for a whole ``loadcheck run``.
 4. ``--truncate``: what entering the high modes quasi-statically could gain at most: the
    8-mode cases with only their lowest 6, 4, 3 modes kept dynamic (the others dropped, no
    static share added), time per case and the largest change of Φ5,s against all 8.
