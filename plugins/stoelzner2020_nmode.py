@@ -343,8 +343,34 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch | NotApplicable]:
         else:
             by_count.setdefault(len(m[0]), []).append(i)
     for rows in by_count.values():
-        out += _evaluate_group([cases[i] for i in rows], [modes[i] for i in rows])
+        chosen = [cases[i] for i in rows]
+        with _solver_for(chosen, [modes[i] for i in rows]):
+            out += _evaluate_group(chosen, [modes[i] for i in rows])
     return out
+
+
+SEARCHES = 4
+"""Continuous t_B searches per case: x2, x1, the ring and the drive torque."""
+
+
+def _solver_for(cases: Sequence[Case], modes: Sequence[tuple]):
+    """The compiled peak search for the whole group where its searches together reach
+    `loadcheck.dynamics.solver.COMPILED_FROM_EVALUATIONS` (estimated by each search's
+    coarse t_B grid, 4 per period of the fastest structure mode, and the listed t_B): the
+    screen splits a search into many smaller `peak_abs` calls, each of which alone would
+    stay on the numpy path. By the input alone, so the same input takes the same path."""
+    import contextlib
+
+    from loadcheck.dynamics.solver import COMPILED_FROM_EVALUATIONS, compiled_preferred
+
+    work = 0.0
+    for case, (omega, _phi, _gamma) in zip(cases, modes, strict=True):
+        listed = case.crane.analysis.coast_times_s
+        span = max(listed) - min(listed) if case.crane.analysis.coast_time_search == \
+            "continuous" else 0.0
+        work += SEARCHES * (len(listed) + 4 * span * max(omega) / (2 * np.pi))
+    return compiled_preferred() if work >= COMPILED_FROM_EVALUATIONS else (
+        contextlib.nullcontext())
 
 
 def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[ResultBatch]:

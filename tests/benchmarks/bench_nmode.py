@@ -177,6 +177,9 @@ def main() -> None:
                         help="run one of parts 1-2 only (none: neither)")
     parser.add_argument("--before-after", action="store_true",
                         help="per case with and without the quasi-static high modes")
+    parser.add_argument("--screen-before-after", action="store_true",
+                        help="per case with the continuous t_B searches over the whole "
+                             "range (before) and behind the Lipschitz screen (after)")
     parser.add_argument("--torque-evaluation", action="store_true",
                         help="per evaluation of the torque peak, all modes and kept ones")
     parser.add_argument("--profile", choices=["rectangular", "jerk_limited"],
@@ -219,6 +222,8 @@ def main() -> None:
         truncate(configurations, drives, repeat)
     if args.before_after:
         before_after(configurations, drives, repeat)
+    if args.screen_before_after:
+        screen_before_after(configurations, drives, repeat)
     if args.torque_evaluation:
         torque_evaluation(n, repeat)
     if args.range:
@@ -281,6 +286,42 @@ def before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
         if count == 8:
             print(f"   10,000 cases × 8 modes: before {before * 1e4:7.0f} s, after "
                   f"{after * 1e4:7.0f} s (target 30 s)")
+
+
+def screen_before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
+    """Per case through the plugin, the continuous t_B searches over the whole range
+    (``SCREENED = False``) and behind the Lipschitz screen (the default), interleaved,
+    beside stoelzner2020; the largest difference of Φ5,s and the ring torque."""
+    from loadcheck.plugins import stoelzner2020_nmode as nm
+
+    print(f"7. per case, profile {PROFILE}, search {SEARCH or 'default'}, "
+          f"{n_configurations * n_drives} cases, best of {repeat}, load "
+          f"{os.getloadavg()[0]:.1f}")
+    two = two_mass_plugin_time(n_configurations, n_drives, repeat)
+    print(f"   stoelzner2020 (two-mass)   {two * 1e3:8.2f} ms")
+    for count in (2, 4, 8):
+        cases = plugin_cases(count, n_configurations, n_drives)
+        times = {False: [], True: []}
+        answers = {}
+        nm.evaluate_cases(cases)
+        for _ in range(repeat):
+            for screened in (False, True):
+                nm.SCREENED = screened
+                start = time.process_time()
+                answers[screened] = nm.evaluate_cases(cases)
+                times[screened].append(time.process_time() - start)
+        nm.SCREENED = True
+        before, after = (min(times[k]) / len(cases) for k in (False, True))
+        worst = 0.0
+        for a, b in zip(answers[False], answers[True], strict=True):
+            for x, y in ((a.factors["phi5_structure"], b.factors["phi5_structure"]),
+                         (a.quantities["slewing_ring_torque_nm"],
+                          b.quantities["slewing_ring_torque_nm"])):
+                worst = max(worst, float(np.max(np.abs(y / x - 1))))
+        print(f"   N = {count}: whole range {before * 1e3:8.2f} ms ({before / two:5.2f} × "
+              f"two-mass), screened {after * 1e3:8.2f} ms ({after / two:5.2f} ×), "
+              f"{before / after:4.2f} × faster; largest |ΔΦ5,s|, |ΔT_ring| {worst:.1e}; "
+              f"load {os.getloadavg()[0]:.1f}")
 
 
 def torque_evaluation(n: int, repeat: int) -> None:
