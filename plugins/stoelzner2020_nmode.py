@@ -62,6 +62,15 @@ while a rigorous bound on what their dynamics could add stays below
 each search froze and the bound (``quasi_static_*``), and warn where any is frozen. On a
 rectangular profile a step excites every mode and nothing passes; on a jerk-limited one
 a few modes do (docs/modal-input.md, with the figures).
+
+The continuous t_B searches (x2, x1, the ring and the drive torque) run behind a
+rigorous screen (`loadcheck.dynamics.structure_modes.screened_search`): f(t_B) =
+max_t |…| moves by at most L per second of t_B (L from the modes' velocities under one
+phase of the cycle, `coast_time_lipschitz`), so the parts of [min, max] where f provably
+stays below (1 − `PROMISING`) of a value found are left out, and the search runs on the
+rest. Its grid follows the fastest coupled mode (4 t_B per period), so this is where
+8 modes cost most; the answers are those of the search over the whole range (tested).
+Without J_drive the drive torque is the ring torque and is searched once.
 """
 
 from __future__ import annotations
@@ -91,12 +100,16 @@ from loadcheck.dynamics.structure_modes import (
     STRUCTURE,
     NModeModel,
     QuasiStaticSplit,
+    ScreenedSearch,
     StructureModes,
+    coast_time_lipschitz,
     completeness,
     completeness_warning,
+    cycle_phase_variation,
     cycle_variation,
     first_mode_share,
     quasi_static_split,
+    screened_search,
 )
 
 if TYPE_CHECKING:
@@ -212,6 +225,9 @@ QUANTITIES: dict[str, Column] = {
         "value", "cycle"),
     "phi5_structure_continuous": _column("1", "Φ5,s at the continuous search's worst t_B",
                                          "structure"),
+    "phi5_structure_listed": _column(
+        "1", "Φ5,s at the worst listed t_B alone (the discrete search's; below Φ5,s where "
+        "the continuous search found a worse t_B between the listed ones)", "structure"),
 }
 REDUCTION_QUANTITIES = {
     "phi5_structure_two_mass": _column(
@@ -327,8 +343,34 @@ def evaluate_cases(cases: Sequence[Case]) -> list[ResultBatch | NotApplicable]:
         else:
             by_count.setdefault(len(m[0]), []).append(i)
     for rows in by_count.values():
-        out += _evaluate_group([cases[i] for i in rows], [modes[i] for i in rows])
+        chosen = [cases[i] for i in rows]
+        with _solver_for(chosen, [modes[i] for i in rows]):
+            out += _evaluate_group(chosen, [modes[i] for i in rows])
     return out
+
+
+SEARCHES = 4
+"""Continuous t_B searches per case: x2, x1, the ring and the drive torque."""
+
+
+def _solver_for(cases: Sequence[Case], modes: Sequence[tuple]):
+    """The compiled peak search for the whole group where its searches together reach
+    `loadcheck.dynamics.solver.COMPILED_FROM_EVALUATIONS` (estimated by each search's
+    coarse t_B grid, 4 per period of the fastest structure mode, and the listed t_B): the
+    screen splits a search into many smaller `peak_abs` calls, each of which alone would
+    stay on the numpy path. By the input alone, so the same input takes the same path."""
+    import contextlib
+
+    from loadcheck.dynamics.solver import COMPILED_FROM_EVALUATIONS, compiled_preferred
+
+    work = 0.0
+    for case, (omega, _phi, _gamma) in zip(cases, modes, strict=True):
+        listed = case.crane.analysis.coast_times_s
+        span = max(listed) - min(listed) if case.crane.analysis.coast_time_search == \
+            "continuous" else 0.0
+        work += SEARCHES * (len(listed) + 4 * span * max(omega) / (2 * np.pi))
+    return compiled_preferred() if work >= COMPILED_FROM_EVALUATIONS else (
+        contextlib.nullcontext())
 
 
 def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[ResultBatch]:
@@ -410,11 +452,13 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
         return [_mode_table(structure, shares, r, i)]
 
     extra = {"coast_time_continuous_s": np.full(n, np.nan),
-             "phi5_structure_continuous": np.full(n, np.nan)}
+             "phi5_structure_continuous": np.full(n, np.nan),
+             "phi5_structure_listed": np.full(n, np.nan)}
     c = np.flatnonzero(sweeps.searched)
     extra["coast_time_continuous_s"][c] = sweeps.continuous_coast_time_s[c]
     extra["phi5_structure_continuous"][c] = np.abs(
         sweeps.continuous_q[c, STRUCTURE] / x2_static[c])
+    extra["phi5_structure_listed"][c] = np.abs(sweeps.listed_q[c, STRUCTURE] / x2_static[c])
     quantities["turned_inertia_captured"] = captured
     reduction = _two_mass_reduction(cases, phi_s, structure)
     quantities.update(reduction)
@@ -601,6 +645,8 @@ class _Sweep:
     searched: NDArray[np.bool_]
     continuous_coast_time_s: NDArray[np.float64]
     continuous_q: NDArray[np.float64]
+    listed_q: NDArray[np.float64]
+    """(cases, N + 1): q at t_max of the worst listed t_B alone."""
 
 
 def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[np.float64],
@@ -610,29 +656,116 @@ def _sweep(cases: Sequence[Case], mass: NDArray[np.float64], stiffness: NDArray[
     """The largest |q_dof| over time and t_B: the coast-time sweep on the whole N + 1
     system where no mode is frozen, else on the kept modes with the frozen ones' static
     share (`_frozen_sweeps`), so that q_dof has a direct term in φ̈."""
-    from loadcheck.dynamics.sweep import Worst, coast_time_sweeps
+    from loadcheck.dynamics.sweep import Worst
 
     n, d = load.shape
     coast, q, t_max = np.zeros(n), np.zeros((n, d)), np.zeros(n)
     continuous_found = np.zeros(n, dtype=bool)
     searched = np.zeros(n, dtype=bool)
     c_coast, c_q = np.full(n, np.nan), np.full((n, d), np.nan)
+    listed_q = np.zeros((n, d))
     for rows, kept in split.groups():
         chosen = [cases[i] for i in rows.tolist()]
         if kept is None:
-            found = coast_time_sweeps([c.drive for c in chosen],
-                                      [c.crane.analysis for c in chosen], mass[rows],
-                                      stiffness[rows], load[rows], slowest[rows], dof)
+            found = _screened_sweeps(chosen, mass[rows], stiffness[rows], load[rows],
+                                     slowest[rows], dof)
         else:
             found = _frozen_sweeps(chosen, split, rows, dof, window[rows], extended[rows])
         w = found.worst()
         coast[rows], q[rows], t_max[rows] = w.coast_time_s, w.q, w.t_max_s
+        listed_q[rows] = found.q_m[found.listed_worst_row]
         continuous_found[rows] = w.continuous
         searched[rows] = found.has_continuous
         c = found.continuous_case
         c_coast[rows[c]] = found.continuous_coast_time_s
         c_q[rows[c]] = found.continuous_q
-    return _Sweep(Worst(coast, q, t_max, continuous_found), searched, c_coast, c_q)
+    return _Sweep(Worst(coast, q, t_max, continuous_found), searched, c_coast, c_q, listed_q)
+
+
+SCREENED = True
+"""The continuous t_B search of x2 and x1 runs only where the Lipschitz screen leaves it
+anything to find (`screened_worst_coast_time`; False: on the whole range, the reference)."""
+
+
+def _screened_sweeps(cases: Sequence[Case], mass: NDArray[np.float64],
+                     stiffness: NDArray[np.float64], load: NDArray[np.float64],
+                     slowest: NDArray[np.float64], dof: int) -> CoastTimeSweeps:
+    """The coast-time sweep of q_dof on all coupled modes: the listed t_B by
+    `coast_time_sweeps`, the continuous search by `screened_worst_coast_time` (the same
+    search on the parts of the range a rigorous bound leaves open)."""
+    from dataclasses import replace
+
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.sweep import coast_time_sweeps
+
+    drives = [c.drive for c in cases]
+    analyses = [c.crane.analysis for c in cases]
+    if not SCREENED:
+        return coast_time_sweeps(drives, analyses, mass, stiffness, load, slowest, dof)
+    listed = coast_time_sweeps(drives, _discrete(analyses), mass, stiffness, load, slowest,
+                               dof)
+    low = np.array([min(a.coast_times_s) for a in analyses])
+    high = np.array([max(a.coast_times_s) for a in analyses])
+    wanted = np.array([a.coast_time_search == "continuous" for a in analyses]) & (high > low)
+    n, d = load.shape
+    coast, q, t_max = np.full(n, np.nan), np.full((n, d), np.nan), np.full(n, np.nan)
+    profiles = np.array([c.drive.profile for c in cases])
+    zeta = np.array([a.damping_ratio for a in analyses])
+    owner = np.repeat(np.arange(n), np.diff(listed.starts))
+    for profile in dict.fromkeys(profiles[wanted].tolist()):
+        for z in np.unique(zeta[wanted & (profiles == profile)]).tolist():
+            group = np.flatnonzero(wanted & (profiles == profile) & (zeta == z))
+            position = np.full(n, -1, dtype=np.intp)
+            position[group] = np.arange(group.size)
+            rows = np.flatnonzero(position[owner] >= 0)
+            chosen = [drives[i] for i in group.tolist()]
+            jerk = (np.array([x.jerk_time_s for x in chosen]) if profile == "jerk_limited"
+                    else None)
+            found = _screened_coordinate(
+                modal_system(mass[group], stiffness[group], z), load[group], profile,
+                np.array([x.speed_rad_s for x in chosen]),
+                np.array([x.acceleration_rad_s2 for x in chosen]), jerk, low[group],
+                high[group], dof, listed.window_s[group],
+                np.array([x.braking_rad_s2 for x in chosen]), position[owner[rows]],
+                listed.coast_times_s[rows], np.abs(listed.q_m[rows, dof]))
+            coast[group], (q[group], t_max[group]) = found.coast_time_s, found.kept
+    searched = np.flatnonzero(wanted)
+    return replace(listed, continuous_case=searched.astype(np.intp),
+                   continuous_coast_time_s=coast[searched], continuous_q=q[searched],
+                   continuous_t_max_s=t_max[searched])
+
+
+def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
+                         speed: NDArray[np.float64], accel: NDArray[np.float64],
+                         jerk: NDArray[np.float64] | None, low: NDArray[np.float64],
+                         high: NDArray[np.float64], dof: int, window: NDArray[np.float64],
+                         braking: NDArray[np.float64], listed_case: NDArray[np.intp],
+                         listed_coast: NDArray[np.float64], listed_value: NDArray[np.float64]
+                         ) -> ScreenedSearch:
+    """`worst_coast_time` of q_dof behind the Lipschitz screen (`screened_search`); kept:
+    (q at t_max, t_max)."""
+    from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
+
+    _n, low, high, periods, problem = coast_time_problem(
+        system, load, profile, speed, accel, jerk, low, high, dof, window, braking)
+    weights = np.zeros(load.shape)
+    weights[:, dof] = 1.0
+    lipschitz = coast_time_lipschitz(system, load, weights, cycle_phase_variation(
+        profile, speed, accel, jerk, braking))
+
+    def evaluate(case: NDArray[np.intp], coast: NDArray[np.float64]):
+        peak, value, _slope = problem(case, coast)
+        return value, (peak.q, peak.t_max)
+
+    def search_runs(owner: NDArray[np.intp], a: NDArray[np.float64], b: NDArray[np.float64]):
+        found = worst_coast_time(system.take(owner), load[owner], profile, speed[owner],
+                                 accel[owner], None if jerk is None else jerk[owner], a, b,
+                                 dof, window[owner], deceleration_rad_s2=braking[owner])
+        return (found.coast_time_s, np.abs(found.peak.value),
+                (found.peak.q, found.peak.t_max))
+
+    return screened_search(evaluate, search_runs, low, high, periods, lipschitz, listed_case,
+                           listed_coast, listed_value)
 
 
 def _frozen_sweeps(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],
@@ -761,8 +894,6 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
     each its largest magnitude over time and coast time with its t_B and time
     (`loadcheck.dynamics.combination`); on the kept coupled modes with the frozen ones'
     static share where the split froze any."""
-    from loadcheck.dynamics.combination import combination_sweeps
-
     n = len(cases)
     on_state, direct = model.torque_coefficients(j_s)
     j_drive = np.array([c.crane.masses.drive_inertia_kg_m2 for c in cases])
@@ -775,9 +906,13 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
         else:
             m, k, b = split.reduced(rows)
             w, c = split.output(rows, on_state[rows], direct[rows])
-        found = combination_sweeps([x.drive for x in chosen],
-                                   [x.crane.analysis for x in chosen], m, k, b, w,
-                                   {"ring": c, "drive": c + j_drive[rows]}, window_s[rows])
+        # without J_drive the drive torque is the ring torque: searched once
+        weights = ({"ring": c} if not np.any(j_drive[rows]) else
+                   {"ring": c, "drive": c + j_drive[rows]})
+        found = _screened_combinations([x.drive for x in chosen],
+                                       [x.crane.analysis for x in chosen], m, k, b, w,
+                                       weights, window_s[rows])
+        found.setdefault("drive", found["ring"])
         for name in ("ring", "drive"):
             for part in names:
                 out[name][part][rows] = getattr(found[name], part)
@@ -787,6 +922,94 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
             "t_ring_torque_s": ring["t_max"], "drive_torque_nm": drive["value"],
             "coast_time_drive_torque_s": drive["coast_time_s"],
             "t_drive_torque_s": drive["t_max"]}
+
+
+def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[np.float64],
+                           stiffness: NDArray[np.float64], load: NDArray[np.float64],
+                           weights: NDArray[np.float64],
+                           excitation_weights: dict[str, NDArray[np.float64]],
+                           window: NDArray[np.float64]) -> dict:
+    """`combination_sweeps` (the largest |w·q + c·φ̈| over time and t_B, per named c) with
+    the continuous t_B search behind the Lipschitz screen (`screened_search`): the listed
+    t_B evaluated exactly, the search on the runs of t_B the screen leaves open."""
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.coast_time import earliest_top_rows
+    from loadcheck.dynamics.combination import (
+        CombinationSweep,
+        SlewingCycles,
+        combination_problem,
+        combination_sweep,
+        combination_sweeps,
+    )
+
+    if not SCREENED:
+        return combination_sweeps(drives, analyses, mass, stiffness, load, weights,
+                                  excitation_weights, window)
+    n = len(drives)
+    out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
+           for name in excitation_weights}
+    groups: dict[tuple[str, float], list[int]] = {}
+    for i, (drive, analysis) in enumerate(zip(drives, analyses, strict=True)):
+        groups.setdefault((drive.profile, float(analysis.damping_ratio)), []).append(i)
+    for (profile, zeta), members in groups.items():
+        idx = np.array(members, dtype=np.intp)
+        chosen = [drives[i] for i in members]
+        speed = np.array([d.speed_rad_s for d in chosen])
+        accel = np.array([d.acceleration_rad_s2 for d in chosen])
+        jerk = (np.array([d.jerk_time_s for d in chosen]) if profile == "jerk_limited"
+                else None)
+        braking = np.array([d.braking_rad_s2 for d in chosen])
+        cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+        system = modal_system(mass[idx], stiffness[idx], zeta)
+        b, w, t_end = load[idx], weights[idx], window[idx]
+        listed = [np.asarray(analyses[i].coast_times_s, dtype=float) for i in members]
+        low = np.array([t.min() for t in listed])
+        high = np.array([t.max() for t in listed])
+        wanted = np.array([analyses[i].coast_time_search == "continuous"
+                           for i in members]) & (high > low)
+        listed_case = np.repeat(np.arange(idx.size), [t.size for t in listed])
+        listed_coast = np.concatenate(listed)
+        omega = np.max(system.natural_frequencies_rad_s, axis=1)
+        periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+        lipschitz = coast_time_lipschitz(system, b, w, cycle_phase_variation(
+            profile, speed, accel, jerk, braking))
+        for name, weight in excitation_weights.items():
+            c = np.asarray(weight, dtype=float)[idx]
+            problem = combination_problem(system, b, cycles, w, c, t_end)
+            at_listed, magnitude, _slope = problem(listed_case, listed_coast)
+            row = earliest_top_rows(listed_case, listed_coast, magnitude, idx.size)
+            value = at_listed.value[row].copy()
+            coast = listed_coast[row].copy()
+            t_max = at_listed.t_max[row].copy()
+            if np.any(wanted):
+                sub = np.flatnonzero(wanted)
+                position = np.full(idx.size, -1, dtype=np.intp)
+                position[sub] = np.arange(sub.size)
+                on = position[listed_case] >= 0
+
+                def evaluate(case, t_b, sub=sub, problem=problem):
+                    found, size, _ = problem(sub[case], t_b)
+                    return size, (found.value, found.t_max)
+
+                def search_runs(owner, a, b_, sub=sub, c=c, system=system, b=b,
+                                cycles=cycles, w=w, t_end=t_end):
+                    k = sub[owner]
+                    found = combination_sweep(system.take(k), b[k], cycles.take(k), w[k],
+                                              c[k], t_end[k],
+                                              [np.array([x, y]) for x, y in zip(a, b_,
+                                                                                 strict=True)],
+                                              True)
+                    return found.coast_time_s, np.abs(found.value), (found.value, found.t_max)
+
+                top = screened_search(evaluate, search_runs, low[sub], high[sub],
+                                      periods[sub], lipschitz[sub],
+                                      position[listed_case[on]], listed_coast[on],
+                                      magnitude[on])
+                coast[sub] = top.coast_time_s
+                value[sub], t_max[sub] = top.kept
+            out[name].value[idx], out[name].coast_time_s[idx] = value, coast
+            out[name].t_max[idx] = t_max
+    return out
 
 
 def _mode_table(structure: StructureModes, shares: NDArray[np.float64],

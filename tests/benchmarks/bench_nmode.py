@@ -11,7 +11,10 @@
 2. The same through the plugin (`stoelzner2020-nmode`: two sweeps, x2 and the load's own
    peak, with the two-mass comparison) per case × 11 t_B.
 3. ``--range``: a 10,000-case working range (configuration × drive) with 8 modes through
-   the plugin over 11 values of t_B (target ≤ 30 s).
+   the plugin over 11 values of t_B (target ≤ 30 s): wall and CPU time, peak RSS, the
+   solver path of the evaluations (``LOADCHECK_SOLVER`` forces one), ``--range-profile
+   FILE`` cProfile statistics; ``--range-configurations`` (× 5 drives) another size.
+   ``--write-range FILE`` writes that crane as JSON for a whole ``loadcheck run``.
 4. ``--truncate``: what entering the high modes quasi-statically could gain at most: the
    8-mode cases with only their lowest 6, 4, 3 modes kept dynamic (the others dropped, no
    static share added), time per case and the largest change of Φ5,s against all 8.
@@ -102,6 +105,14 @@ def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2
     from loadcheck.descriptors import Case
     from loadcheck.validation import validate_crane
 
+    data = crane_data(count, n_configurations, n_drives, seed, keep)
+    crane = validate_crane(data, "bench.json")
+    return [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
+
+
+def crane_data(count: int, n_configurations: int, n_drives: int, seed: int = 2,
+               keep: int | None = None) -> dict:
+    """The JSON crane definition of `plugin_cases` (``--write-range`` writes it)."""
     rng = np.random.default_rng(seed)
     radius = rng.uniform(10.0, 75.0, n_configurations)
     modes = random_modes(rng, n_configurations, count, radius)
@@ -126,8 +137,7 @@ def plugin_cases(count: int, n_configurations: int, n_drives: int, seed: int = 2
                      **({"coast_time_search": SEARCH} if SEARCH else {})},
         "design": {"phi5_assumed": 1.5},
     }
-    crane = validate_crane(data, "bench.json")
-    return [Case(crane, c, d) for c in configurations_of(crane) for d in crane.drives]
+    return data
 
 
 def plugin_time(count: int, n_configurations: int, n_drives: int, repeat: int) -> float:
@@ -167,11 +177,26 @@ def main() -> None:
                         help="run one of parts 1-2 only (none: neither)")
     parser.add_argument("--before-after", action="store_true",
                         help="per case with and without the quasi-static high modes")
+    parser.add_argument("--screen-before-after", action="store_true",
+                        help="per case with the continuous t_B searches over the whole "
+                             "range (before) and behind the Lipschitz screen (after)")
     parser.add_argument("--torque-evaluation", action="store_true",
                         help="per evaluation of the torque peak, all modes and kept ones")
     parser.add_argument("--profile", choices=["rectangular", "jerk_limited"],
                         default="rectangular")
+    parser.add_argument("--range-configurations", type=int, default=2000,
+                        help="configurations of --range (× 5 drives; 2000: 10,000 cases)")
+    parser.add_argument("--range-profile", metavar="FILE",
+                        help="with --range: write cProfile statistics of the run to FILE")
+    parser.add_argument("--write-range", metavar="FILE",
+                        help="write the --range crane (JSON) to FILE for a whole CLI run")
     args = parser.parse_args()
+    if args.write_range:
+        import json
+
+        with open(args.write_range, "w", encoding="utf-8") as out:
+            json.dump(crane_data(8, args.range_configurations, 5), out)
+        return
     global SEARCH, PROFILE
     SEARCH = args.search
     PROFILE = args.profile
@@ -197,16 +222,44 @@ def main() -> None:
         truncate(configurations, drives, repeat)
     if args.before_after:
         before_after(configurations, drives, repeat)
+    if args.screen_before_after:
+        screen_before_after(configurations, drives, repeat)
     if args.torque_evaluation:
         torque_evaluation(n, repeat)
     if args.range:
-        cases = plugin_cases(8, 2000, 5)
-        from loadcheck.plugins import stoelzner2020_nmode as nm
+        working_range(args.range_configurations, args.range_profile)
 
-        start = time.process_time()
-        nm.evaluate_cases(cases)
-        print(f"3. {len(cases)} cases with 8 modes through stoelzner2020-nmode: "
-              f"{time.process_time() - start:.1f} s")
+
+def working_range(n_configurations: int, profile_to: str | None) -> None:
+    """One run of `n_configurations` × 5 drives with 8 modes through the plugin: wall and
+    CPU time, peak RSS of the process, and which solver path computed the evaluations
+    (`loadcheck.dynamics.solver`; ``LOADCHECK_SOLVER`` forces one)."""
+    import resource
+
+    from loadcheck.plugins import stoelzner2020_nmode as nm
+
+    from loadcheck.dynamics import solver
+
+    cases = plugin_cases(8, n_configurations, 5)
+    before = solver.evaluations_by_path()
+    profiler = None
+    if profile_to:
+        import cProfile
+
+        profiler = cProfile.Profile()
+        profiler.enable()
+    wall, cpu = time.perf_counter(), time.process_time()
+    nm.evaluate_cases(cases)
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    if profiler is not None:
+        profiler.disable()
+        profiler.dump_stats(profile_to)
+    used = {k: v - before.get(k, 0) for k, v in solver.evaluations_by_path().items()}
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    load = os.getloadavg()[0]
+    print(f"3. {len(cases)} cases with 8 modes through stoelzner2020-nmode (profile "
+          f"{PROFILE}, search {SEARCH or 'default'}): wall {wall:.1f} s, CPU {cpu:.1f} s, "
+          f"peak RSS {rss:.0f} MiB, evaluations by path {used}, load {load:.1f}")
 
 
 def before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
@@ -233,6 +286,42 @@ def before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
         if count == 8:
             print(f"   10,000 cases × 8 modes: before {before * 1e4:7.0f} s, after "
                   f"{after * 1e4:7.0f} s (target 30 s)")
+
+
+def screen_before_after(n_configurations: int, n_drives: int, repeat: int) -> None:
+    """Per case through the plugin, the continuous t_B searches over the whole range
+    (``SCREENED = False``) and behind the Lipschitz screen (the default), interleaved,
+    beside stoelzner2020; the largest difference of Φ5,s and the ring torque."""
+    from loadcheck.plugins import stoelzner2020_nmode as nm
+
+    print(f"7. per case, profile {PROFILE}, search {SEARCH or 'default'}, "
+          f"{n_configurations * n_drives} cases, best of {repeat}, load "
+          f"{os.getloadavg()[0]:.1f}")
+    two = two_mass_plugin_time(n_configurations, n_drives, repeat)
+    print(f"   stoelzner2020 (two-mass)   {two * 1e3:8.2f} ms")
+    for count in (2, 4, 8):
+        cases = plugin_cases(count, n_configurations, n_drives)
+        times = {False: [], True: []}
+        answers = {}
+        nm.evaluate_cases(cases)
+        for _ in range(repeat):
+            for screened in (False, True):
+                nm.SCREENED = screened
+                start = time.process_time()
+                answers[screened] = nm.evaluate_cases(cases)
+                times[screened].append(time.process_time() - start)
+        nm.SCREENED = True
+        before, after = (min(times[k]) / len(cases) for k in (False, True))
+        worst = 0.0
+        for a, b in zip(answers[False], answers[True], strict=True):
+            for x, y in ((a.factors["phi5_structure"], b.factors["phi5_structure"]),
+                         (a.quantities["slewing_ring_torque_nm"],
+                          b.quantities["slewing_ring_torque_nm"])):
+                worst = max(worst, float(np.max(np.abs(y / x - 1))))
+        print(f"   N = {count}: whole range {before * 1e3:8.2f} ms ({before / two:5.2f} × "
+              f"two-mass), screened {after * 1e3:8.2f} ms ({after / two:5.2f} ×), "
+              f"{before / after:4.2f} × faster; largest |ΔΦ5,s|, |ΔT_ring| {worst:.1e}; "
+              f"load {os.getloadavg()[0]:.1f}")
 
 
 def torque_evaluation(n: int, repeat: int) -> None:
