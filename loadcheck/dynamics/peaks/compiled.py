@@ -9,6 +9,7 @@ machine) and says so.
 
 from __future__ import annotations
 
+import hashlib
 import importlib.abc
 import os
 import sys
@@ -48,8 +49,12 @@ def _kernel() -> ModuleType:
 
     if folder.name != "__pycache__":
         numba.core.config.CACHE_DIR = str(folder)  # numba may have been imported before
-    from loadcheck.dynamics.peaks import kernel
+    from loadcheck.dynamics.peaks import kernel, tuning
 
+    try:
+        drop_stale(Path(kernel.search_batch._cache._cache_path), Path(tuning.__file__))
+    except AttributeError:  # numba's internals moved: its own source check only
+        pass
     if not _cached(kernel):
         solver.notify_compiling(COMPILING)
     _prepare_numba()
@@ -86,6 +91,39 @@ class _NoScipyLinalg(importlib.abc.MetaPathFinder):
         if fullname == "scipy.linalg" or fullname.startswith("scipy.linalg."):
             raise ImportError(f"{fullname} is not imported while numba loads (loadcheck)")
         return None
+
+
+CONSTANTS_STAMP = "kernel-constants.sha256"
+"""In the kernel's cache folder: the hash of the constants module it was compiled with."""
+
+
+def drop_stale(folder: Path, constants: Path) -> bool:
+    """Remove the kernel's cached machine code if it was compiled with other constants.
+
+    numba checks a cached function against its own source file only, but the kernel
+    compiles the constants of `loadcheck.dynamics.peaks.tuning` into its code: after an
+    edit of that module alone (an editable install) the old code would run on. The hash of
+    the constants module is kept beside the cache; where it differs or is missing, the
+    kernel's index and data files there are removed (compiled again at the first call) and
+    the new hash written. A folder that cannot be written is left as it is. True where
+    something was removed."""
+    digest = hashlib.sha256(constants.read_bytes()).hexdigest()
+    stamp = folder / CONSTANTS_STAMP
+    try:
+        if stamp.read_text("ascii").strip() == digest:
+            return False
+    except OSError:
+        pass  # no stamp yet: a cache from before it, or none
+    removed = False
+    try:
+        for path in [*folder.glob("kernel.*.nbi"), *folder.glob("kernel.*.nbc")]:
+            path.unlink()
+            removed = True
+        folder.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(digest + "\n", "ascii")
+    except OSError:
+        return removed
+    return removed
 
 
 def _cached(kernel: ModuleType) -> bool:

@@ -373,3 +373,29 @@ print("whole")
                           timeout=600)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().endswith("whole")
+
+
+def test_cached_code_of_other_constants_is_dropped(tmp_path):
+    """The kernel's cache is keyed by its constants module too: code compiled with other
+    constants is removed (compiled again), code of the same constants and other files
+    stay."""
+    from loadcheck.dynamics.peaks.compiled import CONSTANTS_STAMP, drop_stale
+
+    constants = tmp_path / "tuning.py"
+    constants.write_text("POINTS_PER_PERIOD = 16\n")
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    old = [cache / "kernel._grid-626.py311.nbi", cache / "kernel._grid-626.py311.1.nbc"]
+    other = cache / "elsewhere._f-1.py311.nbi"
+    for path in [*old, other]:
+        path.write_bytes(b"x")
+    assert drop_stale(cache, constants)  # no stamp: compiled before it was kept
+    assert not any(p.exists() for p in old) and other.exists()
+    assert (cache / CONSTANTS_STAMP).exists()
+    for path in old:  # compiled anew with these constants
+        path.write_bytes(b"y")
+    assert not drop_stale(cache, constants)
+    assert all(p.exists() for p in old)
+    constants.write_text("POINTS_PER_PERIOD = 12\n")  # an edit of the constants alone
+    assert drop_stale(cache, constants)
+    assert not any(p.exists() for p in old) and other.exists()
