@@ -10,9 +10,7 @@ machine) and says so.
 from __future__ import annotations
 
 import hashlib
-import importlib.abc
 import os
-import sys
 from functools import cache
 from pathlib import Path
 from types import ModuleType
@@ -57,40 +55,7 @@ def _kernel() -> ModuleType:
         pass
     if not _cached(kernel):
         solver.notify_compiling(COMPILING)
-    _prepare_numba()
     return kernel
-
-
-def _prepare_numba() -> None:
-    """Load numba's compiler registries now, without importing scipy.linalg for them.
-
-    numba loads them at the first call of any compiled function, cached or not, and its
-    array functions then import scipy.linalg only to learn whether BLAS is there for
-    ``np.dot`` (0.15–0.65 s measured, the largest part of the first call's cost where
-    scipy is installed; loadcheck needs scipy only for its tests). The search calls no
-    BLAS, so scipy is kept out while they load: numba then takes ``np.dot`` of vectors as
-    without scipy (its own loop) in functions compiled later in this process; linear
-    algebra (``np.linalg``) still imports scipy when it is compiled. Where scipy.linalg
-    is imported already, nothing is saved and nothing changes."""
-    if "scipy.linalg" in sys.modules:
-        return
-    blocker = _NoScipyLinalg()
-    sys.meta_path.insert(0, blocker)
-    try:
-        from numba.core.registry import cpu_target
-
-        cpu_target.target_context.refresh()
-    finally:
-        sys.meta_path.remove(blocker)
-
-
-class _NoScipyLinalg(importlib.abc.MetaPathFinder):
-    """An import finder that refuses scipy.linalg (`_prepare_numba`)."""
-
-    def find_spec(self, fullname: str, path: object = None, target: object = None) -> None:
-        if fullname == "scipy.linalg" or fullname.startswith("scipy.linalg."):
-            raise ImportError(f"{fullname} is not imported while numba loads (loadcheck)")
-        return None
 
 
 CONSTANTS_STAMP = "kernel-constants.sha256"

@@ -346,35 +346,6 @@ def test_jumped_combinations_with_a_rigid_body_mode_agree(monkeypatch):
                                                rng.uniform(5.0, 60.0, n)))
 
 
-def test_loading_the_search_leaves_scipy_and_numba_whole():
-    """`compiled._prepare_numba` keeps scipy.linalg out while numba loads its registries:
-    afterwards, in the same process, scipy.linalg imports and works, and numba still
-    compiles linear algebra (which imports scipy.linalg's BLAS itself)."""
-    import subprocess
-    import sys
-
-    script = """
-import sys
-import numpy as np
-from loadcheck.dynamics.peaks import compiled
-assert "scipy.linalg" not in sys.modules
-compiled._kernel()
-assert "scipy.linalg" not in sys.modules
-import numba
-import scipy.linalg
-a = np.array([[4.0, 1.0], [1.0, 3.0]])
-assert np.allclose(scipy.linalg.eigh(a)[0], np.linalg.eigvalsh(a))
-solve = numba.njit(lambda m, b: np.linalg.solve(m, b) + np.dot(m, b))
-b = np.array([1.0, 2.0])
-assert np.allclose(solve(a, b), np.linalg.solve(a, b) + a @ b)
-print("whole")
-"""
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          timeout=600)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.strip().endswith("whole")
-
-
 def test_cached_code_of_other_constants_is_dropped(tmp_path):
     """The kernel's cache is keyed by its constants module too: code compiled with other
     constants is removed (compiled again), code of the same constants and other files
