@@ -69,7 +69,8 @@ max_t |…| moves by at most L per second of t_B (L from the modes' velocities u
 phase of the cycle, `coast_time_lipschitz`), so the parts of [min, max] where f provably
 stays below (1 − `PROMISING`) of a value found are left out, and the search runs on the
 rest. Its grid follows the fastest coupled mode (4 t_B per period), so this is where
-8 modes cost most; the answers are those of the search over the whole range (tested).
+8 modes cost most; nothing left out can hold the worst t_B, and the answers agree with
+the search over the whole range to that search's resolution (tested).
 Without J_drive the drive torque is the ring torque and is searched once.
 """
 

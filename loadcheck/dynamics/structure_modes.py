@@ -653,7 +653,11 @@ def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
     ω²·ξ = g·s(t) from rest gives ξ̇ = g·∫ e^{−ζωu}·sin(ω_d·u)/ω_d ds(t − u), so |ξ̇| ≤
     |g|·V/ω_d (V the phase's total variation, ω_d = ω·√(1 − ζ²)): L = Σ_j |(w·Φ)_j·g_j|·
     V/ω_d,j with ``variation`` V = max(V_a, V_d) (n,). Infinite where a rigid mode enters
-    (no bound: nothing is screened out)."""
+    (no bound: nothing is screened out).
+
+    Holds only for f of this form: weights on q and φ̈, none on q̇ or q̈ (those would need
+    a bound on q̈, which jumps with φ̈), and a window that holds the braking phase and its
+    settling for every t_B searched (the sweep's window is sized by the largest t_B)."""
     omega = system.natural_frequencies_rad_s
     g = system.participation(load)
     damped = omega * np.sqrt(1.0 - system.damping_ratio**2)
@@ -700,8 +704,10 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
     parts of [low, high] where f can come within `PROMISING` of the best value, by a
     rigorous bound: every part left out provably stays below (1 − PROMISING) times a
-    value found, where the search itself refines nothing either. Exact, not an
-    approximation.
+    value found, where the search itself refines nothing either. Nothing left out can
+    hold the worst t_B; inside the runs it is the same grid-and-refine search as on the
+    whole range, so the two agree to that search's resolution (either may find a narrow
+    branch the other's grid steps over), not bit for bit.
 
     f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
     (f(a) + f(b) + L·(b − a))/2. From the listed t_B (``listed_*``: case, t_B, f there,
@@ -794,7 +800,9 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         else:
             for target, part in zip(out_kept, kept, strict=True):
                 target[k] = part
-    assert out_kept is not None  # every case with a range has a run (f is continuous)
+    if out_kept is None:  # every case with a range has a run (f is continuous)
+        raise RuntimeError("screened t_B search: no run was searched (a screen without "
+                           "open intervals; please report this input)")
     return ScreenedSearch(out_coast, out_value, out_kept, evaluations, fraction)
 
 

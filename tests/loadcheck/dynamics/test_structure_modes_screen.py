@@ -66,11 +66,13 @@ def test_f_moves_no_faster_than_the_bound(profile, zeta):
         assert np.max(worst / bound) > 0.2  # and not vacuous: near the steepest slope
 
 
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
-def test_screened_search_finds_what_the_whole_range_gives(profile):
+def test_screened_search_finds_what_the_whole_range_gives(profile, zeta):
     """The worst t_B of x2 and of a combination, screened and over the whole range: the
-    same value (1e-9) at the same t_B (the searches' tolerance), never below it."""
-    rng, system, load, speed, accel, braking, jerk, window = _setting(5, profile, 0.0, 4)
+    same value (1e-9) at the same t_B (the searches' tolerance), never below it; undamped
+    and damped."""
+    rng, system, load, speed, accel, braking, jerk, window = _setting(5, profile, zeta, 4)
     listed = np.linspace(LOW, HIGH, 7)
     listed_case = np.repeat(np.arange(CASES), listed.size)
     listed_coast = np.tile(listed, CASES)
