@@ -546,10 +546,13 @@ class CycleTables:
 
     @property
     def usable(self) -> bool:
-        """No rigid-body mode, and a that ends at rest (the superposition's premise)."""
-        a = self.accelerating
+        """No rigid-body mode, a that ends at rest (u_a is free vibration after it, its
+        polynomial part zero) and d that starts at its first knot 0 (`table` rotates u_a
+        from t_a to D + t_j by the coast and t_j): the superposition's premises."""
+        a, d = self.accelerating, self.braking
         return (self.u_a.degree < 3 and self.u_d.degree < 3
-                and bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0)))
+                and bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0))
+                and bool(np.all(d.t_knots[:, 0] == 0)))
 
     def excitation(self, case: np.ndarray, coast: FloatArray) -> Excitation:
         """φ̈ of rows (case, t_B), as `slewing_acceleration` builds it."""
