@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from loadcheck import engine, tuning
+from loadcheck import engine, hookimpl, tuning
 from loadcheck.cli import main
 from loadcheck.crane import CraneDefinition
-from loadcheck.descriptors import LoadedInput
+from loadcheck.descriptors import Column, LoadedInput, MethodDescriptor, MethodResult
 from loadcheck.dynamics import Excitation, acceleration_phase, modal_system, peak_abs
 from loadcheck.inputs import read_input
 from loadcheck.plugin_manager import load_plugins
@@ -474,3 +474,69 @@ def test_tune_names_the_monotonicity_assumption_on_the_command_line(example_data
     (drive,) = json.loads(out.read_text(encoding="utf-8"))["drives"]
     assert drive["acceleration_time_search"]["strategy"] == "galloping and bisection"
     assert drive["acceleration_time_search"]["minimality"] == "assumed"
+
+
+ISLAND_ID = "island:2031"
+ISLAND_S = (3.0, 3.3)
+"""The fake method's t_a of a feasible island below an infeasible stretch."""
+FEASIBLE_FROM_S = 4.5
+STATED_S = 1.0
+"""The drive's own t_a (ω/ω̇ as the input states it)."""
+
+
+class _IslandPlugin:
+    """A method whose feasibility is NOT monotone in t_a: on the static basis of the stated
+    ω̇ its factor is 1.2 (within a target 1.5) on the island of t_a in ISLAND_S and from
+    FEASIBLE_FROM_S on, 2.0 elsewhere; the same at every t_B and t_j, so that a drive's
+    answer is its shortest feasible t_a alone."""
+
+    @hookimpl
+    def loadcheck_register_methods(self, register) -> None:
+        source = "a test double"
+        register(MethodDescriptor(
+            id=ISLAND_ID, standard="Island", edition="2031",
+            title="feasibility with an island in t_a (a test double)", clauses=("§1",),
+            evaluate=self.evaluate, source_document=source,
+            factors={"phi_island": Column("1", "made-up factor", source_document=source,
+                                          clause="§1"),
+                     "phi_c": Column("1", "on centrifugal forces", source_document=source,
+                                     clause="§2")},
+            roles={"structure_inertia": "phi_island", "load_inertia": "phi_island",
+                   "centrifugal": "phi_c"},
+            checked=("phi_island",)))
+
+    def evaluate(self, cases):
+        out = []
+        for case in cases:
+            t_a = case.drive.speed_rad_s / case.drive.acceleration_rad_s2
+            feasible = (ISLAND_S[0] - 1e-9 <= t_a <= ISLAND_S[1] + 1e-9
+                        or t_a >= FEASIBLE_FROM_S - 1e-9)
+            checked = 1.2 if feasible else 2.0  # on the static basis of the stated t_a:
+            phi = checked * t_a / STATED_S  # the core scales the factor by a_max / a_basis
+            out.append(MethodResult(case, factors={"phi_island": phi, "phi_c": 1.0}))
+        return out
+
+
+def test_bisection_proves_minimality_where_feasibility_is_not_monotone(example_data):
+    """Galloping and bisection find the long feasible stretch; with the proof they judge
+    the shorter t_a they skipped and return the island's, as the exhaustive search and the
+    default (in order) do; without it, the longer t_a, and say that minimality rests on
+    the assumption."""
+    registry = load_plugins(extra_plugins=[("island", _IslandPlugin())], strict=True)
+    data = _crane_data(example_data, [0], [0])
+    data["drives"] = [{"name": "d", "speed_rad_s": 0.02,
+                       "acceleration_rad_s2": 0.02 / STATED_S}]
+    loaded = _loaded(data)
+    kwargs = {"method_id": ISLAND_ID, "target": 1.5, "check": False}
+    reference = tuning.tune(loaded, registry, acceleration_search="exhaustive", **kwargs)
+    proven = tuning.tune(loaded, registry, acceleration_search="bisection", **kwargs)
+    assumed = tuning.tune(loaded, registry, acceleration_search="bisection",
+                          prove_minimality=False, **kwargs)
+    island = reference.drives[0].needed.acceleration_time_s
+    assert ISLAND_S[0] - 1e-9 <= island <= ISLAND_S[1] + 1e-9  # the exhaustive answer
+    assert _answers(proven) == _answers(reference)
+    assert proven.drives[0].acceleration_search.minimality == "proven"
+    assert _answers(tuning.tune(loaded, registry, **kwargs)) == _answers(reference)  # default
+    longer = assumed.drives[0].needed.acceleration_time_s
+    assert longer >= FEASIBLE_FROM_S - 1e-9  # bisection alone missed the island …
+    assert assumed.drives[0].acceleration_search.minimality == "assumed"  # … and says so
