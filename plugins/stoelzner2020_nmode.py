@@ -937,10 +937,10 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
     from loadcheck.dynamics.coast_time import earliest_top_rows
     from loadcheck.dynamics.combination import (
         CombinationSweep,
-        SlewingCycles,
         combination_problem,
         combination_sweep,
         combination_sweeps,
+        cycle_groups,
     )
 
     if not SCREENED:
@@ -949,18 +949,10 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
     n = len(drives)
     out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
            for name in excitation_weights}
-    groups: dict[tuple[str, float], list[int]] = {}
-    for i, (drive, analysis) in enumerate(zip(drives, analyses, strict=True)):
-        groups.setdefault((drive.profile, float(analysis.damping_ratio)), []).append(i)
-    for (profile, zeta), members in groups.items():
-        idx = np.array(members, dtype=np.intp)
-        chosen = [drives[i] for i in members]
-        speed = np.array([d.speed_rad_s for d in chosen])
-        accel = np.array([d.acceleration_rad_s2 for d in chosen])
-        jerk = (np.array([d.jerk_time_s for d in chosen]) if profile == "jerk_limited"
-                else None)
-        braking = np.array([d.braking_rad_s2 for d in chosen])
-        cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+    for zeta, idx, cycles in cycle_groups(drives, analyses):
+        members = idx.tolist()
+        profile, speed, accel = cycles.profile, cycles.speed_rad_s, cycles.acceleration_rad_s2
+        jerk, braking = cycles.jerk_time_s, cycles.deceleration_rad_s2
         system = modal_system(mass[idx], stiffness[idx], zeta)
         b, w, t_end = load[idx], weights[idx], window[idx]
         listed = [np.asarray(analyses[i].coast_times_s, dtype=float) for i in members]

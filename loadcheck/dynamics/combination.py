@@ -298,6 +298,28 @@ def _slope_at(phase: Excitation, tau: FloatArray) -> FloatArray:
     return np.where(inside, phase.slopes[np.arange(tau.size), np.maximum(k, 0)], 0.0)
 
 
+def cycle_groups(drives: Sequence[SlewingDrive], analyses: Sequence[SweepSettings]
+                 ) -> list[tuple[float, np.ndarray, SlewingCycles]]:
+    """The cases of a batch grouped by (drive profile, damping ratio), in order of first
+    appearance: per group ζ, the cases' indices and their slewing cycles (the braking
+    phase's deceleration where a drive states one, else its acceleration)."""
+    groups: dict[tuple[str, float], list[int]] = {}
+    for i, (drive, analysis) in enumerate(zip(drives, analyses, strict=True)):
+        groups.setdefault((drive.profile, float(analysis.damping_ratio)), []).append(i)
+    out = []
+    for (profile, zeta), rows in groups.items():
+        chosen = [drives[i] for i in rows]
+        cycles = SlewingCycles(
+            profile, np.array([d.speed_rad_s for d in chosen], dtype=float),
+            np.array([d.acceleration_rad_s2 for d in chosen], dtype=float),
+            np.array([d.jerk_time_s for d in chosen], dtype=float)
+            if profile == "jerk_limited" else None,
+            np.array([getattr(d, "deceleration_rad_s2", None) or d.acceleration_rad_s2
+                      for d in chosen], dtype=float))
+        out.append((zeta, np.array(rows, dtype=np.intp), cycles))
+    return out
+
+
 def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepSettings],
                        mass: FloatArray, stiffness: FloatArray, load: FloatArray,
                        weights: FloatArray, excitation_weights: Mapping[str, FloatArray],
@@ -311,23 +333,11 @@ def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepS
     n = len(drives)
     out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
            for name in excitation_weights}
-    groups: dict[tuple[str, float], list[int]] = {}
-    for i, (drive, analysis) in enumerate(zip(drives, analyses, strict=True)):
-        groups.setdefault((drive.profile, float(analysis.damping_ratio)), []).append(i)
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
-    for (profile, zeta), rows in groups.items():
-        idx = np.array(rows, dtype=np.intp)
-        chosen = [drives[i] for i in rows]
-        cycles = SlewingCycles(
-            profile, np.array([d.speed_rad_s for d in chosen], dtype=float),
-            np.array([d.acceleration_rad_s2 for d in chosen], dtype=float),
-            np.array([d.jerk_time_s for d in chosen], dtype=float)
-            if profile == "jerk_limited" else None,
-            np.array([getattr(d, "deceleration_rad_s2", None) or d.acceleration_rad_s2
-                      for d in chosen], dtype=float))
+    for zeta, idx, cycles in cycle_groups(drives, analyses):
         system = modal_system(mass[idx], stiffness[idx], zeta)
-        listed = [analyses[i].coast_times_s for i in rows]
-        searched = np.array([analyses[i].coast_time_search == "continuous" for i in rows])
+        listed = [analyses[i].coast_times_s for i in idx]
+        searched = np.array([analyses[i].coast_time_search == "continuous" for i in idx])
         for name, weight in excitation_weights.items():
             found = combination_sweep(system, load[idx], cycles, weights[idx],
                                       np.asarray(weight, dtype=float)[idx], window[idx],
