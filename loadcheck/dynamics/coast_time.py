@@ -308,7 +308,12 @@ class _Points:
                root: bool | np.ndarray = False) -> None:
         """New points, each inside the interval that starts at row ``after`` (rows of
         the points before this insertion, one new point per interval at most): the
-        order stays (case, t_B) ascending, a new point after old ones of equal t_B."""
+        order stays (case, t_B) ascending, a new point after old ones of equal t_B. A
+        point before its interval's start would break the order: refused (an internal
+        error, never a result out of order)."""
+        if np.any((self.case[after] != case) | (self.coast[after] > coast)):
+            raise RuntimeError("t_B search: a new point lies before the interval it was "
+                               "computed for (please report this input)")
         position = after + 1
         # a new t_B equal to the interval's right end (rounding) goes after it, as a
         # stable sort on (case, t_B) would put it

@@ -227,6 +227,18 @@ def test_points_inserted_at_their_interval_are_ordered_as_a_stable_sort_orders_t
         assert np.array_equal(points.best, best)
 
 
+def test_a_point_before_its_interval_is_refused():
+    """An insertion that would break the (case, t_B) order is an error, not a silent
+    misorder."""
+    from loadcheck.dynamics.coast_time import _Points
+
+    case, coast = np.array([0, 0, 0]), np.array([0.0, 2.0, 4.0])
+    points = _Points(case, coast, np.ones(3), np.zeros(3), (np.zeros((3, 1)),), 1)
+    with pytest.raises(RuntimeError, match="before the interval"):
+        points.insert(np.array([1]), np.array([0]), np.array([1.5]), np.ones(1),
+                      np.zeros(1), (np.zeros((1, 1)),))
+
+
 @pytest.mark.parametrize(("profile", "zeta", "braking_ratio"),
                          [("rectangular", 0.0, 1.0), ("jerk_limited", 0.0, 1.0),
                           ("rectangular", 0.05, 1.3), ("jerk_limited", 0.03, 0.8)])
