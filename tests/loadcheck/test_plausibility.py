@@ -38,6 +38,18 @@ def _run(registry, write_json, data: dict[str, Any], name: str = "crane.json",
                       method_ids=[METHOD, "iso8686-3:2018"])
 
 
+def _moved_runs(registry, write_json, data: dict[str, Any]) -> list[float]:
+    """The governing utilisation of four independent runs, ω1 and ω2 each moved by ±2 %."""
+    moved = []
+    for field in ("omega1_rad_s", "omega2_rad_s"):
+        for sign in (-1, 1):
+            changed = copy.deepcopy(data)
+            changed["configurations"][0][field] *= 1 + sign * 0.02
+            moved.append(_governing(_run(registry, write_json, changed,
+                                         f"{field}{sign}.json")))
+    return moved
+
+
 def _governing(summary: LoadSummary) -> float:
     values = [v for v in summary.method_results(METHOD).governing_value if v is not None]
     return max(values) / summary.crane.design.phi5_assumed
@@ -49,12 +61,7 @@ def test_moved_frequencies_are_recomputed_as_an_independent_run_gives_them(
     [record] = [r for r in summary.frequency_sensitivity if r.method == METHOD]
     assert record.uncertainty == pytest.approx(0.02)
     assert record.utilisation == pytest.approx(_governing(summary))
-    moved = []
-    for field in ("omega1_rad_s", "omega2_rad_s"):
-        for sign in (-1, 1):
-            data = copy.deepcopy(two_mass_data)
-            data["configurations"][0][field] *= 1 + sign * 0.02
-            moved.append(_governing(_run(registry, write_json, data, f"{field}{sign}.json")))
+    moved = _moved_runs(registry, write_json, two_mass_data)
     assert record.utilisation_low == pytest.approx(min([*moved, record.utilisation]))
     assert record.utilisation_high == pytest.approx(max([*moved, record.utilisation]))
     assert record.spread == pytest.approx(
@@ -148,12 +155,7 @@ def test_the_reruns_ask_for_the_checked_factors_alone_and_get_the_full_runs_valu
     assert sum(torque_cases) == drives
     monkeypatch.undo()
     [record] = [r for r in summary.frequency_sensitivity if r.method == METHOD]
-    moved = []
-    for field in ("omega1_rad_s", "omega2_rad_s"):
-        for sign in (-1, 1):
-            data = copy.deepcopy(two_mass_data)
-            data["configurations"][0][field] *= 1 + sign * 0.02
-            moved.append(_governing(_run(registry, write_json, data, f"{field}{sign}.json")))
+    moved = _moved_runs(registry, write_json, two_mass_data)
     assert record.utilisation_low == pytest.approx(min([*moved, record.utilisation]),
                                                    rel=1e-10)
     assert record.utilisation_high == pytest.approx(max([*moved, record.utilisation]),

@@ -98,6 +98,20 @@ def test_systems_of_more_degrees_of_freedom_agree(n_dof, profile, zeta, monkeypa
         assert_same(*both(monkeypatch, system, load, s, dof, 60.0))
 
 
+def _fem1001(rng, get, n: int, zeta: float):
+    """The FEM 1.001 model of ``n`` random cases: m2 driven, the rope (k1 = m1·g/l) to m1,
+    no spring to ground (a rigid-body mode); its modal system, load vector and k1."""
+    m1, m2 = get("load_kg"), rng.uniform(2e4, 4e5, n)
+    k1 = m1 * 9.81 / get("rope_length_m")
+    mass = np.zeros((n, 2, 2))
+    mass[:, 0, 0], mass[:, 1, 1] = m1, m2
+    stiffness = np.zeros((n, 2, 2))
+    stiffness[:, 0, 0] = stiffness[:, 1, 1] = k1
+    stiffness[:, 0, 1] = stiffness[:, 1, 0] = -k1
+    load = np.stack([np.zeros(n), (m1 + m2) * get("radius_m")], axis=1)
+    return modal_system(mass, stiffness, zeta), load, k1
+
+
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
 def test_a_rigid_body_mode_agrees(profile, zeta, monkeypatch):
@@ -106,15 +120,7 @@ def test_a_rigid_body_mode_agrees(profile, zeta, monkeypatch):
     rng = np.random.default_rng(31 + len(profile) + int(100 * zeta))
     n = N_CASES // 3
     _, get, s = excitations(rng, n, profile)
-    m1, m2 = get("load_kg"), rng.uniform(2e4, 4e5, n)
-    k1 = m1 * 9.81 / get("rope_length_m")
-    mass = np.zeros((n, 2, 2))
-    mass[:, 0, 0], mass[:, 1, 1] = m1, m2
-    stiffness = np.zeros((n, 2, 2))
-    stiffness[:, 0, 0] = stiffness[:, 1, 1] = k1
-    stiffness[:, 0, 1] = stiffness[:, 1, 0] = -k1
-    system = modal_system(mass, stiffness, zeta)
-    load = np.stack([np.zeros(n), (m1 + m2) * get("radius_m")], axis=1)
+    system, load, _ = _fem1001(rng, get, n, zeta)
     for dof in (0, 1):
         assert_same(*both(monkeypatch, system, load, s, dof, rng.uniform(5.0, 60.0, n)))
 
@@ -331,15 +337,7 @@ def test_jumped_combinations_with_a_rigid_body_mode_agree(monkeypatch):
     rng = np.random.default_rng(6401)
     n = N_CASES // 2
     _, get, s = excitations(rng, n, "rectangular")
-    m1, m2 = get("load_kg"), rng.uniform(2e4, 4e5, n)
-    k1 = m1 * 9.81 / get("rope_length_m")
-    mass = np.zeros((n, 2, 2))
-    mass[:, 0, 0], mass[:, 1, 1] = m1, m2
-    stiffness = np.zeros((n, 2, 2))
-    stiffness[:, 0, 0] = stiffness[:, 1, 1] = k1
-    stiffness[:, 0, 1] = stiffness[:, 1, 0] = -k1
-    system = modal_system(mass, stiffness)
-    load = np.stack([np.zeros(n), (m1 + m2) * get("radius_m")], axis=1)
+    system, load, k1 = _fem1001(rng, get, n, 0.0)
     weights = np.stack([k1, -k1], axis=1) * rng.uniform(-1.0, 1.0, (n, 1))
     c = rng.uniform(-1e7, 1e7, n)
     assert_same_combination(*both_combinations(monkeypatch, system, load, s, weights, c,
