@@ -620,21 +620,18 @@ def _cycle_variations(cases: Sequence[Case]
 
 def _window(cases: Sequence[Case], slowest_rad_s: NDArray[np.float64]
             ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """The window searched (the coast-time sweep's rule, `loadcheck.dynamics.sweep`):
-    analysis.duration_s, or the longest cycle and `PERIODS_AFTER_MOTION` damped periods
-    of the slowest coupled mode after it; and where it was lengthened."""
-    from loadcheck.dynamics.sweep import PERIODS_AFTER_MOTION
+    """The window searched (`loadcheck.dynamics.sweep.window_s`, the slowest coupled mode)
+    and where it was lengthened beyond analysis.duration_s."""
+    from loadcheck.dynamics.sweep import window_s
 
     analyses = [c.crane.analysis for c in cases]
-    speed = np.array([c.drive.speed_rad_s for c in cases])
-    accel = np.array([c.drive.acceleration_rad_s2 for c in cases])
-    braking = np.array([c.drive.braking_rad_s2 for c in cases])
-    zeta = np.array([a.damping_ratio for a in analyses])
-    longest = np.array([max(a.coast_times_s) for a in analyses])
-    period = 2 * np.pi / (slowest_rad_s * np.sqrt(1.0 - zeta**2))
-    needed = speed / accel + speed / braking + longest + PERIODS_AFTER_MOTION * period
     duration = np.array([a.duration_s for a in analyses])
-    return np.maximum(duration, needed), needed > duration
+    window = window_s(np.array([c.drive.speed_rad_s for c in cases]),
+                      np.array([c.drive.acceleration_rad_s2 for c in cases]),
+                      np.array([c.drive.braking_rad_s2 for c in cases]),
+                      np.array([max(a.coast_times_s) for a in analyses]),
+                      np.array([a.damping_ratio for a in analyses]), duration, slowest_rad_s)
+    return window, window > duration
 
 
 @dataclass(frozen=True)

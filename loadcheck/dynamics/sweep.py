@@ -54,6 +54,19 @@ class SweepSettings(Protocol):
 PERIODS_AFTER_MOTION = 2
 """The window holds the longest cycle and this many damped periods of the slowest mode."""
 
+def window_s(speed_rad_s: FloatArray, acceleration_rad_s2: FloatArray,
+             braking_rad_s2: FloatArray, longest_coast_time_s: FloatArray,
+             damping_ratio: FloatArray, duration_s: FloatArray,
+             slowest_frequency_rad_s: FloatArray) -> FloatArray:
+    """The window searched per case: the analysis's duration, or where longer the longest
+    cycle (t_a + t_d + the largest t_B) and `PERIODS_AFTER_MOTION` damped periods of the
+    slowest mode after it."""
+    period = 2 * np.pi / (slowest_frequency_rad_s * np.sqrt(1.0 - damping_ratio**2))
+    needed = (speed_rad_s / acceleration_rad_s2 + speed_rad_s / braking_rad_s2
+              + longest_coast_time_s + PERIODS_AFTER_MOTION * period)
+    return np.maximum(duration_s, needed)
+
+
 PROBES_PER_PERIOD = 4
 """Probe t_B per period of the fastest mode where a case is decided above a value
 (`coast_time_sweeps`'s ``decided_above``): a quarter of the continuous search's grid."""
@@ -220,13 +233,12 @@ def coast_time_sweeps(
     profiles = [d.profile for d in drives]
     listed = [np.asarray(a.coast_times_s, dtype=float) for a in analyses]
     zeta = np.array([a.damping_ratio for a in analyses])[analysis_of]
-    period = 2 * np.pi / (slowest_frequency_rad_s * np.sqrt(1.0 - zeta**2))
     longest = np.array([c.max() for c in listed])[analysis_of]
     shortest = np.array([c.min() for c in listed])[analysis_of]
     sizes = np.array([c.size for c in listed], dtype=np.intp)[analysis_of]
-    needed = speed / accel + speed / braking + longest + PERIODS_AFTER_MOTION * period
     duration = np.array([a.duration_s for a in analyses])[analysis_of]
-    window = np.maximum(duration, needed)
+    window = window_s(speed, accel, braking, longest, zeta, duration,
+                      slowest_frequency_rad_s)
     searched = np.array([a.coast_time_search == "continuous" for a in analyses])[analysis_of]
 
     case_of_row = np.repeat(np.arange(n), sizes)
@@ -287,7 +299,7 @@ def coast_time_sweeps(
     n_dof = mass.shape[-1]
     return CoastTimeSweeps(
         dof=dof, coast_times_s=coast_of_row, q_m=q, t_max_s=t_max, starts=starts,
-        window_s=window, window_extended=needed > duration,
+        window_s=window, window_extended=window > duration,
         continuous_case=np.array(ordered, dtype=np.intp),
         continuous_coast_time_s=np.array([continuous[i][0] for i in ordered], dtype=float),
         continuous_q=np.array([continuous[i][1] for i in ordered],
