@@ -941,12 +941,12 @@ def _screen_order(tuning: DriveTuning, configurations: Sequence[Configuration]) 
 
 
 def _reported_factor(configurations: Sequence[Configuration], evaluate: _Evaluator,
-                     variant: Drive, scale: float) -> tuple[float, str]:
-    """The largest factor of a feasible variant (× `scale`) over every configuration and
-    its configuration (ties: the first), evaluated as one batch of its own: the value
+                     variant: Drive) -> tuple[float, str]:
+    """The largest factor of a feasible variant over every configuration and its
+    configuration (ties: the first), evaluated as one batch of its own: the value
     reported does not depend on which other cases a search batched it with."""
     got = evaluate([(c, variant) for c in configurations], decide_above=math.inf)
-    per_configuration = (got.values * scale).max(axis=1)
+    per_configuration = got.values.max(axis=1)
     best = int(np.argmax(per_configuration))
     return float(per_configuration[best]), configurations[best].name
 
@@ -984,7 +984,7 @@ def _search_acceleration_time(
                 return
             got = evaluator([(configurations[c], candidates[r][2]) for r in rows],
                             decide_above=target if decision_exits else None)
-            scaled = got.values * scales[rows, None]
+            scaled = got.values  # the evaluator gives loads on the static basis
             if factors is not None:
                 over = np.any(np.nan_to_num(scaled[:, factors], nan=-np.inf) > target, axis=1)
             else:
@@ -1007,7 +1007,6 @@ def _search_acceleration_time(
             slower = drive_variant(drive, 0.0, acceleration)
             candidates += [(t_a, t_j, drive_variant(drive, t_j, acceleration))
                            for t_j in jerk_time_grid(slower)]
-        scales = np.ones(len(candidates))  # the evaluator gives loads on the static basis
         t_a_of = np.array([c[0] for c in candidates])
         alive = np.ones(len(candidates), dtype=bool)
         largest = np.full(len(candidates), -np.inf)
@@ -1026,7 +1025,7 @@ def _search_acceleration_time(
             runs = feasible_intervals(grid, [bool(this[r]) for r in rows])
             pick = int(rows[recommended_index(runs)])  # type: ignore[index]
             factor, governing = _reported_factor(configurations, evaluate,
-                                                 candidates[pick][2], float(scales[pick]))
+                                                 candidates[pick][2])
             needed = AccelerationTimeNeeded(
                 acceleration_time_s=t_a, acceleration_rad_s2=candidates[pick][2]
                 .acceleration_rad_s2, jerk_time_s=candidates[pick][1],
@@ -1094,8 +1093,7 @@ class _OrderedSearch:
     batch) are screened at every configuration (`_screen_configurations`), then judged in
     full, each dropped at the first configuration over the target (decision exits), until
     a t_a has a feasible t_j. `run_bisection`: galloping and bisection with the same
-    screens and judgement.
-    t_a has a feasible t_j."""
+    screens and judgement."""
 
     def __init__(self, tunings: Sequence[DriveTuning], configurations: Sequence[Configuration],
                  evaluate: _Evaluator, method: MethodDescriptor, target: float,
@@ -1107,18 +1105,15 @@ class _OrderedSearch:
         self.target = target
         self.kill_columns = screened_columns(method)
         self.killers = [dict(k) for k in killers]
+        """Per drive, per t_j: the (configuration, t_B) that dropped it last (t_B: the
+        worst ones the method reported; None: the listed coast times)."""
         self.worst: list[list[dict[float, _Killer]]] = [
             [dict(w) for w in per_drive] for per_drive in worst]
         """Per drive, per configuration, per t_j: the t_B over the target there last (at
         the drive's own t_a: the curve's worst t_B), where that configuration is
         screened first."""
-        """Per drive, per t_j: the (configuration, t_B) that dropped it last (t_B: the
-        worst ones the method reported; None: the listed coast times)."""
         self.kills = np.zeros(len(configurations))
         self.problems: list[list[str]] = [[] for _ in tunings]
-        self.screened = 0
-        """Candidates screened by a single evaluation (for the benchmark)."""
-        self.screened_out = 0
 
     # ---- guesses
 
@@ -1161,8 +1156,6 @@ class _OrderedSearch:
                                            for (p, _), g in zip(rows, guesses, strict=True)])
         values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
         over = np.any(values > self.target, axis=1)
-        self.screened += len(rows)
-        self.screened_out += int(np.count_nonzero(over))
         for i in np.flatnonzero(over).tolist():
             (p, k), (c, t, _) = rows[i], guesses[i]
             p.settled[k] = True
@@ -1276,7 +1269,6 @@ class _OrderedSearch:
                             coast_times_s=times)
         values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
         over = np.any(values > self.target, axis=1)
-        self.screened += len(pairs)
         for j in np.flatnonzero(over).tolist():
             i, c = pairs[j]
             if not alive[i]:
@@ -1436,7 +1428,7 @@ class _OrderedSearch:
         pick = recommended_index(runs)
         assert pick is not None
         factor, governing = _reported_factor(self.configurations, self.evaluate,
-                                             point.variants[pick], 1.0)
+                                             point.variants[pick])
         needed = AccelerationTimeNeeded(
             acceleration_time_s=point.t_a,
             acceleration_rad_s2=point.variants[pick].acceleration_rad_s2,

@@ -155,7 +155,8 @@ def worst_coast_time(
     def evaluate(case: np.ndarray, coast: FloatArray
                  ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
         peak, value, slope = problem(case, coast)
-        paths.append(peak.solver)
+        if not paths:
+            paths.append(peak.solver)
         return value, slope, (peak.t_max, peak.q, peak.q_dot, peak.value)
 
     top = largest_over_coast_time(evaluate, low, high, periods, tolerance_s)
@@ -599,11 +600,14 @@ def cycle_tables(system: ModalSystem, load: FloatArray, profile: str, speed: Flo
                  acceleration: FloatArray, braking: FloatArray,
                  jerk: FloatArray | None) -> CycleTables:
     """`CycleTables` of a batch (one system per case, arrays (n,), ``load`` (n, n_dof));
-    ``braking`` the braking phase's mean deceleration."""
+    ``braking`` the braking phase's mean deceleration (where it equals the acceleration,
+    the two phases and their responses are one)."""
     accelerating = acceleration_phase(profile, speed, acceleration, jerk)
+    u_a = modal_segments(system, load, accelerating)
+    if braking is acceleration or np.array_equal(braking, acceleration):
+        return CycleTables(accelerating, accelerating, speed, acceleration, u_a, u_a)
     stopping = acceleration_phase(profile, speed, braking, jerk)
-    return CycleTables(accelerating, stopping, speed, acceleration,
-                       modal_segments(system, load, accelerating),
+    return CycleTables(accelerating, stopping, speed, acceleration, u_a,
                        modal_segments(system, load, stopping))
 
 

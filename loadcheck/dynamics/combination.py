@@ -52,7 +52,7 @@ from numpy.typing import ArrayLike
 
 from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.coast_time import (
-    CycleTables,
+    cycle_tables,
     earliest_top_rows,
     largest_over_coast_time,
     rate_at,
@@ -239,13 +239,12 @@ def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCy
     the largest |w·q + c·φ̈| over [0, t_end] (`CombinationPeak`), its magnitude and its
     slope over t_B by the envelope theorem (module docstring)."""
     # u_a and u_d, the responses to the acceleration and the braking phase alone
-    every = np.arange(cycles.speed_rad_s.size)
-    accelerating, braking = cycles.phases(every)
-    phase_responses = (modal_segments(system, load, accelerating),
-                       modal_segments(system, load, braking))
-    rows = CycleTables(accelerating, braking, cycles.speed_rad_s, cycles.acceleration_rad_s2,
-                       *phase_responses)
-    source = every if system.source is None else system.source
+    rows = cycle_tables(system, load, cycles.profile, cycles.speed_rad_s,
+                        cycles.acceleration_rad_s2,
+                        cycles.acceleration_rad_s2 if cycles.deceleration_rad_s2 is None
+                        else cycles.deceleration_rad_s2, cycles.jerk_time_s)
+    braking, phase_responses = rows.braking, (rows.u_a, rows.u_d)
+    source = np.arange(cycles.speed_rad_s.size) if system.source is None else system.source
 
     def evaluate(case: np.ndarray, coast: FloatArray
                  ) -> tuple[CombinationPeak, FloatArray, FloatArray]:
