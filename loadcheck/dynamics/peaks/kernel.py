@@ -9,9 +9,10 @@ is reported. What differs is how the grid values are computed: one complex expon
 mode and `BLOCK` grid points, the points between by repeated multiplication (the numpy
 path's phasor tables, without the matrix product), so values differ by rounding only; and
 which are computed: a block of `BOUND_BLOCK` intervals whose rigorous bound on |q| stays
-below the best value so far times `KEEP` is left out (`_grid`), which changes nothing:
-every value in it is below the tie floor, so it could neither raise the best nor be a
-crest within `TIE_TOLERANCE` of it.
+below the best value so far times `KEEP` is left out (`_corners`, `_grid`; systems of more
+than two modes first bound runs of `BLOCK` points from their ends and leave the corners
+inside out likewise), which changes nothing: every value in it is below the tie floor, so
+it could neither raise the best nor be a crest within `TIE_TOLERANCE` of it.
 
 Allocation-free: each chunk of cases allocates two flat workspaces once, ``f`` (float64)
 and ``iw`` (int64), laid out by `_layout` and addressed by index arithmetic (no views, no
@@ -79,10 +80,12 @@ T_START, LENGTH, C0, C1, C2, C3, Q_START, Q_END, BOUND, CURVATURE, THIRD, FLOOR 
 OSC = 12
 # columns of a mode row: |λ|, Re λ, Im λ, e^{ζωw}, whether ω·w may exceed π, then complex
 # numbers as (Re, Im): the phasor now, at the last corner, e^{λw}, G·e^{λaBh}'s factor
-# e^{λaBh} now, e^{λBh}, e^{λh}
-MODULUS, LAM, GROWTH, WIDE, NOW, LAST, CORNER_STEP, LEAP_NOW, LEAP, POINT = (
-    0, 1, 3, 4, 5, 7, 9, 11, 13, 15)
-MODE_WIDTH = 17
+# e^{λaBh} now, e^{λBh}, e^{λh}, the phasor at the segment's last corner where that is a
+# leap corner (`_corners`); then e^{ζωBh} and whether ω·B·h may exceed π
+MODULUS, LAM, GROWTH, WIDE, NOW, LAST, CORNER_STEP, LEAP_NOW, LEAP, POINT, END = (
+    0, 1, 3, 4, 5, 7, 9, 11, 13, 15, 17)
+LEAP_GROWTH, LEAP_WIDE = 19, 20
+MODE_WIDTH = 21
 # the lists, rows of: grid values (q, q̇, q̈; of two modes q and the phasors Re F_0, Im F_0,
 # Re F_1, Im F_1, from which q̇, q̈ follow where needed: `_rates2`); block corners (Re, Im
 # of the phasor per mode, then the block's bound, later 1 where its inside is evaluated);
@@ -597,8 +600,9 @@ def _single_mode(f, iw, s, n_modes):
 
 @jit
 def _block_constants(f, iw, n_modes, h):
-    """e^{λh}, e^{λw} and e^{λBh} (w = `BOUND_BLOCK`·h, B = `BLOCK`), e^{ζωw} and whether
-    ω·w may exceed π, per mode for `_grid` (once per case)."""
+    """e^{λh}, e^{λw} and e^{λBh} (w = `BOUND_BLOCK`·h, B = `BLOCK`), e^{ζωw} and e^{ζωBh},
+    whether ω·w and ω·B·h may exceed π, per mode for `_corners` and `_grid` (once per
+    case)."""
     modes = iw[MODES]
     width = BOUND_BLOCK * h
     for i in range(n_modes):
@@ -618,24 +622,107 @@ def _block_constants(f, iw, n_modes, h):
             leap = leap * leap
         f[m + LEAP] = leap.real
         f[m + LEAP + 1] = leap.imag
-        # e^{ζωw}: the envelope's growth over a block
+        # e^{ζωw}: the envelope's growth over a block; likewise over B points (`_corners`)
         f[m + GROWTH] = math.exp(-lam.real * width) if lam.real != 0 else 1.0
         f[m + WIDE] = 0.0 if lam.imag * width <= math.pi * (1 - ARC_SLACK) else 1.0
+        leap = BLOCK * h
+        f[m + LEAP_GROWTH] = math.exp(-lam.real * leap) if lam.real != 0 else 1.0
+        f[m + LEAP_WIDE] = 0.0 if lam.imag * leap <= math.pi * (1 - ARC_SLACK) else 1.0
 
 
 @jit
-def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
-    """q, q̇, q̈ on the grids τ_j = j·h of the selected segments, block by block
-    (w = `BOUND_BLOCK`·h); the largest |q| evaluated.
+def _corner_value(f, modes, n, tau, c0, c1, c2, c3, degree, undamped):
+    """q, q̇, q̈ at a corner τ from the phasors in column `NOW` of the mode rows."""
+    q = c0
+    slope = 0.0
+    bend = 0.0
+    if degree:
+        q = c0 + tau * (c1 + tau * (c2 + tau * c3))
+        slope = c1 + tau * (2 * c2 + tau * 3 * c3)
+        bend = 2 * c2 + tau * 6 * c3
+    for i in range(n):
+        m = modes + i * MODE_WIDTH
+        now = complex(f[m + NOW], f[m + NOW + 1])
+        q += now.real
+        if undamped:
+            omega = f[m + LAM + 1]
+            slope -= omega * now.imag
+            bend -= omega * omega * now.real
+        else:
+            lam = complex(f[m + LAM], f[m + LAM + 1])
+            f1 = now * lam
+            slope += f1.real
+            bend += (f1 * lam).real
+    return q, slope, bend
 
-    ``at_corners``: at the corners τ = k·w only, keeping the phasors there and per block
-    [k·w, (k + 1)·w] a rigorous bound on |q| (in the corner row's last column). Else at
-    the points inside the blocks whose bound exceeds their segment's floor, from the
-    corners' phasors; the last column becomes 1 for those blocks, 0 for the others.
-    Phasors by multiplication: e^{λh} from point to point, e^{λw} from corner to corner
-    and G·e^{λ a B h} afresh every B = `BLOCK` points (rounding (a + b)·ε, a, b < 100 as
-    a rule). Returns the largest |q| evaluated, the first (segment, j) where it is, and
-    the number of points evaluated."""
+
+@jit
+def _span_bound(f, row, modes, n, tau_a, tau_b, width, c0, c1, c2, c3, degree, undamped,
+                leap):
+    """A rigorous bound on |q| over [τ_a, τ_b] from the phasors at its ends (columns `LAST`
+    and `NOW` of the mode rows): the polynomial by its chord and its largest |P''| (linear
+    in τ), each mode by `_mode_range` over a block (``leap`` False) or over B = `BLOCK`
+    points (True), ``width`` = τ_b − τ_a."""
+    p_a = c0
+    p_b = c0
+    bend_a = 0.0
+    bend_b = 0.0
+    if degree:
+        p_a = c0 + tau_a * (c1 + tau_a * (c2 + tau_a * c3))
+        bend_a = 2 * c2 + tau_a * 6 * c3
+        p_b = c0 + tau_b * (c1 + tau_b * (c2 + tau_b * c3))
+        bend_b = 2 * c2 + tau_b * 6 * c3
+    gain = max(abs(bend_a), abs(bend_b)) * width * width / 8
+    high = max(p_a, p_b) + gain
+    low = min(p_a, p_b) - gain
+    for i in range(n):
+        m = modes + i * MODE_WIDTH
+        start = complex(f[m + LAST], f[m + LAST + 1])
+        if undamped:
+            r = f[row + OSC + 2 * n + i]  # |G|
+        else:
+            r = math.sqrt(start.real * start.real + start.imag * start.imag)
+        if leap:
+            wide = f[m + LEAP_WIDE] != 0
+            growth = f[m + LEAP_GROWTH]
+        else:
+            wide = f[m + WIDE] != 0
+            growth = f[m + GROWTH]
+        low_i, high_i = _mode_range(wide, undamped, growth, 1.0 / growth, r, start,
+                                    complex(f[m + NOW], f[m + NOW + 1]))
+        low += low_i
+        high += high_i
+    return max(high, -low)
+
+
+@jit
+def _keep_corner(f, n, modes, b, v, q, slope, bend):
+    """The corner's phasors (`NOW`) into corner row ``b``, its value into value row ``v``."""
+    for i in range(n):
+        f[b + i] = f[modes + i * MODE_WIDTH + NOW]
+        f[b + n + i] = f[modes + i * MODE_WIDTH + NOW + 1]
+    f[v] = q
+    f[v + 1] = slope
+    f[v + 2] = bend
+
+
+@jit
+def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
+    """q, q̇, q̈ at the block corners τ = k·w (w = `BOUND_BLOCK`·h) of the selected
+    segments, keeping the phasors there and per block [k·w, (k + 1)·w] a rigorous bound on
+    |q| (in the corner row's last column); the largest |q| evaluated, the first
+    (segment, j) where it is, and the number of corners evaluated.
+
+    Two levels: first the leap corners (every B = `BLOCK` points, G·e^{λaBh} afresh), with
+    a rigorous bound on |q| over each run of B points between them (slow modes by their
+    arc, modes whose phase may advance more than π over it by their modulus); then the
+    corners between, e^{λw} from corner to corner, only in the runs whose bound exceeds
+    the floor of the best value so far (of this search and of the corners evaluated: it
+    only rises, so it is below the floor `_phase` sets afterwards). The blocks of a run
+    left out get the run's bound, so `_grid` leaves their insides out too: every value in
+    them is below the floor (the block bounds' argument). The corners evaluated are
+    computed as one pass over all corners would (the same chain of products), so they
+    have the same values. A partial last run is always evaluated."""
     n = n_modes
     width = _segment_width(n)
     modes = iw[MODES]
@@ -643,7 +730,128 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
     corners = iw[AT_CORNERS]
     corner_width = 2 * n + 1
     block_width = BOUND_BLOCK * h
-    corners_per_leap = BLOCK // BOUND_BLOCK
+    leap_width = BLOCK * h
+    per_leap = BLOCK // BOUND_BLOCK
+    selected = COUNTS + 3 * n_segments
+    top = -1.0
+    top_segment = -1
+    top_j = 0
+    evaluated = 0
+    point = 0
+    block = 0
+    for s in range(n_segments):
+        if not iw[selected + s]:
+            continue
+        row = SEGMENTS + s * width
+        c0 = f[row + C0]
+        c1 = f[row + C1]
+        c2 = f[row + C2]
+        c3 = f[row + C3]
+        count = iw[COUNTS + s]
+        n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
+        # 1. the leap corners k = 0, per_leap, … ≤ n_blocks, and the runs' bounds (kept in
+        # the run's first corner row until its blocks' bounds replace them)
+        for i in range(n):
+            f[modes + i * MODE_WIDTH + LEAP_NOW] = 1.0
+            f[modes + i * MODE_WIDTH + LEAP_NOW + 1] = 0.0
+        for k in range(0, n_blocks + 1, per_leap):
+            for i in range(n):
+                m = modes + i * MODE_WIDTH
+                f[m + LAST] = f[m + NOW]
+                f[m + LAST + 1] = f[m + NOW + 1]
+                leap_now = complex(f[m + LEAP_NOW], f[m + LEAP_NOW + 1])
+                now = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]) * leap_now
+                leap_now = leap_now * complex(f[m + LEAP], f[m + LEAP + 1])
+                f[m + LEAP_NOW] = leap_now.real
+                f[m + LEAP_NOW + 1] = leap_now.imag
+                f[m + NOW] = now.real
+                f[m + NOW + 1] = now.imag
+            if k < n_blocks:
+                j = k * BOUND_BLOCK
+                q, slope, bend = _corner_value(f, modes, n, j * h, c0, c1, c2, c3, degree,
+                                               undamped)
+                _keep_corner(f, n, modes, corners + (block + k) * corner_width,
+                             values + 3 * (point + j), q, slope, bend)
+                evaluated += 1
+                if abs(q) > top:
+                    top = abs(q)
+                    top_segment = s
+                    top_j = j
+            else:  # the segment's last corner: kept for its run's last block
+                for i in range(n):
+                    m = modes + i * MODE_WIDTH
+                    f[m + END] = f[m + NOW]
+                    f[m + END + 1] = f[m + NOW + 1]
+            if k >= per_leap:
+                f[corners + (block + k - per_leap) * corner_width + 2 * n] = _span_bound(
+                    f, row, modes, n, (k - per_leap) * block_width, k * block_width,
+                    leap_width, c0, c1, c2, c3, degree, undamped, True)
+        # 2. the corners between, in the runs that can reach the floor
+        for k0 in range(0, n_blocks, per_leap):
+            k1 = min(k0 + per_leap, n_blocks)
+            b0 = corners + (block + k0) * corner_width
+            if k1 - k0 == per_leap:
+                bound = f[b0 + 2 * n]
+                floor = max(f[BEST], top) * KEEP - ROUNDING * f[row + BOUND]
+                if not bound > floor:
+                    for k in range(k0, k1):
+                        f[corners + (block + k) * corner_width + 2 * n] = bound
+                    continue
+            for i in range(n):
+                m = modes + i * MODE_WIDTH
+                f[m + NOW] = f[b0 + i]
+                f[m + NOW + 1] = f[b0 + n + i]
+            for k in range(k0 + 1, k1 + 1):
+                leap = k - k0 == per_leap
+                for i in range(n):
+                    m = modes + i * MODE_WIDTH
+                    f[m + LAST] = f[m + NOW]
+                    f[m + LAST + 1] = f[m + NOW + 1]
+                    if not leap:
+                        now = (complex(f[m + NOW], f[m + NOW + 1])
+                               * complex(f[m + CORNER_STEP], f[m + CORNER_STEP + 1]))
+                    elif k < n_blocks:
+                        b = corners + (block + k) * corner_width
+                        now = complex(f[b + i], f[b + n + i])
+                    else:
+                        now = complex(f[m + END], f[m + END + 1])
+                    f[m + NOW] = now.real
+                    f[m + NOW + 1] = now.imag
+                if k < n_blocks and not leap:
+                    j = k * BOUND_BLOCK
+                    q, slope, bend = _corner_value(f, modes, n, j * h, c0, c1, c2, c3,
+                                                   degree, undamped)
+                    _keep_corner(f, n, modes, corners + (block + k) * corner_width,
+                                 values + 3 * (point + j), q, slope, bend)
+                    evaluated += 1
+                    # the first of equal values (a later leap corner may hold one)
+                    if abs(q) > top or (abs(q) == top and s == top_segment and j < top_j):
+                        top = abs(q)
+                        top_segment = s
+                        top_j = j
+                f[corners + (block + k - 1) * corner_width + 2 * n] = _span_bound(
+                    f, row, modes, n, (k - 1) * block_width, k * block_width, block_width,
+                    c0, c1, c2, c3, degree, undamped, False)
+        point += count
+        block += n_blocks
+    return top, top_segment, top_j, evaluated
+
+
+@jit
+def _grid(f, iw, n_segments, n_modes, h, undamped, degree):
+    """q, q̇, q̈ at the points inside the blocks (w = `BOUND_BLOCK`·h) of the selected
+    segments whose bound (`_corners`) exceeds their segment's floor, from the corners'
+    phasors by e^{λh} from point to point; the bound's column becomes 1 for those blocks,
+    0 for the others. Phasors by multiplication: e^{λh} from point to point, e^{λw} from
+    corner to corner and G·e^{λ a B h} afresh every B = `BLOCK` points (rounding
+    (a + b)·ε, a, b < 100 as a rule). Returns the largest |q| evaluated, the first
+    (segment, j) where it is, and the number of points evaluated."""
+    n = n_modes
+    width = _segment_width(n)
+    modes = iw[MODES]
+    values = iw[AT_VALUES]
+    corners = iw[AT_CORNERS]
+    corner_width = 2 * n + 1
     selected = COUNTS + 3 * n_segments
     top = -1.0
     top_segment = -1
@@ -662,43 +870,18 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
         floor = f[row + FLOOR]
         count = iw[COUNTS + s]
         n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
-        if at_corners:
+        for k in range(n_blocks):
+            b = corners + (block + k) * corner_width
+            if not f[b + 2 * n] > floor:
+                f[b + 2 * n] = 0.0
+                continue
+            f[b + 2 * n] = 1.0
             for i in range(n):
-                f[modes + i * MODE_WIDTH + LEAP_NOW] = 1.0
-                f[modes + i * MODE_WIDTH + LEAP_NOW + 1] = 0.0
-        p_start = 0.0
-        bend_start = 0.0
-        for k in range(n_blocks + 1 if at_corners else n_blocks):
-            first = k * BOUND_BLOCK
-            if at_corners:
-                for i in range(n):
-                    m = modes + i * MODE_WIDTH
-                    f[m + LAST] = f[m + NOW]
-                    f[m + LAST + 1] = f[m + NOW + 1]
-                    if k % corners_per_leap == 0:
-                        leap_now = complex(f[m + LEAP_NOW], f[m + LEAP_NOW + 1])
-                        now = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]) * leap_now
-                        leap_now = leap_now * complex(f[m + LEAP], f[m + LEAP + 1])
-                        f[m + LEAP_NOW] = leap_now.real
-                        f[m + LEAP_NOW + 1] = leap_now.imag
-                    else:
-                        now = (complex(f[m + NOW], f[m + NOW + 1])
-                               * complex(f[m + CORNER_STEP], f[m + CORNER_STEP + 1]))
-                    f[m + NOW] = now.real
-                    f[m + NOW + 1] = now.imag
-                stop = first + 1 if k < n_blocks else first
-            else:
-                b = corners + (block + k) * corner_width
-                if not f[b + 2 * n] > floor:
-                    f[b + 2 * n] = 0.0
-                    continue
-                f[b + 2 * n] = 1.0
-                for i in range(n):
-                    f[modes + i * MODE_WIDTH + NOW] = f[b + i]
-                    f[modes + i * MODE_WIDTH + NOW + 1] = f[b + n + i]
-                first += 1
-                stop = min(k * BOUND_BLOCK + BOUND_BLOCK, count)
-                evaluated += max(stop - first, 0)
+                f[modes + i * MODE_WIDTH + NOW] = f[b + i]
+                f[modes + i * MODE_WIDTH + NOW + 1] = f[b + n + i]
+            first = k * BOUND_BLOCK + 1
+            stop = min(k * BOUND_BLOCK + BOUND_BLOCK, count)
+            evaluated += max(stop - first, 0)
             for j in range(first, stop):
                 tau = j * h
                 q = c0
@@ -710,11 +893,10 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
                     bend = 2 * c2 + tau * 6 * c3
                 for i in range(n):
                     m = modes + i * MODE_WIDTH
-                    now = complex(f[m + NOW], f[m + NOW + 1])
-                    if not at_corners:
-                        now = now * complex(f[m + POINT], f[m + POINT + 1])
-                        f[m + NOW] = now.real
-                        f[m + NOW + 1] = now.imag
+                    now = (complex(f[m + NOW], f[m + NOW + 1])
+                           * complex(f[m + POINT], f[m + POINT + 1]))
+                    f[m + NOW] = now.real
+                    f[m + NOW + 1] = now.imag
                     q += now.real
                     if undamped:
                         omega = f[m + LAM + 1]
@@ -733,39 +915,6 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
                     top = abs(q)
                     top_segment = s
                     top_j = j
-            if not at_corners:
-                continue
-            if k < n_blocks:
-                evaluated += 1
-                b = corners + (block + k) * corner_width
-                for i in range(n):
-                    f[b + i] = f[modes + i * MODE_WIDTH + NOW]
-                    f[b + n + i] = f[modes + i * MODE_WIDTH + NOW + 1]
-            tau = k * block_width
-            p_end = c0
-            bend_end = 0.0
-            if degree:
-                p_end = c0 + tau * (c1 + tau * (c2 + tau * c3))
-                bend_end = 2 * c2 + tau * 6 * c3
-            if k >= 1:  # the block between the last corner and this one
-                gain = max(abs(bend_start), abs(bend_end)) * block_width * block_width / 8
-                high = max(p_start, p_end) + gain
-                low = min(p_start, p_end) - gain
-                for i in range(n):
-                    m = modes + i * MODE_WIDTH
-                    start = complex(f[m + LAST], f[m + LAST + 1])
-                    if undamped:
-                        r = f[row + OSC + 2 * n + i]  # |G|
-                    else:
-                        r = math.sqrt(start.real * start.real + start.imag * start.imag)
-                    low_i, high_i = _mode_range(
-                        f[m + WIDE] != 0, undamped, f[m + GROWTH], 1.0 / f[m + GROWTH], r,
-                        start, complex(f[m + NOW], f[m + NOW + 1]))
-                    low += low_i
-                    high += high_i
-                f[corners + (block + k - 1) * corner_width + 2 * n] = max(high, -low)
-            p_start = p_end
-            bend_start = bend_end
         point += count
         block += n_blocks
     return top, top_segment, top_j, evaluated
@@ -773,13 +922,14 @@ def _grid(f, iw, n_segments, n_modes, h, undamped, degree, at_corners):
 
 @jit
 def _grid2(f, iw, n_segments, h, undamped, degree, at_corners):
-    """`_grid` for two modes, with the phasors in local variables (the same operations in
-    the same order, so the same values); where damped, |F| at a block's start by the
-    envelope's decay e^{−ζωw} from block to block (no square root per block: rounding
-    k·ε after k blocks, far inside `ROUNDING`). Each point keeps q and its phasors F_i;
-    q̇ and q̈ are computed from them only at the ends of the intervals screened
-    (`_rates2`, about one point in ten), by the operations `_grid` uses. Where damped,
-    the corners stop where the decaying envelope from there on cannot reach the floor."""
+    """`_corners` and `_grid` for two modes (corners of one level), with the phasors in
+    local variables (the same operations in the same order, so the same values); where
+    damped, |F| at a block's start by the envelope's decay e^{−ζωw} from block to block
+    (no square root per block: rounding k·ε after k blocks, far inside `ROUNDING`). Each
+    point keeps q and its phasors F_i; q̇ and q̈ are computed from them only at the ends of
+    the intervals screened (`_rates2`, about one point in ten), by the operations `_grid`
+    uses. Where damped, the corners stop where the decaying envelope from there on cannot
+    reach the floor."""
     width = _segment_width(2)
     m0 = iw[MODES]
     m1 = m0 + MODE_WIDTH
@@ -1101,8 +1251,8 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
         top, top_segment, top_j, at_corners = _grid2(f, iw, n_segments, h, undamped, degree,
                                                      True)
     else:
-        top, top_segment, top_j, at_corners = _grid(f, iw, n_segments, n_modes, h, undamped,
-                                                    degree, True)
+        top, top_segment, top_j, at_corners = _corners(f, iw, n_segments, n_modes, h,
+                                                       undamped, degree)
     reachable = max(f[BEST], top) * KEEP
     for s in range(n_segments):
         row = SEGMENTS + s * width
@@ -1112,7 +1262,7 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
             f, iw, n_segments, h, undamped, degree, False)
     else:
         top_inside, segment_inside, j_inside, inside_points = _grid(
-            f, iw, n_segments, n_modes, h, undamped, degree, False)
+            f, iw, n_segments, n_modes, h, undamped, degree)
     iw[TALLY_POINTS] += total
     iw[TALLY_EVALUATED] += at_corners + inside_points
     # the best grid value raises the best (the first of equal ones, as numpy's argmax)

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
+from loadcheck.dynamics.peaks.tuning import BOUND_BLOCK
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
@@ -163,6 +164,54 @@ def test_the_pendulum_on_n_structure_modes_agrees(n_modes, profile, zeta, monkey
     window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n), 60.0)
     for dof in range(n_modes + 1):
         assert_same(*both(monkeypatch, system, load, s, dof, window))
+
+
+def _eight_modes(rng, n, get):
+    """The pendulum on 8 structure modes spread as in `bench_nmode` (the first at 2–5 rad/s
+    with p = 0.9, the others up to 12× higher with small participations): 9 coupled modes,
+    the grid following the fastest, the response mostly the slow ones'."""
+    from loadcheck.dynamics.structure_modes import NModeModel, StructureModes
+    from loadcheck.dynamics.vibration_model import rope_stiffness
+
+    low = rng.uniform(2.0, 5.0, (n, 1))
+    omega = np.sort(np.concatenate([low, low * rng.uniform(1.3, 12.0, (n, 7))], axis=1),
+                    axis=1)
+    phi = (rng.choice([-1.0, 1.0], (n, 8))
+           / np.sqrt(rng.uniform(5e3, 3e4, (n, 8)) * np.linspace(1.0, 4.0, 8)))
+    share = np.full((n, 8), 0.1 / 7)
+    share[:, 0] = 0.9
+    radius = get("radius_m")
+    model = NModeModel(get("load_kg"), rope_stiffness(get("load_kg"), get("rope_length_m")),
+                       radius, StructureModes(omega, phi, share * radius[:, None] / phi))
+    return model.matrices()
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.0, 0.03])
+def test_eight_structure_modes_agree(profile, zeta, monkeypatch):
+    """9 coupled modes over a wide band (`_eight_modes`), where the compiled search leaves
+    out runs of `BLOCK` points whose bound stays below the best value (`kernel._corners`):
+    every coordinate and a combination with the excitation (the ring torque's form) agree
+    with the numpy path; and runs were left out (fewer grid values computed than the block
+    corners alone would be)."""
+    from loadcheck.dynamics.peaks import compiled
+
+    rng = np.random.default_rng(4800 + len(profile) + int(100 * zeta))
+    n = N_CASES // 3
+    _, get, s = excitations(rng, n, profile)
+    mass, stiffness, load = _eight_modes(rng, n, get)
+    system = modal_system(mass, stiffness, zeta)
+    window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n), 60.0)
+    points, evaluated = compiled.grid_points()
+    for dof in (0, 1, 4, 8):
+        assert_same(*both(monkeypatch, system, load, s, dof, window))
+    points, evaluated = (a - b for a, b in zip(compiled.grid_points(), (points, evaluated),
+                                               strict=True))
+    assert evaluated < points / BOUND_BLOCK
+    weights = rng.uniform(-1e5, 1e5, (n, 9)) * (rng.random((n, 9)) < 0.7)
+    c = rng.uniform(-1e8, 1e8, n) * (rng.random(n) < 0.8)
+    assert_same_combination(*both_combinations(monkeypatch, system, load, s, weights, c,
+                                               window))
 
 
 def test_a_single_mode_system_agrees(monkeypatch):
