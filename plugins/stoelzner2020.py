@@ -25,8 +25,10 @@ the paper's eqs. 7–10 at a_m = r·ω̇.
   its own t_B and time (role ``load_inertia``): it sets the hoist load's factored force
   and its check. The load's swing peaks at other instants than the boom tip's.
 
-- The slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 (J_s = Σ m_i·r_i² without
-  J_drive; the structure the model stands for, signs as eq. 3) and the drive torque
+- The slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 − r·f_d (J_s = Σ m_i·r_i²
+  without J_drive; the structure the model stands for, signs as eq. 3; f_d = Σ(C·q̇) the
+  damping forces of the modal damping ratio ζ on both masses, 0 for ζ = 0: the rate of
+  the turned parts' angular momentum, `ModalSystem.damping_force_weights`) and the drive torque
   T_ring + J_drive·φ̈: each its largest magnitude over time and coast time, with its own
   t_B and time (`loadcheck.dynamics.combination`). The core checks the ring torque
   against Φ5 assumed × the rigid-body torque without J_drive on the static basis, and
@@ -87,8 +89,10 @@ CLAUSES = {
     "structure": "§3, eq. 9 (Φ5,s)",
     "load": "§3, eq. 10 (Φ5,p)",
     "load_peak": "§3, eq. 3: the hoist load's own peak max|x1(t)|/|x1,m| (loadcheck)",
-    "ring": "§3, eq. 3: the slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2 (loadcheck)",
-    "drive": "§3, eq. 3: the drive torque (J_s − m2·r² + J_drive)·φ̈ − r·k2·x2 (loadcheck)",
+    "ring": "§3, eq. 3: the slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2 − r·f_d, f_d the "
+            "damping forces (loadcheck)",
+    "drive": "§3, eq. 3: the drive torque (J_s − m2·r² + J_drive)·φ̈ − r·k2·x2 − r·f_d "
+             "(loadcheck)",
     "cycle": "§4.1, Figure 4 (acceleration, coast t_B, deceleration; 60 s simulated)",
     "centrifugal": "§3, last paragraph (Φ5 = 1 on centrifugal forces, as in ISO 8686-3)",
 }
@@ -159,8 +163,9 @@ QUANTITIES = {
     "coast_time_load_peak_s": _column("s", "coast time t_B of the hoist load's own peak",
                                       "load_peak"),
     "slewing_ring_torque_nm": _column(
-        "N·m", "T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 (J_s = Σ m_i·r_i², no J_drive; signs "
-        "as eq. 3), largest over time and t_B, signed", "ring"),
+        "N·m", "T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 − r·f_d (J_s = Σ m_i·r_i², no J_drive; "
+        "f_d the damping forces, 0 for ζ = 0; signs as eq. 3), largest over time and t_B, "
+        "signed", "ring"),
     "coast_time_ring_torque_s": _column("s", "t_B of the largest T_ring", "ring"),
     "t_ring_torque_s": _column("s", "time of the largest T_ring", "ring"),
     "drive_torque_nm": _column(
@@ -353,7 +358,8 @@ def ring_inertia(case: Case) -> float:
 def ring_torques(cases: Sequence[Case], parameters: TwoMassParameters,
                  window_s: NDArray[np.float64]
                  ) -> tuple[dict[str, NDArray[np.float64]], dict[int, str]]:
-    """The slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 and the drive torque
+    """The slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ − r·k2·x2 − r·f_d (with damping
+    its damping forces f_d: `combination_sweeps`' ``damping_forces``) and the drive torque
     T_ring + J_drive·φ̈ of every case, each its largest magnitude over time and coast time
     (signed) with its t_B and time (`loadcheck.dynamics.combination`), and the warnings
     where m2·r² > J_s (the identified mass exceeds what the mass table can turn: the
@@ -376,7 +382,7 @@ def ring_torques(cases: Sequence[Case], parameters: TwoMassParameters,
     found = combination_sweeps(
         [c.drive for c in cases], [c.crane.analysis for c in cases], parameters.mass_matrix(),
         parameters.stiffness_matrix(), parameters.load_vector(radius), weights,
-        {"ring": direct, "drive": direct + j_drive}, window_s)
+        {"ring": direct, "drive": direct + j_drive}, window_s, damping_forces=True)
     warnings = {
         i: (f"m2·r² = {m2[i] * radius[i]**2:.4g} kg·m² exceeds J_s = Σ m_i·r_i² = "
             f"{j_s[i]:.4g} kg·m²: the natural frequencies and the mass table disagree, the "

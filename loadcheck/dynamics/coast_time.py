@@ -633,9 +633,15 @@ def _hermite_top(a: FloatArray, b: FloatArray, f_a: FloatArray, f_b: FloatArray,
 def rate_at(table: ModalSegments, case: np.ndarray, t: FloatArray) -> FloatArray:
     """q̇ (rows, n_dof) of the response ``table`` of each row's case at its time t (0
     before the first knot: at rest)."""
+    return rates_at(table, case, t, 1)[0]
+
+
+def rates_at(table: ModalSegments, case: np.ndarray, t: FloatArray, orders: int
+             ) -> list[FloatArray]:
+    """q̇, q̈, … up to ``orders`` (rows, n_dof each), as `rate_at`."""
     segment = np.sum(t[:, None] >= table.t_start[case, 1:], axis=1)
     tau = np.maximum(t - table.t_start[case, segment], 0.0)
-    return table.evaluate(case, segment, np.where(segment > 0, tau, 0.0), orders=1)[1]
+    return table.evaluate(case, segment, np.where(segment > 0, tau, 0.0), orders=orders)[1:]
 
 
 def _interval_starts(case: np.ndarray) -> np.ndarray:

@@ -1,6 +1,7 @@
-"""The largest |w·q(t) + c·s(t)| over time and coast time: a linear combination of the
-response and the excitation, such as the slewing-ring torque T_ring = (J_s − m2·r²)·φ̈ −
-r·k2·x2 or the drive torque T_ring + J_drive·φ̈.
+"""The largest |w·q(t) + v·q̇(t) + c·s(t)| over time and coast time: a linear combination
+of the response, its rate and the excitation, such as the slewing-ring torque T_ring =
+(J_s − m2·r²)·φ̈ − r·k2·x2 − r·(C·q̇)_2 (its elastic and, with damping, its damping forces:
+`ModalSystem.damping_force_weights`) or the drive torque T_ring + J_drive·φ̈.
 
 Over time (`largest_combination`): on each segment of the excitation the combination is
 a closed form P(τ) + Σ Re(G_i·e^{λ_i τ}) (P of degree ≤ 3: the response's polynomial
@@ -18,7 +19,8 @@ f(t_B) = max over the fixed window [0, t_end] of |T(t; t_B)| by the envelope the
 
 The slope. With φ̈(t; t_B) = a(t) − d(t − D), D = t_a + t_B, the response is q = u_a(t) −
 u_d(t − D) (u_a the response to the acceleration phase alone, u_d to the braking phase
-alone, both from rest) and T(t) = w·q(t) + c·φ̈(t). f is the upper envelope of branches
+alone, both from rest) and T(t) = w·q(t) + v·q̇(t) + c·φ̈(t) (below, w·u̇ stands for
+w·u̇ + v·ü: the rate of the combination's response part). f is the upper envelope of branches
 smooth in t_B: crests of T inside a segment and one-sided limits at the segment ends. At
 the maximiser t*:
 
@@ -55,7 +57,7 @@ from loadcheck.dynamics.coast_time import (
     cycle_tables,
     earliest_top_rows,
     largest_over_coast_time,
-    rate_at,
+    rates_at,
 )
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
@@ -82,10 +84,11 @@ class CombinationPeak:
 
 
 def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excitation,
-                        weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike
-                        ) -> CombinationPeak:
-    """The largest |w·q(t) + c·s(t)| per case over [0, t_end], from rest, and its time;
-    ``weights`` (n_cases, n_dof) or (n_dof,), ``excitation_weight`` (n_cases,) or scalar."""
+                        weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike,
+                        rate_weights: ArrayLike | None = None) -> CombinationPeak:
+    """The largest |w·q(t) + v·q̇(t) + c·s(t)| per case over [0, t_end], from rest, and its
+    time; ``weights`` w and ``rate_weights`` v (None: 0) (n_cases, n_dof) or (n_dof,),
+    ``excitation_weight`` (n_cases,) or scalar."""
     n = max(system.n_cases, excitation.n_cases)
     table = modal_segments(system, load, excitation)
     if excitation.n_cases != n:
@@ -95,16 +98,18 @@ def largest_combination(system: ModalSystem, load: ArrayLike, excitation: Excita
     else:  # cases of one decomposed system share the search's phasor tables
         source = np.arange(n) if system.source is None else system.source
     return combination_peak(table, excitation, np.asarray(source, dtype=np.intp), weights,
-                            excitation_weight, t_end)
+                            excitation_weight, t_end, rate_weights)
 
 
 def combination_peak(table: ModalSegments, excitation: Excitation, source: np.ndarray,
-                     weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike
-                     ) -> CombinationPeak:
+                     weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike,
+                     rate_weights: ArrayLike | None = None) -> CombinationPeak:
     """`largest_combination` of a closed-form table and its excitation (one row each);
     ``source`` as `search_coordinate`'s."""
     n = table.n_cases
     w = np.broadcast_to(np.asarray(weights, dtype=float), (n, table.n_dof))
+    v = (None if rate_weights is None
+         else np.broadcast_to(np.asarray(rate_weights, dtype=float), (n, table.n_dof)))
     c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,)).copy()
     if np.any(~np.isfinite(window)) or np.any(window <= 0):
@@ -112,7 +117,7 @@ def combination_peak(table: ModalSegments, excitation: Excitation, source: np.nd
     if np.any(excitation.t_knots < 0):
         raise ValueError("excitation knots must not be negative (the window starts at 0)")
     row = Coordinate.of_combination(table, w, excitation.values, excitation.slopes, c,
-                                    window)
+                                    window, v)
     segment, tau, _path = search_coordinate(row, window, source)
     case = np.arange(n)
     rest = segment < 0  # nothing but rest in the window: 0 throughout
@@ -180,16 +185,21 @@ class SlewingCycles:
 def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycles,
                       weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike,
                       listed_coast_times_s: Sequence[ArrayLike],
-                      continuous: ArrayLike) -> CombinationSweep:
-    """The largest |w·q(t) + c·φ̈(t)| over [0, t_end] and over the coast times, per case:
-    every listed t_B of the case, and where ``continuous`` is True also the range between
-    its smallest and largest listed t_B (module docstring). ``system`` one per case (or
-    one for all); ``load`` (n, n_dof); arrays (n,)."""
+                      continuous: ArrayLike, rate_weights: ArrayLike | None = None
+                      ) -> CombinationSweep:
+    """The largest |w·q(t) + v·q̇(t) + c·φ̈(t)| over [0, t_end] and over the coast times,
+    per case: every listed t_B of the case, and where ``continuous`` is True also the
+    range between its smallest and largest listed t_B (module docstring). ``system`` one
+    per case (or one for all); ``load``, ``weights`` w, ``rate_weights`` v (None: 0)
+    (n, n_dof); arrays (n,)."""
     n = cycles.speed_rad_s.size
     if system.n_cases == 1 and n > 1:
         system = system.take(np.zeros(n, dtype=np.intp))
     b = np.broadcast_to(np.atleast_2d(np.asarray(load, dtype=float)), (n, system.n_dof))
     w = np.broadcast_to(np.asarray(weights, dtype=float), (n, system.n_dof))
+    v = np.broadcast_to(np.asarray(0.0 if rate_weights is None else rate_weights,
+                                   dtype=float), (n, system.n_dof))
+    rated = rate_weights is not None
     c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
     searched = np.broadcast_to(np.asarray(continuous, dtype=bool), (n,))
@@ -203,7 +213,8 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
         case = np.repeat(discrete, [listed[i].size for i in discrete])
         coast = np.concatenate([listed[i] for i in discrete])
         found = largest_combination(system.take(case), b[case], cycles.excitation(case, coast),
-                                    w[case], c[case], window[case])
+                                    w[case], c[case], window[case],
+                                    v[case] if rated else None)
         row = earliest_top_rows(case, coast, np.abs(found.value), n)
         chosen = case[row]
         value[chosen], coast_out[chosen], time_out[chosen] = (
@@ -212,7 +223,8 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
     wanted = np.flatnonzero(searched & (high > low))
     if wanted.size:
         problem = combination_problem(system.take(wanted), b[wanted], cycles.take(wanted),
-                                      w[wanted], c[wanted], window[wanted])
+                                      w[wanted], c[wanted], window[wanted],
+                                      v[wanted] if rated else None)
 
         def evaluate(local: np.ndarray, coast: FloatArray
                      ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
@@ -232,12 +244,13 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
 
 def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCycles,
                         weights: FloatArray, excitation_weight: FloatArray,
-                        t_end: FloatArray
+                        t_end: FloatArray, rate_weights: FloatArray | None = None
                         ) -> Callable[[np.ndarray, FloatArray],
                                       tuple[CombinationPeak, FloatArray, FloatArray]]:
     """f for rows (case, t_B) of a batch (one system per case, arrays (n,) or (n, n_dof)):
-    the largest |w·q + c·φ̈| over [0, t_end] (`CombinationPeak`), its magnitude and its
-    slope over t_B by the envelope theorem (module docstring)."""
+    the largest |w·q + v·q̇ + c·φ̈| over [0, t_end] (`CombinationPeak`; ``rate_weights`` v,
+    None: 0), its magnitude and its slope over t_B by the envelope theorem (module
+    docstring)."""
     # u_a and u_d, the responses to the acceleration and the braking phase alone
     rows = cycle_tables(system, load, cycles.profile, cycles.speed_rad_s,
                         cycles.acceleration_rad_s2,
@@ -248,17 +261,19 @@ def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCy
 
     def evaluate(case: np.ndarray, coast: FloatArray
                  ) -> tuple[CombinationPeak, FloatArray, FloatArray]:
+        rates = None if rate_weights is None else rate_weights[case]
         if rows.usable:  # each row's table by superposition
             excitation = rows.excitation(case, coast)
             found = combination_peak(rows.table(case, excitation), excitation, source[case],
-                                     weights[case], excitation_weight[case], t_end[case])
+                                     weights[case], excitation_weight[case], t_end[case],
+                                     rates)
         else:
             found = largest_combination(system.take(case), load[case],
                                         cycles.excitation(case, coast), weights[case],
-                                        excitation_weight[case], t_end[case])
+                                        excitation_weight[case], t_end[case], rates)
         slope = combination_slope(found, case, cycles.start_of_braking(case, coast),
                                   t_end[case], weights[case], excitation_weight[case],
-                                  braking, phase_responses)
+                                  braking, phase_responses, rates)
         return found, np.abs(found.value), slope
 
     return evaluate
@@ -267,11 +282,13 @@ def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCy
 def combination_slope(found: CombinationPeak, case: np.ndarray, start_of_braking: FloatArray,
                       t_end: FloatArray, weights: FloatArray, excitation_weight: FloatArray,
                       braking: Excitation,
-                      phase_responses: tuple[ModalSegments, ModalSegments]) -> FloatArray:
+                      phase_responses: tuple[ModalSegments, ModalSegments],
+                      rate_weights: FloatArray | None = None) -> FloatArray:
     """The slope over t_B of f = max_t |T(t; t_B)| at the maximiser ``found`` (rows; the
-    module docstring): 0 before the braking starts, w·u̇_a(t*) from it on,
-    w·u̇_d(t_end − D) + c·ḋ(t_end − D) at the window's end. ``case`` each row's case in
-    ``braking`` (the braking phase d) and ``phase_responses`` (u_a, u_d of each case)."""
+    module docstring): 0 before the braking starts, w·u̇_a(t*) + v·ü_a(t*) from it on,
+    w·u̇_d(t_end − D) + v·ü_d(t_end − D) + c·ḋ(t_end − D) at the window's end (v the
+    ``rate_weights``, None: 0). ``case`` each row's case in ``braking`` (the braking phase
+    d) and ``phase_responses`` (u_a, u_d of each case)."""
     t = found.t_max
     at_end = t >= t_end - KNOT_TOLERANCE * (1 + t_end)
     moving = ~at_end & (t >= start_of_braking - KNOT_TOLERANCE * (1 + start_of_braking))
@@ -279,15 +296,27 @@ def combination_slope(found: CombinationPeak, case: np.ndarray, start_of_braking
     accelerating_response, braking_response = phase_responses
     rows = np.flatnonzero(moving)
     if rows.size:
-        u_dot = rate_at(accelerating_response, case[rows], t[rows])
-        slope[rows] = np.einsum("ij,ij->i", weights[rows], u_dot)
+        slope[rows] = _response_rate(accelerating_response, case[rows], t[rows],
+                                     weights[rows], rate_weights, rows)
     rows = np.flatnonzero(at_end)
     if rows.size:
         tau = t_end[rows] - start_of_braking[rows]
-        u_dot = rate_at(braking_response, case[rows], tau)
-        slope[rows] = (np.einsum("ij,ij->i", weights[rows], u_dot)
+        slope[rows] = (_response_rate(braking_response, case[rows], tau, weights[rows],
+                                      rate_weights, rows)
                        + excitation_weight[rows] * _slope_at(braking.take(case[rows]), tau))
     return np.sign(found.value) * slope
+
+
+def _response_rate(table: ModalSegments, case: np.ndarray, t: FloatArray,
+                   weights: FloatArray, rate_weights: FloatArray | None, rows: np.ndarray
+                   ) -> FloatArray:
+    """w·u̇(t) + v·ü(t) of the response ``table`` (v = ``rate_weights[rows]``, None: 0)."""
+    if rate_weights is None:
+        u_dot, = rates_at(table, case, t, 1)
+        return np.einsum("ij,ij->i", weights, u_dot)
+    u_dot, u_ddot = rates_at(table, case, t, 2)
+    return (np.einsum("ij,ij->i", weights, u_dot)
+            + np.einsum("ij,ij->i", rate_weights[rows], u_ddot))
 
 
 def _slope_at(phase: Excitation, tau: FloatArray) -> FloatArray:
@@ -322,13 +351,19 @@ def cycle_groups(drives: Sequence[SlewingDrive], analyses: Sequence[SweepSetting
 def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepSettings],
                        mass: FloatArray, stiffness: FloatArray, load: FloatArray,
                        weights: FloatArray, excitation_weights: Mapping[str, FloatArray],
-                       t_end: FloatArray) -> dict[str, CombinationSweep]:
+                       t_end: FloatArray, damping_forces: bool = False
+                       ) -> dict[str, CombinationSweep]:
     """`combination_sweep` of every case of a batch, for each named excitation weight
     (e.g. the ring torque's J_s − m2·r² and the drive torque's J_s − m2·r² + J_drive),
     with the same ``weights`` (n, n_dof) on the coordinates: the cases grouped by (drive
     profile, damping ratio), one modal decomposition per group; each case's listed t_B
     (``analysis.coast_times_s``) and, with ``coast_time_search = 'continuous'``, the
-    range between them. ``mass``, ``stiffness`` (n, d, d), ``load`` (n, d), ``t_end`` (n,)."""
+    range between them. ``mass``, ``stiffness`` (n, d, d), ``load`` (n, d), ``t_end`` (n,).
+
+    ``damping_forces``: the ``weights`` are elastic forces (w = −u·K, e.g. the ring
+    torque's −r·k2 on x2), and the damping forces that go with them under the group's
+    damping ratio are added on q̇ (`ModalSystem.damping_force_weights`); off, the
+    combination is w·q + c·φ̈ as given (a coordinate, not a force)."""
     n = len(drives)
     out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
            for name in excitation_weights}
@@ -337,10 +372,12 @@ def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepS
         system = modal_system(mass[idx], stiffness[idx], zeta)
         listed = [analyses[i].coast_times_s for i in idx]
         searched = np.array([analyses[i].coast_time_search == "continuous" for i in idx])
+        rates = (system.damping_force_weights(weights[idx])
+                 if damping_forces and zeta > 0 else None)
         for name, weight in excitation_weights.items():
             found = combination_sweep(system, load[idx], cycles, weights[idx],
                                       np.asarray(weight, dtype=float)[idx], window[idx],
-                                      listed, searched)
+                                      listed, searched, rates)
             for target, part in ((out[name].value, found.value),
                                  (out[name].coast_time_s, found.coast_time_s),
                                  (out[name].t_max, found.t_max)):

@@ -72,6 +72,31 @@ class ModalSystem:
         mass_inverse_b = np.linalg.solve(self.mass, b[:, :, None])
         return (self.modes_inverse @ mass_inverse_b)[:, :, 0]
 
+    def damping_force_weights(self, weights: ArrayLike) -> FloatArray:
+        """The weights v on q̇ of the damping forces that belong with elastic forces w·q.
+
+        A force taken from the masses' accelerations, u·M·q̈ = u·b·s − u·K·q − u·C·q̇ (the
+        slewing-ring torque: the rate of the turned parts' angular momentum), has the
+        elastic part w·q with w = −u·K and the damping part v·q̇ with v = −u·C. The
+        classical damping here is M⁻¹C = Φ·diag(2ζω)·Φ⁻¹, and (w·Φ)_i = −ω_i²·(u·M·Φ)_i, so
+        v = Σ_i (2ζ/ω_i)·(w·Φ)_i·Φ⁻¹_i over the elastic modes, from w alone (u need not be
+        known). A rigid-body mode carries no elastic force ((w·Φ)_i = 0 for w = −u·K) and
+        no damping. ``weights`` (n_cases, n) or (n,); returns (n_cases, n), zero for ζ = 0.
+        Raises ValueError where w loads a rigid-body mode (then w is no elastic force)."""
+        w = np.broadcast_to(np.asarray(weights, dtype=float), (self.n_cases, self.n_dof))
+        on_modes = np.einsum("cd,cdi->ci", w, self.modes)  # (w·Φ)_i
+        scale = np.max(np.abs(w), axis=1, keepdims=True) * np.max(
+            np.abs(self.modes), axis=(1, 2))[:, None]
+        if np.any(self.rigid & (np.abs(on_modes) > 1e-9 * scale)):
+            raise ValueError("the weights load a rigid-body mode: they are no elastic force, "
+                             "so no damping force belongs with them")
+        if self.damping_ratio == 0.0:
+            return np.zeros_like(w)
+        omega = np.sqrt(self.omega_squared)
+        factor = np.where(self.rigid, 0.0,
+                          2 * self.damping_ratio / np.where(self.rigid, 1.0, omega))
+        return np.einsum("ci,cid->cd", on_modes * factor, self.modes_inverse)
+
     def take(self, indices: ArrayLike) -> ModalSystem:
         """The systems at ``indices`` (repetition allowed), without decomposing again."""
         i = np.asarray(indices, dtype=np.intp)

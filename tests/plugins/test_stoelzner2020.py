@@ -652,3 +652,67 @@ def test_ring_and_drive_torque_against_integration(name, coast_name, with_drive)
         found = abs(result.quantities[name])
         assert found == pytest.approx(by_coast[result.quantities[coast_name]], rel=1e-8)
         assert found == pytest.approx(max(by_coast.values()), rel=1e-8)
+
+
+def test_damped_ring_torque_against_integration():
+    """With ζ = 5 % the plugin's largest |T_ring| equals the rate of the turned parts'
+    angular momentum, (J_s − m2·r²)·φ̈ + r·(m1·(r·φ̈ + ẍ1 + ẍ2) + m2·(r·φ̈ + ẍ2)), taken from
+    the accelerations of an integration of eq. 3 with the classical damping matrix (the
+    damping forces included, not −r·k2·x2 alone), sampled densely over each listed t_B."""
+    crane = example_crane(working_range=False, coast_time_search="discrete")
+    data = crane.model_dump(mode="json", exclude_none=True)
+    data["analysis"]["damping_ratio"] = zeta = 0.05
+    crane = CraneDefinition.model_validate(data)
+    for c, d in [(0, 4), (5, 1)]:
+        configuration, drive = configurations_of(crane)[c], crane.drives[d]
+        case = Case(crane, configuration, drive)
+        result = evaluate(case)
+        window = result.quantities["simulated_duration_s"]
+        m1, length, r = (configuration.load_kg, configuration.rope_length_m,
+                         configuration.radius_m)
+        w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
+        k1 = m1 * GRAVITY_M_S2 / length
+        denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
+        m2 = -(k1**2) * m1 / denominator
+        k2 = -k1 * m1**2 * w1**2 * w2**2 / denominator
+        mass = np.array([[m1, m1], [0.0, m2]])
+        values, vectors = np.linalg.eig(np.linalg.solve(mass, np.array([[k1, 0.0],
+                                                                        [-k1, k2]])))
+        damping = (mass @ vectors @ np.diag(2 * zeta * np.sqrt(values.real))
+                   @ np.linalg.inv(vectors)).real
+        direct = vm.ring_inertia(case) - m2 * r**2
+        best, elastic_best = 0.0, 0.0
+        for coast in crane.analysis.coast_times_s:
+            state = np.zeros(4)
+            pieces = phi_ddot_pieces(drive, coast)
+            pieces.append((pieces[-1][1], window, 0.0, 0.0))
+            for start, stop, value, slope in pieces:
+                if stop <= start:
+                    continue
+
+                def accelerations(t, y, start=start, value=value, slope=slope, r=r, k1=k1,
+                                  k2=k2, m1=m1, m2=m2, damping=damping):
+                    x1, x2, v1, v2 = y
+                    base = r * (value + slope * (t - start))
+                    c1, c2 = damping @ np.array([v1, v2])
+                    a2 = (k1 * x1 - k2 * x2 - m2 * base - c2) / m2
+                    return (-k1 * x1 - m1 * base - c1) / m1 - a2, a2, base
+
+                def rhs(t, y, accelerations=accelerations):
+                    a1, a2, _ = accelerations(t, y)
+                    return [y[2], y[3], a1, a2]
+
+                sol = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-11,
+                                atol=1e-15, dense_output=True)
+                t = np.linspace(start, stop, max(3, int(4000 * (stop - start))))
+                y = sol.sol(t)
+                a1, a2, base = accelerations(t, y)
+                torque = direct * base / r + r * (m1 * (base + a1 + a2) + m2 * (base + a2))
+                best = max(best, float(np.max(np.abs(torque))))
+                elastic = direct * base / r - r * k2 * y[1]
+                elastic_best = max(elastic_best, float(np.max(np.abs(elastic))))
+                state = sol.y[:, -1]
+        found = abs(result.quantities["slewing_ring_torque_nm"])
+        assert found >= best * (1 - 1e-9)
+        assert found == pytest.approx(best, rel=2e-6)  # the sampling's resolution
+        assert abs(elastic_best - best) > 1e-5 * best  # the damping forces count here

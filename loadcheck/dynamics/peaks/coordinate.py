@@ -67,11 +67,16 @@ class Coordinate:
     @classmethod
     def of_combination(cls, table: ModalSegments, weights: FloatArray,
                        excitation_values: FloatArray, excitation_slopes: FloatArray,
-                       excitation_weight: FloatArray, window: FloatArray) -> Coordinate:
-        """The coefficients of w·q(t) + c·s(t): ``weights`` w (n, n_dof) on the
-        coordinates, ``excitation_weight`` c (n,) on the excitation s, given by its values
-        and slopes at its knots (n, K) as `Excitation` stores them (the knots are the
-        table's). On each segment c·s is a polynomial of degree ≤ 1, added to P.
+                       excitation_weight: FloatArray, window: FloatArray,
+                       rate_weights: FloatArray | None = None) -> Coordinate:
+        """The coefficients of w·q(t) + v·q̇(t) + c·s(t): ``weights`` w (n, n_dof) on the
+        coordinates, ``rate_weights`` v (n, n_dof) on their rates (None: 0; the damping
+        forces of `ModalSystem.damping_force_weights`), ``excitation_weight`` c (n,) on the
+        excitation s, given by its values and slopes at its knots (n, K) as `Excitation`
+        stores them (the knots are the table's). Mode i contributes (w·Φ)_i·η_i +
+        (v·Φ)_i·η̇_i: its oscillation's amplitude times (w·Φ)_i + (v·Φ)_i·λ_i, its
+        polynomial's derivative times (v·Φ)_i. On each segment c·s is a polynomial of
+        degree ≤ 1, added to P.
 
         s may jump at a knot (a rectangular profile): where c ≠ 0 and s is discontinuous
         at a knot (beyond `JUMP_ROUNDING` of its largest value), ``jumps`` is set and the
@@ -83,6 +88,13 @@ class Coordinate:
         for p in range(table.degree + 1):
             for i in range(n_modes):
                 poly[p] += table.poly[i, p, 1:] * weight[i]
+        osc = table.amplitude[:, 1:] * weight[:, None, :]
+        if rate_weights is not None:
+            rate = np.einsum("dmn,nd->mn", table.modes, np.asarray(rate_weights, dtype=float))
+            for p in range(table.degree):  # d/dτ of Σ_p poly·τ^p
+                for i in range(n_modes):
+                    poly[p] += (p + 1) * table.poly[i, p + 1, 1:] * rate[i]
+            osc = osc + table.amplitude[:, 1:] * (rate * table.lam)[:, None, :]
         c = np.asarray(excitation_weight, dtype=float)
         poly[0] += (excitation_values * c[:, None]).T
         poly[1] += (excitation_slopes * c[:, None]).T
@@ -91,7 +103,7 @@ class Coordinate:
         jumps = bool(np.any((c != 0) & excitation_jumps(t_start.T, excitation_values,
                                                           excitation_slopes)))
         return cls(t_start=t_start, length=segment_lengths(t_start, window), poly=poly,
-                   osc=table.amplitude[:, 1:] * weight[:, None, :], lam=table.lam,
+                   osc=osc, lam=table.lam,
                    undamped=table.undamped, degree=degree, jumps=jumps)
 
     def crest_time(self, case: IndexArray, segment: IndexArray, tau: FloatArray,

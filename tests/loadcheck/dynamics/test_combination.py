@@ -132,6 +132,68 @@ def test_history_against_integration():
     assert abs(found.value[0]) == pytest.approx(best, rel=1e-6)
 
 
+@pytest.mark.parametrize(("profile", "jerk", "zeta"), [("rectangular", None, 0.05),
+                                                       ("jerk_limited", 1.2, 0.02)])
+def test_damped_ring_torque_is_the_rate_of_angular_momentum(profile, jerk, zeta):
+    """With damping the ring torque is the rate of the turned parts' angular momentum,
+    J_rest·φ̈ + r·(m1·(r·φ̈ + ẍ1 + ẍ2) + m2·(r·φ̈ + ẍ2)), taken from the accelerations of an
+    independent integration (solve_ivp) of eq. 3 with the classical damping matrix
+    C = M·Φ·diag(2ζω)·Φ⁻¹: the exact w·q + v·q̇ + c·φ̈ with the damping forces v
+    (`ModalSystem.damping_force_weights`) agrees with it at every sample and in its peak.
+    The elastic forces alone (v = 0) do not: they differ by ~2ζ of the dynamic part."""
+    p, system, load, weights = two_mass(zeta)
+    m1, k1 = p.load_mass_kg[0], p.rope_stiffness_n_per_m[0]
+    m2, k2 = p.structure_mass_kg[0], p.structure_stiffness_n_per_m[0]
+    mass, stiffness = p.mass_matrix()[0], p.stiffness_matrix()[0]
+    values, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
+    damping = (mass @ vectors @ np.diag(2 * zeta * np.sqrt(values.real))
+               @ np.linalg.inv(vectors)).real
+    c = 4e6 - m2 * RADIUS_M**2  # J_rest = J_s − m2·r²
+    rates = system.damping_force_weights(weights)
+    excitation = slewing_acceleration(profile, 0.01, 0.002, 4.0, jerk)
+    knots = [*excitation.t_knots[0].tolist(), WINDOW_S]
+    state, best, elastic_gap, scale = np.zeros(4), 0.0, 0.0, 0.0
+    for k in range(len(knots) - 1):
+        start, stop = knots[k], knots[k + 1]
+        if stop <= start:
+            continue
+        value, slope = excitation.values[0, k], excitation.slopes[0, k]
+
+        def accelerations(t, y, start=start, value=value, slope=slope):
+            x1, x2, v1, v2 = y
+            base = RADIUS_M * (value + slope * (t - start))
+            c1, c2 = damping @ np.array([v1, v2])
+            a2 = (k1 * x1 - k2 * x2 - m2 * base - c2) / m2
+            a1 = (-k1 * x1 - m1 * base - c1) / m1 - a2
+            return a1, a2, base
+
+        def rhs(t, y, accelerations=accelerations):
+            a1, a2, _ = accelerations(t, y)
+            return [y[2], y[3], a1, a2]
+
+        solution = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-12,
+                             atol=1e-14, dense_output=True)
+        every = np.linspace(start, stop, 2001)  # the ends: this piece's one-sided limits
+        y = solution.sol(every)
+        a1, a2, base = accelerations(every, y)
+        phi_ddot = base / RADIUS_M
+        torque = c * phi_ddot + RADIUS_M * (m1 * (base + a1 + a2) + m2 * (base + a2))
+        best = max(best, float(np.max(np.abs(torque))))
+        t, torque, phi_ddot = every[1:-1], torque[1:-1], phi_ddot[1:-1]
+        q, q_dot = response(system, load, excitation, t[None, :])
+        exact = weights @ q[0] + rates[0] @ q_dot[0] + c * values_at(excitation, t)[0]
+        elastic = weights @ q[0] + c * values_at(excitation, t)[0]
+        dynamic = np.max(np.abs(torque - c * phi_ddot))
+        np.testing.assert_allclose(exact, torque, atol=1e-8 * max(dynamic, 1.0))
+        elastic_gap = max(elastic_gap, float(np.max(np.abs(elastic - torque))))
+        scale = max(scale, dynamic)
+        state = solution.y[:, -1]
+    assert elastic_gap > zeta * scale  # the damping forces are not negligible here
+    found = largest_combination(system, load, excitation, weights, c, WINDOW_S, rates)
+    assert abs(found.value[0]) >= best * (1 - 1e-9)
+    assert abs(found.value[0]) == pytest.approx(best, rel=1e-6)
+
+
 @pytest.mark.parametrize(("profile", "jerk", "zeta"), [("rectangular", None, 0.0),
                                                        ("jerk_limited", 1.5, 0.02)])
 def test_sweep_against_brute_force_over_time_and_coast_time(profile, jerk, zeta):
@@ -268,9 +330,11 @@ def _torque_problem(profile, jerk, zeta, deceleration, direct, window, n):
     cycles = SlewingCycles(profile, np.full(n, SPEED), np.full(n, ACCELERATION),
                            None if jerk is None else np.full(n, jerk),
                            None if deceleration is None else np.full(n, deceleration))
+    rates = system.damping_force_weights(weights)  # the ring torque's damping forces
     problem = combination_problem(system.take(np.zeros(n, dtype=np.intp)),
                                   np.repeat(load, n, axis=0), cycles,
-                                  np.tile(weights, (n, 1)), np.full(n, c), np.full(n, window))
+                                  np.tile(weights, (n, 1)), np.full(n, c), np.full(n, window),
+                                  np.repeat(rates, n, axis=0))
     omega = float(np.max(system.natural_frequencies_rad_s))
     return problem, cycles, omega
 
@@ -347,7 +411,8 @@ def test_the_continuous_sweep_against_brute_force_over_t_b(profile, jerk, zeta,
                            None if deceleration is None else np.array([deceleration]))
     listed = [np.array([0.0, 2.0, 4.0, 6.0, 8.0])]
     found = combination_sweep(system, load, cycles, weights, np.array([c]),
-                              np.array([WINDOW_S]), listed, np.array([True]))
+                              np.array([WINDOW_S]), listed, np.array([True]),
+                              system.damping_force_weights(weights))
     problem, _, _ = _torque_problem(profile, jerk, zeta, deceleration, direct, WINDOW_S, 1)
     brute = _brute_force_sweep(problem, 0.0, 8.0)
     ours = abs(found.value[0])

@@ -78,3 +78,38 @@ def test_take_records_the_repeated_system():
     assert s.source is None
     t = s.take([2, 0, 2]).take([1, 2])
     assert t.source.tolist() == [0, 2]
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.03, 0.2])
+def test_damping_force_weights_are_minus_u_c(zeta):
+    """For an elastic force w = −u·K the damping force weights are v = −u·C with the
+    classical damping matrix C = M·Φ·diag(2ζω)·Φ⁻¹, built here independently (LAPACK),
+    on non-symmetric 2-DOF (eq. 3) and 3-DOF systems; zero for ζ = 0."""
+    rng = np.random.default_rng(77)
+    for size in (2, 3):
+        for _ in range(20):
+            a = rng.normal(size=(size, size))
+            mass = a @ a.T + size * np.eye(size)
+            b = rng.normal(size=(size, size))
+            stiffness = b @ b.T + size * np.eye(size)
+            mass[0, 1] += 0.3  # non-symmetric, like eq. 3
+            system = modal_system(mass, stiffness, zeta)
+            values, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
+            damping = (mass @ vectors @ np.diag(2 * zeta * np.sqrt(values.real))
+                       @ np.linalg.inv(vectors)).real
+            u = rng.normal(size=size)
+            got = system.damping_force_weights(-u @ stiffness)[0]
+            np.testing.assert_allclose(got, -u @ damping, atol=1e-10 * np.abs(u @ damping).max()
+                                       + 1e-14)
+
+
+def test_damping_force_weights_refuse_weights_on_a_rigid_body_mode():
+    """A rigid-body mode carries no elastic force: weights that load it are no force."""
+    mass = np.diag([2.0, 3.0])
+    stiffness = np.array([[1.0, -1.0], [-1.0, 1.0]])  # free-free: one rigid mode
+    system = modal_system(mass, stiffness, 0.05)
+    u = np.array([0.4, -1.3])
+    v = system.damping_force_weights(-u @ stiffness)  # an elastic force: fine
+    assert np.all(np.isfinite(v))
+    with pytest.raises(ValueError, match="rigid-body mode"):
+        system.damping_force_weights(np.array([1.0, 1.0]))

@@ -410,3 +410,35 @@ def test_a_continuous_coordinate_searched_as_jumping_gives_the_same_peak(zeta, r
         segment, tau = _numpy_search(coordinate, window, source)
         values.append(coordinate.at(case, segment, tau, 0)[0])
     np.testing.assert_allclose(np.abs(values[1]), np.abs(values[0]), rtol=1e-9)
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+def test_a_combination_with_rate_weights_is_w_q_plus_v_q_dot(profile, random_model):
+    """`Coordinate.of_combination` with rate weights v: its closed form equals w·q + v·q̇
+    + c·s of the response evaluated directly (`ModalSegments.evaluate`) at random points
+    of every segment, damped and undamped, with rigid-body-free and 3-DOF systems."""
+    from loadcheck.dynamics.closed_form import modal_segments
+    from loadcheck.dynamics.peaks.coordinate import Coordinate
+
+    rng = np.random.default_rng(4242)
+    n = 200
+    p, load, s = _batch(rng, random_model, n, profile)
+    for zeta in (0.0, 0.07):
+        system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+        table = modal_segments(system, load, s)
+        window = np.full(n, 60.0)
+        weights = rng.normal(size=(n, 2))
+        rates = rng.normal(size=(n, 2))
+        c = rng.normal(size=n)
+        row = Coordinate.of_combination(table, weights, s.values, s.slopes, c, window, rates)
+        case = np.repeat(np.arange(n), 8)
+        segment = rng.integers(0, row.t_start.shape[0], case.size)
+        tau = rng.random(case.size) * row.length[segment, case]
+        q, q_dot = table.evaluate(case, segment + 1, tau, orders=1)
+        knot = np.minimum(segment, s.values.shape[1] - 1)
+        excitation = s.values[case, knot] + s.slopes[case, knot] * tau
+        expected = (np.einsum("ij,ij->i", weights[case], q)
+                    + np.einsum("ij,ij->i", rates[case], q_dot) + c[case] * excitation)
+        got = row.at(case, segment, tau, 0)[0]
+        scale = np.abs(weights[case] * q).sum(1) + np.abs(rates[case] * q_dot).sum(1) + 1.0
+        np.testing.assert_allclose(got, expected, atol=1e-12 * scale.max())
