@@ -34,8 +34,11 @@ x2,m = −r·a_max·Σ (m1·φ_i(s)² + p_i)/ω_i² (eq. 8 for one mode with p =
 amplification only, as stoelzner2020's.
 
 Slewing-ring torque (J_s = Σ m_i·r_i² of the mass table, without J_drive):
-T_ring = (J_s − r²·Σ p_i²·m_i)·φ̈ − r·Σ p_i·m_i·ω_i²·x2,i − r·(1 − Σ p_i)·k1·x1 (written
-with Γ_i, so that a mode with φ_i(s) = 0 still loads the ring): its largest magnitude over
+T_ring = (J_s − r²·Σ p_i²·m_i)·φ̈ − r·Σ p_i·m_i·ω_i²·x2,i − r·(1 − Σ p_i)·k1·x1 − f_d (written
+with Γ_i, so that a mode with φ_i(s) = 0 still loads the ring; f_d the damping forces of
+the damping ratio ζ, 0 for ζ = 0: T_ring is the rate of the angular momentum of the
+turned parts and the load, J_s·φ̈ + Σ Γ_i·η̈_i + m1·r·(r·φ̈ + ẍ1 + ẍ2), and with damping
+the accelerations carry the damping forces, `NModeModel.ring_torque`): its largest magnitude over
 time and coast time with its own t_B and time (checked by the core against Φ5 assumed ×
 the rigid-body torque without J_drive), and at t_max; its quasi-static limit is T_rig −
 J_drive·φ̈. The drive torque T_ring + J_drive·φ̈, its largest magnitude over time and t_B,
@@ -134,7 +137,8 @@ CLAUSES = {
     "load_peak": "the hoist load's own peak max|x1(t)|/|x1,m| over time and t_B",
     "cycle": "Stölzner et al. (2020) §4.1, Figure 4 (acceleration, coast t_B, deceleration)",
     "centrifugal": "Stölzner et al. (2020) §3, last paragraph (Φ5 = 1 on centrifugal forces)",
-    "ring": "T_ring = (J_s − r²Σp_i²m_i)·φ̈ − r·Σp_i·m_i·ω_i²·x2,i − r·(1 − Σp_i)·k1·x1",
+    "ring": "T_ring = (J_s − r²Σp_i²m_i)·φ̈ − r·Σp_i·m_i·ω_i²·x2,i − r·(1 − Σp_i)·k1·x1 − "
+            "f_d, f_d the damping forces (loadcheck)",
     "reduction": "Stölzner et al. (2020) §3 (ω1, ω2 of the coupled crane; eqs. 3–6) on the "
                  "same input",
     "quasi_static_modes": "coupled modes far above the excitation by their static response "
@@ -202,8 +206,8 @@ QUANTITIES: dict[str, Column] = {
     "ring_torque_at_t_max_nm": _column("N·m", "slewing-ring torque on the turned parts at "
                                               "t_max (without J_drive·φ̈)", "ring"),
     "slewing_ring_torque_nm": _column(
-        "N·m", "T_ring, the slewing-ring torque on the turned parts (no J_drive·φ̈), "
-        "largest over time and t_B, signed", "ring"),
+        "N·m", "T_ring, the slewing-ring torque on the turned parts (no J_drive·φ̈; with "
+        "its damping forces where ζ > 0), largest over time and t_B, signed", "ring"),
     "coast_time_ring_torque_s": _column("s", "coast time t_B of the largest slewing-ring "
                                              "torque", "ring"),
     "t_ring_torque_s": _column("s", "time of the largest slewing-ring torque", "ring"),
@@ -406,7 +410,9 @@ def _evaluate_group(cases: Sequence[Case], modes: Sequence[tuple]) -> list[Resul
     phi_load_peak = np.abs(load_worst.q[:, LOAD] / x1_static)
 
     accel_at_t_max = _angular_acceleration(cases, worst.coast_time_s, worst.t_max_s)
-    ring = model.ring_torque(worst.q, accel_at_t_max, j_s)
+    ring = model.ring_torque(worst.q, accel_at_t_max, j_s,
+                             *_damping_at(cases, model, mass, stiffness, load, j_s,
+                                          worst.coast_time_s, worst.t_max_s))
     torques = _ring_and_drive_torques(cases, model, mass, stiffness, load, j_s, window,
                                       splits["ring"])
     x2 = worst.q[:, STRUCTURE:STRUCTURE + 1]
@@ -551,10 +557,12 @@ def _quasi_static_splits(cases: Sequence[Case], model: NModeModel, mass: NDArray
     references = np.stack([np.abs(x2_static), np.abs(x1_static), rigid], axis=1)
     zeta = np.array([c.crane.analysis.damping_ratio for c in cases])
     variation = _cycle_variations(cases)
+    forces = np.array([name == "ring" for name in SPLIT_OUTPUTS])  # T_ring: with damping
     return {name: quasi_static_split(mass, stiffness, load, outputs, references, zeta,
                                      variation,
                                      QUASI_STATIC_TOLERANCE if name in QUASI_STATIC_SEARCHES
-                                     else -1.0, deciding=np.arange(3) == k)
+                                     else -1.0, deciding=np.arange(3) == k,
+                                     damping_forces=forces)
             for k, name in enumerate(SPLIT_OUTPUTS)}
 
 
@@ -873,6 +881,33 @@ def _one_sided(excitation, times_s: NDArray[np.float64]
     return out[0], out[1]
 
 
+def _damping_at(cases: Sequence[Case], model: NModeModel, mass: NDArray[np.float64],
+                stiffness: NDArray[np.float64], load: NDArray[np.float64],
+                j_s: NDArray[np.float64], coast_time_s: NDArray[np.float64],
+                times_s: NDArray[np.float64]
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(q̇ at the given time of each case's cycle at its t_B, the ring torque's damping-force
+    weights v on q̇ under its damping ratio: `ModalSystem.damping_force_weights`), both 0
+    where ζ = 0."""
+    from loadcheck.dynamics import modal_system, response
+
+    n, d = load.shape
+    q_dot, rates = np.zeros((n, d)), np.zeros((n, d))
+    zeta = np.array([c.crane.analysis.damping_ratio for c in cases])
+    elastic = model.torque_coefficients(j_s)[0]
+    for rows, excitation in _cycles(cases, coast_time_s):
+        for z in np.unique(zeta[rows]).tolist():
+            if z == 0:
+                continue
+            pick = np.flatnonzero(zeta[rows] == z)
+            at = rows[pick]
+            system = modal_system(mass[at], stiffness[at], z)
+            rates[at] = system.damping_force_weights(elastic[at])
+            _q, rate = response(system, load[at], excitation.take(pick), times_s[at, None])
+            q_dot[at] = rate[:, :, 0]
+    return q_dot, rates
+
+
 def _angular_acceleration(cases: Sequence[Case], coast_time_s: NDArray[np.float64],
                           times_s: NDArray[np.float64]) -> NDArray[np.float64]:
     """φ̈ at the given time of each case's slewing cycle (its worst t_B), right-continuous."""
@@ -888,7 +923,8 @@ def _ring_and_drive_torques(cases: Sequence[Case], model: NModeModel,
                             window_s: NDArray[np.float64], split: QuasiStaticSplit
                             ) -> dict[str, NDArray[np.float64]]:
     """The slewing-ring torque T_ring = (J_s − Σ Γ_i²)·φ̈ − Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·
-    k1·x1 (every mode, those with φ_i(s) = 0 too) and the drive torque T_ring + J_drive·φ̈,
+    k1·x1 − f_d (every mode, those with φ_i(s) = 0 too; f_d the damping forces, where
+    ζ > 0: `NModeModel.ring_torque`) and the drive torque T_ring + J_drive·φ̈,
     each its largest magnitude over time and coast time with its t_B and time
     (`loadcheck.dynamics.combination`); on the kept coupled modes with the frozen ones'
     static share where the split froze any."""
@@ -927,9 +963,11 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
                            weights: NDArray[np.float64],
                            excitation_weights: dict[str, NDArray[np.float64]],
                            window: NDArray[np.float64]) -> dict:
-    """`combination_sweeps` (the largest |w·q + c·φ̈| over time and t_B, per named c) with
-    the continuous t_B search behind the Lipschitz screen (`screened_search`): the listed
-    t_B evaluated exactly, the search on the runs of t_B the screen leaves open."""
+    """`combination_sweeps` (the largest |w·q + v·q̇ + c·φ̈| over time and t_B, per named
+    c; ``weights`` w elastic forces, v their damping forces under each group's damping
+    ratio, `ModalSystem.damping_force_weights`) with the continuous t_B search behind the
+    Lipschitz screen (`screened_search`): the listed t_B evaluated exactly, the search on
+    the runs of t_B the screen leaves open."""
     from loadcheck.dynamics import modal_system
     from loadcheck.dynamics.coast_time import earliest_top_rows
     from loadcheck.dynamics.combination import (
@@ -942,7 +980,7 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
 
     if not SCREENED:
         return combination_sweeps(drives, analyses, mass, stiffness, load, weights,
-                                  excitation_weights, window)
+                                  excitation_weights, window, damping_forces=True)
     n = len(drives)
     out = {name: CombinationSweep(np.zeros(n), np.zeros(n), np.zeros(n))
            for name in excitation_weights}
@@ -952,6 +990,7 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
         jerk, braking = cycles.jerk_time_s, cycles.deceleration_rad_s2
         system = modal_system(mass[idx], stiffness[idx], zeta)
         b, w, t_end = load[idx], weights[idx], window[idx]
+        rates = system.damping_force_weights(w) if zeta > 0 else None
         listed = [np.asarray(analyses[i].coast_times_s, dtype=float) for i in members]
         low = np.array([t.min() for t in listed])
         high = np.array([t.max() for t in listed])
@@ -962,10 +1001,10 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
         omega = np.max(system.natural_frequencies_rad_s, axis=1)
         periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
         lipschitz = coast_time_lipschitz(system, b, w, cycle_phase_variation(
-            profile, speed, accel, jerk, braking))
+            profile, speed, accel, jerk, braking), rates)
         for name, weight in excitation_weights.items():
             c = np.asarray(weight, dtype=float)[idx]
-            problem = combination_problem(system, b, cycles, w, c, t_end)
+            problem = combination_problem(system, b, cycles, w, c, t_end, rates)
             at_listed, magnitude, _slope = problem(listed_case, listed_coast)
             row = earliest_top_rows(listed_case, listed_coast, magnitude, idx.size)
             value = at_listed.value[row].copy()
@@ -982,13 +1021,13 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
                     return size, (found.value, found.t_max)
 
                 def search_runs(owner, a, b_, sub=sub, c=c, system=system, b=b,
-                                cycles=cycles, w=w, t_end=t_end):
+                                cycles=cycles, w=w, t_end=t_end, rates=rates):
                     k = sub[owner]
                     found = combination_sweep(system.take(k), b[k], cycles.take(k), w[k],
                                               c[k], t_end[k],
                                               [np.array([x, y]) for x, y in zip(a, b_,
                                                                                  strict=True)],
-                                              True)
+                                              True, None if rates is None else rates[k])
                     return found.coast_time_s, np.abs(found.value), (found.value, found.t_max)
 
                 top = screened_search(evaluate, search_runs, low[sub], high[sub],

@@ -280,15 +280,32 @@ class NModeModel:
         return t, j_s - self.modes.captured_inertia_kg_m2()
 
     def ring_torque(self, q: ArrayLike, angular_acceleration_rad_s2: ArrayLike,
-                    turned_inertia_kg_m2: ArrayLike) -> FloatArray:
+                    turned_inertia_kg_m2: ArrayLike, q_dot: ArrayLike | None = None,
+                    rate_weights: ArrayLike | None = None) -> FloatArray:
         """T_ring = (J_s − Σ Γ_i²)·φ̈ − Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·k1·x1 (module
-        docstring) from q (n, N+1[, T]) and φ̈ (n[, T])."""
+        docstring) from q (n, N+1[, T]) and φ̈ (n[, T]); with damping plus its damping
+        forces v·q̇, ``rate_weights`` v (n, N+1) of `ModalSystem.damping_force_weights` on
+        the elastic part's weights (`torque_coefficients`), ``q_dot`` shaped as q.
+
+        T_ring is the rate of the angular momentum of the turned parts and the load,
+        J_s·φ̈ + Σ Γ_i·η̈_i + m1·r·(r·φ̈ + ẍ1 + ẍ2) = u·M·q̈ + (J_s + m1·r²)·φ̈, and
+        M·q̈ = b·φ̈ − K·q − C·q̇: its elastic part is t·q with t = −u·K, its damping part
+        v·q̇ with v = −u·C."""
         t, f = self.torque_coefficients(turned_inertia_kg_m2)
         q = np.asarray(q, dtype=float)
         accel = np.asarray(angular_acceleration_rad_s2, dtype=float)
+        rated = q_dot is not None and rate_weights is not None
         if q.ndim == 3:
-            return np.einsum("nj,njt->nt", t, q) + f[:, None] * accel
-        return np.einsum("nj,nj->n", t, q) + f * accel
+            out = np.einsum("nj,njt->nt", t, q) + f[:, None] * accel
+            if rated:
+                out = out + np.einsum("nj,njt->nt", np.asarray(rate_weights, dtype=float),
+                                      np.asarray(q_dot, dtype=float))
+            return out
+        out = np.einsum("nj,nj->n", t, q) + f * accel
+        if rated:
+            out = out + np.einsum("nj,nj->n", np.asarray(rate_weights, dtype=float),
+                                  np.asarray(q_dot, dtype=float))
+        return out
 
     def quasi_static(self, mean_acceleration_m_s2: ArrayLike
                      ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -569,14 +586,19 @@ def quasi_static_split(mass: ArrayLike, stiffness: ArrayLike, load: ArrayLike,
                        variation: tuple[ArrayLike, ArrayLike, ArrayLike],
                        tolerance: float = QUASI_STATIC_TOLERANCE,
                        kept_at_least: int = KEPT_DYNAMIC_AT_LEAST,
-                       deciding: ArrayLike | None = None) -> QuasiStaticSplit:
+                       deciding: ArrayLike | None = None,
+                       damping_forces: ArrayLike | None = None) -> QuasiStaticSplit:
     """Which coupled modes of each system may enter quasi-statically: the highest ones, as
     many as keep Σ_frozen |(w_o·Φ)_k·g_k|·β_k ≤ ``tolerance``·``references``[o] for every
     output o (``outputs`` (n, o, d) the weights w_o on q, ``references`` (n, o) their
     quasi-static magnitudes); never the lowest ``kept_at_least``. ``variation`` = (V, J, V')
     of each case's cycle (`cycle_variation`), ``damping_ratio`` ζ (n,) on every coupled
     mode. ``deciding`` (o,) bool: the outputs whose tolerance chooses the frozen modes
-    (default all); ``bound`` is given for every output. The decomposition is
+    (default all); ``bound`` is given for every output. ``damping_forces`` (o,) bool: the
+    outputs that are elastic forces searched with their damping forces v·q̇
+    (`ModalSystem.damping_force_weights`, (v·Φ)_k = (2ζ/Ω_k)·(w·Φ)_k): a frozen mode's
+    rate part is left out too, |(v·Φ)_k·ξ̇_k| ≤ (2ζ/Ω_k)·|(w·Φ)_k·g_k|·V/Ω_d,k (|ξ̇_k| ≤
+    |g_k|·V/Ω_d,k: `coast_time_lipschitz`), added to its bound. The decomposition is
     `loadcheck.dynamics.modal_system`'s."""
     from loadcheck.dynamics.modal import modal_system
 
@@ -592,6 +614,10 @@ def quasi_static_split(mass: ArrayLike, stiffness: ArrayLike, load: ArrayLike,
     zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n,))[:, None]
     beta = frozen_mode_bound(omega, zeta, v, j, v1)  # (n, d)
     per_mode = np.abs(on_modes * g[:, None, :]) * beta[:, None, :]  # (n, o, d)
+    if damping_forces is not None:
+        rate = 2.0 * zeta / omega * v / (omega * np.sqrt(1.0 - zeta**2))  # (n, d)
+        forces = np.asarray(damping_forces, dtype=bool)
+        per_mode[:, forces] += np.abs(on_modes * g[:, None, :])[:, forces] * rate[:, None, :]
     from_top = np.cumsum(per_mode[:, :, ::-1], axis=2)[:, :, ::-1]  # Σ_{j ≥ k}
     ref = np.broadcast_to(np.asarray(references, dtype=float), from_top.shape[:2])
     chooses = (np.ones(from_top.shape[1], dtype=bool) if deciding is None
@@ -639,30 +665,41 @@ def phase_variation(profile: str, speed_rad_s: ArrayLike, rate_rad_s2: ArrayLike
 
 
 def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
-                         variation: ArrayLike) -> FloatArray:
+                         variation: ArrayLike, rate_weights: ArrayLike | None = None
+                         ) -> FloatArray:
     """(n,) L with |f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| for f(t_B) = max_t |w·q(t; t_B) +
-    c·φ̈(t; t_B)| over a fixed window [0, t_end] that holds the cycle and settles after it
-    (the coast-time sweep's window), c any (the direct term does not enter L).
+    v·q̇(t; t_B) + c·φ̈(t; t_B)| over a fixed window [0, t_end] that holds the cycle and
+    settles after it (the coast-time sweep's window), c any (the direct term does not
+    enter L), v the ``rate_weights`` (None: 0; the damping forces of a torque).
 
-    With φ̈ = a(t) − d(t − D), D = t_a + t_B: T = A(t) − B(t − D), A = w·u_a + c·a, B =
-    w·u_d + c·d (u_a, u_d the responses to each phase alone). Moving D by δ moves every
-    point of T after D by δ (B rides along) and changes it by A(t + δ) − A(t), where a = 0
-    and A is smooth: at most L_A·δ, L_A = sup|w·u̇_a|; the points before D do not change
-    (and those in [D, D + δ) are A's, within L_A·δ of A(D)); at the window's end B has
-    settled (d = 0), smooth, at most L_B·δ, L_B = sup|w·u̇_d|. Mode by mode, ξ̈ + 2ζω·ξ̇ +
-    ω²·ξ = g·s(t) from rest gives ξ̇ = g·∫ e^{−ζωu}·sin(ω_d·u)/ω_d ds(t − u), so |ξ̇| ≤
-    |g|·V/ω_d (V the phase's total variation, ω_d = ω·√(1 − ζ²)): L = Σ_j |(w·Φ)_j·g_j|·
-    V/ω_d,j with ``variation`` V = max(V_a, V_d) (n,). Infinite where a rigid mode enters
-    (no bound: nothing is screened out).
+    With φ̈ = a(t) − d(t − D), D = t_a + t_B: T = A(t) − B(t − D), A = w·u_a + v·u̇_a +
+    c·a, B = w·u_d + v·u̇_d + c·d (u_a, u_d the responses to each phase alone). Moving D by
+    δ moves every point of T after D by δ (B rides along) and changes it by A(t + δ) −
+    A(t), where a = 0 and A is smooth: at most L_A·δ, L_A = sup|Ȧ| there; the points
+    before D do not change (and those in [D, D + δ) are A's, within L_A·δ of A(D)); at the
+    window's end B has settled (d = 0), smooth, at most L_B·δ, L_B = sup|Ḃ| there. Mode by
+    mode, ξ̈ + 2ζω·ξ̇ + ω²·ξ = g·s(t) from rest is ξ = Re Z, Z = (g/(iω_d))·∫ e^{λu}·
+    s(t − u) du (λ = −ζω + iω_d, ω_d = ω·√(1 − ζ²)); where s(t) = 0, by parts, λZ =
+    (g/(iω_d))·∫ e^{λu} ds(t − u), so |λZ| ≤ |g|·V/ω_d (V the phase's total variation),
+    and there Ż = λZ: the mode's part of Ȧ is Re(((w·Φ)_j + (v·Φ)_j·λ_j)·λ_j·Z_j). So L =
+    Σ_j |(w·Φ)_j + (v·Φ)_j·λ_j|·|g_j|·V/ω_d,j with ``variation`` V = max(V_a, V_d) (n,)
+    (v = 0: |(w·Φ)_j·g_j|·V/ω_d,j, a bound on |ξ̇_j| alone). Infinite where a rigid mode
+    enters (no bound: nothing is screened out).
 
-    Holds only for f of this form: weights on q and φ̈, none on q̇ or q̈ (those would need
-    a bound on q̈, which jumps with φ̈), and a window that holds the braking phase and its
+    Holds only for f of this form: weights on q, q̇ and φ̈, none on q̈ (that would need a
+    bound on q⃛, which jumps with φ̇̈), and a window that holds the braking phase and its
     settling for every t_B searched (the sweep's window is sized by the largest t_B)."""
     omega = system.natural_frequencies_rad_s
     g = system.participation(load)
-    damped = omega * np.sqrt(1.0 - system.damping_ratio**2)
+    zeta = system.damping_ratio
+    damped = omega * np.sqrt(1.0 - zeta**2)
     w = np.broadcast_to(np.asarray(weights, dtype=float), (omega.shape[0], system.n_dof))
-    weight = np.abs(np.einsum("nj,njk->nk", w, system.modes) * g)
+    on_modes = np.einsum("nj,njk->nk", w, system.modes)
+    if rate_weights is not None:
+        v = np.broadcast_to(np.asarray(rate_weights, dtype=float), w.shape)
+        lam = -zeta * omega + 1j * damped
+        on_modes = on_modes + np.einsum("nj,njk->nk", v, system.modes) * lam
+    weight = np.abs(on_modes) * np.abs(g)
     with np.errstate(divide="ignore", invalid="ignore"):
         per_mode = np.where(weight > 0, weight / damped, 0.0)
     per_mode[(damped <= 0) & (weight > 0)] = np.inf
