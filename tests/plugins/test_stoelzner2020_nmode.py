@@ -174,16 +174,22 @@ def test_registered_and_report_ready():
 
 
 def _integrated_torques(modes: list[dict], m1: float, length: float, r: float, j_s: float,
-                        j_drive: float, coast_time_s: float, window_s: float
-                        ) -> tuple[float, float]:
-    """The largest |T_ring| and |T_ring + J_drive·φ̈| of one cycle, integrated (solve_ivp)
-    in the structure's own modal coordinates η_i and the load's swing x1:
+                        j_drive: float, coast_time_s: float, window_s: float,
+                        zeta: float = 0.0) -> tuple[float, float, float]:
+    """The largest |T_ring| and |T_ring + J_drive·φ̈| of one cycle, and the largest |T_ring|
+    of the elastic forces alone, integrated (solve_ivp) in the structure's own modal
+    coordinates η_i and the load's swing x1, y = [η, x1]:
 
         η̈_i + ω_i²·η_i = −Γ_i·φ̈ + φ_i(s)·k1·x1,   m1·(r·φ̈ + Σ φ_i(s)·η̈_i + ẍ1) = −k1·x1,
 
-    with the torque from the turned parts' angular momentum, T_ring = J_s·φ̈ + Σ Γ_i·η̈_i −
-    r·k1·x1 (not from the method's coefficients); sampled densely on each piece of φ̈,
-    both ends of every piece included."""
+    i.e. M·ÿ + K·y = b·φ̈, with the classical damping C = M·V·diag(2ζΩ)·V⁻¹ of its coupled
+    modes (V, Ω² the eigenvectors and eigenvalues of M⁻¹K: ratio ζ on every coupled mode)
+    added, M·ÿ + C·ẏ + K·y = b·φ̈. The torque is the rate of the angular momentum of the
+    turned parts and the load, T_ring = J_s·φ̈ + Σ Γ_i·η̈_i + m1·r·(r·φ̈ + Σ φ_i(s)·η̈_i +
+    ẍ1), from the integrated accelerations (not from the method's coefficients); the
+    elastic part alone is J_s·φ̈ + Σ Γ_i·(−Γ_i·φ̈ + φ_i(s)·k1·x1 − ω_i²·η_i) − r·k1·x1 (equal
+    to it for ζ = 0). Sampled densely on each piece of φ̈, both ends of every piece
+    included."""
     from scipy.integrate import solve_ivp
 
     from loadcheck.constants import GRAVITY_M_S2
@@ -194,36 +200,47 @@ def _integrated_torques(modes: list[dict], m1: float, length: float, r: float, j
     gamma = np.array([m["gamma"] for m in modes])
     k1 = m1 * GRAVITY_M_S2 / length
     n = omega.size
+    mass = np.eye(n + 1)
+    mass[n, :n], mass[n, n] = m1 * phi, m1
+    stiffness = np.zeros((n + 1, n + 1))
+    stiffness[:n, :n] = np.diag(omega**2)
+    stiffness[:n, n] = -phi * k1
+    stiffness[n, n] = k1
+    load = np.concatenate([-gamma, [-m1 * r]])
+    values, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
+    damping = (mass @ vectors @ np.diag(2 * zeta * np.sqrt(values)) @ np.linalg.inv(vectors)
+               ).real
     e = slewing_acceleration("rectangular", SPEED, ACCELERATION, coast_time_s)
     knots = [*e.t_knots[0].tolist(), window_s]
 
     def accelerations(y, a):
-        eta, x1 = y[:n], y[n]
-        eta_dd = ((-gamma * a)[:, None] + np.outer(phi * k1, x1)
-                  - (omega**2)[:, None] * eta.reshape(n, -1))
-        x1_dd = -k1 * x1 / m1 - r * a - phi @ eta_dd
-        return eta_dd, x1_dd
+        position, rate = y[:n + 1], y[n + 1:]
+        return np.linalg.solve(mass, load[:, None] * a - stiffness @ position
+                               - damping @ rate)
 
     state = np.zeros(2 * n + 2)
-    ring = drive = 0.0
+    ring = drive = elastic = 0.0
     for k in range(len(knots) - 1):
         start, stop, a = knots[k], knots[k + 1], float(e.values[0, k])
         if stop <= start:
             continue
 
         def rhs(_t, y, a=a):
-            eta_dd, x1_dd = accelerations(y, a)
-            return [*y[n + 1:], *eta_dd[:, 0], float(x1_dd[0])]
+            return [*y[n + 1:], *accelerations(y[:, None], a)[:, 0]]
 
         solution = solve_ivp(rhs, (start, stop), state, method="DOP853", rtol=1e-10,
                              atol=1e-13, dense_output=True)
         y = solution.sol(np.linspace(start, stop, 20001))
-        eta_dd, _ = accelerations(y, a)
-        torque = j_s * a + gamma @ eta_dd - r * k1 * y[n]
+        y_dd = accelerations(y, a)
+        eta, x1, eta_dd, x1_dd = y[:n], y[n], y_dd[:n], y_dd[n]
+        torque = (j_s * a + gamma @ eta_dd + m1 * r * (r * a + phi @ eta_dd + x1_dd))
+        springs = (j_s * a + gamma @ ((-gamma * a)[:, None] + np.outer(phi * k1, x1)
+                                      - (omega**2)[:, None] * eta) - r * k1 * x1)
         ring = max(ring, float(np.max(np.abs(torque))))
         drive = max(drive, float(np.max(np.abs(torque + j_drive * a))))
+        elastic = max(elastic, float(np.max(np.abs(springs))))
         state = solution.y[:, -1]
-    return ring, drive
+    return ring, drive, elastic
 
 
 def test_ring_and_drive_torque_against_an_integration_with_a_mode_that_does_not_move_s():
@@ -244,7 +261,7 @@ def test_ring_and_drive_torque_against_an_integration_with_a_mode_that_does_not_
     per_coast = {t_b: _integrated_torques(modes, crane.load_kg, crane.rope_length_m,
                                           crane.radius_m, j_s, 2.0e6, t_b, window)
                  for t_b in COAST_TIMES_S}
-    ring, _drive = per_coast[q["coast_time_ring_torque_s"]]
+    ring, _drive, _ = per_coast[q["coast_time_ring_torque_s"]]
     assert abs(q["slewing_ring_torque_nm"]) == pytest.approx(ring, rel=1e-6)
     assert abs(q["slewing_ring_torque_nm"]) == pytest.approx(
         max(v[0] for v in per_coast.values()), rel=1e-6)
@@ -257,3 +274,35 @@ def test_ring_and_drive_torque_against_an_integration_with_a_mode_that_does_not_
                                   crane.rope_length_m, crane.radius_m, j_s, 2.0e6,
                                   q["coast_time_ring_torque_s"], window)
     assert abs(without[0] - ring) > 1e-3 * ring
+
+
+def test_damped_ring_and_drive_torque_are_the_rate_of_angular_momentum():
+    """With ζ = 5 % on every coupled mode (classical damping), the method's largest
+    |T_ring| and |T_ring + J_drive·φ̈| equal the rate of the angular momentum of the turned
+    parts and the load taken from the accelerations of an integration with the damping
+    matrix (`_integrated_torques`), at their own t_B and as the largest over the listed
+    t_B; the elastic forces alone (the torque before the damping forces were added) miss
+    by more than the integration's resolution. A mode with φ(s) = 0 included."""
+    crane = DetailedCrane()
+    modes = crane.structure_modes(3)
+    modes.insert(2, {"omega_rad_s": 5.0, "phi_s": 0.0, "gamma": 900.0})
+    data = crane_data(crane, modes)
+    data["masses"]["drive_inertia_kg_m2"] = 2.0e6
+    data["analysis"]["damping_ratio"] = zeta = 0.05
+    case, = cases_of(data)
+    result, = evaluate(nm, data)
+    q = result.quantities
+    j_s = nm.turned_inertia_kg_m2(case.crane, crane.radius_m)
+    window = q["simulated_duration_s"]
+    per_coast = {t_b: _integrated_torques(modes, crane.load_kg, crane.rope_length_m,
+                                          crane.radius_m, j_s, 2.0e6, t_b, window, zeta)
+                 for t_b in COAST_TIMES_S}
+    ring = abs(q["slewing_ring_torque_nm"])
+    assert ring == pytest.approx(per_coast[q["coast_time_ring_torque_s"]][0], rel=1e-6)
+    assert ring == pytest.approx(max(v[0] for v in per_coast.values()), rel=1e-6)
+    assert abs(q["drive_torque_nm"]) == pytest.approx(
+        per_coast[q["coast_time_drive_torque_s"]][1], rel=1e-6)
+    assert abs(q["drive_torque_nm"]) == pytest.approx(
+        max(v[1] for v in per_coast.values()), rel=1e-6)
+    elastic = max(v[2] for v in per_coast.values())
+    assert abs(elastic - ring) > 1e-4 * ring  # the damping forces count here

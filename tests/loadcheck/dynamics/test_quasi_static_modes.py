@@ -75,9 +75,11 @@ def _crane(rng: np.random.Generator, n_modes: int):
 def _full_integration(m1, length, radius, omega, phi, gamma, j_s, zeta, excitation, times):
     """The whole system by solve_ivp in the load's displacement y relative to the slewing
     crane and the modal coordinates η: m1·ÿ + k1·x1 = −m1·r·φ̈, η̈ + ω²·η = −Γ·φ̈ + φ·k1·x1
-    (x1 = y − φᵀη), ζ on every coupled mode; outputs x2 = φᵀη, x1 and the ring torque
-    T = (J_s − Σ Γ_i²)·φ̈ − Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·k1·x1 (the model's, the elastic
-    forces; undamped it is the angular momentum's J_s·φ̈ + Σ Γ_i·η̈_i − r·k1·x1, checked)."""
+    (x1 = y − φᵀη), ζ on every coupled mode; outputs x2 = φᵀη, x1 and the ring torque,
+    the rate of the angular momentum of the turned parts and the load, T = J_s·φ̈ +
+    Σ Γ_i·η̈_i + m1·r·(r·φ̈ + ÿ) from the integrated accelerations (with damping its
+    damping forces in them); undamped it is the model's elastic T = (J_s − Σ Γ_i²)·φ̈ −
+    Σ Γ_i·ω_i²·η_i − r·(1 − Σ p_i)·k1·x1 (checked)."""
     k1 = m1 * GRAVITY_M_S2 / length
     n = omega.size
     mass = np.diag(np.r_[m1, np.ones(n)])
@@ -119,11 +121,11 @@ def _full_integration(m1, length, radius, omega, phi, gamma, j_s, zeta, excitati
     x2 = phi @ u[1:]
     x1 = u[0] - x2
     p_sum = np.sum(gamma * phi) / radius
-    torque = ((j_s - np.sum(gamma**2)) * phi_dd - (gamma * omega**2) @ u[1:]
-              - radius * (1 - p_sum) * k1 * x1)
+    torque = j_s * phi_dd + gamma @ acc[1:] + m1 * radius * (radius * phi_dd + acc[0])
     if zeta == 0:
-        momentum = j_s * phi_dd + gamma @ acc[1:] - radius * k1 * x1
-        assert np.max(np.abs(momentum - torque)) <= 1e-6 * np.max(np.abs(torque))
+        elastic = ((j_s - np.sum(gamma**2)) * phi_dd - (gamma * omega**2) @ u[1:]
+                   - radius * (1 - p_sum) * k1 * x1)
+        assert np.max(np.abs(elastic - torque)) <= 1e-6 * np.max(np.abs(torque))
     return x2, x1, torque, phi_dd
 
 
@@ -134,7 +136,9 @@ def test_kept_modes_with_static_share_against_the_whole_system(profile, zeta, se
     """Random cranes with 5 structure modes, the split told to freeze all it may (a loose
     tolerance): x2, x1 and the ring torque of the kept modes plus the frozen ones' static
     share (loadcheck's solver) differ from the whole system's (solve_ivp) by at most the
-    bound at every instant; and the bound is not vacuous."""
+    bound at every instant (the torque with its damping forces where damped: on the kept
+    modes by `damping_force_weights`, the frozen ones' in the bound); and the bound is not
+    vacuous."""
     rng = np.random.default_rng(seed)
     m1, length, radius, omega, phi, gamma, j_s = _crane(rng, 5)
     speed, acceleration, coast = 0.02, 0.004, 2.0
@@ -151,7 +155,7 @@ def test_kept_modes_with_static_share_against_the_whole_system(profile, zeta, se
     variation = cycle_variation(profile, [speed], [acceleration],
                                 None if jerk is None else [jerk])
     split = quasi_static_split(mass, stiffness, load, outputs, references, zeta, variation,
-                               tolerance=np.inf)
+                               tolerance=np.inf, damping_forces=[False, False, True])
     assert split.kept[0] == 2  # everything above the lowest pair frozen
 
     excitation = slewing_acceleration(profile, [speed], [acceleration], [coast],
@@ -161,11 +165,14 @@ def test_kept_modes_with_static_share_against_the_whole_system(profile, zeta, se
                                                zeta, excitation, times)
     rows = np.array([0])
     r_mass, r_stiffness, r_load = split.reduced(rows)
-    xi = response(modal_system(r_mass, r_stiffness, zeta), r_load, excitation, times)[0][0]
+    reduced = modal_system(r_mass, r_stiffness, zeta)
+    xi, xi_dot = (part[0] for part in response(reduced, r_load, excitation, times))
     errors = []
     for o, (whole, direct) in enumerate(((x2, 0.0), (x1, 0.0), (torque, torque_c))):
         w, c = split.output(rows, outputs[:, o], direct)
         kept = w[0] @ xi + c[0] * phi_dd
+        if o == 2:  # the torque's damping forces on the kept modes
+            kept = kept + reduced.damping_force_weights(w)[0] @ xi_dot
         error = np.max(np.abs(kept - whole))
         scale = np.max(np.abs(whole))
         assert error <= split.bound[0, o] * (1 + 1e-6) + 1e-7 * scale, (o, error,

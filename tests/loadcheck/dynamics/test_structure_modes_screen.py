@@ -1,6 +1,6 @@
 """The Lipschitz screen of the continuous t_B search (`structure_modes.screened_search`):
-its bound on how fast f(t_B) = max_t |w·q + c·φ̈| moves with t_B holds on random systems,
-and the screened search finds what the search over the whole range finds."""
+its bound on how fast f(t_B) = max_t |w·q + v·q̇ + c·φ̈| moves with t_B holds on random
+systems, and the screened search finds what the search over the whole range finds."""
 
 from __future__ import annotations
 
@@ -43,8 +43,9 @@ def test_phase_variation_of_a_rectangular_phase():
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
 def test_f_moves_no_faster_than_the_bound(profile, zeta):
-    """|f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| on a dense t_B grid, for a coordinate and for a
-    combination with a direct term in φ̈ (the ring torque's form)."""
+    """|f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| on a dense t_B grid, for a coordinate, for a
+    combination with a direct term in φ̈ (the ring torque's form) and for one with rate
+    weights on q̇ too (the damped ring torque's damping forces, and any other v)."""
     rng, system, load, speed, accel, braking, jerk, window = _setting(3, profile, zeta)
     coast = np.linspace(LOW, HIGH, 1201)
     case = np.repeat(np.arange(CASES), coast.size)
@@ -54,12 +55,18 @@ def test_f_moves_no_faster_than_the_bound(profile, zeta):
     direct = rng.normal(size=CASES) * 1e3
     cycles = SlewingCycles(profile, speed, accel, jerk, braking)
     combination = combination_problem(system, load, cycles, weights, direct, window)
+    slowest = system.natural_frequencies_rad_s[:, :1]
+    rates = (system.damping_force_weights(weights)
+             + rng.normal(size=(CASES, 3)) * np.abs(weights) / slowest)
+    rated = combination_problem(system, load, cycles, weights, direct, window, rates)
     _, _, _, _, coordinate = coast_time_problem(system, load, profile, speed, accel, jerk,
                                                 LOW, HIGH, 1, window, braking)
     one_hot = np.zeros((CASES, 3))
     one_hot[:, 1] = 1.0
-    for f, w in ((coordinate(case, t_b)[1], one_hot), (combination(case, t_b)[1], weights)):
-        bound = coast_time_lipschitz(system, load, w, variation)
+    for f, w, v in ((coordinate(case, t_b)[1], one_hot, None),
+                    (combination(case, t_b)[1], weights, None),
+                    (rated(case, t_b)[1], weights, rates)):
+        bound = coast_time_lipschitz(system, load, w, variation, v)
         steps = np.abs(np.diff(f.reshape(CASES, -1), axis=1)) / np.diff(coast)
         worst = np.max(steps, axis=1)
         assert np.all(worst <= bound * (1 + 1e-9))
