@@ -106,12 +106,14 @@ from loadcheck.dynamics.structure_modes import (
     QuasiStaticSplit,
     ScreenedSearch,
     StructureModes,
+    coast_time_curvature,
     coast_time_lipschitz,
     completeness,
     completeness_warning,
     cycle_phase_variation,
     cycle_variation,
     first_mode_share,
+    phase_variation,
     quasi_static_split,
     screened_search,
 )
@@ -758,6 +760,8 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
     weights[:, dof] = 1.0
     lipschitz = coast_time_lipschitz(system, load, weights, cycle_phase_variation(
         profile, speed, accel, jerk, braking))
+    curvature = coast_time_curvature(system, load, weights,
+                                     phase_variation(profile, speed, braking, jerk))
 
     def evaluate(case: NDArray[np.intp], coast: NDArray[np.float64]):
         peak, value, _slope = problem(case, coast)
@@ -771,7 +775,7 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
                 (found.peak.q, found.peak.t_max))
 
     return screened_search(evaluate, search_runs, low, high, periods, lipschitz, listed_case,
-                           listed_coast, listed_value)
+                           listed_coast, listed_value, curvature)
 
 
 def _frozen_sweeps(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],

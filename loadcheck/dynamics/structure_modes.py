@@ -706,6 +706,33 @@ def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
     return np.sum(per_mode, axis=1) * np.asarray(variation, dtype=float)
 
 
+def coast_time_curvature(system, load: ArrayLike, weights: ArrayLike,
+                         braking_variation: ArrayLike) -> FloatArray:
+    """(n,) M with f(t_B) ≤ max(f(a), f(b)) + M·(b − a)²/8 on every [a, b], for f(t_B) =
+    max_t |w·q(t; t_B)| over a fixed window (a coordinate's peak: no rate weights, no
+    direct term).
+
+    For a fixed t, q(t; t_B) = u_a(t) − u_d(t − D), D = t_a + t_B, with u_d the response to
+    the braking phase alone from rest (0 before it starts): u_d and u̇_d are continuous
+    and ü_d is bounded, so h_t(D) = w·q(t; D) has |∂²h_t/∂D²| = |w·ü_d(t − D)| ≤ M, and
+    ±h_t lie below their chord plus M·(D − a)·(b − D)/2. f is the largest of the |h_t| =
+    max(h_t, −h_t) over the window, so it lies below max(f(a), f(b)) + M·(b − a)²/8. Mode
+    by mode, ξ̇ = g·∫ h(u) ds(t − u) with h the impulse response (h(0) = 0), so ξ̈ = g·∫
+    ḣ(u) ds(t − u), |ḣ| ≤ 1/√(1 − ζ²): M = Σ_j |(w·Φ)_j·g_j|·V_d/√(1 − ζ²), V_d the
+    braking phase's total variation (``braking_variation``, (n,)). Near the top of f, where
+    its slope is small, this is far tighter than the Lipschitz bound
+    (`coast_time_lipschitz`): the slow modes that carry f enter by ω·(b − a)/4 times less.
+
+    Not for a combination with the excitation or with rates: c·d(t − D) and v·u̇_d jump or
+    kink with D at the braking phase's knots."""
+    omega = system.natural_frequencies_rad_s
+    g = system.participation(load)
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (omega.shape[0], system.n_dof))
+    weight = np.abs(np.einsum("nj,njk->nk", w, system.modes) * g)
+    spread = 1.0 / np.sqrt(1.0 - system.damping_ratio**2)
+    return np.sum(weight, axis=1) * spread * np.asarray(braking_variation, dtype=float)
+
+
 def cycle_phase_variation(profile: str, speed_rad_s: ArrayLike, acceleration_rad_s2: ArrayLike,
                           jerk_time_s: ArrayLike | None, deceleration_rad_s2: ArrayLike
                           ) -> FloatArray:
@@ -737,7 +764,8 @@ class ScreenedSearch:
 def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArray,
                     high: FloatArray, periods: FloatArray, lipschitz: FloatArray,
                     listed_case: ArrayLike, listed_coast_time_s: ArrayLike,
-                    listed_value: ArrayLike) -> ScreenedSearch:
+                    listed_value: ArrayLike, curvature: FloatArray | None = None
+                    ) -> ScreenedSearch:
     """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
     parts of [low, high] where f can come within `PROMISING` of the best value, by a
     rigorous bound: every part left out provably stays below (1 − PROMISING) times a
@@ -747,7 +775,9 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     branch the other's grid steps over), not bit for bit.
 
     f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
-    (f(a) + f(b) + L·(b − a))/2. From the listed t_B (``listed_*``: case, t_B, f there,
+    (f(a) + f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) +
+    M·(b − a)²/8 with ``curvature`` M (`coast_time_curvature`; None: not used), the
+    smaller bound counts. From the listed t_B (``listed_*``: case, t_B, f there,
     already exact) and both ends, the intervals whose bound reaches (1 − PROMISING)·best
     are halved (one exact evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse
     steps of the search (``periods``/4, the fastest mode's); those still open are merged
@@ -774,7 +804,10 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     stop = SCREEN_STOP_STEPS * periods / 4
     listed_best = np.full(n, -np.inf)
     np.maximum.at(listed_best, case, value)
-    halved = ~(lipschitz * periods / 4 > SCREEN_SLOPE_MAX * listed_best)
+    step_change = lipschitz * periods / 4
+    if curvature is not None:
+        step_change = np.minimum(step_change, curvature * (periods / 4) ** 2 / 8)
+    halved = ~(step_change > SCREEN_SLOPE_MAX * listed_best)
     while True:
         if new_case.size:
             v, _kept = evaluate(new_case, new_coast)
@@ -790,6 +823,9 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         c = case[left]
         width = coast[left + 1] - coast[left]
         reach = 0.5 * (value[left] + value[left + 1] + lipschitz[c] * width)
+        if curvature is not None:
+            reach = np.minimum(reach, np.maximum(value[left], value[left + 1])
+                               + curvature[c] * width**2 / 8)
         open_ = ~(reach < best[c] * (1 - PROMISING))  # NaN or inf: open
         split = open_ & (width > stop[c]) & halved[c]
         if not np.any(split):

@@ -11,6 +11,7 @@ from loadcheck.dynamics import modal_system
 from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
 from loadcheck.dynamics.combination import SlewingCycles, combination_problem, combination_sweep
 from loadcheck.dynamics.structure_modes import (
+    coast_time_curvature,
     coast_time_lipschitz,
     cycle_phase_variation,
     phase_variation,
@@ -73,6 +74,39 @@ def test_f_moves_no_faster_than_the_bound(profile, zeta):
         assert np.max(worst / bound) > 0.2  # and not vacuous: near the steepest slope
 
 
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_f_bends_no_more_than_the_curvature_bound(profile, zeta):
+    """f(m) ≤ max(f(a), f(b)) + M·(b − a)²/8 at the midpoint m of every interval [a, b] of
+    a dense t_B grid, widths from 2 grid steps to a quarter of the range, for x2, x1 and a
+    random w·q (`coast_time_curvature`); and the bound is approached somewhere."""
+    rng, system, load, speed, accel, braking, jerk, window = _setting(7, profile, zeta)
+    coast = np.linspace(LOW, HIGH, 2049)
+    case = np.repeat(np.arange(CASES), coast.size)
+    t_b = np.tile(coast, CASES)
+    braking_variation = phase_variation(profile, speed, braking, jerk)
+    nearest = 0.0
+    for dof, w in ((1, None), (0, None), (1, rng.normal(size=(CASES, 3)))):
+        if w is None:
+            w = np.zeros((CASES, 3))
+            w[:, dof] = 1.0
+            _, _, _, _, problem = coast_time_problem(system, load, profile, speed, accel,
+                                                     jerk, LOW, HIGH, dof, window, braking)
+            f = problem(case, t_b)[1].reshape(CASES, -1)
+        else:
+            cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+            problem = combination_problem(system, load, cycles, w, np.zeros(CASES), window)
+            f = problem(case, t_b)[1].reshape(CASES, -1)
+        bound = coast_time_curvature(system, load, w, braking_variation)
+        for half in (1, 4, 16, 64, 256):
+            a, m, b = f[:, :-2 * half], f[:, half:-half], f[:, 2 * half:]
+            allowance = bound[:, None] * (2 * half * (coast[1] - coast[0]))**2 / 8
+            rise = m - np.maximum(a, b)
+            assert np.all(rise <= allowance * (1 + 1e-9) + 1e-12 * np.max(f))
+            nearest = max(nearest, float(np.max(rise / allowance)))
+    assert nearest > 0.05  # not vacuous
+
+
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
 def test_screened_search_finds_what_the_whole_range_gives(profile, zeta):
@@ -112,6 +146,15 @@ def test_screened_search_finds_what_the_whole_range_gives(profile, zeta):
     assert np.any(screened.searched_fraction < 0.5)  # the screen left parts out
     np.testing.assert_allclose(screened.value, np.abs(whole.peak.value), rtol=1e-9)
     np.testing.assert_allclose(screened.coast_time_s, whole.coast_time_s, atol=1e-6)
+    # with the curvature bound too: less searched, the same answer
+    bent = screened_search(evaluate, runs, low, high, periods,
+                           coast_time_lipschitz(system, load, one_hot, variation),
+                           listed_case, listed_coast, evaluate(listed_case, listed_coast)[0],
+                           coast_time_curvature(system, load, one_hot,
+                                                phase_variation(profile, speed, braking, jerk)))
+    assert np.all(bent.searched_fraction <= screened.searched_fraction + 1e-12)
+    np.testing.assert_allclose(bent.value, np.abs(whole.peak.value), rtol=1e-9)
+    np.testing.assert_allclose(bent.coast_time_s, whole.coast_time_s, atol=1e-6)
 
     # a combination w·q + c·φ̈
     weights = rng.normal(size=(CASES, 4))
