@@ -113,6 +113,7 @@ from loadcheck.dynamics.structure_modes import (
     cycle_phase_variation,
     cycle_variation,
     first_mode_share,
+    phase_end_rates,
     phase_variation,
     quasi_static_split,
     screened_search,
@@ -758,8 +759,9 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
         system, load, profile, speed, accel, jerk, low, high, dof, window, braking)
     weights = np.zeros(load.shape)
     weights[:, dof] = 1.0
-    lipschitz = coast_time_lipschitz(system, load, weights, cycle_phase_variation(
-        profile, speed, accel, jerk, braking))
+    lipschitz = coast_time_lipschitz(
+        system, load, weights, cycle_phase_variation(profile, speed, accel, jerk, braking),
+        phase_rates=phase_end_rates(system, load, profile, speed, accel, jerk, braking))
     curvature = coast_time_curvature(system, load, weights,
                                      phase_variation(profile, speed, braking, jerk))
 
@@ -1004,8 +1006,9 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
         listed_coast = np.concatenate(listed)
         omega = np.max(system.natural_frequencies_rad_s, axis=1)
         periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
-        lipschitz = coast_time_lipschitz(system, b, w, cycle_phase_variation(
-            profile, speed, accel, jerk, braking), rates)
+        lipschitz = coast_time_lipschitz(
+            system, b, w, cycle_phase_variation(profile, speed, accel, jerk, braking), rates,
+            phase_end_rates(system, b, profile, speed, accel, jerk, braking))
         for name, weight in excitation_weights.items():
             c = np.asarray(weight, dtype=float)[idx]
             problem = combination_problem(system, b, cycles, w, c, t_end, rates)

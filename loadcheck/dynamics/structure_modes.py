@@ -665,8 +665,8 @@ def phase_variation(profile: str, speed_rad_s: ArrayLike, rate_rad_s2: ArrayLike
 
 
 def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
-                         variation: ArrayLike, rate_weights: ArrayLike | None = None
-                         ) -> FloatArray:
+                         variation: ArrayLike, rate_weights: ArrayLike | None = None,
+                         phase_rates: ArrayLike | None = None) -> FloatArray:
     """(n,) L with |f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| for f(t_B) = max_t |w·q(t; t_B) +
     v·q̇(t; t_B) + c·φ̈(t; t_B)| over a fixed window [0, t_end] that holds the cycle and
     settles after it (the coast-time sweep's window), c any (the direct term does not
@@ -684,7 +684,9 @@ def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
     and there Ż = λZ: the mode's part of Ȧ is Re(((w·Φ)_j + (v·Φ)_j·λ_j)·λ_j·Z_j). So L =
     Σ_j |(w·Φ)_j + (v·Φ)_j·λ_j|·|g_j|·V/ω_d,j with ``variation`` V = max(V_a, V_d) (n,)
     (v = 0: |(w·Φ)_j·g_j|·V/ω_d,j, a bound on |ξ̇_j| alone). Infinite where a rigid mode
-    enters (no bound: nothing is screened out).
+    enters (no bound: nothing is screened out). ``phase_rates`` (n, d), where given:
+    |λ_j·Z_j| at the end of each phase itself, the larger of the two (`phase_end_rates`;
+    after the phase it only decays), in place of its bound |g_j|·V/ω_d,j.
 
     Holds only for f of this form: weights on q, q̇ and φ̈, none on q̈ (that would need a
     bound on q⃛, which jumps with φ̇̈), and a window that holds the braking phase and its
@@ -699,11 +701,43 @@ def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
         v = np.broadcast_to(np.asarray(rate_weights, dtype=float), w.shape)
         lam = -zeta * omega + 1j * damped
         on_modes = on_modes + np.einsum("nj,njk->nk", v, system.modes) * lam
+    if phase_rates is not None:
+        weight = np.abs(on_modes)
+        rates = np.asarray(phase_rates, dtype=float)
+        with np.errstate(invalid="ignore"):
+            return np.sum(np.where(weight > 0, weight * rates, 0.0), axis=1)
     weight = np.abs(on_modes) * np.abs(g)
     with np.errstate(divide="ignore", invalid="ignore"):
         per_mode = np.where(weight > 0, weight / damped, 0.0)
     per_mode[(damped <= 0) & (weight > 0)] = np.inf
     return np.sum(per_mode, axis=1) * np.asarray(variation, dtype=float)
+
+
+def phase_end_rates(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLike,
+                    acceleration_rad_s2: ArrayLike, jerk_time_s: ArrayLike | None,
+                    deceleration_rad_s2: ArrayLike) -> FloatArray:
+    """(n, d) the larger of |λ_j·Z_j| at the end of the acceleration phase and at the end
+    of the braking phase, each alone from rest (`coast_time_lipschitz`: ξ_j = Re Z_j, and
+    after its phase Ż = λZ, so |λZ| only decays): from the exact ξ, ξ̇ there, Z = ξ −
+    i·(ξ̇ + ζω·ξ)/ω_d, |λZ| = ω·|Z| (ω·√(ξ² + (ξ̇/ω)²) undamped); infinite for a rigid
+    mode (it does not settle)."""
+    from loadcheck.dynamics.profiles import acceleration_phase
+    from loadcheck.dynamics.response import response
+
+    omega = system.natural_frequencies_rad_s
+    zeta = system.damping_ratio
+    damped = omega * np.sqrt(1.0 - zeta**2)
+    out = np.zeros(omega.shape)
+    for rate in (acceleration_rad_s2, deceleration_rad_s2):
+        phase = acceleration_phase(profile, speed_rad_s, rate, jerk_time_s)
+        end = phase.t_knots[:, -1:]
+        q, q_dot = response(system, load, phase, end)
+        xi = np.einsum("nij,nj->ni", system.modes_inverse, q[:, :, 0])
+        xi_dot = np.einsum("nij,nj->ni", system.modes_inverse, q_dot[:, :, 0])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            modulus = omega * np.hypot(xi, (xi_dot + zeta * omega * xi) / damped)
+        out = np.maximum(out, np.where(damped > 0, modulus, np.inf))
+    return out
 
 
 def coast_time_curvature(system, load: ArrayLike, weights: ArrayLike,

@@ -14,6 +14,7 @@ from loadcheck.dynamics.structure_modes import (
     coast_time_curvature,
     coast_time_lipschitz,
     cycle_phase_variation,
+    phase_end_rates,
     phase_variation,
     screened_search,
 )
@@ -64,14 +65,32 @@ def test_f_moves_no_faster_than_the_bound(profile, zeta):
                                                 LOW, HIGH, 1, window, braking)
     one_hot = np.zeros((CASES, 3))
     one_hot[:, 1] = 1.0
+    exact = phase_end_rates(system, load, profile, speed, accel, jerk, braking)
     for f, w, v in ((coordinate(case, t_b)[1], one_hot, None),
                     (combination(case, t_b)[1], weights, None),
                     (rated(case, t_b)[1], weights, rates)):
         bound = coast_time_lipschitz(system, load, w, variation, v)
+        tighter = coast_time_lipschitz(system, load, w, variation, v, exact)
+        assert np.all(tighter <= bound * (1 + 1e-12))
         steps = np.abs(np.diff(f.reshape(CASES, -1), axis=1)) / np.diff(coast)
         worst = np.max(steps, axis=1)
-        assert np.all(worst <= bound * (1 + 1e-9))
+        assert np.all(worst <= tighter * (1 + 1e-9))
         assert np.max(worst / bound) > 0.2  # and not vacuous: near the steepest slope
+        assert np.max(worst / tighter) > 0.3
+
+
+def test_phase_end_rates_of_one_undamped_mode():
+    """One mode ξ̈ + ω²ξ = g·a under a rectangular phase of length t_a: after it the free
+    vibration's rate amplitude is |g|·a·|2·sin(ω·t_a/2)|/ω (at most its bound |g|·V/ω,
+    V = 2a)."""
+    mass, stiffness = np.array([[[2.0]]]), np.array([[[50.0]]])
+    system = modal_system(mass, stiffness)
+    load = np.array([[3.0]])
+    speed, accel = np.array([0.02]), np.array([0.003])
+    found = phase_end_rates(system, load, "rectangular", speed, accel, None, accel)
+    omega, g, t_a = 5.0, 1.5, 0.02 / 0.003
+    assert found[0, 0] == pytest.approx(abs(g) * 0.003 * abs(2 * np.sin(omega * t_a / 2))
+                                        / omega, rel=1e-10)
 
 
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
