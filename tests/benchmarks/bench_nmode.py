@@ -27,6 +27,8 @@
    peak over time (`largest_combination`) on all coupled modes and on the kept ones.
 
 ``--profile rectangular|jerk_limited`` sets the drives' profile (jerk time t_a/4).
+``--solver numpy|compiled`` forces the solver path (``LOADCHECK_SOLVER``; part 1's
+100 × 11 evaluations would otherwise take numpy's, the choice for so few).
 ``--search discrete|continuous`` sets ``analysis.coast_time_search`` of the plugin cases
 (default: the model's default, continuous: the listed t_B and the worst between them).
 
@@ -184,6 +186,8 @@ def main() -> None:
                         help="per evaluation of the torque peak, all modes and kept ones")
     parser.add_argument("--profile", choices=["rectangular", "jerk_limited"],
                         default="rectangular")
+    parser.add_argument("--solver", choices=["numpy", "compiled"],
+                        help="force the solver path (LOADCHECK_SOLVER)")
     parser.add_argument("--range-configurations", type=int, default=2000,
                         help="configurations of --range (× 5 drives; 2000: 10,000 cases)")
     parser.add_argument("--range-profile", metavar="FILE",
@@ -191,6 +195,10 @@ def main() -> None:
     parser.add_argument("--write-range", metavar="FILE",
                         help="write the --range crane (JSON) to FILE for a whole CLI run")
     args = parser.parse_args()
+    if args.solver:
+        from loadcheck.dynamics.solver import SOLVER_ENV
+
+        os.environ[SOLVER_ENV] = args.solver
     if args.write_range:
         import json
 
