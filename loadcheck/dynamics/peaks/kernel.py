@@ -722,7 +722,8 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
     left out get the run's bound, so `_grid` leaves their insides out too: every value in
     them is below the floor (the block bounds' argument). The corners evaluated are
     computed as one pass over all corners would (the same chain of products), so they
-    have the same values. A partial last run is always evaluated."""
+    have the same values. A partial last run is always evaluated. Where damped, the
+    corners stop where the decaying envelope from there on cannot reach the floor."""
     n = n_modes
     width = _segment_width(n)
     modes = iw[MODES]
@@ -754,6 +755,9 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
         for i in range(n):
             f[modes + i * MODE_WIDTH + LEAP_NOW] = 1.0
             f[modes + i * MODE_WIDTH + LEAP_NOW + 1] = 0.0
+        length = f[row + LENGTH]
+        polynomial = abs(c0) + length * (abs(c1) + length * (abs(c2) + length * abs(c3)))
+        settled = n_blocks  # the blocks from here on are left out (damped: see below)
         for k in range(0, n_blocks + 1, per_leap):
             for i in range(n):
                 m = modes + i * MODE_WIDTH
@@ -786,8 +790,23 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
                 f[corners + (block + k - per_leap) * corner_width + 2 * n] = _span_bound(
                     f, row, modes, n, (k - per_leap) * block_width, k * block_width,
                     leap_width, c0, c1, c2, c3, degree, undamped, True)
+            if not undamped and k < n_blocks:
+                # damped: |F_i| only decays, so |q| ≤ max |P| + Σ |F_i(τ_k)| from this
+                # corner on (rounding of the chain: 4ε per product, fewer than k); where
+                # that is below the floor, the blocks left are (their insides and corners
+                # stay unevaluated), as `_grid2` does
+                rest = polynomial
+                for i in range(n):
+                    m = modes + i * MODE_WIDTH
+                    rest += math.sqrt(f[m + NOW] * f[m + NOW] + f[m + NOW + 1] * f[m + NOW + 1])
+                rest *= 1 + BOUND_SLACK + 4 * EPS * k
+                if rest < max(f[BEST], top) * KEEP - ROUNDING * f[row + BOUND]:
+                    for left in range(block + k, block + n_blocks):
+                        f[corners + left * corner_width + 2 * n] = -math.inf
+                    settled = k
+                    break
         # 2. the corners between, in the runs that can reach the floor
-        for k0 in range(0, n_blocks, per_leap):
+        for k0 in range(0, settled, per_leap):
             k1 = min(k0 + per_leap, n_blocks)
             b0 = corners + (block + k0) * corner_width
             if k1 - k0 == per_leap:

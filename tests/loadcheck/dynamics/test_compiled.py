@@ -187,13 +187,14 @@ def _eight_modes(rng, n, get):
 
 
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
-@pytest.mark.parametrize("zeta", [0.0, 0.03])
+@pytest.mark.parametrize("zeta", [0.0, 0.03, 0.15])
 def test_eight_structure_modes_agree(profile, zeta, monkeypatch):
     """9 coupled modes over a wide band (`_eight_modes`), where the compiled search leaves
-    out runs of `BLOCK` points whose bound stays below the best value (`kernel._corners`):
-    every coordinate and a combination with the excitation (the ring torque's form) agree
-    with the numpy path; and runs were left out (fewer grid values computed than the block
-    corners alone would be)."""
+    out runs of `BLOCK` points whose bound stays below the best value (`kernel._corners`),
+    and where damped the rest of a segment once its decaying envelope cannot reach it
+    (windows up to 300 s): every coordinate and a combination with the excitation (the
+    ring torque's form) agree with the numpy path; and runs were left out (fewer grid
+    values computed than the block corners alone would be)."""
     from loadcheck.dynamics.peaks import compiled
 
     rng = np.random.default_rng(4800 + len(profile) + int(100 * zeta))
@@ -201,7 +202,8 @@ def test_eight_structure_modes_agree(profile, zeta, monkeypatch):
     _, get, s = excitations(rng, n, profile)
     mass, stiffness, load = _eight_modes(rng, n, get)
     system = modal_system(mass, stiffness, zeta)
-    window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n), 60.0)
+    window = np.where(rng.random(n) < 0.2, rng.uniform(0.5, 30.0, n),
+                      rng.uniform(60.0, 300.0, n) if zeta > 0 else 60.0)
     points, evaluated = compiled.grid_points()
     for dof in (0, 1, 4, 8):
         assert_same(*both(monkeypatch, system, load, s, dof, window))
