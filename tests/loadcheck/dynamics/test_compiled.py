@@ -332,6 +332,33 @@ def test_jumped_combinations_of_more_degrees_of_freedom_agree(n_dof, zeta, monke
                                                rng.uniform(5.0, 60.0, n)))
 
 
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("n_dof", [2, 4])
+def test_damped_forces_with_their_damping_forces_agree(profile, n_dof, monkeypatch):
+    """T = w·q + v·q̇ + c·s with the damping forces v of elastic forces w = −u·K
+    (`ModalSystem.damping_force_weights`: each mode's phasor turned by 2·arcsin ζ), as the
+    damped ring torque has them: compiled and numpy agree, ζ from 0.01 to 0.3."""
+    rng = np.random.default_rng(6500 + 10 * n_dof + len(profile))
+    n = N_CASES // 2
+    zeta = float(rng.choice([0.01, 0.05, 0.3]))
+    _, get, s = excitations(rng, n, profile)
+    if n_dof == 2:
+        p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                     get("omega2_rad_s"))
+        mass, stiffness, load = p.mass_matrix(), p.stiffness_matrix(), p.load_vector(
+            get("radius_m"))
+    else:
+        mass, stiffness, load = chain(rng, n, n_dof)
+    system = modal_system(mass, stiffness, zeta)
+    u = rng.uniform(-1.0, 1.0, (n, n_dof))
+    weights = -np.einsum("nd,nde->ne", u, stiffness)
+    rates = system.damping_force_weights(weights)
+    assert np.any(rates != 0)
+    c = np.abs(weights).max(axis=1) * rng.uniform(-20.0, 20.0, n)
+    assert_same_combination(*both_combinations(monkeypatch, system, load, s, weights, c,
+                                               rng.uniform(5.0, 60.0, n), rates))
+
+
 def test_jumped_combinations_with_a_rigid_body_mode_agree(monkeypatch):
     """The FEM 1.001 model (polynomial terms up to τ³) with a jumping excitation term."""
     rng = np.random.default_rng(6401)
