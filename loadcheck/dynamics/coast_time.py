@@ -62,6 +62,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
+from loadcheck.dynamics import solver
 from loadcheck.dynamics.closed_form import ComplexArray, ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
@@ -147,9 +148,21 @@ def worst_coast_time(
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
     is wider (0: the relative width alone).
     """
-    _n_cases, low, high, periods, problem = coast_time_problem(
-        system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
-        coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    parts = _problem(system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
+                     coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    low, high, periods, problem = parts.low, parts.high, parts.periods, parts.evaluate
+    if parts.cycles.usable and solver.choose(first_grid_size(low, high, periods)) == "compiled":
+        from loadcheck.dynamics.coast_time_compiled import compiled_top
+
+        n = low.size
+        unit = np.zeros((n, parts.cycles.u_a.modes.shape[0]))
+        unit[:, dof] = 1.0
+        found = compiled_top(parts.cycles, unit, parts.cycles.u_a.modes[dof], np.zeros(n),
+                             parts.window, low, high, periods, tolerance_s, dof, False)
+        return CoastTimeSearch(coast_time_s=found.coast_time_s,
+                               peak=Peak(found.t_max, found.q, found.q_dot, found.q[:, dof],
+                                         solver="compiled"),
+                               evaluations=found.evaluations)
     paths: list[str] = []
 
     def evaluate(case: np.ndarray, coast: FloatArray
@@ -477,6 +490,45 @@ def coast_time_problem(
     max, the fastest mode's period per case, and f: rows (case, t_B) → the `Peak`, |q| and
     its slope over t_B by the envelope theorem). ``deceleration_rad_s2`` the braking
     phase's mean rate (None: the acceleration)."""
+    parts = _problem(system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
+                     coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    return parts.low.size, parts.low, parts.high, parts.periods, parts.evaluate
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """`coast_time_problem`'s parts, with the cycles' tables and the window per case
+    (what the compiled search, `coast_time_compiled`, needs besides)."""
+
+    low: FloatArray
+    high: FloatArray
+    periods: FloatArray
+    evaluate: Evaluate
+    cycles: CycleTables
+    window: FloatArray
+
+
+def first_grid_size(low: FloatArray, high: FloatArray, periods: FloatArray) -> int:
+    """Rows of the search's first grid (`largest_over_coast_time`): what decides its path
+    (`solver.choose`)."""
+    span = high - low
+    n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1, GRID_MAX // 4)
+    return int(np.sum(n_intervals + 1))
+
+
+def _problem(
+    system: ModalSystem,
+    load: ArrayLike,
+    profile: str,
+    speed_rad_s: ArrayLike,
+    acceleration_rad_s2: ArrayLike,
+    jerk_time_s: ArrayLike | None,
+    coast_time_min_s: ArrayLike,
+    coast_time_max_s: ArrayLike,
+    dof: int,
+    t_end: ArrayLike,
+    deceleration_rad_s2: ArrayLike | None = None,
+) -> _Problem:
     speed, acceleration, low, high, window = (
         np.atleast_1d(np.asarray(a, dtype=float))
         for a in np.broadcast_arrays(
@@ -521,7 +573,7 @@ def coast_time_problem(
 
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
-    return n_cases, low, high, periods, evaluate
+    return _Problem(low, high, periods, evaluate, cycles, window)
 
 
 @dataclass(frozen=True)

@@ -50,10 +50,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from loadcheck.dynamics import solver
 from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.coast_time import (
     cycle_tables,
     earliest_top_rows,
+    first_grid_size,
     largest_over_coast_time,
     rate_at,
 )
@@ -210,6 +212,11 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
             found.value[row], coast[row], found.t_max[row])
 
     wanted = np.flatnonzero(searched & (high > low))
+    if wanted.size and _compiled_sweep(system.take(wanted), b[wanted], cycles.take(wanted),
+                                       w[wanted], c[wanted], window[wanted],
+                                       [listed[i] for i in wanted], low[wanted],
+                                       high[wanted], (value, coast_out, time_out, wanted)):
+        wanted = wanted[:0]
     if wanted.size:
         problem = combination_problem(system.take(wanted), b[wanted], cycles.take(wanted),
                                       w[wanted], c[wanted], window[wanted])
@@ -228,6 +235,37 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
         value[wanted], time_out[wanted] = top.kept
         coast_out[wanted] = top.coast_time_s
     return CombinationSweep(value=value, coast_time_s=coast_out, t_max=time_out)
+
+
+def _compiled_sweep(system: ModalSystem, load: FloatArray, cycles: SlewingCycles,
+                    weights: FloatArray, excitation_weight: FloatArray, t_end: FloatArray,
+                    listed: list[FloatArray], low: FloatArray, high: FloatArray,
+                    into: tuple[FloatArray, FloatArray, FloatArray, np.ndarray]) -> bool:
+    """The continuous search of `combination_sweep` in one compiled loop
+    (`coast_time_compiled`) where the solver takes the compiled path and the rows'
+    tables superpose (`CycleTables.usable`): the results into ``into`` (value, t_B, t*
+    and the cases' rows there); False where it does not run (the numpy driver then)."""
+    omega = np.max(system.natural_frequencies_rad_s, axis=1)
+    periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+    if solver.choose(first_grid_size(low, high, periods)) != "compiled":
+        return False
+    rows = cycle_tables(system, load, cycles.profile, cycles.speed_rad_s,
+                        cycles.acceleration_rad_s2,
+                        cycles.acceleration_rad_s2 if cycles.deceleration_rad_s2 is None
+                        else cycles.deceleration_rad_s2, cycles.jerk_time_s)
+    if not rows.usable:
+        return False
+    from loadcheck.dynamics.coast_time_compiled import compiled_top
+
+    modal = np.einsum("dmn,nd->mn", rows.u_a.modes, weights)  # as `Coordinate.of_combination`
+    found = compiled_top(rows, weights, modal, excitation_weight, t_end, low, high, periods,
+                         COAST_TIME_TOLERANCE_S, 0, True,
+                         listed=(np.repeat(np.arange(low.size), [t.size for t in listed]),
+                                 np.concatenate(listed)))
+    value, coast_out, time_out, wanted = into
+    value[wanted], coast_out[wanted], time_out[wanted] = (found.value, found.coast_time_s,
+                                                          found.t_max)
+    return True
 
 
 def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCycles,

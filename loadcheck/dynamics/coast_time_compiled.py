@@ -1,0 +1,182 @@
+"""The continuous t_B search of a whole batch in one compiled loop (`peaks.coast_kernel`):
+the compiled path of `coast_time.worst_coast_time` and `combination.combination_sweep`.
+
+The numpy driver (`coast_time.largest_over_coast_time`) stays the reference and the
+fallback (cycles with rigid-body modes, ``LOADCHECK_SOLVER=numpy``, small searches). Here
+each case's data are packed into one record (`coast_kernel._offsets`), the kernel runs the
+same search case by case, and only the results come back. Loaded lazily, after the
+compiled peak search has set numba's cache folder (`peaks.compiled`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+
+from loadcheck.dynamics import solver
+from loadcheck.dynamics.excitation import FloatArray
+
+SOURCES_STAMP = "coast_kernel-sources.sha256"
+"""Beside the compiled t_B search's cache: the hash of the modules compiled into it."""
+
+
+@cache
+def coast_kernel() -> ModuleType:
+    """The compiled t_B search, its cache checked against the modules compiled into it
+    (numba checks a function against its own file only; this one compiles the peak
+    search of `kernel` and the constants of `tuning` into its code)."""
+    from loadcheck.dynamics.peaks import compiled
+
+    compiled._kernel()  # the cache folder, numba, the peak search's own cache check
+    from loadcheck.dynamics.peaks import coast_kernel as module
+    from loadcheck.dynamics.peaks import kernel, tuning
+
+    try:
+        folder = Path(module.search_batch._cache._cache_path)
+    except AttributeError:  # numba's internals moved: its own source check only
+        return module
+    drop_stale(folder, [Path(kernel.__file__), Path(tuning.__file__), Path(module.__file__)])
+    if not any(folder.glob("coast_kernel.search_batch-*.nbi")):
+        solver.notify_compiling(compiled.COMPILING)
+    return module
+
+
+def drop_stale(folder: Path, sources: list[Path]) -> bool:
+    """Remove the compiled t_B search's cached code where it was compiled from other
+    sources (the stamp `SOURCES_STAMP` differs or is missing); True where removed. A
+    folder that cannot be written is left as it is."""
+    digest = hashlib.sha256(b"".join(p.read_bytes() for p in sources)).hexdigest()
+    stamp = folder / SOURCES_STAMP
+    try:
+        if stamp.read_text("ascii").strip() == digest:
+            return False
+    except OSError:
+        pass
+    removed = False
+    try:
+        for path in [*folder.glob("coast_kernel.*.nbi"), *folder.glob("coast_kernel.*.nbc")]:
+            path.unlink()
+            removed = True
+        folder.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(digest + "\n", "ascii")
+    except OSError:
+        return removed
+    return removed
+
+
+@dataclass(frozen=True)
+class CompiledTop:
+    """Per case the worst t_B, the signed value there, its time t*, and (a coordinate's
+    search) every coordinate and its rate at t*; the evaluations it took."""
+
+    coast_time_s: FloatArray
+    value: FloatArray
+    t_max: FloatArray
+    q: FloatArray
+    q_dot: FloatArray
+    evaluations: int
+
+
+PARALLEL_FROM_CASES = 2_000
+"""Batches from this many cases are split over the threads (each case costs some 100–300
+evaluations of the peak search, so the threads' start per call is paid many times over)."""
+
+
+def records(cycles, weights: FloatArray, rate_weights: FloatArray | None,
+            modal_weights: FloatArray, modal_rate_weights: FloatArray | None,
+            excitation_weight: FloatArray, window: FloatArray) -> np.ndarray:
+    """One record per case (`coast_kernel._offsets`) from a `coast_time.CycleTables`:
+    weights on the coordinates and on their rates (n, n_dof), on the modes (M, n), the
+    excitation's weight and the window (n,)."""
+    u_a, u_d = cycles.u_a, cycles.u_d
+    a, d = cycles.accelerating, cycles.braking
+    n = a.n_cases
+    n_modes = u_a.lam.shape[0]
+    n_dof = u_a.modes.shape[0]
+    zeros_dof = np.zeros((n, n_dof))
+    zeros_modes = np.zeros((n, n_modes))
+
+    def pairs(z: np.ndarray) -> np.ndarray:  # complex (…, n) → (n, …, 2) as floats
+        moved = np.moveaxis(z, -1, 0)
+        return np.stack([moved.real, moved.imag], axis=-1).reshape(n, -1)
+
+    parts = [
+        np.column_stack([cycles.speed_rad_s, cycles.acceleration_rad_s2, window,
+                         excitation_weight]),
+        a.t_knots, a.values, a.slopes, d.t_knots, d.values, d.slopes,
+        pairs(u_a.lam),
+        np.moveaxis(u_a.modes, -1, 0).reshape(n, -1),
+        modal_weights.T,
+        zeros_modes if modal_rate_weights is None else modal_rate_weights.T,
+        weights, zeros_dof if rate_weights is None else rate_weights,
+        np.moveaxis(u_a.poly, -1, 0).reshape(n, -1),
+        pairs(u_a.amplitude),
+        np.moveaxis(u_d.poly, -1, 0).reshape(n, -1),
+        pairs(u_d.amplitude),
+        pairs(cycles.braking_rotation),
+    ]
+    return np.ascontiguousarray(np.concatenate(parts, axis=1))
+
+
+def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
+                 excitation_weight: FloatArray, window: FloatArray, low: FloatArray,
+                 high: FloatArray, periods: FloatArray, tolerance_s: float, dof: int,
+                 combination: bool, listed: tuple[np.ndarray, FloatArray] | None = None,
+                 rate_weights: FloatArray | None = None,
+                 modal_rate_weights: FloatArray | None = None) -> CompiledTop:
+    """`coast_time.largest_over_coast_time` of a batch in one compiled loop, with the
+    evaluation of `coast_time.coast_time_problem` (``combination`` False: |q_dof|) or of
+    `combination.combination_problem` (True: |w·q + c·φ̈|). ``cycles`` a usable
+    `coast_time.CycleTables`; ``listed`` (case, t_B) rows evaluated with the first grid."""
+    from loadcheck.dynamics import coast_time
+    from loadcheck.dynamics import combination as combination_module
+    from loadcheck.dynamics.peaks import compiled
+
+    kernel = coast_kernel()
+    n = low.size
+    u_a = cycles.u_a
+    n_modes, n_dof = u_a.lam.shape[0], u_a.modes.shape[0]
+    k_a, k_d = cycles.accelerating.n_knots, cycles.braking.n_knots
+    packed = records(cycles, weights, rate_weights, modal_weights, modal_rate_weights,
+                     excitation_weight, window)
+    if packed.shape[1] != kernel.record_size(n_modes, n_dof, k_a, k_d):
+        raise RuntimeError("t_B search: a case's record has the wrong size (internal)")
+    if listed is None:
+        flat, starts = np.zeros(0), np.zeros(n + 1, dtype=np.int64)
+    else:
+        order = np.argsort(listed[0], kind="stable")
+        flat = np.ascontiguousarray(listed[1][order], dtype=float)
+        starts = np.searchsorted(listed[0][order], np.arange(n + 1)).astype(np.int64)
+    settings = np.array([coast_time.PROMISING, coast_time.KINK, coast_time.KINK_WIDTH,
+                         tolerance_s, combination_module.KNOT_TOLERANCE])
+    limits = np.array([coast_time.GRID_MAX, coast_time.LEVELS, coast_time.KINK_ROUNDS,
+                       coast_time.ITERATIONS, coast_time.COARSE_PER_PERIOD,
+                       coast_time.GRID_PER_PERIOD], dtype=np.int64)
+    out = np.zeros((n, 3 + 2 * n_dof))
+    tally = compiled._TALLY  # the compiled searches' tally (`compiled.grid_points`)
+    arguments = (packed, n_modes, n_dof, k_a, k_d, bool(combination), bool(u_a.undamped),
+                 int(dof), np.ascontiguousarray(low, dtype=float),
+                 np.ascontiguousarray(high, dtype=float),
+                 np.ascontiguousarray(periods, dtype=float), flat, starts, settings, limits)
+    if n >= PARALLEL_FROM_CASES and (threads := _threads()) > 1:
+        evaluations = kernel.search_batch_parallel(*arguments, 8 * threads, out, tally)
+    else:
+        evaluations = kernel.search_batch(*arguments, out, tally)
+    if evaluations < 0:
+        raise RuntimeError("t_B search: a new point lies before the interval it was "
+                           "computed for (please report this input)")
+    solver.record("compiled", int(evaluations))
+    return CompiledTop(coast_time_s=out[:, 0], value=out[:, 1], t_max=out[:, 2],
+                       q=out[:, 3:3 + n_dof], q_dot=out[:, 3 + n_dof:],
+                       evaluations=int(evaluations))
+
+
+def _threads() -> int:
+    import numba
+
+    return int(numba.get_num_threads())
