@@ -1,0 +1,131 @@
+"""The continuous t_B search in one compiled loop (`coast_time_compiled`) against the numpy
+driver with the numpy peak search (the reference), on thousands of random cases.
+
+Both evaluate exact peaks, so every value reported is a true value at the t_B reported:
+they must agree to 1e-10 (the searches' values differ by rounding; a different crest of
+f(t_B) would differ by far more). The t_B they settle on lie within the search's
+absolute tolerance of the same root of f' (each within its bracket: 4× the tolerance
+apart at most). The state at t* (x1 at the t_max of x2, Φ5,p) moves with t_B by about
+ω·δ relative: 1e-8 of the largest coordinate at most (`coast_time.COAST_TIME_TOLERANCE_S`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from loadcheck.dynamics import coast_time_compiled, modal_system
+from loadcheck.dynamics.coast_time import COAST_TIME_TOLERANCE_S, worst_coast_time
+from loadcheck.dynamics.combination import COAST_TIME_TOLERANCE_S as TORQUE_TOLERANCE_S
+from loadcheck.dynamics.combination import SlewingCycles, combination_sweep
+from loadcheck.dynamics.solver import SOLVER_ENV
+from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
+
+from .conftest import random_vibration_model
+
+N_CASES = 1000
+WINDOW_S = 70.0
+
+
+def _batch(seed: int, profile: str, zeta: float, braking: bool):
+    rng = np.random.default_rng(seed)
+    cases = [random_vibration_model(rng) for _ in range(N_CASES)]
+
+    def get(key: str) -> np.ndarray:
+        return np.array([c[key] for c in cases])
+
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
+    # the braking phase at another rate (its jerk time within half its duration)
+    deceleration = acceleration * rng.uniform(1.0, 1.4, N_CASES) if braking else None
+    jerk = None
+    if profile == "jerk_limited":
+        shortest = speed / (acceleration if deceleration is None else deceleration)
+        jerk = np.minimum(get("jerk_time_s"), 0.45 * shortest)
+    return p, system, get("radius_m"), speed, acceleration, jerk, deceleration
+
+
+@pytest.mark.parametrize(("profile", "zeta", "braking"), [
+    ("rectangular", 0.0, False), ("rectangular", 0.04, True),
+    ("jerk_limited", 0.0, True), ("jerk_limited", 0.02, False)])
+@pytest.mark.parametrize("dof", [STRUCTURE, LOAD])
+def test_the_compiled_loop_finds_the_numpy_drivers_worst_coast_time(profile, zeta, braking,
+                                                                    dof, monkeypatch):
+    p, system, radius, speed, acceleration, jerk, deceleration = _batch(
+        7 + dof, profile, zeta, braking)
+    found = {}
+    for path in ("numpy", "compiled"):
+        monkeypatch.setenv(SOLVER_ENV, path)
+        found[path] = worst_coast_time(system, p.load_vector(radius), profile, speed,
+                                       acceleration, jerk, 0.0, 20.0, dof, WINDOW_S,
+                                       deceleration_rad_s2=deceleration)
+    reference, compiled = found["numpy"], found["compiled"]
+    assert reference.peak.solver == "numpy" and compiled.peak.solver == "compiled"
+    np.testing.assert_allclose(np.abs(compiled.peak.value), np.abs(reference.peak.value),
+                               rtol=1e-10)
+    np.testing.assert_array_equal(np.sign(compiled.peak.value), np.sign(reference.peak.value))
+    np.testing.assert_allclose(compiled.coast_time_s, reference.coast_time_s, rtol=0,
+                               atol=4 * COAST_TIME_TOLERANCE_S)
+    np.testing.assert_allclose(compiled.peak.t_max, reference.peak.t_max, rtol=0,
+                               atol=4 * COAST_TIME_TOLERANCE_S)
+    scale = np.max(np.abs(reference.peak.q), axis=1, keepdims=True)
+    assert np.all(np.abs(compiled.peak.q - reference.peak.q) <= 1e-8 * scale)
+    # the evaluations: the same search (a decision at a threshold within rounding may
+    # differ in a few cases of the thousand)
+    assert compiled.evaluations == pytest.approx(reference.evaluations, rel=1e-3)
+
+
+@pytest.mark.parametrize(("profile", "zeta", "braking"), [
+    ("rectangular", 0.0, False), ("rectangular", 0.03, True),
+    ("jerk_limited", 0.0, False), ("jerk_limited", 0.02, True)])
+@pytest.mark.parametrize("torque", ["ring", "drive"])
+def test_the_compiled_loop_finds_the_numpy_drivers_worst_torque(profile, zeta, braking,
+                                                                torque, monkeypatch):
+    """The slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2 and the drive torque (+ J_drive·φ̈)
+    over time and t_B, with listed t_B inside the range."""
+    p, system, radius, speed, acceleration, jerk, deceleration = _batch(
+        23, profile, zeta, braking)
+    rng = np.random.default_rng(5)
+    m2, k2 = p.structure_mass_kg, p.structure_stiffness_n_per_m
+    j_s = m2 * radius**2 * rng.uniform(1.2, 6.0, N_CASES)
+    direct = j_s - m2 * radius**2 + (rng.uniform(1e5, 2e6, N_CASES) if torque == "drive"
+                                     else 0.0)
+    weights = np.zeros((N_CASES, 2))
+    weights[:, STRUCTURE] = -radius * k2
+    cycles = SlewingCycles(profile, speed, acceleration, jerk, deceleration)
+    listed = [np.array([0.0, 4.0, 11.0, 20.0])] * N_CASES
+    found = {}
+    for path in ("numpy", "compiled"):
+        monkeypatch.setenv(SOLVER_ENV, path)
+        found[path] = combination_sweep(system, p.load_vector(radius), cycles, weights,
+                                        direct, WINDOW_S, listed, True)
+    reference, compiled = found["numpy"], found["compiled"]
+    np.testing.assert_allclose(compiled.value, reference.value, rtol=1e-10)
+    np.testing.assert_allclose(compiled.coast_time_s, reference.coast_time_s, rtol=0,
+                               atol=4 * TORQUE_TOLERANCE_S)
+    np.testing.assert_allclose(compiled.t_max, reference.t_max, rtol=0,
+                               atol=4 * TORQUE_TOLERANCE_S)
+
+
+def test_a_cache_compiled_from_other_sources_is_dropped(tmp_path):
+    folder = tmp_path / "cache"
+    folder.mkdir()
+    source = tmp_path / "kernel.py"
+    source.write_text("A = 1\n")
+    code = [folder / "coast_kernel.search_batch-1.py311.nbi",
+            folder / "coast_kernel.search_batch-1.py311.1.nbc"]
+    for path in code:
+        path.write_bytes(b"old")
+    other = folder / "kernel.search_batch-1.py311.nbi"
+    other.write_bytes(b"the peak search's own")
+    assert coast_time_compiled.drop_stale(folder, [source])  # no stamp yet
+    assert not any(p.exists() for p in code) and other.exists()
+    for path in code:
+        path.write_bytes(b"new")
+    assert not coast_time_compiled.drop_stale(folder, [source])  # the same sources
+    assert all(p.exists() for p in code)
+    source.write_text("A = 2\n")
+    assert coast_time_compiled.drop_stale(folder, [source])
+    assert not any(p.exists() for p in code)
