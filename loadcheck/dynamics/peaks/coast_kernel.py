@@ -147,13 +147,26 @@ def _fill(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination):
             f[row + pk.C0] += value * c
             f[row + pk.C1] += slope * c
             scale = max(scale, abs(value))
-        for i in range(n_modes):
-            g = _amplitude(rec, off, k_a, k_d, i, s, coast_length) * rec[weight + i]
-            f[row + pk.OSC + 2 * i] = g.real
-            f[row + pk.OSC + 2 * i + 1] = g.imag
         for p in range(1, 4):
             if f[row + pk.C0 + p] != 0:
                 degree = max(degree, p)
+    for i in range(n_modes):  # the amplitudes; e^{λ(D − t_a)} once per mode
+        w = rec[weight + i]
+        for s in range(k_a):
+            at = off[7] + 2 * (i * (k_a + 1) + s + 1)
+            g = complex(rec[at], rec[at + 1]) * w
+            f[pk.SEGMENTS + s * width + pk.OSC + 2 * i] = g.real
+            f[pk.SEGMENTS + s * width + pk.OSC + 2 * i + 1] = g.imag
+        at = off[7] + 2 * (i * (k_a + 1) + k_a)
+        lam = complex(rec[off[2] + 2 * i], rec[off[2] + 2 * i + 1])
+        at_braking = complex(rec[at], rec[at + 1]) * np.exp(lam * coast_length)
+        for j in range(k_d):
+            r = off[10] + 2 * (i * k_d + j)
+            d = off[9] + 2 * (i * (k_d + 1) + j + 1)
+            g = (at_braking * complex(rec[r], rec[r + 1]) - complex(rec[d], rec[d + 1])) * w
+            row = pk.SEGMENTS + (k_a + j) * width
+            f[row + pk.OSC + 2 * i] = g.real
+            f[row + pk.OSC + 2 * i + 1] = g.imag
     jumps = False
     for s in range(n_segments):  # lengths inside the window (`segment_lengths`)
         row = pk.SEGMENTS + s * width
