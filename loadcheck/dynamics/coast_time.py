@@ -588,7 +588,9 @@ class CycleTables:
     is free vibration: on the row's segment that starts at D + t_j (knot j of the braking
     phase d) the modal amplitude is A_a·e^{λ(D + t_j − t_a)} − A_d,j (A_a of u_a's last
     segment, A_d,j of u_d's segment j) and the polynomial is −P_d,j; before D the row's
-    segments are u_a's. Only for cycles without rigid-body modes (`usable`)."""
+    segments are u_a's. A rigid-body mode (ω = 0) moves on at its rate after t_a,
+    η_a + η̇_a·(t − t_a): its polynomial there is that line, shifted to the segment's start
+    D + t_j, minus P_d,j (0 for the elastic modes, whose polynomial part is 0 after t_a)."""
 
     accelerating: Excitation
     braking: Excitation
@@ -604,12 +606,11 @@ class CycleTables:
 
     @property
     def usable(self) -> bool:
-        """No rigid-body mode, a that ends at rest (u_a is free vibration after it, its
-        polynomial part zero) and d that starts at its first knot 0 (`table` rotates u_a
-        from t_a to D + t_j by the coast and t_j): the superposition's premises."""
+        """a that ends at rest (u_a is free vibration after it, its polynomial part zero,
+        a rigid-body mode's a line) and d that starts at its first knot 0 (`table` rotates
+        u_a from t_a to D + t_j by the coast and t_j): the superposition's premises."""
         a, d = self.accelerating, self.braking
-        return (self.u_a.degree < 3 and self.u_d.degree < 3
-                and bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0))
+        return (bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0))
                 and bool(np.all(d.t_knots[:, 0] == 0)))
 
     def excitation(self, case: np.ndarray, coast: FloatArray) -> Excitation:
@@ -642,6 +643,12 @@ class CycleTables:
         at_braking = u_a.amplitude[:, k_a, case] * np.exp(lam * coast)
         amplitude[:, k_a + 1:] = (at_braking[:, None, :] * self.braking_rotation[:, :, case]
                                   - u_d.amplitude[:, 1:, case])
+        if u_a.degree == 3:  # rigid-body modes: η_a + η̇_a·(t − t_a) after t_a
+            rate = u_a.poly[:, 1, k_a, case]
+            shift = coast[None, :] + self.braking.t_knots[case].T  # t_j + D − t_a, (K_d, n)
+            poly[:, 0, k_a + 1:] += (u_a.poly[:, 0, k_a, case][:, None, :]
+                                     + rate[:, None, :] * shift[None])
+            poly[:, 1, k_a + 1:] += rate[:, None, :]
         return ModalSegments(t_start=t_start, poly=poly, amplitude=amplitude, lam=lam,
                              decay=u_a.decay[:, case], omega_d=u_a.omega_d[:, case],
                              modes=u_a.modes[:, :, case], undamped=u_a.undamped,

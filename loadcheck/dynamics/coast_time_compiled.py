@@ -82,9 +82,11 @@ class CompiledTop:
     evaluations: int
 
 
-PARALLEL_FROM_CASES = 2_000
-"""Batches from this many cases are split over the threads (each case costs some 100–300
-evaluations of the peak search, so the threads' start per call is paid many times over)."""
+PARALLEL_FROM_CASES = 256
+"""Batches from this many cases are split over the threads: a case costs some 100–300
+evaluations of the peak search (0.3–1 ms), so the threads' start per call (well under a
+millisecond) is paid many times over; the engine's chunks hold some 500–1,000 cases a
+profile."""
 
 
 def records(cycles, weights: FloatArray, rate_weights: FloatArray | None,

@@ -106,12 +106,20 @@ def _amplitude(rec, off, k_a, k_d, i, s, coast_length):
 
 
 @jit
-def _poly(rec, off, n_modes, k_a, k_d, i, p, s):
-    """The table's polynomial coefficient p of mode i on coordinate segment s (u_a's before
-    the braking, −u_d's from it on)."""
+def _poly(rec, off, n_modes, k_a, k_d, i, p, s, coast_length):
+    """The table's polynomial coefficient p of mode i on coordinate segment s: u_a's before
+    the braking, from it on −u_d's plus u_a's line after t_a shifted to the segment's start
+    (a rigid-body mode's η_a + η̇_a·(t − t_a); 0 for an elastic mode)."""
     if s < k_a:
         return rec[off[6] + (i * 4 + p) * (k_a + 1) + s + 1]
-    return -rec[off[8] + (i * 4 + p) * (k_d + 1) + s + 1 - k_a]
+    value = -rec[off[8] + (i * 4 + p) * (k_d + 1) + s + 1 - k_a]
+    if p > 1:
+        return value
+    last = off[6] + (i * 4) * (k_a + 1) + k_a  # u_a's η_a at t_a, then η̇_a
+    rate = rec[last + (k_a + 1)]
+    if p == 1:
+        return value + rate
+    return value + (rec[last] + rate * (coast_length + rec[off[1] + s - k_a]))
 
 
 @jit
@@ -138,7 +146,8 @@ def _fill(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination):
         for p in range(4):
             total = 0.0
             for i in range(n_modes):
-                total += _poly(rec, off, n_modes, k_a, k_d, i, p, s) * rec[weight + i]
+                total += (_poly(rec, off, n_modes, k_a, k_d, i, p, s, coast_length)
+                          * rec[weight + i])
             f[row + pk.C0 + p] = total
         if combination:
             value = rec[a_knots + k_a + s] if s < k_a else -rec[d_knots + k_d + s - k_a]
@@ -296,10 +305,10 @@ def _state(rec, off, n_modes, k_a, k_d, s, tau, coast_length, d):
     q = 0.0
     q_dot = 0.0
     for i in range(n_modes):
-        c0 = _poly(rec, off, n_modes, k_a, k_d, i, 0, s)
-        c1 = _poly(rec, off, n_modes, k_a, k_d, i, 1, s)
-        c2 = _poly(rec, off, n_modes, k_a, k_d, i, 2, s)
-        c3 = _poly(rec, off, n_modes, k_a, k_d, i, 3, s)
+        c0 = _poly(rec, off, n_modes, k_a, k_d, i, 0, s, coast_length)
+        c1 = _poly(rec, off, n_modes, k_a, k_d, i, 1, s, coast_length)
+        c2 = _poly(rec, off, n_modes, k_a, k_d, i, 2, s, coast_length)
+        c3 = _poly(rec, off, n_modes, k_a, k_d, i, 3, s, coast_length)
         lam = complex(rec[off[2] + 2 * i], rec[off[2] + 2 * i + 1])
         growth = _amplitude(rec, off, k_a, k_d, i, s, coast_length) * np.exp(lam * tau)
         eta = c0 + tau * (c1 + tau * (c2 + tau * c3)) + growth.real

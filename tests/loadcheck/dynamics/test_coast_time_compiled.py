@@ -129,3 +129,70 @@ def test_a_cache_compiled_from_other_sources_is_dropped(tmp_path):
     source.write_text("A = 2\n")
     assert coast_time_compiled.drop_stale(folder, [source])
     assert not any(p.exists() for p in code)
+
+
+def _fem1001(seed: int, zeta: float, profile: str):
+    """The FEM 1.001 model of random cases: m2 driven, the rope (k1 = m1·g/l) to m1, no
+    spring to ground (a rigid-body mode, polynomial terms up to τ³)."""
+    from .test_compiled import _fem1001 as model
+
+    rng = np.random.default_rng(seed)
+    cases = [random_vibration_model(rng) for _ in range(N_CASES // 2)]
+
+    def get(key: str) -> np.ndarray:
+        return np.array([c[key] for c in cases])
+
+    system, load, _ = model(rng, get, len(cases), zeta)
+    jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+    return rng, system, load, get("speed_rad_s"), get("acceleration_rad_s2"), jerk
+
+
+@pytest.mark.parametrize(("profile", "zeta"), [("rectangular", 0.0), ("jerk_limited", 0.03)])
+def test_rows_with_a_rigid_body_mode_superpose_as_the_knots_carry_them(profile, zeta):
+    """A rigid-body mode moves on at its rate after t_a (`CycleTables`): the rows' tables
+    equal `modal_segments` carried through every knot to rounding, and so do q, q̇, q̈."""
+    from loadcheck.dynamics import slewing_acceleration
+    from loadcheck.dynamics.closed_form import modal_segments
+    from loadcheck.dynamics.coast_time import cycle_tables
+
+    rng, system, load, speed, acceleration, jerk = _fem1001(41, zeta, profile)
+    n = speed.size
+    braking = acceleration * rng.uniform(0.8, 1.0, n)  # jerk time within half of it
+    cycles = cycle_tables(system, load, profile, speed, acceleration, braking, jerk)
+    assert cycles.usable and cycles.u_a.degree == 3
+    case = np.repeat(np.arange(n), 2)
+    coast = np.concatenate([[0.0], rng.uniform(0.0, 20.0, case.size - 1)])
+    excitation = cycles.excitation(case, coast)
+    reference = slewing_acceleration(profile, speed[case], acceleration[case], coast,
+                                     None if jerk is None else jerk[case],
+                                     deceleration_rad_s2=braking[case])
+    built = cycles.table(case, excitation)
+    carried = modal_segments(system.take(case), load[case], reference)
+    assert built.degree == carried.degree == 3
+    scale = np.max(np.abs(carried.poly), axis=(0, 1, 2))
+    assert np.all(np.abs(built.poly - carried.poly) <= 1e-12 * scale)
+    times = rng.uniform(0.0, 60.0, case.size)
+    segment = np.sum(times[:, None] >= carried.t_start[:, 1:], axis=1)
+    tau = np.maximum(times - carried.t_start[np.arange(case.size), segment], 0.0)
+    rows = np.arange(case.size)
+    for got, want in zip(built.evaluate(rows, segment, tau, orders=2),
+                         carried.evaluate(rows, segment, tau, orders=2), strict=True):
+        assert np.all(np.abs(got - want) <= 1e-12 * np.max(np.abs(want), axis=0))
+
+
+@pytest.mark.parametrize(("profile", "zeta"), [("rectangular", 0.0), ("jerk_limited", 0.03)])
+@pytest.mark.parametrize("dof", [0, 1])
+def test_the_compiled_loop_agrees_with_a_rigid_body_mode(profile, zeta, dof, monkeypatch):
+    """Both coordinates of the FEM 1.001 model (one of them the rigid-body motion)."""
+    _rng, system, load, speed, acceleration, jerk = _fem1001(43 + dof, zeta, profile)
+    found = {}
+    for path in ("numpy", "compiled"):
+        monkeypatch.setenv(SOLVER_ENV, path)
+        found[path] = worst_coast_time(system, load, profile, speed, acceleration, jerk, 0.0,
+                                       20.0, dof, WINDOW_S)
+    reference, compiled = found["numpy"], found["compiled"]
+    assert compiled.peak.solver == "compiled"
+    np.testing.assert_allclose(np.abs(compiled.peak.value), np.abs(reference.peak.value),
+                               rtol=1e-10)
+    np.testing.assert_allclose(compiled.coast_time_s, reference.coast_time_s, rtol=0,
+                               atol=4 * COAST_TIME_TOLERANCE_S)
