@@ -133,8 +133,10 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
                  modal_rate_weights: FloatArray | None = None) -> CompiledTop:
     """`coast_time.largest_over_coast_time` of a batch in one compiled loop, with the
     evaluation of `coast_time.coast_time_problem` (``combination`` False: |q_dof|) or of
-    `combination.combination_problem` (True: |w·q + c·φ̈|). ``cycles`` a usable
-    `coast_time.CycleTables`; ``listed`` (case, t_B) rows evaluated with the first grid."""
+    `combination.combination_problem` (True: |w·q + v·q̇ + c·φ̈|, ``rate_weights`` v on
+    the coordinates' rates and ``modal_rate_weights`` on the modes, None: 0). ``cycles`` a
+    usable `coast_time.CycleTables`; ``listed`` (case, t_B) rows evaluated with the first
+    grid."""
     from loadcheck.dynamics import coast_time
     from loadcheck.dynamics import combination as combination_module
     from loadcheck.dynamics.peaks import compiled
@@ -161,7 +163,9 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
                        coast_time.GRID_PER_PERIOD], dtype=np.int64)
     out = np.zeros((n, 3 + 2 * n_dof))
     tally = compiled._TALLY  # the compiled searches' tally (`compiled.grid_points`)
-    arguments = (packed, n_modes, n_dof, k_a, k_d, bool(combination), bool(u_a.undamped),
+    searched = (kernel.COORDINATE if not combination
+                else kernel.COMBINATION if rate_weights is None else kernel.RATED)
+    arguments = (packed, n_modes, n_dof, k_a, k_d, searched, bool(u_a.undamped),
                  int(dof), np.ascontiguousarray(low, dtype=float),
                  np.ascontiguousarray(high, dtype=float),
                  np.ascontiguousarray(periods, dtype=float), flat, starts, settings, limits)

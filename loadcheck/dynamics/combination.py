@@ -226,7 +226,8 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
     if wanted.size and _compiled_sweep(system.take(wanted), b[wanted], cycles.take(wanted),
                                        w[wanted], c[wanted], window[wanted],
                                        [listed[i] for i in wanted], low[wanted],
-                                       high[wanted], (value, coast_out, time_out, wanted)):
+                                       high[wanted], (value, coast_out, time_out, wanted),
+                                       v[wanted] if rated else None):
         wanted = wanted[:0]
     if wanted.size:
         problem = combination_problem(system.take(wanted), b[wanted], cycles.take(wanted),
@@ -252,7 +253,8 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
 def _compiled_sweep(system: ModalSystem, load: FloatArray, cycles: SlewingCycles,
                     weights: FloatArray, excitation_weight: FloatArray, t_end: FloatArray,
                     listed: list[FloatArray], low: FloatArray, high: FloatArray,
-                    into: tuple[FloatArray, FloatArray, FloatArray, np.ndarray]) -> bool:
+                    into: tuple[FloatArray, FloatArray, FloatArray, np.ndarray],
+                    rate_weights: FloatArray | None) -> bool:
     """The continuous search of `combination_sweep` in one compiled loop
     (`coast_time_compiled`) where the solver takes the compiled path and the rows'
     tables superpose (`CycleTables.usable`): the results into ``into`` (value, t_B, t*
@@ -269,11 +271,15 @@ def _compiled_sweep(system: ModalSystem, load: FloatArray, cycles: SlewingCycles
         return False
     from loadcheck.dynamics.coast_time_compiled import compiled_top
 
-    modal = np.einsum("dmn,nd->mn", rows.u_a.modes, weights)  # as `Coordinate.of_combination`
-    found = compiled_top(rows, weights, modal, excitation_weight, t_end, low, high, periods,
+    modes = rows.u_a.modes  # the modal weights as `Coordinate.of_combination` forms them
+    found = compiled_top(rows, weights, np.einsum("dmn,nd->mn", modes, weights),
+                         excitation_weight, t_end, low, high, periods,
                          COAST_TIME_TOLERANCE_S, 0, True,
                          listed=(np.repeat(np.arange(low.size), [t.size for t in listed]),
-                                 np.concatenate(listed)))
+                                 np.concatenate(listed)),
+                         rate_weights=rate_weights,
+                         modal_rate_weights=None if rate_weights is None
+                         else np.einsum("dmn,nd->mn", modes, rate_weights))
     value, coast_out, time_out, wanted = into
     value[wanted], coast_out[wanted], time_out[wanted] = (found.value, found.coast_time_s,
                                                           found.t_max)

@@ -46,7 +46,9 @@ SCALARS = 4
 P_COAST, P_VALUE, P_SLOPE, P_SIGNED, P_TIME, P_SEGMENT, P_TAU, P_ROOT = range(8)
 P_WIDTH = 8
 
-ERROR_ORDER = -1  # a new point before its interval's start (an internal error)
+# what is searched (``combination``): a coordinate q_dof, w·q + c·φ̈, w·q + v·q̇ + c·φ̈
+COORDINATE, COMBINATION, RATED = range(3)
+
 
 
 @jit
@@ -137,6 +139,7 @@ def _fill(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination):
     n_segments = k_a + k_d
     start = rec[SPEED] / rec[ACCELERATION] + coast
     coast_length = (rec[d_knots] + start) - rec[a_knots + k_a - 1]
+    rated = combination == RATED
     degree = 0
     scale = 0.0
     for s in range(n_segments):
@@ -148,6 +151,10 @@ def _fill(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination):
             for i in range(n_modes):
                 total += (_poly(rec, off, n_modes, k_a, k_d, i, p, s, coast_length)
                           * rec[weight + i])
+            if rated and p < 3:  # v·η̇: the polynomial's derivative
+                for i in range(n_modes):
+                    total += ((p + 1) * _poly(rec, off, n_modes, k_a, k_d, i, p + 1, s,
+                                              coast_length)) * rec[weight + n_modes + i]
             f[row + pk.C0 + p] = total
         if combination:
             value = rec[a_knots + k_a + s] if s < k_a else -rec[d_knots + k_d + s - k_a]
@@ -161,18 +168,21 @@ def _fill(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination):
                 degree = max(degree, p)
     for i in range(n_modes):  # the amplitudes; e^{λ(D − t_a)} once per mode
         w = rec[weight + i]
+        lam = complex(rec[off[2] + 2 * i], rec[off[2] + 2 * i + 1])
+        v_lam = rec[weight + n_modes + i] * lam  # v·η̇: λ times the amplitude
         for s in range(k_a):
             at = off[7] + 2 * (i * (k_a + 1) + s + 1)
-            g = complex(rec[at], rec[at + 1]) * w
+            amplitude = complex(rec[at], rec[at + 1])
+            g = amplitude * w + amplitude * v_lam if rated else amplitude * w
             f[pk.SEGMENTS + s * width + pk.OSC + 2 * i] = g.real
             f[pk.SEGMENTS + s * width + pk.OSC + 2 * i + 1] = g.imag
         at = off[7] + 2 * (i * (k_a + 1) + k_a)
-        lam = complex(rec[off[2] + 2 * i], rec[off[2] + 2 * i + 1])
         at_braking = complex(rec[at], rec[at + 1]) * np.exp(lam * coast_length)
         for j in range(k_d):
             r = off[10] + 2 * (i * k_d + j)
             d = off[9] + 2 * (i * (k_d + 1) + j + 1)
-            g = (at_braking * complex(rec[r], rec[r + 1]) - complex(rec[d], rec[d + 1])) * w
+            amplitude = at_braking * complex(rec[r], rec[r + 1]) - complex(rec[d], rec[d + 1])
+            g = amplitude * w + amplitude * v_lam if rated else amplitude * w
             row = pk.SEGMENTS + (k_a + j) * width
             f[row + pk.OSC + 2 * i] = g.real
             f[row + pk.OSC + 2 * i + 1] = g.imag
@@ -199,10 +209,11 @@ def _fill(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination):
 
 
 @jit
-def _rate(rec, off, n_modes, n_dof, knots, k, poly, amp, t, weights_at):
-    """Σ_d w_d·u̇_d(t) of a phase's response u (knots at ``knots``, k of them; its table's
+def _rate(rec, off, n_modes, n_dof, knots, k, poly, amp, t, weights_at, rated):
+    """Σ_d w_d·u̇_d(t), plus Σ_d v_d·ü_d(t) where ``rated`` (the weights v on the rates
+    after w), of a phase's response u (knots at ``knots``, k of them; its table's
     polynomials and amplitudes at ``poly``, ``amp``; 0 before its first knot), the weights
-    w at ``weights_at`` (`coast_time.rate_at`)."""
+    at ``weights_at`` (`coast_time.rates_at`, `combination._response_rate`)."""
     segment = 0
     for j in range(k):
         if t >= rec[knots + j]:
@@ -210,11 +221,14 @@ def _rate(rec, off, n_modes, n_dof, knots, k, poly, amp, t, weights_at):
     start = rec[knots + segment - 1] if segment > 0 else rec[knots]
     tau = max(t - start, 0.0) if segment > 0 else 0.0
     total = 0.0
+    on_rates = 0.0
     for d in range(n_dof):
         w = rec[weights_at + d]
-        if w == 0:
+        v = rec[weights_at + n_dof + d] if rated else 0.0
+        if w == 0 and v == 0:
             continue
         q_dot = 0.0
+        q_ddot = 0.0
         for i in range(n_modes):
             lam = complex(rec[off[2] + 2 * i], rec[off[2] + 2 * i + 1])
             base = poly + i * 4 * (k + 1) + segment
@@ -222,11 +236,15 @@ def _rate(rec, off, n_modes, n_dof, knots, k, poly, amp, t, weights_at):
             c2 = rec[base + 2 * (k + 1)]
             c3 = rec[base + 3 * (k + 1)]
             a = amp + 2 * (i * (k + 1) + segment)
-            growth = complex(rec[a], rec[a + 1]) * np.exp(lam * tau)
-            eta_dot = (c1 + tau * (2 * c2 + tau * 3 * c3)) + (growth * lam).real
-            q_dot += rec[off[3] + d * n_modes + i] * eta_dot
+            growth = complex(rec[a], rec[a + 1]) * np.exp(lam * tau) * lam
+            phi = rec[off[3] + d * n_modes + i]
+            q_dot += phi * ((c1 + tau * (2 * c2 + tau * 3 * c3)) + growth.real)
+            if v != 0:
+                growth = growth * lam
+                q_ddot += phi * ((2 * c2 + tau * 6 * c3) + growth.real)
         total += w * q_dot
-    return total
+        on_rates += v * q_ddot
+    return total + on_rates if rated else total
 
 
 @jit
@@ -280,13 +298,14 @@ def _evaluate(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination, und
     sign = 1.0 if value > 0 else (-1.0 if value < 0 else 0.0)
     if not combination:  # ∂q/∂t_B = u̇_d(t* − D)
         slope = _rate(rec, off, n_modes, n_dof, off[1], k_d, off[8], off[9], time - start,
-                      off[5])
+                      off[5], False)
         return pk.DONE, abs(value), sign * slope, value, time, segment, tau
     at_end = time >= window - knot_tolerance * (1 + window)
     slope = 0.0
     if at_end:
         tau_d = window - start
-        slope = _rate(rec, off, n_modes, n_dof, off[1], k_d, off[8], off[9], tau_d, off[5])
+        slope = _rate(rec, off, n_modes, n_dof, off[1], k_d, off[8], off[9], tau_d, off[5],
+                      combination == RATED)
         k = -1
         for j in range(k_d):
             if rec[off[1] + j] <= tau_d:
@@ -294,7 +313,8 @@ def _evaluate(f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast, combination, und
         if k >= 0:
             slope += rec[EXCITATION_WEIGHT] * rec[off[1] + 2 * k_d + k]
     elif time >= start - knot_tolerance * (1 + start):
-        slope = _rate(rec, off, n_modes, n_dof, off[0], k_a, off[6], off[7], time, off[5])
+        slope = _rate(rec, off, n_modes, n_dof, off[0], k_a, off[6], off[7], time, off[5],
+                      combination == RATED)
     return pk.DONE, abs(value), sign * slope, value, time, segment, tau
 
 

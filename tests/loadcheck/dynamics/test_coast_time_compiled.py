@@ -83,8 +83,9 @@ def test_the_compiled_loop_finds_the_numpy_drivers_worst_coast_time(profile, zet
 @pytest.mark.parametrize("torque", ["ring", "drive"])
 def test_the_compiled_loop_finds_the_numpy_drivers_worst_torque(profile, zeta, braking,
                                                                 torque, monkeypatch):
-    """The slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2 and the drive torque (+ J_drive·φ̈)
-    over time and t_B, with listed t_B inside the range."""
+    """The slewing-ring torque (J_s − m2·r²)·φ̈ − r·k2·x2 − r·f_d and the drive torque
+    (+ J_drive·φ̈) over time and t_B, with listed t_B inside the range; with damping the
+    damping forces f_d on q̇ (`ModalSystem.damping_force_weights`), as the plugin has them."""
     p, system, radius, speed, acceleration, jerk, deceleration = _batch(
         23, profile, zeta, braking)
     rng = np.random.default_rng(5)
@@ -96,11 +97,13 @@ def test_the_compiled_loop_finds_the_numpy_drivers_worst_torque(profile, zeta, b
     weights[:, STRUCTURE] = -radius * k2
     cycles = SlewingCycles(profile, speed, acceleration, jerk, deceleration)
     listed = [np.array([0.0, 4.0, 11.0, 20.0])] * N_CASES
+    rates = system.damping_force_weights(weights) if zeta > 0 else None
+    assert rates is None or np.all(rates[:, STRUCTURE] != 0)
     found = {}
     for path in ("numpy", "compiled"):
         monkeypatch.setenv(SOLVER_ENV, path)
         found[path] = combination_sweep(system, p.load_vector(radius), cycles, weights,
-                                        direct, WINDOW_S, listed, True)
+                                        direct, WINDOW_S, listed, True, rates)
     reference, compiled = found["numpy"], found["compiled"]
     np.testing.assert_allclose(compiled.value, reference.value, rtol=1e-10)
     np.testing.assert_allclose(compiled.coast_time_s, reference.coast_time_s, rtol=0,
@@ -196,3 +199,27 @@ def test_the_compiled_loop_agrees_with_a_rigid_body_mode(profile, zeta, dof, mon
                                rtol=1e-10)
     np.testing.assert_allclose(compiled.coast_time_s, reference.coast_time_s, rtol=0,
                                atol=4 * COAST_TIME_TOLERANCE_S)
+
+
+def test_the_damping_forces_move_the_compiled_torque_as_the_numpy_drivers(monkeypatch):
+    """With ζ > 0 the rate weights change the torque (by about 2ζ² at a crest), and the
+    compiled loop moves with the numpy driver: both with and both without them agree."""
+    p, system, radius, speed, acceleration, jerk, deceleration = _batch(
+        29, "jerk_limited", 0.05, False)
+    weights = np.zeros((N_CASES, 2))
+    weights[:, STRUCTURE] = -radius * p.structure_stiffness_n_per_m
+    direct = p.structure_mass_kg * radius**2 * 2.0
+    cycles = SlewingCycles("jerk_limited", speed, acceleration, jerk, deceleration)
+    listed = [np.array([0.0, 20.0])] * N_CASES
+    rates = system.damping_force_weights(weights)
+    value = {}
+    for path in ("numpy", "compiled"):
+        monkeypatch.setenv(SOLVER_ENV, path)
+        for rated in (None, rates):
+            value[path, rated is None] = combination_sweep(
+                system, p.load_vector(radius), cycles, weights, direct, WINDOW_S, listed,
+                True, rated).value
+    moved = np.abs(value["numpy", False] / value["numpy", True] - 1)
+    assert np.max(moved) > 1e-4  # the damping forces matter here
+    for bare in (True, False):
+        np.testing.assert_allclose(value["compiled", bare], value["numpy", bare], rtol=1e-10)
