@@ -170,14 +170,18 @@ class Estimate:
     """Which input makes the cost, in a sentence."""
     evaluations: float = 0.0
     """Exact peak evaluations of the t_B searches over all cases (0: not estimated)."""
+    compiled: bool = False
+    """Whether the run's continuous t_B searches take the compiled path (`compiled_run`);
+    the work is then that path's."""
 
     @property
     def seconds(self) -> float:
         return self.work * SECONDS_PER_WORK
 
     def describe(self) -> str:
+        path = ", compiled search" if self.compiled else ""
         return (f"estimate: {self.cases:,} cases × {self.methods} methods, work "
-                f"{self.work:.3g} units (about {_duration(self.seconds)}), memory about "
+                f"{self.work:.3g} units (about {_duration(self.seconds)}{path}), memory about "
                 f"{self.memory_bytes / 1e9:.2g} GB; cost driven by {self.driver}")
 
 
@@ -273,6 +277,19 @@ included, at `EVALUATION_OSCILLATIONS` oscillations in the window: 10,080 cases 
 example's working range, continuous t_B over 0–20 s, a 60 s window (about 30
 oscillations): 6.5 µs for the x2, x1 and swing searches, 6.8 µs for the torques (the
 compiled path: 4.2 µs), measured at a load of 3.5 on 2 cores."""
+COMPILED_EVALUATION_S = 2.2e-6
+"""… on the compiled path (`RUN_COMPILED_FROM_EVALUATIONS`, or ``LOADCHECK_SOLVER=compiled``),
+where the whole t_B search of a batch runs in one compiled loop
+(`loadcheck.dynamics.coast_time_compiled`): CPU of all threads, driver included
+(``tests/benchmarks/bench_coast_time.py --paths``, figures in the note of issue 23)."""
+COMPILED_START_S = 1.0
+"""numba's import and the compiled searches' cache load, once per process (warm cache)."""
+RUN_COMPILED_FROM_EVALUATIONS = 1_000_000
+"""A run whose t_B searches this estimate puts at this many peak evaluations or more uses
+the compiled search throughout (`loadcheck.engine`): from a million evaluations (some 7 s
+on the numpy path, under 3 s compiled) it saves far more than numba's warm start of
+`COMPILED_START_S`. The bundled example and the demo (about 0.5 million estimated) stay
+below it: no numba, no compile."""
 EVALUATION_OSCILLATIONS = 30.0
 EVALUATION_GROWTH = 0.35
 """An evaluation costs (oscillations / `EVALUATION_OSCILLATIONS`)^0.35 times more over a
@@ -407,6 +424,9 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
         searches += moved * _searches(proof, SENSITIVITY_SEARCHES)
     seconds = float(cost.seconds.sum()) * drives * searches
     evaluations = float(cost.evaluations.sum()) * drives * searches
+    compiled = continuous and bool(dynamic) and compiled_run(evaluations)
+    if compiled:  # the searches in one compiled loop, numba's start once
+        seconds = seconds * (COMPILED_EVALUATION_S / EVALUATION_S) + COMPILED_START_S
     work = (seconds / SECONDS_PER_WORK + cases * methods * RECORD_WORK
             + record_items * ITEM_WORK)
     cells = cases * methods * COLUMNS_PER_METHOD
@@ -440,7 +460,21 @@ def estimate(crane: CraneDefinition, method_ids: Sequence[str], *,
                    f"searched{over} × {cost.oscillations[worst]:,.0f} oscillations (window "
                    f"{cost.window_s:g} s, ω = {cost.omega[worst]:.3g} rad/s, configuration "
                    f"{configurations[worst].name!r})")
-    return Estimate(cases, methods, work, memory, driver, evaluations)
+    return Estimate(cases, methods, work, memory, driver, evaluations, compiled)
+
+
+def compiled_run(evaluations: float) -> bool:
+    """Whether a run of this many estimated t_B evaluations takes the compiled path:
+    ``LOADCHECK_SOLVER`` where set, else from `RUN_COMPILED_FROM_EVALUATIONS`."""
+    from loadcheck.dynamics import solver
+
+    try:
+        forced = solver.requested_solver()
+    except solver.SolverChoiceError:
+        forced = None  # refused where the run starts, with its message
+    if forced is not None:
+        return forced == "compiled"
+    return evaluations >= RUN_COMPILED_FROM_EVALUATIONS
 
 
 def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> Estimate:

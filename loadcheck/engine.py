@@ -125,25 +125,16 @@ def run(
         return _run(loaded, registry, selected, created, keep_tables, progress)
 
 
-RUN_COMPILED_FROM_EVALUATIONS = 1_000_000
-"""A run whose t_B searches the budget estimates at this many peak evaluations or more
-uses the compiled search throughout (`_solver_for`). Measured on the 10,080 cases of the
-example's working range (bench_whole_run.py): 6.5–6.8 µs CPU per evaluation with the
-search's driver on the numpy path, 4.2 µs compiled; from a million evaluations (about 7 s)
-that saves 2 s and more against numba's warm start of 0.6–1.2 s. The bundled example and
-the demo (about 0.5 million estimated) stay below it: no numba, no compile."""
-
-
 def _solver_for(crane: CraneDefinition, selected: Sequence[RegisteredMethod]
                 ) -> contextlib.AbstractContextManager[None]:
     """The compiled peak search for the whole run where the budget's estimate of its t_B
-    evaluations reaches `RUN_COMPILED_FROM_EVALUATIONS` (the run's searches are batches
+    evaluations reaches `budget.RUN_COMPILED_FROM_EVALUATIONS` (the run's searches are batches
     far smaller than the run, each below `solver.choose`'s own threshold), else each
     search's own choice. Decided by the input alone: the same input takes the same path
     in any process. ``LOADCHECK_SOLVER`` still overrides."""
     ids = [r.descriptor.id for r in selected]
     expected = budget.estimate(crane, ids, searching=searching_methods(selected)).evaluations
-    if expected >= RUN_COMPILED_FROM_EVALUATIONS:
+    if expected >= budget.RUN_COMPILED_FROM_EVALUATIONS:
         return solver.compiled_preferred()
     return contextlib.nullcontext()
 

@@ -555,7 +555,14 @@ def _problem(
     source = np.arange(n_cases) if system.source is None else system.source
 
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
-        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
+        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B); on the compiled
+        path as the compiled loop evaluates them (`coast_time_compiled.compiled_rows`)."""
+        if cycles.usable and solver.choose(case.size) == "compiled":
+            from loadcheck.dynamics.coast_time_compiled import compiled_rows
+
+            magnitude, slope, value, t_max, q, q_dot = compiled_rows(cycles, dof, window,
+                                                                     case, coast)
+            return Peak(t_max, q, q_dot, value, solver="compiled"), magnitude, slope
         if cycles.usable:
             excitation = cycles.excitation(case, coast)
             peak = peak_of_table(cycles.table(case, excitation), source[case], dof,

@@ -182,6 +182,33 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
                        evaluations=int(evaluations))
 
 
+def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast: FloatArray
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+                             FloatArray]:
+    """Rows (case, t_B) of |q_dof| evaluated as the compiled loop evaluates them (the same
+    bits as its results): (|q_dof|, its slope over t_B, the signed value, t_max, q and q̇
+    at t_max)."""
+    from loadcheck.dynamics.peaks import compiled
+
+    kernel = coast_kernel()
+    u_a = cycles.u_a
+    n_modes, n_dof = u_a.lam.shape[0], u_a.modes.shape[0]
+    n = cycles.accelerating.n_cases
+    unit = np.zeros((n, n_dof))
+    unit[:, dof] = 1.0
+    packed = records(cycles, unit, None, u_a.modes[dof], None, np.zeros(n), window)
+    out = np.zeros((case.size, 4 + 2 * n_dof))
+    settings = np.zeros(5)
+    kernel.evaluate_rows(packed, n_modes, n_dof, cycles.accelerating.n_knots,
+                         cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped),
+                         int(dof), np.ascontiguousarray(case, dtype=np.int64),
+                         np.ascontiguousarray(coast, dtype=float), settings, out,
+                         compiled._TALLY)
+    solver.record("compiled", int(case.size))
+    return (out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4:4 + n_dof],
+            out[:, 4 + n_dof:])
+
+
 def _threads() -> int:
     import numba
 

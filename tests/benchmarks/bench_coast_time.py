@@ -4,9 +4,17 @@ case, the search that stops early against the whole 16-per-period grid it replac
 cases (t_B in [0, 20] s, 60 s window), on the path ``LOADCHECK_SOLVER`` chooses.
 
     python tests/benchmarks/bench_coast_time.py [--cases N] [--only whole|early]
+    python tests/benchmarks/bench_coast_time.py --paths [--cases N] [--repeats R]
 
 ``--only``: one of the two searches alone, nothing printed (a whole process to time from
 outside, e.g. with /usr/bin/time).
+
+``--paths``: the same search on three paths, interleaved ``--repeats`` times, CPU µs per
+evaluation and the wall time: the numpy driver with the numpy peak search (the
+reference), the numpy driver with the compiled peak search per batch of rows (the
+compiled path before the whole-batch loop), and the whole batch in one compiled loop
+(`loadcheck.dynamics.coast_time_compiled`; its threads from
+`coast_time_compiled.PARALLEL_FROM_CASES` cases, CPU of all threads counted).
 """
 
 from __future__ import annotations
@@ -28,12 +36,65 @@ from tests.loadcheck.dynamics.coast_time_reference import grid_search  # noqa: E
 from tests.loadcheck.dynamics.conftest import random_vibration_model  # noqa: E402
 
 
+def _old_compiled(arguments: tuple) -> int:
+    """The numpy driver with the compiled peak search per batch of rows: evaluations."""
+    from loadcheck.dynamics.coast_time import coast_time_problem, largest_over_coast_time
+
+    _n, low, high, periods, problem = coast_time_problem(*arguments)
+
+    def evaluate(case, coast):
+        peak, value, slope = problem(case, coast)
+        return value, slope, (peak.t_max, peak.q, peak.value)
+
+    return largest_over_coast_time(evaluate, low, high, periods).evaluations
+
+
+def paths(n: int, repeats: int) -> None:
+    """``--paths`` (module docstring)."""
+    import os
+
+    print(f"load average {' '.join(f'{x:.1f}' for x in os.getloadavg())}; {n} cases each")
+    print(f"{'cases':<28}{'numpy':>16}{'numpy driver + kernel':>24}{'compiled loop':>18}"
+          "   (CPU µs per evaluation, wall s)")
+    for profile, zeta, dof in (("rectangular", 0.0, STRUCTURE), ("jerk_limited", 0.0, LOAD),
+                               ("rectangular", 0.04, STRUCTURE)):
+        rng = np.random.default_rng(5 + len(profile) + int(100 * zeta) + dof)
+        cases = [random_vibration_model(rng) for _ in range(n)]
+        get = lambda k, cases=cases: np.array([c[k] for c in cases])  # noqa: E731
+        p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                     get("omega2_rad_s"))
+        system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+        jerk = get("jerk_time_s") if profile == "jerk_limited" else None
+        arguments = (system, p.load_vector(get("radius_m")), profile, get("speed_rad_s"),
+                     get("acceleration_rad_s2"), jerk, 0.0, 20.0, dof, 60.0)
+        os.environ["LOADCHECK_SOLVER"] = "compiled"
+        worst_coast_time(*arguments)  # numba's start and cache load, outside the timing
+        _old_compiled(arguments)
+        figures: dict[str, list[str]] = {"numpy": [], "kernel": [], "loop": []}
+        for _ in range(repeats):
+            for name in figures:
+                os.environ["LOADCHECK_SOLVER"] = "numpy" if name == "numpy" else "compiled"
+                wall, cpu = time.perf_counter(), time.process_time()
+                count = (_old_compiled(arguments) if name == "kernel"
+                         else worst_coast_time(*arguments).evaluations)
+                cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
+                figures[name].append(f"{cpu / count * 1e6:.2f}/{wall:.2f}")
+        label = f"{profile} ζ={zeta} {'x2' if dof == STRUCTURE else 'x1'}"
+        print(f"{label:<28}" + "".join(f"{' '.join(v):>{w}}" for v, w in
+                                        zip(figures.values(), (16, 24, 18), strict=True)))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=100)
     parser.add_argument("--only", choices=("whole", "early"))
+    parser.add_argument("--paths", action="store_true")
+    parser.add_argument("--repeats", type=int, default=2)
     args = parser.parse_args()
     n = args.cases
+    if args.paths:
+        paths(n, args.repeats)
+        return
     if args.only is None:
         print(f"{'cases':<28}{'evaluations/case':>22}{'ms/case (CPU)':>20}{'largest diff':>14}")
     for profile, zeta, dof in (("rectangular", 0.0, STRUCTURE), ("jerk_limited", 0.0, STRUCTURE),

@@ -111,7 +111,7 @@ def test_the_estimated_evaluations_are_those_the_searches_count(example_data, mo
 def test_a_run_estimated_above_the_threshold_takes_the_compiled_search(example_data,
                                                                        monkeypatch):
     """The engine's choice of the solver by the run's estimated evaluations: the bundled
-    example (the demo) stays below `engine.RUN_COMPILED_FROM_EVALUATIONS`, a large
+    example (the demo) stays below `budget.RUN_COMPILED_FROM_EVALUATIONS`, a large
     working range is above it and prefers the compiled search for every search."""
     from loadcheck.dynamics import solver
     from loadcheck.testing import load_registry
@@ -123,10 +123,43 @@ def test_a_run_estimated_above_the_threshold_takes_the_compiled_search(example_d
     ids = [r.descriptor.id for r in selected]
     searching = engine.searching_methods(selected)
     assert (budget.estimate(example, ids, searching=searching).evaluations
-            < engine.RUN_COMPILED_FROM_EVALUATIONS
+            < budget.RUN_COMPILED_FROM_EVALUATIONS
             <= budget.estimate(large, ids, searching=searching).evaluations)
     with engine._solver_for(example, selected):
         assert solver.choose(1000) == "numpy"
     with engine._solver_for(large, selected):
         assert solver.choose(1000) == "compiled"
     assert solver.choose(1000) == "numpy"
+
+
+def test_a_run_on_the_compiled_path_is_estimated_at_that_paths_cost(example_data,
+                                                                   monkeypatch):
+    """Above the threshold (or with ``LOADCHECK_SOLVER=compiled``) the t_B searches cost
+    `budget.COMPILED_EVALUATION_S` each and numba's start once; forced to numpy, the numpy
+    path's `budget.EVALUATION_S`; the evaluations and the memory are the same."""
+    from loadcheck.testing import load_registry
+
+    selected = engine.select_methods(load_registry())
+    ids = [r.descriptor.id for r in selected]
+    searching = engine.searching_methods(selected)
+    large = _continuous_example(example_data, 60)
+    found = {}
+    for path in (None, "numpy", "compiled"):
+        if path is None:
+            monkeypatch.delenv("LOADCHECK_SOLVER", raising=False)
+        else:
+            monkeypatch.setenv("LOADCHECK_SOLVER", path)
+        found[path] = budget.estimate(large, ids, searching=searching)
+    assert found[None].compiled and found["compiled"].compiled and not found["numpy"].compiled
+    assert found[None].work == found["compiled"].work
+    assert found[None].evaluations == found["numpy"].evaluations
+    assert found[None].memory_bytes == found["numpy"].memory_bytes
+    saved = (found["numpy"].seconds - found[None].seconds) / found[None].evaluations
+    # each evaluation cheaper by the difference of the two costs (at least: longer windows
+    # cost both more), less numba's start
+    assert saved >= (budget.EVALUATION_S - budget.COMPILED_EVALUATION_S
+                     - budget.COMPILED_START_S / found[None].evaluations) * (1 - 1e-9)
+    assert "compiled search" in found[None].describe()
+    example = CraneDefinition.model_validate(example_data)
+    monkeypatch.delenv("LOADCHECK_SOLVER", raising=False)
+    assert not budget.estimate(example, ids, searching=searching).compiled

@@ -762,3 +762,37 @@ def search_batch_parallel(records, n_modes, n_dof, k_a, k_d, combination, undamp
         tally[1] += tallies[chunk, 1]
         tally[2] += tallies[chunk, 2]
     return total
+
+
+@jit
+def evaluate_rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof, case, coast,
+                  settings, out, tally):
+    """Rows (case, t_B) evaluated as the search evaluates them (`_evaluate`): into ``out``
+    (rows, 4 + 2·n_dof) |f|, f', the signed value, t*, then q and q̇ at t* (a coordinate
+    only)."""
+    n_segments = k_a + k_d
+    iw = np.zeros(pk.COUNTS + 4 * n_segments, dtype=np.int64)
+    f = np.empty(pk._layout(iw, n_segments, n_modes, 512, 160, 32, 32, 32))
+    off = _offsets(n_modes, n_dof, k_a, k_d)
+    for k in range(case.size):
+        rec = records[case[k]]
+        f, value, slope, signed, time, segment, tau = _evaluated(
+            f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast[k], combination, undamped, dof,
+            settings[4], tally)
+        out[k, 0] = value
+        out[k, 1] = slope
+        out[k, 2] = signed
+        out[k, 3] = time
+        if not combination:
+            start = rec[SPEED] / rec[ACCELERATION] + coast[k]
+            coast_length = (rec[off[1]] + start) - rec[off[0] + k_a - 1]
+            for d in range(n_dof):
+                q = 0.0
+                q_dot = 0.0
+                if segment >= 0:
+                    q, q_dot = _state(rec, off, n_modes, k_a, k_d, segment, tau, coast_length,
+                                      d)
+                out[k, 4 + d] = q
+                out[k, 4 + n_dof + d] = q_dot
+    tally[0] += iw[pk.TALLY_POINTS]
+    tally[1] += iw[pk.TALLY_EVALUATED]

@@ -223,3 +223,21 @@ def test_the_damping_forces_move_the_compiled_torque_as_the_numpy_drivers(monkey
     assert np.max(moved) > 1e-4  # the damping forces matter here
     for bare in (True, False):
         np.testing.assert_allclose(value["compiled", bare], value["numpy", bare], rtol=1e-10)
+
+
+def test_rows_evaluated_on_the_compiled_path_are_the_loops_values_bit_for_bit(monkeypatch):
+    """`coast_time_problem`'s rows on the compiled path are evaluated as the compiled loop
+    evaluates them: at the loop's worst t_B the same q, t_max and slope's sign, bit for
+    bit (a table of the worst t_B then shows exactly the factor)."""
+    from loadcheck.dynamics.coast_time import coast_time_problem
+
+    p, system, radius, speed, acceleration, jerk, _ = _batch(31, "jerk_limited", 0.02, False)
+    monkeypatch.setenv(SOLVER_ENV, "compiled")
+    arguments = (system, p.load_vector(radius), "jerk_limited", speed, acceleration, jerk,
+                 0.0, 20.0, STRUCTURE, WINDOW_S)
+    found = worst_coast_time(*arguments)
+    *_, evaluate = coast_time_problem(*arguments)
+    peak, magnitude, _slope = evaluate(np.arange(N_CASES), found.coast_time_s)
+    assert peak.solver == "compiled"
+    assert np.array_equal(peak.q, found.peak.q) and np.array_equal(peak.t_max, found.peak.t_max)
+    assert np.array_equal(magnitude, np.abs(found.peak.value))
