@@ -80,8 +80,8 @@ def paths(n: int, repeats: int) -> None:
                 cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
                 figures[name].append(f"{cpu / count * 1e6:.2f}/{wall:.2f}")
         label = f"{profile} ζ={zeta} {'x2' if dof == STRUCTURE else 'x1'}"
-        print(f"{label:<28}" + "".join(f"{' '.join(v):>{w}}" for v, w in
-                                        zip(figures.values(), (16, 24, 18), strict=True)))
+        print(f"{label:<28}" + " | ".join(f"{'  '.join(v):>{w}}" for v, w in
+                                          zip(figures.values(), (16, 22, 18), strict=True)))
 
 
 def main() -> None:
