@@ -27,10 +27,11 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from loadcheck.dynamics.coast_time import worst_coast_time
+from loadcheck.dynamics import solver
+from loadcheck.dynamics.coast_time import cycle_tables, worst_coast_time
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
-from loadcheck.dynamics.peaks import peak_abs
+from loadcheck.dynamics.peaks import Peak, peak_abs
 from loadcheck.dynamics.profiles import slewing_acceleration
 
 
@@ -259,10 +260,9 @@ def coast_time_sweeps(
         position[member] = np.arange(member.size)
         rows = np.nonzero(position[case_of_row] >= 0)[0]
         c = case_of_row[rows]
-        j = jerk[c] if profile == "jerk_limited" else None
-        excitation = slewing_acceleration(profile, speed[c], accel[c], coast_of_row[rows], j,
-                                          deceleration_rad_s2=braking[c])
-        peak = peak_abs(systems.take(position[c]), load[c], excitation, dof, window[c])
+        peak = _listed_peaks(systems, load[member], profile, speed[member], accel[member],
+                             braking[member], jerk[member] if profile == "jerk_limited"
+                             else None, window[member], position[c], coast_of_row[rows], dof)
         q[rows], t_max[rows] = peak.q, peak.t_max
 
         wanted = member[searched[member] & (longest[member] > shortest[member])]
@@ -305,6 +305,27 @@ def coast_time_sweeps(
         continuous_q=np.array([continuous[i][1] for i in ordered],
                               dtype=float).reshape(-1, n_dof),
         continuous_t_max_s=np.array([continuous[i][2] for i in ordered], dtype=float))
+
+
+def _listed_peaks(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
+                  acceleration: FloatArray, braking: FloatArray, jerk: FloatArray | None,
+                  window: FloatArray, case: NDArray[np.intp], coast: FloatArray, dof: int
+                  ) -> Peak:
+    """The peak of q_dof at listed rows (case, t_B) of a group (arrays per case of the
+    group): `peak_abs` of each row's cycle, or on the compiled path each row's table
+    superposed from the two phases' responses and searched as the compiled t_B loop
+    evaluates it (`coast_time_compiled.compiled_rows`)."""
+    if solver.choose(case.size) == "compiled":
+        tables = cycle_tables(systems, load, profile, speed, acceleration, braking, jerk)
+        if tables.usable:
+            from loadcheck.dynamics.coast_time_compiled import compiled_rows
+
+            _, _, value, t_max, q, q_dot = compiled_rows(tables, dof, window, case, coast)
+            return Peak(t_max, q, q_dot, value, solver="compiled")
+    excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
+                                      None if jerk is None else jerk[case],
+                                      deceleration_rad_s2=braking[case])
+    return peak_abs(systems.take(case), load[case], excitation, dof, window[case])
 
 
 def _probe(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
