@@ -138,7 +138,6 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
     usable `coast_time.CycleTables`; ``listed`` (case, t_B) rows evaluated with the first
     grid."""
     from loadcheck.dynamics import coast_time
-    from loadcheck.dynamics import combination as combination_module
     from loadcheck.dynamics.peaks import compiled
 
     kernel = coast_kernel()
@@ -156,8 +155,7 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
         order = np.argsort(listed[0], kind="stable")
         flat = np.ascontiguousarray(listed[1][order], dtype=float)
         starts = np.searchsorted(listed[0][order], np.arange(n + 1)).astype(np.int64)
-    settings = np.array([coast_time.PROMISING, coast_time.KINK, coast_time.KINK_WIDTH,
-                         tolerance_s, combination_module.KNOT_TOLERANCE])
+    settings = _settings(tolerance_s)
     limits = np.array([coast_time.GRID_MAX, coast_time.LEVELS, coast_time.KINK_ROUNDS,
                        coast_time.ITERATIONS, coast_time.COARSE_PER_PERIOD,
                        coast_time.GRID_PER_PERIOD], dtype=np.int64)
@@ -198,7 +196,7 @@ def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast:
     unit[:, dof] = 1.0
     packed = records(cycles, unit, None, u_a.modes[dof], None, np.zeros(n), window)
     out = np.zeros((case.size, 4 + 2 * n_dof))
-    settings = np.zeros(5)
+    settings = _settings(0.0)  # the search's tolerance unused: rows only
     kernel.evaluate_rows(packed, n_modes, n_dof, cycles.accelerating.n_knots,
                          cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped),
                          int(dof), np.ascontiguousarray(case, dtype=np.int64),
@@ -207,6 +205,15 @@ def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast:
     solver.record("compiled", int(case.size))
     return (out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4:4 + n_dof],
             out[:, 4 + n_dof:])
+
+
+def _settings(tolerance_s: float) -> np.ndarray:
+    """The kernel's float settings (`coast_kernel.PROMISING` …): the search's constants as
+    `coast_time` and `combination` hold them, the tolerance on t_B."""
+    from loadcheck.dynamics import coast_time, combination
+
+    return np.array([coast_time.PROMISING, coast_time.KINK, coast_time.KINK_WIDTH,
+                     tolerance_s, combination.KNOT_TOLERANCE])
 
 
 def _threads() -> int:

@@ -8,11 +8,13 @@ order. Each evaluation (case, t_B) builds its row's closed-form segments by supe
 the responses to the two phases, q = u_a(t) − u_d(t − D) (`coast_time.CycleTables`, the
 reference), directly in the peak search's workspace (`kernel`), calls its per-case search
 (`kernel._search_case`), and takes the slope over t_B by the envelope theorem: for a
-coordinate q_dof, sign(q)·u̇_d(t* − D); for a combination w·q + c·φ̈ (`combination`),
-w·u̇_a(t*) from the start of braking on, w·u̇_d(t_end − D) + c·ḋ(t_end − D) at the
-window's end, 0 before. Only the results leave it.
+coordinate q_dof, sign(q)·u̇_d(t* − D); for a combination w·q + v·q̇ + c·φ̈
+(`combination`; v the rate weights of the damping forces, `RATED`), w·u̇_a(t*) + v·ü_a(t*)
+from the start of braking on, w·u̇_d(t_end − D) + v·ü_d(t_end − D) + c·ḋ(t_end − D) at
+the window's end, 0 before. A rigid-body mode moves on as a line after t_a, shifted to
+each braking knot (`_poly`). Only the results leave it.
 
-Per case its data are packed into one record (`record_layout`): the two phases' knots,
+Per case its data are packed into one record (`_offsets`): the two phases' knots,
 values and slopes, λ, Φ, the weights, the tables of u_a and u_d and e^{λ·t_j} of the
 braking knots, so that an evaluation hands one array across a call, not twenty.
 
@@ -36,7 +38,7 @@ jit = numba.njit(cache=True, fastmath=False, nogil=True)
 
 # the t_B search's constants, as `coast_time` holds them (handed in: `search_batch`)
 (GRID_MAX, LEVELS, KINK_ROUNDS, ITERATIONS, COARSE, FINE) = range(6)
-(PROMISING, KINK, KINK_WIDTH, TOLERANCE) = range(4)
+(PROMISING, KINK, KINK_WIDTH, TOLERANCE, KNOT_TOLERANCE) = range(5)
 
 # a record's scalars, then its arrays (offsets: `_offsets`)
 SPEED, ACCELERATION, WINDOW, EXCITATION_WEIGHT = range(4)
@@ -48,7 +50,6 @@ P_WIDTH = 8
 
 # what is searched (``combination``): a coordinate q_dof, w·q + c·φ̈, w·q + v·q̇ + c·φ̈
 COORDINATE, COMBINATION, RATED = range(3)
-
 
 
 @jit
@@ -500,7 +501,7 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
         limits[COARSE], limits[FINE])
     promising, kink, kink_width, tolerance = (
         settings[PROMISING], settings[KINK], settings[KINK_WIDTH], settings[TOLERANCE])
-    knot_tolerance = settings[4]
+    knot_tolerance = settings[KNOT_TOLERANCE]
     evaluations = 0
     span = high - low
     n_intervals = int(min(max(math.ceil(span / (period / coarse)), 1.0), grid_max // 4))
@@ -778,7 +779,7 @@ def evaluate_rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof,
         rec = records[case[k]]
         f, value, slope, signed, time, segment, tau = _evaluated(
             f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast[k], combination, undamped, dof,
-            settings[4], tally)
+            settings[KNOT_TOLERANCE], tally)
         out[k, 0] = value
         out[k, 1] = slope
         out[k, 2] = signed
