@@ -48,6 +48,11 @@ An evaluation's closed-form table of a row (case, t_B) is built from the respons
 the two phases, u_a and u_d, computed once per case (`CycleTables`, by the superposition
 above), not carried through every knot of its φ̈ again.
 
+On the compiled path (`loadcheck.dynamics.solver`) the whole search of a batch runs in one
+compiled loop (`coast_time_compiled`, `peaks.coast_kernel`): the same steps and decisions
+case by case, each row's table superposed in the peak search's workspace; this module's
+driver stays the reference and the fallback.
+
 The bounds hold for smooth branches; a branch that rises above the others and falls
 back within one interval of the final grid, unseen at its ends, is missed, as on any
 grid (16 per period near the top).
