@@ -504,7 +504,8 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
     knot_tolerance = settings[KNOT_TOLERANCE]
     evaluations = 0
     span = high - low
-    n_intervals = int(min(max(math.ceil(span / (period / coarse)), 1.0), grid_max // 4))
+    per_grid = span / (period / coarse)  # clipped before the ceiling (no int overflow)
+    n_intervals = int(max(math.ceil(min(per_grid, float(grid_max // 4))), 1))
     n_grid = n_intervals + 1
     start_points = np.empty(n_grid + listed.size)
     inverse = 1.0 / n_intervals

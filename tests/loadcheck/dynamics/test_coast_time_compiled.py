@@ -241,3 +241,26 @@ def test_rows_evaluated_on_the_compiled_path_are_the_loops_values_bit_for_bit(mo
     assert peak.solver == "compiled"
     assert np.array_equal(peak.q, found.peak.q) and np.array_equal(peak.t_max, found.peak.t_max)
     assert np.array_equal(magnitude, np.abs(found.peak.value))
+
+
+def test_a_range_longer_than_the_grid_can_follow_agrees(monkeypatch):
+    """t_B over 0–900 s: more periods than `coast_time.GRID_MAX` / 4 grid intervals, so the
+    first grid is clipped (coarser than the maxima), in both loops alike."""
+    from loadcheck.dynamics.coast_time import GRID_MAX, first_grid_size
+
+    p = identify([2500.0, 8000.0, 4000.0], [5.0, 20.0, 2.0], [1.0, 0.5, 1.5], [2.2, 3.5, 4.5])
+    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), 0.0)
+    arguments = (system, p.load_vector([20.0, 45.0, 75.0]), "rectangular",
+                 np.array([0.021, 0.0105, 0.042]), np.array([0.003, 0.0026, 0.0028]), None,
+                 0.0, 900.0, STRUCTURE, 1000.0)
+    omega = np.max(system.natural_frequencies_rad_s, axis=1)
+    assert first_grid_size(np.zeros(3), np.full(3, 900.0), 2 * np.pi / omega) == 3 * (
+        GRID_MAX // 4 + 1)
+    found = {}
+    for path in ("numpy", "compiled"):
+        monkeypatch.setenv(SOLVER_ENV, path)
+        found[path] = worst_coast_time(*arguments)
+    np.testing.assert_allclose(np.abs(found["compiled"].peak.value),
+                               np.abs(found["numpy"].peak.value), rtol=1e-10)
+    np.testing.assert_allclose(found["compiled"].coast_time_s, found["numpy"].coast_time_s,
+                               rtol=0, atol=4 * COAST_TIME_TOLERANCE_S)
