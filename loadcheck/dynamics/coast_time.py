@@ -48,6 +48,11 @@ An evaluation's closed-form table of a row (case, t_B) is built from the respons
 the two phases, u_a and u_d, computed once per case (`CycleTables`, by the superposition
 above), not carried through every knot of its φ̈ again.
 
+On the compiled path (`loadcheck.dynamics.solver`) the whole search of a batch runs in one
+compiled loop (`coast_time_compiled`, `peaks.coast_kernel`): the same steps and decisions
+case by case, each row's table superposed in the peak search's workspace; this module's
+driver stays the reference and the fallback.
+
 The bounds hold for smooth branches; a branch that rises above the others and falls
 back within one interval of the final grid, unseen at its ends, is missed, as on any
 grid (16 per period near the top).
@@ -62,6 +67,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
+from loadcheck.dynamics import solver
 from loadcheck.dynamics.closed_form import ComplexArray, ModalSegments, modal_segments
 from loadcheck.dynamics.excitation import Excitation, FloatArray
 from loadcheck.dynamics.modal import ModalSystem
@@ -147,9 +153,21 @@ def worst_coast_time(
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
     is wider (0: the relative width alone).
     """
-    _n_cases, low, high, periods, problem = coast_time_problem(
-        system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
-        coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    parts = _problem(system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
+                     coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    low, high, periods, problem = parts.low, parts.high, parts.periods, parts.evaluate
+    if parts.cycles.usable and solver.choose(first_grid_size(low, high, periods)) == "compiled":
+        from loadcheck.dynamics.coast_time_compiled import compiled_top
+
+        n = low.size
+        unit = np.zeros((n, parts.cycles.u_a.modes.shape[0]))
+        unit[:, dof] = 1.0
+        found = compiled_top(parts.cycles, unit, parts.cycles.u_a.modes[dof], np.zeros(n),
+                             parts.window, low, high, periods, tolerance_s, dof, False)
+        return CoastTimeSearch(coast_time_s=found.coast_time_s,
+                               peak=Peak(found.t_max, found.q, found.q_dot, found.q[:, dof],
+                                         solver="compiled"),
+                               evaluations=found.evaluations)
     paths: list[str] = []
 
     def evaluate(case: np.ndarray, coast: FloatArray
@@ -477,6 +495,45 @@ def coast_time_problem(
     max, the fastest mode's period per case, and f: rows (case, t_B) → the `Peak`, |q| and
     its slope over t_B by the envelope theorem). ``deceleration_rad_s2`` the braking
     phase's mean rate (None: the acceleration)."""
+    parts = _problem(system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
+                     coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+    return parts.low.size, parts.low, parts.high, parts.periods, parts.evaluate
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """`coast_time_problem`'s parts, with the cycles' tables and the window per case
+    (what the compiled search, `coast_time_compiled`, needs besides)."""
+
+    low: FloatArray
+    high: FloatArray
+    periods: FloatArray
+    evaluate: Evaluate
+    cycles: CycleTables
+    window: FloatArray
+
+
+def first_grid_size(low: FloatArray, high: FloatArray, periods: FloatArray) -> int:
+    """Rows of the search's first grid (`largest_over_coast_time`): what decides its path
+    (`solver.choose`)."""
+    span = high - low
+    n_intervals = np.clip(np.ceil(span / (periods / COARSE_PER_PERIOD)), 1, GRID_MAX // 4)
+    return int(np.sum(n_intervals + 1))
+
+
+def _problem(
+    system: ModalSystem,
+    load: ArrayLike,
+    profile: str,
+    speed_rad_s: ArrayLike,
+    acceleration_rad_s2: ArrayLike,
+    jerk_time_s: ArrayLike | None,
+    coast_time_min_s: ArrayLike,
+    coast_time_max_s: ArrayLike,
+    dof: int,
+    t_end: ArrayLike,
+    deceleration_rad_s2: ArrayLike | None = None,
+) -> _Problem:
     speed, acceleration, low, high, window = (
         np.atleast_1d(np.asarray(a, dtype=float))
         for a in np.broadcast_arrays(
@@ -503,7 +560,14 @@ def coast_time_problem(
     source = np.arange(n_cases) if system.source is None else system.source
 
     def evaluate(case: np.ndarray, coast: np.ndarray) -> tuple[Peak, FloatArray, FloatArray]:
-        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B)."""
+        """Peak, |q| and the slope of |q| over t_B for rows (case, t_B); on the compiled
+        path as the compiled loop evaluates them (`coast_time_compiled.compiled_rows`)."""
+        if cycles.usable and solver.choose(case.size) == "compiled":
+            from loadcheck.dynamics.coast_time_compiled import compiled_rows
+
+            magnitude, slope, value, t_max, q, q_dot = compiled_rows(cycles, dof, window,
+                                                                     case, coast)
+            return Peak(t_max, q, q_dot, value, solver="compiled"), magnitude, slope
         if cycles.usable:
             excitation = cycles.excitation(case, coast)
             peak = peak_of_table(cycles.table(case, excitation), source[case], dof,
@@ -521,7 +585,7 @@ def coast_time_problem(
 
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
-    return n_cases, low, high, periods, evaluate
+    return _Problem(low, high, periods, evaluate, cycles, window)
 
 
 @dataclass(frozen=True)
@@ -536,7 +600,9 @@ class CycleTables:
     is free vibration: on the row's segment that starts at D + t_j (knot j of the braking
     phase d) the modal amplitude is A_a·e^{λ(D + t_j − t_a)} − A_d,j (A_a of u_a's last
     segment, A_d,j of u_d's segment j) and the polynomial is −P_d,j; before D the row's
-    segments are u_a's. Only for cycles without rigid-body modes (`usable`)."""
+    segments are u_a's. A rigid-body mode (ω = 0) moves on at its rate after t_a,
+    η_a + η̇_a·(t − t_a): its polynomial there is that line, shifted to the segment's start
+    D + t_j, minus P_d,j (0 for the elastic modes, whose polynomial part is 0 after t_a)."""
 
     accelerating: Excitation
     braking: Excitation
@@ -552,12 +618,11 @@ class CycleTables:
 
     @property
     def usable(self) -> bool:
-        """No rigid-body mode, a that ends at rest (u_a is free vibration after it, its
-        polynomial part zero) and d that starts at its first knot 0 (`table` rotates u_a
-        from t_a to D + t_j by the coast and t_j): the superposition's premises."""
+        """a that ends at rest (u_a is free vibration after it, its polynomial part zero,
+        a rigid-body mode's a line) and d that starts at its first knot 0 (`table` rotates
+        u_a from t_a to D + t_j by the coast and t_j): the superposition's premises."""
         a, d = self.accelerating, self.braking
-        return (self.u_a.degree < 3 and self.u_d.degree < 3
-                and bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0))
+        return (bool(np.all(a.values[:, -1] == 0)) and bool(np.all(a.slopes[:, -1] == 0))
                 and bool(np.all(d.t_knots[:, 0] == 0)))
 
     def excitation(self, case: np.ndarray, coast: FloatArray) -> Excitation:
@@ -590,6 +655,12 @@ class CycleTables:
         at_braking = u_a.amplitude[:, k_a, case] * np.exp(lam * coast)
         amplitude[:, k_a + 1:] = (at_braking[:, None, :] * self.braking_rotation[:, :, case]
                                   - u_d.amplitude[:, 1:, case])
+        if u_a.degree == 3:  # rigid-body modes: η_a + η̇_a·(t − t_a) after t_a
+            rate = u_a.poly[:, 1, k_a, case]
+            shift = coast[None, :] + self.braking.t_knots[case].T  # t_j + D − t_a, (K_d, n)
+            poly[:, 0, k_a + 1:] += (u_a.poly[:, 0, k_a, case][:, None, :]
+                                     + rate[:, None, :] * shift[None])
+            poly[:, 1, k_a + 1:] += rate[:, None, :]
         return ModalSegments(t_start=t_start, poly=poly, amplitude=amplitude, lam=lam,
                              decay=u_a.decay[:, case], omega_d=u_a.omega_d[:, case],
                              modes=u_a.modes[:, :, case], undamped=u_a.undamped,
