@@ -410,6 +410,36 @@ def test_damped_forces_with_their_damping_forces_agree(profile, n_dof, monkeypat
                                                rng.uniform(5.0, 60.0, n), rates))
 
 
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize(("n_dof", "zeta"), [(3, 0.0), (4, 0.05)])
+def test_free_chains_with_a_rigid_body_mode_agree(profile, n_dof, zeta, monkeypatch):
+    """Chains free at both ends (one rigid-body mode: polynomial terms up to τ³) of 3 and 4
+    masses take the general N-mode grid, whose block bound has a polynomial curvature
+    term that only a rigid-body mode makes non-zero: compiled and numpy agree on every
+    coordinate (the two-mode FEM 1.001 model takes the two-mode code instead)."""
+    rng = np.random.default_rng(6600 + 10 * n_dof + len(profile))
+    n = N_CASES // 4
+    masses = rng.uniform(500.0, 2e4, (n, n_dof))
+    springs = rng.uniform(2e3, 4e5, (n, n_dof))
+    mass = np.zeros((n, n_dof, n_dof))
+    stiffness = np.zeros((n, n_dof, n_dof))
+    for i in range(n_dof):
+        mass[:, i, i] = masses[:, i]
+        if i + 1 < n_dof:
+            stiffness[:, i, i] += springs[:, i + 1]
+            stiffness[:, i + 1, i + 1] += springs[:, i + 1]
+            stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]
+    load = masses * rng.uniform(-40.0, 40.0, (n, n_dof))
+    speed, rate = rng.uniform(0.01, 0.05, n), rng.uniform(0.002, 0.02, n)
+    jerk = 0.3 * speed / rate if profile == "jerk_limited" else None
+    s = slewing_acceleration(profile, speed, rate, rng.uniform(0.0, 10.0, n), jerk)
+    system = modal_system(mass, stiffness, zeta)
+    assert np.all(system.rigid.sum(axis=1) == 1)
+    window = rng.uniform(1.0, 60.0, n)
+    for dof in range(n_dof):
+        assert_same(*both(monkeypatch, system, load, s, dof, window))
+
+
 def test_jumped_combinations_with_a_rigid_body_mode_agree(monkeypatch):
     """The FEM 1.001 model (polynomial terms up to τ³) with a jumping excitation term."""
     rng = np.random.default_rng(6401)
