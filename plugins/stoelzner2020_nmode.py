@@ -116,6 +116,7 @@ from loadcheck.dynamics.structure_modes import (
     phase_end_rates,
     phase_variation,
     quasi_static_split,
+    require_settled_window,
     screened_search,
 )
 
@@ -759,6 +760,7 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
         system, load, profile, speed, accel, jerk, low, high, dof, window, braking)
     weights = np.zeros(load.shape)
     weights[:, dof] = 1.0
+    require_settled_window(window, speed, accel, braking, high)
     lipschitz = coast_time_lipschitz(
         system, load, weights, cycle_phase_variation(profile, speed, accel, jerk, braking),
         phase_rates=phase_end_rates(system, load, profile, speed, accel, jerk, braking))
@@ -1006,6 +1008,8 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
         listed_coast = np.concatenate(listed)
         omega = np.max(system.natural_frequencies_rad_s, axis=1)
         periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
+        require_settled_window(t_end[wanted], speed[wanted], accel[wanted], braking[wanted],
+                               high[wanted])
         lipschitz = coast_time_lipschitz(
             system, b, w, cycle_phase_variation(profile, speed, accel, jerk, braking), rates,
             phase_end_rates(system, b, profile, speed, accel, jerk, braking))

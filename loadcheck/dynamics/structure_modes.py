@@ -664,6 +664,28 @@ def phase_variation(profile: str, speed_rad_s: ArrayLike, rate_rad_s2: ArrayLike
     return np.sum(np.abs(v - before), axis=1) + np.sum(np.abs(s[:, :-1]) * length, axis=1)
 
 
+def require_settled_window(window_s: ArrayLike, speed_rad_s: ArrayLike,
+                           acceleration_rad_s2: ArrayLike, deceleration_rad_s2: ArrayLike,
+                           longest_coast_time_s: ArrayLike) -> None:
+    """Refuse (ValueError) a window that ends before the braking phase of the longest t_B
+    searched is over, t_end < t_a + t_B + t_d: `coast_time_lipschitz`'s bound rests on the
+    braking response having settled at the window's end (past it the slope over t_B can
+    exceed L by orders of magnitude), so the screen must not run on such a window. The
+    sweeps' window (`loadcheck.dynamics.sweep.window_s`) always holds it."""
+    speed = np.asarray(speed_rad_s, dtype=float)
+    braking_ends = (speed / np.asarray(acceleration_rad_s2, dtype=float)
+                    + np.asarray(longest_coast_time_s, dtype=float)
+                    + speed / np.asarray(deceleration_rad_s2, dtype=float))
+    short = np.asarray(window_s, dtype=float) < braking_ends * (1 - 1e-12)
+    if np.any(short):
+        k = int(np.flatnonzero(short)[0])
+        raise ValueError(
+            f"{int(short.sum())} case(s) of the t_B screen have a window that ends before "
+            f"the braking of their longest t_B is over (first: t_end = "
+            f"{np.asarray(window_s, dtype=float).ravel()[k]:.6g} s < t_a + t_B + t_d = "
+            f"{braking_ends.ravel()[k]:.6g} s): the screen's bound does not hold there")
+
+
 def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
                          variation: ArrayLike, rate_weights: ArrayLike | None = None,
                          phase_rates: ArrayLike | None = None) -> FloatArray:
@@ -689,8 +711,9 @@ def coast_time_lipschitz(system, load: ArrayLike, weights: ArrayLike,
     after the phase it only decays), in place of its bound |g_j|·V/ω_d,j.
 
     Holds only for f of this form: weights on q, q̇ and φ̈, none on q̈ (that would need a
-    bound on q⃛, which jumps with φ̇̈), and a window that holds the braking phase and its
-    settling for every t_B searched (the sweep's window is sized by the largest t_B)."""
+    bound on q⃛, which jumps with φ̇̈), and a window that holds the braking phase for every
+    t_B searched (the sweep's window is sized by the largest t_B; the callers check it with
+    `require_settled_window`). ``variation`` is not used where ``phase_rates`` is given."""
     omega = system.natural_frequencies_rad_s
     g = system.participation(load)
     zeta = system.damping_ratio

@@ -199,3 +199,18 @@ def test_screened_search_finds_what_the_whole_range_gives(profile, zeta):
                                evaluate_c(listed_case, listed_coast)[0])
     np.testing.assert_allclose(screened.kept[0], reference.value, rtol=1e-9)
     np.testing.assert_allclose(screened.coast_time_s, reference.coast_time_s, atol=1e-4)
+
+
+def test_the_screen_refuses_a_window_that_ends_during_braking():
+    """The Lipschitz bound rests on the braking response having settled at the window's
+    end: a window ending before t_a + t_B + t_d of the longest t_B is refused (the review
+    measured slopes up to 2,645 × L there); one that holds it passes."""
+    from loadcheck.dynamics.structure_modes import require_settled_window
+
+    speed, acceleration = np.array([0.01, 0.02]), np.array([0.002, 0.004])
+    braking = np.array([0.002, 0.002])
+    ends = speed / acceleration + 8.0 + speed / braking  # 18 s, 23 s
+    require_settled_window(ends, speed, acceleration, braking, np.array([8.0, 8.0]))
+    with pytest.raises(ValueError, match=r"^1 case.*ends before the braking"):
+        require_settled_window(ends - np.array([0.0, 0.5]), speed, acceleration, braking,
+                               np.array([8.0, 8.0]))
