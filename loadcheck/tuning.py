@@ -1054,13 +1054,16 @@ def _replace_drive(tuning: DriveTuning, **changes: Any) -> DriveTuning:
 BISECTION_GROUP = 4
 """Candidates per acceleration time that galloping and bisection judges at once, stopping
 at the first group with a feasible one."""
-SCREEN_FIRST = 2
+SCREEN_FIRST = 8
 """Configurations (those that dropped the most candidates so far) at which the candidates
-left by the block screen are screened first, before the others."""
-ORDERED_FIRST_BLOCK = 16
-"""Grid acceleration times per drive whose candidates the in-order search screens at once
-at first (twice as many each time after): the screen costs one evaluation per candidate,
-so a block that reaches past the answer wastes little."""
+left by the block screen are screened first in one batch, before the others (twice as
+many in each next batch: a working range's many configurations)."""
+JUDGE_STAGE = 8
+"""Configurations at which the candidates left after their first configuration are judged
+in full in one batch (those that dropped the most so far; twice as many in each next
+batch): a batch of the continuous search costs about 20 ms of set-up whatever its size,
+and a case over the target is cheap (decision exits), so few large batches beat one per
+configuration."""
 
 
 @dataclass
@@ -1132,14 +1135,18 @@ class _OrderedSearch:
             self.worst[drive][configuration][t_j] = (configuration, coast_times_s, t_a)
 
     def _coast_times(self, guess: _Killer, t_a: float) -> tuple[float, ...] | None:
-        """The killer's t_B, and each shifted by its t_a − this one (the same start of
-        braking t_a + t_B: where the worst t_B moves to), within the searched range."""
+        """The killer's t_B shifted by its t_a − this one (the same start of braking
+        t_a + t_B: where the worst t_B moves to), within the searched range; from a
+        killer further than one grid step away the unshifted t_B too (the shift is a
+        poorer guess there)."""
         _, times, t_a_before = guess
         if times is None:
             return None
         low, high = self.evaluate.coast_time_range_s
         shifted = {min(max(t + t_a_before - t_a, low), high) for t in times}
-        return tuple(sorted(shifted | set(times)))
+        if abs(t_a - t_a_before) > 1.5 * ACCELERATION_STEP_S:
+            shifted |= set(times)
+        return tuple(sorted(shifted))
 
     # ---- the screen: one evaluation per candidate
 
@@ -1225,10 +1232,14 @@ class _OrderedSearch:
         self._screen_configurations(rows, alive)
         one_round(np.flatnonzero(alive),
                   np.array([p.first[k] for p, k in rows], dtype=np.intp)[alive])
-        for c in np.argsort(-self.kills, kind="stable"):
-            index = np.flatnonzero(alive & ~done[:, c])
+        order = np.argsort(-self.kills, kind="stable")
+        start, size = 0, JUDGE_STAGE
+        while start < n_conf:  # the other configurations, a stage of them in one batch
+            confs = order[start:start + size]
+            index, which = np.nonzero(alive[:, None] & ~done[:, confs])
             if index.size:
-                one_round(index, np.full(index.size, c, dtype=np.intp))
+                one_round(index, confs[which])
+            start, size = start + size, 2 * size
         for (p, k), a in zip(rows, alive, strict=True):
             p.feasible[k] = bool(a)
             p.settled[k] = True
@@ -1293,19 +1304,13 @@ class _OrderedSearch:
         n = len(self.tunings)
         grids = [acceleration_time_grid(t.drive) for t in self.tunings]
         points: list[list[_Point]] = [[] for _ in range(n)]
-        block = [ORDERED_FIRST_BLOCK] * n
         current = [0] * n  # per drive the first grid t_a not yet settled
         answer: list[int | None] = [None] * n
         active = [d for d in range(n) if grids[d]]
-        while active:
-            new: list[_Point] = []
-            for d in active:
-                if current[d] == len(points[d]):  # every point so far infeasible: the next
-                    start = len(points[d])
-                    for t_a in grids[d][start:start + block[d]]:
-                        points[d].append(self._point(d, t_a))
-                    new += points[d][start:]
-                    block[d] *= 2
+        while active:  # one grid t_a per drive and round: its killers are the freshest
+            new = [self._point(d, grids[d][current[d]]) for d in active]
+            for p in new:
+                points[p.drive].append(p)
             self._screen_block(new)
             rows: list[tuple[_Point, int]] = []
             for d in active:
