@@ -36,11 +36,12 @@ t_j) over the target at one evaluation is infeasible. The factors so screened ar
 the inertia forces (roles structure_inertia and load_inertia, each the largest over t_B of
 its own peak, as in every built-in method), every factor of a method that honours no t_B.
 A candidate is screened first by one evaluation at the (configuration, t_B) that dropped
-the same (else the nearest) t_j last, those t_B also shifted by the change of t_a (the
-same start of braking); a survivor then at every configuration at once, each at the t_B
-over the target there last (at the drive's own t_a: the curve's worst t_B); only the
-survivors of both are judged in full, configuration by configuration, dropped at the first
-over the target. In the full evaluation the method is told the target
+the same (else the nearest) t_j last, those t_B shifted by the change of t_a (the same
+start of braking; from further than one grid step the unshifted ones too); a survivor
+then at every configuration, each at the t_B over the target there last (at the drive's
+own t_a: the curve's worst t_B); only the survivors of both are judged in full, at their
+first configuration, then at the others in a few large batches (`JUDGE_STAGE`), dropped
+once over the target at one. In the full evaluation the method is told the target
 (`loadcheck.descriptors.Case.checked_factor_limit`, decision exits): it may stop a case
 at the first listed or probed t_B over it instead of searching on (a decision, not a
 value); a case within the target is computed exactly, so the answers are those of the
@@ -117,6 +118,10 @@ DECISION_MARGIN = 1e-12
 """A case judged only against the target is told a limit this much (relative) above it,
 so that a value the method stops at counts as over the target after the rounding of the
 basis ratio; a case between the two is computed exactly."""
+COAST_TIME_CRANES_KEPT = 4096
+"""Crane copies with other listed coast times (the screens') and basis ratios of drive
+variants the evaluator keeps for reuse; the screens' t_B sets nearly all differ, so
+beyond this many the store starts afresh (the memory stays bounded)."""
 CHECK_TOLERANCE = 1e-9
 """The check passes when the rerun's factors are at most the target × (1 + this)."""
 
@@ -138,8 +143,7 @@ SEARCH_NOTE = {
         "dropped the same (else the nearest) t_j at a shorter t_a, then one at every "
         "configuration at the t_B over the target there last (exact peaks at one t_B, lower "
         "bounds of the largest over t_B that the continuous search finds, as its decision "
-        "probes; it rests on that search finding the largest peak), then configuration by "
-        "configuration in full."),
+        "probes; it rests on that search finding the largest peak), then in full."),
     "bisection": (
         "The acceleration time needed is searched by galloping (1, 2, 4, … grid steps "
         "up from the drive's own t_a) to a bracket, then bisection; at each t_a visited "
@@ -522,6 +526,8 @@ class _Evaluator:
         peaks at those t_B, each a lower bound of a factor that is the largest over t_B."""
         crane = self._at_coast_time.get(coast_times_s)
         if crane is None:
+            if len(self._at_coast_time) >= COAST_TIME_CRANES_KEPT:  # nearly all differ:
+                self._at_coast_time.clear()  # keep the memory bounded
             update: dict[str, Any] = {"coast_time_search": "discrete"}
             if coast_times_s:
                 update["coast_times_s"] = list(coast_times_s)
@@ -593,6 +599,8 @@ class _Evaluator:
         key = (id(drive), id(configuration) if self._per_configuration else None)
         found = self._ratios.get(key)
         if found is None or found[0] is not drive:
+            if len(self._ratios) >= COAST_TIME_CRANES_KEPT:
+                self._ratios.clear()
             found = (drive, self.basis_ratio(configuration, drive))
             self._ratios[key] = found
         return found[1]
@@ -1086,17 +1094,19 @@ class _OrderedSearch:
     """The shortest grid t_a ≥ each drive's own with a feasible t_j, every grid t_a judged
     in order (the exhaustive search's answers; module docstring), for all drives at once.
 
-    A block of acceleration times per drive is screened first, every candidate (t_a, t_j)
-    by one evaluation at the (configuration, t_B) that dropped the same t_j last (else the
-    nearest t_j; at the drive's own t_a: its governing configuration on the curve and
-    its worst t_B), and the survivors once more at a neighbour's: the exact peak at one
-    coast time is a lower bound of the largest over t_B that the full evaluation finds,
-    so a candidate over the target there is infeasible (on the factors of the inertia
-    forces, `screened_columns`). The survivors of the t_a judged next (all drives in one
-    batch) are screened at every configuration (`_screen_configurations`), then judged in
-    full, each dropped at the first configuration over the target (decision exits), until
-    a t_a has a feasible t_j. `run_bisection`: galloping and bisection with the same
-    screens and judgement."""
+    Each round takes the next grid t_a of every drive still searching (all drives in one
+    batch). Every candidate (t_a, t_j) is screened first by one evaluation at the
+    (configuration, t_B) that dropped the same t_j at the t_a before (else the nearest
+    t_j; at the first grid t_a: its governing configuration on the curve and its worst
+    t_B, shifted to the same start of braking), and the survivors once more at a
+    neighbour's: the exact peak at one coast time is a lower bound of the largest over
+    t_B that the full evaluation finds, so a candidate over the target there is
+    infeasible (on the factors of the inertia forces, `screened_columns`). The survivors
+    are screened at every configuration (`_screen_configurations`), then judged in full
+    (decision exits) at their first configuration and then at the others in stages of
+    `JUDGE_STAGE`, 2·`JUDGE_STAGE`, … configurations per batch, until a t_a has a
+    feasible t_j. `run_bisection`: galloping and bisection with the same screens and
+    judgement."""
 
     def __init__(self, tunings: Sequence[DriveTuning], configurations: Sequence[Configuration],
                  evaluate: _Evaluator, method: MethodDescriptor, target: float,
@@ -1202,8 +1212,10 @@ class _OrderedSearch:
     # ---- the full evaluation
 
     def _judge(self, rows: list[tuple[_Point, int]]) -> None:
-        """Settle the candidates: each configuration in full with decision exits, dropped
-        at the first over the target (its own first configuration, then by kills)."""
+        """Settle the candidates: in full with decision exits, at their own first
+        configuration, then at the others in stages of `JUDGE_STAGE`, 2·`JUDGE_STAGE`, …
+        (by kills) per batch; a candidate over the target at one is dropped from the
+        next stages."""
         if not rows:
             return
         n_conf = len(self.configurations)
