@@ -130,7 +130,9 @@ def search_stage(source: Path, search: str, json_path: str | None, exits: bool =
                          decision_exits=exits)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     print(f"tune without the check, acceleration-time search {search}, decision exits "
-          f"{'on' if exits else 'off'}: wall {wall:.1f} s, CPU {cpu:.1f} s")
+          f"{'on' if exits else 'off'}: wall {wall:.1f} s, CPU {cpu:.1f} s, peak memory "
+          f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB, load "
+          f"{os.getloadavg()[0]:.1f}")
     for d in result.drives:
         if d.acceleration_search is not None:
             print(f"   {d.drive.name}: {d.acceleration_search.text()}")
