@@ -105,14 +105,15 @@ a case against 56 ms counted)."""
 TUNE_SEARCH_SPAN = 2.5
 """The acceleration-time search is counted up to this multiple of each drive's t_a (the
 example's seven drives need 1.7 to 3.2 times theirs at Φ5 = 1.5)."""
-TUNE_CANDIDATE_FACTOR = 0.0018
+TUNE_CANDIDATE_FACTOR = 0.001
 """One candidate (t_a, t_j) of the acceleration-time search against one configuration's
 case by case continuous search. Measured (CPU, compiled, warm cache, the default in-order
-search: a screen of one evaluation per candidate, the survivors screened at every
-configuration, the few left judged in full; load 5 to 7 on 2 cores): the example's 8
-configurations × 7 drives, all seven searched, 114,369 candidates screened: 21.0 to 21.4 s
-for the whole tune without its check, about 16 s of it the search, against 160,741
-candidates counted up to `TUNE_SEARCH_SPAN` × t_a."""
+search: one grid t_a per drive and round, a screen of one evaluation per candidate, the
+survivors screened at every configuration, the few left judged in full in a few batches;
+load 1.7 to 3.3 on 2 cores): the example's 8 configurations × 7 drives, all seven
+searched, about 86,000 candidates screened: 12.2 s for the whole tune without its check,
+about 8.5 s of it the search (with its working range's 188 configurations about 14 s),
+against 160,741 candidates counted up to `TUNE_SEARCH_SPAN` × t_a."""
 TUNE_SEARCH_MEMORY_FACTOR = 2.0
 """The tuning holds about twice the sweep memory of a run per case in flight (the audit's
 one case with t_a = 200 s, 2,001 jerk times: 1.3 GB peak, 0.62 GB counted as a run's)."""
