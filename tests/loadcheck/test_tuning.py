@@ -387,6 +387,41 @@ def test_the_fast_search_gives_the_answers_of_the_exhaustive_one(example_data, r
             == ref.acceleration_search.shorter_judged
 
 
+def test_the_search_in_order_builds_no_acceleration_time_past_its_answer(
+        example_data, registry, monkeypatch):
+    """The search in order takes one grid t_a per drive and round: no t_a past a drive's
+    answer is built (nor any twice); and with the evaluator's stores of crane copies and
+    basis ratios cut to three entries (the bound that keeps the memory flat) the answers
+    are still the exhaustive search's."""
+    loaded = _loaded(_random_crane(example_data, 1))
+    reference = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive")
+    built: list[tuple[str, float]] = []
+    stored: list[int] = []
+    point, at_coast_time = tuning._OrderedSearch._point, tuning._Evaluator.at_coast_time
+
+    def counted_point(self, drive, t_a):
+        built.append((self.tunings[drive].drive.name, t_a))
+        return point(self, drive, t_a)
+
+    def counted_at_coast_time(self, coast_times_s):
+        crane = at_coast_time(self, coast_times_s)
+        stored.append(len(self._at_coast_time))
+        return crane
+
+    monkeypatch.setattr(tuning._OrderedSearch, "_point", counted_point)
+    monkeypatch.setattr(tuning._Evaluator, "at_coast_time", counted_at_coast_time)
+    monkeypatch.setattr(tuning, "COAST_TIME_CRANES_KEPT", 3)
+    in_order = tuning.tune(loaded, registry, check=False)
+    assert _answers(in_order) == _answers(reference)
+    assert stored and max(stored) <= 3
+    assert len(built) == len(set(built))
+    searched = [d for d in reference.drives if d.needed is not None]
+    assert searched
+    for d in searched:
+        assert max(t for name, t in built if name == d.drive.name) \
+            == d.needed.acceleration_time_s
+
+
 def test_without_the_proof_minimality_is_stated_as_an_assumption(example_data, registry):
     """Bisection alone rests on feasibility being monotone in t_a: every drive it searched
     says its minimality is assumed, and where it misses the exhaustive answer it misses it
