@@ -1335,6 +1335,7 @@ class _OrderedSearch:
                 if p.feasible.any():
                     answer[d] = current[d]
                     continue
+                p.variants = []  # settled infeasible: its drive variants are not needed
                 current[d] += 1
                 if current[d] < len(grids[d]):
                     still.append(d)
