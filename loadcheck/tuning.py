@@ -1088,6 +1088,8 @@ class _Point:
     """Per candidate the configuration its full evaluation starts with."""
     judged: bool = False
     """Whether some candidate was judged in full (else all dropped by the screens)."""
+    bound: NDArray[np.float64] | None = None
+    """Per candidate the largest screened factor found so far (a lower bound of its own)."""
 
 
 class _OrderedSearch:
@@ -1173,6 +1175,8 @@ class _OrderedSearch:
                                            for (p, _), g in zip(rows, guesses, strict=True)])
         values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
         over = np.any(values > self.target, axis=1)
+        for (p, k), v in zip(rows, values.max(axis=1).tolist(), strict=True):
+            p.bound[k] = max(p.bound[k], v)  # type: ignore[index]
         for i in np.flatnonzero(over).tolist():
             (p, k), (c, t, _) = rows[i], guesses[i]
             p.settled[k] = True
@@ -1292,6 +1296,9 @@ class _OrderedSearch:
                             coast_times_s=times)
         values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
         over = np.any(values > self.target, axis=1)
+        for (i, _), v in zip(pairs, values.max(axis=1).tolist(), strict=True):
+            p, k = rows[i]
+            p.bound[k] = max(p.bound[k], v)  # type: ignore[index]
         for j in np.flatnonzero(over).tolist():
             i, c = pairs[j]
             if not alive[i]:
@@ -1310,7 +1317,7 @@ class _OrderedSearch:
         grid = jerk_time_grid(drive_variant(base, 0.0, acceleration))
         return _Point(drive, t_a, grid, [drive_variant(base, t_j, acceleration) for t_j in grid],
                       np.zeros(len(grid), dtype=bool), np.zeros(len(grid), dtype=bool),
-                      np.zeros(len(grid), dtype=np.intp))
+                      np.zeros(len(grid), dtype=np.intp), bound=np.zeros(len(grid)))
 
     def run(self) -> list[DriveTuning]:
         n = len(self.tunings)
@@ -1361,9 +1368,9 @@ class _OrderedSearch:
         wanted = {d: next(s) for d, s in steps.items()}
         bracket: dict[int, tuple[int, int | None]] = {}
         trail: list[list[tuple[float, bool]]] = [[] for _ in range(n)]
-        likely = [t.governing_jerk_time_s or 0.0 for t in self.tunings]
-        """Per drive the t_j judged first: the one found feasible last (at first the t_j
-        of the curve's smallest largest-factor)."""
+        likely: list[float | None] = [None] * n
+        """Per drive the t_j judged first: nearest the one found feasible last; before one
+        is found (None), those with the smallest screened factor (`_Point.bound`) first."""
         while wanted:
             new = []
             for d, k in wanted.items():
@@ -1413,12 +1420,14 @@ class _OrderedSearch:
             out.append(self._result(d, grids[d], points[d], hi, info))
         return out
 
-    def _any_feasible(self, points: list[_Point], likely: list[float]) -> None:
+    def _any_feasible(self, points: list[_Point], likely: list[float | None]) -> None:
         """Judge the points' candidates far enough to know whether each point has a feasible
         t_j: in groups of `BISECTION_GROUP` per point, nearest the drive's ``likely`` t_j
-        first, all points in one batch, a point leaving once one is feasible (and
-        ``likely`` moving to it)."""
-        order = {id(p): np.argsort(np.abs(np.asarray(p.jerk_times_s) - likely[p.drive]),
+        first (None: the smallest screened factor first, the likeliest within the target),
+        all points in one batch, a point leaving once one is feasible (and ``likely``
+        moving to it)."""
+        order = {id(p): np.argsort(p.bound if likely[p.drive] is None  # type: ignore[arg-type]
+                                   else np.abs(np.asarray(p.jerk_times_s) - likely[p.drive]),
                                    kind="stable") for p in points}
         open_ = [p for p in points if not p.feasible.any() and not p.settled.all()]
         while open_:
