@@ -1,6 +1,6 @@
 """The Lipschitz screen of the continuous t_B search (`structure_modes.screened_search`):
-its bound on how fast f(t_B) = max_t |w·q + c·φ̈| moves with t_B holds on random systems,
-and the screened search finds what the search over the whole range finds."""
+its bound on how fast f(t_B) = max_t |w·q + v·q̇ + c·φ̈| moves with t_B holds on random
+systems, and the screened search finds what the search over the whole range finds."""
 
 from __future__ import annotations
 
@@ -11,8 +11,10 @@ from loadcheck.dynamics import modal_system
 from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
 from loadcheck.dynamics.combination import SlewingCycles, combination_problem, combination_sweep
 from loadcheck.dynamics.structure_modes import (
+    coast_time_curvature,
     coast_time_lipschitz,
     cycle_phase_variation,
+    phase_end_rates,
     phase_variation,
     screened_search,
 )
@@ -43,8 +45,9 @@ def test_phase_variation_of_a_rectangular_phase():
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
 def test_f_moves_no_faster_than_the_bound(profile, zeta):
-    """|f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| on a dense t_B grid, for a coordinate and for a
-    combination with a direct term in φ̈ (the ring torque's form)."""
+    """|f(t_B) − f(t_B')| ≤ L·|t_B − t_B'| on a dense t_B grid, for a coordinate, for a
+    combination with a direct term in φ̈ (the ring torque's form) and for one with rate
+    weights on q̇ too (the damped ring torque's damping forces, and any other v)."""
     rng, system, load, speed, accel, braking, jerk, window = _setting(3, profile, zeta)
     coast = np.linspace(LOW, HIGH, 1201)
     case = np.repeat(np.arange(CASES), coast.size)
@@ -54,16 +57,73 @@ def test_f_moves_no_faster_than_the_bound(profile, zeta):
     direct = rng.normal(size=CASES) * 1e3
     cycles = SlewingCycles(profile, speed, accel, jerk, braking)
     combination = combination_problem(system, load, cycles, weights, direct, window)
+    slowest = system.natural_frequencies_rad_s[:, :1]
+    rates = (system.damping_force_weights(weights)
+             + rng.normal(size=(CASES, 3)) * np.abs(weights) / slowest)
+    rated = combination_problem(system, load, cycles, weights, direct, window, rates)
     _, _, _, _, coordinate = coast_time_problem(system, load, profile, speed, accel, jerk,
                                                 LOW, HIGH, 1, window, braking)
     one_hot = np.zeros((CASES, 3))
     one_hot[:, 1] = 1.0
-    for f, w in ((coordinate(case, t_b)[1], one_hot), (combination(case, t_b)[1], weights)):
-        bound = coast_time_lipschitz(system, load, w, variation)
+    exact = phase_end_rates(system, load, profile, speed, accel, jerk, braking)
+    for f, w, v in ((coordinate(case, t_b)[1], one_hot, None),
+                    (combination(case, t_b)[1], weights, None),
+                    (rated(case, t_b)[1], weights, rates)):
+        bound = coast_time_lipschitz(system, load, w, variation, v)
+        tighter = coast_time_lipschitz(system, load, w, variation, v, exact)
+        assert np.all(tighter <= bound * (1 + 1e-12))
         steps = np.abs(np.diff(f.reshape(CASES, -1), axis=1)) / np.diff(coast)
         worst = np.max(steps, axis=1)
-        assert np.all(worst <= bound * (1 + 1e-9))
+        assert np.all(worst <= tighter * (1 + 1e-9))
         assert np.max(worst / bound) > 0.2  # and not vacuous: near the steepest slope
+        assert np.max(worst / tighter) > 0.3
+
+
+def test_phase_end_rates_of_one_undamped_mode():
+    """One mode ξ̈ + ω²ξ = g·a under a rectangular phase of length t_a: after it the free
+    vibration's rate amplitude is |g|·a·|2·sin(ω·t_a/2)|/ω (at most its bound |g|·V/ω,
+    V = 2a)."""
+    mass, stiffness = np.array([[[2.0]]]), np.array([[[50.0]]])
+    system = modal_system(mass, stiffness)
+    load = np.array([[3.0]])
+    speed, accel = np.array([0.02]), np.array([0.003])
+    found = phase_end_rates(system, load, "rectangular", speed, accel, None, accel)
+    omega, g, t_a = 5.0, 1.5, 0.02 / 0.003
+    assert found[0, 0] == pytest.approx(abs(g) * 0.003 * abs(2 * np.sin(omega * t_a / 2))
+                                        / omega, rel=1e-10)
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_f_bends_no_more_than_the_curvature_bound(profile, zeta):
+    """f(m) ≤ max(f(a), f(b)) + M·(b − a)²/8 at the midpoint m of every interval [a, b] of
+    a dense t_B grid, widths from 2 grid steps to a quarter of the range, for x2, x1 and a
+    random w·q (`coast_time_curvature`); and the bound is approached somewhere."""
+    rng, system, load, speed, accel, braking, jerk, window = _setting(7, profile, zeta)
+    coast = np.linspace(LOW, HIGH, 2049)
+    case = np.repeat(np.arange(CASES), coast.size)
+    t_b = np.tile(coast, CASES)
+    braking_variation = phase_variation(profile, speed, braking, jerk)
+    nearest = 0.0
+    for dof, w in ((1, None), (0, None), (1, rng.normal(size=(CASES, 3)))):
+        if w is None:
+            w = np.zeros((CASES, 3))
+            w[:, dof] = 1.0
+            _, _, _, _, problem = coast_time_problem(system, load, profile, speed, accel,
+                                                     jerk, LOW, HIGH, dof, window, braking)
+            f = problem(case, t_b)[1].reshape(CASES, -1)
+        else:
+            cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+            problem = combination_problem(system, load, cycles, w, np.zeros(CASES), window)
+            f = problem(case, t_b)[1].reshape(CASES, -1)
+        bound = coast_time_curvature(system, load, w, braking_variation)
+        for half in (1, 4, 16, 64, 256):
+            a, m, b = f[:, :-2 * half], f[:, half:-half], f[:, 2 * half:]
+            allowance = bound[:, None] * (2 * half * (coast[1] - coast[0]))**2 / 8
+            rise = m - np.maximum(a, b)
+            assert np.all(rise <= allowance * (1 + 1e-9) + 1e-12 * np.max(f))
+            nearest = max(nearest, float(np.max(rise / allowance)))
+    assert nearest > 0.05  # not vacuous
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
@@ -105,6 +165,15 @@ def test_screened_search_finds_what_the_whole_range_gives(profile, zeta):
     assert np.any(screened.searched_fraction < 0.5)  # the screen left parts out
     np.testing.assert_allclose(screened.value, np.abs(whole.peak.value), rtol=1e-9)
     np.testing.assert_allclose(screened.coast_time_s, whole.coast_time_s, atol=1e-6)
+    # with the curvature bound too: less searched, the same answer
+    bent = screened_search(evaluate, runs, low, high, periods,
+                           coast_time_lipschitz(system, load, one_hot, variation),
+                           listed_case, listed_coast, evaluate(listed_case, listed_coast)[0],
+                           coast_time_curvature(system, load, one_hot,
+                                                phase_variation(profile, speed, braking, jerk)))
+    assert np.all(bent.searched_fraction <= screened.searched_fraction + 1e-12)
+    np.testing.assert_allclose(bent.value, np.abs(whole.peak.value), rtol=1e-9)
+    np.testing.assert_allclose(bent.coast_time_s, whole.coast_time_s, atol=1e-6)
 
     # a combination w·q + c·φ̈
     weights = rng.normal(size=(CASES, 4))
