@@ -36,11 +36,12 @@ t_j) over the target at one evaluation is infeasible. The factors so screened ar
 the inertia forces (roles structure_inertia and load_inertia, each the largest over t_B of
 its own peak, as in every built-in method), every factor of a method that honours no t_B.
 A candidate is screened first by one evaluation at the (configuration, t_B) that dropped
-the same (else the nearest) t_j last, those t_B also shifted by the change of t_a (the
-same start of braking); a survivor then at every configuration at once, each at the t_B
-over the target there last (at the drive's own t_a: the curve's worst t_B); only the
-survivors of both are judged in full, configuration by configuration, dropped at the first
-over the target. In the full evaluation the method is told the target
+the same (else the nearest) t_j last, those t_B shifted by the change of t_a (the same
+start of braking; from further than one grid step the unshifted ones too); a survivor
+then at every configuration, each at the t_B over the target there last (at the drive's
+own t_a: the curve's worst t_B); only the survivors of both are judged in full, at their
+first configuration, then at the others in a few large batches (`JUDGE_STAGE`), dropped
+once over the target at one. In the full evaluation the method is told the target
 (`loadcheck.descriptors.Case.checked_factor_limit`, decision exits): it may stop a case
 at the first listed or probed t_B over it instead of searching on (a decision, not a
 value); a case within the target is computed exactly, so the answers are those of the
@@ -117,6 +118,10 @@ DECISION_MARGIN = 1e-12
 """A case judged only against the target is told a limit this much (relative) above it,
 so that a value the method stops at counts as over the target after the rounding of the
 basis ratio; a case between the two is computed exactly."""
+COAST_TIME_CRANES_KEPT = 4096
+"""Crane copies with other listed coast times (the screens') and basis ratios of drive
+variants the evaluator keeps for reuse; the screens' t_B sets nearly all differ, so
+beyond this many the store starts afresh (the memory stays bounded)."""
 CHECK_TOLERANCE = 1e-9
 """The check passes when the rerun's factors are at most the target × (1 + this)."""
 
@@ -138,8 +143,7 @@ SEARCH_NOTE = {
         "dropped the same (else the nearest) t_j at a shorter t_a, then one at every "
         "configuration at the t_B over the target there last (exact peaks at one t_B, lower "
         "bounds of the largest over t_B that the continuous search finds, as its decision "
-        "probes; it rests on that search finding the largest peak), then configuration by "
-        "configuration in full."),
+        "probes; it rests on that search finding the largest peak), then in full."),
     "bisection": (
         "The acceleration time needed is searched by galloping (1, 2, 4, … grid steps "
         "up from the drive's own t_a) to a bracket, then bisection; at each t_a visited "
@@ -522,6 +526,8 @@ class _Evaluator:
         peaks at those t_B, each a lower bound of a factor that is the largest over t_B."""
         crane = self._at_coast_time.get(coast_times_s)
         if crane is None:
+            if len(self._at_coast_time) >= COAST_TIME_CRANES_KEPT:  # nearly all differ:
+                self._at_coast_time.clear()  # keep the memory bounded
             update: dict[str, Any] = {"coast_time_search": "discrete"}
             if coast_times_s:
                 update["coast_times_s"] = list(coast_times_s)
@@ -593,6 +599,8 @@ class _Evaluator:
         key = (id(drive), id(configuration) if self._per_configuration else None)
         found = self._ratios.get(key)
         if found is None or found[0] is not drive:
+            if len(self._ratios) >= COAST_TIME_CRANES_KEPT:
+                self._ratios.clear()
             found = (drive, self.basis_ratio(configuration, drive))
             self._ratios[key] = found
         return found[1]
@@ -1054,13 +1062,16 @@ def _replace_drive(tuning: DriveTuning, **changes: Any) -> DriveTuning:
 BISECTION_GROUP = 4
 """Candidates per acceleration time that galloping and bisection judges at once, stopping
 at the first group with a feasible one."""
-SCREEN_FIRST = 2
+SCREEN_FIRST = 8
 """Configurations (those that dropped the most candidates so far) at which the candidates
-left by the block screen are screened first, before the others."""
-ORDERED_FIRST_BLOCK = 16
-"""Grid acceleration times per drive whose candidates the in-order search screens at once
-at first (twice as many each time after): the screen costs one evaluation per candidate,
-so a block that reaches past the answer wastes little."""
+left by the block screen are screened first in one batch, before the others (twice as
+many in each next batch: a working range's many configurations)."""
+JUDGE_STAGE = 8
+"""Configurations at which the candidates left after their first configuration are judged
+in full in one batch (those that dropped the most so far; twice as many in each next
+batch): a batch of the continuous search costs about 20 ms of set-up whatever its size,
+and a case over the target is cheap (decision exits), so few large batches beat one per
+configuration."""
 
 
 @dataclass
@@ -1077,23 +1088,27 @@ class _Point:
     """Per candidate the configuration its full evaluation starts with."""
     judged: bool = False
     """Whether some candidate was judged in full (else all dropped by the screens)."""
+    bound: NDArray[np.float64] | None = None
+    """Per candidate the largest screened factor found so far (a lower bound of its own)."""
 
 
 class _OrderedSearch:
     """The shortest grid t_a ≥ each drive's own with a feasible t_j, every grid t_a judged
     in order (the exhaustive search's answers; module docstring), for all drives at once.
 
-    A block of acceleration times per drive is screened first, every candidate (t_a, t_j)
-    by one evaluation at the (configuration, t_B) that dropped the same t_j last (else the
-    nearest t_j; at the drive's own t_a: its governing configuration on the curve and
-    its worst t_B), and the survivors once more at a neighbour's: the exact peak at one
-    coast time is a lower bound of the largest over t_B that the full evaluation finds,
-    so a candidate over the target there is infeasible (on the factors of the inertia
-    forces, `screened_columns`). The survivors of the t_a judged next (all drives in one
-    batch) are screened at every configuration (`_screen_configurations`), then judged in
-    full, each dropped at the first configuration over the target (decision exits), until
-    a t_a has a feasible t_j. `run_bisection`: galloping and bisection with the same
-    screens and judgement."""
+    Each round takes the next grid t_a of every drive still searching (all drives in one
+    batch). Every candidate (t_a, t_j) is screened first by one evaluation at the
+    (configuration, t_B) that dropped the same t_j at the t_a before (else the nearest
+    t_j; at the first grid t_a: its governing configuration on the curve and its worst
+    t_B, shifted to the same start of braking), and the survivors once more at a
+    neighbour's: the exact peak at one coast time is a lower bound of the largest over
+    t_B that the full evaluation finds, so a candidate over the target there is
+    infeasible (on the factors of the inertia forces, `screened_columns`). The survivors
+    are screened at every configuration (`_screen_configurations`), then judged in full
+    (decision exits) at their first configuration and then at the others in stages of
+    `JUDGE_STAGE`, 2·`JUDGE_STAGE`, … configurations per batch, until a t_a has a
+    feasible t_j. `run_bisection`: galloping and bisection with the same screens and
+    judgement."""
 
     def __init__(self, tunings: Sequence[DriveTuning], configurations: Sequence[Configuration],
                  evaluate: _Evaluator, method: MethodDescriptor, target: float,
@@ -1132,14 +1147,18 @@ class _OrderedSearch:
             self.worst[drive][configuration][t_j] = (configuration, coast_times_s, t_a)
 
     def _coast_times(self, guess: _Killer, t_a: float) -> tuple[float, ...] | None:
-        """The killer's t_B, and each shifted by its t_a − this one (the same start of
-        braking t_a + t_B: where the worst t_B moves to), within the searched range."""
+        """The killer's t_B shifted by its t_a − this one (the same start of braking
+        t_a + t_B: where the worst t_B moves to), within the searched range; from a
+        killer further than one grid step away the unshifted t_B too (the shift is a
+        poorer guess there)."""
         _, times, t_a_before = guess
         if times is None:
             return None
         low, high = self.evaluate.coast_time_range_s
         shifted = {min(max(t + t_a_before - t_a, low), high) for t in times}
-        return tuple(sorted(shifted | set(times)))
+        if abs(t_a - t_a_before) > 1.5 * ACCELERATION_STEP_S:
+            shifted |= set(times)
+        return tuple(sorted(shifted))
 
     # ---- the screen: one evaluation per candidate
 
@@ -1156,6 +1175,8 @@ class _OrderedSearch:
                                            for (p, _), g in zip(rows, guesses, strict=True)])
         values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
         over = np.any(values > self.target, axis=1)
+        for (p, k), v in zip(rows, values.max(axis=1).tolist(), strict=True):
+            p.bound[k] = max(p.bound[k], v)  # type: ignore[index]
         for i in np.flatnonzero(over).tolist():
             (p, k), (c, t, _) = rows[i], guesses[i]
             p.settled[k] = True
@@ -1195,8 +1216,10 @@ class _OrderedSearch:
     # ---- the full evaluation
 
     def _judge(self, rows: list[tuple[_Point, int]]) -> None:
-        """Settle the candidates: each configuration in full with decision exits, dropped
-        at the first over the target (its own first configuration, then by kills)."""
+        """Settle the candidates: in full with decision exits, at their own first
+        configuration, then at the others in stages of `JUDGE_STAGE`, 2·`JUDGE_STAGE`, …
+        (by kills) per batch; a candidate over the target at one is dropped from the
+        next stages."""
         if not rows:
             return
         n_conf = len(self.configurations)
@@ -1225,10 +1248,14 @@ class _OrderedSearch:
         self._screen_configurations(rows, alive)
         one_round(np.flatnonzero(alive),
                   np.array([p.first[k] for p, k in rows], dtype=np.intp)[alive])
-        for c in np.argsort(-self.kills, kind="stable"):
-            index = np.flatnonzero(alive & ~done[:, c])
+        order = np.argsort(-self.kills, kind="stable")
+        start, size = 0, JUDGE_STAGE
+        while start < n_conf:  # the other configurations, a stage of them in one batch
+            confs = order[start:start + size]
+            index, which = np.nonzero(alive[:, None] & ~done[:, confs])
             if index.size:
-                one_round(index, np.full(index.size, c, dtype=np.intp))
+                one_round(index, confs[which])
+            start, size = start + size, 2 * size
         for (p, k), a in zip(rows, alive, strict=True):
             p.feasible[k] = bool(a)
             p.settled[k] = True
@@ -1269,6 +1296,9 @@ class _OrderedSearch:
                             coast_times_s=times)
         values = np.nan_to_num(got.values[:, self.kill_columns], nan=-np.inf)
         over = np.any(values > self.target, axis=1)
+        for (i, _), v in zip(pairs, values.max(axis=1).tolist(), strict=True):
+            p, k = rows[i]
+            p.bound[k] = max(p.bound[k], v)  # type: ignore[index]
         for j in np.flatnonzero(over).tolist():
             i, c = pairs[j]
             if not alive[i]:
@@ -1287,25 +1317,19 @@ class _OrderedSearch:
         grid = jerk_time_grid(drive_variant(base, 0.0, acceleration))
         return _Point(drive, t_a, grid, [drive_variant(base, t_j, acceleration) for t_j in grid],
                       np.zeros(len(grid), dtype=bool), np.zeros(len(grid), dtype=bool),
-                      np.zeros(len(grid), dtype=np.intp))
+                      np.zeros(len(grid), dtype=np.intp), bound=np.zeros(len(grid)))
 
     def run(self) -> list[DriveTuning]:
         n = len(self.tunings)
         grids = [acceleration_time_grid(t.drive) for t in self.tunings]
         points: list[list[_Point]] = [[] for _ in range(n)]
-        block = [ORDERED_FIRST_BLOCK] * n
         current = [0] * n  # per drive the first grid t_a not yet settled
         answer: list[int | None] = [None] * n
         active = [d for d in range(n) if grids[d]]
-        while active:
-            new: list[_Point] = []
-            for d in active:
-                if current[d] == len(points[d]):  # every point so far infeasible: the next
-                    start = len(points[d])
-                    for t_a in grids[d][start:start + block[d]]:
-                        points[d].append(self._point(d, t_a))
-                    new += points[d][start:]
-                    block[d] *= 2
+        while active:  # one grid t_a per drive and round: its killers are the freshest
+            new = [self._point(d, grids[d][current[d]]) for d in active]
+            for p in new:
+                points[p.drive].append(p)
             self._screen_block(new)
             rows: list[tuple[_Point, int]] = []
             for d in active:
@@ -1318,6 +1342,7 @@ class _OrderedSearch:
                 if p.feasible.any():
                     answer[d] = current[d]
                     continue
+                p.variants = []  # settled infeasible: its drive variants are not needed
                 current[d] += 1
                 if current[d] < len(grids[d]):
                     still.append(d)
@@ -1343,9 +1368,9 @@ class _OrderedSearch:
         wanted = {d: next(s) for d, s in steps.items()}
         bracket: dict[int, tuple[int, int | None]] = {}
         trail: list[list[tuple[float, bool]]] = [[] for _ in range(n)]
-        likely = [t.governing_jerk_time_s or 0.0 for t in self.tunings]
-        """Per drive the t_j judged first: the one found feasible last (at first the t_j
-        of the curve's smallest largest-factor)."""
+        likely: list[float | None] = [None] * n
+        """Per drive the t_j judged first: nearest the one found feasible last; before one
+        is found (None), those with the smallest screened factor (`_Point.bound`) first."""
         while wanted:
             new = []
             for d, k in wanted.items():
@@ -1395,12 +1420,14 @@ class _OrderedSearch:
             out.append(self._result(d, grids[d], points[d], hi, info))
         return out
 
-    def _any_feasible(self, points: list[_Point], likely: list[float]) -> None:
+    def _any_feasible(self, points: list[_Point], likely: list[float | None]) -> None:
         """Judge the points' candidates far enough to know whether each point has a feasible
         t_j: in groups of `BISECTION_GROUP` per point, nearest the drive's ``likely`` t_j
-        first, all points in one batch, a point leaving once one is feasible (and
-        ``likely`` moving to it)."""
-        order = {id(p): np.argsort(np.abs(np.asarray(p.jerk_times_s) - likely[p.drive]),
+        first (None: the smallest screened factor first, the likeliest within the target),
+        all points in one batch, a point leaving once one is feasible (and ``likely``
+        moving to it)."""
+        order = {id(p): np.argsort(p.bound if likely[p.drive] is None  # type: ignore[arg-type]
+                                   else np.abs(np.asarray(p.jerk_times_s) - likely[p.drive]),
                                    kind="stable") for p in points}
         open_ = [p for p in points if not p.feasible.any() and not p.settled.all()]
         while open_:
