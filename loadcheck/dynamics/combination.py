@@ -71,7 +71,11 @@ from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
 COAST_TIME_TOLERANCE_S = 1e-6
 """A bracket of t_B narrower than this (absolute, seconds) is settled; at a smooth maximum
 the value is then off by about ½·(ω·1e-6)² of it, 5e-11 at ω = 10 rad/s (only the value
-is kept, no simultaneous coordinate, unlike `coast_time.COAST_TIME_TOLERANCE_S`)."""
+is kept, no simultaneous coordinate, unlike `coast_time.COAST_TIME_TOLERANCE_S`). Not so
+at a kink of f where the maximiser jumps to the window's end (a window that ends during
+braking, with a steep c·ḋ there): the step rule of the bracket search can stop early
+there and keep the steep side's last trial, up to 1.1e-6 low (found for jerk-limited
+braking 5× faster than the acceleration, ζ = 0.3, an 18 s window; both solver paths)."""
 KNOT_TOLERANCE = 1e-12
 """t* within this·(1 + t) seconds of the start of braking D or of the window's end t_end
 counts as there (module docstring: the slope's three places)."""
