@@ -163,7 +163,8 @@ def worst_coast_time(
         unit = np.zeros((n, parts.cycles.u_a.modes.shape[0]))
         unit[:, dof] = 1.0
         found = compiled_top(parts.cycles, unit, parts.cycles.u_a.modes[dof], np.zeros(n),
-                             parts.window, low, high, periods, tolerance_s, dof, False)
+                             parts.window, low, high, periods, dof, False,
+                             compiled_constants(tolerance_s))
         return CoastTimeSearch(coast_time_s=found.coast_time_s,
                                peak=Peak(found.t_max, found.q, found.q_dot, found.q[:, dof],
                                          solver="compiled"),
@@ -304,6 +305,22 @@ KINK_WIDTH = 1 / 64
 
 KINK_ROUNDS = 8
 """Rounds at most of halving kinked intervals and refining the brackets they open."""
+KNOT_TOLERANCE = 1e-12
+"""A combination's maximiser t* within this·(1 + t) seconds of the start of braking D or of
+the window's end t_end counts as there (`loadcheck.dynamics.combination`: the slope's three
+places)."""
+
+
+def compiled_constants(tolerance_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The constants of this search as the compiled loop takes them
+    (`loadcheck.dynamics.coast_time_compiled`), handed in per call so that an edit here
+    needs no recompile: the float settings (`PROMISING`, `KINK`, `KINK_WIDTH`, the
+    tolerance on t_B, `KNOT_TOLERANCE`) and the integer limits (`GRID_MAX`, `LEVELS`,
+    `KINK_ROUNDS`, `ITERATIONS`, `COARSE_PER_PERIOD`, `GRID_PER_PERIOD`)."""
+    settings = np.array([PROMISING, KINK, KINK_WIDTH, tolerance_s, KNOT_TOLERANCE])
+    limits = np.array([GRID_MAX, LEVELS, KINK_ROUNDS, ITERATIONS, COARSE_PER_PERIOD,
+                       GRID_PER_PERIOD], dtype=np.int64)
+    return settings, limits
 
 
 class _Points:
@@ -565,8 +582,8 @@ def _problem(
         if cycles.usable and solver.choose(case.size) == "compiled":
             from loadcheck.dynamics.coast_time_compiled import compiled_rows
 
-            magnitude, slope, value, t_max, q, q_dot = compiled_rows(cycles, dof, window,
-                                                                     case, coast)
+            magnitude, slope, value, t_max, q, q_dot = compiled_rows(
+                cycles, dof, window, case, coast, compiled_constants(0.0))
             return Peak(t_max, q, q_dot, value, solver="compiled"), magnitude, slope
         if cycles.usable:
             excitation = cycles.excitation(case, coast)

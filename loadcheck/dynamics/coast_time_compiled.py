@@ -127,17 +127,18 @@ def records(cycles, weights: FloatArray, rate_weights: FloatArray | None,
 
 def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
                  excitation_weight: FloatArray, window: FloatArray, low: FloatArray,
-                 high: FloatArray, periods: FloatArray, tolerance_s: float, dof: int,
-                 combination: bool, listed: tuple[np.ndarray, FloatArray] | None = None,
+                 high: FloatArray, periods: FloatArray, dof: int, combination: bool,
+                 constants: tuple[np.ndarray, np.ndarray],
+                 listed: tuple[np.ndarray, FloatArray] | None = None,
                  rate_weights: FloatArray | None = None,
                  modal_rate_weights: FloatArray | None = None) -> CompiledTop:
     """`coast_time.largest_over_coast_time` of a batch in one compiled loop, with the
     evaluation of `coast_time.coast_time_problem` (``combination`` False: |q_dof|) or of
     `combination.combination_problem` (True: |w·q + v·q̇ + c·φ̈|, ``rate_weights`` v on
     the coordinates' rates and ``modal_rate_weights`` on the modes, None: 0). ``cycles`` a
-    usable `coast_time.CycleTables`; ``listed`` (case, t_B) rows evaluated with the first
-    grid."""
-    from loadcheck.dynamics import coast_time
+    usable `coast_time.CycleTables`; ``constants`` the search's
+    (`coast_time.compiled_constants`, with its tolerance on t_B); ``listed`` (case, t_B)
+    rows evaluated with the first grid."""
     from loadcheck.dynamics.peaks import compiled
 
     kernel = coast_kernel()
@@ -155,10 +156,7 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
         order = np.argsort(listed[0], kind="stable")
         flat = np.ascontiguousarray(listed[1][order], dtype=float)
         starts = np.searchsorted(listed[0][order], np.arange(n + 1)).astype(np.int64)
-    settings = _settings(tolerance_s)
-    limits = np.array([coast_time.GRID_MAX, coast_time.LEVELS, coast_time.KINK_ROUNDS,
-                       coast_time.ITERATIONS, coast_time.COARSE_PER_PERIOD,
-                       coast_time.GRID_PER_PERIOD], dtype=np.int64)
+    settings, limits = constants
     out = np.zeros((n, 3 + 2 * n_dof))
     tally = compiled._TALLY  # the compiled searches' tally (`compiled.grid_points`)
     searched = (kernel.COORDINATE if not combination
@@ -180,12 +178,13 @@ def compiled_top(cycles, weights: FloatArray, modal_weights: FloatArray,
                        evaluations=int(evaluations))
 
 
-def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast: FloatArray
+def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast: FloatArray,
+                  constants: tuple[np.ndarray, np.ndarray]
                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
                              FloatArray]:
     """Rows (case, t_B) of |q_dof| evaluated as the compiled loop evaluates them (the same
     bits as its results): (|q_dof|, its slope over t_B, the signed value, t_max, q and q̇
-    at t_max)."""
+    at t_max); ``constants`` as `compiled_top`'s (the tolerance unused: rows only)."""
     from loadcheck.dynamics.peaks import compiled
 
     kernel = coast_kernel()
@@ -196,7 +195,7 @@ def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast:
     unit[:, dof] = 1.0
     packed = records(cycles, unit, None, u_a.modes[dof], None, np.zeros(n), window)
     out = np.zeros((case.size, 4 + 2 * n_dof))
-    settings = _settings(0.0)  # the search's tolerance unused: rows only
+    settings, _limits = constants
     kernel.evaluate_rows(packed, n_modes, n_dof, cycles.accelerating.n_knots,
                          cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped),
                          int(dof), np.ascontiguousarray(case, dtype=np.int64),
@@ -205,15 +204,6 @@ def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast:
     solver.record("compiled", int(case.size))
     return (out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4:4 + n_dof],
             out[:, 4 + n_dof:])
-
-
-def _settings(tolerance_s: float) -> np.ndarray:
-    """The kernel's float settings (`coast_kernel.PROMISING` …): the search's constants as
-    `coast_time` and `combination` hold them, the tolerance on t_B."""
-    from loadcheck.dynamics import coast_time, combination
-
-    return np.array([coast_time.PROMISING, coast_time.KINK, coast_time.KINK_WIDTH,
-                     tolerance_s, combination.KNOT_TOLERANCE])
 
 
 def _threads() -> int:

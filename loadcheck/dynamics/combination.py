@@ -55,6 +55,8 @@ from numpy.typing import ArrayLike
 from loadcheck.dynamics import solver
 from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.coast_time import (
+    KNOT_TOLERANCE,
+    compiled_constants,
     cycle_tables,
     earliest_top_rows,
     first_grid_size,
@@ -76,9 +78,6 @@ at a kink of f where the maximiser jumps to the window's end (a window that ends
 braking, with a steep c·ḋ there): the step rule of the bracket search can stop early
 there and keep the steep side's last trial, up to 1.1e-6 low (found for jerk-limited
 braking 5× faster than the acceleration, ζ = 0.3, an 18 s window; both solver paths)."""
-KNOT_TOLERANCE = 1e-12
-"""t* within this·(1 + t) seconds of the start of braking D or of the window's end t_end
-counts as there (module docstring: the slope's three places)."""
 
 
 @dataclass(frozen=True)
@@ -277,8 +276,8 @@ def _compiled_sweep(system: ModalSystem, load: FloatArray, cycles: SlewingCycles
 
     modes = rows.u_a.modes  # the modal weights as `Coordinate.of_combination` forms them
     found = compiled_top(rows, weights, np.einsum("dmn,nd->mn", modes, weights),
-                         excitation_weight, t_end, low, high, periods,
-                         COAST_TIME_TOLERANCE_S, 0, True,
+                         excitation_weight, t_end, low, high, periods, 0, True,
+                         compiled_constants(COAST_TIME_TOLERANCE_S),
                          listed=(np.repeat(np.arange(low.size), [t.size for t in listed]),
                                  np.concatenate(listed)),
                          rate_weights=rate_weights,

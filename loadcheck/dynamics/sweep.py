@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck.dynamics import solver
-from loadcheck.dynamics.coast_time import cycle_tables, worst_coast_time
+from loadcheck.dynamics.coast_time import compiled_constants, cycle_tables, worst_coast_time
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks import Peak, peak_abs
@@ -320,7 +320,8 @@ def _listed_peaks(systems: ModalSystem, load: FloatArray, profile: str, speed: F
         if tables.usable:
             from loadcheck.dynamics.coast_time_compiled import compiled_rows
 
-            _, _, value, t_max, q, q_dot = compiled_rows(tables, dof, window, case, coast)
+            _, _, value, t_max, q, q_dot = compiled_rows(tables, dof, window, case, coast,
+                                                         compiled_constants(0.0))
             return Peak(t_max, q, q_dot, value, solver="compiled")
     excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
                                       None if jerk is None else jerk[case],
