@@ -10,7 +10,6 @@ compiled peak search has set numba's cache folder (`peaks.compiled`).
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -48,25 +47,11 @@ def coast_kernel() -> ModuleType:
 
 def drop_stale(folder: Path, sources: list[Path]) -> bool:
     """Remove the compiled t_B search's cached code where it was compiled from other
-    sources (the stamp `SOURCES_STAMP` differs or is missing); True where removed. A
-    folder that cannot be written is left as it is."""
-    digest = hashlib.sha256(b"".join(p.read_bytes() for p in sources)).hexdigest()
-    stamp = folder / SOURCES_STAMP
-    try:
-        if stamp.read_text("ascii").strip() == digest:
-            return False
-    except OSError:
-        pass
-    removed = False
-    try:
-        for path in [*folder.glob("coast_kernel.*.nbi"), *folder.glob("coast_kernel.*.nbc")]:
-            path.unlink()
-            removed = True
-        folder.mkdir(parents=True, exist_ok=True)
-        stamp.write_text(digest + "\n", "ascii")
-    except OSError:
-        return removed
-    return removed
+    sources (the stamp `SOURCES_STAMP` differs or is missing; `compiled.drop_stale`); True
+    where removed."""
+    from loadcheck.dynamics.peaks import compiled
+
+    return compiled.drop_stale(folder, sources, "coast_kernel", SOURCES_STAMP)
 
 
 @dataclass(frozen=True)

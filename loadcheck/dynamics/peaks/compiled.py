@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Sequence
 from functools import cache
 from pathlib import Path
 from types import ModuleType
@@ -50,7 +51,7 @@ def _kernel() -> ModuleType:
     from loadcheck.dynamics.peaks import kernel, tuning
 
     try:
-        drop_stale(Path(kernel.search_batch._cache._cache_path), Path(tuning.__file__))
+        drop_stale(Path(kernel.search_batch._cache._cache_path), [Path(tuning.__file__)])
     except AttributeError:  # numba's internals moved: its own source check only
         pass
     if not _cached(kernel):
@@ -62,18 +63,20 @@ CONSTANTS_STAMP = "kernel-constants.sha256"
 """In the kernel's cache folder: the hash of the constants module it was compiled with."""
 
 
-def drop_stale(folder: Path, constants: Path) -> bool:
-    """Remove the kernel's cached machine code if it was compiled with other constants.
+def drop_stale(folder: Path, sources: Sequence[Path], module: str = "kernel",
+               stamp_name: str = CONSTANTS_STAMP) -> bool:
+    """Remove a compiled module's cached machine code if it was compiled from other sources.
 
     numba checks a cached function against its own source file only, but the kernel
-    compiles the constants of `loadcheck.dynamics.peaks.tuning` into its code: after an
-    edit of that module alone (an editable install) the old code would run on. The hash of
-    the constants module is kept beside the cache; where it differs or is missing, the
-    kernel's index and data files there are removed (compiled again at the first call) and
-    the new hash written. A folder that cannot be written is left as it is. True where
-    something was removed."""
-    digest = hashlib.sha256(constants.read_bytes()).hexdigest()
-    stamp = folder / CONSTANTS_STAMP
+    compiles the constants of `loadcheck.dynamics.peaks.tuning` into its code (and the t_B
+    loop `coast_kernel` the kernel and those constants): after an edit of such a module
+    alone (an editable install) the old code would run on. The hash of ``sources`` is kept
+    beside the cache (``stamp_name``); where it differs or is missing, the index and data
+    files of ``module`` there are removed (compiled again at the first call) and the new
+    hash written. A folder that cannot be written is left as it is. True where something
+    was removed."""
+    digest = hashlib.sha256(b"".join(path.read_bytes() for path in sources)).hexdigest()
+    stamp = folder / stamp_name
     try:
         if stamp.read_text("ascii").strip() == digest:
             return False
@@ -81,7 +84,7 @@ def drop_stale(folder: Path, constants: Path) -> bool:
         pass  # no stamp yet: a cache from before it, or none
     removed = False
     try:
-        for path in [*folder.glob("kernel.*.nbi"), *folder.glob("kernel.*.nbc")]:
+        for path in [*folder.glob(f"{module}.*.nbi"), *folder.glob(f"{module}.*.nbc")]:
             path.unlink()
             removed = True
         folder.mkdir(parents=True, exist_ok=True)

@@ -466,13 +466,13 @@ def test_cached_code_of_other_constants_is_dropped(tmp_path):
     other = cache / "elsewhere._f-1.py311.nbi"
     for path in [*old, other]:
         path.write_bytes(b"x")
-    assert drop_stale(cache, constants)  # no stamp: compiled before it was kept
+    assert drop_stale(cache, [constants])  # no stamp: compiled before it was kept
     assert not any(p.exists() for p in old) and other.exists()
     assert (cache / CONSTANTS_STAMP).exists()
     for path in old:  # compiled anew with these constants
         path.write_bytes(b"y")
-    assert not drop_stale(cache, constants)
+    assert not drop_stale(cache, [constants])
     assert all(p.exists() for p in old)
     constants.write_text("POINTS_PER_PERIOD = 12\n")  # an edit of the constants alone
-    assert drop_stale(cache, constants)
+    assert drop_stale(cache, [constants])
     assert not any(p.exists() for p in old) and other.exists()
