@@ -82,17 +82,24 @@ def largest_acceleration(drive: Drive) -> float:
     return drive.speed_rad_s / (drive.acceleration_time_s - drive.jerk_time_s)
 
 
-def reference_response(
-    configuration: Configuration, drive: Drive, coast_s: float, zeta: float, t_end: float
-) -> tuple[float, float, float, float, float]:
-    """Φ5,s, Φ5,p, t_max, and the hoist load's own peak max|x1|/|x1,m| with its time, by
-    integrating eq. 3 (events ẋ2 = 0 and ẋ1 = 0); quasi-static values at a_max."""
+def identified(configuration: Configuration) -> tuple[float, float, float, float, float]:
+    """m1, r, k1, m2, k2 of a configuration by the paper's eqs. 1, 5, 6 (eq. 6 corrected),
+    written out here independently of the plugin."""
     m1, length, r = configuration.load_kg, configuration.rope_length_m, configuration.radius_m
     w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
     k1 = m1 * GRAVITY_M_S2 / length                                           # eq. 1
     denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
     m2 = -(k1**2) * m1 / denominator                                          # eq. 5
     k2 = -k1 * m1**2 * w1**2 * w2**2 / denominator                            # eq. 6, corrected
+    return m1, r, k1, m2, k2
+
+
+def reference_response(
+    configuration: Configuration, drive: Drive, coast_s: float, zeta: float, t_end: float
+) -> tuple[float, float, float, float, float]:
+    """Φ5,s, Φ5,p, t_max, and the hoist load's own peak max|x1|/|x1,m| with its time, by
+    integrating eq. 3 (events ẋ2 = 0 and ẋ1 = 0); quasi-static values at a_max."""
+    m1, r, k1, m2, k2 = identified(configuration)
     mass = np.array([[m1, m1], [0.0, m2]])
     stiffness = np.array([[k1, 0.0], [-k1, k2]])
     values, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
@@ -616,13 +623,7 @@ def test_ring_and_drive_torque_against_integration(name, coast_name, with_drive)
         case = Case(crane, configuration, drive)
         result = evaluate(case)
         window = result.quantities["simulated_duration_s"]
-        m1, length, r = (configuration.load_kg, configuration.rope_length_m,
-                         configuration.radius_m)
-        w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
-        k1 = m1 * GRAVITY_M_S2 / length
-        denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
-        m2 = -(k1**2) * m1 / denominator
-        k2 = -k1 * m1**2 * w1**2 * w2**2 / denominator
+        m1, r, k1, m2, k2 = identified(configuration)
         direct = vm.ring_inertia(case) - m2 * r**2
         if with_drive:
             direct += crane.masses.drive_inertia_kg_m2
@@ -668,13 +669,7 @@ def test_damped_ring_torque_against_integration():
         case = Case(crane, configuration, drive)
         result = evaluate(case)
         window = result.quantities["simulated_duration_s"]
-        m1, length, r = (configuration.load_kg, configuration.rope_length_m,
-                         configuration.radius_m)
-        w1, w2 = configuration.omega1_rad_s, configuration.omega2_rad_s
-        k1 = m1 * GRAVITY_M_S2 / length
-        denominator = (k1 - m1 * w1**2) * (k1 - m1 * w2**2)
-        m2 = -(k1**2) * m1 / denominator
-        k2 = -k1 * m1**2 * w1**2 * w2**2 / denominator
+        m1, r, k1, m2, k2 = identified(configuration)
         mass = np.array([[m1, m1], [0.0, m2]])
         values, vectors = np.linalg.eig(np.linalg.solve(mass, np.array([[k1, 0.0],
                                                                         [-k1, k2]])))

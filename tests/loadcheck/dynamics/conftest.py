@@ -26,15 +26,17 @@ class ReferencePeak:
     value: float  # q_dof(t_max), signed
 
 
-def chain(rng, n_cases, n_dof):
-    """Random spring-mass chains of n_dof masses, fixed at one end (all modes elastic)."""
+def chain(rng, n_cases, n_dof, free=False):
+    """Random spring-mass chains of n_dof masses, fixed at one end (all modes elastic), or
+    ``free`` at both (the first spring left out: one rigid-body mode)."""
     masses = rng.uniform(500.0, 20000.0, (n_cases, n_dof))
     springs = rng.uniform(2e3, 4e5, (n_cases, n_dof))
     mass = np.zeros((n_cases, n_dof, n_dof))
     stiffness = np.zeros((n_cases, n_dof, n_dof))
     for i in range(n_dof):
         mass[:, i, i] = masses[:, i]
-        stiffness[:, i, i] += springs[:, i]
+        if i or not free:  # springs[0] holds the chain to the ground
+            stiffness[:, i, i] += springs[:, i]
         if i + 1 < n_dof:
             stiffness[:, i, i] += springs[:, i + 1]
             stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]

@@ -419,17 +419,7 @@ def test_free_chains_with_a_rigid_body_mode_agree(profile, n_dof, zeta, monkeypa
     coordinate (the two-mode FEM 1.001 model takes the two-mode code instead)."""
     rng = np.random.default_rng(6600 + 10 * n_dof + len(profile))
     n = N_CASES // 4
-    masses = rng.uniform(500.0, 2e4, (n, n_dof))
-    springs = rng.uniform(2e3, 4e5, (n, n_dof))
-    mass = np.zeros((n, n_dof, n_dof))
-    stiffness = np.zeros((n, n_dof, n_dof))
-    for i in range(n_dof):
-        mass[:, i, i] = masses[:, i]
-        if i + 1 < n_dof:
-            stiffness[:, i, i] += springs[:, i + 1]
-            stiffness[:, i + 1, i + 1] += springs[:, i + 1]
-            stiffness[:, i, i + 1] = stiffness[:, i + 1, i] = -springs[:, i + 1]
-    load = masses * rng.uniform(-40.0, 40.0, (n, n_dof))
+    mass, stiffness, load = chain(rng, n, n_dof, free=True)
     speed, rate = rng.uniform(0.01, 0.05, n), rng.uniform(0.002, 0.02, n)
     jerk = 0.3 * speed / rate if profile == "jerk_limited" else None
     s = slewing_acceleration(profile, speed, rate, rng.uniform(0.0, 10.0, n), jerk)
