@@ -1,7 +1,8 @@
 """The largest |w·q(t) + v·q̇(t) + c·s(t)| over time and coast time: a linear combination
 of the response, its rate and the excitation, such as the slewing-ring torque T_ring =
-(J_s − m2·r²)·φ̈ − r·k2·x2 − r·(C·q̇)_2 (its elastic and, with damping, its damping forces:
-`ModalSystem.damping_force_weights`) or the drive torque T_ring + J_drive·φ̈.
+(J_s − m2·r²)·φ̈ − r·k2·x2 − r·Σ(C·q̇) (its elastic and, with damping, its damping forces
+on both masses: `ModalSystem.damping_force_weights`) or the drive torque T_ring +
+J_drive·φ̈.
 
 Over time (`largest_combination`): on each segment of the excitation the combination is
 a closed form P(τ) + Σ Re(G_i·e^{λ_i τ}) (P of degree ≤ 3: the response's polynomial
