@@ -243,24 +243,33 @@ def _integrated_torques(modes: list[dict], m1: float, length: float, r: float, j
     return ring, drive, elastic
 
 
-def test_ring_and_drive_torque_against_an_integration_with_a_mode_that_does_not_move_s():
-    """Structure modes of the detailed crane plus one with φ(s) = 0 (it still loads the
-    ring through Γ): the method's largest |T_ring| and |T_ring + J_drive·φ̈| at their own
-    t_B against the integration of the modal equations, and each the largest over the
-    listed t_B."""
+def _torques_with_a_mode_off_s(zeta: float):
+    """The detailed crane's structure modes plus one with φ(s) = 0, J_drive = 2e6 kg·m²,
+    damping ratio ``zeta``: the method's quantities, the modes, and per listed t_B the
+    integrated (ring, drive, elastic-only) torques (`_integrated_torques`)."""
     crane = DetailedCrane()
     modes = crane.structure_modes(3)
     modes.insert(2, {"omega_rad_s": 5.0, "phi_s": 0.0, "gamma": 900.0})
     data = crane_data(crane, modes)
     data["masses"]["drive_inertia_kg_m2"] = 2.0e6
+    data["analysis"]["damping_ratio"] = zeta
     case, = cases_of(data)
     result, = evaluate(nm, data)
     q = result.quantities
     j_s = nm.turned_inertia_kg_m2(case.crane, crane.radius_m)
     window = q["simulated_duration_s"]
     per_coast = {t_b: _integrated_torques(modes, crane.load_kg, crane.rope_length_m,
-                                          crane.radius_m, j_s, 2.0e6, t_b, window)
+                                          crane.radius_m, j_s, 2.0e6, t_b, window, zeta)
                  for t_b in COAST_TIMES_S}
+    return q, crane, modes, j_s, window, per_coast
+
+
+def test_ring_and_drive_torque_against_an_integration_with_a_mode_that_does_not_move_s():
+    """Structure modes of the detailed crane plus one with φ(s) = 0 (it still loads the
+    ring through Γ): the method's largest |T_ring| and |T_ring + J_drive·φ̈| at their own
+    t_B against the integration of the modal equations, and each the largest over the
+    listed t_B."""
+    q, crane, modes, j_s, window, per_coast = _torques_with_a_mode_off_s(0.0)
     ring, _drive, _ = per_coast[q["coast_time_ring_torque_s"]]
     assert abs(q["slewing_ring_torque_nm"]) == pytest.approx(ring, rel=1e-6)
     assert abs(q["slewing_ring_torque_nm"]) == pytest.approx(
@@ -283,20 +292,7 @@ def test_damped_ring_and_drive_torque_are_the_rate_of_angular_momentum():
     matrix (`_integrated_torques`), at their own t_B and as the largest over the listed
     t_B; the elastic forces alone (the torque before the damping forces were added) miss
     by more than the integration's resolution. A mode with φ(s) = 0 included."""
-    crane = DetailedCrane()
-    modes = crane.structure_modes(3)
-    modes.insert(2, {"omega_rad_s": 5.0, "phi_s": 0.0, "gamma": 900.0})
-    data = crane_data(crane, modes)
-    data["masses"]["drive_inertia_kg_m2"] = 2.0e6
-    data["analysis"]["damping_ratio"] = zeta = 0.05
-    case, = cases_of(data)
-    result, = evaluate(nm, data)
-    q = result.quantities
-    j_s = nm.turned_inertia_kg_m2(case.crane, crane.radius_m)
-    window = q["simulated_duration_s"]
-    per_coast = {t_b: _integrated_torques(modes, crane.load_kg, crane.rope_length_m,
-                                          crane.radius_m, j_s, 2.0e6, t_b, window, zeta)
-                 for t_b in COAST_TIMES_S}
+    q, *_, per_coast = _torques_with_a_mode_off_s(0.05)
     ring = abs(q["slewing_ring_torque_nm"])
     assert ring == pytest.approx(per_coast[q["coast_time_ring_torque_s"]][0], rel=1e-6)
     assert ring == pytest.approx(max(v[0] for v in per_coast.values()), rel=1e-6)

@@ -129,3 +129,16 @@ def random_vibration_model(rng: np.random.Generator) -> dict[str, float]:
 def random_model():
     """Draws a random vibration-model case (a function of a numpy Generator)."""
     return random_vibration_model
+
+
+def assert_same_response(built, carried, rng):
+    """Two closed-form tables of the same rows (`ModalSegments`) give q, q̇, q̈ equal to
+    1e-12 of each coordinate's largest at a random time per row over 60 s."""
+    n = carried.t_start.shape[0]
+    times = rng.uniform(0.0, 60.0, n)
+    segment = np.sum(times[:, None] >= carried.t_start[:, 1:], axis=1)
+    tau = np.maximum(times - carried.t_start[np.arange(n), segment], 0.0)
+    rows = np.arange(n)
+    for got, want in zip(built.evaluate(rows, segment, tau, orders=2),
+                         carried.evaluate(rows, segment, tau, orders=2), strict=True):
+        assert np.all(np.abs(got - want) <= 1e-12 * np.max(np.abs(want), axis=0))

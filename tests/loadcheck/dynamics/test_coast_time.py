@@ -10,6 +10,7 @@ from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
 from .coast_time_reference import grid_search
+from .conftest import assert_same_response
 
 
 def _brute_force(system, load, profile, speed, acceleration, jerk, low, high, t_end):
@@ -277,11 +278,4 @@ def test_the_rows_tables_by_superposition_are_the_closed_form_carried_through_th
     scale = np.max(np.abs(carried.amplitude), axis=(0, 1))
     assert np.all(np.abs(built.amplitude - carried.amplitude) <= 1e-12 * scale)
     assert np.all(np.abs(built.poly - carried.poly) <= 1e-12 * scale)
-    times = rng.uniform(0.0, 60.0, case.size)
-    segment = np.sum(times[:, None] >= carried.t_start[:, 1:], axis=1)
-    tau = np.maximum(times - carried.t_start[np.arange(case.size), segment], 0.0)
-    rows = np.arange(case.size)
-    for got, want in zip(built.evaluate(rows, segment, tau, orders=2),
-                         carried.evaluate(rows, segment, tau, orders=2), strict=True):
-        size = np.max(np.abs(want), axis=0)
-        assert np.all(np.abs(got - want) <= 1e-12 * size)
+    assert_same_response(built, carried, rng)

@@ -21,7 +21,7 @@ from loadcheck.dynamics.combination import SlewingCycles, combination_sweep
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
-from .conftest import random_vibration_model
+from .conftest import assert_same_response, random_vibration_model
 
 N_CASES = 1000
 WINDOW_S = 70.0
@@ -174,13 +174,7 @@ def test_rows_with_a_rigid_body_mode_superpose_as_the_knots_carry_them(profile, 
     assert built.degree == carried.degree == 3
     scale = np.max(np.abs(carried.poly), axis=(0, 1, 2))
     assert np.all(np.abs(built.poly - carried.poly) <= 1e-12 * scale)
-    times = rng.uniform(0.0, 60.0, case.size)
-    segment = np.sum(times[:, None] >= carried.t_start[:, 1:], axis=1)
-    tau = np.maximum(times - carried.t_start[np.arange(case.size), segment], 0.0)
-    rows = np.arange(case.size)
-    for got, want in zip(built.evaluate(rows, segment, tau, orders=2),
-                         carried.evaluate(rows, segment, tau, orders=2), strict=True):
-        assert np.all(np.abs(got - want) <= 1e-12 * np.max(np.abs(want), axis=0))
+    assert_same_response(built, carried, rng)
 
 
 @pytest.mark.parametrize(("profile", "zeta"), [("rectangular", 0.0), ("jerk_limited", 0.03)])
