@@ -107,13 +107,16 @@ from loadcheck.dynamics.structure_modes import (
     ScreenedSearch,
     StructureModes,
     coast_time_curvature,
+    coast_time_curvature_free,
     coast_time_lipschitz,
     completeness,
     completeness_warning,
     cycle_phase_variation,
     cycle_variation,
     first_mode_share,
-    phase_end_rates,
+    free_curvature_width,
+    phase_end_moduli,
+    phase_lengths,
     phase_variation,
     quasi_static_split,
     require_settled_window,
@@ -761,11 +764,15 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
     weights = np.zeros(load.shape)
     weights[:, dof] = 1.0
     require_settled_window(window, speed, accel, braking, high)
+    moduli = phase_end_moduli(system, load, profile, speed, accel, jerk, braking)
     lipschitz = coast_time_lipschitz(
         system, load, weights, cycle_phase_variation(profile, speed, accel, jerk, braking),
-        phase_rates=phase_end_rates(system, load, profile, speed, accel, jerk, braking))
+        phase_rates=np.maximum(*moduli))
     curvature = coast_time_curvature(system, load, weights,
                                      phase_variation(profile, speed, braking, jerk))
+    free = coast_time_curvature_free(system, weights, moduli)
+    free_width = free_curvature_width(window, phase_lengths(profile, speed, accel, jerk,
+                                                            braking))
 
     def evaluate(case: NDArray[np.intp], coast: NDArray[np.float64]):
         peak, value, _slope = problem(case, coast)
@@ -779,7 +786,7 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
                 (found.peak.q, found.peak.t_max))
 
     return screened_search(evaluate, search_runs, low, high, periods, lipschitz, listed_case,
-                           listed_coast, listed_value, curvature)
+                           listed_coast, listed_value, curvature, free, free_width)
 
 
 def _frozen_sweeps(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],
@@ -1010,9 +1017,13 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
         periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
         require_settled_window(t_end[wanted], speed[wanted], accel[wanted], braking[wanted],
                                high[wanted])
+        moduli = phase_end_moduli(system, b, profile, speed, accel, jerk, braking)
         lipschitz = coast_time_lipschitz(
             system, b, w, cycle_phase_variation(profile, speed, accel, jerk, braking), rates,
-            phase_end_rates(system, b, profile, speed, accel, jerk, braking))
+            np.maximum(*moduli))
+        free = coast_time_curvature_free(system, w, moduli, rates)
+        free_width = free_curvature_width(t_end, phase_lengths(profile, speed, accel, jerk,
+                                                               braking))
         for name, weight in excitation_weights.items():
             c = np.asarray(weight, dtype=float)[idx]
             problem = combination_problem(system, b, cycles, w, c, t_end, rates)
@@ -1044,7 +1055,7 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
                 top = screened_search(evaluate, search_runs, low[sub], high[sub],
                                       periods[sub], lipschitz[sub],
                                       position[listed_case[on]], listed_coast[on],
-                                      magnitude[on])
+                                      magnitude[on], None, free[sub], free_width[sub])
                 coast[sub] = top.coast_time_s
                 value[sub], t_max[sub] = top.kept
             out[name].value[idx], out[name].coast_time_s[idx] = value, coast

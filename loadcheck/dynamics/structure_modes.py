@@ -740,17 +740,28 @@ def phase_end_rates(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLik
                     acceleration_rad_s2: ArrayLike, jerk_time_s: ArrayLike | None,
                     deceleration_rad_s2: ArrayLike) -> FloatArray:
     """(n, d) the larger of |λ_j·Z_j| at the end of the acceleration phase and at the end
-    of the braking phase, each alone from rest (`coast_time_lipschitz`: ξ_j = Re Z_j, and
-    after its phase Ż = λZ, so |λZ| only decays): from the exact ξ, ξ̇ there, Z = ξ −
-    i·(ξ̇ + ζω·ξ)/ω_d, |λZ| = ω·|Z| (ω·√(ξ² + (ξ̇/ω)²) undamped); infinite for a rigid
-    mode (it does not settle)."""
+    of the braking phase, each alone from rest (`phase_end_moduli`)."""
+    accelerating, braking = phase_end_moduli(system, load, profile, speed_rad_s,
+                                             acceleration_rad_s2, jerk_time_s,
+                                             deceleration_rad_s2)
+    return np.maximum(accelerating, braking)
+
+
+def phase_end_moduli(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLike,
+                     acceleration_rad_s2: ArrayLike, jerk_time_s: ArrayLike | None,
+                     deceleration_rad_s2: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """(R_a, R_d), each (n, d): |λ_j·Z_j| at the end of the acceleration phase and at the
+    end of the braking phase, each phase alone from rest (`coast_time_lipschitz`: ξ_j =
+    Re Z_j, and after its phase Ż = λZ, so |λZ| only decays): from the exact ξ, ξ̇ there,
+    Z = ξ − i·(ξ̇ + ζω·ξ)/ω_d, |λZ| = ω·|Z| (ω·√(ξ² + (ξ̇/ω)²) undamped); infinite for a
+    rigid mode (it does not settle)."""
     from loadcheck.dynamics.profiles import acceleration_phase
     from loadcheck.dynamics.response import response
 
     omega = system.natural_frequencies_rad_s
     zeta = system.damping_ratio
     damped = omega * np.sqrt(1.0 - zeta**2)
-    out = np.zeros(omega.shape)
+    out = []
     for rate in (acceleration_rad_s2, deceleration_rad_s2):
         phase = acceleration_phase(profile, speed_rad_s, rate, jerk_time_s)
         end = phase.t_knots[:, -1:]
@@ -759,8 +770,74 @@ def phase_end_rates(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLik
         xi_dot = np.einsum("nij,nj->ni", system.modes_inverse, q_dot[:, :, 0])
         with np.errstate(divide="ignore", invalid="ignore"):
             modulus = omega * np.hypot(xi, (xi_dot + zeta * omega * xi) / damped)
-        out = np.maximum(out, np.where(damped > 0, modulus, np.inf))
+        out.append(np.where(damped > 0, modulus, np.inf))
+    return out[0], out[1]
+
+
+def phase_lengths(profile: str, speed_rad_s: ArrayLike, acceleration_rad_s2: ArrayLike,
+                  jerk_time_s: ArrayLike | None, deceleration_rad_s2: ArrayLike
+                  ) -> tuple[FloatArray, FloatArray]:
+    """(t_a, t_d), each (n,): the lengths of the acceleration and the braking phase (their
+    last knots)."""
+    from loadcheck.dynamics.profiles import acceleration_phase
+
+    return tuple(acceleration_phase(profile, speed_rad_s, rate, jerk_time_s).t_knots[:, -1]
+                 for rate in (acceleration_rad_s2, deceleration_rad_s2))
+
+
+def coast_time_curvature_free(system, weights: ArrayLike,
+                              phase_moduli: tuple[ArrayLike, ArrayLike],
+                              rate_weights: ArrayLike | None = None) -> FloatArray:
+    """(n,) M with f(t_B) ≤ the chord of f over [a, b] plus M·(t_B − a)·(b − t_B)/2 on
+    every [a, b] that the window holds with room (`free_curvature_width`), for f(t_B) =
+    max_t |w·q(t; t_B) + v·q̇(t; t_B) + c·φ̈(t; t_B)| over a fixed window [0, t_end], c any,
+    v the ``rate_weights`` (None: 0): the ring and drive torque as well as a coordinate.
+
+    With D = t_a + t_B, T(t; D) = A(t) − B(t − D) (`coast_time_lipschitz`: A = w·u_a +
+    v·u̇_a + c·a, B = w·u_d + v·u̇_d + c·d, B = 0 before its phase starts). For D in
+    [D_a, D_b] (the ends a, b) every T(t; D) of the window is a member of one of three
+    families, each member's |·| at D_a and D_b at most f(a) and f(b):
+    - t < D: T = A(t), the same for every D and a value of f(b)'s window (t < D_b), so at
+      most f(b);
+    - t = D + τ with 0 ≤ τ ≤ t_d + (b − a), τ fixed: h_τ(D) = A(D + τ) − B(τ); B(τ) does
+      not move (both one-sided limits at φ̈'s jumps are members, as the combination search
+      takes both), and A is the free vibration after its phase (a = 0 for t > t_a), so
+      |h_τ''| = |Ä| ≤ M_A = Σ_j |(w·Φ)_j + (v·Φ)_j·λ_j|·ω_j·R_a,j (the mode's part of A is
+      Re(((w·Φ)_j + (v·Φ)_j·λ_j)·Z_j), Ż = λZ, |λ| = ω, |λ_j·Z_j| ≤ R_a,j its value at
+      the phase's end, `phase_end_moduli`); a member for every D in [D_a, D_b] where
+      D_b + t_d + (b − a) ≤ t_end;
+    - t ≥ D_b + t_d, t fixed: both phases over (t − D ≥ t_d), B the free vibration after
+      its phase, |∂²T/∂D²| = |B̈(t − D)| ≤ M_B = Σ_j |…|·ω_j·R_d,j.
+    So every member lies below its chord plus max(M_A, M_B)·(D − D_a)·(D_b − D)/2, and
+    f, their largest magnitude, below f's chord plus the same. Unlike
+    `coast_time_curvature` it needs no smoothness of B in D (φ̈'s jumps ride along with
+    the braking phase), so it holds for the torques; for a coordinate the smaller of the
+    two counts. Infinite where a rigid mode enters (no bound)."""
+    omega = system.natural_frequencies_rad_s
+    zeta = system.damping_ratio
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (omega.shape[0], system.n_dof))
+    on_modes = np.einsum("nj,njk->nk", w, system.modes).astype(complex)
+    if rate_weights is not None:
+        v = np.broadcast_to(np.asarray(rate_weights, dtype=float), w.shape)
+        lam = -zeta * omega + 1j * omega * np.sqrt(1.0 - zeta**2)
+        on_modes = on_modes + np.einsum("nj,njk->nk", v, system.modes) * lam
+    size = np.abs(on_modes)
+    out = np.zeros(omega.shape[0])
+    for moduli in phase_moduli:
+        rates = np.asarray(moduli, dtype=float)
+        with np.errstate(invalid="ignore"):
+            per_mode = np.where(np.isinf(rates), np.inf, size * omega * rates)
+        out = np.maximum(out, np.sum(np.where(size > 0, per_mode, 0.0), axis=1))
     return out
+
+
+def free_curvature_width(window_s: ArrayLike, phase_lengths_s: tuple[ArrayLike, ArrayLike]
+                         ) -> FloatArray:
+    """(n,) t_end − t_a − t_d: `coast_time_curvature_free` holds on [a, b] where b − a ≤
+    this − b (the window holds the braking of D_b = t_a + b and b − a after it)."""
+    accelerating, braking = phase_lengths_s
+    return (np.asarray(window_s, dtype=float) - np.asarray(accelerating, dtype=float)
+            - np.asarray(braking, dtype=float))
 
 
 def coast_time_curvature(system, load: ArrayLike, weights: ArrayLike,
@@ -821,8 +898,9 @@ class ScreenedSearch:
 def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArray,
                     high: FloatArray, periods: FloatArray, lipschitz: FloatArray,
                     listed_case: ArrayLike, listed_coast_time_s: ArrayLike,
-                    listed_value: ArrayLike, curvature: FloatArray | None = None
-                    ) -> ScreenedSearch:
+                    listed_value: ArrayLike, curvature: FloatArray | None = None,
+                    free_curvature: FloatArray | None = None,
+                    free_width: FloatArray | None = None) -> ScreenedSearch:
     """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
     parts of [low, high] where f can come within `PROMISING` of the best value, by a
     rigorous bound: every part left out provably stays below (1 − PROMISING) times a
@@ -833,8 +911,11 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
 
     f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
     (f(a) + f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) +
-    M·(b − a)²/8 with ``curvature`` M (`coast_time_curvature`; None: not used), the
-    smaller bound counts. From the listed t_B (``listed_*``: case, t_B, f there,
+    M·(b − a)²/8 with ``curvature`` M (`coast_time_curvature`; None: not used), and for
+    any f f ≤ its chord plus M'·(t_B − a)·(b − t_B)/2 with ``free_curvature`` M'
+    (`coast_time_curvature_free`) where b − a ≤ ``free_width`` − b
+    (`free_curvature_width`); the smallest bound counts (the curvature ones by their
+    largest over [a, b], `chord_bend_top`). From the listed t_B (``listed_*``: case, t_B, f there,
     already exact) and both ends, the intervals whose bound reaches (1 − PROMISING)·best
     are halved (one exact evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse
     steps of the search (``periods``/4, the fastest mode's); those still open are merged
@@ -864,6 +945,8 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     step_change = lipschitz * periods / 4
     if curvature is not None:
         step_change = np.minimum(step_change, curvature * (periods / 4) ** 2 / 8)
+    if free_curvature is not None:
+        step_change = np.minimum(step_change, free_curvature * (periods / 4) ** 2 / 8)
     halved = ~(step_change > SCREEN_SLOPE_MAX * listed_best)
     while True:
         if new_case.size:
@@ -881,8 +964,13 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         width = coast[left + 1] - coast[left]
         reach = 0.5 * (value[left] + value[left + 1] + lipschitz[c] * width)
         if curvature is not None:
-            reach = np.minimum(reach, np.maximum(value[left], value[left + 1])
-                               + curvature[c] * width**2 / 8)
+            reach = np.minimum(reach, chord_bend_top(value[left], value[left + 1], width,
+                                                     curvature[c]))
+        if free_curvature is not None:
+            held = width <= free_width[c] - coast[left + 1]
+            reach = np.minimum(reach, chord_bend_top(
+                value[left], value[left + 1], width, np.where(held, free_curvature[c],
+                                                              np.inf)))
         open_ = ~(reach < best[c] * (1 - PROMISING))  # NaN or inf: open
         split = open_ & (width > stop[c]) & halved[c]
         if not np.any(split):
@@ -934,6 +1022,22 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         raise RuntimeError("screened t_B search: no run was searched (a screen without "
                            "open intervals; please report this input)")
     return ScreenedSearch(out_coast, out_value, out_kept, evaluations, fraction)
+
+
+def chord_bend_top(f_a: FloatArray, f_b: FloatArray, width: FloatArray,
+                   curvature: FloatArray) -> FloatArray:
+    """The largest, over [a, b] (``width`` b − a), of the chord from f(a) to f(b) plus
+    M·(t − a)·(b − t)/2 (M ``curvature``, ≥ 0, inf: no bound): with the bend β = M·w²/2
+    and Δ = f(b) − f(a), (f(a) + f(b))/2 + β/4 + Δ²/(4β) where |Δ| < β (the top inside),
+    else max(f(a), f(b)); at most max(f(a), f(b)) + M·w²/8."""
+    bend = np.asarray(curvature, dtype=float) * np.asarray(width, dtype=float) ** 2 / 2
+    rise = f_b - f_a
+    inside = np.abs(rise) < bend
+    safe = np.where(inside, bend, 1.0)
+    with np.errstate(invalid="ignore"):
+        top = np.where(np.isinf(bend), np.inf,
+                       0.5 * (f_a + f_b) + 0.25 * safe + rise**2 / (4 * safe))
+    return np.where(inside, top, np.maximum(f_a, f_b))
 
 
 def _rows_of(part: np.ndarray, n: int, cases: NDArray[np.intp], rows: NDArray[np.intp]

@@ -11,10 +11,15 @@ from loadcheck.dynamics import modal_system
 from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
 from loadcheck.dynamics.combination import SlewingCycles, combination_problem, combination_sweep
 from loadcheck.dynamics.structure_modes import (
+    chord_bend_top,
     coast_time_curvature,
+    coast_time_curvature_free,
     coast_time_lipschitz,
     cycle_phase_variation,
+    free_curvature_width,
+    phase_end_moduli,
     phase_end_rates,
+    phase_lengths,
     phase_variation,
     screened_search,
 )
@@ -124,6 +129,78 @@ def test_f_bends_no_more_than_the_curvature_bound(profile, zeta):
             assert np.all(rise <= allowance * (1 + 1e-9) + 1e-12 * np.max(f))
             nearest = max(nearest, float(np.max(rise / allowance)))
     assert nearest > 0.05  # not vacuous
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+@pytest.mark.parametrize("zeta", [0.0, 0.05])
+def test_f_bends_no_more_than_the_free_vibration_bound(profile, zeta):
+    """At every point inside every interval [a, b] of a dense t_B grid (widths of 2 to 256
+    steps, up to 1.5 s) the window holds (`free_curvature_width`), f lies below its chord
+    plus M·(t_B − a)·(b − t_B)/2, M = `coast_time_curvature_free`: for x2, for a
+    combination with a direct term in φ̈ (the ring torque's form: φ̈ jumps with t_B) and
+    for one with rate weights on q̇ too; the bound is approached somewhere, and half of
+    it fails."""
+    rng, system, load, speed, accel, braking, jerk, window = _setting(11, profile, zeta)
+    coast = np.linspace(LOW, HIGH, 2049)
+    step = coast[1] - coast[0]
+    case = np.repeat(np.arange(CASES), coast.size)
+    t_b = np.tile(coast, CASES)
+    moduli = phase_end_moduli(system, load, profile, speed, accel, jerk, braking)
+    room = free_curvature_width(window, phase_lengths(profile, speed, accel, jerk, braking))
+    weights = rng.normal(size=(CASES, 3))
+    direct = rng.normal(size=CASES) * 1e3
+    cycles = SlewingCycles(profile, speed, accel, jerk, braking)
+    slowest = system.natural_frequencies_rad_s[:, :1]
+    rates = (system.damping_force_weights(weights)
+             + rng.normal(size=(CASES, 3)) * np.abs(weights) / slowest)
+    one_hot = np.zeros((CASES, 3))
+    one_hot[:, 1] = 1.0
+    _, _, _, _, coordinate = coast_time_problem(system, load, profile, speed, accel, jerk,
+                                                LOW, HIGH, 1, window, braking)
+    forms = ((coordinate, one_hot, None),
+             (combination_problem(system, load, cycles, weights, direct, window), weights,
+              None),
+             (combination_problem(system, load, cycles, weights, direct, window, rates),
+              weights, rates))
+    nearest, broken = 0.0, False
+    for problem, w, v in forms:
+        f = problem(case, t_b)[1].reshape(CASES, -1)
+        bound = coast_time_curvature_free(system, w, moduli, v)
+        assert np.all(np.isfinite(bound))
+        for half in (1, 4, 16, 64, 128):
+            width = 2 * half * step
+            a, b = f[:, :-2 * half], f[:, 2 * half:]
+            held = width <= room[:, None] - coast[None, 2 * half:]
+            for k in range(1, 2 * half):
+                x = k * step
+                inner = f[:, k:f.shape[1] - 2 * half + k]
+                allowance = bound[:, None] * x * (width - x) / 2
+                chord = a + (b - a) * (x / width)
+                rise = np.where(held, inner - chord, -np.inf)
+                assert np.all(rise <= allowance * (1 + 1e-9) + 1e-12 * np.max(f))
+                nearest = max(nearest, float(np.max(rise / allowance)))
+                broken |= bool(np.any(rise > 0.5 * allowance + 1e-12 * np.max(f)))
+            assert np.any(held)
+    assert nearest > 0.05  # not vacuous
+    assert broken  # half the bound would not hold
+
+
+def test_chord_bend_top_is_the_largest_of_chord_and_parabola():
+    """`chord_bend_top` against a dense sampling of chord + M·(t − a)·(b − t)/2: equal to
+    the sampling's top (to its resolution), never below it, and at most max + M·w²/8."""
+    rng = np.random.default_rng(4)
+    f_a, f_b = rng.uniform(0, 2, 400), rng.uniform(0, 2, 400)
+    width, bend = rng.uniform(0.1, 3, 400), rng.uniform(0, 2, 400)
+    bend[:20] = 0.0
+    u = np.linspace(0, 1, 20001)[None, :]
+    x = u * width[:, None]
+    sampled = np.max(f_a[:, None] + (f_b - f_a)[:, None] * u
+                     + bend[:, None] * x * (width[:, None] - x) / 2, axis=1)
+    top = chord_bend_top(f_a, f_b, width, bend)
+    assert np.all(top >= sampled - 1e-12)
+    np.testing.assert_allclose(top, sampled, rtol=1e-7)
+    assert np.all(top <= np.maximum(f_a, f_b) + bend * width**2 / 8 + 1e-12)
+    assert np.all(chord_bend_top(f_a, f_b, width, np.inf) == np.inf)
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
