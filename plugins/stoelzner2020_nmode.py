@@ -69,9 +69,12 @@ a few modes do (docs/modal-input.md, with the figures).
 The continuous t_B searches (x2, x1, the ring and the drive torque) run behind a
 rigorous screen (`loadcheck.dynamics.structure_modes.screened_search`): f(t_B) =
 max_t |…| moves by at most L per second of t_B (L from the modes' velocities under one
-phase of the cycle, `coast_time_lipschitz`), so the parts of [min, max] where f provably
-stays below (1 − `PROMISING`) of a value found are left out, and the search runs on the
-rest. Its grid follows the fastest coupled mode (4 t_B per period), so this is where
+phase of the cycle, `coast_time_lipschitz`) and bends by at most M (its chord plus
+M·(t_B − a)·(b − t_B)/2 on [a, b], from the free vibration after each phase,
+`coast_time_curvature_free`; for x2 and x1 also from the braking phase's variation,
+`coast_time_curvature`), so the parts of [min, max] where f provably stays below (1 −
+`TIE_TOLERANCE`) of a value found (neither the worst t_B nor a tie of it) are left out,
+and the search runs on the rest. Its grid follows the fastest coupled mode (4 t_B per period), so this is where
 8 modes cost most; nothing left out can hold the worst t_B, and the answers agree with
 the search over the whole range to that search's resolution (tested).
 Without J_drive the drive torque is the ring torque and is searched once.

@@ -636,10 +636,12 @@ def quasi_static_split(mass: ArrayLike, stiffness: ArrayLike, load: ArrayLike,
 
 # ------------------------------------------- the continuous t_B search, screened first
 
-SCREEN_STOP_STEPS = 2.0
+SCREEN_STOP_STEPS = 1.0
 """The screen halves an interval of t_B while it is wider than this many steps of the
 continuous search's coarse grid (a quarter period of the fastest coupled mode,
-`loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`)."""
+`loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`). Measured on 300 8-mode cases of
+tests/benchmarks/bench_nmode.py (peak searches per case): 0.25 / 0.5 / 1 / 2 / 4 give
+262 / 257 / 264 / 277 / 307."""
 
 
 SCREEN_SLOPE_MAX = 0.15
@@ -902,28 +904,30 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
                     free_curvature: FloatArray | None = None,
                     free_width: FloatArray | None = None) -> ScreenedSearch:
     """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
-    parts of [low, high] where f can come within `PROMISING` of the best value, by a
-    rigorous bound: every part left out provably stays below (1 − PROMISING) times a
-    value found, where the search itself refines nothing either. Nothing left out can
-    hold the worst t_B; inside the runs it is the same grid-and-refine search as on the
-    whole range, so the two agree to that search's resolution (either may find a narrow
-    branch the other's grid steps over), not bit for bit.
+    parts of [low, high] where f could reach the best value found to within
+    `TIE_TOLERANCE`, by a rigorous bound: every part left out provably stays below (1 −
+    TIE_TOLERANCE) times a value found, so it holds neither the worst t_B nor a tie of
+    it (which the tie rule, the shortest t_B, would pick). The search over the whole
+    range also refines crests within `PROMISING` (1e-3) of its best; those below the tie
+    band cannot be the answer, so the screen leaves them out. Inside the runs it is the
+    same grid-and-refine search as on the whole range, so the two agree to that search's
+    resolution (either may find a narrow branch the other's grid steps over), not bit
+    for bit.
 
     f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
     (f(a) + f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) +
     M·(b − a)²/8 with ``curvature`` M (`coast_time_curvature`; None: not used), and for
-    any f f ≤ its chord plus M'·(t_B − a)·(b − t_B)/2 with ``free_curvature`` M'
+    any f, f ≤ its chord plus M'·(t_B − a)·(b − t_B)/2 with ``free_curvature`` M'
     (`coast_time_curvature_free`) where b − a ≤ ``free_width`` − b
     (`free_curvature_width`); the smallest bound counts (the curvature ones by their
-    largest over [a, b], `chord_bend_top`). From the listed t_B (``listed_*``: case, t_B, f there,
-    already exact) and both ends, the intervals whose bound reaches (1 − PROMISING)·best
-    are halved (one exact evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse
-    steps of the search (``periods``/4, the fastest mode's); those still open are merged
-    into runs and searched, each as a case of its own. A case's worst t_B is that of its
-    best run (of runs within `TIE_TOLERANCE` of it, the shortest t_B), or a screen point's
-    where one is larger (only by the search's own resolution). Every value is an exact
-    peak at the t_B reported."""
-    from loadcheck.dynamics.coast_time import PROMISING
+    largest over [a, b], `chord_bend_top`). From the listed t_B (``listed_*``: case, t_B,
+    f there, already exact) and both ends, the intervals whose bound reaches (1 −
+    TIE_TOLERANCE)·best are halved (one exact evaluation per midpoint) down to
+    `SCREEN_STOP_STEPS` coarse steps of the search (``periods``/4, the fastest mode's);
+    those still open are merged into runs and searched, each as a case of its own. A
+    case's worst t_B is that of its best run (of runs within `TIE_TOLERANCE` of it, the
+    shortest t_B), or a screen point's where one is larger (only by the search's own
+    resolution). Every value is an exact peak at the t_B reported."""
     from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 
     n = low.size
@@ -971,7 +975,7 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
             reach = np.minimum(reach, chord_bend_top(
                 value[left], value[left + 1], width, np.where(held, free_curvature[c],
                                                               np.inf)))
-        open_ = ~(reach < best[c] * (1 - PROMISING))  # NaN or inf: open
+        open_ = ~(reach < best[c] * (1 - TIE_TOLERANCE))  # NaN or inf: open
         split = open_ & (width > stop[c]) & halved[c]
         if not np.any(split):
             break
