@@ -71,12 +71,13 @@ rigorous screen (`loadcheck.dynamics.structure_modes.screened_search`): f(t_B) =
 max_t |…| moves by at most L per second of t_B (L from the modes' velocities under one
 phase of the cycle, `coast_time_lipschitz`) and bends by at most M (its chord plus
 M·(t_B − a)·(b − t_B)/2 on [a, b], from the free vibration after each phase,
-`coast_time_curvature_free`; for x2 and x1 also from the braking phase's variation,
+`FreeVibrationBound`; for x2 and x1 also from the braking phase's variation,
 `coast_time_curvature`), so the parts of [min, max] where f provably stays below (1 −
 `TIE_TOLERANCE`) of a value found (neither the worst t_B nor a tie of it) are left out,
-and the search runs on the rest. Its grid follows the fastest coupled mode (4 t_B per period), so this is where
-8 modes cost most; nothing left out can hold the worst t_B, and the answers agree with
-the search over the whole range to that search's resolution (tested).
+and the search runs on the rest. Its grid follows the fastest coupled mode (4 t_B per
+period), so this is where 8 modes cost most; nothing left out can hold the worst t_B,
+and the answers agree with the search over the whole range to that search's resolution
+(tested).
 Without J_drive the drive torque is the ring torque and is searched once.
 """
 
@@ -773,9 +774,9 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
         phase_rates=np.maximum(*moduli))
     curvature = coast_time_curvature(system, load, weights,
                                      phase_variation(profile, speed, braking, jerk))
-    free = coast_time_curvature_free(system, weights, moduli)
-    free_width = free_curvature_width(window, phase_lengths(profile, speed, accel, jerk,
-                                                            braking))
+    free = coast_time_curvature_free(
+        system, weights, moduli,
+        free_curvature_width(window, phase_lengths(profile, speed, accel, jerk, braking)))
 
     def evaluate(case: NDArray[np.intp], coast: NDArray[np.float64]):
         peak, value, _slope = problem(case, coast)
@@ -789,7 +790,7 @@ def _screened_coordinate(system, load: NDArray[np.float64], profile: str,
                 (found.peak.q, found.peak.t_max))
 
     return screened_search(evaluate, search_runs, low, high, periods, lipschitz, listed_case,
-                           listed_coast, listed_value, curvature, free, free_width)
+                           listed_coast, listed_value, curvature, free)
 
 
 def _frozen_sweeps(cases: Sequence[Case], split: QuasiStaticSplit, rows: NDArray[np.intp],
@@ -1024,9 +1025,10 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
         lipschitz = coast_time_lipschitz(
             system, b, w, cycle_phase_variation(profile, speed, accel, jerk, braking), rates,
             np.maximum(*moduli))
-        free = coast_time_curvature_free(system, w, moduli, rates)
-        free_width = free_curvature_width(t_end, phase_lengths(profile, speed, accel, jerk,
-                                                               braking))
+        free = coast_time_curvature_free(
+            system, w, moduli,
+            free_curvature_width(t_end, phase_lengths(profile, speed, accel, jerk, braking)),
+            rates)
         for name, weight in excitation_weights.items():
             c = np.asarray(weight, dtype=float)[idx]
             problem = combination_problem(system, b, cycles, w, c, t_end, rates)
@@ -1058,7 +1060,7 @@ def _screened_combinations(drives: Sequence, analyses: Sequence, mass: NDArray[n
                 top = screened_search(evaluate, search_runs, low[sub], high[sub],
                                       periods[sub], lipschitz[sub],
                                       position[listed_case[on]], listed_coast[on],
-                                      magnitude[on], None, free[sub], free_width[sub])
+                                      magnitude[on], None, free.take(sub))
                 coast[sub] = top.coast_time_s
                 value[sub], t_max[sub] = top.kept
             out[name].value[idx], out[name].coast_time_s[idx] = value, coast

@@ -787,34 +787,85 @@ def phase_lengths(profile: str, speed_rad_s: ArrayLike, acceleration_rad_s2: Arr
                  for rate in (acceleration_rad_s2, deceleration_rad_s2))
 
 
-def coast_time_curvature_free(system, weights: ArrayLike,
-                              phase_moduli: tuple[ArrayLike, ArrayLike],
-                              rate_weights: ArrayLike | None = None) -> FloatArray:
-    """(n,) M with f(t_B) ≤ the chord of f over [a, b] plus M·(t_B − a)·(b − t_B)/2 on
-    every [a, b] that the window holds with room (`free_curvature_width`), for f(t_B) =
-    max_t |w·q(t; t_B) + v·q̇(t; t_B) + c·φ̈(t; t_B)| over a fixed window [0, t_end], c any,
-    v the ``rate_weights`` (None: 0): the ring and drive torque as well as a coordinate.
+FAST_MODE_TURN = 4.0
+"""A mode with ω·(b − a) above this enters `FreeVibrationBound.top` by its amplitude
+(its deviation from the chord at most 2ρ), below it by its curvature (ω²ρ·(b − a)²/8,
+the smaller of the two exactly there)."""
+
+
+@dataclass(frozen=True)
+class FreeVibrationBound:
+    """A bound on how far f(t_B) = max_t |w·q(t; t_B) + v·q̇(t; t_B) + c·φ̈(t; t_B)| over a
+    fixed window [0, t_end] (c any, v the rate weights or 0) rises above its chord between
+    two t_B, mode by mode, from the free vibration after each phase of the cycle
+    (`coast_time_curvature_free` builds it).
+
+    ``omega_rad_s`` (n, d) the coupled modes' ω_j; ``rates`` (2, n, d), per phase
+    (acceleration, braking) |(w·Φ)_j + (v·Φ)_j·λ_j|·R_j with R_j = |λ_j·Z_j| at the
+    phase's end (`phase_end_moduli`; inf for a rigid mode that enters); ``room_s`` (n,)
+    t_end − t_a − t_d (`free_curvature_width`).
 
     With D = t_a + t_B, T(t; D) = A(t) − B(t − D) (`coast_time_lipschitz`: A = w·u_a +
     v·u̇_a + c·a, B = w·u_d + v·u̇_d + c·d, B = 0 before its phase starts). For D in
     [D_a, D_b] (the ends a, b) every T(t; D) of the window is a member of one of three
     families, each member's |·| at D_a and D_b at most f(a) and f(b):
-    - t < D: T = A(t), the same for every D and a value of f(b)'s window (t < D_b), so at
-      most f(b);
+    - t < D: T = A(t), the same for every D and a value of f(b)'s window (t < D_b);
     - t = D + τ with 0 ≤ τ ≤ t_d + (b − a), τ fixed: h_τ(D) = A(D + τ) − B(τ); B(τ) does
-      not move (both one-sided limits at φ̈'s jumps are members, as the combination search
-      takes both), and A is the free vibration after its phase (a = 0 for t > t_a), so
-      |h_τ''| = |Ä| ≤ M_A = Σ_j |(w·Φ)_j + (v·Φ)_j·λ_j|·ω_j·R_a,j (the mode's part of A is
-      Re(((w·Φ)_j + (v·Φ)_j·λ_j)·Z_j), Ż = λZ, |λ| = ω, |λ_j·Z_j| ≤ R_a,j its value at
-      the phase's end, `phase_end_moduli`); a member for every D in [D_a, D_b] where
-      D_b + t_d + (b − a) ≤ t_end;
-    - t ≥ D_b + t_d, t fixed: both phases over (t − D ≥ t_d), B the free vibration after
-      its phase, |∂²T/∂D²| = |B̈(t − D)| ≤ M_B = Σ_j |…|·ω_j·R_d,j.
-    So every member lies below its chord plus max(M_A, M_B)·(D − D_a)·(D_b − D)/2, and
-    f, their largest magnitude, below f's chord plus the same. Unlike
-    `coast_time_curvature` it needs no smoothness of B in D (φ̈'s jumps ride along with
-    the braking phase), so it holds for the torques; for a coordinate the smaller of the
-    two counts. Infinite where a rigid mode enters (no bound)."""
+      not move (both one-sided limits at φ̈'s jumps are members, as the searches take
+      both), and A is the free vibration after its phase (a = 0 for t > t_a): mode j
+      adds Re(((w·Φ)_j + (v·Φ)_j·λ_j)·Z_j(D + τ)), Ż = λZ, |λ| = ω, so a sinusoid-like
+      term of amplitude ρ_j ≤ rate_j/ω_j and curvature ≤ ω_j·rate_j (acceleration
+      rates); a member for every D in [D_a, D_b] where D_b + t_d + (b − a) ≤ t_end, i.e.
+      b − a ≤ ``room_s`` − b;
+    - t ≥ D_b + t_d, t fixed: both phases over, B(t − D) the free vibration after its
+      phase, the same with the braking rates.
+    A member's deviation from its chord is the sum of its modes', each at most
+    min(ω_j·rate_j·(t_B − a)·(b − t_B)/2, 2·rate_j/ω_j); so f, the largest magnitude of
+    the members, lies below its own chord plus that sum. Unlike `coast_time_curvature`
+    it needs no smoothness of B in D (φ̈'s jumps ride along with the braking phase), so
+    it holds for the torques; for a coordinate the smaller of the two counts."""
+
+    omega_rad_s: FloatArray
+    rates: FloatArray
+    room_s: FloatArray
+
+    def curvature(self) -> FloatArray:
+        """(n,) M: every member's curvature in t_B, max over the phases of Σ_j ω_j·rate_j."""
+        with np.errstate(invalid="ignore"):
+            per_mode = np.where(np.isinf(self.rates), np.inf, np.where(
+                self.rates > 0, self.rates * self.omega_rad_s[None], 0.0))
+        return np.max(np.sum(per_mode, axis=2), axis=0)
+
+    def top(self, case: NDArray[np.intp], f_a: FloatArray, f_b: FloatArray,
+            a: FloatArray, b: FloatArray) -> FloatArray:
+        """The most f can reach on each [a, b] (t_B) of ``case`` with f(a), f(b) there:
+        the chord with the slow modes' curvature (`chord_bend_top`) plus the fast modes'
+        2·rate_j/ω_j (ω_j·(b − a) > `FAST_MODE_TURN`); inf where the window has no room."""
+        width = b - a
+        omega = self.omega_rad_s[case]
+        rates = self.rates[:, case]
+        fast = omega * width[:, None] > FAST_MODE_TURN
+        with np.errstate(invalid="ignore", divide="ignore"):
+            bend = np.where(np.isinf(rates), np.inf,
+                            np.where(~fast & (rates > 0), rates * omega, 0.0))
+            amplitude = np.where(fast & (rates > 0), 2 * rates / omega, 0.0)
+        slow = np.max(np.sum(bend, axis=2), axis=0)
+        jump = np.max(np.sum(amplitude, axis=2), axis=0)
+        held = width <= self.room_s[case] - b
+        return np.where(held, chord_bend_top(f_a, f_b, width, slow) + jump, np.inf)
+
+    def take(self, rows: ArrayLike) -> FreeVibrationBound:
+        return FreeVibrationBound(self.omega_rad_s[rows], self.rates[:, rows],
+                                  self.room_s[rows])
+
+
+def coast_time_curvature_free(system, weights: ArrayLike,
+                              phase_moduli: tuple[ArrayLike, ArrayLike],
+                              room_s: ArrayLike, rate_weights: ArrayLike | None = None
+                              ) -> FreeVibrationBound:
+    """The `FreeVibrationBound` of f(t_B) = max_t |w·q + v·q̇ + c·φ̈| (``weights`` w,
+    ``rate_weights`` v, None: 0; c any) from ``phase_moduli`` (R_a, R_d) of
+    `phase_end_moduli` and ``room_s`` of `free_curvature_width`."""
     omega = system.natural_frequencies_rad_s
     zeta = system.damping_ratio
     w = np.broadcast_to(np.asarray(weights, dtype=float), (omega.shape[0], system.n_dof))
@@ -824,13 +875,10 @@ def coast_time_curvature_free(system, weights: ArrayLike,
         lam = -zeta * omega + 1j * omega * np.sqrt(1.0 - zeta**2)
         on_modes = on_modes + np.einsum("nj,njk->nk", v, system.modes) * lam
     size = np.abs(on_modes)
-    out = np.zeros(omega.shape[0])
-    for moduli in phase_moduli:
-        rates = np.asarray(moduli, dtype=float)
-        with np.errstate(invalid="ignore"):
-            per_mode = np.where(np.isinf(rates), np.inf, size * omega * rates)
-        out = np.maximum(out, np.sum(np.where(size > 0, per_mode, 0.0), axis=1))
-    return out
+    rates = np.stack([np.where(size > 0, size * np.asarray(m, dtype=float), 0.0)
+                      for m in phase_moduli])
+    return FreeVibrationBound(np.asarray(omega, dtype=float), rates,
+                              np.asarray(room_s, dtype=float))
 
 
 def free_curvature_width(window_s: ArrayLike, phase_lengths_s: tuple[ArrayLike, ArrayLike]
@@ -901,8 +949,7 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
                     high: FloatArray, periods: FloatArray, lipschitz: FloatArray,
                     listed_case: ArrayLike, listed_coast_time_s: ArrayLike,
                     listed_value: ArrayLike, curvature: FloatArray | None = None,
-                    free_curvature: FloatArray | None = None,
-                    free_width: FloatArray | None = None) -> ScreenedSearch:
+                    free: FreeVibrationBound | None = None) -> ScreenedSearch:
     """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
     parts of [low, high] where f could reach the best value found to within
     `TIE_TOLERANCE`, by a rigorous bound: every part left out provably stays below (1 −
@@ -914,20 +961,18 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     resolution (either may find a narrow branch the other's grid steps over), not bit
     for bit.
 
-    f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
-    (f(a) + f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) +
-    M·(b − a)²/8 with ``curvature`` M (`coast_time_curvature`; None: not used), and for
-    any f, f ≤ its chord plus M'·(t_B − a)·(b − t_B)/2 with ``free_curvature`` M'
-    (`coast_time_curvature_free`) where b − a ≤ ``free_width`` − b
-    (`free_curvature_width`); the smallest bound counts (the curvature ones by their
-    largest over [a, b], `chord_bend_top`). From the listed t_B (``listed_*``: case, t_B,
-    f there, already exact) and both ends, the intervals whose bound reaches (1 −
-    TIE_TOLERANCE)·best are halved (one exact evaluation per midpoint) down to
-    `SCREEN_STOP_STEPS` coarse steps of the search (``periods``/4, the fastest mode's);
-    those still open are merged into runs and searched, each as a case of its own. A
-    case's worst t_B is that of its best run (of runs within `TIE_TOLERANCE` of it, the
-    shortest t_B), or a screen point's where one is larger (only by the search's own
-    resolution). Every value is an exact peak at the t_B reported."""
+    f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤ (f(a) +
+    f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) + M·(b − a)²/8 with
+    ``curvature`` M (`coast_time_curvature`; None: not used), and for any f, f ≤ its chord plus
+    its modes' deviations with ``free`` (`FreeVibrationBound.top`, where the window has room);
+    the smallest bound counts (the curvature ones by their largest over [a, b],
+    `chord_bend_top`). From the listed t_B (``listed_*``: case, t_B, f there, already exact) and
+    both ends, the intervals whose bound reaches (1 − TIE_TOLERANCE)·best are halved (one exact
+    evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse steps of the search
+    (``periods``/4, the fastest mode's); those still open are merged into runs and searched,
+    each as a case of its own. A case's worst t_B is that of its best run (of runs within
+    `TIE_TOLERANCE` of it, the shortest t_B), or a screen point's where one is larger (only by
+    the search's own resolution). Every value is an exact peak at the t_B reported."""
     from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 
     n = low.size
@@ -949,8 +994,8 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     step_change = lipschitz * periods / 4
     if curvature is not None:
         step_change = np.minimum(step_change, curvature * (periods / 4) ** 2 / 8)
-    if free_curvature is not None:
-        step_change = np.minimum(step_change, free_curvature * (periods / 4) ** 2 / 8)
+    if free is not None:
+        step_change = np.minimum(step_change, free.curvature() * (periods / 4) ** 2 / 8)
     halved = ~(step_change > SCREEN_SLOPE_MAX * listed_best)
     while True:
         if new_case.size:
@@ -970,11 +1015,9 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         if curvature is not None:
             reach = np.minimum(reach, chord_bend_top(value[left], value[left + 1], width,
                                                      curvature[c]))
-        if free_curvature is not None:
-            held = width <= free_width[c] - coast[left + 1]
-            reach = np.minimum(reach, chord_bend_top(
-                value[left], value[left + 1], width, np.where(held, free_curvature[c],
-                                                              np.inf)))
+        if free is not None:
+            reach = np.minimum(reach, free.top(c, value[left], value[left + 1], coast[left],
+                                               coast[left + 1]))
         open_ = ~(reach < best[c] * (1 - TIE_TOLERANCE))  # NaN or inf: open
         split = open_ & (width > stop[c]) & halved[c]
         if not np.any(split):

@@ -134,12 +134,15 @@ def test_f_bends_no_more_than_the_curvature_bound(profile, zeta):
 @pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
 @pytest.mark.parametrize("zeta", [0.0, 0.05])
 def test_f_bends_no_more_than_the_free_vibration_bound(profile, zeta):
-    """At every point inside every interval [a, b] of a dense t_B grid (widths of 2 to 256
-    steps, up to 1.5 s) the window holds (`free_curvature_width`), f lies below its chord
-    plus M·(t_B − a)·(b − t_B)/2, M = `coast_time_curvature_free`: for x2, for a
-    combination with a direct term in φ̈ (the ring torque's form: φ̈ jumps with t_B) and
-    for one with rate weights on q̇ too; the bound is approached somewhere, and half of
-    it fails."""
+    """On every interval [a, b] of a dense t_B grid (widths of 2 to 256 steps, up to 1.5 s)
+    the window has room for (`free_curvature_width`), for x2, for a combination with a
+    direct term in φ̈ (the ring torque's form: φ̈ jumps with t_B) and for one with rate
+    weights on q̇ too (`FreeVibrationBound`, `coast_time_curvature_free`):
+    - at every point inside, f lies below its chord plus M·(t_B − a)·(b − t_B)/2 with the
+      members' curvature M (`FreeVibrationBound.curvature`), approached somewhere, and
+      half of M fails;
+    - everywhere on it f stays below `FreeVibrationBound.top` (the slow modes by their
+      curvature, the fast ones by their amplitude), approached somewhere."""
     rng, system, load, speed, accel, braking, jerk, window = _setting(11, profile, zeta)
     coast = np.linspace(LOW, HIGH, 2049)
     step = coast[1] - coast[0]
@@ -162,27 +165,40 @@ def test_f_bends_no_more_than_the_free_vibration_bound(profile, zeta):
               None),
              (combination_problem(system, load, cycles, weights, direct, window, rates),
               weights, rates))
-    nearest, broken = 0.0, False
+    nearest, nearest_top, broken = 0.0, 0.0, False
+    cases = np.arange(CASES)
     for problem, w, v in forms:
         f = problem(case, t_b)[1].reshape(CASES, -1)
-        bound = coast_time_curvature_free(system, w, moduli, v)
+        free = coast_time_curvature_free(system, w, moduli, room, v)
+        bound = free.curvature()
         assert np.all(np.isfinite(bound))
         for half in (1, 4, 16, 64, 128):
             width = 2 * half * step
-            a, b = f[:, :-2 * half], f[:, 2 * half:]
+            n_left = f.shape[1] - 2 * half
+            a, b = f[:, :n_left], f[:, 2 * half:]
             held = width <= room[:, None] - coast[None, 2 * half:]
+            assert np.any(held)
+            top = free.top(np.repeat(cases, n_left), a.ravel(), b.ravel(),
+                           np.tile(coast[:n_left], CASES),
+                           np.tile(coast[2 * half:], CASES)).reshape(CASES, n_left)
+            assert np.all(np.isinf(top[~held]))
+            highest = np.maximum(a, b)
             for k in range(1, 2 * half):
                 x = k * step
-                inner = f[:, k:f.shape[1] - 2 * half + k]
+                inner = f[:, k:n_left + k]
                 allowance = bound[:, None] * x * (width - x) / 2
                 chord = a + (b - a) * (x / width)
                 rise = np.where(held, inner - chord, -np.inf)
                 assert np.all(rise <= allowance * (1 + 1e-9) + 1e-12 * np.max(f))
                 nearest = max(nearest, float(np.max(rise / allowance)))
                 broken |= bool(np.any(rise > 0.5 * allowance + 1e-12 * np.max(f)))
-            assert np.any(held)
+                assert np.all(inner[held] <= top[held] * (1 + 1e-9) + 1e-12 * np.max(f))
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    share = (inner - highest) / (top - highest)
+                nearest_top = max(nearest_top, float(np.nanmax(np.where(held, share, 0.0))))
     assert nearest > 0.05  # not vacuous
-    assert broken  # half the bound would not hold
+    assert broken  # half the curvature would not hold
+    assert nearest_top > 0.05
 
 
 def test_chord_bend_top_is_the_largest_of_chord_and_parabola():
