@@ -1015,10 +1015,13 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         if curvature is not None:
             reach = np.minimum(reach, chord_bend_top(value[left], value[left + 1], width,
                                                      curvature[c]))
-        if free is not None:
-            reach = np.minimum(reach, free.top(c, value[left], value[left + 1], coast[left],
-                                               coast[left + 1]))
-        open_ = ~(reach < best[c] * (1 - TIE_TOLERANCE))  # NaN or inf: open
+        floor = best[c] * (1 - TIE_TOLERANCE)
+        if free is not None:  # where the cheaper bounds leave the interval open
+            k = np.flatnonzero(~(reach < floor))
+            reach[k] = np.minimum(reach[k], free.top(c[k], value[left[k]],
+                                                     value[left[k] + 1], coast[left[k]],
+                                                     coast[left[k] + 1]))
+        open_ = ~(reach < floor)  # NaN or inf: open
         split = open_ & (width > stop[c]) & halved[c]
         if not np.any(split):
             break
