@@ -293,6 +293,41 @@ def test_screened_search_finds_what_the_whole_range_gives(profile, zeta):
     np.testing.assert_allclose(screened.kept[0], reference.value, rtol=1e-9)
     np.testing.assert_allclose(screened.coast_time_s, reference.coast_time_s, atol=1e-4)
 
+    # the same with rate weights (the damped torque's form) and the free-vibration bound:
+    # less searched, the same answer
+    rates = system.damping_force_weights(weights) if zeta > 0 else None
+    rated = combination_problem(system, load, cycles, weights, direct, window, rates)
+    reference = combination_sweep(system, load, cycles, weights, direct, window,
+                                  [listed] * CASES, True, rates)
+
+    def evaluate_r(case, t_b):
+        found, value, _ = rated(case, t_b)
+        return value, (found.value,)
+
+    def runs_r(owner, a, b):
+        found = combination_sweep(system.take(owner), load[owner], cycles.take(owner),
+                                  weights[owner], direct[owner], window[owner],
+                                  [np.array([x, y]) for x, y in zip(a, b, strict=True)], True,
+                                  None if rates is None else rates[owner])
+        return found.coast_time_s, np.abs(found.value), (found.value,)
+
+    moduli = phase_end_moduli(system, load, profile, speed, accel, jerk, braking)
+    lipschitz = coast_time_lipschitz(system, load, weights, variation, rates,
+                                     np.maximum(*moduli))
+    at_listed = evaluate_r(listed_case, listed_coast)[0]
+    plain = screened_search(evaluate_r, runs_r, low, high, periods, lipschitz, listed_case,
+                            listed_coast, at_listed)
+    free = coast_time_curvature_free(
+        system, weights, moduli,
+        free_curvature_width(window, phase_lengths(profile, speed, accel, jerk, braking)),
+        rates)
+    bent = screened_search(evaluate_r, runs_r, low, high, periods, lipschitz, listed_case,
+                           listed_coast, at_listed, None, free)
+    assert np.sum(bent.searched_fraction) < np.sum(plain.searched_fraction)
+    for found in (plain, bent):
+        np.testing.assert_allclose(found.kept[0], reference.value, rtol=1e-9)
+        np.testing.assert_allclose(found.coast_time_s, reference.coast_time_s, atol=1e-4)
+
 
 def test_the_screen_refuses_a_window_that_ends_during_braking():
     """The Lipschitz bound rests on the braking response having settled at the window's
