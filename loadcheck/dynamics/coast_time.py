@@ -266,7 +266,7 @@ def largest_over_coast_time(
             x, value_x, slope_x, kept_x = _illinois(
                 counted, at, points.coast[bracket], points.coast[bracket + 1],
                 points.slope[bracket], points.slope[bracket + 1], points.value[bracket],
-                points.value[bracket + 1], tolerance_s)
+                points.value[bracket + 1], tolerance_s, periods[at])
         if kinked.size:
             middle = 0.5 * (points.coast[kinked] + points.coast[kinked + 1])
             value_k, slope_k, kept_k = counted(points.case[kinked], middle)
@@ -315,9 +315,11 @@ def compiled_constants(tolerance_s: float) -> tuple[np.ndarray, np.ndarray]:
     """The constants of this search as the compiled loop takes them
     (`loadcheck.dynamics.coast_time_compiled`), handed in per call so that an edit here
     needs no recompile: the float settings (`PROMISING`, `KINK`, `KINK_WIDTH`, the
-    tolerance on t_B, `KNOT_TOLERANCE`) and the integer limits (`GRID_MAX`, `LEVELS`,
-    `KINK_ROUNDS`, `ITERATIONS`, `COARSE_PER_PERIOD`, `GRID_PER_PERIOD`)."""
-    settings = np.array([PROMISING, KINK, KINK_WIDTH, tolerance_s, KNOT_TOLERANCE])
+    tolerance on t_B, `KNOT_TOLERANCE`, `KINK_VALUE_TOLERANCE`, `BEST_ROUNDING`) and the
+    integer limits (`GRID_MAX`, `LEVELS`, `KINK_ROUNDS`, `ITERATIONS`, `COARSE_PER_PERIOD`,
+    `GRID_PER_PERIOD`)."""
+    settings = np.array([PROMISING, KINK, KINK_WIDTH, tolerance_s, KNOT_TOLERANCE,
+                         KINK_VALUE_TOLERANCE, BEST_ROUNDING])
     limits = np.array([GRID_MAX, LEVELS, KINK_ROUNDS, ITERATIONS, COARSE_PER_PERIOD,
                        GRID_PER_PERIOD], dtype=np.int64)
     return settings, limits
@@ -402,19 +404,34 @@ def _reach(points: _Points, left: np.ndarray) -> FloatArray:
 
 def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatArray,
               g_lo: FloatArray, g_hi: FloatArray, f_lo: FloatArray, f_hi: FloatArray,
-              tolerance_s: float
+              tolerance_s: float, periods: FloatArray
               ) -> tuple[FloatArray, FloatArray, FloatArray, tuple[np.ndarray, ...]]:
-    """The zero of f' in each bracket lo < hi (f' ≥ 0 at lo, ≤ 0 at hi, not both 0): the
-    maximum of the cubic through f and f' at both ends (Hermite) while that is well
-    conditioned and the last step did not keep the same end again, else the Illinois
-    variant of regula falsi on f', a bisection where an end's slope is 0. A bracket is
-    settled at ``tolerance_s`` (or 1e-12 relative width) on its width, or once the next
-    step from a sloped bracket would move less (both steps converge superlinearly).
-    Returns the last point of each (t_B, f, f', the kept rows)."""
+    """The maximum of f in each bracket lo < hi (f' ≥ 0 at lo, ≤ 0 at hi, not both 0).
+
+    A smooth crest: the maximum of the cubic through f and f' at both ends (Hermite)
+    while that is well conditioned and the last step did not keep the same end again,
+    else the Illinois variant of regula falsi on f', a bisection where an end's slope is
+    0; settled at ``tolerance_s`` (or 1e-12 relative width) on its width, or once the
+    next step from a sloped bracket would move less (both steps converge superlinearly
+    there). Returns the last point.
+
+    A kink (`_Bracket.kinked`, and once found kept: f off the trapezoid of the end slopes,
+    the search's own kink test, with ``periods`` the fastest mode's per bracket): f is one
+    branch on one side and another on the other, e.g. where the crest of a combination
+    reaches the window's end, and f' jumps where they meet. Regula falsi on f' creeps
+    towards the jump in steps far shorter than the distance left, so a short step proves
+    nothing there. The step is where the tangents at the ends meet (where two straight
+    branches cross), or regula falsi with the stale end's slope halved (steps that
+    double) where one end has moved twice. Settled once the bracket is within
+    ``tolerance_s`` and the slower end's slope times its width (the most f can still gain
+    on a concave branch) is within `KINK_VALUE_TOLERANCE` of the better end's f, or at
+    1e-12 relative width. Returns the best point evaluated.
+    """
     state = _Bracket(lo.copy(), hi.copy(), g_lo.copy(), g_hi.copy(), g_lo.copy(),
-                     g_hi.copy(), f_lo.copy(), f_hi.copy(), np.zeros(case.size, dtype=int))
+                     g_hi.copy(), f_lo.copy(), f_hi.copy(), np.zeros(case.size, dtype=int),
+                     periods)
     x = lo.copy()
-    value_x = np.zeros(case.size)
+    value_x = np.full(case.size, -np.inf)
     slope_x = np.zeros(case.size)
     kept_x: tuple[np.ndarray, ...] | None = None
     active = np.arange(case.size)
@@ -426,18 +443,36 @@ def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatA
         if kept_x is None:
             kept_x = tuple(np.zeros((case.size, *part.shape[1:]), dtype=part.dtype)
                            for part in k)
+        # the last point, or where the bracket had a kink the best one (the last of those
+        # equal to rounding: on a flat top the latest is the nearest)
+        take = ~state.kink[active] | (v >= value_x[active] * (1 - BEST_ROUNDING))
+        rows = active[take]
         for target, part in zip(kept_x, k, strict=True):
-            target[active] = part
-        x[active], value_x[active], slope_x[active] = trial, v, g
+            target[rows] = part[take]
+        x[rows], value_x[rows], slope_x[rows] = trial[take], v[take], g[take]
         state.update(active, trial, v, g)
-        trial = state.next_trial(active)
-        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(x[active])))
-        done = (state.hi[active] - state.lo[active] <= settled) | (
-            (np.abs(trial - x[active]) <= settled) & (state.g_lo[active] != 0)
-            & (state.g_hi[active] != 0))
+        latest, trial = trial, state.next_trial(active)
+        settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(latest)))
+        smooth_done = ((np.abs(trial - latest) <= settled) & (state.g_lo[active] != 0)
+                       & (state.g_hi[active] != 0))
+        width = state.hi[active] - state.lo[active]
+        slower = np.minimum(np.abs(state.true_lo[active]), np.abs(state.true_hi[active]))
+        better = np.maximum(state.f_lo[active], state.f_hi[active])
+        kink_done = (((slower * width <= KINK_VALUE_TOLERANCE * better) & (width <= settled))
+                     | (width <= 1e-12 * (1 + np.abs(latest))))
+        done = np.where(state.kink[active], kink_done, (width <= settled) | smooth_done)
         active, trial = active[~done], trial[~done]
     assert kept_x is not None
     return x, value_x, slope_x, kept_x
+
+
+BEST_ROUNDING = 1e-13
+"""Values of a kinked bracket this close (relative) count as equal: the later is kept."""
+
+KINK_VALUE_TOLERANCE = 1e-12
+"""A kinked bracket is settled once f can gain at most this fraction of the better end's
+value in it: the slower end's slope times the width (the tangent bounds a concave branch,
+and the kink lies inside)."""
 
 
 @dataclass
@@ -454,7 +489,36 @@ class _Bracket:
     f_lo: FloatArray
     f_hi: FloatArray
     side: np.ndarray
+    periods: FloatArray
     repeated: np.ndarray | None = None
+    kink: np.ndarray = None  # type: ignore[assignment]  # set in __post_init__
+
+    def __post_init__(self) -> None:
+        # a bracket once kinked stays so (as it narrows, a kink can pass both tests)
+        self.kink = self.kinked(np.arange(self.lo.size))
+
+    def kinked(self, active: np.ndarray) -> np.ndarray:
+        """Brackets with both ends sloped whose change of f is off the trapezoid of their
+        true end slopes by more than one smooth branch allows (`KINK`, the test of
+        `largest_over_coast_time`; exact on a parabola)."""
+        g_a, g_b = self.true_lo[active], self.true_hi[active]
+        small = np.minimum(np.abs(g_a), np.abs(g_b))
+        large = np.maximum(np.abs(g_a), np.abs(g_b))
+        width = self.hi[active] - self.lo[active]
+        f_a, f_b = self.f_lo[active], self.f_hi[active]
+        phase = 2 * np.pi * width / self.periods[active]
+        off = np.abs(f_b - f_a - 0.5 * (g_a + g_b) * width) > (
+            (KINK + phase**2 / 6) * 0.5 * (small + large) * width
+            + 1e-12 * np.maximum(f_a, f_b))
+        return (small > 0) & off
+
+    def meeting(self, active: np.ndarray) -> FloatArray:
+        """Where the tangents at the true ends meet (inside the bracket; else its middle)."""
+        a, b = self.lo[active], self.hi[active]
+        ga, gb = self.true_lo[active], self.true_hi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            meet = (self.f_hi[active] - self.f_lo[active] + ga * a - gb * b) / (ga - gb)
+        return np.where((meet > a) & (meet < b), meet, 0.5 * (a + b))
 
     def next_trial(self, active: np.ndarray) -> FloatArray:
         a, b, ga, gb = self.lo[active], self.hi[active], self.g_lo[active], self.g_hi[active]
@@ -465,7 +529,10 @@ class _Bracket:
                              self.true_lo[active], self.true_hi[active])
         repeated = (np.zeros(active.size, dtype=bool) if self.repeated is None
                     else self.repeated[active])
-        return np.where(np.isfinite(cubic) & ~repeated, cubic, secant)
+        smooth = np.where(np.isfinite(cubic) & ~repeated, cubic, secant)
+        # a kink: the tangents' meeting point, unless one end has moved twice (then regula
+        # falsi with that slope halved: steps that double, towards the other end)
+        return np.where(self.kink[active] & ~repeated, self.meeting(active), smooth)
 
     def update(self, active: np.ndarray, trial: FloatArray, v: FloatArray,
                g: FloatArray) -> None:
@@ -490,6 +557,7 @@ class _Bracket:
         self.f_lo[active] = np.where(to_left, v, self.f_lo[active])
         self.f_hi[active] = np.where(to_left, self.f_hi[active], v)
         self.side[active] = np.where(flat, 0, keep_side)
+        self.kink[active] |= self.kinked(active)
 
 
 Evaluate = Callable[[np.ndarray, np.ndarray], tuple[Peak, FloatArray, FloatArray]]

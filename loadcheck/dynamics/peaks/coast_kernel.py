@@ -38,7 +38,8 @@ jit = numba.njit(cache=True, fastmath=False, nogil=True)
 
 # the t_B search's constants, as `coast_time` holds them (handed in: `search_batch`)
 (GRID_MAX, LEVELS, KINK_ROUNDS, ITERATIONS, COARSE, FINE) = range(6)
-(PROMISING, KINK, KINK_WIDTH, TOLERANCE, KNOT_TOLERANCE) = range(5)
+(PROMISING, KINK, KINK_WIDTH, TOLERANCE, KNOT_TOLERANCE, KINK_VALUE_TOLERANCE,
+ BEST_ROUNDING) = range(7)
 
 # a record's scalars, then its arrays (offsets: `_offsets`)
 SPEED, ACCELERATION, WINDOW, EXCITATION_WEIGHT = range(4)
@@ -427,8 +428,32 @@ def _hermite_top(a, b, f_a, f_b, g_a, g_b):
 
 
 @jit
-def _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated):
+def _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period, kink):
+    """`coast_time._Bracket.kinked` of one bracket."""
+    small = min(abs(true_lo), abs(true_hi))
+    large = max(abs(true_lo), abs(true_hi))
+    width = hi - lo
+    phase = 2 * math.pi * width / period
+    off = abs(f_hi - f_lo - 0.5 * (true_lo + true_hi) * width) > (
+        (kink + phase * phase / 6) * 0.5 * (small + large) * width
+        + 1e-12 * max(f_lo, f_hi))
+    return small > 0 and off
+
+
+@jit
+def _meeting(lo, hi, true_lo, true_hi, f_lo, f_hi):
+    """`coast_time._Bracket.meeting` of one bracket."""
+    meet = (f_hi - f_lo + true_lo * lo - true_hi * hi) / (true_lo - true_hi)
+    if meet > lo and meet < hi:
+        return meet
+    return 0.5 * (lo + hi)
+
+
+@jit
+def _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated, kinked):
     """`coast_time._Bracket.next_trial` of one bracket."""
+    if kinked and not repeated:
+        return _meeting(lo, hi, true_lo, true_hi, f_lo, f_hi)
     difference = g_hi - g_lo
     secant = (lo * g_hi - hi * g_lo) / difference if difference != 0 else math.nan
     if not (secant > lo and secant < hi):
@@ -502,6 +527,8 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
     promising, kink, kink_width, tolerance = (
         settings[PROMISING], settings[KINK], settings[KINK_WIDTH], settings[TOLERANCE])
     knot_tolerance = settings[KNOT_TOLERANCE]
+    kink_value_tolerance = settings[KINK_VALUE_TOLERANCE]
+    best_rounding = settings[BEST_ROUNDING]
     evaluations = 0
     span = high - low
     per_grid = span / (period / coarse)  # clipped before the ceiling (no int overflow)
@@ -612,20 +639,27 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
             f_hi = pts[i + 1, P_VALUE]
             side = 0
             repeated = False
+            kinked = _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period, kink)
             x = lo
-            value = 0.0
-            slope = 0.0
-            signed = 0.0
-            time = 0.0
-            segment = -1
-            tau = 0.0
-            trial = _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated)
+            x_value = -math.inf
+            x_slope = 0.0
+            x_signed = 0.0
+            x_time = 0.0
+            x_segment = -1
+            x_tau = 0.0
+            trial = _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated,
+                                kinked)
             for _ in range(iterations):
                 f, value, slope, signed, time, segment, tau = _evaluated(
                     f, iw, rec, off, n_modes, n_dof, k_a, k_d, trial, combination,
                     undamped, dof, knot_tolerance, tally)
                 evaluations += 1
-                x = trial
+                # the last point, or where the bracket had a kink the best one (the last
+                # of those equal to rounding)
+                if not kinked or value >= x_value * (1 - best_rounding):
+                    x, x_value, x_slope, x_signed = trial, value, slope, signed
+                    x_time, x_segment, x_tau = time, segment, tau
+                latest = trial
                 # `_Bracket.update`
                 ga = g_lo
                 gb = g_hi
@@ -647,13 +681,22 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
                     true_hi = slope
                     f_hi = value
                 side = 0 if flat else keep_side
+                kinked = kinked or _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period,
+                                           kink)
                 trial = _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi,
-                                    repeated)
-                settled = max(tolerance, 1e-12 * (1 + abs(x)))
-                if hi - lo <= settled or (abs(trial - x) <= settled and g_lo != 0
+                                    repeated, kinked)
+                settled = max(tolerance, 1e-12 * (1 + abs(latest)))
+                width = hi - lo
+                if kinked:
+                    slower = min(abs(true_lo), abs(true_hi))
+                    if ((slower * width <= kink_value_tolerance * max(f_lo, f_hi)
+                         and width <= settled) or width <= 1e-12 * (1 + abs(latest))):
+                        break
+                elif width <= settled or (abs(trial - latest) <= settled and g_lo != 0
                                           and g_hi != 0):
                     break
-            _put(new, n_kinked + k, x, value, slope, signed, time, segment, tau, 1.0)
+            _put(new, n_kinked + k, x, x_value, x_slope, x_signed, x_time, x_segment, x_tau,
+                 1.0)
         pts, n = _insert(pts, n, new, after, n_new)
         if n < 0:
             return f, pts, -1, evaluations

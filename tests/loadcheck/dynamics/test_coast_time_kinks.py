@@ -1,0 +1,77 @@
+"""The t_B search at a kink of f(t_B): a crest that ends where two branches meet (f' jumps
+there), as where a drive torque's crest reaches the window's end during braking.
+
+Regula falsi on a jumping f' creeps towards the jump in steps far shorter than the distance
+left; a stop on the step length then settled such brackets up to 1e-6 low (found by an
+independent review). These tests check the found maximum against the neighbourhood of
+the t_B found, not against the search's own steps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from loadcheck.dynamics.coast_time import largest_over_coast_time
+from loadcheck.dynamics.combination import SlewingCycles, combination_problem, combination_sweep
+from loadcheck.dynamics.solver import SOLVER_ENV
+from loadcheck.dynamics.vibration_model import STRUCTURE
+
+from .conftest import random_vibration_model
+from .test_coast_time import _random_cranes
+
+
+@pytest.mark.parametrize(("rise", "fall", "kink"), [
+    (0.01, -500.0, 5.0004), (2.0, -3.0, 7.3), (400.0, -0.5, 2.00017)])
+def test_a_crest_at_a_kink_is_found_to_the_value_tolerance(rise, fall, kink):
+    """f = 1 + rise·(t_B − kink) left of the kink, 1 + fall·(t_B − kink) right of it
+    (exact slopes, two straight branches): the maximum 1 at the kink, found within 1e-12
+    and 1e-9 s, whatever the ratio of the slopes."""
+    def evaluate(case, coast):
+        slope = np.where(coast <= kink, rise, fall)
+        value = 1 + slope * (coast - kink)
+        return value, slope, (coast.copy(),)
+
+    top = largest_over_coast_time(evaluate, np.zeros(1), np.full(1, 10.0), np.full(1, 1.0))
+    assert top.value[0] == pytest.approx(1.0, rel=1e-12)
+    assert abs(top.coast_time_s[0] - kink) <= 1e-9
+    assert top.kept[0][0] == top.coast_time_s[0]
+
+
+def _window_ends_in_braking(n: int, seed: int):
+    """Random two-mass drive-torque cases, damped (ζ = 0.3), jerk-limited, braking five
+    times faster than accelerating, in a window (18 s) that ends during the braking of
+    the longest coasts: the crests of the torque reach the window's end as t_B grows."""
+    rng = np.random.default_rng(seed)
+    get, p, system = _random_cranes(random_vibration_model, rng, n, 0.3)
+    speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
+    deceleration = 5.0 * acceleration
+    jerk = np.minimum(get("jerk_time_s"), 0.5 * speed / deceleration)
+    radius = get("radius_m")
+    m2, k2 = p.structure_mass_kg, p.structure_stiffness_n_per_m
+    direct = m2 * radius**2 * (rng.uniform(1.2, 6.0, n) - 1) + rng.uniform(1e5, 2e6, n)
+    weights = np.zeros((n, 2))
+    weights[:, STRUCTURE] = -radius * k2
+    cycles = SlewingCycles("jerk_limited", speed, acceleration, jerk, deceleration)
+    rates = system.damping_force_weights(weights)
+    return system, p.load_vector(radius), cycles, weights, direct, rates
+
+
+@pytest.mark.parametrize("path", ["numpy", "compiled"])
+def test_no_t_b_near_the_worst_found_gives_a_larger_torque(path, monkeypatch):
+    """Around each case's worst t_B (±1e-9 … ±1e-2 s, both sides, within the range) no
+    exact evaluation exceeds the value found by more than 1e-10: the search does not stop
+    short of a crest at a kink (the old stop left 17 % of these cases up to 1.1e-6 low)."""
+    n, window, low, high = 300, 18.0, 0.0, 20.0
+    system, load, cycles, weights, direct, rates = _window_ends_in_braking(n, 105)
+    monkeypatch.setenv(SOLVER_ENV, path)
+    found = combination_sweep(system, load, cycles, weights, direct, window,
+                              [np.array([low, high])] * n, True, rates)
+    monkeypatch.setenv(SOLVER_ENV, "numpy")
+    evaluate = combination_problem(system, load, cycles, weights, direct,
+                                   np.full(n, window), rates)
+    shifts = np.concatenate([-np.logspace(-9, -2, 29), np.logspace(-9, -2, 29)])
+    case = np.repeat(np.arange(n), shifts.size)
+    coast = np.clip(found.coast_time_s[case] + np.tile(shifts, n), low, high)
+    _, nearby, _ = evaluate(case, coast)
+    gain = nearby.reshape(n, shifts.size).max(axis=1) / np.abs(found.value) - 1
+    assert gain.max() <= 1e-10, (np.argmax(gain), gain.max())
