@@ -38,9 +38,12 @@ t_B reported. It stops where the answer is known:
    the caller's absolute tolerance on t_B (`COAST_TIME_TOLERANCE_S` here), once the
    bracket is that narrow or the next step would move less. An interval whose change of
    f is far off the trapezoid of its end slopes (`KINK`) holds a kink, a second branch
-   that can carry a maximum of its own (two crests within one bracket: the refinement
-   finds one), and is halved while the tangent at either end could reach near the best.
-   The rounds end when no bracket or kinked interval is left (`KINK_ROUNDS` at most).
+   that can carry a maximum of its own, and is halved while the tangent at either end
+   could reach near the best, a bracket among them (two crests either side of a trough
+   would leave one unrefined) until it is narrow (`KINK_WIDTH`) or the last round; a
+   crest at a kink is refined by the tangents at its ends and settled on its value
+   (`_illinois`). The rounds end when no bracket or kinked interval is left
+   (`KINK_ROUNDS` at most).
 4. Of values within `TIE_TOLERANCE` of the largest, the shortest t_B's crest (the best
    point within a quarter period after it: its refined maximum).
 
@@ -248,7 +251,6 @@ def largest_over_coast_time(
         settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(points.coast[left])))
         open_ = (width > settled) & ~points.root[left] & ~points.root[left + 1]
         sign_change = ((g_a > 0) & (g_b <= 0)) | ((g_a >= 0) & (g_b < 0))
-        bracket = left[open_ & sign_change & (_bound(points, left) >= points.near_best(left))]
         # a smooth branch changes by the trapezoid of its slopes (to (ω·width)²/12 of
         # it within a quarter period of a crest); f off that by far holds a kink
         trapezoid = 0.5 * (g_a + g_b) * width
@@ -256,9 +258,14 @@ def largest_over_coast_time(
         off = np.abs(v_b - v_a - trapezoid) > (
             (KINK + phase**2 / 6) * 0.5 * (np.abs(g_a) + np.abs(g_b)) * width
             + 1e-12 * np.maximum(v_a, v_b))
-        kinked = left[(width > np.maximum(settled, KINK_WIDTH * finest[c])) & off
-                      & ~np.isin(left, bracket) & (_reach(points, left)
-                                                   >= points.near_best(left))]
+        wide = width > np.maximum(settled, KINK_WIDTH * finest[c])
+        # a kinked bracket can hold two crests (either side of a trough's kink): halved
+        # like a kinked interval while wide, refined when narrow or in the last round
+        split = off & wide & (_round < KINK_ROUNDS - 1)
+        bracket = left[open_ & sign_change & ~split
+                       & (_bound(points, left) >= points.near_best(left))]
+        kinked = left[wide & off & ~np.isin(left, bracket)
+                      & (_reach(points, left) >= points.near_best(left))]
         if bracket.size == 0 and kinked.size == 0:
             break
         if bracket.size:

@@ -599,17 +599,19 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
             settled = max(tolerance, 1e-12 * (1 + abs(pts[i, P_COAST])))
             open_ = width > settled and pts[i, P_ROOT] == 0 and pts[i + 1, P_ROOT] == 0
             sign_change = (g_a > 0 and g_b <= 0) or (g_a >= 0 and g_b < 0)
-            if open_ and sign_change and _bound(pts, i) >= near_best:
-                brackets[n_brackets] = i
-                n_brackets += 1
-                continue
             trapezoid = 0.5 * (g_a + g_b) * width
             phase = 2 * math.pi * width / period
             off_by = abs(v_b - v_a - trapezoid) > (
                 (kink + phase * phase / 6) * 0.5 * (abs(g_a) + abs(g_b)) * width
                 + 1e-12 * max(v_a, v_b))
-            if (width > max(settled, kink_width * finest) and off_by
-                    and _reach(pts, i) >= near_best):
+            wide = width > max(settled, kink_width * finest)
+            # a kinked bracket, while wide and not in the last round: halved
+            split = off_by and wide and _round < kink_rounds - 1
+            if open_ and sign_change and not split and _bound(pts, i) >= near_best:
+                brackets[n_brackets] = i
+                n_brackets += 1
+                continue
+            if wide and off_by and _reach(pts, i) >= near_best:
                 kinked[n_kinked] = i
                 n_kinked += 1
         if n_brackets == 0 and n_kinked == 0:

@@ -75,3 +75,29 @@ def test_no_t_b_near_the_worst_found_gives_a_larger_torque(path, monkeypatch):
     _, nearby, _ = evaluate(case, coast)
     gain = nearby.reshape(n, shifts.size).max(axis=1) / np.abs(found.value) - 1
     assert gain.max() <= 1e-10, (np.argmax(gain), gain.max())
+
+
+@pytest.mark.parametrize(("left", "right", "left_top", "right_top", "period"), [
+    (0.20, 0.36, 1.0, 1.0005, 2.0), (0.26, 0.36, 1.0005, 1.0, 1.0),
+    (0.30, 0.42, 1.005, 1.0, 4.0), (0.26, 0.42, 1.0, 1.0, 2.0)])
+def test_of_two_crests_in_one_bracket_the_higher_is_found(left, right, left_top, right_top,
+                                                          period):
+    """f the larger of two parabolas (crests at ``left`` and ``right``, a trough's kink
+    between them), both within one bracket of the first grid (the fastest mode's
+    ``period``): the kinked bracket is halved until each crest has its own, so the higher
+    one is found whichever side it is on (refined as one bracket, the tangents' step
+    settles on either; of equal ones the earlier)."""
+    curvature = 50.0
+
+    def evaluate(case, coast):
+        a = left_top - curvature * (coast - left) ** 2
+        b = right_top - curvature * (coast - right) ** 2
+        on_left = a >= b
+        value = np.where(on_left, a, b)
+        slope = -2 * curvature * (coast - np.where(on_left, left, right))
+        return value, slope, (coast.copy(),)
+
+    top = largest_over_coast_time(evaluate, np.zeros(1), np.full(1, 1.0), np.full(1, period))
+    crest = left if left_top >= right_top else right
+    assert top.value[0] == pytest.approx(max(left_top, right_top), rel=1e-12)
+    assert abs(top.coast_time_s[0] - crest) <= 1e-6
