@@ -640,8 +640,8 @@ SCREEN_STOP_STEPS = 1.0
 """The screen halves an interval of t_B while it is wider than this many steps of the
 continuous search's coarse grid (a quarter period of the fastest coupled mode,
 `loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`). Measured on 300 8-mode cases of
-tests/benchmarks/bench_nmode.py (peak searches per case): 0.25 / 0.5 / 1 / 2 / 4 give
-262 / 257 / 264 / 277 / 307."""
+tests/benchmarks/bench_nmode.py (peak searches per case): 0.5 / 1 / 2 give 247 / 254 /
+267 (0.25 and 4 gave 262 and 307 before `FreeVibrationBound`); 0.5 costs more rounds."""
 
 
 SCREEN_SLOPE_MAX = 0.15
