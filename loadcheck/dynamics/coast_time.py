@@ -145,16 +145,20 @@ def worst_coast_time(
     t_end: ArrayLike,
     tolerance_s: float = COAST_TIME_TOLERANCE_S,
     deceleration_rad_s2: ArrayLike | None = None,
+    cycles: CycleTables | None = None,
 ) -> CoastTimeSearch:
     """t_B in [min, max] with the largest max_t |q_dof(t)| over [0, t_end], per case.
 
     Arrays have shape (n_cases,) or broadcast to it; ``system`` has one system per case
     (or one for all). ``t_end`` is fixed per case, the same for every t_B. A bracket of
     t_B is settled at ``tolerance_s`` (absolute) or at 1e-12 relative width, whichever
-    is wider (0: the relative width alone).
+    is wider (0: the relative width alone). ``cycles``: the cases' `cycle_tables` where
+    the caller has built them already (of the same system, load and drive arrays, one
+    row per case), else built here.
     """
     parts = _problem(system, load, profile, speed_rad_s, acceleration_rad_s2, jerk_time_s,
-                     coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2)
+                     coast_time_min_s, coast_time_max_s, dof, t_end, deceleration_rad_s2,
+                     cycles)
     low, high, periods, problem = parts.low, parts.high, parts.periods, parts.evaluate
     if parts.cycles.usable and solver.choose(first_grid_size(low, high, periods)) == "compiled":
         from loadcheck.dynamics.coast_time_compiled import compiled_top
@@ -550,6 +554,7 @@ def _problem(
     dof: int,
     t_end: ArrayLike,
     deceleration_rad_s2: ArrayLike | None = None,
+    cycles: CycleTables | None = None,
 ) -> _Problem:
     speed, acceleration, low, high, window = (
         np.atleast_1d(np.asarray(a, dtype=float))
@@ -572,7 +577,10 @@ def _problem(
 
     # u_a and u_d, the responses to the acceleration and the braking phase alone, once
     # per case: each row's table by superposition (`CycleTables`)
-    cycles = cycle_tables(system, b, profile, speed, acceleration, braking, jerk)
+    if cycles is None:
+        cycles = cycle_tables(system, b, profile, speed, acceleration, braking, jerk)
+    elif cycles.accelerating.n_cases != n_cases:
+        raise ValueError(f"{cycles.accelerating.n_cases} cycle tables for {n_cases} cases")
     braking_response = cycles.u_d
     source = np.arange(n_cases) if system.source is None else system.source
 

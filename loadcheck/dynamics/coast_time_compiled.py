@@ -73,6 +73,11 @@ evaluations of the peak search (0.3–1 ms), so the threads' start per call (wel
 millisecond) is paid many times over; the engine's chunks hold some 500–1,000 cases a
 profile."""
 
+PARALLEL_FROM_ROWS = 1024
+"""Rows (`compiled_rows`) from this many are split over the threads: a row is one peak
+search, some 2–3 µs, so a thousand rows pay the threads' start (tens of µs) many times
+over; the listed t_B of an engine chunk are some 10,000 rows."""
+
 
 def records(cycles, weights: FloatArray, rate_weights: FloatArray | None,
             modal_weights: FloatArray, modal_rate_weights: FloatArray | None,
@@ -181,11 +186,14 @@ def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast:
     packed = records(cycles, unit, None, u_a.modes[dof], None, np.zeros(n), window)
     out = np.zeros((case.size, 4 + 2 * n_dof))
     settings, _limits = constants
-    kernel.evaluate_rows(packed, n_modes, n_dof, cycles.accelerating.n_knots,
-                         cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped),
-                         int(dof), np.ascontiguousarray(case, dtype=np.int64),
-                         np.ascontiguousarray(coast, dtype=float), settings, out,
-                         compiled._TALLY)
+    arguments = (packed, n_modes, n_dof, cycles.accelerating.n_knots,
+                 cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped), int(dof),
+                 np.ascontiguousarray(case, dtype=np.int64),
+                 np.ascontiguousarray(coast, dtype=float), settings)
+    if case.size >= PARALLEL_FROM_ROWS and (threads := _threads()) > 1:
+        kernel.evaluate_rows_parallel(*arguments, 8 * threads, out, compiled._TALLY)
+    else:
+        kernel.evaluate_rows(*arguments, out, compiled._TALLY)
     solver.record("compiled", int(case.size))
     return (out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4:4 + n_dof],
             out[:, 4 + n_dof:])

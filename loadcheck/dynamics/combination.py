@@ -57,6 +57,7 @@ from loadcheck.dynamics import solver
 from loadcheck.dynamics.closed_form import ModalSegments, modal_segments
 from loadcheck.dynamics.coast_time import (
     KNOT_TOLERANCE,
+    CycleTables,
     compiled_constants,
     cycle_tables,
     earliest_top_rows,
@@ -191,13 +192,14 @@ class SlewingCycles:
 def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycles,
                       weights: ArrayLike, excitation_weight: ArrayLike, t_end: ArrayLike,
                       listed_coast_times_s: Sequence[ArrayLike],
-                      continuous: ArrayLike, rate_weights: ArrayLike | None = None
-                      ) -> CombinationSweep:
+                      continuous: ArrayLike, rate_weights: ArrayLike | None = None,
+                      tables: CycleTables | None = None) -> CombinationSweep:
     """The largest |w·q(t) + v·q̇(t) + c·φ̈(t)| over [0, t_end] and over the coast times,
     per case: every listed t_B of the case, and where ``continuous`` is True also the
     range between its smallest and largest listed t_B (module docstring). ``system`` one
     per case (or one for all); ``load``, ``weights`` w, ``rate_weights`` v (None: 0)
-    (n, n_dof); arrays (n,)."""
+    (n, n_dof); arrays (n,). ``tables``: the cases' `cycle_tables` (of ``system``,
+    ``load`` and ``cycles``) where the caller has built them, else built here as needed."""
     n = cycles.speed_rad_s.size
     if system.n_cases == 1 and n > 1:
         system = system.take(np.zeros(n, dtype=np.intp))
@@ -227,16 +229,18 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
             found.value[row], coast[row], found.t_max[row])
 
     wanted = np.flatnonzero(searched & (high > low))
+    every = wanted.size == n  # the caller's tables are these cases' (else built anew)
     if wanted.size and _compiled_sweep(system.take(wanted), b[wanted], cycles.take(wanted),
                                        w[wanted], c[wanted], window[wanted],
                                        [listed[i] for i in wanted], low[wanted],
                                        high[wanted], (value, coast_out, time_out, wanted),
-                                       v[wanted] if rated else None):
+                                       v[wanted] if rated else None,
+                                       tables if every else None):
         wanted = wanted[:0]
     if wanted.size:
         problem = combination_problem(system.take(wanted), b[wanted], cycles.take(wanted),
                                       w[wanted], c[wanted], window[wanted],
-                                      v[wanted] if rated else None)
+                                      v[wanted] if rated else None, tables if every else None)
 
         def evaluate(local: np.ndarray, coast: FloatArray
                      ) -> tuple[FloatArray, FloatArray, tuple[np.ndarray, ...]]:
@@ -258,19 +262,18 @@ def _compiled_sweep(system: ModalSystem, load: FloatArray, cycles: SlewingCycles
                     weights: FloatArray, excitation_weight: FloatArray, t_end: FloatArray,
                     listed: list[FloatArray], low: FloatArray, high: FloatArray,
                     into: tuple[FloatArray, FloatArray, FloatArray, np.ndarray],
-                    rate_weights: FloatArray | None) -> bool:
+                    rate_weights: FloatArray | None, tables: CycleTables | None = None
+                    ) -> bool:
     """The continuous search of `combination_sweep` in one compiled loop
     (`coast_time_compiled`) where the solver takes the compiled path and the rows'
     tables superpose (`CycleTables.usable`): the results into ``into`` (value, t_B, t*
-    and the cases' rows there); False where it does not run (the numpy driver then)."""
+    and the cases' rows there); False where it does not run (the numpy driver then).
+    ``tables`` the cases' `cycle_tables` where built already."""
     omega = np.max(system.natural_frequencies_rad_s, axis=1)
     periods = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     if solver.choose(first_grid_size(low, high, periods)) != "compiled":
         return False
-    rows = cycle_tables(system, load, cycles.profile, cycles.speed_rad_s,
-                        cycles.acceleration_rad_s2,
-                        cycles.acceleration_rad_s2 if cycles.deceleration_rad_s2 is None
-                        else cycles.deceleration_rad_s2, cycles.jerk_time_s)
+    rows = tables if tables is not None else phase_tables(system, load, cycles)
     if not rows.usable:
         return False
     from loadcheck.dynamics.coast_time_compiled import compiled_top
@@ -292,18 +295,16 @@ def _compiled_sweep(system: ModalSystem, load: FloatArray, cycles: SlewingCycles
 
 def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCycles,
                         weights: FloatArray, excitation_weight: FloatArray,
-                        t_end: FloatArray, rate_weights: FloatArray | None = None
+                        t_end: FloatArray, rate_weights: FloatArray | None = None,
+                        tables: CycleTables | None = None
                         ) -> Callable[[np.ndarray, FloatArray],
                                       tuple[CombinationPeak, FloatArray, FloatArray]]:
     """f for rows (case, t_B) of a batch (one system per case, arrays (n,) or (n, n_dof)):
     the largest |w·q + v·q̇ + c·φ̈| over [0, t_end] (`CombinationPeak`; ``rate_weights`` v,
     None: 0), its magnitude and its slope over t_B by the envelope theorem (module
-    docstring)."""
+    docstring). ``tables`` the cases' `cycle_tables` where built already."""
     # u_a and u_d, the responses to the acceleration and the braking phase alone
-    rows = cycle_tables(system, load, cycles.profile, cycles.speed_rad_s,
-                        cycles.acceleration_rad_s2,
-                        cycles.acceleration_rad_s2 if cycles.deceleration_rad_s2 is None
-                        else cycles.deceleration_rad_s2, cycles.jerk_time_s)
+    rows = tables if tables is not None else phase_tables(system, load, cycles)
     braking, phase_responses = rows.braking, (rows.u_a, rows.u_d)
     source = np.arange(cycles.speed_rad_s.size) if system.source is None else system.source
 
@@ -325,6 +326,15 @@ def combination_problem(system: ModalSystem, load: FloatArray, cycles: SlewingCy
         return found, np.abs(found.value), slope
 
     return evaluate
+
+
+def phase_tables(system: ModalSystem, load: FloatArray, cycles: SlewingCycles) -> CycleTables:
+    """`cycle_tables` of the cases' cycles: u_a and u_d, the responses to the acceleration
+    and the braking phase alone."""
+    return cycle_tables(system, load, cycles.profile, cycles.speed_rad_s,
+                        cycles.acceleration_rad_s2,
+                        cycles.acceleration_rad_s2 if cycles.deceleration_rad_s2 is None
+                        else cycles.deceleration_rad_s2, cycles.jerk_time_s)
 
 
 def combination_slope(found: CombinationPeak, case: np.ndarray, start_of_braking: FloatArray,
@@ -422,10 +432,12 @@ def combination_sweeps(drives: Sequence[SlewingDrive], analyses: Sequence[SweepS
         searched = np.array([analyses[i].coast_time_search == "continuous" for i in idx])
         rates = (system.damping_force_weights(weights[idx])
                  if damping_forces and zeta > 0 else None)
+        # u_a and u_d once for every named weight (they differ in c only)
+        tables = phase_tables(system, load[idx], cycles) if np.any(searched) else None
         for name, weight in excitation_weights.items():
             found = combination_sweep(system, load[idx], cycles, weights[idx],
                                       np.asarray(weight, dtype=float)[idx], window[idx],
-                                      listed, searched, rates)
+                                      listed, searched, rates, tables)
             for target, part in ((out[name].value, found.value),
                                  (out[name].coast_time_s, found.coast_time_s),
                                  (out[name].t_max, found.t_max)):

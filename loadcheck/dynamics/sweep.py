@@ -28,7 +28,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck.dynamics import solver
-from loadcheck.dynamics.coast_time import compiled_constants, cycle_tables, worst_coast_time
+from loadcheck.dynamics.coast_time import (
+    CycleTables,
+    compiled_constants,
+    cycle_tables,
+    worst_coast_time,
+)
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks import Peak, peak_abs
@@ -260,9 +265,15 @@ def coast_time_sweeps(
         position[member] = np.arange(member.size)
         rows = np.nonzero(position[case_of_row] >= 0)[0]
         c = case_of_row[rows]
+        jm = jerk[member] if profile == "jerk_limited" else None
+        tables = None  # once per group where the rows or the search use them
+        if (solver.choose(rows.size) == "compiled"
+                or np.any(searched[member] & (longest[member] > shortest[member]))):
+            tables = cycle_tables(systems, load[member], profile, speed[member],
+                                  accel[member], braking[member], jm)
         peak = _listed_peaks(systems, load[member], profile, speed[member], accel[member],
-                             braking[member], jerk[member] if profile == "jerk_limited"
-                             else None, window[member], position[c], coast_of_row[rows], dof)
+                             braking[member], jm, window[member], position[c],
+                             coast_of_row[rows], dof, tables)
         q[rows], t_max[rows] = peak.q, peak.t_max
 
         wanted = member[searched[member] & (longest[member] > shortest[member])]
@@ -289,7 +300,8 @@ def coast_time_sweeps(
             search = worst_coast_time(
                 systems.take(position[wanted]), load[wanted], profile, speed[wanted],
                 accel[wanted], jw, shortest[wanted], longest[wanted], dof, window[wanted],
-                deceleration_rad_s2=braking[wanted])
+                deceleration_rad_s2=braking[wanted],
+                cycles=tables if wanted.size == member.size else None)
             for k, i in enumerate(wanted.tolist()):
                 continuous[i] = (float(search.coast_time_s[k]), search.peak.q[k].copy(),
                                  float(search.peak.t_max[k]))
@@ -309,14 +321,16 @@ def coast_time_sweeps(
 
 def _listed_peaks(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
                   acceleration: FloatArray, braking: FloatArray, jerk: FloatArray | None,
-                  window: FloatArray, case: NDArray[np.intp], coast: FloatArray, dof: int
-                  ) -> Peak:
+                  window: FloatArray, case: NDArray[np.intp], coast: FloatArray, dof: int,
+                  tables: CycleTables | None = None) -> Peak:
     """The peak of q_dof at listed rows (case, t_B) of a group (arrays per case of the
     group): `peak_abs` of each row's cycle, or on the compiled path each row's table
     superposed from the two phases' responses and searched as the compiled t_B loop
-    evaluates it (`coast_time_compiled.compiled_rows`)."""
+    evaluates it (`coast_time_compiled.compiled_rows`; ``tables`` the group's
+    `cycle_tables` where built already)."""
     if solver.choose(case.size) == "compiled":
-        tables = cycle_tables(systems, load, profile, speed, acceleration, braking, jerk)
+        if tables is None:
+            tables = cycle_tables(systems, load, profile, speed, acceleration, braking, jerk)
         if tables.usable:
             from loadcheck.dynamics.coast_time_compiled import compiled_rows
 

@@ -2,7 +2,7 @@
 working range, every built-in method, continuous t_B (the default), through the CLI.
 
     python tests/benchmarks/bench_whole_run.py [--radii 36] [--fractions 4] [--ropes 10]
-        [--solver numpy|compiled|both] [--csv] [--keep DIR] [--profile]
+        [--solver numpy|compiled|both] [--csv] [--keep DIR] [--profile] [--profile-dump FILE]
 
 The bundled example crane (its seven drives, its t_B range 0–20 s, its 60 s window) with
 its explicit configurations removed, its ``coast_time_search`` removed (the default,
@@ -93,19 +93,22 @@ def run_cli(source: Path, out: Path, solver: str, csv: Path | None) -> dict:
     return {"code": int(code), "wall": float(wall), "cpu": float(cpu), "rss": int(rss)}
 
 
-def profile(source: Path, out: Path, top: int, solver: str = "numpy") -> None:
+def profile(source: Path, out: Path, top: int, solver: str = "numpy",
+            dump: Path | None = None) -> None:
     from loadcheck.cli import main as cli_main
 
     os.environ["LOADCHECK_SOLVER"] = solver
     if solver == "compiled":
-        from loadcheck.dynamics.peaks.compiled import _kernel
+        from loadcheck.dynamics.coast_time_compiled import coast_kernel
 
-        _kernel()  # numba's import and cache load, outside the profile
+        coast_kernel()  # numba's import and the caches' load, outside the profile
     profiler = cProfile.Profile()
     start = time.perf_counter()
     profiler.runcall(cli_main, ["run", str(source), "--json", str(out), "--quiet",
                                 "--max-work", "inf", "--max-memory", "inf"])
     print(f"in-process under cProfile: {time.perf_counter() - start:.1f} s")
+    if dump is not None:
+        profiler.dump_stats(dump)
     stats = pstats.Stats(profiler)
     stats.sort_stats("cumulative").print_stats(top)
     stats.sort_stats("tottime").print_stats(top)
@@ -122,6 +125,8 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true")
     parser.add_argument("--profile-solver", choices=("numpy", "compiled"), default="numpy")
     parser.add_argument("--top", type=int, default=30)
+    parser.add_argument("--profile-dump", type=Path,
+                        help="also write the profile's statistics here (pstats)")
     args = parser.parse_args()
 
     folder = args.keep or Path(tempfile.mkdtemp(prefix="bench-whole-"))
@@ -145,7 +150,8 @@ def main() -> None:
               f"peak RSS {got['rss'] / 1e6:.0f} MB, JSON {out.stat().st_size / 1e6:.1f} MB; "
               f"peak-search evaluations {searched}")
     if args.profile:
-        profile(source, folder / "summary-profile.json", args.top, args.profile_solver)
+        profile(source, folder / "summary-profile.json", args.top, args.profile_solver,
+                args.profile_dump)
     if not args.keep:
         print(f"(outputs in {folder})")
 

@@ -767,16 +767,14 @@ def search_batch_parallel(records, n_modes, n_dof, k_a, k_d, combination, undamp
 
 
 @jit
-def evaluate_rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof, case, coast,
-                  settings, out, tally):
-    """Rows (case, t_B) evaluated as the search evaluates them (`_evaluate`): into ``out``
-    (rows, 4 + 2·n_dof) |f|, f', the signed value, t*, then q and q̇ at t* (a coordinate
-    only)."""
+def _rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof, case, coast,
+          settings, first, stop, out, tally):
+    """Rows ``first`` … ``stop`` − 1 of `evaluate_rows` with one workspace."""
     n_segments = k_a + k_d
     iw = np.zeros(pk.COUNTS + 4 * n_segments, dtype=np.int64)
     f = np.empty(pk._layout(iw, n_segments, n_modes, 512, 160, 32, 32, 32))
     off = _offsets(n_modes, n_dof, k_a, k_d)
-    for k in range(case.size):
+    for k in range(first, stop):
         rec = records[case[k]]
         f, value, slope, signed, time, segment, tau = _evaluated(
             f, iw, rec, off, n_modes, n_dof, k_a, k_d, coast[k], combination, undamped, dof,
@@ -798,3 +796,29 @@ def evaluate_rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof,
                 out[k, 4 + n_dof + d] = q_dot
     tally[0] += iw[pk.TALLY_POINTS]
     tally[1] += iw[pk.TALLY_EVALUATED]
+
+
+@jit
+def evaluate_rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof, case, coast,
+                  settings, out, tally):
+    """Rows (case, t_B) evaluated as the search evaluates them (`_evaluate`): into ``out``
+    (rows, 4 + 2·n_dof) |f|, f', the signed value, t*, then q and q̇ at t* (a coordinate
+    only)."""
+    _rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof, case, coast,
+          settings, 0, case.size, out, tally)
+
+
+@numba.njit(cache=True, parallel=True, nogil=True)
+def evaluate_rows_parallel(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof,
+                           case, coast, settings, chunks, out, tally):
+    """`evaluate_rows` in ``chunks`` chunks over the threads (each row the same bits: a
+    row is evaluated on its own, whatever the chunk)."""
+    n = case.size
+    tallies = np.zeros((chunks, 3), dtype=np.int64)
+    for chunk in numba.prange(chunks):
+        _rows(records, n_modes, n_dof, k_a, k_d, combination, undamped, dof, case, coast,
+              settings, chunk * n // chunks, (chunk + 1) * n // chunks, out, tallies[chunk])
+    for chunk in range(chunks):
+        tally[0] += tallies[chunk, 0]
+        tally[1] += tallies[chunk, 1]
+        tally[2] += tallies[chunk, 2]
