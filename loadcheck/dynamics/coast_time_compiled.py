@@ -10,6 +10,7 @@ compiled peak search has set numba's cache folder (`peaks.compiled`).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -19,6 +20,14 @@ import numpy as np
 
 from loadcheck.dynamics import solver
 from loadcheck.dynamics.excitation import FloatArray
+
+THREADS_WAIT = ("OMP_WAIT_POLICY", "PASSIVE")
+"""Set (where not set already) before numba starts its threads: between two parallel
+loops the threads sleep instead of spinning. OpenMP's default spin kept a core busy
+after each of the run's 80 or so loops: 1.4 s of a 10k run's 11 s CPU, taken from
+whatever else runs, our own main thread included when the other core is busy (measured
+interleaved, load 4.2–4.7: CPU 11.1–11.4 s spinning, 9.7–9.8 s sleeping). Waking the
+threads costs microseconds per loop."""
 
 SOURCES_STAMP = "coast_kernel-sources.sha256"
 """Beside the compiled t_B search's cache: the hash of the modules compiled into it."""
@@ -31,6 +40,7 @@ def coast_kernel() -> ModuleType:
     search of `kernel` and the constants of `tuning` into its code)."""
     from loadcheck.dynamics.peaks import compiled
 
+    os.environ.setdefault(*THREADS_WAIT)  # before numba's first parallel launch
     compiled._kernel()  # the cache folder, numba, the peak search's own cache check
     from loadcheck.dynamics.peaks import coast_kernel as module
     from loadcheck.dynamics.peaks import kernel, tuning
