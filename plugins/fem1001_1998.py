@@ -354,38 +354,44 @@ def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[ResultBatch]
     """FEM 1.001 factors of every case as columns; the sweeps run as few solver batches."""
     from loadcheck.dynamics.sweep import coast_time_sweeps  # the solver, only when needed
 
-    models = [TwoMassModel.of(c.crane, c.configuration) for c in cases]
+    # the cases of a batch repeat a few configurations (one per drive) and drives: each
+    # model and drive value once per distinct one, then spread to the cases
+    model_of, models_once = _distinct_models(cases)
+    models = [models_once[k] for k in model_of.tolist()]
+    drive_of, drives = _distinct([c.drive for c in cases])
+    matrices = ModelMatrices(np.stack([m.mass_matrix() for m in models_once])[model_of],
+                             np.stack([m.stiffness_matrix() for m in models_once])[model_of],
+                             np.stack([m.load_vector() for m in models_once])[model_of])
     sweeps = coast_time_sweeps(
-        [c.drive for c in cases], [c.crane.analysis for c in cases],
-        np.stack([m.mass_matrix() for m in models]),
-        np.stack([m.stiffness_matrix() for m in models]),
-        np.stack([m.load_vector() for m in models]),
-        np.array([m.omega_r_rad_s for m in models]), SWING)
+        [c.drive for c in cases], [c.crane.analysis for c in cases], matrices.mass,
+        matrices.stiffness, matrices.load,
+        np.array([m.omega_r_rad_s for m in models_once])[model_of], SWING)
     data = edition.data
     n = len(cases)
 
-    def each(value: Callable[[TwoMassModel, Case], float]) -> NDArray[np.float64]:
-        return np.array([value(m, c) for m, c in zip(models, cases, strict=True)], dtype=float)
+    def each(value: Callable[[TwoMassModel], float]) -> NDArray[np.float64]:
+        return np.array([value(m) for m in models_once], dtype=float)[model_of]
 
-    m1 = each(lambda m, _c: m.load_mass_kg)
-    m2 = each(lambda m, _c: m.reduced_mass_kg)
-    k1 = each(lambda m, _c: m.rope_stiffness_n_m)
-    mu = each(lambda m, _c: m.mass_ratio)
-    omega_r = each(lambda m, _c: m.omega_r_rad_s)
-    period = each(lambda m, _c: m.period_r_s)
-    t_a = each(lambda _m, c: c.drive.acceleration_time_s)
-    a_m = each(lambda m, _c: m.radius_m) * largest_accelerations(cases)
+    m1 = each(lambda m: m.load_mass_kg)
+    m2 = each(lambda m: m.reduced_mass_kg)
+    k1 = each(lambda m: m.rope_stiffness_n_m)
+    mu = each(lambda m: m.mass_ratio)
+    omega_r = each(lambda m: m.omega_r_rad_s)
+    period = each(lambda m: m.period_r_s)
+    t_a = np.array([d.acceleration_time_s for d in drives], dtype=float)[drive_of]
+    a_m = each(lambda m: m.radius_m) * np.array([d.largest_acceleration_rad_s2
+                                                  for d in drives])[drive_of]
     scale = k1 / (m1 * a_m)
     worst = sweeps.worst()
     full_cycle = np.abs(worst.q[:, SWING]) * scale
-    swing, t_swing = guideline_swing(cases, models)
+    swing, t_swing = guideline_swing(cases, models, matrices)
     psi = swing * scale
     quantities = {
         "reduced_mass_kg": m2,
         "rope_stiffness_n_per_m": k1,
         "mass_ratio": mu,
-        "omega_a_rad_s": each(lambda m, _c: m.omega_a_rad_s),
-        "omega_b_rad_s": each(lambda m, _c: m.omega_b_rad_s),
+        "omega_a_rad_s": each(lambda m: m.omega_a_rad_s),
+        "omega_b_rad_s": each(lambda m: m.omega_b_rad_s),
         "omega_r_rad_s": omega_r,
         "period_r_s": period,
         "beta": t_a / period,
@@ -416,12 +422,52 @@ def evaluate_cases(edition: Edition, cases: Sequence[Case]) -> list[ResultBatch]
                         warnings=warnings, tables=tables)]
 
 
+def _distinct(objects: Sequence[object]) -> tuple[NDArray[np.intp], list]:
+    """(index of each object among the distinct ones, the distinct ones by identity)."""
+    seen: dict[int, int] = {}
+    distinct: list = []
+    index = []
+    for o in objects:
+        k = seen.get(id(o))
+        if k is None:
+            k = seen[id(o)] = len(distinct)
+            distinct.append(o)
+        index.append(k)
+    return np.array(index, dtype=np.intp), distinct
+
+
+def _distinct_models(cases: Sequence[Case]) -> tuple[NDArray[np.intp], list[TwoMassModel]]:
+    """The model of each distinct (crane, configuration) of the cases, by identity, and
+    which one each case has."""
+    seen: dict[tuple[int, int], int] = {}
+    models: list[TwoMassModel] = []
+    index = []
+    for c in cases:
+        key = (id(c.crane), id(c.configuration))
+        k = seen.get(key)
+        if k is None:
+            k = seen[key] = len(models)
+            models.append(TwoMassModel.of(c.crane, c.configuration))
+        index.append(k)
+    return np.array(index, dtype=np.intp), models
+
+
 def largest_accelerations(cases: Sequence[Case]) -> NDArray[np.float64]:
     """a_max of every case's drive: the largest angular acceleration of its profile."""
     return np.array([c.drive.largest_acceleration_rad_s2 for c in cases])
 
 
-def guideline_swing(cases: Sequence[Case], models: Sequence[TwoMassModel]
+@dataclass(frozen=True)
+class ModelMatrices:
+    """M, K (cases, 2, 2) and b (cases, 2) of the cases' `TwoMassModel`s."""
+
+    mass: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    load: NDArray[np.float64]
+
+
+def guideline_swing(cases: Sequence[Case], models: Sequence[TwoMassModel],
+                    matrices: ModelMatrices | None = None
                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The guideline's case per case: (max |z(t)| over t ≥ 0, its time).
 
@@ -433,6 +479,10 @@ def guideline_swing(cases: Sequence[Case], models: Sequence[TwoMassModel]
     """
     from loadcheck.dynamics import acceleration_phase, modal_system, peak_abs, response
 
+    if matrices is None:
+        matrices = ModelMatrices(np.stack([m.mass_matrix() for m in models]),
+                                 np.stack([m.stiffness_matrix() for m in models]),
+                                 np.stack([m.load_vector() for m in models]))
     n = len(cases)
     out, when = np.empty(n), np.empty(n)
     groups: dict[tuple[str, float], list[int]] = {}
@@ -441,9 +491,8 @@ def guideline_swing(cases: Sequence[Case], models: Sequence[TwoMassModel]
     for (profile, zeta), rows in groups.items():
         idx = np.array(rows, dtype=np.intp)
         chosen = [cases[i] for i in rows]
-        system = modal_system(np.stack([models[i].mass_matrix() for i in rows]),
-                              np.stack([models[i].stiffness_matrix() for i in rows]), zeta)
-        load = np.stack([models[i].load_vector() for i in rows])
+        system = modal_system(matrices.mass[idx], matrices.stiffness[idx], zeta)
+        load = matrices.load[idx]
         speed = np.array([c.drive.speed_rad_s for c in chosen])
         accel = np.array([c.drive.acceleration_rad_s2 for c in chosen])
         jerk = (np.array([c.drive.jerk_time_s for c in chosen])

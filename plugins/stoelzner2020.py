@@ -400,8 +400,13 @@ def torque_quantities(found: Mapping[str, CombinationSweep]) -> dict[str, NDArra
 
 
 def largest_accelerations(cases: Sequence[Case]) -> NDArray[np.float64]:
-    """a_max of every case's drive: the largest angular acceleration of its profile."""
-    return np.array([c.drive.largest_acceleration_rad_s2 for c in cases])
+    """a_max of every case's drive: the largest angular acceleration of its profile (once
+    per distinct drive: a batch repeats a few)."""
+    known: dict[int, float] = {}
+    for c in cases:
+        if id(c.drive) not in known:
+            known[id(c.drive)] = c.drive.largest_acceleration_rad_s2
+    return np.array([known[id(c.drive)] for c in cases])
 
 
 def _sweeps(cases: Sequence[Case], parameters: TwoMassParameters, dof: int,

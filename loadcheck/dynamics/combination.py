@@ -211,9 +211,18 @@ def combination_sweep(system: ModalSystem, load: ArrayLike, cycles: SlewingCycle
     c = np.broadcast_to(np.asarray(excitation_weight, dtype=float), (n,))
     window = np.broadcast_to(np.asarray(t_end, dtype=float), (n,))
     searched = np.broadcast_to(np.asarray(continuous, dtype=bool), (n,))
-    listed = [np.atleast_1d(np.asarray(t, dtype=float)) for t in listed_coast_times_s]
-    low = np.array([t.min() for t in listed])
-    high = np.array([t.max() for t in listed])
+    # the cases share a few lists of t_B (as a rule one): each converted once
+    arrays: dict[int, tuple[FloatArray, float, float]] = {}
+    listed, low_list, high_list = [], [], []
+    for t in listed_coast_times_s:
+        known = arrays.get(id(t))
+        if known is None:
+            array = np.atleast_1d(np.asarray(t, dtype=float))
+            known = arrays[id(t)] = (array, array.min(), array.max())
+        listed.append(known[0])
+        low_list.append(known[1])
+        high_list.append(known[2])
+    low, high = np.array(low_list), np.array(high_list)
     value, coast_out, time_out = np.zeros(n), np.zeros(n), np.zeros(n)
 
     discrete = np.flatnonzero(~(searched & (high > low)))
