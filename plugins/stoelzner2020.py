@@ -302,11 +302,12 @@ def _checked_factors(cases: Sequence[Case]) -> list[ResultBatch]:
     """The factors alone (no table or warning; of the quantities only the t_B of Φ5,s and
     Φ5,p,peak, coast_time_s and coast_time_load_peak_s, where the tuner looks first in a
     neighbouring case) of cases with a `Case.checked_factor_limit`. A case is decided
-    first on both peaks at the listed t_B and the sweep's probes (lower bounds): over the
-    limit there, its factors are those values (each a lower bound, one above the limit).
-    Else Φ5,s is searched, stopping once |x2| exceeds the limit × |x2,m|, and Φ5,p,peak
-    where Φ5,s stayed within (else the stage's value, a lower bound); within the limit
-    both checked factors are the exact search's."""
+    first on Φ5,s at the listed t_B and the sweep's probes (lower bounds), then, where
+    that left it open, on Φ5,p,peak likewise: over the limit there, its factors are those
+    values (each a lower bound, one above the limit; Φ5,p,peak 0 where Φ5,s decided, with
+    Φ5,s's t_B). Else Φ5,s is searched exactly, and Φ5,p,peak where Φ5,s stayed within
+    (else the stage's value, a lower bound); within the limit both checked factors are
+    the exact search's."""
     parameters = case_parameters([c.configuration for c in cases])
     limit = np.array([c.checked_factor_limit for c in cases], dtype=float)
     a_peak = np.array([c.configuration.radius_m for c in cases]) * largest_accelerations(cases)
@@ -320,25 +321,34 @@ def _checked_factors(cases: Sequence[Case]) -> list[ResultBatch]:
         part = case_parameters([c.configuration for c in some])
         worst = _sweeps(some, part, STRUCTURE, limit[first] * np.abs(x2_static[first]),
                         False).worst()
-        load_worst = _sweeps(some, part, LOAD, limit[first] * np.abs(x1_static[first]),
-                             False).worst()
         phi_s[first], phi_p[first] = factors_at(worst.q[:, LOAD], worst.q[:, STRUCTURE],
                                                 x1_static[first], x2_static[first])
-        load_peak[first] = np.abs(load_worst.q[:, LOAD] / x1_static[first])
-        coast[first], load_coast[first] = worst.coast_time_s, load_worst.coast_time_s
+        coast[first] = load_coast[first] = worst.coast_time_s
+        # the hoist load's stage only where Φ5,s left the case open (over the limit on
+        # Φ5,s, it is decided: Φ5,p,peak stays 0, a lower bound, at Φ5,s's t_B)
+        held = first[~(phi_s[first] > limit[first])]
+        if held.size:
+            some = [cases[i] for i in held.tolist()]
+            load_worst = _sweeps(some, case_parameters([c.configuration for c in some]),
+                                 LOAD, limit[held] * np.abs(x1_static[held]), False).worst()
+            load_peak[held] = np.abs(load_worst.q[:, LOAD] / x1_static[held])
+            load_coast[held] = load_worst.coast_time_s
     open_ = np.flatnonzero(~(phi_s > limit) & ~(load_peak > limit))
-    if open_.size:  # the searches, structure first, the hoist load's where still open
+    # the searches, structure first, the hoist load's where still open; exact (no limit
+    # handed on): the listed t_B and the probes of the first stage did not decide these
+    # cases, and would not again
+    if open_.size:
         some = [cases[i] for i in open_.tolist()]
         part = case_parameters([c.configuration for c in some])
-        found = _sweeps(some, part, STRUCTURE, limit[open_] * np.abs(x2_static[open_])).worst()
+        found = _sweeps(some, part, STRUCTURE).worst()
         phi_s[open_], phi_p[open_] = factors_at(found.q[:, LOAD], found.q[:, STRUCTURE],
                                                 x1_static[open_], x2_static[open_])
         coast[open_] = found.coast_time_s
         rest = open_[~(phi_s[open_] > limit[open_])]
         if rest.size:
             some = [cases[i] for i in rest.tolist()]
-            load = _sweeps(some, case_parameters([c.configuration for c in some]), LOAD,
-                           limit[rest] * np.abs(x1_static[rest])).worst()
+            load = _sweeps(some, case_parameters([c.configuration for c in some]),
+                           LOAD).worst()
             load_peak[rest] = np.abs(load.q[:, LOAD] / x1_static[rest])
             load_coast[rest] = load.coast_time_s
     return [ResultBatch(cases=list(cases), factors={

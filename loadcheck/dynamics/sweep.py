@@ -19,9 +19,9 @@ the whole batch at once; ``sweeps[i]`` gives one case's `CoastTimeSweep`.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Literal, Protocol
 
 import numpy as np
@@ -284,10 +284,13 @@ def coast_time_sweeps(
             wanted = wanted[~(listed_top[wanted] > limit)]  # decided by a listed t_B
             probing = wanted[np.isfinite(decided_above[wanted])]
             if probing.size:
-                found = _probe(systems.take(position[probing]), load[probing], profile,
-                               speed[probing], accel[probing],
-                               jerk[probing] if profile == "jerk_limited" else None,
-                               shortest[probing], longest[probing], dof, window[probing])
+                at = position[probing]  # the probed cases in the group
+                peaks = partial(_listed_peaks, systems, load[member], profile, speed[member],
+                                accel[member], braking[member], jm, window[member])
+                found = _probe(lambda k, coast, peaks=peaks, at=at, tables=tables:
+                               peaks(at[k], coast, dof, tables),
+                               systems.natural_frequencies_rad_s[at], shortest[probing],
+                               longest[probing], dof)
                 over = np.abs(found[1][:, dof]) > decided_above[probing]
                 for k in np.flatnonzero(over).tolist():
                     continuous[int(probing[k])] = (float(found[0][k]), found[1][k].copy(),
@@ -343,15 +346,16 @@ def _listed_peaks(systems: ModalSystem, load: FloatArray, profile: str, speed: F
     return peak_abs(systems.take(case), load[case], excitation, dof, window[case])
 
 
-def _probe(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
-           acceleration: FloatArray, jerk: FloatArray | None, low: FloatArray,
-           high: FloatArray, dof: int, window: FloatArray
+def _probe(peaks: Callable[[NDArray[np.intp], FloatArray], Peak],
+           frequencies_rad_s: FloatArray, low: FloatArray, high: FloatArray, dof: int
            ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Per case the largest |q_dof| over `PROBES_PER_PERIOD` evenly spaced t_B per period
     of the fastest mode between ``low`` and ``high`` (at most `PROBES_MAX`): (its t_B, q
-    at t_max, t_max). Each value is an exact peak: a lower bound of the continuous
-    search's maximum."""
-    omega = np.max(systems.natural_frequencies_rad_s, axis=1)
+    at t_max, t_max). ``peaks`` evaluates rows (case, t_B) of the full cycle, braking
+    included, as the listed t_B are (`_listed_peaks`: on the compiled path through the
+    compiled rows); ``frequencies_rad_s`` (cases, modes). Each value is an exact peak: a
+    lower bound of the continuous search's maximum."""
+    omega = np.max(frequencies_rad_s, axis=1)
     period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     span = high - low
     n_probe = np.clip(np.ceil(span / (period / PROBES_PER_PERIOD)), 1, PROBES_MAX
@@ -359,9 +363,7 @@ def _probe(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArr
     case = np.repeat(np.arange(low.size), n_probe)
     coast = low[case] + span[case] * np.concatenate([np.linspace(0.0, 1.0, k)
                                                      for k in n_probe])
-    excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
-                                      None if jerk is None else jerk[case])
-    peak = peak_abs(systems.take(case), load[case], excitation, dof, window[case])
+    peak = peaks(case, coast)
     best = segment_argmax(np.abs(peak.q[:, dof]),
                           np.concatenate([[0], np.cumsum(n_probe)]).astype(np.intp))
     return coast[best], peak.q[best], peak.t_max[best]
