@@ -278,13 +278,16 @@ included, at `EVALUATION_OSCILLATIONS` oscillations in the window: 10,080 cases 
 example's working range, continuous t_B over 0–20 s, a 60 s window (about 30
 oscillations): 6.5 µs for the x2, x1 and swing searches, 6.8 µs for the torques (the
 compiled path: 4.2 µs), measured at a load of 3.5 on 2 cores."""
-COMPILED_EVALUATION_S = 2.8e-6
+COMPILED_EVALUATION_S = 2.2e-6
 """… on the compiled path (`RUN_COMPILED_FROM_EVALUATIONS`, or ``LOADCHECK_SOLVER=compiled``),
 where the whole t_B search of a batch runs in one compiled loop
 (`loadcheck.dynamics.coast_time_compiled`): CPU of both threads, driver included. The
-10,080 cases above: 11.8 s CPU in all against 22.2–23.6 s on the numpy path (about 2 s of
-it outside the searches, 1 s numba's start), load 3.8; one thread, random vibration-model
-cases: 2.3–3.2 µs (``tests/benchmarks/bench_coast_time.py --paths``, load 3.2)."""
+10,080 cases above (3.14 million evaluations, listed t_B included): 9.4–9.6 s CPU in all,
+about 2.5 s of it outside the searches and 1 s numba's start, so some 2.0–2.2 µs per
+evaluation (load 4.7–5.3, interleaved with 11.0–11.3 s before the listed rows ran over
+the threads and the threads slept between loops); one thread, random vibration-model
+cases: 2.3–3.2 µs (``tests/benchmarks/bench_coast_time.py --paths``, load 3.2). The
+estimate of that run, 12 s, stays above what it measures."""
 COMPILED_START_S = 1.0
 """numba's import and the compiled searches' cache load, once per process (warm cache)."""
 RUN_COMPILED_FROM_EVALUATIONS = 1_000_000
