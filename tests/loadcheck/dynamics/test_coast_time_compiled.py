@@ -237,6 +237,35 @@ def test_rows_evaluated_on_the_compiled_path_are_the_loops_values_bit_for_bit(mo
     assert np.array_equal(magnitude, np.abs(found.peak.value))
 
 
+def test_rows_over_the_threads_are_the_rows_of_one_thread_bit_for_bit(monkeypatch):
+    """The listed t_B of a batch (`compiled_rows`) split over the threads from
+    `coast_time_compiled.PARALLEL_FROM_ROWS` rows give the same bits as in one thread: a
+    row is evaluated on its own, whatever the chunk (and the same tally of grid points)."""
+    from loadcheck.dynamics.coast_time import compiled_constants, cycle_tables
+    from loadcheck.dynamics.peaks import compiled
+
+    p, system, radius, speed, acceleration, jerk, deceleration = _batch(
+        37, "jerk_limited", 0.02, True)
+    tables = cycle_tables(system, p.load_vector(radius), "jerk_limited", speed, acceleration,
+                          deceleration, jerk)
+    rng = np.random.default_rng(37)
+    case = np.repeat(np.arange(N_CASES), 3)
+    coast = rng.uniform(0.0, 20.0, case.size)
+    window = np.full(N_CASES, WINDOW_S)
+    monkeypatch.setenv(SOLVER_ENV, "compiled")
+    got = {}
+    for threshold in (case.size + 1, 1):  # one thread, then over the threads
+        monkeypatch.setattr(coast_time_compiled, "PARALLEL_FROM_ROWS", threshold)
+        before = compiled._TALLY.copy()
+        got[threshold] = (coast_time_compiled.compiled_rows(
+            tables, STRUCTURE, window, case, coast, compiled_constants(0.0)),
+            compiled._TALLY - before)
+    (one, tally_one), (split, tally_split) = got[case.size + 1], got[1]
+    for a, b in zip(one, split, strict=True):
+        assert np.array_equal(a, b)
+    assert np.array_equal(tally_one, tally_split) and tally_one[0] > 0
+
+
 def test_a_range_longer_than_the_grid_can_follow_agrees(monkeypatch):
     """t_B over 0–900 s: more periods than `coast_time.GRID_MAX` / 4 grid intervals, so the
     first grid is clipped (coarser than the maxima), in both loops alike."""
