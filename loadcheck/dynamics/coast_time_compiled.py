@@ -10,6 +10,7 @@ compiled peak search has set numba's cache folder (`peaks.compiled`).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -19,6 +20,14 @@ import numpy as np
 
 from loadcheck.dynamics import solver
 from loadcheck.dynamics.excitation import FloatArray
+
+THREADS_WAIT = ("OMP_WAIT_POLICY", "PASSIVE")
+"""Set (where not set already) before numba starts its threads: between two parallel
+loops the threads sleep instead of spinning. OpenMP's default spin kept a core busy
+after each of the run's 80 or so loops: 1.4 s of a 10k run's 11 s CPU, taken from
+whatever else runs, our own main thread included when the other core is busy (measured
+interleaved, load 4.2–4.7: CPU 11.1–11.4 s spinning, 9.7–9.8 s sleeping). Waking the
+threads costs microseconds per loop."""
 
 SOURCES_STAMP = "coast_kernel-sources.sha256"
 """Beside the compiled t_B search's cache: the hash of the modules compiled into it."""
@@ -31,6 +40,7 @@ def coast_kernel() -> ModuleType:
     search of `kernel` and the constants of `tuning` into its code)."""
     from loadcheck.dynamics.peaks import compiled
 
+    os.environ.setdefault(*THREADS_WAIT)  # before numba's first parallel launch
     compiled._kernel()  # the cache folder, numba, the peak search's own cache check
     from loadcheck.dynamics.peaks import coast_kernel as module
     from loadcheck.dynamics.peaks import kernel, tuning
@@ -72,6 +82,11 @@ PARALLEL_FROM_CASES = 256
 evaluations of the peak search (0.3–1 ms), so the threads' start per call (well under a
 millisecond) is paid many times over; the engine's chunks hold some 500–1,000 cases a
 profile."""
+
+PARALLEL_FROM_ROWS = 1024
+"""Rows (`compiled_rows`) from this many are split over the threads: a row is one peak
+search, some 2–3 µs, so a thousand rows pay the threads' start (tens of µs) many times
+over; the listed t_B of an engine chunk are some 10,000 rows."""
 
 
 def records(cycles, weights: FloatArray, rate_weights: FloatArray | None,
@@ -181,11 +196,14 @@ def compiled_rows(cycles, dof: int, window: FloatArray, case: np.ndarray, coast:
     packed = records(cycles, unit, None, u_a.modes[dof], None, np.zeros(n), window)
     out = np.zeros((case.size, 4 + 2 * n_dof))
     settings, _limits = constants
-    kernel.evaluate_rows(packed, n_modes, n_dof, cycles.accelerating.n_knots,
-                         cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped),
-                         int(dof), np.ascontiguousarray(case, dtype=np.int64),
-                         np.ascontiguousarray(coast, dtype=float), settings, out,
-                         compiled._TALLY)
+    arguments = (packed, n_modes, n_dof, cycles.accelerating.n_knots,
+                 cycles.braking.n_knots, kernel.COORDINATE, bool(u_a.undamped), int(dof),
+                 np.ascontiguousarray(case, dtype=np.int64),
+                 np.ascontiguousarray(coast, dtype=float), settings)
+    if case.size >= PARALLEL_FROM_ROWS and (threads := _threads()) > 1:
+        kernel.evaluate_rows_parallel(*arguments, 8 * threads, out, compiled._TALLY)
+    else:
+        kernel.evaluate_rows(*arguments, out, compiled._TALLY)
     solver.record("compiled", int(case.size))
     return (out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4:4 + n_dof],
             out[:, 4 + n_dof:])

@@ -19,16 +19,21 @@ the whole batch at once; ``sweeps[i]`` gives one case's `CoastTimeSweep`.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from loadcheck.dynamics import solver
-from loadcheck.dynamics.coast_time import compiled_constants, cycle_tables, worst_coast_time
+from loadcheck.dynamics.coast_time import (
+    CycleTables,
+    compiled_constants,
+    cycle_tables,
+    worst_coast_time,
+)
 from loadcheck.dynamics.excitation import FloatArray
 from loadcheck.dynamics.modal import ModalSystem, modal_system
 from loadcheck.dynamics.peaks import Peak, peak_abs
@@ -260,9 +265,15 @@ def coast_time_sweeps(
         position[member] = np.arange(member.size)
         rows = np.nonzero(position[case_of_row] >= 0)[0]
         c = case_of_row[rows]
+        jm = jerk[member] if profile == "jerk_limited" else None
+        tables = None  # once per group where the rows or the search use them
+        if (solver.choose(rows.size) == "compiled"
+                or np.any(searched[member] & (longest[member] > shortest[member]))):
+            tables = cycle_tables(systems, load[member], profile, speed[member],
+                                  accel[member], braking[member], jm)
         peak = _listed_peaks(systems, load[member], profile, speed[member], accel[member],
-                             braking[member], jerk[member] if profile == "jerk_limited"
-                             else None, window[member], position[c], coast_of_row[rows], dof)
+                             braking[member], jm, window[member], position[c],
+                             coast_of_row[rows], dof, tables)
         q[rows], t_max[rows] = peak.q, peak.t_max
 
         wanted = member[searched[member] & (longest[member] > shortest[member])]
@@ -273,10 +284,13 @@ def coast_time_sweeps(
             wanted = wanted[~(listed_top[wanted] > limit)]  # decided by a listed t_B
             probing = wanted[np.isfinite(decided_above[wanted])]
             if probing.size:
-                found = _probe(systems.take(position[probing]), load[probing], profile,
-                               speed[probing], accel[probing],
-                               jerk[probing] if profile == "jerk_limited" else None,
-                               shortest[probing], longest[probing], dof, window[probing])
+                at = position[probing]  # the probed cases in the group
+                peaks = partial(_listed_peaks, systems, load[member], profile, speed[member],
+                                accel[member], braking[member], jm, window[member])
+                found = _probe(lambda k, coast, peaks=peaks, at=at, tables=tables:
+                               peaks(at[k], coast, dof, tables),
+                               systems.natural_frequencies_rad_s[at], shortest[probing],
+                               longest[probing], dof)
                 over = np.abs(found[1][:, dof]) > decided_above[probing]
                 for k in np.flatnonzero(over).tolist():
                     continuous[int(probing[k])] = (float(found[0][k]), found[1][k].copy(),
@@ -289,7 +303,8 @@ def coast_time_sweeps(
             search = worst_coast_time(
                 systems.take(position[wanted]), load[wanted], profile, speed[wanted],
                 accel[wanted], jw, shortest[wanted], longest[wanted], dof, window[wanted],
-                deceleration_rad_s2=braking[wanted])
+                deceleration_rad_s2=braking[wanted],
+                cycles=tables if wanted.size == member.size else None)
             for k, i in enumerate(wanted.tolist()):
                 continuous[i] = (float(search.coast_time_s[k]), search.peak.q[k].copy(),
                                  float(search.peak.t_max[k]))
@@ -309,14 +324,16 @@ def coast_time_sweeps(
 
 def _listed_peaks(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
                   acceleration: FloatArray, braking: FloatArray, jerk: FloatArray | None,
-                  window: FloatArray, case: NDArray[np.intp], coast: FloatArray, dof: int
-                  ) -> Peak:
+                  window: FloatArray, case: NDArray[np.intp], coast: FloatArray, dof: int,
+                  tables: CycleTables | None = None) -> Peak:
     """The peak of q_dof at listed rows (case, t_B) of a group (arrays per case of the
     group): `peak_abs` of each row's cycle, or on the compiled path each row's table
     superposed from the two phases' responses and searched as the compiled t_B loop
-    evaluates it (`coast_time_compiled.compiled_rows`)."""
+    evaluates it (`coast_time_compiled.compiled_rows`; ``tables`` the group's
+    `cycle_tables` where built already)."""
     if solver.choose(case.size) == "compiled":
-        tables = cycle_tables(systems, load, profile, speed, acceleration, braking, jerk)
+        if tables is None:
+            tables = cycle_tables(systems, load, profile, speed, acceleration, braking, jerk)
         if tables.usable:
             from loadcheck.dynamics.coast_time_compiled import compiled_rows
 
@@ -329,15 +346,16 @@ def _listed_peaks(systems: ModalSystem, load: FloatArray, profile: str, speed: F
     return peak_abs(systems.take(case), load[case], excitation, dof, window[case])
 
 
-def _probe(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArray,
-           acceleration: FloatArray, jerk: FloatArray | None, low: FloatArray,
-           high: FloatArray, dof: int, window: FloatArray
+def _probe(peaks: Callable[[NDArray[np.intp], FloatArray], Peak],
+           frequencies_rad_s: FloatArray, low: FloatArray, high: FloatArray, dof: int
            ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Per case the largest |q_dof| over `PROBES_PER_PERIOD` evenly spaced t_B per period
     of the fastest mode between ``low`` and ``high`` (at most `PROBES_MAX`): (its t_B, q
-    at t_max, t_max). Each value is an exact peak: a lower bound of the continuous
-    search's maximum."""
-    omega = np.max(systems.natural_frequencies_rad_s, axis=1)
+    at t_max, t_max). ``peaks`` evaluates rows (case, t_B) of the full cycle, braking
+    included, as the listed t_B are (`_listed_peaks`: on the compiled path through the
+    compiled rows); ``frequencies_rad_s`` (cases, modes). Each value is an exact peak: a
+    lower bound of the continuous search's maximum."""
+    omega = np.max(frequencies_rad_s, axis=1)
     period = np.where(omega > 0, 2 * np.pi / np.where(omega > 0, omega, 1.0), np.inf)
     span = high - low
     n_probe = np.clip(np.ceil(span / (period / PROBES_PER_PERIOD)), 1, PROBES_MAX
@@ -345,9 +363,7 @@ def _probe(systems: ModalSystem, load: FloatArray, profile: str, speed: FloatArr
     case = np.repeat(np.arange(low.size), n_probe)
     coast = low[case] + span[case] * np.concatenate([np.linspace(0.0, 1.0, k)
                                                      for k in n_probe])
-    excitation = slewing_acceleration(profile, speed[case], acceleration[case], coast,
-                                      None if jerk is None else jerk[case])
-    peak = peak_abs(systems.take(case), load[case], excitation, dof, window[case])
+    peak = peaks(case, coast)
     best = segment_argmax(np.abs(peak.q[:, dof]),
                           np.concatenate([[0], np.cumsum(n_probe)]).astype(np.intp))
     return coast[best], peak.q[best], peak.t_max[best]
