@@ -427,7 +427,9 @@ def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatA
     there). Returns the last point.
 
     A kink (`_Bracket.kinked`, and once found kept: f off the trapezoid of the end slopes,
-    the search's own kink test, with ``periods`` the fastest mode's per bracket): f is one
+    the search's own kink test, with ``periods`` the fastest mode's per bracket; or a
+    smooth stop whose end tangents still meet more than `KINK_VALUE_TOLERANCE` above the
+    better end, where the trapezoid test is blind): f is one
     branch on one side and another on the other, e.g. where the crest of a combination
     reaches the window's end, and f' jumps where they meet. Regula falsi on f' creeps
     towards the jump in steps far shorter than the distance left, so a short step proves
@@ -464,14 +466,22 @@ def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatA
         state.update(active, trial, v, g)
         latest, trial = trial, state.next_trial(active)
         settled = np.maximum(tolerance_s, 1e-12 * (1 + np.abs(latest)))
-        smooth_done = ((np.abs(trial - latest) <= settled) & (state.g_lo[active] != 0)
-                       & (state.g_hi[active] != 0))
         width = state.hi[active] - state.lo[active]
-        slower = np.minimum(np.abs(state.true_lo[active]), np.abs(state.true_hi[active]))
         better = np.maximum(state.f_lo[active], state.f_hi[active])
+        smooth_stop = (width <= settled) | (
+            (np.abs(trial - latest) <= settled) & (state.g_lo[active] != 0)
+            & (state.g_hi[active] != 0))
+        # a stop whose tangents still leave room above the better end: a kink the
+        # trapezoid test missed (a short step proves nothing there)
+        missed = (~state.kink[active] & smooth_stop
+                  & (state.meeting_value(active) - better > KINK_VALUE_TOLERANCE * better))
+        if np.any(missed):
+            state.kink[active[missed]] = True
+            trial[missed] = state.next_trial(active[missed])
+        slower = np.minimum(np.abs(state.true_lo[active]), np.abs(state.true_hi[active]))
         kink_done = (((slower * width <= KINK_VALUE_TOLERANCE * better) & (width <= settled))
                      | (width <= 1e-12 * (1 + np.abs(latest))))
-        done = np.where(state.kink[active], kink_done, (width <= settled) | smooth_done)
+        done = np.where(state.kink[active], kink_done, smooth_stop)
         active, trial = active[~done], trial[~done]
     assert kept_x is not None
     return x, value_x, slope_x, kept_x
@@ -530,6 +540,12 @@ class _Bracket:
         with np.errstate(divide="ignore", invalid="ignore"):
             meet = (self.f_hi[active] - self.f_lo[active] + ga * a - gb * b) / (ga - gb)
         return np.where((meet > a) & (meet < b), meet, 0.5 * (a + b))
+
+    def meeting_value(self, active: np.ndarray) -> FloatArray:
+        """The tangents' value where they meet: the most f reaches in the bracket on
+        concave branches, with or without a kink between them."""
+        return (self.f_lo[active]
+                + self.true_lo[active] * (self.meeting(active) - self.lo[active]))
 
     def next_trial(self, active: np.ndarray) -> FloatArray:
         a, b, ga, gb = self.lo[active], self.hi[active], self.g_lo[active], self.g_hi[active]

@@ -75,11 +75,9 @@ from loadcheck.dynamics.sweep import SlewingDrive, SweepSettings
 COAST_TIME_TOLERANCE_S = 1e-6
 """A bracket of t_B narrower than this (absolute, seconds) is settled; at a smooth maximum
 the value is then off by about ½·(ω·1e-6)² of it, 5e-11 at ω = 10 rad/s (only the value
-is kept, no simultaneous coordinate, unlike `coast_time.COAST_TIME_TOLERANCE_S`). Not so
-at a kink of f where the maximiser jumps to the window's end (a window that ends during
-braking, with a steep c·ḋ there): the step rule of the bracket search can stop early
-there and keep the steep side's last trial, up to 1.1e-6 low (found for jerk-limited
-braking 5× faster than the acceleration, ζ = 0.3, an 18 s window; both solver paths)."""
+is kept, no simultaneous coordinate, unlike `coast_time.COAST_TIME_TOLERANCE_S`). At a
+kink of f, where the maximiser reaches the window's end during braking, the bracket is
+settled on its value as well (`coast_time._illinois`)."""
 
 
 @dataclass(frozen=True)

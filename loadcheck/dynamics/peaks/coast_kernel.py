@@ -450,9 +450,15 @@ def _meeting(lo, hi, true_lo, true_hi, f_lo, f_hi):
 
 
 @jit
-def _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated, kinked):
+def _meeting_value(lo, hi, true_lo, true_hi, f_lo, f_hi):
+    """`coast_time._Bracket.meeting_value` of one bracket."""
+    return f_lo + true_lo * (_meeting(lo, hi, true_lo, true_hi, f_lo, f_hi) - lo)
+
+
+@jit
+def _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated, kink_mode):
     """`coast_time._Bracket.next_trial` of one bracket."""
-    if kinked and not repeated:
+    if kink_mode and not repeated:
         return _meeting(lo, hi, true_lo, true_hi, f_lo, f_hi)
     difference = g_hi - g_lo
     secant = (lo * g_hi - hi * g_lo) / difference if difference != 0 else math.nan
@@ -641,7 +647,7 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
             f_hi = pts[i + 1, P_VALUE]
             side = 0
             repeated = False
-            kinked = _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period, kink)
+            kink_mode = _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period, kink)
             x = lo
             x_value = -math.inf
             x_slope = 0.0
@@ -650,7 +656,7 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
             x_segment = -1
             x_tau = 0.0
             trial = _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi, repeated,
-                                kinked)
+                                kink_mode)
             for _ in range(iterations):
                 f, value, slope, signed, time, segment, tau = _evaluated(
                     f, iw, rec, off, n_modes, n_dof, k_a, k_d, trial, combination,
@@ -658,7 +664,7 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
                 evaluations += 1
                 # the last point, or where the bracket had a kink the best one (the last
                 # of those equal to rounding)
-                if not kinked or value >= x_value * (1 - best_rounding):
+                if not kink_mode or value >= x_value * (1 - best_rounding):
                     x, x_value, x_slope, x_signed = trial, value, slope, signed
                     x_time, x_segment, x_tau = time, segment, tau
                 latest = trial
@@ -683,19 +689,28 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
                     true_hi = slope
                     f_hi = value
                 side = 0 if flat else keep_side
-                kinked = kinked or _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period,
-                                           kink)
+                kink_mode = kink_mode or _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period,
+                                                 kink)
                 trial = _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi,
-                                    repeated, kinked)
+                                    repeated, kink_mode)
                 settled = max(tolerance, 1e-12 * (1 + abs(latest)))
                 width = hi - lo
-                if kinked:
+                better = max(f_lo, f_hi)
+                smooth_stop = width <= settled or (abs(trial - latest) <= settled
+                                                   and g_lo != 0 and g_hi != 0)
+                if (not kink_mode and smooth_stop and _meeting_value(
+                        lo, hi, true_lo, true_hi, f_lo, f_hi) - better
+                        > kink_value_tolerance * better):
+                    # a stop whose tangents leave room: a kink the trapezoid missed
+                    kink_mode = True
+                    trial = _next_trial(lo, hi, g_lo, g_hi, true_lo, true_hi, f_lo, f_hi,
+                                        repeated, kink_mode)
+                if kink_mode:
                     slower = min(abs(true_lo), abs(true_hi))
-                    if ((slower * width <= kink_value_tolerance * max(f_lo, f_hi)
-                         and width <= settled) or width <= 1e-12 * (1 + abs(latest))):
+                    if ((slower * width <= kink_value_tolerance * better and width <= settled)
+                            or width <= 1e-12 * (1 + abs(latest))):
                         break
-                elif width <= settled or (abs(trial - latest) <= settled and g_lo != 0
-                                          and g_hi != 0):
+                elif smooth_stop:
                     break
             _put(new, n_kinked + k, x, x_value, x_slope, x_signed, x_time, x_segment, x_tau,
                  1.0)

@@ -21,11 +21,13 @@ from .test_coast_time import _random_cranes
 
 
 @pytest.mark.parametrize(("rise", "fall", "kink"), [
-    (0.01, -500.0, 5.0004), (2.0, -3.0, 7.3), (400.0, -0.5, 2.00017)])
+    (0.01, -500.0, 5.0004), (2.0, -3.0, 7.3), (400.0, -0.5, 2.00017),
+    (1e-3, -1e3, 5.0004)])  # the last: f on the trapezoid of the end slopes (review)
 def test_a_crest_at_a_kink_is_found_to_the_value_tolerance(rise, fall, kink):
     """f = 1 + rise·(t_B − kink) left of the kink, 1 + fall·(t_B − kink) right of it
     (exact slopes, two straight branches): the maximum 1 at the kink, found within 1e-12
-    and 1e-9 s, whatever the ratio of the slopes."""
+    and 1e-9 s, whatever the ratio of the slopes, also where the bracket's change of f
+    lies near the trapezoid of its end slopes, so that the kink test cannot see it."""
     def evaluate(case, coast):
         slope = np.where(coast <= kink, rise, fall)
         value = 1 + slope * (coast - kink)
