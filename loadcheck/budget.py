@@ -102,6 +102,15 @@ TUNE_BATCH_FACTOR = 0.019
 case continuous search (measured, CPU, compiled search, warm cache, at a load of 4 to 7 on
 2 cores: the example's 8 configurations × 606 jerk times, 4,848 cases, 4.7 to 5.0 s, 1.0 ms
 a case against 56 ms counted)."""
+TUNE_CURVE_COMPLETIONS = 5
+"""The bounded tuning curve (`loadcheck.tuning._BoundedCurve`, the default) computes about
+this many jerk times per drive at every configuration (the middle one, the smallest
+largest factor and the few whose lower bound came below it) …"""
+TUNE_CURVE_PROBES = 2
+"""… and every other jerk time at about this many configurations (measured: the example's
+7 drives, 606 jerk times: 1,442 cases with its 8 configurations, 7,163 with its working
+range's 188, against 4,848 and 113,928 for the exact curve). A drive with many feasible
+t_j computes each of them in full: at most the exact curve's cases."""
 TUNE_SEARCH_SPAN = 2.5
 """The acceleration-time search is counted up to this multiple of each drive's t_a (the
 example's seven drives need 1.7 to 3.2 times theirs at Φ5 = 1.5)."""
@@ -480,13 +489,16 @@ def compiled_run(evaluations: float) -> bool:
     return evaluations >= RUN_COMPILED_FROM_EVALUATIONS
 
 
-def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> Estimate:
+def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int,
+                  exact_curve: bool = False) -> Estimate:
     """The work and memory of ``loadcheck tune`` with one method.
 
-    `jerk_times`: the (drive, t_j) variants of the grid, each evaluated exactly on every
-    configuration under the continuous coast-time search (`TUNE_BATCH_FACTOR` of the case
-    by case search `estimate` counts); `candidates`: the (t_a, t_j) candidates of the
-    acceleration-time search up to `TUNE_SEARCH_SPAN` × each drive's t_a (the search,
+    `jerk_times`: the (drive, t_j) variants of the grid, the bounded curve's cases
+    (`TUNE_CURVE_COMPLETIONS`, `TUNE_CURVE_PROBES`; ``exact_curve``: each variant on every
+    configuration) evaluated exactly under the continuous coast-time search
+    (`TUNE_BATCH_FACTOR` of the case by case search `estimate` counts); `candidates`:
+    the (t_a, t_j) candidates of the acceleration-time search up to `TUNE_SEARCH_SPAN` ×
+    each drive's t_a (the search,
     needed only for a drive with no feasible t_j, ends at the first t_a with a feasible
     t_j, which the estimate cannot know), each at `TUNE_CANDIDATE_FACTOR` of one
     configuration's search (most are decided over the target by one evaluation at a
@@ -499,8 +511,12 @@ def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> E
     configurations = configurations_of(crane)
     continuous_cost = _per_configuration(crane, configurations, True)
     continuous = float(continuous_cost.work.sum())
-    checked = jerk_times + len(crane.drives)
-    cases = len(configurations) * checked + candidates
+    curve = len(configurations) * jerk_times
+    if not exact_curve:
+        curve = min(curve, len(configurations) * len(crane.drives) * TUNE_CURVE_COMPLETIONS
+                    + jerk_times * TUNE_CURVE_PROBES)
+    checked = curve / len(configurations) + len(crane.drives)
+    cases = round(len(configurations) * checked) + candidates
     items = len(crane.masses.items)
     work = (continuous * TUNE_BATCH_FACTOR * checked
             + continuous / len(configurations) * TUNE_CANDIDATE_FACTOR * candidates
@@ -512,8 +528,10 @@ def estimate_tune(crane: CraneDefinition, jerk_times: int, candidates: int) -> E
               * SEARCH_BYTES_PER_EVALUATION * TUNE_SEARCH_MEMORY_FACTOR
               + in_flight * len(crane.analysis.coast_times_s) * LISTED_BYTES)
     driver = (f"{len(configurations):,} configurations × {jerk_times:,} jerk times under "
-              f"the continuous t_B search, and up to {candidates:,} candidates of the "
-              "acceleration-time search")
+              "the continuous t_B search ("
+              + ("every case: --exact-curve" if exact_curve else
+                 f"about {curve:,} of those cases for the bounded curve") +
+              f"), and up to {candidates:,} candidates of the acceleration-time search")
     return Estimate(cases, 1, work, memory, driver)
 
 

@@ -231,6 +231,12 @@ def build_parser() -> argparse.ArgumentParser:
                            "assumption that feasibility is monotone in t_a, said in the "
                            "output); 'exhaustive': every grid t_a in turn, configuration "
                            "by configuration (the reference, slow)")
+    tune.add_argument("--exact-curve", action="store_true",
+                      help="compute the tuning curve exactly at every t_j (every "
+                           "configuration); by default it is exact only where the answer "
+                           "needs it (the feasible t_j, the smallest largest factor) and "
+                           "elsewhere a lower bound (≥) that proves the t_j neither: the "
+                           "same answer, much faster on many configurations")
     tune.add_argument("--dry-run", action="store_true",
                       help="print the estimate of the tuning's work and memory, tune nothing")
     _add_layout_option(tune)
@@ -657,7 +663,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     tuning._choose_method(loaded, registry, args.method)
     tuning._choose_target(loaded, args.target)
     engine.check_method_options(loaded, registry)
-    estimate = tune_estimate(loaded.crane)
+    estimate = tune_estimate(loaded.crane, args.exact_curve)
     if args.dry_run:
         print(estimate.describe(), file=_out(args))
         budget.check(estimate, limits)
@@ -666,7 +672,8 @@ def cmd_tune(args: argparse.Namespace) -> int:
     with progress_bar(quiet=args.quiet) as progress, budget.enforced(limits):
         search, prove = TUNE_SEARCHES[args.acceleration_search]
         result = tuning.tune(loaded, registry, args.method, args.target, progress=progress,
-                             acceleration_search=search, prove_minimality=prove)
+                             acceleration_search=search, prove_minimality=prove,
+                             exact_curve=args.exact_curve)
     outputs = []
     if args.json:
         outputs.append(Output(args.json, lambda handle: handle.write(result.to_json_bytes()),
@@ -684,7 +691,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     return tuning.exit_code(result)
 
 
-def tune_estimate(crane: CraneDefinition) -> budget.Estimate:
+def tune_estimate(crane: CraneDefinition, exact_curve: bool = False) -> budget.Estimate:
     """`budget.estimate_tune` with the grids `loadcheck.tuning` will search."""
     from loadcheck import tuning
 
@@ -695,7 +702,7 @@ def tune_estimate(crane: CraneDefinition) -> budget.Estimate:
         candidates += sum(len(tuning.jerk_time_grid(tuning.drive_variant(
             drive, 0.0, drive.speed_rad_s / t_a)))
             for t_a in tuning.acceleration_time_grid(drive) if t_a <= span)
-    return budget.estimate_tune(crane, jerk_times, candidates)
+    return budget.estimate_tune(crane, jerk_times, candidates, exact_curve)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

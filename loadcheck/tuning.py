@@ -25,9 +25,13 @@ the quasi-static response at the drive's *stated* ω̇ (the design basis of the 
 calculation): a factor f at the slower mean acceleration ω̇' = ω/t_a counts as
 f·ω̇'/ω̇, the load on the structure relative to the one the static calculation used.
 
-All (drive, t_j) variants go to the method's ``evaluate`` as one batch of cases (in
-chunks of `CHUNK_CASES`): the tuning curve is exact at every t_j (without the quantities
-the tuning does not use, the slewing-ring torque).
+The (drive, t_j) variants go to the method's ``evaluate`` in batches of cases (chunks of
+`CHUNK_CASES`), each case exact (without the quantities the tuning does not use, the
+slewing-ring torque). By default only the cases the answer needs are computed
+(`_BoundedCurve`, a branch and bound over t_j): the curve is exact at the feasible t_j and
+at the smallest largest factor, and elsewhere a lower bound (the largest factor of the
+configurations computed there) that proves the t_j neither; ``exact_curve`` (``loadcheck
+tune --exact-curve``) computes every case. The answers are the same.
 
 The acceleration-time search (`_OrderedSearch`, all drives in one batch) rests on one
 fact: an exact peak at one coast time t_B is a lower bound of the largest over t_B, which
@@ -172,6 +176,18 @@ class CurvePoint:
     governing_configuration: str | None
     governing_factor_name: str | None
     feasible: bool
+    exact: bool = True
+    """Whether every configuration was computed at this t_j. False (the bounded curve,
+    `_BoundedCurve`): `governing_factor` is a lower bound, the largest over the
+    configurations computed there (each exact), which already proves the t_j infeasible
+    and not the smallest largest factor; the exact value is at least this."""
+
+    @property
+    def factor_text(self) -> str:
+        """The factor as printed: '5.823', '≥ 5.823' for a lower bound, '–' for none."""
+        if self.governing_factor is None:
+            return "–"
+        return ("" if self.exact else "≥ ") + f"{self.governing_factor:.3f}"
 
 
 @dataclass(frozen=True)
@@ -314,6 +330,10 @@ class Tuning:
     """The same in words, for the text and the PDF."""
     check: TuningCheck | None = None
     notes: tuple[str, ...] = field(default_factory=tuple)
+    curve: str = "exact"
+    """How the tuning curves were computed: 'exact' (every configuration at every t_j) or
+    'bounded' (the default of `tune`: exact where a t_j is feasible or the smallest largest
+    factor, else a lower bound that proves it is neither; `CurvePoint.exact`)."""
 
     @property
     def all_feasible(self) -> bool:
@@ -343,6 +363,7 @@ class Tuning:
             "coast_time_search": self.coast_time_search,
             "coast_times_s": list(self.coast_time_range_s),
             "configurations": len(self.configuration_names),
+            "tuning_curve": self.curve,
             "drives": [_drive_json(d) for d in self.drives],
             "check": None if self.check is None else {
                 "passed": self.check.passed,
@@ -415,6 +436,7 @@ def _drive_json(d: DriveTuning) -> dict[str, Any]:
             "governing_factor_name": [p.governing_factor_name for p in d.curve],
             "governing_configuration": [p.governing_configuration for p in d.curve],
             "feasible": [p.feasible for p in d.curve],
+            "governing_factor_is": ["exact" if p.exact else "lower bound" for p in d.curve],
         },
         "problems": list(d.problems),
     }
@@ -630,6 +652,175 @@ def _failure_text(configuration: Configuration, drive: Drive, jerk_time_s: float
             f"t_j = {jerk_time_s:g} s: {reason}")
 
 
+# --------------------------------------------------------------------------- the curve
+
+CURVE_STAGE = 8
+"""Configurations at which the bounded curve next computes the t_j of a drive with the
+smallest lower bound (those likeliest to be the largest there first), before the rest of
+them in one batch."""
+
+
+@dataclass(frozen=True)
+class _Curve:
+    """The tuning grid's cases as computed, (configurations, drive variants) by position."""
+
+    values: NDArray[np.float64]
+    """(configurations, variants, governing factors) on the static basis; NaN where a case
+    failed or was not computed."""
+    computed: NDArray[np.bool_]
+    failures: dict[int, str]
+    """By case row (configuration × variants + variant)."""
+    coast_times_s: list[tuple[float, ...]]
+    """By case row, the worst t_B the method reported (empty where not computed)."""
+
+
+def _exact_curve(evaluate: _Evaluator, configurations: Sequence[Configuration],
+                 variants: Sequence[Drive], progress: Callable[[int], None]) -> _Curve:
+    """Every (configuration, variant) case computed exactly, in one batch."""
+    done = 0
+
+    def step(n: int) -> None:
+        nonlocal done
+        done += n
+        progress(done)
+
+    got = evaluate([(c, v) for c in configurations for v in variants], step,
+                   decide_above=math.inf)
+    shape = (len(configurations), len(variants))
+    return _Curve(got.values.reshape(*shape, -1), np.ones(shape, dtype=bool), got.failures,
+                  got.coast_times_s)
+
+
+class _BoundedCurve:
+    """The tuning curves with exact values only where the answer needs them (branch and
+    bound over the t_j of each drive, all drives in one batch per round).
+
+    A t_j's largest factor M(t_j) (over the configurations) is at least the exact factor of
+    any one configuration there. The answer needs M exactly only at the t_j that are
+    feasible (M ≤ target) or the smallest largest factor (an infeasible drive: the first
+    t_j of the smallest M, as `np.nanargmin`). Every other t_j needs only a proof that it
+    is neither: a configuration whose exact factor is above the target and above the best
+    M found (or equal to it at a later t_j). Rounds, per drive: the middle t_j at every
+    configuration (the first best M); then every t_j not yet so proven is computed at one
+    more configuration (the one largest at the nearest t_j where it was computed), except
+    the one with the smallest lower bound, which is computed at `CURVE_STAGE` more, then at
+    all of them (its exact M). With a best M within the target every t_j within it is
+    computed in full (at 1, 2, 4, … more configurations per round). Every case computed is
+    computed exactly (``decide_above`` inf), in batches whose composition does not change
+    a case's values, so the exact points and the answer are those of `_exact_curve`
+    (tested). A drive where the method fails on a case is computed in full (its failures
+    all listed, as the exact curve's)."""
+
+    def __init__(self, evaluate: _Evaluator, configurations: Sequence[Configuration],
+                 variants: Sequence[Drive], sizes: Sequence[int], target: float,
+                 progress: Callable[[int], None]):
+        self.evaluate = evaluate
+        self.configurations = configurations
+        self.variants = variants
+        self.target = target
+        self.progress = progress
+        self.blocks = []
+        offset = 0
+        for size in sizes:
+            self.blocks.append((offset, size))
+            offset += size
+        shape = (len(configurations), len(variants))
+        self.values = np.full((*shape, len(evaluate.method.checked)), np.nan)
+        self.largest = np.full(shape, -np.inf)
+        """Per case the largest governing factor (−inf where not computed)."""
+        self.computed = np.zeros(shape, dtype=bool)
+        self.failed = np.zeros(shape, dtype=bool)
+        self.staged = np.zeros(len(variants), dtype=bool)
+        """Whether the t_j had its `CURVE_STAGE` configurations as the smallest bound."""
+        self.failures: dict[int, str] = {}
+        self.coast: list[tuple[float, ...]] = [()] * (shape[0] * shape[1])
+
+    def run(self) -> _Curve:
+        finished = [False] * len(self.blocks)
+        while True:
+            cells: list[tuple[int, int]] = []
+            for d, (offset, size) in enumerate(self.blocks):
+                wanted = [] if finished[d] else self._next(offset, size)
+                finished[d] = not wanted
+                cells += wanted
+            if not cells:
+                break
+            self._compute(cells, finished)
+        return _Curve(self.values, self.computed, self.failures, self.coast)
+
+    def _compute(self, cells: list[tuple[int, int]], finished: list[bool]) -> None:
+        n_var = len(self.variants)
+        got = self.evaluate([(self.configurations[c], self.variants[v]) for c, v in cells],
+                            decide_above=math.inf)
+        conf = np.array([c for c, _ in cells], dtype=np.intp)
+        var = np.array([v for _, v in cells], dtype=np.intp)
+        self.values[conf, var] = got.values
+        self.largest[conf, var] = np.where(np.isnan(got.values), -np.inf,
+                                           got.values).max(axis=1)
+        self.computed[conf, var] = True
+        for j, reason in got.failures.items():
+            self.failed[conf[j], var[j]] = True
+            self.failures[int(conf[j]) * n_var + int(var[j])] = reason
+        for j, times in enumerate(got.coast_times_s):
+            self.coast[int(conf[j]) * n_var + int(var[j])] = times
+        settled = int(self.computed.sum()) + sum(
+            int((~self.computed[:, offset:offset + size]).sum())
+            for (offset, size), done in zip(self.blocks, finished, strict=True) if done)
+        self.progress(settled)
+
+    def _next(self, offset: int, size: int) -> list[tuple[int, int]]:
+        """The cases of one drive to compute next (none: its answer is proven)."""
+        computed = self.computed[:, offset:offset + size]
+        if self.failed[:, offset:offset + size].any():  # every case, as the exact curve
+            c, k = np.nonzero(~computed)
+            return list(zip(c.tolist(), (k + offset).tolist(), strict=True))
+        complete = computed.all(axis=0)
+        if not complete.any():  # the middle t_j at every configuration: the first best M
+            k = size // 2
+            return [(c, offset + k) for c in np.flatnonzero(~computed[:, k]).tolist()]
+        largest = self.largest[:, offset:offset + size]
+        known = largest.max(axis=0)  # a lower bound of M; M itself where complete
+        exact = np.where(complete, known, np.inf)
+        k_best = int(np.argmin(exact))  # ties: the shorter t_j, as np.nanargmin
+        best = exact[k_best]
+        index = np.arange(size)
+        proven = (known > self.target) & ((known > best) | ((known == best)
+                                                            & (index > k_best)))
+        open_ = np.flatnonzero(~complete & ~proven)
+        if open_.size == 0:
+            return []
+        estimate = _nearest_computed(largest, computed)
+        started = open_[np.isfinite(known[open_])]
+        smallest = int(started[np.argmin(known[started])]) if started.size else None
+        cells = []
+        for k in open_.tolist():
+            left = np.flatnonzero(~computed[:, k])
+            order = left[np.lexsort((left, -estimate[left, k]))]
+            if k == smallest:
+                count = len(order) if self.staged[offset + k] else CURVE_STAGE
+                self.staged[offset + k] = True
+            elif best <= self.target:  # within the target: every t_j settled in full
+                count = max(1, int(computed[:, k].sum()))
+            else:
+                count = 1
+            cells += [(int(c), offset + k) for c in order[:count]]
+        return cells
+
+
+def _nearest_computed(largest: NDArray[np.float64], computed: NDArray[np.bool_]
+                      ) -> NDArray[np.float64]:
+    """Per (configuration, t_j) the configuration's factor at the nearest t_j where it was
+    computed (ties: the shorter), −inf where nowhere: which configuration to try first."""
+    n = computed.shape[1]
+    index = np.arange(n)
+    left = np.maximum.accumulate(np.where(computed, index, -1), axis=1)
+    right = np.minimum.accumulate(np.where(computed, index, n)[:, ::-1], axis=1)[:, ::-1]
+    use_left = (left >= 0) & ((right >= n) | (index - left <= right - index))
+    nearest = np.clip(np.where(use_left, left, right), 0, n - 1)
+    found = np.take_along_axis(largest, nearest, axis=1)
+    return np.where((left >= 0) | (right < n), found, -np.inf)
+
+
 # --------------------------------------------------------------------------- tune
 
 
@@ -648,6 +839,7 @@ def tune(
     acceleration_search: str = "in order",
     prove_minimality: bool = True,
     decision_exits: bool = True,
+    exact_curve: bool = False,
     progress: Progress | None = None,
 ) -> Tuning:
     """Tune every drive of the input (module docstring); check the answer with `run`.
@@ -667,7 +859,10 @@ def tune(
     in the exhaustive search (`Case.checked_factor_limit`): a case over it may stop at the
     first listed or probed t_B over it, a case within it is exact, so the answers are those
     without (tested). Identical answers on the example and random cranes
-    (tests; figures in tests/benchmarks/bench_tuning.py).
+    (tests; figures in tests/benchmarks/bench_tuning.py). ``exact_curve`` computes every
+    point of the tuning curves exactly (`_exact_curve`); by default (`_BoundedCurve`) only
+    the points the answer needs are (feasible t_j, the smallest largest factor), the
+    others are lower bounds that prove them neither (`CurvePoint.exact`): the same answer.
     """
     if acceleration_search not in ACCELERATION_SEARCHES:
         raise UsageError(f"acceleration_search {acceleration_search!r}: give one of "
@@ -678,7 +873,7 @@ def tune(
                      search_acceleration_time=search_acceleration_time,
                      acceleration_search=acceleration_search,
                      prove_minimality=prove_minimality, decision_exits=decision_exits,
-                     progress=progress)
+                     exact_curve=exact_curve, progress=progress)
 
 
 def _tune(
@@ -693,6 +888,7 @@ def _tune(
     acceleration_search: str,
     prove_minimality: bool,
     decision_exits: bool,
+    exact_curve: bool,
     progress: Progress | None,
 ) -> Tuning:
     crane = loaded.crane
@@ -709,22 +905,20 @@ def _tune(
     variants = [(i, t_j, drive_variant(d, t_j))
                 for i, (d, grid) in enumerate(zip(crane.drives, grids, strict=True))
                 for t_j in grid]
-    pairs = [(c, v) for c in configurations for _, _, v in variants]
-    total = len(pairs)
-    done = 0
+    total = len(configurations) * len(variants)
 
-    def step(n: int) -> None:
-        nonlocal done
-        done += n
+    def settled(done: int) -> None:
         if progress is not None:
             progress(done, total)
 
-    evaluated = evaluate(pairs, step, decide_above=math.inf)  # exact: the curve's values
+    drive_variants = [v for _, _, v in variants]
+    curve = _exact_curve(evaluate, configurations, drive_variants, settled) if exact_curve \
+        else _BoundedCurve(evaluate, configurations, drive_variants,
+                           [len(g) for g in grids], target, settled).run()
     n_conf, n_var = len(configurations), len(variants)
-    values = evaluated.values.reshape(n_conf, n_var, -1)
     failed = np.zeros((n_conf, n_var), dtype=bool)
     failure_texts: dict[int, list[str]] = {}
-    for row, reason in evaluated.failures.items():
+    for row, reason in sorted(curve.failures.items()):  # in the exact curve's order
         c, v = divmod(row, n_var)
         failed[c, v] = True
         i, t_j, variant = variants[v]
@@ -736,15 +930,17 @@ def _tune(
     worst: list[list[dict[float, _Killer]]] = []
     offset = 0
     for i, (drive, grid) in enumerate(zip(crane.drives, grids, strict=True)):
-        block = values[:, offset:offset + len(grid)]
+        block = curve.values[:, offset:offset + len(grid)]
         block_failed = failed[:, offset:offset + len(grid)]
-        coast = [evaluated.coast_times_s[c * n_var + offset + k]
+        coast = [curve.coast_times_s[c * n_var + offset + k]
                  for c in range(n_conf) for k in range(len(grid))]
         killers.append(_curve_killers(method, block, coast, grid, drive.acceleration_time_s))
         worst.append(_curve_worst(block, coast, grid, drive.acceleration_time_s))
+        tunings.append(_drive_tuning(drive, grid, block, block_failed,
+                                     curve.computed[:, offset:offset + len(grid)],
+                                     configurations, method, target,
+                                     tuple(failure_texts.get(i, ()))))
         offset += len(grid)
-        tunings.append(_drive_tuning(drive, grid, block, block_failed, configurations,
-                                     method, target, tuple(failure_texts.get(i, ()))))
     wanted = [i for i, t in enumerate(tunings) if search_acceleration_time
               and not t.feasible and t.governing_factor is not None]
     if acceleration_search in ("in order", "bisection") and wanted:
@@ -776,6 +972,7 @@ def _tune(
         notes.append(SEARCH_NOTE[acceleration_search] + " " + "; ".join(
             f"{t.drive.name}: {t.acceleration_search.short_text()}"  # type: ignore[union-attr]
             for t in searched_t_a) + ".")
+    notes.append(_curve_note(tunings, exact_curve))
     notes.append(_solver_note(searched_before))
     search = coast_time_search_of(method, "continuous")
     if crane.analysis.coast_time_search != "continuous" and search == "continuous":
@@ -796,10 +993,27 @@ def _tune(
         coast_time_range_s=(float(min(crane.analysis.coast_times_s)),
                             float(max(crane.analysis.coast_times_s))),
         drives=tuple(tunings), notes=tuple(notes), coast_time_search=search,
-        coast_times_searched=searched)
+        coast_times_searched=searched, curve="exact" if exact_curve else "bounded")
     if check:
         result = _replace(result, check=check_tuning(result, loaded, registry))
     return result
+
+
+def _curve_note(tunings: Sequence[DriveTuning], exact_curve: bool) -> str:
+    """Which tuning curve was computed: every point exactly, or lower bounds where the
+    answer needs no exact value."""
+    if exact_curve:
+        return ("Tuning curves: exact at every t_j (every configuration computed; "
+                "--exact-curve).")
+    counts = "; ".join(f"{t.drive.name}: {sum(p.exact for p in t.curve)} of {len(t.curve)}"
+                       for t in tunings)
+    return ("Tuning curves: exact (every configuration computed) at the feasible t_j and "
+            "at the smallest largest factor; at the other t_j (marked ≥) a lower bound, "
+            "the largest exact factor of the configurations computed there, which already "
+            "proves that t_j infeasible and no smaller than the smallest (branch and bound: "
+            "the same answer as the exact curve; --exact-curve computes every point). "
+            f"Exact points: {counts}. Method failures are looked for only in the cases "
+            "computed; a drive with one is computed in full.")
 
 
 def _solver_note(before: dict[str, int]) -> str:
@@ -890,11 +1104,16 @@ def _largest(values: NDArray[np.float64], failed: NDArray[np.bool_]
 
 
 def _drive_tuning(drive: Drive, grid: list[float], values: NDArray[np.float64],
-                  failed: NDArray[np.bool_], configurations: Sequence[Configuration],
-                  method: MethodDescriptor, target: float, problems: tuple[str, ...]
-                  ) -> DriveTuning:
+                  failed: NDArray[np.bool_], computed: NDArray[np.bool_],
+                  configurations: Sequence[Configuration], method: MethodDescriptor,
+                  target: float, problems: tuple[str, ...]) -> DriveTuning:
+    """The drive's answer from its (configurations, t_j, factors) cases; where not every
+    configuration was computed at a t_j (``computed``), its point is the lower bound the
+    computed ones give (`_BoundedCurve`), infeasible and not the smallest."""
     largest, conf, factor = _largest(values, failed)
-    feasible = [bool(v <= target) for v in largest]  # NaN (a failed case) is never feasible
+    exact = computed.all(axis=0)
+    # NaN (a failed case) is never feasible, nor is a lower bound (it is over the target)
+    feasible = [bool(v <= target) and bool(e) for v, e in zip(largest, exact, strict=True)]
     curve = tuple(
         CurvePoint(
             jerk_time_s=t_j,
@@ -903,13 +1122,14 @@ def _drive_tuning(drive: Drive, grid: list[float], values: NDArray[np.float64],
             else configurations[conf[k]].name,
             governing_factor_name=None if np.isnan(largest[k])
             else method.checked[factor[k]],
-            feasible=feasible[k])
+            feasible=feasible[k], exact=bool(exact[k]))
         for k, t_j in enumerate(grid))
     runs = feasible_intervals(grid, feasible)
     pick = recommended_index(runs)
     if pick is None:
-        finite = ~np.isnan(largest)
-        pick_best = int(np.nanargmin(largest)) if finite.any() else None
+        exact_largest = np.where(exact, largest, np.nan)
+        finite = ~np.isnan(exact_largest)
+        pick_best = int(np.nanargmin(exact_largest)) if finite.any() else None
     else:
         pick_best = pick
     return DriveTuning(
@@ -1618,15 +1838,22 @@ def summary_lines(tuning: Tuning) -> list[str]:
              f"  loads against the static calculation's rigid-body loads on the basis "
              f"{tuning.static_basis}"
              + ("" if tuning.crane.design.static_acceleration_basis else
-                " (no design.static_acceleration_basis given: the stated mean ω̇)")]
+                " (no design.static_acceleration_basis given: the stated mean ω̇)"),
+             "  tuning curves: " + ("exact at every t_j" if tuning.curve == "exact" else
+                                    "exact where the answer needs it, elsewhere lower "
+                                    "bounds (≥; --exact-curve: exact at every t_j)")]
     for d in tuning.drives:
         head = f"  {d.drive.name} (t_a = {d.acceleration_time_s:.4g} s): "
+        bounds = sum(not p.exact for p in d.curve)
+        curve = (f"      curve: {len(d.curve) - bounds} of {len(d.curve)} t_j exact, "
+                 f"{bounds} lower bounds (≥)") if bounds else None
         if d.feasible:
             intervals = ", ".join(f"{a:g}…{b:g} s" for a, b in d.feasible_jerk_times_s)
             lines.append(head + f"t_j = {d.jerk_time_s:g} s, largest factor "
                          f"{d.governing_factor:.3f} ({d.governing_configuration}); feasible "
                          f"t_j {intervals}")
             lines.append(f"      enter: {settings_text(d.jerk_time_s)}")  # type: ignore[arg-type]
+            lines += [curve] if curve else []
             continue
         if d.governing_factor is None:
             lines.append(head + "no result (the method failed on every jerk time)")
@@ -1634,6 +1861,7 @@ def summary_lines(tuning: Tuning) -> list[str]:
             lines.append(head + f"no t_j reaches {tuning.target:g}: the smallest largest "
                          f"factor is {d.governing_factor:.3f} at t_j = "
                          f"{d.governing_jerk_time_s:g} s ({d.governing_configuration})")
+        lines += [curve] if curve else []
         if d.needed is not None:
             n = d.needed
             lines.append(f"      t_a = {n.acceleration_time_s:g} s (ω̇ = "

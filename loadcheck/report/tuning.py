@@ -34,6 +34,7 @@ from loadcheck.report.styles import (
     CELL_BOLD,
     FAIL,
     FRAME_WIDTH,
+    GREY,
     H1,
     LIGHT,
     NOTE,
@@ -41,6 +42,8 @@ from loadcheck.report.styles import (
     RULE,
     SUBTITLE,
     TITLE,
+    LineStyle,
+    line_style,
 )
 from loadcheck.report.tables import HeaderText, data_table
 from loadcheck.results import Figure, Series, Span
@@ -121,6 +124,10 @@ def _title(tuning: Tuning) -> list[Flowable]:
                      f"to {high:g} s (continuous search)")),
         ("Jerk times", f"every multiple of {JERK_STEP_S:g} s from 0 (rectangular profile) "
                        "up to t_a/2, per drive at its speed ω and mean acceleration ω̇"),
+        ("Tuning curves", "exact at every t_j (--exact-curve)" if tuning.curve == "exact"
+         else "exact at the feasible t_j and at the smallest largest factor; elsewhere a "
+              "lower bound (≥) that proves the t_j neither (the same answer; "
+              "--exact-curve computes every point)"),
         ("Date", tuning.created.strftime("%Y-%m-%d %H:%M UTC")),
         ("Software", f"loadcheck {_version()}"),
         ("Input file", tuning.file_name),
@@ -277,7 +284,10 @@ def _drive_section(tuning: Tuning, n: int, d: DriveTuning) -> list[Flowable]:
         f"{4 + n} Drive {drive.name}"), H1)]
     out.append(Paragraph(xml(
         f"ω = {drive.speed_rad_s:.6g} rad/s, ω̇ = {drive.acceleration_rad_s2:.6g} rad/s², "
-        f"t_a = ω/ω̇ = {d.acceleration_time_s:.4g} s; {len(d.curve)} jerk times."), BODY))
+        f"t_a = ω/ω̇ = {d.acceleration_time_s:.4g} s; {len(d.curve)} jerk times"
+        + ("" if all(p.exact for p in d.curve) else
+           f", {sum(p.exact for p in d.curve)} of them computed exactly, the others lower "
+           "bounds (≥)") + "."), BODY))
     if d.feasible:
         summary = (f"Feasible t_j: {_intervals(d.feasible_jerk_times_s)}. Recommended: t_j = "
                    f"{d.jerk_time_s:g} s, largest factor {factor(d.governing_factor)} "
@@ -301,24 +311,51 @@ def _drive_section(tuning: Tuning, n: int, d: DriveTuning) -> list[Flowable]:
             summary += (f" No acceleration time up to {d.searched_up_to_s:g} s reaches it "
                         "either.")
     out.append(Paragraph(xml(summary), BODY))
+    out += _curve_figure(tuning, d)
+    out += _curve_table(tuning, d)
+    return out
+
+
+EXACT_STYLE = LineStyle(line_style(0).colour, None, "FilledCircle")
+"""The points of a bounded curve computed exactly: filled."""
+BOUND_STYLE = LineStyle(GREY, None, "Circle")
+"""… and its lower bounds: hollow, grey (told apart in greyscale by the fill)."""
+
+
+def _curve_figure(tuning: Tuning, d: DriveTuning) -> list[Flowable]:
+    """The tuning curve: a line where every point is exact; where some are lower bounds
+    (`loadcheck.tuning.CurvePoint.exact`), the exact points filled and the bounds hollow,
+    none joined."""
     points = [p for p in d.curve if p.governing_factor is not None]
     half = JERK_STEP_S / 2
+    bounded = any(not p.exact for p in points)
+    groups = [("exact: the largest governing factor over the range", EXACT_STYLE,
+               [p for p in points if p.exact]),
+              ("lower bound (≥): the exact value is at least this", BOUND_STYLE,
+               [p for p in points if not p.exact])] if bounded else [
+        ("largest governing factor over the range", line_style(0), points)]
+    groups = [g for g in groups if g[2]]
+    caption = (f"The largest governing factor ({', '.join(_factor_names(d))}) over every "
+               "configuration and coast time against the jerk time; dashed: the target; "
+               f"shaded: the feasible intervals (± {half:g} s around their grid values).")
+    if bounded:
+        caption += (" Filled: computed exactly (every configuration); hollow: a lower bound "
+                    "(the largest factor of the configurations computed at that t_j), enough "
+                    "to prove it infeasible and not the smallest largest factor; "
+                    "loadcheck tune --exact-curve computes every point.")
     figure = Figure(
-        title=f"Tuning curve, {drive.name}",
+        title=f"Tuning curve, {d.drive.name}",
         x_label="jerk time t_j", x_unit="s", y_label="largest governing factor", y_unit="1",
-        series=[Series(label="largest governing factor over the range",
-                       x=[p.jerk_time_s for p in points],
-                       y=[p.governing_factor for p in points])],  # type: ignore[misc]
+        series=[Series(label=label, x=[p.jerk_time_s for p in group],
+                       y=[p.governing_factor for p in group])  # type: ignore[misc]
+                for label, _, group in groups],
         spans=[Span(label=f"feasible t_j {a:g}…{b:g} s" if a != b else f"feasible t_j {a:g} s",
                     x_start=max(a - half, 0.0), x_end=b + half)
                for a, b in d.feasible_jerk_times_s],
-        caption=(f"The largest governing factor ({', '.join(_factor_names(d))}) over every "
-                 "configuration and coast time against the jerk time; dashed: the target; "
-                 f"shaded: the feasible intervals (± {half:g} s around their grid values)."),
+        caption=caption,
     )
-    out += figure_block(figure, reference_lines=[ReferenceLine("target", tuning.target)])
-    out += _curve_table(tuning, d)
-    return out
+    return figure_block(figure, reference_lines=[ReferenceLine("target", tuning.target)],
+                        styles=[style for _, style, _ in groups], points_only=bounded)
 
 
 def _factor_names(d: DriveTuning) -> list[str]:
@@ -332,7 +369,9 @@ def _curve_table(tuning: Tuning, d: DriveTuning) -> list[Flowable]:
     for p in d.curve:
         config = "–" if p.governing_configuration is None \
             else f"C{number_of[p.governing_configuration]}"
-        cells.append((f"{p.jerk_time_s:.2f}", factor(p.governing_factor), config, p.feasible))
+        value = factor(p.governing_factor) if p.exact or p.governing_factor is None \
+            else f"≥ {factor(p.governing_factor)}"
+        cells.append((f"{p.jerk_time_s:.2f}", value, config, p.feasible))
     per_group = -(-len(cells) // CURVE_GROUPS)
     header: list = []
     for _ in range(CURVE_GROUPS):
@@ -370,10 +409,14 @@ def _curve_table(tuning: Tuning, d: DriveTuning) -> list[Flowable]:
 
     out: list[Flowable] = data_table([header], rows, widths, extra_style=extra,
                                      row_style=style)
+    bounds = ("; ≥: a lower bound, the largest factor of the configurations computed at "
+              "that t_j (not every one was: it is already above the target and above the "
+              "smallest largest factor), and config. the one that gives it"
+              if any(not p.exact for p in d.curve) else "")
     out.append(Paragraph(xml(
         "factor: the largest governing factor over the range at that t_j; config.: the "
         "configuration where it occurs (numbers as in section 4); shaded: feasible "
-        f"(at most {tuning.target:.3f})."), NOTE))
+        f"(at most {tuning.target:.3f}){bounds}."), NOTE))
     return out
 
 
