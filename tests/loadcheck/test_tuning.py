@@ -171,9 +171,13 @@ def test_the_curve_is_the_largest_factor_of_every_configuration(tuned, registry)
     base = data["drives"][0]
     factors = _run_factors(data, [_jerk_drive(base, p.jerk_time_s, f"t_j {p.jerk_time_s}")
                                   for p in points], registry)
-    for point, factor in zip(points, factors, strict=True):
-        assert point.governing_factor == pytest.approx(factor, rel=1e-9)
+    for point, factor in zip(points, factors, strict=True):  # the default, bounded curve:
+        if point.exact:
+            assert point.governing_factor == pytest.approx(factor, rel=1e-9)
+        else:  # a lower bound, over the target
+            assert TARGET < point.governing_factor <= factor * (1 + 1e-9)
         assert point.feasible == (factor <= TARGET)
+    assert any(p.exact for p in points)
 
 
 def test_a_drive_that_cannot_reach_the_target_gets_the_acceleration_time_that_would(
@@ -349,10 +353,20 @@ def _random_crane(example_data, seed: int) -> dict:
 
 
 def _answers(result: tuning.Tuning) -> list:
-    """What a tuning decides and reports per drive (not how it searched)."""
-    return [(d.curve, d.feasible_jerk_times_s, d.jerk_time_s, d.governing_factor,
-             d.governing_configuration, d.governing_jerk_time_s, d.needed,
-             d.searched_up_to_s, d.problems) for d in result.drives]
+    """What a tuning decides and reports per drive (not how it searched); of the curve the
+    feasibility and the exact points (the bounded curve's lower bounds are compared with
+    the exact curve by `_bounds_hold`)."""
+    return [([(p.jerk_time_s, p.feasible) for p in d.curve], d.feasible_jerk_times_s,
+             d.jerk_time_s, d.governing_factor, d.governing_configuration,
+             d.governing_jerk_time_s, d.needed, d.searched_up_to_s, d.problems)
+            for d in result.drives]
+
+
+def _bounds_hold(bounded: tuning.Tuning, exact: tuning.Tuning) -> bool:
+    """Every point of the bounded curves is the exact curve's, or at most it (a bound)."""
+    return all(p == q if p.exact else p.governing_factor <= q.governing_factor
+               for b, e in zip(bounded.drives, exact.drives, strict=True)
+               for p, q in zip(b.curve, e.curve, strict=True))
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3, 14])  # 14: feasibility not monotone in t_a
@@ -364,12 +378,14 @@ def test_the_fast_search_gives_the_answers_of_the_exhaustive_one(example_data, r
     loaded = _loaded(_random_crane(example_data, seed))
     fast = tuning.tune(loaded, registry, check=False, acceleration_search="bisection")
     reference = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive",
-                            decision_exits=False)  # every case computed exactly
-    assert _answers(fast) == _answers(reference)
+                            decision_exits=False, exact_curve=True)  # every case exact
+    assert all(p.exact for d in reference.drives for p in d.curve)
+    assert _answers(fast) == _answers(reference) and _bounds_hold(fast, reference)
     exits = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive")
-    assert _answers(exits) == _answers(reference)
+    assert _answers(exits) == _answers(reference) and _bounds_hold(exits, reference)
     in_order = tuning.tune(loaded, registry, check=False)  # the default
-    assert _answers(in_order) == _answers(reference)
+    assert _answers(in_order) == _answers(reference) and _bounds_hold(in_order, reference)
+    assert any(not p.exact for d in in_order.drives for p in d.curve)  # a bounded curve
     assert any(d.needed is not None for d in reference.drives)  # the search had work
     for d, ref in zip(in_order.drives, reference.drives, strict=True):
         if d.acceleration_search is not None:
@@ -456,7 +472,7 @@ def test_bisection_on_the_monotonicity_assumption_gives_the_exhaustive_answer(
     assumed = tuning.tune(loaded, registry, check=False, acceleration_search="bisection",
                           prove_minimality=False)
     reference = tuning.tune(loaded, registry, check=False, acceleration_search="exhaustive",
-                            decision_exits=False)
+                            decision_exits=False, exact_curve=True)
     searched = 0
     for a, r in zip(assumed.drives, reference.drives, strict=True):
         if a.acceleration_search is None:

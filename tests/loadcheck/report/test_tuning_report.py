@@ -101,3 +101,28 @@ def test_the_pdf_names_the_monotonicity_assumption_where_the_answer_rests_on_it(
     else:  # every shorter t_a was judged: nothing rests on the assumption
         assert "ASSUMPTION" not in flat
     assert "galloping" in flat
+
+
+def test_the_pdf_marks_the_lower_bounds_of_a_bounded_curve(result):
+    """The default (bounded) curve: every point that is a lower bound reads '≥ value' in
+    the curve table, the figure has the exact points and the bounds as two series, and
+    the title block and the notes say which curve was computed; with ``exact_curve`` no
+    '≥' and one line."""
+    bounded = [p for d in result.drives for p in d.curve if not p.exact]
+    assert result.curve == "bounded" and bounded
+    _, text = _text(tuning_pdf_bytes(result)[0])
+    flat = " ".join(text.split())
+    for point in bounded:
+        assert f"{point.jerk_time_s:.2f} ≥ {point.governing_factor:.3f}" in flat
+    assert "lower bound (≥): the exact value is at least this" in flat  # the legend
+    assert "Filled: computed exactly" in flat
+    assert "elsewhere a lower bound (≥) that proves the t_j neither" in flat  # title block
+    loaded = LoadedInput(crane=CraneDefinition.model_validate(_data()),
+                         file_name="crane.json", sha256="ab" * 32, reader="json")
+    exact = tuning.tune(loaded, load_plugins(), target=TARGET, exact_curve=True,
+                        created=datetime(2026, 1, 2, 3, 4, tzinfo=UTC))
+    _, text = _text(tuning_pdf_bytes(exact)[0])
+    flat = " ".join(text.split())
+    assert "≥" not in flat.replace("≥; --exact-curve", "")
+    assert "largest governing factor over the range" in flat
+    assert "exact at every t_j (--exact-curve)" in flat
