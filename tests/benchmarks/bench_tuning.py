@@ -15,7 +15,8 @@ continuously between 0 and 20 s, every jerk time t_j on the 0.05 s grid up to t_
 
 With ``--search in-order|bisection|bisection-assumed|exhaustive`` only `tuning.tune` (grid and
 acceleration-time search, no check) runs in this process with that acceleration-time
-search, its CPU time printed and (``--json PATH``) its answer written
+search (the bounded tuning curve; ``--exact-curve``: exact at every t_j), its CPU time
+printed and (``--json PATH``) its answer written
 ('bisection-assumed': the skipped shorter t_a not checked, minimality on the monotonicity
 assumption; ``--no-exits``: every case computed exactly, the reference);
 ``--pair`` runs the exhaustive search, the in-order one (the default) and the bisection on
@@ -110,16 +111,18 @@ def decisions(answer: dict) -> list:
     out = []
     for d in answer.get("drives", []):
         needed = d.get("at_acceleration_time_needed") or {}
+        curve = d["tuning_curve"]
+        kinds = curve.get("governing_factor_is") or ["exact"] * len(curve["jerk_time_s"])
         out.append((d["jerk_time_s"], d["feasible_jerk_times_s"],
                     d["acceleration_time_s_needed"], needed.get("jerk_time_s"),
-                    needed.get("feasible_jerk_times_s"),
-                    [None if f is None else float(f"{f:.10e}")
-                     for f in d["tuning_curve"]["governing_factor"]]))
+                    needed.get("feasible_jerk_times_s"), curve["feasible"],
+                    [None if f is None or kind != "exact" else float(f"{f:.10e}")
+                     for f, kind in zip(curve["governing_factor"], kinds, strict=True)]))
     return out
 
 
-def search_stage(source: Path, search: str, json_path: str | None, exits: bool = True
-                 ) -> dict:
+def search_stage(source: Path, search: str, json_path: str | None, exits: bool = True,
+                 exact_curve: bool = False) -> dict:
     registry = load_plugins()
     loaded = read_input(source, registry, {})
     wall, cpu = time.perf_counter(), time.process_time()
@@ -127,10 +130,11 @@ def search_stage(source: Path, search: str, json_path: str | None, exits: bool =
                          acceleration_search=search.removesuffix("-assumed").replace(
                              "in-order", "in order"),
                          prove_minimality=not search.endswith("-assumed"),
-                         decision_exits=exits)
+                         decision_exits=exits, exact_curve=exact_curve)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     print(f"tune without the check, acceleration-time search {search}, decision exits "
-          f"{'on' if exits else 'off'}: wall {wall:.1f} s, CPU {cpu:.1f} s, peak memory "
+          f"{'on' if exits else 'off'}, {'exact' if exact_curve else 'bounded'} curve: "
+          f"wall {wall:.1f} s, CPU {cpu:.1f} s, peak memory "
           f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB, load "
           f"{os.getloadavg()[0]:.1f}")
     for d in result.drives:
@@ -184,9 +188,52 @@ def breakdown_stage(source: Path, search: str) -> None:
 
 
 def reported(answer: dict) -> list:
-    """Everything a tuning decides and reports per drive, factors to the bit."""
-    return [{k: v for k, v in d.items() if k != "acceleration_time_search"}
-            for d in answer.get("drives", [])]
+    """Everything a tuning decides and reports per drive, factors to the bit; of the
+    tuning curve the feasibility of every point and the exact points (see `bounds_hold`
+    for the lower bounds of a bounded curve)."""
+    out = []
+    for d in answer.get("drives", []):
+        row = {k: v for k, v in d.items() if k not in ("acceleration_time_search",
+                                                        "tuning_curve")}
+        curve = d["tuning_curve"]
+        kinds = curve.get("governing_factor_is") or ["exact"] * len(curve["jerk_time_s"])
+        row["curve_feasible"] = list(zip(curve["jerk_time_s"], curve["feasible"],
+                                         strict=True))
+        row["curve_exact_points"] = [
+            (curve["jerk_time_s"][i], curve["governing_factor"][i],
+             curve["governing_factor_name"][i], curve["governing_configuration"][i])
+            for i, kind in enumerate(kinds) if kind == "exact"]
+        out.append(row)
+    return out
+
+
+def bounds_hold(bounded: dict, exact: dict) -> bool:
+    """Every point of `bounded`'s curves is `exact`'s (all exact points) or at most it."""
+    for b, e in zip(bounded.get("drives", []), exact.get("drives", []), strict=True):
+        cb, ce = b["tuning_curve"], e["tuning_curve"]
+        kinds = cb.get("governing_factor_is") or ["exact"] * len(cb["jerk_time_s"])
+        for i, kind in enumerate(kinds):
+            low, value = cb["governing_factor"][i], ce["governing_factor"][i]
+            if not (low == value if kind == "exact" else low <= value):
+                return False
+    return True
+
+
+def same_answers(a: dict, b: dict) -> bool:
+    """The same decisions and reported values; where one curve is exact and the other
+    bounded, the bounded one's exact points are the exact ones and its bounds below."""
+    exact_a = a.get("tuning_curve", "exact") == "exact"
+    exact_b = b.get("tuning_curve", "exact") == "exact"
+    if exact_a == exact_b:
+        return reported(a) == reported(b)
+    bounded, exact = (b, a) if exact_a else (a, b)
+    ours = reported(bounded)
+    theirs = reported(exact)
+    for o, t in zip(ours, theirs, strict=True):
+        points = set(o.pop("curve_exact_points"))
+        if not points <= set(t.pop("curve_exact_points")):
+            return False
+    return ours == theirs and bounds_hold(bounded, exact)
 
 
 def main() -> None:
@@ -206,6 +253,9 @@ def main() -> None:
     parser.add_argument("--no-exits", action="store_true",
                         help="with --search: every case computed exactly (no decision "
                              "exits: the reference)")
+    parser.add_argument("--exact-curve", action="store_true",
+                        help="with --search: the tuning curve exact at every t_j (the "
+                             "reference; default: the bounded curve)")
     parser.add_argument("--side-by-side", action="store_true",
                         help="in this process: the reference (exhaustive, every case exact), "
                              "then exhaustive and bisection with decision exits; same answers?")
@@ -218,9 +268,11 @@ def main() -> None:
     args = parser.parse_args()
     if args.compare:
         a, b = (json.loads(Path(p).read_text(encoding="utf-8")) for p in args.compare)
-        same = reported(a) == reported(b)
+        same = same_answers(a, b)
         print(f"the answers are {'identical' if same else 'DIFFERENT'} ({len(reported(a))} "
-              "drives: curves, intervals, recommendations, t_a needed, factors)")
+              "drives: intervals, recommendations, t_a needed, factors; the curves' exact "
+              "points to the bit, their lower bounds at most the exact values) "
+              f"[curves: {a.get('tuning_curve', 'exact')}, {b.get('tuning_curve', 'exact')}]")
         sys.exit(0 if same else 1)
     with tempfile.TemporaryDirectory() as folder:
         source = EXAMPLE if args.with_working_range else explicit_example(Path(folder))
@@ -228,26 +280,29 @@ def main() -> None:
             breakdown_stage(source, args.breakdown)
             return
         if args.search:
-            search_stage(source, args.search, args.json, exits=not args.no_exits)
+            search_stage(source, args.search, args.json, exits=not args.no_exits,
+                         exact_curve=args.exact_curve)
             return
         if args.pair:
             times = []
             answers = []
             for search in ("exhaustive", "in-order", "bisection-assumed"):
-                cpu = time.process_time()
-                answers.append(reported(search_stage(source, search, None)))
+                cpu = time.process_time()  # the exhaustive search with the exact curve
+                answers.append(search_stage(source, search, None,
+                                            exact_curve=search == "exhaustive"))
                 times.append(time.process_time() - cpu)
             for name, answer, took in zip(("in order", "bisection (monotone)"),
                                           answers[1:], times[1:], strict=True):
-                same = answer == answers[0]
+                same = same_answers(answer, answers[0])
                 print(f"   {name}: answers {'identical' if same else 'DIFFERENT'}; CPU / "
                       f"exhaustive = {took / times[0]:.3f} ({took:.1f} s / "
                       f"{times[0]:.1f} s); load {os.getloadavg()[0]:.1f}")
             return
         if args.side_by_side:
-            reference = reported(search_stage(source, "exhaustive", None, exits=False))
+            reference = search_stage(source, "exhaustive", None, exits=False,
+                                     exact_curve=True)
             for search in ("in-order", "exhaustive", "bisection"):
-                same = reported(search_stage(source, search, None)) == reference
+                same = same_answers(search_stage(source, search, None), reference)
                 print(f"   answers {'identical to' if same else 'DIFFERENT from'} the "
                       "reference's")
             return
