@@ -746,6 +746,7 @@ class _BoundedCurve:
             if not cells:
                 break
             self._compute(cells, finished)
+        self.progress(self.computed.size)  # every case settled: computed or not needed
         return _Curve(self.values, self.computed, self.failures, self.coast)
 
     def _compute(self, cells: list[tuple[int, int]], finished: list[bool]) -> None:
