@@ -536,7 +536,9 @@ class _Evaluator:
                                                                                      {}))))
         self.cases_evaluated = 0
         self._at_coast_time: dict[tuple[float, ...] | None, CraneDefinition] = {}
-        self._ratios: dict[tuple[int, int | None], tuple[Drive, float]] = {}
+        self._bases: dict[tuple[str, int], tuple[Configuration | None, float]] = {}
+        """Per stated drive (and configuration where the basis depends on it) the basis
+        acceleration of `basis_ratio`: a handful of entries."""
         self._per_configuration = (crane.design.static_acceleration_basis
                                    == "drive_torque_limit")
         listed = crane.analysis.coast_times_s
@@ -611,39 +613,43 @@ class _Evaluator:
         low, high = self.coast_time_range_s
         columns = np.array(list(coast.values())).reshape(len(coast), len(pairs))
         inside = np.isfinite(columns) & (columns >= low) & (columns <= high)
-        times = [tuple(sorted(set(columns[inside[:, k], k].tolist())))
-                 for k in range(len(pairs))]
+        rows = np.where(inside, columns, np.nan).T.tolist()
+        times = [tuple(sorted({t for t in row if t == t})) for row in rows]  # NaN ≠ NaN
         return _Evaluated(values, failures, times)
 
     def _ratio(self, configuration: Configuration, drive: Drive) -> float:
-        """`basis_ratio`, once per drive variant (and configuration, where the basis
-        depends on it)."""
-        key = (id(drive), id(configuration) if self._per_configuration else None)
-        found = self._ratios.get(key)
-        if found is None or found[0] is not drive:
-            if len(self._ratios) >= COAST_TIME_CRANES_KEPT:
-                self._ratios.clear()
-            found = (drive, self.basis_ratio(configuration, drive))
-            self._ratios[key] = found
-        return found[1]
+        """`basis_ratio`, its basis acceleration kept per stated drive (and configuration,
+        where the basis depends on it)."""
+        mine = configuration if self._per_configuration else None
+        key = (drive.name, id(mine))
+        found = self._bases.get(key)
+        if found is None or found[0] is not mine:
+            found = (mine, self.basis_acceleration(configuration, drive))
+            self._bases[key] = found
+        return drive.largest_acceleration_rad_s2 / found[1]
 
     def basis_ratio(self, configuration: Configuration, drive: Drive) -> float:
         """a_max of the variant over the acceleration of the static calculation's
-        rigid-body loads for the stated drive (`design.static_acceleration_basis`, the
-        verdict's basis; 'stated_mean' without one): turns a method factor (relative to
-        a_max) into the load relative to what the static calculation used."""
+        rigid-body loads for the stated drive (`basis_acceleration`): turns a method
+        factor (relative to a_max) into the load relative to what the static calculation
+        used."""
+        return drive.largest_acceleration_rad_s2 / self.basis_acceleration(configuration,
+                                                                           drive)
+
+    def basis_acceleration(self, configuration: Configuration, drive: Drive) -> float:
+        """The acceleration of the static calculation's rigid-body loads for the stated
+        drive of the variant's name (`design.static_acceleration_basis`, the verdict's
+        basis; 'stated_mean' without one)."""
         design = self.crane.design
         stated = next((d for d in self.crane.drives if d.name == drive.name), drive)
         basis = design.static_acceleration_basis or "stated_mean"
         if basis == "profile_max":
-            a_basis = stated.largest_acceleration_rad_s2
-        elif basis == "drive_torque_limit" and design.drive_torque_limit_nm is not None:
+            return stated.largest_acceleration_rad_s2
+        if basis == "drive_torque_limit" and design.drive_torque_limit_nm is not None:
             r = configuration.radius_m
-            a_basis = design.drive_torque_limit_nm / (
+            return design.drive_torque_limit_nm / (
                 self.crane.structure_inertia_at(r) + configuration.load_kg * r**2)
-        else:
-            a_basis = stated.acceleration_rad_s2
-        return drive.largest_acceleration_rad_s2 / a_basis
+        return stated.acceleration_rad_s2
 
 
 def _failure_text(configuration: Configuration, drive: Drive, jerk_time_s: float,
