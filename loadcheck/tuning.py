@@ -1017,8 +1017,9 @@ def _curve_note(tunings: Sequence[DriveTuning], exact_curve: bool) -> str:
     return ("Tuning curves: exact (every configuration computed) at the feasible t_j and "
             "at the smallest largest factor; at the other t_j (marked ≥) a lower bound, "
             "the largest exact factor of the configurations computed there, which already "
-            "proves that t_j infeasible and no smaller than the smallest (branch and bound: "
-            "the same answer as the exact curve; --exact-curve computes every point). "
+            "proves that t_j infeasible and, for a drive with no feasible t_j, no smaller "
+            "than the smallest (branch and bound: the same answer as the exact curve; "
+            "--exact-curve computes every point). "
             f"Exact points: {counts}. Method failures are looked for only in the cases "
             "computed; a drive with one is computed in full.")
 

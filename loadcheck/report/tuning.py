@@ -341,8 +341,8 @@ def _curve_figure(tuning: Tuning, d: DriveTuning) -> list[Flowable]:
     if bounded:
         caption += (" Filled: computed exactly (every configuration); hollow: a lower bound "
                     "(the largest factor of the configurations computed at that t_j), enough "
-                    "to prove it infeasible and not the smallest largest factor; "
-                    "loadcheck tune --exact-curve computes every point.")
+                    "to prove it infeasible and, where no t_j is feasible, not the smallest "
+                    "largest factor; loadcheck tune --exact-curve computes every point.")
     figure = Figure(
         title=f"Tuning curve, {d.drive.name}",
         x_label="jerk time t_j", x_unit="s", y_label="largest governing factor", y_unit="1",
@@ -410,8 +410,10 @@ def _curve_table(tuning: Tuning, d: DriveTuning) -> list[Flowable]:
     out: list[Flowable] = data_table([header], rows, widths, extra_style=extra,
                                      row_style=style)
     bounds = ("; ≥: a lower bound, the largest factor of the configurations computed at "
-              "that t_j (not every one was: it is already above the target and above the "
-              "smallest largest factor), and config. the one that gives it"
+              "that t_j, and config. the one that gives it (not every configuration was "
+              "computed there: the bound is already above the target and, for a drive with "
+              "no feasible t_j, above the smallest largest factor or equal to it at a "
+              "longer t_j)"
               if any(not p.exact for p in d.curve) else "")
     out.append(Paragraph(xml(
         "factor: the largest governing factor over the range at that t_j; config.: the "
