@@ -84,17 +84,19 @@ def run(crane: LoadedInput | CraneDefinition, methods: Sequence[str] | None = No
 
 
 def tune(crane: LoadedInput | CraneDefinition, method: str | None = None,
-         target: float | None = None) -> Tuning:
+         target: float | None = None, *, exact_curve: bool = False) -> Tuning:
     """The jerk time of each drive's ramp that keeps the method's checked factors within the
     target (``loadcheck tune``); default method ``design.proof_method``, else
-    ``stoelzner2020``; default target ``design.phi5_assumed``."""
+    ``stoelzner2020``; default target ``design.phi5_assumed``. ``exact_curve``: the tuning
+    curves exact at every t_j (``--exact-curve``; default: exact where the answer needs
+    it, lower bounds elsewhere, `loadcheck.tuning.CurvePoint.exact`)."""
     from loadcheck import tuning
 
     if target is not None and (problem := tuning.check_target(target, "target")):
         from loadcheck.errors import UsageError
 
         raise UsageError(problem)
-    return tuning.tune(_loaded(crane), _registry(), method, target)
+    return tuning.tune(_loaded(crane), _registry(), method, target, exact_curve=exact_curve)
 
 
 def write_pdf(summary: LoadSummary, path: str | os.PathLike[str], *, appendix: bool = False,

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import loadcheck
 from loadcheck import hookimpl, tuning
 from loadcheck.cli import main
 from loadcheck.crane import CraneDefinition
@@ -340,3 +341,6 @@ def test_the_json_and_the_summary_say_which_points_are_lower_bounds(example_data
                 "governing_configuration", "governing_jerk_time_s",
                 "at_acceleration_time_needed"):
         assert bounded["drives"][0][key] == exact["drives"][0][key]
+    from_python = loadcheck.tune(loadcheck.read(source), exact_curve=True)  # the API's
+    assert from_python.curve == "exact"
+    assert [p.governing_factor for p in from_python.drives[0].curve] == e["governing_factor"]
