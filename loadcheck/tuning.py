@@ -363,7 +363,7 @@ class Tuning:
             "coast_time_search": self.coast_time_search,
             "coast_times_s": list(self.coast_time_range_s),
             "configurations": len(self.configuration_names),
-            "tuning_curve": self.curve,
+            "tuning_curves": self.curve,
             "drives": [_drive_json(d) for d in self.drives],
             "check": None if self.check is None else {
                 "passed": self.check.passed,

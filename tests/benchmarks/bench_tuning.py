@@ -222,8 +222,8 @@ def bounds_hold(bounded: dict, exact: dict) -> bool:
 def same_answers(a: dict, b: dict) -> bool:
     """The same decisions and reported values; where one curve is exact and the other
     bounded, the bounded one's exact points are the exact ones and its bounds below."""
-    exact_a = a.get("tuning_curve", "exact") == "exact"
-    exact_b = b.get("tuning_curve", "exact") == "exact"
+    exact_a = a.get("tuning_curves", "exact") == "exact"
+    exact_b = b.get("tuning_curves", "exact") == "exact"
     if exact_a == exact_b:
         return reported(a) == reported(b)
     bounded, exact = (b, a) if exact_a else (a, b)
@@ -272,7 +272,7 @@ def main() -> None:
         print(f"the answers are {'identical' if same else 'DIFFERENT'} ({len(reported(a))} "
               "drives: intervals, recommendations, t_a needed, factors; the curves' exact "
               "points to the bit, their lower bounds at most the exact values) "
-              f"[curves: {a.get('tuning_curve', 'exact')}, {b.get('tuning_curve', 'exact')}]")
+              f"[curves: {a.get('tuning_curves', 'exact')}, {b.get('tuning_curves', 'exact')}]")
         sys.exit(0 if same else 1)
     with tempfile.TemporaryDirectory() as folder:
         source = EXAMPLE if args.with_working_range else explicit_example(Path(folder))

@@ -327,7 +327,7 @@ def test_the_json_and_the_summary_say_which_points_are_lower_bounds(example_data
         else:
             assert "tuning curves: exact at every t_j" in printed
     bounded, exact = answers["bounded"], answers["exact"]
-    assert bounded["tuning_curve"] == "bounded" and exact["tuning_curve"] == "exact"
+    assert bounded["tuning_curves"] == "bounded" and exact["tuning_curves"] == "exact"
     b, e = bounded["drives"][0]["tuning_curve"], exact["drives"][0]["tuning_curve"]
     assert set(e["governing_factor_is"]) == {"exact"}
     kinds = b["governing_factor_is"]
