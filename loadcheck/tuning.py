@@ -1327,11 +1327,12 @@ class _OrderedSearch:
     Each round takes the next grid t_a of every drive still searching (all drives in one
     batch). Every candidate (t_a, t_j) is screened first by one evaluation at the
     (configuration, t_B) that dropped the same t_j at the t_a before (else the nearest
-    t_j; at the first grid t_a: its governing configuration on the curve and its worst
-    t_B, shifted to the same start of braking), and the survivors once more at a
-    neighbour's: the exact peak at one coast time is a lower bound of the largest over
-    t_B that the full evaluation finds, so a candidate over the target there is
-    infeasible (on the factors of the inertia forces, `screened_columns`). The survivors
+    t_j; at the first grid t_a: the configuration largest there of those the curve
+    computed, and its worst t_B, shifted to the same start of braking), and the
+    survivors once more at a neighbour's: the exact peak at one coast time is a lower
+    bound of the largest over t_B that the full evaluation finds, so a candidate over the
+    target there is infeasible (on the factors of the inertia forces,
+    `screened_columns`). The survivors
     are screened at every configuration (`_screen_configurations`), then judged in full
     (decision exits) at their first configuration and then at the others in stages of
     `JUDGE_STAGE`, 2·`JUDGE_STAGE`, … configurations per batch, until a t_a has a
@@ -1764,9 +1765,10 @@ def _curve_worst(values: NDArray[np.float64], coast: Sequence[tuple[float, ...]]
 def _curve_killers(method: MethodDescriptor, values: NDArray[np.float64],
                    coast: Sequence[tuple[float, ...]], grid: Sequence[float], t_a: float
                    ) -> dict[float, _Killer]:
-    """Per t_j of the curve the configuration with the largest screened factor and its
-    worst t_B: where the in-order search looks first at the next t_a. ``values``
-    (configurations, t_j, factors), ``coast`` the worst t_B by case (configuration-major)."""
+    """Per t_j of the curve the configuration with the largest screened factor (of those
+    the curve computed there: NaN where it did not) and its worst t_B: where the in-order
+    search looks first at the next t_a. ``values`` (configurations, t_j, factors),
+    ``coast`` the worst t_B by case (configuration-major; empty where not computed)."""
     columns = screened_columns(method)
     out: dict[float, _Killer] = {}
     if not columns:
