@@ -100,9 +100,16 @@ def test_tune_takes_the_limits_and_prints_its_estimate(tmp_path, example_data, c
     assert not (tmp_path / "t.json").exists()
 
 
-def test_tune_refuses_the_bundled_example_under_the_default_budget(capsys):
-    """The bundled example had not finished after 400 s: refused up front now."""
+def test_tune_takes_the_bundled_example_under_the_default_budget_but_not_its_exact_curve(
+        capsys):
+    """The bundled example with its working range (188 configurations × 606 jerk times):
+    with the bounded tuning curve (the default) about 7,800 curve cases, estimated well
+    within the default budget (measured: 18 s CPU for the whole command, load 5); its
+    exact curve (``--exact-curve``, every one of the 113,928 cases: 75 s CPU measured) is
+    still refused up front, as the whole tune was before."""
     from loadcheck.testing import example_crane_path
 
-    assert main(["tune", str(example_crane_path()), "--dry-run"]) == 2
+    assert main(["tune", str(example_crane_path()), "--dry-run"]) == 0
+    assert "bounded curve" in capsys.readouterr().out
+    assert main(["tune", str(example_crane_path()), "--dry-run", "--exact-curve"]) == 2
     assert "acceleration-time search" in capsys.readouterr().err
