@@ -636,10 +636,12 @@ def quasi_static_split(mass: ArrayLike, stiffness: ArrayLike, load: ArrayLike,
 
 # ------------------------------------------- the continuous t_B search, screened first
 
-SCREEN_STOP_STEPS = 2.0
+SCREEN_STOP_STEPS = 1.0
 """The screen halves an interval of t_B while it is wider than this many steps of the
 continuous search's coarse grid (a quarter period of the fastest coupled mode,
-`loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`)."""
+`loadcheck.dynamics.coast_time.COARSE_PER_PERIOD`). Measured on 300 8-mode cases of
+tests/benchmarks/bench_nmode.py (peak searches per case): 0.5 / 1 / 2 give 247 / 254 /
+267 (0.25 and 4 gave 262 and 307 before `FreeVibrationBound`); 0.5 costs more rounds."""
 
 
 SCREEN_SLOPE_MAX = 0.15
@@ -740,17 +742,28 @@ def phase_end_rates(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLik
                     acceleration_rad_s2: ArrayLike, jerk_time_s: ArrayLike | None,
                     deceleration_rad_s2: ArrayLike) -> FloatArray:
     """(n, d) the larger of |λ_j·Z_j| at the end of the acceleration phase and at the end
-    of the braking phase, each alone from rest (`coast_time_lipschitz`: ξ_j = Re Z_j, and
-    after its phase Ż = λZ, so |λZ| only decays): from the exact ξ, ξ̇ there, Z = ξ −
-    i·(ξ̇ + ζω·ξ)/ω_d, |λZ| = ω·|Z| (ω·√(ξ² + (ξ̇/ω)²) undamped); infinite for a rigid
-    mode (it does not settle)."""
+    of the braking phase, each alone from rest (`phase_end_moduli`)."""
+    accelerating, braking = phase_end_moduli(system, load, profile, speed_rad_s,
+                                             acceleration_rad_s2, jerk_time_s,
+                                             deceleration_rad_s2)
+    return np.maximum(accelerating, braking)
+
+
+def phase_end_moduli(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLike,
+                     acceleration_rad_s2: ArrayLike, jerk_time_s: ArrayLike | None,
+                     deceleration_rad_s2: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """(R_a, R_d), each (n, d): |λ_j·Z_j| at the end of the acceleration phase and at the
+    end of the braking phase, each phase alone from rest (`coast_time_lipschitz`: ξ_j =
+    Re Z_j, and after its phase Ż = λZ, so |λZ| only decays): from the exact ξ, ξ̇ there,
+    Z = ξ − i·(ξ̇ + ζω·ξ)/ω_d, |λZ| = ω·|Z| (ω·√(ξ² + (ξ̇/ω)²) undamped); infinite for a
+    rigid mode (it does not settle)."""
     from loadcheck.dynamics.profiles import acceleration_phase
     from loadcheck.dynamics.response import response
 
     omega = system.natural_frequencies_rad_s
     zeta = system.damping_ratio
     damped = omega * np.sqrt(1.0 - zeta**2)
-    out = np.zeros(omega.shape)
+    out = []
     for rate in (acceleration_rad_s2, deceleration_rad_s2):
         phase = acceleration_phase(profile, speed_rad_s, rate, jerk_time_s)
         end = phase.t_knots[:, -1:]
@@ -759,8 +772,122 @@ def phase_end_rates(system, load: ArrayLike, profile: str, speed_rad_s: ArrayLik
         xi_dot = np.einsum("nij,nj->ni", system.modes_inverse, q_dot[:, :, 0])
         with np.errstate(divide="ignore", invalid="ignore"):
             modulus = omega * np.hypot(xi, (xi_dot + zeta * omega * xi) / damped)
-        out = np.maximum(out, np.where(damped > 0, modulus, np.inf))
-    return out
+        out.append(np.where(damped > 0, modulus, np.inf))
+    return out[0], out[1]
+
+
+def phase_lengths(profile: str, speed_rad_s: ArrayLike, acceleration_rad_s2: ArrayLike,
+                  jerk_time_s: ArrayLike | None, deceleration_rad_s2: ArrayLike
+                  ) -> tuple[FloatArray, FloatArray]:
+    """(t_a, t_d), each (n,): the lengths of the acceleration and the braking phase (their
+    last knots)."""
+    from loadcheck.dynamics.profiles import acceleration_phase
+
+    return tuple(acceleration_phase(profile, speed_rad_s, rate, jerk_time_s).t_knots[:, -1]
+                 for rate in (acceleration_rad_s2, deceleration_rad_s2))
+
+
+FAST_MODE_TURN = 4.0
+"""A mode with ω·(b − a) above this enters `FreeVibrationBound.top` by its amplitude
+(its deviation from the chord at most 2ρ), below it by its curvature (ω²ρ·(b − a)²/8,
+the smaller of the two exactly there)."""
+
+
+@dataclass(frozen=True)
+class FreeVibrationBound:
+    """A bound on how far f(t_B) = max_t |w·q(t; t_B) + v·q̇(t; t_B) + c·φ̈(t; t_B)| over a
+    fixed window [0, t_end] (c any, v the rate weights or 0) rises above its chord between
+    two t_B, mode by mode, from the free vibration after each phase of the cycle
+    (`coast_time_curvature_free` builds it).
+
+    ``omega_rad_s`` (n, d) the coupled modes' ω_j; ``rates`` (2, n, d), per phase
+    (acceleration, braking) |(w·Φ)_j + (v·Φ)_j·λ_j|·R_j with R_j = |λ_j·Z_j| at the
+    phase's end (`phase_end_moduli`; inf for a rigid mode that enters); ``room_s`` (n,)
+    t_end − t_a − t_d (`free_curvature_width`).
+
+    With D = t_a + t_B, T(t; D) = A(t) − B(t − D) (`coast_time_lipschitz`: A = w·u_a +
+    v·u̇_a + c·a, B = w·u_d + v·u̇_d + c·d, B = 0 before its phase starts). For D in
+    [D_a, D_b] (the ends a, b) every T(t; D) of the window is a member of one of three
+    families, each member's |·| at D_a and D_b at most f(a) and f(b):
+    - t < D: T = A(t), the same for every D and a value of f(b)'s window (t < D_b);
+    - t = D + τ with 0 ≤ τ ≤ t_d + (b − a), τ fixed: h_τ(D) = A(D + τ) − B(τ); B(τ) does
+      not move (both one-sided limits at φ̈'s jumps are members, as the searches take
+      both), and A is the free vibration after its phase (a = 0 for t > t_a): mode j
+      adds Re(((w·Φ)_j + (v·Φ)_j·λ_j)·Z_j(D + τ)), Ż = λZ, |λ| = ω, so a sinusoid-like
+      term of amplitude ρ_j ≤ rate_j/ω_j and curvature ≤ ω_j·rate_j (acceleration
+      rates); a member for every D in [D_a, D_b] where D_b + t_d + (b − a) ≤ t_end, i.e.
+      b − a ≤ ``room_s`` − b;
+    - t ≥ D_b + t_d, t fixed: both phases over, B(t − D) the free vibration after its
+      phase, the same with the braking rates.
+    A member's deviation from its chord is the sum of its modes', each at most
+    min(ω_j·rate_j·(t_B − a)·(b − t_B)/2, 2·rate_j/ω_j); so f, the largest magnitude of
+    the members, lies below its own chord plus that sum. Unlike `coast_time_curvature`
+    it needs no smoothness of B in D (φ̈'s jumps ride along with the braking phase), so
+    it holds for the torques; for a coordinate the smaller of the two counts."""
+
+    omega_rad_s: FloatArray
+    rates: FloatArray
+    room_s: FloatArray
+
+    def curvature(self) -> FloatArray:
+        """(n,) M: every member's curvature in t_B, max over the phases of Σ_j ω_j·rate_j."""
+        with np.errstate(invalid="ignore"):
+            per_mode = np.where(np.isinf(self.rates), np.inf, np.where(
+                self.rates > 0, self.rates * self.omega_rad_s[None], 0.0))
+        return np.max(np.sum(per_mode, axis=2), axis=0)
+
+    def top(self, case: NDArray[np.intp], f_a: FloatArray, f_b: FloatArray,
+            a: FloatArray, b: FloatArray) -> FloatArray:
+        """The most f can reach on each [a, b] (t_B) of ``case`` with f(a), f(b) there:
+        the chord with the slow modes' curvature (`chord_bend_top`) plus the fast modes'
+        2·rate_j/ω_j (ω_j·(b − a) > `FAST_MODE_TURN`); inf where the window has no room."""
+        width = b - a
+        omega = self.omega_rad_s[case]
+        rates = self.rates[:, case]
+        fast = omega * width[:, None] > FAST_MODE_TURN
+        with np.errstate(invalid="ignore", divide="ignore"):
+            bend = np.where(np.isinf(rates), np.inf,
+                            np.where(~fast & (rates > 0), rates * omega, 0.0))
+            amplitude = np.where(fast & (rates > 0), 2 * rates / omega, 0.0)
+        slow = np.max(np.sum(bend, axis=2), axis=0)
+        jump = np.max(np.sum(amplitude, axis=2), axis=0)
+        held = width <= self.room_s[case] - b
+        return np.where(held, chord_bend_top(f_a, f_b, width, slow) + jump, np.inf)
+
+    def take(self, rows: ArrayLike) -> FreeVibrationBound:
+        return FreeVibrationBound(self.omega_rad_s[rows], self.rates[:, rows],
+                                  self.room_s[rows])
+
+
+def coast_time_curvature_free(system, weights: ArrayLike,
+                              phase_moduli: tuple[ArrayLike, ArrayLike],
+                              room_s: ArrayLike, rate_weights: ArrayLike | None = None
+                              ) -> FreeVibrationBound:
+    """The `FreeVibrationBound` of f(t_B) = max_t |w·q + v·q̇ + c·φ̈| (``weights`` w,
+    ``rate_weights`` v, None: 0; c any) from ``phase_moduli`` (R_a, R_d) of
+    `phase_end_moduli` and ``room_s`` of `free_curvature_width`."""
+    omega = system.natural_frequencies_rad_s
+    zeta = system.damping_ratio
+    w = np.broadcast_to(np.asarray(weights, dtype=float), (omega.shape[0], system.n_dof))
+    on_modes = np.einsum("nj,njk->nk", w, system.modes).astype(complex)
+    if rate_weights is not None:
+        v = np.broadcast_to(np.asarray(rate_weights, dtype=float), w.shape)
+        lam = -zeta * omega + 1j * omega * np.sqrt(1.0 - zeta**2)
+        on_modes = on_modes + np.einsum("nj,njk->nk", v, system.modes) * lam
+    size = np.abs(on_modes)
+    rates = np.stack([np.where(size > 0, size * np.asarray(m, dtype=float), 0.0)
+                      for m in phase_moduli])
+    return FreeVibrationBound(np.asarray(omega, dtype=float), rates,
+                              np.asarray(room_s, dtype=float))
+
+
+def free_curvature_width(window_s: ArrayLike, phase_lengths_s: tuple[ArrayLike, ArrayLike]
+                         ) -> FloatArray:
+    """(n,) t_end − t_a − t_d: `coast_time_curvature_free` holds on [a, b] where b − a ≤
+    this − b (the window holds the braking of D_b = t_a + b and b − a after it)."""
+    accelerating, braking = phase_lengths_s
+    return (np.asarray(window_s, dtype=float) - np.asarray(accelerating, dtype=float)
+            - np.asarray(braking, dtype=float))
 
 
 def coast_time_curvature(system, load: ArrayLike, weights: ArrayLike,
@@ -821,28 +948,31 @@ class ScreenedSearch:
 def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArray,
                     high: FloatArray, periods: FloatArray, lipschitz: FloatArray,
                     listed_case: ArrayLike, listed_coast_time_s: ArrayLike,
-                    listed_value: ArrayLike, curvature: FloatArray | None = None
-                    ) -> ScreenedSearch:
+                    listed_value: ArrayLike, curvature: FloatArray | None = None,
+                    free: FreeVibrationBound | None = None) -> ScreenedSearch:
     """The continuous t_B search (``search_runs``, e.g. `worst_coast_time`) only on the
-    parts of [low, high] where f can come within `PROMISING` of the best value, by a
-    rigorous bound: every part left out provably stays below (1 − PROMISING) times a
-    value found, where the search itself refines nothing either. Nothing left out can
-    hold the worst t_B; inside the runs it is the same grid-and-refine search as on the
-    whole range, so the two agree to that search's resolution (either may find a narrow
-    branch the other's grid steps over), not bit for bit.
+    parts of [low, high] where f could reach the best value found to within
+    `TIE_TOLERANCE`, by a rigorous bound: every part left out provably stays below (1 −
+    TIE_TOLERANCE) times a value found, so it holds neither the worst t_B nor a tie of
+    it (which the tie rule, the shortest t_B, would pick). The search over the whole
+    range also refines crests within `PROMISING` (1e-3) of its best; those below the tie
+    band cannot be the answer, so the screen leaves them out. Inside the runs it is the
+    same grid-and-refine search as on the whole range, so the two agree to that search's
+    resolution (either may find a narrow branch the other's grid steps over), not bit
+    for bit.
 
-    f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤
-    (f(a) + f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) +
-    M·(b − a)²/8 with ``curvature`` M (`coast_time_curvature`; None: not used), the
-    smaller bound counts. From the listed t_B (``listed_*``: case, t_B, f there,
-    already exact) and both ends, the intervals whose bound reaches (1 − PROMISING)·best
-    are halved (one exact evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse
-    steps of the search (``periods``/4, the fastest mode's); those still open are merged
-    into runs and searched, each as a case of its own. A case's worst t_B is that of its
-    best run (of runs within `TIE_TOLERANCE` of it, the shortest t_B), or a screen point's
-    where one is larger (only by the search's own resolution). Every value is an exact
-    peak at the t_B reported."""
-    from loadcheck.dynamics.coast_time import PROMISING
+    f is Lipschitz in t_B with ``lipschitz`` (`coast_time_lipschitz`), so on [a, b] f ≤ (f(a) +
+    f(b) + L·(b − a))/2; for a coordinate's peak also f ≤ max(f(a), f(b)) + M·(b − a)²/8 with
+    ``curvature`` M (`coast_time_curvature`; None: not used), and for any f, f ≤ its chord plus
+    its modes' deviations with ``free`` (`FreeVibrationBound.top`, where the window has room);
+    the smallest bound counts (the curvature ones by their largest over [a, b],
+    `chord_bend_top`). From the listed t_B (``listed_*``: case, t_B, f there, already exact) and
+    both ends, the intervals whose bound reaches (1 − TIE_TOLERANCE)·best are halved (one exact
+    evaluation per midpoint) down to `SCREEN_STOP_STEPS` coarse steps of the search
+    (``periods``/4, the fastest mode's); those still open are merged into runs and searched,
+    each as a case of its own. A case's worst t_B is that of its best run (of runs within
+    `TIE_TOLERANCE` of it, the shortest t_B), or a screen point's where one is larger (only by
+    the search's own resolution). Every value is an exact peak at the t_B reported."""
     from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 
     n = low.size
@@ -864,6 +994,8 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
     step_change = lipschitz * periods / 4
     if curvature is not None:
         step_change = np.minimum(step_change, curvature * (periods / 4) ** 2 / 8)
+    if free is not None:
+        step_change = np.minimum(step_change, free.curvature() * (periods / 4) ** 2 / 8)
     halved = ~(step_change > SCREEN_SLOPE_MAX * listed_best)
     while True:
         if new_case.size:
@@ -881,9 +1013,15 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         width = coast[left + 1] - coast[left]
         reach = 0.5 * (value[left] + value[left + 1] + lipschitz[c] * width)
         if curvature is not None:
-            reach = np.minimum(reach, np.maximum(value[left], value[left + 1])
-                               + curvature[c] * width**2 / 8)
-        open_ = ~(reach < best[c] * (1 - PROMISING))  # NaN or inf: open
+            reach = np.minimum(reach, chord_bend_top(value[left], value[left + 1], width,
+                                                     curvature[c]))
+        floor = best[c] * (1 - TIE_TOLERANCE)
+        if free is not None:  # where the cheaper bounds leave the interval open
+            k = np.flatnonzero(~(reach < floor))
+            reach[k] = np.minimum(reach[k], free.top(c[k], value[left[k]],
+                                                     value[left[k] + 1], coast[left[k]],
+                                                     coast[left[k] + 1]))
+        open_ = ~(reach < floor)  # NaN or inf: open
         split = open_ & (width > stop[c]) & halved[c]
         if not np.any(split):
             break
@@ -934,6 +1072,22 @@ def screened_search(evaluate: Evaluation, search_runs: RunSearch, low: FloatArra
         raise RuntimeError("screened t_B search: no run was searched (a screen without "
                            "open intervals; please report this input)")
     return ScreenedSearch(out_coast, out_value, out_kept, evaluations, fraction)
+
+
+def chord_bend_top(f_a: FloatArray, f_b: FloatArray, width: FloatArray,
+                   curvature: FloatArray) -> FloatArray:
+    """The largest, over [a, b] (``width`` b − a), of the chord from f(a) to f(b) plus
+    M·(t − a)·(b − t)/2 (M ``curvature``, ≥ 0, inf: no bound): with the bend β = M·w²/2
+    and Δ = f(b) − f(a), (f(a) + f(b))/2 + β/4 + Δ²/(4β) where |Δ| < β (the top inside),
+    else max(f(a), f(b)); at most max(f(a), f(b)) + M·w²/8."""
+    bend = np.asarray(curvature, dtype=float) * np.asarray(width, dtype=float) ** 2 / 2
+    rise = f_b - f_a
+    inside = np.abs(rise) < bend
+    safe = np.where(inside, bend, 1.0)
+    with np.errstate(invalid="ignore"):
+        top = np.where(np.isinf(bend), np.inf,
+                       0.5 * (f_a + f_b) + 0.25 * safe + rise**2 / (4 * safe))
+    return np.where(inside, top, np.maximum(f_a, f_b))
 
 
 def _rows_of(part: np.ndarray, n: int, cases: NDArray[np.intp], rows: NDArray[np.intp]
