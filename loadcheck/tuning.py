@@ -713,9 +713,12 @@ class _BoundedCurve:
     all of them (its exact M). With a best M within the target every t_j within it is
     computed in full (at 1, 2, 4, … more configurations per round). Every case computed is
     computed exactly (``decide_above`` inf), in batches whose composition does not change
-    a case's values, so the exact points and the answer are those of `_exact_curve`
-    (tested). A drive where the method fails on a case is computed in full (its failures
-    all listed, as the exact curve's)."""
+    a case's values on the compiled path (`tune`'s), so the exact points and the answer are
+    those of `_exact_curve` bit for bit (tested). On the numpy reference path
+    (``LOADCHECK_SOLVER=numpy``) a case's values move with its batch by a few ulps (up to
+    4e-16 relative measured, as the exact curve's own do with `CHUNK_CASES`), and so may
+    the bounded curve's against the exact one. A drive where the method fails on a case is
+    computed in full (its failures all listed, as the exact curve's)."""
 
     def __init__(self, evaluate: _Evaluator, configurations: Sequence[Configuration],
                  variants: Sequence[Drive], sizes: Sequence[int], target: float,
