@@ -866,16 +866,27 @@ def earliest_top_rows(case: np.ndarray, coast: FloatArray, value: FloatArray,
 def _earliest_top_near(case: np.ndarray, coast: FloatArray, value: FloatArray,
                        root: np.ndarray, periods: FloatArray, n_cases: int) -> np.ndarray:
     """Per case the row of the shortest t_B whose value is within `TIE_TOLERANCE` of the
-    largest (`earliest_top_rows`), or, if a refined maximum (``root``) within a quarter
-    period after it qualifies too, of the best such: the earliest of equal crests, and of
-    that crest the refined maximum, not a point on its flank within the tolerance of it
-    (nor one that rounding favours where f is flat)."""
+    largest (`earliest_top_rows`), or, if a refined maximum (``root``) of the same crest
+    qualifies too (within a quarter period after it and before the next point below the
+    tolerance), of the best such: the earliest of equal crests, and of that crest the
+    refined maximum, not a point on its flank within the tolerance of it (nor one that
+    rounding favours where f is flat). Rows ordered by case, then t_B."""
     first = earliest_top_rows(case, coast, value, n_cases)
     start = np.full(n_cases, np.inf)
     start[case[first]] = coast[first]
     top = _best_per_case(case, value, n_cases)
-    rows = np.flatnonzero(root & (value >= top[case] * (1 - TIE_TOLERANCE))
-                          & (coast >= start[case]) & (coast <= start[case] + periods[case] / 4))
+    within = value >= top[case] * (1 - TIE_TOLERANCE)
+    # where the earliest crest ends: the next point of its case below the tolerance (two
+    # crests of equal height can lie within a quarter period where modes are commensurate)
+    below = np.flatnonzero(~within)
+    after = np.searchsorted(below, first)
+    end = np.full(n_cases, np.inf)
+    ends = after < below.size
+    next_below = below[after[ends]]
+    same = case[next_below] == case[first[ends]]
+    end[case[first[ends][same]]] = coast[next_below[same]]
+    rows = np.flatnonzero(root & within & (coast >= start[case]) & (coast < end[case])
+                          & (coast <= start[case] + periods[case] / 4))
     order = rows[np.lexsort((coast[rows], -value[rows], case[rows]))]
     pick = np.ones(order.size, dtype=bool)
     pick[1:] = case[order][1:] != case[order][:-1]

@@ -721,7 +721,7 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
             best = max(best, new[k, P_VALUE])
 
     # `_earliest_top_near`: the earliest within the tie tolerance, or the best refined
-    # maximum within a quarter period after it
+    # maximum of its crest (within a quarter period after it, before a point below)
     top = -math.inf
     for k in range(n):
         top = max(top, pts[k, P_VALUE])
@@ -732,12 +732,17 @@ def _search_case(f, iw, rec, off, n_modes, n_dof, k_a, k_d, combination, undampe
             first = k
             break
     start = pts[first, P_COAST]
+    end = math.inf  # the earliest crest ends at the next point below the tolerance
+    for k in range(first + 1, n):
+        if pts[k, P_VALUE] < floor:
+            end = pts[k, P_COAST]
+            break
     chosen = first
     chosen_value = -math.inf
     found = False
     for k in range(n):
         if (pts[k, P_ROOT] != 0 and pts[k, P_VALUE] >= floor and pts[k, P_COAST] >= start
-                and pts[k, P_COAST] <= start + period / 4):
+                and pts[k, P_COAST] < end and pts[k, P_COAST] <= start + period / 4):
             if not found or pts[k, P_VALUE] > chosen_value:
                 chosen = k
                 chosen_value = pts[k, P_VALUE]

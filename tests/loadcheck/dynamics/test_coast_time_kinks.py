@@ -1,5 +1,6 @@
 """The t_B search at a kink of f(t_B): a crest that ends where two branches meet (f' jumps
-there), as where a drive torque's crest reaches the window's end during braking.
+there), as where a drive torque's crest reaches the window's end during braking; and of
+equal crests close together, the earlier.
 
 Regula falsi on a jumping f' creeps towards the jump in steps far shorter than the distance
 left; a stop on the step length then settled such brackets up to 1e-6 low (found by an
@@ -11,8 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from loadcheck.dynamics.coast_time import largest_over_coast_time
+from loadcheck.dynamics import modal_system
+from loadcheck.dynamics.coast_time import largest_over_coast_time, worst_coast_time
 from loadcheck.dynamics.combination import SlewingCycles, combination_problem, combination_sweep
+from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import STRUCTURE
 
@@ -103,3 +106,45 @@ def test_of_two_crests_in_one_bracket_the_higher_is_found(left, right, left_top,
     crest = left if left_top >= right_top else right
     assert top.value[0] == pytest.approx(max(left_top, right_top), rel=1e-12)
     assert abs(top.coast_time_s[0] - crest) <= 1e-6
+
+
+def _commensurate_chains(rng: np.random.Generator, count: int):
+    """Undamped two-mass chains whose second mode is exactly twice the first (ω2 = 2·ω1):
+    f(t_B) then has distinct crests of equal height within a quarter period of the
+    faster mode (found by an independent review)."""
+    mass = np.zeros((count, 2, 2))
+    stiffness = np.zeros((count, 2, 2))
+    for i in range(count):
+        m = rng.uniform(1e3, 1e4, 2)
+        w1 = rng.uniform(0.7, 3.0)
+        turn = rng.uniform(0, np.pi)
+        q = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+        root = np.diag(np.sqrt(m))
+        mass[i] = np.diag(m)
+        stiffness[i] = root @ q @ np.diag([w1**2, 4 * w1**2]) @ q.T @ root
+    load = np.einsum("nii->ni", mass) * rng.uniform(-40, 40, (count, 2))
+    return modal_system(mass, stiffness, 0.0), load
+
+
+@pytest.mark.parametrize("path", ["numpy", "compiled"])
+def test_of_two_equal_crests_close_together_the_earlier_is_taken(path, monkeypatch):
+    """The tie rule (of values within 1e-9 the shortest t_B) where two distinct crests of
+    f(t_B) are equal and closer than a quarter period of the faster mode: searched again
+    up to just before the t_B found, no earlier crest reaches the tie band."""
+    monkeypatch.setenv(SOLVER_ENV, path)
+    rng = np.random.default_rng(7)
+    n = 24
+    system, load = _commensurate_chains(rng, n)
+    speed, acceleration = rng.uniform(0.01, 0.04, n), rng.uniform(0.002, 0.01, n)
+    braking = acceleration * rng.uniform(0.7, 1.4, n)
+    window = (speed / acceleration + speed / braking + 20
+              + 8 * np.pi / system.natural_frequencies_rad_s[:, 0])
+    found = worst_coast_time(system, load, "rectangular", speed, acceleration, None, 0.0, 20.0,
+                             STRUCTURE, window, deceleration_rad_s2=braking)
+    early = found.coast_time_s > 0.05
+    before = worst_coast_time(system.take(np.flatnonzero(early)), load[early], "rectangular",
+                              speed[early], acceleration[early], None, 0.0,
+                              found.coast_time_s[early] - 0.01, STRUCTURE, window[early],
+                              deceleration_rad_s2=braking[early])
+    assert np.all(np.abs(before.peak.value)
+                  < np.abs(found.peak.value[early]) * (1 - TIE_TOLERANCE))
