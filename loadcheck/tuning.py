@@ -1789,19 +1789,35 @@ def _curve_killers(method: MethodDescriptor, values: NDArray[np.float64],
 def recommended_crane(tuning: Tuning) -> tuple[CraneDefinition, dict[str, float]]:
     """The crane with every drive that has a recommendation set to it (at the t_a needed
     where its own has none), with the continuous coast-time search; and per drive name
-    ω̇'/ω̇, which turns the run's factors into factors against the stated ω̇."""
+    the recommended drive's static basis over the stated drive's (`basis_scale`), which
+    turns the run's checked factors into factors against the stated drive's basis."""
     drives: list[Drive] = []
     scale: dict[str, float] = {}
     for d in tuning.drives:
         if d.jerk_time_s is not None:
             drives.append(drive_variant(d.drive, d.jerk_time_s))
-            scale[d.drive.name] = 1.0
         elif d.needed is not None:
             drives.append(drive_variant(d.drive, d.needed.jerk_time_s,
                                         d.needed.acceleration_rad_s2))
-            scale[d.drive.name] = d.needed.acceleration_rad_s2 / d.drive.acceleration_rad_s2
+        else:
+            continue
+        scale[d.drive.name] = basis_scale(tuning.crane, d.drive, drives[-1])
     crane = _with_search(tuning.crane, "continuous")
     return crane.model_copy(update={"drives": drives}), scale
+
+
+def basis_scale(crane: CraneDefinition, stated: Drive, variant: Drive) -> float:
+    """The static basis acceleration of ``variant`` over that of the ``stated`` drive
+    (`design.static_acceleration_basis`, as `engine.run` takes it): the stated mean ω̇'s
+    ratio, a_max's under 'profile_max', 1 under 'drive_torque_limit' (the basis does not
+    depend on the drive). A run's checked factors (relative to its own basis) times this
+    are relative to the stated drive's basis, as `tune` reports them."""
+    basis = crane.design.static_acceleration_basis or "stated_mean"
+    if basis == "profile_max":
+        return variant.largest_acceleration_rad_s2 / stated.largest_acceleration_rad_s2
+    if basis == "drive_torque_limit":
+        return 1.0
+    return variant.acceleration_rad_s2 / stated.acceleration_rad_s2
 
 
 def check_tuning(tuning: Tuning, loaded: LoadedInput, registry: PluginRegistry

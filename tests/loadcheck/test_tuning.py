@@ -180,6 +180,25 @@ def test_the_curve_is_the_largest_factor_of_every_configuration(tuned, registry)
     assert any(p.exact for p in points)
 
 
+@pytest.mark.parametrize("basis", ["stated_mean", "profile_max", "drive_torque_limit"])
+def test_the_check_measures_against_the_stated_drives_static_basis(basis, example_data,
+                                                                   registry):
+    """The closing check reruns the recommended drive through `engine.run`, whose checked
+    factors are relative to the rerun drive's own static basis; turned to the stated
+    drive's basis (`tuning.basis_scale`) they are tune's own factors, on every basis (a
+    review found the check scaling by the mean ω̇ alone: under 'profile_max' and
+    'drive_torque_limit' it understated them up to 2× and passed)."""
+    data = _crane_data(example_data, [0], [2])
+    data["design"]["static_acceleration_basis"] = basis
+    result = tuning.tune(_loaded(data), registry, target=2.0)
+    drive = result.drives[0]
+    answer = drive if drive.jerk_time_s is not None else drive.needed
+    assert answer is not None and result.check is not None
+    (check,) = result.check.drives
+    assert check.governing_factor == pytest.approx(answer.governing_factor, rel=1e-9)
+    assert check.passed
+
+
 def test_a_drive_that_cannot_reach_the_target_gets_the_acceleration_time_that_would(
         example_data, registry):
     data = _crane_data(example_data, [0], [2])
