@@ -630,39 +630,19 @@ def _block_constants(f, iw, n_modes, h):
         f[m + LEAP_WIDE] = 0.0 if lam.imag * leap <= math.pi * (1 - ARC_SLACK) else 1.0
 
 
-@jit
-def _corner_value(f, modes, n, tau, c0, c1, c2, c3, degree, undamped):
-    """q, q̇, q̈ at a corner τ from the phasors in column `NOW` of the mode rows."""
-    q = c0
-    slope = 0.0
-    bend = 0.0
+@inline
+def _corner_polynomial(tau, c0, c1, c2, c3, degree):
+    """P, P', P'' at a corner τ (the start of `_corner_sums`)."""
     if degree:
-        q = c0 + tau * (c1 + tau * (c2 + tau * c3))
-        slope = c1 + tau * (2 * c2 + tau * 3 * c3)
-        bend = 2 * c2 + tau * 6 * c3
-    for i in range(n):
-        m = modes + i * MODE_WIDTH
-        now = complex(f[m + NOW], f[m + NOW + 1])
-        q += now.real
-        if undamped:
-            omega = f[m + LAM + 1]
-            slope -= omega * now.imag
-            bend -= omega * omega * now.real
-        else:
-            lam = complex(f[m + LAM], f[m + LAM + 1])
-            f1 = now * lam
-            slope += f1.real
-            bend += (f1 * lam).real
-    return q, slope, bend
+        return (c0 + tau * (c1 + tau * (c2 + tau * c3)), c1 + tau * (2 * c2 + tau * 3 * c3),
+                2 * c2 + tau * 6 * c3)
+    return c0, 0.0, 0.0
 
 
-@jit
-def _span_bound(f, row, modes, n, tau_a, tau_b, width, c0, c1, c2, c3, degree, undamped,
-                leap):
-    """A rigorous bound on |q| over [τ_a, τ_b] from the phasors at its ends (columns `LAST`
-    and `NOW` of the mode rows): the polynomial by its chord and its largest |P''| (linear
-    in τ), each mode by `_mode_range` over a block (``leap`` False) or over B = `BLOCK`
-    points (True), ``width`` = τ_b − τ_a."""
+@inline
+def _span_polynomial(tau_a, tau_b, width, c0, c1, c2, c3, degree):
+    """(lowest, highest) of P over [τ_a, τ_b] (``width`` = τ_b − τ_a): its chord widened by
+    its largest |P''| (linear in τ), the start of a span bound (`_corners`)."""
     p_a = c0
     p_b = c0
     bend_a = 0.0
@@ -673,37 +653,7 @@ def _span_bound(f, row, modes, n, tau_a, tau_b, width, c0, c1, c2, c3, degree, u
         p_b = c0 + tau_b * (c1 + tau_b * (c2 + tau_b * c3))
         bend_b = 2 * c2 + tau_b * 6 * c3
     gain = max(abs(bend_a), abs(bend_b)) * width * width / 8
-    high = max(p_a, p_b) + gain
-    low = min(p_a, p_b) - gain
-    for i in range(n):
-        m = modes + i * MODE_WIDTH
-        start = complex(f[m + LAST], f[m + LAST + 1])
-        if undamped:
-            r = f[row + OSC + 2 * n + i]  # |G|
-        else:
-            r = math.sqrt(start.real * start.real + start.imag * start.imag)
-        if leap:
-            wide = f[m + LEAP_WIDE] != 0
-            growth = f[m + LEAP_GROWTH]
-        else:
-            wide = f[m + WIDE] != 0
-            growth = f[m + GROWTH]
-        low_i, high_i = _mode_range(wide, undamped, growth, 1.0 / growth, r, start,
-                                    complex(f[m + NOW], f[m + NOW + 1]))
-        low += low_i
-        high += high_i
-    return max(high, -low)
-
-
-@jit
-def _keep_corner(f, n, modes, b, v, q, slope, bend):
-    """The corner's phasors (`NOW`) into corner row ``b``, its value into value row ``v``."""
-    for i in range(n):
-        f[b + i] = f[modes + i * MODE_WIDTH + NOW]
-        f[b + n + i] = f[modes + i * MODE_WIDTH + NOW + 1]
-    f[v] = q
-    f[v + 1] = slope
-    f[v + 2] = bend
+    return min(p_a, p_b) - gain, max(p_a, p_b) + gain
 
 
 @jit
@@ -723,7 +673,13 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
     them is below the floor (the block bounds' argument). The corners evaluated are
     computed as one pass over all corners would (the same chain of products), so they
     have the same values. A partial last run is always evaluated. Where damped, the
-    corners stop where the decaying envelope from there on cannot reach the floor."""
+    corners stop where the decaying envelope from there on cannot reach the floor.
+
+    Each corner in one loop over the modes: its phasors, its value and the bound of the
+    span that ends there, with no call that takes an array (each such call costs a
+    reference count per array: measured, the three helpers this replaced took about a
+    third of an 8-mode evaluation). Sums in the order of a corner value (P, then the
+    modes in order) and of a span bound (P's range, then each mode's `_mode_range`)."""
     n = n_modes
     width = _segment_width(n)
     modes = iw[MODES]
@@ -759,10 +715,17 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
         polynomial = abs(c0) + length * (abs(c1) + length * (abs(c2) + length * abs(c3)))
         settled = n_blocks  # the blocks from here on are left out (damped: see below)
         for k in range(0, n_blocks + 1, per_leap):
+            inside = k < n_blocks  # else the segment's last corner: kept for its run
+            bounded = k >= per_leap  # the run [k − per_leap, k] ends here
+            j = k * BOUND_BLOCK
+            q, slope, bend = _corner_polynomial(j * h, c0, c1, c2, c3, degree)
+            low, high = _span_polynomial((k - per_leap) * block_width, k * block_width,
+                                         leap_width, c0, c1, c2, c3, degree)
+            rest = polynomial  # damped: the envelope's bound from this corner on
+            b = corners + (block + k) * corner_width
             for i in range(n):
                 m = modes + i * MODE_WIDTH
-                f[m + LAST] = f[m + NOW]
-                f[m + LAST + 1] = f[m + NOW + 1]
+                start = complex(f[m + NOW], f[m + NOW + 1])  # the last leap corner's
                 leap_now = complex(f[m + LEAP_NOW], f[m + LEAP_NOW + 1])
                 now = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]) * leap_now
                 leap_now = leap_now * complex(f[m + LEAP], f[m + LEAP + 1])
@@ -770,35 +733,50 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
                 f[m + LEAP_NOW + 1] = leap_now.imag
                 f[m + NOW] = now.real
                 f[m + NOW + 1] = now.imag
-            if k < n_blocks:
-                j = k * BOUND_BLOCK
-                q, slope, bend = _corner_value(f, modes, n, j * h, c0, c1, c2, c3, degree,
-                                               undamped)
-                _keep_corner(f, n, modes, corners + (block + k) * corner_width,
-                             values + 3 * (point + j), q, slope, bend)
+                if inside:
+                    q += now.real
+                    if undamped:
+                        omega = f[m + LAM + 1]
+                        slope -= omega * now.imag
+                        bend -= omega * omega * now.real
+                    else:
+                        lam = complex(f[m + LAM], f[m + LAM + 1])
+                        f1 = now * lam
+                        slope += f1.real
+                        bend += (f1 * lam).real
+                        rest += math.sqrt(now.real * now.real + now.imag * now.imag)
+                    f[b + i] = now.real
+                    f[b + n + i] = now.imag
+                else:
+                    f[m + END] = now.real
+                    f[m + END + 1] = now.imag
+                if bounded:
+                    if undamped:
+                        r = f[row + OSC + 2 * n + i]  # |G|
+                    else:
+                        r = math.sqrt(start.real * start.real + start.imag * start.imag)
+                    growth = f[m + LEAP_GROWTH]
+                    low_i, high_i = _mode_range(f[m + LEAP_WIDE] != 0, undamped, growth,
+                                                1.0 / growth, r, start, now)
+                    low += low_i
+                    high += high_i
+            if inside:
+                v = values + 3 * (point + j)
+                f[v] = q
+                f[v + 1] = slope
+                f[v + 2] = bend
                 evaluated += 1
                 if abs(q) > top:
                     top = abs(q)
                     top_segment = s
                     top_j = j
-            else:  # the segment's last corner: kept for its run's last block
-                for i in range(n):
-                    m = modes + i * MODE_WIDTH
-                    f[m + END] = f[m + NOW]
-                    f[m + END + 1] = f[m + NOW + 1]
-            if k >= per_leap:
-                f[corners + (block + k - per_leap) * corner_width + 2 * n] = _span_bound(
-                    f, row, modes, n, (k - per_leap) * block_width, k * block_width,
-                    leap_width, c0, c1, c2, c3, degree, undamped, True)
-            if not undamped and k < n_blocks:
+            if bounded:
+                f[corners + (block + k - per_leap) * corner_width + 2 * n] = max(high, -low)
+            if not undamped and inside:
                 # damped: |F_i| only decays, so |q| ≤ max |P| + Σ |F_i(τ_k)| from this
                 # corner on (rounding of the chain: 4ε per product, fewer than k); where
                 # that is below the floor, the blocks left are (their insides and corners
                 # stay unevaluated), as `_grid2` does
-                rest = polynomial
-                for i in range(n):
-                    m = modes + i * MODE_WIDTH
-                    rest += math.sqrt(f[m + NOW] * f[m + NOW] + f[m + NOW + 1] * f[m + NOW + 1])
                 rest *= 1 + BOUND_SLACK + 4 * EPS * k
                 if rest < max(f[BEST], top) * KEEP - ROUNDING * f[row + BOUND]:
                     for left in range(block + k, block + n_blocks):
@@ -822,35 +800,57 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
                 f[m + NOW + 1] = f[b0 + n + i]
             for k in range(k0 + 1, k1 + 1):
                 leap = k - k0 == per_leap
+                inside = k < n_blocks and not leap  # a corner evaluated here
+                j = k * BOUND_BLOCK
+                q, slope, bend = _corner_polynomial(j * h, c0, c1, c2, c3, degree)
+                low, high = _span_polynomial((k - 1) * block_width, k * block_width,
+                                             block_width, c0, c1, c2, c3, degree)
+                b = corners + (block + k) * corner_width
                 for i in range(n):
                     m = modes + i * MODE_WIDTH
-                    f[m + LAST] = f[m + NOW]
-                    f[m + LAST + 1] = f[m + NOW + 1]
+                    start = complex(f[m + NOW], f[m + NOW + 1])
                     if not leap:
-                        now = (complex(f[m + NOW], f[m + NOW + 1])
-                               * complex(f[m + CORNER_STEP], f[m + CORNER_STEP + 1]))
+                        now = start * complex(f[m + CORNER_STEP], f[m + CORNER_STEP + 1])
                     elif k < n_blocks:
-                        b = corners + (block + k) * corner_width
                         now = complex(f[b + i], f[b + n + i])
                     else:
                         now = complex(f[m + END], f[m + END + 1])
                     f[m + NOW] = now.real
                     f[m + NOW + 1] = now.imag
-                if k < n_blocks and not leap:
-                    j = k * BOUND_BLOCK
-                    q, slope, bend = _corner_value(f, modes, n, j * h, c0, c1, c2, c3,
-                                                   degree, undamped)
-                    _keep_corner(f, n, modes, corners + (block + k) * corner_width,
-                                 values + 3 * (point + j), q, slope, bend)
+                    if inside:
+                        q += now.real
+                        if undamped:
+                            omega = f[m + LAM + 1]
+                            slope -= omega * now.imag
+                            bend -= omega * omega * now.real
+                        else:
+                            lam = complex(f[m + LAM], f[m + LAM + 1])
+                            f1 = now * lam
+                            slope += f1.real
+                            bend += (f1 * lam).real
+                        f[b + i] = now.real
+                        f[b + n + i] = now.imag
+                    if undamped:
+                        r = f[row + OSC + 2 * n + i]  # |G|
+                    else:
+                        r = math.sqrt(start.real * start.real + start.imag * start.imag)
+                    growth = f[m + GROWTH]
+                    low_i, high_i = _mode_range(f[m + WIDE] != 0, undamped, growth,
+                                                1.0 / growth, r, start, now)
+                    low += low_i
+                    high += high_i
+                if inside:
+                    v = values + 3 * (point + j)
+                    f[v] = q
+                    f[v + 1] = slope
+                    f[v + 2] = bend
                     evaluated += 1
                     # the first of equal values (a later leap corner may hold one)
                     if abs(q) > top or (abs(q) == top and s == top_segment and j < top_j):
                         top = abs(q)
                         top_segment = s
                         top_j = j
-                f[corners + (block + k - 1) * corner_width + 2 * n] = _span_bound(
-                    f, row, modes, n, (k - 1) * block_width, k * block_width, block_width,
-                    c0, c1, c2, c3, degree, undamped, False)
+                f[corners + (block + k - 1) * corner_width + 2 * n] = max(high, -low)
         point += count
         block += n_blocks
     return top, top_segment, top_j, evaluated
