@@ -657,28 +657,76 @@ def _span_polynomial(tau_a, tau_b, width, c0, c1, c2, c3, degree):
 
 
 @jit
+def _leap_chain(f, modes, n, row, steps, b):
+    """Carry the fast modes' e^{λ·aBh} of `_corners`' pass 1 (column `LEAP_NOW`) on by
+    ``steps`` leaps (the chain of products pass 1 would have made), and put G·e^{λ·aBh}
+    into corner row ``b`` (b < 0: into column `END`)."""
+    for i in range(n):
+        m = modes + i * MODE_WIDTH
+        if f[m + LEAP_WIDE] == 0:
+            continue
+        chain = complex(f[m + LEAP_NOW], f[m + LEAP_NOW + 1])
+        for _ in range(steps):
+            chain = chain * complex(f[m + LEAP], f[m + LEAP + 1])
+        f[m + LEAP_NOW] = chain.real
+        f[m + LEAP_NOW + 1] = chain.imag
+        now = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]) * chain
+        if b < 0:
+            f[m + END] = now.real
+            f[m + END + 1] = now.imag
+        else:
+            f[b + i] = now.real
+            f[b + n + i] = now.imag
+
+
+@jit
+def _leap_corner(f, modes, n, b, row, tau, c0, c1, c2, c3, degree):
+    """q, q̇, q̈ of an undamped leap corner from the phasors in its corner row ``b``."""
+    q, slope, bend = _corner_polynomial(tau, c0, c1, c2, c3, degree)
+    for i in range(n):
+        m = modes + i * MODE_WIDTH
+        now = complex(f[b + i], f[b + n + i])
+        q += now.real
+        omega = f[m + LAM + 1]
+        slope -= omega * now.imag
+        bend -= omega * omega * now.real
+    return q, slope, bend
+
+
+@jit
 def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
     """q, q̇, q̈ at the block corners τ = k·w (w = `BOUND_BLOCK`·h) of the selected
     segments, keeping the phasors there and per block [k·w, (k + 1)·w] a rigorous bound on
     |q| (in the corner row's last column); the largest |q| evaluated, the first
-    (segment, j) where it is, and the number of corners evaluated.
+    (segment, j) where it is, the number of corners evaluated, and a value the grid's
+    largest |q| provably reaches (at least the first).
 
     Two levels: first the leap corners (every B = `BLOCK` points, G·e^{λaBh} afresh), with
     a rigorous bound on |q| over each run of B points between them (slow modes by their
     arc, modes whose phase may advance more than π over it by their modulus); then the
     corners between, e^{λw} from corner to corner, only in the runs whose bound exceeds
-    the floor of the best value so far (of this search and of the corners evaluated: it
-    only rises, so it is below the floor `_phase` sets afterwards). The blocks of a run
-    left out get the run's bound, so `_grid` leaves their insides out too: every value in
-    them is below the floor (the block bounds' argument). The corners evaluated are
-    computed as one pass over all corners would (the same chain of products), so they
-    have the same values. A partial last run is always evaluated. Where damped, the
-    corners stop where the decaying envelope from there on cannot reach the floor.
+    the floor of the best value so far (of this search, of the corners evaluated and of
+    the lower bounds of pass 1: it only rises, and stays below the grid's largest |q|,
+    so below the floor `_phase` sets afterwards). The blocks of a run left out get the
+    run's bound, so `_grid` leaves their insides out too: every value in them is below
+    the floor (the block bounds' argument). The corners evaluated are computed as one
+    pass over all corners would (the same chain of products), so they have the same
+    values. A partial last run is always evaluated. Where damped, the corners stop where
+    the decaying envelope from there on cannot reach the floor.
+
+    Undamped, the modes whose phase may advance more than π over a run (the fast ones:
+    measured, about 6 of 9 coupled modes of the 8-mode cranes, 0.3 % of Σ|G|) enter a
+    run's bound as ±|G| whatever their phasor, so pass 1 carries only their e^{λaBh}
+    (kept in the corner row), and a leap corner's value and phasors are made whole
+    (`_leap_corner`) only where a run next to it is evaluated; the floor meanwhile rests
+    on |P + Σ_slow Re F| − Σ_fast |G| ≤ |q| at each leap corner. A leap corner left
+    unevaluated lies in a run whose bound is below the floor, so it is neither the grid's
+    largest value nor a tie of it.
 
     Each corner in one loop over the modes: its phasors, its value and the bound of the
-    span that ends there, with no call that takes an array (each such call costs a
+    span that ends there, with no call that takes an array per corner (each costs a
     reference count per array: measured, the three helpers this replaced took about a
-    third of an 8-mode evaluation). Sums in the order of a corner value (P, then the
+    fifth of an 8-mode evaluation). Sums in the order of a corner value (P, then the
     modes in order) and of a span bound (P's range, then each mode's `_mode_range`)."""
     n = n_modes
     width = _segment_width(n)
@@ -693,6 +741,7 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
     top = -1.0
     top_segment = -1
     top_j = 0
+    reached = 0.0  # a value |q| provably reaches at a grid point (pass 1's lower bounds)
     evaluated = 0
     point = 0
     block = 0
@@ -708,9 +757,15 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
         n_blocks = (count + BOUND_BLOCK - 1) // BOUND_BLOCK
         # 1. the leap corners k = 0, per_leap, … ≤ n_blocks, and the runs' bounds (kept in
         # the run's first corner row until its blocks' bounds replace them)
+        lazy = False  # undamped with a fast mode: pass 1 leaves the fast modes out
+        fast = 0.0  # Σ |G| of those
         for i in range(n):
-            f[modes + i * MODE_WIDTH + LEAP_NOW] = 1.0
-            f[modes + i * MODE_WIDTH + LEAP_NOW + 1] = 0.0
+            m = modes + i * MODE_WIDTH
+            f[m + LEAP_NOW] = 1.0
+            f[m + LEAP_NOW + 1] = 0.0
+            if undamped and f[m + LEAP_WIDE] != 0:
+                lazy = True
+                fast += f[row + OSC + 2 * n + i]
         length = f[row + LENGTH]
         polynomial = abs(c0) + length * (abs(c1) + length * (abs(c2) + length * abs(c3)))
         settled = n_blocks  # the blocks from here on are left out (damped: see below)
@@ -725,12 +780,18 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
             b = corners + (block + k) * corner_width
             for i in range(n):
                 m = modes + i * MODE_WIDTH
-                start = complex(f[m + NOW], f[m + NOW + 1])  # the last leap corner's
+                if lazy and f[m + LEAP_WIDE] != 0:  # fast: left for `_leap_chain`
+                    if bounded:
+                        r = f[row + OSC + 2 * n + i]  # |G|: `_mode_range` of a wide mode
+                        low += -r
+                        high += r
+                    continue
                 leap_now = complex(f[m + LEAP_NOW], f[m + LEAP_NOW + 1])
+                following = leap_now * complex(f[m + LEAP], f[m + LEAP + 1])
+                f[m + LEAP_NOW] = following.real
+                f[m + LEAP_NOW + 1] = following.imag
+                start = complex(f[m + NOW], f[m + NOW + 1])  # the last leap corner's
                 now = complex(f[row + OSC + 2 * i], f[row + OSC + 2 * i + 1]) * leap_now
-                leap_now = leap_now * complex(f[m + LEAP], f[m + LEAP + 1])
-                f[m + LEAP_NOW] = leap_now.real
-                f[m + LEAP_NOW + 1] = leap_now.imag
                 f[m + NOW] = now.real
                 f[m + NOW + 1] = now.imag
                 if inside:
@@ -761,15 +822,18 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
                     low += low_i
                     high += high_i
             if inside:
-                v = values + 3 * (point + j)
-                f[v] = q
-                f[v + 1] = slope
-                f[v + 2] = bend
-                evaluated += 1
-                if abs(q) > top:
-                    top = abs(q)
-                    top_segment = s
-                    top_j = j
+                if lazy:  # q of the slow modes only: |q| ≥ |that| − fast
+                    reached = max(reached, abs(q) - fast)
+                else:
+                    v = values + 3 * (point + j)
+                    f[v] = q
+                    f[v + 1] = slope
+                    f[v + 2] = bend
+                    evaluated += 1
+                    if abs(q) > top:
+                        top = abs(q)
+                        top_segment = s
+                        top_j = j
             if bounded:
                 f[corners + (block + k - per_leap) * corner_width + 2 * n] = max(high, -low)
             if not undamped and inside:
@@ -784,16 +848,41 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
                     settled = k
                     break
         # 2. the corners between, in the runs that can reach the floor
+        whole = -1 if lazy else n_blocks  # the leap corners up to this one are whole
+        chained = 0  # the fast modes' column LEAP_NOW holds e^{λ·aBh} of leap a = this
         for k0 in range(0, settled, per_leap):
             k1 = min(k0 + per_leap, n_blocks)
             b0 = corners + (block + k0) * corner_width
             if k1 - k0 == per_leap:
                 bound = f[b0 + 2 * n]
-                floor = max(f[BEST], top) * KEEP - ROUNDING * f[row + BOUND]
+                floor = max(max(f[BEST], top), reached) * KEEP - ROUNDING * f[row + BOUND]
                 if not bound > floor:
                     for k in range(k0, k1):
                         f[corners + (block + k) * corner_width + 2 * n] = bound
                     continue
+            # the run's leap corners whole: its start, and its end (the next run's start,
+            # whose value the screen reads beside this run's last block)
+            for k in (k0, k1):
+                if k > whole and k % per_leap == 0 and k < n_blocks:
+                    j = k * BOUND_BLOCK
+                    b = corners + (block + k) * corner_width
+                    _leap_chain(f, modes, n, row, k // per_leap - chained, b)
+                    chained = k // per_leap
+                    q, slope, bend = _leap_corner(f, modes, n, b, row, j * h, c0, c1, c2, c3,
+                                                  degree)
+                    v = values + 3 * (point + j)
+                    f[v] = q
+                    f[v + 1] = slope
+                    f[v + 2] = bend
+                    evaluated += 1
+                    whole = k
+                    if abs(q) > top or (abs(q) == top and s == top_segment and j < top_j):
+                        top = abs(q)
+                        top_segment = s
+                        top_j = j
+            if lazy and k1 == n_blocks and k1 - k0 == per_leap:  # ends at the last corner
+                _leap_chain(f, modes, n, row, k1 // per_leap - chained, -1)
+                chained = k1 // per_leap
             for i in range(n):
                 m = modes + i * MODE_WIDTH
                 f[m + NOW] = f[b0 + i]
@@ -853,7 +942,7 @@ def _corners(f, iw, n_segments, n_modes, h, undamped, degree):
                 f[corners + (block + k - 1) * corner_width + 2 * n] = max(high, -low)
         point += count
         block += n_blocks
-    return top, top_segment, top_j, evaluated
+    return top, top_segment, top_j, evaluated, max(top, reached)
 
 
 @jit
@@ -1269,10 +1358,11 @@ def _phase(f, iw, n_segments, n_modes, h, undamped, degree):
     if two:
         top, top_segment, top_j, at_corners = _grid2(f, iw, n_segments, h, undamped, degree,
                                                      True)
+        reached = top
     else:
-        top, top_segment, top_j, at_corners = _corners(f, iw, n_segments, n_modes, h,
-                                                       undamped, degree)
-    reachable = max(f[BEST], top) * KEEP
+        top, top_segment, top_j, at_corners, reached = _corners(f, iw, n_segments, n_modes,
+                                                                h, undamped, degree)
+    reachable = max(f[BEST], reached) * KEEP
     for s in range(n_segments):
         row = SEGMENTS + s * width
         f[row + FLOOR] = reachable - ROUNDING * f[row + BOUND]
