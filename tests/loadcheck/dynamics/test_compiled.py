@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from loadcheck.dynamics import modal_system, peak_abs, slewing_acceleration
-from loadcheck.dynamics.peaks.tuning import BOUND_BLOCK
+from loadcheck.dynamics.peaks.tuning import ARC_SLACK, BLOCK, BOUND_BLOCK
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
@@ -268,6 +268,67 @@ def periodic(rng, n, omega, harmonic, n_segments=1):
     row = Coordinate(t_start=t_start, length=segment_lengths(t_start, window), poly=poly,
                      osc=osc, lam=lam, undamped=True, degree=0)
     return row, window
+
+
+def fast_and_slow(row, window):
+    """Per case: whether some modes' phase may pass π over a run of `BLOCK` grid points
+    (the fast modes `kernel._corners` leaves out of its first pass where undamped) and
+    some not, on the search's grid step (`grid.target_step`)."""
+    from loadcheck.dynamics.peaks.grid import target_step
+
+    step = target_step(row, window)
+    wide = np.abs(row.lam) * BLOCK * step > np.pi * (1 - ARC_SLACK)
+    return np.any(wide, axis=0) & ~np.all(wide, axis=0)
+
+
+def test_ties_among_fast_modes_agree():
+    """Undamped q = P + Re(G·e^{iωτ}) + Σ_k Re(G_k·e^{ikωτ}) with small harmonics k = 5…8
+    (fast modes, out of the first pass over the leap corners): periodic, so each period
+    repeats the top crest; the earliest counts, on both paths, also where the segment's
+    top lies at a leap corner that pass 1 did not evaluate."""
+    from loadcheck.dynamics.peaks.coordinate import Coordinate, segment_lengths
+
+    rng = np.random.default_rng(2424)
+    n = 400
+    omega = rng.uniform(1.0, 4.0, n)
+    harmonics = np.array([1.0, 5.0, 6.0, 7.0, 8.0])
+    t_start = np.cumsum(np.concatenate([np.zeros((1, n)), rng.uniform(1.0, 8.0, (2, n))]),
+                        axis=0)
+    window = rng.uniform(20.0, 90.0, n)
+    poly = np.zeros((4, 3, n))
+    poly[0] = rng.uniform(-1.0, 1.0, (3, n))
+    size = np.concatenate([rng.uniform(0.5, 2.0, (1, 3, n)),
+                           rng.uniform(0.0, 0.05, (4, 3, n))])
+    osc = size * np.exp(1j * rng.uniform(0, 2 * np.pi, (5, 3, n)))
+    row = Coordinate(t_start=t_start, length=segment_lengths(t_start, window), poly=poly,
+                     osc=osc, lam=1j * harmonics[:, None] * omega, undamped=True, degree=0)
+    assert np.all(fast_and_slow(row, window))
+    (t_ref, v_ref), (t_comp, v_comp) = searches(row, window)
+    np.testing.assert_allclose(v_comp, v_ref, rtol=1e-12)
+    np.testing.assert_allclose(t_comp, t_ref, rtol=0, atol=1e-11)
+
+
+@pytest.mark.parametrize("profile", ["rectangular", "jerk_limited"])
+def test_free_chains_of_eight_masses_agree(profile, monkeypatch):
+    """Undamped chains of 8 masses free at both ends (a rigid-body mode: polynomial terms
+    up to τ³ in every run's bound) with fast and slow modes on the grid: compiled and
+    numpy agree on every coordinate, windows 1–120 s."""
+    from loadcheck.dynamics.closed_form import modal_segments
+    from loadcheck.dynamics.peaks.coordinate import Coordinate
+
+    rng = np.random.default_rng(6700 + len(profile))
+    n = N_CASES // 3
+    mass, stiffness, load = chain(rng, n, 8, free=True)
+    speed, rate = rng.uniform(0.01, 0.05, n), rng.uniform(0.002, 0.02, n)
+    jerk = 0.3 * speed / rate if profile == "jerk_limited" else None
+    s = slewing_acceleration(profile, speed, rate, rng.uniform(0.0, 10.0, n), jerk)
+    system = modal_system(mass, stiffness, 0.0)
+    window = rng.uniform(1.0, 120.0, n)
+    row = Coordinate.of(modal_segments(system, load, s), 0, window)
+    assert np.mean(fast_and_slow(row, window)) > 0.5
+    for dof in (0, 3, 7):
+        reference, compiled = both(monkeypatch, system, load, s, dof, window)
+        assert_same(reference, compiled)
 
 
 def test_cases_that_outgrow_the_workspace_agree():
