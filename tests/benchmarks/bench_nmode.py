@@ -25,6 +25,12 @@
    coupled modes frozen, and the 10,000-case × 8-mode estimate.
 6. ``--torque-evaluation``: cost per evaluation (case × listed t_B) of the ring torque's
    peak over time (`largest_combination`) on all coupled modes and on the kept ones.
+7. ``--kernel-split``: per evaluation (case × t_B, x2, rows of the plugin's cases) through
+   the compiled t_B loop's rows (`coast_time_compiled.compiled_rows`: the row built from
+   the cycle tables in the workspace, the peak search, every coordinate's state at t_max)
+   and through the peak search alone (`peaks.kernel.search_batch` on the same rows as
+   `Coordinate`s), with the window ×1, ×2, ×4, and the grid points per evaluation
+   (on the selected segments, and of those evaluated): what grows with the window.
 
 ``--profile rectangular|jerk_limited`` sets the drives' profile (jerk time t_a/4).
 ``--solver numpy|compiled`` forces the solver path (``LOADCHECK_SOLVER``; part 1's
@@ -184,6 +190,8 @@ def main() -> None:
                              "range (before) and behind the Lipschitz screen (after)")
     parser.add_argument("--torque-evaluation", action="store_true",
                         help="per evaluation of the torque peak, all modes and kept ones")
+    parser.add_argument("--kernel-split", action="store_true",
+                        help="rows through the t_B loop against the peak search alone")
     parser.add_argument("--profile", choices=["rectangular", "jerk_limited"],
                         default="rectangular")
     parser.add_argument("--solver", choices=["numpy", "compiled"],
@@ -234,8 +242,70 @@ def main() -> None:
         screen_before_after(configurations, drives, repeat)
     if args.torque_evaluation:
         torque_evaluation(n, repeat)
+    if args.kernel_split:
+        kernel_split(8, 60, 5, repeat)
     if args.range:
         working_range(args.range_configurations, args.range_profile)
+
+
+def kernel_split(count: int, n_configurations: int, n_drives: int, repeat: int) -> None:
+    """Part 7: rows (case, t_B) of x2 through `compiled_rows` and through the peak search
+    alone on the same rows (15 random t_B in 0…20 s per case), window ×1, ×2, ×4."""
+    from loadcheck.plugins import stoelzner2020_nmode as nmode
+
+    from loadcheck.dynamics import modal_system
+    from loadcheck.dynamics.coast_time import _problem, compiled_constants
+    from loadcheck.dynamics.coast_time_compiled import compiled_rows
+    from loadcheck.dynamics.peaks import compiled
+    from loadcheck.dynamics.peaks.coordinate import Coordinate
+
+    cases = [c for c in plugin_cases(count, n_configurations, n_drives)
+             if c.drive.profile == PROFILE]
+    n = len(cases)
+    conf = [c.configuration for c in cases]
+    modes = [nmode.modes_of(c) for c in cases]
+    m1 = np.array([c.load_kg for c in conf])
+    model = NModeModel(m1, rope_stiffness(m1, np.array([c.rope_length_m for c in conf])),
+                       np.array([c.radius_m for c in conf]),
+                       StructureModes(*(np.array([m[k] for m in modes]) for k in range(3))))
+    system = modal_system(*model.matrices()[:2], 0.0)
+    load = model.matrices()[2]
+    drive = [c.drive for c in cases]
+    speed = np.array([d.speed_rad_s for d in drive])
+    accel = np.array([d.acceleration_rad_s2 for d in drive])
+    braking = np.array([d.braking_rad_s2 for d in drive])
+    jerk = (np.array([d.jerk_time_s for d in drive]) if PROFILE == "jerk_limited"
+            else None)
+    window, _ = nmode._window(cases, system.natural_frequencies_rad_s[:, 0])
+    rng = np.random.default_rng(0)
+    case = np.repeat(np.arange(n), 15)
+    coast = rng.uniform(0.0, 20.0, case.size)
+    kernel = compiled._kernel()
+    print(f"7. x2 per evaluation, {count} modes, {case.size} rows, profile {PROFILE}")
+    for scale in (1.0, 2.0, 4.0):
+        win = window * scale
+        cycles = _problem(system, load, PROFILE, speed, accel, jerk, np.zeros(n),
+                          np.full(n, 20.0), STRUCTURE, win, braking).cycles
+        row = Coordinate.of(cycles.table(case, cycles.excitation(case, coast)), STRUCTURE,
+                            win[case])
+        arrays = compiled._arrays(row, win[case])
+        segment = np.empty(case.size, dtype=np.int64)
+        tau = np.empty(case.size)
+        tally = np.zeros(3, dtype=np.int64)
+
+        def rows(cycles=cycles, win=win) -> None:
+            compiled_rows(cycles, STRUCTURE, win, case, coast, compiled_constants(0.0))
+
+        def search(arrays=arrays, segment=segment, tau=tau, tally=tally) -> None:
+            tally[:] = 0
+            kernel.search_batch(*arrays, 0, case.size, segment, tau, tally)
+
+        t_rows = best_time(rows, repeat) / case.size
+        t_search = best_time(search, repeat) / case.size
+        points, evaluated = tally[:2] / case.size
+        print(f"   window ×{scale:.0f} (mean {np.mean(win):4.0f} s): rows {t_rows * 1e6:5.1f} µs,"
+              f" peak search alone {t_search * 1e6:5.1f} µs; grid points {points:5.0f},"
+              f" evaluated {evaluated:4.0f}")
 
 
 def working_range(n_configurations: int, profile_to: str | None) -> None:
