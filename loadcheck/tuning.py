@@ -131,10 +131,18 @@ CHECK_TOLERANCE = 1e-9
 
 BASIS_NOTE = (
     "The acceleration time needed is searched on a {step:g} s grid at the drive's speed; "
-    "there the factors are measured against the quasi-static response at the drive's "
-    "stated mean acceleration ω̇ (the design basis of the static calculation): a factor f "
-    "at the slower ω̇' = ω/t_a counts as f·ω̇'/ω̇."
+    "there the factors are measured against the static calculation's rigid-body loads of "
+    "the drive as stated (basis {basis}: {meaning}), so that a gentler ramp counts as the "
+    "real reduction it is: a method's factor f at the slower ω̇' = ω/t_a (relative to that "
+    "ramp's own largest acceleration a_max') counts as f·a_max'/a, a the basis acceleration "
+    "of the stated drive."
 )
+BASIS_MEANING = {
+    "stated_mean": "the stated mean ω̇",
+    "profile_max": "the largest acceleration of the stated profile, a_max",
+    "drive_torque_limit": "the drive torque limit's acceleration, the same for every t_a",
+}
+"""What each static acceleration basis is, for `BASIS_NOTE`."""
 
 ACCELERATION_SEARCHES = ("in order", "exhaustive", "bisection")
 """`tune`'s acceleration-time searches; the first is the default."""
@@ -976,7 +984,9 @@ def _tune(
         "tolerant to an error in the natural frequencies); ties: the shorter t_j.",
     ]
     if any(not t.feasible for t in tunings):
-        notes.append(BASIS_NOTE.format(step=ACCELERATION_STEP_S))
+        basis = crane.design.static_acceleration_basis or "stated_mean"
+        notes.append(BASIS_NOTE.format(step=ACCELERATION_STEP_S, basis=basis,
+                                       meaning=BASIS_MEANING[basis]))
     searched_t_a = [t for t in tunings if t.acceleration_search is not None]
     if searched_t_a:
         notes.append(SEARCH_NOTE[acceleration_search] + " " + "; ".join(
@@ -1870,7 +1880,8 @@ def summary_lines(tuning: Tuning) -> list[str]:
                 " (no design.static_acceleration_basis given: the stated mean ω̇)"),
              "  tuning curves: " + ("exact at every t_j" if tuning.curve == "exact" else
                                     "exact where the answer needs it, elsewhere lower "
-                                    "bounds (≥; --exact-curve: exact at every t_j)")]
+                                    "bounds (≥; --exact-curve: exact at every t_j); method "
+                                    "failures looked for in the cases computed only")]
     for d in tuning.drives:
         head = f"  {d.drive.name} (t_a = {d.acceleration_time_s:.4g} s): "
         bounds = sum(not p.exact for p in d.curve)

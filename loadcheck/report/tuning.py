@@ -199,9 +199,9 @@ def _settings(tuning: Tuning) -> list[Flowable]:
         out.append(Paragraph(
             "* Where no t_j is feasible at the drive's own acceleration time, the shortest "
             "acceleration time t_a on a 0.1 s grid at the drive's speed for which some t_j "
-            "is: there the factors are measured against the quasi-static response at the "
-            "drive's stated ω̇ (the design basis of the static calculation), so that the "
-            "gentler ramp counts as the real reduction it is.", NOTE))
+            "is: there the factors are measured against the static calculation's "
+            f"rigid-body loads of the drive as stated (basis {tuning.static_basis}), so that "
+            "the gentler ramp counts as the real reduction it is.", NOTE))
     return out
 
 
@@ -304,8 +304,9 @@ def _drive_section(tuning: Tuning, n: int, d: DriveTuning) -> list[Flowable]:
                         f"{k.acceleration_time_s:g} s (ω̇ = {k.acceleration_rad_s2:.6g} "
                         f"rad/s²), feasible t_j there {_intervals(k.feasible_jerk_times_s)}, "
                         f"recommended t_j = {k.jerk_time_s:g} s with largest factor "
-                        f"{factor(k.governing_factor)} against the quasi-static response at "
-                        f"the stated ω̇. Enter: acceleration_rad_s2 = "
+                        f"{factor(k.governing_factor)} against the static calculation's "
+                        f"rigid-body loads of the drive as stated (basis "
+                        f"{tuning.static_basis}). Enter: acceleration_rad_s2 = "
                         f"{k.acceleration_rad_s2:.6g}, {settings_text(k.jerk_time_s)}.")
         elif d.searched_up_to_s is not None:
             summary += (f" No acceleration time up to {d.searched_up_to_s:g} s reaches it "

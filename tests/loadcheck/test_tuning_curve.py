@@ -324,6 +324,7 @@ def test_the_json_and_the_summary_say_which_points_are_lower_bounds(example_data
         printed = capsys.readouterr().out
         if name == "bounded":
             assert "lower bounds (≥)" in printed
+            assert "failures looked for in the cases computed only" in printed
         else:
             assert "tuning curves: exact at every t_j" in printed
     bounded, exact = answers["bounded"], answers["exact"]

@@ -53,7 +53,8 @@ def test_the_pdf_states_the_settings_and_the_check(result):
     assert f'profile = "jerk_limited", jerk_time_s = {feasible.jerk_time_s:g}' in flat
     needed = infeasible.needed
     assert f"at t_a = {needed.acceleration_time_s:g} s" in flat
-    assert "quasi-static response at the drive's stated ω̇" in flat
+    assert ("rigid-body loads of the drive as stated (basis "
+            f"{result.static_basis})") in flat
     assert "Check passed" in flat
     assert f"page 1 of {pages}" in flat
     for drive in result.drives:
