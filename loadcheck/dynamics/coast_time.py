@@ -64,7 +64,7 @@ grid (16 per period near the top).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -429,9 +429,9 @@ def _illinois(evaluate: Evaluation, case: np.ndarray, lo: FloatArray, hi: FloatA
     A kink (`_Bracket.kinked`, and once found kept: f off the trapezoid of the end slopes,
     the search's own kink test, with ``periods`` the fastest mode's per bracket; or a
     smooth stop whose end tangents still meet more than `KINK_VALUE_TOLERANCE` above the
-    better end, where the trapezoid test is blind): f is one
-    branch on one side and another on the other, e.g. where the crest of a combination
-    reaches the window's end, and f' jumps where they meet. Regula falsi on f' creeps
+    better end, where the trapezoid test is blind): f is one branch on one side and
+    another on the other, e.g. where the crest of a combination reaches the window's end,
+    and f' jumps where they meet. Regula falsi on f' creeps
     towards the jump in steps far shorter than the distance left, so a short step proves
     nothing there. The step is where the tangents at the ends meet (where two straight
     branches cross), or regula falsi with the stale end's slope halved (steps that
@@ -512,7 +512,7 @@ class _Bracket:
     side: np.ndarray
     periods: FloatArray
     repeated: np.ndarray | None = None
-    kink: np.ndarray = None  # type: ignore[assignment]  # set in __post_init__
+    kink: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
         # a bracket once kinked stays so (as it narrows, a kink can pass both tests)
