@@ -442,7 +442,10 @@ def _kinked(lo, hi, true_lo, true_hi, f_lo, f_hi, period, kink):
 
 @jit
 def _meeting(lo, hi, true_lo, true_hi, f_lo, f_hi):
-    """`coast_time._Bracket.meeting` of one bracket."""
+    """`coast_time._Bracket.meeting` of one bracket (its middle where the slopes are equal,
+    as numpy's NaN gives there)."""
+    if true_lo == true_hi:
+        return 0.5 * (lo + hi)
     meet = (f_hi - f_lo + true_lo * lo - true_hi * hi) / (true_lo - true_hi)
     if meet > lo and meet < hi:
         return meet
