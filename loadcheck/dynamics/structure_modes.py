@@ -809,7 +809,11 @@ class FreeVibrationBound:
     v·u̇_a + c·a, B = w·u_d + v·u̇_d + c·d, B = 0 before its phase starts). For D in
     [D_a, D_b] (the ends a, b) every T(t; D) of the window is a member of one of three
     families, each member's |·| at D_a and D_b at most f(a) and f(b):
-    - t < D: T = A(t), the same for every D and a value of f(b)'s window (t < D_b);
+    - t < D: T = A(t), the same for every D and a value of f(b)'s window (t < D_b), so
+      |A(t)| ≤ f(b); for t < D_a also of f(a)'s, so below the chord; for D_a ≤ t < D it is
+      also the member τ = 0− (below) at the earlier t_B = y = t − t_a, so |A(t)| ≤ U(y).
+      The bound U (chord plus concave bends, below) is concave with U(b) ≥ f(b), so for
+      y ≤ t_B ≤ b, U(t_B) ≥ min(U(y), U(b)) ≥ min(U(y), f(b)) ≥ |A(t)|;
     - t = D + τ with 0 ≤ τ ≤ t_d + (b − a), τ fixed: h_τ(D) = A(D + τ) − B(τ); B(τ) does
       not move (both one-sided limits at φ̈'s jumps are members, as the searches take
       both), and A is the free vibration after its phase (a = 0 for t > t_a): mode j
