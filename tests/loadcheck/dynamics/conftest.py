@@ -15,6 +15,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from loadcheck.dynamics import modal_system
+from loadcheck.dynamics.vibration_model import identify
+
 RTOL = 1e-11
 ATOL_SCALE = 1e-14
 
@@ -142,3 +145,16 @@ def assert_same_response(built, carried, rng):
     for got, want in zip(built.evaluate(rows, segment, tau, orders=2),
                          carried.evaluate(rows, segment, tau, orders=2), strict=True):
         assert np.all(np.abs(got - want) <= 1e-12 * np.max(np.abs(want), axis=0))
+
+
+def random_cranes(make, rng, count: int, zeta: float):
+    """``count`` random two-mass cases (``make``: a random model fixture): their column
+    getter, the identified parameters (eqs. 4–6) and the modal system with ζ."""
+    cases = [make(rng) for _ in range(count)]
+
+    def get(key: str) -> np.ndarray:
+        return np.array([c[key] for c in cases])
+
+    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
+                 get("omega2_rad_s"))
+    return get, p, modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)

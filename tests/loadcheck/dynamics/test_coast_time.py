@@ -10,7 +10,7 @@ from loadcheck.dynamics.coast_time import coast_time_problem, worst_coast_time
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
 from .coast_time_reference import grid_search
-from .conftest import assert_same_response
+from .conftest import assert_same_response, random_cranes
 
 
 def _brute_force(system, load, profile, speed, acceleration, jerk, low, high, t_end):
@@ -29,19 +29,6 @@ def _brute_force(system, load, profile, speed, acceleration, jerk, low, high, t_
     fine = np.linspace(grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)], 2001)
     w = values(fine)
     return float(fine[np.argmax(w)]), float(w.max())
-
-
-def _random_cranes(make, rng, count: int, zeta: float):
-    """``count`` random two-mass cases (``make``: a random model fixture): their column
-    getter, the identified parameters (eqs. 4–6) and the modal system with ζ."""
-    cases = [make(rng) for _ in range(count)]
-
-    def get(key: str) -> np.ndarray:
-        return np.array([c[key] for c in cases])
-
-    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
-                 get("omega2_rad_s"))
-    return get, p, modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
 
 
 @pytest.mark.parametrize(
@@ -92,7 +79,7 @@ def test_the_absolute_tolerance_gives_the_factors_of_the_tight_search(profile, z
                                                                       random_model):
     """A 1e-7 s bracket on t_B against a 1e-12 relative one: the same peaks to 1e-10."""
     rng = np.random.default_rng(40 + len(profile) + int(100 * zeta))
-    get, p, system = _random_cranes(random_model, rng, 60, zeta)
+    get, p, system = random_cranes(random_model, rng, 60, zeta)
     jerk = get("jerk_time_s") if profile == "jerk_limited" else None
     arguments = (system, p.load_vector(get("radius_m")), profile, get("speed_rad_s"),
                  get("acceleration_rad_s2"), jerk, 0.0, 20.0, STRUCTURE, 60.0)
@@ -135,7 +122,7 @@ def test_the_search_that_stops_early_gives_the_factors_of_the_whole_grid(profile
     where that grid missed a local maximum (which the full grid's own values confirm:
     the higher value is an exact `peak_abs` at the t_B found)."""
     rng = np.random.default_rng(11 + len(profile) + int(100 * zeta) + dof)
-    get, p, system = _random_cranes(random_model, rng, 60, zeta)
+    get, p, system = random_cranes(random_model, rng, 60, zeta)
     jerk = get("jerk_time_s") if profile == "jerk_limited" else None
     load = p.load_vector(get("radius_m"))
     speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
@@ -167,7 +154,7 @@ def test_the_slope_over_t_b_is_the_finite_difference(profile, zeta, deceleration
     of f at random t_B away from kinks (t* on one branch over ±h, both one-sided
     differences alike), with braking at the acceleration's rate and at another."""
     rng = np.random.default_rng(7 + len(profile) + int(100 * zeta) + dof)
-    get, p, system = _random_cranes(random_model, rng, 40, zeta)
+    get, p, system = random_cranes(random_model, rng, 40, zeta)
     jerk = get("jerk_time_s") if profile == "jerk_limited" else None
     braking = None if deceleration is None else np.full(40, deceleration)
     *_, problem = coast_time_problem(system, p.load_vector(get("radius_m")), profile,
@@ -256,7 +243,7 @@ def test_the_rows_tables_by_superposition_are_the_closed_form_carried_through_th
     from .conftest import random_vibration_model
 
     rng = np.random.default_rng(23 + len(profile) + int(100 * zeta))
-    get, p, system = _random_cranes(random_vibration_model, rng, 40, zeta)
+    get, p, system = random_cranes(random_vibration_model, rng, 40, zeta)
     load = p.load_vector(get("radius_m"))
     speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
     braking = acceleration * braking_ratio

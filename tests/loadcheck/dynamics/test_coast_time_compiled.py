@@ -21,7 +21,7 @@ from loadcheck.dynamics.combination import SlewingCycles, combination_sweep
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
 
-from .conftest import assert_same_response, random_vibration_model
+from .conftest import assert_same_response, random_cranes, random_vibration_model
 
 N_CASES = 1000
 WINDOW_S = 70.0
@@ -29,14 +29,7 @@ WINDOW_S = 70.0
 
 def _batch(seed: int, profile: str, zeta: float, braking: bool):
     rng = np.random.default_rng(seed)
-    cases = [random_vibration_model(rng) for _ in range(N_CASES)]
-
-    def get(key: str) -> np.ndarray:
-        return np.array([c[key] for c in cases])
-
-    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
-                 get("omega2_rad_s"))
-    system = modal_system(p.mass_matrix(), p.stiffness_matrix(), zeta)
+    get, p, system = random_cranes(random_vibration_model, rng, N_CASES, zeta)
     speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
     # the braking phase at another rate (its jerk time within half its duration)
     deceleration = acceleration * rng.uniform(1.0, 1.4, N_CASES) if braking else None

@@ -19,8 +19,7 @@ from loadcheck.dynamics.peaks.tuning import TIE_TOLERANCE
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.vibration_model import STRUCTURE
 
-from .conftest import random_vibration_model
-from .test_coast_time import _random_cranes
+from .conftest import random_cranes, random_vibration_model
 
 
 @pytest.mark.parametrize(("rise", "fall", "kink"), [
@@ -47,7 +46,7 @@ def _window_ends_in_braking(n: int, seed: int):
     times faster than accelerating, in a window (18 s) that ends during the braking of
     the longest coasts: the crests of the torque reach the window's end as t_B grows."""
     rng = np.random.default_rng(seed)
-    get, p, system = _random_cranes(random_vibration_model, rng, n, 0.3)
+    get, p, system = random_cranes(random_vibration_model, rng, n, 0.3)
     speed, acceleration = get("speed_rad_s"), get("acceleration_rad_s2")
     deceleration = 5.0 * acceleration
     jerk = np.minimum(get("jerk_time_s"), 0.5 * speed / deceleration)

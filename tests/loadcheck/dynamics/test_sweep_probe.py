@@ -12,9 +12,9 @@ import pytest
 
 from loadcheck.dynamics.solver import SOLVER_ENV
 from loadcheck.dynamics.sweep import coast_time_sweeps
-from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE, identify
+from loadcheck.dynamics.vibration_model import LOAD, STRUCTURE
 
-from .conftest import random_vibration_model
+from .conftest import random_cranes, random_vibration_model
 
 N_CASES = 300
 
@@ -39,20 +39,15 @@ class _Analysis:
 def _batch(seed: int, profile: str, zeta: float):
     """Random vibration models with drives that brake 1.3–2× faster than they accelerate."""
     rng = np.random.default_rng(seed)
-    cases = [random_vibration_model(rng) for _ in range(N_CASES)]
-
-    def get(key: str) -> np.ndarray:
-        return np.array([c[key] for c in cases])
-
-    p = identify(get("load_kg"), get("rope_length_m"), get("omega1_rad_s"),
-                 get("omega2_rad_s"))
+    get, p, _ = random_cranes(random_vibration_model, rng, N_CASES, zeta)
     drives = []
-    for c, faster in zip(cases, rng.uniform(1.3, 2.0, N_CASES), strict=True):
-        braking = c["acceleration_rad_s2"] * faster
-        jerk = (min(c["jerk_time_s"], 0.45 * c["speed_rad_s"] / braking)
-                if profile == "jerk_limited" else None)
-        drives.append(_Drive(c["speed_rad_s"], c["acceleration_rad_s2"], jerk, profile,
-                             braking))
+    for speed, acceleration, jerk_time, faster in zip(
+            get("speed_rad_s"), get("acceleration_rad_s2"), get("jerk_time_s"),
+            rng.uniform(1.3, 2.0, N_CASES), strict=True):
+        braking = acceleration * faster
+        jerk = (min(jerk_time, 0.45 * speed / braking) if profile == "jerk_limited"
+                else None)
+        drives.append(_Drive(speed, acceleration, jerk, profile, braking))
     analysis = _Analysis(damping_ratio=zeta)
     return (drives, [analysis] * N_CASES, p.mass_matrix(), p.stiffness_matrix(),
             p.load_vector(get("radius_m")), get("omega1_rad_s"))
